@@ -1,0 +1,19 @@
+# Kernel sources: plain C++17, no VTK types. Shared by the VTK module and by the
+# VTK-free kernel build used for the sanitizer run (WSPLAT_KERNEL_TESTS_ONLY).
+set(_wsplat_root "${CMAKE_CURRENT_LIST_DIR}/..")
+set(WSPLAT_KERNEL_SOURCES
+  "${_wsplat_root}/Filters/wsplatBSpline.cxx"
+  "${_wsplat_root}/Filters/wsplatPyramid.cxx"
+  )
+set(WSPLAT_KERNEL_HEADERS
+  "${_wsplat_root}/Filters/wsplatParallel.h"
+  "${_wsplat_root}/Filters/wsplatBSpline.h"
+  "${_wsplat_root}/Filters/wsplatPyramid.h"
+  )
+set(WSPLAT_KERNEL_INCLUDE_DIRS
+  "${_wsplat_root}/Filters"
+  "${_wsplat_root}/Rendering"
+  )
+# VTK classes of the module (pipeline plumbing only).
+set(WSPLAT_VTK_CLASSES
+  )

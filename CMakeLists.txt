@@ -1,0 +1,77 @@
+# WaveletSplat: progressive, error-controlled X-ray volume rendering for VTK.
+#
+# Two ways in:
+#  * standalone (this file is the top project): `cmake -S . -B build` against an
+#    installed VTK 9.1. VTK 9.1's vtk_module_build() add_subdirectory()s the folder
+#    of every scanned vtk.module, and that folder is this one, so the root
+#    vtk.module is copied into build/_module/ beside a one-line CMakeLists.txt that
+#    includes CMake/module.cmake; that copy is scanned and built.
+#  * remote module: inside a VTK source tree, VTK's own vtk_module_build() adds
+#    this folder, and this file just includes CMake/module.cmake.
+cmake_minimum_required(VERSION 3.16)
+
+if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  include("${CMAKE_CURRENT_SOURCE_DIR}/CMake/module.cmake")
+  return()
+endif()
+
+project(WaveletSplat VERSION 0.1.0 LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+
+option(WSPLAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WSPLAT_KERNEL_TESTS_ONLY "Build only the VTK-free kernels and their unit tests" OFF)
+option(WSPLAT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+if(WSPLAT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+enable_testing()
+find_package(GTest REQUIRED)
+find_package(glm REQUIRED)
+
+if(WSPLAT_KERNEL_TESTS_ONLY)
+  include(CMake/sources.cmake)
+  add_library(WaveletSplatKernels STATIC ${WSPLAT_KERNEL_SOURCES})
+  target_include_directories(WaveletSplatKernels PUBLIC ${WSPLAT_KERNEL_INCLUDE_DIRS})
+  target_link_libraries(WaveletSplatKernels PRIVATE glm::glm)
+  set(WSPLAT_KERNEL_TARGET WaveletSplatKernels)
+  add_subdirectory(Testing/Cxx)
+  return()
+endif()
+
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
+  CommonTransforms ImagingCore RenderingCore RenderingVolume RenderingOpenGL2
+  RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOLegacy
+  ImagingGeneral ImagingStatistics RenderingFreeType)
+
+set(_wsplat_module_dir "${CMAKE_BINARY_DIR}/_module")
+configure_file("${CMAKE_SOURCE_DIR}/vtk.module" "${_wsplat_module_dir}/vtk.module" COPYONLY)
+file(WRITE "${_wsplat_module_dir}/CMakeLists.txt"
+  "include(\"${CMAKE_SOURCE_DIR}/CMake/module.cmake\")\n")
+vtk_module_scan(
+  MODULE_FILES "${_wsplat_module_dir}/vtk.module"
+  REQUEST_MODULES WaveletSplat::WaveletSplat
+  PROVIDES_MODULES _wsplat_modules
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${_wsplat_modules}
+  INSTALL_EXPORT WaveletSplat
+  CMAKE_DESTINATION "lib/cmake/WaveletSplat"
+  HEADERS_DESTINATION "include/WaveletSplat"
+  VERSION "${PROJECT_VERSION}")
+set(WSPLAT_KERNEL_TARGET WaveletSplat::WaveletSplat)
+
+add_subdirectory(Examples)
+add_subdirectory(Testing/Cxx)
+if(WSPLAT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

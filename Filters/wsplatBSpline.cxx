@@ -1,0 +1,376 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatBSpline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace wsplat
+{
+namespace bspline
+{
+namespace
+{
+void CheckDegree(int n)
+{
+  if (n < 0 || n > MaxDegree)
+  {
+    throw std::invalid_argument("B-spline degree " + std::to_string(n) + " is outside [0, " +
+      std::to_string(MaxDegree) + "]");
+  }
+}
+
+double Binomial(int n, int k)
+{
+  if (k < 0 || k > n)
+  {
+    return 0.0;
+  }
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i)
+  {
+    r = r * (n - k + i) / i;
+  }
+  return std::round(r);
+}
+
+double Factorial(int n)
+{
+  double r = 1.0;
+  for (int i = 2; i <= n; ++i)
+  {
+    r *= i;
+  }
+  return r;
+}
+} // namespace
+
+double Value(int n, double x)
+{
+  CheckDegree(n);
+  const double ax = std::fabs(x);
+  const double half = 0.5 * (n + 1);
+  if (!(ax < half))
+  {
+    return (n == 0 && ax == 0.5) ? 0.5 : 0.0;
+  }
+  if (n == 0)
+  {
+    return 1.0;
+  }
+  // Truncated powers from the left end, evaluated at -|x| so that few terms enter.
+  const double y = -ax + half;
+  double sum = 0.0;
+  for (int k = 0; k <= n + 1 && y - k > 0.0; ++k)
+  {
+    const double term = Binomial(n + 1, k) * std::pow(y - k, n);
+    sum += (k & 1) ? -term : term;
+  }
+  return sum / Factorial(n);
+}
+
+double Derivative(int n, double x)
+{
+  if (n < 1)
+  {
+    throw std::invalid_argument("beta^0 has no derivative");
+  }
+  return Value(n - 1, x + 0.5) - Value(n - 1, x - 0.5);
+}
+
+double Integral(int n, double x)
+{
+  CheckDegree(n);
+  if (n + 1 > MaxDegree)
+  {
+    throw std::invalid_argument("Integral needs degree n+1 <= MaxDegree");
+  }
+  const double half = 0.5 * (n + 1);
+  if (x <= -half)
+  {
+    return 0.0;
+  }
+  if (x >= half)
+  {
+    return 1.0;
+  }
+  if (x > 0.0)
+  {
+    return 1.0 - Integral(n, -x);
+  }
+  // int_{-inf}^x beta^n = sum_{k>=0} beta^{n+1}(x - 1/2 - k).
+  double sum = 0.0;
+  for (int k = 0; k <= n + 2; ++k)
+  {
+    sum += Value(n + 1, x - 0.5 - k);
+  }
+  return sum;
+}
+
+double FourierTransform(int n, double w)
+{
+  CheckDegree(n);
+  const double h = 0.5 * w;
+  const double s = (std::fabs(h) < 1e-8) ? 1.0 - h * h / 6.0 : std::sin(h) / h;
+  return std::pow(s, n + 1);
+}
+
+int KernelRadius(int n)
+{
+  CheckDegree(n);
+  return n / 2;
+}
+
+std::vector<double> SampledKernel(int n)
+{
+  CheckDegree(n);
+  const int K = n / 2;
+  std::vector<double> b(2 * K + 1, 0.0);
+  if (n == 0)
+  {
+    b[0] = 1.0;
+    return b;
+  }
+  // n! 2^n beta^n(k) = sum_i (-1)^i C(n+1,i) (2k + n + 1 - 2i)_+^n, exact in 64-bit integers.
+  for (int k = -K; k <= K; ++k)
+  {
+    std::int64_t sum = 0;
+    for (int i = 0; i <= n + 1; ++i)
+    {
+      const std::int64_t base = 2 * k + n + 1 - 2 * i;
+      if (base <= 0)
+      {
+        continue;
+      }
+      std::int64_t p = 1;
+      for (int e = 0; e < n; ++e)
+      {
+        p *= base;
+      }
+      const std::int64_t term = static_cast<std::int64_t>(Binomial(n + 1, i)) * p;
+      sum += (i & 1) ? -term : term;
+    }
+    b[k + K] = static_cast<double>(sum) / (Factorial(n) * std::ldexp(1.0, n));
+  }
+  return b;
+}
+
+double SampledKernelFourier(int n, double w)
+{
+  const std::vector<double> b = SampledKernel(n);
+  const int K = n / 2;
+  double s = b[K];
+  for (int k = 1; k <= K; ++k)
+  {
+    s += 2.0 * b[K + k] * std::cos(w * k);
+  }
+  return s;
+}
+
+std::vector<double> Poles(int n)
+{
+  CheckDegree(n);
+  const int K = n / 2;
+  std::vector<double> poles;
+  if (K == 0)
+  {
+    return poles;
+  }
+  const std::vector<double> b = SampledKernel(n);
+  // B(z) = b0 + sum_k bk (z^k + z^-k) = Q(y), y = z + 1/z; z^k + z^-k = p_k(y),
+  // p_0 = 2, p_1 = y, p_{k+1} = y p_k - p_{k-1}. The roots of Q are real and < -2.
+  auto Q = [&](long double y) {
+    long double pkm1 = 2.0L, pk = y, q = b[K];
+    for (int k = 1; k <= K; ++k)
+    {
+      q += b[K + k] * pk;
+      const long double next = y * pk - pkm1;
+      pkm1 = pk;
+      pk = next;
+    }
+    return q;
+  };
+  // Bracket sign changes on a log-spaced grid of |y| in (2, 1e9), then bisect.
+  const int samples = 20000;
+  long double prevY = -2.0L, prevQ = Q(prevY);
+  for (int i = 1; i <= samples && static_cast<int>(poles.size()) < K; ++i)
+  {
+    const long double y = -2.0L - std::pow(10.0L, -6.0L + 15.0L * i / samples);
+    const long double q = Q(y);
+    if ((q < 0) != (prevQ < 0))
+    {
+      long double lo = prevY, hi = y; // Q(lo), Q(hi) of opposite signs
+      const bool loNeg = prevQ < 0;
+      for (int it = 0; it < 200; ++it)
+      {
+        const long double mid = 0.5L * (lo + hi);
+        if ((Q(mid) < 0) == loNeg)
+        {
+          lo = mid;
+        }
+        else
+        {
+          hi = mid;
+        }
+      }
+      const long double yr = 0.5L * (lo + hi);
+      // |z| < 1 root of z + 1/z = y, written without cancellation.
+      long double z = 2.0L / (yr - std::sqrt(yr * yr - 4.0L));
+      // Newton polish on z^K B(z).
+      for (int it = 0; it < 4; ++it)
+      {
+        long double f = 0, df = 0;
+        for (int k = -K; k <= K; ++k)
+        {
+          const long double zk = std::pow(z, static_cast<long double>(k + K));
+          f += b[K + k] * zk;
+          if (k + K > 0)
+          {
+            df += b[K + k] * (k + K) * std::pow(z, static_cast<long double>(k + K - 1));
+          }
+        }
+        if (df != 0)
+        {
+          z -= f / df;
+        }
+      }
+      poles.push_back(static_cast<double>(z));
+    }
+    prevY = y;
+    prevQ = q;
+  }
+  if (static_cast<int>(poles.size()) != K)
+  {
+    throw std::runtime_error("B-spline pole search failed for degree " + std::to_string(n));
+  }
+  std::sort(poles.begin(), poles.end(), [](double a, double c) { return std::fabs(a) > std::fabs(c); });
+  return poles;
+}
+
+std::vector<double> TwoScaleFilter(int n)
+{
+  CheckDegree(n);
+  if (n % 2 == 0)
+  {
+    throw std::invalid_argument("TwoScaleFilter is defined here for odd degrees only");
+  }
+  const int R = (n + 1) / 2;
+  std::vector<double> u(2 * R + 1);
+  for (int k = -R; k <= R; ++k)
+  {
+    u[k + R] = Binomial(n + 1, k + R) / std::ldexp(1.0, n);
+  }
+  return u;
+}
+
+void DirectTransformLine(double* c, std::size_t n, const std::vector<double>& poles)
+{
+  if (n < 2 || poles.empty())
+  {
+    return; // a single sample: the mirrored signal is constant and sum_k b(k) = 1
+  }
+  double lambda = 1.0;
+  for (double z : poles)
+  {
+    lambda *= (1.0 - z) * (1.0 - 1.0 / z);
+  }
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    c[k] *= lambda;
+  }
+  const std::size_t period = 2 * n - 2;
+  for (double z : poles)
+  {
+    // Causal start: c+(0) = sum_{k>=0} z^k s~(k) over the mirrored, (2n-2)-periodic signal.
+    const std::size_t horizon =
+      static_cast<std::size_t>(std::ceil(std::log(1e-19) / std::log(std::fabs(z))));
+    double sum = 0.0, zk = 1.0;
+    if (horizon < period)
+    {
+      for (std::size_t k = 0; k <= horizon; ++k, zk *= z)
+      {
+        const std::size_t m = k < n ? k : period - k;
+        sum += zk * c[m];
+      }
+    }
+    else
+    {
+      for (std::size_t k = 0; k < period; ++k, zk *= z)
+      {
+        const std::size_t m = k < n ? k : period - k;
+        sum += zk * c[m];
+      }
+      sum /= (1.0 - zk); // zk = z^period
+    }
+    c[0] = sum;
+    for (std::size_t k = 1; k < n; ++k)
+    {
+      c[k] += z * c[k - 1];
+    }
+    // Anti-causal start for mirror boundaries (Unser 1999, eq. (A.9)).
+    c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
+    for (std::size_t k = n - 1; k-- > 0;)
+    {
+      c[k] = z * (c[k + 1] - c[k]);
+    }
+  }
+}
+
+template <class T>
+void DirectTransform3DPoles(
+  T* data, const std::array<std::size_t, 3>& dims, const std::vector<double>& poles, const ParallelFor& pf)
+{
+  if (poles.empty())
+  {
+    return;
+  }
+  const std::size_t stride[3] = { 1, dims[0], dims[0] * dims[1] };
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const std::size_t n = dims[axis];
+    if (n < 2)
+    {
+      continue;
+    }
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const std::size_t lines = dims[a1] * dims[a2];
+    const std::size_t chunk = 64;
+    const std::size_t chunks = (lines + chunk - 1) / chunk;
+    RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
+      std::vector<double> buf(n);
+      for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)
+      {
+        const std::size_t i1 = line % dims[a1], i2 = line / dims[a1];
+        T* p = data + i1 * stride[a1] + i2 * stride[a2];
+        const std::size_t s = stride[axis];
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          buf[k] = static_cast<double>(p[k * s]);
+        }
+        DirectTransformLine(buf.data(), n, poles);
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          p[k * s] = static_cast<T>(buf[k]);
+        }
+      }
+    });
+  }
+}
+
+template <class T>
+void DirectTransform3D(T* data, const std::array<std::size_t, 3>& dims, int degree, const ParallelFor& pf)
+{
+  DirectTransform3DPoles(data, dims, Poles(degree), pf);
+}
+
+template void DirectTransform3D<float>(float*, const std::array<std::size_t, 3>&, int, const ParallelFor&);
+template void DirectTransform3D<double>(double*, const std::array<std::size_t, 3>&, int, const ParallelFor&);
+template void DirectTransform3DPoles<float>(
+  float*, const std::array<std::size_t, 3>&, const std::vector<double>&, const ParallelFor&);
+template void DirectTransform3DPoles<double>(
+  double*, const std::array<std::size_t, 3>&, const std::vector<double>&, const ParallelFor&);
+
+} // namespace bspline
+} // namespace wsplat
