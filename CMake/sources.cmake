@@ -4,11 +4,23 @@ set(_wsplat_root "${CMAKE_CURRENT_LIST_DIR}/..")
 set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Filters/wsplatBSpline.cxx"
   "${_wsplat_root}/Filters/wsplatPyramid.cxx"
+  "${_wsplat_root}/Rendering/wsplatViewGeometry.cxx"
+  "${_wsplat_root}/Rendering/wsplatSplat.cxx"
+  "${_wsplat_root}/Rendering/wsplatErrorModel.cxx"
+  "${_wsplat_root}/Rendering/wsplatKernelTable.cxx"
+  "${_wsplat_root}/Rendering/wsplatGridFilters.cxx"
+  "${_wsplat_root}/Rendering/wsplatRenderer.cxx"
   )
 set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Filters/wsplatParallel.h"
   "${_wsplat_root}/Filters/wsplatBSpline.h"
   "${_wsplat_root}/Filters/wsplatPyramid.h"
+  "${_wsplat_root}/Rendering/wsplatViewGeometry.h"
+  "${_wsplat_root}/Rendering/wsplatSplat.h"
+  "${_wsplat_root}/Rendering/wsplatErrorModel.h"
+  "${_wsplat_root}/Rendering/wsplatKernelTable.h"
+  "${_wsplat_root}/Rendering/wsplatGridFilters.h"
+  "${_wsplat_root}/Rendering/wsplatRenderer.h"
   )
 set(WSPLAT_KERNEL_INCLUDE_DIRS
   "${_wsplat_root}/Filters"

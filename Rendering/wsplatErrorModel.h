@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatErrorModel.h
+ * @brief The least-squares approximation error of eqs. (10)-(11) (no VTK types).
+ *
+ * E(w) = 1 - |phi^(w)|^2 / sum_n |phi^(w + 2 pi n)|^2 is the error kernel of
+ * the orthogonal projection onto splines of degree n_g (eq. (11)); for
+ * phi = beta^{n_g} the denominator is the sampled kernel B^{2 n_g + 1}(w) in
+ * closed form. The relative error on a grid of step h is
+ * eps_r(h)^2 = int E(h w) |f^(w)|^2 dw / int |f^(w)|^2 dw (eq. (10)), the
+ * exact error averaged over all shifts of f against the grid (Blu & Unser,
+ * "Quantitative Fourier analysis of approximation techniques", IEEE TSP 47(10), 1999).
+ *
+ * Two signals: the 1D B-spline of degree n_v (f^ = beta^{n_v}^, the paper's
+ * Table 1 and Figure 2) and the 2D splat of a tensor B-spline seen from a
+ * view (f^ from the Fourier slice theorem, eqs. (6)-(7)).
+ *
+ * Thread safety: plain functions.
+ */
+#ifndef wsplatErrorModel_h
+#define wsplatErrorModel_h
+
+#include "wsplatViewGeometry.h"
+
+#include <glm/glm.hpp>
+
+namespace wsplat
+{
+namespace error
+{
+/// Eq. (11) for grid B-splines of degree gridDegree at frequency w (rad per grid step).
+double Kernel(int gridDegree, double w);
+
+/// Eq. (10): relative L2 error of the projection of beta^{splatDegree}(x) onto splines of
+/// degree gridDegree and step h (h relative to the B-spline's step).
+double Relative1D(int splatDegree, int gridDegree, double h);
+
+/**
+ * Eq. (10) in 2D: relative L2 error of the projection of the splat of the tensor
+ * B-spline beta^{splatDegree}(M x) seen along frame.Direction onto the 2D tensor
+ * splines of degree gridDegree and step `step` (world units) on the axes X, Y.
+ * latticeToWorld = A = M^{-1}.
+ */
+double RelativeSplat(int splatDegree, const glm::dmat3& latticeToWorld, const ScreenFrame& frame,
+  int gridDegree, double step);
+} // namespace error
+} // namespace wsplat
+#endif

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatGridFilters.h
+ * @brief Digital filters of Method 2 on the 2D splat grid (no VTK types).
+ *
+ * Grids are row-major (u fastest), node (i, j) at origin + step (i, j).
+ *  - DualToSpline: inner products -> B-spline coefficients, the inverse of the
+ *    Gram filter b^{2n+1} (x) b^{2n+1} (IIR, mirror boundaries).
+ *  - UpsampleByTwo: the two-scale relation of odd degree n, step h -> h/2 (exact).
+ *  - SplineToScreen: values of the spline at the pixel centres (separable; at
+ *    grid nodes this is the spline -> cardinal FIR b^n).
+ *
+ * Thread safety: reentrant; rows are processed through the given ParallelFor.
+ */
+#ifndef wsplatGridFilters_h
+#define wsplatGridFilters_h
+
+#include "wsplatParallel.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace wsplat
+{
+struct Grid2D
+{
+  int Nu = 0, Nv = 0;
+  double OriginU = 0, OriginV = 0, Step = 1;
+  std::vector<double> Values;
+  double& At(int i, int j) { return this->Values[static_cast<std::size_t>(j) * this->Nu + i]; }
+  double At(int i, int j) const { return this->Values[static_cast<std::size_t>(j) * this->Nu + i]; }
+};
+
+/// Apply (b^{2n+1} (x) b^{2n+1})^{-1} in place (n = grid degree; nothing to do for n = 0).
+void DualToSpline(Grid2D& grid, int degree, const ParallelFor& pf = ParallelFor());
+
+/// Nodes of an IIR margin: beyond it the dual -> spline boundary error is below tol (relative).
+int DualToSplineMargin(int degree, double tol = 1e-9);
+
+/// Refine a spline grid of odd degree by two: same function, half the step (2N-1 nodes per axis).
+Grid2D UpsampleByTwo(const Grid2D& grid, int degree, const ParallelFor& pf = ParallelFor());
+
+/**
+ * Values of the spline sum_l c(l) beta^n((y - o)/h - l) at the pixel centres
+ * u_i = u0 + i P, v_j = v0 + j P, i < width, j < height (row-major float output).
+ */
+void SplineToScreen(const Grid2D& grid, int degree, double u0, double v0, double pixel, int width,
+  int height, float* out, const ParallelFor& pf = ParallelFor());
+} // namespace wsplat
+#endif

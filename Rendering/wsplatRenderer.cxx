@@ -1,0 +1,364 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatRenderer.h"
+
+#include "wsplatErrorModel.h"
+#include "wsplatGridFilters.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+namespace wsplat
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+struct TableKey
+{
+  std::array<double, 9 + 3 + 3> View; // lattice matrix, direction, X
+  double Step;
+  int GridDegree, Oversampling, Kind, SplatDegree;
+  bool operator==(const TableKey& o) const
+  {
+    return View == o.View && Step == o.Step && GridDegree == o.GridDegree &&
+      Oversampling == o.Oversampling && Kind == o.Kind && SplatDegree == o.SplatDegree;
+  }
+};
+
+TableKey MakeKey(const glm::dmat3& A, const ScreenFrame& f, double step, int ng, int q, int kind, int nv)
+{
+  TableKey k;
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      k.View[3 * c + r] = A[c][r];
+    }
+    k.View[9 + c] = f.Direction[c];
+    k.View[12 + c] = f.X[c];
+  }
+  k.Step = step;
+  k.GridDegree = ng;
+  k.Oversampling = q;
+  k.Kind = kind;
+  k.SplatDegree = nv;
+  return k;
+}
+} // namespace
+
+struct SplatRenderer::Cache
+{
+  bool Valid = false;
+  TableKey Key;
+  std::unique_ptr<BoxSplineSplat> Splat;
+  KernelTable Table;
+  bool ErrorValid = false;
+  bool ErrorAccurate = false;
+  TableKey ErrorKey;
+  double Error = 0;
+  std::map<std::tuple<int, int, double>, double> Error1D;
+};
+
+SplatRenderer::SplatRenderer()
+  : State(new Cache)
+{
+}
+
+SplatRenderer::~SplatRenderer() = default;
+
+const KernelTable* SplatRenderer::LastTable() const
+{
+  return this->State->Valid ? &this->State->Table : nullptr;
+}
+
+glm::dmat3 SplatRenderer::LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step)
+{
+  glm::dmat3 S(0.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    S[a][a] = g.Spacing[a] * std::ldexp(1.0, log2Step[a]);
+  }
+  return g.Direction * S;
+}
+
+Screen SplatRenderer::FitScreen(const VolumeGeometry& g, const pyramid::Dims& size,
+  const ScreenFrame& frame, int width, int height, double margin)
+{
+  Screen s;
+  s.Frame = frame;
+  s.Width = width;
+  s.Height = height;
+  const glm::dmat3 A = LatticeMatrix(g, { { 0, 0, 0 } });
+  const glm::dvec3 last(size[0] - 1.0, size[1] - 1.0, size[2] - 1.0);
+  s.Center = g.Origin + A * (0.5 * last);
+  double eu = 0, ev = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    // Half-extent of the box of sample positions plus two voxels of cubic support.
+    const double half = 0.5 * last[a] + 2.0;
+    eu += half * std::fabs(glm::dot(A[a], frame.X));
+    ev += half * std::fabs(glm::dot(A[a], frame.Y));
+  }
+  const double px = 2 * eu / std::max(1, width - 1), py = 2 * ev / std::max(1, height - 1);
+  s.Pixel = std::max(px, py) * margin;
+  if (!(s.Pixel > 0))
+  {
+    s.Pixel = 1.0;
+  }
+  return s;
+}
+
+RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const VolumeGeometry& geometry,
+  const Screen& screen, const RenderOptions& opt)
+{
+  const auto tStart = Clock::now();
+  if (!level.Float && !level.Double)
+  {
+    throw std::invalid_argument("no coefficients to render");
+  }
+  if (screen.Width < 1 || screen.Height < 1 || screen.Width > 16384 || screen.Height > 16384)
+  {
+    throw std::invalid_argument("screen size must be in [1, 16384]");
+  }
+  if (!(screen.Pixel > 0) || !std::isfinite(screen.Pixel))
+  {
+    throw std::invalid_argument("pixel size must be positive and finite");
+  }
+  if (!(opt.Step > 0) || !std::isfinite(opt.Step))
+  {
+    throw std::invalid_argument("grid step h must be positive and finite");
+  }
+  const bool lsq = opt.Method == SplatMethod::LeastSquares;
+  const int ng = lsq ? opt.GridDegree : 0;
+  if (lsq && ng != 0 && ng != 1 && ng != 3 && ng != 5)
+  {
+    throw std::invalid_argument("grid degree must be 0, 1, 3 or 5");
+  }
+  RenderResult res;
+  res.Width = screen.Width;
+  res.Height = screen.Height;
+  res.Level = levelIndex;
+  res.Step = opt.Step;
+  res.GridDegree = ng;
+  res.Image.assign(static_cast<std::size_t>(screen.Width) * screen.Height, 0.0f);
+
+  const glm::dmat3 A = LatticeMatrix(geometry, level.Log2Step);
+  const double sMin = std::min({ geometry.Spacing[0], geometry.Spacing[1], geometry.Spacing[2] });
+  const double H = lsq ? opt.Step * std::ldexp(1.0, levelIndex) * sMin : screen.Pixel;
+  res.GridStep = H;
+
+  // Kernel table (cached per view).
+  const auto tTables = Clock::now();
+  Cache& C = *this->State;
+  const TableKey key = MakeKey(A, screen.Frame, H, ng, opt.Oversampling, lsq ? 0 : 1, opt.SplatDegree);
+  if (!C.Valid || !(C.Key == key))
+  {
+    C.Valid = false;
+    C.Splat.reset(new BoxSplineSplat(opt.SplatDegree, glm::inverse(A), screen.Frame));
+    C.Table.Build(*C.Splat, H, ng, opt.Oversampling,
+      lsq ? KernelTable::Kind::LeastSquares : KernelTable::Kind::Sampled, opt.Parallel);
+    C.Key = key;
+    C.Valid = true;
+  }
+  else
+  {
+    res.TableReused = true;
+  }
+  // Predicted error of the grid approximation, eq. (10).
+  if (lsq)
+  {
+    if (opt.AccurateError)
+    {
+      if (!C.ErrorValid || !C.ErrorAccurate || !(C.ErrorKey == key))
+      {
+        C.Error = error::RelativeSplat(opt.SplatDegree, A, screen.Frame, ng, H);
+        C.ErrorKey = key;
+        C.ErrorValid = true;
+        C.ErrorAccurate = true;
+      }
+      res.PredictedError = C.Error;
+    }
+    else
+    {
+      // Tensor model: the exact value for axis-aligned views of a cubic lattice.
+      const double hRel = H / (std::ldexp(1.0, levelIndex) * sMin);
+      auto k = std::make_tuple(opt.SplatDegree, ng, hRel);
+      auto it = C.Error1D.find(k);
+      if (it == C.Error1D.end())
+      {
+        it = C.Error1D.emplace(k, error::Relative1D(opt.SplatDegree, ng, hRel)).first;
+      }
+      const double e = it->second;
+      res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
+    }
+  }
+  const KernelTable& T = C.Table;
+  res.TablesSeconds = Seconds(tTables, Clock::now());
+
+  // Screen coordinates of the coefficient centres: u(k) = u0 + k . du.
+  const glm::dvec3 base = geometry.Origin - screen.Center;
+  const double cu0 = glm::dot(base, screen.Frame.X), cv0 = glm::dot(base, screen.Frame.Y);
+  const glm::dvec3 du(glm::dot(A[0], screen.Frame.X), glm::dot(A[1], screen.Frame.X),
+    glm::dot(A[2], screen.Frame.X));
+  const glm::dvec3 dv(glm::dot(A[0], screen.Frame.Y), glm::dot(A[1], screen.Frame.Y),
+    glm::dot(A[2], screen.Frame.Y));
+  double umin = cu0, umax = cu0, vmin = cv0, vmax = cv0;
+  for (int corner = 1; corner < 8; ++corner)
+  {
+    const glm::dvec3 k((corner & 1) ? level.Size[0] - 1.0 : 0.0, (corner & 2) ? level.Size[1] - 1.0 : 0.0,
+      (corner & 4) ? level.Size[2] - 1.0 : 0.0);
+    const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+  }
+  const double su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
+  const double sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
+  Grid2D grid;
+  grid.Step = H;
+  if (lsq)
+  {
+    const int m = DualToSplineMargin(ng) + ng + 2;
+    const double lu = std::max(umin - (T.RadiusU() + m) * H, su0 - 2 * m * H);
+    const double hu = std::min(umax + (T.RadiusU() + m) * H, -su0 + 2 * m * H);
+    const double lv = std::max(vmin - (T.RadiusV() + m) * H, sv0 - 2 * m * H);
+    const double hv = std::min(vmax + (T.RadiusV() + m) * H, -sv0 + 2 * m * H);
+    if (!(lu < hu) || !(lv < hv))
+    {
+      res.Skipped = level.Size[0] * level.Size[1] * level.Size[2];
+      res.TotalSeconds = Seconds(tStart, Clock::now());
+      return res; // nothing on screen
+    }
+    grid.OriginU = H * std::floor(lu / H);
+    grid.OriginV = H * std::floor(lv / H);
+    const double nu = std::floor((hu - grid.OriginU) / H) + 1, nv = std::floor((hv - grid.OriginV) / H) + 1;
+    if (nu * nv * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
+    {
+      throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+    }
+    grid.Nu = static_cast<int>(nu);
+    grid.Nv = static_cast<int>(nv);
+  }
+  else
+  {
+    grid.OriginU = su0;
+    grid.OriginV = sv0;
+    grid.Nu = screen.Width;
+    grid.Nv = screen.Height;
+  }
+  res.GridNu = grid.Nu;
+  res.GridNv = grid.Nv;
+  const std::size_t gridSize = static_cast<std::size_t>(grid.Nu) * grid.Nv;
+
+  // Splat: chunks of (y, z) lines, one private double grid each, summed in chunk order.
+  const auto tSplat = Clock::now();
+  const std::size_t nx = level.Size[0], lines = level.Size[1] * level.Size[2];
+  std::size_t chunks = std::min<std::size_t>(8, lines);
+  chunks = std::max<std::size_t>(1,
+    std::min(chunks, opt.MaxGridBytes / std::max<std::size_t>(1, gridSize * sizeof(double))));
+  std::vector<std::vector<double>> grids(chunks);
+  std::vector<std::size_t> splatted(chunks, 0), skipped(chunks, 0);
+  const double invH = 1.0 / H;
+  const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  RunParallel(opt.Parallel, chunks, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c)
+    {
+      std::vector<double>& g = grids[c];
+      g.assign(gridSize, 0.0);
+      const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
+      for (std::size_t line = l0; line < l1; ++line)
+      {
+        const std::size_t y = line % level.Size[1], z = line / level.Size[1];
+        const std::size_t offset = line * nx;
+        double gu = (cu0 + y * du.y + z * du.z - grid.OriginU) * invH;
+        double gv = (cv0 + y * dv.y + z * dv.z - grid.OriginV) * invH;
+        const double sgu = du.x * invH, sgv = dv.x * invH;
+        for (std::size_t x = 0; x < nx; ++x)
+        {
+          const double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
+          const double pu = gu + x * sgu, pv = gv + x * sgv;
+          if (coef == 0.0)
+          {
+            ++skipped[c];
+            continue;
+          }
+          const double fiu = std::floor(pu), fiv = std::floor(pv);
+          const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
+          const int au = iu - Ru, av = iv - Rv; // first node
+          const int a0 = std::max(0, -au), a1 = std::min(Wu, grid.Nu - au);
+          const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
+          if (a0 >= a1 || b0 >= b1)
+          {
+            ++skipped[c];
+            continue;
+          }
+          const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
+          const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
+          const double tu = xq - phu, tv = yq - phv;
+          const double w00 = coef * (1 - tu) * (1 - tv), w10 = coef * tu * (1 - tv);
+          const double w01 = coef * (1 - tu) * tv, w11 = coef * tu * tv;
+          const float* s00 = T.Stencil(phu, phv);
+          const float* s10 = T.Stencil(phu + 1, phv);
+          const float* s01 = T.Stencil(phu, phv + 1);
+          const float* s11 = T.Stencil(phu + 1, phv + 1);
+          for (int b = b0; b < b1; ++b)
+          {
+            double* row = g.data() + static_cast<std::size_t>(av + b) * grid.Nu + au;
+            const int o = b * Wu;
+            for (int a = a0; a < a1; ++a)
+            {
+              row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+            }
+          }
+          ++splatted[c];
+        }
+      }
+    }
+  });
+  grid.Values.swap(grids[0]);
+  for (std::size_t c = 1; c < chunks; ++c)
+  {
+    const std::vector<double>& g = grids[c];
+    for (std::size_t i = 0; i < gridSize; ++i)
+    {
+      grid.Values[i] += g[i];
+    }
+    std::vector<double>().swap(grids[c]);
+  }
+  for (std::size_t c = 0; c < chunks; ++c)
+  {
+    res.Splats += splatted[c];
+    res.Skipped += skipped[c];
+  }
+  res.SplatSeconds = Seconds(tSplat, Clock::now());
+
+  // Filters.
+  const auto tFilters = Clock::now();
+  if (lsq)
+  {
+    DualToSpline(grid, ng, opt.Parallel);
+    SplineToScreen(grid, ng, su0, sv0, screen.Pixel, screen.Width, screen.Height, res.Image.data(),
+      opt.Parallel);
+  }
+  else
+  {
+    for (std::size_t i = 0; i < gridSize; ++i)
+    {
+      res.Image[i] = static_cast<float>(grid.Values[i]);
+    }
+  }
+  res.FiltersSeconds = Seconds(tFilters, Clock::now());
+  res.TotalSeconds = Seconds(tStart, Clock::now());
+  return res;
+}
+} // namespace wsplat
