@@ -62,11 +62,16 @@ vtk_module_scan(
   REQUEST_MODULES WaveletSplat::WaveletSplat
   PROVIDES_MODULES _wsplat_modules
   ENABLE_TESTS OFF)
+set(BUILD_SHARED_LIBS ON)
 vtk_module_build(
   MODULES ${_wsplat_modules}
   INSTALL_EXPORT WaveletSplat
   CMAKE_DESTINATION "lib/cmake/WaveletSplat"
   HEADERS_DESTINATION "include/WaveletSplat"
+  LICENSE_DESTINATION "share/licenses/WaveletSplat"
+  ARCHIVE_DESTINATION "lib"
+  LIBRARY_DESTINATION "lib"
+  RUNTIME_DESTINATION "bin"
   VERSION "${PROJECT_VERSION}")
 set(WSPLAT_KERNEL_TARGET WaveletSplat::WaveletSplat)
 

@@ -10,7 +10,9 @@ foreach(_cls IN LISTS WSPLAT_VTK_CLASSES)
 endforeach()
 vtk_module_add_module(WaveletSplat::WaveletSplat
   SOURCES ${WSPLAT_KERNEL_SOURCES} ${_wsplat_vtk_sources}
-  HEADERS ${WSPLAT_KERNEL_HEADERS} ${_wsplat_vtk_headers}
+  HEADERS ${_wsplat_vtk_headers}
+  NOWRAP_HEADERS ${WSPLAT_KERNEL_HEADERS}
+  PRIVATE_HEADERS ${WSPLAT_VTK_PRIVATE_HEADERS}
   )
 foreach(_dir IN LISTS WSPLAT_KERNEL_INCLUDE_DIRS)
   vtk_module_include(WaveletSplat::WaveletSplat PUBLIC "$<BUILD_INTERFACE:${_dir}>")

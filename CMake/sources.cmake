@@ -28,4 +28,8 @@ set(WSPLAT_KERNEL_INCLUDE_DIRS
   )
 # VTK classes of the module (pipeline plumbing only).
 set(WSPLAT_VTK_CLASSES
+  Filters/vtkSplineWaveletPyramid
+  )
+set(WSPLAT_VTK_PRIVATE_HEADERS
+  "${_wsplat_root}/Filters/vtkWaveletSplatSMP.h"
   )

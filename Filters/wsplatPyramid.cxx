@@ -281,6 +281,39 @@ std::vector<Level<T>> Build(const S* samples, const Dims& size, const BuildOptio
 }
 
 template <class T>
+double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree)
+{
+  const std::vector<double> b = bspline::SampledKernel(2 * degree + 1);
+  const int K = static_cast<int>(b.size() / 2);
+  std::vector<double> cur(c.begin(), c.end()), next(cur.size());
+  const std::size_t stride[3] = { 1, size[0], size[0] * size[1] };
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const long long n = static_cast<long long>(size[axis]);
+    for (std::size_t i = 0; i < cur.size(); ++i)
+    {
+      const long long k = static_cast<long long>((i / stride[axis]) % size[axis]);
+      double s = 0;
+      for (int t = -K; t <= K; ++t)
+      {
+        if (k + t >= 0 && k + t < n)
+        {
+          s += b[t + K] * cur[i + t * static_cast<long long>(stride[axis])];
+        }
+      }
+      next[i] = s;
+    }
+    cur.swap(next);
+  }
+  double e = 0;
+  for (std::size_t i = 0; i < cur.size(); ++i)
+  {
+    e += cur[i] * static_cast<double>(c[i]);
+  }
+  return e;
+}
+
+template <class T>
 std::vector<T> Reconstruct(const Level<T>& fine, const Level<T>& coarse, const Filters& f)
 {
   std::array<bool, 3> reduced;
@@ -313,7 +346,8 @@ std::vector<T> Reconstruct(const Level<T>& fine, const Level<T>& coarse, const F
     const std::vector<T>&, const Dims&, Dims&, const Filters&, const ParallelFor&);                \
   template std::vector<T> Expand3D<T>(const std::vector<T>&, const Dims&, const Dims&,             \
     const std::array<bool, 3>&, const Filters&, const ParallelFor&);                               \
-  template std::vector<T> Reconstruct<T>(const Level<T>&, const Level<T>&, const Filters&);
+  template std::vector<T> Reconstruct<T>(const Level<T>&, const Level<T>&, const Filters&);      \
+  template double SplineEnergy<T>(const std::vector<T>&, const Dims&, int);
 WSPLAT_INSTANTIATE_T(float)
 WSPLAT_INSTANTIATE_T(double)
 

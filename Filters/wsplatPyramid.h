@@ -114,6 +114,13 @@ template <class T>
 std::vector<T> Expand3D(const std::vector<T>& d, const Dims& coarseSize, const Dims& fineSize,
   const std::array<bool, 3>& reduced, const Filters& f, const ParallelFor& pf = ParallelFor());
 
+/**
+ * Squared L2 norm of the spline sum_k c(k) beta^n(x - k) over R^3 (finite sum, lattice units):
+ * sum_k sum_m c(k) c(m) prod_a b^{2n+1}(k_a - m_a). Multiply by the voxel volume for world units.
+ */
+template <class T>
+double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree);
+
 /// Reconstruct level j's coefficients from level j+1 and detail j (cropped to Levels[j].Size).
 template <class T>
 std::vector<T> Reconstruct(const Level<T>& fine, const Level<T>& coarse, const Filters& f);

@@ -152,19 +152,30 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   res.Image.assign(static_cast<std::size_t>(screen.Width) * screen.Height, 0.0f);
 
   const glm::dmat3 A = LatticeMatrix(geometry, level.Log2Step);
-  const double sMin = std::min({ geometry.Spacing[0], geometry.Spacing[1], geometry.Spacing[2] });
+  const glm::dmat3 A0 = LatticeMatrix(geometry, { { 0, 0, 0 } });
+  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  if (!(sMin > 0) || !std::isfinite(sMin) || !std::isfinite(glm::determinant(A)) || glm::determinant(A) == 0)
+  {
+    throw std::invalid_argument("volume geometry is degenerate (zero or non-finite spacing or direction)");
+  }
   const double H = lsq ? opt.Step * std::ldexp(1.0, levelIndex) * sMin : screen.Pixel;
+  // Method 1: table points per pixel such that the lattice resolves the level's basis function as
+  // finely as Oversampling points per voxel would.
+  const int q = lsq ? opt.Oversampling
+                    : std::max(2, std::min(opt.Oversampling,
+                        static_cast<int>(std::ceil(opt.Oversampling * screen.Pixel /
+                          (std::ldexp(1.0, levelIndex) * sMin)))));
   res.GridStep = H;
 
   // Kernel table (cached per view).
   const auto tTables = Clock::now();
   Cache& C = *this->State;
-  const TableKey key = MakeKey(A, screen.Frame, H, ng, opt.Oversampling, lsq ? 0 : 1, opt.SplatDegree);
+  const TableKey key = MakeKey(A, screen.Frame, H, ng, q, lsq ? 0 : 1, opt.SplatDegree);
   if (!C.Valid || !(C.Key == key))
   {
     C.Valid = false;
     C.Splat.reset(new BoxSplineSplat(opt.SplatDegree, glm::inverse(A), screen.Frame));
-    C.Table.Build(*C.Splat, H, ng, opt.Oversampling,
+    C.Table.Build(*C.Splat, H, ng, q,
       lsq ? KernelTable::Kind::LeastSquares : KernelTable::Kind::Sampled, opt.Parallel);
     C.Key = key;
     C.Valid = true;
@@ -178,10 +189,12 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   {
     if (opt.AccurateError)
     {
-      if (!C.ErrorValid || !C.ErrorAccurate || !(C.ErrorKey == key))
+      // Eq. (10) depends on the lattice only through A / H.
+      const TableKey ekey = MakeKey(A / H, screen.Frame, 1.0, ng, 0, 0, opt.SplatDegree);
+      if (!C.ErrorValid || !C.ErrorAccurate || !(C.ErrorKey == ekey))
       {
-        C.Error = error::RelativeSplat(opt.SplatDegree, A, screen.Frame, ng, H);
-        C.ErrorKey = key;
+        C.Error = error::RelativeSplat(opt.SplatDegree, A / H, screen.Frame, ng, 1.0);
+        C.ErrorKey = ekey;
         C.ErrorValid = true;
         C.ErrorAccurate = true;
       }
@@ -190,7 +203,7 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     else
     {
       // Tensor model: the exact value for axis-aligned views of a cubic lattice.
-      const double hRel = H / (std::ldexp(1.0, levelIndex) * sMin);
+      const double hRel = opt.Step;
       auto k = std::make_tuple(opt.SplatDegree, ng, hRel);
       auto it = C.Error1D.find(k);
       if (it == C.Error1D.end())

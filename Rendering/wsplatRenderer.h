@@ -96,7 +96,7 @@ struct RenderResult
   double Step = 1.0;        ///< h
   double GridStep = 1.0;    ///< H_j in world units
   int GridDegree = 3;
-  double PredictedError = 0.0; ///< relative L2 error of the grid approximation, eq. (10)
+  double PredictedError = 0.0; ///< eq. (10): relative L2 error of one splat on the grid (worst case)
   double TablesSeconds = 0, SplatSeconds = 0, FiltersSeconds = 0, TotalSeconds = 0;
   std::size_t Splats = 0;   ///< coefficients splatted
   std::size_t Skipped = 0;  ///< zero or off-screen coefficients skipped

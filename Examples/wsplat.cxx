@@ -1,0 +1,973 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// wsplat: the command-line front door of WaveletSplat.
+//
+//   wsplat demo     [--output DIR]                       built-in phantom, levels 0..4, images + table
+//   wsplat pyramid  INPUT --levels J [--degree n] [--double] --output DIR
+//   wsplat render   INPUT [view, level, grid options] --output OUT.vti|OUT.png [--json]
+//   wsplat table1   [--alpha A --beta B] [--json]
+//   wsplat view     INPUT                                 interactive window
+//
+// Every subcommand has --help. Errors go to stderr with a non-zero exit status.
+#include "vtkCamera.h"
+#include "vtkCommand.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkExecutive.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkObject.h"
+#include "vtkOutputWindow.h"
+#include "vtkPNGWriter.h"
+#include "vtkPointData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkXMLImageDataWriter.h"
+
+#include "vtkSplineWaveletPyramid.h"
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatErrorModel.h"
+#include "wsplatIO.h"
+#include "wsplatPhantom.h"
+#include "wsplatRenderer.h"
+#include "wsplatVTKBridge.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef WSPLAT_VERSION
+#define WSPLAT_VERSION "0.1.0"
+#endif
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t)
+{
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// Parsed command line of one subcommand: positional arguments and --flag [value] options.
+struct Args
+{
+  std::vector<std::string> Positional;
+  std::map<std::string, std::string> Options;
+  bool Has(const std::string& k) const { return this->Options.count(k) != 0; }
+  std::string Get(const std::string& k, const std::string& d = "") const
+  {
+    auto it = this->Options.find(k);
+    return it == this->Options.end() ? d : it->second;
+  }
+};
+
+struct Failure
+{
+  std::string Message;
+  int Code;
+};
+
+[[noreturn]] void Fail(const std::string& msg, int code = 1)
+{
+  throw Failure{ msg, code };
+}
+
+/// flags: name -> takes a value.
+Args Parse(int argc, char** argv, int first, const std::map<std::string, bool>& flags, const char* sub)
+{
+  Args a;
+  for (int i = first; i < argc; ++i)
+  {
+    std::string s = argv[i];
+    if (s.size() > 2 && s.compare(0, 2, "--") == 0)
+    {
+      std::string value;
+      bool inlineValue = false;
+      const auto eq = s.find('=');
+      if (eq != std::string::npos)
+      {
+        value = s.substr(eq + 1);
+        s = s.substr(0, eq);
+        inlineValue = true;
+      }
+      auto it = flags.find(s);
+      if (it == flags.end())
+      {
+        Fail(std::string("wsplat ") + sub + ": unknown option '" + s + "' (see 'wsplat " + sub + " --help')", 2);
+      }
+      if (it->second && !inlineValue)
+      {
+        if (i + 1 >= argc)
+        {
+          Fail(std::string("wsplat ") + sub + ": option '" + s + "' needs a value", 2);
+        }
+        value = argv[++i];
+      }
+      else if (!it->second && inlineValue)
+      {
+        Fail(std::string("wsplat ") + sub + ": option '" + s + "' takes no value", 2);
+      }
+      a.Options[s] = value;
+    }
+    else
+    {
+      a.Positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+double ToDouble(const std::string& s, const std::string& what)
+{
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v))
+  {
+    Fail("invalid number for " + what + ": '" + s + "'", 2);
+  }
+  return v;
+}
+
+int ToInt(const std::string& s, const std::string& what)
+{
+  const double v = ToDouble(s, what);
+  if (v != std::floor(v) || std::fabs(v) > 1e9)
+  {
+    Fail("invalid integer for " + what + ": '" + s + "'", 2);
+  }
+  return static_cast<int>(v);
+}
+
+glm::dvec3 ToVec3(const std::string& s, const std::string& what)
+{
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+  {
+    v.push_back(ToDouble(item, what));
+  }
+  if (v.size() != 3)
+  {
+    Fail(what + " needs three comma-separated numbers, got '" + s + "'", 2);
+  }
+  return glm::dvec3(v[0], v[1], v[2]);
+}
+
+void MakeDirs(const std::string& dir)
+{
+  std::string cur;
+  std::stringstream ss(dir);
+  std::string part;
+  if (!dir.empty() && dir[0] == '/')
+  {
+    cur = "/";
+  }
+  while (std::getline(ss, part, '/'))
+  {
+    if (part.empty())
+    {
+      continue;
+    }
+    cur += part + "/";
+    mkdir(cur.c_str(), 0755);
+  }
+  struct stat st;
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+  {
+    Fail("cannot create output directory '" + dir + "'");
+  }
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// Collects VTK error messages so that the CLI can report them and fail.
+class ErrorObserver : public vtkCommand
+{
+public:
+  static ErrorObserver* New() { return new ErrorObserver; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    this->Message = data ? static_cast<const char*>(data) : "unknown VTK error";
+    this->Failed = true;
+  }
+  bool Failed = false;
+  std::string Message;
+};
+
+std::string Json(double v)
+{
+  if (!std::isfinite(v))
+  {
+    return "null";
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  return buf;
+}
+
+// ---------------------------------------------------------------------------------------------
+const char* MainHelp = R"(wsplat - progressive, error-controlled X-ray volume rendering with wavelet splats
+
+Usage: wsplat <command> [options]
+
+Commands:
+  demo      render the built-in phantom at several levels; write images and a time/error table
+  pyramid   build the spline wavelet pyramid of a volume and write its levels as .vti files
+  render    render the X-ray (line integrals) of a volume from one view
+  table1    the paper's Table 1: relative error of least-squares splats per grid degree and step
+  view      interactive viewer (coarse while dragging, refined when still)
+
+Options:
+  --help     this help (also 'wsplat <command> --help')
+  --version  print the version
+
+INPUT is a .vti, .mha/.mhd, .nii/.nii.gz, .nrrd file, a DICOM directory, or a built-in
+phantom: phantom:blobs[:M] (Gaussian blobs with closed-form X-ray) or phantom:ellipsoid[:M].
+)";
+
+const char* PyramidHelp = R"(Usage: wsplat pyramid INPUT --levels J [--degree n] [--double] --output DIR
+
+Builds the L2-optimal spline pyramid and writes DIR/approx_<j>.vti (B-spline coefficients of
+level j; j = 0 holds the coefficients of the input's interpolating spline) and DIR/detail_<j>.vti
+(the residual between level j and the expansion of level j+1). Coefficient k of level j sits
+at the world position of its basis function's centre (origin, spacing 2^j, direction kept).
+
+  --levels J    number of REDUCE steps (levels 0..J are written; clamped to the maximum)
+  --degree n    spline degree 1, 3 (default) or 5
+  --double      double-precision coefficients (default float)
+  --output DIR  output directory (created)
+)";
+
+const char* RenderHelp = R"(Usage: wsplat render INPUT [options] --output OUT.vti|OUT.png [--json]
+
+Geometry: rays run along t = the normalised --direction (or e_t of eq. (2) from --angles, with
+e_u, e_v as screen axes); otherwise screen x = t x v and y = v, v = --up made orthogonal to t.
+The N x N screen is centred on the centre of the volume's world bounding box; pixel (i, j) is at
+centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
+
+  --direction x,y,z   view direction (default 0,0,1)
+  --angles a,b        Euler angles alpha, beta in radians (instead of --direction/--up)
+  --up x,y,z          view up (default 0,1,0)
+  --size N            image size in pixels (default 512)
+  --pixel P           pixel size in world units (default: the whole volume fits)
+  --level J|auto      pyramid level (default 0); auto picks it from --error-budget and the
+                      screen footprint
+  --error-budget E    relative error budget for --level auto (default 0.02)
+  --step H            grid step h of level 0, in voxels (default 1; grid step 2^J h)
+  --grid-degree n     grid B-spline degree 0, 1, 3 (default) or 5
+  --method lsq|full   lsq: least-squares splats on the adaptive grid (Method 2, default);
+                      full: full-resolution point splats (Method 1)
+  --degree n          volume spline degree 1, 3 (default) or 5
+  --oversampling Q    kernel-table points per grid step (default 32)
+  --output FILE       .vti: float line integrals (world units); .png: displayed image
+  --json              print one JSON object with level, step, grid_degree, predicted_error, time_s
+  --reference         also print the relative L2 error against the closed form (phantoms only)
+)";
+
+const char* Table1Help = R"(Usage: wsplat table1 [--alpha A --beta B] [--json]
+
+Relative L2 error of the least-squares approximation (eqs. (10)-(11)) of a cubic B-spline splat
+on grids of B-splines of degree 0, 1, 3, 5 and steps h = 1, 0.75, 0.5, 0.25. Without angles: the
+1D cubic B-spline (the paper's Table 1); with angles: the 2D splat of the 3D tensor cubic B-spline
+seen along e_t(alpha, beta). --json prints {"h": [...], "degrees": [...], "error_percent": [[...]]}.
+)";
+
+const char* DemoHelp = R"(Usage: wsplat demo [--output DIR] [--size M] [--screen N]
+
+Renders the built-in Gaussian-blob phantom (M^3, default 128) from an oblique view at levels 0-4
+on an N x N screen (default 512), writes DIR/level_<j>.png (default DIR = wsplat-demo), and a
+table of per-frame time and relative L2 error against the closed-form X-ray (DIR/table.md,
+DIR/table.csv), also printed.
+)";
+
+const char* ViewHelp = R"(Usage: wsplat view INPUT [--size N] [--degree n]
+
+Opens a window with a trackball camera. While you drag, the mapper renders a coarse level that
+fits the interactive frame time; when you let go it renders the requested quality. The text line
+shows level, frame time and predicted error. Press q to quit.
+)";
+
+// ---------------------------------------------------------------------------------------------
+struct PyramidData
+{
+  vtkSmartPointer<vtkSplineWaveletPyramid> Filter;
+  double Seconds = 0;
+};
+
+PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details, bool dbl)
+{
+  PyramidData p;
+  p.Filter = vtkSmartPointer<vtkSplineWaveletPyramid>::New();
+  vtkNew<ErrorObserver> obs;
+  p.Filter->AddObserver(vtkCommand::ErrorEvent, obs);
+  p.Filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, obs);
+  p.Filter->SetInputData(img);
+  p.Filter->SetSplineDegree(degree);
+  p.Filter->SetNumberOfLevels(levels);
+  p.Filter->SetComputeDetails(details);
+  if (dbl)
+  {
+    p.Filter->SetOutputScalarTypeToDouble();
+  }
+  const bool tty = isatty(fileno(stderr));
+  struct Progress : public vtkCommand
+  {
+    static Progress* New() { return new Progress; }
+    bool Tty = false;
+    void Execute(vtkObject*, unsigned long, void* data) override
+    {
+      if (this->Tty)
+      {
+        std::fprintf(stderr, "\rpyramid %3.0f%%", 100.0 * *static_cast<double*>(data));
+      }
+    }
+  };
+  vtkNew<Progress> prog;
+  prog->Tty = tty;
+  p.Filter->AddObserver(vtkCommand::ProgressEvent, prog);
+  const auto t = Clock::now();
+  p.Filter->Update();
+  p.Seconds = Since(t);
+  if (tty)
+  {
+    std::fprintf(stderr, "\r              \r");
+  }
+  if (obs->Failed || p.Filter->GetNumberOfOutputLevels() == 0)
+  {
+    Fail(obs->Failed ? obs->Message : std::string("pyramid build produced no output"));
+  }
+  return p;
+}
+
+vtkSmartPointer<vtkImageData> Load(const std::string& input)
+{
+  std::string err;
+  vtkSmartPointer<vtkImageData> img = wsplatcli::ReadVolume(input, err);
+  if (!img)
+  {
+    Fail(err);
+  }
+  return img;
+}
+
+/// Write the float projection as .vti or as a windowed 8-bit .png.
+void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel)
+{
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->SetDimensions(w, h, 1);
+  out->SetSpacing(pixel, pixel, 1);
+  out->SetOrigin(-0.5 * (w - 1) * pixel, -0.5 * (h - 1) * pixel, 0);
+  if (EndsWith(path, ".vti"))
+  {
+    vtkNew<vtkFloatArray> a;
+    a->SetName("LineIntegral");
+    a->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+    std::copy(image.begin(), image.end(), a->GetPointer(0));
+    out->GetPointData()->SetScalars(a);
+    vtkNew<vtkXMLImageDataWriter> wr;
+    wr->SetFileName(path.c_str());
+    wr->SetInputData(out);
+    if (wr->Write() != 1)
+    {
+      Fail("cannot write '" + path + "'");
+    }
+  }
+  else if (EndsWith(path, ".png"))
+  {
+    float lo = 0, hi = 0;
+    for (float v : image)
+    {
+      hi = std::max(hi, v);
+      lo = std::min(lo, v);
+    }
+    if (!(hi > lo))
+    {
+      hi = lo + 1;
+    }
+    vtkNew<vtkUnsignedCharArray> a;
+    a->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+    for (std::size_t i = 0; i < image.size(); ++i)
+    {
+      const double t = std::max(0.0, static_cast<double>(image[i])) / hi;
+      a->SetValue(static_cast<vtkIdType>(i), static_cast<unsigned char>(std::lround(255 * std::min(1.0, t))));
+    }
+    out->GetPointData()->SetScalars(a);
+    vtkNew<vtkPNGWriter> wr;
+    wr->SetFileName(path.c_str());
+    wr->SetInputData(out);
+    wr->Write();
+    if (wr->GetErrorCode() != 0)
+    {
+      Fail("cannot write '" + path + "'");
+    }
+  }
+  else
+  {
+    Fail("output must end in .vti or .png: '" + path + "'", 2);
+  }
+}
+
+/// Relative L2 error of an image against a reference function of the pixel's world position.
+template <class F>
+double RelativeError(const std::vector<float>& img, const wsplat::Screen& s, F ref)
+{
+  double num = 0, den = 0;
+  for (int j = 0; j < s.Height; ++j)
+  {
+    for (int i = 0; i < s.Width; ++i)
+    {
+      const glm::dvec3 p = s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X +
+        (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
+      const double r = ref(p);
+      const double e = img[static_cast<std::size_t>(j) * s.Width + i] - r;
+      num += e * e;
+      den += r * r;
+    }
+  }
+  return den > 0 ? std::sqrt(num / den) : std::sqrt(num);
+}
+
+// ---------------------------------------------------------------------------------------------
+int CmdPyramid(int argc, char** argv)
+{
+  const Args a = Parse(argc, argv, 2,
+    { { "--help", false }, { "--levels", true }, { "--degree", true }, { "--double", false },
+      { "--output", true } },
+    "pyramid");
+  if (a.Has("--help"))
+  {
+    std::cout << PyramidHelp;
+    return 0;
+  }
+  if (a.Positional.size() != 1)
+  {
+    Fail("wsplat pyramid: exactly one INPUT is needed (see 'wsplat pyramid --help')", 2);
+  }
+  if (!a.Has("--levels") || !a.Has("--output"))
+  {
+    Fail("wsplat pyramid: --levels and --output are required", 2);
+  }
+  const int levels = ToInt(a.Get("--levels"), "--levels");
+  const int degree = ToInt(a.Get("--degree", "3"), "--degree");
+  if (levels < 0)
+  {
+    Fail("--levels must be >= 0", 2);
+  }
+  if (degree != 1 && degree != 3 && degree != 5)
+  {
+    Fail("--degree must be 1, 3 or 5", 2);
+  }
+  const std::string dir = a.Get("--output");
+  auto img = Load(a.Positional[0]);
+  PyramidData p = BuildPyramid(img, degree, levels, true, a.Has("--double"));
+  MakeDirs(dir);
+  const int n = p.Filter->GetNumberOfOutputLevels();
+  for (int j = 0; j < n; ++j)
+  {
+    for (int role = 0; role < 2; ++role)
+    {
+      vtkImageData* lvl = p.Filter->GetLevelImage(j, role);
+      if (!lvl)
+      {
+        continue;
+      }
+      const std::string path = dir + "/" + (role == 0 ? "approx_" : "detail_") + std::to_string(j) + ".vti";
+      vtkNew<vtkXMLImageDataWriter> w;
+      w->SetFileName(path.c_str());
+      w->SetInputData(lvl);
+      if (w->Write() != 1)
+      {
+        Fail("cannot write '" + path + "'");
+      }
+    }
+    int d[3];
+    p.Filter->GetLevelImage(j)->GetDimensions(d);
+    std::cout << "level " << j << ": " << d[0] << " x " << d[1] << " x " << d[2]
+              << " coefficients, truncation error " << p.Filter->GetTruncationError(j) << "\n";
+  }
+  std::cout << "pyramid of " << n << " levels in " << p.Seconds << " s -> " << dir << "\n";
+  return 0;
+}
+
+struct RenderSetup
+{
+  wsplat::Screen Screen;
+  wsplat::RenderOptions Options;
+  int Level = 0;
+  bool AutoLevel = false;
+  double Budget = 0.02;
+};
+
+int CmdRender(int argc, char** argv)
+{
+  const Args a = Parse(argc, argv, 2,
+    { { "--help", false }, { "--direction", true }, { "--angles", true }, { "--up", true },
+      { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
+      { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
+      { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--reference", false } },
+    "render");
+  if (a.Has("--help"))
+  {
+    std::cout << RenderHelp;
+    return 0;
+  }
+  if (a.Positional.size() != 1)
+  {
+    Fail("wsplat render: exactly one INPUT is needed (see 'wsplat render --help')", 2);
+  }
+  if (!a.Has("--output"))
+  {
+    Fail("wsplat render: --output OUT.vti|OUT.png is required", 2);
+  }
+  const std::string outPath = a.Get("--output");
+  if (!EndsWith(outPath, ".vti") && !EndsWith(outPath, ".png"))
+  {
+    Fail("wsplat render: --output must end in .vti or .png", 2);
+  }
+  if (a.Has("--angles") && (a.Has("--direction") || a.Has("--up")))
+  {
+    Fail("wsplat render: --angles excludes --direction and --up", 2);
+  }
+  wsplat::ScreenFrame frame;
+  try
+  {
+    if (a.Has("--angles"))
+    {
+      std::vector<double> ang;
+      std::stringstream ss(a.Get("--angles"));
+      std::string item;
+      while (std::getline(ss, item, ','))
+      {
+        ang.push_back(ToDouble(item, "--angles"));
+      }
+      if (ang.size() != 2)
+      {
+        Fail("--angles needs alpha,beta", 2);
+      }
+      frame = wsplat::FrameFromAngles(ang[0], ang[1]);
+    }
+    else
+    {
+      frame = wsplat::FrameFromDirectionUp(
+        ToVec3(a.Get("--direction", "0,0,1"), "--direction"), ToVec3(a.Get("--up", "0,1,0"), "--up"));
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what(), 2);
+  }
+  const int N = ToInt(a.Get("--size", "512"), "--size");
+  if (N < 1 || N > 16384)
+  {
+    Fail("--size must be in [1, 16384]", 2);
+  }
+  wsplat::RenderOptions opt;
+  opt.Step = ToDouble(a.Get("--step", "1"), "--step");
+  if (!(opt.Step >= 1.0 / 64) || opt.Step > 64)
+  {
+    Fail("--step must be in [1/64, 64]", 2);
+  }
+  opt.GridDegree = ToInt(a.Get("--grid-degree", "3"), "--grid-degree");
+  if (opt.GridDegree != 0 && opt.GridDegree != 1 && opt.GridDegree != 3 && opt.GridDegree != 5)
+  {
+    Fail("--grid-degree must be 0, 1, 3 or 5", 2);
+  }
+  const std::string method = a.Get("--method", "lsq");
+  if (method != "lsq" && method != "full")
+  {
+    Fail("--method must be lsq or full", 2);
+  }
+  opt.Method = method == "lsq" ? wsplat::SplatMethod::LeastSquares : wsplat::SplatMethod::FullResolution;
+  opt.SplatDegree = ToInt(a.Get("--degree", "3"), "--degree");
+  if (opt.SplatDegree != 1 && opt.SplatDegree != 3 && opt.SplatDegree != 5)
+  {
+    Fail("--degree must be 1, 3 or 5", 2);
+  }
+  opt.Oversampling = ToInt(a.Get("--oversampling", "32"), "--oversampling");
+  if (opt.Oversampling < 1 || opt.Oversampling > 256)
+  {
+    Fail("--oversampling must be in [1, 256]", 2);
+  }
+  opt.Parallel = wsplat::SMPParallelFor();
+  const std::string levelArg = a.Get("--level", "0");
+  const bool autoLevel = levelArg == "auto";
+  int level = autoLevel ? 0 : ToInt(levelArg, "--level");
+  if (level < 0)
+  {
+    Fail("--level must be >= 0 or auto", 2);
+  }
+  const double budget = ToDouble(a.Get("--error-budget", "0.02"), "--error-budget");
+  if (!(budget > 0))
+  {
+    Fail("--error-budget must be positive", 2);
+  }
+
+  const auto tLoad = Clock::now();
+  auto img = Load(a.Positional[0]);
+  const double loadSeconds = Since(tLoad);
+  PyramidData p = BuildPyramid(img, opt.SplatDegree, autoLevel ? -1 : level + 1, true, false);
+  const int levels = p.Filter->GetNumberOfOutputLevels();
+  if (level >= levels)
+  {
+    Fail("--level " + std::to_string(level) + " does not exist: this volume has levels 0.." +
+      std::to_string(levels - 1));
+  }
+  wsplat::LevelView view0;
+  wsplat::VolumeGeometry geom;
+  wsplat::LevelFromImage(p.Filter->GetLevelImage(0), view0, geom);
+  wsplat::Screen screen = wsplat::SplatRenderer::FitScreen(geom, view0.Size, frame, N, N);
+  if (a.Has("--pixel"))
+  {
+    screen.Pixel = ToDouble(a.Get("--pixel"), "--pixel");
+    if (!(screen.Pixel > 0))
+    {
+      Fail("--pixel must be positive", 2);
+    }
+  }
+  double truncation = 0;
+  if (autoLevel)
+  {
+    // Screen footprint: never finer than the pixel resolves; error budget: the coarsest level
+    // whose grid error and dropped details together stay within it.
+    const double sMin = std::min({ geom.Spacing[0], geom.Spacing[1], geom.Spacing[2] });
+    const int footprint = std::max(0, static_cast<int>(std::floor(std::log2(screen.Pixel / sMin))));
+    const double e1 = wsplat::error::Relative1D(opt.SplatDegree, opt.GridDegree, opt.Step);
+    const double grid = std::sqrt(std::max(0.0, 2 * e1 * e1 - e1 * e1 * e1 * e1));
+    int best = 0;
+    for (int j = levels - 1; j >= 0; --j)
+    {
+      if (p.Filter->PredictError(j, grid) <= budget)
+      {
+        best = j;
+        break;
+      }
+    }
+    level = std::min(levels - 1, std::max(best, footprint));
+  }
+  truncation = p.Filter->GetTruncationError(level);
+  wsplat::LevelView view;
+  wsplat::VolumeGeometry g2;
+  wsplat::LevelFromImage(p.Filter->GetLevelImage(level), view, g2);
+  wsplat::SplatRenderer renderer;
+  wsplat::RenderResult r;
+  try
+  {
+    r = renderer.Render(view, level, geom, screen, opt);
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  WriteImage(outPath, r.Image, r.Width, r.Height, screen.Pixel);
+
+  double refError = -1;
+  std::string kind;
+  int M = 0;
+  if (a.Has("--reference") && wsplatcli::ParsePhantom(a.Positional[0], kind, M))
+  {
+    if (kind == "blobs")
+    {
+      const auto blobs = wsplat::DefaultBlobs(M);
+      refError = RelativeError(r.Image, screen,
+        [&](const glm::dvec3& q) { return wsplat::BlobProjection(blobs, q, screen.Frame.Direction); });
+    }
+    else
+    {
+      const double c = 0.5 * (M - 1);
+      const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
+      refError = RelativeError(r.Image, screen,
+        [&](const glm::dvec3& q) { return wsplat::EllipsoidProjection(e, q, screen.Frame.Direction); });
+    }
+  }
+  const double frameSeconds = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
+  // Method 1 samples the exact splats: only the dropped details (and the table) err.
+  const double predicted = opt.Method == wsplat::SplatMethod::LeastSquares
+    ? p.Filter->PredictError(level, r.PredictedError)
+    : truncation;
+  if (a.Has("--json"))
+  {
+    std::cout << "{\"level\": " << r.Level << ", \"step\": " << Json(r.Step)
+              << ", \"grid_step\": " << Json(r.GridStep) << ", \"grid_degree\": " << r.GridDegree
+              << ", \"method\": \"" << method << "\", \"predicted_error\": " << Json(predicted)
+              << ", \"splat_error\": " << Json(r.PredictedError)
+              << ", \"truncation_error\": " << Json(truncation) << ", \"size\": " << N
+              << ", \"pixel\": " << Json(screen.Pixel) << ", \"splats\": " << r.Splats
+              << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]"
+              << ", \"levels\": " << levels;
+    if (refError >= 0)
+    {
+      std::cout << ", \"reference_error\": " << Json(refError);
+    }
+    std::cout << ", \"time_s\": {\"load\": " << Json(loadSeconds) << ", \"pyramid\": " << Json(p.Seconds)
+              << ", \"tables\": " << Json(r.TablesSeconds) << ", \"splat\": " << Json(r.SplatSeconds)
+              << ", \"filters\": " << Json(r.FiltersSeconds) << ", \"frame\": " << Json(frameSeconds)
+              << ", \"total\": " << Json(loadSeconds + p.Seconds + frameSeconds) << "}"
+              << ", \"output\": \"" << outPath << "\"}\n";
+  }
+  else
+  {
+    std::cout << "level " << r.Level << ", h = " << r.Step << ", grid degree " << r.GridDegree
+              << ", predicted error " << predicted << ", frame " << frameSeconds
+              << " s (pyramid " << p.Seconds << " s)";
+    if (refError >= 0)
+    {
+      std::cout << ", error vs closed form " << refError;
+    }
+    std::cout << " -> " << outPath << "\n";
+  }
+  return 0;
+}
+
+// Table 1 as printed in the paper (percent), rows h = 1, 0.75, 0.5, 0.25; columns n = 0, 1, 3, 5.
+const double PrintedTable1[4][4] = { { 32.6, 15.6, 11.0, 10.1 }, { 25.2, 7.8, 3.4, 2.6 },
+  { 17.2, 2.8, 0.34, 0.1 }, { 8.7, 0.62, 0.010, 0.001 } };
+
+int CmdTable1(int argc, char** argv)
+{
+  const Args a = Parse(argc, argv, 2,
+    { { "--help", false }, { "--alpha", true }, { "--beta", true }, { "--json", false } }, "table1");
+  if (a.Has("--help"))
+  {
+    std::cout << Table1Help;
+    return 0;
+  }
+  if (!a.Positional.empty())
+  {
+    Fail("wsplat table1 takes no positional arguments", 2);
+  }
+  if (a.Has("--alpha") != a.Has("--beta"))
+  {
+    Fail("wsplat table1: give both --alpha and --beta, or neither", 2);
+  }
+  const bool view = a.Has("--alpha");
+  const double alpha = view ? ToDouble(a.Get("--alpha"), "--alpha") : 0;
+  const double beta = view ? ToDouble(a.Get("--beta"), "--beta") : 0;
+  const double hs[4] = { 1, 0.75, 0.5, 0.25 };
+  const int degrees[4] = { 0, 1, 3, 5 };
+  double table[4][4];
+  const wsplat::ScreenFrame frame = wsplat::FrameFromAngles(alpha, beta);
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      table[i][k] = 100 *
+        (view ? wsplat::error::RelativeSplat(3, glm::dmat3(1.0), frame, degrees[k], hs[i])
+              : wsplat::error::Relative1D(3, degrees[k], hs[i]));
+    }
+  }
+  if (a.Has("--json"))
+  {
+    std::cout << "{\"h\": [1, 0.75, 0.5, 0.25], \"degrees\": [0, 1, 3, 5], \"error_percent\": [";
+    for (int i = 0; i < 4; ++i)
+    {
+      std::cout << (i ? ", " : "") << "[";
+      for (int k = 0; k < 4; ++k)
+      {
+        std::cout << (k ? ", " : "") << Json(table[i][k]);
+      }
+      std::cout << "]";
+    }
+    std::cout << "]";
+    if (view)
+    {
+      std::cout << ", \"alpha\": " << Json(alpha) << ", \"beta\": " << Json(beta);
+    }
+    std::cout << "}\n";
+    return 0;
+  }
+  std::printf("Relative approximation error (%%) of a cubic B-spline splat, eqs. (10)-(11)%s\n",
+    view ? " (2D splat at the given view)" : " (1D)");
+  if (view)
+  {
+    std::printf("alpha = %g, beta = %g\n", alpha, beta);
+  }
+  std::printf("%6s | %21s | %21s | %21s | %21s\n", "h", "n=0 ours / paper", "n=1 ours / paper",
+    "n=3 ours / paper", "n=5 ours / paper");
+  for (int i = 0; i < 4; ++i)
+  {
+    std::printf("%6.2f", hs[i]);
+    for (int k = 0; k < 4; ++k)
+    {
+      std::printf(" | %10.4g / %8.3g", table[i][k], PrintedTable1[i][k]);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int CmdDemo(int argc, char** argv)
+{
+  const Args a = Parse(
+    argc, argv, 2, { { "--help", false }, { "--output", true }, { "--size", true }, { "--screen", true } }, "demo");
+  if (a.Has("--help"))
+  {
+    std::cout << DemoHelp;
+    return 0;
+  }
+  const std::string dir = a.Get("--output", "wsplat-demo");
+  const int M = ToInt(a.Get("--size", "128"), "--size");
+  const int N = ToInt(a.Get("--screen", "512"), "--screen");
+  if (M < 8 || M > 1024 || N < 8 || N > 8192)
+  {
+    Fail("wsplat demo: --size must be in [8, 1024] and --screen in [8, 8192]", 2);
+  }
+  MakeDirs(dir);
+  std::cout << "WaveletSplat demo: Gaussian-blob phantom " << M << "^3 -> " << N << "^2, "
+            << vtkSMPTools::GetEstimatedNumberOfThreads() << " threads\n";
+  auto img = Load("phantom:blobs:" + std::to_string(M));
+  PyramidData p = BuildPyramid(img, 3, 4, true, false);
+  const auto blobs = wsplat::DefaultBlobs(M);
+  wsplat::LevelView v0;
+  wsplat::VolumeGeometry geom;
+  wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, geom);
+  const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  const wsplat::Screen screen = wsplat::SplatRenderer::FitScreen(geom, v0.Size, frame, N, N);
+  std::ofstream md(dir + "/table.md"), csv(dir + "/table.csv");
+  csv << "method,level,h,grid_degree,splats,tables_s,splat_s,filters_s,frame_s,predicted_error,splat_error,truncation_error,error_vs_closed_form\n";
+  md << "| method | level | h | n_g | splats | frame (s) | tables (s) | splat (s) | filters (s) | predicted error | splat error eq. (10) | truncation error | error vs closed form |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::printf("pyramid: %d levels in %.3f s\n", p.Filter->GetNumberOfOutputLevels(), p.Seconds);
+  std::printf("%-6s %5s %5s %4s %9s %9s %10s %10s %10s %10s\n", "method", "level", "h", "n_g", "splats",
+    "frame_s", "predicted", "splat_err", "trunc_err", "error");
+  wsplat::SplatRenderer renderer;
+  struct Row
+  {
+    wsplat::SplatMethod Method;
+    int Level;
+    double Step;
+  };
+  std::vector<Row> rows;
+  for (int j = 0; j < p.Filter->GetNumberOfOutputLevels(); ++j)
+  {
+    rows.push_back({ wsplat::SplatMethod::LeastSquares, j, 1.0 });
+  }
+  rows.push_back({ wsplat::SplatMethod::LeastSquares, 0, 0.5 });
+  rows.push_back({ wsplat::SplatMethod::FullResolution, 0, 1.0 });
+  rows.push_back({ wsplat::SplatMethod::FullResolution, 2, 1.0 });
+  for (const Row& row : rows)
+  {
+    wsplat::LevelView v;
+    wsplat::VolumeGeometry g;
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(row.Level), v, g);
+    wsplat::RenderOptions opt;
+    opt.Method = row.Method;
+    opt.Step = row.Step;
+    opt.Parallel = wsplat::SMPParallelFor();
+    const auto r = renderer.Render(v, row.Level, geom, screen, opt);
+    const double err = RelativeError(r.Image, screen,
+      [&](const glm::dvec3& q) { return wsplat::BlobProjection(blobs, q, frame.Direction); });
+    const double frameS = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
+    const bool lsq = row.Method == wsplat::SplatMethod::LeastSquares;
+    const char* m = lsq ? "lsq" : "full";
+    const double trunc = p.Filter->GetTruncationError(row.Level);
+    const double predicted = lsq ? p.Filter->PredictError(row.Level, r.PredictedError) : trunc;
+    std::printf("%-6s %5d %5.2f %4d %9zu %9.4f %10.3e %10.3e %10.3e %10.3e\n", m, row.Level, row.Step,
+      r.GridDegree, r.Splats, frameS, predicted, r.PredictedError, trunc, err);
+    csv << m << "," << row.Level << "," << row.Step << "," << r.GridDegree << "," << r.Splats << ","
+        << r.TablesSeconds << "," << r.SplatSeconds << "," << r.FiltersSeconds << "," << frameS << ","
+        << predicted << "," << r.PredictedError << "," << trunc << "," << err << "\n";
+    char line[512];
+    std::snprintf(line, sizeof(line),
+      "| %s | %d | %.2f | %d | %zu | %.4f | %.4f | %.4f | %.4f | %.2e | %.2e | %.2e | %.2e |\n", m,
+      row.Level, row.Step, r.GridDegree, r.Splats, frameS, r.TablesSeconds, r.SplatSeconds,
+      r.FiltersSeconds, predicted, r.PredictedError, trunc, err);
+    md << line;
+    if (lsq && row.Step == 1.0)
+    {
+      WriteImage(dir + "/level_" + std::to_string(row.Level) + ".png", r.Image, r.Width, r.Height, screen.Pixel);
+    }
+  }
+  std::cout << "wrote " << dir << "/level_<j>.png, " << dir << "/table.md, " << dir << "/table.csv\n";
+  return 0;
+}
+
+int CmdView(int argc, char** argv);
+} // namespace
+
+int main(int argc, char** argv)
+{
+  if (argc < 2)
+  {
+    std::cerr << MainHelp;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  try
+  {
+    if (cmd == "--help" || cmd == "-h" || cmd == "help")
+    {
+      std::cout << MainHelp;
+      return 0;
+    }
+    if (cmd == "--version")
+    {
+      std::cout << "wsplat " << WSPLAT_VERSION << "\n";
+      return 0;
+    }
+    if (cmd == "demo")
+    {
+      return CmdDemo(argc, argv);
+    }
+    if (cmd == "pyramid")
+    {
+      return CmdPyramid(argc, argv);
+    }
+    if (cmd == "render")
+    {
+      return CmdRender(argc, argv);
+    }
+    if (cmd == "table1")
+    {
+      return CmdTable1(argc, argv);
+    }
+    if (cmd == "view")
+    {
+      return CmdView(argc, argv);
+    }
+    std::cerr << "wsplat: unknown command '" << cmd << "' (see 'wsplat --help')\n";
+    return 2;
+  }
+  catch (const Failure& f)
+  {
+    std::cerr << "wsplat: error: " << f.Message << "\n";
+    return f.Code;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "wsplat: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+namespace
+{
+int CmdView(int argc, char** argv)
+{
+  const Args a = Parse(argc, argv, 2, { { "--help", false }, { "--size", true }, { "--degree", true } }, "view");
+  if (a.Has("--help"))
+  {
+    std::cout << ViewHelp;
+    return 0;
+  }
+  Fail("wsplat view: the interactive viewer arrives with the volume mapper", 1);
+}
+} // namespace

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatIO.h"
+
+#include "vtkDICOMImageReader.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageReader2.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkMetaImageReader.h"
+#include "vtkNIFTIImageReader.h"
+#include "vtkNew.h"
+#include "vtkNrrdReader.h"
+#include "vtkPointData.h"
+#include "vtkXMLImageDataReader.h"
+
+#include "wsplatPhantom.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+
+namespace wsplatcli
+{
+namespace
+{
+bool EndsWith(std::string s, const std::string& suffix)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+} // namespace
+
+bool ParsePhantom(const std::string& input, std::string& kind, int& size)
+{
+  const std::string prefix = "phantom:";
+  if (input.compare(0, prefix.size(), prefix) != 0)
+  {
+    return false;
+  }
+  std::string rest = input.substr(prefix.size());
+  size = 128;
+  const auto colon = rest.find(':');
+  kind = rest.substr(0, colon);
+  if (colon != std::string::npos)
+  {
+    try
+    {
+      size = std::stoi(rest.substr(colon + 1));
+    }
+    catch (...)
+    {
+      size = -1;
+    }
+  }
+  return true;
+}
+
+vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& error)
+{
+  std::string kind;
+  int M = 0;
+  if (ParsePhantom(input, kind, M))
+  {
+    if (M < 1 || M > 2048)
+    {
+      error = "phantom size must be in [1, 2048]: " + input;
+      return nullptr;
+    }
+    if (kind != "blobs" && kind != "ellipsoid")
+    {
+      error = "unknown phantom '" + kind + "' (use phantom:blobs[:M] or phantom:ellipsoid[:M])";
+      return nullptr;
+    }
+    auto img = vtkSmartPointer<vtkImageData>::New();
+    img->SetDimensions(M, M, M);
+    vtkNew<vtkFloatArray> a;
+    a->SetName("density");
+    a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
+    const auto blobs = wsplat::DefaultBlobs(M);
+    const double c = 0.5 * (M - 1);
+    const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
+    float* p = a->GetPointer(0);
+    for (int z = 0; z < M; ++z)
+    {
+      for (int y = 0; y < M; ++y)
+      {
+        for (int x = 0; x < M; ++x)
+        {
+          const glm::dvec3 q(x, y, z);
+          *p++ = static_cast<float>(
+            kind == "blobs" ? wsplat::BlobValue(blobs, q) : wsplat::EllipsoidValue(e, q));
+        }
+      }
+    }
+    img->GetPointData()->SetScalars(a);
+    return img;
+  }
+
+  struct stat st;
+  if (stat(input.c_str(), &st) != 0)
+  {
+    error = "cannot read '" + input + "': no such file or directory";
+    return nullptr;
+  }
+  vtkSmartPointer<vtkImageData> out;
+  if (S_ISDIR(st.st_mode))
+  {
+    vtkNew<vtkDICOMImageReader> r;
+    r->SetDirectoryName(input.c_str());
+    r->Update();
+    if (r->GetErrorCode() != 0 || !r->GetOutput() || r->GetOutput()->GetNumberOfPoints() == 0)
+    {
+      error = "'" + input + "' is not a readable DICOM series directory";
+      return nullptr;
+    }
+    out = r->GetOutput();
+  }
+  else
+  {
+    std::ifstream probe(input, std::ios::binary);
+    if (!probe.good())
+    {
+      error = "cannot open '" + input + "' for reading";
+      return nullptr;
+    }
+    vtkSmartPointer<vtkAlgorithm> reader;
+    if (EndsWith(input, ".vti"))
+    {
+      auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+      r->SetFileName(input.c_str());
+      reader = r;
+    }
+    else if (EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
+    {
+      auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+      r->SetFileName(input.c_str());
+      reader = r;
+    }
+    else if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz") || EndsWith(input, ".hdr"))
+    {
+      auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+      r->SetFileName(input.c_str());
+      reader = r;
+    }
+    else if (EndsWith(input, ".nrrd") || EndsWith(input, ".nhdr"))
+    {
+      auto r = vtkSmartPointer<vtkNrrdReader>::New();
+      r->SetFileName(input.c_str());
+      reader = r;
+    }
+    else
+    {
+      error = "unsupported file type '" + input +
+        "' (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, a DICOM directory or phantom:NAME)";
+      return nullptr;
+    }
+    reader->Update();
+    auto* r2 = vtkImageReader2::SafeDownCast(reader);
+    vtkImageData* img = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
+    if ((r2 && r2->GetErrorCode() != 0) || reader->GetErrorCode() != 0 || !img ||
+      img->GetNumberOfPoints() == 0 || !img->GetPointData()->GetScalars())
+    {
+      error = "'" + input + "' could not be read as a volume";
+      return nullptr;
+    }
+    out = img;
+    // NIfTI: the sform (else qform) gives the direction; the reader keeps it apart.
+    if (auto* nii = vtkNIFTIImageReader::SafeDownCast(reader))
+    {
+      vtkMatrix4x4* m = nii->GetSFormMatrix() ? nii->GetSFormMatrix() : nii->GetQFormMatrix();
+      if (m)
+      {
+        vtkNew<vtkMatrix3x3> d;
+        double o[3];
+        for (int r = 0; r < 3; ++r)
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            d->SetElement(r, c, m->GetElement(r, c));
+          }
+          o[r] = m->GetElement(r, 3);
+        }
+        // Columns of the sform carry the spacing: normalise them into the direction matrix.
+        double s[3];
+        out->GetSpacing(s);
+        for (int c = 0; c < 3; ++c)
+        {
+          double len = 0;
+          for (int r = 0; r < 3; ++r)
+          {
+            len += d->GetElement(r, c) * d->GetElement(r, c);
+          }
+          len = std::sqrt(len);
+          if (len > 0)
+          {
+            for (int r = 0; r < 3; ++r)
+            {
+              d->SetElement(r, c, d->GetElement(r, c) / len);
+            }
+          }
+        }
+        auto copy = vtkSmartPointer<vtkImageData>::New();
+        copy->ShallowCopy(out);
+        copy->SetDirectionMatrix(d);
+        // Physical position of index (0,0,0) is the sform translation.
+        int ext[6];
+        copy->GetExtent(ext);
+        copy->SetOrigin(o);
+        out = copy;
+      }
+    }
+  }
+  int dims[3];
+  out->GetDimensions(dims);
+  if (out->GetPointData()->GetScalars()->GetNumberOfComponents() != 1)
+  {
+    int nc = out->GetPointData()->GetScalars()->GetNumberOfComponents();
+    if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz"))
+    {
+      error = "'" + input + "' is a 4D (or vector) volume with " + std::to_string(nc) +
+        " components per voxel; extract one volume first (e.g. with fslroi)";
+    }
+    else
+    {
+      error = "'" + input + "' has " + std::to_string(nc) + " components per voxel; 1 is needed";
+    }
+    return nullptr;
+  }
+  return out;
+}
+} // namespace wsplatcli

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Volume input for the wsplat CLI and examples: VTK's readers by file type, plus built-in phantoms.
+#ifndef wsplatIO_h
+#define wsplatIO_h
+
+#include "vtkImageData.h"
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+namespace wsplatcli
+{
+/**
+ * Read INPUT: .vti, .mha/.mhd, .nii/.nii.gz, .nrrd/.nhdr, a DICOM directory, or a
+ * built-in phantom "phantom:blobs[:M]" / "phantom:ellipsoid[:M]" (M^3, default 128).
+ * Returns nullptr and sets `error` on failure.
+ */
+vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& error);
+
+/// True when INPUT names a built-in phantom; sets its kind and size.
+bool ParsePhantom(const std::string& input, std::string& kind, int& size);
+} // namespace wsplatcli
+#endif

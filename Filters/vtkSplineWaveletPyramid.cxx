@@ -1,0 +1,399 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkSplineWaveletPyramid.h"
+
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
+#include "vtkTimerLog.h"
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
+
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatPyramid.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <new>
+#include <type_traits>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkSplineWaveletPyramid);
+
+struct vtkSplineWaveletPyramid::Internals
+{
+  std::vector<double> DetailEnergy; // world units
+  std::vector<double> ApproximationEnergy;
+  double Energy0 = 0;
+};
+
+namespace
+{
+template <class S>
+bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where)
+{
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (!std::isfinite(static_cast<double>(p[i])))
+    {
+      where = i;
+      return true;
+    }
+  }
+  return false;
+}
+
+template <class T>
+vtkSmartPointer<vtkImageData> MakeImage(const std::vector<T>& values, const wsplat::pyramid::Dims& size,
+  const double origin[3], const double spacing[3], vtkMatrix3x3* direction, int level, int degree,
+  int role, const std::array<int, 3>& log2Step)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(static_cast<int>(size[0]), static_cast<int>(size[1]), static_cast<int>(size[2]));
+  img->SetOrigin(origin);
+  img->SetSpacing(spacing);
+  img->SetDirectionMatrix(direction);
+  vtkSmartPointer<vtkDataArray> arr;
+  if (std::is_same<T, float>::value)
+  {
+    arr = vtkSmartPointer<vtkFloatArray>::New();
+  }
+  else
+  {
+    arr = vtkSmartPointer<vtkDoubleArray>::New();
+  }
+  arr->SetName("Coefficients");
+  arr->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  T* dst = static_cast<T*>(arr->GetVoidPointer(0));
+  std::copy(values.begin(), values.end(), dst);
+  img->GetPointData()->SetScalars(arr);
+  auto tag = [&](const char* name, int v) {
+    auto a = vtkSmartPointer<vtkIntArray>::New();
+    a->SetName(name);
+    a->InsertNextValue(v);
+    img->GetFieldData()->AddArray(a);
+  };
+  tag("Level", level);
+  {
+    auto a = vtkSmartPointer<vtkIntArray>::New();
+    a->SetName("Log2Step");
+    for (int k = 0; k < 3; ++k)
+    {
+      a->InsertNextValue(log2Step[k]);
+    }
+    img->GetFieldData()->AddArray(a);
+  }
+  tag("Degree", degree);
+  tag("Role", role);
+  auto r = vtkSmartPointer<vtkStringArray>::New();
+  r->SetName("RoleName");
+  r->InsertNextValue(role == 0 ? "approximation" : "detail");
+  img->GetFieldData()->AddArray(r);
+  return img;
+}
+} // namespace
+
+vtkSplineWaveletPyramid::vtkSplineWaveletPyramid()
+  : Internal(new Internals)
+{
+}
+
+vtkSplineWaveletPyramid::~vtkSplineWaveletPyramid()
+{
+  delete this->Internal;
+}
+
+int vtkSplineWaveletPyramid::FillOutputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkMultiBlockDataSet");
+  return 1;
+}
+
+int vtkSplineWaveletPyramid::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector*)
+{
+  return 1; // the output is a composite of images whose geometry is known only after RequestData
+}
+
+int vtkSplineWaveletPyramid::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  }
+  return 1;
+}
+
+vtkMultiBlockDataSet* vtkSplineWaveletPyramid::GetPyramid()
+{
+  return vtkMultiBlockDataSet::SafeDownCast(this->GetOutputDataObject(0));
+}
+
+int vtkSplineWaveletPyramid::GetNumberOfOutputLevels()
+{
+  vtkMultiBlockDataSet* mb = this->GetPyramid();
+  if (!mb)
+  {
+    return 0;
+  }
+  int n = 0;
+  while (this->GetLevelImage(n, 0))
+  {
+    ++n;
+  }
+  return n;
+}
+
+vtkImageData* vtkSplineWaveletPyramid::GetLevelImage(int level, int role)
+{
+  vtkMultiBlockDataSet* mb = this->GetPyramid();
+  if (!mb || level < 0)
+  {
+    return nullptr;
+  }
+  const std::string name = (role == 0 ? "approx_" : "detail_") + std::to_string(level);
+  for (unsigned int b = 0; b < mb->GetNumberOfBlocks(); ++b)
+  {
+    vtkInformation* md = mb->HasMetaData(b) ? mb->GetMetaData(b) : nullptr;
+    if (md && md->Has(vtkCompositeDataSet::NAME()) && name == md->Get(vtkCompositeDataSet::NAME()))
+    {
+      return vtkImageData::SafeDownCast(mb->GetBlock(b));
+    }
+  }
+  return nullptr;
+}
+
+double vtkSplineWaveletPyramid::GetTruncationError(int level)
+{
+  if (level <= 0 || this->Internal->Energy0 <= 0)
+  {
+    return 0.0;
+  }
+  double e = 0;
+  for (int i = 0; i < level && i < static_cast<int>(this->Internal->DetailEnergy.size()); ++i)
+  {
+    e += this->Internal->DetailEnergy[i];
+  }
+  return std::sqrt(e / this->Internal->Energy0);
+}
+
+double vtkSplineWaveletPyramid::GetDetailRatio(int level)
+{
+  const auto& d = this->Internal->DetailEnergy;
+  const auto& c = this->Internal->ApproximationEnergy;
+  if (level < 0 || level >= static_cast<int>(d.size()) || level >= static_cast<int>(c.size()) ||
+    !(c[level] > 0))
+  {
+    return 1.0;
+  }
+  return std::min(1.0, std::sqrt(std::max(0.0, d[level]) / c[level]));
+}
+
+double vtkSplineWaveletPyramid::PredictError(int level, double splatError)
+{
+  const double t = this->GetTruncationError(level);
+  const double g = splatError * this->GetDetailRatio(level);
+  return std::sqrt(t * t + g * g);
+}
+
+int vtkSplineWaveletPyramid::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector);
+  output->Initialize();
+  this->Internal->DetailEnergy.clear();
+  this->Internal->ApproximationEnergy.clear();
+  this->Internal->Energy0 = 0;
+  if (!input)
+  {
+    vtkErrorMacro("No input image.");
+    return 0;
+  }
+  vtkDataArray* scalars = input->GetPointData()->GetScalars();
+  int dims[3];
+  input->GetDimensions(dims);
+  const vtkIdType count = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
+  if (!scalars || count <= 0 || dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0)
+  {
+    vtkErrorMacro("Input image is empty (no points or no point scalars).");
+    return 0;
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("Input scalars have " << scalars->GetNumberOfComponents()
+                                        << " components; the spline pyramid needs exactly 1.");
+    return 0;
+  }
+  if (scalars->GetNumberOfTuples() != count)
+  {
+    vtkErrorMacro("Input scalars have " << scalars->GetNumberOfTuples() << " tuples for "
+                                        << count << " points.");
+    return 0;
+  }
+  if (this->SplineDegree != 1 && this->SplineDegree != 3 && this->SplineDegree != 5)
+  {
+    vtkErrorMacro("SplineDegree must be 1, 3 or 5, not " << this->SplineDegree << ".");
+    return 0;
+  }
+  if (this->OutputScalarType != VTK_FLOAT && this->OutputScalarType != VTK_DOUBLE)
+  {
+    vtkErrorMacro("OutputScalarType must be VTK_FLOAT or VTK_DOUBLE.");
+    return 0;
+  }
+  double spacing[3];
+  input->GetSpacing(spacing);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(spacing[a] > 0) || !std::isfinite(spacing[a]))
+    {
+      vtkErrorMacro("Input spacing must be positive and finite (axis " << a << " has " << spacing[a]
+                                                                      << ").");
+      return 0;
+    }
+  }
+  vtkIdType bad = -1;
+  bool nonFinite = false;
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(nonFinite =
+        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad));
+    default:
+      vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
+      return 0;
+  }
+  if (nonFinite)
+  {
+    const double v = scalars->GetComponent(bad, 0);
+    vtkErrorMacro("Input contains " << (std::isnan(v) ? "NaN" : "Inf") << " at point (" << bad % dims[0]
+                                    << ", " << (bad / dims[0]) % dims[1] << ", "
+                                    << bad / (static_cast<vtkIdType>(dims[0]) * dims[1])
+                                    << "); replace non-finite values before building the pyramid.");
+    return 0;
+  }
+
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  const wsplat::pyramid::Dims size{ { static_cast<std::size_t>(dims[0]),
+    static_cast<std::size_t>(dims[1]), static_cast<std::size_t>(dims[2]) } };
+  wsplat::pyramid::BuildOptions opt;
+  opt.Degree = this->SplineDegree;
+  opt.Levels = this->NumberOfLevels;
+  opt.ComputeDetails = this->ComputeDetails != 0;
+  opt.Parallel = wsplat::SMPParallelFor();
+  opt.Progress = [this](double p) {
+    this->UpdateProgress(p);
+    return !this->GetAbortExecute();
+  };
+  int ext[6];
+  input->GetExtent(ext);
+  double origin[3];
+  input->TransformIndexToPhysicalPoint(ext[0], ext[2], ext[4], origin);
+  vtkMatrix3x3* direction = input->GetDirectionMatrix();
+
+  auto emit = [&](auto& levels) {
+    using T = typename std::decay<decltype(levels[0].Approximation[0])>::type;
+    unsigned int block = 0;
+    for (std::size_t j = 0; j < levels.size(); ++j)
+    {
+      double sp[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        sp[a] = spacing[a] * std::ldexp(1.0, levels[j].Log2Step[a]);
+      }
+      const double cell = sp[0] * sp[1] * sp[2];
+      auto img = MakeImage<T>(levels[j].Approximation, levels[j].Size, origin, sp, direction,
+        static_cast<int>(j), this->SplineDegree, 0, levels[j].Log2Step);
+      output->SetBlock(block, img);
+      output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
+      ++block;
+      this->Internal->ApproximationEnergy.push_back(
+        cell * wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Size, this->SplineDegree));
+      if (j == 0)
+      {
+        this->Internal->Energy0 = this->Internal->ApproximationEnergy[0];
+      }
+      if (!levels[j].Detail.empty())
+      {
+        auto det = MakeImage<T>(levels[j].Detail, levels[j].DetailSize, origin, sp, direction,
+          static_cast<int>(j), this->SplineDegree, 1, levels[j].Log2Step);
+        output->SetBlock(block, det);
+        output->GetMetaData(block)->Set(
+          vtkCompositeDataSet::NAME(), ("detail_" + std::to_string(j)).c_str());
+        ++block;
+        this->Internal->DetailEnergy.push_back(
+          cell * wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailSize, this->SplineDegree));
+      }
+    }
+  };
+
+  try
+  {
+    if (this->OutputScalarType == VTK_DOUBLE)
+    {
+      std::vector<wsplat::pyramid::Level<double>> levels;
+      switch (scalars->GetDataType())
+      {
+        vtkTemplateMacro(levels = wsplat::pyramid::Build<double>(
+                           static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), size, opt));
+      }
+      emit(levels);
+    }
+    else
+    {
+      std::vector<wsplat::pyramid::Level<float>> levels;
+      switch (scalars->GetDataType())
+      {
+        vtkTemplateMacro(levels = wsplat::pyramid::Build<float>(
+                           static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), size, opt));
+      }
+      emit(levels);
+    }
+  }
+  catch (const wsplat::pyramid::Aborted&)
+  {
+    output->Initialize();
+    return 1; // aborted on request: empty output, no error
+  }
+  catch (const std::bad_alloc&)
+  {
+    output->Initialize();
+    vtkErrorMacro("Out of memory building the pyramid of a " << dims[0] << " x " << dims[1] << " x "
+                                                             << dims[2] << " volume.");
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    output->Initialize();
+    vtkErrorMacro("Pyramid build failed: " << e.what());
+    return 0;
+  }
+  timer->StopTimer();
+  this->LastBuildSeconds = timer->GetElapsedTime();
+  return 1;
+}
+
+void vtkSplineWaveletPyramid::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SplineDegree: " << this->SplineDegree << "\n";
+  os << indent << "NumberOfLevels: " << this->NumberOfLevels << "\n";
+  os << indent << "ComputeDetails: " << this->ComputeDetails << "\n";
+  os << indent << "OutputScalarType: " << this->OutputScalarType << "\n";
+}

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkSplineWaveletPyramid
+ * @brief   L2-optimal polynomial spline pyramid of a volume (B-spline coefficients per level)
+ *
+ * vtkSplineWaveletPyramid turns a single-component vtkImageData of any scalar
+ * type into the spline wavelet pyramid that vtkWaveletSplatVolumeMapper
+ * splats from: level 0 holds the B-spline coefficients of the interpolating
+ * spline of the input (direct B-spline transform, mirror boundaries), level
+ * j+1 the orthogonal L2 projection of level j onto splines of twice the step
+ * (REDUCE), and detail j the residual, so that EXPAND(level j+1) + detail j
+ * reconstructs level j exactly (Unser, Aldroubi, Eden, "The L2 polynomial
+ * spline pyramid", IEEE TPAMI 15(4), 1993). The numerics live in
+ * wsplatPyramid.h and wsplatBSpline.h, free of VTK types.
+ *
+ * Output: a vtkMultiBlockDataSet whose blocks are vtkImageData named
+ * "approx_<j>" (j = 0..L) and "detail_<j>" (j = 0..L-1, when details are
+ * computed). Each keeps the input's origin and direction matrix; its spacing
+ * is the input spacing times 2^j along every reduced axis, so that
+ * coefficient k sits at the world position of its basis function's centre.
+ * Field data "Level", "Degree" and "Role" (0 approximation, 1 detail) tag
+ * each block, so the output can be written with vtkXMLMultiBlockDataWriter
+ * (or each block with vtkXMLImageDataWriter) and inspected in ParaView.
+ *
+ * This is the standard pyramid (odd degrees, coarse node l on fine node 2l),
+ * not the centred one. Axes with fewer than 3 samples are not reduced.
+ * Even-length levels are padded by one mirrored coefficient (see
+ * wsplatPyramid.h), so level sizes go 256 -> 129 -> 65 -> ... -> 2.
+ *
+ * Input that is empty, has more than one component, or holds NaN or Inf
+ * is refused with an error (no output). Threaded with vtkSMPTools (results
+ * do not depend on the number of threads); reports progress; honours
+ * AbortExecute between levels. Does not stream: the whole extent is used.
+ *
+ * @sa vtkImageBSplineCoefficients vtkWaveletSplatVolumeMapper
+ */
+#ifndef vtkSplineWaveletPyramid_h
+#define vtkSplineWaveletPyramid_h
+
+#include "WaveletSplatModule.h" // for export macro
+#include "vtkImageAlgorithm.h"
+
+class vtkImageData;
+class vtkMultiBlockDataSet;
+
+class WAVELETSPLAT_EXPORT vtkSplineWaveletPyramid : public vtkImageAlgorithm
+{
+public:
+  static vtkSplineWaveletPyramid* New();
+  vtkTypeMacro(vtkSplineWaveletPyramid, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Spline degree: 1, 3 (default) or 5.
+   */
+  vtkSetClampMacro(SplineDegree, int, 1, 5);
+  vtkGetMacro(SplineDegree, int);
+  ///@}
+
+  ///@{
+  /**
+   * Number of REDUCE steps; -1 (default) builds every level down to 1-2
+   * coefficients per axis. Larger values are clamped to that maximum.
+   */
+  vtkSetClampMacro(NumberOfLevels, int, -1, 64);
+  vtkGetMacro(NumberOfLevels, int);
+  ///@}
+
+  ///@{
+  /**
+   * Compute and output the detail (wavelet) images. Default on; off halves the
+   * memory when only the approximations are rendered.
+   */
+  vtkSetMacro(ComputeDetails, vtkTypeBool);
+  vtkGetMacro(ComputeDetails, vtkTypeBool);
+  vtkBooleanMacro(ComputeDetails, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Coefficient type of the output: VTK_FLOAT (default) or VTK_DOUBLE. Lines
+   * are always filtered in double.
+   */
+  vtkSetMacro(OutputScalarType, int);
+  vtkGetMacro(OutputScalarType, int);
+  void SetOutputScalarTypeToFloat() { this->SetOutputScalarType(VTK_FLOAT); }
+  void SetOutputScalarTypeToDouble() { this->SetOutputScalarType(VTK_DOUBLE); }
+  ///@}
+
+  /// The output of the last update.
+  vtkMultiBlockDataSet* GetPyramid();
+
+  /// Number of approximation levels of the last update (REDUCE steps + 1), 0 before.
+  int GetNumberOfOutputLevels();
+
+  /// Approximation (role 0) or detail (role 1) image of level j of the last update, or nullptr.
+  vtkImageData* GetLevelImage(int level, int role = 0);
+
+  /// Relative L2 energy of the details dropped by rendering level j: sqrt(sum_{i<j} |d_i|^2)/|f_0|.
+  double GetTruncationError(int level);
+
+  /**
+   * Relative energy of the top octave of level j: sqrt(|d_j|^2 / |c_j|^2) (1 on the coarsest
+   * level, which has no detail). Scales the per-splat grid error of eq. (10) into an estimate of
+   * the image error: the grid error falls on the highest frequencies of the level.
+   */
+  double GetDetailRatio(int level);
+
+  /**
+   * Predicted relative L2 error of rendering level j with a grid whose per-splat error (eq. (10))
+   * is splatError: sqrt(truncation^2 + (splatError * detail ratio)^2).
+   */
+  double PredictError(int level, double splatError);
+
+  /// Wall time of the last update, in seconds.
+  vtkGetMacro(LastBuildSeconds, double);
+
+protected:
+  vtkSplineWaveletPyramid();
+  ~vtkSplineWaveletPyramid() override;
+
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int SplineDegree = 3;
+  int NumberOfLevels = -1;
+  vtkTypeBool ComputeDetails = 1;
+  int OutputScalarType = VTK_FLOAT;
+  double LastBuildSeconds = 0.0;
+
+private:
+  vtkSplineWaveletPyramid(const vtkSplineWaveletPyramid&) = delete;
+  void operator=(const vtkSplineWaveletPyramid&) = delete;
+  struct Internals;
+  Internals* Internal;
+};
+
+#endif
