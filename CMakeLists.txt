@@ -51,7 +51,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
   CommonTransforms ImagingCore RenderingCore RenderingVolume RenderingOpenGL2
   RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOLegacy
-  ImagingGeneral ImagingStatistics RenderingFreeType)
+  ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources)
 
 set(_wsplat_module_dir "${CMAKE_BINARY_DIR}/_module")
 configure_file("${CMAKE_SOURCE_DIR}/vtk.module" "${_wsplat_module_dir}/vtk.module" COPYONLY)

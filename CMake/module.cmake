@@ -11,7 +11,7 @@ endforeach()
 vtk_module_add_module(WaveletSplat::WaveletSplat
   SOURCES ${WSPLAT_KERNEL_SOURCES} ${_wsplat_vtk_sources}
   HEADERS ${_wsplat_vtk_headers}
-  NOWRAP_HEADERS ${WSPLAT_KERNEL_HEADERS}
+  NOWRAP_HEADERS ${WSPLAT_KERNEL_HEADERS} ${WSPLAT_BRIDGE_HEADERS}
   PRIVATE_HEADERS ${WSPLAT_VTK_PRIVATE_HEADERS}
   )
 foreach(_dir IN LISTS WSPLAT_KERNEL_INCLUDE_DIRS)

@@ -29,7 +29,13 @@ set(WSPLAT_KERNEL_INCLUDE_DIRS
 # VTK classes of the module (pipeline plumbing only).
 set(WSPLAT_VTK_CLASSES
   Filters/vtkSplineWaveletPyramid
+  Rendering/vtkWaveletSplatVolumeMapper
   )
 set(WSPLAT_VTK_PRIVATE_HEADERS
   "${_wsplat_root}/Filters/vtkWaveletSplatSMP.h"
+  )
+# Headers that bridge VTK objects and the kernels (installed, not wrapped).
+set(WSPLAT_BRIDGE_HEADERS
+  "${_wsplat_root}/Rendering/wsplatVTKBridge.h"
+  "${_wsplat_root}/Rendering/wsplatPhantom.h"
   )

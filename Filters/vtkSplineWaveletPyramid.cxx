@@ -190,7 +190,8 @@ double vtkSplineWaveletPyramid::GetTruncationError(int level)
   {
     e += this->Internal->DetailEnergy[i];
   }
-  return std::sqrt(e / this->Internal->Energy0);
+  // Pythagoras of the nested orthogonal projections; at most 1 (padded even levels can exceed it).
+  return std::min(1.0, std::sqrt(e / this->Internal->Energy0));
 }
 
 double vtkSplineWaveletPyramid::GetDetailRatio(int level)

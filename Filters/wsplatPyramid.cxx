@@ -283,22 +283,35 @@ std::vector<Level<T>> Build(const S* samples, const Dims& size, const BuildOptio
 template <class T>
 double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree)
 {
+  // <f, f> with f the mirror-extended spline, over the domain [0, N-1] of every axis of length
+  // N >= 2 (half a period: whole-sample symmetry makes the projections orthogonal in exactly this
+  // inner product), and over R for axes of length 1. Per axis: (b^{2n+1} * c~)(k) weighted by
+  // 1/2 at k = 0 and k = N-1.
   const std::vector<double> b = bspline::SampledKernel(2 * degree + 1);
   const int K = static_cast<int>(b.size() / 2);
   std::vector<double> cur(c.begin(), c.end()), next(cur.size());
   const std::size_t stride[3] = { 1, size[0], size[0] * size[1] };
   for (int axis = 0; axis < 3; ++axis)
   {
-    const long long n = static_cast<long long>(size[axis]);
+    const std::size_t n = size[axis];
     for (std::size_t i = 0; i < cur.size(); ++i)
     {
-      const long long k = static_cast<long long>((i / stride[axis]) % size[axis]);
+      const long long k = static_cast<long long>((i / stride[axis]) % n);
+      const std::size_t base = i - static_cast<std::size_t>(k) * stride[axis];
       double s = 0;
-      for (int t = -K; t <= K; ++t)
+      if (n == 1)
       {
-        if (k + t >= 0 && k + t < n)
+        s = b[K] * cur[i];
+      }
+      else
+      {
+        for (int t = -K; t <= K; ++t)
         {
-          s += b[t + K] * cur[i + t * static_cast<long long>(stride[axis])];
+          s += b[t + K] * cur[base + MirrorIndex(k + t, n) * stride[axis]];
+        }
+        if (k == 0 || k == static_cast<long long>(n) - 1)
+        {
+          s *= 0.5;
         }
       }
       next[i] = s;

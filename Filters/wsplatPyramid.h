@@ -115,8 +115,11 @@ std::vector<T> Expand3D(const std::vector<T>& d, const Dims& coarseSize, const D
   const std::array<bool, 3>& reduced, const Filters& f, const ParallelFor& pf = ParallelFor());
 
 /**
- * Squared L2 norm of the spline sum_k c(k) beta^n(x - k) over R^3 (finite sum, lattice units):
- * sum_k sum_m c(k) c(m) prod_a b^{2n+1}(k_a - m_a). Multiply by the voxel volume for world units.
+ * Squared L2 norm, in lattice units, of the mirror-extended spline sum_k c~(k) beta^n(x - k) over
+ * the domain [0, N-1] of each axis (R for axes of length 1): the inner product in which REDUCE
+ * is an orthogonal projection, so |c_j|^2 = |c_{j+1}|^2 + |d_j|^2 holds exactly on odd-length
+ * levels. Computed from exact B-spline inner products b^{2n+1}. Multiply by the voxel volume
+ * for world units.
  */
 template <class T>
 double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree);

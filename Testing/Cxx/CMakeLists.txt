@@ -9,3 +9,30 @@ foreach(_t IN LISTS _wsplat_kernel_tests)
   target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernels)
 endforeach()
+
+if(WSPLAT_KERNEL_TESTS_ONLY)
+  return()
+endif()
+
+# VTK-level tests: the pyramid filter and the mapper (regression images under Xvfb).
+add_executable(TestSplineWaveletPyramid TestSplineWaveletPyramid.cxx)
+target_link_libraries(TestSplineWaveletPyramid PRIVATE WaveletSplat::WaveletSplat GTest::gtest GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML)
+target_include_directories(TestSplineWaveletPyramid PRIVATE "${CMAKE_SOURCE_DIR}/Filters")
+gtest_discover_tests(TestSplineWaveletPyramid DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
+
+add_executable(TestWaveletSplatMapper TestWaveletSplatMapper.cxx)
+target_include_directories(TestWaveletSplatMapper PRIVATE "${CMAKE_SOURCE_DIR}/Filters")
+target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat glm::glm
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::RenderingCore
+  VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::TestingRendering
+  VTK::InteractionStyle VTK::IOImage VTK::ImagingCore)
+vtk_module_autoinit(TARGETS TestWaveletSplatMapper MODULES VTK::RenderingOpenGL2
+  VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+foreach(_scene still interactive transformed perspective actor)
+  add_test(NAME Mapper.${_scene}
+    COMMAND TestWaveletSplatMapper ${_scene}
+      -V "${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/TestWaveletSplatMapper_${_scene}.png"
+      -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
+endforeach()

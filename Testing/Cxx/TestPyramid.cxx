@@ -204,3 +204,62 @@ TEST(Pyramid, AbortAndBadDegree)
   EXPECT_THROW(pyramid::Build<float>(s.data(), dims, opt), pyramid::Aborted);
   EXPECT_THROW(pyramid::Filters(2), std::invalid_argument);
 }
+
+TEST(Pyramid, SplineEnergyAgainstQuadrature)
+{
+  // 1D in x (other axes of length 1 contribute b^{2n+1}(0) = int beta^2 each).
+  for (int n : { 1, 3 })
+  {
+    for (std::size_t N : { 2u, 5u, 12u })
+    {
+      const auto c = Random(N, 900 + N);
+      std::vector<double> knots;
+      for (std::size_t k = 0; k < N; ++k)
+      {
+        knots.push_back(static_cast<double>(k));
+      }
+      const double ref1 = wsplattest::PiecewiseGauss(
+        [&](double x) {
+          double f = 0;
+          for (long long k = -4; k < static_cast<long long>(N) + 4; ++k)
+          {
+            f += c[pyramid::MirrorIndex(k, N)] * bspline::Value(n, x - static_cast<double>(k));
+          }
+          return f * f;
+        },
+        knots, 2 * n + 2);
+      const double b0 = wsplattest::PiecewiseGauss(
+        [&](double x) { return bspline::Value(n, x) * bspline::Value(n, x); }, { -2, -1, 0, 1, 2 }, 8);
+      EXPECT_NEAR(pyramid::SplineEnergy(c, { { N, 1, 1 } }, n), ref1 * b0 * b0, 1e-12 * ref1) << n << " " << N;
+    }
+  }
+}
+
+TEST(Pyramid, PythagorasOnOddLevels)
+{
+  const pyramid::Dims dims{ { 17, 9, 5 } };
+  const auto s = Random(17 * 9 * 5, 77);
+  pyramid::BuildOptions opt;
+  const auto levels = pyramid::Build<double>(s.data(), dims, opt);
+  for (std::size_t j = 0; j + 1 < levels.size(); ++j)
+  {
+    bool odd = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      odd = odd && (levels[j].Size[a] % 2 == 1 || levels[j].Size[a] < 3);
+    }
+    if (!odd)
+    {
+      continue;
+    }
+    // The coarse level seen on the fine grid: its EXPAND, with the energy of the fine grid.
+    std::array<bool, 3> reduced{ { levels[j].Size[0] >= 3, levels[j].Size[1] >= 3, levels[j].Size[2] >= 3 } };
+    const auto e = pyramid::Expand3D(levels[j + 1].Approximation, levels[j + 1].Size, levels[j].DetailSize,
+      reduced, pyramid::Filters(3));
+    const double ef = pyramid::SplineEnergy(levels[j].Approximation, levels[j].Size, 3);
+    const double ec = pyramid::SplineEnergy(e, levels[j].DetailSize, 3);
+    const double ed = pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailSize, 3);
+    EXPECT_NEAR(ef, ec + ed, 1e-10 * ef) << "level " << j;
+    EXPECT_GT(ed, 1e-3 * ef);
+  }
+}

@@ -1,0 +1,410 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkWaveletSplatVolumeMapper.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRayCastImageDisplayHelper.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkTimerLog.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include "vtkSplineWaveletPyramid.h"
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatRenderer.h"
+#include "wsplatVTKBridge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(vtkWaveletSplatVolumeMapper);
+
+struct vtkWaveletSplatVolumeMapper::Internals
+{
+  vtkNew<vtkSplineWaveletPyramid> Pyramid;
+  vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
+  wsplat::SplatRenderer Engine;
+  vtkNew<vtkImageData> LastProjection;
+  std::vector<unsigned char> RGBA;
+  // Pre-classified copy of the input and what it was made from.
+  vtkNew<vtkImageData> Classified;
+  vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;
+  vtkImageData* ClassifiedInput = nullptr;
+  // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
+  double SecondsPerSplat = 2e-7;
+  double FixedSeconds = 0.01;
+  bool CostMeasured = false;
+};
+
+vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
+  : Internal(new Internals)
+{
+  this->Internal->Display.TakeReference(vtkRayCastImageDisplayHelper::New());
+  if (this->Internal->Display)
+  {
+    this->Internal->Display->SetPreMultipliedColors(1);
+  }
+}
+
+vtkWaveletSplatVolumeMapper::~vtkWaveletSplatVolumeMapper()
+{
+  delete this->Internal;
+}
+
+vtkSplineWaveletPyramid* vtkWaveletSplatVolumeMapper::GetPyramidFilter()
+{
+  return this->Internal->Pyramid;
+}
+
+vtkImageData* vtkWaveletSplatVolumeMapper::GetLastProjection()
+{
+  return this->Internal->LastProjection;
+}
+
+void vtkWaveletSplatVolumeMapper::ReleaseGraphicsResources(vtkWindow* w)
+{
+  if (this->Internal->Display)
+  {
+    this->Internal->Display->ReleaseGraphicsResources(w);
+  }
+}
+
+int vtkWaveletSplatVolumeMapper::GetNumberOfLevels()
+{
+  if (!this->UpdatePyramid(nullptr))
+  {
+    return 0;
+  }
+  return this->Internal->Pyramid->GetNumberOfOutputLevels();
+}
+
+bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol)
+{
+  if (this->GetInputAlgorithm())
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!input || input->GetNumberOfPoints() == 0 || !input->GetPointData()->GetScalars())
+  {
+    vtkErrorMacro("No input image with point scalars to render.");
+    return false;
+  }
+  vtkImageData* source = input;
+  if (this->PreClassify && vol && vol->GetProperty())
+  {
+    vtkPiecewiseFunction* opacity = vol->GetProperty()->GetScalarOpacity();
+    Internals& I = *this->Internal;
+    if (I.ClassifiedInput != input || I.ClassifiedInputTime != input->GetMTime() ||
+      I.ClassifiedTFTime != opacity->GetMTime())
+    {
+      vtkDataArray* s = input->GetPointData()->GetScalars();
+      I.Classified->CopyStructure(input);
+      vtkNew<vtkFloatArray> out;
+      out->SetName("ClassifiedScalars");
+      out->SetNumberOfTuples(s->GetNumberOfTuples());
+      for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+      {
+        const double v = s->GetComponent(i, 0);
+        out->SetValue(i, static_cast<float>(opacity->GetValue(v) * v));
+      }
+      I.Classified->GetPointData()->SetScalars(out);
+      I.ClassifiedInput = input;
+      I.ClassifiedInputTime = input->GetMTime();
+      I.ClassifiedTFTime = opacity->GetMTime();
+    }
+    source = I.Classified;
+  }
+  vtkSplineWaveletPyramid* p = this->Internal->Pyramid;
+  if (p->GetInput() != source)
+  {
+    p->SetInputData(source);
+  }
+  p->SetSplineDegree(this->SplineDegree);
+  p->Update();
+  if (p->GetNumberOfOutputLevels() == 0)
+  {
+    vtkErrorMacro("The spline pyramid of the input could not be built (see the error above).");
+    return false;
+  }
+  return true;
+}
+
+void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  if (!ren || !vol)
+  {
+    return;
+  }
+  if (!this->UpdatePyramid(vol))
+  {
+    return;
+  }
+  Internals& I = *this->Internal;
+  vtkSplineWaveletPyramid* pyr = I.Pyramid;
+  const int levels = pyr->GetNumberOfOutputLevels();
+
+  // Level-0 lattice in world coordinates (the prop's matrix applied).
+  wsplat::LevelView view0;
+  wsplat::VolumeGeometry geom;
+  if (!wsplat::LevelFromImage(pyr->GetLevelImage(0), view0, geom))
+  {
+    vtkErrorMacro("Unexpected pyramid output.");
+    return;
+  }
+  geom = wsplat::TransformGeometry(geom, vol->GetMatrix());
+
+  // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
+  // volume centre along the view direction, with the pixel size at the centre's depth.
+  int* size = ren->GetSize();
+  if (size[0] < 1 || size[1] < 1)
+  {
+    return;
+  }
+  vtkCamera* cam = ren->GetActiveCamera();
+  wsplat::Screen screen;
+  screen.Width = size[0];
+  screen.Height = size[1];
+  double dop[3], up[3], fp[3], pos[3];
+  cam->GetDirectionOfProjection(dop);
+  cam->GetViewUp(up);
+  cam->GetFocalPoint(fp);
+  cam->GetPosition(pos);
+  try
+  {
+    screen.Frame = wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Invalid camera: " << e.what());
+    return;
+  }
+  const glm::dvec3 t = screen.Frame.Direction;
+  if (cam->GetParallelProjection())
+  {
+    screen.Center = glm::dvec3(fp[0], fp[1], fp[2]);
+    screen.Pixel = 2.0 * cam->GetParallelScale() / screen.Height;
+  }
+  else
+  {
+    const double* c = vol->GetCenter();
+    const glm::dvec3 p(pos[0], pos[1], pos[2]);
+    const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
+    screen.Center = p + depth * t;
+    screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
+      screen.Height;
+  }
+  // Window centre offsets shift the image on the screen.
+  double wc[2];
+  cam->GetWindowCenter(wc);
+  screen.Center -= 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
+    0.5 * wc[1] * screen.Height * screen.Pixel * screen.Frame.Y;
+
+  // Scale from the interaction state.
+  vtkRenderWindow* win = ren->GetRenderWindow();
+  const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
+  const bool interactive = desired >= this->InteractiveUpdateRate;
+  int level = std::min(this->RequestedLevel, levels - 1);
+  if (interactive && this->InteractiveAdjustLevel && this->InteractiveLevel >= 0)
+  {
+    level = std::min(this->InteractiveLevel, levels - 1);
+  }
+  else if (interactive && this->InteractiveAdjustLevel)
+  {
+    double budget = vol->GetAllocatedRenderTime();
+    if (!(budget > 0) || budget > 1e9)
+    {
+      budget = 1.0 / desired;
+    }
+    // Coarsest useful level: at least 8 coefficients along the longest axis.
+    int coarsest = level;
+    for (int j = level; j < levels; ++j)
+    {
+      int d[3];
+      pyr->GetLevelImage(j)->GetDimensions(d);
+      if (std::max({ d[0], d[1], d[2] }) >= 8)
+      {
+        coarsest = j;
+      }
+    }
+    int chosen = coarsest;
+    for (int j = level; j <= coarsest; ++j)
+    {
+      int d[3];
+      pyr->GetLevelImage(j)->GetDimensions(d);
+      const double count = static_cast<double>(d[0]) * d[1] * d[2];
+      if (I.FixedSeconds + count * I.SecondsPerSplat <= budget)
+      {
+        chosen = j;
+        break;
+      }
+    }
+    level = chosen;
+  }
+
+  wsplat::LevelView view;
+  wsplat::VolumeGeometry unused;
+  wsplat::LevelFromImage(pyr->GetLevelImage(level), view, unused);
+  wsplat::RenderOptions opt;
+  opt.SplatDegree = this->SplineDegree;
+  opt.Step = this->Step;
+  opt.GridDegree = this->GridDegree == 2 ? 1 : (this->GridDegree == 4 ? 3 : this->GridDegree);
+  opt.Method = this->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
+                                               : wsplat::SplatMethod::LeastSquares;
+  opt.Oversampling = this->Oversampling;
+  opt.AccurateError = !interactive;
+  opt.Parallel = wsplat::SMPParallelFor();
+  wsplat::RenderResult r;
+  try
+  {
+    r = I.Engine.Render(view, level, geom, screen, opt);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Splatting failed: " << e.what());
+    return;
+  }
+  // Cost model update (exponential average of measured frames).
+  const std::size_t count = view.Size[0] * view.Size[1] * view.Size[2];
+  const double perSplat = r.SplatSeconds / std::max<std::size_t>(1, count);
+  const double fixed = r.FiltersSeconds + (r.TableReused ? 0.0 : r.TablesSeconds);
+  if (!I.CostMeasured)
+  {
+    I.SecondsPerSplat = perSplat;
+    I.FixedSeconds = fixed;
+    I.CostMeasured = true;
+  }
+  else
+  {
+    I.SecondsPerSplat = 0.5 * (I.SecondsPerSplat + perSplat);
+    I.FixedSeconds = 0.5 * (I.FixedSeconds + fixed);
+  }
+
+  // The float projection.
+  vtkImageData* proj = I.LastProjection;
+  proj->SetDimensions(r.Width, r.Height, 1);
+  proj->SetSpacing(screen.Pixel, screen.Pixel, 1.0);
+  proj->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0.0);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("LineIntegral");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(r.Width) * r.Height);
+  std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
+  proj->GetPointData()->SetScalars(values);
+
+  // Window/level and transfer function -> premultiplied RGBA.
+  double lo = this->Level - 0.5 * this->Window, hi = this->Level + 0.5 * this->Window;
+  if (this->AutomaticWindowLevel)
+  {
+    lo = 0.0;
+    hi = 0.0;
+    for (float v : r.Image)
+    {
+      hi = std::max(hi, static_cast<double>(v));
+    }
+  }
+  if (!(hi > lo))
+  {
+    hi = lo + 1.0;
+  }
+  const int tableSize = 1024;
+  std::vector<float> rgb(3 * tableSize, 0.f);
+  vtkVolumeProperty* prop = vol->GetProperty();
+  bool haveTF = false;
+  if (prop && prop->GetColorChannels() == 3 && prop->GetRGBTransferFunction()->GetSize() > 0)
+  {
+    vtkColorTransferFunction* ctf = prop->GetRGBTransferFunction();
+    double range[2];
+    ctf->GetRange(range);
+    ctf->GetTable(range[0], range[1], tableSize, rgb.data());
+    haveTF = true;
+  }
+  else if (prop && prop->GetColorChannels() == 1 && prop->GetGrayTransferFunction()->GetSize() > 0)
+  {
+    vtkPiecewiseFunction* g = prop->GetGrayTransferFunction();
+    double range[2];
+    g->GetRange(range);
+    std::vector<float> gray(tableSize);
+    g->GetTable(range[0], range[1], tableSize, gray.data());
+    for (int k = 0; k < tableSize; ++k)
+    {
+      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = gray[k];
+    }
+    haveTF = true;
+  }
+  if (!haveTF)
+  {
+    for (int k = 0; k < tableSize; ++k)
+    {
+      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = static_cast<float>(k) / (tableSize - 1);
+    }
+  }
+  I.RGBA.assign(static_cast<std::size_t>(r.Width) * r.Height * 4, 0);
+  const double scale = 1.0 / (hi - lo);
+  for (std::size_t i = 0; i < r.Image.size(); ++i)
+  {
+    const double x = std::min(1.0, std::max(0.0, (r.Image[i] - lo) * scale));
+    const int k = static_cast<int>(x * (tableSize - 1) + 0.5);
+    unsigned char* px = I.RGBA.data() + 4 * i;
+    for (int c = 0; c < 3; ++c)
+    {
+      px[c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
+    }
+    px[3] = static_cast<unsigned char>(std::lround(255.0 * x));
+  }
+  if (I.Display)
+  {
+    int memSize[2] = { r.Width, r.Height };
+    int viewport[2] = { r.Width, r.Height };
+    int inUse[2] = { r.Width, r.Height };
+    int origin[2] = { 0, 0 };
+    I.Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, -1.0f, I.RGBA.data());
+  }
+  else
+  {
+    vtkErrorMacro("No vtkRayCastImageDisplayHelper implementation: link VTK::RenderingVolumeOpenGL2.");
+  }
+
+  timer->StopTimer();
+  this->TimeToDraw = timer->GetElapsedTime();
+  this->LastLevel = level;
+  this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : this->Step;
+  this->LastGridDegree = r.GridDegree;
+  this->LastSplatError = r.PredictedError;
+  this->LastPredictedError = this->Method == FULL_RESOLUTION
+    ? pyr->GetTruncationError(level)
+    : pyr->PredictError(level, r.PredictedError);
+  this->LastInteractive = interactive;
+  this->LastFrameSeconds = this->TimeToDraw;
+}
+
+void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "RequestedLevel: " << this->RequestedLevel << "\n";
+  os << indent << "Step: " << this->Step << "\n";
+  os << indent << "GridDegree: " << this->GridDegree << "\n";
+  os << indent << "SplineDegree: " << this->SplineDegree << "\n";
+  os << indent << "Method: " << (this->Method == FULL_RESOLUTION ? "FullResolution" : "LeastSquares") << "\n";
+  os << indent << "Oversampling: " << this->Oversampling << "\n";
+  os << indent << "InteractiveUpdateRate: " << this->InteractiveUpdateRate << "\n";
+  os << indent << "InteractiveAdjustLevel: " << this->InteractiveAdjustLevel << "\n";
+  os << indent << "InteractiveLevel: " << this->InteractiveLevel << "\n";
+  os << indent << "PreClassify: " << this->PreClassify << "\n";
+  os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";
+  os << indent << "Window: " << this->Window << " Level: " << this->Level << "\n";
+  os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->LastPredictedError
+     << " LastFrameSeconds: " << this->LastFrameSeconds << "\n";
+}

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkWaveletSplatVolumeMapper
+ * @brief   X-ray volume mapper with least-squares wavelet splats, coarse while interacting
+ *
+ * A drop-in vtkVolumeMapper: connect any vtkImageData producer with
+ * SetInputConnection, put it in a vtkVolume, and it renders the X-ray (line
+ * integral, scalar x world length) of the volume's cubic-spline model. It
+ * builds the spline wavelet pyramid with vtkSplineWaveletPyramid and keeps it
+ * until the input or SplineDegree changes; every frame it splats the
+ * coefficients of one level j with the per-view least-squares kernel table on
+ * a grid of step h_j = 2^j h (Method 2 of Horbelt, Vetterli, Unser, "High
+ * quality wavelet splatting for volume rendering"), converts dual -> spline
+ * and evaluates the spline at the pixels; Method 1 (full-resolution point
+ * splats, as Gross et al.) is selectable.
+ *
+ * Scale follows interaction as in vtkSmartVolumeMapper: when the render
+ * window's desired update rate is at least InteractiveUpdateRate the mapper
+ * renders the finest level whose measured cost fits the volume's allocated
+ * render time (or 1 / desired rate), otherwise it renders RequestedLevel.
+ * vtkRenderWindowInteractor raises the rate while the user drags and drops
+ * it when the user lets go, so an application gets coarse-while-dragging,
+ * refined-when-still without any code of its own.
+ *
+ * Geometry: the vtkVolume's matrix and the image's origin, spacing and
+ * direction matrix are honoured exactly for parallel projection. A
+ * perspective camera is approximated by the parallel projection through the
+ * volume centre (one affine approximation for the whole volume); the
+ * resulting error grows with the volume's angular size (see docs/).
+ *
+ * Display: the float image of the last render (GetLastProjection) is mapped
+ * through the volume property's gray or RGB transfer function after a
+ * window/level (automatic: [0, max]) and composited at the volume centre's
+ * depth through vtkRayCastImageDisplayHelper, with alpha equal to the
+ * normalised line integral. With PreClassify on, samples are replaced by
+ * opacity(s) * s before the pyramid, VTK's ADDITIVE blend semantics.
+ *
+ * Limits: cropping and clipping planes are ignored; the volume is rendered
+ * from one CPU pipeline (vtkSMPTools threads). Thread-count independent output.
+ *
+ * @sa vtkSplineWaveletPyramid vtkSmartVolumeMapper vtkFixedPointVolumeRayCastMapper
+ */
+#ifndef vtkWaveletSplatVolumeMapper_h
+#define vtkWaveletSplatVolumeMapper_h
+
+#include "WaveletSplatModule.h" // for export macro
+#include "vtkVolumeMapper.h"
+
+class vtkImageData;
+class vtkSplineWaveletPyramid;
+
+class WAVELETSPLAT_EXPORT vtkWaveletSplatVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkWaveletSplatVolumeMapper* New();
+  vtkTypeMacro(vtkWaveletSplatVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow*) override;
+
+  enum
+  {
+    LEAST_SQUARES = 0, ///< Method 2 (default)
+    FULL_RESOLUTION = 1 ///< Method 1
+  };
+
+  ///@{
+  /**
+   * Pyramid level rendered when still (0 = finest, default). Clamped to the
+   * levels the volume has.
+   */
+  vtkSetClampMacro(RequestedLevel, int, 0, 64);
+  vtkGetMacro(RequestedLevel, int);
+  ///@}
+
+  ///@{
+  /**
+   * Grid step h of level 0 in units of the smallest voxel spacing (default 1,
+   * range [1/64, 64]); level j uses 2^j h.
+   */
+  vtkSetClampMacro(Step, double, 1.0 / 64, 64.0);
+  vtkGetMacro(Step, double);
+  ///@}
+
+  ///@{
+  /**
+   * Degree of the grid B-splines: 0, 1, 3 (default) or 5.
+   */
+  vtkSetClampMacro(GridDegree, int, 0, 5);
+  vtkGetMacro(GridDegree, int);
+  ///@}
+
+  ///@{
+  /**
+   * Degree of the volume spline: 1, 3 (default) or 5.
+   */
+  vtkSetClampMacro(SplineDegree, int, 1, 5);
+  vtkGetMacro(SplineDegree, int);
+  ///@}
+
+  ///@{
+  /**
+   * Splatting method: LEAST_SQUARES (default) or FULL_RESOLUTION.
+   */
+  vtkSetClampMacro(Method, int, LEAST_SQUARES, FULL_RESOLUTION);
+  vtkGetMacro(Method, int);
+  void SetMethodToLeastSquares() { this->SetMethod(LEAST_SQUARES); }
+  void SetMethodToFullResolution() { this->SetMethod(FULL_RESOLUTION); }
+  ///@}
+
+  ///@{
+  /**
+   * Kernel-table points per grid step (default 32, range [2, 256]).
+   */
+  vtkSetClampMacro(Oversampling, int, 2, 256);
+  vtkGetMacro(Oversampling, int);
+  ///@}
+
+  ///@{
+  /**
+   * Desired update rate (frames/s) at or above which a render counts as
+   * interactive (default 1.0, as vtkSmartVolumeMapper).
+   */
+  vtkSetClampMacro(InteractiveUpdateRate, double, 1.0e-10, 1.0e10);
+  vtkGetMacro(InteractiveUpdateRate, double);
+  ///@}
+
+  ///@{
+  /**
+   * Let interactive renders pick a coarser level to meet the frame time (default on).
+   */
+  vtkSetMacro(InteractiveAdjustLevel, vtkTypeBool);
+  vtkGetMacro(InteractiveAdjustLevel, vtkTypeBool);
+  vtkBooleanMacro(InteractiveAdjustLevel, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Level of interactive renders: -1 (default) picks the finest level whose
+   * measured cost fits the frame time (never one with fewer than 8
+   * coefficients along its longest axis); 0 or more forces that level.
+   */
+  vtkSetClampMacro(InteractiveLevel, int, -1, 64);
+  vtkGetMacro(InteractiveLevel, int);
+  ///@}
+
+  ///@{
+  /**
+   * Replace every sample s by opacity(s) * s, with the scalar opacity function of
+   * the volume property, before the pyramid (VTK's ADDITIVE semantics). Default off:
+   * the projection is the plain line integral of the scalars.
+   */
+  vtkSetMacro(PreClassify, vtkTypeBool);
+  vtkGetMacro(PreClassify, vtkTypeBool);
+  vtkBooleanMacro(PreClassify, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Window/level of the display mapping of line integrals. With
+   * AutomaticWindowLevel on (default) the window is [0, max of the image].
+   */
+  vtkSetMacro(AutomaticWindowLevel, vtkTypeBool);
+  vtkGetMacro(AutomaticWindowLevel, vtkTypeBool);
+  vtkBooleanMacro(AutomaticWindowLevel, vtkTypeBool);
+  vtkSetMacro(Window, double);
+  vtkGetMacro(Window, double);
+  vtkSetMacro(Level, double);
+  vtkGetMacro(Level, double);
+  ///@}
+
+  ///@{
+  /**
+   * What the last render did: level, grid step h, grid degree, predicted relative L2
+   * error (dropped details plus the eq. (10) grid error, see vtkSplineWaveletPyramid::PredictError),
+   * whether it was interactive, and its time in seconds (also in TimeToDraw).
+   */
+  vtkGetMacro(LastLevel, int);
+  vtkGetMacro(LastStep, double);
+  vtkGetMacro(LastGridDegree, int);
+  vtkGetMacro(LastPredictedError, double);
+  vtkGetMacro(LastSplatError, double);
+  vtkGetMacro(LastInteractive, bool);
+  vtkGetMacro(LastFrameSeconds, double);
+  ///@}
+
+  /**
+   * The float image of the last render: line integrals in world units, one
+   * pixel per viewport pixel, spacing = world pixel size. Empty before the first render.
+   */
+  vtkImageData* GetLastProjection();
+
+  /// The pyramid filter the mapper runs (for its settings and truncation errors).
+  vtkSplineWaveletPyramid* GetPyramidFilter();
+
+  /// Number of pyramid levels of the current input (updates the pyramid).
+  int GetNumberOfLevels();
+
+protected:
+  vtkWaveletSplatVolumeMapper();
+  ~vtkWaveletSplatVolumeMapper() override;
+
+  int RequestedLevel = 0;
+  double Step = 1.0;
+  int GridDegree = 3;
+  int SplineDegree = 3;
+  int Method = LEAST_SQUARES;
+  int Oversampling = 32;
+  double InteractiveUpdateRate = 1.0;
+  vtkTypeBool InteractiveAdjustLevel = 1;
+  int InteractiveLevel = -1;
+  vtkTypeBool PreClassify = 0;
+  vtkTypeBool AutomaticWindowLevel = 1;
+  double Window = 1.0;
+  double Level = 0.5;
+
+  int LastLevel = -1;
+  double LastStep = 0;
+  int LastGridDegree = 0;
+  double LastPredictedError = 0;
+  double LastSplatError = 0;
+  bool LastInteractive = false;
+  double LastFrameSeconds = 0;
+
+private:
+  vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
+  void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
+  bool UpdatePyramid(vtkVolume* vol);
+  struct Internals;
+  Internals* Internal;
+};
+
+#endif

@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkSplineWaveletPyramid: every scalar type, geometry and tags of the output, round trip through
+// VTK's XML writer, interpolation of the input by level 0, and refusal of bad input.
+#include "vtkCommand.h"
+#include "vtkExecutive.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+#include "vtkXMLImageDataReader.h"
+#include "vtkXMLImageDataWriter.h"
+
+#include "vtkSplineWaveletPyramid.h"
+#include "wsplatBSpline.h"
+#include "wsplatPyramid.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace
+{
+class ErrorCounter : public vtkCommand
+{
+public:
+  static ErrorCounter* New() { return new ErrorCounter; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    ++this->Count;
+    this->Last += data ? static_cast<const char*>(data) : "";
+  }
+  int Count = 0;
+  std::string Last;
+};
+
+vtkSmartPointer<vtkImageData> MakeImage(int type, int nx, int ny, int nz, int components = 1)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(nx, ny, nz);
+  img->SetOrigin(1.5, -2.0, 10.0);
+  img->SetSpacing(0.5, 0.75, 2.0);
+  vtkNew<vtkMatrix3x3> d;
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  d->SetElement(0, 0, c);
+  d->SetElement(0, 1, -s);
+  d->SetElement(1, 0, s);
+  d->SetElement(1, 1, c);
+  img->SetDirectionMatrix(d);
+  img->AllocateScalars(type, components);
+  vtkDataArray* a = img->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int k = 0; k < components; ++k)
+    {
+      a->SetComponent(i, k, (i * 37 + 11 * k) % 100);
+    }
+  }
+  return img;
+}
+
+/// Value of the level-0 spline (mirror-extended coefficients) at grid point (x, y, z).
+double SampleLevel0(vtkImageData* level, int x, int y, int z)
+{
+  int d[3];
+  level->GetDimensions(d);
+  vtkDataArray* c = level->GetPointData()->GetScalars();
+  double v = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        const vtkIdType i = wsplat::pyramid::MirrorIndex(x + dx, d[0]) +
+          d[0] * (wsplat::pyramid::MirrorIndex(y + dy, d[1]) +
+                   d[1] * static_cast<vtkIdType>(wsplat::pyramid::MirrorIndex(z + dz, d[2])));
+        v += c->GetTuple1(i) * wsplat::bspline::Value(3, dx) * wsplat::bspline::Value(3, dy) *
+          wsplat::bspline::Value(3, dz);
+      }
+  return v;
+}
+} // namespace
+
+TEST(SplineWaveletPyramid, EveryScalarTypeInterpolatesItsInput)
+{
+  for (int type : { VTK_CHAR, VTK_SIGNED_CHAR, VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT, VTK_INT,
+         VTK_UNSIGNED_INT, VTK_LONG, VTK_UNSIGNED_LONG, VTK_LONG_LONG, VTK_UNSIGNED_LONG_LONG,
+         VTK_FLOAT, VTK_DOUBLE, VTK_ID_TYPE })
+  {
+    auto img = MakeImage(type, 9, 6, 5);
+    vtkNew<vtkSplineWaveletPyramid> p;
+    p->SetInputData(img);
+    p->SetOutputScalarTypeToDouble();
+    p->Update();
+    ASSERT_GT(p->GetNumberOfOutputLevels(), 1) << vtkImageScalarTypeNameMacro(type);
+    vtkImageData* l0 = p->GetLevelImage(0);
+    ASSERT_NE(l0, nullptr);
+    double maxErr = 0;
+    for (int z = 0; z < 5; ++z)
+      for (int y = 0; y < 6; ++y)
+        for (int x = 0; x < 9; ++x)
+        {
+          const double ref = img->GetScalarComponentAsDouble(x, y, z, 0);
+          maxErr = std::max(maxErr, std::fabs(SampleLevel0(l0, x, y, z) - ref));
+        }
+    EXPECT_LE(maxErr, 1e-12 * 100) << vtkImageScalarTypeNameMacro(type);
+  }
+}
+
+TEST(SplineWaveletPyramid, GeometryAndTags)
+{
+  auto img = MakeImage(VTK_FLOAT, 17, 8, 1);
+  vtkNew<vtkSplineWaveletPyramid> p;
+  p->SetInputData(img);
+  p->Update();
+  const int n = p->GetNumberOfOutputLevels();
+  ASSERT_EQ(n, wsplat::pyramid::MaximumLevels({ { 17, 8, 1 } }) + 1);
+  for (int j = 0; j < n; ++j)
+  {
+    vtkImageData* a = p->GetLevelImage(j, 0);
+    ASSERT_NE(a, nullptr);
+    double o[3], s[3];
+    a->GetOrigin(o);
+    a->GetSpacing(s);
+    EXPECT_DOUBLE_EQ(o[0], 1.5);
+    EXPECT_DOUBLE_EQ(o[1], -2.0);
+    EXPECT_DOUBLE_EQ(o[2], 10.0);
+    int d[3];
+    a->GetDimensions(d);
+    EXPECT_EQ(d[2], 1); // a single-slice axis is never reduced
+    EXPECT_DOUBLE_EQ(s[2], 2.0);
+    vtkDataArray* steps = a->GetFieldData()->GetArray("Log2Step");
+    ASSERT_NE(steps, nullptr);
+    EXPECT_DOUBLE_EQ(s[0], 0.5 * std::ldexp(1.0, static_cast<int>(steps->GetTuple1(0))));
+    EXPECT_EQ(static_cast<int>(a->GetFieldData()->GetArray("Level")->GetTuple1(0)), j);
+    EXPECT_EQ(static_cast<int>(a->GetFieldData()->GetArray("Degree")->GetTuple1(0)), 3);
+    EXPECT_EQ(static_cast<int>(a->GetFieldData()->GetArray("Role")->GetTuple1(0)), 0);
+    EXPECT_NEAR(a->GetDirectionMatrix()->GetElement(1, 0), std::sin(0.3), 1e-15);
+    if (j + 1 < n)
+    {
+      vtkImageData* det = p->GetLevelImage(j, 1);
+      ASSERT_NE(det, nullptr);
+      EXPECT_EQ(static_cast<int>(det->GetFieldData()->GetArray("Role")->GetTuple1(0)), 1);
+    }
+  }
+  // Level 1 of a 17-sample axis has 9 coefficients at twice the spacing.
+  int d1[3];
+  p->GetLevelImage(1)->GetDimensions(d1);
+  EXPECT_EQ(d1[0], 9);
+  // Truncation error grows with the level and starts at 0.
+  EXPECT_EQ(p->GetTruncationError(0), 0.0);
+  for (int j = 1; j < n; ++j)
+  {
+    EXPECT_GE(p->GetTruncationError(j), p->GetTruncationError(j - 1));
+  }
+}
+
+TEST(SplineWaveletPyramid, TruncationErrorIsTheL2NormOfTheDroppedSpline)
+{
+  // Independent check: |f_0 - f_1|^2 from the Pythagoras identity of orthogonal projections,
+  // |f_0|^2 = |f_1|^2 + |d_0|^2, with energies from exact B-spline inner products.
+  auto img = MakeImage(VTK_DOUBLE, 15, 11, 9);
+  vtkNew<vtkSplineWaveletPyramid> p;
+  p->SetInputData(img);
+  p->SetOutputScalarTypeToDouble();
+  p->Update();
+  auto energy = [](vtkImageData* im) {
+    int d[3];
+    im->GetDimensions(d);
+    double s[3];
+    im->GetSpacing(s);
+    vtkDataArray* a = im->GetPointData()->GetScalars();
+    std::vector<double> c(a->GetNumberOfTuples());
+    for (std::size_t i = 0; i < c.size(); ++i)
+    {
+      c[i] = a->GetTuple1(static_cast<vtkIdType>(i));
+    }
+    return s[0] * s[1] * s[2] *
+      wsplat::pyramid::SplineEnergy(c, { { std::size_t(d[0]), std::size_t(d[1]), std::size_t(d[2]) } }, 3);
+  };
+  const double e0 = energy(p->GetLevelImage(0)), e1 = energy(p->GetLevelImage(1));
+  const double t = p->GetTruncationError(1);
+  // All sizes odd: no padding, so the identity is exact up to rounding.
+  EXPECT_NEAR(t * t, (e0 - e1) / e0, 1e-10);
+  EXPECT_GT(t, 0.01);
+}
+
+TEST(SplineWaveletPyramid, XMLRoundTrip)
+{
+  auto img = MakeImage(VTK_SHORT, 10, 7, 6);
+  vtkNew<vtkSplineWaveletPyramid> p;
+  p->SetInputData(img);
+  p->Update();
+  vtkImageData* l1 = p->GetLevelImage(1);
+  const std::string path = testing::TempDir() + "wsplat_level1.vti";
+  vtkNew<vtkXMLImageDataWriter> w;
+  w->SetFileName(path.c_str());
+  w->SetInputData(l1);
+  ASSERT_EQ(w->Write(), 1);
+  vtkNew<vtkXMLImageDataReader> r;
+  r->SetFileName(path.c_str());
+  r->Update();
+  vtkImageData* back = r->GetOutput();
+  ASSERT_EQ(back->GetNumberOfPoints(), l1->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < back->GetNumberOfPoints(); ++i)
+  {
+    ASSERT_EQ(back->GetPointData()->GetScalars()->GetTuple1(i), l1->GetPointData()->GetScalars()->GetTuple1(i));
+  }
+  double s[3];
+  back->GetSpacing(s);
+  EXPECT_DOUBLE_EQ(s[0], 1.0);
+  std::remove(path.c_str());
+}
+
+TEST(SplineWaveletPyramid, BadInputIsRefusedWithAClearError)
+{
+  struct Case
+  {
+    vtkSmartPointer<vtkImageData> Image;
+    const char* Expect;
+  };
+  auto nan = MakeImage(VTK_FLOAT, 5, 5, 5);
+  nan->GetPointData()->GetScalars()->SetTuple1(7, std::numeric_limits<double>::quiet_NaN());
+  auto inf = MakeImage(VTK_DOUBLE, 5, 5, 5);
+  inf->GetPointData()->GetScalars()->SetTuple1(3, std::numeric_limits<double>::infinity());
+  auto empty = vtkSmartPointer<vtkImageData>::New();
+  Case cases[] = { { nan, "NaN" }, { inf, "Inf" }, { MakeImage(VTK_FLOAT, 4, 4, 4, 2), "components" },
+    { empty, "empty" } };
+  for (auto& c : cases)
+  {
+    vtkNew<vtkSplineWaveletPyramid> p;
+    vtkNew<ErrorCounter> errors;
+    p->AddObserver(vtkCommand::ErrorEvent, errors);
+    p->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+    p->SetInputData(c.Image);
+    p->Update();
+    EXPECT_GE(errors->Count, 1) << c.Expect;
+    EXPECT_NE(errors->Last.find(c.Expect), std::string::npos) << errors->Last;
+    EXPECT_EQ(p->GetNumberOfOutputLevels(), 0);
+  }
+}
+
+TEST(SplineWaveletPyramid, AbortLeavesAnEmptyOutput)
+{
+  auto img = MakeImage(VTK_FLOAT, 16, 16, 16);
+  vtkNew<vtkSplineWaveletPyramid> p;
+  p->SetInputData(img);
+  struct Aborter : public vtkCommand
+  {
+    static Aborter* New() { return new Aborter; }
+    void Execute(vtkObject* caller, unsigned long, void* data) override
+    {
+      if (*static_cast<double*>(data) > 0.2)
+      {
+        static_cast<vtkAlgorithm*>(caller)->SetAbortExecute(1);
+      }
+    }
+  };
+  vtkNew<Aborter> ab;
+  p->AddObserver(vtkCommand::ProgressEvent, ab);
+  p->Update();
+  EXPECT_EQ(p->GetNumberOfOutputLevels(), 0);
+}

@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Regression-image tests of vtkWaveletSplatVolumeMapper in a scene, plus numeric checks of its
+// float projection against the closed-form X-ray of Gaussian blobs and against the splat engine
+// that the wsplat CLI uses.
+//
+// Usage: TestWaveletSplatMapper <scene> -V baseline.png -T tempdir
+// scenes: still, interactive, transformed, perspective, actor
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSphereSource.h"
+#include "vtkTesting.h"
+#include "vtkTransform.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include "vtkSplineWaveletPyramid.h"
+#include "vtkWaveletSplatSMP.h"
+#include "vtkWaveletSplatVolumeMapper.h"
+#include "wsplatPhantom.h"
+#include "wsplatRenderer.h"
+#include "wsplatVTKBridge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+namespace
+{
+int failures = 0;
+void Check(bool ok, const std::string& what)
+{
+  std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
+  if (!ok)
+  {
+    ++failures;
+  }
+}
+
+vtkSmartPointer<vtkImageData> Blobs(int M, std::vector<wsplat::GaussianBlob>& blobs)
+{
+  blobs = wsplat::DefaultBlobs(M);
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(M, M, M);
+  img->SetSpacing(1, 1, 1);
+  vtkNew<vtkFloatArray> a;
+  a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
+  for (int z = 0; z < M; ++z)
+    for (int y = 0; y < M; ++y)
+      for (int x = 0; x < M; ++x)
+        a->SetValue(x + M * (y + static_cast<vtkIdType>(M) * z),
+          static_cast<float>(wsplat::BlobValue(blobs, glm::dvec3(x, y, z))));
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+/// Relative L2 error of the mapper's projection against a reference per pixel world position.
+template <class F>
+double ProjectionError(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, F ref)
+{
+  vtkImageData* p = m->GetLastProjection();
+  int d[3];
+  p->GetDimensions(d);
+  double sp[3];
+  p->GetSpacing(sp);
+  double dop[3], up[3], fp[3];
+  cam->GetDirectionOfProjection(dop);
+  cam->GetViewUp(up);
+  cam->GetFocalPoint(fp);
+  const wsplat::ScreenFrame f =
+    wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
+  const float* v = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
+  double num = 0, den = 0;
+  for (int j = 0; j < d[1]; ++j)
+    for (int i = 0; i < d[0]; ++i)
+    {
+      const glm::dvec3 q = glm::dvec3(fp[0], fp[1], fp[2]) + (i - 0.5 * (d[0] - 1)) * sp[0] * f.X +
+        (j - 0.5 * (d[1] - 1)) * sp[1] * f.Y;
+      const double r = ref(q, f.Direction);
+      const double e = v[j * d[0] + i] - r;
+      num += e * e;
+      den += r * r;
+    }
+  return std::sqrt(num / den);
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  if (argc < 2)
+  {
+    std::fprintf(stderr, "usage: %s scene -V baseline.png -T tmp\n", argv[0]);
+    return 2;
+  }
+  const std::string scene = argv[1];
+  const int M = 64;
+  std::vector<wsplat::GaussianBlob> blobs;
+  auto image = Blobs(M, blobs);
+
+  vtkNew<vtkWaveletSplatVolumeMapper> mapper;
+  mapper->SetInputData(image);
+  vtkNew<vtkVolumeProperty> prop;
+  vtkNew<vtkColorTransferFunction> ctf;
+  ctf->AddRGBPoint(0.0, 0.0, 0.0, 0.0);
+  ctf->AddRGBPoint(0.5, 1.0, 0.6, 0.2);
+  ctf->AddRGBPoint(1.0, 1.0, 1.0, 1.0);
+  prop->SetColor(ctf);
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(prop);
+
+  vtkNew<vtkRenderer> ren;
+  ren->SetBackground(0.1, 0.1, 0.2);
+  ren->AddVolume(volume);
+  vtkNew<vtkRenderWindow> win;
+  win->SetSize(256, 256);
+  win->SetMultiSamples(0);
+  win->AddRenderer(ren);
+  vtkCamera* cam = ren->GetActiveCamera();
+  const double c = 0.5 * (M - 1);
+  cam->SetFocalPoint(c, c, c);
+  cam->SetPosition(c + 100 * 0.48, c - 100 * 0.36, c - 100 * 0.8);
+  cam->SetViewUp(0, 1, 0);
+  cam->ParallelProjectionOn();
+  cam->SetParallelScale(0.5 * M);
+  cam->SetClippingRange(1, 1000);
+
+  auto blobRef = [&](const glm::dvec3& q, const glm::dvec3& t) { return wsplat::BlobProjection(blobs, q, t); };
+
+  if (scene == "still")
+  {
+    win->Render();
+    Check(mapper->GetLastLevel() == 0 && !mapper->GetLastInteractive(), "still render uses level 0");
+    const double err = ProjectionError(mapper, cam, blobRef);
+    std::printf("relative L2 error vs closed form: %.3e\n", err);
+    Check(err < 1e-4, "projection matches the closed-form X-ray (< 1e-4)");
+    // Same image as the engine the CLI uses, for the same view.
+    wsplat::LevelView v;
+    wsplat::VolumeGeometry g;
+    wsplat::LevelFromImage(mapper->GetPyramidFilter()->GetLevelImage(0), v, g);
+    wsplat::Screen s;
+    s.Frame = wsplat::FrameFromDirectionUp({ -0.48, 0.36, 0.8 }, { 0, 1, 0 });
+    s.Center = glm::dvec3(c);
+    s.Width = s.Height = 256;
+    s.Pixel = 2.0 * 0.5 * M / 256;
+    wsplat::SplatRenderer engine;
+    wsplat::RenderOptions o;
+    o.Parallel = wsplat::SMPParallelFor();
+    const auto r = engine.Render(v, 0, g, s, o);
+    const float* pm = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double maxd = 0, maxv = 0;
+    for (std::size_t i = 0; i < r.Image.size(); ++i)
+    {
+      maxd = std::max(maxd, std::fabs(static_cast<double>(pm[i]) - r.Image[i]));
+      maxv = std::max(maxv, std::fabs(static_cast<double>(r.Image[i])));
+    }
+    std::printf("mapper vs engine: max abs difference %.3e (max %.3e)\n", maxd, maxv);
+    Check(maxd <= 1e-6 * maxv, "mapper and engine (CLI path) give the same image");
+    std::printf("predicted error %.3e\n", mapper->GetLastPredictedError());
+    Check(mapper->GetLastPredictedError() > 0 && mapper->GetLastPredictedError() < 1e-3,
+      "predicted error is reported and small for level 0");
+  }
+  else if (scene == "interactive")
+  {
+    win->SetDesiredUpdateRate(1000.0); // an interactor sets this while the user drags
+    win->Render();
+    win->Render(); // second frame uses the measured cost model
+    Check(mapper->GetLastInteractive(), "desired update rate above the interactive rate");
+    Check(mapper->GetLastLevel() > 0, "interactive render picks a coarser level");
+    int d[3];
+    mapper->GetPyramidFilter()->GetLevelImage(mapper->GetLastLevel())->GetDimensions(d);
+    Check(std::max({ d[0], d[1], d[2] }) >= 8, "interactive level keeps at least 8 coefficients per axis");
+    std::printf("interactive level %d, predicted error %.3e, %.4f s\n", mapper->GetLastLevel(),
+      mapper->GetLastPredictedError(), mapper->GetLastFrameSeconds());
+    win->SetDesiredUpdateRate(0.0001);
+    win->Render();
+    Check(mapper->GetLastLevel() == 0 && !mapper->GetLastInteractive(), "still render refines to level 0");
+    // The baseline shows a coarse interactive frame at a fixed level (timing-independent).
+    mapper->SetInteractiveLevel(2);
+    win->SetDesiredUpdateRate(1000.0);
+    win->Render();
+    Check(mapper->GetLastLevel() == 2 && mapper->GetLastInteractive(), "forced interactive level 2");
+    std::printf("interactive level 2: predicted error %.3e\n", mapper->GetLastPredictedError());
+  }
+  else if (scene == "transformed")
+  {
+    vtkNew<vtkTransform> xf;
+    xf->Translate(5, -3, 2);
+    xf->RotateWXYZ(35, 0.3, 1, 0.2);
+    volume->SetUserTransform(xf);
+    cam->SetFocalPoint(c + 5, c - 3, c + 2);
+    cam->SetPosition(c + 5, c - 3, c + 2 - 100);
+    win->Render();
+    vtkMatrix4x4* mat = volume->GetMatrix();
+    std::vector<wsplat::GaussianBlob> moved = blobs;
+    for (auto& b : moved)
+    {
+      double p[4] = { b.Center.x, b.Center.y, b.Center.z, 1 }, q[4];
+      mat->MultiplyPoint(p, q);
+      b.Center = glm::dvec3(q[0], q[1], q[2]);
+    }
+    const double err = ProjectionError(mapper, cam,
+      [&](const glm::dvec3& q, const glm::dvec3& t) { return wsplat::BlobProjection(moved, q, t); });
+    std::printf("transformed volume: relative L2 error vs closed form %.3e\n", err);
+    Check(err < 1e-4, "vtkVolume transform honoured (closed form of the moved blobs)");
+  }
+  else if (scene == "perspective")
+  {
+    cam->ParallelProjectionOff();
+    cam->SetViewAngle(30);
+    cam->SetPosition(c + 200 * 0.48, c - 200 * 0.36, c - 200 * 0.8);
+    win->Render();
+    // Exact perspective reference: the ray from the eye through each pixel centre.
+    vtkImageData* p = mapper->GetLastProjection();
+    int d[3];
+    p->GetDimensions(d);
+    double pos[3];
+    cam->GetPosition(pos);
+    const glm::dvec3 eye(pos[0], pos[1], pos[2]);
+    double num = 0, den = 0;
+    const float* v = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
+    for (int j = 0; j < d[1]; ++j)
+      for (int i = 0; i < d[0]; ++i)
+      {
+        ren->SetDisplayPoint(i + 0.5, j + 0.5, 0.5);
+        ren->DisplayToWorld();
+        const double* w = ren->GetWorldPoint();
+        const glm::dvec3 dir = glm::normalize(glm::dvec3(w[0] / w[3], w[1] / w[3], w[2] / w[3]) - eye);
+        const double r = wsplat::BlobProjection(blobs, eye, dir);
+        num += (v[j * d[0] + i] - r) * (v[j * d[0] + i] - r);
+        den += r * r;
+      }
+    const double err = std::sqrt(num / den);
+    std::printf("perspective (30 deg, distance 200): relative L2 error vs exact perspective rays %.3e\n", err);
+    Check(err < 0.05, "perspective approximation error below 5%");
+  }
+  else if (scene == "actor")
+  {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(c + 12, c + 12, c - 40);
+    sphere->SetRadius(9);
+    sphere->SetThetaResolution(32);
+    sphere->SetPhiResolution(32);
+    vtkNew<vtkPolyDataMapper> pm;
+    pm->SetInputConnection(sphere->GetOutputPort());
+    vtkNew<vtkActor> actor;
+    actor->SetMapper(pm);
+    actor->GetProperty()->SetColor(0.2, 0.8, 0.3);
+    ren->AddActor(actor);
+    win->Render();
+    Check(mapper->GetLastLevel() == 0, "volume rendered beside an opaque actor");
+  }
+  else
+  {
+    std::fprintf(stderr, "unknown scene %s\n", scene.c_str());
+    return 2;
+  }
+
+  vtkNew<vtkTesting> testing;
+  for (int i = 2; i < argc; ++i)
+  {
+    testing->AddArgument(argv[i]);
+  }
+  int result = vtkTesting::PASSED;
+  if (testing->IsValidImageSpecified())
+  {
+    testing->SetRenderWindow(win);
+    result = testing->RegressionTest(10);
+    Check(result == vtkTesting::PASSED, "regression image matches " + std::string(testing->GetValidImageFileName()));
+  }
+  std::printf("%d passed, %d failed\n", failures == 0 ? 1 : 0, failures);
+  return failures == 0 ? 0 : 1;
+}
