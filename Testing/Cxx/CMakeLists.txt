@@ -1,12 +1,18 @@
 # GoogleTest unit tests of the VTK-free kernels.
 include(GoogleTest)
+find_package(Threads REQUIRED)
 set(_wsplat_kernel_tests
   TestBSpline
   TestPyramid
+  TestViewGeometry
+  TestSplat
+  TestErrorModel
+  TestKernelTable
+  TestRenderer
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)
-  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} GTest::gtest GTest::gtest_main glm::glm Threads::Threads)
   gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernels)
 endforeach()
 

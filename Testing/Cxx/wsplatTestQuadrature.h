@@ -98,5 +98,36 @@ inline double AdaptiveGK(const std::function<double(double)>& f, double a, doubl
   }
   return AdaptiveGK(f, a, c, 0.5 * tol, depth + 1) + AdaptiveGK(f, c, b, 0.5 * tol, depth + 1);
 }
+/// 15-point Kronrod rule on [a, b].
+inline double Kronrod15(const std::function<double(double)>& f, double a, double b)
+{
+  static const double xk[8] = { 0.991455371120812639, 0.949107912342758525, 0.864864423359769073,
+    0.741531185599394440, 0.586087235467691130, 0.405845151377397167, 0.207784955007898468, 0.0 };
+  static const double wk[8] = { 0.022935322010529225, 0.063092092629978553, 0.104790010322250184,
+    0.140653259715525919, 0.169004726639267903, 0.190350578064785410, 0.204432940075298892,
+    0.209482141084727828 };
+  const double c = 0.5 * (a + b), h = 0.5 * (b - a);
+  double s = wk[7] * f(c);
+  for (int i = 0; i < 7; ++i)
+  {
+    s += wk[i] * (f(c - h * xk[i]) + f(c + h * xk[i]));
+  }
+  return s * h;
+}
+
+/// Adaptive bisection that accepts a piece when the whole-piece rule agrees with the sum over its
+/// halves (robust at kinks, where the Gauss-Kronrod difference can understate the error).
+inline double AdaptiveBisection(
+  const std::function<double(double)>& f, double a, double b, double tol, double whole, int depth = 0)
+{
+  const double c = 0.5 * (a + b);
+  const double left = Kronrod15(f, a, c), right = Kronrod15(f, c, b);
+  if (std::fabs(left + right - whole) <= tol || depth > 50)
+  {
+    return left + right;
+  }
+  return AdaptiveBisection(f, a, c, 0.5 * tol, left, depth + 1) +
+    AdaptiveBisection(f, c, b, 0.5 * tol, right, depth + 1);
+}
 } // namespace wsplattest
 #endif

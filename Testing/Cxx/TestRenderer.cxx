@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The splat engine against the closed-form X-ray of Gaussian blobs for every view class, and
+// against invariants: mass conservation, linearity, view reversal, impulse = splat, and
+// bit-identical output for any thread count.
+#include "wsplatPhantom.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+#include <vector>
+
+using namespace wsplat;
+
+namespace
+{
+struct Volume
+{
+  std::vector<pyramid::Level<float>> Levels;
+  std::vector<GaussianBlob> Blobs;
+  int M;
+};
+
+const Volume& Blobs48()
+{
+  static Volume v = [] {
+    Volume r;
+    r.M = 48;
+    r.Blobs = DefaultBlobs(r.M);
+    // Wider blobs so that the cubic-spline model error stays well below the renderer's.
+    for (auto& b : r.Blobs)
+      b.Sigma *= 1.6;
+    std::vector<float> s(48 * 48 * 48);
+    for (int z = 0; z < 48; ++z)
+      for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x)
+          s[x + 48 * (y + 48 * z)] = static_cast<float>(BlobValue(r.Blobs, glm::dvec3(x, y, z)));
+    pyramid::BuildOptions o;
+    o.Levels = 2;
+    r.Levels = pyramid::Build<float>(s.data(), { { 48, 48, 48 } }, o);
+    return r;
+  }();
+  return v;
+}
+
+LevelView View(const pyramid::Level<float>& l)
+{
+  LevelView v;
+  v.Float = l.Approximation.data();
+  v.Size = l.Size;
+  v.Log2Step = l.Log2Step;
+  return v;
+}
+
+double ErrorVsClosedForm(const std::vector<float>& img, const Screen& s, const std::vector<GaussianBlob>& b)
+{
+  double num = 0, den = 0;
+  for (int j = 0; j < s.Height; ++j)
+    for (int i = 0; i < s.Width; ++i)
+    {
+      const glm::dvec3 p = s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X +
+        (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
+      const double r = BlobProjection(b, p, s.Frame.Direction);
+      const double e = img[j * s.Width + i] - r;
+      num += e * e;
+      den += r * r;
+    }
+  return std::sqrt(num / den);
+}
+
+ParallelFor Threads(int n)
+{
+  return [n](std::size_t count, const ParallelBody& body) {
+    std::vector<std::thread> th;
+    for (int t = 0; t < n; ++t)
+      th.emplace_back([&, t] {
+        const std::size_t b = count * t / n, e = count * (t + 1) / n;
+        if (b < e)
+          body(b, e);
+      });
+    for (auto& x : th)
+      x.join();
+  };
+}
+} // namespace
+
+TEST(Renderer, ClosedFormForEveryViewClass)
+{
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  const double tiny = 1e-9;
+  const glm::dvec3 dirs[] = { { 0, 0, 1 }, { 1, 0, 0 }, { 1, 0, 1 }, { 0, 1, -1 }, { 0.48, -0.36, 0.8 },
+    { tiny, 0, 1 }, { 1, tiny, -tiny } };
+  SplatRenderer r;
+  for (const glm::dvec3& d : dirs)
+  {
+    const ScreenFrame f = FrameFromDirectionUp(d, std::fabs(d.y) > 0.5 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 96, 96);
+    for (int method = 0; method < 2; ++method)
+    {
+      RenderOptions o;
+      o.Method = method ? SplatMethod::FullResolution : SplatMethod::LeastSquares;
+      o.AccurateError = false;
+      const auto res = r.Render(View(V.Levels[0]), 0, g, s, o);
+      const double err = ErrorVsClosedForm(res.Image, s, V.Blobs);
+      EXPECT_LT(err, 1e-4) << "direction " << d.x << "," << d.y << "," << d.z << " method " << method;
+    }
+  }
+}
+
+TEST(Renderer, ErrorFallsWithStepAndGridDegree)
+{
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  const Screen s = SplatRenderer::FitScreen(g, V.Levels[1].Size, f, 96, 96);
+  SplatRenderer r;
+  double e[3];
+  int k = 0;
+  for (int ng : { 0, 1, 3 })
+  {
+    RenderOptions o;
+    o.GridDegree = ng;
+    o.AccurateError = false;
+    e[k++] = ErrorVsClosedForm(r.Render(View(V.Levels[1]), 1, g, s, o).Image, s, V.Blobs);
+  }
+  EXPECT_LT(e[2], e[1]);
+  EXPECT_LT(e[1], e[0]);
+  RenderOptions fine;
+  fine.Step = 0.5;
+  fine.AccurateError = false;
+  EXPECT_LT(ErrorVsClosedForm(r.Render(View(V.Levels[1]), 1, g, s, fine).Image, s, V.Blobs), 1.01 * e[2]);
+}
+
+TEST(Renderer, MassIsConserved)
+{
+  // sum(image) P^2 = integral of the spline model = sum of coefficients x voxel volume.
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(0.8, 1.1, 1.3);
+  for (int j = 0; j < 3; ++j)
+  {
+    const auto& L = V.Levels[j];
+    double mass = 0;
+    for (float c : L.Approximation)
+      mass += c;
+    mass *= 0.8 * 1.1 * 1.3 * std::ldexp(1.0, L.Log2Step[0] + L.Log2Step[1] + L.Log2Step[2]);
+    for (int method = 0; method < 2; ++method)
+    {
+      const ScreenFrame f = FrameFromDirectionUp({ 0.3, 0.4, -0.85 }, { 0, 1, 0 });
+      Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 160, 160, 1.2);
+      RenderOptions o;
+      o.Method = method ? SplatMethod::FullResolution : SplatMethod::LeastSquares;
+      o.AccurateError = false;
+      SplatRenderer r;
+      const auto res = r.Render(View(L), j, g, s, o);
+      double sum = 0;
+      for (float v : res.Image)
+        sum += v;
+      EXPECT_NEAR(sum * s.Pixel * s.Pixel, mass, 2e-4 * mass) << "level " << j << " method " << method;
+    }
+  }
+}
+
+TEST(Renderer, LinearityReversalAndDeterminism)
+{
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  const auto& L = V.Levels[1];
+  std::vector<float> c2(L.Approximation.size());
+  for (std::size_t i = 0; i < c2.size(); ++i)
+    c2[i] = static_cast<float>(std::sin(0.37 * i));
+  std::vector<float> mix(c2.size());
+  for (std::size_t i = 0; i < c2.size(); ++i)
+    mix[i] = 2.0f * L.Approximation[i] - 0.5f * c2[i];
+  const ScreenFrame f = FrameFromDirectionUp({ 0.7, 0.1, 0.7 }, { 0, 1, 0 });
+  const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 80, 80);
+  RenderOptions o;
+  o.AccurateError = false;
+  SplatRenderer r;
+  LevelView a = View(L), b = View(L), m = View(L);
+  b.Float = c2.data();
+  m.Float = mix.data();
+  const auto ia = r.Render(a, 1, g, s, o).Image, ib = r.Render(b, 1, g, s, o).Image,
+             im = r.Render(m, 1, g, s, o).Image;
+  double maxv = 0, maxd = 0;
+  for (std::size_t i = 0; i < ia.size(); ++i)
+  {
+    maxv = std::max(maxv, std::fabs(static_cast<double>(im[i])));
+    maxd = std::max(maxd, std::fabs(im[i] - (2.0 * ia[i] - 0.5 * ib[i])));
+  }
+  EXPECT_LE(maxd, 1e-5 * maxv);
+
+  // Reversed view with the same up: screen x flips.
+  Screen rev = s;
+  rev.Frame = FrameFromDirectionUp(-f.Direction, f.Y);
+  const auto ir = r.Render(a, 1, g, rev, o).Image;
+  double revd = 0, revv = 0;
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < 80; ++i)
+    {
+      revd = std::max(revd, std::fabs(static_cast<double>(ir[j * 80 + (79 - i)]) - ia[j * 80 + i]));
+      revv = std::max(revv, std::fabs(static_cast<double>(ia[j * 80 + i])));
+    }
+  EXPECT_LE(revd, 2e-4 * revv);
+
+  // Bit-identical for 1, 2 and 3 threads.
+  for (int n : { 2, 3 })
+  {
+    RenderOptions p = o;
+    p.Parallel = Threads(n);
+    SplatRenderer rp;
+    const auto ip = rp.Render(a, 1, g, s, p).Image;
+    ASSERT_EQ(ip.size(), ia.size());
+    for (std::size_t i = 0; i < ip.size(); ++i)
+      ASSERT_EQ(ip[i], ia[i]) << n << " threads, pixel " << i;
+  }
+}
+
+TEST(Renderer, ImpulseGivesTheSplat)
+{
+  // One coefficient: Method 1 samples chi; Method 2 at h = 0.25 approximates it within eq. (10).
+  std::vector<float> c(9 * 9 * 9, 0.0f);
+  c[4 + 9 * (4 + 9 * 4)] = 1.0f;
+  LevelView v;
+  v.Float = c.data();
+  v.Size = { { 9, 9, 9 } };
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp({ 0.3, -0.5, 0.8 }, { 0, 1, 0 });
+  Screen s;
+  s.Frame = f;
+  s.Center = glm::dvec3(4.0);
+  s.Width = s.Height = 64;
+  s.Pixel = 0.125;
+  const BoxSplineSplat chi(3, glm::dmat3(1.0), f);
+  SplatRenderer r;
+  RenderOptions m1;
+  m1.Method = SplatMethod::FullResolution;
+  m1.Oversampling = 64;
+  RenderOptions m2;
+  m2.Step = 0.25;
+  const auto i1 = r.Render(v, 0, g, s, m1).Image;
+  const auto res2 = r.Render(v, 0, g, s, m2);
+  double e1 = 0, e2 = 0, n = 0;
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i)
+    {
+      const double ref = chi.Evaluate((i - 31.5) * 0.125, (j - 31.5) * 0.125);
+      e1 += (i1[j * 64 + i] - ref) * (i1[j * 64 + i] - ref);
+      e2 += (res2.Image[j * 64 + i] - ref) * (res2.Image[j * 64 + i] - ref);
+      n += ref * ref;
+    }
+  e1 = std::sqrt(e1 / n);
+  e2 = std::sqrt(e2 / n);
+  std::printf("impulse: Method 1 error %.2e, Method 2 (h=0.25) error %.2e, eq. (10) predicts %.2e\n", e1, e2,
+    res2.PredictedError);
+  EXPECT_LT(e1, 1e-3);
+  EXPECT_LT(e2, 3 * res2.PredictedError + 1e-3);
+  EXPECT_GT(e2, 0.2 * res2.PredictedError);
+}
+
+TEST(Renderer, BadArguments)
+{
+  std::vector<float> c(8, 1.0f);
+  LevelView v;
+  v.Float = c.data();
+  v.Size = { { 2, 2, 2 } };
+  VolumeGeometry g;
+  Screen s;
+  SplatRenderer r;
+  RenderOptions o;
+  o.GridDegree = 2;
+  EXPECT_THROW(r.Render(v, 0, g, s, o), std::invalid_argument);
+  o.GridDegree = 3;
+  s.Pixel = 0;
+  EXPECT_THROW(r.Render(v, 0, g, s, o), std::invalid_argument);
+  s.Pixel = 1;
+  g.Spacing = glm::dvec3(1, 0, 1);
+  EXPECT_THROW(r.Render(v, 0, g, s, o), std::invalid_argument);
+  LevelView empty;
+  g.Spacing = glm::dvec3(1);
+  EXPECT_THROW(r.Render(empty, 0, g, s, o), std::invalid_argument);
+}
