@@ -42,3 +42,7 @@ foreach(_scene still interactive transformed perspective actor)
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
+
+# The wsplat command-line contract (help, errors, JSON keys, files, geometry conventions).
+add_test(NAME CLI.contract COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/test_wsplat.sh" $<TARGET_FILE:wsplat>)
+set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300)

@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Command-line contract of wsplat: help, version, errors and exit codes, the render JSON keys,
+# output files, the pyramid files, table1 JSON, the --angles convention, and bad input files.
+# Usage: test_wsplat.sh path/to/wsplat
+set -u
+W="$1"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+PY=/usr/bin/python3
+pass=0
+fail=0
+check() { # name, command...
+  local name="$1"
+  shift
+  if "$@" >"$T/out" 2>"$T/err"; then
+    pass=$((pass + 1))
+    echo "ok: $name"
+  else
+    fail=$((fail + 1))
+    echo "FAILED: $name"
+    sed 's/^/    /' "$T/out" "$T/err" | head -20
+  fi
+}
+exits() { # expected-code, command...: true when the command exits with that code
+  local code="$1"
+  shift
+  "$@" >"$T/o2" 2>"$T/e2"
+  [ $? -eq "$code" ]
+}
+stderr_has() { grep -q "$1" "$T/e2"; }
+
+check "--help lists the commands" bash -c "'$W' --help | grep -q 'render'"
+check "--version" bash -c "'$W' --version | grep -q '^wsplat [0-9]'"
+check "per-subcommand help" bash -c "'$W' render --help | grep -q -- '--grid-degree' && '$W' pyramid --help | grep -q approx_"
+check "no command: usage, exit 2" exits 2 "$W"
+check "unknown command: exit 2" bash -c "! '$W' frobnicate 2>/dev/null; [ \$('$W' frobnicate >/dev/null 2>&1; echo \$?) -eq 2 ]"
+check "unknown flag: exit 2 with its name" bash -c "'$W' render phantom:blobs:16 --bogus 1 --output '$T/x.png' 2>&1 >/dev/null | grep -q -- '--bogus'; [ \${PIPESTATUS[0]} -eq 2 ]"
+check "missing file: clear error, exit 1" bash -c "'$W' render /nonexistent.nii --output '$T/x.png' 2>&1 | grep -q 'no such file'; [ \${PIPESTATUS[0]} -eq 1 ]"
+check "unsupported type: clear error" bash -c "echo hi > '$T/a.txt'; ! '$W' render '$T/a.txt' --output '$T/x.png' 2>'$T/e'; grep -q 'unsupported file type' '$T/e'"
+check "bad number: exit 2" exits 2 "$W" render phantom:blobs:16 --size abc --output "$T/x.png"
+check "level out of range: exit 1" exits 1 "$W" render phantom:blobs:16 --level 30 --output "$T/x.png"
+
+# render --json: keys and accuracy against the closed form.
+"$W" render phantom:blobs:64 --size 64 --direction 0.48,-0.36,0.8 --json --reference --output "$T/r.vti" >"$T/r.json" 2>"$T/r.err"
+check "render --json has the contract keys" "$PY" - "$T/r.json" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ["level", "step", "grid_degree", "predicted_error"]:
+    assert k in d, k
+for k in ["pyramid", "tables", "splat", "filters", "total"]:
+    assert k in d["time_s"], k
+assert d["level"] == 0 and d["step"] == 1 and d["grid_degree"] == 3
+assert d["reference_error"] < 2e-4, d["reference_error"]
+assert 0 < d["predicted_error"] < 1e-3, d["predicted_error"]
+PYEOF
+check "render .vti holds an N x N float image" grep -q 'WholeExtent="0 63 0 63 0 0"' "$T/r.vti"
+check "render .png" bash -c "'$W' render phantom:ellipsoid:24 --size 40 --level 1 --output '$T/e.png' >/dev/null && head -c 8 '$T/e.png' | od -c | grep -q 'P   N   G'"
+check "level auto within the budget" bash -c "'$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.01 --json --output '$T/auto.vti' > '$T/auto.json'"
+check "level auto picks a coarser level and meets the budget" "$PY" - "$T/auto.json" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["level"] >= 1, d
+assert d["predicted_error"] <= 0.01, d
+PYEOF
+# --angles 0,0: t = e_t = (-1,0,0), x = e_u = (0,0,-1), y = e_v = (0,1,0): the same screen as
+# --direction -1,0,0 --up 0,1,0 in VTK's convention (x = t x y).
+"$W" render phantom:blobs:24 --size 32 --angles 0,0 --output "$T/ang.vti" >/dev/null 2>&1
+"$W" render phantom:blobs:24 --size 32 --direction -1,0,0 --up 0,1,0 --output "$T/dir.vti" >/dev/null 2>&1
+check "--angles follows eq. (2) with e_u, e_v as screen axes" cmp -s "$T/ang.vti" "$T/dir.vti"
+check "--angles with --direction is refused" exits 2 "$W" render phantom:blobs:16 --angles 0,0 --direction 1,0,0 --output "$T/x.png"
+
+# pyramid files
+check "pyramid writes approx_<j>.vti and detail_<j>.vti" bash -c "'$W' pyramid phantom:blobs:17 --levels 2 --output '$T/p' >/dev/null && test -f '$T/p/approx_0.vti' -a -f '$T/p/approx_2.vti' -a -f '$T/p/detail_0.vti' -a -f '$T/p/detail_1.vti' && ! test -f '$T/p/detail_2.vti'"
+check "pyramid level 1 has (17+1)/2 = 9 coefficients at spacing 2" bash -c "grep -q 'WholeExtent=\"0 8 0 8 0 8\"' '$T/p/approx_1.vti' && grep -q 'Spacing=\"2 2 2\"' '$T/p/approx_1.vti'"
+check "pyramid without --levels: exit 2" exits 2 "$W" pyramid phantom:blobs:8 --output "$T/q"
+
+# table1 JSON
+"$W" table1 --json >"$T/t1.json" 2>/dev/null
+check "table1 --json" "$PY" - "$T/t1.json" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["h"] == [1, 0.75, 0.5, 0.25] and d["degrees"] == [0, 1, 3, 5]
+e = d["error_percent"]
+assert len(e) == 4 and all(len(r) == 4 for r in e)
+for r in range(4):
+    assert all(e[r][c] > e[r][c + 1] for c in range(3)), e[r]
+for c in range(4):
+    assert all(e[r][c] > e[r + 1][c] for r in range(3))
+assert abs(e[2][2] - 0.34) < 0.01  # the paper's 0.34 % for h = 0.5, cubic
+PYEOF
+check "table1 --alpha without --beta: exit 2" exits 2 "$W" table1 --alpha 0.3
+
+# Bad volume files: NaN, two components, empty; a 2D image renders as a single slice.
+"$PY" - "$T" <<'PYEOF'
+import struct, sys, math
+t = sys.argv[1]
+def mha(name, dims, comps, values, ndims=3):
+    hdr = "ObjectType = Image\nNDims = %d\nDimSize = %s\nElementNumberOfChannels = %d\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n" % (ndims, " ".join(map(str, dims)), comps)
+    with open(t + "/" + name, "wb") as f:
+        f.write(hdr.encode())
+        f.write(struct.pack("<%df" % len(values), *values))
+n = 4 * 4 * 4
+vals = [1.0] * n
+vals[5] = float("nan")
+mha("nan.mha", (4, 4, 4), 1, vals)
+mha("two.mha", (4, 4, 4), 2, [1.0] * (2 * n))
+mha("flat.mha", (6, 5), 1, [float(i) for i in range(30)], ndims=2)
+PYEOF
+check "NaN input: error naming NaN, exit 1" bash -c "'$W' render '$T/nan.mha' --output '$T/x.png' 2>&1 | grep -q NaN; [ \${PIPESTATUS[0]} -eq 1 ]"
+check "two-component input: clear error" bash -c "! '$W' render '$T/two.mha' --output '$T/x.png' 2>'$T/e'; grep -q 'components' '$T/e'"
+check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 --output "$T/flat.vti"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
