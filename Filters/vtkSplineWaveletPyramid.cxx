@@ -325,7 +325,7 @@ int vtkSplineWaveletPyramid::RequestData(
       output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
       ++block;
       this->Internal->ApproximationEnergy.push_back(
-        cell * wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Size, this->SplineDegree));
+        cell * wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Size, this->SplineDegree, opt.Parallel));
       if (j == 0)
       {
         this->Internal->Energy0 = this->Internal->ApproximationEnergy[0];
@@ -339,7 +339,7 @@ int vtkSplineWaveletPyramid::RequestData(
           vtkCompositeDataSet::NAME(), ("detail_" + std::to_string(j)).c_str());
         ++block;
         this->Internal->DetailEnergy.push_back(
-          cell * wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailSize, this->SplineDegree));
+          cell * wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailSize, this->SplineDegree, opt.Parallel));
       }
     }
   };

@@ -69,13 +69,23 @@ void ReduceLine(const double* c, std::size_t n, double* d, const Filters& f)
   const std::size_t np = PaddedLength(n);
   const std::size_t L = (np + 1) / 2;
   const long long R = static_cast<long long>(f.Reduce.size() / 2);
-  auto padded = [&](std::size_t k) { return k < n ? c[k] : c[n - 2]; };
+  // The padded signal, mirror-extended by R samples on both sides.
+  thread_local std::vector<double> ext;
+  ext.resize(np + 2 * R);
+  for (long long i = -R; i < static_cast<long long>(np) + R; ++i)
+  {
+    const std::size_t m = MirrorIndex(i, np);
+    ext[i + R] = m < n ? c[m] : c[n - 2];
+  }
+  const double* h = f.Reduce.data();
   for (std::size_t l = 0; l < L; ++l)
   {
+    // y(l) = sum_k h(k) c~(2l - k); h is symmetric.
+    const double* x = ext.data() + 2 * l; // x[j] = c~(2l - R + j)
     double s = 0.0;
-    for (long long k = -R; k <= R; ++k)
+    for (long long j = 0; j <= 2 * R; ++j)
     {
-      s += f.Reduce[k + R] * padded(MirrorIndex(2 * static_cast<long long>(l) - k, np));
+      s += h[j] * x[j];
     }
     d[l] = 0.5 * s;
   }
@@ -281,42 +291,56 @@ std::vector<Level<T>> Build(const S* samples, const Dims& size, const BuildOptio
 }
 
 template <class T>
-double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree)
+double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree, const ParallelFor& pf)
 {
   // <f, f> with f the mirror-extended spline, over the domain [0, N-1] of every axis of length
   // N >= 2 (half a period: whole-sample symmetry makes the projections orthogonal in exactly this
   // inner product), and over R for axes of length 1. Per axis: (b^{2n+1} * c~)(k) weighted by
   // 1/2 at k = 0 and k = N-1.
   const std::vector<double> b = bspline::SampledKernel(2 * degree + 1);
-  const int K = static_cast<int>(b.size() / 2);
-  std::vector<double> cur(c.begin(), c.end()), next(cur.size());
+  const long long K = static_cast<long long>(b.size() / 2);
+  std::vector<double> cur(c.begin(), c.end());
   const std::size_t stride[3] = { 1, size[0], size[0] * size[1] };
   for (int axis = 0; axis < 3; ++axis)
   {
     const std::size_t n = size[axis];
-    for (std::size_t i = 0; i < cur.size(); ++i)
+    if (n == 1)
     {
-      const long long k = static_cast<long long>((i / stride[axis]) % n);
-      const std::size_t base = i - static_cast<std::size_t>(k) * stride[axis];
-      double s = 0;
-      if (n == 1)
+      for (double& v : cur)
       {
-        s = b[K] * cur[i];
+        v *= b[K];
       }
-      else
-      {
-        for (int t = -K; t <= K; ++t)
-        {
-          s += b[t + K] * cur[base + MirrorIndex(k + t, n) * stride[axis]];
-        }
-        if (k == 0 || k == static_cast<long long>(n) - 1)
-        {
-          s *= 0.5;
-        }
-      }
-      next[i] = s;
+      continue;
     }
-    cur.swap(next);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const std::size_t lines = size[a1] * size[a2], st = stride[axis];
+    const std::size_t chunk = 64, chunks = (lines + chunk - 1) / chunk;
+    RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
+    std::vector<double> ext(n + 2 * K), out(n);
+    for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)
+    {
+      double* p = cur.data() + (line % size[a1]) * stride[a1] + (line / size[a1]) * stride[a2];
+      for (long long i = -K; i < static_cast<long long>(n) + K; ++i)
+      {
+        ext[i + K] = p[MirrorIndex(i, n) * st];
+      }
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        double s = 0;
+        for (long long t = 0; t <= 2 * K; ++t)
+        {
+          s += b[t] * ext[k + t];
+        }
+        out[k] = s;
+      }
+      out[0] *= 0.5;
+      out[n - 1] *= 0.5;
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        p[k * st] = out[k];
+      }
+    }
+    });
   }
   double e = 0;
   for (std::size_t i = 0; i < cur.size(); ++i)
@@ -360,7 +384,7 @@ std::vector<T> Reconstruct(const Level<T>& fine, const Level<T>& coarse, const F
   template std::vector<T> Expand3D<T>(const std::vector<T>&, const Dims&, const Dims&,             \
     const std::array<bool, 3>&, const Filters&, const ParallelFor&);                               \
   template std::vector<T> Reconstruct<T>(const Level<T>&, const Level<T>&, const Filters&);      \
-  template double SplineEnergy<T>(const std::vector<T>&, const Dims&, int);
+  template double SplineEnergy<T>(const std::vector<T>&, const Dims&, int, const ParallelFor&);
 WSPLAT_INSTANTIATE_T(float)
 WSPLAT_INSTANTIATE_T(double)
 

@@ -122,7 +122,8 @@ std::vector<T> Expand3D(const std::vector<T>& d, const Dims& coarseSize, const D
  * for world units.
  */
 template <class T>
-double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree);
+double SplineEnergy(
+  const std::vector<T>& c, const Dims& size, int degree, const ParallelFor& pf = ParallelFor());
 
 /// Reconstruct level j's coefficients from level j+1 and detail j (cropped to Levels[j].Size).
 template <class T>
