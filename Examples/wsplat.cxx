@@ -289,6 +289,10 @@ Relative L2 error of the least-squares approximation (eqs. (10)-(11)) of a cubic
 on grids of B-splines of degree 0, 1, 3, 5 and steps h = 1, 0.75, 0.5, 0.25. Without angles: the
 1D cubic B-spline (the paper's Table 1); with angles: the 2D splat of the 3D tensor cubic B-spline
 seen along e_t(alpha, beta). --json prints {"h": [...], "degrees": [...], "error_percent": [[...]]}.
+--cut G (with angles) gives instead the 1D error of the cut of that splat along the screen
+direction at angle G (radians) from e_u, the reading that explains the printed Table 1 best.
+--band W cuts the frequency integrals of the 1D table at |w| <= W (e.g. 6.2832), the reading that
+explains the printed table's small-h entries (docs/table1.md).
 )";
 
 const char* DemoHelp = R"(Usage: wsplat demo [--output DIR] [--size M] [--screen N]
@@ -744,7 +748,9 @@ const double PrintedTable1[4][4] = { { 32.6, 15.6, 11.0, 10.1 }, { 25.2, 7.8, 3.
 int CmdTable1(int argc, char** argv)
 {
   const Args a = Parse(argc, argv, 2,
-    { { "--help", false }, { "--alpha", true }, { "--beta", true }, { "--json", false } }, "table1");
+    { { "--help", false }, { "--alpha", true }, { "--beta", true }, { "--json", false }, { "--band", true },
+      { "--cut", true } },
+    "table1");
   if (a.Has("--help"))
   {
     std::cout << Table1Help;
@@ -759,6 +765,17 @@ int CmdTable1(int argc, char** argv)
     Fail("wsplat table1: give both --alpha and --beta, or neither", 2);
   }
   const bool view = a.Has("--alpha");
+  const double band = a.Has("--band") ? ToDouble(a.Get("--band"), "--band") : 0.0;
+  const bool cut = a.Has("--cut");
+  const double cutAngle = cut ? ToDouble(a.Get("--cut"), "--cut") : 0.0;
+  if (cut && !view)
+  {
+    Fail("wsplat table1: --cut needs --alpha and --beta", 2);
+  }
+  if (a.Has("--band") && (!(band > 0) || view))
+  {
+    Fail("wsplat table1: --band needs a positive frequency and applies to the 1D table only", 2);
+  }
   const double alpha = view ? ToDouble(a.Get("--alpha"), "--alpha") : 0;
   const double beta = view ? ToDouble(a.Get("--beta"), "--beta") : 0;
   const double hs[4] = { 1, 0.75, 0.5, 0.25 };
@@ -770,8 +787,10 @@ int CmdTable1(int argc, char** argv)
     for (int k = 0; k < 4; ++k)
     {
       table[i][k] = 100 *
-        (view ? wsplat::error::RelativeSplat(3, glm::dmat3(1.0), frame, degrees[k], hs[i])
-              : wsplat::error::Relative1D(3, degrees[k], hs[i]));
+        (view ? (cut ? wsplat::error::RelativeCut(3, glm::dmat3(1.0), frame, cutAngle, degrees[k], hs[i])
+                     : wsplat::error::RelativeSplat(3, glm::dmat3(1.0), frame, degrees[k], hs[i]))
+              : (band > 0 ? wsplat::error::Relative1DBandLimited(3, degrees[k], hs[i], band)
+                          : wsplat::error::Relative1D(3, degrees[k], hs[i])));
     }
   }
   if (a.Has("--json"))
@@ -791,11 +810,16 @@ int CmdTable1(int argc, char** argv)
     {
       std::cout << ", \"alpha\": " << Json(alpha) << ", \"beta\": " << Json(beta);
     }
+    if (cut)
+    {
+      std::cout << ", \"cut\": " << Json(cutAngle);
+    }
     std::cout << "}\n";
     return 0;
   }
   std::printf("Relative approximation error (%%) of a cubic B-spline splat, eqs. (10)-(11)%s\n",
-    view ? " (2D splat at the given view)" : " (1D)");
+    cut ? " (1D cut of the 2D splat at the given view)"
+        : (view ? " (2D splat at the given view)" : " (1D)"));
   if (view)
   {
     std::printf("alpha = %g, beta = %g\n", alpha, beta);

@@ -2,6 +2,7 @@
 #include "wsplatErrorModel.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatSplat.h"
 
 #include <algorithm>
 #include <cmath>
@@ -61,6 +62,51 @@ double Relative1D(int nv, int ng, double h)
   const double num = Integrate([&](double w) { return Kernel(ng, h * w) * f2(w); }, 0, W, panels);
   const double den = Integrate(f2, 0, W, panels);
   return std::sqrt(num / den);
+}
+
+double Relative1DBandLimited(int nv, int ng, double h, double band)
+{
+  auto f2 = [&](double w) {
+    const double f = bspline::FourierTransform(nv, w);
+    return f * f;
+  };
+  const int panels = std::max(16, static_cast<int>(std::ceil(4 * band / Pi)));
+  const double num = Integrate([&](double w) { return Kernel(ng, h * w) * f2(w); }, 0, band, panels);
+  const double den = Integrate(f2, 0, band, panels);
+  return std::sqrt(num / den);
+}
+
+double RelativeCut(int nv, const glm::dmat3& A, const ScreenFrame& frame, double angle, int ng, double h)
+{
+  const BoxSplineSplat splat(nv, glm::inverse(A), frame);
+  const double L = std::hypot(splat.HalfExtentU(), splat.HalfExtentV());
+  // Samples of the cut on a fine midpoint grid (the cut is at least C^1 for nv >= 2).
+  const int N = 1200;
+  const double ds = 2 * L / N;
+  std::vector<double> f(N), x(N);
+  for (int i = 0; i < N; ++i)
+  {
+    x[i] = -L + (i + 0.5) * ds;
+    f[i] = splat.Evaluate(x[i] * std::cos(angle), x[i] * std::sin(angle));
+  }
+  // f is even: f^(w) = sum f cos(w x) ds; |f^|^2 decays at least like w^-4.
+  const double W = 40 * Pi / std::max(1e-12, std::min(1.0, h));
+  const int P = 3000;
+  const double dw = W / P;
+  double num = 0, den = 0;
+  for (int k = 0; k < P; ++k)
+  {
+    const double w = (k + 0.5) * dw;
+    double re = 0;
+    for (int i = 0; i < N; ++i)
+    {
+      re += f[i] * std::cos(w * x[i]);
+    }
+    re *= ds;
+    num += Kernel(ng, h * w) * re * re;
+    den += re * re;
+  }
+  return den > 0 ? std::sqrt(num / den) : 0.0;
 }
 
 double RelativeSplat(int nv, const glm::dmat3& A, const ScreenFrame& frame, int ng, double step)

@@ -35,6 +35,10 @@ double Kernel(int gridDegree, double w);
 /// degree gridDegree and step h (h relative to the B-spline's step).
 double Relative1D(int splatDegree, int gridDegree, double h);
 
+/// Eq. (10) with both integrals cut at |w| <= band (rad per B-spline step): the reading that
+/// reproduces the fast decay of the printed Table 1 at small h (docs/table1.md).
+double Relative1DBandLimited(int splatDegree, int gridDegree, double h, double band);
+
 /**
  * Eq. (10) in 2D: relative L2 error of the projection of the splat of the tensor
  * B-spline beta^{splatDegree}(M x) seen along frame.Direction onto the 2D tensor
@@ -43,6 +47,14 @@ double Relative1D(int splatDegree, int gridDegree, double h);
  */
 double RelativeSplat(int splatDegree, const glm::dmat3& latticeToWorld, const ScreenFrame& frame,
   int gridDegree, double step);
+/**
+ * Eq. (10) for a 1D cut of a splat: f(s) = chi(s cos(angle), s sin(angle)) through the centre of
+ * the splat of beta^{splatDegree}(M x) seen along frame.Direction, projected on 1D splines of
+ * degree gridDegree and step h (world units); f^ by quadrature of the exact splat. The
+ * paper's Figure 2 plots the shortest and longest cuts (docs/table1.md).
+ */
+double RelativeCut(int splatDegree, const glm::dmat3& latticeToWorld, const ScreenFrame& frame,
+  double angle, int gridDegree, double h);
 } // namespace error
 } // namespace wsplat
 #endif

@@ -170,3 +170,17 @@ TEST(ErrorModel, DecreasesWithStepAndDegree)
   EXPECT_LT(error::Relative1D(3, 3, 1.0), error::Relative1D(3, 1, 1.0));
   EXPECT_LT(error::Relative1D(3, 1, 1.0), error::Relative1D(3, 0, 1.0));
 }
+
+TEST(ErrorModel, AxisAlignedCutIsTheOneDimensionalError)
+{
+  // Seen along z, chi(u, 0) = beta^3(u) beta^3(0): the cut's relative error is eq. (10) in 1D.
+  const ScreenFrame f = FrameFromDirectionUp({ 0, 0, 1 }, { 0, 1, 0 });
+  for (int ng : { 0, 1, 3 })
+  {
+    for (double h : { 1.0, 0.5 })
+    {
+      const double ref = error::Relative1D(3, ng, h);
+      EXPECT_NEAR(error::RelativeCut(3, glm::dmat3(1.0), f, 0.0, ng, h), ref, 2e-3 * ref) << ng << " " << h;
+    }
+  }
+}

@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Google Benchmark suite of the WaveletSplat kernels (run on demand, not in the tests):
+//   build/bin/wsplat_benchmarks --benchmark_counters_tabular=true
+// Pyramid of a 256^3 float volume (per level and total, peak memory), the direct B-spline
+// transform beside vtkImageBSplineCoefficients on the same data, kernel-table builds per grid
+// degree, the eq. (10) error model, and one frame per level for 128^3 -> 512^2.
+#include "vtkFloatArray.h"
+#include "vtkImageBSplineCoefficients.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSMPTools.h"
+
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatBSpline.h"
+#include "wsplatErrorModel.h"
+#include "wsplatKernelTable.h"
+#include "wsplatPhantom.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <vector>
+
+namespace
+{
+std::vector<float> Noise(std::size_t n)
+{
+  std::vector<float> v(n);
+  unsigned s = 12345;
+  for (auto& x : v)
+  {
+    s = s * 1664525u + 1013904223u;
+    x = static_cast<float>(s >> 8) / 16777216.0f;
+  }
+  return v;
+}
+
+double PeakMiB()
+{
+  rusage r;
+  getrusage(RUSAGE_SELF, &r);
+  return r.ru_maxrss / 1024.0;
+}
+
+void BM_PrefilterOurs(benchmark::State& state)
+{
+  const std::size_t M = state.range(0);
+  const auto src = Noise(M * M * M);
+  std::vector<float> c;
+  for (auto _ : state)
+  {
+    c = src;
+    wsplat::bspline::DirectTransform3D(c.data(), { { M, M, M } }, 3, wsplat::SMPParallelFor());
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(M * M * M), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_PrefilterVTK(benchmark::State& state)
+{
+  const int M = static_cast<int>(state.range(0));
+  const auto src = Noise(static_cast<std::size_t>(M) * M * M);
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(M, M, M);
+  vtkNew<vtkFloatArray> a;
+  a->SetNumberOfTuples(static_cast<vtkIdType>(src.size()));
+  std::copy(src.begin(), src.end(), a->GetPointer(0));
+  img->GetPointData()->SetScalars(a);
+  vtkNew<vtkImageBSplineCoefficients> f;
+  f->SetInputData(img);
+  f->SetSplineDegree(3);
+  f->SetBorderModeToMirror();
+  f->SetOutputScalarTypeToFloat();
+  for (auto _ : state)
+  {
+    f->Modified();
+    f->Update();
+    benchmark::DoNotOptimize(f->GetOutput());
+  }
+  state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(src.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Pyramid(benchmark::State& state)
+{
+  const std::size_t M = state.range(0);
+  const bool details = state.range(1) != 0;
+  const auto src = Noise(M * M * M);
+  wsplat::pyramid::BuildOptions o;
+  o.ComputeDetails = details;
+  o.Parallel = wsplat::SMPParallelFor();
+  std::size_t levels = 0;
+  for (auto _ : state)
+  {
+    auto L = wsplat::pyramid::Build<float>(src.data(), { { M, M, M } }, o);
+    levels = L.size();
+    benchmark::DoNotOptimize(L.data());
+  }
+  state.counters["levels"] = static_cast<double>(levels);
+  state.counters["peak_MiB"] = PeakMiB();
+}
+
+void BM_Reduce3D(benchmark::State& state)
+{
+  // One REDUCE step of a level of size M^3: the cost per level of the pyramid.
+  const std::size_t M = state.range(0);
+  const auto src = Noise(M * M * M);
+  const std::vector<float> c(src.begin(), src.end());
+  const wsplat::pyramid::Filters f(3);
+  wsplat::pyramid::Dims coarse;
+  for (auto _ : state)
+  {
+    auto d = wsplat::pyramid::Reduce3D(c, { { M, M, M } }, coarse, f, wsplat::SMPParallelFor());
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+
+void BM_KernelTable(benchmark::State& state)
+{
+  const int ng = static_cast<int>(state.range(0)), q = static_cast<int>(state.range(1));
+  const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  const wsplat::BoxSplineSplat s(3, glm::dmat3(1.0), f);
+  for (auto _ : state)
+  {
+    wsplat::KernelTable t;
+    t.Build(s, 1.0, ng, q, wsplat::KernelTable::Kind::LeastSquares, wsplat::SMPParallelFor());
+    benchmark::DoNotOptimize(t.Stencil(0, 0));
+  }
+}
+
+void BM_ErrorModel2D(benchmark::State& state)
+{
+  const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(wsplat::error::RelativeSplat(3, glm::dmat3(1.0), f, 3, 1.0));
+  }
+}
+
+void BM_Frame(benchmark::State& state)
+{
+  // One Method-2 frame (tables cached, as while the camera pans) of level j, 128^3 -> 512^2.
+  static std::vector<wsplat::pyramid::Level<float>> levels;
+  const std::size_t M = 128;
+  if (levels.empty())
+  {
+    const auto blobs = wsplat::DefaultBlobs(static_cast<int>(M));
+    std::vector<float> s(M * M * M);
+    for (std::size_t z = 0; z < M; ++z)
+      for (std::size_t y = 0; y < M; ++y)
+        for (std::size_t x = 0; x < M; ++x)
+          s[x + M * (y + M * z)] = static_cast<float>(wsplat::BlobValue(blobs, glm::dvec3(x, y, z)));
+    wsplat::pyramid::BuildOptions o;
+    o.Levels = 4;
+    o.ComputeDetails = false;
+    levels = wsplat::pyramid::Build<float>(s.data(), { { M, M, M } }, o);
+  }
+  const int j = static_cast<int>(state.range(0));
+  const bool full = state.range(1) != 0;
+  wsplat::LevelView v;
+  v.Float = levels[j].Approximation.data();
+  v.Size = levels[j].Size;
+  v.Log2Step = levels[j].Log2Step;
+  wsplat::VolumeGeometry g;
+  const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  const wsplat::Screen sc = wsplat::SplatRenderer::FitScreen(g, levels[0].Size, f, 512, 512);
+  wsplat::RenderOptions o;
+  o.Method = full ? wsplat::SplatMethod::FullResolution : wsplat::SplatMethod::LeastSquares;
+  o.Parallel = wsplat::SMPParallelFor();
+  o.AccurateError = false;
+  wsplat::SplatRenderer r;
+  r.Render(v, j, g, sc, o); // build the tables once
+  for (auto _ : state)
+  {
+    auto res = r.Render(v, j, g, sc, o);
+    benchmark::DoNotOptimize(res.Image.data());
+  }
+  state.counters["splats"] = static_cast<double>(v.Size[0] * v.Size[1] * v.Size[2]);
+}
+} // namespace
+
+BENCHMARK(BM_PrefilterOurs)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PrefilterVTK)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Reduce3D)->Arg(257)->Arg(129)->Arg(65)->Arg(33)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Pyramid)->Args({ 256, 0 })->Args({ 256, 1 })->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_KernelTable)->Args({ 0, 32 })->Args({ 1, 32 })->Args({ 3, 32 })->Args({ 3, 16 })->Args({ 3, 64 })->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ErrorModel2D)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Frame)->Args({ 0, 0 })->Args({ 1, 0 })->Args({ 2, 0 })->Args({ 3, 0 })->Args({ 4, 0 })->Args({ 0, 1 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
