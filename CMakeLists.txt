@@ -51,7 +51,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
   CommonTransforms ImagingCore RenderingCore RenderingVolume RenderingOpenGL2
   RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOLegacy
-  ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources)
+  ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources ChartsCore ViewsContext2D
+  RenderingContextOpenGL2 CommonColor)
 
 set(_wsplat_module_dir "${CMAKE_BINARY_DIR}/_module")
 configure_file("${CMAKE_SOURCE_DIR}/vtk.module" "${_wsplat_module_dir}/vtk.module" COPYONLY)

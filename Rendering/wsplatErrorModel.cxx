@@ -90,7 +90,8 @@ double RelativeCut(int nv, const glm::dmat3& A, const ScreenFrame& frame, double
     f[i] = splat.Evaluate(x[i] * std::cos(angle), x[i] * std::sin(angle));
   }
   // f is even: f^(w) = sum f cos(w x) ds; |f^|^2 decays at least like w^-4.
-  const double W = 40 * Pi / std::max(1e-12, std::min(1.0, h));
+  // Up to 40 pi / h, but below the Nyquist frequency of the samples (no aliasing).
+  const double W = std::min(40 * Pi / std::max(1e-12, std::min(1.0, h)), 0.8 * Pi / ds);
   const int P = 3000;
   const double dw = W / P;
   double num = 0, den = 0;

@@ -46,3 +46,12 @@ endforeach()
 # The wsplat command-line contract (help, errors, JSON keys, files, geometry conventions).
 add_test(NAME CLI.contract COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/test_wsplat.sh" $<TARGET_FILE:wsplat>)
 set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300)
+
+# Interactive viewer and Figure 2 (need X: run under Xvfb like the regression tests).
+add_test(NAME CLI.view_snapshot COMMAND $<TARGET_FILE:wsplat> view phantom:blobs:48 --size 200
+  --snapshot "${CMAKE_BINARY_DIR}/Testing/Temporary/view_snapshot.png")
+set_tests_properties(CLI.view_snapshot PROPERTIES LABELS rendering TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "still: level 0")
+add_test(NAME CLI.figure2 COMMAND $<TARGET_FILE:wsplat> figure2
+  --output "${CMAKE_BINARY_DIR}/Testing/Temporary/figure2.png")
+set_tests_properties(CLI.figure2 PROPERTIES LABELS rendering TIMEOUT 120 PASS_REGULAR_EXPRESSION "wrote")
