@@ -42,6 +42,8 @@ foreach(_scene still interactive transformed perspective actor)
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
+add_test(NAME Mapper.preclassify COMMAND TestWaveletSplatMapper preclassify)
+set_tests_properties(Mapper.preclassify PROPERTIES LABELS rendering TIMEOUT 300)
 
 # The wsplat command-line contract (help, errors, JSON keys, files, geometry conventions).
 add_test(NAME CLI.contract COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/test_wsplat.sh" $<TARGET_FILE:wsplat>)

@@ -246,6 +246,30 @@ int main(int argc, char* argv[])
     std::printf("perspective (30 deg, distance 200): relative L2 error vs exact perspective rays %.3e\n", err);
     Check(err < 0.05, "perspective approximation error below 5%");
   }
+  else if (scene == "preclassify")
+  {
+    // ADDITIVE semantics: samples s become opacity(s) * s. A constant opacity 0.25 scales the
+    // line integrals by exactly 0.25 (the pipeline is linear).
+    win->Render();
+    std::vector<float> plain(static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)),
+      static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)) +
+        mapper->GetLastProjection()->GetNumberOfPoints());
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(-10, 0.25);
+    opacity->AddPoint(10, 0.25);
+    prop->SetScalarOpacity(opacity);
+    mapper->PreClassifyOn();
+    win->Render();
+    const float* pc = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double maxd = 0, maxv = 0;
+    for (std::size_t i = 0; i < plain.size(); ++i)
+    {
+      maxd = std::max(maxd, std::fabs(pc[i] - 0.25 * plain[i]));
+      maxv = std::max(maxv, std::fabs(static_cast<double>(plain[i])));
+    }
+    std::printf("pre-classified vs 0.25 x plain: max difference %.3e of %.3e\n", maxd, maxv);
+    Check(maxd <= 1e-5 * maxv, "PreClassify multiplies samples by the scalar opacity");
+  }
   else if (scene == "actor")
   {
     vtkNew<vtkSphereSource> sphere;
