@@ -76,6 +76,34 @@ vtk_module_build(
   VERSION "${PROJECT_VERSION}")
 set(WSPLAT_KERNEL_TARGET WaveletSplat::WaveletSplat)
 
+# Python wrapping: `import waveletsplat` with Debian's /usr/bin/python3 and its VTK.
+option(WSPLAT_WRAP_PYTHON "Wrap the VTK classes for Python" ON)
+if(WSPLAT_WRAP_PYTHON)
+  find_package(Python3 3.7 QUIET COMPONENTS Interpreter Development)
+  find_package(VTK QUIET COMPONENTS Python)
+  if(Python3_FOUND AND TARGET VTK::Python)
+
+    vtk_module_wrap_python(
+      MODULES ${_wsplat_modules}
+      TARGET WaveletSplat::WaveletSplatPythonModules
+      WRAPPED_MODULES _wsplat_wrapped
+      PYTHON_PACKAGE "waveletsplat"
+      MODULE_DESTINATION "python"
+      LIBRARY_DESTINATION "lib"
+      CMAKE_DESTINATION "lib/cmake/WaveletSplat"
+      INSTALL_HEADERS OFF
+      BUILD_STATIC OFF)
+    file(WRITE "${CMAKE_BINARY_DIR}/python/waveletsplat/__init__.py"
+      "\"\"\"WaveletSplat: progressive X-ray volume rendering with wavelet splats (VTK module).\"\"\"\n"
+      "# Load the dependencies and the OpenGL overrides the mapper draws through.\n"
+      "from vtkmodules import vtkCommonCore, vtkRenderingVolume, vtkRenderingOpenGL2, vtkRenderingVolumeOpenGL2\n"
+      "from .WaveletSplat import *\n")
+    set(WSPLAT_PYTHON_PATH "${CMAKE_BINARY_DIR}/python")
+  else()
+    message(STATUS "VTK Python wrapping not available: waveletsplat Python package skipped")
+  endif()
+endif()
+
 add_subdirectory(Examples)
 add_subdirectory(Testing/Cxx)
 if(WSPLAT_BUILD_BENCHMARKS)

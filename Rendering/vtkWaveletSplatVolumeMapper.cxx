@@ -50,11 +50,6 @@ struct vtkWaveletSplatVolumeMapper::Internals
 vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
   : Internal(new Internals)
 {
-  this->Internal->Display.TakeReference(vtkRayCastImageDisplayHelper::New());
-  if (this->Internal->Display)
-  {
-    this->Internal->Display->SetPreMultipliedColors(1);
-  }
 }
 
 vtkWaveletSplatVolumeMapper::~vtkWaveletSplatVolumeMapper()
@@ -363,6 +358,15 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       px[c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
     }
     px[3] = static_cast<unsigned char>(std::lround(255.0 * x));
+  }
+  if (!I.Display)
+  {
+    // Created at the first render, so that the OpenGL override registered by then is found.
+    I.Display.TakeReference(vtkRayCastImageDisplayHelper::New());
+    if (I.Display)
+    {
+      I.Display->SetPreMultipliedColors(1);
+    }
   }
   if (I.Display)
   {

@@ -57,3 +57,10 @@ set_tests_properties(CLI.view_snapshot PROPERTIES LABELS rendering TIMEOUT 120
 add_test(NAME CLI.figure2 COMMAND $<TARGET_FILE:wsplat> figure2
   --output "${CMAKE_BINARY_DIR}/Testing/Temporary/figure2.png")
 set_tests_properties(CLI.figure2 PROPERTIES LABELS rendering TIMEOUT 120 PASS_REGULAR_EXPRESSION "wrote")
+
+# The Python example, with Debian's /usr/bin/python3 and the build's waveletsplat package.
+if(WSPLAT_PYTHON_PATH)
+  add_test(NAME Python.xray_gaussian COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/xray_gaussian.py")
+  set_tests_properties(Python.xray_gaussian PROPERTIES LABELS "rendering;python" TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}")
+endif()
