@@ -8,3 +8,12 @@ target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms)
 vtk_module_autoinit(TARGETS wsplat MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingContextOpenGL2)
+
+# The mapper swap in an existing pipeline (README), with a regression-image test.
+add_executable(SwapMapper SwapMapper.cxx)
+target_compile_definitions(SwapMapper PRIVATE WSPLAT_DATA_DIR="${CMAKE_SOURCE_DIR}/Testing/Data")
+target_link_libraries(SwapMapper PRIVATE WaveletSplat::WaveletSplat VTK::CommonCore VTK::CommonDataModel
+  VTK::IOImage VTK::IOXML VTK::RenderingCore VTK::RenderingVolume VTK::RenderingVolumeOpenGL2
+  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
+vtk_module_autoinit(TARGETS SwapMapper MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
+  VTK::InteractionStyle)

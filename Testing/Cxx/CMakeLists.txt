@@ -64,3 +64,7 @@ if(WSPLAT_PYTHON_PATH)
   set_tests_properties(Python.xray_gaussian PROPERTIES LABELS "rendering;python" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}")
 endif()
+
+add_test(NAME Example.SwapMapper COMMAND SwapMapper
+  -V "${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/SwapMapper.png" -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
+set_tests_properties(Example.SwapMapper PROPERTIES LABELS rendering TIMEOUT 300)
