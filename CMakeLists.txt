@@ -58,9 +58,16 @@ set(_wsplat_module_dir "${CMAKE_BINARY_DIR}/_module")
 configure_file("${CMAKE_SOURCE_DIR}/vtk.module" "${_wsplat_module_dir}/vtk.module" COPYONLY)
 file(WRITE "${_wsplat_module_dir}/CMakeLists.txt"
   "include(\"${CMAKE_SOURCE_DIR}/CMake/module.cmake\")\n")
+option(WSPLAT_OPENVDB "Build vtkOpenVDBReader (IO/, needs libopenvdb-dev)" ON)
+set(_wsplat_module_files "${_wsplat_module_dir}/vtk.module")
+set(_wsplat_requested WaveletSplat::WaveletSplat)
+if(WSPLAT_OPENVDB)
+  list(APPEND _wsplat_module_files "${CMAKE_SOURCE_DIR}/IO/vtk.module")
+  list(APPEND _wsplat_requested WaveletSplat::IOOpenVDB)
+endif()
 vtk_module_scan(
-  MODULE_FILES "${_wsplat_module_dir}/vtk.module"
-  REQUEST_MODULES WaveletSplat::WaveletSplat
+  MODULE_FILES ${_wsplat_module_files}
+  REQUEST_MODULES ${_wsplat_requested}
   PROVIDES_MODULES _wsplat_modules
   ENABLE_TESTS OFF)
 set(BUILD_SHARED_LIBS ON)
@@ -97,7 +104,8 @@ if(WSPLAT_WRAP_PYTHON)
       "\"\"\"WaveletSplat: progressive X-ray volume rendering with wavelet splats (VTK module).\"\"\"\n"
       "# Load the dependencies and the OpenGL overrides the mapper draws through.\n"
       "from vtkmodules import vtkCommonCore, vtkRenderingVolume, vtkRenderingOpenGL2, vtkRenderingVolumeOpenGL2\n"
-      "from .WaveletSplat import *\n")
+      "from .WaveletSplat import *\n"
+      "try:\n    from .WaveletSplatIOOpenVDB import *\nexcept ImportError:\n    pass\n")
     set(WSPLAT_PYTHON_PATH "${CMAKE_BINARY_DIR}/python")
   else()
     message(STATUS "VTK Python wrapping not available: waveletsplat Python package skipped")

@@ -6,6 +6,10 @@ target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms)
+if(TARGET WaveletSplat::IOOpenVDB)
+  target_link_libraries(wsplat PRIVATE WaveletSplat::IOOpenVDB)
+  target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_OPENVDB=1)
+endif()
 vtk_module_autoinit(TARGETS wsplat MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingContextOpenGL2)
 

@@ -260,7 +260,7 @@ Options:
   --help     this help (also 'wsplat <command> --help')
   --version  print the version
 
-INPUT is a .vti, .mha/.mhd, .nii/.nii.gz, .nrrd file, a DICOM directory, or a built-in
+INPUT is a .vti, .mha/.mhd, .nii/.nii.gz, .nrrd, .vdb file, a DICOM directory, or a built-in
 phantom: phantom:blobs[:M] (Gaussian blobs with closed-form X-ray) or phantom:ellipsoid[:M].
 )";
 
@@ -275,6 +275,7 @@ at the world position of its basis function's centre (origin, spacing 2^j, direc
   --degree n    spline degree 1, 3 (default) or 5
   --double      double-precision coefficients (default float)
   --output DIR  output directory (created)
+  --grid NAME   grid of a .vdb INPUT (default: the first)
 )";
 
 const char* RenderHelp = R"(Usage: wsplat render INPUT [options] --output OUT.vti|OUT.png [--json]
@@ -301,6 +302,7 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --output FILE       .vti: float line integrals (world units); .png: displayed image
   --json              print one JSON object with level, step, grid_degree, predicted_error, time_s
   --reference         also print the relative L2 error against the closed form (phantoms only)
+  --grid NAME         grid of a .vdb INPUT (default: the first; level sets become densities)
 )";
 
 const char* Table1Help = R"(Usage: wsplat table1 [--alpha A --beta B] [--json]
@@ -390,10 +392,10 @@ PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details
   return p;
 }
 
-vtkSmartPointer<vtkImageData> Load(const std::string& input)
+vtkSmartPointer<vtkImageData> Load(const std::string& input, const std::string& grid = std::string())
 {
   std::string err;
-  vtkSmartPointer<vtkImageData> img = wsplatcli::ReadVolume(input, err);
+  vtkSmartPointer<vtkImageData> img = wsplatcli::ReadVolume(input, err, grid);
   if (!img)
   {
     Fail(err);
@@ -483,7 +485,7 @@ int CmdPyramid(int argc, char** argv)
 {
   const Args a = Parse(argc, argv, 2,
     { { "--help", false }, { "--levels", true }, { "--degree", true }, { "--double", false },
-      { "--output", true } },
+      { "--output", true }, { "--grid", true } },
     "pyramid");
   if (a.Has("--help"))
   {
@@ -509,7 +511,7 @@ int CmdPyramid(int argc, char** argv)
     Fail("--degree must be 1, 3 or 5", 2);
   }
   const std::string dir = a.Get("--output");
-  auto img = Load(a.Positional[0]);
+  auto img = Load(a.Positional[0], a.Get("--grid"));
   PyramidData p = BuildPyramid(img, degree, levels, true, a.Has("--double"));
   MakeDirs(dir);
   const int n = p.Filter->GetNumberOfOutputLevels();
@@ -555,7 +557,8 @@ int CmdRender(int argc, char** argv)
     { { "--help", false }, { "--direction", true }, { "--angles", true }, { "--up", true },
       { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
       { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
-      { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--reference", false } },
+      { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--reference", false },
+      { "--grid", true } },
     "render");
   if (a.Has("--help"))
   {
@@ -654,7 +657,7 @@ int CmdRender(int argc, char** argv)
   }
 
   const auto tLoad = Clock::now();
-  auto img = Load(a.Positional[0]);
+  auto img = Load(a.Positional[0], a.Get("--grid"));
   const double loadSeconds = Since(tLoad);
   PyramidData p = BuildPyramid(img, opt.SplatDegree, autoLevel ? -1 : level + 1, true, false);
   const int levels = p.Filter->GetNumberOfOutputLevels();

@@ -15,6 +15,10 @@
 #include "vtkXMLImageDataReader.h"
 
 #include "wsplatPhantom.h"
+#ifdef WSPLAT_HAVE_OPENVDB
+#include "vtkCommand.h"
+#include "vtkOpenVDBReader.h"
+#endif
 
 #include <sys/stat.h>
 
@@ -58,7 +62,7 @@ bool ParsePhantom(const std::string& input, std::string& kind, int& size)
   return true;
 }
 
-vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& error)
+vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& error, const std::string& grid)
 {
   std::string kind;
   int M = 0;
@@ -145,6 +149,19 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       r->SetFileName(input.c_str());
       reader = r;
     }
+#ifdef WSPLAT_HAVE_OPENVDB
+    else if (EndsWith(input, ".vdb"))
+    {
+      auto r = vtkSmartPointer<vtkOpenVDBReader>::New();
+      r->SetFileName(input.c_str());
+      if (!grid.empty())
+      {
+        r->SetGridName(grid.c_str());
+      }
+      r->LevelSetToDensityOn();
+      reader = r;
+    }
+#endif
     else if (EndsWith(input, ".nrrd") || EndsWith(input, ".nhdr"))
     {
       auto r = vtkSmartPointer<vtkNrrdReader>::New();
@@ -154,7 +171,7 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     else
     {
       error = "unsupported file type '" + input +
-        "' (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, a DICOM directory or phantom:NAME)";
+        "' (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, .vdb, a DICOM directory or phantom:NAME)";
       return nullptr;
     }
     reader->Update();
@@ -167,9 +184,27 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       return nullptr;
     }
     out = img;
-    // NIfTI: the sform (else qform) gives the direction; the reader keeps it apart.
+    // NIfTI: the sform (else qform) gives the direction; the reader keeps it apart, and it
+    // leaves the rescale slope and intercept (CT in Hounsfield units) to the caller.
     if (auto* nii = vtkNIFTIImageReader::SafeDownCast(reader))
     {
+      const double slope = nii->GetRescaleSlope(), intercept = nii->GetRescaleIntercept();
+      if ((slope != 0.0 && slope != 1.0) || intercept != 0.0)
+      {
+        vtkDataArray* sc = out->GetPointData()->GetScalars();
+        vtkNew<vtkFloatArray> scaled;
+        scaled->SetName(sc->GetName() ? sc->GetName() : "scalars");
+        scaled->SetNumberOfComponents(sc->GetNumberOfComponents());
+        scaled->SetNumberOfTuples(sc->GetNumberOfTuples());
+        for (vtkIdType i = 0; i < sc->GetNumberOfValues(); ++i)
+        {
+          scaled->SetValue(i, static_cast<float>(sc->GetVariantValue(i).ToDouble() * (slope == 0.0 ? 1.0 : slope) + intercept));
+        }
+        auto copy = vtkSmartPointer<vtkImageData>::New();
+        copy->ShallowCopy(out);
+        copy->GetPointData()->SetScalars(scaled);
+        out = copy;
+      }
       vtkMatrix4x4* m = nii->GetSFormMatrix() ? nii->GetSFormMatrix() : nii->GetQFormMatrix();
       if (m)
       {

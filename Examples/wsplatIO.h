@@ -11,11 +11,13 @@
 namespace wsplatcli
 {
 /**
- * Read INPUT: .vti, .mha/.mhd, .nii/.nii.gz, .nrrd/.nhdr, a DICOM directory, or a
+ * Read INPUT: .vti, .mha/.mhd, .nii/.nii.gz, .nrrd/.nhdr, .vdb (grid `grid`, default the
+ * first; level sets become densities), a DICOM directory, or a
  * built-in phantom "phantom:blobs[:M]" / "phantom:ellipsoid[:M]" (M^3, default 128).
  * Returns nullptr and sets `error` on failure.
  */
-vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& error);
+vtkSmartPointer<vtkImageData> ReadVolume(
+  const std::string& input, std::string& error, const std::string& grid = std::string());
 
 /// True when INPUT names a built-in phantom; sets its kind and size.
 bool ParsePhantom(const std::string& input, std::string& kind, int& size);

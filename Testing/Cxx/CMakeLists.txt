@@ -68,3 +68,12 @@ endif()
 add_test(NAME Example.SwapMapper COMMAND SwapMapper
   -V "${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/SwapMapper.png" -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
 set_tests_properties(Example.SwapMapper PROPERTIES LABELS rendering TIMEOUT 300)
+
+if(TARGET WaveletSplat::IOOpenVDB)
+  list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
+  find_package(OpenVDB REQUIRED)
+  add_executable(TestOpenVDBReader TestOpenVDBReader.cxx)
+  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB OpenVDB::openvdb GTest::gtest
+    GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
+  gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+endif()

@@ -110,5 +110,7 @@ check "NaN input: error naming NaN, exit 1" bash -c "'$W' render '$T/nan.mha' --
 check "two-component input: clear error" bash -c "! '$W' render '$T/two.mha' --output '$T/x.png' 2>'$T/e'; grep -q 'components' '$T/e'"
 check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 --output "$T/flat.vti"
 
+check "a .vdb that is not OpenVDB: clear error, exit 1" bash -c "echo nope > '$T/bad.vdb'; '$W' render '$T/bad.vdb' --output '$T/x.png' 2>&1 | grep -q -i 'not an OpenVDB file\\|could not be read'; [ \${PIPESTATUS[0]} -eq 1 ]"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -1,0 +1,308 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkOpenVDBReader.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetUtil.h>
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+
+vtkStandardNewMacro(vtkOpenVDBReader);
+
+namespace
+{
+void InitializeOpenVDB()
+{
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+/// Read a grid of a file; throws openvdb exceptions or std::runtime_error.
+openvdb::GridBase::Ptr ReadGrid(const std::string& file, const std::string& name,
+  std::vector<std::string>* names, std::vector<std::string>* types)
+{
+  InitializeOpenVDB();
+  openvdb::io::File f(file);
+  f.open(false);
+  auto metas = f.getGrids();
+  if (names)
+  {
+    names->clear();
+    types->clear();
+    for (const auto& g : *metas)
+    {
+      names->push_back(g->getName());
+      types->push_back(g->valueType());
+    }
+  }
+  if (metas->empty())
+  {
+    f.close();
+    throw std::runtime_error("the file holds no grids");
+  }
+  openvdb::GridBase::Ptr grid;
+  if (name.empty())
+  {
+    grid = (*metas)[0];
+  }
+  else
+  {
+    for (const auto& g : *metas)
+    {
+      if (g->getName() == name)
+      {
+        grid = g;
+      }
+    }
+    if (!grid)
+    {
+      f.close();
+      throw std::runtime_error("no grid named '" + name + "'");
+    }
+  }
+  f.close();
+  return grid;
+}
+
+template <class GridT, class Out, class Convert>
+void Fill(const GridT& grid, const openvdb::CoordBBox& box, Out* out, int comps, Convert convert)
+{
+  // Every voxel of the box through a cached accessor: active values, and the values of inactive
+  // voxels and tiles too (the negative inside of a level set is an inactive tile value).
+  auto acc = grid.getConstAccessor();
+  std::size_t idx = 0;
+  for (int z = box.min().z(); z <= box.max().z(); ++z)
+    for (int y = box.min().y(); y <= box.max().y(); ++y)
+      for (int x = box.min().x(); x <= box.max().x(); ++x, ++idx)
+      {
+        convert(acc.getValue(openvdb::Coord(x, y, z)), out + idx * comps);
+      }
+}
+} // namespace
+
+vtkOpenVDBReader::vtkOpenVDBReader()
+{
+  this->SetNumberOfInputPorts(0);
+}
+
+vtkOpenVDBReader::~vtkOpenVDBReader()
+{
+  this->SetFileName(nullptr);
+  this->SetGridName(nullptr);
+}
+
+const char* vtkOpenVDBReader::GetGridName(int i)
+{
+  return (i >= 0 && i < static_cast<int>(this->GridNames.size())) ? this->GridNames[i].c_str() : nullptr;
+}
+
+const char* vtkOpenVDBReader::GetGridType(int i)
+{
+  return (i >= 0 && i < static_cast<int>(this->GridTypes.size())) ? this->GridTypes[i].c_str() : nullptr;
+}
+
+bool vtkOpenVDBReader::CanReadFile(const char* name)
+{
+  if (!name)
+  {
+    return false;
+  }
+  std::ifstream in(name, std::ios::binary);
+  char magic[8] = { 0 };
+  in.read(magic, 8);
+  // OpenVDB files start with the 64-bit magic number 0x56444220 ("VDB ").
+  return in.good() && static_cast<unsigned char>(magic[0]) == 0x20 && magic[1] == 'B' && magic[2] == 'D' &&
+    magic[3] == 'V';
+}
+
+int vtkOpenVDBReader::RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro("No FileName set.");
+    return 0;
+  }
+  if (!CanReadFile(this->FileName))
+  {
+    vtkErrorMacro("Cannot read '" << this->FileName << "': missing, unreadable or not an OpenVDB file.");
+    return 0;
+  }
+  openvdb::GridBase::Ptr grid;
+  try
+  {
+    grid = ReadGrid(this->FileName, this->GridName ? this->GridName : "", &this->GridNames, &this->GridTypes);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << e.what());
+    return 0;
+  }
+  const openvdb::math::Transform& xf = grid->transform();
+  if (!xf.isLinear())
+  {
+    vtkErrorMacro("Grid '" << grid->getName() << "' has a non-affine transform (" << xf.mapType()
+                           << "); only linear transforms map to vtkImageData.");
+    return 0;
+  }
+  openvdb::CoordBBox box;
+  if (grid->metaValue<openvdb::Vec3i>("file_bbox_min") != openvdb::Vec3i(0) ||
+    grid->metaValue<openvdb::Vec3i>("file_bbox_max") != openvdb::Vec3i(0))
+  {
+    box = openvdb::CoordBBox(openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_min")),
+      openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_max")));
+  }
+  int ext[6] = { 0, -1, 0, -1, 0, -1 };
+  if (!box.empty())
+  {
+    const openvdb::Coord d = box.dim();
+    ext[1] = d.x() - 1;
+    ext[3] = d.y() - 1;
+    ext[5] = d.z() - 1;
+  }
+  std::copy(ext, ext + 6, this->Extent);
+  const openvdb::Vec3d o = xf.indexToWorld(box.min());
+  double spacing[3], direction[9];
+  for (int a = 0; a < 3; ++a)
+  {
+    openvdb::Coord c = box.min();
+    c[a] += 1;
+    const openvdb::Vec3d col = xf.indexToWorld(c) - o;
+    spacing[a] = col.length();
+    for (int r = 0; r < 3; ++r)
+    {
+      direction[3 * r + a] = spacing[a] > 0 ? col[r] / spacing[a] : (r == a ? 1.0 : 0.0);
+    }
+  }
+  vtkInformation* info = outputVector->GetInformationObject(0);
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
+  const double origin[3] = { o.x(), o.y(), o.z() };
+  info->Set(vtkDataObject::ORIGIN(), origin, 3);
+  info->Set(vtkDataObject::SPACING(), spacing, 3);
+  info->Set(vtkDataObject::DIRECTION(), direction, 9);
+  return 1;
+}
+
+int vtkOpenVDBReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  output->Initialize();
+  openvdb::GridBase::Ptr grid;
+  try
+  {
+    grid = ReadGrid(this->FileName, this->GridName ? this->GridName : "", nullptr, nullptr);
+    openvdb::io::File f(this->FileName);
+    f.open(false);
+    grid = f.readGrid(grid->getName());
+    f.close();
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << e.what());
+    return 0;
+  }
+  if (this->LevelSetToDensity && grid->getGridClass() == openvdb::GRID_LEVEL_SET)
+  {
+    if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(grid))
+    {
+      openvdb::tools::sdfToFogVolume(*fg);
+    }
+    else if (auto dg = openvdb::gridPtrCast<openvdb::DoubleGrid>(grid))
+    {
+      openvdb::tools::sdfToFogVolume(*dg);
+    }
+  }
+  // The output covers the active voxels (of the converted grid, for a fog volume).
+  openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+  if (box.empty())
+  {
+    vtkErrorMacro("Grid '" << grid->getName() << "' has no active voxels.");
+    return 0;
+  }
+  const openvdb::math::Transform& xf = grid->transform();
+  const openvdb::Vec3d o = xf.indexToWorld(box.min());
+  double spacing[3];
+  vtkNew<vtkMatrix3x3> dir;
+  for (int a = 0; a < 3; ++a)
+  {
+    openvdb::Coord c = box.min();
+    c[a] += 1;
+    const openvdb::Vec3d col = xf.indexToWorld(c) - o;
+    spacing[a] = col.length();
+    for (int r = 0; r < 3; ++r)
+    {
+      dir->SetElement(r, a, col[r] / spacing[a]);
+    }
+  }
+  const openvdb::Coord d = box.dim();
+  output->SetExtent(0, d.x() - 1, 0, d.y() - 1, 0, d.z() - 1);
+  output->SetOrigin(o.x(), o.y(), o.z());
+  output->SetSpacing(spacing);
+  output->SetDirectionMatrix(dir);
+  const bool vec = grid->isType<openvdb::Vec3SGrid>() || grid->isType<openvdb::Vec3DGrid>();
+  const int comps = vec && !this->VectorAsMagnitude ? 3 : 1;
+  int type = VTK_FLOAT;
+  if (grid->isType<openvdb::DoubleGrid>() || grid->isType<openvdb::Vec3DGrid>())
+    type = VTK_DOUBLE;
+  else if (grid->isType<openvdb::Int32Grid>())
+    type = VTK_INT;
+  else if (grid->isType<openvdb::Int64Grid>())
+    type = VTK_LONG_LONG;
+  else if (grid->isType<openvdb::BoolGrid>() || grid->isType<openvdb::MaskGrid>())
+    type = VTK_UNSIGNED_CHAR;
+  else if (!grid->isType<openvdb::FloatGrid>() && !grid->isType<openvdb::Vec3SGrid>())
+  {
+    vtkErrorMacro("Grid '" << grid->getName() << "' has the unsupported value type " << grid->valueType() << ".");
+    return 0;
+  }
+  output->AllocateScalars(type, comps);
+  vtkDataArray* arr = output->GetPointData()->GetScalars();
+  arr->SetName(grid->getName().empty() ? "density" : grid->getName().c_str());
+  void* p = arr->GetVoidPointer(0);
+  auto scalar = [](auto v, auto* out) { out[0] = static_cast<std::decay_t<decltype(out[0])>>(v); };
+  auto vector = [this](const auto& v, auto* out) {
+    using O = std::decay_t<decltype(out[0])>;
+    if (this->VectorAsMagnitude)
+      out[0] = static_cast<O>(v.length());
+    else
+      for (int c = 0; c < 3; ++c)
+        out[c] = static_cast<O>(v[c]);
+  };
+  if (auto g = openvdb::gridConstPtrCast<openvdb::FloatGrid>(grid))
+    Fill(*g, box, static_cast<float*>(p), 1, scalar);
+  else if (auto g2 = openvdb::gridConstPtrCast<openvdb::DoubleGrid>(grid))
+    Fill(*g2, box, static_cast<double*>(p), 1, scalar);
+  else if (auto g3 = openvdb::gridConstPtrCast<openvdb::Int32Grid>(grid))
+    Fill(*g3, box, static_cast<int*>(p), 1, scalar);
+  else if (auto g4 = openvdb::gridConstPtrCast<openvdb::Int64Grid>(grid))
+    Fill(*g4, box, static_cast<long long*>(p), 1, scalar);
+  else if (auto g5 = openvdb::gridConstPtrCast<openvdb::BoolGrid>(grid))
+    Fill(*g5, box, static_cast<unsigned char*>(p), 1, scalar);
+  else if (auto g6 = openvdb::gridConstPtrCast<openvdb::MaskGrid>(grid))
+    Fill(*g6, box, static_cast<unsigned char*>(p), 1, scalar);
+  else if (auto g7 = openvdb::gridConstPtrCast<openvdb::Vec3SGrid>(grid))
+    Fill(*g7, box, static_cast<float*>(p), comps, vector);
+  else if (auto g8 = openvdb::gridConstPtrCast<openvdb::Vec3DGrid>(grid))
+    Fill(*g8, box, static_cast<double*>(p), comps, vector);
+  return 1;
+}
+
+void vtkOpenVDBReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "GridName: " << (this->GridName ? this->GridName : "(first)") << "\n";
+  os << indent << "LevelSetToDensity: " << this->LevelSetToDensity << "\n";
+  os << indent << "VectorAsMagnitude: " << this->VectorAsMagnitude << "\n";
+}

@@ -1,0 +1,245 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkOpenVDBReader against files written here with OpenVDB's own API: a level-set sphere, the
+// fog volume made from it, a noise grid with a translated and scaled transform, int/bool/vec3
+// grids; read back and compared voxel by voxel; clear errors for bad files and names.
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkExecutive.h"
+#include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+
+#include "vtkOpenVDBReader.h"
+
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetSphere.h>
+#include <openvdb/tools/LevelSetUtil.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <vector>
+
+namespace
+{
+class ErrorCounter : public vtkCommand
+{
+public:
+  static ErrorCounter* New() { return new ErrorCounter; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    ++this->Count;
+    this->Text += data ? static_cast<const char*>(data) : "";
+  }
+  int Count = 0;
+  std::string Text;
+};
+
+std::string WriteVdbTestFile()
+{
+  openvdb::initialize();
+  const std::string path = testing::TempDir() + "wsplat_test.vdb";
+  openvdb::GridPtrVec grids;
+  auto sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(6.0f, openvdb::Vec3f(1, 2, 3), 0.5f, 3.0f);
+  sphere->setName("sphere");
+  grids.push_back(sphere);
+  auto fog = sphere->deepCopy();
+  openvdb::tools::sdfToFogVolume(*fog);
+  fog->setName("fog");
+  grids.push_back(fog);
+  auto noise = openvdb::FloatGrid::create(0.0f);
+  noise->setName("noise");
+  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(0.25);
+  xf->postTranslate(openvdb::Vec3d(10.0, -5.0, 2.5));
+  noise->setTransform(xf);
+  auto acc = noise->getAccessor();
+  for (int z = -3; z < 5; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 2; x < 9; ++x)
+        acc.setValue(openvdb::Coord(x, y, z), static_cast<float>(std::sin(0.7 * x + 1.3 * y - 0.4 * z)));
+  grids.push_back(noise);
+  auto ints = openvdb::Int32Grid::create(-1);
+  ints->setName("ints");
+  ints->tree().setValue(openvdb::Coord(0, 0, 0), 7);
+  ints->tree().setValue(openvdb::Coord(2, 1, 1), 9);
+  grids.push_back(ints);
+  auto mask = openvdb::BoolGrid::create(false);
+  mask->setName("mask");
+  mask->tree().setValue(openvdb::Coord(1, 1, 1), true);
+  mask->tree().setValue(openvdb::Coord(3, 1, 2), true);
+  grids.push_back(mask);
+  auto vec = openvdb::Vec3SGrid::create(openvdb::Vec3s(0));
+  vec->setName("velocity");
+  vec->tree().setValue(openvdb::Coord(0, 0, 0), openvdb::Vec3s(3, 4, 0));
+  grids.push_back(vec);
+  openvdb::io::File(path).write(grids);
+  return path;
+}
+
+const std::string& VdbTestFile()
+{
+  static const std::string path = WriteVdbTestFile();
+  return path;
+}
+
+template <class GridT>
+typename GridT::Ptr Reopen(const std::string& name)
+{
+  openvdb::io::File f(VdbTestFile());
+  f.open();
+  auto g = openvdb::gridPtrCast<GridT>(f.readGrid(name));
+  f.close();
+  return g;
+}
+} // namespace
+
+TEST(OpenVDBReader, ListsGrids)
+{
+  vtkNew<vtkOpenVDBReader> r;
+  r->SetFileName(VdbTestFile().c_str());
+  r->UpdateInformation();
+  ASSERT_EQ(r->GetNumberOfGrids(), 6);
+  std::map<std::string, std::string> types;
+  for (int i = 0; i < r->GetNumberOfGrids(); ++i)
+  {
+    types[r->GetGridName(i)] = r->GetGridType(i);
+  }
+  EXPECT_EQ(types["sphere"], "float");
+  EXPECT_EQ(types["noise"], "float");
+  EXPECT_EQ(types["ints"], "int32");
+  EXPECT_EQ(types["mask"], "bool");
+  EXPECT_EQ(types["velocity"], "vec3s");
+  EXPECT_TRUE(vtkOpenVDBReader::CanReadFile(VdbTestFile().c_str()));
+}
+
+TEST(OpenVDBReader, NoiseVoxelByVoxelWithTransform)
+{
+  vtkNew<vtkOpenVDBReader> r;
+  r->SetFileName(VdbTestFile().c_str());
+  r->SetGridName("noise");
+  r->Update();
+  vtkImageData* img = r->GetOutput();
+  int d[3];
+  img->GetDimensions(d);
+  EXPECT_EQ(d[0], 7);
+  EXPECT_EQ(d[1], 6);
+  EXPECT_EQ(d[2], 8);
+  double o[3], s[3];
+  img->GetOrigin(o);
+  img->GetSpacing(s);
+  // voxel (2, 0, -3) at 0.25 * (2, 0, -3) + (10, -5, 2.5)
+  EXPECT_DOUBLE_EQ(o[0], 10.5);
+  EXPECT_DOUBLE_EQ(o[1], -5.0);
+  EXPECT_DOUBLE_EQ(o[2], 1.75);
+  EXPECT_DOUBLE_EQ(s[0], 0.25);
+  EXPECT_DOUBLE_EQ(s[2], 0.25);
+  EXPECT_DOUBLE_EQ(img->GetDirectionMatrix()->GetElement(0, 0), 1.0);
+  auto g = Reopen<openvdb::FloatGrid>("noise");
+  auto acc = g->getConstAccessor();
+  for (int z = 0; z < d[2]; ++z)
+    for (int y = 0; y < d[1]; ++y)
+      for (int x = 0; x < d[0]; ++x)
+        ASSERT_EQ(img->GetScalarComponentAsDouble(x, y, z, 0), acc.getValue(openvdb::Coord(x + 2, y, z - 3)));
+}
+
+TEST(OpenVDBReader, LevelSetAndFog)
+{
+  auto sdf = Reopen<openvdb::FloatGrid>("sphere");
+  const openvdb::CoordBBox box = sdf->evalActiveVoxelBoundingBox();
+  vtkNew<vtkOpenVDBReader> r;
+  r->SetFileName(VdbTestFile().c_str());
+  r->SetGridName("sphere");
+  r->Update();
+  vtkImageData* img = r->GetOutput();
+  int d[3];
+  img->GetDimensions(d);
+  EXPECT_EQ(d[0], box.dim().x());
+  auto acc = sdf->getConstAccessor();
+  for (int z = 0; z < d[2]; z += 3)
+    for (int y = 0; y < d[1]; y += 2)
+      for (int x = 0; x < d[0]; ++x)
+        ASSERT_EQ(img->GetScalarComponentAsDouble(x, y, z, 0), acc.getValue(box.min() + openvdb::Coord(x, y, z)));
+  // Level set -> density equals OpenVDB's fog volume of the same sphere.
+  vtkNew<vtkOpenVDBReader> rf;
+  rf->SetFileName(VdbTestFile().c_str());
+  rf->SetGridName("sphere");
+  rf->LevelSetToDensityOn();
+  rf->Update();
+  auto fog = Reopen<openvdb::FloatGrid>("fog");
+  const openvdb::CoordBBox fb = fog->evalActiveVoxelBoundingBox();
+  vtkImageData* fi = rf->GetOutput();
+  fi->GetDimensions(d);
+  EXPECT_EQ(d[0], fb.dim().x());
+  auto facc = fog->getConstAccessor();
+  double inside = 0;
+  for (int z = 0; z < d[2]; ++z)
+    for (int y = 0; y < d[1]; ++y)
+      for (int x = 0; x < d[0]; ++x)
+      {
+        const double v = fi->GetScalarComponentAsDouble(x, y, z, 0);
+        ASSERT_EQ(v, facc.getValue(fb.min() + openvdb::Coord(x, y, z)));
+        inside += v;
+      }
+  // Mass of the fog in voxels: 1 inside r = 9, a linear ramp to 0 at the surface r = 12
+  // (radius 6 / voxel 0.5, interior band 3 voxels): 4 pi/3 9^3 + 4 pi/3 int_9^12 r^2 (12 - r) dr.
+  const double pi = 3.14159265358979323846;
+  const double mass = 4 * pi / 3 * 729 + 4 * pi / 3 * ((4 * 1728 - 20736 / 4.0) - (4 * 729 - 6561 / 4.0));
+  EXPECT_NEAR(inside, mass, 0.01 * mass);
+}
+
+TEST(OpenVDBReader, IntBoolAndVectorGrids)
+{
+  vtkNew<vtkOpenVDBReader> r;
+  r->SetFileName(VdbTestFile().c_str());
+  r->SetGridName("ints");
+  r->Update();
+  EXPECT_EQ(r->GetOutput()->GetScalarType(), VTK_INT);
+  EXPECT_EQ(r->GetOutput()->GetScalarComponentAsDouble(2, 1, 1, 0), 9);
+  EXPECT_EQ(r->GetOutput()->GetScalarComponentAsDouble(1, 0, 0, 0), -1); // background
+  r->SetGridName("mask");
+  r->Update();
+  EXPECT_EQ(r->GetOutput()->GetScalarType(), VTK_UNSIGNED_CHAR);
+  EXPECT_EQ(r->GetOutput()->GetScalarComponentAsDouble(2, 0, 1, 0), 1); // voxel (3,1,2) - min (1,1,1)
+  EXPECT_EQ(r->GetOutput()->GetScalarComponentAsDouble(1, 0, 0, 0), 0);
+  r->SetGridName("velocity");
+  r->Update();
+  EXPECT_EQ(r->GetOutput()->GetNumberOfScalarComponents(), 1);
+  EXPECT_FLOAT_EQ(r->GetOutput()->GetScalarComponentAsFloat(0, 0, 0, 0), 5.0f);
+  r->VectorAsMagnitudeOff();
+  r->Update();
+  EXPECT_EQ(r->GetOutput()->GetNumberOfScalarComponents(), 3);
+  EXPECT_FLOAT_EQ(r->GetOutput()->GetScalarComponentAsFloat(0, 0, 0, 1), 4.0f);
+}
+
+TEST(OpenVDBReader, ClearErrors)
+{
+  struct Case
+  {
+    std::string File, Grid, Expect;
+  };
+  const std::string notVdb = testing::TempDir() + "wsplat_not.vdb";
+  std::ofstream(notVdb) << "hello";
+  const std::vector<Case> cases = { { "/nonexistent/x.vdb", "", "Cannot read" },
+    { notVdb, "", "not an OpenVDB file" }, { VdbTestFile(), "nosuchgrid", "no grid named 'nosuchgrid'" } };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkOpenVDBReader> r;
+    vtkNew<ErrorCounter> e;
+    r->AddObserver(vtkCommand::ErrorEvent, e);
+    r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, e);
+    r->SetFileName(c.File.c_str());
+    if (!c.Grid.empty())
+    {
+      r->SetGridName(c.Grid.c_str());
+    }
+    r->Update();
+    EXPECT_GE(e->Count, 1);
+    EXPECT_NE(e->Text.find(c.Expect), std::string::npos) << e->Text;
+  }
+  std::remove(notVdb.c_str());
+}
