@@ -10,6 +10,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatKernelTable.cxx"
   "${_wsplat_root}/Rendering/wsplatGridFilters.cxx"
   "${_wsplat_root}/Rendering/wsplatRenderer.cxx"
+  "${_wsplat_root}/Rendering/wsplatStress.cxx"
   )
 set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Filters/wsplatParallel.h"
@@ -21,6 +22,7 @@ set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Rendering/wsplatKernelTable.h"
   "${_wsplat_root}/Rendering/wsplatGridFilters.h"
   "${_wsplat_root}/Rendering/wsplatRenderer.h"
+  "${_wsplat_root}/Rendering/wsplatStress.h"
   )
 set(WSPLAT_KERNEL_INCLUDE_DIRS
   "${_wsplat_root}/Filters"

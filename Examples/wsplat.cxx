@@ -52,6 +52,7 @@
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
+#include "wsplatStress.h"
 #include "wsplatVTKBridge.h"
 
 #include <sys/stat.h>
@@ -225,7 +226,11 @@ public:
   static ErrorObserver* New() { return new ErrorObserver; }
   void Execute(vtkObject*, unsigned long, void* data) override
   {
-    this->Message = data ? static_cast<const char*>(data) : "unknown VTK error";
+    // Keep the first message: the algorithm's own, not the executive's summary that follows it.
+    if (!this->Failed)
+    {
+      this->Message = data ? static_cast<const char*>(data) : "unknown VTK error";
+    }
     this->Failed = true;
   }
   bool Failed = false;
@@ -255,6 +260,7 @@ Commands:
   table1    the paper's Table 1: relative error of least-squares splats per grid degree and step
   figure2   the paper's Figure 2: error against the grid step per grid degree, as a PNG plot
   view      interactive viewer (coarse while dragging, refined when still)
+  stress    numerical stress sweep: worst relative error per case class
 
 Options:
   --help     this help (also 'wsplat <command> --help')
@@ -331,6 +337,14 @@ Opens a window with a trackball camera. While you drag, the mapper renders a coa
 fits the interactive frame time; when you let go it renders the requested quality (--level,
 default 0). The text line shows level, frame time and predicted error. Press q to quit.
 --snapshot renders one interactive and one still frame, writes the still one and exits.
+)";
+
+const char* StressHelp = R"(Usage: wsplat stress [--scale K] [--output FILE.md]
+
+Runs the stress classes (directions on a dense sphere and near-degenerate ones, awkward shapes and
+spacings, extreme and cancelling values, every grid step/degree/level/method, linearity and shift)
+against closed forms and invariants, prints the worst relative error of each class next to its
+tolerance, and exits 1 if one exceeds it. --scale K (default 2) enlarges volumes and sweeps.
 )";
 
 const char* Figure2Help = R"(Usage: wsplat figure2 --output fig.png [--alpha A --beta B] [--size WxH]
@@ -957,6 +971,7 @@ int CmdDemo(int argc, char** argv)
 
 int CmdView(int argc, char** argv);
 int CmdFigure2(int argc, char** argv);
+int CmdStress(int argc, char** argv);
 } // namespace
 
 int main(int argc, char** argv)
@@ -1002,6 +1017,10 @@ int main(int argc, char** argv)
     if (cmd == "figure2")
     {
       return CmdFigure2(argc, argv);
+    }
+    if (cmd == "stress")
+    {
+      return CmdStress(argc, argv);
     }
     std::cerr << "wsplat: unknown command '" << cmd << "' (see 'wsplat --help')\n";
     return 2;
@@ -1135,6 +1154,53 @@ int CmdView(int argc, char** argv)
   win->Render();
   iren->Start();
   return 0;
+}
+
+int CmdStress(int argc, char** argv)
+{
+  const Args a = Parse(argc, argv, 2, { { "--help", false }, { "--scale", true }, { "--output", true } }, "stress");
+  if (a.Has("--help"))
+  {
+    std::cout << StressHelp;
+    return 0;
+  }
+  wsplat::stress::Options o;
+  o.Scale = ToInt(a.Get("--scale", "2"), "--scale");
+  if (o.Scale < 1 || o.Scale > 16)
+  {
+    Fail("wsplat stress: --scale must be in [1, 16]", 2);
+  }
+  o.Parallel = wsplat::SMPParallelFor();
+  std::ostringstream md;
+  md << "| class | cases | worst relative error | tolerance | worst case | check |\n|---|---|---|---|---|---|\n";
+  bool ok = true;
+  typedef wsplat::stress::Result (*Runner)(const wsplat::stress::Options&);
+  const Runner runners[] = { wsplat::stress::Directions, wsplat::stress::Shapes, wsplat::stress::Values,
+    wsplat::stress::Parameters, wsplat::stress::Linearity };
+  for (Runner run : runners)
+  {
+    const auto t = Clock::now();
+    const wsplat::stress::Result r = run(o);
+    const bool pass = r.Worst <= r.Tolerance;
+    ok = ok && pass;
+    std::fprintf(stdout, "%-10s %4d cases  worst %.3e  (tolerance %.0e) %s  [%s]  %.1f s\n", r.Class.c_str(), r.Count,
+      r.Worst, r.Tolerance, pass ? "ok" : "EXCEEDED", r.Case.c_str(), Since(t));
+    std::fflush(stdout);
+    char line[512];
+    std::snprintf(line, sizeof(line), "| %s | %d | %.2e | %.0e | %s | %s |\n", r.Class.c_str(), r.Count, r.Worst,
+      r.Tolerance, r.Case.c_str(), r.Check.c_str());
+    md << line;
+  }
+  if (a.Has("--output"))
+  {
+    std::ofstream out(a.Get("--output"));
+    out << md.str();
+    if (!out)
+    {
+      Fail("cannot write '" + a.Get("--output") + "'");
+    }
+  }
+  return ok ? 0 : 1;
 }
 
 int CmdFigure2(int argc, char** argv)

@@ -159,22 +159,31 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     throw std::invalid_argument("volume geometry is degenerate (zero or non-finite spacing or direction)");
   }
   const double H = lsq ? opt.Step * std::ldexp(1.0, levelIndex) * sMin : screen.Pixel;
-  // Method 1: table points per pixel such that the lattice resolves the level's basis function as
-  // finely as Oversampling points per voxel would.
-  const int q = lsq ? opt.Oversampling
-                    : std::max(2, std::min(opt.Oversampling,
-                        static_cast<int>(std::ceil(opt.Oversampling * screen.Pixel /
-                          (std::ldexp(1.0, levelIndex) * sMin)))));
+  // Table points per grid step. Method 2: Q per grid step, but no finer than Q per voxel of the
+  // level when the grid is finer than the voxels (h < 1), since the splat then sets the scale.
+  // Method 1: per pixel, such that the lattice resolves the level's basis function as finely as
+  // Q points per voxel would.
+  const double voxel = std::ldexp(1.0, levelIndex) * sMin;
+  int q = lsq ? std::max(2, static_cast<int>(std::ceil(opt.Oversampling * std::min(1.0, H / voxel))))
+              : std::max(2, std::min(opt.Oversampling, static_cast<int>(std::ceil(opt.Oversampling * screen.Pixel / voxel))));
   res.GridStep = H;
 
   // Kernel table (cached per view).
   const auto tTables = Clock::now();
   Cache& C = *this->State;
-  const TableKey key = MakeKey(A, screen.Frame, H, ng, q, lsq ? 0 : 1, opt.SplatDegree);
+  const TableKey key = MakeKey(A, screen.Frame, H, ng, opt.Oversampling, lsq ? 0 : 1, opt.SplatDegree);
   if (!C.Valid || !(C.Key == key))
   {
     C.Valid = false;
     C.Splat.reset(new BoxSplineSplat(opt.SplatDegree, glm::inverse(A), screen.Frame));
+    // Very anisotropic lattices make the splat long in units of H: keep the table lattice below
+    // 4096 points per axis (the table then resolves the splat less finely).
+    const double half = std::max(C.Splat->HalfExtentU(), C.Splat->HalfExtentV()) + 0.5 * (ng + 1) * H;
+    const int qMax = std::max(1, static_cast<int>(std::floor(2048.0 * H / half)));
+    if (q > qMax)
+    {
+      q = qMax;
+    }
     C.Table.Build(*C.Splat, H, ng, q,
       lsq ? KernelTable::Kind::LeastSquares : KernelTable::Kind::Sampled, opt.Parallel);
     C.Key = key;

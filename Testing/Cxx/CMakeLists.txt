@@ -9,6 +9,7 @@ set(_wsplat_kernel_tests
   TestErrorModel
   TestKernelTable
   TestRenderer
+  TestStress
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)

@@ -19,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -43,7 +45,8 @@ public:
 std::string WriteVdbTestFile()
 {
   openvdb::initialize();
-  const std::string path = testing::TempDir() + "wsplat_test.vdb";
+  // One file per process: ctest runs the tests of this file in parallel processes.
+  const std::string path = testing::TempDir() + "wsplat_test_" + std::to_string(getpid()) + ".vdb";
   openvdb::GridPtrVec grids;
   auto sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(6.0f, openvdb::Vec3f(1, 2, 3), 0.5f, 3.0f);
   sphere->setName("sphere");
@@ -222,7 +225,7 @@ TEST(OpenVDBReader, ClearErrors)
   {
     std::string File, Grid, Expect;
   };
-  const std::string notVdb = testing::TempDir() + "wsplat_not.vdb";
+  const std::string notVdb = testing::TempDir() + "wsplat_not_" + std::to_string(getpid()) + ".vdb";
   std::ofstream(notVdb) << "hello";
   const std::vector<Case> cases = { { "/nonexistent/x.vdb", "", "Cannot read" },
     { notVdb, "", "not an OpenVDB file" }, { VdbTestFile(), "nosuchgrid", "no grid named 'nosuchgrid'" } };

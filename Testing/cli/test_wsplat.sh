@@ -28,14 +28,21 @@ exits() { # expected-code, command...: true when the command exits with that cod
   [ $? -eq "$code" ]
 }
 stderr_has() { grep -q "$1" "$T/e2"; }
+fails_with() { # expected-code, pattern, command...: exit code and a message matching pattern
+  local code="$1" pattern="$2"
+  shift 2
+  "$@" >"$T/o3" 2>&1
+  local rc=$?
+  [ "$rc" -eq "$code" ] && grep -q -- "$pattern" "$T/o3"
+}
 
 check "--help lists the commands" bash -c "'$W' --help | grep -q 'render'"
 check "--version" bash -c "'$W' --version | grep -q '^wsplat [0-9]'"
 check "per-subcommand help" bash -c "'$W' render --help | grep -q -- '--grid-degree' && '$W' pyramid --help | grep -q approx_"
 check "no command: usage, exit 2" exits 2 "$W"
 check "unknown command: exit 2" bash -c "! '$W' frobnicate 2>/dev/null; [ \$('$W' frobnicate >/dev/null 2>&1; echo \$?) -eq 2 ]"
-check "unknown flag: exit 2 with its name" bash -c "'$W' render phantom:blobs:16 --bogus 1 --output '$T/x.png' 2>&1 >/dev/null | grep -q -- '--bogus'; [ \${PIPESTATUS[0]} -eq 2 ]"
-check "missing file: clear error, exit 1" bash -c "'$W' render /nonexistent.nii --output '$T/x.png' 2>&1 | grep -q 'no such file'; [ \${PIPESTATUS[0]} -eq 1 ]"
+check "unknown flag: exit 2 with its name" fails_with 2 --bogus "$W" render phantom:blobs:16 --bogus 1 --output "$T/x.png"
+check "missing file: clear error, exit 1" fails_with 1 'no such file' "$W" render /nonexistent.nii --output "$T/x.png"
 check "unsupported type: clear error" bash -c "echo hi > '$T/a.txt'; ! '$W' render '$T/a.txt' --output '$T/x.png' 2>'$T/e'; grep -q 'unsupported file type' '$T/e'"
 check "bad number: exit 2" exits 2 "$W" render phantom:blobs:16 --size abc --output "$T/x.png"
 check "level out of range: exit 1" exits 1 "$W" render phantom:blobs:16 --level 30 --output "$T/x.png"
@@ -106,11 +113,12 @@ mha("nan.mha", (4, 4, 4), 1, vals)
 mha("two.mha", (4, 4, 4), 2, [1.0] * (2 * n))
 mha("flat.mha", (6, 5), 1, [float(i) for i in range(30)], ndims=2)
 PYEOF
-check "NaN input: error naming NaN, exit 1" bash -c "'$W' render '$T/nan.mha' --output '$T/x.png' 2>&1 | grep -q NaN; [ \${PIPESTATUS[0]} -eq 1 ]"
+check "NaN input: error naming NaN, exit 1" fails_with 1 NaN "$W" render "$T/nan.mha" --output "$T/x.png"
 check "two-component input: clear error" bash -c "! '$W' render '$T/two.mha' --output '$T/x.png' 2>'$T/e'; grep -q 'components' '$T/e'"
 check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 --output "$T/flat.vti"
 
-check "a .vdb that is not OpenVDB: clear error, exit 1" bash -c "echo nope > '$T/bad.vdb'; '$W' render '$T/bad.vdb' --output '$T/x.png' 2>&1 | grep -q -i 'not an OpenVDB file\\|could not be read'; [ \${PIPESTATUS[0]} -eq 1 ]"
+echo nope > "$T/bad.vdb"
+check "a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --output "$T/x.png"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
