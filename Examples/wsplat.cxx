@@ -1176,7 +1176,7 @@ int CmdStress(int argc, char** argv)
   bool ok = true;
   typedef wsplat::stress::Result (*Runner)(const wsplat::stress::Options&);
   const Runner runners[] = { wsplat::stress::Directions, wsplat::stress::Shapes, wsplat::stress::Values,
-    wsplat::stress::Parameters, wsplat::stress::Linearity };
+    wsplat::stress::Parameters, wsplat::stress::Linearity, wsplat::stress::Accumulation };
   for (Runner run : runners)
   {
     const auto t = Clock::now();

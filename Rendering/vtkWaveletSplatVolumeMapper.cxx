@@ -42,6 +42,9 @@ struct vtkWaveletSplatVolumeMapper::Internals
   vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;
   vtkImageData* ClassifiedInput = nullptr;
   // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
+  // The last frame and what it was made from: an unchanged scene is not splatted again.
+  std::vector<double> LastKey;
+  wsplat::RenderResult LastResult;
   double SecondsPerSplat = 2e-7;
   double FixedSeconds = 0.01;
   bool CostMeasured = false;
@@ -262,18 +265,45 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   opt.Oversampling = this->Oversampling;
   opt.AccurateError = !interactive;
   opt.Parallel = wsplat::SMPParallelFor();
+  // Everything the float image depends on: geometry, screen, level and the settings.
+  std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
+    static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
+    static_cast<double>(this->Method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
+    static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()), opt.AccurateError ? 1.0 : 0.0 };
+  for (int k = 0; k < 3; ++k)
+  {
+    key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
+                            geom.Origin[k], geom.Spacing[k], geom.Direction[k][0], geom.Direction[k][1],
+                            geom.Direction[k][2] });
+  }
   wsplat::RenderResult r;
-  try
+  bool reused = false;
+  if (key == I.LastKey)
   {
-    r = I.Engine.Render(view, level, geom, screen, opt);
+    reused = true;
+    r = I.LastResult;
+    r.TablesSeconds = r.SplatSeconds = r.FiltersSeconds = 0.0;
+    r.TableReused = true;
   }
-  catch (const std::exception& e)
+  else
   {
-    vtkErrorMacro("Splatting failed: " << e.what());
-    return;
+    try
+    {
+      r = I.Engine.Render(view, level, geom, screen, opt);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("Splatting failed: " << e.what());
+      return;
+    }
+    I.LastKey = key;
+    I.LastResult = r;
   }
-  // Cost model update (exponential average of measured frames).
+  this->LastFrameReused = reused;
+  // Cost model update (exponential average of measured frames; not from re-used frames).
   const std::size_t count = view.Size[0] * view.Size[1] * view.Size[2];
+  if (!reused)
+  {
   const double perSplat = r.SplatSeconds / std::max<std::size_t>(1, count);
   const double fixed = r.FiltersSeconds + (r.TableReused ? 0.0 : r.TablesSeconds);
   if (!I.CostMeasured)
@@ -286,6 +316,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     I.SecondsPerSplat = 0.5 * (I.SecondsPerSplat + perSplat);
     I.FixedSeconds = 0.5 * (I.FixedSeconds + fixed);
+  }
   }
 
   // The float projection.

@@ -183,6 +183,8 @@ public:
   vtkGetMacro(LastSplatError, double);
   vtkGetMacro(LastInteractive, bool);
   vtkGetMacro(LastFrameSeconds, double);
+  /// True when the last render re-used the previous float image (nothing it depends on changed).
+  vtkGetMacro(LastFrameReused, bool);
   ///@}
 
   /**
@@ -222,6 +224,7 @@ protected:
   double LastSplatError = 0;
   bool LastInteractive = false;
   double LastFrameSeconds = 0;
+  bool LastFrameReused = false;
 
 private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;

@@ -11,6 +11,7 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 
 namespace wsplat
 {
@@ -288,74 +289,101 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   std::size_t chunks = std::min<std::size_t>(8, lines);
   chunks = std::max<std::size_t>(1,
     std::min(chunks, opt.MaxGridBytes / std::max<std::size_t>(1, gridSize * sizeof(double))));
-  std::vector<std::vector<double>> grids(chunks);
+  std::vector<std::vector<double>> grids(opt.FloatAccumulation ? 0 : chunks);
+  std::vector<std::vector<float>> gridsF(opt.FloatAccumulation ? chunks : 0);
   std::vector<std::size_t> splatted(chunks, 0), skipped(chunks, 0);
   const double invH = 1.0 / H;
   const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
+  auto splatChunk = [&](std::size_t c, auto* g) {
+    using Acc = std::remove_pointer_t<decltype(g)>;
+    const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
+    for (std::size_t line = l0; line < l1; ++line)
+    {
+      const std::size_t y = line % level.Size[1], z = line / level.Size[1];
+      const std::size_t offset = line * nx;
+      const double gu = (cu0 + y * du.y + z * du.z - grid.OriginU) * invH;
+      const double gv = (cv0 + y * dv.y + z * dv.z - grid.OriginV) * invH;
+      const double sgu = du.x * invH, sgv = dv.x * invH;
+      for (std::size_t x = 0; x < nx; ++x)
+      {
+        const double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
+        if (coef == 0.0)
+        {
+          ++skipped[c];
+          continue;
+        }
+        const double pu = gu + x * sgu, pv = gv + x * sgv;
+        const double fiu = std::floor(pu), fiv = std::floor(pv);
+        const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
+        const int au = iu - Ru, av = iv - Rv; // first node
+        const int a0 = std::max(0, -au), a1 = std::min(Wu, grid.Nu - au);
+        const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
+        if (a0 >= a1 || b0 >= b1)
+        {
+          ++skipped[c];
+          continue;
+        }
+        const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
+        const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
+        const double tu = xq - phu, tv = yq - phv;
+        const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
+        const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
+        const float* s00 = T.Stencil(phu, phv);
+        const float* s10 = T.Stencil(phu + 1, phv);
+        const float* s01 = T.Stencil(phu, phv + 1);
+        const float* s11 = T.Stencil(phu + 1, phv + 1);
+        for (int b = b0; b < b1; ++b)
+        {
+          Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
+          const int o = b * Wu;
+          for (int a = a0; a < a1; ++a)
+          {
+            row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+          }
+        }
+        ++splatted[c];
+      }
+    }
+  };
   RunParallel(opt.Parallel, chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c)
     {
-      std::vector<double>& g = grids[c];
-      g.assign(gridSize, 0.0);
-      const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
-      for (std::size_t line = l0; line < l1; ++line)
+      if (opt.FloatAccumulation)
       {
-        const std::size_t y = line % level.Size[1], z = line / level.Size[1];
-        const std::size_t offset = line * nx;
-        double gu = (cu0 + y * du.y + z * du.z - grid.OriginU) * invH;
-        double gv = (cv0 + y * dv.y + z * dv.z - grid.OriginV) * invH;
-        const double sgu = du.x * invH, sgv = dv.x * invH;
-        for (std::size_t x = 0; x < nx; ++x)
-        {
-          const double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
-          const double pu = gu + x * sgu, pv = gv + x * sgv;
-          if (coef == 0.0)
-          {
-            ++skipped[c];
-            continue;
-          }
-          const double fiu = std::floor(pu), fiv = std::floor(pv);
-          const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
-          const int au = iu - Ru, av = iv - Rv; // first node
-          const int a0 = std::max(0, -au), a1 = std::min(Wu, grid.Nu - au);
-          const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
-          if (a0 >= a1 || b0 >= b1)
-          {
-            ++skipped[c];
-            continue;
-          }
-          const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
-          const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
-          const double tu = xq - phu, tv = yq - phv;
-          const double w00 = coef * (1 - tu) * (1 - tv), w10 = coef * tu * (1 - tv);
-          const double w01 = coef * (1 - tu) * tv, w11 = coef * tu * tv;
-          const float* s00 = T.Stencil(phu, phv);
-          const float* s10 = T.Stencil(phu + 1, phv);
-          const float* s01 = T.Stencil(phu, phv + 1);
-          const float* s11 = T.Stencil(phu + 1, phv + 1);
-          for (int b = b0; b < b1; ++b)
-          {
-            double* row = g.data() + static_cast<std::size_t>(av + b) * grid.Nu + au;
-            const int o = b * Wu;
-            for (int a = a0; a < a1; ++a)
-            {
-              row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
-            }
-          }
-          ++splatted[c];
-        }
+        gridsF[c].assign(gridSize, 0.0f);
+        splatChunk(c, gridsF[c].data());
+      }
+      else
+      {
+        grids[c].assign(gridSize, 0.0);
+        splatChunk(c, grids[c].data());
       }
     }
   });
-  grid.Values.swap(grids[0]);
-  for (std::size_t c = 1; c < chunks; ++c)
+  if (opt.FloatAccumulation)
   {
-    const std::vector<double>& g = grids[c];
-    for (std::size_t i = 0; i < gridSize; ++i)
+    for (std::size_t c = 1; c < chunks; ++c)
     {
-      grid.Values[i] += g[i];
+      for (std::size_t i = 0; i < gridSize; ++i)
+      {
+        gridsF[0][i] += gridsF[c][i];
+      }
     }
-    std::vector<double>().swap(grids[c]);
+    grid.Values.assign(gridsF[0].begin(), gridsF[0].end());
+  }
+  else
+  {
+    grid.Values.swap(grids[0]);
+    for (std::size_t c = 1; c < chunks; ++c)
+    {
+      const std::vector<double>& g = grids[c];
+      for (std::size_t i = 0; i < gridSize; ++i)
+      {
+        grid.Values[i] += g[i];
+      }
+      std::vector<double>().swap(grids[c]);
+    }
   }
   for (std::size_t c = 0; c < chunks; ++c)
   {

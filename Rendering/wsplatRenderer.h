@@ -85,6 +85,7 @@ struct RenderOptions
   int Oversampling = 32;   ///< kernel-table points per grid step (Method 1: per pixel)
   bool AccurateError = true; ///< 2D eq. (10) at the view; else the tensor 1D model
   std::size_t MaxGridBytes = std::size_t(1) << 30; ///< refuse grids larger than this
+  bool FloatAccumulation = false; ///< accumulate in float (for comparison only; default double)
   ParallelFor Parallel;
 };
 

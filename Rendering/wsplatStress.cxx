@@ -486,9 +486,69 @@ Result Linearity(const Options& o)
   return r;
 }
 
+Result Accumulation(const Options& o)
+{
+  // 1024 coefficients along every ray (a 1024^3 volume seen along an axis), random positive
+  // data: the double-accumulated image against the exact sum of the per-slice images (each
+  // slice rendered alone, summed in long double), and float accumulation reported beside it.
+  Result r{ "accumulation", "", "1024-deep sums: double accumulation vs slab sums in long double (rel. max, float image)", 0, 3e-7, 0 };
+  const std::size_t M = 16 * static_cast<std::size_t>(o.Scale), D = 1024;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.5, 1.5);
+  std::vector<double> c(M * M * D);
+  for (auto& x : c)
+  {
+    x = U(rng);
+  }
+  LevelView v;
+  v.Double = c.data();
+  v.Size = { { M, M, D } };
+  VolumeGeometry g;
+  Screen s;
+  s.Frame = FrameFromDirectionUp({ 0, 0, 1 }, { 0, 1, 0 });
+  s.Center = glm::dvec3(0.5 * (M - 1), 0.5 * (M - 1), 0.5 * (D - 1));
+  s.Width = s.Height = static_cast<int>(M);
+  s.Pixel = 1.0;
+  RenderOptions opt;
+  opt.AccurateError = false;
+  opt.Parallel = o.Parallel;
+  SplatRenderer ren;
+  const auto dbl = ren.Render(v, 0, g, s, opt).Image;
+  opt.FloatAccumulation = true;
+  const auto flt = ren.Render(v, 0, g, s, opt).Image;
+  opt.FloatAccumulation = false;
+  // Reference: slab by slab (64 slices each, short sums), accumulated in long double.
+  std::vector<long double> ref(dbl.size(), 0.0L);
+  const std::size_t slab = 64;
+  for (std::size_t z0 = 0; z0 < D; z0 += slab)
+  {
+    LevelView part = v;
+    std::vector<double> cs(c.size(), 0.0);
+    std::copy(c.begin() + z0 * M * M, c.begin() + (z0 + slab) * M * M, cs.begin() + z0 * M * M);
+    part.Double = cs.data();
+    const auto img = ren.Render(part, 0, g, s, opt).Image;
+    for (std::size_t i = 0; i < img.size(); ++i)
+    {
+      ref[i] += img[i];
+    }
+  }
+  double dmax = 0, fmax = 0, rmax = 0;
+  for (std::size_t i = 0; i < dbl.size(); ++i)
+  {
+    dmax = std::max(dmax, static_cast<double>(std::fabs(dbl[i] - ref[i])));
+    fmax = std::max(fmax, static_cast<double>(std::fabs(flt[i] - ref[i])));
+    rmax = std::max(rmax, static_cast<double>(std::fabs(ref[i])));
+  }
+  // The images are float: both sides carry float rounding (2^-24 relative per value).
+  char name[160];
+  std::snprintf(name, sizeof(name), "double accumulation (float accumulation would err by %.1e)", fmax / rmax);
+  Keep(r, dmax / rmax, name);
+  return r;
+}
+
 std::vector<Result> RunAll(const Options& o)
 {
-  return { Directions(o), Shapes(o), Values(o), Parameters(o), Linearity(o) };
+  return { Directions(o), Shapes(o), Values(o), Parameters(o), Linearity(o), Accumulation(o) };
 }
 } // namespace stress
 } // namespace wsplat

@@ -45,6 +45,7 @@ Result Shapes(const Options& o);       ///< 1x1x1, 1xNxN, 2x3x5, primes, thin sl
 Result Values(const Options& o);       ///< constant, +-1e30, 1e-30, denormals, 1e8 + noise
 Result Parameters(const Options& o);   ///< h 1/16..16, every level, every grid degree, both methods
 Result Linearity(const Options& o);    ///< linearity and shift consistency
+Result Accumulation(const Options& o); ///< float against double accumulation, 1024-deep sums
 } // namespace stress
 } // namespace wsplat
 #endif

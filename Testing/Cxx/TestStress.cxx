@@ -24,3 +24,4 @@ TEST(Stress, Shapes) { Expect(stress::Shapes(stress::Options())); }
 TEST(Stress, Values) { Expect(stress::Values(stress::Options())); }
 TEST(Stress, Parameters) { Expect(stress::Parameters(stress::Options())); }
 TEST(Stress, Linearity) { Expect(stress::Linearity(stress::Options())); }
+TEST(Stress, Accumulation) { Expect(stress::Accumulation(stress::Options())); }

@@ -171,6 +171,14 @@ int main(int argc, char* argv[])
     std::printf("predicted error %.3e\n", mapper->GetLastPredictedError());
     Check(mapper->GetLastPredictedError() > 0 && mapper->GetLastPredictedError() < 1e-3,
       "predicted error is reported and small for level 0");
+    Check(!mapper->GetLastFrameReused(), "first frame is splatted");
+    win->Render();
+    Check(mapper->GetLastFrameReused(), "an unchanged scene is not splatted again");
+    cam->Azimuth(0.5);
+    win->Render();
+    Check(!mapper->GetLastFrameReused(), "a camera change splats again");
+    cam->Azimuth(-0.5);
+    win->Render();
   }
   else if (scene == "interactive")
   {

@@ -112,9 +112,20 @@ vals[5] = float("nan")
 mha("nan.mha", (4, 4, 4), 1, vals)
 mha("two.mha", (4, 4, 4), 2, [1.0] * (2 * n))
 mha("flat.mha", (6, 5), 1, [float(i) for i in range(30)], ndims=2)
+# The same int16 volume little- and big-endian (MetaImage's BinaryDataByteOrderMSB).
+vals16 = [(i * 37) % 200 - 100 for i in range(5 * 6 * 7)]
+for name, msb, fmt in (("le.mha", "False", "<"), ("be.mha", "True", ">")):
+    hdr = ("ObjectType = Image\nNDims = 3\nDimSize = 5 6 7\nBinaryDataByteOrderMSB = %s\n"
+           "ElementType = MET_SHORT\nElementDataFile = LOCAL\n" % msb)
+    with open(t + "/" + name, "wb") as f:
+        f.write(hdr.encode())
+        f.write(struct.pack(fmt + "%dh" % len(vals16), *vals16))
 PYEOF
 check "NaN input: error naming NaN, exit 1" fails_with 1 NaN "$W" render "$T/nan.mha" --output "$T/x.png"
 check "two-component input: clear error" bash -c "! '$W' render '$T/two.mha' --output '$T/x.png' 2>'$T/e'; grep -q 'components' '$T/e'"
+"$W" render "$T/le.mha" --size 24 --output "$T/le.vti" >/dev/null 2>&1
+"$W" render "$T/be.mha" --size 24 --output "$T/be.vti" >/dev/null 2>&1
+check "big-endian int16 file renders like the little-endian one" cmp -s "$T/le.vti" "$T/be.vti"
 check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 --output "$T/flat.vti"
 
 echo nope > "$T/bad.vdb"
