@@ -309,6 +309,8 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --json              print one JSON object with level, step, grid_degree, predicted_error, time_s
   --reference         also print the relative L2 error against the closed form (phantoms only)
   --grid NAME         grid of a .vdb INPUT (default: the first; level sets become densities)
+  --skip-below R      skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the
+                      bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error
 )";
 
 const char* Table1Help = R"(Usage: wsplat table1 [--alpha A --beta B] [--json]
@@ -572,7 +574,7 @@ int CmdRender(int argc, char** argv)
       { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
       { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
       { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--reference", false },
-      { "--grid", true } },
+      { "--grid", true }, { "--skip-below", true } },
     "render");
   if (a.Has("--help"))
   {
@@ -716,6 +718,21 @@ int CmdRender(int argc, char** argv)
   wsplat::LevelView view;
   wsplat::VolumeGeometry g2;
   wsplat::LevelFromImage(p.Filter->GetLevelImage(level), view, g2);
+  const double skipRel = ToDouble(a.Get("--skip-below", "0"), "--skip-below");
+  if (skipRel < 0 || skipRel >= 1)
+  {
+    Fail("--skip-below must be in [0, 1)", 2);
+  }
+  if (skipRel > 0)
+  {
+    double cmax = 0;
+    const std::size_t n = view.Size[0] * view.Size[1] * view.Size[2];
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      cmax = std::max(cmax, std::fabs(view.Float ? static_cast<double>(view.Float[i]) : view.Double[i]));
+    }
+    opt.SkipBelow = skipRel * cmax;
+  }
   wsplat::SplatRenderer renderer;
   wsplat::RenderResult r;
   try
@@ -760,6 +777,7 @@ int CmdRender(int argc, char** argv)
               << ", \"splat_error\": " << Json(r.PredictedError)
               << ", \"truncation_error\": " << Json(truncation) << ", \"size\": " << N
               << ", \"pixel\": " << Json(screen.Pixel) << ", \"splats\": " << r.Splats
+              << ", \"skipped\": " << r.Skipped << ", \"skip_error_bound\": " << Json(r.SkipErrorBound())
               << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]"
               << ", \"levels\": " << levels;
     if (refError >= 0)

@@ -73,9 +73,9 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       error = "phantom size must be in [1, 2048]: " + input;
       return nullptr;
     }
-    if (kind != "blobs" && kind != "ellipsoid")
+    if (kind != "blobs" && kind != "ellipsoid" && kind != "sparse")
     {
-      error = "unknown phantom '" + kind + "' (use phantom:blobs[:M] or phantom:ellipsoid[:M])";
+      error = "unknown phantom '" + kind + "' (use phantom:blobs[:M], phantom:ellipsoid[:M] or phantom:sparse[:M])";
       return nullptr;
     }
     auto img = vtkSmartPointer<vtkImageData>::New();
@@ -83,7 +83,23 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     vtkNew<vtkFloatArray> a;
     a->SetName("density");
     a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
-    const auto blobs = wsplat::DefaultBlobs(M);
+    // "sparse": 40 small blobs (sigma = M/64) at fixed pseudo-random places, about 5 % of the box
+    // above 1e-3 of the peak; the rest is exactly 0 (air).
+    std::vector<wsplat::GaussianBlob> blobs = wsplat::DefaultBlobs(M);
+    if (kind == "sparse")
+    {
+      blobs.clear();
+      unsigned seed = 7;
+      auto next = [&seed]() {
+        seed = seed * 1664525u + 1013904223u;
+        return (seed >> 8) / 16777216.0;
+      };
+      for (int b = 0; b < 40; ++b)
+      {
+        const double x = 0.15 * M + 0.7 * M * next(), y = 0.15 * M + 0.7 * M * next(), z = 0.15 * M + 0.7 * M * next();
+        blobs.push_back({ glm::dvec3(x, y, z), M / 64.0, 0.5 + next() });
+      }
+    }
     const double c = 0.5 * (M - 1);
     const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
     float* p = a->GetPointer(0);
@@ -94,8 +110,12 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
         for (int x = 0; x < M; ++x)
         {
           const glm::dvec3 q(x, y, z);
-          *p++ = static_cast<float>(
-            kind == "blobs" ? wsplat::BlobValue(blobs, q) : wsplat::EllipsoidValue(e, q));
+          float v = static_cast<float>(kind == "ellipsoid" ? wsplat::EllipsoidValue(e, q) : wsplat::BlobValue(blobs, q));
+          if (kind == "sparse" && v < 1e-6f)
+          {
+            v = 0.0f; // air
+          }
+          *p++ = v;
         }
       }
     }

@@ -216,6 +216,14 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
   const bool interactive = desired >= this->InteractiveUpdateRate;
   int level = std::min(this->RequestedLevel, levels - 1);
+  if (this->FootprintLevel)
+  {
+    // The finest level whose voxels the pixels still resolve.
+    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
+    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    level = std::min(levels - 1, std::max(level, footprint));
+  }
   if (interactive && this->InteractiveAdjustLevel && this->InteractiveLevel >= 0)
   {
     level = std::min(this->InteractiveLevel, levels - 1);
@@ -264,12 +272,22 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                                : wsplat::SplatMethod::LeastSquares;
   opt.Oversampling = this->Oversampling;
   opt.AccurateError = !interactive;
+  if (this->SkipBelow > 0)
+  {
+    double cmax = 0;
+    const std::size_t n = view.Size[0] * view.Size[1] * view.Size[2];
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      cmax = std::max(cmax, std::fabs(view.Float ? static_cast<double>(view.Float[i]) : view.Double[i]));
+    }
+    opt.SkipBelow = this->SkipBelow * cmax;
+  }
   opt.Parallel = wsplat::SMPParallelFor();
   // Everything the float image depends on: geometry, screen, level and the settings.
   std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
     static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
     static_cast<double>(this->Method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
-    static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()), opt.AccurateError ? 1.0 : 0.0 };
+    static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow };
   for (int k = 0; k < 3; ++k)
   {
     key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
@@ -422,6 +440,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ? pyr->GetTruncationError(level)
     : pyr->PredictError(level, r.PredictedError);
   this->LastInteractive = interactive;
+  this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastFrameSeconds = this->TimeToDraw;
 }
 
@@ -437,6 +456,8 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveUpdateRate: " << this->InteractiveUpdateRate << "\n";
   os << indent << "InteractiveAdjustLevel: " << this->InteractiveAdjustLevel << "\n";
   os << indent << "InteractiveLevel: " << this->InteractiveLevel << "\n";
+  os << indent << "SkipBelow: " << this->SkipBelow << "\n";
+  os << indent << "FootprintLevel: " << this->FootprintLevel << "\n";
   os << indent << "PreClassify: " << this->PreClassify << "\n";
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";
   os << indent << "Window: " << this->Window << " Level: " << this->Level << "\n";

@@ -147,6 +147,27 @@ public:
 
   ///@{
   /**
+   * Skip coefficients with |c| <= SkipBelow x max|c| of the level (default 0: only exact zeros,
+   * range [0, 1)). Sparse scenes (air around an object) then splat only what shows; the relative
+   * L1 error this adds is at most GetLastSkipErrorBound() (sum of skipped |c| / sum |c|).
+   */
+  vtkSetClampMacro(SkipBelow, double, 0.0, 0.999);
+  vtkGetMacro(SkipBelow, double);
+  vtkGetMacro(LastSkipErrorBound, double);
+  ///@}
+
+  ///@{
+  /**
+   * Never render a level finer than the screen resolves: with this on (default), a still render
+   * uses at least level floor(log2(pixel / voxel)), so zooming out gets faster.
+   */
+  vtkSetMacro(FootprintLevel, vtkTypeBool);
+  vtkGetMacro(FootprintLevel, vtkTypeBool);
+  vtkBooleanMacro(FootprintLevel, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Replace every sample s by opacity(s) * s, with the scalar opacity function of
    * the volume property, before the pyramid (VTK's ADDITIVE semantics). Default off:
    * the projection is the plain line integral of the scalars.
@@ -212,6 +233,9 @@ protected:
   double InteractiveUpdateRate = 1.0;
   vtkTypeBool InteractiveAdjustLevel = 1;
   int InteractiveLevel = -1;
+  double SkipBelow = 0.0;
+  double LastSkipErrorBound = 0.0;
+  vtkTypeBool FootprintLevel = 1;
   vtkTypeBool PreClassify = 0;
   vtkTypeBool AutomaticWindowLevel = 1;
   double Window = 1.0;

@@ -292,6 +292,8 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   std::vector<std::vector<double>> grids(opt.FloatAccumulation ? 0 : chunks);
   std::vector<std::vector<float>> gridsF(opt.FloatAccumulation ? chunks : 0);
   std::vector<std::size_t> splatted(chunks, 0), skipped(chunks, 0);
+  std::vector<double> skippedMass(chunks, 0.0), totalMass(chunks, 0.0);
+  const double skipBelow = std::max(0.0, opt.SkipBelow);
   const double invH = 1.0 / H;
   const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
   // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
@@ -308,8 +310,11 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
       for (std::size_t x = 0; x < nx; ++x)
       {
         const double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
-        if (coef == 0.0)
+        const double mag = std::fabs(coef);
+        totalMass[c] += mag;
+        if (mag <= skipBelow)
         {
+          skippedMass[c] += mag;
           ++skipped[c];
           continue;
         }
@@ -385,10 +390,13 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
       std::vector<double>().swap(grids[c]);
     }
   }
+  const double cell = std::fabs(glm::determinant(A));
   for (std::size_t c = 0; c < chunks; ++c)
   {
     res.Splats += splatted[c];
     res.Skipped += skipped[c];
+    res.SkippedMass += skippedMass[c] * cell;
+    res.TotalMass += totalMass[c] * cell;
   }
   res.SplatSeconds = Seconds(tSplat, Clock::now());
 

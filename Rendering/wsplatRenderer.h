@@ -86,6 +86,9 @@ struct RenderOptions
   bool AccurateError = true; ///< 2D eq. (10) at the view; else the tensor 1D model
   std::size_t MaxGridBytes = std::size_t(1) << 30; ///< refuse grids larger than this
   bool FloatAccumulation = false; ///< accumulate in float (for comparison only; default double)
+  /// Skip coefficients with |c| <= SkipBelow (default 0: only exact zeros). The skipped ones bound
+  /// the image error: |error|_1 <= sum_skipped |c| |det A| (RenderResult::SkippedMass).
+  double SkipBelow = 0.0;
   ParallelFor Parallel;
 };
 
@@ -100,7 +103,12 @@ struct RenderResult
   double PredictedError = 0.0; ///< eq. (10): relative L2 error of one splat on the grid (worst case)
   double TablesSeconds = 0, SplatSeconds = 0, FiltersSeconds = 0, TotalSeconds = 0;
   std::size_t Splats = 0;   ///< coefficients splatted
-  std::size_t Skipped = 0;  ///< zero or off-screen coefficients skipped
+  std::size_t Skipped = 0;  ///< zero, small (SkipBelow) or off-screen coefficients skipped
+  double SkippedMass = 0;   ///< sum of |c| |det A| over coefficients skipped for being small
+  double TotalMass = 0;     ///< sum of |c| |det A| over all coefficients
+  /// Bound on the relative L1 image error from skipping: SkippedMass / TotalMass (exact bound for
+  /// nonnegative data and a screen covering the projection).
+  double SkipErrorBound() const { return this->TotalMass > 0 ? this->SkippedMass / this->TotalMass : 0.0; }
   int GridNu = 0, GridNv = 0;
   bool TableReused = false;
 };

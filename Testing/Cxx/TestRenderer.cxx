@@ -261,6 +261,38 @@ TEST(Renderer, ImpulseGivesTheSplat)
   EXPECT_GT(e2, 0.2 * res2.PredictedError);
 }
 
+TEST(Renderer, SkippingSmallCoefficientsStaysWithinItsBound)
+{
+  // Nonnegative data: the skipped coefficients bound the L1 error of the image exactly,
+  // |image - image_skip|_1 P^2 <= sum_skipped |c| |det A| (screen covering the projection).
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp({ 0.3, 0.4, -0.85 }, { 0, 1, 0 });
+  const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 160, 160, 1.3);
+  SplatRenderer r;
+  RenderOptions o;
+  o.AccurateError = false;
+  o.Method = SplatMethod::FullResolution; // point samples: no least-squares tails
+  const auto full = r.Render(View(V.Levels[0]), 0, g, s, o);
+  float cmax = 0;
+  for (float c : V.Levels[0].Approximation)
+    cmax = std::max(cmax, std::fabs(c));
+  for (double rel : { 1e-4, 1e-3, 1e-2 })
+  {
+    o.SkipBelow = rel * cmax;
+    const auto skip = r.Render(View(V.Levels[0]), 0, g, s, o);
+    double l1 = 0, norm = 0;
+    for (std::size_t i = 0; i < full.Image.size(); ++i)
+    {
+      l1 += std::fabs(full.Image[i] - skip.Image[i]);
+      norm += std::fabs(full.Image[i]);
+    }
+    EXPECT_GT(skip.Skipped, full.Skipped) << rel;
+    EXPECT_LE(l1 / norm, skip.SkipErrorBound() * 1.02 + 1e-7) << rel;
+    EXPECT_GT(skip.SkipErrorBound(), 0.0);
+  }
+}
+
 TEST(Renderer, BadArguments)
 {
   std::vector<float> c(8, 1.0f);
