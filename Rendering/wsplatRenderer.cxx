@@ -300,6 +300,9 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   auto splatChunk = [&](std::size_t c, auto* g) {
     using Acc = std::remove_pointer_t<decltype(g)>;
     const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
+    // Local tallies (kept in registers in the scan over mostly-empty lines).
+    std::size_t nSkipped = 0, nSplatted = 0;
+    double mSkipped = 0, mTotal = 0;
     for (std::size_t line = l0; line < l1; ++line)
     {
       const std::size_t y = line % level.Size[1], z = line / level.Size[1];
@@ -311,11 +314,11 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
       {
         const double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
         const double mag = std::fabs(coef);
-        totalMass[c] += mag;
+        mTotal += mag;
         if (mag <= skipBelow)
         {
-          skippedMass[c] += mag;
-          ++skipped[c];
+          mSkipped += mag;
+          ++nSkipped;
           continue;
         }
         const double pu = gu + x * sgu, pv = gv + x * sgv;
@@ -326,7 +329,7 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
         const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
         if (a0 >= a1 || b0 >= b1)
         {
-          ++skipped[c];
+          ++nSkipped;
           continue;
         }
         const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
@@ -347,9 +350,13 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
             row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
           }
         }
-        ++splatted[c];
+        ++nSplatted;
       }
     }
+    skipped[c] = nSkipped;
+    splatted[c] = nSplatted;
+    skippedMass[c] = mSkipped;
+    totalMass[c] = mTotal;
   };
   RunParallel(opt.Parallel, chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c)
