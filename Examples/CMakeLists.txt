@@ -1,11 +1,12 @@
-add_executable(wsplat wsplat.cxx wsplatIO.cxx)
+add_executable(wsplat wsplat.cxx wsplatIO.cxx wsplatBench.cxx)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${PROJECT_VERSION}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/Filters")
 target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath
   VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
-  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms)
+  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
+  VTK::ImagingCore)
 if(TARGET WaveletSplat::IOOpenVDB)
   target_link_libraries(wsplat PRIVATE WaveletSplat::IOOpenVDB)
   target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_OPENVDB=1)

@@ -49,6 +49,7 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatErrorModel.h"
+#include "wsplatBench.h"
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
@@ -261,6 +262,7 @@ Commands:
   figure2   the paper's Figure 2: error against the grid step per grid degree, as a PNG plot
   view      interactive viewer (coarse while dragging, refined when still)
   stress    numerical stress sweep: worst relative error per case class
+  bench     run time against error: this mapper beside vtkImageReslice SUM and the GPU mapper
 
 Options:
   --help     this help (also 'wsplat <command> --help')
@@ -347,6 +349,17 @@ Runs the stress classes (directions on a dense sphere and near-degenerate ones, 
 spacings, extreme and cancelling values, every grid step/degree/level/method, linearity and shift)
 against closed forms and invariants, prints the worst relative error of each class next to its
 tolerance, and exits 1 if one exceeds it. --scale K (default 2) enlarges volumes and sweeps.
+)";
+
+const char* BenchHelp = R"(Usage: wsplat bench [--size M] [--screen N] [--output DIR] [--quick] [--repeats K]
+
+Renders one Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this
+mapper's Method 2 at levels 0-4, h in {0.25, 0.5, 1, 2}, n_g in {0, 1, 3}, with Method 1, with
+vtkImageReslice thick-slab SUM (trapezoid; linear, cubic, B-spline interpolation; sample distances
+0.5, 1, 2) and with vtkGPUVolumeRayCastMapper ADDITIVE (8-bit, one fitted gain; needs X). Errors
+are relative L2 against the closed-form X-ray; frame times are medians (pyramid and B-spline
+coefficients excluded, reported once). Writes DIR/bench.csv, bench.md, pareto.png, ops.png
+(default DIR = wsplat-bench). About 2 minutes at the defaults; --quick runs a few configurations.
 )";
 
 const char* Figure2Help = R"(Usage: wsplat figure2 --output fig.png [--alpha A --beta B] [--size WxH]
@@ -1039,6 +1052,29 @@ int main(int argc, char** argv)
     if (cmd == "stress")
     {
       return CmdStress(argc, argv);
+    }
+    if (cmd == "bench")
+    {
+      const Args a = Parse(argc, argv, 2,
+        { { "--help", false }, { "--size", true }, { "--screen", true }, { "--output", true }, { "--quick", false },
+          { "--repeats", true } },
+        "bench");
+      if (a.Has("--help"))
+      {
+        std::cout << BenchHelp;
+        return 0;
+      }
+      wsplatcli::BenchOptions o;
+      o.Size = ToInt(a.Get("--size", "128"), "--size");
+      o.Screen = ToInt(a.Get("--screen", "512"), "--screen");
+      o.Output = a.Get("--output", "wsplat-bench");
+      o.Quick = a.Has("--quick");
+      o.Repeats = ToInt(a.Get("--repeats", "3"), "--repeats");
+      if (o.Size < 16 || o.Size > 1024 || o.Screen < 16 || o.Screen > 4096 || o.Repeats < 1 || o.Repeats > 20)
+      {
+        Fail("wsplat bench: --size in [16, 1024], --screen in [16, 4096], --repeats in [1, 20]", 2);
+      }
+      return wsplatcli::RunBench(o);
     }
     std::cerr << "wsplat: unknown command '" << cmd << "' (see 'wsplat --help')\n";
     return 2;

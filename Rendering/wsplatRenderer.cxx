@@ -398,10 +398,12 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     }
   }
   const double cell = std::fabs(glm::determinant(A));
+  res.StencilNodes = 0;
   for (std::size_t c = 0; c < chunks; ++c)
   {
     res.Splats += splatted[c];
     res.Skipped += skipped[c];
+    res.StencilNodes += splatted[c] * static_cast<std::size_t>(Wu) * static_cast<std::size_t>(Wv);
     res.SkippedMass += skippedMass[c] * cell;
     res.TotalMass += totalMass[c] * cell;
   }

@@ -110,6 +110,7 @@ struct RenderResult
   /// nonnegative data and a screen covering the projection).
   double SkipErrorBound() const { return this->TotalMass > 0 ? this->SkippedMass / this->TotalMass : 0.0; }
   int GridNu = 0, GridNv = 0;
+  std::size_t StencilNodes = 0; ///< grid-node updates of the splat step (splats x stencil size)
   bool TableReused = false;
 };
 

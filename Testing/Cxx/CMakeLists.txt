@@ -78,3 +78,8 @@ if(TARGET WaveletSplat::IOOpenVDB)
     GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
   gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
 endif()
+
+# The benchmark runs (a few configurations) and its CSV holds sane errors for our rows and
+# reslice B-spline against the closed form.
+add_test(NAME CLI.bench_quick COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --quick --size 48 --screen 64 --repeats 1 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/bench' > /dev/null && /usr/bin/python3 -c \"import csv,sys; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/bench/bench.csv'))); m2=[float(r['rel_l2_error']) for r in rows if 'Method 2' in r['method'] and r['level']=='0']; bs=[float(r['rel_l2_error']) for r in rows if 'B-spline' in r['method']]; assert m2 and bs and max(m2)<1e-3 and max(bs)<1e-3, (m2, bs); print('1 passed, 0 failed')\"")
+set_tests_properties(CLI.bench_quick PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
