@@ -54,6 +54,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources ChartsCore ViewsContext2D
   RenderingContextOpenGL2 CommonColor)
 
+# Distributed rendering (mpirun -np K wsplat render ...) when VTK has its MPI module.
+find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)
 set(_wsplat_module_dir "${CMAKE_BINARY_DIR}/_module")
 configure_file("${CMAKE_SOURCE_DIR}/vtk.module" "${_wsplat_module_dir}/vtk.module" COPYONLY)
 file(WRITE "${_wsplat_module_dir}/CMakeLists.txt"

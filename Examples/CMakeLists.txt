@@ -7,6 +7,10 @@ target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
   VTK::ImagingCore)
+if(TARGET VTK::ParallelMPI)
+  target_link_libraries(wsplat PRIVATE VTK::ParallelMPI VTK::ParallelCore)
+  target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_MPI=1)
+endif()
 if(TARGET WaveletSplat::IOOpenVDB)
   target_link_libraries(wsplat PRIVATE WaveletSplat::IOOpenVDB)
   target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_OPENVDB=1)

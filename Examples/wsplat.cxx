@@ -45,6 +45,10 @@
 #include "vtkSmartPointer.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLImageDataWriter.h"
+#ifdef WSPLAT_HAVE_MPI
+#include "vtkCommunicator.h"
+#include "vtkMPIController.h"
+#endif
 
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
@@ -580,6 +584,225 @@ struct RenderSetup
   double Budget = 0.02;
 };
 
+#ifdef WSPLAT_HAVE_MPI
+/// Ranks of an MPI launch (OpenMPI, MPICH/PMI), 1 otherwise.
+int LaunchedRanks()
+{
+  for (const char* v : { "OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS" })
+  {
+    const char* s = std::getenv(v);
+    if (s && std::atoi(s) > 1)
+    {
+      return std::atoi(s);
+    }
+  }
+  return 1;
+}
+
+/**
+ * `mpirun -np K wsplat render ...`: rank r reads the slab of slices it owns plus ghost slices,
+ * builds the pyramid of that piece, splats the level-J coefficients it owns onto the same screen,
+ * and the float images are summed (in double) on rank 0. Ghosts: 24 + 26 2^J slices on each
+ * side, where the prefilter's pole (|z| = 0.27) and the REDUCE poles (|z| <= 0.54 per coarse
+ * sample) have decayed below 1e-13 and 1e-7; piece starts are aligned to 2^J slices so that coarse
+ * coefficient k of the piece is global coefficient k + start / 2^J.
+ */
+int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOptions opt,
+  const wsplat::ScreenFrame& frame, int N, int level, const std::string& outPath, const std::string& method)
+{
+  vtkNew<vtkMPIController> mpi;
+  mpi->Initialize(&argc, &argv);
+  struct Finalizer
+  {
+    vtkMPIController* C;
+    ~Finalizer() { this->C->Finalize(); }
+  } finalizer{ mpi };
+  const int rank = mpi->GetLocalProcessId(), K = mpi->GetNumberOfProcesses();
+  std::string error;
+  // Every rank agrees before each collective step, so a failing rank never leaves others waiting.
+  auto allOk = [&](bool ok) {
+    int mine = ok ? 1 : 0, all = 0;
+    mpi->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+    if (!all)
+    {
+      std::fprintf(stderr, "wsplat: error (rank %d of %d): %s\n", rank, K,
+        ok ? "another rank failed, see its message" : error.c_str());
+    }
+    return all != 0;
+  };
+  const auto tStart = Clock::now();
+  int dims[3] = { 0, 0, 0 };
+  bool ok = wsplatcli::VolumeDimensions(a.Positional[0], error, a.Get("--grid"), dims);
+  if (!allOk(ok))
+  {
+    return 1;
+  }
+  const int J = level, align = 1 << std::min(J, 20);
+  const int nz = dims[2];
+  auto split = [&](int r) { return r >= K ? nz : (static_cast<int>(static_cast<long long>(nz) * r / K) / align) * align; };
+  const int z0 = split(rank), z1 = split(rank + 1);
+  const int ghost = 24 + 26 * align;
+  const int zs = rank == 0 ? 0 : (std::max(0, z0 - ghost) / align) * align;
+  const int ze = rank == K - 1 ? nz - 1 : std::min(nz - 1, z1 - 1 + ghost);
+  const auto tLoad = Clock::now();
+  vtkSmartPointer<vtkImageData> piece;
+  const char* failRank = std::getenv("WSPLAT_TEST_FAIL_RANK");
+  if (failRank && std::atoi(failRank) == rank)
+  {
+    error = "cannot read '" + a.Positional[0] + "' (failure injected by WSPLAT_TEST_FAIL_RANK)";
+  }
+  else if (z1 > z0)
+  {
+    piece = wsplatcli::ReadVolumePiece(a.Positional[0], error, a.Get("--grid"), zs, ze, dims);
+  }
+  const double loadSeconds = Since(tLoad);
+  if (!allOk(z1 <= z0 || piece))
+  {
+    return 1;
+  }
+  // Pyramid of the piece.
+  PyramidData p;
+  double predicted = 0, truncation = 0;
+  wsplat::RenderResult r;
+  wsplat::Screen screen;
+  ok = true;
+  try
+  {
+    if (piece)
+    {
+      p = BuildPyramid(piece, opt.SplatDegree, J + 1, true, false);
+      if (p.Filter->GetNumberOfOutputLevels() <= J)
+      {
+        throw std::runtime_error("level " + std::to_string(J) + " does not exist for this volume");
+      }
+    }
+  }
+  catch (const Failure& f)
+  {
+    error = f.Message;
+    ok = false;
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+    ok = false;
+  }
+  if (!allOk(ok))
+  {
+    return 1;
+  }
+  // Global geometry (the screen is the single-process one) and the owned coefficients.
+  std::vector<double> partial(static_cast<std::size_t>(N) * N, 0.0);
+  double tables = 0, splat = 0, filters = 0;
+  std::size_t splats = 0;
+  wsplat::VolumeGeometry global;
+  if (piece)
+  {
+    wsplat::LevelView v0, v;
+    wsplat::VolumeGeometry g0, gJ;
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, g0);
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(J), v, gJ);
+    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(g0, { { 0, 0, 0 } });
+    global = g0;
+    global.Origin = g0.Origin - A0 * glm::dvec3(0, 0, zs);
+    // Owned level-J slices: global k with 2^J k in [z0, z1), all remaining ones on the last rank.
+    const int stepZ = 1 << v.Log2Step[2];
+    const int kFirst = (z0 + stepZ - 1) / stepZ - zs / stepZ;
+    const int kEnd = rank == K - 1 ? static_cast<int>(v.Size[2]) : (z1 + stepZ - 1) / stepZ - zs / stepZ;
+    wsplat::LevelView owned = v;
+    owned.Size[2] = static_cast<std::size_t>(std::max(0, std::min(kEnd, static_cast<int>(v.Size[2])) - kFirst));
+    const std::size_t offset = static_cast<std::size_t>(kFirst) * v.Size[0] * v.Size[1];
+    if (owned.Float)
+      owned.Float += offset;
+    else
+      owned.Double += offset;
+    wsplat::VolumeGeometry go = g0;
+    go.Origin = g0.Origin + A0 * glm::dvec3(0, 0, static_cast<double>(kFirst) * stepZ);
+    screen = wsplat::SplatRenderer::FitScreen(global, { { std::size_t(dims[0]), std::size_t(dims[1]), std::size_t(dims[2]) } }, frame, N, N);
+    if (a.Has("--pixel"))
+    {
+      screen.Pixel = ToDouble(a.Get("--pixel"), "--pixel");
+    }
+    try
+    {
+      if (owned.Size[2] > 0)
+      {
+        wsplat::SplatRenderer renderer;
+        r = renderer.Render(owned, J, go, screen, opt);
+        for (std::size_t i = 0; i < partial.size(); ++i)
+        {
+          partial[i] = r.Image[i];
+        }
+        tables = r.TablesSeconds;
+        splat = r.SplatSeconds;
+        filters = r.FiltersSeconds;
+        splats = r.Splats;
+        predicted = opt.Method == wsplat::SplatMethod::LeastSquares ? p.Filter->PredictError(J, r.PredictedError)
+                                                                    : p.Filter->GetTruncationError(J);
+        truncation = p.Filter->GetTruncationError(J);
+      }
+    }
+    catch (const std::exception& e)
+    {
+      error = std::string("wsplat render: ") + e.what();
+      ok = false;
+    }
+  }
+  if (!allOk(ok))
+  {
+    return 1;
+  }
+  // Sum the images on rank 0 (double), gather per-rank times.
+  const auto tReduce = Clock::now();
+  std::vector<double> sum(partial.size(), 0.0);
+  mpi->Reduce(partial.data(), sum.data(), static_cast<vtkIdType>(partial.size()), vtkCommunicator::SUM_OP, 0);
+  const double reduceSeconds = Since(tReduce);
+  double mine[7] = { loadSeconds, p.Seconds, tables, splat, filters, static_cast<double>(splats),
+    static_cast<double>(z1 - z0) };
+  std::vector<double> all(7 * static_cast<std::size_t>(K), 0.0);
+  mpi->Gather(mine, all.data(), 7, 0);
+  double maxPred = 0, maxTrunc = 0, screenPixel = screen.Pixel;
+  mpi->Reduce(&predicted, &maxPred, 1, vtkCommunicator::MAX_OP, 0);
+  mpi->Reduce(&truncation, &maxTrunc, 1, vtkCommunicator::MAX_OP, 0);
+  mpi->Broadcast(&screenPixel, 1, 0);
+  if (rank == 0)
+  {
+    std::vector<float> image(sum.begin(), sum.end());
+    WriteImage(outPath, image, N, N, screenPixel);
+    if (a.Has("--json"))
+    {
+      double maxPyr = 0, maxTab = 0, maxSplat = 0, maxFilt = 0;
+      std::ostringstream per;
+      for (int k = 0; k < K; ++k)
+      {
+        const double* t = all.data() + 7 * k;
+        maxPyr = std::max(maxPyr, t[1]);
+        maxTab = std::max(maxTab, t[2]);
+        maxSplat = std::max(maxSplat, t[3]);
+        maxFilt = std::max(maxFilt, t[4]);
+        per << (k ? ", " : "") << "{\"rank\": " << k << ", \"slices\": " << static_cast<long long>(t[6])
+            << ", \"splats\": " << static_cast<long long>(t[5]) << ", \"load\": " << Json(t[0])
+            << ", \"pyramid\": " << Json(t[1]) << ", \"tables\": " << Json(t[2]) << ", \"splat\": " << Json(t[3])
+            << ", \"filters\": " << Json(t[4]) << "}";
+      }
+      std::cout << "{\"level\": " << J << ", \"step\": " << Json(opt.Step) << ", \"grid_degree\": "
+                << (opt.Method == wsplat::SplatMethod::LeastSquares ? opt.GridDegree : 0) << ", \"method\": \""
+                << method << "\", \"predicted_error\": " << Json(maxPred) << ", \"truncation_error\": " << Json(maxTrunc)
+                << ", \"size\": " << N << ", \"pixel\": " << Json(screenPixel) << ", \"ranks\": " << K
+                << ", \"time_s\": {\"pyramid\": " << Json(maxPyr) << ", \"tables\": " << Json(maxTab)
+                << ", \"splat\": " << Json(maxSplat) << ", \"filters\": " << Json(maxFilt)
+                << ", \"reduce\": " << Json(reduceSeconds) << ", \"total\": " << Json(Since(tStart)) << "}"
+                << ", \"per_rank\": [" << per.str() << "], \"output\": \"" << outPath << "\"}\n";
+    }
+    else
+    {
+      std::cout << "level " << J << " on " << K << " ranks, reduce " << reduceSeconds << " s -> " << outPath << "\n";
+    }
+  }
+  return 0;
+}
+#endif
+
 int CmdRender(int argc, char** argv)
 {
   const Args a = Parse(argc, argv, 2,
@@ -685,6 +908,16 @@ int CmdRender(int argc, char** argv)
     Fail("--error-budget must be positive", 2);
   }
 
+#ifdef WSPLAT_HAVE_MPI
+  if (LaunchedRanks() > 1)
+  {
+    if (autoLevel)
+    {
+      Fail("wsplat render: --level auto is not distributed yet; give --level J under mpirun", 2);
+    }
+    return RenderDistributed(argc, argv, a, opt, frame, N, level, outPath, method);
+  }
+#endif
   const auto tLoad = Clock::now();
   auto img = Load(a.Positional[0], a.Get("--grid"));
   const double loadSeconds = Since(tLoad);

@@ -12,6 +12,9 @@
 #include "vtkNew.h"
 #include "vtkNrrdReader.h"
 #include "vtkPointData.h"
+#include "vtkExtractVOI.h"
+#include "vtkInformation.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkXMLImageDataReader.h"
 
 #include "wsplatPhantom.h"
@@ -282,6 +285,154 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     {
       error = "'" + input + "' has " + std::to_string(nc) + " components per voxel; 1 is needed";
     }
+    return nullptr;
+  }
+  return out;
+}
+bool VolumeDimensions(const std::string& input, std::string& error, const std::string& grid, int dims[3])
+{
+  std::string kind;
+  int M = 0;
+  if (ParsePhantom(input, kind, M))
+  {
+    if (M < 1 || M > 2048)
+    {
+      error = "phantom size must be in [1, 2048]: " + input;
+      return false;
+    }
+    dims[0] = dims[1] = dims[2] = M;
+    return true;
+  }
+  vtkSmartPointer<vtkAlgorithm> reader;
+  if (EndsWith(input, ".vti"))
+  {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    r->SetFileName(input.c_str());
+    reader = r;
+  }
+  else if (EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
+  {
+    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+    r->SetFileName(input.c_str());
+    reader = r;
+  }
+  if (reader)
+  {
+    std::ifstream probe(input, std::ios::binary);
+    if (!probe.good())
+    {
+      error = "cannot read '" + input + "': no such file or directory";
+      return false;
+    }
+    reader->UpdateInformation();
+    int we[6];
+    reader->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), we);
+    for (int a = 0; a < 3; ++a)
+    {
+      dims[a] = we[2 * a + 1] - we[2 * a] + 1;
+    }
+    if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
+    {
+      error = "'" + input + "' could not be read as a volume";
+      return false;
+    }
+    return true;
+  }
+  vtkSmartPointer<vtkImageData> whole = ReadVolume(input, error, grid);
+  if (!whole)
+  {
+    return false;
+  }
+  whole->GetDimensions(dims);
+  return true;
+}
+
+vtkSmartPointer<vtkImageData> ReadVolumePiece(const std::string& input, std::string& error,
+  const std::string& grid, int zFirst, int zLast, int wholeDims[3])
+{
+  if (!VolumeDimensions(input, error, grid, wholeDims))
+  {
+    return nullptr;
+  }
+  zFirst = std::max(0, zFirst);
+  zLast = std::min(wholeDims[2] - 1, zLast);
+  std::string kind;
+  int M = 0;
+  vtkSmartPointer<vtkImageData> piece;
+  bool streamed = false;
+  int zOffset = 0; // index of global slice 0 in the piece's extent coordinates
+  if (ParsePhantom(input, kind, M))
+  {
+    // Generate the whole phantom's slices zFirst..zLast only (same formula as ReadVolume).
+    vtkSmartPointer<vtkImageData> one = ReadVolume("phantom:" + kind + ":" + std::to_string(M), error);
+    if (!one)
+    {
+      return nullptr;
+    }
+    piece = one; // phantoms are generated whole and cropped: they cost no I/O
+  }
+  else if (EndsWith(input, ".vti") || EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
+  {
+    vtkSmartPointer<vtkAlgorithm> reader;
+    if (EndsWith(input, ".vti"))
+    {
+      auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+      r->SetFileName(input.c_str());
+      reader = r;
+    }
+    else
+    {
+      auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+      r->SetFileName(input.c_str());
+      reader = r;
+    }
+    reader->UpdateInformation();
+    int we[6];
+    reader->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), we);
+    int ext[6] = { we[0], we[1], we[2], we[3], we[4] + zFirst, we[4] + zLast };
+    reader->UpdateExtent(ext);
+    vtkImageData* out = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
+    if (!out || !out->GetPointData()->GetScalars())
+    {
+      error = "'" + input + "' could not be read as a volume";
+      return nullptr;
+    }
+    piece = vtkSmartPointer<vtkImageData>::New();
+    piece->ShallowCopy(out);
+    streamed = true;
+    zOffset = we[4];
+  }
+  else
+  {
+    piece = ReadVolume(input, error, grid);
+    if (!piece)
+    {
+      return nullptr;
+    }
+  }
+  // Crop to the slices (a no-op for streamed pieces) and move the extent to start at 0.
+  int e[6];
+  piece->GetExtent(e);
+  vtkNew<vtkExtractVOI> voi;
+  voi->SetInputData(piece);
+  if (!streamed)
+  {
+    zOffset = e[4];
+  }
+  voi->SetVOI(e[0], e[1], e[2], e[3], zOffset + zFirst, zOffset + zLast);
+  voi->Update();
+  vtkImageData* c = voi->GetOutput();
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(c);
+  int ce[6];
+  out->GetExtent(ce);
+  double origin[3];
+  out->TransformIndexToPhysicalPoint(ce[0], ce[2], ce[4], origin);
+  out->SetExtent(0, ce[1] - ce[0], 0, ce[3] - ce[2], 0, ce[5] - ce[4]);
+  out->SetOrigin(origin);
+  if (out->GetPointData()->GetScalars()->GetNumberOfComponents() != 1)
+  {
+    error = "'" + input + "' has more than one component per voxel; 1 is needed";
     return nullptr;
   }
   return out;

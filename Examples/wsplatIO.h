@@ -19,6 +19,18 @@ namespace wsplatcli
 vtkSmartPointer<vtkImageData> ReadVolume(
   const std::string& input, std::string& error, const std::string& grid = std::string());
 
+/**
+ * Read only the slices z in [zFirst, zLast] (global indices, clamped) of INPUT, and report the
+ * whole volume's dimensions: phantoms generate just those slices, .vti and .mha/.mhd request that
+ * extent from their (streaming) readers, other formats are read whole and cropped. The piece keeps
+ * the world placement of its slices (origin moved to slice zFirst).
+ */
+vtkSmartPointer<vtkImageData> ReadVolumePiece(const std::string& input, std::string& error,
+  const std::string& grid, int zFirst, int zLast, int wholeDims[3]);
+
+/// Dimensions of INPUT without reading its voxels where the format allows; false on error.
+bool VolumeDimensions(const std::string& input, std::string& error, const std::string& grid, int dims[3]);
+
 /// True when INPUT names a built-in phantom; sets its kind and size.
 bool ParsePhantom(const std::string& input, std::string& kind, int& size);
 } // namespace wsplatcli

@@ -83,3 +83,10 @@ endif()
 # reslice B-spline against the closed form.
 add_test(NAME CLI.bench_quick COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --quick --size 48 --screen 64 --repeats 1 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/bench' > /dev/null && /usr/bin/python3 -c \"import csv,sys; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/bench/bench.csv'))); m2=[float(r['rel_l2_error']) for r in rows if 'Method 2' in r['method'] and r['level']=='0']; bs=[float(r['rel_l2_error']) for r in rows if 'B-spline' in r['method']]; assert m2 and bs and max(m2)<1e-3 and max(bs)<1e-3, (m2, bs); print('1 passed, 0 failed')\"")
 set_tests_properties(CLI.bench_quick PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
+
+# Distributed rendering under mpirun (-np 1, 2, 4, oversubscribed on this 2-core machine).
+find_program(WSPLAT_MPIRUN NAMES mpirun orterun)
+if(WSPLAT_MPIRUN AND TARGET VTK::ParallelMPI)
+  add_test(NAME MPI.distributed COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/mpi/test_mpi.sh" $<TARGET_FILE:wsplat>)
+  set_tests_properties(MPI.distributed PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

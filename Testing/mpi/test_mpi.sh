@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Distributed rendering: `mpirun -np K wsplat render` equals the single-process image within the
+# stated bound (float rounding of the partial images, 1e-6 relative here), for K = 1, 2, 4 and
+# levels 0-2; a rank that fails to read makes every rank exit 1 without hanging.
+# Usage: test_mpi.sh path/to/wsplat
+set -u
+W="$1"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+MPI="mpirun --allow-run-as-root --oversubscribe"
+PY=/usr/bin/python3
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok: $1"; }
+bad() { fail=$((fail + 1)); echo "FAILED: $1"; }
+compare() { # reference, other: relative max difference <= 1e-6
+  "$PY" - "$1" "$2" <<'PYEOF'
+import sys
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader
+def load(p):
+    r = vtkXMLImageDataReader(); r.SetFileName(p); r.Update()
+    s = r.GetOutput().GetPointData().GetScalars()
+    return [s.GetValue(i) for i in range(s.GetNumberOfTuples())]
+a, b = load(sys.argv[1]), load(sys.argv[2])
+m = max(abs(x) for x in a)
+d = max(abs(x - y) for x, y in zip(a, b))
+print("max relative difference %.2e" % (d / m))
+sys.exit(0 if len(a) == len(b) and d <= 1e-6 * m else 1)
+PYEOF
+}
+for level in 0 2; do
+  "$W" render phantom:blobs:64 --size 80 --level "$level" --direction 0.3,0.5,0.8 --output "$T/single_$level.vti" >/dev/null 2>&1
+  for np in 1 2 4; do
+    if timeout 120 $MPI -np "$np" "$W" render phantom:blobs:64 --size 80 --level "$level" --direction 0.3,0.5,0.8 \
+      --output "$T/mpi_${np}_$level.vti" >"$T/log" 2>&1 && compare "$T/single_$level.vti" "$T/mpi_${np}_$level.vti"; then
+      ok "np $np level $level equals the single-process image"
+    else
+      bad "np $np level $level"
+      tail -5 "$T/log"
+    fi
+  done
+done
+# A distributed .mha input: every rank streams only its slab (MetaImage extent requests).
+"$W" render phantom:blobs:40 --size 48 --output "$T/x.vti" >/dev/null 2>&1
+"$PY" - "$T" <<'PYEOF'
+import sys, math, struct
+t = sys.argv[1]
+n = 40
+hdr = "ObjectType = Image\nNDims = 3\nDimSize = %d %d %d\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n" % (n, n, n)
+vals = []
+for z in range(n):
+    for y in range(n):
+        for x in range(n):
+            vals.append(math.exp(-((x - 19.5) ** 2 + (y - 18.0) ** 2 + (z - 21.0) ** 2) / (2 * 4.0 ** 2)))
+open(t + "/vol.mha", "wb").write(hdr.encode() + struct.pack("<%df" % len(vals), *vals))
+PYEOF
+"$W" render "$T/vol.mha" --size 48 --output "$T/mha_1.vti" >/dev/null 2>&1
+if timeout 120 $MPI -np 3 "$W" render "$T/vol.mha" --size 48 --output "$T/mha_3.vti" >"$T/log" 2>&1 &&
+  compare "$T/mha_1.vti" "$T/mha_3.vti"; then
+  ok "np 3 on a MetaImage file equals the single-process image"
+else
+  bad "np 3 on a MetaImage file"
+  tail -5 "$T/log"
+fi
+# Failure of one rank: all exit 1, quickly.
+start=$(date +%s)
+WSPLAT_TEST_FAIL_RANK=1 timeout 60 $MPI -np 3 -x WSPLAT_TEST_FAIL_RANK "$W" render phantom:blobs:32 --size 32 \
+  --output "$T/f.vti" >"$T/log" 2>&1
+rc=$?
+elapsed=$(( $(date +%s) - start ))
+if [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] && [ "$elapsed" -lt 30 ] && grep -q "failure injected" "$T/log" &&
+  [ ! -f "$T/f.vti" ]; then
+  ok "a failing rank stops every rank with a clear error (rc $rc, ${elapsed} s)"
+else
+  bad "failing rank (rc $rc, ${elapsed} s)"
+  tail -5 "$T/log"
+fi
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
