@@ -38,6 +38,23 @@ bool EndsWith(std::string s, const std::string& suffix)
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
+/// The reader of a .vti or .mha/.mhd file (formats whose readers honour extent requests), or null.
+vtkSmartPointer<vtkAlgorithm> StreamingReader(const std::string& input)
+{
+  if (EndsWith(input, ".vti"))
+  {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    r->SetFileName(input.c_str());
+    return r;
+  }
+  if (EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
+  {
+    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+    r->SetFileName(input.c_str());
+    return r;
+  }
+  return nullptr;
+}
 } // namespace
 
 bool ParsePhantom(const std::string& input, std::string& kind, int& size)
@@ -153,18 +170,10 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       error = "cannot open '" + input + "' for reading";
       return nullptr;
     }
-    vtkSmartPointer<vtkAlgorithm> reader;
-    if (EndsWith(input, ".vti"))
+    vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input); // .vti, .mha, .mhd
+    if (reader)
     {
-      auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-      r->SetFileName(input.c_str());
-      reader = r;
-    }
-    else if (EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
-    {
-      auto r = vtkSmartPointer<vtkMetaImageReader>::New();
-      r->SetFileName(input.c_str());
-      reader = r;
+      // nothing more to set
     }
     else if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz") || EndsWith(input, ".hdr"))
     {
@@ -303,19 +312,7 @@ bool VolumeDimensions(const std::string& input, std::string& error, const std::s
     dims[0] = dims[1] = dims[2] = M;
     return true;
   }
-  vtkSmartPointer<vtkAlgorithm> reader;
-  if (EndsWith(input, ".vti"))
-  {
-    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-    r->SetFileName(input.c_str());
-    reader = r;
-  }
-  else if (EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
-  {
-    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
-    r->SetFileName(input.c_str());
-    reader = r;
-  }
+  vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input);
   if (reader)
   {
     std::ifstream probe(input, std::ios::binary);
@@ -371,21 +368,8 @@ vtkSmartPointer<vtkImageData> ReadVolumePiece(const std::string& input, std::str
     }
     piece = one; // phantoms are generated whole and cropped: they cost no I/O
   }
-  else if (EndsWith(input, ".vti") || EndsWith(input, ".mha") || EndsWith(input, ".mhd"))
+  else if (vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input))
   {
-    vtkSmartPointer<vtkAlgorithm> reader;
-    if (EndsWith(input, ".vti"))
-    {
-      auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-      r->SetFileName(input.c_str());
-      reader = r;
-    }
-    else
-    {
-      auto r = vtkSmartPointer<vtkMetaImageReader>::New();
-      r->SetFileName(input.c_str());
-      reader = r;
-    }
     reader->UpdateInformation();
     int we[6];
     reader->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), we);

@@ -76,6 +76,26 @@ openvdb::GridBase::Ptr ReadGrid(const std::string& file, const std::string& name
   return grid;
 }
 
+/// World placement of index box.min(): origin, spacing and direction (row-major 3x3) of a
+/// linear transform, from the images of the index axes.
+void BoxGeometry(const openvdb::math::Transform& xf, const openvdb::CoordBBox& box, double origin[3],
+  double spacing[3], double direction[9])
+{
+  const openvdb::Vec3d o = xf.indexToWorld(box.min());
+  for (int a = 0; a < 3; ++a)
+  {
+    origin[a] = o[a];
+    openvdb::Coord c = box.min();
+    c[a] += 1;
+    const openvdb::Vec3d col = xf.indexToWorld(c) - o;
+    spacing[a] = col.length();
+    for (int r = 0; r < 3; ++r)
+    {
+      direction[3 * r + a] = spacing[a] > 0 ? col[r] / spacing[a] : (r == a ? 1.0 : 0.0);
+    }
+  }
+}
+
 template <class GridT, class Out, class Convert>
 void Fill(const GridT& grid, const openvdb::CoordBBox& box, Out* out, int comps, Convert convert)
 {
@@ -172,22 +192,10 @@ int vtkOpenVDBReader::RequestInformation(vtkInformation*, vtkInformationVector**
     ext[5] = d.z() - 1;
   }
   std::copy(ext, ext + 6, this->Extent);
-  const openvdb::Vec3d o = xf.indexToWorld(box.min());
-  double spacing[3], direction[9];
-  for (int a = 0; a < 3; ++a)
-  {
-    openvdb::Coord c = box.min();
-    c[a] += 1;
-    const openvdb::Vec3d col = xf.indexToWorld(c) - o;
-    spacing[a] = col.length();
-    for (int r = 0; r < 3; ++r)
-    {
-      direction[3 * r + a] = spacing[a] > 0 ? col[r] / spacing[a] : (r == a ? 1.0 : 0.0);
-    }
-  }
+  double origin[3], spacing[3], direction[9];
+  BoxGeometry(xf, box, origin, spacing, direction);
   vtkInformation* info = outputVector->GetInformationObject(0);
   info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
-  const double origin[3] = { o.x(), o.y(), o.z() };
   info->Set(vtkDataObject::ORIGIN(), origin, 3);
   info->Set(vtkDataObject::SPACING(), spacing, 3);
   info->Set(vtkDataObject::DIRECTION(), direction, 9);
@@ -230,24 +238,13 @@ int vtkOpenVDBReader::RequestData(vtkInformation*, vtkInformationVector**, vtkIn
     vtkErrorMacro("Grid '" << grid->getName() << "' has no active voxels.");
     return 0;
   }
-  const openvdb::math::Transform& xf = grid->transform();
-  const openvdb::Vec3d o = xf.indexToWorld(box.min());
-  double spacing[3];
+  double origin[3], spacing[3], direction[9];
+  BoxGeometry(grid->transform(), box, origin, spacing, direction);
   vtkNew<vtkMatrix3x3> dir;
-  for (int a = 0; a < 3; ++a)
-  {
-    openvdb::Coord c = box.min();
-    c[a] += 1;
-    const openvdb::Vec3d col = xf.indexToWorld(c) - o;
-    spacing[a] = col.length();
-    for (int r = 0; r < 3; ++r)
-    {
-      dir->SetElement(r, a, col[r] / spacing[a]);
-    }
-  }
+  dir->DeepCopy(direction);
   const openvdb::Coord d = box.dim();
   output->SetExtent(0, d.x() - 1, 0, d.y() - 1, 0, d.z() - 1);
-  output->SetOrigin(o.x(), o.y(), o.z());
+  output->SetOrigin(origin);
   output->SetSpacing(spacing);
   output->SetDirectionMatrix(dir);
   const bool vec = grid->isType<openvdb::Vec3SGrid>() || grid->isType<openvdb::Vec3DGrid>();
