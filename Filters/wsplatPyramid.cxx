@@ -316,30 +316,30 @@ double SplineEnergy(const std::vector<T>& c, const Dims& size, int degree, const
     const std::size_t lines = size[a1] * size[a2], st = stride[axis];
     const std::size_t chunk = 64, chunks = (lines + chunk - 1) / chunk;
     RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
-    std::vector<double> ext(n + 2 * K), out(n);
-    for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)
-    {
-      double* p = cur.data() + (line % size[a1]) * stride[a1] + (line / size[a1]) * stride[a2];
-      for (long long i = -K; i < static_cast<long long>(n) + K; ++i)
+      std::vector<double> ext(n + 2 * K), out(n);
+      for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)
       {
-        ext[i + K] = p[MirrorIndex(i, n) * st];
-      }
-      for (std::size_t k = 0; k < n; ++k)
-      {
-        double s = 0;
-        for (long long t = 0; t <= 2 * K; ++t)
+        double* p = cur.data() + (line % size[a1]) * stride[a1] + (line / size[a1]) * stride[a2];
+        for (long long i = -K; i < static_cast<long long>(n) + K; ++i)
         {
-          s += b[t] * ext[k + t];
+          ext[i + K] = p[MirrorIndex(i, n) * st];
         }
-        out[k] = s;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          double s = 0;
+          for (long long t = 0; t <= 2 * K; ++t)
+          {
+            s += b[t] * ext[k + t];
+          }
+          out[k] = s;
+        }
+        out[0] *= 0.5;
+        out[n - 1] *= 0.5;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          p[k * st] = out[k];
+        }
       }
-      out[0] *= 0.5;
-      out[n - 1] *= 0.5;
-      for (std::size_t k = 0; k < n; ++k)
-      {
-        p[k * st] = out[k];
-      }
-    }
     });
   }
   double e = 0;
