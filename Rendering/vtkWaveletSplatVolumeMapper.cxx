@@ -10,6 +10,8 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
@@ -272,6 +274,49 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                                : wsplat::SplatMethod::LeastSquares;
   opt.Oversampling = this->Oversampling;
   opt.AccurateError = !interactive;
+  // Clipping planes (world coordinates, the normal points into the kept half-space) and the
+  // cropping sub-volume (data coordinates, mapped through the volume's matrix).
+  if (this->ClippingPlanes)
+  {
+    this->ClippingPlanes->InitTraversal();
+    while (vtkPlane* plane = this->ClippingPlanes->GetNextItem())
+    {
+      double o[3], n[3];
+      plane->GetOrigin(o);
+      plane->GetNormal(n);
+      opt.ClipPlanes.emplace_back(n[0], n[1], n[2], -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]));
+    }
+  }
+  if (this->Cropping)
+  {
+    if (this->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
+    {
+      vtkWarningMacro("Only the sub-volume cropping mode (VTK_CROP_SUBVOLUME) is supported; cropping ignored.");
+    }
+    else
+    {
+      // Data-space planes x = c (normal +-e_a) -> world: n_w = M^-T n, d_w = d - n_w . t.
+      vtkMatrix4x4* m = vol->GetMatrix();
+      vtkNew<vtkMatrix4x4> inv;
+      vtkMatrix4x4::Invert(m, inv);
+      for (int a = 0; a < 3; ++a)
+      {
+        for (int side = 0; side < 2; ++side)
+        {
+          const double sign = side == 0 ? 1.0 : -1.0; // keep x >= min and x <= max
+          const double c = this->CroppingRegionPlanes[2 * a + side];
+          // Data plane: sign (x_a - c) >= 0, i.e. n = sign e_a, d = -sign c; world: x_d = inv x_w.
+          double nw[3], dw = -sign * c;
+          for (int k = 0; k < 3; ++k)
+          {
+            nw[k] = sign * inv->GetElement(a, k);
+          }
+          dw += sign * inv->GetElement(a, 3);
+          opt.ClipPlanes.emplace_back(nw[0], nw[1], nw[2], dw);
+        }
+      }
+    }
+  }
   if (this->SkipBelow > 0)
   {
     double cmax = 0;
@@ -288,6 +333,10 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
     static_cast<double>(this->Method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
     static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow };
+  for (const glm::dvec4& pl : opt.ClipPlanes)
+  {
+    key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
+  }
   for (int k = 0; k < 3; ++k)
   {
     key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],

@@ -35,8 +35,13 @@
  * normalised line integral. With PreClassify on, samples are replaced by
  * opacity(s) * s before the pyramid, VTK's ADDITIVE blend semantics.
  *
- * Limits: cropping and clipping planes are ignored; the volume is rendered
- * from one CPU pipeline (vtkSMPTools threads). Thread-count independent output.
+ * Clipping planes (SetClippingPlanes, world coordinates) and the sub-volume cropping mode
+ * (SetCropping, VTK_CROP_SUBVOLUME) are honoured: a basis function cut by a plane is splatted
+ * with the fraction of its mass on the kept side, exact away from the planes and smoothed over
+ * about two voxels next to them; other cropping modes are ignored with a warning.
+ *
+ * Limits: the volume is rendered from one CPU pipeline (vtkSMPTools threads; see `wsplat render`
+ * under mpirun for distribution). Thread-count independent output.
  *
  * @sa vtkSplineWaveletPyramid vtkSmartVolumeMapper vtkFixedPointVolumeRayCastMapper
  */

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsplatRenderer.h"
 
+#include "wsplatBSpline.h"
 #include "wsplatErrorModel.h"
 #include "wsplatGridFilters.h"
 
@@ -296,6 +297,73 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   const double skipBelow = std::max(0.0, opt.SkipBelow);
   const double invH = 1.0 / H;
   const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  // Clipping: per plane, the signed distance of coefficient k's centre is d0 + k . dk (affine in
+  // k), and the basis function's extent along the normal is sum_i |n . a_i| (n+1)/2.
+  struct Clip
+  {
+    double D0;
+    glm::dvec3 Dk, Proj; // n . a_i per lattice axis
+    double Sigma, Reach;
+    int Axis;             // the lattice axis the normal is parallel to, or -1
+  };
+  std::vector<Clip> clips;
+  for (const glm::dvec4& pl : opt.ClipPlanes)
+  {
+    glm::dvec3 n(pl.x, pl.y, pl.z);
+    const double len = glm::length(n);
+    if (!(len > 0) || !std::isfinite(len))
+    {
+      throw std::invalid_argument("clipping plane with a zero or non-finite normal");
+    }
+    n /= len;
+    Clip c;
+    c.D0 = glm::dot(n, geometry.Origin) + pl.w / len;
+    c.Dk = glm::dvec3(glm::dot(n, A[0]), glm::dot(n, A[1]), glm::dot(n, A[2]));
+    c.Proj = c.Dk;
+    double var = 0, reach = 0;
+    int nonzero = 0, axis = -1;
+    for (int i = 0; i < 3; ++i)
+    {
+      var += c.Proj[i] * c.Proj[i] * (opt.SplatDegree + 1) / 12.0; // variance of beta^n is (n+1)/12
+      reach += std::fabs(c.Proj[i]) * 0.5 * (opt.SplatDegree + 1);
+      if (std::fabs(c.Proj[i]) > 1e-12 * glm::length(A[i]))
+      {
+        ++nonzero;
+        axis = i;
+      }
+    }
+    c.Sigma = std::sqrt(var);
+    c.Reach = reach;
+    c.Axis = nonzero == 1 ? axis : -1;
+    clips.push_back(c);
+  }
+  // Fraction of a basis function's mass on the kept side of every plane (product over planes).
+  auto keptFraction = [&](std::size_t x, std::size_t y, std::size_t z) {
+    double f = 1.0;
+    for (const Clip& c : clips)
+    {
+      const double dist = c.D0 + c.Dk.x * x + c.Dk.y * y + c.Dk.z * z;
+      if (dist >= c.Reach)
+      {
+        continue;
+      }
+      if (dist <= -c.Reach)
+      {
+        return 0.0;
+      }
+      if (c.Axis >= 0)
+      {
+        // Exact: the mass of beta^n(w) with proj w >= -dist.
+        const double a = c.Proj[c.Axis];
+        f *= 1.0 - bspline::Integral(opt.SplatDegree, -dist / std::fabs(a));
+      }
+      else
+      {
+        f *= 0.5 * std::erfc(-dist / (std::sqrt(2.0) * c.Sigma));
+      }
+    }
+    return f;
+  };
   // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
   auto splatChunk = [&](std::size_t c, auto* g) {
     using Acc = std::remove_pointer_t<decltype(g)>;
@@ -312,7 +380,11 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
       const double sgu = du.x * invH, sgv = dv.x * invH;
       for (std::size_t x = 0; x < nx; ++x)
       {
-        const double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
+        double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
+        if (!clips.empty() && coef != 0.0)
+        {
+          coef *= keptFraction(x, y, z);
+        }
         const double mag = std::fabs(coef);
         mTotal += mag;
         if (mag <= skipBelow)

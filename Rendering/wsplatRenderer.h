@@ -86,6 +86,14 @@ struct RenderOptions
   bool AccurateError = true; ///< 2D eq. (10) at the view; else the tensor 1D model
   std::size_t MaxGridBytes = std::size_t(1) << 30; ///< refuse grids larger than this
   bool FloatAccumulation = false; ///< accumulate in float (for comparison only; default double)
+  /**
+   * Clipping half-spaces (n, d): the part of the volume with n . x + d >= 0 (world) is kept. A
+   * basis function cut by a plane is splatted with the fraction of its mass on the kept side
+   * (exact for planes normal to a lattice axis, the normal law of the sum of 12 uniform steps
+   * otherwise); one wholly outside is skipped. Accurate away from the planes; within about two
+   * voxels of a plane the cut is smoothed over the basis function's support.
+   */
+  std::vector<glm::dvec4> ClipPlanes;
   /// Skip coefficients with |c| <= SkipBelow (default 0: only exact zeros). The skipped ones bound
   /// the image error: |error|_1 <= sum_skipped |c| |det A| (RenderResult::SkippedMass).
   double SkipBelow = 0.0;

@@ -43,8 +43,10 @@ foreach(_scene still interactive transformed perspective actor)
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
-add_test(NAME Mapper.preclassify COMMAND TestWaveletSplatMapper preclassify)
-set_tests_properties(Mapper.preclassify PROPERTIES LABELS rendering TIMEOUT 300)
+foreach(_scene preclassify clipped)
+  add_test(NAME Mapper.${_scene} COMMAND TestWaveletSplatMapper ${_scene})
+  set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
+endforeach()
 
 # The wsplat command-line contract (help, errors, JSON keys, files, geometry conventions).
 add_test(NAME CLI.contract COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/test_wsplat.sh" $<TARGET_FILE:wsplat>)

@@ -293,6 +293,96 @@ TEST(Renderer, SkippingSmallCoefficientsStaysWithinItsBound)
   }
 }
 
+namespace
+{
+// Closed-form X-ray of Gaussian blobs clipped to n . x + d >= 0: along the ray p + s t each blob
+// is a 1D Gaussian in s, cut at s0 where the ray crosses the plane (erfc).
+double ClippedBlobProjection(const std::vector<GaussianBlob>& blobs, const glm::dvec3& p, const glm::dvec3& t,
+  const glm::dvec3& n, double d)
+{
+  double v = 0;
+  const double nt = glm::dot(n, t), np = glm::dot(n, p) + d;
+  for (const auto& b : blobs)
+  {
+    const double sc = glm::dot(b.Center - p, t);
+    glm::dvec3 q = p + sc * t - b.Center;
+    const double full = b.Amplitude * std::sqrt(2 * 3.14159265358979323846) * b.Sigma *
+      std::exp(-glm::dot(q, q) / (2 * b.Sigma * b.Sigma));
+    double frac;
+    if (std::fabs(nt) < 1e-15)
+    {
+      frac = np >= 0 ? 1.0 : 0.0;
+    }
+    else
+    {
+      const double s0 = -np / nt; // kept: s >= s0 if nt > 0, s <= s0 otherwise
+      const double z = (sc - s0) / (std::sqrt(2.0) * b.Sigma);
+      frac = nt > 0 ? 0.5 * std::erfc(-z) : 0.5 * std::erfc(z);
+    }
+    v += full * frac;
+  }
+  return v;
+}
+} // namespace
+
+TEST(Renderer, ClippingPlanesAgainstTheClippedClosedForm)
+{
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  SplatRenderer r;
+  struct Case
+  {
+    glm::dvec3 Normal, Direction;
+    double Tolerance;
+  };
+  // A plane normal to a lattice axis (exact mass split) seen sideways and obliquely, and an
+  // oblique plane (normal law).
+  // Seen edge-on the cut is a sharp line in the image that the splats blur over the basis
+  // support (two voxels each side): there only pixels farther than eight voxels from the line (the least-squares image rings beyond
+  // the blur by 0.54 per node)
+  // are compared. Oblique views compare every pixel.
+  for (const Case& c : { Case{ { 0, 0, 1 }, { 1, 0, 0 }, 1e-3 }, Case{ { 0, 0, 1 }, { 0.48, -0.36, 0.8 }, 0.015 },
+         Case{ { 0.6, 0.0, 0.8 }, { 0.3, 0.9, 0.2 }, 0.05 } })
+  {
+    const glm::dvec3 n = glm::normalize(c.Normal);
+    const double d = -glm::dot(n, glm::dvec3(24.0, 23.0, 24.5)); // through the middle
+    const ScreenFrame f = FrameFromDirectionUp(c.Direction, std::fabs(c.Direction.y) > 0.5 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 96, 96);
+    RenderOptions o;
+    o.AccurateError = false;
+    o.ClipPlanes = { glm::dvec4(n, d) };
+    const auto img = r.Render(View(V.Levels[0]), 0, g, s, o).Image;
+    double num = 0, den = 0;
+    for (int j = 0; j < s.Height; ++j)
+      for (int i = 0; i < s.Width; ++i)
+      {
+        const glm::dvec3 p = s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * f.X + (j - 0.5 * (s.Height - 1)) * s.Pixel * f.Y;
+        const double ref = ClippedBlobProjection(V.Blobs, p, f.Direction, n, d);
+        if (std::fabs(glm::dot(n, f.Direction)) < 1e-12 && std::fabs(glm::dot(n, p) + d) < 8.0)
+        {
+          continue; // within eight voxels of the edge-on cut (basis reach and least-squares ringing)
+        }
+        num += (img[j * s.Width + i] - ref) * (img[j * s.Width + i] - ref);
+        den += ref * ref;
+      }
+    const double err = std::sqrt(num / den);
+    std::printf("clip normal (%.2f, %.2f, %.2f), view (%.2f, %.2f, %.2f): relative L2 error %.2e\n", n.x, n.y, n.z,
+      c.Direction.x, c.Direction.y, c.Direction.z, err);
+    EXPECT_LT(err, c.Tolerance);
+  }
+  // A plane that keeps everything changes nothing; one that keeps nothing gives a black image.
+  const ScreenFrame f = FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 48, 48);
+  RenderOptions o;
+  o.AccurateError = false;
+  const auto plain = r.Render(View(V.Levels[0]), 0, g, s, o).Image;
+  o.ClipPlanes = { glm::dvec4(0, 0, 1, 100.0) };
+  EXPECT_EQ(r.Render(View(V.Levels[0]), 0, g, s, o).Image, plain);
+  o.ClipPlanes = { glm::dvec4(0, 0, 1, -100.0) };
+  for (float v : r.Render(View(V.Levels[0]), 0, g, s, o).Image)
+    ASSERT_EQ(v, 0.0f);
+}
+
 TEST(Renderer, BadArguments)
 {
   std::vector<float> c(8, 1.0f);

@@ -13,6 +13,8 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
@@ -277,6 +279,69 @@ int main(int argc, char* argv[])
     }
     std::printf("pre-classified vs 0.25 x plain: max difference %.3e of %.3e\n", maxd, maxv);
     Check(maxd <= 1e-5 * maxv, "PreClassify multiplies samples by the scalar opacity");
+  }
+  else if (scene == "clipped")
+  {
+    // A clipping plane through the middle and the same half-space as a cropping sub-volume give
+    // the engine's clipped image (the engine's accuracy is tested in TestRenderer).
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin(c, c, c + 2);
+    plane->SetNormal(0, 0.6, 0.8);
+    vtkNew<vtkPlaneCollection> planes;
+    planes->AddItem(plane);
+    mapper->SetClippingPlanes(planes);
+    win->Render();
+    const vtkIdType n = mapper->GetLastProjection()->GetNumberOfPoints();
+    const float* pc = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    std::vector<float> clipped(pc, pc + n);
+    wsplat::LevelView v;
+    wsplat::VolumeGeometry g;
+    wsplat::LevelFromImage(mapper->GetPyramidFilter()->GetLevelImage(0), v, g);
+    wsplat::Screen s;
+    s.Frame = wsplat::FrameFromDirectionUp({ -0.48, 0.36, 0.8 }, { 0, 1, 0 });
+    s.Center = glm::dvec3(c);
+    s.Width = s.Height = 256;
+    s.Pixel = 2.0 * 0.5 * M / 256;
+    wsplat::SplatRenderer engine;
+    wsplat::RenderOptions o;
+    o.Parallel = wsplat::SMPParallelFor();
+    o.ClipPlanes = { glm::dvec4(0, 0.6, 0.8, -(0.6 * c + 0.8 * (c + 2))) };
+    const auto r = engine.Render(v, 0, g, s, o);
+    double maxd = 0, maxv = 0, sumClipped = 0, sumPlain = 0;
+    for (std::size_t i = 0; i < r.Image.size(); ++i)
+    {
+      maxd = std::max(maxd, std::fabs(static_cast<double>(clipped[i]) - r.Image[i]));
+      maxv = std::max(maxv, std::fabs(static_cast<double>(r.Image[i])));
+      sumClipped += clipped[i];
+    }
+    Check(maxd <= 1e-6 * maxv, "clipping plane: the mapper gives the engine's clipped image");
+    mapper->RemoveAllClippingPlanes();
+    win->Render();
+    for (vtkIdType i = 0; i < n; ++i)
+      sumPlain += static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0))[i];
+    std::printf("clipped mass fraction %.3f\n", sumClipped / sumPlain);
+    Check(sumClipped < 0.9 * sumPlain && sumClipped > 0.1 * sumPlain, "the plane removes part of the volume");
+    // Cropping to z >= c + 2 equals the clipping plane z >= c + 2.
+    mapper->CroppingOn();
+    mapper->SetCroppingRegionFlagsToSubVolume();
+    mapper->SetCroppingRegionPlanes(-10, M + 10, -10, M + 10, c + 2, M + 10);
+    win->Render();
+    std::vector<float> cropped(static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)),
+      static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)) + n);
+    mapper->CroppingOff();
+    vtkNew<vtkPlane> zplane;
+    zplane->SetOrigin(0, 0, c + 2);
+    zplane->SetNormal(0, 0, 1);
+    vtkNew<vtkPlaneCollection> zplanes;
+    zplanes->AddItem(zplane);
+    mapper->SetClippingPlanes(zplanes);
+    win->Render();
+    const float* pz = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double cd = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+      cd = std::max(cd, std::fabs(static_cast<double>(cropped[i]) - pz[i]));
+    Check(cd <= 1e-6 * maxv, "cropping sub-volume equals the same half-space as a clipping plane");
+    mapper->RemoveAllClippingPlanes();
   }
   else if (scene == "actor")
   {
