@@ -969,13 +969,16 @@ int CmdRender(int argc, char** argv)
   {
     Fail("--skip-below must be in [0, 1)", 2);
   }
+  wsplat::LineSummary lines;
   if (skipRel > 0)
   {
+    // One pass: line maxima give the threshold and let the splat pass over empty lines.
+    lines = wsplat::SummarizeLines(view);
+    view.Lines = &lines;
     double cmax = 0;
-    const std::size_t n = view.Size[0] * view.Size[1] * view.Size[2];
-    for (std::size_t i = 0; i < n; ++i)
+    for (float m : lines.MaxAbs)
     {
-      cmax = std::max(cmax, std::fabs(view.Float ? static_cast<double>(view.Float[i]) : view.Double[i]));
+      cmax = std::max(cmax, static_cast<double>(m));
     }
     opt.SkipBelow = skipRel * cmax;
   }

@@ -27,6 +27,7 @@
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <vector>
 
@@ -46,6 +47,9 @@ struct vtkWaveletSplatVolumeMapper::Internals
   // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
   // The last frame and what it was made from: an unchanged scene is not splatted again.
   std::vector<double> LastKey;
+  // Line summaries of the levels, for skipping empty lines without reading them.
+  std::map<int, wsplat::LineSummary> Lines;
+  vtkMTimeType LinesTime = 0;
   wsplat::RenderResult LastResult;
   double SecondsPerSplat = 2e-7;
   double FixedSeconds = 0.01;
@@ -319,11 +323,22 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (this->SkipBelow > 0)
   {
-    double cmax = 0;
-    const std::size_t n = view.Size[0] * view.Size[1] * view.Size[2];
-    for (std::size_t i = 0; i < n; ++i)
+    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
+    if (I.LinesTime != t)
     {
-      cmax = std::max(cmax, std::fabs(view.Float ? static_cast<double>(view.Float[i]) : view.Double[i]));
+      I.Lines.clear();
+      I.LinesTime = t;
+    }
+    auto it = I.Lines.find(level);
+    if (it == I.Lines.end())
+    {
+      it = I.Lines.emplace(level, wsplat::SummarizeLines(view)).first;
+    }
+    view.Lines = &it->second;
+    double cmax = 0;
+    for (float m : it->second.MaxAbs)
+    {
+      cmax = std::max(cmax, static_cast<double>(m));
     }
     opt.SkipBelow = this->SkipBelow * cmax;
   }

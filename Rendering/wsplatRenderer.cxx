@@ -57,6 +57,33 @@ TableKey MakeKey(const glm::dmat3& A, const ScreenFrame& f, double step, int ng,
 }
 } // namespace
 
+LineSummary SummarizeLines(const LevelView& level)
+{
+  const std::size_t nx = level.Size[0], lines = level.Size[1] * level.Size[2];
+  LineSummary out;
+  out.MaxAbs.assign(lines, 0.0f);
+  out.SumAbs.assign(lines, 0.0);
+  for (std::size_t l = 0; l < lines; ++l)
+  {
+    double v = 0, sum = 0;
+    for (std::size_t x = 0; x < nx; ++x)
+    {
+      const double c = std::fabs(level.Float ? static_cast<double>(level.Float[l * nx + x]) : level.Double[l * nx + x]);
+      v = std::max(v, c);
+      sum += c;
+    }
+    // Rounded up, so that a line is passed over only when every |c| is at most the threshold.
+    float m = static_cast<float>(v);
+    if (static_cast<double>(m) < v)
+    {
+      m = std::nextafter(m, std::numeric_limits<float>::infinity());
+    }
+    out.MaxAbs[l] = m;
+    out.SumAbs[l] = sum;
+  }
+  return out;
+}
+
 struct SplatRenderer::Cache
 {
   bool Valid = false;
@@ -373,6 +400,14 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     double mSkipped = 0, mTotal = 0;
     for (std::size_t line = l0; line < l1; ++line)
     {
+      if (level.Lines && static_cast<double>(level.Lines->MaxAbs[line]) <= skipBelow)
+      {
+        // Every coefficient of the line would be skipped: pass over it without reading it.
+        nSkipped += nx;
+        mSkipped += level.Lines->SumAbs[line];
+        mTotal += level.Lines->SumAbs[line];
+        continue;
+      }
       const std::size_t y = line % level.Size[1], z = line / level.Size[1];
       const std::size_t offset = line * nx;
       const double gu = (cu0 + y * du.y + z * du.z - grid.OriginU) * invH;

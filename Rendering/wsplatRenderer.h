@@ -52,6 +52,14 @@ struct VolumeGeometry
   glm::dmat3 Direction{ 1.0 };
 };
 
+/// Per x-line summaries of a level (Size[1] x Size[2] lines, y fastest): max |c| (rounded up to
+/// float) and sum |c|. With them, lines that a skip threshold would drop are not read at all.
+struct LineSummary
+{
+  std::vector<float> MaxAbs;
+  std::vector<double> SumAbs;
+};
+
 /// Read-only view of one level's coefficients (float or double).
 struct LevelView
 {
@@ -59,7 +67,12 @@ struct LevelView
   const double* Double = nullptr;
   pyramid::Dims Size{ { 0, 0, 0 } };
   std::array<int, 3> Log2Step{ { 0, 0, 0 } };
+  /// Optional line summaries (SummarizeLines); must describe these coefficients.
+  const LineSummary* Lines = nullptr;
 };
+
+/// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).
+LineSummary SummarizeLines(const LevelView& level);
 
 /// A parallel-projection screen.
 struct Screen

@@ -288,6 +288,14 @@ TEST(Renderer, SkippingSmallCoefficientsStaysWithinItsBound)
       norm += std::fabs(full.Image[i]);
     }
     EXPECT_GT(skip.Skipped, full.Skipped) << rel;
+    // Line summaries pass over empty lines without changing anything.
+    const LineSummary lines = SummarizeLines(View(V.Levels[0]));
+    LevelView withLines = View(V.Levels[0]);
+    withLines.Lines = &lines;
+    const auto skip2 = r.Render(withLines, 0, g, s, o);
+    EXPECT_EQ(skip2.Image, skip.Image) << rel;
+    EXPECT_EQ(skip2.Skipped, skip.Skipped) << rel;
+    EXPECT_NEAR(skip2.SkippedMass, skip.SkippedMass, 1e-9 * skip.TotalMass) << rel;
     EXPECT_LE(l1 / norm, skip.SkipErrorBound() * 1.02 + 1e-7) << rel;
     EXPECT_GT(skip.SkipErrorBound(), 0.0);
   }
