@@ -9,8 +9,8 @@
  * builds the spline wavelet pyramid with vtkSplineWaveletPyramid and keeps it
  * until the input or SplineDegree changes; every frame it splats the
  * coefficients of one level j with the per-view least-squares kernel table on
- * a grid of step h_j = 2^j h (Method 2 of Horbelt, Vetterli, Unser, "High
- * quality wavelet splatting for volume rendering"), converts dual -> spline
+ * a grid of step h_j = 2^j h (Method 2 of Horbelt, Vetterli and Unser's
+ * least-squares wavelet splatting), converts dual -> spline
  * and evaluates the spline at the pixels; Method 1 (full-resolution point
  * splats, as Gross et al.) is selectable.
  *
