@@ -192,8 +192,11 @@ int vtkOpenVDBReader::RequestInformation(vtkInformation*, vtkInformationVector**
     ext[5] = d.z() - 1;
   }
   std::copy(ext, ext + 6, this->Extent);
-  double origin[3], spacing[3], direction[9];
-  BoxGeometry(xf, box, origin, spacing, direction);
+  double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 }, direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  if (!box.empty())
+  {
+    BoxGeometry(xf, box, origin, spacing, direction); // else known only after reading (RequestData)
+  }
   vtkInformation* info = outputVector->GetInformationObject(0);
   info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
   info->Set(vtkDataObject::ORIGIN(), origin, 3);
