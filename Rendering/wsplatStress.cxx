@@ -349,17 +349,15 @@ Result Values(const Options& o)
       Keep(r, RelMax(back, ref), name); // below ~1e-38 the float image itself underflows
     }
   }
-  // Cancellation: (1e8 + noise) - 1e8 against noise, double coefficients, double accumulation.
+  // Cancellation: (1e8 + signal) - 1e8 against the signal (the blobs, values <= 1.3), double
+  // coefficients, double accumulation.
   {
-    std::mt19937 rng(9);
-    std::normal_distribution<double> N;
-    std::vector<double> noise(base.size()), offset(base.size(), 1e8), both(base.size());
+    std::vector<double> offset(base.size(), 1e8), both(base.size());
     for (std::size_t i = 0; i < base.size(); ++i)
     {
-      noise[i] = base[i];
       both[i] = 1e8 + base[i];
     }
-    const Volume vn = Build(noise, d24, o.Parallel, 0), vo = Build(offset, d24, o.Parallel, 0), vb = Build(both, d24, o.Parallel, 0);
+    const Volume vn = Build(base, d24, o.Parallel, 0), vo = Build(offset, d24, o.Parallel, 0), vb = Build(both, d24, o.Parallel, 0);
     // Render the difference of the coefficient arrays' images: compute both in double via the
     // linearity of the engine on the difference of coefficients (what an application would do).
     std::vector<double> diff(vb.Levels[0].Approximation.size());

@@ -3,6 +3,7 @@
 // fog volume made from it, a noise grid with a translated and scaled transform, int/bool/vec3
 // grids; read back and compared voxel by voxel; clear errors for bad files and names.
 #include "vtkCommand.h"
+#include "wsplatTestVTK.h"
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
@@ -29,18 +30,7 @@
 
 namespace
 {
-class ErrorCounter : public vtkCommand
-{
-public:
-  static ErrorCounter* New() { return new ErrorCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Text += data ? static_cast<const char*>(data) : "";
-  }
-  int Count = 0;
-  std::string Text;
-};
+using wsplattest::ErrorCounter;
 
 std::string WriteVdbTestFile()
 {

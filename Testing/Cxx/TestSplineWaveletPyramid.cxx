@@ -2,6 +2,7 @@
 // vtkSplineWaveletPyramid: every scalar type, geometry and tags of the output, round trip through
 // VTK's XML writer, interpolation of the input by level 0, and refusal of bad input.
 #include "vtkCommand.h"
+#include "wsplatTestVTK.h"
 #include "vtkExecutive.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
@@ -26,18 +27,7 @@
 
 namespace
 {
-class ErrorCounter : public vtkCommand
-{
-public:
-  static ErrorCounter* New() { return new ErrorCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Last += data ? static_cast<const char*>(data) : "";
-  }
-  int Count = 0;
-  std::string Last;
-};
+using wsplattest::ErrorCounter;
 
 vtkSmartPointer<vtkImageData> MakeImage(int type, int nx, int ny, int nz, int components = 1)
 {
@@ -239,7 +229,7 @@ TEST(SplineWaveletPyramid, BadInputIsRefusedWithAClearError)
     p->SetInputData(c.Image);
     p->Update();
     EXPECT_GE(errors->Count, 1) << c.Expect;
-    EXPECT_NE(errors->Last.find(c.Expect), std::string::npos) << errors->Last;
+    EXPECT_NE(errors->Text.find(c.Expect), std::string::npos) << errors->Text;
     EXPECT_EQ(p->GetNumberOfOutputLevels(), 0);
   }
 }

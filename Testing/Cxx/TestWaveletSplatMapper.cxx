@@ -68,6 +68,23 @@ vtkSmartPointer<vtkImageData> Blobs(int M, std::vector<wsplat::GaussianBlob>& bl
   return img;
 }
 
+/// The mapper scene's parallel view (camera at -(0.48, -0.36, 0.8) from the centre, 256^2, the
+/// volume filling the height) rendered by the engine the CLI uses, with the given options.
+wsplat::RenderResult EngineView(vtkWaveletSplatVolumeMapper* mapper, int M, wsplat::RenderOptions o)
+{
+  wsplat::LevelView v;
+  wsplat::VolumeGeometry g;
+  wsplat::LevelFromImage(mapper->GetPyramidFilter()->GetLevelImage(0), v, g);
+  wsplat::Screen s;
+  s.Frame = wsplat::FrameFromDirectionUp({ -0.48, 0.36, 0.8 }, { 0, 1, 0 });
+  s.Center = glm::dvec3(0.5 * (M - 1));
+  s.Width = s.Height = 256;
+  s.Pixel = 2.0 * 0.5 * M / 256;
+  wsplat::SplatRenderer engine;
+  o.Parallel = wsplat::SMPParallelFor();
+  return engine.Render(v, 0, g, s, o);
+}
+
 /// Relative L2 error of the mapper's projection against a reference per pixel world position.
 template <class F>
 double ProjectionError(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, F ref)
@@ -149,18 +166,7 @@ int main(int argc, char* argv[])
     std::printf("relative L2 error vs closed form: %.3e\n", err);
     Check(err < 1e-4, "projection matches the closed-form X-ray (< 1e-4)");
     // Same image as the engine the CLI uses, for the same view.
-    wsplat::LevelView v;
-    wsplat::VolumeGeometry g;
-    wsplat::LevelFromImage(mapper->GetPyramidFilter()->GetLevelImage(0), v, g);
-    wsplat::Screen s;
-    s.Frame = wsplat::FrameFromDirectionUp({ -0.48, 0.36, 0.8 }, { 0, 1, 0 });
-    s.Center = glm::dvec3(c);
-    s.Width = s.Height = 256;
-    s.Pixel = 2.0 * 0.5 * M / 256;
-    wsplat::SplatRenderer engine;
-    wsplat::RenderOptions o;
-    o.Parallel = wsplat::SMPParallelFor();
-    const auto r = engine.Render(v, 0, g, s, o);
+    const auto r = EngineView(mapper, M, wsplat::RenderOptions());
     const float* pm = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
     double maxd = 0, maxv = 0;
     for (std::size_t i = 0; i < r.Image.size(); ++i)
@@ -294,19 +300,9 @@ int main(int argc, char* argv[])
     const vtkIdType n = mapper->GetLastProjection()->GetNumberOfPoints();
     const float* pc = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
     std::vector<float> clipped(pc, pc + n);
-    wsplat::LevelView v;
-    wsplat::VolumeGeometry g;
-    wsplat::LevelFromImage(mapper->GetPyramidFilter()->GetLevelImage(0), v, g);
-    wsplat::Screen s;
-    s.Frame = wsplat::FrameFromDirectionUp({ -0.48, 0.36, 0.8 }, { 0, 1, 0 });
-    s.Center = glm::dvec3(c);
-    s.Width = s.Height = 256;
-    s.Pixel = 2.0 * 0.5 * M / 256;
-    wsplat::SplatRenderer engine;
     wsplat::RenderOptions o;
-    o.Parallel = wsplat::SMPParallelFor();
     o.ClipPlanes = { glm::dvec4(0, 0.6, 0.8, -(0.6 * c + 0.8 * (c + 2))) };
-    const auto r = engine.Render(v, 0, g, s, o);
+    const auto r = EngineView(mapper, M, o);
     double maxd = 0, maxv = 0, sumClipped = 0, sumPlain = 0;
     for (std::size_t i = 0; i < r.Image.size(); ++i)
     {

@@ -137,18 +137,7 @@ if "$PY" "$(dirname "$0")/make_medical.py" "$T" >/dev/null 2>&1; then
   for f in ct.nii.gz ct.vti vol.nrrd vol.vti; do
     "$W" render "$T/$f" --size 40 --direction 0.3,0.4,0.8 --output "$T/$f.out.vti" >/dev/null 2>&1
   done
-  same() { "$PY" - "$1" "$2" <<'PYEOF'
-import sys
-from vtkmodules.vtkIOXML import vtkXMLImageDataReader
-def load(p):
-    r = vtkXMLImageDataReader(); r.SetFileName(p); r.Update()
-    s = r.GetOutput().GetPointData().GetScalars()
-    return [s.GetValue(i) for i in range(s.GetNumberOfTuples())]
-a, b = load(sys.argv[1]), load(sys.argv[2])
-m = max(abs(x) for x in a)
-sys.exit(0 if m > 0 and len(a) == len(b) and max(abs(x - y) for x, y in zip(a, b)) <= 1e-5 * m else 1)
-PYEOF
-  }
+  same() { "$PY" "$(dirname "$0")/../compare_vti.py" "$1" "$2" 1e-5 >/dev/null; }
   check "NIfTI int16 with rotated sform and rescale slope = the physical .vti with its direction" same "$T/ct.vti.out.vti" "$T/ct.nii.gz.out.vti"
   check "NRRD = the same volume as .vti" same "$T/vol.vti.out.vti" "$T/vol.nrrd.out.vti"
   check "4D NIfTI: clear message, exit 1" fails_with 1 "4D" "$W" render "$T/fmri.nii" --output "$T/x.png"

@@ -14,19 +14,7 @@ fail=0
 ok() { pass=$((pass + 1)); echo "ok: $1"; }
 bad() { fail=$((fail + 1)); echo "FAILED: $1"; }
 compare() { # reference, other: relative max difference <= 1e-6
-  "$PY" - "$1" "$2" <<'PYEOF'
-import sys
-from vtkmodules.vtkIOXML import vtkXMLImageDataReader
-def load(p):
-    r = vtkXMLImageDataReader(); r.SetFileName(p); r.Update()
-    s = r.GetOutput().GetPointData().GetScalars()
-    return [s.GetValue(i) for i in range(s.GetNumberOfTuples())]
-a, b = load(sys.argv[1]), load(sys.argv[2])
-m = max(abs(x) for x in a)
-d = max(abs(x - y) for x, y in zip(a, b))
-print("max relative difference %.2e" % (d / m))
-sys.exit(0 if len(a) == len(b) and d <= 1e-6 * m else 1)
-PYEOF
+  "$PY" "$(dirname "$0")/../compare_vti.py" "$1" "$2" 1e-6
 }
 for level in 0 2; do
   "$W" render phantom:blobs:64 --size 80 --level "$level" --direction 0.3,0.5,0.8 --output "$T/single_$level.vti" >/dev/null 2>&1
