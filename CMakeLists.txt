@@ -49,7 +49,7 @@ endif()
 
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
-  CommonTransforms ImagingCore RenderingCore RenderingVolume RenderingOpenGL2
+  CommonTransforms ImagingCore ParallelCore RenderingCore RenderingVolume RenderingOpenGL2
   RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOLegacy
   ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources ChartsCore ViewsContext2D
   RenderingContextOpenGL2 CommonColor)

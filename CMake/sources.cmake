@@ -11,6 +11,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatGridFilters.cxx"
   "${_wsplat_root}/Rendering/wsplatRenderer.cxx"
   "${_wsplat_root}/Rendering/wsplatStress.cxx"
+  "${_wsplat_root}/Rendering/wsplatSlabs.cxx"
   )
 set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Filters/wsplatParallel.h"
@@ -23,6 +24,7 @@ set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Rendering/wsplatGridFilters.h"
   "${_wsplat_root}/Rendering/wsplatRenderer.h"
   "${_wsplat_root}/Rendering/wsplatStress.h"
+  "${_wsplat_root}/Rendering/wsplatSlabs.h"
   )
 set(WSPLAT_KERNEL_INCLUDE_DIRS
   "${_wsplat_root}/Filters"

@@ -57,6 +57,7 @@
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
+#include "wsplatSlabs.h"
 #include "wsplatStress.h"
 #include "wsplatVTKBridge.h"
 
@@ -637,13 +638,10 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   {
     return 1;
   }
-  const int J = level, align = 1 << std::min(J, 20);
+  const int J = level;
   const int nz = dims[2];
-  auto split = [&](int r) { return r >= K ? nz : (static_cast<int>(static_cast<long long>(nz) * r / K) / align) * align; };
-  const int z0 = split(rank), z1 = split(rank + 1);
-  const int ghost = 24 + 26 * align;
-  const int zs = rank == 0 ? 0 : (std::max(0, z0 - ghost) / align) * align;
-  const int ze = rank == K - 1 ? nz - 1 : std::min(nz - 1, z1 - 1 + ghost);
+  const wsplat::SlabPiece slab = wsplat::SlabForRank(nz, rank, K, std::min(J, 20));
+  const int z0 = slab.OwnedBegin, z1 = slab.OwnedEnd, zs = slab.ReadBegin, ze = slab.ReadEnd;
   const auto tLoad = Clock::now();
   vtkSmartPointer<vtkImageData> piece;
   const char* failRank = std::getenv("WSPLAT_TEST_FAIL_RANK");
@@ -706,18 +704,8 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
     global = g0;
     global.Origin = g0.Origin - A0 * glm::dvec3(0, 0, zs);
     // Owned level-J slices: global k with 2^J k in [z0, z1), all remaining ones on the last rank.
-    const int stepZ = 1 << v.Log2Step[2];
-    const int kFirst = (z0 + stepZ - 1) / stepZ - zs / stepZ;
-    const int kEnd = rank == K - 1 ? static_cast<int>(v.Size[2]) : (z1 + stepZ - 1) / stepZ - zs / stepZ;
-    wsplat::LevelView owned = v;
-    owned.Size[2] = static_cast<std::size_t>(std::max(0, std::min(kEnd, static_cast<int>(v.Size[2])) - kFirst));
-    const std::size_t offset = static_cast<std::size_t>(kFirst) * v.Size[0] * v.Size[1];
-    if (owned.Float)
-      owned.Float += offset;
-    else
-      owned.Double += offset;
     wsplat::VolumeGeometry go = g0;
-    go.Origin = g0.Origin + A0 * glm::dvec3(0, 0, static_cast<double>(kFirst) * stepZ);
+    const wsplat::LevelView owned = wsplat::OwnedSlices(v, slab, go);
     screen = wsplat::SplatRenderer::FitScreen(global, { { std::size_t(dims[0]), std::size_t(dims[1]), std::size_t(dims[2]) } }, frame, N, N);
     if (a.Has("--pixel"))
     {

@@ -6,7 +6,12 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkMath.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
@@ -17,6 +22,7 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTimerLog.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -24,14 +30,59 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatRenderer.h"
+#include "wsplatSlabs.h"
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
-#include <map>
+#include <climits>
 #include <cmath>
+#include <map>
 #include <vector>
 
 vtkStandardNewMacro(vtkWaveletSplatVolumeMapper);
+vtkCxxSetObjectMacro(vtkWaveletSplatVolumeMapper, Controller, vtkMultiProcessController);
+
+namespace
+{
+// Collective reductions over the processes of a parallel render (identity in serial).
+struct Collective
+{
+  vtkMultiProcessController* C = nullptr;
+  bool Active() const { return this->C && this->C->GetNumberOfProcesses() > 1; }
+  int Min(int v) const
+  {
+    int r = v;
+    if (this->Active())
+      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MIN_OP);
+    return r;
+  }
+  int Max(int v) const
+  {
+    int r = v;
+    if (this->Active())
+      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
+    return r;
+  }
+  double Max(double v) const
+  {
+    double r = v;
+    if (this->Active())
+      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
+    return r;
+  }
+  void Sum(std::vector<double>& v) const
+  {
+    if (this->Active() && !v.empty())
+    {
+      std::vector<double> r(v.size());
+      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::SUM_OP);
+      v.swap(r);
+    }
+  }
+  /// All processes agree; false everywhere when one of them failed.
+  bool All(bool ok) const { return this->Min(ok ? 1 : 0) != 0; }
+};
+} // namespace
 
 struct vtkWaveletSplatVolumeMapper::Internals
 {
@@ -54,16 +105,165 @@ struct vtkWaveletSplatVolumeMapper::Internals
   double SecondsPerSplat = 2e-7;
   double FixedSeconds = 0.01;
   bool CostMeasured = false;
+  // This process's slab of a parallel render and the input extent it was read as.
+  wsplat::SlabPiece Slab;
+  int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
 };
 
 vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
   : Internal(new Internals)
 {
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
 vtkWaveletSplatVolumeMapper::~vtkWaveletSplatVolumeMapper()
 {
+  this->SetController(nullptr);
   delete this->Internal;
+}
+
+bool vtkWaveletSplatVolumeMapper::IsParallel() const
+{
+  return this->Controller && this->Controller->GetNumberOfProcesses() > 1;
+}
+
+void vtkWaveletSplatVolumeMapper::Update(int port)
+{
+  if (this->IsParallel())
+  {
+    this->UpdateInput();
+    return;
+  }
+  this->Superclass::Update(port);
+}
+
+void vtkWaveletSplatVolumeMapper::Update()
+{
+  if (this->IsParallel())
+  {
+    this->UpdateInput();
+    return;
+  }
+  this->Superclass::Update();
+}
+
+double* vtkWaveletSplatVolumeMapper::GetBounds()
+{
+  if (!this->IsParallel())
+  {
+    return this->Superclass::GetBounds();
+  }
+  // The whole extent placed by the pipeline's origin, spacing and direction.
+  Internals& I = *this->Internal;
+  vtkMath::UninitializeBounds(I.Bounds);
+  vtkAlgorithm* producer = this->GetInputAlgorithm();
+  vtkInformation* info = this->GetInputInformation();
+  if (producer && info)
+  {
+    producer->UpdateInformation();
+    if (info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      vtkNew<vtkImageData> frame;
+      frame->SetExtent(info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()));
+      if (info->Has(vtkDataObject::ORIGIN()))
+        frame->SetOrigin(info->Get(vtkDataObject::ORIGIN()));
+      if (info->Has(vtkDataObject::SPACING()))
+        frame->SetSpacing(info->Get(vtkDataObject::SPACING()));
+      if (info->Has(vtkDataObject::DIRECTION()))
+        frame->SetDirectionMatrix(info->Get(vtkDataObject::DIRECTION()));
+      frame->GetBounds(I.Bounds);
+    }
+  }
+  std::copy(I.Bounds, I.Bounds + 6, this->Bounds);
+  return this->Bounds;
+}
+
+bool vtkWaveletSplatVolumeMapper::UpdateInput()
+{
+  Internals& I = *this->Internal;
+  int algPort = 0;
+  vtkAlgorithm* producer = this->GetNumberOfInputConnections(0) ? this->GetInputAlgorithm(0, 0, algPort) : nullptr;
+  if (!this->IsParallel())
+  {
+    if (producer)
+    {
+      producer->Update(algPort);
+    }
+    vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+    if (input)
+    {
+      input->GetExtent(I.PieceExtent);
+      input->GetExtent(I.WholeExtent);
+      I.Slab = wsplat::SlabPiece();
+      I.Slab.OwnedEnd = std::max(0, I.PieceExtent[5] - I.PieceExtent[4] + 1);
+      I.Slab.ReadEnd = I.Slab.OwnedEnd - 1;
+      I.Slab.Last = true;
+    }
+    std::copy(I.PieceExtent, I.PieceExtent + 6, this->LastPieceExtent);
+    return input != nullptr;
+  }
+  // Parallel: request this process's slab (owned slices plus ghosts) of the whole extent.
+  vtkInformation* info = this->GetInputInformation();
+  if (!producer || !info)
+  {
+    return false;
+  }
+  producer->UpdateInformation();
+  if (!info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    vtkErrorMacro("The input has no whole extent: a parallel render needs an image producer.");
+    return false;
+  }
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), I.WholeExtent);
+  const int* w = I.WholeExtent;
+  if (w[1] < w[0] || w[3] < w[2] || w[5] < w[4])
+  {
+    vtkErrorMacro("The input's whole extent is empty.");
+    return false;
+  }
+  I.Slab = wsplat::SlabForRank(w[5] - w[4] + 1, this->Controller->GetLocalProcessId(),
+    this->Controller->GetNumberOfProcesses(), this->ParallelCoarsestLevel);
+  int ext[6] = { 0, -1, 0, -1, 0, -1 };
+  if (!I.Slab.Empty())
+  {
+    const int e[6] = { w[0], w[1], w[2], w[3], w[4] + I.Slab.ReadBegin, w[4] + I.Slab.ReadEnd };
+    std::copy(e, e + 6, ext);
+  }
+  vtkNew<vtkInformationVector> requests;
+  requests->SetNumberOfInformationObjects(algPort + 1);
+  requests->GetInformationObject(algPort)->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), ext, 6);
+  producer->Update(algPort, requests);
+  std::copy(ext, ext + 6, I.PieceExtent);
+  std::copy(ext, ext + 6, this->LastPieceExtent);
+  if (I.Slab.Empty())
+  {
+    return true;
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!input)
+  {
+    return false;
+  }
+  // A producer may give more than asked (a trivial producer gives everything): use what came,
+  // provided it covers the slab and keeps the alignment.
+  int got[6];
+  input->GetExtent(got);
+  if (got[0] != w[0] || got[1] != w[1] || got[2] != w[2] || got[3] != w[3] || got[4] > ext[4] || got[5] < ext[5] ||
+    (got[4] - w[4]) % (1 << this->ParallelCoarsestLevel) != 0)
+  {
+    vtkErrorMacro("The producer returned extent [" << got[0] << ", " << got[1] << ", " << got[2] << ", " << got[3]
+                                                   << ", " << got[4] << ", " << got[5] << "] for the request ["
+                                                   << ext[0] << ", " << ext[1] << ", " << ext[2] << ", " << ext[3]
+                                                   << ", " << ext[4] << ", " << ext[5] << "].");
+    return false;
+  }
+  I.Slab.ReadBegin = got[4] - w[4];
+  I.Slab.ReadEnd = got[5] - w[4];
+  std::copy(got, got + 6, I.PieceExtent);
+  std::copy(got, got + 6, this->LastPieceExtent);
+  return true;
 }
 
 vtkSplineWaveletPyramid* vtkWaveletSplatVolumeMapper::GetPyramidFilter()
@@ -95,9 +295,14 @@ int vtkWaveletSplatVolumeMapper::GetNumberOfLevels()
 
 bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol)
 {
-  if (this->GetInputAlgorithm())
+  if (!this->UpdateInput())
   {
-    this->GetInputAlgorithm()->Update();
+    vtkErrorMacro("No input image with point scalars to render.");
+    return false;
+  }
+  if (this->IsParallel() && this->Internal->Slab.Empty())
+  {
+    return true; // this process owns no slice: it joins the reductions with an empty image
   }
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
   if (!input || input->GetNumberOfPoints() == 0 || !input->GetPointData()->GetScalars())
@@ -153,27 +358,45 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
-  if (!this->UpdatePyramid(vol))
+  // In a parallel render every step below that others wait on is agreed by all processes.
+  const Collective all{ this->IsParallel() ? this->Controller : nullptr };
+  const bool built = this->UpdatePyramid(vol);
+  if (!all.All(built))
   {
+    if (built)
+    {
+      vtkErrorMacro("Another process could not prepare its piece (see its error); frame skipped.");
+    }
     return;
   }
   Internals& I = *this->Internal;
   vtkSplineWaveletPyramid* pyr = I.Pyramid;
-  const int levels = pyr->GetNumberOfOutputLevels();
+  // A process owning no slice splats nothing and only joins the reductions.
+  const bool empty = all.Active() && I.Slab.Empty();
+  int levels = all.Min(empty ? INT_MAX : pyr->GetNumberOfOutputLevels());
+  if (all.Active())
+  {
+    levels = std::min(levels, this->ParallelCoarsestLevel + 1);
+  }
 
-  // Level-0 lattice in world coordinates (the prop's matrix applied).
+  // Level-0 lattice of the piece in data coordinates, and in world coordinates (the prop's matrix applied).
   wsplat::LevelView view0;
-  wsplat::VolumeGeometry geom;
-  if (!wsplat::LevelFromImage(pyr->GetLevelImage(0), view0, geom))
+  wsplat::VolumeGeometry dataGeom, geom;
+  if (!empty && !wsplat::LevelFromImage(pyr->GetLevelImage(0), view0, dataGeom))
   {
     vtkErrorMacro("Unexpected pyramid output.");
     return;
   }
-  geom = wsplat::TransformGeometry(geom, vol->GetMatrix());
+  geom = wsplat::TransformGeometry(dataGeom, vol->GetMatrix());
 
   // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
   // volume centre along the view direction, with the pixel size at the centre's depth.
   int* size = ren->GetSize();
+  if (all.Min(size[0]) != all.Max(size[0]) || all.Min(size[1]) != all.Max(size[1]))
+  {
+    vtkErrorMacro("The processes of a parallel render have different viewport sizes.");
+    return;
+  }
   if (size[0] < 1 || size[1] < 1)
   {
     return;
@@ -222,7 +445,11 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
   const bool interactive = desired >= this->InteractiveUpdateRate;
   int level = std::min(this->RequestedLevel, levels - 1);
-  if (this->FootprintLevel)
+  if (empty)
+  {
+    // No pyramid here: the level is the one the other processes choose.
+  }
+  else if (this->FootprintLevel)
   {
     // The finest level whose voxels the pixels still resolve.
     const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
@@ -234,7 +461,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     level = std::min(this->InteractiveLevel, levels - 1);
   }
-  else if (interactive && this->InteractiveAdjustLevel)
+  else if (interactive && this->InteractiveAdjustLevel && !empty)
   {
     double budget = vol->GetAllocatedRenderTime();
     if (!(budget > 0) || budget > 1e9)
@@ -266,10 +493,20 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     level = chosen;
   }
+  level = std::min(all.Max(level), levels - 1);
 
+  // The coefficients this process splats: all of them in serial, its owned slices in parallel.
   wsplat::LevelView view;
-  wsplat::VolumeGeometry unused;
-  wsplat::LevelFromImage(pyr->GetLevelImage(level), view, unused);
+  wsplat::VolumeGeometry ownedGeom;
+  if (!empty)
+  {
+    wsplat::LevelView pieceView;
+    wsplat::VolumeGeometry unused;
+    wsplat::LevelFromImage(pyr->GetLevelImage(level), pieceView, unused);
+    ownedGeom = dataGeom;
+    view = wsplat::OwnedSlices(pieceView, I.Slab, ownedGeom);
+    ownedGeom = wsplat::TransformGeometry(ownedGeom, vol->GetMatrix());
+  }
   wsplat::RenderOptions opt;
   opt.SplatDegree = this->SplineDegree;
   opt.Step = this->Step;
@@ -321,7 +558,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       }
     }
   }
-  if (this->SkipBelow > 0)
+  if (this->SkipBelow > 0 && !empty)
   {
     const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
     if (I.LinesTime != t)
@@ -342,6 +579,10 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     opt.SkipBelow = this->SkipBelow * cmax;
   }
+  if (this->SkipBelow > 0)
+  {
+    opt.SkipBelow = all.Max(opt.SkipBelow); // the threshold of the global max|c|
+  }
   opt.Parallel = wsplat::SMPParallelFor();
   // Everything the float image depends on: geometry, screen, level and the settings.
   std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
@@ -360,7 +601,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   wsplat::RenderResult r;
   bool reused = false;
-  if (key == I.LastKey)
+  if (all.All(key == I.LastKey))
   {
     reused = true;
     r = I.LastResult;
@@ -369,14 +610,49 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   else
   {
-    try
+    bool ok = true;
+    if (!empty && view.Size[2] > 0)
     {
-      r = I.Engine.Render(view, level, geom, screen, opt);
+      try
+      {
+        r = I.Engine.Render(view, level, ownedGeom, screen, opt);
+      }
+      catch (const std::exception& e)
+      {
+        vtkErrorMacro("Splatting failed: " << e.what());
+        ok = false;
+      }
     }
-    catch (const std::exception& e)
+    else
     {
-      vtkErrorMacro("Splatting failed: " << e.what());
+      r.Width = screen.Width;
+      r.Height = screen.Height;
+      r.Image.assign(static_cast<std::size_t>(screen.Width) * screen.Height, 0.0f);
+      r.Level = level;
+      r.Step = opt.Step;
+      r.GridDegree = opt.Method == wsplat::SplatMethod::FullResolution ? 0 : opt.GridDegree;
+    }
+    if (!all.All(ok))
+    {
+      if (ok)
+      {
+        vtkErrorMacro("Another process failed to splat its piece (see its error); frame skipped.");
+      }
+      I.LastKey.clear();
       return;
+    }
+    if (all.Active())
+    {
+      // Sum the partial images (and the skip bookkeeping) in double on every process.
+      std::vector<double> sum(r.Image.begin(), r.Image.end());
+      sum.insert(sum.end(), { r.SkippedMass, r.TotalMass, static_cast<double>(r.Splats) });
+      all.Sum(sum);
+      const std::size_t n = r.Image.size();
+      std::copy(sum.begin(), sum.begin() + static_cast<std::ptrdiff_t>(n), r.Image.begin());
+      r.SkippedMass = sum[n];
+      r.TotalMass = sum[n + 1];
+      r.Splats = static_cast<std::size_t>(sum[n + 2]);
+      r.PredictedError = all.Max(r.PredictedError);
     }
     I.LastKey = key;
     I.LastResult = r;
@@ -500,9 +776,10 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : this->Step;
   this->LastGridDegree = r.GridDegree;
   this->LastSplatError = r.PredictedError;
-  this->LastPredictedError = this->Method == FULL_RESOLUTION
-    ? pyr->GetTruncationError(level)
-    : pyr->PredictError(level, r.PredictedError);
+  // In parallel: the largest of the pieces' predictions (each from its own energies).
+  this->LastPredictedError = all.Max(empty ? 0.0
+      : this->Method == FULL_RESOLUTION ? pyr->GetTruncationError(level)
+                                        : pyr->PredictError(level, r.PredictedError));
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastFrameSeconds = this->TimeToDraw;

@@ -40,10 +40,21 @@
  * with the fraction of its mass on the kept side, exact away from the planes and smoothed over
  * about two voxels next to them; other cropping modes are ignored with a warning.
  *
- * Limits: the volume is rendered from one CPU pipeline (vtkSMPTools threads; see `wsplat render`
- * under mpirun for distribution). Thread-count independent output.
+ * Parallel pipelines (pvbatch/pvserver style): with a controller of more than one process
+ * (SetController; default the global controller), every process renders collectively. The mapper
+ * asks its producer for a slab of the input's whole extent along the third axis, with ghost
+ * slices (wsplatSlabs.h: 24 + 26 2^L for levels up to ParallelCoarsestLevel = L, aligned to 2^L),
+ * builds the pyramid of that piece, splats the coefficients it owns, and the float images are
+ * summed in double on every process (vtkMultiProcessController::AllReduce), so each process
+ * displays the whole X-ray. The sum equals the single-process image to float rounding plus the
+ * ghost truncation (1e-7 relative). Level choice, frame re-use and failures are agreed by all
+ * processes, so a process that cannot read its piece makes every process skip the frame with an
+ * error instead of hanging. Every process must render every frame with the same camera.
  *
- * @sa vtkSplineWaveletPyramid vtkSmartVolumeMapper vtkFixedPointVolumeRayCastMapper
+ * Limits: within a process the work runs on vtkSMPTools threads, with output independent of the
+ * thread count; parallel renders use levels 0..ParallelCoarsestLevel only.
+ *
+ * @sa vtkSplineWaveletPyramid vtkSmartVolumeMapper vtkFixedPointVolumeRayCastMapper vtkMultiProcessController
  */
 #ifndef vtkWaveletSplatVolumeMapper_h
 #define vtkWaveletSplatVolumeMapper_h
@@ -52,6 +63,7 @@
 #include "vtkVolumeMapper.h"
 
 class vtkImageData;
+class vtkMultiProcessController;
 class vtkSplineWaveletPyramid;
 
 class WAVELETSPLAT_EXPORT vtkWaveletSplatVolumeMapper : public vtkVolumeMapper
@@ -213,6 +225,39 @@ public:
   vtkGetMacro(LastFrameReused, bool);
   ///@}
 
+  ///@{
+  /**
+   * Controller of a parallel pipeline. Default: vtkMultiProcessController::GetGlobalController()
+   * at construction (nullptr in serial programs). With one process, or nullptr, the mapper renders
+   * its whole input alone.
+   */
+  virtual void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
+  ///@{
+  /**
+   * Coarsest level a parallel render may use (default 2, range [0, 6]). Slabs are aligned to 2^L
+   * slices and read 24 + 26 2^L ghost slices on each side; coarser requested levels are clamped.
+   */
+  vtkSetClampMacro(ParallelCoarsestLevel, int, 0, 6);
+  vtkGetMacro(ParallelCoarsestLevel, int);
+  ///@}
+
+  /**
+   * Extent of the input this process rendered from in the last render (ghost slices included;
+   * the whole extent in serial; empty when the process owned no slice).
+   */
+  vtkGetVector6Macro(LastPieceExtent, int);
+
+  /// In a parallel pipeline these update only this process's slab of the input.
+  void Update(int port) override;
+  void Update() override;
+
+  /// Bounds of the whole input (in a parallel pipeline: of the whole extent, not the piece).
+  double* GetBounds() VTK_SIZEHINT(6) override;
+  void GetBounds(double bounds[6]) override { this->vtkAbstractMapper3D::GetBounds(bounds); }
+
   /**
    * The float image of the last render: line integrals in world units, one
    * pixel per viewport pixel, spacing = world pixel size. Empty before the first render.
@@ -254,11 +299,16 @@ protected:
   bool LastInteractive = false;
   double LastFrameSeconds = 0;
   bool LastFrameReused = false;
+  vtkMultiProcessController* Controller = nullptr;
+  int ParallelCoarsestLevel = 2;
+  int LastPieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
 
 private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
   bool UpdatePyramid(vtkVolume* vol);
+  bool UpdateInput();
+  bool IsParallel() const;
   struct Internals;
   Internals* Internal;
 };

@@ -10,6 +10,7 @@ set(_wsplat_kernel_tests
   TestKernelTable
   TestRenderer
   TestStress
+  TestSlabs
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)

@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Slab decomposition for distributed splatting: the owned coefficients of every rank partition
+// each level of the global pyramid, equal the global coefficients (ghosts wide enough), and the
+// sum of the ranks' images equals the single-volume image.
+#include "wsplatPhantom.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+#include "wsplatSlabs.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+using namespace wsplat;
+
+namespace
+{
+std::size_t ReducedTimes(std::size_t n, int j, int& log2Step)
+{
+  log2Step = 0;
+  for (int k = 0; k < j; ++k)
+  {
+    const std::size_t r = pyramid::ReducedLength(n);
+    log2Step += r != n ? 1 : 0;
+    n = r;
+  }
+  return n;
+}
+
+// A deterministic rough volume (uniform noise in [0, 1)): the ghost bound must hold for any data.
+std::vector<double> Noise(std::size_t n)
+{
+  std::vector<double> v(n);
+  std::uint64_t s = 12345;
+  for (auto& x : v)
+  {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    x = static_cast<double>(s >> 11) / 9007199254740992.0;
+  }
+  return v;
+}
+} // namespace
+
+TEST(Slabs, OwnedCoefficientsPartitionEveryLevel)
+{
+  for (int nz : { 1, 2, 3, 7, 17, 64, 100, 129, 300, 1000 })
+    for (int K = 1; K <= 6; ++K)
+      for (int L = 0; L <= 3; ++L)
+        for (int j = 0; j <= L; ++j)
+        {
+          int gStep = 0;
+          const int global = static_cast<int>(ReducedTimes(nz, j, gStep));
+          int next = 0; // the next global coefficient to be owned
+          for (int r = 0; r < K; ++r)
+          {
+            const SlabPiece p = SlabForRank(nz, r, K, L);
+            if (p.Empty())
+              continue;
+            ASSERT_EQ(p.ReadBegin % (1 << L), 0);
+            ASSERT_LE(p.ReadBegin, p.OwnedBegin);
+            ASSERT_GE(p.ReadEnd, p.OwnedEnd - 1);
+            LevelView v;
+            int step = 0;
+            v.Size = { { 1, 1, ReducedTimes(static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1), j, step) } };
+            v.Log2Step = { { 0, 0, step } };
+            ASSERT_EQ(step, gStep) << "nz " << nz << " K " << K << " L " << L << " j " << j;
+            std::vector<float> c(v.Size[2]);
+            v.Float = c.data();
+            VolumeGeometry g;
+            const LevelView o = OwnedSlices(v, p, g);
+            const int first = static_cast<int>(o.Float - c.data()) + p.ReadBegin / (1 << step);
+            EXPECT_NEAR(g.Origin.z, static_cast<double>((o.Float - c.data()) << step), 0.0);
+            if (o.Size[2] == 0)
+              continue;
+            EXPECT_EQ(first, next) << "nz " << nz << " K " << K << " L " << L << " j " << j << " rank " << r;
+            next = first + static_cast<int>(o.Size[2]);
+          }
+          EXPECT_EQ(next, global) << "nz " << nz << " K " << K << " L " << L << " j " << j;
+        }
+}
+
+TEST(Slabs, PieceCoefficientsEqualTheGlobalOnes)
+{
+  const int nx = 6, ny = 5, nz = 420, L = 2, K = 3;
+  const std::vector<double> s = Noise(static_cast<std::size_t>(nx) * ny * nz);
+  pyramid::BuildOptions o;
+  o.Levels = L;
+  o.ComputeDetails = false;
+  const auto global = pyramid::Build<double>(s.data(), { { nx, ny, nz } }, o);
+  double worst = 0;
+  for (int r = 0; r < K; ++r)
+  {
+    const SlabPiece p = SlabForRank(nz, r, K, L);
+    ASSERT_FALSE(p.Empty());
+    const std::size_t slab = static_cast<std::size_t>(nx) * ny;
+    const auto piece = pyramid::Build<double>(s.data() + slab * p.ReadBegin,
+      { { nx, ny, static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1) } }, o);
+    for (int j = 0; j <= L; ++j)
+    {
+      LevelView v;
+      v.Double = piece[j].Approximation.data();
+      v.Size = piece[j].Size;
+      v.Log2Step = piece[j].Log2Step;
+      VolumeGeometry g;
+      const LevelView own = OwnedSlices(v, p, g);
+      const std::size_t n = own.Size[0] * own.Size[1] * own.Size[2];
+      const std::size_t first = static_cast<std::size_t>(own.Double - piece[j].Approximation.data()) +
+        global[j].Size[0] * global[j].Size[1] * static_cast<std::size_t>(p.ReadBegin >> piece[j].Log2Step[2]);
+      double cmax = 0;
+      for (double c : global[j].Approximation)
+        cmax = std::max(cmax, std::abs(c));
+      ASSERT_LE(first + n, global[j].Approximation.size());
+      for (std::size_t i = 0; i < n; ++i)
+        worst = std::max(worst, std::abs(own.Double[i] - global[j].Approximation[first + i]) / cmax);
+    }
+  }
+  // The doc's bound (1e-7 relative) with the measured value printed.
+  std::printf("max relative coefficient difference %.3g\n", worst);
+  EXPECT_LT(worst, 1e-7);
+  EXPECT_GT(worst, 0.0); // the pieces really are truncated volumes
+}
+
+TEST(Slabs, SumOfPieceImagesEqualsTheWholeImage)
+{
+  const int M = 40, nz = 360, L = 2, K = 4;
+  std::vector<GaussianBlob> blobs;
+  for (int k = 0; k < 8; ++k)
+    blobs.push_back({ glm::dvec3(0.5 * (M - 1) + 3 * std::sin(k), 0.5 * (M - 1) + 3 * std::cos(k), 30.0 + 43.0 * k),
+      3.0 + 0.3 * k, 1.0 });
+  std::vector<float> s(static_cast<std::size_t>(M) * M * nz);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < M; ++y)
+      for (int x = 0; x < M; ++x)
+        s[x + M * (y + static_cast<std::size_t>(M) * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  pyramid::BuildOptions o;
+  o.Levels = L;
+  o.ComputeDetails = false;
+  const auto global = pyramid::Build<float>(s.data(), { { M, M, nz } }, o);
+  VolumeGeometry g;
+  g.Origin = glm::dvec3(-3.0, 2.0, 1.0);
+  g.Spacing = glm::dvec3(1.0, 1.0, 0.8);
+  const ScreenFrame frame = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.6, 0.3, 0.2)), glm::dvec3(0, 0, 1));
+  const Screen screen = SplatRenderer::FitScreen(g, { { M, M, nz } }, frame, 96, 96);
+  RenderOptions opt;
+  for (int j = 0; j <= L; ++j)
+  {
+    LevelView whole;
+    whole.Float = global[j].Approximation.data();
+    whole.Size = global[j].Size;
+    whole.Log2Step = global[j].Log2Step;
+    SplatRenderer renderer;
+    const RenderResult ref = renderer.Render(whole, j, g, screen, opt);
+    std::vector<double> sum(ref.Image.size(), 0.0);
+    for (int r = 0; r < K; ++r)
+    {
+      const SlabPiece p = SlabForRank(nz, r, K, L);
+      const std::size_t slab = static_cast<std::size_t>(M) * M;
+      const auto piece = pyramid::Build<float>(s.data() + slab * p.ReadBegin,
+        { { M, M, static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1) } }, o);
+      LevelView v;
+      v.Float = piece[j].Approximation.data();
+      v.Size = piece[j].Size;
+      v.Log2Step = piece[j].Log2Step;
+      VolumeGeometry gp = g;
+      gp.Origin += SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } }) * glm::dvec3(0, 0, p.ReadBegin);
+      const LevelView own = OwnedSlices(v, p, gp);
+      if (own.Size[2] == 0)
+        continue;
+      const RenderResult part = renderer.Render(own, j, gp, screen, opt);
+      for (std::size_t i = 0; i < sum.size(); ++i)
+        sum[i] += part.Image[i];
+    }
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < sum.size(); ++i)
+    {
+      num = std::max(num, std::abs(sum[i] - ref.Image[i]));
+      den = std::max(den, std::abs(static_cast<double>(ref.Image[i])));
+    }
+    // Stated bound: float rounding of K partial images plus the 1e-7 ghost truncation.
+    EXPECT_LT(num / den, 1e-6) << "level " << j;
+    EXPECT_GT(den, 0.0);
+  }
+}
+
+TEST(Slabs, BadArguments)
+{
+  EXPECT_THROW(SlabForRank(0, 0, 1, 0), std::invalid_argument);
+  EXPECT_THROW(SlabForRank(10, 1, 1, 0), std::invalid_argument);
+  EXPECT_THROW(SlabForRank(10, -1, 2, 0), std::invalid_argument);
+  EXPECT_THROW(SlabForRank(10, 0, 0, 0), std::invalid_argument);
+  EXPECT_THROW(SlabForRank(10, 0, 1, -1), std::invalid_argument);
+  // More ranks than aligned slabs: the extra ranks own nothing and read nothing.
+  const SlabPiece p = SlabForRank(8, 1, 4, 3);
+  EXPECT_TRUE(p.Empty());
+  EXPECT_LT(p.ReadEnd, p.ReadBegin);
+}
