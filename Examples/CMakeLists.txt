@@ -26,3 +26,13 @@ target_link_libraries(SwapMapper PRIVATE WaveletSplat::WaveletSplat VTK::CommonC
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
 vtk_module_autoinit(TARGETS SwapMapper MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::InteractionStyle)
+
+# The mapper in a parallel pipeline (every MPI process a piece, images summed), run by Testing/mpi.
+if(TARGET VTK::ParallelMPI)
+  add_executable(ParallelPipeline ParallelPipeline.cxx)
+  target_include_directories(ParallelPipeline PRIVATE "${CMAKE_SOURCE_DIR}/Rendering")
+  target_link_libraries(ParallelPipeline PRIVATE WaveletSplat::WaveletSplat glm::glm VTK::CommonCore
+    VTK::CommonDataModel VTK::CommonExecutionModel VTK::ParallelCore VTK::ParallelMPI VTK::IOImage VTK::IOXML
+    VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+  vtk_module_autoinit(TARGETS ParallelPipeline MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+endif()

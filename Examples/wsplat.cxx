@@ -660,7 +660,8 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   }
   // Pyramid of the piece.
   PyramidData p;
-  double predicted = 0, truncation = 0;
+  double splatError = 0;
+  std::array<double, 5> energies{ { 0, 0, 0, 0, 0 } };
   wsplat::RenderResult r;
   wsplat::Screen screen;
   ok = true;
@@ -706,6 +707,7 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
     // Owned level-J slices: global k with 2^J k in [z0, z1), all remaining ones on the last rank.
     wsplat::VolumeGeometry go = g0;
     const wsplat::LevelView owned = wsplat::OwnedSlices(v, slab, go);
+    energies = wsplat::OwnedEnergies(p.Filter, slab, J);
     screen = wsplat::SplatRenderer::FitScreen(global, { { std::size_t(dims[0]), std::size_t(dims[1]), std::size_t(dims[2]) } }, frame, N, N);
     if (a.Has("--pixel"))
     {
@@ -725,9 +727,7 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
         splat = r.SplatSeconds;
         filters = r.FiltersSeconds;
         splats = r.Splats;
-        predicted = opt.Method == wsplat::SplatMethod::LeastSquares ? p.Filter->PredictError(J, r.PredictedError)
-                                                                    : p.Filter->GetTruncationError(J);
-        truncation = p.Filter->GetTruncationError(J);
+        splatError = r.PredictedError;
       }
     }
     catch (const std::exception& e)
@@ -749,9 +749,14 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
     static_cast<double>(z1 - z0) };
   std::vector<double> all(7 * static_cast<std::size_t>(K), 0.0);
   mpi->Gather(mine, all.data(), 7, 0);
-  double maxPred = 0, maxTrunc = 0, screenPixel = screen.Pixel;
-  mpi->Reduce(&predicted, &maxPred, 1, vtkCommunicator::MAX_OP, 0);
-  mpi->Reduce(&truncation, &maxTrunc, 1, vtkCommunicator::MAX_OP, 0);
+  // Predicted error: the single-process formulas on the energies summed over the owned slices.
+  double maxSplatError = 0, screenPixel = screen.Pixel;
+  std::array<double, 5> volumeEnergies{ { 0, 0, 0, 0, 0 } };
+  mpi->Reduce(&splatError, &maxSplatError, 1, vtkCommunicator::MAX_OP, 0);
+  mpi->Reduce(energies.data(), volumeEnergies.data(), 5, vtkCommunicator::SUM_OP, 0);
+  const double maxPred = wsplat::ErrorFromEnergies(
+    volumeEnergies, maxSplatError, opt.Method != wsplat::SplatMethod::LeastSquares);
+  const double maxTrunc = wsplat::ErrorFromEnergies(volumeEnergies, 0.0, true);
   mpi->Broadcast(&screenPixel, 1, 0);
   if (rank == 0)
   {

@@ -194,6 +194,41 @@ double vtkSplineWaveletPyramid::GetTruncationError(int level)
   return std::min(1.0, std::sqrt(e / this->Internal->Energy0));
 }
 
+double vtkSplineWaveletPyramid::GetApproximationEnergy(int level)
+{
+  const auto& c = this->Internal->ApproximationEnergy;
+  return level >= 0 && level < static_cast<int>(c.size()) ? c[level] : 0.0;
+}
+
+double vtkSplineWaveletPyramid::ComputeSliceEnergy(int level, int role, int firstSlice, int endSlice)
+{
+  vtkImageData* img = this->GetLevelImage(level, role);
+  vtkDataArray* a = img ? img->GetPointData()->GetScalars() : nullptr;
+  if (!a)
+  {
+    return 0.0;
+  }
+  int d[3];
+  img->GetDimensions(d);
+  const int k0 = std::max(0, firstSlice), k1 = std::min(d[2], endSlice);
+  if (k1 <= k0)
+  {
+    return 0.0;
+  }
+  const vtkIdType slab = static_cast<vtkIdType>(d[0]) * d[1];
+  std::vector<double> c(static_cast<std::size_t>(slab * (k1 - k0)));
+  for (std::size_t i = 0; i < c.size(); ++i)
+  {
+    c[i] = a->GetComponent(slab * k0 + static_cast<vtkIdType>(i), 0);
+  }
+  double sp[3];
+  img->GetSpacing(sp);
+  const wsplat::pyramid::Dims size{ { static_cast<std::size_t>(d[0]), static_cast<std::size_t>(d[1]),
+    static_cast<std::size_t>(k1 - k0) } };
+  return sp[0] * sp[1] * sp[2] *
+    wsplat::pyramid::SplineEnergy(c, size, this->SplineDegree, wsplat::SMPParallelFor());
+}
+
 double vtkSplineWaveletPyramid::GetDetailRatio(int level)
 {
   const auto& d = this->Internal->DetailEnergy;

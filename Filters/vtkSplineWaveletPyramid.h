@@ -100,6 +100,17 @@ public:
   /// Relative L2 energy of the details dropped by rendering level j: sqrt(sum_{i<j} |d_i|^2)/|f_0|.
   double GetTruncationError(int level);
 
+  /// Squared L2 norm (world units) of the level-j spline of the last update; 0 if there is none.
+  double GetApproximationEnergy(int level);
+
+  /**
+   * Squared L2 norm (world units) of the level-j approximation (role 0) or detail (role 1) spline
+   * restricted to its coefficient slices [firstSlice, endSlice) along the third axis (mirror-
+   * extended at the ends of the range; clamped to the slices there are). Distributed renders add
+   * these over the slices each process owns to get the energies of the whole volume.
+   */
+  double ComputeSliceEnergy(int level, int role, int firstSlice, int endSlice);
+
   /**
    * Relative energy of the top octave of level j: sqrt(|d_j|^2 / |c_j|^2) (1 on the coarsest
    * level, which has no detail). Scales the per-splat grid error of eq. (10) into an estimate of

@@ -34,6 +34,7 @@
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <map>
@@ -110,6 +111,10 @@ struct vtkWaveletSplatVolumeMapper::Internals
   int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
+  // Whole-volume energies of a parallel render's error prediction, for one level of one pyramid.
+  std::array<double, 5> Energies{ { 0, 0, 0, 0, 0 } };
+  vtkMTimeType EnergiesTime = 0;
+  int EnergiesLevel = -1;
 };
 
 vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
@@ -776,10 +781,26 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : this->Step;
   this->LastGridDegree = r.GridDegree;
   this->LastSplatError = r.PredictedError;
-  // In parallel: the largest of the pieces' predictions (each from its own energies).
-  this->LastPredictedError = all.Max(empty ? 0.0
-      : this->Method == FULL_RESOLUTION ? pyr->GetTruncationError(level)
-                                        : pyr->PredictError(level, r.PredictedError));
+  this->LastPredictedError = empty ? 0.0
+    : this->Method == FULL_RESOLUTION  ? pyr->GetTruncationError(level)
+                                       : pyr->PredictError(level, r.PredictedError);
+  if (all.Active())
+  {
+    // The serial formulas with the energies of the whole volume, summed over the owned slices.
+    std::array<double, 5> e{ { 0, 0, 0, 0, 0 } };
+    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
+    if (all.Max(I.EnergiesTime != t || I.EnergiesLevel != level ? 1 : 0))
+    {
+      const std::array<double, 5> mine = wsplat::OwnedEnergies(pyr, I.Slab, level);
+      std::vector<double> sum(mine.begin(), mine.end());
+      all.Sum(sum);
+      std::copy(sum.begin(), sum.end(), I.Energies.begin());
+      I.EnergiesTime = t;
+      I.EnergiesLevel = level;
+    }
+    e = I.Energies;
+    this->LastPredictedError = wsplat::ErrorFromEnergies(e, r.PredictedError, this->Method == FULL_RESOLUTION);
+  }
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastFrameSeconds = this->TimeToDraw;

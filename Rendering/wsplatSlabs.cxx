@@ -40,6 +40,20 @@ SlabPiece SlabForRank(int slices, int rank, int ranks, int coarsestLevel)
   return p;
 }
 
+void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, int pieceSlices, int& first, int& end)
+{
+  first = end = 0;
+  if (piece.Empty())
+  {
+    return;
+  }
+  const int stepZ = 1 << log2StepZ;
+  const int origin = piece.ReadBegin / stepZ; // global index of the piece's coefficient 0
+  first = std::min(pieceSlices, (piece.OwnedBegin + stepZ - 1) / stepZ - origin);
+  end = piece.Last ? pieceSlices : std::min(pieceSlices, (piece.OwnedEnd + stepZ - 1) / stepZ - origin);
+  end = std::max(first, end);
+}
+
 LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, VolumeGeometry& geometry)
 {
   LevelView owned = pieceLevel;
@@ -50,11 +64,9 @@ LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, Volum
     return owned;
   }
   const int stepZ = 1 << pieceLevel.Log2Step[2];
-  const int first = piece.ReadBegin / stepZ; // global index of the piece's coefficient 0
-  const int kFirst = (piece.OwnedBegin + stepZ - 1) / stepZ - first;
-  const int size = static_cast<int>(pieceLevel.Size[2]);
-  const int kEnd = piece.Last ? size : std::min(size, (piece.OwnedEnd + stepZ - 1) / stepZ - first);
-  owned.Size[2] = static_cast<std::size_t>(std::max(0, kEnd - kFirst));
+  int kFirst = 0, kEnd = 0;
+  OwnedSliceRange(piece, pieceLevel.Log2Step[2], static_cast<int>(pieceLevel.Size[2]), kFirst, kEnd);
+  owned.Size[2] = static_cast<std::size_t>(kEnd - kFirst);
   const std::size_t offset = static_cast<std::size_t>(std::max(0, kFirst)) * pieceLevel.Size[0] * pieceLevel.Size[1];
   if (owned.Float)
   {

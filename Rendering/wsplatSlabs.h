@@ -45,6 +45,13 @@ int SlabGhostSlices(int coarsestLevel);
 SlabPiece SlabForRank(int slices, int rank, int ranks, int coarsestLevel);
 
 /**
+ * The owned slices [first, end) of a level of the piece's pyramid, in the piece's coefficient
+ * indices: `log2StepZ` is the level's step along the third axis, `pieceSlices` its number of
+ * coefficient slices (the last rank owns them to the end, padding included).
+ */
+void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, int pieceSlices, int& first, int& end);
+
+/**
  * The owned coefficients of one level of a piece's pyramid. `pieceLevel` views the level built
  * from the piece's slices [ReadBegin, ReadEnd]; `geometry` is the piece's level-0 geometry
  * (origin at slice ReadBegin) and is moved to the first owned coefficient's slice. The result

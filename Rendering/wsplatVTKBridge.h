@@ -18,8 +18,12 @@
 #include "vtkMatrix4x4.h"
 #include "vtkPointData.h"
 
+#include "vtkSplineWaveletPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatSlabs.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace wsplat
@@ -91,6 +95,59 @@ inline VolumeGeometry TransformGeometry(const VolumeGeometry& g, vtkMatrix4x4* m
   out.Spacing = g.Spacing;
   out.Direction = L * g.Direction;
   return out;
+}
+/**
+ * What the error prediction of level j needs, over the slices a piece owns: {E(c_0),
+ * sum_{i<j} E(d_i), E(c_j), E(d_j), 1 if level j has no detail}, E the spline energy in world
+ * units. Summed over the processes of a distributed render they give the whole volume's
+ * energies (up to the coupling of neighbouring slices across piece boundaries).
+ */
+inline std::array<double, 5> OwnedEnergies(vtkSplineWaveletPyramid* p, const SlabPiece& piece, int level)
+{
+  std::array<double, 5> e{ { 0, 0, 0, 0, 0 } };
+  if (piece.Empty())
+  {
+    return e;
+  }
+  auto energy = [&](int j, int role) {
+    vtkImageData* img = p->GetLevelImage(j, role);
+    if (!img)
+    {
+      return -1.0;
+    }
+    LevelView v;
+    VolumeGeometry g;
+    int d[3];
+    img->GetDimensions(d);
+    vtkDataArray* steps = img->GetFieldData()->GetArray("Log2Step");
+    const int log2z = (steps && steps->GetNumberOfTuples() == 3) ? static_cast<int>(steps->GetTuple1(2)) : 0;
+    int first = 0, end = 0;
+    OwnedSliceRange(piece, log2z, d[2], first, end);
+    return p->ComputeSliceEnergy(j, role, first, end);
+  };
+  e[0] = std::max(0.0, energy(0, 0));
+  for (int i = 0; i < level; ++i)
+  {
+    e[1] += std::max(0.0, energy(i, 1));
+  }
+  e[2] = std::max(0.0, energy(level, 0));
+  const double dj = energy(level, 1);
+  e[3] = std::max(0.0, dj);
+  e[4] = dj < 0 ? 1.0 : 0.0;
+  return e;
+}
+
+/// vtkSplineWaveletPyramid::PredictError (or the truncation error alone) from summed OwnedEnergies.
+inline double ErrorFromEnergies(const std::array<double, 5>& e, double splatError, bool truncationOnly)
+{
+  const double t = e[0] > 0 ? std::min(1.0, std::sqrt(e[1] / e[0])) : 0.0;
+  if (truncationOnly)
+  {
+    return t;
+  }
+  const double ratio = (e[4] > 0 || !(e[2] > 0)) ? 1.0 : std::min(1.0, std::sqrt(e[3] / e[2]));
+  const double g = splatError * ratio;
+  return std::sqrt(t * t + g * g);
 }
 } // namespace wsplat
 #endif

@@ -63,5 +63,70 @@ else
   bad "failing rank (rc $rc, ${elapsed} s)"
   tail -5 "$T/log"
 fi
+# The predicted error of a distributed render uses the energies summed over the owned slices:
+# it matches the single-process prediction.
+"$W" render phantom:blobs:96 --size 64 --level 2 --json --output "$T/p1.vti" >"$T/p1.json" 2>/dev/null
+timeout 120 $MPI -np 3 "$W" render phantom:blobs:96 --size 64 --level 2 --json --output "$T/p3.vti" >"$T/p3.json" 2>/dev/null
+if "$PY" - "$T/p1.json" "$T/p3.json" <<'PYEOF'
+import json, sys
+a, b = (json.load(open(f))["predicted_error"] for f in sys.argv[1:3])
+print("predicted error: 1 process %.4g, 3 processes %.4g" % (a, b))
+sys.exit(0 if a > 0 and abs(b - a) <= 0.1 * a else 1)
+PYEOF
+then
+  ok "distributed predicted error within 10 % of the single-process one"
+else
+  bad "distributed predicted error"
+fi
+# The mapper in a parallel pipeline (Examples/ParallelPipeline.cxx): every process's source makes
+# only the slab the mapper asks for; the summed image equals the one-process image; rank 0
+# reports the error against the closed form.
+PP="$(dirname "$W")/ParallelPipeline"
+if [ -x "$PP" ]; then
+  for level in 0 1; do
+    for np in 1 2 4; do
+      if ! timeout 180 $MPI -np "$np" "$PP" --size 96 --level "$level" --output "$T/pp_${np}_$level" >"$T/pp_${np}_$level.log" 2>&1; then
+        bad "ParallelPipeline np $np level $level failed"
+        tail -5 "$T/pp_${np}_$level.log"
+        continue
+      fi
+      if [ "$np" -eq 1 ]; then
+        err=$(sed -n 's/^relative L2 error vs closed form: //p' "$T/pp_1_$level.log")
+        limit=$([ "$level" -eq 0 ] && echo 1e-4 || echo 1e-3)
+        if "$PY" -c "import sys; sys.exit(0 if 0 < float('$err') < $limit else 1)"; then
+          ok "ParallelPipeline level $level: error vs closed form $err < $limit"
+        else
+          bad "ParallelPipeline level $level: error vs closed form '$err'"
+        fi
+        continue
+      fi
+      # Pieces: at level 0 (ghosts 24 + 26 slices) every process reads a proper slab of the 128
+      # slices; at level 1 (ghosts 24 + 52) at least one of 4 processes does.
+      whole=$(grep -c "piece extent \[0 127 0 127 0 127\]" "$T/pp_${np}_$level.log")
+      ranks=$(grep -c "piece extent" "$T/pp_${np}_$level.log")
+      allowed=0; [ "$level" -eq 1 ] && allowed=$((np == 2 ? 2 : np - 1)) # np 2: 64 + 76 > 128 slices
+      if [ "$ranks" -eq "$np" ] && [ "$whole" -le "$allowed" ] &&
+        compare "$T/pp_1_$level.vti" "$T/pp_${np}_$level.vti" >/dev/null; then
+        ok "ParallelPipeline np $np level $level: pieces only, image equals one process"
+      else
+        bad "ParallelPipeline np $np level $level (ranks $ranks, whole pieces $whole)"
+        compare "$T/pp_1_$level.vti" "$T/pp_${np}_$level.vti"
+      fi
+    done
+  done
+  start=$(date +%s)
+  WSPLAT_TEST_FAIL_RANK=1 timeout 60 $MPI -np 3 -x WSPLAT_TEST_FAIL_RANK "$PP" --size 64 --output "$T/ppf" >"$T/log" 2>&1
+  rc=$?
+  elapsed=$(( $(date +%s) - start ))
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] && [ "$elapsed" -lt 40 ] && grep -q "failure injected" "$T/log" &&
+    [ ! -f "$T/ppf.vti" ]; then
+    ok "ParallelPipeline: a process without its piece stops every process (rc $rc, ${elapsed} s)"
+  else
+    bad "ParallelPipeline failing process (rc $rc, ${elapsed} s)"
+    tail -5 "$T/log"
+  fi
+else
+  bad "ParallelPipeline not built next to $W"
+fi
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
