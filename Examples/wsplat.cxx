@@ -65,6 +65,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -304,7 +305,7 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --size N            image size in pixels (default 512)
   --pixel P           pixel size in world units (default: the whole volume fits)
   --level J|auto      pyramid level (default 0); auto picks it from --error-budget and the
-                      screen footprint
+                      screen footprint (under mpirun among levels 0..3)
   --error-budget E    relative error budget for --level auto (default 0.02)
   --step H            grid step h of level 0, in voxels (default 1; grid step 2^J h)
   --grid-degree n     grid B-spline degree 0, 1, 3 (default) or 5
@@ -600,16 +601,52 @@ int LaunchedRanks()
   return 1;
 }
 
+/// Per-splat grid error of --level auto's model: the 1D error of eq. (10) in both screen axes.
+double AutoGridError(const wsplat::RenderOptions& opt)
+{
+  const double e1 = wsplat::error::Relative1D(opt.SplatDegree, opt.GridDegree, opt.Step);
+  return std::sqrt(std::max(0.0, 2 * e1 * e1 - e1 * e1 * e1 * e1));
+}
+
+/// Screen footprint: the finest level the pixel still resolves, floor(log2(pixel / voxel)).
+int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel)
+{
+  const double sMin = std::min({ g.Spacing[0], g.Spacing[1], g.Spacing[2] });
+  return std::max(0, static_cast<int>(std::floor(std::log2(pixel / sMin))));
+}
+
+/// --level auto: the coarsest of levels 0..levels-1 whose predicted error stays within the
+/// budget, never finer than the footprint.
+int AutoLevel(int levels, int footprint, double budget, const std::function<double(int)>& predict)
+{
+  int best = 0;
+  for (int j = levels - 1; j >= 0; --j)
+  {
+    if (predict(j) <= budget)
+    {
+      best = j;
+      break;
+    }
+  }
+  return std::min(levels - 1, std::max(best, footprint));
+}
+
+/// Coarsest level `--level auto` considers under mpirun (ghosts 24 + 26 2^3 slices).
+constexpr int DistributedAutoCoarsest = 3;
+
 /**
  * `mpirun -np K wsplat render ...`: rank r reads the slab of slices it owns plus ghost slices,
  * builds the pyramid of that piece, splats the level-J coefficients it owns onto the same screen,
  * and the float images are summed (in double) on rank 0. Ghosts: 24 + 26 2^J slices on each
  * side, where the prefilter's pole (|z| = 0.27) and the REDUCE poles (|z| <= 0.54 per coarse
  * sample) have decayed below 1e-13 and 1e-7; piece starts are aligned to 2^J slices so that coarse
- * coefficient k of the piece is global coefficient k + start / 2^J.
+ * coefficient k of the piece is global coefficient k + start / 2^J. With --level auto the pieces
+ * are cut for levels up to DistributedAutoCoarsest, the level energies are summed over the owned
+ * slices of all ranks, and every rank picks the same level by the single-process rule.
  */
 int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOptions opt,
-  const wsplat::ScreenFrame& frame, int N, int level, const std::string& outPath, const std::string& method)
+  const wsplat::ScreenFrame& frame, int N, int level, bool autoLevel, double budget, const std::string& outPath,
+  const std::string& method)
 {
   vtkNew<vtkMPIController> mpi;
   mpi->Initialize(&argc, &argv);
@@ -638,9 +675,10 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   {
     return 1;
   }
-  const int J = level;
+  int J = level;
   const int nz = dims[2];
-  const wsplat::SlabPiece slab = wsplat::SlabForRank(nz, rank, K, std::min(J, 20));
+  const int coarsest = autoLevel ? DistributedAutoCoarsest : std::min(J, 20);
+  const wsplat::SlabPiece slab = wsplat::SlabForRank(nz, rank, K, coarsest);
   const int z0 = slab.OwnedBegin, z1 = slab.OwnedEnd, zs = slab.ReadBegin, ze = slab.ReadEnd;
   const auto tLoad = Clock::now();
   vtkSmartPointer<vtkImageData> piece;
@@ -661,7 +699,6 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   // Pyramid of the piece.
   PyramidData p;
   double splatError = 0;
-  std::array<double, 5> energies{ { 0, 0, 0, 0, 0 } };
   wsplat::RenderResult r;
   wsplat::Screen screen;
   ok = true;
@@ -669,8 +706,8 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   {
     if (piece)
     {
-      p = BuildPyramid(piece, opt.SplatDegree, J + 1, true, false);
-      if (p.Filter->GetNumberOfOutputLevels() <= J)
+      p = BuildPyramid(piece, opt.SplatDegree, coarsest + 1, true, false);
+      if (!autoLevel && p.Filter->GetNumberOfOutputLevels() <= J)
       {
         throw std::runtime_error("level " + std::to_string(J) + " does not exist for this volume");
       }
@@ -690,29 +727,54 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   {
     return 1;
   }
-  // Global geometry (the screen is the single-process one) and the owned coefficients.
+  // Global geometry and the single-process screen.
+  wsplat::VolumeGeometry global;
+  if (piece)
+  {
+    wsplat::LevelView v0;
+    wsplat::VolumeGeometry g0;
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, g0);
+    global = g0;
+    global.Origin = g0.Origin - wsplat::SplatRenderer::LatticeMatrix(g0, { { 0, 0, 0 } }) * glm::dvec3(0, 0, zs);
+    screen = wsplat::SplatRenderer::FitScreen(
+      global, { { std::size_t(dims[0]), std::size_t(dims[1]), std::size_t(dims[2]) } }, frame, N, N);
+    if (a.Has("--pixel"))
+    {
+      screen.Pixel = ToDouble(a.Get("--pixel"), "--pixel");
+    }
+  }
+  // Whole-volume energies of levels 0..coarsest, summed over the owned slices.
+  std::vector<double> levelEnergies = piece ? wsplat::OwnedLevelEnergies(p.Filter, slab, coarsest)
+                                            : std::vector<double>(2 * static_cast<std::size_t>(coarsest + 1), 0.0);
+  {
+    std::vector<double> sum(levelEnergies.size(), 0.0);
+    mpi->AllReduce(levelEnergies.data(), sum.data(), static_cast<vtkIdType>(sum.size()), vtkCommunicator::SUM_OP);
+    levelEnergies.swap(sum);
+  }
+  if (autoLevel)
+  {
+    int mine[2] = { piece ? p.Filter->GetNumberOfOutputLevels() : 1 << 30, piece ? FootprintLevel(global, screen.Pixel) : 0 };
+    int levels = 0, footprint = 0;
+    mpi->AllReduce(mine, &levels, 1, vtkCommunicator::MIN_OP);
+    mpi->AllReduce(mine + 1, &footprint, 1, vtkCommunicator::MAX_OP);
+    const double grid = AutoGridError(opt);
+    J = AutoLevel(std::min(levels, coarsest + 1), footprint, budget, [&](int j) {
+      return wsplat::ErrorFromEnergies(wsplat::EnergiesForLevel(levelEnergies, j), grid, false);
+    });
+  }
+  // The owned coefficients of level J.
   std::vector<double> partial(static_cast<std::size_t>(N) * N, 0.0);
   double tables = 0, splat = 0, filters = 0;
   std::size_t splats = 0;
-  wsplat::VolumeGeometry global;
   if (piece)
   {
     wsplat::LevelView v0, v;
     wsplat::VolumeGeometry g0, gJ;
     wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, g0);
     wsplat::LevelFromImage(p.Filter->GetLevelImage(J), v, gJ);
-    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(g0, { { 0, 0, 0 } });
-    global = g0;
-    global.Origin = g0.Origin - A0 * glm::dvec3(0, 0, zs);
     // Owned level-J slices: global k with 2^J k in [z0, z1), all remaining ones on the last rank.
     wsplat::VolumeGeometry go = g0;
     const wsplat::LevelView owned = wsplat::OwnedSlices(v, slab, go);
-    energies = wsplat::OwnedEnergies(p.Filter, slab, J);
-    screen = wsplat::SplatRenderer::FitScreen(global, { { std::size_t(dims[0]), std::size_t(dims[1]), std::size_t(dims[2]) } }, frame, N, N);
-    if (a.Has("--pixel"))
-    {
-      screen.Pixel = ToDouble(a.Get("--pixel"), "--pixel");
-    }
     try
     {
       if (owned.Size[2] > 0)
@@ -751,9 +813,8 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
   mpi->Gather(mine, all.data(), 7, 0);
   // Predicted error: the single-process formulas on the energies summed over the owned slices.
   double maxSplatError = 0, screenPixel = screen.Pixel;
-  std::array<double, 5> volumeEnergies{ { 0, 0, 0, 0, 0 } };
+  const std::array<double, 5> volumeEnergies = wsplat::EnergiesForLevel(levelEnergies, J);
   mpi->Reduce(&splatError, &maxSplatError, 1, vtkCommunicator::MAX_OP, 0);
-  mpi->Reduce(energies.data(), volumeEnergies.data(), 5, vtkCommunicator::SUM_OP, 0);
   const double maxPred = wsplat::ErrorFromEnergies(
     volumeEnergies, maxSplatError, opt.Method != wsplat::SplatMethod::LeastSquares);
   const double maxTrunc = wsplat::ErrorFromEnergies(volumeEnergies, 0.0, true);
@@ -904,11 +965,7 @@ int CmdRender(int argc, char** argv)
 #ifdef WSPLAT_HAVE_MPI
   if (LaunchedRanks() > 1)
   {
-    if (autoLevel)
-    {
-      Fail("wsplat render: --level auto is not distributed yet; give --level J under mpirun", 2);
-    }
-    return RenderDistributed(argc, argv, a, opt, frame, N, level, outPath, method);
+    return RenderDistributed(argc, argv, a, opt, frame, N, level, autoLevel, budget, outPath, method);
   }
 #endif
   const auto tLoad = Clock::now();
@@ -938,20 +995,9 @@ int CmdRender(int argc, char** argv)
   {
     // Screen footprint: never finer than the pixel resolves; error budget: the coarsest level
     // whose grid error and dropped details together stay within it.
-    const double sMin = std::min({ geom.Spacing[0], geom.Spacing[1], geom.Spacing[2] });
-    const int footprint = std::max(0, static_cast<int>(std::floor(std::log2(screen.Pixel / sMin))));
-    const double e1 = wsplat::error::Relative1D(opt.SplatDegree, opt.GridDegree, opt.Step);
-    const double grid = std::sqrt(std::max(0.0, 2 * e1 * e1 - e1 * e1 * e1 * e1));
-    int best = 0;
-    for (int j = levels - 1; j >= 0; --j)
-    {
-      if (p.Filter->PredictError(j, grid) <= budget)
-      {
-        best = j;
-        break;
-      }
-    }
-    level = std::min(levels - 1, std::max(best, footprint));
+    const double grid = AutoGridError(opt);
+    level = AutoLevel(levels, FootprintLevel(geom, screen.Pixel), budget,
+      [&](int j) { return p.Filter->PredictError(j, grid); });
   }
   truncation = p.Filter->GetTruncationError(level);
   wsplat::LevelView view;

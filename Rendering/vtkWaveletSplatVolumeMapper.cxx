@@ -791,10 +791,9 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
     if (all.Max(I.EnergiesTime != t || I.EnergiesLevel != level ? 1 : 0))
     {
-      const std::array<double, 5> mine = wsplat::OwnedEnergies(pyr, I.Slab, level);
-      std::vector<double> sum(mine.begin(), mine.end());
+      std::vector<double> sum = wsplat::OwnedLevelEnergies(pyr, I.Slab, level);
       all.Sum(sum);
-      std::copy(sum.begin(), sum.end(), I.Energies.begin());
+      I.Energies = wsplat::EnergiesForLevel(sum, level);
       I.EnergiesTime = t;
       I.EnergiesLevel = level;
     }

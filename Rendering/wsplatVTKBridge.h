@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 namespace wsplat
 {
@@ -97,47 +98,54 @@ inline VolumeGeometry TransformGeometry(const VolumeGeometry& g, vtkMatrix4x4* m
   return out;
 }
 /**
- * What the error prediction of level j needs, over the slices a piece owns: {E(c_0),
- * sum_{i<j} E(d_i), E(c_j), E(d_j), 1 if level j has no detail}, E the spline energy in world
- * units. Summed over the processes of a distributed render they give the whole volume's
- * energies (up to the coupling of neighbouring slices across piece boundaries).
+ * Spline energies (world units) over the slices a piece owns, for levels 0..maxLevel:
+ * {E(c_0), E(d_0), E(c_1), E(d_1), ...}, with E(d_j) = NaN where level j has no detail. Summed
+ * over the processes of a distributed render they give the whole volume's energies (up to the
+ * coupling of neighbouring slices across piece boundaries); an empty piece gives zeros.
  */
-inline std::array<double, 5> OwnedEnergies(vtkSplineWaveletPyramid* p, const SlabPiece& piece, int level)
+inline std::vector<double> OwnedLevelEnergies(vtkSplineWaveletPyramid* p, const SlabPiece& piece, int maxLevel)
 {
-  std::array<double, 5> e{ { 0, 0, 0, 0, 0 } };
+  std::vector<double> e(2 * static_cast<std::size_t>(maxLevel + 1), 0.0);
   if (piece.Empty())
   {
     return e;
   }
-  auto energy = [&](int j, int role) {
-    vtkImageData* img = p->GetLevelImage(j, role);
-    if (!img)
-    {
-      return -1.0;
-    }
-    LevelView v;
-    VolumeGeometry g;
-    int d[3];
-    img->GetDimensions(d);
-    vtkDataArray* steps = img->GetFieldData()->GetArray("Log2Step");
-    const int log2z = (steps && steps->GetNumberOfTuples() == 3) ? static_cast<int>(steps->GetTuple1(2)) : 0;
-    int first = 0, end = 0;
-    OwnedSliceRange(piece, log2z, d[2], first, end);
-    return p->ComputeSliceEnergy(j, role, first, end);
-  };
-  e[0] = std::max(0.0, energy(0, 0));
-  for (int i = 0; i < level; ++i)
+  for (int j = 0; j <= maxLevel; ++j)
   {
-    e[1] += std::max(0.0, energy(i, 1));
+    for (int role = 0; role < 2; ++role)
+    {
+      vtkImageData* img = p->GetLevelImage(j, role);
+      double& out = e[2 * j + role];
+      if (!img)
+      {
+        out = role == 1 ? std::nan("") : 0.0;
+        continue;
+      }
+      int d[3];
+      img->GetDimensions(d);
+      vtkDataArray* steps = img->GetFieldData()->GetArray("Log2Step");
+      const int log2z = (steps && steps->GetNumberOfTuples() == 3) ? static_cast<int>(steps->GetTuple1(2)) : 0;
+      int first = 0, end = 0;
+      OwnedSliceRange(piece, log2z, d[2], first, end);
+      out = p->ComputeSliceEnergy(j, role, first, end);
+    }
   }
-  e[2] = std::max(0.0, energy(level, 0));
-  const double dj = energy(level, 1);
-  e[3] = std::max(0.0, dj);
-  e[4] = dj < 0 ? 1.0 : 0.0;
   return e;
 }
 
-/// vtkSplineWaveletPyramid::PredictError (or the truncation error alone) from summed OwnedEnergies.
+/// What ErrorFromEnergies needs for level j: {E(c_0), sum_{i<j} E(d_i), E(c_j), E(d_j), no detail}.
+inline std::array<double, 5> EnergiesForLevel(const std::vector<double>& levelEnergies, int j)
+{
+  std::array<double, 5> e{ { levelEnergies[0], 0.0, levelEnergies[2 * j], levelEnergies[2 * j + 1], 0.0 } };
+  for (int i = 0; i < j; ++i)
+  {
+    e[1] += levelEnergies[2 * i + 1];
+  }
+  e[4] = std::isnan(e[3]) ? 1.0 : 0.0;
+  return e;
+}
+
+/// vtkSplineWaveletPyramid::PredictError (or the truncation error alone) from EnergiesForLevel.
 inline double ErrorFromEnergies(const std::array<double, 5>& e, double splatError, bool truncationOnly)
 {
   const double t = e[0] > 0 ? std::min(1.0, std::sqrt(e[1] / e[0])) : 0.0;

@@ -78,6 +78,21 @@ then
 else
   bad "distributed predicted error"
 fi
+# --level auto under mpirun: the same level as one process (energies summed over the ranks).
+"$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --json --output "$T/a1.vti" >"$T/a1.json" 2>/dev/null
+timeout 120 $MPI -np 2 "$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --json \
+  --output "$T/a2.vti" >"$T/a2.json" 2>/dev/null
+if "$PY" - "$T/a1.json" "$T/a2.json" <<'PYEOF' && compare "$T/a1.vti" "$T/a2.vti" >/dev/null
+import json, sys
+a, b = (json.load(open(f))["level"] for f in sys.argv[1:3])
+print("auto level: 1 process %d, 2 processes %d" % (a, b))
+sys.exit(0 if a == b == 1 else 1)
+PYEOF
+then
+  ok "--level auto under mpirun picks the single-process level and image"
+else
+  bad "--level auto under mpirun"
+fi
 # The mapper in a parallel pipeline (Examples/ParallelPipeline.cxx): every process's source makes
 # only the slab the mapper asks for; the summed image equals the one-process image; rank 0
 # reports the error against the closed form.
