@@ -129,6 +129,20 @@ if [ -x "$PP" ]; then
       fi
     done
   done
+  # A .vti file: vtkXMLImageDataReader answers the mapper's extent request with the slab only.
+  "$PY" -c "
+from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+s = vtkRTAnalyticSource(); s.SetWholeExtent(0, 47, 0, 39, 0, 99)
+w = vtkXMLImageDataWriter(); w.SetInputConnection(s.GetOutputPort()); w.SetFileName('$T/rt.vti'); w.Write()"
+  timeout 120 $MPI -np 1 "$PP" "$T/rt.vti" --size 64 --output "$T/rt1" >"$T/log" 2>&1
+  if timeout 120 $MPI -np 3 "$PP" "$T/rt.vti" --size 64 --output "$T/rt3" >"$T/log" 2>&1 &&
+    grep -q "rank 2 of 3: piece extent \[0 47 0 39 16 99\]" "$T/log" && compare "$T/rt1.vti" "$T/rt3.vti" >/dev/null; then
+    ok "ParallelPipeline np 3 on a .vti file: the reader gives slabs, image equals one process"
+  else
+    bad "ParallelPipeline np 3 on a .vti file"
+    tail -5 "$T/log"
+  fi
   start=$(date +%s)
   WSPLAT_TEST_FAIL_RANK=1 timeout 60 $MPI -np 3 -x WSPLAT_TEST_FAIL_RANK "$PP" --size 64 --output "$T/ppf" >"$T/log" 2>&1
   rc=$?
