@@ -23,11 +23,14 @@
 #include "vtkOpenVDBReader.h"
 #endif
 
+#include <dirent.h>
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
+#include <vector>
 
 namespace wsplatcli
 {
@@ -54,6 +57,164 @@ vtkSmartPointer<vtkAlgorithm> StreamingReader(const std::string& input)
     return r;
   }
   return nullptr;
+}
+
+/**
+ * A DICOM series directory as one volume in patient coordinates (DICOM's LPS, as ITK). Each file
+ * is read by vtkDICOMImageReader (which applies the rescale slope and intercept and stores rows
+ * bottom-up), the slices are sorted by ImagePositionPatient along the slice normal, and the
+ * geometry comes from the header: origin = position of the first slice, direction columns = the
+ * row and column cosines of ImageOrientationPatient and their cross product, spacing = (column
+ * spacing, row spacing, distance between slice positions). PixelSpacing is "row spacing \ column
+ * spacing", so x takes its second value (vtkDICOMImageReader's series mode takes the first, and
+ * neither orders nor places slices by position).
+ */
+vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::string& error)
+{
+  std::vector<std::string> files;
+  if (DIR* d = opendir(dir.c_str()))
+  {
+    while (dirent* e = readdir(d))
+    {
+      const std::string path = dir + "/" + e->d_name;
+      struct stat st;
+      if (e->d_name[0] != '.' && stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+      {
+        files.push_back(path);
+      }
+    }
+    closedir(d);
+  }
+  struct Slice
+  {
+    vtkSmartPointer<vtkImageData> Image;
+    double Position[3];
+    double Along;
+  };
+  std::vector<Slice> slices;
+  int dims[3] = { 0, 0, 0 };
+  double orientation[6] = { 1, 0, 0, 0, 1, 0 }, pixel[2] = { 1, 1 };
+  vtkNew<vtkDICOMImageReader> probe;
+  for (const std::string& f : files)
+  {
+    if (!probe->CanReadFile(f.c_str()))
+    {
+      continue; // not DICOM (a DICOMDIR, notes, ...)
+    }
+    vtkNew<vtkDICOMImageReader> r;
+    r->SetFileName(f.c_str());
+    r->Update();
+    vtkImageData* img = r->GetOutput();
+    int d[3];
+    img->GetDimensions(d);
+    if (r->GetErrorCode() != 0 || img->GetNumberOfPoints() == 0 || !img->GetPointData()->GetScalars())
+    {
+      error = "'" + f + "' in the DICOM directory could not be read";
+      return nullptr;
+    }
+    const float* iop = r->GetImageOrientationPatient();
+    if (slices.empty())
+    {
+      std::copy(d, d + 3, dims);
+      std::copy(iop, iop + 6, orientation);
+      pixel[0] = r->GetPixelSpacing()[0];
+      pixel[1] = r->GetPixelSpacing()[1];
+    }
+    else if (d[0] != dims[0] || d[1] != dims[1] || d[2] != 1)
+    {
+      error = "'" + dir + "': slices of different sizes (more than one series in the directory?)";
+      return nullptr;
+    }
+    else
+    {
+      for (int k = 0; k < 6; ++k)
+      {
+        if (std::abs(iop[k] - orientation[k]) > 1e-4)
+        {
+          error = "'" + dir + "': slices with different orientations (more than one series?)";
+          return nullptr;
+        }
+      }
+    }
+    Slice s;
+    s.Image = img;
+    const float* ipp = r->GetImagePositionPatient();
+    std::copy(ipp, ipp + 3, s.Position);
+    slices.push_back(s);
+  }
+  if (slices.empty())
+  {
+    error = "'" + dir + "' holds no DICOM files";
+    return nullptr;
+  }
+  // Direction cosines: row (x, along a row), column (y, down the rows), normal.
+  double rowDir[3], colDir[3], normal[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    rowDir[k] = orientation[k];
+    colDir[k] = orientation[3 + k];
+  }
+  normal[0] = rowDir[1] * colDir[2] - rowDir[2] * colDir[1];
+  normal[1] = rowDir[2] * colDir[0] - rowDir[0] * colDir[2];
+  normal[2] = rowDir[0] * colDir[1] - rowDir[1] * colDir[0];
+  const double nlen = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+  if (!(nlen > 0.5))
+  {
+    error = "'" + dir + "': ImageOrientationPatient is degenerate";
+    return nullptr;
+  }
+  for (auto& s : slices)
+  {
+    s.Along = (s.Position[0] * normal[0] + s.Position[1] * normal[1] + s.Position[2] * normal[2]) / nlen;
+  }
+  std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.Along < b.Along; });
+  double step = 1.0;
+  const int nz = static_cast<int>(slices.size());
+  if (nz > 1)
+  {
+    step = (slices.back().Along - slices.front().Along) / (nz - 1);
+    for (int k = 1; k < nz; ++k)
+    {
+      const double gap = slices[k].Along - slices[k - 1].Along;
+      if (!(step > 0) || std::abs(gap - step) > 1e-3 * step + 1e-4)
+      {
+        error = "'" + dir + "': slice positions are not evenly spaced (" + std::to_string(gap) + " mm after slice " +
+          std::to_string(k - 1) + ", mean " + std::to_string(step) + " mm); duplicate or missing slices?";
+        return nullptr;
+      }
+    }
+  }
+  // Assemble in file row order (row 0 = the first DICOM row), x fastest.
+  const vtkIdType nx = dims[0], ny = dims[1];
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->SetDimensions(dims[0], dims[1], nz);
+  out->SetSpacing(pixel[1], pixel[0], step);
+  out->SetOrigin(slices[0].Position);
+  vtkNew<vtkMatrix3x3> direction;
+  for (int r = 0; r < 3; ++r)
+  {
+    direction->SetElement(r, 0, rowDir[r]);
+    direction->SetElement(r, 1, colDir[r]);
+    direction->SetElement(r, 2, normal[r] / nlen);
+  }
+  out->SetDirectionMatrix(direction);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("DICOM");
+  values->SetNumberOfTuples(nx * ny * nz);
+  float* dst = values->GetPointer(0);
+  for (int k = 0; k < nz; ++k)
+  {
+    vtkDataArray* src = slices[k].Image->GetPointData()->GetScalars();
+    for (vtkIdType j = 0; j < ny; ++j)
+    {
+      for (vtkIdType i = 0; i < nx; ++i)
+      {
+        *dst++ = static_cast<float>(src->GetComponent(i + nx * (ny - 1 - j), 0));
+      }
+    }
+  }
+  out->GetPointData()->SetScalars(values);
+  return out;
 }
 } // namespace
 
@@ -152,15 +313,11 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
   vtkSmartPointer<vtkImageData> out;
   if (S_ISDIR(st.st_mode))
   {
-    vtkNew<vtkDICOMImageReader> r;
-    r->SetDirectoryName(input.c_str());
-    r->Update();
-    if (r->GetErrorCode() != 0 || !r->GetOutput() || r->GetOutput()->GetNumberOfPoints() == 0)
+    out = ReadDicomSeries(input, error);
+    if (!out)
     {
-      error = "'" + input + "' is not a readable DICOM series directory";
       return nullptr;
     }
-    out = r->GetOutput();
   }
   else
   {

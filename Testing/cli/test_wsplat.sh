@@ -131,18 +131,40 @@ check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 -
 echo nope > "$T/bad.vdb"
 check "a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --output "$T/x.png"
 
+same() { "$PY" "$(dirname "$0")/../compare_vti.py" "$1" "$2" 1e-5 >/dev/null; }
 # Medical formats through VTK's readers: NIfTI sform/qform -> direction and rescale slope, NRRD,
 # a 4D NIfTI refused with a clear message (files written by VTK's writers).
 if "$PY" "$(dirname "$0")/make_medical.py" "$T" >/dev/null 2>&1; then
   for f in ct.nii.gz ct.vti vol.nrrd vol.vti; do
     "$W" render "$T/$f" --size 40 --direction 0.3,0.4,0.8 --output "$T/$f.out.vti" >/dev/null 2>&1
   done
-  same() { "$PY" "$(dirname "$0")/../compare_vti.py" "$1" "$2" 1e-5 >/dev/null; }
   check "NIfTI int16 with rotated sform and rescale slope = the physical .vti with its direction" same "$T/ct.vti.out.vti" "$T/ct.nii.gz.out.vti"
   check "NRRD = the same volume as .vti" same "$T/vol.vti.out.vti" "$T/vol.nrrd.out.vti"
   check "4D NIfTI: clear message, exit 1" fails_with 1 "4D" "$W" render "$T/fmri.nii" --output "$T/x.png"
 else
   check "VTK's Python writers for the medical-format checks" false
+fi
+
+# DICOM series directories (files written by make_dicom.py): slices sorted by position, rescale
+# slope/intercept applied, PixelSpacing read as row \ column, geometry from the header.
+D="$(dirname "$0")/make_dicom.py"
+if "$PY" "$D" "$T/dcm" --reference "$T/dcm.vti" && "$PY" "$D" "$T/dcm_rev" --reverse &&
+  "$PY" "$D" "$T/dcm_obl" --oblique --slope 0.5 --intercept -100.25 --reference "$T/dcm_obl.vti"; then
+  for f in dcm dcm.vti dcm_rev dcm_obl dcm_obl.vti; do
+    "$W" render "$T/$f" --size 40 --direction 0.3,0.4,0.8 --output "$T/$f.out.vti" >/dev/null 2>&1
+  done
+  check "DICOM CT series (int16, slope 2, intercept -1024) = the physical .vti" same "$T/dcm.vti.out.vti" "$T/dcm.out.vti"
+  check "DICOM series stored in reverse slice order = the same volume" same "$T/dcm.vti.out.vti" "$T/dcm_rev.out.vti"
+  check "DICOM tilted coronal series, fractional slope = the .vti with its direction" same "$T/dcm_obl.vti.out.vti" "$T/dcm_obl.out.vti"
+  mkdir -p "$T/dcm_gap" "$T/dcm_mixed" "$T/dcm_none"
+  cp "$T"/dcm/*.dcm "$T/dcm_gap/" && rm "$T/dcm_gap/IM0005.dcm"
+  cp "$T"/dcm/*.dcm "$T/dcm_mixed/" && cp "$T/dcm_obl/IM0001.dcm" "$T/dcm_mixed/other.dcm"
+  echo "not dicom" >"$T/dcm_none/readme.txt"
+  check "DICOM series with a missing slice: clear error, exit 1" fails_with 1 "not evenly spaced" "$W" render "$T/dcm_gap" --output "$T/x.png"
+  check "DICOM directory mixing two orientations: clear error, exit 1" fails_with 1 "different orientations" "$W" render "$T/dcm_mixed" --output "$T/x.png"
+  check "directory without DICOM files: clear error, exit 1" fails_with 1 "no DICOM files" "$W" render "$T/dcm_none" --output "$T/x.png"
+else
+  check "make_dicom.py writes the DICOM test series" false
 fi
 
 echo "$pass passed, $fail failed"
