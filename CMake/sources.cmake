@@ -12,6 +12,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatRenderer.cxx"
   "${_wsplat_root}/Rendering/wsplatStress.cxx"
   "${_wsplat_root}/Rendering/wsplatSlabs.cxx"
+  "${_wsplat_root}/Rendering/wsplatBricks.cxx"
   )
 set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Filters/wsplatParallel.h"
@@ -25,6 +26,7 @@ set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Rendering/wsplatRenderer.h"
   "${_wsplat_root}/Rendering/wsplatStress.h"
   "${_wsplat_root}/Rendering/wsplatSlabs.h"
+  "${_wsplat_root}/Rendering/wsplatBricks.h"
   )
 set(WSPLAT_KERNEL_INCLUDE_DIRS
   "${_wsplat_root}/Filters"

@@ -149,11 +149,29 @@ Screen SplatRenderer::FitScreen(const VolumeGeometry& g, const pyramid::Dims& si
 RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const VolumeGeometry& geometry,
   const Screen& screen, const RenderOptions& opt)
 {
+  return this->Render(std::vector<LevelBlock>{ LevelBlock{ level, { { 0, 0, 0 } } } }, levelIndex, geometry, screen, opt);
+}
+
+RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& blocks, int levelIndex,
+  const VolumeGeometry& geometry, const Screen& screen, const RenderOptions& opt)
+{
   const auto tStart = Clock::now();
-  if (!level.Float && !level.Double)
+  if (blocks.empty())
   {
     throw std::invalid_argument("no coefficients to render");
   }
+  for (const LevelBlock& b : blocks)
+  {
+    if (!b.View.Float && !b.View.Double)
+    {
+      throw std::invalid_argument("no coefficients to render");
+    }
+    if (b.View.Log2Step != blocks[0].View.Log2Step)
+    {
+      throw std::invalid_argument("blocks of one render must belong to one level (same Log2Step)");
+    }
+  }
+  const std::array<int, 3>& log2Step = blocks[0].View.Log2Step;
   if (screen.Width < 1 || screen.Height < 1 || screen.Width > 16384 || screen.Height > 16384)
   {
     throw std::invalid_argument("screen size must be in [1, 16384]");
@@ -180,7 +198,7 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   res.GridDegree = ng;
   res.Image.assign(static_cast<std::size_t>(screen.Width) * screen.Height, 0.0f);
 
-  const glm::dmat3 A = LatticeMatrix(geometry, level.Log2Step);
+  const glm::dmat3 A = LatticeMatrix(geometry, log2Step);
   const glm::dmat3 A0 = LatticeMatrix(geometry, { { 0, 0, 0 } });
   const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
   if (!(sMin > 0) || !std::isfinite(sMin) || !std::isfinite(glm::determinant(A)) || glm::determinant(A) == 0)
@@ -262,16 +280,28 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     glm::dot(A[2], screen.Frame.X));
   const glm::dvec3 dv(glm::dot(A[0], screen.Frame.Y), glm::dot(A[1], screen.Frame.Y),
     glm::dot(A[2], screen.Frame.Y));
-  double umin = cu0, umax = cu0, vmin = cv0, vmax = cv0;
-  for (int corner = 1; corner < 8; ++corner)
+  const double inf = std::numeric_limits<double>::infinity();
+  double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
+  std::size_t coefficients = 0;
+  for (const LevelBlock& b : blocks)
   {
-    const glm::dvec3 k((corner & 1) ? level.Size[0] - 1.0 : 0.0, (corner & 2) ? level.Size[1] - 1.0 : 0.0,
-      (corner & 4) ? level.Size[2] - 1.0 : 0.0);
-    const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
-    umin = std::min(umin, u);
-    umax = std::max(umax, u);
-    vmin = std::min(vmin, v);
-    vmax = std::max(vmax, v);
+    const LevelView& level = b.View;
+    coefficients += level.Size[0] * level.Size[1] * level.Size[2];
+    if (level.Size[0] * level.Size[1] * level.Size[2] == 0)
+    {
+      continue;
+    }
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const glm::dvec3 k(static_cast<double>(b.Offset[0]) + ((corner & 1) ? level.Size[0] - 1.0 : 0.0),
+        static_cast<double>(b.Offset[1]) + ((corner & 2) ? level.Size[1] - 1.0 : 0.0),
+        static_cast<double>(b.Offset[2]) + ((corner & 4) ? level.Size[2] - 1.0 : 0.0));
+      const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
   }
   const double su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
   const double sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
@@ -286,7 +316,7 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     const double hv = std::min(vmax + (T.RadiusV() + m) * H, -sv0 + 2 * m * H);
     if (!(lu < hu) || !(lv < hv))
     {
-      res.Skipped = level.Size[0] * level.Size[1] * level.Size[2];
+      res.Skipped = coefficients;
       res.TotalSeconds = Seconds(tStart, Clock::now());
       return res; // nothing on screen
     }
@@ -311,9 +341,14 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   res.GridNv = grid.Nv;
   const std::size_t gridSize = static_cast<std::size_t>(grid.Nu) * grid.Nv;
 
-  // Splat: chunks of (y, z) lines, one private double grid each, summed in chunk order.
+  // Splat: chunks of (y, z) lines of all blocks, one private double grid each, summed in chunk order.
   const auto tSplat = Clock::now();
-  const std::size_t nx = level.Size[0], lines = level.Size[1] * level.Size[2];
+  std::vector<std::size_t> firstLine(blocks.size() + 1, 0); // global index of each block's first line
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    firstLine[b + 1] = firstLine[b] + blocks[b].View.Size[1] * blocks[b].View.Size[2];
+  }
+  const std::size_t lines = firstLine.back();
   std::size_t chunks = std::min<std::size_t>(8, lines);
   chunks = std::max<std::size_t>(1,
     std::min(chunks, opt.MaxGridBytes / std::max<std::size_t>(1, gridSize * sizeof(double))));
@@ -365,7 +400,7 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     clips.push_back(c);
   }
   // Fraction of a basis function's mass on the kept side of every plane (product over planes).
-  auto keptFraction = [&](std::size_t x, std::size_t y, std::size_t z) {
+  auto keptFraction = [&](double x, double y, double z) {
     double f = 1.0;
     for (const Clip& c : clips)
     {
@@ -398,8 +433,17 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
     // Local tallies (kept in registers in the scan over mostly-empty lines).
     std::size_t nSkipped = 0, nSplatted = 0;
     double mSkipped = 0, mTotal = 0;
-    for (std::size_t line = l0; line < l1; ++line)
+    std::size_t block = static_cast<std::size_t>(
+      std::upper_bound(firstLine.begin(), firstLine.end(), l0) - firstLine.begin()) - 1;
+    for (std::size_t global = l0; global < l1; ++global)
     {
+      while (global >= firstLine[block + 1])
+      {
+        ++block;
+      }
+      const LevelView& level = blocks[block].View;
+      const std::array<long long, 3>& off = blocks[block].Offset;
+      const std::size_t nx = level.Size[0], line = global - firstLine[block];
       if (level.Lines && static_cast<double>(level.Lines->MaxAbs[line]) <= skipBelow)
       {
         // Every coefficient of the line would be skipped: pass over it without reading it.
@@ -408,17 +452,19 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
         mTotal += level.Lines->SumAbs[line];
         continue;
       }
-      const std::size_t y = line % level.Size[1], z = line / level.Size[1];
+      const double x0 = static_cast<double>(off[0]);
+      const double y = static_cast<double>(static_cast<long long>(line % level.Size[1]) + off[1]);
+      const double z = static_cast<double>(static_cast<long long>(line / level.Size[1]) + off[2]);
       const std::size_t offset = line * nx;
-      const double gu = (cu0 + y * du.y + z * du.z - grid.OriginU) * invH;
-      const double gv = (cv0 + y * dv.y + z * dv.z - grid.OriginV) * invH;
+      const double gu = (cu0 + x0 * du.x + y * du.y + z * du.z - grid.OriginU) * invH;
+      const double gv = (cv0 + x0 * dv.x + y * dv.y + z * dv.z - grid.OriginV) * invH;
       const double sgu = du.x * invH, sgv = dv.x * invH;
       for (std::size_t x = 0; x < nx; ++x)
       {
         double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
         if (!clips.empty() && coef != 0.0)
         {
-          coef *= keptFraction(x, y, z);
+          coef *= keptFraction(x0 + static_cast<double>(x), y, z);
         }
         const double mag = std::fabs(coef);
         mTotal += mag;

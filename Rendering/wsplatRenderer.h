@@ -71,6 +71,14 @@ struct LevelView
   const LineSummary* Lines = nullptr;
 };
 
+/// A block of one level's coefficients whose first coefficient is lattice index Offset of the
+/// level (blocks of one render share its geometry and must not overlap).
+struct LevelBlock
+{
+  LevelView View;
+  std::array<long long, 3> Offset{ { 0, 0, 0 } };
+};
+
 /// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).
 LineSummary SummarizeLines(const LevelView& level);
 
@@ -145,6 +153,13 @@ public:
 
   /// Render level `levelIndex` (its coefficients in `level`) of a volume placed by `geometry`.
   RenderResult Render(const LevelView& level, int levelIndex, const VolumeGeometry& geometry,
+    const Screen& screen, const RenderOptions& options);
+
+  /**
+   * Render the blocks of one level together: one grid, one table, one filter pass, as if they
+   * were one volume whose coefficients outside the blocks are zero (sparse volumes, bricks).
+   */
+  RenderResult Render(const std::vector<LevelBlock>& blocks, int levelIndex, const VolumeGeometry& geometry,
     const Screen& screen, const RenderOptions& options);
 
   /// The kernel table of the last render (valid until the next Render).

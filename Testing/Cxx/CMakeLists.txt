@@ -11,6 +11,7 @@ set(_wsplat_kernel_tests
   TestRenderer
   TestStress
   TestSlabs
+  TestBricks
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)

@@ -413,3 +413,60 @@ TEST(Renderer, BadArguments)
   g.Spacing = glm::dvec3(1);
   EXPECT_THROW(r.Render(empty, 0, g, s, o), std::invalid_argument);
 }
+
+TEST(Renderer, BlocksRenderLikeTheWholeLevel)
+{
+  // The level-1 coefficients cut into blocks (along x, y and z, with negative offsets from a
+  // shifted origin) render like the uncut level, up to the summation order.
+  const Volume& vol = Blobs48();
+  const auto& L = vol.Levels[1];
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(1.0, 0.9, 1.2);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.3, 0.5, 0.8)), glm::dvec3(0, 0, 1));
+  const Screen s = SplatRenderer::FitScreen(g, { { 48, 48, 48 } }, f, 64, 64);
+  RenderOptions o;
+  SplatRenderer r;
+  const RenderResult whole = r.Render(View(L), 1, g, s, o);
+  // Blocks: copies of sub-boxes [x0, x1) x [y0, y1) x [z0, z1) of the level.
+  const std::size_t nx = L.Size[0], ny = L.Size[1], nz = L.Size[2];
+  const std::size_t cuts[3][3] = { { 0, 7, nx }, { 0, 11, ny }, { 0, 5, nz } };
+  std::vector<std::vector<float>> store;
+  std::vector<LevelBlock> blocks;
+  const long long shift = -9; // the blocks' lattice indices start at -9 ...
+  VolumeGeometry gs = g;      // ... and the origin moves by +9 lattice steps of level 1
+  gs.Origin = g.Origin - SplatRenderer::LatticeMatrix(g, L.Log2Step) * glm::dvec3(shift);
+  for (int bz = 0; bz < 2; ++bz)
+    for (int by = 0; by < 2; ++by)
+      for (int bx = 0; bx < 2; ++bx)
+      {
+        const std::size_t x0 = cuts[0][bx], x1 = cuts[0][bx + 1], y0 = cuts[1][by], y1 = cuts[1][by + 1];
+        const std::size_t z0 = cuts[2][bz], z1 = cuts[2][bz + 1];
+        std::vector<float> c;
+        for (std::size_t z = z0; z < z1; ++z)
+          for (std::size_t y = y0; y < y1; ++y)
+            for (std::size_t x = x0; x < x1; ++x)
+              c.push_back(L.Approximation[(z * ny + y) * nx + x]);
+        store.push_back(std::move(c));
+        LevelBlock b;
+        b.View.Float = store.back().data();
+        b.View.Size = { { x1 - x0, y1 - y0, z1 - z0 } };
+        b.View.Log2Step = L.Log2Step;
+        b.Offset = { { static_cast<long long>(x0) + shift, static_cast<long long>(y0) + shift,
+          static_cast<long long>(z0) + shift } };
+        blocks.push_back(b);
+      }
+  for (std::size_t i = 0; i < blocks.size(); ++i) // `store` may have moved while growing
+    blocks[i].View.Float = store[i].data();
+  const RenderResult cut = r.Render(blocks, 1, gs, s, o);
+  double diff = 0, peak = 0;
+  for (std::size_t i = 0; i < whole.Image.size(); ++i)
+  {
+    diff = std::max(diff, std::fabs(static_cast<double>(whole.Image[i]) - cut.Image[i]));
+    peak = std::max(peak, std::fabs(static_cast<double>(whole.Image[i])));
+  }
+  EXPECT_LT(diff / peak, 1e-6);
+  EXPECT_EQ(cut.Splats, whole.Splats);
+  // Blocks of different levels are refused.
+  blocks[1].View.Log2Step = { { 0, 0, 0 } };
+  EXPECT_THROW(r.Render(blocks, 1, gs, s, o), std::invalid_argument);
+}

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatBricks.h
+ * @brief Level-0 spline coefficients of a sparse volume, in bricks, without a dense copy (no VTK types).
+ *
+ * A sparse volume (an OpenVDB grid: active voxels, background 0 everywhere else) is the
+ * lattice Z^3 with finitely many nonzero samples. Its interpolating spline has coefficients
+ * c = (b^n)^{-1} * f on all of Z^3; they decay away from the samples as |z_1|^d (z_1 the
+ * dominant pole of the prefilter: 0.268 for cubic, 0.430 for quintic). BuildBricks tiles index
+ * space into cubes of BrickSize coefficients aligned to multiples of BrickSize, and for every
+ * cube whose neighbourhood holds a possibly nonzero sample:
+ *
+ * 1. fills the cube plus Ghost samples on each side from the source (the only dense memory, one
+ *    block per worker),
+ * 2. prefilters that block in double (mirror ends; the ghosts keep their influence on the cube below
+ *    |z_1|^Ghost), and
+ * 3. keeps the cube's coefficients.
+ *
+ * Cubes farther than Ghost from every sample are never touched: their coefficients are below
+ * |z_1|^Ghost max|f| (|z_1|^Ghost = 7e-10 for cubic with the default Ghost of 16 = ceil(log(1e-9) /
+ * log|z_1|); 25 for quintic, 0 for linear, whose prefilter is the identity). The bricks render
+ * with SplatRenderer::Render(blocks, ...) as one volume.
+ *
+ * The model differs from the dense path only at the bounding box of the samples: the dense path
+ * mirrors the samples there, the sparse path continues with the background 0 (which is what an
+ * OpenVDB grid means).
+ *
+ * Thread safety: BuildBricks calls Fill and Occupied from the workers of options.Parallel, at the
+ * same time for different blocks; they must be safe for that (read-only accessors are).
+ */
+#ifndef wsplatBricks_h
+#define wsplatBricks_h
+
+#include "wsplatParallel.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace wsplat
+{
+using Index3 = std::array<long long, 3>;
+
+/// An unbounded lattice whose samples are 0 outside a bounded active set.
+struct SparseSamples
+{
+  Index3 Begin{ { 0, 0, 0 } }, End{ { 0, 0, 0 } }; ///< bounding box of the active samples, [Begin, End)
+  /// True when a sample in the box [lo, hi) may be nonzero (over-approximation allowed).
+  std::function<bool(const Index3& lo, const Index3& hi)> Occupied;
+  /// Write the samples of the box [lo, hi), x fastest, to out (0 where inactive).
+  std::function<void(const Index3& lo, const Index3& hi, float* out)> Fill;
+};
+
+struct BrickOptions
+{
+  int BrickSize = 64; ///< coefficients per brick edge (>= 4)
+  int Ghost = -1;     ///< samples read around a brick; -1: GhostFor(Degree, 1e-9)
+  int Degree = 3;     ///< volume spline degree 1, 3 or 5
+  ParallelFor Parallel;
+};
+
+/// Ghost width at which the prefilter's dominant pole has decayed below `tolerance`.
+int GhostFor(int degree, double tolerance);
+
+struct CoefficientBrick
+{
+  Index3 Offset{ { 0, 0, 0 } }; ///< lattice index of the first coefficient
+  pyramid::Dims Size{ { 0, 0, 0 } };
+  std::vector<float> Coefficients; ///< x fastest
+};
+
+struct BrickStats
+{
+  std::size_t Candidates = 0;   ///< cubes of the box dilated by the ghosts
+  std::size_t Built = 0;        ///< cubes near samples, prefiltered and kept
+  std::size_t SamplesRead = 0;  ///< samples filled (ghosts included)
+  std::size_t Coefficients = 0; ///< coefficients kept
+  int Ghost = 0;
+};
+
+/**
+ * The coefficients of every brick near a possibly nonzero sample, ordered by brick index (z,
+ * then y, then x). Throws std::invalid_argument for bad options or an empty box.
+ */
+std::vector<CoefficientBrick> BuildBricks(
+  const SparseSamples& samples, const BrickOptions& options, BrickStats* stats = nullptr);
+
+/// Render views of bricks (valid while the bricks live).
+std::vector<LevelBlock> BrickBlocks(const std::vector<CoefficientBrick>& bricks);
+} // namespace wsplat
+#endif

@@ -1,0 +1,245 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Sparse volumes in bricks: the brick coefficients equal those of a dense prefilter of the
+// zero-padded volume, the coefficients left out are below the stated bound, bricks far from
+// every sample are never built, and the bricks render the closed-form X-ray of the blobs.
+#include "wsplatBSpline.h"
+#include "wsplatBricks.h"
+#include "wsplatPhantom.h"
+#include "wsplatRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using namespace wsplat;
+
+namespace
+{
+// Blobs sampled on the lattice, cut to 0 below 1e-7 of the peak (a bounded active set), as a
+// sparse source with an exact box occupancy test and, optionally, 8^3 leaves like OpenVDB.
+struct BlobSource
+{
+  std::vector<GaussianBlob> Blobs;
+  Index3 Begin, End;
+  double Cut = 1e-7;
+  double Value(long long x, long long y, long long z) const
+  {
+    if (x < Begin[0] || y < Begin[1] || z < Begin[2] || x >= End[0] || y >= End[1] || z >= End[2])
+      return 0.0;
+    const double v = BlobValue(this->Blobs, glm::dvec3(x, y, z));
+    return v >= this->Cut ? v : 0.0;
+  }
+  SparseSamples Samples() const
+  {
+    SparseSamples s;
+    s.Begin = Begin;
+    s.End = End;
+    s.Occupied = [this](const Index3& lo, const Index3& hi) {
+      // Exact for the blobs: is the nearest point of the box within the cut radius of a blob?
+      for (const auto& b : this->Blobs)
+      {
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a)
+        {
+          const double l = std::max<double>(lo[a], this->Begin[a]), h = std::min<double>(hi[a], this->End[a]) - 1;
+          if (l > h)
+            return false;
+          const double c = std::min(std::max(b.Center[a], l), h);
+          d2 += (c - b.Center[a]) * (c - b.Center[a]);
+        }
+        if (b.Amplitude * std::exp(-d2 / (2 * b.Sigma * b.Sigma)) >= this->Cut * 0.5)
+          return true;
+      }
+      return false;
+    };
+    s.Fill = [this](const Index3& lo, const Index3& hi, float* out) {
+      for (long long z = lo[2]; z < hi[2]; ++z)
+        for (long long y = lo[1]; y < hi[1]; ++y)
+          for (long long x = lo[0]; x < hi[0]; ++x)
+            *out++ = static_cast<float>(this->Value(x, y, z));
+    };
+    return s;
+  }
+};
+
+BlobSource TwoBlobs()
+{
+  BlobSource s;
+  s.Blobs = { { glm::dvec3(-4.0, 20.0, 11.0), 3.0, 1.0 }, { glm::dvec3(9.0, 30.5, 18.0), 2.2, 0.8 } };
+  s.Begin = { { -25, 2, -8 } };
+  s.End = { { 28, 48, 35 } };
+  return s;
+}
+} // namespace
+
+TEST(Bricks, GhostWidthFollowsThePole)
+{
+  EXPECT_EQ(GhostFor(3, 1e-9), 16); // 0.268^16 = 7e-10
+  EXPECT_EQ(GhostFor(5, 1e-9), 25); // 0.430^25 = 7e-10
+  EXPECT_EQ(GhostFor(1, 1e-9), 0);
+  EXPECT_LE(std::pow(std::fabs(bspline::Poles(3)[0]), GhostFor(3, 1e-9)), 1e-9);
+}
+
+TEST(Bricks, CoefficientsEqualTheDensePrefilterOfTheZeroPaddedVolume)
+{
+  const BlobSource src = TwoBlobs();
+  // Reference: the box padded by P zeros on every side, prefiltered densely in double (from the
+  // same float samples, so that only the ghost truncation and the float storage differ).
+  const long long P = 64;
+  Index3 lo, n;
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = src.Begin[a] - P;
+    n[a] = src.End[a] - src.Begin[a] + 2 * P;
+  }
+  std::vector<double> dense(static_cast<std::size_t>(n[0] * n[1] * n[2]));
+  for (long long z = 0; z < n[2]; ++z)
+    for (long long y = 0; y < n[1]; ++y)
+      for (long long x = 0; x < n[0]; ++x)
+        dense[static_cast<std::size_t>((z * n[1] + y) * n[0] + x)] =
+          static_cast<float>(src.Value(lo[0] + x, lo[1] + y, lo[2] + z));
+  bspline::DirectTransform3D(dense.data(),
+    { { static_cast<std::size_t>(n[0]), static_cast<std::size_t>(n[1]), static_cast<std::size_t>(n[2]) } }, 3);
+  double cmax = 0;
+  for (double c : dense)
+    cmax = std::max(cmax, std::fabs(c));
+  for (int B : { 16, 40 })
+  {
+    BrickOptions o;
+    o.BrickSize = B;
+    BrickStats st;
+    const auto bricks = BuildBricks(src.Samples(), o, &st);
+    ASSERT_FALSE(bricks.empty());
+    std::vector<char> covered(dense.size(), 0);
+    double worst = 0;
+    for (const auto& b : bricks)
+      for (std::size_t z = 0; z < b.Size[2]; ++z)
+        for (std::size_t y = 0; y < b.Size[1]; ++y)
+          for (std::size_t x = 0; x < b.Size[0]; ++x)
+          {
+            const long long gx = b.Offset[0] + static_cast<long long>(x) - lo[0];
+            const long long gy = b.Offset[1] + static_cast<long long>(y) - lo[1];
+            const long long gz = b.Offset[2] + static_cast<long long>(z) - lo[2];
+            ASSERT_TRUE(gx >= 0 && gy >= 0 && gz >= 0 && gx < n[0] && gy < n[1] && gz < n[2]);
+            const std::size_t i = static_cast<std::size_t>((gz * n[1] + gy) * n[0] + gx);
+            covered[i] = 1;
+            worst = std::max(worst, std::fabs(b.Coefficients[(z * b.Size[1] + y) * b.Size[0] + x] - dense[i]));
+          }
+    // Float storage (6e-8) plus the ghost truncation (7e-10).
+    EXPECT_LT(worst / cmax, 1e-7) << "brick " << B;
+    double outside = 0;
+    for (std::size_t i = 0; i < dense.size(); ++i)
+      if (!covered[i])
+        outside = std::max(outside, std::fabs(dense[i]));
+    EXPECT_LT(outside / cmax, 1e-8) << "brick " << B; // coefficients left out: below |z1|^Ghost (x small constant)
+    EXPECT_LT(st.Built, st.Candidates) << "brick " << B;
+    EXPECT_EQ(st.Ghost, 16);
+  }
+}
+
+TEST(Bricks, FarApartSamplesBuildOnlyTheirBricks)
+{
+  BlobSource src;
+  src.Blobs = { { glm::dvec3(10, 10, 10), 2.0, 1.0 }, { glm::dvec3(1000, 700, -500), 2.0, 1.0 } };
+  src.Begin = { { 0, 0, -520 } };
+  src.End = { { 1020, 720, 30 } };
+  BrickOptions o;
+  o.BrickSize = 32;
+  BrickStats st;
+  const auto bricks = BuildBricks(src.Samples(), o, &st);
+  // Each blob (cut radius 5.8 sigma = 11.6 voxels) plus 16 ghosts reaches 56 voxels across: at
+  // most 3 bricks of 32 along each axis.
+  EXPECT_LE(st.Built, 2u * 27u);
+  EXPECT_GE(st.Built, 2u);
+  EXPECT_GT(st.Candidates, 10000u);
+  EXPECT_EQ(st.Coefficients, st.Built * 32u * 32u * 32u);
+}
+
+TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
+{
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 16;
+  const auto bricks = BuildBricks(src.Samples(), o);
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(0.9, 1.1, 1.0);
+  g.Origin = glm::dvec3(3.0, -2.0, 7.0);
+  const ScreenFrame frame = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.4, -0.3, 0.85)), glm::dvec3(0, 1, 0));
+  Screen screen;
+  screen.Frame = frame;
+  screen.Width = screen.Height = 80;
+  screen.Pixel = 0.75;
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } });
+  screen.Center = g.Origin + A * glm::dvec3(2.0, 25.0, 14.0);
+  RenderOptions opt;
+  SplatRenderer renderer;
+  const RenderResult r = renderer.Render(BrickBlocks(bricks), 0, g, screen, opt);
+  // Closed form of the blobs placed by the geometry: amplitude, centre and covariance mapped by A.
+  double num = 0, den = 0;
+  for (int j = 0; j < screen.Height; ++j)
+    for (int i = 0; i < screen.Width; ++i)
+    {
+      const glm::dvec3 p = screen.Center + (i - 0.5 * (screen.Width - 1)) * screen.Pixel * frame.X +
+        (j - 0.5 * (screen.Height - 1)) * screen.Pixel * frame.Y;
+      // Line integral of f(A^-1 (x - o)) along t: integrate numerically over the blob supports.
+      double ref = 0;
+      const glm::dmat3 Ai = glm::inverse(A);
+      for (const auto& b : src.Blobs)
+      {
+        // x(s) = p + s t; lattice point k(s) = Ai (x - o): Gaussian in s, integral in closed form.
+        const glm::dvec3 k0 = Ai * (p - g.Origin) - b.Center, kt = Ai * frame.Direction;
+        const double a = glm::dot(kt, kt), bb = glm::dot(k0, kt), c = glm::dot(k0, k0);
+        const double s2 = b.Sigma * b.Sigma;
+        ref += b.Amplitude * std::sqrt(2 * M_PI * s2 / a) * std::exp(-(c - bb * bb / a) / (2 * s2));
+      }
+      const double e = r.Image[j * screen.Width + i] - ref;
+      num += e * e;
+      den += ref * ref;
+    }
+  EXPECT_LT(std::sqrt(num / den), 2e-4);
+  // The same volume densely (its box padded with 20 zeros): the images agree to float rounding.
+  const long long P = 20;
+  pyramid::Dims n;
+  for (int a = 0; a < 3; ++a)
+    n[a] = static_cast<std::size_t>(src.End[a] - src.Begin[a] + 2 * P);
+  std::vector<float> dense(n[0] * n[1] * n[2]);
+  for (std::size_t z = 0; z < n[2]; ++z)
+    for (std::size_t y = 0; y < n[1]; ++y)
+      for (std::size_t x = 0; x < n[0]; ++x)
+        dense[(z * n[1] + y) * n[0] + x] = static_cast<float>(src.Value(src.Begin[0] - P + static_cast<long long>(x),
+          src.Begin[1] - P + static_cast<long long>(y), src.Begin[2] - P + static_cast<long long>(z)));
+  bspline::DirectTransform3D(dense.data(), n, 3);
+  LevelBlock whole;
+  whole.View.Float = dense.data();
+  whole.View.Size = n;
+  whole.Offset = { { src.Begin[0] - P, src.Begin[1] - P, src.Begin[2] - P } };
+  const RenderResult d = renderer.Render(std::vector<LevelBlock>{ whole }, 0, g, screen, opt);
+  double diff = 0, peak = 0;
+  for (std::size_t i = 0; i < d.Image.size(); ++i)
+  {
+    diff = std::max(diff, std::fabs(static_cast<double>(d.Image[i]) - r.Image[i]));
+    peak = std::max(peak, std::fabs(static_cast<double>(d.Image[i])));
+  }
+  EXPECT_LT(diff / peak, 1e-6);
+  EXPECT_GT(peak, 0.0);
+}
+
+TEST(Bricks, BadArguments)
+{
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 2;
+  EXPECT_THROW(BuildBricks(src.Samples(), o), std::invalid_argument);
+  o.BrickSize = 16;
+  o.Degree = 2;
+  EXPECT_THROW(BuildBricks(src.Samples(), o), std::invalid_argument);
+  o.Degree = 3;
+  SparseSamples empty = src.Samples();
+  empty.End = empty.Begin;
+  EXPECT_THROW(BuildBricks(empty, o), std::invalid_argument);
+  SparseSamples none;
+  none.End = { { 1, 1, 1 } };
+  EXPECT_THROW(BuildBricks(none, o), std::invalid_argument);
+}
