@@ -11,9 +11,7 @@
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
-#include <openvdb/io/File.h>
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/LevelSetUtil.h>
+#include "vtkOpenVDBInternals.h"
 
 #include <cmath>
 #include <fstream>
@@ -23,78 +21,7 @@ vtkStandardNewMacro(vtkOpenVDBReader);
 
 namespace
 {
-void InitializeOpenVDB()
-{
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
-}
-
-/// Read a grid of a file; throws openvdb exceptions or std::runtime_error.
-openvdb::GridBase::Ptr ReadGrid(const std::string& file, const std::string& name,
-  std::vector<std::string>* names, std::vector<std::string>* types)
-{
-  InitializeOpenVDB();
-  openvdb::io::File f(file);
-  f.open(false);
-  auto metas = f.getGrids();
-  if (names)
-  {
-    names->clear();
-    types->clear();
-    for (const auto& g : *metas)
-    {
-      names->push_back(g->getName());
-      types->push_back(g->valueType());
-    }
-  }
-  if (metas->empty())
-  {
-    f.close();
-    throw std::runtime_error("the file holds no grids");
-  }
-  openvdb::GridBase::Ptr grid;
-  if (name.empty())
-  {
-    grid = (*metas)[0];
-  }
-  else
-  {
-    for (const auto& g : *metas)
-    {
-      if (g->getName() == name)
-      {
-        grid = g;
-      }
-    }
-    if (!grid)
-    {
-      f.close();
-      throw std::runtime_error("no grid named '" + name + "'");
-    }
-  }
-  f.close();
-  return grid;
-}
-
-/// World placement of index box.min(): origin, spacing and direction (row-major 3x3) of a
-/// linear transform, from the images of the index axes.
-void BoxGeometry(const openvdb::math::Transform& xf, const openvdb::CoordBBox& box, double origin[3],
-  double spacing[3], double direction[9])
-{
-  const openvdb::Vec3d o = xf.indexToWorld(box.min());
-  for (int a = 0; a < 3; ++a)
-  {
-    origin[a] = o[a];
-    openvdb::Coord c = box.min();
-    c[a] += 1;
-    const openvdb::Vec3d col = xf.indexToWorld(c) - o;
-    spacing[a] = col.length();
-    for (int r = 0; r < 3; ++r)
-    {
-      direction[3 * r + a] = spacing[a] > 0 ? col[r] / spacing[a] : (r == a ? 1.0 : 0.0);
-    }
-  }
-}
+using namespace vtkOpenVDBInternals;
 
 template <class GridT, class Out, class Convert>
 void Fill(const GridT& grid, const openvdb::CoordBBox& box, Out* out, int comps, Convert convert)
@@ -212,27 +139,12 @@ int vtkOpenVDBReader::RequestData(vtkInformation*, vtkInformationVector**, vtkIn
   openvdb::GridBase::Ptr grid;
   try
   {
-    grid = ReadGrid(this->FileName, this->GridName ? this->GridName : "", nullptr, nullptr);
-    openvdb::io::File f(this->FileName);
-    f.open(false);
-    grid = f.readGrid(grid->getName());
-    f.close();
+    grid = LoadGrid(this->FileName, this->GridName, this->LevelSetToDensity != 0);
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << e.what());
     return 0;
-  }
-  if (this->LevelSetToDensity && grid->getGridClass() == openvdb::GRID_LEVEL_SET)
-  {
-    if (auto fg = openvdb::gridPtrCast<openvdb::FloatGrid>(grid))
-    {
-      openvdb::tools::sdfToFogVolume(*fg);
-    }
-    else if (auto dg = openvdb::gridPtrCast<openvdb::DoubleGrid>(grid))
-    {
-      openvdb::tools::sdfToFogVolume(*dg);
-    }
   }
   // The output covers the active voxels (of the converted grid, for a fog volume).
   openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();

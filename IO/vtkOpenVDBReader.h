@@ -25,7 +25,7 @@
  * grid name, a non-affine (e.g. frustum) transform, an unsupported value
  * type, an empty grid. Not thread-safe across instances sharing a file.
  *
- * @sa vtkSplineWaveletPyramid vtkWaveletSplatVolumeMapper
+ * @sa vtkOpenVDBSparseReader vtkSplineWaveletPyramid vtkWaveletSplatVolumeMapper
  */
 #ifndef vtkOpenVDBReader_h
 #define vtkOpenVDBReader_h

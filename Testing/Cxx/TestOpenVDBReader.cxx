@@ -9,9 +9,11 @@
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
 #include "vtkNew.h"
+#include "vtkPartitionedDataSet.h"
 #include "vtkPointData.h"
 
 #include "vtkOpenVDBReader.h"
+#include "vtkOpenVDBSparseReader.h"
 
 #include <openvdb/io/File.h>
 #include <openvdb/openvdb.h>
@@ -26,6 +28,8 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
+#include <tuple>
 #include <vector>
 
 namespace
@@ -235,4 +239,80 @@ TEST(OpenVDBReader, ClearErrors)
     EXPECT_NE(e->Text.find(c.Expect), std::string::npos) << e->Text;
   }
   std::remove(notVdb.c_str());
+}
+
+TEST(OpenVDBReader, SparseBlocksHoldEveryActiveVoxel)
+{
+  // The fog sphere (level set -> density, an active interior tile region and a band of leaves)
+  // and the translated, scaled noise grid, with blocks of 8 and 16.
+  for (const char* name : { "sphere", "noise" })
+    for (int size : { 8, 16 })
+    {
+      vtkNew<vtkOpenVDBSparseReader> sr;
+      sr->SetFileName(VdbTestFile().c_str());
+      sr->SetGridName(name);
+      sr->LevelSetToDensityOn();
+      sr->SetBlockSize(size);
+      sr->Update();
+      auto* blocks = sr->GetOutput();
+      ASSERT_TRUE(blocks);
+      ASSERT_GT(blocks->GetNumberOfPartitions(), 0u);
+      EXPECT_EQ(sr->GetNumberOfVoxels(), static_cast<vtkIdType>(blocks->GetNumberOfPartitions()) * size * size * size);
+      vtkNew<vtkOpenVDBReader> r;
+      r->SetFileName(VdbTestFile().c_str());
+      r->SetGridName(name);
+      r->LevelSetToDensityOn();
+      r->Update();
+      vtkImageData* dense = r->GetOutput();
+      int ext[6];
+      dense->GetExtent(ext);
+      double o0[3];
+      dense->GetOrigin(o0);
+      // Dense voxel (0, 0, 0) is index box.min() of the grid.
+      openvdb::FloatGrid::Ptr g = Reopen<openvdb::FloatGrid>(name);
+      if (std::string(name) == "sphere")
+        openvdb::tools::sdfToFogVolume(*g);
+      const openvdb::Coord min = g->evalActiveVoxelBoundingBox().min();
+      std::set<std::tuple<int, int, int>> seen;
+      for (unsigned int b = 0; b < blocks->GetNumberOfPartitions(); ++b)
+      {
+        auto* img = vtkImageData::SafeDownCast(blocks->GetPartition(b));
+        ASSERT_TRUE(img);
+        int e[6];
+        img->GetExtent(e);
+        ASSERT_EQ(e[1] - e[0] + 1, size);
+        ASSERT_EQ(((e[0] % size) + size) % size, 0); // aligned cubes
+        // The shared lattice: index (e0, e2, e4) of the block is the dense output's point there.
+        double pb[3], pd[3];
+        img->TransformIndexToPhysicalPoint(e[0], e[2], e[4], pb);
+        dense->TransformIndexToPhysicalPoint(e[0] - min.x(), e[2] - min.y(), e[4] - min.z(), pd);
+        for (int a = 0; a < 3; ++a)
+          ASSERT_NEAR(pb[a], pd[a], 1e-9);
+        auto acc = g->getConstAccessor();
+        for (int z = e[4]; z <= e[5]; ++z)
+          for (int y = e[2]; y <= e[3]; ++y)
+            for (int x = e[0]; x <= e[1]; ++x)
+            {
+              ASSERT_EQ(img->GetScalarComponentAsDouble(x, y, z, 0), acc.getValue(openvdb::Coord(x, y, z)));
+              if (acc.isValueOn(openvdb::Coord(x, y, z)))
+                seen.emplace(x, y, z);
+            }
+      }
+      // Every active voxel lies in a block (the tiles of the fog interior included).
+      EXPECT_EQ(seen.size(), g->activeVoxelCount()) << name << " " << size;
+    }
+  // Unsupported type and missing file: clear errors.
+  vtkNew<vtkOpenVDBSparseReader> r;
+  r->SetFileName(VdbTestFile().c_str());
+  r->SetGridName("ints");
+  vtkNew<ErrorCounter> errors;
+  r->AddObserver(vtkCommand::ErrorEvent, errors);
+  r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  r->Update();
+  EXPECT_GT(errors->Count, 0);
+  EXPECT_NE(errors->Text.find("supports float and double"), std::string::npos) << errors->Text;
+  r->SetFileName("/nonexistent/cloud.vdb");
+  r->Update();
+  EXPECT_NE(errors->Text.find("Cannot read"), std::string::npos) << errors->Text;
+  EXPECT_EQ(r->GetOutput()->GetNumberOfPartitions(), 0u);
 }
