@@ -43,5 +43,6 @@ set(WSPLAT_VTK_PRIVATE_HEADERS
 # Headers that bridge VTK objects and the kernels (installed, not wrapped).
 set(WSPLAT_BRIDGE_HEADERS
   "${_wsplat_root}/Rendering/wsplatVTKBridge.h"
+  "${_wsplat_root}/Rendering/wsplatImageBlocks.h"
   "${_wsplat_root}/Rendering/wsplatPhantom.h"
   )

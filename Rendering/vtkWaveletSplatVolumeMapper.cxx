@@ -115,6 +115,15 @@ struct vtkWaveletSplatVolumeMapper::Internals
   std::array<double, 5> Energies{ { 0, 0, 0, 0, 0 } };
   vtkMTimeType EnergiesTime = 0;
   int EnergiesLevel = -1;
+
+  /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
+  bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const Collective& all,
+    wsplat::Screen& screen);
+  /// Clipping planes and the cropping sub-volume as world half-spaces.
+  void AddClipPlanes(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt);
+  /// Keep the float image as LastProjection, map it through the transfer function and draw it.
+  void Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r,
+    const wsplat::Screen& screen);
 };
 
 vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
@@ -355,6 +364,208 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol)
   return true;
 }
 
+bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
+  vtkVolume* vol, const Collective& all, wsplat::Screen& screen)
+{
+  // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
+  // volume centre along the view direction, with the pixel size at the centre's depth.
+  int* size = ren->GetSize();
+  if (all.Min(size[0]) != all.Max(size[0]) || all.Min(size[1]) != all.Max(size[1]))
+  {
+    vtkErrorWithObjectMacro(self, "The processes of a parallel render have different viewport sizes.");
+    return false;
+  }
+  if (size[0] < 1 || size[1] < 1)
+  {
+    return false;
+  }
+  vtkCamera* cam = ren->GetActiveCamera();
+  screen.Width = size[0];
+  screen.Height = size[1];
+  double dop[3], up[3], fp[3], pos[3];
+  cam->GetDirectionOfProjection(dop);
+  cam->GetViewUp(up);
+  cam->GetFocalPoint(fp);
+  cam->GetPosition(pos);
+  try
+  {
+    screen.Frame = wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, "Invalid camera: " << e.what());
+    return false;
+  }
+  const glm::dvec3 t = screen.Frame.Direction;
+  if (cam->GetParallelProjection())
+  {
+    screen.Center = glm::dvec3(fp[0], fp[1], fp[2]);
+    screen.Pixel = 2.0 * cam->GetParallelScale() / screen.Height;
+  }
+  else
+  {
+    const double* c = vol->GetCenter();
+    const glm::dvec3 p(pos[0], pos[1], pos[2]);
+    const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
+    screen.Center = p + depth * t;
+    screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
+      screen.Height;
+  }
+  // Window centre offsets shift the image on the screen.
+  double wc[2];
+  cam->GetWindowCenter(wc);
+  screen.Center -= 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
+    0.5 * wc[1] * screen.Height * screen.Pixel * screen.Frame.Y;
+
+  return true;
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::AddClipPlanes(
+  vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt)
+{
+  // Clipping planes (world coordinates, the normal points into the kept half-space) and the
+  // cropping sub-volume (data coordinates, mapped through the volume's matrix).
+  if (self->ClippingPlanes)
+  {
+    self->ClippingPlanes->InitTraversal();
+    while (vtkPlane* plane = self->ClippingPlanes->GetNextItem())
+    {
+      double o[3], n[3];
+      plane->GetOrigin(o);
+      plane->GetNormal(n);
+      opt.ClipPlanes.emplace_back(n[0], n[1], n[2], -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]));
+    }
+  }
+  if (self->Cropping)
+  {
+    if (self->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
+    {
+      vtkWarningWithObjectMacro(self, "Only the sub-volume cropping mode (VTK_CROP_SUBVOLUME) is supported; cropping ignored.");
+    }
+    else
+    {
+      // Data-space planes x = c (normal +-e_a) -> world: n_w = M^-T n, d_w = d - n_w . t.
+      vtkMatrix4x4* m = vol->GetMatrix();
+      vtkNew<vtkMatrix4x4> inv;
+      vtkMatrix4x4::Invert(m, inv);
+      for (int a = 0; a < 3; ++a)
+      {
+        for (int side = 0; side < 2; ++side)
+        {
+          const double sign = side == 0 ? 1.0 : -1.0; // keep x >= min and x <= max
+          const double c = self->CroppingRegionPlanes[2 * a + side];
+          // Data plane: sign (x_a - c) >= 0, i.e. n = sign e_a, d = -sign c; world: x_d = inv x_w.
+          double nw[3], dw = -sign * c;
+          for (int k = 0; k < 3; ++k)
+          {
+            nw[k] = sign * inv->GetElement(a, k);
+          }
+          dw += sign * inv->GetElement(a, 3);
+          opt.ClipPlanes.emplace_back(nw[0], nw[1], nw[2], dw);
+        }
+      }
+    }
+  }
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
+  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
+{
+  // The float projection.
+  vtkImageData* proj = this->LastProjection;
+  proj->SetDimensions(r.Width, r.Height, 1);
+  proj->SetSpacing(screen.Pixel, screen.Pixel, 1.0);
+  proj->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0.0);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("LineIntegral");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(r.Width) * r.Height);
+  std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
+  proj->GetPointData()->SetScalars(values);
+
+  // Window/level and transfer function -> premultiplied RGBA.
+  double lo = self->Level - 0.5 * self->Window, hi = self->Level + 0.5 * self->Window;
+  if (self->AutomaticWindowLevel)
+  {
+    lo = 0.0;
+    hi = 0.0;
+    for (float v : r.Image)
+    {
+      hi = std::max(hi, static_cast<double>(v));
+    }
+  }
+  if (!(hi > lo))
+  {
+    hi = lo + 1.0;
+  }
+  const int tableSize = 1024;
+  std::vector<float> rgb(3 * tableSize, 0.f);
+  vtkVolumeProperty* prop = vol->GetProperty();
+  bool haveTF = false;
+  if (prop && prop->GetColorChannels() == 3 && prop->GetRGBTransferFunction()->GetSize() > 0)
+  {
+    vtkColorTransferFunction* ctf = prop->GetRGBTransferFunction();
+    double range[2];
+    ctf->GetRange(range);
+    ctf->GetTable(range[0], range[1], tableSize, rgb.data());
+    haveTF = true;
+  }
+  else if (prop && prop->GetColorChannels() == 1 && prop->GetGrayTransferFunction()->GetSize() > 0)
+  {
+    vtkPiecewiseFunction* g = prop->GetGrayTransferFunction();
+    double range[2];
+    g->GetRange(range);
+    std::vector<float> gray(tableSize);
+    g->GetTable(range[0], range[1], tableSize, gray.data());
+    for (int k = 0; k < tableSize; ++k)
+    {
+      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = gray[k];
+    }
+    haveTF = true;
+  }
+  if (!haveTF)
+  {
+    for (int k = 0; k < tableSize; ++k)
+    {
+      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = static_cast<float>(k) / (tableSize - 1);
+    }
+  }
+  this->RGBA.assign(static_cast<std::size_t>(r.Width) * r.Height * 4, 0);
+  const double scale = 1.0 / (hi - lo);
+  for (std::size_t i = 0; i < r.Image.size(); ++i)
+  {
+    const double x = std::min(1.0, std::max(0.0, (r.Image[i] - lo) * scale));
+    const int k = static_cast<int>(x * (tableSize - 1) + 0.5);
+    unsigned char* px = this->RGBA.data() + 4 * i;
+    for (int c = 0; c < 3; ++c)
+    {
+      px[c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
+    }
+    px[3] = static_cast<unsigned char>(std::lround(255.0 * x));
+  }
+  if (!this->Display)
+  {
+    // Created at the first render, so that the OpenGL override registered by then is found.
+    this->Display.TakeReference(vtkRayCastImageDisplayHelper::New());
+    if (this->Display)
+    {
+      this->Display->SetPreMultipliedColors(1);
+    }
+  }
+  if (this->Display)
+  {
+    int memSize[2] = { r.Width, r.Height };
+    int viewport[2] = { r.Width, r.Height };
+    int inUse[2] = { r.Width, r.Height };
+    int origin[2] = { 0, 0 };
+    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, -1.0f, this->RGBA.data());
+  }
+  else
+  {
+    vtkErrorWithObjectMacro(self, "No vtkRayCastImageDisplayHelper implementation: link VTK::RenderingVolumeOpenGL2.");
+  }
+
+}
+
 void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkNew<vtkTimerLog> timer;
@@ -394,56 +605,12 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   geom = wsplat::TransformGeometry(dataGeom, vol->GetMatrix());
 
-  // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
-  // volume centre along the view direction, with the pixel size at the centre's depth.
-  int* size = ren->GetSize();
-  if (all.Min(size[0]) != all.Max(size[0]) || all.Min(size[1]) != all.Max(size[1]))
-  {
-    vtkErrorMacro("The processes of a parallel render have different viewport sizes.");
-    return;
-  }
-  if (size[0] < 1 || size[1] < 1)
-  {
-    return;
-  }
-  vtkCamera* cam = ren->GetActiveCamera();
+  // Screen from the camera.
   wsplat::Screen screen;
-  screen.Width = size[0];
-  screen.Height = size[1];
-  double dop[3], up[3], fp[3], pos[3];
-  cam->GetDirectionOfProjection(dop);
-  cam->GetViewUp(up);
-  cam->GetFocalPoint(fp);
-  cam->GetPosition(pos);
-  try
+  if (!I.MakeScreen(this, ren, vol, all, screen))
   {
-    screen.Frame = wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro("Invalid camera: " << e.what());
     return;
   }
-  const glm::dvec3 t = screen.Frame.Direction;
-  if (cam->GetParallelProjection())
-  {
-    screen.Center = glm::dvec3(fp[0], fp[1], fp[2]);
-    screen.Pixel = 2.0 * cam->GetParallelScale() / screen.Height;
-  }
-  else
-  {
-    const double* c = vol->GetCenter();
-    const glm::dvec3 p(pos[0], pos[1], pos[2]);
-    const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
-    screen.Center = p + depth * t;
-    screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
-      screen.Height;
-  }
-  // Window centre offsets shift the image on the screen.
-  double wc[2];
-  cam->GetWindowCenter(wc);
-  screen.Center -= 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
-    0.5 * wc[1] * screen.Height * screen.Pixel * screen.Frame.Y;
 
   // Scale from the interaction state.
   vtkRenderWindow* win = ren->GetRenderWindow();
@@ -520,49 +687,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                                : wsplat::SplatMethod::LeastSquares;
   opt.Oversampling = this->Oversampling;
   opt.AccurateError = !interactive;
-  // Clipping planes (world coordinates, the normal points into the kept half-space) and the
-  // cropping sub-volume (data coordinates, mapped through the volume's matrix).
-  if (this->ClippingPlanes)
-  {
-    this->ClippingPlanes->InitTraversal();
-    while (vtkPlane* plane = this->ClippingPlanes->GetNextItem())
-    {
-      double o[3], n[3];
-      plane->GetOrigin(o);
-      plane->GetNormal(n);
-      opt.ClipPlanes.emplace_back(n[0], n[1], n[2], -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]));
-    }
-  }
-  if (this->Cropping)
-  {
-    if (this->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
-    {
-      vtkWarningMacro("Only the sub-volume cropping mode (VTK_CROP_SUBVOLUME) is supported; cropping ignored.");
-    }
-    else
-    {
-      // Data-space planes x = c (normal +-e_a) -> world: n_w = M^-T n, d_w = d - n_w . t.
-      vtkMatrix4x4* m = vol->GetMatrix();
-      vtkNew<vtkMatrix4x4> inv;
-      vtkMatrix4x4::Invert(m, inv);
-      for (int a = 0; a < 3; ++a)
-      {
-        for (int side = 0; side < 2; ++side)
-        {
-          const double sign = side == 0 ? 1.0 : -1.0; // keep x >= min and x <= max
-          const double c = this->CroppingRegionPlanes[2 * a + side];
-          // Data plane: sign (x_a - c) >= 0, i.e. n = sign e_a, d = -sign c; world: x_d = inv x_w.
-          double nw[3], dw = -sign * c;
-          for (int k = 0; k < 3; ++k)
-          {
-            nw[k] = sign * inv->GetElement(a, k);
-          }
-          dw += sign * inv->GetElement(a, 3);
-          opt.ClipPlanes.emplace_back(nw[0], nw[1], nw[2], dw);
-        }
-      }
-    }
-  }
+  I.AddClipPlanes(this, vol, opt);
   if (this->SkipBelow > 0 && !empty)
   {
     const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
@@ -682,98 +807,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   }
 
-  // The float projection.
-  vtkImageData* proj = I.LastProjection;
-  proj->SetDimensions(r.Width, r.Height, 1);
-  proj->SetSpacing(screen.Pixel, screen.Pixel, 1.0);
-  proj->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0.0);
-  vtkNew<vtkFloatArray> values;
-  values->SetName("LineIntegral");
-  values->SetNumberOfTuples(static_cast<vtkIdType>(r.Width) * r.Height);
-  std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
-  proj->GetPointData()->SetScalars(values);
-
-  // Window/level and transfer function -> premultiplied RGBA.
-  double lo = this->Level - 0.5 * this->Window, hi = this->Level + 0.5 * this->Window;
-  if (this->AutomaticWindowLevel)
-  {
-    lo = 0.0;
-    hi = 0.0;
-    for (float v : r.Image)
-    {
-      hi = std::max(hi, static_cast<double>(v));
-    }
-  }
-  if (!(hi > lo))
-  {
-    hi = lo + 1.0;
-  }
-  const int tableSize = 1024;
-  std::vector<float> rgb(3 * tableSize, 0.f);
-  vtkVolumeProperty* prop = vol->GetProperty();
-  bool haveTF = false;
-  if (prop && prop->GetColorChannels() == 3 && prop->GetRGBTransferFunction()->GetSize() > 0)
-  {
-    vtkColorTransferFunction* ctf = prop->GetRGBTransferFunction();
-    double range[2];
-    ctf->GetRange(range);
-    ctf->GetTable(range[0], range[1], tableSize, rgb.data());
-    haveTF = true;
-  }
-  else if (prop && prop->GetColorChannels() == 1 && prop->GetGrayTransferFunction()->GetSize() > 0)
-  {
-    vtkPiecewiseFunction* g = prop->GetGrayTransferFunction();
-    double range[2];
-    g->GetRange(range);
-    std::vector<float> gray(tableSize);
-    g->GetTable(range[0], range[1], tableSize, gray.data());
-    for (int k = 0; k < tableSize; ++k)
-    {
-      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = gray[k];
-    }
-    haveTF = true;
-  }
-  if (!haveTF)
-  {
-    for (int k = 0; k < tableSize; ++k)
-    {
-      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = static_cast<float>(k) / (tableSize - 1);
-    }
-  }
-  I.RGBA.assign(static_cast<std::size_t>(r.Width) * r.Height * 4, 0);
-  const double scale = 1.0 / (hi - lo);
-  for (std::size_t i = 0; i < r.Image.size(); ++i)
-  {
-    const double x = std::min(1.0, std::max(0.0, (r.Image[i] - lo) * scale));
-    const int k = static_cast<int>(x * (tableSize - 1) + 0.5);
-    unsigned char* px = I.RGBA.data() + 4 * i;
-    for (int c = 0; c < 3; ++c)
-    {
-      px[c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
-    }
-    px[3] = static_cast<unsigned char>(std::lround(255.0 * x));
-  }
-  if (!I.Display)
-  {
-    // Created at the first render, so that the OpenGL override registered by then is found.
-    I.Display.TakeReference(vtkRayCastImageDisplayHelper::New());
-    if (I.Display)
-    {
-      I.Display->SetPreMultipliedColors(1);
-    }
-  }
-  if (I.Display)
-  {
-    int memSize[2] = { r.Width, r.Height };
-    int viewport[2] = { r.Width, r.Height };
-    int inUse[2] = { r.Width, r.Height };
-    int origin[2] = { 0, 0 };
-    I.Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, -1.0f, I.RGBA.data());
-  }
-  else
-  {
-    vtkErrorMacro("No vtkRayCastImageDisplayHelper implementation: link VTK::RenderingVolumeOpenGL2.");
-  }
+  I.Show(this, ren, vol, r, screen);
 
   timer->StopTimer();
   this->TimeToDraw = timer->GetElapsedTime();
