@@ -3,6 +3,7 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -29,6 +30,8 @@
 
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
+#include "wsplatBricks.h"
+#include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
 #include "wsplatVTKBridge.h"
@@ -83,6 +86,27 @@ struct Collective
   /// All processes agree; false everywhere when one of them failed.
   bool All(bool ok) const { return this->Min(ok ? 1 : 0) != 0; }
 };
+
+/// Everything a frame's float image depends on: data, level, screen, geometry and settings.
+std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wsplat::RenderOptions& opt, int method,
+  vtkMTimeType dataTime, const wsplat::VolumeGeometry& geom)
+{
+  std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
+    static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
+    static_cast<double>(method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
+    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow };
+  for (const glm::dvec4& pl : opt.ClipPlanes)
+  {
+    key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
+                            geom.Origin[k], geom.Spacing[k], geom.Direction[k][0], geom.Direction[k][1],
+                            geom.Direction[k][2] });
+  }
+  return key;
+}
 } // namespace
 
 struct vtkWaveletSplatVolumeMapper::Internals
@@ -115,6 +139,16 @@ struct vtkWaveletSplatVolumeMapper::Internals
   std::array<double, 5> Energies{ { 0, 0, 0, 0, 0 } };
   vtkMTimeType EnergiesTime = 0;
   int EnergiesLevel = -1;
+
+  // Image-block (sparse) input: its samples and level-0 bricks, and what they were made from.
+  wsplat::ImageBlockSamples BlockSamples;
+  std::vector<wsplat::CoefficientBrick> Bricks;
+  std::vector<wsplat::LevelBlock> BrickViews;
+  wsplat::BrickStats BrickInfo;
+  double BricksMaxAbs = 0;
+  vtkDataObject* BricksInput = nullptr;
+  vtkMTimeType BricksTime = 0;
+  int BricksDegree = -1;
 
   /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
   bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const Collective& all,
@@ -163,8 +197,25 @@ void vtkWaveletSplatVolumeMapper::Update()
   this->Superclass::Update();
 }
 
+int vtkWaveletSplatVolumeMapper::FillInputPortInformation(int port, vtkInformation* info)
+{
+  this->Superclass::FillInputPortInformation(port, info);
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPartitionedDataSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkMultiBlockDataSet");
+  return 1;
+}
+
 double* vtkWaveletSplatVolumeMapper::GetBounds()
 {
+  if (!this->IsParallel() && this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->UpdateInput();
+    if (auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+    {
+      blocks->GetBounds(this->Bounds);
+      return this->Bounds;
+    }
+  }
   if (!this->IsParallel())
   {
     return this->Superclass::GetBounds();
@@ -204,6 +255,10 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
     if (producer)
     {
       producer->Update(algPort);
+    }
+    if (vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+    {
+      return true; // image blocks: rendered by RenderBlocks
     }
     vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
     if (input)
@@ -300,6 +355,10 @@ void vtkWaveletSplatVolumeMapper::ReleaseGraphicsResources(vtkWindow* w)
 
 int vtkWaveletSplatVolumeMapper::GetNumberOfLevels()
 {
+  if (!this->IsParallel() && this->UpdateInput() && vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+  {
+    return 1; // image blocks: level 0 only
+  }
   if (!this->UpdatePyramid(nullptr))
   {
     return 0;
@@ -574,6 +633,14 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
+  if (!this->IsParallel() && this->UpdateInput())
+  {
+    if (auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+    {
+      this->RenderBlocks(ren, vol, blocks);
+      return;
+    }
+  }
   // In a parallel render every step below that others wait on is agreed by all processes.
   const Collective all{ this->IsParallel() ? this->Controller : nullptr };
   const bool built = this->UpdatePyramid(vol);
@@ -714,21 +781,8 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     opt.SkipBelow = all.Max(opt.SkipBelow); // the threshold of the global max|c|
   }
   opt.Parallel = wsplat::SMPParallelFor();
-  // Everything the float image depends on: geometry, screen, level and the settings.
-  std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
-    static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
-    static_cast<double>(this->Method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
-    static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow };
-  for (const glm::dvec4& pl : opt.ClipPlanes)
-  {
-    key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
-  }
-  for (int k = 0; k < 3; ++k)
-  {
-    key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
-                            geom.Origin[k], geom.Spacing[k], geom.Direction[k][0], geom.Direction[k][1],
-                            geom.Direction[k][2] });
-  }
+  const std::vector<double> key =
+    FrameKey(level, screen, opt, this->Method, pyr->GetOutputDataObject(0)->GetMTime(), geom);
   wsplat::RenderResult r;
   bool reused = false;
   if (all.All(key == I.LastKey))
@@ -834,6 +888,106 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     e = I.Energies;
     this->LastPredictedError = wsplat::ErrorFromEnergies(e, r.PredictedError, this->Method == FULL_RESOLUTION);
   }
+  this->LastInteractive = interactive;
+  this->LastSkipErrorBound = r.SkipErrorBound();
+  this->LastFrameSeconds = this->TimeToDraw;
+}
+
+void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks)
+{
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  Internals& I = *this->Internal;
+  if (this->PreClassify)
+  {
+    vtkWarningMacro("PreClassify is not applied to image-block input; rendering the plain line integral.");
+  }
+  if (I.BricksInput != blocks || I.BricksTime != blocks->GetMTime() || I.BricksDegree != this->SplineDegree)
+  {
+    // Level-0 coefficients near the blocks' samples, in bricks (wsplatBricks.h), once per input.
+    I.Bricks.clear();
+    I.BrickViews.clear();
+    I.BricksInput = nullptr;
+    std::string error;
+    if (!I.BlockSamples.Set(blocks, error))
+    {
+      vtkErrorMacro("Cannot render the image blocks: " << error << ".");
+      return;
+    }
+    wsplat::BrickOptions bo;
+    bo.Degree = this->SplineDegree;
+    bo.Parallel = wsplat::SMPParallelFor();
+    try
+    {
+      I.Bricks = wsplat::BuildBricks(I.BlockSamples.Samples(), bo, &I.BrickInfo);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("Cannot build the coefficient bricks: " << e.what());
+      return;
+    }
+    I.BrickViews = wsplat::BrickBlocks(I.Bricks);
+    I.BricksMaxAbs = 0;
+    for (const auto& b : I.Bricks)
+      for (float c : b.Coefficients)
+        I.BricksMaxAbs = std::max(I.BricksMaxAbs, static_cast<double>(std::fabs(c)));
+    I.BricksInput = blocks;
+    I.BricksTime = blocks->GetMTime();
+    I.BricksDegree = this->SplineDegree;
+    I.LastKey.clear();
+  }
+  if (I.BrickViews.empty())
+  {
+    return; // nothing near any sample: an empty picture
+  }
+  wsplat::Screen screen;
+  if (!I.MakeScreen(this, ren, vol, Collective(), screen))
+  {
+    return;
+  }
+  const wsplat::VolumeGeometry geom = wsplat::TransformGeometry(I.BlockSamples.GetGeometry(), vol->GetMatrix());
+  vtkRenderWindow* win = ren->GetRenderWindow();
+  const bool interactive = (win ? win->GetDesiredUpdateRate() : 0.0) >= this->InteractiveUpdateRate;
+  wsplat::RenderOptions opt;
+  opt.SplatDegree = this->SplineDegree;
+  opt.Step = this->Step;
+  opt.GridDegree = this->GridDegree == 2 ? 1 : (this->GridDegree == 4 ? 3 : this->GridDegree);
+  opt.Method = this->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
+                                               : wsplat::SplatMethod::LeastSquares;
+  opt.Oversampling = this->Oversampling;
+  opt.AccurateError = !interactive;
+  opt.SkipBelow = this->SkipBelow * I.BricksMaxAbs;
+  opt.Parallel = wsplat::SMPParallelFor();
+  I.AddClipPlanes(this, vol, opt);
+  const std::vector<double> key = FrameKey(0, screen, opt, this->Method, blocks->GetMTime(), geom);
+  wsplat::RenderResult r;
+  this->LastFrameReused = key == I.LastKey;
+  if (this->LastFrameReused)
+  {
+    r = I.LastResult;
+  }
+  else
+  {
+    try
+    {
+      r = I.Engine.Render(I.BrickViews, 0, geom, screen, opt);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("Splatting failed: " << e.what());
+      return;
+    }
+    I.LastKey = key;
+    I.LastResult = r;
+  }
+  I.Show(this, ren, vol, r, screen);
+  timer->StopTimer();
+  this->TimeToDraw = timer->GetElapsedTime();
+  this->LastLevel = 0;
+  this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : this->Step;
+  this->LastGridDegree = r.GridDegree;
+  this->LastSplatError = r.PredictedError;
+  this->LastPredictedError = this->Method == FULL_RESOLUTION ? 0.0 : r.PredictedError;
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastFrameSeconds = this->TimeToDraw;

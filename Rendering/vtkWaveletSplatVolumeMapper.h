@@ -40,6 +40,13 @@
  * with the fraction of its mass on the kept side, exact away from the planes and smoothed over
  * about two voxels next to them; other cropping modes are ignored with a warning.
  *
+ * Sparse input: a vtkPartitionedDataSet or vtkMultiBlockDataSet of vtkImageData blocks that are
+ * windows of one lattice (vtkOpenVDBSparseReader's output; background 0 outside the blocks) is
+ * rendered without a dense copy: level-0 coefficients are built in bricks around the samples
+ * (wsplatBricks.h; coefficients farther than the ghost width from every sample, below 7e-10 of
+ * the neighbouring ones for cubic, are never formed) and all bricks are splatted onto one grid.
+ * This path renders level 0 only (no pyramid, no interactive levels) in one process.
+ *
  * Parallel pipelines (pvbatch/pvserver style): with a controller of more than one process
  * (SetController; default the global controller), every process renders collectively. The mapper
  * asks its producer for a slab of the input's whole extent along the third axis, with ghost
@@ -62,6 +69,7 @@
 #include "WaveletSplatModule.h" // for export macro
 #include "vtkVolumeMapper.h"
 
+class vtkCompositeDataSet;
 class vtkImageData;
 class vtkMultiProcessController;
 class vtkSplineWaveletPyramid;
@@ -273,6 +281,7 @@ public:
 protected:
   vtkWaveletSplatVolumeMapper();
   ~vtkWaveletSplatVolumeMapper() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
 
   int RequestedLevel = 0;
   double Step = 1.0;
@@ -307,6 +316,7 @@ private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
   bool UpdatePyramid(vtkVolume* vol);
+  void RenderBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool UpdateInput();
   bool IsParallel() const;
   struct Internals;

@@ -55,7 +55,7 @@ struct SparseSamples
 
 struct BrickOptions
 {
-  int BrickSize = 64; ///< coefficients per brick edge (>= 4)
+  int BrickSize = 32; ///< coefficients per brick edge (>= 4)
   int Ghost = -1;     ///< samples read around a brick; -1: GhostFor(Degree, 1e-9)
   int Degree = 3;     ///< volume spline degree 1, 3 or 5
   ParallelFor Parallel;

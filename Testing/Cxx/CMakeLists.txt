@@ -45,7 +45,7 @@ foreach(_scene still interactive transformed perspective actor)
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
-foreach(_scene preclassify clipped)
+foreach(_scene preclassify clipped blocks)
   add_test(NAME Mapper.${_scene} COMMAND TestWaveletSplatMapper ${_scene})
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
@@ -78,7 +78,8 @@ if(TARGET WaveletSplat::IOOpenVDB)
   list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
   find_package(OpenVDB REQUIRED)
   add_executable(TestOpenVDBReader TestOpenVDBReader.cxx)
-  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB OpenVDB::openvdb GTest::gtest
+  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB WaveletSplat::WaveletSplat glm::glm
+    OpenVDB::openvdb GTest::gtest
     GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
   gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
 endif()

@@ -14,6 +14,10 @@
 
 #include "vtkOpenVDBReader.h"
 #include "vtkOpenVDBSparseReader.h"
+#include "wsplatBricks.h"
+#include "wsplatImageBlocks.h"
+#include "wsplatPhantom.h"
+#include "wsplatRenderer.h"
 
 #include <openvdb/io/File.h>
 #include <openvdb/openvdb.h>
@@ -315,4 +319,85 @@ TEST(OpenVDBReader, SparseBlocksHoldEveryActiveVoxel)
   r->Update();
   EXPECT_NE(errors->Text.find("Cannot read"), std::string::npos) << errors->Text;
   EXPECT_EQ(r->GetOutput()->GetNumberOfPartitions(), 0u);
+}
+
+TEST(OpenVDBReader, SparseCloudRendersTheClosedFormWithoutADenseCopy)
+{
+  // Two Gaussian blobs 800 voxels apart in a fog grid (active where the density exceeds 1e-7),
+  // with a scaled, translated transform. The sparse reader holds a small fraction of the active
+  // bounding box; its bricks render the closed-form X-ray.
+  openvdb::initialize();
+  const std::vector<wsplat::GaussianBlob> blobs = { { glm::dvec3(10, 12, 8), 3.0, 1.0 },
+    { glm::dvec3(610, 420, -300), 2.5, 0.7 } };
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  grid->setName("cloud");
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(0.5);
+  xf->postTranslate(openvdb::Vec3d(-3.0, 4.0, 1.5));
+  grid->setTransform(xf);
+  auto acc = grid->getAccessor();
+  for (const auto& b : blobs)
+  {
+    const int r = static_cast<int>(std::ceil(6 * b.Sigma));
+    for (int z = -r; z <= r; ++z)
+      for (int y = -r; y <= r; ++y)
+        for (int x = -r; x <= r; ++x)
+        {
+          const glm::dvec3 q = glm::floor(b.Center) + glm::dvec3(x, y, z);
+          const double v = wsplat::BlobValue(blobs, q);
+          if (v >= 1e-7)
+            acc.setValue(openvdb::Coord(static_cast<int>(q.x), static_cast<int>(q.y), static_cast<int>(q.z)),
+              static_cast<float>(v));
+        }
+  }
+  const std::string path = testing::TempDir() + "wsplat_cloud_" + std::to_string(getpid()) + ".vdb";
+  openvdb::io::File(path).write({ grid });
+  vtkNew<vtkOpenVDBSparseReader> sr;
+  sr->SetFileName(path.c_str());
+  sr->Update();
+  const openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+  const double boxVoxels = static_cast<double>(box.volume());
+  std::printf("sparse blocks: %u, %lld voxels; active bounding box %.0f voxels (%.1f %%)\n",
+    sr->GetOutput()->GetNumberOfPartitions(), static_cast<long long>(sr->GetNumberOfVoxels()), boxVoxels,
+    100.0 * sr->GetNumberOfVoxels() / boxVoxels);
+  EXPECT_LT(sr->GetNumberOfVoxels(), 0.01 * boxVoxels);
+  wsplat::ImageBlockSamples samples;
+  std::string error;
+  ASSERT_TRUE(samples.Set(sr->GetOutput(), error)) << error;
+  wsplat::BrickStats st;
+  const auto bricks = wsplat::BuildBricks(samples.Samples(), wsplat::BrickOptions(), &st);
+  std::printf("bricks: %zu of %zu candidates, %zu coefficients (%.2f %% of the box)\n", st.Built, st.Candidates,
+    st.Coefficients, 100.0 * st.Coefficients / boxVoxels);
+  EXPECT_LT(st.Coefficients, 0.05 * boxVoxels);
+  const wsplat::VolumeGeometry g = samples.GetGeometry();
+  EXPECT_DOUBLE_EQ(g.Spacing.x, 0.5);
+  EXPECT_DOUBLE_EQ(g.Origin.y, 4.0);
+  // Oblique parallel view centred on the first blob (world = 0.5 index + (-3, 4, 1.5)).
+  wsplat::Screen s;
+  s.Frame = wsplat::FrameFromDirectionUp(glm::normalize(glm::dvec3(0.3, 0.5, 0.8)), glm::dvec3(0, 0, 1));
+  s.Center = g.Origin + 0.5 * blobs[0].Center;
+  s.Width = s.Height = 96;
+  s.Pixel = 0.12;
+  wsplat::SplatRenderer renderer;
+  const wsplat::RenderResult r = renderer.Render(wsplat::BrickBlocks(bricks), 0, g, s, wsplat::RenderOptions());
+  // Closed form in world units: blobs of sigma 0.5 sigma_index at 0.5 centre + origin.
+  std::vector<wsplat::GaussianBlob> world = blobs;
+  for (auto& b : world)
+  {
+    b.Center = g.Origin + 0.5 * b.Center;
+    b.Sigma *= 0.5;
+  }
+  double num = 0, den = 0;
+  for (int j = 0; j < s.Height; ++j)
+    for (int i = 0; i < s.Width; ++i)
+    {
+      const glm::dvec3 p = s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X +
+        (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
+      const double ref = wsplat::BlobProjection(world, p, s.Frame.Direction);
+      num += (r.Image[j * s.Width + i] - ref) * (r.Image[j * s.Width + i] - ref);
+      den += ref * ref;
+    }
+  std::printf("sparse VDB render: relative L2 error vs closed form %.3g\n", std::sqrt(num / den));
+  EXPECT_LT(std::sqrt(num / den), 1e-4);
+  std::remove(path.c_str());
 }

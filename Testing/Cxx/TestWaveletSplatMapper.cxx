@@ -12,6 +12,7 @@
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
+#include "vtkPartitionedDataSet.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
@@ -338,6 +339,68 @@ int main(int argc, char* argv[])
       cd = std::max(cd, std::fabs(static_cast<double>(cropped[i]) - pz[i]));
     Check(cd <= 1e-6 * maxv, "cropping sub-volume equals the same half-space as a clipping plane");
     mapper->RemoveAllClippingPlanes();
+  }
+  else if (scene == "blocks")
+  {
+    // The same blobs as 16^3 image blocks of one lattice (a vtkPartitionedDataSet, what
+    // vtkOpenVDBSparseReader gives), blocks without a value above 1e-7 left out and smaller values
+    // set to 0: the sparse path (bricks, no dense copy) renders the dense image and the closed form.
+    win->Render();
+    std::vector<float> dense(static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)),
+      static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)) +
+        mapper->GetLastProjection()->GetNumberOfPoints());
+    vtkNew<vtkPartitionedDataSet> blocks;
+    const int B = 16;
+    unsigned int n = 0;
+    for (int bz = 0; bz < M; bz += B)
+      for (int by = 0; by < M; by += B)
+        for (int bx = 0; bx < M; bx += B)
+        {
+          vtkNew<vtkImageData> b;
+          b->SetExtent(bx, bx + B - 1, by, by + B - 1, bz, bz + B - 1);
+          vtkNew<vtkFloatArray> v;
+          v->SetNumberOfTuples(B * B * B);
+          bool any = false;
+          vtkIdType i = 0;
+          for (int z = bz; z < bz + B; ++z)
+            for (int y = by; y < by + B; ++y)
+              for (int x = bx; x < bx + B; ++x)
+              {
+                float value = image->GetScalarComponentAsFloat(x, y, z, 0);
+                value = value >= 1e-7f ? value : 0.0f;
+                any = any || value != 0.0f;
+                v->SetValue(i++, value);
+              }
+          if (!any)
+            continue;
+          b->GetPointData()->SetScalars(v);
+          blocks->SetPartition(n++, b);
+        }
+    Check(n > 0 && n < 64, "some of the 64 blocks are left out");
+    vtkNew<vtkWaveletSplatVolumeMapper> sparse;
+    sparse->SetInputDataObject(blocks);
+    volume->SetMapper(sparse);
+    win->Render();
+    vtkImageData* p = sparse->GetLastProjection();
+    Check(p->GetNumberOfPoints() == static_cast<vtkIdType>(dense.size()), "the sparse path draws a frame");
+    const float* pv = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double maxd = 0, maxv = 0;
+    for (std::size_t i = 0; i < dense.size(); ++i)
+    {
+      maxd = std::max(maxd, std::fabs(static_cast<double>(pv[i]) - dense[i]));
+      maxv = std::max(maxv, std::fabs(static_cast<double>(dense[i])));
+    }
+    std::printf("blocks vs dense: max difference %.3e of %.3e\n", maxd, maxv);
+    Check(maxd <= 1e-5 * maxv, "image blocks render like the dense volume (1e-5 of the peak)");
+    const double err = ProjectionError(sparse, cam, blobRef);
+    std::printf("blocks: relative L2 error vs closed form %.3e\n", err);
+    Check(err < 1e-4, "image blocks match the closed-form X-ray (< 1e-4)");
+    double b[6];
+    sparse->GetBounds(b);
+    Check(b[0] >= 0 && b[1] <= M - 1 && b[1] > b[0], "bounds of the blocks");
+    Check(sparse->GetNumberOfLevels() == 1 && sparse->GetLastLevel() == 0, "the sparse path renders level 0");
+    win->Render();
+    Check(sparse->GetLastFrameReused(), "an unchanged sparse scene is not splatted again");
   }
   else if (scene == "actor")
   {
