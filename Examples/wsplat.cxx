@@ -58,6 +58,13 @@
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
+#include "wsplatBricks.h"
+#include "wsplatImageBlocks.h"
+#ifdef WSPLAT_HAVE_OPENVDB
+#include "vtkExecutive.h"
+#include "vtkOpenVDBSparseReader.h"
+#include "vtkPartitionedDataSet.h"
+#endif
 #include "wsplatStress.h"
 #include "wsplatVTKBridge.h"
 
@@ -319,6 +326,9 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --grid NAME         grid of a .vdb INPUT (default: the first; level sets become densities)
   --skip-below R      skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the
                       bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error
+  --sparse            .vdb INPUT: read only the 32^3 blocks around active voxels and build level-0
+                      coefficients in bricks near them, never the dense box (level 0 only; the
+                      JSON adds "sparse": blocks, voxels, bricks, coefficients, box_voxels)
 )";
 
 const char* Table1Help = R"(Usage: wsplat table1 [--alpha A --beta B] [--json]
@@ -857,6 +867,136 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
 }
 #endif
 
+/**
+ * `wsplat render cloud.vdb --sparse`: vtkOpenVDBSparseReader's blocks around the active voxels,
+ * level-0 coefficients in bricks near them (wsplatBricks.h), one render of all bricks. Memory
+ * follows the occupied blocks, not the active bounding box.
+ */
+int RenderSparse(const Args& a, wsplat::RenderOptions opt, const wsplat::ScreenFrame& frame, int N,
+  const std::string& outPath, const std::string& method)
+{
+#ifdef WSPLAT_HAVE_OPENVDB
+  const std::string input = a.Positional[0];
+  if (!EndsWith(input, ".vdb"))
+  {
+    Fail("wsplat render: --sparse needs a .vdb INPUT", 2);
+  }
+  const auto tLoad = Clock::now();
+  vtkNew<vtkOpenVDBSparseReader> reader;
+  vtkNew<ErrorObserver> errors;
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->SetFileName(input.c_str());
+  if (a.Has("--grid"))
+  {
+    reader->SetGridName(a.Get("--grid").c_str());
+  }
+  reader->LevelSetToDensityOn();
+  reader->Update();
+  if (errors->Failed)
+  {
+    Fail("cannot read '" + input + "': " + errors->Message);
+  }
+  const double loadSeconds = Since(tLoad);
+  wsplat::ImageBlockSamples samples;
+  std::string error;
+  if (!samples.Set(reader->GetOutput(), error))
+  {
+    Fail("'" + input + "': " + error);
+  }
+  const auto tBricks = Clock::now();
+  wsplat::BrickOptions bo;
+  bo.Degree = opt.SplatDegree;
+  bo.Parallel = opt.Parallel;
+  wsplat::BrickStats st;
+  std::vector<wsplat::CoefficientBrick> bricks;
+  try
+  {
+    bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  const double brickSeconds = Since(tBricks);
+  // The screen fits the blocks' bounding box, as the dense path fits the active box.
+  const wsplat::SparseSamples box = samples.Samples();
+  wsplat::VolumeGeometry fit = samples.GetGeometry();
+  fit.Origin += wsplat::SplatRenderer::LatticeMatrix(fit, { { 0, 0, 0 } }) *
+    glm::dvec3(static_cast<double>(box.Begin[0]), static_cast<double>(box.Begin[1]), static_cast<double>(box.Begin[2]));
+  wsplat::Screen screen = wsplat::SplatRenderer::FitScreen(fit,
+    { { static_cast<std::size_t>(box.End[0] - box.Begin[0]), static_cast<std::size_t>(box.End[1] - box.Begin[1]),
+      static_cast<std::size_t>(box.End[2] - box.Begin[2]) } },
+    frame, N, N);
+  if (a.Has("--pixel"))
+  {
+    screen.Pixel = ToDouble(a.Get("--pixel"), "--pixel");
+    if (!(screen.Pixel > 0))
+    {
+      Fail("--pixel must be positive", 2);
+    }
+  }
+  const double skipRel = ToDouble(a.Get("--skip-below", "0"), "--skip-below");
+  if (skipRel < 0 || skipRel >= 1)
+  {
+    Fail("--skip-below must be in [0, 1)", 2);
+  }
+  double cmax = 0;
+  for (const auto& b : bricks)
+    for (float c : b.Coefficients)
+      cmax = std::max(cmax, static_cast<double>(std::fabs(c)));
+  opt.SkipBelow = skipRel * cmax;
+  wsplat::SplatRenderer renderer;
+  wsplat::RenderResult r;
+  try
+  {
+    r = renderer.Render(wsplat::BrickBlocks(bricks), 0, samples.GetGeometry(), screen, opt);
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  WriteImage(outPath, r.Image, r.Width, r.Height, screen.Pixel);
+  const double frameSeconds = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
+  const double boxVoxels = static_cast<double>(box.End[0] - box.Begin[0]) * (box.End[1] - box.Begin[1]) *
+    (box.End[2] - box.Begin[2]);
+  if (a.Has("--json"))
+  {
+    std::cout << "{\"level\": 0, \"step\": " << Json(r.Step) << ", \"grid_step\": " << Json(r.GridStep)
+              << ", \"grid_degree\": " << r.GridDegree << ", \"method\": \"" << method
+              << "\", \"predicted_error\": " << Json(r.PredictedError) << ", \"splat_error\": " << Json(r.PredictedError)
+              << ", \"truncation_error\": 0, \"size\": " << N << ", \"pixel\": " << Json(screen.Pixel)
+              << ", \"splats\": " << r.Splats << ", \"skipped\": " << r.Skipped
+              << ", \"skip_error_bound\": " << Json(r.SkipErrorBound()) << ", \"grid\": [" << r.GridNu << ", "
+              << r.GridNv << "], \"levels\": 1"
+              << ", \"sparse\": {\"blocks\": " << samples.GetNumberOfBlocks() << ", \"voxels\": "
+              << samples.GetNumberOfSamples() << ", \"bricks\": " << st.Built << ", \"brick_candidates\": "
+              << st.Candidates << ", \"coefficients\": " << st.Coefficients << ", \"ghost\": " << st.Ghost
+              << ", \"box_voxels\": " << Json(boxVoxels) << "}"
+              << ", \"time_s\": {\"load\": " << Json(loadSeconds) << ", \"pyramid\": " << Json(brickSeconds)
+              << ", \"tables\": " << Json(r.TablesSeconds) << ", \"splat\": " << Json(r.SplatSeconds)
+              << ", \"filters\": " << Json(r.FiltersSeconds) << ", \"frame\": " << Json(frameSeconds)
+              << ", \"total\": " << Json(loadSeconds + brickSeconds + frameSeconds) << "}"
+              << ", \"output\": \"" << outPath << "\"}\n";
+  }
+  else
+  {
+    std::cout << "level 0 (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "
+              << st.Candidates << "), predicted error " << r.PredictedError << ", frame " << frameSeconds
+              << " s (bricks " << brickSeconds << " s) -> " << outPath << "\n";
+  }
+  return 0;
+#else
+  (void)a;
+  (void)opt;
+  (void)frame;
+  (void)N;
+  (void)outPath;
+  (void)method;
+  Fail("wsplat render: --sparse needs the OpenVDB module (built without it)", 2);
+#endif
+}
+
 int CmdRender(int argc, char** argv)
 {
   const Args a = Parse(argc, argv, 2,
@@ -864,7 +1004,7 @@ int CmdRender(int argc, char** argv)
       { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
       { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
       { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--reference", false },
-      { "--grid", true }, { "--skip-below", true } },
+      { "--grid", true }, { "--skip-below", true }, { "--sparse", false } },
     "render");
   if (a.Has("--help"))
   {
@@ -962,6 +1102,14 @@ int CmdRender(int argc, char** argv)
     Fail("--error-budget must be positive", 2);
   }
 
+  if (a.Has("--sparse"))
+  {
+    if (autoLevel || level != 0)
+    {
+      Fail("wsplat render: --sparse renders level 0 only", 2);
+    }
+    return RenderSparse(a, opt, frame, N, outPath, method);
+  }
 #ifdef WSPLAT_HAVE_MPI
   if (LaunchedRanks() > 1)
   {

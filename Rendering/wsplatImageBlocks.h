@@ -112,15 +112,29 @@ public:
         b.Array = copy;
       }
       b.Values = static_cast<const float*>(b.Array->GetVoidPointer(0));
-      for (vtkIdType i = 0; i < b.Array->GetNumberOfTuples(); ++i)
-      {
-        if (!std::isfinite(b.Values[i]))
-        {
-          error = "image block values must be finite (NaN or Inf found)";
-          return false;
-        }
-        b.AllZero = b.AllZero && b.Values[i] == 0.0f;
-      }
+      // Finite values only; the box of the nonzero ones (tighter than the block).
+      vtkIdType i = 0;
+      for (long long z = b.Lo[2]; z < b.Hi[2]; ++z)
+        for (long long y = b.Lo[1]; y < b.Hi[1]; ++y)
+          for (long long x = b.Lo[0]; x < b.Hi[0]; ++x, ++i)
+          {
+            const float v = b.Values[i];
+            if (!std::isfinite(v))
+            {
+              error = "image block values must be finite (NaN or Inf found)";
+              return false;
+            }
+            if (v != 0.0f)
+            {
+              const Index3 q{ { x, y, z } };
+              for (int k = 0; k < 3; ++k)
+              {
+                b.NonzeroLo[k] = b.AllZero ? q[k] : std::min(b.NonzeroLo[k], q[k]);
+                b.NonzeroHi[k] = b.AllZero ? q[k] + 1 : std::max(b.NonzeroHi[k], q[k] + 1);
+              }
+              b.AllZero = false;
+            }
+          }
       this->Blocks.push_back(b);
     }
     if (this->Blocks.empty())
@@ -133,25 +147,31 @@ public:
     for (const Block& b : this->Blocks)
       for (int a = 0; a < 3; ++a)
         this->Cell = std::max(this->Cell, b.Hi[a] - b.Lo[a]);
-    for (int a = 0; a < 3; ++a)
-    {
-      this->Begin[a] = this->Blocks[0].Lo[a];
-      this->End[a] = this->Blocks[0].Hi[a];
-    }
+    // Begin/End: the box of the nonzero samples.
+    bool anyNonzero = false;
     for (std::size_t i = 0; i < this->Blocks.size(); ++i)
     {
       const Block& b = this->Blocks[i];
-      for (int a = 0; a < 3; ++a)
+      if (!b.AllZero)
       {
-        this->Begin[a] = std::min(this->Begin[a], b.Lo[a]);
-        this->End[a] = std::max(this->End[a], b.Hi[a]);
+        for (int a = 0; a < 3; ++a)
+        {
+          this->Begin[a] = anyNonzero ? std::min(this->Begin[a], b.NonzeroLo[a]) : b.NonzeroLo[a];
+          this->End[a] = anyNonzero ? std::max(this->End[a], b.NonzeroHi[a]) : b.NonzeroHi[a];
+        }
+        anyNonzero = true;
       }
       this->ForCells(b.Lo, b.Hi, [&](long long key) { this->Cells[key].push_back(static_cast<int>(i)); });
+    }
+    if (!anyNonzero)
+    {
+      error = "every sample of the image blocks is 0";
+      return false;
     }
     return true;
   }
 
-  /// The blocks as a sparse source (valid while this object lives).
+  /// The blocks as a sparse source (valid while this object lives); Begin/End bound the nonzero samples.
   SparseSamples Samples() const
   {
     SparseSamples s;
@@ -202,6 +222,7 @@ private:
     vtkSmartPointer<vtkDataArray> Array;
     const float* Values = nullptr;
     bool AllZero = true;
+    Index3 NonzeroLo{ { 0, 0, 0 } }, NonzeroHi{ { 0, 0, 0 } }; ///< box of the nonzero samples
   };
   static bool SameLattice(const VolumeGeometry& a, const VolumeGeometry& b)
   {

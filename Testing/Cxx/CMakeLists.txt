@@ -82,6 +82,18 @@ if(TARGET WaveletSplat::IOOpenVDB)
     OpenVDB::openvdb GTest::gtest
     GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
   gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+  # A sparse cloud for the CLI: --sparse (blocks and bricks) renders what the dense path renders.
+  add_executable(MakeTestVDB MakeTestVDB.cxx)
+  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Rendering")
+  target_link_libraries(MakeTestVDB PRIVATE OpenVDB::openvdb glm::glm)
+  set(_vdb "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud.vdb")
+  set(_out "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud")
+  add_test(NAME CLI.sparse_vdb COMMAND bash -c "'$<TARGET_FILE:MakeTestVDB>' '${_vdb}' --blobs 3 --box 300 && \
+'$<TARGET_FILE:wsplat>' render '${_vdb}' --size 96 --direction 0.3,0.5,0.8 --output '${_out}_dense.vti' && \
+'$<TARGET_FILE:wsplat>' render '${_vdb}' --sparse --json --size 96 --direction 0.3,0.5,0.8 --output '${_out}_sparse.vti' > '${_out}.json' && \
+/usr/bin/python3 -c \"import json; d=json.load(open('${_out}.json')); s=d['sparse']; assert s['voxels'] < 0.1 * s['box_voxels'], s; print(s)\" && \
+/usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_out}_dense.vti' '${_out}_sparse.vti' 1e-5 && echo '1 passed'")
+  set_tests_properties(CLI.sparse_vdb PROPERTIES LABELS "cli;io" TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
 endif()
 
 # The benchmark runs (a few configurations) and its CSV holds sane errors for our rows and
