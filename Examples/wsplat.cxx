@@ -941,16 +941,22 @@ int RenderSparse(const Args& a, wsplat::RenderOptions opt, const wsplat::ScreenF
   {
     Fail("--skip-below must be in [0, 1)", 2);
   }
-  double cmax = 0;
-  for (const auto& b : bricks)
-    for (float c : b.Coefficients)
-      cmax = std::max(cmax, static_cast<double>(std::fabs(c)));
-  opt.SkipBelow = skipRel * cmax;
+  // With a threshold, line summaries give it and let the splat pass over empty lines.
+  std::vector<wsplat::LineSummary> lines;
+  if (skipRel > 0)
+  {
+    lines = wsplat::SummarizeBricks(bricks, opt.Parallel);
+    double cmax = 0;
+    for (const auto& l : lines)
+      for (float m : l.MaxAbs)
+        cmax = std::max(cmax, static_cast<double>(m));
+    opt.SkipBelow = skipRel * cmax;
+  }
   wsplat::SplatRenderer renderer;
   wsplat::RenderResult r;
   try
   {
-    r = renderer.Render(wsplat::BrickBlocks(bricks), 0, samples.GetGeometry(), screen, opt);
+    r = renderer.Render(wsplat::BrickBlocks(bricks, skipRel > 0 ? &lines : nullptr), 0, samples.GetGeometry(), screen, opt);
   }
   catch (const std::exception& e)
   {

@@ -334,7 +334,8 @@ void DirectTransform3DPoles(
     {
       continue;
     }
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    // Neighbouring lines start at neighbouring addresses (x fastest unless the lines run along x).
+    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
     const std::size_t lines = dims[a1] * dims[a2];
     const std::size_t chunk = 64;
     const std::size_t chunks = (lines + chunk - 1) / chunk;
@@ -345,9 +346,15 @@ void DirectTransform3DPoles(
         const std::size_t i1 = line % dims[a1], i2 = line / dims[a1];
         T* p = data + i1 * stride[a1] + i2 * stride[a2];
         const std::size_t s = stride[axis];
+        bool any = false;
         for (std::size_t k = 0; k < n; ++k)
         {
           buf[k] = static_cast<double>(p[k * s]);
+          any = any || buf[k] != 0.0;
+        }
+        if (!any)
+        {
+          continue; // a zero line stays zero (air around an object, the ghosts of a brick)
         }
         DirectTransformLine(buf.data(), n, poles);
         for (std::size_t k = 0; k < n; ++k)

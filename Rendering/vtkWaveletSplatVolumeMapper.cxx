@@ -143,6 +143,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
   // Image-block (sparse) input: its samples and level-0 bricks, and what they were made from.
   wsplat::ImageBlockSamples BlockSamples;
   std::vector<wsplat::CoefficientBrick> Bricks;
+  std::vector<wsplat::LineSummary> BrickLines;
   std::vector<wsplat::LevelBlock> BrickViews;
   wsplat::BrickStats BrickInfo;
   double BricksMaxAbs = 0;
@@ -907,6 +908,7 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
     // Level-0 coefficients near the blocks' samples, in bricks (wsplatBricks.h), once per input.
     I.Bricks.clear();
     I.BrickViews.clear();
+    I.BrickLines.clear();
     I.BricksInput = nullptr;
     std::string error;
     if (!I.BlockSamples.Set(blocks, error))
@@ -926,11 +928,13 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
       vtkErrorMacro("Cannot build the coefficient bricks: " << e.what());
       return;
     }
-    I.BrickViews = wsplat::BrickBlocks(I.Bricks);
+    // Line summaries: the threshold of SkipBelow, and empty lines passed over unread.
+    I.BrickLines = wsplat::SummarizeBricks(I.Bricks, bo.Parallel);
+    I.BrickViews = wsplat::BrickBlocks(I.Bricks, &I.BrickLines);
     I.BricksMaxAbs = 0;
-    for (const auto& b : I.Bricks)
-      for (float c : b.Coefficients)
-        I.BricksMaxAbs = std::max(I.BricksMaxAbs, static_cast<double>(std::fabs(c)));
+    for (const auto& l : I.BrickLines)
+      for (float m : l.MaxAbs)
+        I.BricksMaxAbs = std::max(I.BricksMaxAbs, static_cast<double>(m));
     I.BricksInput = blocks;
     I.BricksTime = blocks->GetMTime();
     I.BricksDegree = this->SplineDegree;

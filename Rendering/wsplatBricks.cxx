@@ -15,6 +15,7 @@ long long FloorDiv(long long a, long long b)
 {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
+
 } // namespace
 
 int GhostFor(int degree, double tolerance)
@@ -82,6 +83,7 @@ std::vector<CoefficientBrick> BuildBricks(const SparseSamples& samples, const Br
   std::vector<CoefficientBrick> bricks(cubes.size());
   const std::size_t side = static_cast<std::size_t>(B + 2 * ghost);
   const pyramid::Dims block{ { side, side, side } };
+  const std::vector<double> poles = bspline::Poles(o.Degree); // found numerically: once, not per brick
   RunParallel(o.Parallel, cubes.size(), [&](std::size_t b0, std::size_t b1) {
     std::vector<float> samplesF(side * side * side);
     std::vector<double> scratch(side * side * side); // prefiltered in double, stored in float
@@ -92,7 +94,7 @@ std::vector<CoefficientBrick> BuildBricks(const SparseSamples& samples, const Br
       const Index3 rhi{ { lo[0] + B + ghost, lo[1] + B + ghost, lo[2] + B + ghost } };
       samples.Fill(rlo, rhi, samplesF.data());
       std::copy(samplesF.begin(), samplesF.end(), scratch.begin());
-      bspline::DirectTransform3D(scratch.data(), block, o.Degree); // serial: the bricks are the parallel work
+      bspline::DirectTransform3DPoles(scratch.data(), block, poles); // serial: the bricks are the parallel work
       CoefficientBrick& out = bricks[b];
       out.Offset = lo;
       out.Size = { { static_cast<std::size_t>(B), static_cast<std::size_t>(B), static_cast<std::size_t>(B) } };
@@ -120,18 +122,39 @@ std::vector<CoefficientBrick> BuildBricks(const SparseSamples& samples, const Br
   return bricks;
 }
 
-std::vector<LevelBlock> BrickBlocks(const std::vector<CoefficientBrick>& bricks)
+std::vector<LevelBlock> BrickBlocks(const std::vector<CoefficientBrick>& bricks, const std::vector<LineSummary>* lines)
 {
+  if (lines && lines->size() != bricks.size())
+  {
+    throw std::invalid_argument("BrickBlocks: one line summary per brick is needed");
+  }
   std::vector<LevelBlock> blocks;
   blocks.reserve(bricks.size());
-  for (const CoefficientBrick& b : bricks)
+  for (std::size_t i = 0; i < bricks.size(); ++i)
   {
+    const CoefficientBrick& b = bricks[i];
     LevelBlock lb;
     lb.View.Float = b.Coefficients.data();
     lb.View.Size = b.Size;
+    lb.View.Lines = lines ? &(*lines)[i] : nullptr;
     lb.Offset = b.Offset;
     blocks.push_back(lb);
   }
   return blocks;
+}
+
+std::vector<LineSummary> SummarizeBricks(const std::vector<CoefficientBrick>& bricks, const ParallelFor& pf)
+{
+  std::vector<LineSummary> out(bricks.size());
+  RunParallel(pf, bricks.size(), [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b)
+    {
+      LevelView v;
+      v.Float = bricks[b].Coefficients.data();
+      v.Size = bricks[b].Size;
+      out[b] = SummarizeLines(v);
+    }
+  });
+  return out;
 }
 } // namespace wsplat

@@ -87,7 +87,12 @@ struct BrickStats
 std::vector<CoefficientBrick> BuildBricks(
   const SparseSamples& samples, const BrickOptions& options, BrickStats* stats = nullptr);
 
-/// Render views of bricks (valid while the bricks live).
-std::vector<LevelBlock> BrickBlocks(const std::vector<CoefficientBrick>& bricks);
+/// Render views of bricks (valid while the bricks live), with their line summaries when given
+/// (one per brick, SummarizeBricks) so that a skip threshold passes over empty lines unread.
+std::vector<LevelBlock> BrickBlocks(
+  const std::vector<CoefficientBrick>& bricks, const std::vector<LineSummary>* lines = nullptr);
+
+/// SummarizeLines of every brick.
+std::vector<LineSummary> SummarizeBricks(const std::vector<CoefficientBrick>& bricks, const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif
