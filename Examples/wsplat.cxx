@@ -367,15 +367,20 @@ against closed forms and invariants, prints the worst relative error of each cla
 tolerance, and exits 1 if one exceeds it. --scale K (default 2) enlarges volumes and sweeps.
 )";
 
-const char* BenchHelp = R"(Usage: wsplat bench [--size M] [--screen N] [--output DIR] [--quick] [--repeats K]
+const char* BenchHelp = R"(Usage: wsplat bench [--size M[,M...]] [--screen N[,N...]] [--phantom blobs,ellipsoid]
+                    [--output DIR] [--quick] [--repeats K]
 
-Renders one Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this
+Renders a Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this
 mapper's Method 2 at levels 0-4, h in {0.25, 0.5, 1, 2}, n_g in {0, 1, 3}, with Method 1, with
 vtkImageReslice thick-slab SUM (trapezoid; linear, cubic, B-spline interpolation; sample distances
 0.5, 1, 2) and with vtkGPUVolumeRayCastMapper ADDITIVE (8-bit, one fitted gain; needs X). Errors
 are relative L2 against the closed-form X-ray; frame times are medians (pyramid and B-spline
 coefficients excluded, reported once). Writes DIR/bench.csv, bench.md, pareto.png, ops.png
 (default DIR = wsplat-bench). About 2 minutes at the defaults; --quick runs a few configurations.
+Lists run every combination as one scene each (--phantom ellipsoid: a constant ellipsoid, whose
+X-ray is the chord length); the CSV adds phantom, volume_size, screen_size and peak_memory_mib
+(resident memory a method's frames added at their peak) and pareto_<phantom>_<M>_<N>.png is
+written per scene.
 )";
 
 const char* Figure2Help = R"(Usage: wsplat figure2 --output fig.png [--alpha A --beta B] [--size WxH]
@@ -1486,7 +1491,7 @@ int main(int argc, char** argv)
     {
       const Args a = Parse(argc, argv, 2,
         { { "--help", false }, { "--size", true }, { "--screen", true }, { "--output", true }, { "--quick", false },
-          { "--repeats", true } },
+          { "--repeats", true }, { "--phantom", true } },
         "bench");
       if (a.Has("--help"))
       {
@@ -1494,14 +1499,44 @@ int main(int argc, char** argv)
         return 0;
       }
       wsplatcli::BenchOptions o;
-      o.Size = ToInt(a.Get("--size", "128"), "--size");
-      o.Screen = ToInt(a.Get("--screen", "512"), "--screen");
+      // --size and --screen take one value or a comma-separated list (every combination runs).
+      auto list = [&](const char* flag, const char* def) {
+        std::vector<int> v;
+        std::stringstream ss(a.Get(flag, def));
+        std::string item;
+        while (std::getline(ss, item, ','))
+        {
+          v.push_back(ToInt(item, flag));
+        }
+        return v;
+      };
+      o.Sizes = list("--size", "128");
+      o.Screens = list("--screen", "512");
+      {
+        std::stringstream ss(a.Get("--phantom", "blobs"));
+        std::string item;
+        while (std::getline(ss, item, ','))
+        {
+          if (item != "blobs" && item != "ellipsoid")
+          {
+            Fail("wsplat bench: --phantom takes blobs and/or ellipsoid", 2);
+          }
+          o.Phantoms.push_back(item);
+        }
+      }
+      o.Size = o.Sizes.empty() ? 128 : o.Sizes[0];
+      o.Screen = o.Screens.empty() ? 512 : o.Screens[0];
       o.Output = a.Get("--output", "wsplat-bench");
       o.Quick = a.Has("--quick");
       o.Repeats = ToInt(a.Get("--repeats", "3"), "--repeats");
-      if (o.Size < 16 || o.Size > 1024 || o.Screen < 16 || o.Screen > 4096 || o.Repeats < 1 || o.Repeats > 20)
+      bool ok = !o.Sizes.empty() && !o.Screens.empty() && !o.Phantoms.empty() && o.Repeats >= 1 && o.Repeats <= 20;
+      for (int m : o.Sizes)
+        ok = ok && m >= 16 && m <= 1024;
+      for (int n : o.Screens)
+        ok = ok && n >= 16 && n <= 4096;
+      if (!ok)
       {
-        Fail("wsplat bench: --size in [16, 1024], --screen in [16, 4096], --repeats in [1, 20]", 2);
+        Fail("wsplat bench: --size values in [16, 1024], --screen values in [16, 4096], --repeats in [1, 20]", 2);
       }
       return wsplatcli::RunBench(o);
     }

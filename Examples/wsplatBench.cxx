@@ -35,6 +35,7 @@
 #include "wsplatRenderer.h"
 #include "wsplatVTKBridge.h"
 
+#include <malloc.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -60,6 +61,42 @@ struct Row
   double Seconds = 0, FirstSeconds = 0, Error = 0;
   double Level = -1, Step = 0, GridDegree = -1;
   std::size_t Ops = 0;
+  std::string Phantom;
+  int M = 0, N = 0;
+  double PeakMB = -1; ///< resident memory the method's frames added at their peak (MiB), -1 unknown
+};
+
+/// VmRSS or VmHWM of this process in KiB (-1 when /proc is not readable).
+long StatusKiB(const char* key)
+{
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(in, line))
+  {
+    if (line.compare(0, k.size(), k) == 0)
+    {
+      return std::atol(line.c_str() + k.size());
+    }
+  }
+  return -1;
+}
+
+/// Peak resident memory added while it lives: resets the high-water mark (Linux clear_refs 5).
+struct PeakMemory
+{
+  long Base = (malloc_trim(0), StatusKiB("VmRSS")); // freed heap returned first, so it is not counted
+
+  bool Reset = [] {
+    std::ofstream c("/proc/self/clear_refs");
+    c << "5";
+    return static_cast<bool>(c);
+  }();
+  double MiB() const
+  {
+    const long hwm = StatusKiB("VmHWM");
+    return this->Reset && hwm >= 0 && this->Base >= 0 ? std::max(0L, hwm - this->Base) / 1024.0 : -1.0;
+  }
 };
 
 /// Median of `reps` timed calls of f (after one untimed warm-up when reps > 1).
@@ -166,13 +203,26 @@ void WritePlot(const std::string& path, const std::string& title, const std::str
 }
 } // namespace
 
-int RunBench(const BenchOptions& o)
+/// One scene: every method on the phantom (M^3 -> N^2), rows appended to `rows`.
+/// What a scene builds once: our pyramid, VTK's B-spline coefficients (time, peak memory added).
+struct SceneSetup
 {
-  mkdir(o.Output.c_str(), 0755);
-  const int M = o.Size, N = o.Screen;
-  std::printf("wsplat bench: %d^3 Gaussian blobs -> %d^2, oblique view (0.48, -0.36, 0.8)\n", M, N);
-  // Scene.
+  std::string Phantom;
+  int M = 0, N = 0;
+  double PyramidSeconds = 0, PyramidMiB = -1, CoefficientSeconds = 0, CoefficientMiB = -1;
+};
+
+static void RunScene(const BenchOptions& o, const std::string& phantom, int M, int N, std::vector<Row>& rows,
+  std::vector<SceneSetup>& setups)
+{
+  const std::size_t firstRow = rows.size();
+  std::printf("wsplat bench: %d^3 %s -> %d^2, oblique view (0.48, -0.36, 0.8)\n", M,
+    phantom == "blobs" ? "Gaussian blobs" : "ellipsoid", N);
+  // Scene: the blobs (each >= 6 sigma inside) or a constant ellipsoid (its X-ray: the chord length).
   const auto blobs = wsplat::DefaultBlobs(M);
+  const double c = 0.5 * (M - 1);
+  const wsplat::Ellipsoid ellipsoid{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
+  const bool isBlobs = phantom == "blobs";
   vtkNew<vtkImageData> img;
   img->SetDimensions(M, M, M);
   vtkNew<vtkFloatArray> a;
@@ -181,7 +231,10 @@ int RunBench(const BenchOptions& o)
   for (int z = 0; z < M; ++z)
     for (int y = 0; y < M; ++y)
       for (int x = 0; x < M; ++x)
-        *p++ = static_cast<float>(wsplat::BlobValue(blobs, glm::dvec3(x, y, z)));
+      {
+        const glm::dvec3 q(x, y, z);
+        *p++ = static_cast<float>(isBlobs ? wsplat::BlobValue(blobs, q) : wsplat::EllipsoidValue(ellipsoid, q));
+      }
   img->GetPointData()->SetScalars(a);
   const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
   wsplat::VolumeGeometry geom;
@@ -189,20 +242,30 @@ int RunBench(const BenchOptions& o)
   std::vector<double> ref(static_cast<std::size_t>(N) * N);
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < N; ++i)
-      ref[static_cast<std::size_t>(j) * N + i] = wsplat::BlobProjection(blobs,
-        screen.Center + (i - 0.5 * (N - 1)) * screen.Pixel * frame.X + (j - 0.5 * (N - 1)) * screen.Pixel * frame.Y,
-        frame.Direction);
-  std::vector<Row> rows;
+    {
+      const glm::dvec3 q =
+        screen.Center + (i - 0.5 * (N - 1)) * screen.Pixel * frame.X + (j - 0.5 * (N - 1)) * screen.Pixel * frame.Y;
+      ref[static_cast<std::size_t>(j) * N + i] = isBlobs ? wsplat::BlobProjection(blobs, q, frame.Direction)
+                                                         : wsplat::EllipsoidProjection(ellipsoid, q, frame.Direction);
+    }
 
   // This mapper's engine (the mapper renders through it; tested to give the same image).
   const auto tp = Clock::now();
+  const PeakMemory pyramidMemory;
   vtkNew<vtkSplineWaveletPyramid> pyr;
   pyr->SetInputData(img);
   pyr->SetComputeDetails(false);
   pyr->SetNumberOfLevels(4);
   pyr->Update();
   const double pyramidSeconds = std::chrono::duration<double>(Clock::now() - tp).count();
-  std::printf("pyramid (once per volume, excluded from frame times): %.3f s\n", pyramidSeconds);
+  SceneSetup setup;
+  setup.Phantom = phantom;
+  setup.M = M;
+  setup.N = N;
+  setup.PyramidSeconds = pyramidSeconds;
+  setup.PyramidMiB = pyramidMemory.MiB();
+  std::printf("pyramid (once per volume, excluded from frame times): %.3f s, %.1f MiB\n", pyramidSeconds,
+    setup.PyramidMiB);
   const std::vector<double> steps = o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.25, 0.5, 1.0, 2.0 };
   const std::vector<int> degrees = o.Quick ? std::vector<int>{ 3 } : std::vector<int>{ 0, 1, 3 };
   const int levels = o.Quick ? 3 : 5;
@@ -223,7 +286,9 @@ int RunBench(const BenchOptions& o)
         opt.Parallel = wsplat::SMPParallelFor();
         wsplat::RenderResult res;
         Row row;
+        const PeakMemory mem;
         row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, screen, opt); }, &row.FirstSeconds);
+        row.PeakMB = mem.MiB();
         row.Method = "wavelet splat (Method 2)";
         char buf[96];
         std::snprintf(buf, sizeof(buf), "level %d, h %.2f, n_g %d", j, h, ng);
@@ -244,7 +309,9 @@ int RunBench(const BenchOptions& o)
       opt.Parallel = wsplat::SMPParallelFor();
       wsplat::RenderResult res;
       Row row;
+      const PeakMemory mem;
       row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, screen, opt); }, &row.FirstSeconds);
+      row.PeakMB = mem.MiB();
       row.Method = "full-resolution splat (Method 1)";
       row.Params = "level " + std::to_string(j);
       row.Error = RelL2(res.Image.data(), ref);
@@ -255,11 +322,16 @@ int RunBench(const BenchOptions& o)
   }
 
   // vtkImageReslice thick-slab SUM (trapezoid) along the view: a float ray sum.
+  const auto tc = Clock::now();
+  const PeakMemory coefficientMemory;
   vtkNew<vtkImageBSplineCoefficients> coeffs;
   coeffs->SetInputData(img);
   coeffs->SetSplineDegree(3);
   coeffs->SetBorderModeToMirror();
   coeffs->Update();
+  setup.CoefficientSeconds = std::chrono::duration<double>(Clock::now() - tc).count();
+  setup.CoefficientMiB = coefficientMemory.MiB();
+  setups.push_back(setup);
   const double halfDepth = 0.5 * std::sqrt(3.0) * M + 2;
   const std::vector<double> dzs = o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 };
   for (int interp = 0; interp < 3; ++interp)
@@ -311,10 +383,12 @@ int RunBench(const BenchOptions& o)
       rs->SetOutputScalarType(VTK_FLOAT);
       rs->SetBackgroundLevel(0);
       Row row;
+      const PeakMemory mem;
       row.Seconds = Median(o.Repeats, [&] {
         rs->Modified();
         rs->Update();
       }, &row.FirstSeconds);
+      row.PeakMB = mem.MiB();
       row.Method = name;
       char buf[64];
       std::snprintf(buf, sizeof(buf), "sample distance %.2f", dz);
@@ -367,6 +441,7 @@ int RunBench(const BenchOptions& o)
       double alpha = 0.9 / maxRef; // brightest ray below 1
       std::vector<float> fb(static_cast<std::size_t>(N) * N);
       double seconds = 0, first = 0;
+      const PeakMemory mem;
       for (int attempt = 0; attempt < 6; ++attempt)
       {
         op->RemoveAllPoints();
@@ -411,6 +486,7 @@ int RunBench(const BenchOptions& o)
       row.Step = sd;
       row.Seconds = seconds;
       row.FirstSeconds = first;
+      row.PeakMB = mem.MiB(); // host memory only (textures live in the GL driver)
       row.Error = sxx > 0 ? RelL2(fb.data(), ref, sxy / sxx) : 1.0;
       rows.push_back(row);
     }
@@ -419,31 +495,82 @@ int RunBench(const BenchOptions& o)
   {
     std::printf("no X display: vtkGPUVolumeRayCastMapper and the plots are skipped (run under xvfb-run)\n");
   }
+  for (std::size_t i = firstRow; i < rows.size(); ++i)
+  {
+    rows[i].Phantom = phantom;
+    rows[i].M = M;
+    rows[i].N = N;
+  }
+  if (HaveDisplay())
+  {
+    std::map<std::string, std::vector<std::pair<double, double>>> byMethod;
+    for (std::size_t i = firstRow; i < rows.size(); ++i)
+    {
+      byMethod[rows[i].Method].push_back({ rows[i].Error, rows[i].Seconds });
+    }
+    std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> series(byMethod.begin(), byMethod.end());
+    WritePlot(o.Output + "/pareto_" + phantom + "_" + std::to_string(M) + "_" + std::to_string(N) + ".png",
+      "Frame time against error (" + phantom + ", " + std::to_string(M) + "^3 -> " + std::to_string(N) + "^2)",
+      "relative L2 error vs closed form", "frame time (s)", series, true, true, true);
+  }
+}
+
+int RunBench(const BenchOptions& o)
+{
+  mkdir(o.Output.c_str(), 0755);
+  const std::vector<int> sizes = o.Sizes.empty() ? std::vector<int>{ o.Size } : o.Sizes;
+  const std::vector<int> screens = o.Screens.empty() ? std::vector<int>{ o.Screen } : o.Screens;
+  const std::vector<std::string> phantoms = o.Phantoms.empty() ? std::vector<std::string>{ "blobs" } : o.Phantoms;
+  std::vector<Row> rows;
+  std::vector<SceneSetup> setups;
+  for (const std::string& ph : phantoms)
+    for (int M : sizes)
+      for (int N : screens)
+        RunScene(o, ph, M, N, rows, setups);
+  const int M = rows.empty() ? o.Size : rows.front().M, N = rows.empty() ? o.Screen : rows.front().N;
   std::printf("peers: plastimatch %s; RTK (itk-rtk) %s\n",
     std::system("command -v plastimatch >/dev/null 2>&1") == 0 ? "found (not wired yet)" : "not installed",
     std::system("/usr/bin/python3 -c 'import itk' >/dev/null 2>&1") == 0 ? "found (not wired yet)" : "not installed");
 
   // Outputs.
   std::ofstream csv(o.Output + "/bench.csv"), md(o.Output + "/bench.md");
-  csv << "method,params,frame_s,first_frame_s,rel_l2_error,level,step,grid_degree,stencil_node_updates\n";
-  md << "| method | parameters | frame (s) | first frame (s) | rel. L2 error vs closed form |\n|---|---|---|---|---|\n";
-  std::printf("%-46s %-28s %10s %10s %12s\n", "method", "parameters", "frame_s", "first_s", "error");
+  csv << "method,params,frame_s,first_frame_s,rel_l2_error,level,step,grid_degree,stencil_node_updates,"
+         "phantom,volume_size,screen_size,peak_memory_mib\n";
+  md << "Once per volume (excluded from frame times): our pyramid (levels 0-4) and VTK's B-spline coefficients "
+        "(for reslice B-spline), time and peak memory added.\n\n"
+        "| scene | pyramid (s) | pyramid (MiB) | B-spline coefficients (s) | coefficients (MiB) |\n|---|---|---|---|---|\n";
+  for (const SceneSetup& u : setups)
+  {
+    char line[256];
+    std::snprintf(line, sizeof(line), "| %s %d^3->%d^2 | %.3f | %.1f | %.3f | %.1f |\n", u.Phantom.c_str(), u.M, u.N,
+      u.PyramidSeconds, u.PyramidMiB, u.CoefficientSeconds, u.CoefficientMiB);
+    md << line;
+  }
+  md << "\n| scene | method | parameters | frame (s) | first frame (s) | rel. L2 error vs closed form | peak memory (MiB) |\n"
+        "|---|---|---|---|---|---|---|\n";
+  std::printf("%-22s %-46s %-28s %10s %10s %12s %9s\n", "scene", "method", "parameters", "frame_s", "first_s", "error",
+    "peak_MiB");
   for (const Row& r : rows)
   {
     csv << '"' << r.Method << "\",\"" << r.Params << "\"," << r.Seconds << "," << r.FirstSeconds << "," << r.Error << ","
-        << r.Level << "," << r.Step << "," << r.GridDegree << "," << r.Ops << "\n";
-    char line[256];
-    std::snprintf(line, sizeof(line), "| %s | %s | %.4f | %.4f | %.2e |\n", r.Method.c_str(), r.Params.c_str(), r.Seconds,
-      r.FirstSeconds, r.Error);
+        << r.Level << "," << r.Step << "," << r.GridDegree << "," << r.Ops << "," << r.Phantom << "," << r.M << "," << r.N
+        << "," << r.PeakMB << "\n";
+    const std::string scene = r.Phantom + " " + std::to_string(r.M) + "^3->" + std::to_string(r.N) + "^2";
+    char line[320];
+    std::snprintf(line, sizeof(line), "| %s | %s | %s | %.4f | %.4f | %.2e | %.1f |\n", scene.c_str(), r.Method.c_str(),
+      r.Params.c_str(), r.Seconds, r.FirstSeconds, r.Error, r.PeakMB);
     md << line;
-    std::printf("%-46s %-28s %10.4f %10.4f %12.3e\n", r.Method.c_str(), r.Params.c_str(), r.Seconds, r.FirstSeconds, r.Error);
+    std::printf("%-22s %-46s %-28s %10.4f %10.4f %12.3e %9.1f\n", scene.c_str(), r.Method.c_str(), r.Params.c_str(),
+      r.Seconds, r.FirstSeconds, r.Error, r.PeakMB);
   }
   if (HaveDisplay())
   {
+    // pareto.png and ops.png: the first scene (the per-scene Pareto plots are written above).
     std::map<std::string, std::vector<std::pair<double, double>>> byMethod;
     for (const Row& r : rows)
     {
-      byMethod[r.Method].push_back({ r.Error, r.Seconds });
+      if (r.M == M && r.N == N && r.Phantom == rows.front().Phantom)
+        byMethod[r.Method].push_back({ r.Error, r.Seconds });
     }
     std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> series(byMethod.begin(), byMethod.end());
     WritePlot(o.Output + "/pareto.png", "Frame time against error (" + std::to_string(M) + "^3 -> " + std::to_string(N) + "^2)",
@@ -467,6 +594,8 @@ int RunBench(const BenchOptions& o)
     std::map<int, std::pair<double, double>> m1, m2;
     for (const Row& r : rows)
     {
+      if (r.M != M || r.N != N || r.Phantom != rows.front().Phantom)
+        continue;
       if (r.Method.find("Method 1") != std::string::npos)
         m1[static_cast<int>(r.Level)] = { static_cast<double>(r.Ops), r.Seconds };
       if (r.Method.find("Method 2") != std::string::npos && r.Step == 1.0 && r.GridDegree == 3)

@@ -7,20 +7,24 @@
 #define wsplatBench_h
 
 #include <string>
+#include <vector>
 
 namespace wsplatcli
 {
 struct BenchOptions
 {
-  int Size = 128;      ///< M: volume M^3
-  int Screen = 512;    ///< N: image N^2
+  int Size = 128;      ///< M: volume M^3 (when Sizes is empty)
+  int Screen = 512;    ///< N: image N^2 (when Screens is empty)
+  std::vector<int> Sizes, Screens;   ///< every combination is one scene (--size 64,128 --screen 256,512)
+  std::vector<std::string> Phantoms; ///< "blobs" (default) and/or "ellipsoid"
   std::string Output = "wsplat-bench";
   bool Quick = false;  ///< fewer configurations (for the tests)
   int Repeats = 3;     ///< frames timed per configuration (median)
 };
 
-/// Run the benchmark; writes OUTPUT/bench.csv, bench.md and (with an X display) pareto.png and
-/// ops.png. Returns 0 on success.
+/// Run the benchmark on every scene (phantom x size x screen); writes OUTPUT/bench.csv, bench.md
+/// and (with an X display) pareto.png and ops.png for the first scene and
+/// pareto_<phantom>_<M>_<N>.png for every scene. Returns 0 on success.
 int RunBench(const BenchOptions& options);
 } // namespace wsplatcli
 #endif
