@@ -459,6 +459,26 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& blocks, int le
       const double gu = (cu0 + x0 * du.x + y * du.y + z * du.z - grid.OriginU) * invH;
       const double gv = (cv0 + x0 * dv.x + y * dv.y + z * dv.z - grid.OriginV) * invH;
       const double sgu = du.x * invH, sgv = dv.x * invH;
+      // Viewport culling: a line whose every stencil misses the grid is not splatted (its
+      // coefficients still count in the mass totals).
+      const double uEnd = gu + (static_cast<double>(nx) - 1) * sgu, vEnd = gv + (static_cast<double>(nx) - 1) * sgv;
+      if (std::max(gu, uEnd) < -Ru - 1.0 || std::min(gu, uEnd) > grid.Nu + Ru + 1.0 ||
+        std::max(gv, vEnd) < -Rv - 1.0 || std::min(gv, vEnd) > grid.Nv + Rv + 1.0)
+      {
+        nSkipped += nx;
+        if (level.Lines)
+        {
+          mTotal += level.Lines->SumAbs[line];
+        }
+        else
+        {
+          for (std::size_t x = 0; x < nx; ++x)
+          {
+            mTotal += std::fabs(level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x]);
+          }
+        }
+        continue;
+      }
       for (std::size_t x = 0; x < nx; ++x)
       {
         double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];

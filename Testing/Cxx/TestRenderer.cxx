@@ -470,3 +470,32 @@ TEST(Renderer, BlocksRenderLikeTheWholeLevel)
   blocks[1].View.Log2Step = { { 0, 0, 0 } };
   EXPECT_THROW(r.Render(blocks, 1, gs, s, o), std::invalid_argument);
 }
+
+TEST(Renderer, ZoomedInViewCullsLinesAndKeepsTheClosedForm)
+{
+  // A 4 x 4 voxel window off the volume centre, at 0.05 voxel pixels: most lines project off the
+  // grid (the window plus the dual -> spline margin of 2 x 24 nodes of 0.25 voxel) and are passed
+  // over, the window still matches the closed form.
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.2, 0.1, 1.0)), glm::dvec3(0, 1, 0));
+  Screen s;
+  s.Frame = f;
+  s.Width = s.Height = 80;
+  s.Pixel = 0.05;
+  s.Center = V.Blobs[0].Center; // on the first blob
+  for (int method = 0; method < 2; ++method)
+  {
+    RenderOptions o;
+    o.Method = method ? SplatMethod::FullResolution : SplatMethod::LeastSquares;
+    o.GridDegree = 1; // a short dual -> spline margin, so the grid is close to the window
+    o.Step = 0.25;
+    SplatRenderer r;
+    const auto res = r.Render(View(V.Levels[0]), 0, g, s, o);
+    const double err = ErrorVsClosedForm(res.Image, s, V.Blobs);
+    EXPECT_LT(err, method ? 1e-4 : 2e-3) << "method " << method;
+    const std::size_t all = V.Levels[0].Size[0] * V.Levels[0].Size[1] * V.Levels[0].Size[2];
+    EXPECT_GT(res.Skipped, all / 4) << "method " << method;
+    EXPECT_EQ(res.Skipped + res.Splats, all);
+  }
+}
