@@ -1,5 +1,6 @@
 add_executable(wsplat wsplat.cxx wsplatIO.cxx wsplatBench.cxx)
-target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${PROJECT_VERSION}"
+  WSPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/Filters")
 target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath

@@ -15,6 +15,8 @@
 #include "vtkImageData.h"
 #include "vtkImageInterpolator.h"
 #include "vtkImageReslice.h"
+#include "vtkMetaImageReader.h"
+#include "vtkMetaImageWriter.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
@@ -45,6 +47,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -204,6 +207,82 @@ void WritePlot(const std::string& path, const std::string& title, const std::str
 } // namespace
 
 /// One scene: every method on the phantom (M^3 -> N^2), rows appended to `rows`.
+#ifndef WSPLAT_SOURCE_DIR
+#define WSPLAT_SOURCE_DIR "."
+#endif
+
+/// A Python with itk-rtk: $WSPLAT_RTK_PYTHON, else the repository's .venv-peers; empty if none.
+std::string RtkPython()
+{
+  static const std::string found = [] {
+    std::vector<std::string> candidates;
+    if (const char* env = std::getenv("WSPLAT_RTK_PYTHON"))
+      candidates.push_back(env);
+    candidates.push_back(std::string(WSPLAT_SOURCE_DIR) + "/.venv-peers/bin/python");
+    for (const std::string& c : candidates)
+    {
+      const std::string probe = "'" + c + "' -c 'from itk import RTK' >/dev/null 2>&1";
+      if (std::system(probe.c_str()) == 0)
+        return c;
+    }
+    return std::string();
+  }();
+  return found;
+}
+
+/// RTK's Joseph projector on the scene (bench/peers/rtk_joseph.py in its own process): appends a
+/// row when RTK is installed.
+void RunRtk(const BenchOptions& o, vtkImageData* img, const wsplat::Screen& screen, const std::vector<double>& ref,
+  std::vector<Row>& rows)
+{
+  const std::string python = RtkPython();
+  if (python.empty())
+    return;
+  const std::string vol = o.Output + "/rtk_volume.mha", out = o.Output + "/rtk_projection.mha",
+                    log = o.Output + "/rtk.json";
+  vtkNew<vtkMetaImageWriter> w;
+  w->SetInputData(img);
+  w->SetFileName(vol.c_str());
+  w->SetCompression(false);
+  w->Write();
+  char cmd[2048];
+  const int N = screen.Width;
+  std::snprintf(cmd, sizeof(cmd), "'%s' '%s/bench/peers/rtk_joseph.py' '%s' '%s' %d %.17g %.17g,%.17g,%.17g %.17g,%.17g,%.17g %.17g,%.17g,%.17g %d > '%s'",
+    python.c_str(), WSPLAT_SOURCE_DIR, vol.c_str(), out.c_str(), N, screen.Pixel, screen.Center.x, screen.Center.y,
+    screen.Center.z, screen.Frame.X.x, screen.Frame.X.y, screen.Frame.X.z, screen.Frame.Y.x, screen.Frame.Y.y,
+    screen.Frame.Y.z, o.Repeats, log.c_str());
+  if (std::system(cmd) != 0)
+  {
+    std::printf("RTK Joseph projector failed (see %s)\n", log.c_str());
+    return;
+  }
+  std::ifstream in(log);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto number = [&](const std::string& key) {
+    const std::size_t at = json.find("\"" + key + "\":");
+    return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 3);
+  };
+  vtkNew<vtkMetaImageReader> r;
+  r->SetFileName(out.c_str());
+  r->Update();
+  vtkDataArray* a = r->GetOutput()->GetPointData()->GetScalars();
+  if (!a || a->GetNumberOfTuples() != static_cast<vtkIdType>(ref.size()))
+  {
+    std::printf("RTK Joseph projector: unexpected output %s\n", out.c_str());
+    return;
+  }
+  std::vector<float> img2(ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    img2[i] = static_cast<float>(a->GetComponent(static_cast<vtkIdType>(i), 0));
+  Row row;
+  row.Method = "RTK Joseph forward projector (itk-rtk, CPU)";
+  row.Params = "parallel geometry";
+  row.Seconds = number("seconds");
+  row.FirstSeconds = number("first_seconds");
+  row.Error = RelL2(img2.data(), ref);
+  rows.push_back(row);
+}
+
 /// What a scene builds once: our pyramid, VTK's B-spline coefficients (time, peak memory added).
 struct SceneSetup
 {
@@ -495,6 +574,7 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   {
     std::printf("no X display: vtkGPUVolumeRayCastMapper and the plots are skipped (run under xvfb-run)\n");
   }
+  RunRtk(o, img, screen, ref, rows);
   for (std::size_t i = firstRow; i < rows.size(); ++i)
   {
     rows[i].Phantom = phantom;
@@ -528,9 +608,10 @@ int RunBench(const BenchOptions& o)
       for (int N : screens)
         RunScene(o, ph, M, N, rows, setups);
   const int M = rows.empty() ? o.Size : rows.front().M, N = rows.empty() ? o.Screen : rows.front().N;
+  const std::string rtk = RtkPython();
   std::printf("peers: plastimatch %s; RTK (itk-rtk) %s\n",
     std::system("command -v plastimatch >/dev/null 2>&1") == 0 ? "found (not wired yet)" : "not installed",
-    std::system("/usr/bin/python3 -c 'import itk' >/dev/null 2>&1") == 0 ? "found (not wired yet)" : "not installed");
+    rtk.empty() ? "not installed (scripts/setup-peers.sh installs it in .venv-peers)" : ("found: " + rtk).c_str());
 
   // Outputs.
   std::ofstream csv(o.Output + "/bench.csv"), md(o.Output + "/bench.md");
