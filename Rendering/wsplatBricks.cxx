@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace wsplat
@@ -96,6 +97,8 @@ std::vector<CoefficientBrick> BuildBricks(const SparseSamples& samples, const Br
       std::copy(samplesF.begin(), samplesF.end(), scratch.begin());
       bspline::DirectTransform3DPoles(scratch.data(), block, poles); // serial: the bricks are the parallel work
       CoefficientBrick& out = bricks[b];
+      out.Min = std::numeric_limits<float>::max();
+      out.Max = std::numeric_limits<float>::lowest();
       out.Offset = lo;
       out.Size = { { static_cast<std::size_t>(B), static_cast<std::size_t>(B), static_cast<std::size_t>(B) } };
       out.Coefficients.resize(static_cast<std::size_t>(B * B * B));
@@ -106,7 +109,12 @@ std::vector<CoefficientBrick> BuildBricks(const SparseSamples& samples, const Br
           const double* src = scratch.data() + ((z + ghost) * side + (y + ghost)) * side + ghost;
           for (long long x = 0; x < B; ++x)
           {
-            *dst++ = static_cast<float>(src[x]);
+            const float c = static_cast<float>(src[x]);
+            *dst++ = c;
+            out.Min = std::min(out.Min, c);
+            out.Max = std::max(out.Max, c);
+            out.SumAbs += std::fabs(static_cast<double>(c));
+            out.Energy += static_cast<double>(c) * c;
           }
         }
     }
@@ -138,6 +146,8 @@ std::vector<LevelBlock> BrickBlocks(const std::vector<CoefficientBrick>& bricks,
     lb.View.Size = b.Size;
     lb.View.Lines = lines ? &(*lines)[i] : nullptr;
     lb.Offset = b.Offset;
+    lb.MaxAbs = b.MaxAbs();
+    lb.SumAbs = b.SumAbs;
     blocks.push_back(lb);
   }
   return blocks;

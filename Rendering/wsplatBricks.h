@@ -35,7 +35,9 @@
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -69,6 +71,11 @@ struct CoefficientBrick
   Index3 Offset{ { 0, 0, 0 } }; ///< lattice index of the first coefficient
   pyramid::Dims Size{ { 0, 0, 0 } };
   std::vector<float> Coefficients; ///< x fastest
+  /// Summaries of the coefficients: smallest, largest, sum of |c|, sum of c^2 (the spline's
+  /// energy in lattice units up to the Gram weights; a bound on what skipping the brick drops).
+  float Min = 0, Max = 0;
+  double SumAbs = 0, Energy = 0;
+  double MaxAbs() const { return std::max(std::fabs(static_cast<double>(this->Min)), std::fabs(static_cast<double>(this->Max))); }
 };
 
 struct BrickStats
@@ -88,7 +95,8 @@ std::vector<CoefficientBrick> BuildBricks(
   const SparseSamples& samples, const BrickOptions& options, BrickStats* stats = nullptr);
 
 /// Render views of bricks (valid while the bricks live), with their line summaries when given
-/// (one per brick, SummarizeBricks) so that a skip threshold passes over empty lines unread.
+/// (one per brick, SummarizeBricks) so that a skip threshold passes over empty lines unread, and
+/// each brick's max |c| and sum |c| so that a brick below the threshold is passed over whole.
 std::vector<LevelBlock> BrickBlocks(
   const std::vector<CoefficientBrick>& bricks, const std::vector<LineSummary>* lines = nullptr);
 

@@ -444,6 +444,16 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& blocks, int le
       const LevelView& level = blocks[block].View;
       const std::array<long long, 3>& off = blocks[block].Offset;
       const std::size_t nx = level.Size[0], line = global - firstLine[block];
+      if (clips.empty() && blocks[block].MaxAbs <= skipBelow && blocks[block].SumAbs >= 0 && line == 0 &&
+        firstLine[block + 1] <= l1)
+      {
+        // A whole block below the threshold, inside this chunk: passed over, its mass from its summary.
+        nSkipped += level.Size[0] * level.Size[1] * level.Size[2];
+        mSkipped += blocks[block].SumAbs;
+        mTotal += blocks[block].SumAbs;
+        global = firstLine[block + 1] - 1;
+        continue;
+      }
       if (level.Lines && static_cast<double>(level.Lines->MaxAbs[line]) <= skipBelow)
       {
         // Every coefficient of the line would be skipped: pass over it without reading it.

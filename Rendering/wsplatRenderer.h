@@ -39,6 +39,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -77,6 +78,10 @@ struct LevelBlock
 {
   LevelView View;
   std::array<long long, 3> Offset{ { 0, 0, 0 } };
+  /// Optional summaries of the block (max |c| rounded up, sum |c|): when max |c| is at most the
+  /// skip threshold the block is passed over unread. Negative SumAbs: unknown.
+  double MaxAbs = std::numeric_limits<double>::infinity();
+  double SumAbs = -1.0;
 };
 
 /// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).

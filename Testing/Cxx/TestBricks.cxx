@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 using namespace wsplat;
@@ -242,4 +243,57 @@ TEST(Bricks, BadArguments)
   SparseSamples none;
   none.End = { { 1, 1, 1 } };
   EXPECT_THROW(BuildBricks(none, o), std::invalid_argument);
+}
+
+TEST(Bricks, SummariesAndWholeBrickSkipping)
+{
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 16;
+  const auto bricks = BuildBricks(src.Samples(), o);
+  double cmax = 0;
+  for (const auto& b : bricks)
+  {
+    float mn = b.Coefficients[0], mx = b.Coefficients[0];
+    double sum = 0, energy = 0;
+    for (float c : b.Coefficients)
+    {
+      mn = std::min(mn, c);
+      mx = std::max(mx, c);
+      sum += std::fabs(c);
+      energy += static_cast<double>(c) * c;
+    }
+    EXPECT_EQ(b.Min, mn);
+    EXPECT_EQ(b.Max, mx);
+    EXPECT_NEAR(b.SumAbs, sum, 1e-12 * sum + 1e-300);
+    EXPECT_NEAR(b.Energy, energy, 1e-12 * energy + 1e-300);
+    cmax = std::max(cmax, b.MaxAbs());
+  }
+  // With a threshold, bricks below it are passed over whole: the same image as without summaries.
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.3, 0.2, 0.9)), glm::dvec3(0, 1, 0));
+  Screen s;
+  s.Frame = f;
+  s.Width = s.Height = 64;
+  s.Pixel = 1.0;
+  s.Center = glm::dvec3(2.0, 25.0, 14.0);
+  RenderOptions opt;
+  opt.SkipBelow = 1e-3 * cmax;
+  SplatRenderer r;
+  const auto with = BrickBlocks(bricks);
+  std::vector<LevelBlock> without = with;
+  std::size_t below = 0;
+  for (auto& b : without)
+  {
+    below += b.MaxAbs <= opt.SkipBelow ? 1 : 0;
+    b.MaxAbs = std::numeric_limits<double>::infinity();
+    b.SumAbs = -1;
+  }
+  EXPECT_GT(below, 0u);
+  const RenderResult a = r.Render(with, 0, g, s, opt), b = r.Render(without, 0, g, s, opt);
+  EXPECT_EQ(a.Image, b.Image);
+  EXPECT_EQ(a.Splats, b.Splats);
+  EXPECT_EQ(a.Skipped, b.Skipped);
+  EXPECT_NEAR(a.SkippedMass, b.SkippedMass, 1e-9 * b.SkippedMass);
+  EXPECT_NEAR(a.TotalMass, b.TotalMass, 1e-9 * b.TotalMass);
 }
