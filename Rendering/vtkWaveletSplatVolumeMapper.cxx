@@ -154,6 +154,21 @@ struct vtkWaveletSplatVolumeMapper::Internals
   /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
   bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const Collective& all,
     wsplat::Screen& screen);
+  /// The engine options of the mapper's settings (clipping planes included, no skip threshold).
+  wsplat::RenderOptions Options(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, bool interactive)
+  {
+    wsplat::RenderOptions opt;
+    opt.SplatDegree = self->SplineDegree;
+    opt.Step = self->Step;
+    opt.GridDegree = self->GridDegree == 2 ? 1 : (self->GridDegree == 4 ? 3 : self->GridDegree);
+    opt.Method = self->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
+                                                 : wsplat::SplatMethod::LeastSquares;
+    opt.Oversampling = self->Oversampling;
+    opt.AccurateError = !interactive;
+    opt.Parallel = wsplat::SMPParallelFor();
+    this->AddClipPlanes(self, vol, opt);
+    return opt;
+  }
   /// Clipping planes and the cropping sub-volume as world half-spaces.
   void AddClipPlanes(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt);
   /// Keep the float image as LastProjection, map it through the transfer function and draw it.
@@ -747,15 +762,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     view = wsplat::OwnedSlices(pieceView, I.Slab, ownedGeom);
     ownedGeom = wsplat::TransformGeometry(ownedGeom, vol->GetMatrix());
   }
-  wsplat::RenderOptions opt;
-  opt.SplatDegree = this->SplineDegree;
-  opt.Step = this->Step;
-  opt.GridDegree = this->GridDegree == 2 ? 1 : (this->GridDegree == 4 ? 3 : this->GridDegree);
-  opt.Method = this->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
-                                               : wsplat::SplatMethod::LeastSquares;
-  opt.Oversampling = this->Oversampling;
-  opt.AccurateError = !interactive;
-  I.AddClipPlanes(this, vol, opt);
+  wsplat::RenderOptions opt = I.Options(this, vol, interactive);
   if (this->SkipBelow > 0 && !empty)
   {
     const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
@@ -952,17 +959,8 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   const wsplat::VolumeGeometry geom = wsplat::TransformGeometry(I.BlockSamples.GetGeometry(), vol->GetMatrix());
   vtkRenderWindow* win = ren->GetRenderWindow();
   const bool interactive = (win ? win->GetDesiredUpdateRate() : 0.0) >= this->InteractiveUpdateRate;
-  wsplat::RenderOptions opt;
-  opt.SplatDegree = this->SplineDegree;
-  opt.Step = this->Step;
-  opt.GridDegree = this->GridDegree == 2 ? 1 : (this->GridDegree == 4 ? 3 : this->GridDegree);
-  opt.Method = this->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
-                                               : wsplat::SplatMethod::LeastSquares;
-  opt.Oversampling = this->Oversampling;
-  opt.AccurateError = !interactive;
+  wsplat::RenderOptions opt = I.Options(this, vol, interactive);
   opt.SkipBelow = this->SkipBelow * I.BricksMaxAbs;
-  opt.Parallel = wsplat::SMPParallelFor();
-  I.AddClipPlanes(this, vol, opt);
   const std::vector<double> key = FrameKey(0, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;
   this->LastFrameReused = key == I.LastKey;

@@ -4,7 +4,7 @@
 // density is at least 1e-7, voxel size 0.5, translated by (-3, 4, 1.5).
 //
 //   MakeTestVDB OUT.vdb [--blobs K] [--box S]      (defaults: 6 blobs, S = 256)
-#include "wsplatPhantom.h"
+#include "wsplatTestVDB.h"
 
 #include <openvdb/io/File.h>
 #include <openvdb/openvdb.h>
@@ -41,7 +41,6 @@ int main(int argc, char* argv[])
     std::fprintf(stderr, "need --blobs >= 1 and --box >= 32\n");
     return 2;
   }
-  openvdb::initialize();
   std::vector<wsplat::GaussianBlob> blobs;
   unsigned seed = 11;
   auto next = [&seed]() {
@@ -53,27 +52,7 @@ int main(int argc, char* argv[])
     const double lo = 20, span = boxSize - 40;
     blobs.push_back({ glm::dvec3(lo + span * next(), lo + span * next(), lo + span * next()), 2.5, 0.5 + next() });
   }
-  auto grid = openvdb::FloatGrid::create(0.0f);
-  grid->setName("density");
-  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(0.5);
-  xf->postTranslate(openvdb::Vec3d(-3.0, 4.0, 1.5));
-  grid->setTransform(xf);
-  auto acc = grid->getAccessor();
-  for (const auto& b : blobs)
-  {
-    const int r = static_cast<int>(std::ceil(6.5 * b.Sigma));
-    for (int z = -r; z <= r; ++z)
-      for (int y = -r; y <= r; ++y)
-        for (int x = -r; x <= r; ++x)
-        {
-          const glm::dvec3 q = glm::floor(b.Center) + glm::dvec3(x, y, z);
-          const double v = wsplat::BlobValue(blobs, q);
-          if (v >= 1e-7)
-            acc.setValue(openvdb::Coord(static_cast<int>(q.x), static_cast<int>(q.y), static_cast<int>(q.z)),
-              static_cast<float>(v));
-        }
-  }
+  auto grid = wsplattest::BlobFog(blobs, "density");
   openvdb::io::File(argv[1]).write({ grid });
   std::printf("wrote %s: %d blobs, %llu active voxels\n", argv[1], blobsCount,
     static_cast<unsigned long long>(grid->activeVoxelCount()));

@@ -3,6 +3,7 @@
 // fog volume made from it, a noise grid with a translated and scaled transform, int/bool/vec3
 // grids; read back and compared voxel by voxel; clear errors for bad files and names.
 #include "vtkCommand.h"
+#include "wsplatTestVDB.h"
 #include "wsplatTestVTK.h"
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
@@ -329,27 +330,7 @@ TEST(OpenVDBReader, SparseCloudRendersTheClosedFormWithoutADenseCopy)
   openvdb::initialize();
   const std::vector<wsplat::GaussianBlob> blobs = { { glm::dvec3(10, 12, 8), 3.0, 1.0 },
     { glm::dvec3(610, 420, -300), 2.5, 0.7 } };
-  auto grid = openvdb::FloatGrid::create(0.0f);
-  grid->setName("cloud");
-  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(0.5);
-  xf->postTranslate(openvdb::Vec3d(-3.0, 4.0, 1.5));
-  grid->setTransform(xf);
-  auto acc = grid->getAccessor();
-  for (const auto& b : blobs)
-  {
-    const int r = static_cast<int>(std::ceil(6 * b.Sigma));
-    for (int z = -r; z <= r; ++z)
-      for (int y = -r; y <= r; ++y)
-        for (int x = -r; x <= r; ++x)
-        {
-          const glm::dvec3 q = glm::floor(b.Center) + glm::dvec3(x, y, z);
-          const double v = wsplat::BlobValue(blobs, q);
-          if (v >= 1e-7)
-            acc.setValue(openvdb::Coord(static_cast<int>(q.x), static_cast<int>(q.y), static_cast<int>(q.z)),
-              static_cast<float>(v));
-        }
-  }
+  auto grid = wsplattest::BlobFog(blobs, "cloud");
   const std::string path = testing::TempDir() + "wsplat_cloud_" + std::to_string(getpid()) + ".vdb";
   openvdb::io::File(path).write({ grid });
   vtkNew<vtkOpenVDBSparseReader> sr;
