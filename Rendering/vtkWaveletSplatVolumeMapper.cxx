@@ -960,7 +960,10 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   vtkRenderWindow* win = ren->GetRenderWindow();
   const bool interactive = (win ? win->GetDesiredUpdateRate() : 0.0) >= this->InteractiveUpdateRate;
   wsplat::RenderOptions opt = I.Options(this, vol, interactive);
-  opt.SkipBelow = this->SkipBelow * I.BricksMaxAbs;
+  // No coarse levels here: while the user drags, skip more instead (|c| <= 1e-4 max|c|, whose
+  // bound on the relative L1 error is reported in LastSkipErrorBound).
+  const double skip = interactive && this->InteractiveAdjustLevel ? std::max(this->SkipBelow, 1e-4) : this->SkipBelow;
+  opt.SkipBelow = skip * I.BricksMaxAbs;
   const std::vector<double> key = FrameKey(0, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;
   this->LastFrameReused = key == I.LastKey;

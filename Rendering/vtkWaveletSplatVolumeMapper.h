@@ -45,7 +45,8 @@
  * rendered without a dense copy: level-0 coefficients are built in bricks around the samples
  * (wsplatBricks.h; coefficients farther than the ghost width from every sample, below 7e-10 of
  * the neighbouring ones for cubic, are never formed) and all bricks are splatted onto one grid.
- * This path renders level 0 only (no pyramid, no interactive levels) in one process.
+ * This path renders level 0 only (no pyramid) in one process; while interacting it skips
+ * coefficients with |c| <= 1e-4 max|c| instead of coarsening (error bound in GetLastSkipErrorBound).
  *
  * Parallel pipelines (pvbatch/pvserver style): with a controller of more than one process
  * (SetController; default the global controller), every process renders collectively. The mapper

@@ -384,6 +384,7 @@ int main(int argc, char* argv[])
     vtkImageData* p = sparse->GetLastProjection();
     Check(p->GetNumberOfPoints() == static_cast<vtkIdType>(dense.size()), "the sparse path draws a frame");
     const float* pv = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
+    const std::vector<float> pv0(pv, pv + dense.size()); // the still frame
     double maxd = 0, maxv = 0;
     for (std::size_t i = 0; i < dense.size(); ++i)
     {
@@ -401,6 +402,19 @@ int main(int argc, char* argv[])
     Check(sparse->GetNumberOfLevels() == 1 && sparse->GetLastLevel() == 0, "the sparse path renders level 0");
     win->Render();
     Check(sparse->GetLastFrameReused(), "an unchanged sparse scene is not splatted again");
+    // Interaction: more skipping instead of a coarser level, within the reported bound.
+    win->SetDesiredUpdateRate(1000.0);
+    win->Render();
+    const float* pi = static_cast<float*>(sparse->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double l1 = 0, ref1 = 0;
+    for (std::size_t i = 0; i < dense.size(); ++i)
+    {
+      l1 += std::fabs(static_cast<double>(pi[i]) - pv0[i]);
+      ref1 += std::fabs(static_cast<double>(pv0[i]));
+    }
+    std::printf("interactive blocks: L1 %.3e, bound %.3e\n", l1 / ref1, sparse->GetLastSkipErrorBound());
+    Check(sparse->GetLastInteractive() && sparse->GetLastSkipErrorBound() > 0, "interaction skips small coefficients");
+    Check(l1 / ref1 <= sparse->GetLastSkipErrorBound() + 1e-6, "the interactive frame stays within its bound");
   }
   else if (scene == "actor")
   {
