@@ -296,6 +296,12 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
     return false;
   }
   producer->UpdateInformation();
+  if (vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+  {
+    vtkErrorMacro("Image-block (composite) input is rendered by one process only; use a vtkImageData "
+                  "producer in a parallel pipeline.");
+    return false;
+  }
   if (!info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
     vtkErrorMacro("The input has no whole extent: a parallel render needs an image producer.");
