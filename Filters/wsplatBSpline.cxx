@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -169,9 +171,10 @@ double SampledKernelFourier(int n, double w)
   return s;
 }
 
-std::vector<double> Poles(int n)
+namespace
 {
-  CheckDegree(n);
+std::vector<double> FindPoles(int n)
+{
   const int K = n / 2;
   std::vector<double> poles;
   if (K == 0)
@@ -247,6 +250,26 @@ std::vector<double> Poles(int n)
   }
   std::sort(poles.begin(), poles.end(), [](double a, double c) { return std::fabs(a) > std::fabs(c); });
   return poles;
+}
+} // namespace
+
+std::vector<double> Poles(int n)
+{
+  // Found numerically (a root search of about a millisecond): once per degree, then shared.
+  CheckDegree(n);
+  static std::mutex mutex;
+  static std::map<int, std::vector<double>> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(n);
+    if (it != cache.end())
+    {
+      return it->second;
+    }
+  }
+  std::vector<double> poles = FindPoles(n);
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache.emplace(n, poles).first->second;
 }
 
 std::vector<double> TwoScaleFilter(int n)
