@@ -426,6 +426,23 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   const std::vector<double> steps = o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.25, 0.5, 1.0, 2.0 };
   const std::vector<int> degrees = o.Quick ? std::vector<int>{ 3 } : std::vector<int>{ 0, 1, 3 };
   const int levels = o.Quick ? 3 : 5;
+  // One engine configuration: median frame, peak memory, error, node updates.
+  auto timeEngine = [&](const wsplat::LevelView& v, int j, wsplat::RenderOptions opt, const std::string& method,
+                      const std::string& params) {
+    opt.Parallel = wsplat::SMPParallelFor();
+    wsplat::SplatRenderer r;
+    wsplat::RenderResult res;
+    Row row;
+    const PeakMemory mem;
+    row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, screen, opt); }, &row.FirstSeconds);
+    row.PeakMB = mem.MiB();
+    row.Method = method;
+    row.Params = params;
+    row.Error = RelL2(res.Image.data(), ref);
+    row.Level = j;
+    row.Ops = res.StencilNodes;
+    return row;
+  };
   for (int j = 0; j < levels && j < pyr->GetNumberOfOutputLevels(); ++j)
   {
     wsplat::LevelView v;
@@ -435,46 +452,23 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
     {
       for (int ng : degrees)
       {
-        wsplat::SplatRenderer r;
         wsplat::RenderOptions opt;
         opt.Step = h;
         opt.GridDegree = ng;
         opt.AccurateError = false;
-        opt.Parallel = wsplat::SMPParallelFor();
-        wsplat::RenderResult res;
-        Row row;
-        const PeakMemory mem;
-        row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, screen, opt); }, &row.FirstSeconds);
-        row.PeakMB = mem.MiB();
-        row.Method = "wavelet splat (Method 2)";
         char buf[96];
         std::snprintf(buf, sizeof(buf), "level %d, h %.2f, n_g %d", j, h, ng);
-        row.Params = buf;
-        row.Error = RelL2(res.Image.data(), ref);
-        row.Level = j;
+        Row row = timeEngine(v, j, opt, "wavelet splat (Method 2)", buf);
         row.Step = h;
         row.GridDegree = ng;
-        row.Ops = res.StencilNodes;
         rows.push_back(row);
       }
     }
     if (j <= 2)
     {
-      wsplat::SplatRenderer r;
       wsplat::RenderOptions opt;
       opt.Method = wsplat::SplatMethod::FullResolution;
-      opt.Parallel = wsplat::SMPParallelFor();
-      wsplat::RenderResult res;
-      Row row;
-      const PeakMemory mem;
-      row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, screen, opt); }, &row.FirstSeconds);
-      row.PeakMB = mem.MiB();
-      row.Method = "full-resolution splat (Method 1)";
-      row.Params = "level " + std::to_string(j);
-      row.Error = RelL2(res.Image.data(), ref);
-      row.Level = j;
-      row.Ops = res.StencilNodes;
-      rows.push_back(row);
+      rows.push_back(timeEngine(v, j, opt, "full-resolution splat (Method 1)", "level " + std::to_string(j)));
     }
   }
 

@@ -112,6 +112,12 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
       error = "'" + f + "' in the DICOM directory could not be read";
       return nullptr;
     }
+    if (d[2] != 1)
+    {
+      error = "'" + f + "' is a multi-frame DICOM file (" + std::to_string(d[2]) +
+        " frames); only series of single-frame files are read";
+      return nullptr;
+    }
     const float* iop = r->GetImageOrientationPatient();
     if (slices.empty())
     {
@@ -120,7 +126,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
       pixel[0] = r->GetPixelSpacing()[0];
       pixel[1] = r->GetPixelSpacing()[1];
     }
-    else if (d[0] != dims[0] || d[1] != dims[1] || d[2] != 1)
+    else if (d[0] != dims[0] || d[1] != dims[1])
     {
       error = "'" + dir + "': slices of different sizes (more than one series in the directory?)";
       return nullptr;

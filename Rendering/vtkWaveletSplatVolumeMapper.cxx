@@ -388,9 +388,9 @@ int vtkWaveletSplatVolumeMapper::GetNumberOfLevels()
   return this->Internal->Pyramid->GetNumberOfOutputLevels();
 }
 
-bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol)
+bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdated)
 {
-  if (!this->UpdateInput())
+  if (!inputUpdated && !this->UpdateInput())
   {
     vtkErrorMacro("No input image with point scalars to render.");
     return false;
@@ -655,7 +655,8 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
-  if (!this->IsParallel() && this->UpdateInput())
+  const bool inputUpdated = !this->IsParallel() && this->UpdateInput();
+  if (inputUpdated)
   {
     if (auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
     {
@@ -665,7 +666,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   // In a parallel render every step below that others wait on is agreed by all processes.
   const Collective all{ this->IsParallel() ? this->Controller : nullptr };
-  const bool built = this->UpdatePyramid(vol);
+  const bool built = this->UpdatePyramid(vol, inputUpdated);
   if (!all.All(built))
   {
     if (built)

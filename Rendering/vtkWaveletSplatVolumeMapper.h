@@ -316,7 +316,7 @@ protected:
 private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
-  bool UpdatePyramid(vtkVolume* vol);
+  bool UpdatePyramid(vtkVolume* vol, bool inputUpdated = false);
   void RenderBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool UpdateInput();
   bool IsParallel() const;

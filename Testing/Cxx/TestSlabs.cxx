@@ -30,6 +30,24 @@ std::size_t ReducedTimes(std::size_t n, int j, int& log2Step)
   return n;
 }
 
+LevelView ViewOf(const pyramid::Level<float>& l)
+{
+  LevelView v;
+  v.Float = l.Approximation.data();
+  v.Size = l.Size;
+  v.Log2Step = l.Log2Step;
+  return v;
+}
+
+LevelView ViewOf(const pyramid::Level<double>& l)
+{
+  LevelView v;
+  v.Double = l.Approximation.data();
+  v.Size = l.Size;
+  v.Log2Step = l.Log2Step;
+  return v;
+}
+
 // A deterministic rough volume (uniform noise in [0, 1)): the ghost bound must hold for any data.
 std::vector<double> Noise(std::size_t n)
 {
@@ -100,10 +118,7 @@ TEST(Slabs, PieceCoefficientsEqualTheGlobalOnes)
       { { nx, ny, static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1) } }, o);
     for (int j = 0; j <= L; ++j)
     {
-      LevelView v;
-      v.Double = piece[j].Approximation.data();
-      v.Size = piece[j].Size;
-      v.Log2Step = piece[j].Log2Step;
+      const LevelView v = ViewOf(piece[j]);
       VolumeGeometry g;
       const LevelView own = OwnedSlices(v, p, g);
       const std::size_t n = own.Size[0] * own.Size[1] * own.Size[2];
@@ -147,10 +162,7 @@ TEST(Slabs, SumOfPieceImagesEqualsTheWholeImage)
   RenderOptions opt;
   for (int j = 0; j <= L; ++j)
   {
-    LevelView whole;
-    whole.Float = global[j].Approximation.data();
-    whole.Size = global[j].Size;
-    whole.Log2Step = global[j].Log2Step;
+    const LevelView whole = ViewOf(global[j]);
     SplatRenderer renderer;
     const RenderResult ref = renderer.Render(whole, j, g, screen, opt);
     std::vector<double> sum(ref.Image.size(), 0.0);
@@ -160,10 +172,7 @@ TEST(Slabs, SumOfPieceImagesEqualsTheWholeImage)
       const std::size_t slab = static_cast<std::size_t>(M) * M;
       const auto piece = pyramid::Build<float>(s.data() + slab * p.ReadBegin,
         { { M, M, static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1) } }, o);
-      LevelView v;
-      v.Float = piece[j].Approximation.data();
-      v.Size = piece[j].Size;
-      v.Log2Step = piece[j].Log2Step;
+      const LevelView v = ViewOf(piece[j]);
       VolumeGeometry gp = g;
       gp.Origin += SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } }) * glm::dvec3(0, 0, p.ReadBegin);
       const LevelView own = OwnedSlices(v, p, gp);
