@@ -1,4 +1,4 @@
-add_executable(wsplat wsplat.cxx wsplatIO.cxx wsplatBench.cxx)
+add_executable(wsplat wsplat.cxx wsplatIO.cxx wsplatBench.cxx wsplatBenchRotate.cxx)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${PROJECT_VERSION}"
   WSPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/Filters")

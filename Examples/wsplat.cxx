@@ -381,6 +381,17 @@ Lists run every combination as one scene each (--phantom ellipsoid: a constant e
 X-ray is the chord length); the CSV adds phantom, volume_size, screen_size and peak_memory_mib
 (resident memory a method's frames added at their peak) and pareto_<phantom>_<M>_<N>.png is
 written per scene.
+
+       wsplat bench --rotate [--size M[,M...]] [--input FILE[,FILE...]] [--levels J[,J...]]
+                    [--screen N] [--frames F] [--no-gpu] [--output DIR]
+
+The rotating-camera scene: the mapper in an offscreen render window with a parallel camera turned
+7.5 degrees every frame (a new view each frame: nothing that depends on the view is re-used), one
+row per volume and level (default Gaussian blobs 128^3 and 256^3, levels 0-3, 512^2, 24 frames
+after two warm-up frames, at most 20 s each), beside vtkGPUVolumeRayCastMapper ADDITIVE on the
+same camera path. Columns: frames/s of the render window, the mapper's GetLastFrameSeconds() and
+its stages (per-view set-up, splat, filters, display), medians, and the last frame's error against
+the closed form (blobs). Writes DIR/rotate.csv and rotate.md. Needs X (xvfb-run).
 )";
 
 const char* Figure2Help = R"(Usage: wsplat figure2 --output fig.png [--alpha A --beta B] [--size WxH]
@@ -1491,7 +1502,8 @@ int main(int argc, char** argv)
     {
       const Args a = Parse(argc, argv, 2,
         { { "--help", false }, { "--size", true }, { "--screen", true }, { "--output", true }, { "--quick", false },
-          { "--repeats", true }, { "--phantom", true } },
+          { "--repeats", true }, { "--phantom", true }, { "--rotate", false }, { "--input", true },
+          { "--levels", true }, { "--frames", true }, { "--no-gpu", false } },
         "bench");
       if (a.Has("--help"))
       {
@@ -1510,6 +1522,34 @@ int main(int argc, char** argv)
         }
         return v;
       };
+      if (a.Has("--rotate"))
+      {
+        wsplatcli::RotateOptions r;
+        r.Sizes = list("--size", "128,256");
+        r.Levels = list("--levels", "0,1,2,3");
+        r.Screen = ToInt(a.Get("--screen", "512"), "--screen");
+        r.Frames = ToInt(a.Get("--frames", "24"), "--frames");
+        r.GPU = !a.Has("--no-gpu");
+        r.Output = a.Get("--output", "wsplat-bench");
+        if (a.Has("--input"))
+        {
+          std::stringstream ss(a.Get("--input", ""));
+          std::string item;
+          while (std::getline(ss, item, ','))
+            r.Inputs.push_back(item);
+        }
+        bool ok = r.Screen >= 16 && r.Screen <= 4096 && r.Frames >= 1 && r.Frames <= 1000 && !r.Levels.empty();
+        for (int m : r.Sizes)
+          ok = ok && m >= 16 && m <= 1024;
+        for (int l : r.Levels)
+          ok = ok && l >= 0 && l <= 16;
+        if (!ok)
+        {
+          Fail("wsplat bench --rotate: --size values in [16, 1024], --screen in [16, 4096], --frames in [1, 1000], "
+               "--levels in [0, 16]", 2);
+        }
+        return wsplatcli::RunRotateBench(r);
+      }
       o.Sizes = list("--size", "128");
       o.Screens = list("--screen", "512");
       {

@@ -22,6 +22,23 @@ struct BenchOptions
   int Repeats = 3;     ///< frames timed per configuration (median)
 };
 
+/// wsplat bench --rotate: a camera turned every frame, through the mapper in a render window.
+struct RotateOptions
+{
+  std::vector<int> Sizes{ 128, 256 };  ///< Gaussian-blob volumes M^3
+  std::vector<std::string> Inputs;     ///< volume files (--input), e.g. the MNI template
+  std::vector<int> Levels{ 0, 1, 2, 3 };
+  int Screen = 512;
+  int Frames = 24;         ///< timed frames per configuration (after two warm-up frames)
+  double MaxSeconds = 20;  ///< stop a configuration after this long (at least 5 frames)
+  bool GPU = true;         ///< also vtkGPUVolumeRayCastMapper ADDITIVE
+  std::string Output = "wsplat-bench";
+};
+
+/// Frames per second while rotating, per level, beside the GPU ADDITIVE mapper; writes
+/// OUTPUT/rotate.csv and rotate.md. Needs an X display. Returns 0 on success.
+int RunRotateBench(const RotateOptions& options);
+
 /// Run the benchmark on every scene (phantom x size x screen); writes OUTPUT/bench.csv, bench.md
 /// and (with an X display) pareto.png and ops.png for the first scene and
 /// pareto_<phantom>_<M>_<N>.png for every scene. Returns 0 on success.

@@ -876,7 +876,10 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   }
 
+  const double shown = vtkTimerLog::GetUniversalTime();
   I.Show(this, ren, vol, r, screen);
+  this->SetStageTimes(reused || r.TableReused ? 0.0 : r.TablesSeconds, reused ? 0.0 : r.SplatSeconds,
+    reused ? 0.0 : r.FiltersSeconds, vtkTimerLog::GetUniversalTime() - shown);
 
   timer->StopTimer();
   this->TimeToDraw = timer->GetElapsedTime();
@@ -992,7 +995,11 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
     I.LastKey = key;
     I.LastResult = r;
   }
+  const double shown = vtkTimerLog::GetUniversalTime();
   I.Show(this, ren, vol, r, screen);
+  this->SetStageTimes(this->LastFrameReused || r.TableReused ? 0.0 : r.TablesSeconds,
+    this->LastFrameReused ? 0.0 : r.SplatSeconds, this->LastFrameReused ? 0.0 : r.FiltersSeconds,
+    vtkTimerLog::GetUniversalTime() - shown);
   timer->StopTimer();
   this->TimeToDraw = timer->GetElapsedTime();
   this->LastLevel = 0;
@@ -1003,6 +1010,14 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastFrameSeconds = this->TimeToDraw;
+}
+
+void vtkWaveletSplatVolumeMapper::SetStageTimes(double setup, double splat, double filters, double display)
+{
+  this->LastSetupSeconds = setup;
+  this->LastSplatSeconds = splat;
+  this->LastFiltersSeconds = filters;
+  this->LastDisplaySeconds = display;
 }
 
 void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)

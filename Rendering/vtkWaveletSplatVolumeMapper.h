@@ -232,6 +232,16 @@ public:
   vtkGetMacro(LastFrameSeconds, double);
   /// True when the last render re-used the previous float image (nothing it depends on changed).
   vtkGetMacro(LastFrameReused, bool);
+  /**
+   * Stages of the last frame, in seconds: the per-view set-up (what depends on the view and not on
+   * the coefficients: stencils or kernel table, predicted error; 0 when re-used), the splatting,
+   * the grid filters with the evaluation at the pixels, and the display (transfer function and
+   * texture). They add up to LastFrameSeconds minus the pipeline bookkeeping.
+   */
+  vtkGetMacro(LastSetupSeconds, double);
+  vtkGetMacro(LastSplatSeconds, double);
+  vtkGetMacro(LastFiltersSeconds, double);
+  vtkGetMacro(LastDisplaySeconds, double);
   ///@}
 
   ///@{
@@ -309,6 +319,7 @@ protected:
   bool LastInteractive = false;
   double LastFrameSeconds = 0;
   bool LastFrameReused = false;
+  double LastSetupSeconds = 0, LastSplatSeconds = 0, LastFiltersSeconds = 0, LastDisplaySeconds = 0;
   vtkMultiProcessController* Controller = nullptr;
   int ParallelCoarsestLevel = 2;
   int LastPieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
@@ -320,6 +331,7 @@ private:
   void RenderBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool UpdateInput();
   bool IsParallel() const;
+  void SetStageTimes(double setup, double splat, double filters, double display);
   struct Internals;
   Internals* Internal;
 };
