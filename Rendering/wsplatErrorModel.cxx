@@ -2,6 +2,7 @@
 #include "wsplatErrorModel.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatLineKernels.h"
 #include "wsplatSplat.h"
 
 #include <algorithm>
@@ -177,6 +178,37 @@ double RelativeSplat(int nv, const glm::dmat3& A, const ScreenFrame& frame, int 
     den += v.G * rowDen;
   }
   return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+double RelativeSplatOnSliceGrid(int n, int ng, const SliceGrid& g)
+{
+  const int N2 = 2 * n + 1, G2 = 2 * ng + 1;
+  const UniformPiecewisePolynomial& F0 = CachedScaledBSpline(N2, g.Steps[0].P, g.Steps[0].M);
+  const UniformPiecewisePolynomial& F1 = CachedScaledBSpline(N2, g.Steps[1].P, g.Steps[1].M);
+  const UniformPiecewisePolynomial& K0 = CachedScaledCorrelation(N2, G2, g.Steps[0].P, g.Steps[0].M);
+  const UniformPiecewisePolynomial& K1 = CachedScaledCorrelation(N2, G2, g.Steps[1].P, g.Steps[1].M);
+  const double chi2 = LineIntegral(N2, F0, F1, g.Shear.x, g.Shear.y, 0.0, 0.0); // ||chi||^2
+  // Lags where the autocorrelation of xi does not vanish.
+  const int L0 = static_cast<int>(std::ceil(-K0.GetBegin() + 0.5 * (N2 + 1) * std::fabs(g.Shear.x)));
+  const int L1 = static_cast<int>(std::ceil(-K1.GetBegin() + 0.5 * (N2 + 1) * std::fabs(g.Shear.y)));
+  std::vector<double> a(static_cast<std::size_t>(2 * L0 + 1) * (2 * L1 + 1), 0.0);
+  AccumulateLineIntegral(N2, K0, K1, g.Shear.x, g.Shear.y, 0.0, 0.0, -L0, 2 * L0 + 1, -L1, 2 * L1 + 1, 1.0, a.data());
+  // Inverse Gram sequence: the direct transform of an impulse far from the line's ends.
+  const int L = std::max(L0, L1), pad = 80;
+  std::vector<double> ginv(static_cast<std::size_t>(2 * (L + pad) + 1), 0.0);
+  ginv[L + pad] = 1.0;
+  bspline::DirectTransformLine(ginv.data(), ginv.size(), bspline::Poles(G2));
+  double proj = 0.0;
+  for (int d1 = -L1; d1 <= L1; ++d1)
+  {
+    double row = 0.0;
+    for (int d0 = -L0; d0 <= L0; ++d0)
+    {
+      row += ginv[L + pad + d0] * a[static_cast<std::size_t>(d1 + L1) * (2 * L0 + 1) + (d0 + L0)];
+    }
+    proj += ginv[L + pad + d1] * row;
+  }
+  return chi2 > 0 ? std::sqrt(std::max(0.0, 1.0 - proj / chi2)) : 0.0;
 }
 } // namespace error
 } // namespace wsplat

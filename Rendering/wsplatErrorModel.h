@@ -20,6 +20,7 @@
 #ifndef wsplatErrorModel_h
 #define wsplatErrorModel_h
 
+#include "wsplatSliceGrid.h"
 #include "wsplatViewGeometry.h"
 
 #include <glm/glm.hpp>
@@ -55,6 +56,17 @@ double RelativeSplat(int splatDegree, const glm::dmat3& latticeToWorld, const Sc
  */
 double RelativeCut(int splatDegree, const glm::dmat3& latticeToWorld, const ScreenFrame& frame,
   double angle, int gridDegree, double h);
+/**
+ * Eq. (10) on a slice grid (wsplatSliceGrid.h), exact up to rounding: the relative L2 error of
+ * the least-squares projection of one splat onto the grid, averaged over the splat's shifts
+ * against the grid. With xi the inner-product function of the splat (wsplatLineKernels.h) and
+ * chi the splat in grid coordinates, Parseval turns eq. (10) into
+ *   eps^2 = 1 - sum_D ginv(D_0) ginv(D_1) (xi * xi~)(D) / ||chi||^2,
+ * ginv the inverse of the Gram sequence b^{2 n_g + 1}; the autocorrelation (xi * xi~)(D) and
+ * ||chi||^2 are line integrals of B-splines of doubled degrees, evaluated exactly. A few hundred
+ * microseconds instead of a 2D Fourier quadrature.
+ */
+double RelativeSplatOnSliceGrid(int splatDegree, int gridDegree, const SliceGrid& grid);
 } // namespace error
 } // namespace wsplat
 #endif

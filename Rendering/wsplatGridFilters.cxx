@@ -163,4 +163,180 @@ void SplineToScreen(const Grid2D& g, int n, double u0, double v0, double pixel, 
     }
   });
 }
+
+namespace
+{
+/// floor(z) for |z| < 2^31 without a libm call (the baseline x86-64 has no rounding instruction).
+inline int FloorInt(double z)
+{
+  const int i = static_cast<int>(z);
+  return i - (z < static_cast<double>(i) ? 1 : 0);
+}
+
+/// The N + 1 weights beta^N(z - l), l = first .. first + N, of the nodes around z; returns first.
+template <int N>
+inline int SplineWeights(double z, double* w)
+{
+  if (N == 0)
+  {
+    w[0] = 1.0;
+    return FloorInt(z + 0.5);
+  }
+  if (N == 1)
+  {
+    const int f = FloorInt(z);
+    const double t = z - f;
+    w[0] = 1.0 - t;
+    w[1] = t;
+    return f;
+  }
+  if (N == 3)
+  {
+    const int f = FloorInt(z);
+    const double t = z - f, t2 = t * t, t3 = t2 * t, u = 1.0 - t;
+    w[0] = u * u * u * (1.0 / 6.0);
+    w[1] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
+    w[2] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
+    w[3] = t3 * (1.0 / 6.0);
+    return f - 1;
+  }
+  const int first = FloorInt(z - 0.5 * (N + 1)) + 1;
+  for (int k = 0; k <= N; ++k)
+  {
+    w[k] = FastBSpline(N, z - (first + k));
+  }
+  return first;
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WSPLAT_NO_TARGET_CLONES)
+#define WSPLAT_AFFINE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define WSPLAT_AFFINE_CLONES
+#endif
+
+/// The cubic interior case of a pixel row, blocks of 8 pixels: weights computed side by side (SIMD),
+/// then 16 taps per pixel. Pixels whose taps leave the grid are left to the generic loop (flag 0).
+WSPLAT_AFFINE_CLONES
+void CubicRowBlocks(const double* c, int nu, int nv, double zu, double zv, double du, double dv, int width,
+  float* dst, unsigned char* done)
+{
+  constexpr int B = 8;
+  for (int i0 = 0; i0 + B <= width; i0 += B)
+  {
+    double wu[4][B], wv[4][B];
+    int lu[B], lv[B];
+    bool inside = true;
+    for (int k = 0; k < B; ++k)
+    {
+      const double x = zu + (i0 + k) * du, y = zv + (i0 + k) * dv;
+      const int fx = static_cast<int>(x) - (x < static_cast<int>(x) ? 1 : 0);
+      const int fy = static_cast<int>(y) - (y < static_cast<int>(y) ? 1 : 0);
+      const double t = x - fx, q = y - fy;
+      const double t2 = t * t, t3 = t2 * t, q2 = q * q, q3 = q2 * q;
+      wu[0][k] = (1 - t) * (1 - t) * (1 - t) * (1.0 / 6.0);
+      wu[1][k] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
+      wu[2][k] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
+      wu[3][k] = t3 * (1.0 / 6.0);
+      wv[0][k] = (1 - q) * (1 - q) * (1 - q) * (1.0 / 6.0);
+      wv[1][k] = (4.0 - 6.0 * q2 + 3.0 * q3) * (1.0 / 6.0);
+      wv[2][k] = (1.0 + 3.0 * (q + q2 - q3)) * (1.0 / 6.0);
+      wv[3][k] = q3 * (1.0 / 6.0);
+      lu[k] = fx - 1;
+      lv[k] = fy - 1;
+      inside = inside && x > 1.0 && x < nu - 3.0 && y > 1.0 && y < nv - 3.0;
+    }
+    if (!inside)
+    {
+      continue;
+    }
+    for (int k = 0; k < B; ++k)
+    {
+      const double* p = c + static_cast<std::ptrdiff_t>(lv[k]) * nu + lu[k];
+      double s = 0.0;
+      for (int b = 0; b < 4; ++b, p += nu)
+      {
+        s += wv[b][k] * (wu[0][k] * p[0] + wu[1][k] * p[1] + wu[2][k] * p[2] + wu[3][k] * p[3]);
+      }
+      dst[i0 + k] = static_cast<float>(s);
+      done[i0 + k] = 1;
+    }
+  }
+}
+
+/// One pixel row of SplineToScreenAffine for grid degree N.
+template <int N>
+void AffineRow(const Grid2D& g, double zu, double zv, double du, double dv, int width, float* dst)
+{
+  const double reach = 0.5 * (N + 1);
+  double wu[N + 1], wv[N + 1];
+  std::vector<unsigned char> done(N == 3 ? width : 0, 0);
+  if (N == 3)
+  {
+    CubicRowBlocks(g.Values.data(), g.Nu, g.Nv, zu, zv, du, dv, width, dst, done.data());
+  }
+  for (int i = 0; i < width; ++i)
+  {
+    if (N == 3 && done[i])
+    {
+      continue;
+    }
+    const double x = zu + i * du, y = zv + i * dv;
+    if (!(x > -reach) || !(x < g.Nu - 1 + reach) || !(y > -reach) || !(y < g.Nv - 1 + reach))
+    {
+      dst[i] = 0.0f; // no node of the grid reaches this pixel
+      continue;
+    }
+    const int lu = SplineWeights<N>(x, wu), lv = SplineWeights<N>(y, wv);
+    double s = 0.0;
+    for (int b = 0; b <= N; ++b)
+    {
+      const int m = lv + b;
+      if (m < 0 || m >= g.Nv)
+        continue;
+      double r = 0.0;
+      for (int a = 0; a <= N; ++a)
+      {
+        const int l = lu + a;
+        if (l >= 0 && l < g.Nu)
+          r += wu[a] * g.Values[static_cast<std::size_t>(m) * g.Nu + l];
+      }
+      s += wv[b] * r;
+    }
+    dst[i] = static_cast<float>(s);
+  }
+}
+} // namespace
+
+void SplineToScreenAffine(const Grid2D& g, int n, const double z00[2], const double dzdi[2], const double dzdj[2],
+  int width, int height, float* out, const ParallelFor& pf)
+{
+  if (n != 0 && n != 1 && n != 3 && n != 5)
+  {
+    throw std::invalid_argument("SplineToScreenAffine: grid degree 0, 1, 3 or 5");
+  }
+  const std::size_t rows = static_cast<std::size_t>(height);
+  RunParallel(pf, (rows + 7) / 8, [&](std::size_t b, std::size_t e) {
+    for (std::size_t jj = 8 * b; jj < std::min(rows, 8 * e); ++jj)
+    {
+      const double j = static_cast<double>(jj);
+      const double zu = z00[0] + j * dzdj[0], zv = z00[1] + j * dzdj[1];
+      float* dst = out + jj * width;
+      switch (n)
+      {
+        case 0:
+          AffineRow<0>(g, zu, zv, dzdi[0], dzdi[1], width, dst);
+          break;
+        case 1:
+          AffineRow<1>(g, zu, zv, dzdi[0], dzdi[1], width, dst);
+          break;
+        case 3:
+          AffineRow<3>(g, zu, zv, dzdi[0], dzdi[1], width, dst);
+          break;
+        default:
+          AffineRow<5>(g, zu, zv, dzdi[0], dzdi[1], width, dst);
+          break;
+      }
+    }
+  });
+}
 } // namespace wsplat

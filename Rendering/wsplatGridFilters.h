@@ -9,6 +9,7 @@
  *  - UpsampleByTwo: the two-scale relation of odd degree n, step h -> h/2 (exact).
  *  - SplineToScreen: values of the spline at the pixel centres (separable; at
  *    grid nodes this is the spline -> cardinal FIR b^n).
+ *  - SplineToScreenAffine: the same for a grid whose axes are an affine image of the screen's.
  *
  * Thread safety: reentrant; rows are processed through the given ParallelFor.
  */
@@ -46,5 +47,13 @@ Grid2D UpsampleByTwo(const Grid2D& grid, int degree, const ParallelFor& pf = Par
  */
 void SplineToScreen(const Grid2D& grid, int degree, double u0, double v0, double pixel, int width,
   int height, float* out, const ParallelFor& pf = ParallelFor());
+/**
+ * Values of the spline sum_l c(l) beta^n(z_0 - l_0) beta^n(z_1 - l_1) (l: node indices of the
+ * grid) at pixel (i, j) with grid coordinates z = z00 + i dzdi + j dzdj, i < width, j < height
+ * (row-major float output): the cardinal form at screen resolution of a grid whose axes are not
+ * the screen's (a slice grid, wsplatSliceGrid.h). For n = 0 the node nearest z (ties upwards).
+ */
+void SplineToScreenAffine(const Grid2D& grid, int degree, const double z00[2], const double dzdi[2],
+  const double dzdj[2], int width, int height, float* out, const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif

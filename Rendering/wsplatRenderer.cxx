@@ -2,8 +2,12 @@
 #include "wsplatRenderer.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatClip.h"
 #include "wsplatErrorModel.h"
 #include "wsplatGridFilters.h"
+#include "wsplatSliceGrid.h"
+#include "wsplatSliceSplat.h"
+#include "wsplatTableSplat.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,7 +16,6 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
-#include <type_traits>
 
 namespace wsplat
 {
@@ -24,36 +27,28 @@ double Seconds(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double>(b - a).count();
 }
 
-struct TableKey
+/// Everything a view set-up depends on, as a flat list (compared for equality).
+std::vector<double> ViewKey(const glm::dmat3& A, const ScreenFrame& f, std::initializer_list<double> more)
 {
-  std::array<double, 9 + 3 + 3> View; // lattice matrix, direction, X
-  double Step;
-  int GridDegree, Oversampling, Kind, SplatDegree;
-  bool operator==(const TableKey& o) const
-  {
-    return View == o.View && Step == o.Step && GridDegree == o.GridDegree &&
-      Oversampling == o.Oversampling && Kind == o.Kind && SplatDegree == o.SplatDegree;
-  }
-};
-
-TableKey MakeKey(const glm::dmat3& A, const ScreenFrame& f, double step, int ng, int q, int kind, int nv)
-{
-  TableKey k;
+  std::vector<double> k;
+  k.reserve(15 + more.size());
   for (int c = 0; c < 3; ++c)
   {
     for (int r = 0; r < 3; ++r)
     {
-      k.View[3 * c + r] = A[c][r];
+      k.push_back(A[c][r]);
     }
-    k.View[9 + c] = f.Direction[c];
-    k.View[12 + c] = f.X[c];
+    k.push_back(f.Direction[c]);
+    k.push_back(f.X[c]);
   }
-  k.Step = step;
-  k.GridDegree = ng;
-  k.Oversampling = q;
-  k.Kind = kind;
-  k.SplatDegree = nv;
+  k.insert(k.end(), more.begin(), more.end());
   return k;
+}
+
+/// Grid nodes beyond the support that the dual -> spline filter needs (boundary error < 1e-9).
+int FilterMargin(int ng)
+{
+  return DualToSplineMargin(ng) + ng + 2;
 }
 } // namespace
 
@@ -68,7 +63,7 @@ LineSummary SummarizeLines(const LevelView& level)
     double v = 0, sum = 0;
     for (std::size_t x = 0; x < nx; ++x)
     {
-      const double c = std::fabs(level.Float ? static_cast<double>(level.Float[l * nx + x]) : level.Double[l * nx + x]);
+      const double c = std::fabs(level.At(l * nx + x));
       v = std::max(v, c);
       sum += c;
     }
@@ -84,17 +79,42 @@ LineSummary SummarizeLines(const LevelView& level)
   return out;
 }
 
+/// The per-view set-ups of the last renders.
 struct SplatRenderer::Cache
 {
-  bool Valid = false;
-  TableKey Key;
+  // Slice grid: stencils and the eq. (10) error of its grid.
+  std::vector<double> SliceKey;
+  SliceStencils Stencils;
+  double SliceError = 0;
+  SliceWorkspacePtr Workspace = MakeSliceWorkspace();
+  // Screen-aligned grid: the kernel table and its predicted error.
+  std::vector<double> TableKey;
   std::unique_ptr<BoxSplineSplat> Splat;
   KernelTable Table;
-  bool ErrorValid = false;
-  bool ErrorAccurate = false;
-  TableKey ErrorKey;
+  bool TableValid = false;
+  std::vector<double> ErrorKey;
   double Error = 0;
   std::map<std::tuple<int, int, double>, double> Error1D;
+};
+
+/// One render's inputs and the state passed from stage to stage.
+struct SplatRenderer::Frame
+{
+  int Level = 0;
+  const VolumeGeometry* Geometry = nullptr;
+  const Screen* View = nullptr;
+  const RenderOptions* Opt = nullptr;
+  glm::dmat3 A{ 1.0 };
+  double SMin = 1;
+  bool Lsq = true;
+  int Ng = 3;
+  bool UseSlices = false;
+  SliceGrid Slices;
+  std::array<long long, 2> Lo{ { 0, 0 } }; // slice grid: node index of the grid's first node
+  double H = 1; // screen-aligned grid: step in world units
+  int Q = 2;
+  double Su0 = 0, Sv0 = 0; // offset of the first pixel from the screen centre
+  Grid2D Grid;
 };
 
 SplatRenderer::SplatRenderer()
@@ -106,7 +126,7 @@ SplatRenderer::~SplatRenderer() = default;
 
 const KernelTable* SplatRenderer::LastTable() const
 {
-  return this->State->Valid ? &this->State->Table : nullptr;
+  return this->State->TableValid ? &this->State->Table : nullptr;
 }
 
 glm::dmat3 SplatRenderer::LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step)
@@ -171,7 +191,6 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& blocks, int le
       throw std::invalid_argument("blocks of one render must belong to one level (same Log2Step)");
     }
   }
-  const std::array<int, 3>& log2Step = blocks[0].View.Log2Step;
   if (screen.Width < 1 || screen.Height < 1 || screen.Width > 16384 || screen.Height > 16384)
   {
     throw std::invalid_argument("screen size must be in [1, 16384]");
@@ -184,431 +203,353 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& blocks, int le
   {
     throw std::invalid_argument("grid step h must be positive and finite");
   }
-  const bool lsq = opt.Method == SplatMethod::LeastSquares;
-  const int ng = lsq ? opt.GridDegree : 0;
-  if (lsq && ng != 0 && ng != 1 && ng != 3 && ng != 5)
+  Frame f;
+  f.Level = levelIndex;
+  f.Geometry = &geometry;
+  f.View = &screen;
+  f.Opt = &opt;
+  f.Lsq = opt.Method == SplatMethod::LeastSquares;
+  f.Ng = f.Lsq ? opt.GridDegree : 0;
+  if (f.Lsq && f.Ng != 0 && f.Ng != 1 && f.Ng != 3 && f.Ng != 5)
   {
     throw std::invalid_argument("grid degree must be 0, 1, 3 or 5");
   }
+  f.A = LatticeMatrix(geometry, blocks[0].View.Log2Step);
+  const glm::dmat3 A0 = LatticeMatrix(geometry, { { 0, 0, 0 } });
+  f.SMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  if (!(f.SMin > 0) || !std::isfinite(f.SMin) || !std::isfinite(glm::determinant(f.A)) || glm::determinant(f.A) == 0)
+  {
+    throw std::invalid_argument("volume geometry is degenerate (zero or non-finite spacing or direction)");
+  }
+  f.Su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
+  f.Sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
   RenderResult res;
   res.Width = screen.Width;
   res.Height = screen.Height;
   res.Level = levelIndex;
   res.Step = opt.Step;
-  res.GridDegree = ng;
+  res.GridDegree = f.Ng;
   res.Image.assign(static_cast<std::size_t>(screen.Width) * screen.Height, 0.0f);
 
-  const glm::dmat3 A = LatticeMatrix(geometry, log2Step);
-  const glm::dmat3 A0 = LatticeMatrix(geometry, { { 0, 0, 0 } });
-  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-  if (!(sMin > 0) || !std::isfinite(sMin) || !std::isfinite(glm::determinant(A)) || glm::determinant(A) == 0)
+  // 1. View set-up.
+  const auto tSetUp = Clock::now();
+  this->SetUpView(blocks, f, res);
+  res.TablesSeconds = Seconds(tSetUp, Clock::now());
+  // 2. Splat onto the dual grid.
+  const auto tSplat = Clock::now();
+  const bool onScreen = this->SplatOntoGrid(blocks, f, res);
+  res.SplatSeconds = Seconds(tSplat, Clock::now());
+  if (onScreen)
   {
-    throw std::invalid_argument("volume geometry is degenerate (zero or non-finite spacing or direction)");
+    // 3. Dual -> spline, 4. the spline's values at the pixels.
+    const auto tFilters = Clock::now();
+    if (f.Lsq)
+    {
+      DualToSpline(f.Grid, f.Ng, opt.Parallel);
+    }
+    double sum = 0.0;
+    for (double c : f.Grid.Values)
+    {
+      sum += c;
+    }
+    const double cell = f.UseSlices ? std::fabs(glm::determinant(f.Slices.Basis)) : (f.Lsq ? f.H * f.H : screen.Pixel * screen.Pixel);
+    res.GridMass = sum * cell;
+    this->ShowAtPixels(f, res);
+    res.FiltersSeconds = Seconds(tFilters, Clock::now());
   }
-  const double H = lsq ? opt.Step * std::ldexp(1.0, levelIndex) * sMin : screen.Pixel;
+  res.TotalSeconds = Seconds(tStart, Clock::now());
+  return res;
+}
+
+void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
+  const ScreenFrame& frame = f.View->Frame;
+  Cache& C = *this->State;
+  const double Hw = opt.Step * std::ldexp(1.0, f.Level) * f.SMin; // requested grid step, world units
+  if (f.Lsq && opt.Kernel == SplatKernel::SliceStencils)
+  {
+    std::array<double, 3> targets;
+    for (int i = 0; i < 3; ++i)
+    {
+      targets[i] = Hw / glm::length(f.A[i]);
+    }
+    f.UseSlices = MakeSliceGrid(f.A, f.Geometry->Origin, frame, targets, f.Slices);
+  }
+  if (f.UseSlices)
+  {
+    const SliceGrid& g = f.Slices;
+    long long k0 = std::numeric_limits<long long>::max(), k1 = std::numeric_limits<long long>::min();
+    for (const LevelBlock& b : blocks)
+    {
+      if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] > 0)
+      {
+        k0 = std::min(k0, b.Offset[g.SliceAxis]);
+        k1 = std::max(k1, b.Offset[g.SliceAxis] + static_cast<long long>(b.View.Size[g.SliceAxis]) - 1);
+      }
+    }
+    if (k1 < k0)
+    {
+      k0 = k1 = 0;
+    }
+    const std::vector<double> key = ViewKey(f.A, frame,
+      { f.Geometry->Origin.x, f.Geometry->Origin.y, f.Geometry->Origin.z, static_cast<double>(g.Steps[0].P),
+        static_cast<double>(g.Steps[0].M), static_cast<double>(g.Steps[1].P), static_cast<double>(g.Steps[1].M),
+        static_cast<double>(opt.SplatDegree), static_cast<double>(f.Ng), static_cast<double>(k0),
+        static_cast<double>(k1) });
+    if (key != C.SliceKey)
+    {
+      C.SliceKey.clear();
+      C.Stencils.Build(g, opt.SplatDegree, f.Ng, k0, k1, opt.Parallel);
+      C.SliceError = error::RelativeSplatOnSliceGrid(opt.SplatDegree, f.Ng, g);
+      C.SliceKey = key;
+    }
+    else
+    {
+      res.TableReused = true;
+    }
+    res.PredictedError = C.SliceError;
+    res.SliceGrid = true;
+    res.SliceAxis = g.SliceAxis;
+    res.GridSteps = { { g.Steps[0].Value(), g.Steps[1].Value() } };
+    res.Step = g.Steps[0].Value() * glm::length(f.A[g.Axes[0]]) / (std::ldexp(1.0, f.Level) * f.SMin);
+    res.GridStep = std::sqrt(std::fabs(glm::determinant(g.Basis)));
+    return;
+  }
+  // Screen-aligned grid with a kernel table.
+  f.H = f.Lsq ? Hw : f.View->Pixel;
   // Table points per grid step. Method 2: Q per grid step, but no finer than Q per voxel of the
   // level when the grid is finer than the voxels (h < 1), since the splat then sets the scale.
   // Method 1: per pixel, such that the lattice resolves the level's basis function as finely as
   // Q points per voxel would.
-  const double voxel = std::ldexp(1.0, levelIndex) * sMin;
-  int q = lsq ? std::max(2, static_cast<int>(std::ceil(opt.Oversampling * std::min(1.0, H / voxel))))
-              : std::max(2, std::min(opt.Oversampling, static_cast<int>(std::ceil(opt.Oversampling * screen.Pixel / voxel))));
-  res.GridStep = H;
-
-  // Kernel table (cached per view).
-  const auto tTables = Clock::now();
-  Cache& C = *this->State;
-  const TableKey key = MakeKey(A, screen.Frame, H, ng, opt.Oversampling, lsq ? 0 : 1, opt.SplatDegree);
-  if (!C.Valid || !(C.Key == key))
+  const double voxel = std::ldexp(1.0, f.Level) * f.SMin;
+  f.Q = f.Lsq ? std::max(2, static_cast<int>(std::ceil(opt.Oversampling * std::min(1.0, f.H / voxel))))
+              : std::max(2, std::min(opt.Oversampling, static_cast<int>(std::ceil(opt.Oversampling * f.View->Pixel / voxel))));
+  res.GridStep = f.H;
+  const std::vector<double> key = ViewKey(f.A, frame,
+    { f.H, static_cast<double>(f.Ng), static_cast<double>(opt.Oversampling), f.Lsq ? 0.0 : 1.0,
+      static_cast<double>(opt.SplatDegree) });
+  if (!C.TableValid || key != C.TableKey)
   {
-    C.Valid = false;
-    C.Splat.reset(new BoxSplineSplat(opt.SplatDegree, glm::inverse(A), screen.Frame));
+    C.TableValid = false;
+    C.Splat.reset(new BoxSplineSplat(opt.SplatDegree, glm::inverse(f.A), frame));
     // Very anisotropic lattices make the splat long in units of H: keep the table lattice below
     // 4096 points per axis (the table then resolves the splat less finely).
-    const double half = std::max(C.Splat->HalfExtentU(), C.Splat->HalfExtentV()) + 0.5 * (ng + 1) * H;
-    const int qMax = std::max(1, static_cast<int>(std::floor(2048.0 * H / half)));
-    if (q > qMax)
-    {
-      q = qMax;
-    }
-    C.Table.Build(*C.Splat, H, ng, q,
-      lsq ? KernelTable::Kind::LeastSquares : KernelTable::Kind::Sampled, opt.Parallel);
-    C.Key = key;
-    C.Valid = true;
+    const double half = std::max(C.Splat->HalfExtentU(), C.Splat->HalfExtentV()) + 0.5 * (f.Ng + 1) * f.H;
+    const int qMax = std::max(1, static_cast<int>(std::floor(2048.0 * f.H / half)));
+    f.Q = std::min(f.Q, qMax);
+    C.Table.Build(*C.Splat, f.H, f.Ng, f.Q, f.Lsq ? KernelTable::Kind::LeastSquares : KernelTable::Kind::Sampled,
+      opt.Parallel);
+    C.TableKey = key;
+    C.TableValid = true;
   }
   else
   {
     res.TableReused = true;
   }
-  // Predicted error of the grid approximation, eq. (10).
-  if (lsq)
+  if (!f.Lsq)
   {
-    if (opt.AccurateError)
-    {
-      // Eq. (10) depends on the lattice only through A / H.
-      const TableKey ekey = MakeKey(A / H, screen.Frame, 1.0, ng, 0, 0, opt.SplatDegree);
-      if (!C.ErrorValid || !C.ErrorAccurate || !(C.ErrorKey == ekey))
-      {
-        C.Error = error::RelativeSplat(opt.SplatDegree, A / H, screen.Frame, ng, 1.0);
-        C.ErrorKey = ekey;
-        C.ErrorValid = true;
-        C.ErrorAccurate = true;
-      }
-      res.PredictedError = C.Error;
-    }
-    else
-    {
-      // Tensor model: the exact value for axis-aligned views of a cubic lattice.
-      const double hRel = opt.Step;
-      auto k = std::make_tuple(opt.SplatDegree, ng, hRel);
-      auto it = C.Error1D.find(k);
-      if (it == C.Error1D.end())
-      {
-        it = C.Error1D.emplace(k, error::Relative1D(opt.SplatDegree, ng, hRel)).first;
-      }
-      const double e = it->second;
-      res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
-    }
+    return;
   }
-  const KernelTable& T = C.Table;
-  res.TablesSeconds = Seconds(tTables, Clock::now());
+  // Predicted error of the grid approximation, eq. (10).
+  if (opt.AccurateError)
+  {
+    // Eq. (10) depends on the lattice only through A / H.
+    const std::vector<double> ekey = ViewKey(f.A / f.H, frame, { static_cast<double>(f.Ng), static_cast<double>(opt.SplatDegree) });
+    if (ekey != C.ErrorKey)
+    {
+      C.Error = error::RelativeSplat(opt.SplatDegree, f.A / f.H, frame, f.Ng, 1.0);
+      C.ErrorKey = ekey;
+    }
+    res.PredictedError = C.Error;
+  }
+  else
+  {
+    // Tensor model: the exact value for axis-aligned views of a cubic lattice.
+    const auto k = std::make_tuple(opt.SplatDegree, f.Ng, opt.Step);
+    auto it = C.Error1D.find(k);
+    if (it == C.Error1D.end())
+    {
+      it = C.Error1D.emplace(k, error::Relative1D(opt.SplatDegree, f.Ng, opt.Step)).first;
+    }
+    const double e = it->second;
+    res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
+  }
+}
 
-  // Screen coordinates of the coefficient centres: u(k) = u0 + k . du.
-  const glm::dvec3 base = geometry.Origin - screen.Center;
-  const double cu0 = glm::dot(base, screen.Frame.X), cv0 = glm::dot(base, screen.Frame.Y);
-  const glm::dvec3 du(glm::dot(A[0], screen.Frame.X), glm::dot(A[1], screen.Frame.X),
-    glm::dot(A[2], screen.Frame.X));
-  const glm::dvec3 dv(glm::dot(A[0], screen.Frame.Y), glm::dot(A[1], screen.Frame.Y),
-    glm::dot(A[2], screen.Frame.Y));
-  const double inf = std::numeric_limits<double>::infinity();
-  double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
+bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
+  const Screen& screen = *f.View;
+  const ClipSet clip(opt.ClipPlanes, f.Geometry->Origin, f.A, opt.SplatDegree);
+  const double skipBelow = std::max(0.0, opt.SkipBelow);
   std::size_t coefficients = 0;
   for (const LevelBlock& b : blocks)
   {
-    const LevelView& level = b.View;
-    coefficients += level.Size[0] * level.Size[1] * level.Size[2];
-    if (level.Size[0] * level.Size[1] * level.Size[2] == 0)
-    {
-      continue;
-    }
-    for (int corner = 0; corner < 8; ++corner)
-    {
-      const glm::dvec3 k(static_cast<double>(b.Offset[0]) + ((corner & 1) ? level.Size[0] - 1.0 : 0.0),
-        static_cast<double>(b.Offset[1]) + ((corner & 2) ? level.Size[1] - 1.0 : 0.0),
-        static_cast<double>(b.Offset[2]) + ((corner & 4) ? level.Size[2] - 1.0 : 0.0));
-      const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
-      umin = std::min(umin, u);
-      umax = std::max(umax, u);
-      vmin = std::min(vmin, v);
-      vmax = std::max(vmax, v);
-    }
+    coefficients += b.View.Size[0] * b.View.Size[1] * b.View.Size[2];
   }
-  const double su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
-  const double sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
-  Grid2D grid;
-  grid.Step = H;
-  if (lsq)
+  SplatTally tally;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (f.UseSlices)
   {
-    const int m = DualToSplineMargin(ng) + ng + 2;
-    const double lu = std::max(umin - (T.RadiusU() + m) * H, su0 - 2 * m * H);
-    const double hu = std::min(umax + (T.RadiusU() + m) * H, -su0 + 2 * m * H);
-    const double lv = std::max(vmin - (T.RadiusV() + m) * H, sv0 - 2 * m * H);
-    const double hv = std::min(vmax + (T.RadiusV() + m) * H, -sv0 + 2 * m * H);
-    if (!(lu < hu) || !(lv < hv))
+    // The window of grid nodes: the blocks' footprint (stencil and filter margin included) within
+    // the screen's (with the same margin).
+    const SliceGrid& g = f.Slices;
+    const SliceStencils& st = this->State->Stencils;
+    glm::dvec2 zmin(inf), zmax(-inf);
+    for (const LevelBlock& b : blocks)
     {
-      res.Skipped = coefficients;
-      res.TotalSeconds = Seconds(tStart, Clock::now());
-      return res; // nothing on screen
+      if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
+        continue;
+      for (int corner = 0; corner < 8; ++corner)
+      {
+        glm::dvec3 k;
+        for (int a = 0; a < 3; ++a)
+          k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? b.View.Size[a] - 1.0 : 0.0);
+        const glm::dvec2 z = g.Position(k);
+        zmin = glm::min(zmin, z);
+        zmax = glm::max(zmax, z);
+      }
     }
-    grid.OriginU = H * std::floor(lu / H);
-    grid.OriginV = H * std::floor(lv / H);
-    const double nu = std::floor((hu - grid.OriginU) / H) + 1, nv = std::floor((hv - grid.OriginV) / H) + 1;
-    if (nu * nv * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
+    const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
+    glm::dvec2 smin(inf), smax(-inf);
+    for (int corner = 0; corner < 4; ++corner)
+    {
+      const glm::dvec2 p = cs + glm::dvec2((corner & 1) ? -f.Su0 : f.Su0, (corner & 2) ? -f.Sv0 : f.Sv0);
+      const glm::dvec2 z = g.Inverse * p;
+      smin = glm::min(smin, z);
+      smax = glm::max(smax, z);
+    }
+    const int m = FilterMargin(f.Ng);
+    std::array<long long, 2> lo, hi;
+    for (int a = 0; a < 2; ++a)
+    {
+      if (!(zmin[a] <= zmax[a]) || !std::isfinite(smin[a]) || !std::isfinite(smax[a]))
+      {
+        res.Skipped = coefficients;
+        return false;
+      }
+      const double l = std::max(std::floor(zmin[a]) + st.First(a) - m, std::floor(smin[a]) - (f.Ng + 2) - 2 * m);
+      const double h = std::min(std::floor(zmax[a]) + st.First(a) + st.Width(a) + m, std::ceil(smax[a]) + (f.Ng + 2) + 2 * m);
+      if (!(l <= h) || h - l > 1e9)
+      {
+        if (h - l > 1e9)
+          throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+        res.Skipped = coefficients;
+        return false; // nothing on screen
+      }
+      const long long M = g.Steps[a].M;
+      lo[a] = static_cast<long long>(l);
+      lo[a] -= ((lo[a] % M) + M) % M; // a multiple of M
+      hi[a] = static_cast<long long>(h);
+    }
+    const double nodes = static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(hi[1] - lo[1] + 1);
+    if (nodes * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
     {
       throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
     }
-    grid.Nu = static_cast<int>(nu);
-    grid.Nv = static_cast<int>(nv);
+    f.Lo = lo;
+    f.Grid.Nu = static_cast<int>(hi[0] - lo[0] + 1);
+    f.Grid.Nv = static_cast<int>(hi[1] - lo[1] + 1);
+    f.Grid.Step = res.GridStep;
+    f.Grid.Values = SplatSlices(blocks, st, lo, { { f.Grid.Nu, f.Grid.Nv } }, skipBelow, clip, opt.Parallel,
+      *this->State->Workspace, tally);
   }
   else
   {
-    grid.OriginU = su0;
-    grid.OriginV = sv0;
-    grid.Nu = screen.Width;
-    grid.Nv = screen.Height;
+    // Screen-aligned grid: screen coordinates of the coefficient centres u(k) = u0 + k . du.
+    const KernelTable& T = this->State->Table;
+    const glm::dvec3 base = f.Geometry->Origin - screen.Center;
+    const double cu0 = glm::dot(base, screen.Frame.X), cv0 = glm::dot(base, screen.Frame.Y);
+    const glm::dvec3 du(glm::dot(f.A[0], screen.Frame.X), glm::dot(f.A[1], screen.Frame.X), glm::dot(f.A[2], screen.Frame.X));
+    const glm::dvec3 dv(glm::dot(f.A[0], screen.Frame.Y), glm::dot(f.A[1], screen.Frame.Y), glm::dot(f.A[2], screen.Frame.Y));
+    double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
+    for (const LevelBlock& b : blocks)
+    {
+      if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
+        continue;
+      for (int corner = 0; corner < 8; ++corner)
+      {
+        glm::dvec3 k;
+        for (int a = 0; a < 3; ++a)
+          k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? b.View.Size[a] - 1.0 : 0.0);
+        const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+      }
+    }
+    Grid2D& grid = f.Grid;
+    const double H = f.H;
+    grid.Step = H;
+    if (f.Lsq)
+    {
+      const int m = FilterMargin(f.Ng);
+      const double lu = std::max(umin - (T.RadiusU() + m) * H, f.Su0 - 2 * m * H);
+      const double hu = std::min(umax + (T.RadiusU() + m) * H, -f.Su0 + 2 * m * H);
+      const double lv = std::max(vmin - (T.RadiusV() + m) * H, f.Sv0 - 2 * m * H);
+      const double hv = std::min(vmax + (T.RadiusV() + m) * H, -f.Sv0 + 2 * m * H);
+      if (!(lu < hu) || !(lv < hv))
+      {
+        res.Skipped = coefficients;
+        return false; // nothing on screen
+      }
+      grid.OriginU = H * std::floor(lu / H);
+      grid.OriginV = H * std::floor(lv / H);
+      const double nu = std::floor((hu - grid.OriginU) / H) + 1, nv = std::floor((hv - grid.OriginV) / H) + 1;
+      if (nu * nv * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
+      {
+        throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+      }
+      grid.Nu = static_cast<int>(nu);
+      grid.Nv = static_cast<int>(nv);
+    }
+    else
+    {
+      grid.OriginU = f.Su0;
+      grid.OriginV = f.Sv0;
+      grid.Nu = screen.Width;
+      grid.Nv = screen.Height;
+    }
+    SplatWithTable(blocks, T, cu0, cv0, du, dv, skipBelow, clip, opt.FloatAccumulation, opt.MaxGridBytes,
+      opt.Parallel, grid, tally);
   }
-  res.GridNu = grid.Nu;
-  res.GridNv = grid.Nv;
-  const std::size_t gridSize = static_cast<std::size_t>(grid.Nu) * grid.Nv;
+  res.GridNu = f.Grid.Nu;
+  res.GridNv = f.Grid.Nv;
+  const double cell = std::fabs(glm::determinant(f.A));
+  res.Splats = tally.Splats;
+  res.Skipped = tally.Skipped;
+  res.StencilNodes = tally.StencilNodes;
+  res.SkippedMass = tally.SkippedMass * cell;
+  res.TotalMass = tally.TotalMass * cell;
+  return true;
+}
 
-  // Splat: chunks of (y, z) lines of all blocks, one private double grid each, summed in chunk order.
-  const auto tSplat = Clock::now();
-  std::vector<std::size_t> firstLine(blocks.size() + 1, 0); // global index of each block's first line
-  for (std::size_t b = 0; b < blocks.size(); ++b)
+void SplatRenderer::ShowAtPixels(Frame& f, RenderResult& res)
+{
+  const Screen& screen = *f.View;
+  if (f.UseSlices)
   {
-    firstLine[b + 1] = firstLine[b] + blocks[b].View.Size[1] * blocks[b].View.Size[2];
+    // Pixel (i, j) in node coordinates of the grid window.
+    const SliceGrid& g = f.Slices;
+    const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
+    const glm::dvec2 z = g.Inverse * (cs + glm::dvec2(f.Su0, f.Sv0)) - glm::dvec2(f.Lo[0], f.Lo[1]);
+    const glm::dvec2 di = g.Inverse * glm::dvec2(screen.Pixel, 0.0), dj = g.Inverse * glm::dvec2(0.0, screen.Pixel);
+    const double z00[2] = { z.x, z.y }, dzdi[2] = { di.x, di.y }, dzdj[2] = { dj.x, dj.y };
+    SplineToScreenAffine(f.Grid, f.Ng, z00, dzdi, dzdj, screen.Width, screen.Height, res.Image.data(), f.Opt->Parallel);
   }
-  const std::size_t lines = firstLine.back();
-  std::size_t chunks = std::min<std::size_t>(8, lines);
-  chunks = std::max<std::size_t>(1,
-    std::min(chunks, opt.MaxGridBytes / std::max<std::size_t>(1, gridSize * sizeof(double))));
-  std::vector<std::vector<double>> grids(opt.FloatAccumulation ? 0 : chunks);
-  std::vector<std::vector<float>> gridsF(opt.FloatAccumulation ? chunks : 0);
-  std::vector<std::size_t> splatted(chunks, 0), skipped(chunks, 0);
-  std::vector<double> skippedMass(chunks, 0.0), totalMass(chunks, 0.0);
-  const double skipBelow = std::max(0.0, opt.SkipBelow);
-  const double invH = 1.0 / H;
-  const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
-  // Clipping: per plane, the signed distance of coefficient k's centre is d0 + k . dk (affine in
-  // k), and the basis function's extent along the normal is sum_i |n . a_i| (n+1)/2.
-  struct Clip
+  else if (f.Lsq)
   {
-    double D0;
-    glm::dvec3 Dk, Proj; // n . a_i per lattice axis
-    double Sigma, Reach;
-    int Axis;             // the lattice axis the normal is parallel to, or -1
-  };
-  std::vector<Clip> clips;
-  for (const glm::dvec4& pl : opt.ClipPlanes)
-  {
-    glm::dvec3 n(pl.x, pl.y, pl.z);
-    const double len = glm::length(n);
-    if (!(len > 0) || !std::isfinite(len))
-    {
-      throw std::invalid_argument("clipping plane with a zero or non-finite normal");
-    }
-    n /= len;
-    Clip c;
-    c.D0 = glm::dot(n, geometry.Origin) + pl.w / len;
-    c.Dk = glm::dvec3(glm::dot(n, A[0]), glm::dot(n, A[1]), glm::dot(n, A[2]));
-    c.Proj = c.Dk;
-    double var = 0, reach = 0;
-    int nonzero = 0, axis = -1;
-    for (int i = 0; i < 3; ++i)
-    {
-      var += c.Proj[i] * c.Proj[i] * (opt.SplatDegree + 1) / 12.0; // variance of beta^n is (n+1)/12
-      reach += std::fabs(c.Proj[i]) * 0.5 * (opt.SplatDegree + 1);
-      if (std::fabs(c.Proj[i]) > 1e-12 * glm::length(A[i]))
-      {
-        ++nonzero;
-        axis = i;
-      }
-    }
-    c.Sigma = std::sqrt(var);
-    c.Reach = reach;
-    c.Axis = nonzero == 1 ? axis : -1;
-    clips.push_back(c);
-  }
-  // Fraction of a basis function's mass on the kept side of every plane (product over planes).
-  auto keptFraction = [&](double x, double y, double z) {
-    double f = 1.0;
-    for (const Clip& c : clips)
-    {
-      const double dist = c.D0 + c.Dk.x * x + c.Dk.y * y + c.Dk.z * z;
-      if (dist >= c.Reach)
-      {
-        continue;
-      }
-      if (dist <= -c.Reach)
-      {
-        return 0.0;
-      }
-      if (c.Axis >= 0)
-      {
-        // Exact: the mass of beta^n(w) with proj w >= -dist.
-        const double a = c.Proj[c.Axis];
-        f *= 1.0 - bspline::Integral(opt.SplatDegree, -dist / std::fabs(a));
-      }
-      else
-      {
-        f *= 0.5 * std::erfc(-dist / (std::sqrt(2.0) * c.Sigma));
-      }
-    }
-    return f;
-  };
-  // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
-  auto splatChunk = [&](std::size_t c, auto* g) {
-    using Acc = std::remove_pointer_t<decltype(g)>;
-    const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
-    // Local tallies (kept in registers in the scan over mostly-empty lines).
-    std::size_t nSkipped = 0, nSplatted = 0;
-    double mSkipped = 0, mTotal = 0;
-    std::size_t block = static_cast<std::size_t>(
-      std::upper_bound(firstLine.begin(), firstLine.end(), l0) - firstLine.begin()) - 1;
-    for (std::size_t global = l0; global < l1; ++global)
-    {
-      while (global >= firstLine[block + 1])
-      {
-        ++block;
-      }
-      const LevelView& level = blocks[block].View;
-      const std::array<long long, 3>& off = blocks[block].Offset;
-      const std::size_t nx = level.Size[0], line = global - firstLine[block];
-      if (clips.empty() && blocks[block].MaxAbs <= skipBelow && blocks[block].SumAbs >= 0 && line == 0 &&
-        firstLine[block + 1] <= l1)
-      {
-        // A whole block below the threshold, inside this chunk: passed over, its mass from its summary.
-        nSkipped += level.Size[0] * level.Size[1] * level.Size[2];
-        mSkipped += blocks[block].SumAbs;
-        mTotal += blocks[block].SumAbs;
-        global = firstLine[block + 1] - 1;
-        continue;
-      }
-      if (level.Lines && static_cast<double>(level.Lines->MaxAbs[line]) <= skipBelow)
-      {
-        // Every coefficient of the line would be skipped: pass over it without reading it.
-        nSkipped += nx;
-        mSkipped += level.Lines->SumAbs[line];
-        mTotal += level.Lines->SumAbs[line];
-        continue;
-      }
-      const double x0 = static_cast<double>(off[0]);
-      const double y = static_cast<double>(static_cast<long long>(line % level.Size[1]) + off[1]);
-      const double z = static_cast<double>(static_cast<long long>(line / level.Size[1]) + off[2]);
-      const std::size_t offset = line * nx;
-      const double gu = (cu0 + x0 * du.x + y * du.y + z * du.z - grid.OriginU) * invH;
-      const double gv = (cv0 + x0 * dv.x + y * dv.y + z * dv.z - grid.OriginV) * invH;
-      const double sgu = du.x * invH, sgv = dv.x * invH;
-      // Viewport culling: a line whose every stencil misses the grid is not splatted (its
-      // coefficients still count in the mass totals).
-      const double uEnd = gu + (static_cast<double>(nx) - 1) * sgu, vEnd = gv + (static_cast<double>(nx) - 1) * sgv;
-      if (std::max(gu, uEnd) < -Ru - 1.0 || std::min(gu, uEnd) > grid.Nu + Ru + 1.0 ||
-        std::max(gv, vEnd) < -Rv - 1.0 || std::min(gv, vEnd) > grid.Nv + Rv + 1.0)
-      {
-        nSkipped += nx;
-        if (level.Lines)
-        {
-          mTotal += level.Lines->SumAbs[line];
-        }
-        else
-        {
-          for (std::size_t x = 0; x < nx; ++x)
-          {
-            mTotal += std::fabs(level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x]);
-          }
-        }
-        continue;
-      }
-      for (std::size_t x = 0; x < nx; ++x)
-      {
-        double coef = level.Float ? static_cast<double>(level.Float[offset + x]) : level.Double[offset + x];
-        if (!clips.empty() && coef != 0.0)
-        {
-          coef *= keptFraction(x0 + static_cast<double>(x), y, z);
-        }
-        const double mag = std::fabs(coef);
-        mTotal += mag;
-        if (mag <= skipBelow)
-        {
-          mSkipped += mag;
-          ++nSkipped;
-          continue;
-        }
-        const double pu = gu + x * sgu, pv = gv + x * sgv;
-        const double fiu = std::floor(pu), fiv = std::floor(pv);
-        const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
-        const int au = iu - Ru, av = iv - Rv; // first node
-        const int a0 = std::max(0, -au), a1 = std::min(Wu, grid.Nu - au);
-        const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
-        if (a0 >= a1 || b0 >= b1)
-        {
-          ++nSkipped;
-          continue;
-        }
-        const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
-        const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
-        const double tu = xq - phu, tv = yq - phv;
-        const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
-        const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
-        const float* s00 = T.Stencil(phu, phv);
-        const float* s10 = T.Stencil(phu + 1, phv);
-        const float* s01 = T.Stencil(phu, phv + 1);
-        const float* s11 = T.Stencil(phu + 1, phv + 1);
-        for (int b = b0; b < b1; ++b)
-        {
-          Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
-          const int o = b * Wu;
-          for (int a = a0; a < a1; ++a)
-          {
-            row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
-          }
-        }
-        ++nSplatted;
-      }
-    }
-    skipped[c] = nSkipped;
-    splatted[c] = nSplatted;
-    skippedMass[c] = mSkipped;
-    totalMass[c] = mTotal;
-  };
-  RunParallel(opt.Parallel, chunks, [&](std::size_t c0, std::size_t c1) {
-    for (std::size_t c = c0; c < c1; ++c)
-    {
-      if (opt.FloatAccumulation)
-      {
-        gridsF[c].assign(gridSize, 0.0f);
-        splatChunk(c, gridsF[c].data());
-      }
-      else
-      {
-        grids[c].assign(gridSize, 0.0);
-        splatChunk(c, grids[c].data());
-      }
-    }
-  });
-  if (opt.FloatAccumulation)
-  {
-    for (std::size_t c = 1; c < chunks; ++c)
-    {
-      for (std::size_t i = 0; i < gridSize; ++i)
-      {
-        gridsF[0][i] += gridsF[c][i];
-      }
-    }
-    grid.Values.assign(gridsF[0].begin(), gridsF[0].end());
+    SplineToScreen(f.Grid, f.Ng, f.Su0, f.Sv0, screen.Pixel, screen.Width, screen.Height, res.Image.data(),
+      f.Opt->Parallel);
   }
   else
   {
-    grid.Values.swap(grids[0]);
-    for (std::size_t c = 1; c < chunks; ++c)
+    for (std::size_t i = 0; i < f.Grid.Values.size(); ++i)
     {
-      const std::vector<double>& g = grids[c];
-      for (std::size_t i = 0; i < gridSize; ++i)
-      {
-        grid.Values[i] += g[i];
-      }
-      std::vector<double>().swap(grids[c]);
+      res.Image[i] = static_cast<float>(f.Grid.Values[i]);
     }
   }
-  const double cell = std::fabs(glm::determinant(A));
-  res.StencilNodes = 0;
-  for (std::size_t c = 0; c < chunks; ++c)
-  {
-    res.Splats += splatted[c];
-    res.Skipped += skipped[c];
-    res.StencilNodes += splatted[c] * static_cast<std::size_t>(Wu) * static_cast<std::size_t>(Wv);
-    res.SkippedMass += skippedMass[c] * cell;
-    res.TotalMass += totalMass[c] * cell;
-  }
-  res.SplatSeconds = Seconds(tSplat, Clock::now());
-
-  // Filters.
-  const auto tFilters = Clock::now();
-  if (lsq)
-  {
-    DualToSpline(grid, ng, opt.Parallel);
-    SplineToScreen(grid, ng, su0, sv0, screen.Pixel, screen.Width, screen.Height, res.Image.data(),
-      opt.Parallel);
-  }
-  else
-  {
-    for (std::size_t i = 0; i < gridSize; ++i)
-    {
-      res.Image[i] = static_cast<float>(grid.Values[i]);
-    }
-  }
-  res.FiltersSeconds = Seconds(tFilters, Clock::now());
-  res.TotalSeconds = Seconds(tStart, Clock::now());
-  return res;
 }
 } // namespace wsplat

@@ -3,26 +3,32 @@
  * @file wsplatRenderer.h
  * @brief The splatting engine: one pyramid level + one parallel view -> float X-ray image (no VTK types).
  *
- * Method 2 (least-squares, the paper's proposal): every nonzero coefficient of
- * level j adds the stencil of the per-view kernel table xi (eq. (12)) to a 2D
- * grid of step H_j = 2^j h s (s: the smallest voxel spacing), the grid is
- * converted dual -> spline (DualToSpline) and the spline is evaluated at the
- * pixel centres (SplineToScreen, the B-spline interpolation to screen
- * resolution followed by spline -> cardinal). Method 1 (Gross et al.) adds
- * samples of the exact splat chi at every pixel instead.
+ * A frame is the paper's pipeline in four stages, each a unit of its own:
+ *  1. view set-up (what depends on the view, not on the coefficients; cached per view): the slice
+ *     grid of the view and its exact stencils (wsplatSliceGrid.h), or a kernel table
+ *     (wsplatKernelTable.h), and the predicted error of eq. (10);
+ *  2. splat: every coefficient of level j adds its least-squares kernel (eq. (12)) to the dual
+ *     grid (wsplatSliceSplat.h: one dense correlation per lattice slice; wsplatTableSplat.h:
+ *     table stencils at interpolated phases);
+ *  3. dual -> spline: the Gram filter (b^{2n_g+1} x b^{2n_g+1})^{-1} (DualToSpline);
+ *  4. cardinal at screen resolution: the grid spline evaluated at the pixel centres
+ *     (SplineToScreenAffine on a slice grid, SplineToScreen on a screen-aligned one).
+ *
+ * Method 2 (least squares, the paper's proposal) puts the grid on the projected lattice of the
+ * level (grid step h_j = 2^j h along the lattice axes of a slice, snapped to a ratio P / M of
+ * lattice steps) and splats exact stencils; Kernel = Table keeps the screen-aligned grid of step
+ * H_j = 2^j h s (s: the smallest voxel spacing) with tabulated kernels, as before. Method 1
+ * (Gross et al.) adds samples of the exact splat chi at every pixel (a table of chi).
  *
  * Output: image(i, j) = line integral (scalar x world length) of the level-j
  * spline model sum_k c_j(k) phi_{j,k} along Frame.Direction through the pixel
  * centre Center + (i - (W-1)/2) P X + (j - (H-1)/2) P Y; row-major, i fastest.
  *
- * Determinism: coefficients are split into a number of chunks that depends
- * only on the data and the grid size, each chunk accumulates in double into a
- * private grid, and the grids are summed in chunk order: the image is
- * bit-identical for every thread count.
+ * Determinism: the work is split into pieces that depend only on the data and the grid, and
+ * partial sums are added in a fixed order: the image is bit-identical for every thread count.
  *
- * Caching: the kernel table and the predicted error are kept for the last
- * (direction, lattice, step, degree, oversampling) and rebuilt only when one
- * of these changes, so pan and zoom that keep the grid step re-use them.
+ * Caching: the view set-up is kept for the last view and rebuilt only when it changes; the slice
+ * grid is anchored at the world origin, so panning and zooming re-use it.
  *
  * Thread safety: one renderer per thread (it owns its caches); Render runs its
  * work through options.Parallel.
@@ -31,6 +37,7 @@
 #define wsplatRenderer_h
 
 #include "wsplatKernelTable.h"
+#include "wsplatLevelView.h"
 #include "wsplatParallel.h"
 #include "wsplatPyramid.h"
 #include "wsplatSplat.h"
@@ -53,40 +60,6 @@ struct VolumeGeometry
   glm::dmat3 Direction{ 1.0 };
 };
 
-/// Per x-line summaries of a level (Size[1] x Size[2] lines, y fastest): max |c| (rounded up to
-/// float) and sum |c|. With them, lines that a skip threshold would drop are not read at all.
-struct LineSummary
-{
-  std::vector<float> MaxAbs;
-  std::vector<double> SumAbs;
-};
-
-/// Read-only view of one level's coefficients (float or double).
-struct LevelView
-{
-  const float* Float = nullptr;
-  const double* Double = nullptr;
-  pyramid::Dims Size{ { 0, 0, 0 } };
-  std::array<int, 3> Log2Step{ { 0, 0, 0 } };
-  /// Optional line summaries (SummarizeLines); must describe these coefficients.
-  const LineSummary* Lines = nullptr;
-};
-
-/// A block of one level's coefficients whose first coefficient is lattice index Offset of the
-/// level (blocks of one render share its geometry and must not overlap).
-struct LevelBlock
-{
-  LevelView View;
-  std::array<long long, 3> Offset{ { 0, 0, 0 } };
-  /// Optional summaries of the block (max |c| rounded up, sum |c|): when max |c| is at most the
-  /// skip threshold the block is passed over unread. Negative SumAbs: unknown.
-  double MaxAbs = std::numeric_limits<double>::infinity();
-  double SumAbs = -1.0;
-};
-
-/// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).
-LineSummary SummarizeLines(const LevelView& level);
-
 /// A parallel-projection screen.
 struct Screen
 {
@@ -102,16 +75,28 @@ enum class SplatMethod
   FullResolution ///< Method 1
 };
 
+/// How Method 2 forms its least-squares kernels.
+enum class SplatKernel
+{
+  SliceStencils, ///< exact stencils on the slice grid of the view (default)
+  Table          ///< a kernel table on a screen-aligned grid, bilinear in the phase (Oversampling)
+};
+
 struct RenderOptions
 {
   int SplatDegree = 3;     ///< degree of the volume B-splines (the pyramid's)
   double Step = 1.0;       ///< h: grid step of level 0 in units of the smallest voxel spacing
   int GridDegree = 3;      ///< n_g in {0, 1, 3, 5}
   SplatMethod Method = SplatMethod::LeastSquares;
-  int Oversampling = 32;   ///< kernel-table points per grid step (Method 1: per pixel)
-  bool AccurateError = true; ///< 2D eq. (10) at the view; else the tensor 1D model
+  /// Method 2's kernels. Slice stencils need a grid step within [1/16, 4] lattice steps along the
+  /// slice axes; otherwise the table is used.
+  SplatKernel Kernel = SplatKernel::SliceStencils;
+  int Oversampling = 32;   ///< kernel-table points per grid step (Method 1: per pixel; table kernels)
+  /// Table kernels: 2D eq. (10) at the view (else the tensor 1D model). Slice stencils always
+  /// evaluate eq. (10) exactly on their grid.
+  bool AccurateError = true;
   std::size_t MaxGridBytes = std::size_t(1) << 30; ///< refuse grids larger than this
-  bool FloatAccumulation = false; ///< accumulate in float (for comparison only; default double)
+  bool FloatAccumulation = false; ///< table kernels: accumulate in float (for comparison only)
   /**
    * Clipping half-spaces (n, d): the part of the volume with n . x + d >= 0 (world) is kept. A
    * basis function cut by a plane is splatted with the fraction of its mass on the kept side
@@ -131,8 +116,11 @@ struct RenderResult
   std::vector<float> Image;
   int Width = 0, Height = 0;
   int Level = 0;
-  double Step = 1.0;        ///< h
-  double GridStep = 1.0;    ///< H_j in world units
+  double Step = 1.0;        ///< h (slice grid: the snapped step along its first axis, in units of s)
+  double GridStep = 1.0;    ///< H_j in world units (slice grid: the square root of its cell area)
+  bool SliceGrid = false;   ///< the grid was the view's slice grid (else screen-aligned)
+  int SliceAxis = -1;       ///< slice grid: the lattice axis cut into slices
+  std::array<double, 2> GridSteps{ { 0.0, 0.0 } }; ///< slice grid: lattice steps per grid step, per axis
   int GridDegree = 3;
   double PredictedError = 0.0; ///< eq. (10): relative L2 error of one splat on the grid (worst case)
   double TablesSeconds = 0, SplatSeconds = 0, FiltersSeconds = 0, TotalSeconds = 0;
@@ -140,6 +128,9 @@ struct RenderResult
   std::size_t Skipped = 0;  ///< zero, small (SkipBelow) or off-screen coefficients skipped
   double SkippedMass = 0;   ///< sum of |c| |det A| over coefficients skipped for being small
   double TotalMass = 0;     ///< sum of |c| |det A| over all coefficients
+  /// Integral of the rendered 2D function (sum of the grid's spline coefficients x cell area): the
+  /// projected mass, whatever the pixels sample of it (Method 2; Method 1: sum of the image x P^2).
+  double GridMass = 0;
   /// Bound on the relative L1 image error from skipping: SkippedMass / TotalMass (exact bound for
   /// nonnegative data and a screen covering the projection).
   double SkipErrorBound() const { return this->TotalMass > 0 ? this->SkippedMass / this->TotalMass : 0.0; }
@@ -161,13 +152,13 @@ public:
     const Screen& screen, const RenderOptions& options);
 
   /**
-   * Render the blocks of one level together: one grid, one table, one filter pass, as if they
+   * Render the blocks of one level together: one grid, one set-up, one filter pass, as if they
    * were one volume whose coefficients outside the blocks are zero (sparse volumes, bricks).
    */
   RenderResult Render(const std::vector<LevelBlock>& blocks, int levelIndex, const VolumeGeometry& geometry,
     const Screen& screen, const RenderOptions& options);
 
-  /// The kernel table of the last render (valid until the next Render).
+  /// The kernel table of the last render that used one (valid until the next Render).
   const KernelTable* LastTable() const;
 
   /// Lattice-to-world matrix A of a level: Direction diag(Spacing 2^Log2Step).
@@ -179,7 +170,11 @@ public:
 
 private:
   struct Cache;
+  struct Frame;
   std::unique_ptr<Cache> State;
+  void SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
+  bool SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
+  void ShowAtPixels(Frame& f, RenderResult& res);
 };
 } // namespace wsplat
 #endif

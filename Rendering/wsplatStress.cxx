@@ -412,11 +412,19 @@ Result Parameters(const Options& o)
         opt.Parallel = o.Parallel;
         opt.Step = h;
         opt.GridDegree = ng;
-        const auto img = ren.Render(View(v.Levels[j]), static_cast<int>(j), g, s, opt).Image;
         const double mm = ModelMass(v.Levels[j], g);
         char name[96];
-        std::snprintf(name, sizeof(name), "h = %g, n_g = %d, level %zu", h, ng, j);
+        // The image sum of the screen-aligned (table) grid: exact pixel splits for n_g = 0.
+        opt.Kernel = SplatKernel::Table;
+        const auto img = ren.Render(View(v.Levels[j]), static_cast<int>(j), g, s, opt).Image;
+        std::snprintf(name, sizeof(name), "h = %g, n_g = %d, level %zu, table", h, ng, j);
         Keep(r, std::fabs(ImageMass(img, s) - mm) / mm, name);
+        // The slice grid: its cells are parallelograms, so for n_g = 0 the pixels cannot split
+        // them evenly; the mass of its spline instead, and the image sum for n_g >= 1.
+        opt.Kernel = SplatKernel::SliceStencils;
+        const RenderResult sr = ren.Render(View(v.Levels[j]), static_cast<int>(j), g, s, opt);
+        std::snprintf(name, sizeof(name), "h = %g, n_g = %d, level %zu, slices", h, ng, j);
+        Keep(r, std::fabs((ng == 0 ? sr.GridMass : ImageMass(sr.Image, s)) - mm) / mm, name);
       }
     }
   }
@@ -467,20 +475,31 @@ Result Linearity(const Options& o)
     }
     Keep(r, RelMax(iab, lin), "linearity, level " + std::to_string(j));
   }
-  // Shift: pixel = grid step = 1, volume moved by 3 along screen x.
-  s.Pixel = 1.0;
-  VolumeGeometry moved = g;
-  moved.Origin += 3.0 * f.X;
-  const auto i0 = ren.Render(View(va.Levels[0]), 0, g, s, opt).Image;
-  const auto i1 = ren.Render(View(va.Levels[0]), 0, moved, s, opt).Image;
-  std::vector<float> a0, a1;
-  for (int jj = 0; jj < s.Height; ++jj)
-    for (int ii = 0; ii + 3 < s.Width; ++ii)
-    {
-      a0.push_back(i0[jj * s.Width + ii]);
-      a1.push_back(i1[jj * s.Width + ii + 3]);
-    }
-  Keep(r, RelMax(a1, a0), "shift by 3 pixels");
+  // Shift: the volume moved by 3 grid steps along screen x, which is 3 pixels, gives the image
+  // moved by 3 pixels: on the table's screen-aligned grid (pixel = grid step = 1) for any view,
+  // and on the slice grid for a view across x (screen x = the lattice's x axis, a grid axis).
+  auto shifted = [&](const ScreenFrame& view, SplatKernel kernel, const char* name) {
+    Screen sc = SplatRenderer::FitScreen(g, d, view, 64, 64);
+    sc.Pixel = 1.0;
+    RenderOptions so = opt;
+    so.Kernel = kernel;
+    VolumeGeometry moved = g;
+    moved.Origin += 3.0 * view.X;
+    const auto i0 = ren.Render(View(va.Levels[0]), 0, g, sc, so).Image;
+    const auto i1 = ren.Render(View(va.Levels[0]), 0, moved, sc, so).Image;
+    std::vector<float> a0, a1;
+    for (int jj = 0; jj < sc.Height; ++jj)
+      for (int ii = 0; ii + 3 < sc.Width; ++ii)
+      {
+        a0.push_back(i0[jj * sc.Width + ii]);
+        a1.push_back(i1[jj * sc.Width + ii + 3]);
+      }
+    Keep(r, RelMax(a1, a0), name);
+  };
+  shifted(f, SplatKernel::Table, "shift by 3 pixels, table");
+  const glm::dvec3 across = glm::normalize(glm::dvec3(0.0, 0.7, -0.6));
+  const ScreenFrame fx = FrameFromDirectionUp(across, glm::cross(glm::dvec3(1, 0, 0), across));
+  shifted(fx, SplatKernel::SliceStencils, "shift by 3 pixels, slice grid");
   return r;
 }
 

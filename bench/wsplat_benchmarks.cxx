@@ -3,7 +3,8 @@
 //   build/bin/wsplat_benchmarks --benchmark_counters_tabular=true
 // Pyramid of a 256^3 float volume (per level and total, peak memory), the direct B-spline
 // transform beside vtkImageBSplineCoefficients on the same data, kernel-table builds per grid
-// degree, the eq. (10) error model, and one frame per level for 128^3 -> 512^2.
+// degree, the eq. (10) error model, slice stencils and their exact error model, the affine
+// display, and one frame per level for 128^3 -> 512^2 (slice stencils, the table kernel, Method 1).
 #include "vtkFloatArray.h"
 #include "vtkImageBSplineCoefficients.h"
 #include "vtkImageData.h"
@@ -18,6 +19,8 @@
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatSliceGrid.h"
+#include "wsplatGridFilters.h"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -140,6 +143,50 @@ void BM_ErrorModel2D(benchmark::State& state)
   }
 }
 
+// The exact stencils of one view (128 slices of a cubic lattice, oblique view), grid step h = arg / 4.
+void BM_SliceStencils(benchmark::State& state)
+{
+  const double h = state.range(0) / 4.0;
+  const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  wsplat::SliceGrid g;
+  wsplat::MakeSliceGrid(glm::dmat3(1.0), glm::dvec3(0.0), f, { { h, h, h } }, g);
+  for (auto _ : state)
+  {
+    wsplat::SliceStencils st;
+    st.Build(g, 3, static_cast<int>(state.range(1)), 0, 127, wsplat::SMPParallelFor());
+    benchmark::DoNotOptimize(st.SubStencil(0, 0, 0));
+  }
+}
+
+// Eq. (10) on the slice grid of the same view (exact lattice formula), grid step h = arg / 4.
+void BM_SliceGridError(benchmark::State& state)
+{
+  const double h = state.range(0) / 4.0;
+  const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  wsplat::SliceGrid g;
+  wsplat::MakeSliceGrid(glm::dmat3(1.0), glm::dvec3(0.0), f, { { h, h, h } }, g);
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(wsplat::error::RelativeSplatOnSliceGrid(3, static_cast<int>(state.range(1)), g));
+  }
+}
+
+// The cubic grid spline of a 300^2 slice grid evaluated at 512^2 pixels (oblique axes).
+void BM_SplineToScreenAffine(benchmark::State& state)
+{
+  wsplat::Grid2D g;
+  g.Nu = g.Nv = 300;
+  const auto v = Noise(300 * 300);
+  g.Values.assign(v.begin(), v.end());
+  std::vector<float> out(512 * 512);
+  const double z00[2] = { 20.3, 10.7 }, di[2] = { 0.43, 0.12 }, dj[2] = { -0.1, 0.47 };
+  for (auto _ : state)
+  {
+    wsplat::SplineToScreenAffine(g, 3, z00, di, dj, 512, 512, out.data(), wsplat::SMPParallelFor());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 void BM_Frame(benchmark::State& state)
 {
   // One Method-2 frame (tables cached, as while the camera pans) of level j, 128^3 -> 512^2.
@@ -159,7 +206,6 @@ void BM_Frame(benchmark::State& state)
     levels = wsplat::pyramid::Build<float>(s.data(), { { M, M, M } }, o);
   }
   const int j = static_cast<int>(state.range(0));
-  const bool full = state.range(1) != 0;
   wsplat::LevelView v;
   v.Float = levels[j].Approximation.data();
   v.Size = levels[j].Size;
@@ -168,7 +214,8 @@ void BM_Frame(benchmark::State& state)
   const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
   const wsplat::Screen sc = wsplat::SplatRenderer::FitScreen(g, levels[0].Size, f, 512, 512);
   wsplat::RenderOptions o;
-  o.Method = full ? wsplat::SplatMethod::FullResolution : wsplat::SplatMethod::LeastSquares;
+  o.Method = state.range(1) == 1 ? wsplat::SplatMethod::FullResolution : wsplat::SplatMethod::LeastSquares;
+  o.Kernel = state.range(1) == 2 ? wsplat::SplatKernel::Table : wsplat::SplatKernel::SliceStencils;
   o.Parallel = wsplat::SMPParallelFor();
   o.AccurateError = false;
   wsplat::SplatRenderer r;
@@ -188,5 +235,8 @@ BENCHMARK(BM_Reduce3D)->Arg(257)->Arg(129)->Arg(65)->Arg(33)->Unit(benchmark::kM
 BENCHMARK(BM_Pyramid)->Args({ 256, 0 })->Args({ 256, 1 })->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_KernelTable)->Args({ 0, 32 })->Args({ 1, 32 })->Args({ 3, 32 })->Args({ 3, 16 })->Args({ 3, 64 })->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ErrorModel2D)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Frame)->Args({ 0, 0 })->Args({ 1, 0 })->Args({ 2, 0 })->Args({ 3, 0 })->Args({ 4, 0 })->Args({ 0, 1 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SliceStencils)->Args({ 4, 3 })->Args({ 2, 3 })->Args({ 1, 3 })->Args({ 8, 3 })->Args({ 4, 1 })->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SliceGridError)->Args({ 4, 3 })->Args({ 1, 3 })->Args({ 4, 1 })->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SplineToScreenAffine)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Frame)->Args({ 0, 2 })->Args({ 2, 2 })->Args({ 0, 0 })->Args({ 1, 0 })->Args({ 2, 0 })->Args({ 3, 0 })->Args({ 4, 0 })->Args({ 0, 1 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -8,6 +8,8 @@ set(_wsplat_kernel_tests
   TestSplat
   TestErrorModel
   TestKernelTable
+  TestLineKernels
+  TestSliceGrid
   TestRenderer
   TestStress
   TestSlabs

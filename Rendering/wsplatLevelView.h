@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatLevelView.h
+ * @brief Read-only views of one pyramid level's coefficients, whole or in blocks (no VTK types).
+ *
+ * Thread safety: plain value types that point at coefficients owned elsewhere.
+ */
+#ifndef wsplatLevelView_h
+#define wsplatLevelView_h
+
+#include "wsplatPyramid.h"
+
+#include <array>
+#include <limits>
+#include <vector>
+
+namespace wsplat
+{
+/// Per x-line summaries of a level (Size[1] x Size[2] lines, y fastest): max |c| (rounded up to
+/// float) and sum |c|. With them, lines that a skip threshold would drop are not read at all.
+struct LineSummary
+{
+  std::vector<float> MaxAbs;
+  std::vector<double> SumAbs;
+};
+
+/// Read-only view of one level's coefficients (float or double).
+struct LevelView
+{
+  const float* Float = nullptr;
+  const double* Double = nullptr;
+  pyramid::Dims Size{ { 0, 0, 0 } };
+  std::array<int, 3> Log2Step{ { 0, 0, 0 } };
+  /// Optional line summaries (SummarizeLines); must describe these coefficients.
+  const LineSummary* Lines = nullptr;
+  double At(std::size_t i) const { return this->Float ? static_cast<double>(this->Float[i]) : this->Double[i]; }
+};
+
+/// A block of one level's coefficients whose first coefficient is lattice index Offset of the
+/// level (blocks of one render share its geometry and must not overlap).
+struct LevelBlock
+{
+  LevelView View;
+  std::array<long long, 3> Offset{ { 0, 0, 0 } };
+  /// Optional summaries of the block (max |c| rounded up, sum |c|): when max |c| is at most the
+  /// skip threshold the block is passed over unread. Negative SumAbs: unknown.
+  double MaxAbs = std::numeric_limits<double>::infinity();
+  double SumAbs = -1.0;
+};
+
+/// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).
+LineSummary SummarizeLines(const LevelView& level);
+} // namespace wsplat
+#endif

@@ -1,0 +1,309 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatLineKernels.h"
+
+#include "wsplatBSpline.h"
+#include "wsplatSplat.h"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
+#include <stdexcept>
+
+namespace wsplat
+{
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+constexpr int MaxGaussNodes = 64;
+
+GaussLegendreRule BuildRule(int n)
+{
+  // Newton's iteration on the Legendre polynomial P_n from the asymptotic guess of each root.
+  GaussLegendreRule r;
+  r.X.resize(n);
+  r.W.resize(n);
+  for (int i = 0; i < (n + 1) / 2; ++i)
+  {
+    double x = std::cos(Pi * (i + 0.75) / (n + 0.5));
+    double dp = 1.0;
+    for (int it = 0; it < 100; ++it)
+    {
+      double p0 = 1.0, p1 = x;
+      for (int k = 2; k <= n; ++k)
+      {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      if (n == 1)
+      {
+        p0 = 1.0;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1.0);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (std::fabs(dx) < 1e-16)
+      {
+        break;
+      }
+    }
+    // Recompute the derivative at the converged root for the weight.
+    double p0 = 1.0, p1 = x;
+    for (int k = 2; k <= n; ++k)
+    {
+      const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+      p0 = p1;
+      p1 = p2;
+    }
+    dp = n == 1 ? 1.0 : n * (x * p1 - p0) / (x * x - 1.0);
+    const double w = 2.0 / ((1.0 - x * x) * dp * dp);
+    r.X[i] = -x;
+    r.X[n - 1 - i] = x;
+    r.W[i] = r.W[n - 1 - i] = w;
+  }
+  if (n % 2 == 1)
+  {
+    r.X[n / 2] = 0.0; // the middle root, exactly
+  }
+  return r;
+}
+
+double BSplineValue(int n, double x)
+{
+  return n <= 3 ? FastBSpline(n, x) : bspline::Value(n, x);
+}
+} // namespace
+
+const GaussLegendreRule& GaussLegendre(int n)
+{
+  static const std::vector<GaussLegendreRule> rules = [] {
+    std::vector<GaussLegendreRule> r(MaxGaussNodes + 1);
+    for (int k = 1; k <= MaxGaussNodes; ++k)
+    {
+      r[k] = BuildRule(k);
+    }
+    return r;
+  }();
+  if (n < 1 || n > MaxGaussNodes)
+  {
+    throw std::invalid_argument("Gauss-Legendre rules have 1 to 64 nodes");
+  }
+  return rules[n];
+}
+
+void UniformPiecewisePolynomial::Solve(int degree, const double* f, double* c)
+{
+  if (degree == 0)
+  {
+    c[0] = f[0];
+    return;
+  }
+  // Discrete Chebyshev transform on the Lobatto points (exact for degree <= D).
+  const int D = degree;
+  for (int j = 0; j <= D; ++j)
+  {
+    double s = 0.0;
+    for (int k = 0; k <= D; ++k)
+    {
+      const double w = (k == 0 || k == D) ? 0.5 : 1.0;
+      s += w * f[k] * std::cos(Pi * j * k / D);
+    }
+    c[j] = (j == 0 || j == D ? 1.0 : 2.0) * s / D;
+  }
+}
+
+UniformPiecewisePolynomial ScaledBSpline(int n, int p, int m)
+{
+  if (n < 0 || n > bspline::MaxDegree || p < 1 || m < 1)
+  {
+    throw std::invalid_argument("ScaledBSpline: degree in [0, 11], p and m >= 1");
+  }
+  const double h = static_cast<double>(p) / m;
+  // Knots at (i - (n+1)/2) m / p: on the lattice Begin + k / p.
+  const double begin = -0.5 * (n + 1) * m / p;
+  return UniformPiecewisePolynomial::Fit(begin, p, (n + 1) * m, n,
+    [&](double x) { return h * BSplineValue(n, h * x); });
+}
+
+double ScaledCorrelationDirect(int n, int g, double h, double e)
+{
+  // Integrand h beta^n(h u) beta^g(e - u): a polynomial of degree n + g between the knots of both.
+  const double ra = 0.5 * (n + 1) / h, rb = 0.5 * (g + 1);
+  const double lo = std::max(-ra, e - rb), hi = std::min(ra, e + rb);
+  if (!(lo < hi))
+  {
+    return 0.0;
+  }
+  std::vector<double> br = { lo, hi };
+  for (int i = 0; i <= n + 1; ++i)
+  {
+    const double u = (i - 0.5 * (n + 1)) / h;
+    if (u > lo && u < hi)
+      br.push_back(u);
+  }
+  for (int j = 0; j <= g + 1; ++j)
+  {
+    const double u = e - (j - 0.5 * (g + 1));
+    if (u > lo && u < hi)
+      br.push_back(u);
+  }
+  std::sort(br.begin(), br.end());
+  const GaussLegendreRule& G = GaussLegendre(std::max(1, (n + g + 2) / 2));
+  double sum = 0.0;
+  for (std::size_t b = 0; b + 1 < br.size(); ++b)
+  {
+    const double c = 0.5 * (br[b] + br[b + 1]), r = 0.5 * (br[b + 1] - br[b]);
+    if (!(r > 0.0))
+      continue;
+    double piece = 0.0;
+    for (std::size_t k = 0; k < G.X.size(); ++k)
+    {
+      const double u = c + r * G.X[k];
+      piece += G.W[k] * h * bspline::Value(n, h * u) * bspline::Value(g, e - u);
+    }
+    sum += r * piece;
+  }
+  return sum;
+}
+
+UniformPiecewisePolynomial ScaledCorrelation(int n, int g, int p, int m)
+{
+  if (n < 0 || n > bspline::MaxDegree || g < 0 || g > bspline::MaxDegree || p < 1 || m < 1)
+  {
+    throw std::invalid_argument("ScaledCorrelation: degrees in [0, 11], p and m >= 1");
+  }
+  const double h = static_cast<double>(p) / m;
+  // Knots at -R + (i m + j p) / p: on the lattice -R + k / p, k = 0..(n+1) m + (g+1) p.
+  const double R = 0.5 * (n + 1) * m / p + 0.5 * (g + 1);
+  return UniformPiecewisePolynomial::Fit(-R, p, (n + 1) * m + (g + 1) * p, n + g + 1,
+    [&](double e) { return ScaledCorrelationDirect(n, g, h, e); });
+}
+
+namespace
+{
+template <class Make>
+const UniformPiecewisePolynomial& Cached(int kind, int n, int g, int p, int m, Make make)
+{
+  static std::mutex lock;
+  static std::map<std::tuple<int, int, int, int, int>, std::unique_ptr<UniformPiecewisePolynomial>> cache;
+  const auto key = std::make_tuple(kind, n, g, p, m);
+  {
+    std::lock_guard<std::mutex> guard(lock);
+    auto it = cache.find(key);
+    if (it != cache.end())
+    {
+      return *it->second;
+    }
+  }
+  std::unique_ptr<UniformPiecewisePolynomial> made(new UniformPiecewisePolynomial(make()));
+  std::lock_guard<std::mutex> guard(lock);
+  auto it = cache.emplace(key, std::move(made)).first; // another thread's copy wins: same values
+  return *it->second;
+}
+} // namespace
+
+const UniformPiecewisePolynomial& CachedScaledBSpline(int n, int p, int m)
+{
+  return Cached(0, n, 0, p, m, [&] { return ScaledBSpline(n, p, m); });
+}
+
+const UniformPiecewisePolynomial& CachedScaledCorrelation(int n, int g, int p, int m)
+{
+  return Cached(1, n, g, p, m, [&] { return ScaledCorrelation(n, g, p, m); });
+}
+
+void AccumulateLineIntegral(int N, const UniformPiecewisePolynomial& K1, const UniformPiecewisePolynomial& K2,
+  double c1, double c2, double phi1, double phi2, int first1, int count1, int first2, int count2, double scale,
+  double* out)
+{
+  if (count1 <= 0 || count2 <= 0)
+  {
+    return;
+  }
+  const double wHalf = 0.5 * (N + 1);
+  // Breakpoints in w: the knots of beta^N, and where x_a - w c_a crosses a knot of K_a for some
+  // lattice point x_a = l - phi_a. The knots of K_a lie at Begin_a + k / D_a with an integer density
+  // D_a, so over all integers l the crossings are w = (j / D_a - phi_a - Begin_a) / c_a, j integer.
+  std::vector<double> br;
+  br.reserve(64);
+  for (int i = 0; i <= N + 1; ++i)
+  {
+    br.push_back(i - wHalf);
+  }
+  auto crossings = [&](const UniformPiecewisePolynomial& K, double c, double phi) {
+    if (c == 0.0)
+    {
+      return;
+    }
+    const double D = K.GetDensity();
+    const double a = (phi + K.GetBegin() - wHalf * std::fabs(c)) * D;
+    const double b = (phi + K.GetBegin() + wHalf * std::fabs(c)) * D;
+    for (double j = std::floor(a) + 1; j < b; j += 1.0)
+    {
+      br.push_back((j / D - phi - K.GetBegin()) / c);
+    }
+  };
+  crossings(K1, c1, phi1);
+  crossings(K2, c2, phi2);
+  std::sort(br.begin(), br.end());
+  const int degree = N + K1.GetDegree() + K2.GetDegree();
+  const GaussLegendreRule& G = GaussLegendre(std::max(1, (degree + 2) / 2));
+  std::vector<double> k1(count1), k2(count2);
+  const double end1 = first1 + count1 - 1, end2 = first2 + count2 - 1;
+  for (std::size_t b = 0; b + 1 < br.size(); ++b)
+  {
+    const double lo = std::max(br[b], -wHalf), hi = std::min(br[b + 1], wHalf);
+    const double c = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
+    if (!(r > 0.0))
+    {
+      continue;
+    }
+    for (std::size_t g = 0; g < G.X.size(); ++g)
+    {
+      const double w = c + r * G.X[g];
+      const double weight = scale * r * G.W[g] * BSplineValue(N, w);
+      if (weight == 0.0)
+      {
+        continue;
+      }
+      // Lattice points where K_a(l - phi_a - w c_a) can be nonzero.
+      const double s1 = phi1 + w * c1, s2 = phi2 + w * c2;
+      const int a0 = static_cast<int>(std::max(static_cast<double>(first1), std::floor(s1 + K1.GetBegin()) + 1));
+      const int a1 = static_cast<int>(std::min(end1, std::ceil(s1 + K1.GetEnd()) - 1));
+      const int b0 = static_cast<int>(std::max(static_cast<double>(first2), std::floor(s2 + K2.GetBegin()) + 1));
+      const int b1 = static_cast<int>(std::min(end2, std::ceil(s2 + K2.GetEnd()) - 1));
+      if (a0 > a1 || b0 > b1)
+      {
+        continue;
+      }
+      for (int l = a0; l <= a1; ++l)
+      {
+        k1[l - a0] = K1.Evaluate(l - s1);
+      }
+      for (int l = b0; l <= b1; ++l)
+      {
+        k2[l - b0] = weight * K2.Evaluate(l - s2);
+      }
+      for (int l2 = b0; l2 <= b1; ++l2)
+      {
+        double* row = out + static_cast<std::size_t>(l2 - first2) * count1 - first1;
+        const double v = k2[l2 - b0];
+        for (int l1 = a0; l1 <= a1; ++l1)
+        {
+          row[l1] += v * k1[l1 - a0];
+        }
+      }
+    }
+  }
+}
+
+double LineIntegral(int N, const UniformPiecewisePolynomial& K1, const UniformPiecewisePolynomial& K2, double c1,
+  double c2, double x1, double x2)
+{
+  double v = 0.0;
+  AccumulateLineIntegral(N, K1, K2, c1, c2, -x1, -x2, 0, 1, 0, 1, 1.0, &v);
+  return v;
+}
+} // namespace wsplat

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatSliceSplat.h
+ * @brief The splat step of Method 2 on a slice grid: every lattice slice a dense 2D correlation (no VTK types).
+ *
+ * Contract. For blocks of one level's coefficients and the stencils of a view (wsplatSliceGrid.h),
+ * adds to every node l of the grid window [Lo, Lo + N) (grid indices; Lo[a] a multiple of M_a)
+ *
+ *   g(l) = sum_k c'(k) MassFactor xi(l - z(k)),
+ *
+ * c'(k) = c(k) x (the kept fraction of the clipping planes), over the coefficients with
+ * |c'(k)| > SkipBelow whose stencil reaches the window. Grid values are row-major (axis 0 fastest).
+ *
+ * How: the coefficients of one slice and class are copied, as float, into a zero-padded image (rows
+ * along grid axis 0), and each output class is one dense correlation of that image with the
+ * float sub-stencil, accumulated in float over the stencil's taps (at most a few hundred terms)
+ * and added to the double grid once per slice, so rounding stays at float level per slice and
+ * double level across slices. Output rows are shared out in bands, every band adds the slices in
+ * the same order: the grid is bit-identical for every thread count. Rows of zero coefficients
+ * are passed over; lines whose summary is below the threshold are not read; a block whose
+ * summary is below it is passed over unread.
+ *
+ * Thread safety: reentrant; the work runs through the given ParallelFor.
+ */
+#ifndef wsplatSliceSplat_h
+#define wsplatSliceSplat_h
+
+#include "wsplatClip.h"
+#include "wsplatLevelView.h"
+#include "wsplatParallel.h"
+#include "wsplatSliceGrid.h"
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace wsplat
+{
+/// What one splat step did (the same meaning as RenderResult's fields).
+struct SplatTally
+{
+  std::size_t Splats = 0, Skipped = 0, StencilNodes = 0;
+  double SkippedMass = 0, TotalMass = 0; ///< sums of |c'| (not yet times |det A|)
+  void Add(const SplatTally& o)
+  {
+    this->Splats += o.Splats;
+    this->Skipped += o.Skipped;
+    this->StencilNodes += o.StencilNodes;
+    this->SkippedMass += o.SkippedMass;
+    this->TotalMass += o.TotalMass;
+  }
+};
+
+/// Buffers that SplatSlices keeps between calls (one per renderer; not shared by concurrent calls).
+struct SliceWorkspace;
+using SliceWorkspacePtr = std::unique_ptr<SliceWorkspace, void (*)(SliceWorkspace*)>;
+SliceWorkspacePtr MakeSliceWorkspace();
+
+/**
+ * Splat `blocks` with `stencils` onto the window of nodes [lo[a], lo[a] + count[a]) and return
+ * the grid values (count[0] x count[1], double). Every block's slices must lie in the stencils'
+ * slice range.
+ */
+std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const SliceStencils& stencils,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
+  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally);
+} // namespace wsplat
+#endif

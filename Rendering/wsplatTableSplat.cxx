@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatTableSplat.h"
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+namespace wsplat
+{
+void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T, double cu0, double cv0,
+  const glm::dvec3& du, const glm::dvec3& dv, double skipBelow, const ClipSet& clip, bool floatAccumulation,
+  std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, SplatTally& tally)
+{
+  const std::size_t gridSize = static_cast<std::size_t>(grid.Nu) * grid.Nv;
+  // Chunks of (y, z) lines of all blocks, one private grid each, summed in chunk order.
+  std::vector<std::size_t> firstLine(blocks.size() + 1, 0); // global index of each block's first line
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    firstLine[b + 1] = firstLine[b] + blocks[b].View.Size[1] * blocks[b].View.Size[2];
+  }
+  const std::size_t lines = firstLine.back();
+  std::size_t chunks = std::min<std::size_t>(8, lines);
+  chunks = std::max<std::size_t>(1,
+    std::min(chunks, maxGridBytes / std::max<std::size_t>(1, gridSize * sizeof(double))));
+  std::vector<std::vector<double>> grids(floatAccumulation ? 0 : chunks);
+  std::vector<std::vector<float>> gridsF(floatAccumulation ? chunks : 0);
+  std::vector<SplatTally> tallies(chunks);
+  const double invH = 1.0 / grid.Step;
+  const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
+  auto splatChunk = [&](std::size_t c, auto* g) {
+    using Acc = std::remove_pointer_t<decltype(g)>;
+    const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
+    // Local tallies (kept in registers in the scan over mostly-empty lines).
+    std::size_t nSkipped = 0, nSplatted = 0;
+    double mSkipped = 0, mTotal = 0;
+    std::size_t block = static_cast<std::size_t>(
+      std::upper_bound(firstLine.begin(), firstLine.end(), l0) - firstLine.begin()) - 1;
+    for (std::size_t global = l0; global < l1; ++global)
+    {
+      while (global >= firstLine[block + 1])
+      {
+        ++block;
+      }
+      const LevelView& level = blocks[block].View;
+      const std::array<long long, 3>& off = blocks[block].Offset;
+      const std::size_t nx = level.Size[0], line = global - firstLine[block];
+      if (clip.Empty() && blocks[block].MaxAbs <= skipBelow && blocks[block].SumAbs >= 0 && line == 0 &&
+        firstLine[block + 1] <= l1)
+      {
+        // A whole block below the threshold, inside this chunk: passed over, its mass from its summary.
+        nSkipped += level.Size[0] * level.Size[1] * level.Size[2];
+        mSkipped += blocks[block].SumAbs;
+        mTotal += blocks[block].SumAbs;
+        global = firstLine[block + 1] - 1;
+        continue;
+      }
+      if (level.Lines && static_cast<double>(level.Lines->MaxAbs[line]) <= skipBelow)
+      {
+        // Every coefficient of the line would be skipped: pass over it without reading it.
+        nSkipped += nx;
+        mSkipped += level.Lines->SumAbs[line];
+        mTotal += level.Lines->SumAbs[line];
+        continue;
+      }
+      const double x0 = static_cast<double>(off[0]);
+      const double y = static_cast<double>(static_cast<long long>(line % level.Size[1]) + off[1]);
+      const double z = static_cast<double>(static_cast<long long>(line / level.Size[1]) + off[2]);
+      const std::size_t offset = line * nx;
+      const double gu = (cu0 + x0 * du.x + y * du.y + z * du.z - grid.OriginU) * invH;
+      const double gv = (cv0 + x0 * dv.x + y * dv.y + z * dv.z - grid.OriginV) * invH;
+      const double sgu = du.x * invH, sgv = dv.x * invH;
+      // Viewport culling: a line whose every stencil misses the grid is not splatted (its
+      // coefficients still count in the mass totals).
+      const double uEnd = gu + (static_cast<double>(nx) - 1) * sgu, vEnd = gv + (static_cast<double>(nx) - 1) * sgv;
+      if (std::max(gu, uEnd) < -Ru - 1.0 || std::min(gu, uEnd) > grid.Nu + Ru + 1.0 ||
+        std::max(gv, vEnd) < -Rv - 1.0 || std::min(gv, vEnd) > grid.Nv + Rv + 1.0)
+      {
+        nSkipped += nx;
+        if (level.Lines)
+        {
+          mTotal += level.Lines->SumAbs[line];
+        }
+        else
+        {
+          for (std::size_t x = 0; x < nx; ++x)
+          {
+            mTotal += std::fabs(level.At(offset + x));
+          }
+        }
+        continue;
+      }
+      for (std::size_t x = 0; x < nx; ++x)
+      {
+        double coef = level.At(offset + x);
+        if (!clip.Empty() && coef != 0.0)
+        {
+          coef *= clip.KeptFraction(x0 + static_cast<double>(x), y, z);
+        }
+        const double mag = std::fabs(coef);
+        mTotal += mag;
+        if (mag <= skipBelow)
+        {
+          mSkipped += mag;
+          ++nSkipped;
+          continue;
+        }
+        const double pu = gu + x * sgu, pv = gv + x * sgv;
+        const double fiu = std::floor(pu), fiv = std::floor(pv);
+        const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
+        const int au = iu - Ru, av = iv - Rv; // first node
+        const int a0 = std::max(0, -au), a1 = std::min(Wu, grid.Nu - au);
+        const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
+        if (a0 >= a1 || b0 >= b1)
+        {
+          ++nSkipped;
+          continue;
+        }
+        const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
+        const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
+        const double tu = xq - phu, tv = yq - phv;
+        const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
+        const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
+        const float* s00 = T.Stencil(phu, phv);
+        const float* s10 = T.Stencil(phu + 1, phv);
+        const float* s01 = T.Stencil(phu, phv + 1);
+        const float* s11 = T.Stencil(phu + 1, phv + 1);
+        for (int b = b0; b < b1; ++b)
+        {
+          Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
+          const int o = b * Wu;
+          for (int a = a0; a < a1; ++a)
+          {
+            row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+          }
+        }
+        ++nSplatted;
+      }
+    }
+    tallies[c].Skipped = nSkipped;
+    tallies[c].Splats = nSplatted;
+    tallies[c].SkippedMass = mSkipped;
+    tallies[c].TotalMass = mTotal;
+    tallies[c].StencilNodes = nSplatted * static_cast<std::size_t>(Wu) * static_cast<std::size_t>(Wv);
+  };
+  RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c)
+    {
+      if (floatAccumulation)
+      {
+        gridsF[c].assign(gridSize, 0.0f);
+        splatChunk(c, gridsF[c].data());
+      }
+      else
+      {
+        grids[c].assign(gridSize, 0.0);
+        splatChunk(c, grids[c].data());
+      }
+    }
+  });
+  if (floatAccumulation)
+  {
+    for (std::size_t c = 1; c < chunks; ++c)
+    {
+      for (std::size_t i = 0; i < gridSize; ++i)
+      {
+        gridsF[0][i] += gridsF[c][i];
+      }
+    }
+    grid.Values.assign(gridsF[0].begin(), gridsF[0].end());
+  }
+  else
+  {
+    grid.Values.swap(grids[0]);
+    for (std::size_t c = 1; c < chunks; ++c)
+    {
+      const std::vector<double>& g = grids[c];
+      for (std::size_t i = 0; i < gridSize; ++i)
+      {
+        grid.Values[i] += g[i];
+      }
+      std::vector<double>().swap(grids[c]);
+    }
+  }
+  for (const SplatTally& t : tallies)
+  {
+    tally.Add(t);
+  }
+}
+} // namespace wsplat
