@@ -22,6 +22,7 @@
 #include "vtkRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTimerLog.h"
@@ -39,6 +40,7 @@
 #include <algorithm>
 #include <array>
 #include <climits>
+#include <cstring>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -563,22 +565,24 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
   std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
   proj->GetPointData()->SetScalars(values);
 
-  // Window/level and transfer function -> premultiplied RGBA.
+  // Window/level and transfer function -> premultiplied RGBA, through a table of 4096 levels of
+  // the normalised line integral x (colour x, alpha x).
   double lo = self->Level - 0.5 * self->Window, hi = self->Level + 0.5 * self->Window;
   if (self->AutomaticWindowLevel)
   {
     lo = 0.0;
-    hi = 0.0;
+    float m = 0.0f;
     for (float v : r.Image)
     {
-      hi = std::max(hi, static_cast<double>(v));
+      m = std::max(m, v);
     }
+    hi = m;
   }
   if (!(hi > lo))
   {
     hi = lo + 1.0;
   }
-  const int tableSize = 1024;
+  const int tableSize = 4096;
   std::vector<float> rgb(3 * tableSize, 0.f);
   vtkVolumeProperty* prop = vol->GetProperty();
   bool haveTF = false;
@@ -610,19 +614,30 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
       rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = static_cast<float>(k) / (tableSize - 1);
     }
   }
-  this->RGBA.assign(static_cast<std::size_t>(r.Width) * r.Height * 4, 0);
-  const double scale = 1.0 / (hi - lo);
-  for (std::size_t i = 0; i < r.Image.size(); ++i)
+  std::vector<unsigned char> lut(4 * tableSize);
+  for (int k = 0; k < tableSize; ++k)
   {
-    const double x = std::min(1.0, std::max(0.0, (r.Image[i] - lo) * scale));
-    const int k = static_cast<int>(x * (tableSize - 1) + 0.5);
-    unsigned char* px = this->RGBA.data() + 4 * i;
+    const double x = static_cast<double>(k) / (tableSize - 1);
     for (int c = 0; c < 3; ++c)
     {
-      px[c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
+      lut[4 * k + c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
     }
-    px[3] = static_cast<unsigned char>(std::lround(255.0 * x));
+    lut[4 * k + 3] = static_cast<unsigned char>(std::lround(255.0 * x));
   }
+  this->RGBA.resize(static_cast<std::size_t>(r.Width) * r.Height * 4);
+  const float flo = static_cast<float>(lo), fscale = static_cast<float>((tableSize - 1) / (hi - lo));
+  vtkSMPTools::For(0, static_cast<vtkIdType>(r.Height), 16, [&](vtkIdType j0, vtkIdType j1) {
+    for (vtkIdType j = j0; j < j1; ++j)
+    {
+      const float* v = r.Image.data() + j * r.Width;
+      unsigned char* px = this->RGBA.data() + 4 * j * r.Width;
+      for (int i = 0; i < r.Width; ++i)
+      {
+        const float x = std::min(static_cast<float>(tableSize - 1), std::max(0.0f, (v[i] - flo) * fscale));
+        std::memcpy(px + 4 * i, lut.data() + 4 * static_cast<int>(x + 0.5f), 4);
+      }
+    }
+  });
   if (!this->Display)
   {
     // Created at the first render, so that the OpenGL override registered by then is found.

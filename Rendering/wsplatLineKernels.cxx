@@ -93,6 +93,84 @@ const GaussLegendreRule& GaussLegendre(int n)
   return rules[n];
 }
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WSPLAT_NO_TARGET_CLONES)
+#define WSPLAT_LINE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define WSPLAT_LINE_CLONES
+#endif
+
+WSPLAT_LINE_CLONES
+void UniformPiecewisePolynomial::EvaluateSteps(double x0, int count, int lattice, double* out) const
+{
+  const int D = static_cast<int>(this->Density) / lattice; // pieces per step
+  const double y0 = (x0 - this->Begin) * this->Density;
+  int i0 = static_cast<int>(y0);
+  i0 -= y0 < static_cast<double>(i0) ? 1 : 0; // floor
+  const double fy = static_cast<double>(i0);
+  const double s = 2.0 * (y0 - fy) - 1.0;
+  // Points whose piece lies inside the support (the others are 0).
+  int k0 = 0, k1 = count;
+  while (k0 < k1 && (i0 + k0 * D < 0 || (i0 + k0 * D == 0 && y0 + k0 * D <= 0.0)))
+  {
+    out[k0++] = 0.0;
+  }
+  while (k1 > k0 && i0 + (k1 - 1) * D >= this->Pieces)
+  {
+    out[--k1] = 0.0;
+  }
+  const int n = k1 - k0;
+  if (n <= 0)
+  {
+    return;
+  }
+  const std::size_t P = static_cast<std::size_t>(this->Pieces);
+  const double* c = this->Coefficients.data() + i0 + k0 * D;
+  for (int first = 0; first < n; first += 64)
+  {
+    const int m = std::min(64, n - first);
+    const double* cf = c + first * D;
+    if (D == 1)
+    {
+      // Consecutive pieces: contiguous coefficients, the recurrence runs across the points in SIMD.
+      double b1[64], b2[64];
+      for (int j = 0; j < m; ++j)
+      {
+        b1[j] = 0.0;
+        b2[j] = 0.0;
+      }
+      for (int k = this->Degree; k >= 1; --k)
+      {
+        const double* ck = cf + k * P;
+        for (int j = 0; j < m; ++j)
+        {
+          const double b = ck[j] + 2.0 * s * b1[j] - b2[j];
+          b2[j] = b1[j];
+          b1[j] = b;
+        }
+      }
+      for (int j = 0; j < m; ++j)
+      {
+        out[k0 + first + j] = cf[j] + s * b1[j] - b2[j];
+      }
+    }
+    else
+    {
+      for (int j = 0; j < m; ++j)
+      {
+        const double* cj = cf + j * D;
+        double u1 = 0.0, u2 = 0.0;
+        for (int k = this->Degree; k >= 1; --k)
+        {
+          const double b = cj[k * P] + 2.0 * s * u1 - u2;
+          u2 = u1;
+          u1 = b;
+        }
+        out[k0 + first + j] = cj[0] + s * u1 - u2;
+      }
+    }
+  }
+}
+
 void UniformPiecewisePolynomial::Solve(int degree, const double* f, double* c)
 {
   if (degree == 0)
@@ -214,18 +292,43 @@ const UniformPiecewisePolynomial& CachedScaledCorrelation(int n, int g, int p, i
   return Cached(1, n, g, p, m, [&] { return ScaledCorrelation(n, g, p, m); });
 }
 
+namespace
+{
+/// out[j][i] += scale v[j] u[i] (rows of `stride`).
+WSPLAT_LINE_CLONES
+void AddOuterProduct(const double* u, int nu, const double* v, int nv, double scale, double* out, int stride)
+{
+  for (int j = 0; j < nv; ++j)
+  {
+    const double w = scale * v[j];
+    double* row = out + static_cast<std::size_t>(j) * stride;
+    for (int i = 0; i < nu; ++i)
+    {
+      row[i] += w * u[i];
+    }
+  }
+}
+} // namespace
+
 void AccumulateLineIntegral(int N, const UniformPiecewisePolynomial& K1, const UniformPiecewisePolynomial& K2,
   double c1, double c2, double phi1, double phi2, int first1, int count1, int first2, int count2, double scale,
-  double* out)
+  double* out, int lattice1, int lattice2)
 {
   if (count1 <= 0 || count2 <= 0)
   {
     return;
   }
+  const int d1 = static_cast<int>(K1.GetDensity()), d2 = static_cast<int>(K2.GetDensity());
+  if (lattice1 < 1 || lattice2 < 1 || d1 % lattice1 != 0 || d2 % lattice2 != 0)
+  {
+    throw std::invalid_argument("AccumulateLineIntegral: the lattice density must divide the knot density");
+  }
+  const double L1 = lattice1, L2 = lattice2;
   const double wHalf = 0.5 * (N + 1);
   // Breakpoints in w: the knots of beta^N, and where x_a - w c_a crosses a knot of K_a for some
-  // lattice point x_a = l - phi_a. The knots of K_a lie at Begin_a + k / D_a with an integer density
-  // D_a, so over all integers l the crossings are w = (j / D_a - phi_a - Begin_a) / c_a, j integer.
+  // lattice point x_a = l / L_a - phi_a. The knots of K_a lie at Begin_a + k / D_a with an integer
+  // density D_a that L_a divides, so over all integers l the crossings are
+  // w = (j / D_a - phi_a - Begin_a) / c_a, j integer.
   std::vector<double> br;
   br.reserve(64);
   for (int i = 0; i <= N + 1; ++i)
@@ -268,33 +371,20 @@ void AccumulateLineIntegral(int N, const UniformPiecewisePolynomial& K1, const U
       {
         continue;
       }
-      // Lattice points where K_a(l - phi_a - w c_a) can be nonzero.
+      // Lattice points where K_a(l / L_a - phi_a - w c_a) can be nonzero.
       const double s1 = phi1 + w * c1, s2 = phi2 + w * c2;
-      const int a0 = static_cast<int>(std::max(static_cast<double>(first1), std::floor(s1 + K1.GetBegin()) + 1));
-      const int a1 = static_cast<int>(std::min(end1, std::ceil(s1 + K1.GetEnd()) - 1));
-      const int b0 = static_cast<int>(std::max(static_cast<double>(first2), std::floor(s2 + K2.GetBegin()) + 1));
-      const int b1 = static_cast<int>(std::min(end2, std::ceil(s2 + K2.GetEnd()) - 1));
+      const int a0 = static_cast<int>(std::max(static_cast<double>(first1), std::floor(L1 * (s1 + K1.GetBegin())) + 1));
+      const int a1 = static_cast<int>(std::min(end1, std::ceil(L1 * (s1 + K1.GetEnd())) - 1));
+      const int b0 = static_cast<int>(std::max(static_cast<double>(first2), std::floor(L2 * (s2 + K2.GetBegin())) + 1));
+      const int b1 = static_cast<int>(std::min(end2, std::ceil(L2 * (s2 + K2.GetEnd())) - 1));
       if (a0 > a1 || b0 > b1)
       {
         continue;
       }
-      for (int l = a0; l <= a1; ++l)
-      {
-        k1[l - a0] = K1.Evaluate(l - s1);
-      }
-      for (int l = b0; l <= b1; ++l)
-      {
-        k2[l - b0] = weight * K2.Evaluate(l - s2);
-      }
-      for (int l2 = b0; l2 <= b1; ++l2)
-      {
-        double* row = out + static_cast<std::size_t>(l2 - first2) * count1 - first1;
-        const double v = k2[l2 - b0];
-        for (int l1 = a0; l1 <= a1; ++l1)
-        {
-          row[l1] += v * k1[l1 - a0];
-        }
-      }
+      K1.EvaluateSteps(a0 / L1 - s1, a1 - a0 + 1, lattice1, k1.data());
+      K2.EvaluateSteps(b0 / L2 - s2, b1 - b0 + 1, lattice2, k2.data());
+      AddOuterProduct(k1.data(), a1 - a0 + 1, k2.data(), b1 - b0 + 1, weight,
+        out + static_cast<std::size_t>(b0 - first2) * count1 + (a0 - first1), count1);
     }
   }
 }

@@ -30,6 +30,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <vector>
 
 namespace wsplat
@@ -60,16 +61,24 @@ public:
     }
     const int i = static_cast<int>(y);
     const double s = 2.0 * (y - i) - 1.0;
-    const double* c = this->Coefficients.data() + static_cast<std::size_t>(i) * (this->Degree + 1);
+    // Clenshaw's recurrence; coefficient k of piece i at [k * Pieces + i].
+    const double* c = this->Coefficients.data() + i;
     double b1 = 0.0, b2 = 0.0;
     for (int k = this->Degree; k >= 1; --k)
     {
-      const double b = c[k] + 2.0 * s * b1 - b2;
+      const double b = c[static_cast<std::size_t>(k) * this->Pieces] + 2.0 * s * b1 - b2;
       b2 = b1;
       b1 = b;
     }
     return c[0] + s * b1 - b2;
   }
+
+  /**
+   * out[k] = f(x0 + k / lattice), k < count (lattice must divide the integer Density): all points
+   * share one local coordinate, so the recurrence runs across them side by side (SIMD).
+   */
+  void EvaluateSteps(double x0, int count, int lattice, double* out) const;
+
   double GetBegin() const { return this->Begin; }
   double GetEnd() const { return this->Begin + this->Pieces / this->Density; }
   /// Breakpoints lie at Begin + k / Density.
@@ -104,13 +113,14 @@ const UniformPiecewisePolynomial& CachedScaledCorrelation(int n, int g, int p, i
 double ScaledCorrelationDirect(int n, int g, double h, double e);
 
 /**
- * Accumulate (*) on a lattice: out[(l2 - first2) count1 + (l1 - first1)] += scale xi(l1 - phi1, l2 - phi2)
- * for l_a in [first_a, first_a + count_a), with beta^N the slice B-spline and K1, K2 as above
- * (Gauss rules exact for the degree N + deg K1 + deg K2 on every piece between breakpoints).
+ * Accumulate (*) on a lattice: out[(l2 - first2) count1 + (l1 - first1)] += scale xi(l1 / L1 - phi1,
+ * l2 / L2 - phi2) for l_a in [first_a, first_a + count_a), with beta^N the slice B-spline and K1,
+ * K2 as above (Gauss rules exact for the degree N + deg K1 + deg K2 on every piece between
+ * breakpoints). The lattice densities L_a (default 1) must divide the knot densities of K_a.
  */
 void AccumulateLineIntegral(int N, const UniformPiecewisePolynomial& K1, const UniformPiecewisePolynomial& K2,
   double c1, double c2, double phi1, double phi2, int first1, int count1, int first2, int count2, double scale,
-  double* out);
+  double* out, int lattice1 = 1, int lattice2 = 1);
 
 /// (*) at one point (x1, x2) (the same rule, one lattice point).
 double LineIntegral(int N, const UniformPiecewisePolynomial& K1, const UniformPiecewisePolynomial& K2, double c1,
@@ -125,6 +135,10 @@ UniformPiecewisePolynomial UniformPiecewisePolynomial::Fit(double begin, double 
   p.Pieces = pieces;
   p.Degree = degree;
   p.Coefficients.assign(static_cast<std::size_t>(pieces) * (degree + 1), 0.0);
+  if (degree > 63)
+  {
+    throw std::invalid_argument("UniformPiecewisePolynomial: degree above 63");
+  }
   std::vector<double> values(degree + 1);
   const double pi = 3.14159265358979323846;
   for (int i = 0; i < pieces; ++i)
@@ -134,7 +148,12 @@ UniformPiecewisePolynomial UniformPiecewisePolynomial::Fit(double begin, double 
       const double s = degree == 0 ? 0.0 : std::cos(pi * k / degree);
       values[k] = f(begin + (i + 0.5 * (s + 1.0)) / density);
     }
-    Solve(degree, values.data(), p.Coefficients.data() + static_cast<std::size_t>(i) * (degree + 1));
+    double c[64];
+    Solve(degree, values.data(), c);
+    for (int k = 0; k <= degree; ++k)
+    {
+      p.Coefficients[static_cast<std::size_t>(k) * pieces + i] = c[k];
+    }
   }
   return p;
 }

@@ -102,30 +102,49 @@ bool MakeSliceGrid(const glm::dmat3& A, const glm::dvec3& origin, const ScreenFr
 void RoundPreservingSum(const double* values, std::size_t n, double target, float* out)
 {
   double sum = 0.0;
+  // One entry per binary exponent (the first met): corrections go from the largest exponent down,
+  // each leaving at most half an ulp of the next smaller one, without sorting.
+  int representative[300];
+  std::fill(representative, representative + 300, -1);
   for (std::size_t i = 0; i < n; ++i)
   {
     out[i] = static_cast<float>(values[i]);
     sum += out[i];
-  }
-  // Put the residual on the largest entries, one after the other: each step leaves at most half an
-  // ulp of a smaller entry.
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  auto larger = [&](std::size_t a, std::size_t b) { return std::fabs(values[a]) > std::fabs(values[b]); };
-  std::size_t sorted = std::min<std::size_t>(n, 32);
-  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(sorted), order.end(), larger);
-  double residual = target - sum;
-  for (std::size_t j = 0; j < n && std::fabs(residual) > 1e-17 * std::fabs(target); ++j)
-  {
-    if (j == sorted)
+    if (out[i] != 0.0f)
     {
-      std::sort(order.begin() + static_cast<std::ptrdiff_t>(j), order.end(), larger); // rarely needed
-      sorted = n;
+      const int e = std::ilogb(out[i]) + 150; // float exponents: [-149, 127]
+      if (e >= 0 && e < 300 && representative[e] < 0)
+      {
+        representative[e] = static_cast<int>(i);
+      }
     }
-    const std::size_t i = order[j];
+  }
+  double residual = target - sum;
+  for (int e = 299; e >= 0 && residual != 0.0; --e)
+  {
+    const int i = representative[e];
+    if (i < 0)
+    {
+      continue;
+    }
     const float f = static_cast<float>(static_cast<double>(out[i]) + residual);
     residual -= static_cast<double>(f) - static_cast<double>(out[i]);
     out[i] = f;
+  }
+  if (std::fabs(residual) > 1e-14 * std::fabs(target))
+  {
+    // Few exponents (small stencils): every entry, largest first.
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+      order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::fabs(out[a]) > std::fabs(out[b]); });
+    for (std::size_t j = 0; j < n && residual != 0.0; ++j)
+    {
+      const std::size_t i = order[j];
+      const float f = static_cast<float>(static_cast<double>(out[i]) + residual);
+      residual -= static_cast<double>(f) - static_cast<double>(out[i]);
+      out[i] = f;
+    }
   }
 }
 
@@ -178,38 +197,70 @@ void SliceStencils::Build(const SliceGrid& grid, int n, int ng, long long firstS
   this->Phases.assign(keys, glm::dvec2(0.0));
   this->Values.assign(keys * this->PerKey, 0.0f);
   const std::size_t full = static_cast<std::size_t>(this->W[0]) * this->W[1];
-  RunParallel(pf, keys, [&](std::size_t k0, std::size_t k1) {
-    std::vector<double> g(full);
+  const std::size_t slices = static_cast<std::size_t>(lastSlice - firstSlice + 1);
+  // Per slice, xi on the lattice j / P - phase0 (phase0: the phase of class 0) once: every class's
+  // stencil is a sub-lattice of it, g_sigma(d) = G(P (d + I_sigma - I_0) - sigma M).
+  RunParallel(pf, slices, [&](std::size_t s0, std::size_t s1) {
+    std::vector<double> G, g(full);
     std::vector<float> f(full);
-    for (std::size_t key = k0; key < k1; ++key)
+    for (std::size_t slice = s0; slice < s1; ++slice)
     {
-      const int sigma0 = static_cast<int>(key % P0);
-      const int sigma1 = static_cast<int>((key / P0) % P1);
-      const long long kS = firstSlice + static_cast<long long>(key / (static_cast<std::size_t>(P0) * P1));
-      const glm::dvec2 z = grid.Origin +
-        glm::dvec2(static_cast<double>(sigma0) * grid.Steps[0].M / P0, static_cast<double>(sigma1) * grid.Steps[1].M / P1) +
-        static_cast<double>(kS) * grid.Shear;
-      const glm::dvec2 base(std::floor(z.x), std::floor(z.y));
-      this->Bases[key] = { { static_cast<long long>(base.x), static_cast<long long>(base.y) } };
-      this->Phases[key] = z - base;
-      std::fill(g.begin(), g.end(), 0.0);
-      AccumulateLineIntegral(n, *K[0], *K[1], grid.Shear.x, grid.Shear.y, this->Phases[key].x, this->Phases[key].y,
-        this->D0[0], this->W[0], this->D0[1], this->W[1], grid.MassFactor, g.data());
-      RoundPreservingSum(g.data(), full, grid.MassFactor, f.data());
-      // Polyphase layout: d = M beta + delta.
-      float* dst = this->Values.data() + key * this->PerKey;
-      for (int d1 = 0; d1 < M1; ++d1)
+      const long long kS = firstSlice + static_cast<long long>(slice);
+      const glm::dvec2 z0 = grid.Origin + static_cast<double>(kS) * grid.Shear;
+      const glm::dvec2 i0(std::floor(z0.x), std::floor(z0.y));
+      const glm::dvec2 phase0 = z0 - i0;
+      std::array<std::vector<long long>, 2> base; // I_sigma per axis and class
+      long long jFirst[2], jLast[2];
+      for (int a = 0; a < 2; ++a)
       {
-        for (int d0 = 0; d0 < M0; ++d0)
+        const int P = grid.Steps[a].P, M = grid.Steps[a].M;
+        base[a].resize(P);
+        jFirst[a] = std::numeric_limits<long long>::max();
+        jLast[a] = std::numeric_limits<long long>::min();
+        for (int sigma = 0; sigma < P; ++sigma)
         {
-          float* sub = dst + this->SubOffset[static_cast<std::size_t>(d1) * M0 + d0];
-          for (int b1 = 0; b1 < this->BN[1][d1]; ++b1)
+          base[a][sigma] = static_cast<long long>(std::floor(z0[a] + static_cast<double>(sigma) * M / P));
+          const long long shift = P * (base[a][sigma] - static_cast<long long>(i0[a])) - static_cast<long long>(sigma) * M;
+          jFirst[a] = std::min(jFirst[a], P * this->D0[a] + shift);
+          jLast[a] = std::max(jLast[a], P * (this->D0[a] + this->W[a] - 1) + shift);
+        }
+      }
+      const int n0 = static_cast<int>(jLast[0] - jFirst[0] + 1), n1 = static_cast<int>(jLast[1] - jFirst[1] + 1);
+      G.assign(static_cast<std::size_t>(n0) * n1, 0.0);
+      AccumulateLineIntegral(n, *K[0], *K[1], grid.Shear.x, grid.Shear.y, phase0.x, phase0.y, static_cast<int>(jFirst[0]),
+        n0, static_cast<int>(jFirst[1]), n1, grid.MassFactor, G.data(), P0, P1);
+      for (int sigma1 = 0; sigma1 < P1; ++sigma1)
+      {
+        for (int sigma0 = 0; sigma0 < P0; ++sigma0)
+        {
+          const std::size_t key = this->Key(kS, sigma0, sigma1);
+          const long long b0 = base[0][sigma0], b1 = base[1][sigma1];
+          this->Bases[key] = { { b0, b1 } };
+          this->Phases[key] = glm::dvec2(z0.x + static_cast<double>(sigma0) * M0 / P0 - b0,
+            z0.y + static_cast<double>(sigma1) * M1 / P1 - b1);
+          const long long o0 = P0 * (b0 - static_cast<long long>(i0.x)) - static_cast<long long>(sigma0) * M0 - jFirst[0];
+          const long long o1 = P1 * (b1 - static_cast<long long>(i0.y)) - static_cast<long long>(sigma1) * M1 - jFirst[1];
+          for (int e1 = 0; e1 < this->W[1]; ++e1)
+            for (int e0 = 0; e0 < this->W[0]; ++e0)
+              g[static_cast<std::size_t>(e1) * this->W[0] + e0] =
+                G[static_cast<std::size_t>(P1 * (this->D0[1] + e1) + o1) * n0 + static_cast<std::size_t>(P0 * (this->D0[0] + e0) + o0)];
+          RoundPreservingSum(g.data(), full, grid.MassFactor, f.data());
+          // Polyphase layout: d = M beta + delta.
+          float* dst = this->Values.data() + key * this->PerKey;
+          for (int d1 = 0; d1 < M1; ++d1)
           {
-            const int e1 = M1 * (this->B0[1][d1] + b1) + d1 - this->D0[1];
-            for (int b0 = 0; b0 < this->BN[0][d0]; ++b0)
+            for (int d0 = 0; d0 < M0; ++d0)
             {
-              const int e0 = M0 * (this->B0[0][d0] + b0) + d0 - this->D0[0];
-              sub[b1 * this->BN[0][d0] + b0] = f[static_cast<std::size_t>(e1) * this->W[0] + e0];
+              float* sub = dst + this->SubOffset[static_cast<std::size_t>(d1) * M0 + d0];
+              for (int q1 = 0; q1 < this->BN[1][d1]; ++q1)
+              {
+                const int e1 = M1 * (this->B0[1][d1] + q1) + d1 - this->D0[1];
+                for (int q0 = 0; q0 < this->BN[0][d0]; ++q0)
+                {
+                  const int e0 = M0 * (this->B0[0][d0] + q0) + d0 - this->D0[0];
+                  sub[q1 * this->BN[0][d0] + q0] = f[static_cast<std::size_t>(e1) * this->W[0] + e0];
+                }
+              }
             }
           }
         }

@@ -132,7 +132,8 @@ private:
   std::vector<float> Values;
 };
 
-/// Round to float so that the floats sum to `target` (in double) as closely as float allows.
+/// Round to float and correct the largest entry of every binary exponent so that the floats sum
+/// to `target` in double (to about 2^-24 of the smallest exponent present; ~1e-12 relative for stencils).
 void RoundPreservingSum(const double* values, std::size_t n, double target, float* out);
 } // namespace wsplat
 #endif

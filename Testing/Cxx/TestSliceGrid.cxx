@@ -176,7 +176,8 @@ TEST(SliceGrid, EveryStencilHoldsTheMassOfItsBasisFunction)
           for (int d1 = st.First(1); d1 < st.First(1) + st.Width(1); ++d1)
             for (int d0 = st.First(0); d0 < st.First(0) + st.Width(0); ++d0)
               sum += st.At(key, d0, d1);
-          // sum_l xi(l - phase) = 1 (partition of unity) times |det A| / |det Basis|.
+          // sum_l xi(l - phase) = 1 (partition of unity) times |det A| / |det Basis|, up to the float
+          // rounding that RoundPreservingSum leaves.
           EXPECT_NEAR(sum, std::fabs(glm::determinant(c.A)) / std::fabs(glm::determinant(g.Basis)), 1e-13 * g.MassFactor)
             << "n " << n << " n_g " << ng << " key " << key;
         }
