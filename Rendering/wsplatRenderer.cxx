@@ -422,6 +422,7 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
     }
     const int m = FilterMargin(f.Ng);
     std::array<long long, 2> lo, hi;
+    bool whole = true; // the window holds every stencil (not cut by the screen)
     for (int a = 0; a < 2; ++a)
     {
       if (!(zmin[a] <= zmax[a]) || !std::isfinite(smin[a]) || !std::isfinite(smax[a]))
@@ -429,8 +430,10 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
         res.Skipped = coefficients;
         return false;
       }
-      const double l = std::max(std::floor(zmin[a]) + st.First(a) - m, std::floor(smin[a]) - (f.Ng + 2) - 2 * m);
-      const double h = std::min(std::floor(zmax[a]) + st.First(a) + st.Width(a) + m, std::ceil(smax[a]) + (f.Ng + 2) + 2 * m);
+      const double fl = std::floor(zmin[a]) + st.First(a) - m, fh = std::floor(zmax[a]) + st.First(a) + st.Width(a) + m;
+      const double l = std::max(fl, std::floor(smin[a]) - (f.Ng + 2) - 2 * m);
+      const double h = std::min(fh, std::ceil(smax[a]) + (f.Ng + 2) + 2 * m);
+      whole = whole && l == fl && h == fh;
       if (!(l <= h) || h - l > 1e9)
       {
         if (h - l > 1e9)
@@ -453,7 +456,7 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
     f.Grid.Nv = static_cast<int>(hi[1] - lo[1] + 1);
     f.Grid.Step = res.GridStep;
     f.Grid.Values = SplatSlices(blocks, st, lo, { { f.Grid.Nu, f.Grid.Nv } }, skipBelow, clip, opt.Parallel,
-      *this->State->Workspace, tally);
+      *this->State->Workspace, tally, whole);
   }
   else
   {

@@ -142,7 +142,7 @@ struct ClassImage
 struct RowTally
 {
   std::size_t Splats = 0, Skipped = 0;
-  double Total = 0, SkippedMass = 0;
+  double Total = 0, SkippedMass = 0, Signed = 0;
   int First = 1 << 30, Last = -1; // kept columns
   float Max = 0.0f;               // largest |value| written
 };
@@ -153,9 +153,9 @@ RowTally CopyRow(const T* src, std::ptrdiff_t step, int n, double skip, S invers
 {
   RowTally t;
   // Four partial sums: the additions are independent chains.
-  double total[4] = { 0, 0, 0, 0 }, skipped[4] = { 0, 0, 0, 0 };
+  double total[4] = { 0, 0, 0, 0 }, skipped[4] = { 0, 0, 0, 0 }, kept[4] = { 0, 0, 0, 0 };
   float m[4] = { 0, 0, 0, 0 };
-  std::size_t kept = 0;
+  std::size_t splats = 0;
   for (int i = 0; i < n; ++i)
   {
     const T c = src[i * step];
@@ -165,16 +165,18 @@ RowTally CopyRow(const T* src, std::ptrdiff_t step, int n, double skip, S invers
     const float value = static_cast<float>(c * inverse);
     dst[i] = keep ? value : 0.0f;
     skipped[i & 3] += keep ? 0.0 : mag;
+    kept[i & 3] += keep ? static_cast<double>(c) : 0.0;
     m[i & 3] = std::max(m[i & 3], keep ? std::fabs(value) : 0.0f);
     if (keep)
     {
       t.First = std::min(t.First, i);
       t.Last = i;
-      ++kept;
+      ++splats;
     }
   }
-  t.Splats = kept;
-  t.Skipped = static_cast<std::size_t>(n) - kept;
+  t.Splats = splats;
+  t.Skipped = static_cast<std::size_t>(n) - splats;
+  t.Signed = (kept[0] + kept[1]) + (kept[2] + kept[3]);
   t.Total = (total[0] + total[1]) + (total[2] + total[3]);
   t.SkippedMass = (skipped[0] + skipped[1]) + (skipped[2] + skipped[3]);
   t.Max = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
@@ -424,6 +426,7 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
               continue;
             }
             dst[i] = static_cast<float>(c * inverse);
+            rt.Signed += c;
             rt.First = std::min(rt.First, i);
             rt.Last = i;
             rt.Max = std::max(rt.Max, static_cast<float>(std::fabs(c * inverse)));
@@ -437,6 +440,7 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
         }
         imageMax = std::max(imageMax, rt.Max);
         t.Splats += rt.Splats;
+        t.SplattedSum += rt.Signed;
         t.Skipped += rt.Skipped;
         t.TotalMass += rt.Total;
         t.SkippedMass += rt.SkippedMass;
@@ -543,7 +547,7 @@ SliceWorkspacePtr MakeSliceWorkspace()
 
 std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const SliceStencils& st,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
-  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally)
+  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally, bool conserveMass)
 {
   const SliceGrid& g = st.GetGrid();
   const int M0 = g.Steps[0].M, M1 = g.Steps[1].M, classes = g.Steps[0].P * g.Steps[1].P;
@@ -650,11 +654,13 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
     });
   }
   const std::size_t window = static_cast<std::size_t>(st.Width(0)) * st.Width(1);
+  SplatTally splatted;
   for (SplatTally& t : unitTallies)
   {
     t.StencilNodes = t.Splats * window; // grid nodes each splat reaches
-    tally.Add(t);
+    splatted.Add(t);
   }
+  tally.Add(splatted);
   if (polyphase)
   {
     for (int r1 = 0; r1 < M1; ++r1)
@@ -666,6 +672,25 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
           for (int x = 0; x < pw; ++x)
             grid[static_cast<std::size_t>(r1 + M1 * y) * count[0] + r0 + M0 * x] = pl[static_cast<std::size_t>(y) * pw + x];
       }
+  }
+  if (conserveMass && std::fabs(splatted.SplattedSum) >= 1e-6 * (splatted.TotalMass - splatted.SkippedMass))
+  {
+    // Every stencil sums to MassFactor: the grid's sum is MassFactor sum c' but for the float
+    // rounding of the per-slice accumulation; one scale restores it.
+    double sum = 0.0;
+    for (double v : grid)
+    {
+      sum += v;
+    }
+    const double exact = g.MassFactor * splatted.SplattedSum;
+    if (sum != 0.0 && std::isfinite(exact / sum))
+    {
+      const double f = exact / sum;
+      for (double& v : grid)
+      {
+        v *= f;
+      }
+    }
   }
   return grid;
 }

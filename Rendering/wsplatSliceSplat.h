@@ -15,7 +15,10 @@
  * along grid axis 0), and each output class is one dense correlation of that image with the
  * float sub-stencil, accumulated in float over the stencil's taps (at most a few hundred terms)
  * and added to the double grid once per slice, so rounding stays at float level per slice and
- * double level across slices. Output rows are shared out in bands, every band adds the slices in
+ * double level across slices. With `conserveMass` (every stencil lies wholly in the window) the
+ * grid is then scaled so that its sum is exactly MassFactor x the sum of the splatted c' (the
+ * float rounding leaves ~1e-9 of it; the scale changes no node by more than that), unless that
+ * sum nearly cancels (|sum c'| < 1e-6 sum |c'|). Output rows are shared out in bands, every band adds the slices in
  * the same order: the grid is bit-identical for every thread count. Rows of zero coefficients
  * are passed over; lines whose summary is below the threshold are not read; a block whose
  * summary is below it is passed over unread.
@@ -42,8 +45,10 @@ struct SplatTally
 {
   std::size_t Splats = 0, Skipped = 0, StencilNodes = 0;
   double SkippedMass = 0, TotalMass = 0; ///< sums of |c'| (not yet times |det A|)
+  double SplattedSum = 0;                ///< sum of the splatted c' (signed)
   void Add(const SplatTally& o)
   {
+    this->SplattedSum += o.SplattedSum;
     this->Splats += o.Splats;
     this->Skipped += o.Skipped;
     this->StencilNodes += o.StencilNodes;
@@ -64,6 +69,6 @@ SliceWorkspacePtr MakeSliceWorkspace();
  */
 std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const SliceStencils& stencils,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
-  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally);
+  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally, bool conserveMass = false);
 } // namespace wsplat
 #endif

@@ -4,6 +4,7 @@
 // bit-identical output for any thread count.
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
+#include "wsplatErrorModel.h"
 #include "wsplatRenderer.h"
 
 #include <gtest/gtest.h>
@@ -161,6 +162,104 @@ TEST(Renderer, MassIsConserved)
         sum += v;
       EXPECT_NEAR(sum * s.Pixel * s.Pixel, mass, 2e-4 * mass) << "level " << j << " method " << method;
     }
+  }
+}
+
+TEST(Renderer, SliceGridConservesMassToDoubleRounding)
+{
+  // The projected mass (the integral of the grid spline) against sum(c) |det A|, the integral of
+  // the level's spline model, for oblique views, an anisotropic lattice and grid steps h = p / m.
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(0.8, 1.1, 1.3);
+  for (int j = 0; j < 3; ++j)
+  {
+    const auto& L = V.Levels[j];
+    double mass = 0;
+    for (float c : L.Approximation)
+      mass += c;
+    mass *= 0.8 * 1.1 * 1.3 * std::ldexp(1.0, L.Log2Step[0] + L.Log2Step[1] + L.Log2Step[2]);
+    for (double h : { 0.5, 1.0, 2.0 / 3.0, 2.0 })
+      for (const glm::dvec3& d : { glm::dvec3(0.3, 0.4, -0.85), glm::dvec3(0.9, -0.2, 0.3) })
+      {
+        const ScreenFrame f = FrameFromDirectionUp(d, { 0, 1, 0 });
+        const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 160, 160, 1.2);
+        RenderOptions o;
+        o.Step = h;
+        SplatRenderer r;
+        const RenderResult res = r.Render(View(L), j, g, s, o);
+        ASSERT_TRUE(res.SliceGrid);
+        EXPECT_NEAR(res.GridMass, mass, 1e-10 * mass) << "level " << j << " h " << h << " t " << d.x;
+      }
+  }
+}
+
+TEST(Renderer, SliceStencilsMatchAFineKernelTable)
+{
+  // Seen along a lattice axis the slice grid is the table's Cartesian grid: the two
+  // implementations of eq. (12) must agree up to the table's error (Q = 128: ~2e-5 of a splat,
+  // far less on smooth data), and both match the closed form.
+  const Volume& V = Blobs48();
+  VolumeGeometry g;
+  for (const glm::dvec3& d : { glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(d, std::fabs(d.y) > 0.5 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 96, 96);
+    s.Center = glm::dvec3(24.0); // a node of both grids (the table's nodes are offsets from the centre)
+    for (int j = 0; j < 2; ++j)
+    {
+      RenderOptions exact, table;
+      table.Kernel = SplatKernel::Table;
+      table.Oversampling = 128;
+      table.AccurateError = false;
+      SplatRenderer r;
+      const RenderResult a = r.Render(View(V.Levels[j]), j, g, s, exact), b = r.Render(View(V.Levels[j]), j, g, s, table);
+      ASSERT_TRUE(a.SliceGrid);
+      ASSERT_FALSE(b.SliceGrid);
+      double num = 0, den = 0;
+      for (std::size_t i = 0; i < a.Image.size(); ++i)
+      {
+        num += (a.Image[i] - b.Image[i]) * (a.Image[i] - b.Image[i]);
+        den += static_cast<double>(b.Image[i]) * b.Image[i];
+      }
+      EXPECT_LT(std::sqrt(num / den), 2e-6) << "t " << d.x << "," << d.y << "," << d.z << " level " << j;
+      // The same eq. (10) for the same grid (exact lattice formula against the Fourier quadrature).
+      EXPECT_NEAR(a.PredictedError, error::RelativeSplat(3, SplatRenderer::LatticeMatrix(g, V.Levels[j].Log2Step) / b.GridStep,
+        f, 3, 1.0), 2e-3 * a.PredictedError);
+    }
+  }
+}
+
+TEST(Renderer, SliceStencilsHaveNoTableFloor)
+{
+  // Oblique views, level 0, the blob phantom at 96^3 (sigma 3.6 to 6 voxels): at h = 1 the slice
+  // kernels are within 20 % of their own h = 1/4 result, i.e. at the spline model's accuracy, and
+  // clearly below the default table (Q = 32), whose phase interpolation sets a floor there.
+  const std::size_t M = 96;
+  const std::vector<GaussianBlob> blobs = DefaultBlobs(static_cast<int>(M));
+  std::vector<float> samples(M * M * M);
+  for (std::size_t z = 0; z < M; ++z)
+    for (std::size_t y = 0; y < M; ++y)
+      for (std::size_t x = 0; x < M; ++x)
+        samples[x + M * (y + M * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  pyramid::BuildOptions po;
+  po.Levels = 1;
+  const auto levels = pyramid::Build<float>(samples.data(), { { M, M, M } }, po);
+  VolumeGeometry g;
+  for (const glm::dvec3& d : { glm::dvec3(0.48, -0.36, 0.8), glm::dvec3(1, 1, 1), glm::dvec3(-0.2, 0.9, 0.4) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(d, std::fabs(d.y) > 0.8 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    const Screen s = SplatRenderer::FitScreen(g, levels[0].Size, f, 160, 160);
+    RenderOptions exact, fine, table;
+    fine.Step = 0.25;
+    table.Kernel = SplatKernel::Table;
+    table.AccurateError = false;
+    SplatRenderer r;
+    const double e = ErrorVsClosedForm(r.Render(View(levels[0]), 0, g, s, exact).Image, s, blobs);
+    const double e4 = ErrorVsClosedForm(r.Render(View(levels[0]), 0, g, s, fine).Image, s, blobs);
+    const double t = ErrorVsClosedForm(r.Render(View(levels[0]), 0, g, s, table).Image, s, blobs);
+    EXPECT_LT(e, 1.2 * e4) << "t " << d.x << "," << d.y << "," << d.z << ": h = 1 " << e << ", h = 1/4 " << e4;
+    EXPECT_LT(e, 0.75 * t) << "t " << d.x << "," << d.y << "," << d.z << ": slices " << e << ", table " << t;
   }
 }
 
