@@ -262,6 +262,18 @@ std::string Json(double v)
   return buf;
 }
 
+/// The grid of a render: kernel (slices/table), slice axis and steps, projected mass.
+std::string GridJson(const wsplat::RenderResult& r)
+{
+  std::string s = std::string(", \"kernel\": \"") + (r.SliceGrid ? "slices" : "table") + "\"";
+  if (r.SliceGrid)
+  {
+    s += ", \"slice_axis\": " + std::to_string(r.SliceAxis) + ", \"grid_steps\": [" + Json(r.GridSteps[0]) + ", " +
+      Json(r.GridSteps[1]) + "]";
+  }
+  return s + ", \"projected_mass\": " + Json(r.GridMass);
+}
+
 // ---------------------------------------------------------------------------------------------
 const char* MainHelp = R"(wsplat - progressive, error-controlled X-ray volume rendering with wavelet splats
 
@@ -319,7 +331,10 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --method lsq|full   lsq: least-squares splats on the adaptive grid (Method 2, default);
                       full: full-resolution point splats (Method 1)
   --degree n          volume spline degree 1, 3 (default) or 5
-  --oversampling Q    kernel-table points per grid step (default 32)
+  --kernel K          Method 2's kernels: slices (default: the grid on the projected lattice,
+                      exact stencils per slice) or table (the screen-aligned grid with a kernel
+                      table, bilinear in the phase)
+  --oversampling Q    kernel-table points per grid step (default 32; table kernels, Method 1)
   --output FILE       .vti: float line integrals (world units); .png: displayed image
   --json              print one JSON object with level, step, grid_degree, predicted_error, time_s
   --reference         also print the relative L2 error against the closed form (phantoms only)
@@ -990,7 +1005,7 @@ int RenderSparse(const Args& a, wsplat::RenderOptions opt, const wsplat::ScreenF
               << ", \"truncation_error\": 0, \"size\": " << N << ", \"pixel\": " << Json(screen.Pixel)
               << ", \"splats\": " << r.Splats << ", \"skipped\": " << r.Skipped
               << ", \"skip_error_bound\": " << Json(r.SkipErrorBound()) << ", \"grid\": [" << r.GridNu << ", "
-              << r.GridNv << "], \"levels\": 1"
+              << r.GridNv << "]" << GridJson(r) << ", \"levels\": 1"
               << ", \"sparse\": {\"blocks\": " << samples.GetNumberOfBlocks() << ", \"voxels\": "
               << samples.GetNumberOfSamples() << ", \"bricks\": " << st.Built << ", \"brick_candidates\": "
               << st.Candidates << ", \"coefficients\": " << st.Coefficients << ", \"ghost\": " << st.Ghost
@@ -1025,7 +1040,7 @@ int CmdRender(int argc, char** argv)
     { { "--help", false }, { "--direction", true }, { "--angles", true }, { "--up", true },
       { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
       { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
-      { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--reference", false },
+      { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--kernel", true }, { "--reference", false },
       { "--grid", true }, { "--skip-below", true }, { "--sparse", false } },
     "render");
   if (a.Has("--help"))
@@ -1110,6 +1125,12 @@ int CmdRender(int argc, char** argv)
   {
     Fail("--oversampling must be in [1, 256]", 2);
   }
+  const std::string kernel = a.Get("--kernel", "slices");
+  if (kernel != "slices" && kernel != "table")
+  {
+    Fail("--kernel must be slices or table", 2);
+  }
+  opt.Kernel = kernel == "table" ? wsplat::SplatKernel::Table : wsplat::SplatKernel::SliceStencils;
   opt.Parallel = wsplat::SMPParallelFor();
   const std::string levelArg = a.Get("--level", "0");
   const bool autoLevel = levelArg == "auto";
@@ -1236,7 +1257,7 @@ int CmdRender(int argc, char** argv)
               << ", \"truncation_error\": " << Json(truncation) << ", \"size\": " << N
               << ", \"pixel\": " << Json(screen.Pixel) << ", \"splats\": " << r.Splats
               << ", \"skipped\": " << r.Skipped << ", \"skip_error_bound\": " << Json(r.SkipErrorBound())
-              << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]"
+              << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]" << GridJson(r)
               << ", \"levels\": " << levels;
     if (refError >= 0)
     {

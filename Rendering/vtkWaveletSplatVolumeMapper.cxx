@@ -96,7 +96,8 @@ std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wspl
   std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
     static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
     static_cast<double>(method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
-    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow };
+    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow,
+    opt.Kernel == wsplat::SplatKernel::Table ? 1.0 : 0.0 };
   for (const glm::dvec4& pl : opt.ClipPlanes)
   {
     key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
@@ -166,6 +167,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
     opt.Method = self->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
                                                  : wsplat::SplatMethod::LeastSquares;
     opt.Oversampling = self->Oversampling;
+    opt.Kernel = self->Kernel == KERNEL_TABLE ? wsplat::SplatKernel::Table : wsplat::SplatKernel::SliceStencils;
     opt.AccurateError = !interactive;
     opt.Parallel = wsplat::SMPParallelFor();
     this->AddClipPlanes(self, vol, opt);
@@ -1044,6 +1046,7 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SplineDegree: " << this->SplineDegree << "\n";
   os << indent << "Method: " << (this->Method == FULL_RESOLUTION ? "FullResolution" : "LeastSquares") << "\n";
   os << indent << "Oversampling: " << this->Oversampling << "\n";
+  os << indent << "Kernel: " << (this->Kernel == KERNEL_TABLE ? "KernelTable" : "SliceStencils") << "\n";
   os << indent << "InteractiveUpdateRate: " << this->InteractiveUpdateRate << "\n";
   os << indent << "InteractiveAdjustLevel: " << this->InteractiveAdjustLevel << "\n";
   os << indent << "InteractiveLevel: " << this->InteractiveLevel << "\n";

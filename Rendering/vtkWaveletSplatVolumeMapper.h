@@ -8,11 +8,13 @@
  * integral, scalar x world length) of the volume's cubic-spline model. It
  * builds the spline wavelet pyramid with vtkSplineWaveletPyramid and keeps it
  * until the input or SplineDegree changes; every frame it splats the
- * coefficients of one level j with the per-view least-squares kernel table on
- * a grid of step h_j = 2^j h (Method 2 of Horbelt, Vetterli and Unser's
- * least-squares wavelet splatting), converts dual -> spline
- * and evaluates the spline at the pixels; Method 1 (full-resolution point
- * splats, as Gross et al.) is selectable.
+ * coefficients of one level j with their exact least-squares kernels onto a 2D
+ * B-spline grid of step h_j = 2^j h laid on the projected lattice (one stencil
+ * per lattice slice, wsplatSliceGrid.h; Method 2 of Horbelt, Vetterli and Unser's
+ * least-squares wavelet splatting), converts dual -> spline and evaluates the
+ * spline at the pixels. A per-view kernel table on a screen-aligned grid
+ * (SetKernel) and Method 1 (full-resolution point splats, as Gross et al.) are
+ * selectable.
  *
  * Scale follows interaction as in vtkSmartVolumeMapper: when the render
  * window's desired update rate is at least InteractiveUpdateRate the mapper
@@ -135,9 +137,23 @@ public:
   void SetMethodToFullResolution() { this->SetMethod(FULL_RESOLUTION); }
   ///@}
 
+  enum KernelType
+  {
+    SLICE_STENCILS = 0, ///< exact stencils on the slice grid of the view (default)
+    KERNEL_TABLE = 1    ///< a kernel table on a screen-aligned grid (the paper's tables)
+  };
   ///@{
   /**
-   * Kernel-table points per grid step (default 32, range [2, 256]).
+   * Least-squares kernels of Method 2: SLICE_STENCILS (default; the grid follows the projected
+   * lattice, one exact stencil per slice) or KERNEL_TABLE (Oversampling points per grid step,
+   * bilinear in the phase).
+   */
+  vtkSetClampMacro(Kernel, int, SLICE_STENCILS, KERNEL_TABLE);
+  vtkGetMacro(Kernel, int);
+  ///@}
+  ///@{
+  /**
+   * Kernel-table points per grid step (default 32, range [2, 256]; KERNEL_TABLE and Method 1).
    */
   vtkSetClampMacro(Oversampling, int, 2, 256);
   vtkGetMacro(Oversampling, int);
@@ -300,6 +316,7 @@ protected:
   int SplineDegree = 3;
   int Method = LEAST_SQUARES;
   int Oversampling = 32;
+  int Kernel = SLICE_STENCILS;
   double InteractiveUpdateRate = 1.0;
   vtkTypeBool InteractiveAdjustLevel = 1;
   int InteractiveLevel = -1;

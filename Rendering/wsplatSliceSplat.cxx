@@ -51,6 +51,9 @@ constexpr int Lanes = 32; // output nodes per accumulator block (the image rows 
  * float accumulation of one output row of one slice image, added to the double row once.
  */
 #if defined(__GNUC__)
+// The 64-byte vector type is internal to this file (no ABI crosses it): the baseline clone's
+// warning about passing it by value does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 typedef float Float16 __attribute__((vector_size(64)));
 inline Float16 Load16(const float* p)
 {
