@@ -60,6 +60,22 @@ assert d["level"] == 0 and d["step"] == 1 and d["grid_degree"] == 3
 assert d["reference_error"] < 2e-4, d["reference_error"]
 assert 0 < d["predicted_error"] < 1e-3, d["predicted_error"]
 PYEOF
+check "render --json reports the slice grid and its projected mass" "$PY" - "$T/r.json" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["kernel"] == "slices", d
+assert d["slice_axis"] in (0, 1, 2) and d["grid_steps"] == [1, 1], d
+assert d["projected_mass"] > 0, d
+PYEOF
+"$W" render phantom:blobs:64 --size 64 --direction 0.48,-0.36,0.8 --json --reference --kernel table --output "$T/t.vti" >"$T/t.json" 2>&1
+check "render --kernel table: the screen-aligned grid, the same projected mass" "$PY" - "$T/r.json" "$T/t.json" <<'PYEOF'
+import json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert b["kernel"] == "table" and "slice_axis" not in b, b
+assert abs(a["projected_mass"] - b["projected_mass"]) < 1e-5 * a["projected_mass"], (a["projected_mass"], b["projected_mass"])
+assert b["reference_error"] < 2e-4, b
+PYEOF
+check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
 check "render .vti holds an N x N float image" grep -q 'WholeExtent="0 63 0 63 0 0"' "$T/r.vti"
 check "render .png" bash -c "'$W' render phantom:ellipsoid:24 --size 40 --level 1 --output '$T/e.png' >/dev/null && head -c 8 '$T/e.png' | od -c | grep -q 'P   N   G'"
 check "level auto within the budget" bash -c "'$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.01 --json --output '$T/auto.vti' > '$T/auto.json'"
