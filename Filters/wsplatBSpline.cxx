@@ -196,11 +196,15 @@ std::vector<double> FindPoles(int n)
     return q;
   };
   // Bracket sign changes on a log-spaced grid of |y| in (2, 1e9), then bisect.
-  const int samples = 20000;
+  // (3000 points, 200 a decade: the roots of degrees <= 11 lie at least a decade apart.)
+  const int samples = 3000;
+  const long double ratio = std::pow(10.0L, 15.0L / samples);
+  long double offset = 1e-6L;
   long double prevY = -2.0L, prevQ = Q(prevY);
   for (int i = 1; i <= samples && static_cast<int>(poles.size()) < K; ++i)
   {
-    const long double y = -2.0L - std::pow(10.0L, -6.0L + 15.0L * i / samples);
+    offset *= ratio;
+    const long double y = -2.0L - offset;
     const long double q = Q(y);
     if ((q < 0) != (prevQ < 0))
     {
@@ -255,7 +259,7 @@ std::vector<double> FindPoles(int n)
 
 std::vector<double> Poles(int n)
 {
-  // Found numerically (a root search of about a millisecond): once per degree, then shared.
+  // Found numerically (a root search of a fraction of a millisecond): once per degree, then shared.
   CheckDegree(n);
   static std::mutex mutex;
   static std::map<int, std::vector<double>> cache;

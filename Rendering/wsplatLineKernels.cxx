@@ -70,6 +70,13 @@ GaussLegendreRule BuildRule(int n)
   return r;
 }
 
+/// floor(x) for |x| < 2^31 without a libm call.
+inline int FloorInt(double x)
+{
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<double>(i) ? 1 : 0);
+}
+
 double BSplineValue(int n, double x)
 {
   return n <= 3 ? FastBSpline(n, x) : bspline::Value(n, x);
@@ -78,18 +85,14 @@ double BSplineValue(int n, double x)
 
 const GaussLegendreRule& GaussLegendre(int n)
 {
-  static const std::vector<GaussLegendreRule> rules = [] {
-    std::vector<GaussLegendreRule> r(MaxGaussNodes + 1);
-    for (int k = 1; k <= MaxGaussNodes; ++k)
-    {
-      r[k] = BuildRule(k);
-    }
-    return r;
-  }();
   if (n < 1 || n > MaxGaussNodes)
   {
     throw std::invalid_argument("Gauss-Legendre rules have 1 to 64 nodes");
   }
+  // Each rule is built on its first use (once, thread-safe), then read-only.
+  static GaussLegendreRule rules[MaxGaussNodes + 1];
+  static std::once_flag built[MaxGaussNodes + 1];
+  std::call_once(built[n], [n] { rules[n] = BuildRule(n); });
   return rules[n];
 }
 
@@ -123,51 +126,51 @@ void UniformPiecewisePolynomial::EvaluateSteps(double x0, int count, int lattice
   {
     return;
   }
-  const std::size_t P = static_cast<std::size_t>(this->Pieces);
+  const std::size_t P = this->Stride;
   const double* c = this->Coefficients.data() + i0 + k0 * D;
-  for (int first = 0; first < n; first += 64)
+  if (D == 1)
   {
-    const int m = std::min(64, n - first);
-    const double* cf = c + first * D;
-    if (D == 1)
+    // Consecutive pieces: contiguous coefficients (the zero slack after the last piece keeps the
+    // reads of a partial block in bounds); the recurrence runs across 16 points in registers.
+    constexpr int B = 16;
+    for (int first = 0; first < n; first += B)
     {
-      // Consecutive pieces: contiguous coefficients, the recurrence runs across the points in SIMD.
-      double b1[64], b2[64];
-      for (int j = 0; j < m; ++j)
+      const double* cf = c + first;
+      double b1[B], b2[B];
+      for (int q = 0; q < B; ++q)
       {
-        b1[j] = 0.0;
-        b2[j] = 0.0;
+        b1[q] = 0.0;
+        b2[q] = 0.0;
       }
       for (int k = this->Degree; k >= 1; --k)
       {
         const double* ck = cf + k * P;
-        for (int j = 0; j < m; ++j)
+        for (int q = 0; q < B; ++q)
         {
-          const double b = ck[j] + 2.0 * s * b1[j] - b2[j];
-          b2[j] = b1[j];
-          b1[j] = b;
+          const double b = ck[q] + 2.0 * s * b1[q] - b2[q];
+          b2[q] = b1[q];
+          b1[q] = b;
         }
       }
-      for (int j = 0; j < m; ++j)
+      const int m = std::min(B, n - first);
+      for (int q = 0; q < m; ++q)
       {
-        out[k0 + first + j] = cf[j] + s * b1[j] - b2[j];
+        out[k0 + first + q] = cf[q] + s * b1[q] - b2[q];
       }
     }
-    else
+    return;
+  }
+  for (int j = 0; j < n; ++j)
+  {
+    const double* cj = c + j * D;
+    double u1 = 0.0, u2 = 0.0;
+    for (int k = this->Degree; k >= 1; --k)
     {
-      for (int j = 0; j < m; ++j)
-      {
-        const double* cj = cf + j * D;
-        double u1 = 0.0, u2 = 0.0;
-        for (int k = this->Degree; k >= 1; --k)
-        {
-          const double b = cj[k * P] + 2.0 * s * u1 - u2;
-          u2 = u1;
-          u1 = b;
-        }
-        out[k0 + first + j] = cj[0] + s * u1 - u2;
-      }
+      const double b = cj[k * P] + 2.0 * s * u1 - u2;
+      u2 = u1;
+      u1 = b;
     }
+    out[k0 + j] = cj[0] + s * u1 - u2;
   }
 }
 
@@ -246,6 +249,86 @@ double ScaledCorrelationDirect(int n, int g, double h, double e)
   return sum;
 }
 
+namespace
+{
+/// A piecewise polynomial on the lattice x = Begin + (i + t) Step, t in [0, 1), monomials in t.
+struct MonomialPieces
+{
+  double Begin = 0, Step = 1;
+  int Degree = 0;
+  std::vector<std::vector<double>> Pieces; // Pieces[i][k]: coefficient of t^k
+
+  double Evaluate(double x) const
+  {
+    const double y = (x - this->Begin) / this->Step;
+    if (!(y >= 0.0) || !(y < static_cast<double>(this->Pieces.size())))
+      return 0.0;
+    const std::size_t i = static_cast<std::size_t>(y);
+    const double t = y - static_cast<double>(i);
+    const std::vector<double>& c = this->Pieces[i];
+    double v = 0.0;
+    for (std::size_t k = c.size(); k-- > 0;)
+      v = v * t + c[k];
+    return v;
+  }
+
+  /// Convolution with the centred unit box, (f * box)(x) = A(x + 1/2) - A(x - 1/2) with A the
+  /// antiderivative; half = 1/2 must be `shift` pieces.
+  MonomialPieces ConvolveBox(int shift) const
+  {
+    const std::size_t n = this->Pieces.size();
+    // Antiderivative pieces A_i(t) = C_i + Step int_0^t f_i, degree + 1.
+    std::vector<std::vector<double>> A(n, std::vector<double>(this->Degree + 2, 0.0));
+    double C = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      A[i][0] = C;
+      for (int k = 0; k <= this->Degree; ++k)
+        A[i][k + 1] = this->Step * this->Pieces[i][k] / (k + 1);
+      double end = 0.0;
+      for (double c : A[i])
+        end += c; // A_i(1)
+      C = end;
+    }
+    const double total = C;
+    // A outside the support: 0 on the left, the total on the right.
+    auto antiderivative = [&](long long i, std::vector<double>& out) {
+      std::fill(out.begin(), out.end(), 0.0);
+      if (i >= static_cast<long long>(n))
+        out[0] = total;
+      else if (i >= 0)
+        out = A[static_cast<std::size_t>(i)];
+    };
+    MonomialPieces r;
+    r.Step = this->Step;
+    r.Begin = this->Begin - shift * this->Step;
+    r.Degree = this->Degree + 1;
+    r.Pieces.assign(n + 2 * shift, std::vector<double>(r.Degree + 1, 0.0));
+    std::vector<double> hi(r.Degree + 1), lo(r.Degree + 1);
+    for (std::size_t i = 0; i < r.Pieces.size(); ++i)
+    {
+      // Output piece i starts at r.Begin + i Step: x + 1/2 lies in input piece i, x - 1/2 in i - 2 shift.
+      antiderivative(static_cast<long long>(i), hi);
+      antiderivative(static_cast<long long>(i) - 2 * shift, lo);
+      for (int k = 0; k <= r.Degree; ++k)
+        r.Pieces[i][k] = hi[k] - lo[k];
+    }
+    return r;
+  }
+};
+
+/// beta^0(x) on the lattice of step 1 / (2 s) (2 s pieces of 1 on [-1/2, 1/2)).
+MonomialPieces Box(int s)
+{
+  MonomialPieces b;
+  b.Step = 0.5 / s;
+  b.Begin = -0.5;
+  b.Degree = 0;
+  b.Pieces.assign(2 * s, std::vector<double>(1, 1.0));
+  return b;
+}
+} // namespace
+
 UniformPiecewisePolynomial ScaledCorrelation(int n, int g, int p, int m)
 {
   if (n < 0 || n > bspline::MaxDegree || g < 0 || g > bspline::MaxDegree || p < 1 || m < 1)
@@ -253,10 +336,27 @@ UniformPiecewisePolynomial ScaledCorrelation(int n, int g, int p, int m)
     throw std::invalid_argument("ScaledCorrelation: degrees in [0, 11], p and m >= 1");
   }
   const double h = static_cast<double>(p) / m;
+  // Exactly, by repeated box convolutions of piecewise polynomials on a lattice fine enough for
+  // every shift: beta^n in y = h x on the lattice 1 / (2 m) (that is 1 / (2 p) in x), scaled to
+  // h beta^n(h x), then convolved with g + 1 unit boxes in x.
+  MonomialPieces f = Box(m);
+  for (int k = 0; k < n; ++k)
+  {
+    f = f.ConvolveBox(m);
+  }
+  f.Begin /= h;
+  f.Step /= h;
+  for (auto& piece : f.Pieces)
+    for (double& c : piece)
+      c *= h;
+  for (int k = 0; k <= g; ++k)
+  {
+    f = f.ConvolveBox(p);
+  }
   // Knots at -R + (i m + j p) / p: on the lattice -R + k / p, k = 0..(n+1) m + (g+1) p.
   const double R = 0.5 * (n + 1) * m / p + 0.5 * (g + 1);
   return UniformPiecewisePolynomial::Fit(-R, p, (n + 1) * m + (g + 1) * p, n + g + 1,
-    [&](double e) { return ScaledCorrelationDirect(n, g, h, e); });
+    [&](double e) { return f.Evaluate(e); });
 }
 
 namespace
@@ -373,10 +473,10 @@ void AccumulateLineIntegral(int N, const UniformPiecewisePolynomial& K1, const U
       }
       // Lattice points where K_a(l / L_a - phi_a - w c_a) can be nonzero.
       const double s1 = phi1 + w * c1, s2 = phi2 + w * c2;
-      const int a0 = static_cast<int>(std::max(static_cast<double>(first1), std::floor(L1 * (s1 + K1.GetBegin())) + 1));
-      const int a1 = static_cast<int>(std::min(end1, std::ceil(L1 * (s1 + K1.GetEnd())) - 1));
-      const int b0 = static_cast<int>(std::max(static_cast<double>(first2), std::floor(L2 * (s2 + K2.GetBegin())) + 1));
-      const int b1 = static_cast<int>(std::min(end2, std::ceil(L2 * (s2 + K2.GetEnd())) - 1));
+      const int a0 = std::max(first1, FloorInt(L1 * (s1 + K1.GetBegin())) + 1);
+      const int a1 = std::min(static_cast<int>(end1), -FloorInt(-L1 * (s1 + K1.GetEnd())) - 1);
+      const int b0 = std::max(first2, FloorInt(L2 * (s2 + K2.GetBegin())) + 1);
+      const int b1 = std::min(static_cast<int>(end2), -FloorInt(-L2 * (s2 + K2.GetEnd())) - 1);
       if (a0 > a1 || b0 > b1)
       {
         continue;

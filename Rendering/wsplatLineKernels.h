@@ -66,7 +66,7 @@ public:
     double b1 = 0.0, b2 = 0.0;
     for (int k = this->Degree; k >= 1; --k)
     {
-      const double b = c[static_cast<std::size_t>(k) * this->Pieces] + 2.0 * s * b1 - b2;
+      const double b = c[static_cast<std::size_t>(k) * this->Stride] + 2.0 * s * b1 - b2;
       b2 = b1;
       b1 = b;
     }
@@ -93,7 +93,9 @@ public:
 private:
   double Begin = 0.0, Density = 1.0;
   int Pieces = 0, Degree = 0;
-  std::vector<double> Coefficients;
+  std::vector<double> Coefficients; // Degree + 1 rows of Stride = Pieces + Slack (zero slack)
+  std::size_t Stride = 0;
+  static constexpr int Slack = 16;
   /// Chebyshev coefficients from the values at s_k = cos(pi k / degree), k = 0..degree.
   static void Solve(int degree, const double* values, double* coefficients);
 };
@@ -134,7 +136,8 @@ UniformPiecewisePolynomial UniformPiecewisePolynomial::Fit(double begin, double 
   p.Density = density;
   p.Pieces = pieces;
   p.Degree = degree;
-  p.Coefficients.assign(static_cast<std::size_t>(pieces) * (degree + 1), 0.0);
+  p.Stride = static_cast<std::size_t>(pieces) + Slack;
+  p.Coefficients.assign(p.Stride * (degree + 1), 0.0);
   if (degree > 63)
   {
     throw std::invalid_argument("UniformPiecewisePolynomial: degree above 63");
@@ -152,7 +155,7 @@ UniformPiecewisePolynomial UniformPiecewisePolynomial::Fit(double begin, double 
     Solve(degree, values.data(), c);
     for (int k = 0; k <= degree; ++k)
     {
-      p.Coefficients[static_cast<std::size_t>(k) * pieces + i] = c[k];
+      p.Coefficients[static_cast<std::size_t>(k) * p.Stride + i] = c[k];
     }
   }
   return p;

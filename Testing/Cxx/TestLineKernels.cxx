@@ -63,15 +63,20 @@ TEST(LineKernels, CorrelationOfUnitBSplinesIsTheBSplineOfTheSummedDegree)
     {
       if (n + g + 1 > bspline::MaxDegree)
         continue;
+      // The integral (Gauss on the knot intervals) against the closed form, and the piecewise
+      // polynomial of unit steps against the integral.
       const UniformPiecewisePolynomial K = ScaledCorrelation(n, g, 1, 1);
       EXPECT_EQ(K.GetDegree(), n + g + 1);
-      double worst = 0;
+      double worst = 0, worstK = 0;
       for (int i = 0; i < 500; ++i)
       {
         const double e = (i - 250 + 0.31) / 250.0 * (0.5 * (n + g + 2) + 1);
-        worst = std::max(worst, std::fabs(K.Evaluate(e) - bspline::Value(n + g + 1, e)));
+        const double direct = ScaledCorrelationDirect(n, g, 1.0, e);
+        worst = std::max(worst, std::fabs(direct - bspline::Value(n + g + 1, e)));
+        worstK = std::max(worstK, std::fabs(K.Evaluate(e) - direct));
       }
       EXPECT_LT(worst, 2e-14) << "n " << n << " g " << g;
+      EXPECT_LT(worstK, 2e-14) << "n " << n << " g " << g;
     }
   }
 }
