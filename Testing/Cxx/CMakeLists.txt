@@ -102,6 +102,10 @@ endif()
 # reslice B-spline against the closed form.
 add_test(NAME CLI.bench_quick COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --quick --size 48 --screen 64 --repeats 1 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/bench' > /dev/null && /usr/bin/python3 -c \"import csv,sys; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/bench/bench.csv'))); m2=[float(r['rel_l2_error']) for r in rows if 'Method 2' in r['method'] and r['level']=='0']; bs=[float(r['rel_l2_error']) for r in rows if 'B-spline' in r['method']]; assert m2 and bs and max(m2)<1e-3 and max(bs)<1e-3, (m2, bs); print('1 passed, 0 failed')\"")
 set_tests_properties(CLI.bench_quick PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
+# The rotating-camera scene: one row per level and the GPU mapper's row; our last frame against the
+# closed form of the blobs (the camera turned 5 x 7.5 degrees).
+add_test(NAME CLI.bench_rotate COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --rotate --size 64 --levels 0,1 --frames 3 --screen 128 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/rotate' > /dev/null && /usr/bin/python3 -c \"import csv; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/rotate/rotate.csv'))); ours=[r for r in rows if r['level'] in ('0','1')]; gpu=[r for r in rows if 'GPU' in r['method']]; assert len(ours)==2 and len(gpu)==1, rows; assert all(float(r['frames_per_s'])>0 and float(r['mapper_frame_s'])>0 for r in ours), ours; e=[float(r['rel_l2_error']) for r in ours]; assert e[0]<2e-4 and e[0]<e[1]<2e-2, e; print('1 passed, 0 failed')\"")
+set_tests_properties(CLI.bench_rotate PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
 
 # Distributed rendering under mpirun (-np 1, 2, 4, oversubscribed on this 2-core machine).
 find_program(WSPLAT_MPIRUN NAMES mpirun orterun)
