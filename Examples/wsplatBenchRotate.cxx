@@ -6,7 +6,7 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
-#include "vtkFloatArray.h"
+#include "vtkDataArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -67,19 +67,12 @@ struct Scene
 
 Scene BlobScene(int M)
 {
+  // The CLI's phantom:blobs:M (wsplatIO.cxx), whose blobs are DefaultBlobs(M).
   Scene s;
+  std::string error;
   s.Name = "blobs " + std::to_string(M) + "^3";
+  s.Image = ReadVolume("phantom:blobs:" + std::to_string(M), error);
   s.Blobs = wsplat::DefaultBlobs(M);
-  s.Image = vtkSmartPointer<vtkImageData>::New();
-  s.Image->SetDimensions(M, M, M);
-  vtkNew<vtkFloatArray> a;
-  a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
-  float* p = a->GetPointer(0);
-  for (int z = 0; z < M; ++z)
-    for (int y = 0; y < M; ++y)
-      for (int x = 0; x < M; ++x)
-        *p++ = static_cast<float>(wsplat::BlobValue(s.Blobs, glm::dvec3(x, y, z)));
-  s.Image->GetPointData()->SetScalars(a);
   return s;
 }
 
@@ -155,6 +148,17 @@ void SetUpCamera(vtkRenderer* ren, vtkImageData* img)
   ren->ResetCameraClippingRange();
 }
 
+/// An offscreen N x N window showing `vol`, the camera as SetUpCamera puts it.
+void SetUpWindow(const RotateOptions& o, const Scene& s, vtkVolume* vol, vtkRenderer* ren, vtkRenderWindow* win)
+{
+  ren->AddVolume(vol);
+  win->SetOffScreenRendering(1);
+  win->SetSize(o.Screen, o.Screen);
+  win->SetMultiSamples(0);
+  win->AddRenderer(ren);
+  SetUpCamera(ren, s.Image);
+}
+
 void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<RotateRow>& rows)
 {
   vtkNew<vtkWaveletSplatVolumeMapper> m;
@@ -167,13 +171,8 @@ void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<Rota
   vtkNew<vtkVolumeProperty> vp;
   vol->SetProperty(vp);
   vtkNew<vtkRenderer> ren;
-  ren->AddVolume(vol);
   vtkNew<vtkRenderWindow> win;
-  win->SetOffScreenRendering(1);
-  win->SetSize(o.Screen, o.Screen);
-  win->SetMultiSamples(0);
-  win->AddRenderer(ren);
-  SetUpCamera(ren, s.Image);
+  SetUpWindow(o, s, vol, ren, win);
   win->Render(); // the pyramid is built here (once per volume, not timed)
   std::vector<double> mapper, setup, splat, filters, display;
   const std::vector<double> wall = Rotate(win, ren, o.Frames, o.MaxSeconds, [&] {
@@ -220,13 +219,8 @@ void RunGPU(const RotateOptions& o, const Scene& s, std::vector<RotateRow>& rows
   vol->SetMapper(gm);
   vol->SetProperty(vp);
   vtkNew<vtkRenderer> ren;
-  ren->AddVolume(vol);
   vtkNew<vtkRenderWindow> win;
-  win->SetOffScreenRendering(1);
-  win->SetSize(o.Screen, o.Screen);
-  win->SetMultiSamples(0);
-  win->AddRenderer(ren);
-  SetUpCamera(ren, s.Image);
+  SetUpWindow(o, s, vol, ren, win);
   win->Render(); // texture upload
   const std::vector<double> wall = Rotate(win, ren, o.Frames, o.MaxSeconds, [] {});
   RotateRow r;

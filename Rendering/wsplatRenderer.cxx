@@ -45,6 +45,24 @@ std::vector<double> ViewKey(const glm::dmat3& A, const ScreenFrame& f, std::init
   return k;
 }
 
+/// f(k) for the lattice index k of every corner of every non-empty block.
+template <class F>
+void ForEachCorner(const std::vector<LevelBlock>& blocks, F f)
+{
+  for (const LevelBlock& b : blocks)
+  {
+    if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
+      continue;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      glm::dvec3 k;
+      for (int a = 0; a < 3; ++a)
+        k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? b.View.Size[a] - 1.0 : 0.0);
+      f(k);
+    }
+  }
+}
+
 /// Grid nodes beyond the support that the dual -> spline filter needs (boundary error < 1e-9).
 int FilterMargin(int ng)
 {
@@ -397,20 +415,11 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
     const SliceGrid& g = f.Slices;
     const SliceStencils& st = this->State->Stencils;
     glm::dvec2 zmin(inf), zmax(-inf);
-    for (const LevelBlock& b : blocks)
-    {
-      if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
-        continue;
-      for (int corner = 0; corner < 8; ++corner)
-      {
-        glm::dvec3 k;
-        for (int a = 0; a < 3; ++a)
-          k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? b.View.Size[a] - 1.0 : 0.0);
-        const glm::dvec2 z = g.Position(k);
-        zmin = glm::min(zmin, z);
-        zmax = glm::max(zmax, z);
-      }
-    }
+    ForEachCorner(blocks, [&](const glm::dvec3& k) {
+      const glm::dvec2 z = g.Position(k);
+      zmin = glm::min(zmin, z);
+      zmax = glm::max(zmax, z);
+    });
     const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
     glm::dvec2 smin(inf), smax(-inf);
     for (int corner = 0; corner < 4; ++corner)
@@ -467,22 +476,13 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
     const glm::dvec3 du(glm::dot(f.A[0], screen.Frame.X), glm::dot(f.A[1], screen.Frame.X), glm::dot(f.A[2], screen.Frame.X));
     const glm::dvec3 dv(glm::dot(f.A[0], screen.Frame.Y), glm::dot(f.A[1], screen.Frame.Y), glm::dot(f.A[2], screen.Frame.Y));
     double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
-    for (const LevelBlock& b : blocks)
-    {
-      if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
-        continue;
-      for (int corner = 0; corner < 8; ++corner)
-      {
-        glm::dvec3 k;
-        for (int a = 0; a < 3; ++a)
-          k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? b.View.Size[a] - 1.0 : 0.0);
-        const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
-      }
-    }
+    ForEachCorner(blocks, [&](const glm::dvec3& k) {
+      const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    });
     Grid2D& grid = f.Grid;
     const double H = f.H;
     grid.Step = H;
