@@ -38,6 +38,10 @@ struct vtkSplineWaveletPyramid::Internals
   std::vector<double> DetailEnergy; // world units
   std::vector<double> ApproximationEnergy;
   double Energy0 = 0;
+  // The lattices of the levels (approximation, detail) and the object's domain (for energies of
+  // slice ranges).
+  std::vector<std::array<wsplat::pyramid::AxisLattice, 3>> Lattices, DetailLattices;
+  wsplat::pyramid::Domain Domain;
 };
 
 namespace
@@ -57,13 +61,24 @@ bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where)
 }
 
 template <class T>
-vtkSmartPointer<vtkImageData> MakeImage(const std::vector<T>& values, const wsplat::pyramid::Dims& size,
-  const double origin[3], const double spacing[3], vtkMatrix3x3* direction, int level, int degree,
-  int role, const std::array<int, 3>& log2Step)
+vtkSmartPointer<vtkImageData> MakeImage(const std::vector<T>& values, const std::array<wsplat::pyramid::AxisLattice, 3>& lattice,
+  const std::array<std::vector<double>, 3>& fraction, const double origin[3], const double spacing[3],
+  vtkMatrix3x3* direction, int level, int degree, int role)
 {
+  const wsplat::pyramid::Dims size{ { lattice[0].Count, lattice[1].Count, lattice[2].Count } };
   auto img = vtkSmartPointer<vtkImageData>::New();
   img->SetDimensions(static_cast<int>(size[0]), static_cast<int>(size[1]), static_cast<int>(size[2]));
-  img->SetOrigin(origin);
+  // Coefficient 0 is lattice index First: origin + D (spacing First).
+  double o[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    o[r] = origin[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      o[r] += direction->GetElement(r, c) * spacing[c] * static_cast<double>(lattice[c].First);
+    }
+  }
+  img->SetOrigin(o);
   img->SetSpacing(spacing);
   img->SetDirectionMatrix(direction);
   vtkSmartPointer<vtkDataArray> arr;
@@ -86,6 +101,24 @@ vtkSmartPointer<vtkImageData> MakeImage(const std::vector<T>& values, const wspl
     a->InsertNextValue(v);
     img->GetFieldData()->AddArray(a);
   };
+  {
+    auto a = vtkSmartPointer<vtkIntArray>::New();
+    a->SetName("LatticeFirst");
+    for (int k = 0; k < 3; ++k)
+    {
+      a->InsertNextValue(static_cast<int>(lattice[k].First));
+    }
+    img->GetFieldData()->AddArray(a);
+  }
+  for (int k = 0; k < 3 && role == 0; ++k)
+  {
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(("DomainFraction" + std::to_string(k)).c_str());
+    a->SetNumberOfTuples(static_cast<vtkIdType>(fraction[k].size()));
+    std::copy(fraction[k].begin(), fraction[k].end(), a->GetPointer(0));
+    img->GetFieldData()->AddArray(a);
+  }
+  const std::array<int, 3> log2Step{ { lattice[0].Log2Step, lattice[1].Log2Step, lattice[2].Log2Step } };
   tag("Level", level);
   {
     auto a = vtkSmartPointer<vtkIntArray>::New();
@@ -190,7 +223,7 @@ double vtkSplineWaveletPyramid::GetTruncationError(int level)
   {
     e += this->Internal->DetailEnergy[i];
   }
-  // Pythagoras of the nested orthogonal projections; at most 1 (padded even levels can exceed it).
+  // Pythagoras of the nested orthogonal projections in L2 of the domain (at most 1).
   return std::min(1.0, std::sqrt(e / this->Internal->Energy0));
 }
 
@@ -204,7 +237,8 @@ double vtkSplineWaveletPyramid::ComputeSliceEnergy(int level, int role, int firs
 {
   vtkImageData* img = this->GetLevelImage(level, role);
   vtkDataArray* a = img ? img->GetPointData()->GetScalars() : nullptr;
-  if (!a)
+  if (!a || level < 0 || level >= static_cast<int>(this->Internal->Lattices.size()) ||
+    (role != 0 && level >= static_cast<int>(this->Internal->DetailLattices.size())))
   {
     return 0.0;
   }
@@ -223,10 +257,13 @@ double vtkSplineWaveletPyramid::ComputeSliceEnergy(int level, int role, int firs
   }
   double sp[3];
   img->GetSpacing(sp);
-  const wsplat::pyramid::Dims size{ { static_cast<std::size_t>(d[0]), static_cast<std::size_t>(d[1]),
-    static_cast<std::size_t>(k1 - k0) } };
+  // The slices [k0, k1) of the level's lattice (their energy without the cross terms to the rest).
+  std::array<wsplat::pyramid::AxisLattice, 3> part =
+    (role == 0 ? this->Internal->Lattices : this->Internal->DetailLattices)[static_cast<std::size_t>(level)];
+  part[2].First += k0;
+  part[2].Count = static_cast<std::size_t>(k1 - k0);
   return sp[0] * sp[1] * sp[2] *
-    wsplat::pyramid::SplineEnergy(c, size, this->SplineDegree, wsplat::SMPParallelFor());
+    wsplat::pyramid::SplineEnergy(c, part, this->Internal->Domain, this->SplineDegree, wsplat::SMPParallelFor());
 }
 
 double vtkSplineWaveletPyramid::GetDetailRatio(int level)
@@ -343,6 +380,10 @@ int vtkSplineWaveletPyramid::RequestData(
   input->TransformIndexToPhysicalPoint(ext[0], ext[2], ext[4], origin);
   vtkMatrix3x3* direction = input->GetDirectionMatrix();
 
+  const wsplat::pyramid::Domain domain = wsplat::pyramid::Domain::Of(size, this->SplineDegree);
+  this->Internal->Domain = domain;
+  this->Internal->Lattices.clear();
+  this->Internal->DetailLattices.clear();
   auto emit = [&](auto& levels) {
     using T = typename std::decay<decltype(levels[0].Approximation[0])>::type;
     unsigned int block = 0;
@@ -354,28 +395,30 @@ int vtkSplineWaveletPyramid::RequestData(
         sp[a] = spacing[a] * std::ldexp(1.0, levels[j].Log2Step[a]);
       }
       const double cell = sp[0] * sp[1] * sp[2];
-      auto img = MakeImage<T>(levels[j].Approximation, levels[j].Size, origin, sp, direction,
-        static_cast<int>(j), this->SplineDegree, 0, levels[j].Log2Step);
+      auto img = MakeImage<T>(levels[j].Approximation, levels[j].Lattice(), levels[j].Fraction, origin, sp,
+        direction, static_cast<int>(j), this->SplineDegree, 0);
       output->SetBlock(block, img);
       output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
       ++block;
-      this->Internal->ApproximationEnergy.push_back(
-        cell * wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Size, this->SplineDegree, opt.Parallel));
+      this->Internal->ApproximationEnergy.push_back(cell *
+        wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Lattice(), domain, this->SplineDegree, opt.Parallel));
       if (j == 0)
       {
         this->Internal->Energy0 = this->Internal->ApproximationEnergy[0];
       }
       if (!levels[j].Detail.empty())
       {
-        auto det = MakeImage<T>(levels[j].Detail, levels[j].DetailSize, origin, sp, direction,
-          static_cast<int>(j), this->SplineDegree, 1, levels[j].Log2Step);
+        auto det = MakeImage<T>(levels[j].Detail, levels[j].DetailLattice(), levels[j].Fraction, origin, sp,
+          direction, static_cast<int>(j), this->SplineDegree, 1);
         output->SetBlock(block, det);
         output->GetMetaData(block)->Set(
           vtkCompositeDataSet::NAME(), ("detail_" + std::to_string(j)).c_str());
         ++block;
-        this->Internal->DetailEnergy.push_back(
-          cell * wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailSize, this->SplineDegree, opt.Parallel));
+        this->Internal->DetailEnergy.push_back(cell *
+          wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailLattice(), domain, this->SplineDegree, opt.Parallel));
       }
+      this->Internal->Lattices.push_back(levels[j].Lattice());
+      this->Internal->DetailLattices.push_back(levels[j].DetailLattice());
     }
   };
 

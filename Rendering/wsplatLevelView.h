@@ -12,6 +12,7 @@
 
 #include <array>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace wsplat
@@ -33,11 +34,25 @@ struct LevelView
   std::array<int, 3> Log2Step{ { 0, 0, 0 } };
   /// Optional line summaries (SummarizeLines); must describe these coefficients.
   const LineSummary* Lines = nullptr;
+  /**
+   * Optional, per axis: the share of each basis function's mass inside the object's domain (the
+   * coarse levels of wsplatPyramid.h; nullptr = 1 everywhere). Coefficient (x, y, z) is splatted
+   * as c Fraction[0][x] Fraction[1][y] Fraction[2][z], so that the level renders the mass of its
+   * spline on the domain. Must have Size[a] entries.
+   */
+  std::array<const double*, 3> Fraction{ { nullptr, nullptr, nullptr } };
+  /// Lattice index of coefficient 0 per axis: coefficient i sits at index First + i of the level's
+  /// lattice (the coarse levels of wsplatPyramid.h start before the volume's first sample).
+  std::array<long long, 3> First{ { 0, 0, 0 } };
   double At(std::size_t i) const { return this->Float ? static_cast<double>(this->Float[i]) : this->Double[i]; }
 };
 
-/// A block of one level's coefficients whose first coefficient is lattice index Offset of the
-/// level (blocks of one render share its geometry and must not overlap).
+/// The view of a pyramid level (its lattice origin First and its domain shares included).
+template <class T>
+LevelView ViewOf(const pyramid::Level<T>& level);
+
+/// A block of one level's coefficients whose first coefficient is lattice index Offset (+ the
+/// view's First) of the level (blocks of one render share its geometry and must not overlap).
 struct LevelBlock
 {
   LevelView View;
@@ -50,5 +65,27 @@ struct LevelBlock
 
 /// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).
 LineSummary SummarizeLines(const LevelView& level);
+
+template <class T>
+LevelView ViewOf(const pyramid::Level<T>& level)
+{
+  LevelView v;
+  if constexpr (std::is_same<T, float>::value)
+  {
+    v.Float = level.Approximation.data();
+  }
+  else
+  {
+    v.Double = level.Approximation.data();
+  }
+  v.Size = level.Size;
+  v.Log2Step = level.Log2Step;
+  v.First = level.First;
+  for (int a = 0; a < 3; ++a)
+  {
+    v.Fraction[a] = level.Fraction[a].size() == level.Size[a] ? level.Fraction[a].data() : nullptr;
+  }
+  return v;
+}
 } // namespace wsplat
 #endif

@@ -190,13 +190,23 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   return this->Render(std::vector<LevelBlock>{ LevelBlock{ level, { { 0, 0, 0 } } } }, levelIndex, geometry, screen, opt);
 }
 
-RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& blocks, int levelIndex,
+RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int levelIndex,
   const VolumeGeometry& geometry, const Screen& screen, const RenderOptions& opt)
 {
   const auto tStart = Clock::now();
-  if (blocks.empty())
+  if (input.empty())
   {
     throw std::invalid_argument("no coefficients to render");
+  }
+  // The views' lattice origins folded into the block offsets (every stage places Offset + i).
+  std::vector<LevelBlock> blocks = input;
+  for (LevelBlock& b : blocks)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      b.Offset[a] += b.View.First[a];
+      b.View.First[a] = 0;
+    }
   }
   for (const LevelBlock& b : blocks)
   {

@@ -40,17 +40,19 @@ SlabPiece SlabForRank(int slices, int rank, int ranks, int coarsestLevel)
   return p;
 }
 
-void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, int pieceSlices, int& first, int& end)
+void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, long long latticeFirst, int pieceSlices, int& first, int& end)
 {
   first = end = 0;
   if (piece.Empty())
   {
     return;
   }
-  const int stepZ = 1 << log2StepZ;
-  const int origin = piece.ReadBegin / stepZ; // global index of the piece's coefficient 0
-  first = std::min(pieceSlices, (piece.OwnedBegin + stepZ - 1) / stepZ - origin);
-  end = piece.Last ? pieceSlices : std::min(pieceSlices, (piece.OwnedEnd + stepZ - 1) / stepZ - origin);
+  const long long stepZ = 1LL << log2StepZ;
+  // Global lattice index of the piece's coefficient i: ReadBegin / step + latticeFirst + i.
+  const long long origin = piece.ReadBegin / stepZ + latticeFirst;
+  auto clamp = [&](long long i) { return static_cast<int>(std::max(0LL, std::min<long long>(pieceSlices, i))); };
+  first = piece.OwnedBegin == 0 ? 0 : clamp((piece.OwnedBegin + stepZ - 1) / stepZ - origin);
+  end = piece.Last ? pieceSlices : clamp((piece.OwnedEnd + stepZ - 1) / stepZ - origin);
   end = std::max(first, end);
 }
 
@@ -63,9 +65,8 @@ LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, Volum
     owned.Size[2] = 0;
     return owned;
   }
-  const int stepZ = 1 << pieceLevel.Log2Step[2];
   int kFirst = 0, kEnd = 0;
-  OwnedSliceRange(piece, pieceLevel.Log2Step[2], static_cast<int>(pieceLevel.Size[2]), kFirst, kEnd);
+  OwnedSliceRange(piece, pieceLevel.Log2Step[2], pieceLevel.First[2], static_cast<int>(pieceLevel.Size[2]), kFirst, kEnd);
   owned.Size[2] = static_cast<std::size_t>(kEnd - kFirst);
   const std::size_t offset = static_cast<std::size_t>(std::max(0, kFirst)) * pieceLevel.Size[0] * pieceLevel.Size[1];
   if (owned.Float)
@@ -76,8 +77,12 @@ LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, Volum
   {
     owned.Double += offset;
   }
-  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(geometry, { { 0, 0, 0 } });
-  geometry.Origin += A0 * glm::dvec3(0.0, 0.0, static_cast<double>(kFirst) * stepZ);
+  if (owned.Fraction[2])
+  {
+    owned.Fraction[2] += std::max(0, kFirst);
+  }
+  owned.First[2] += kFirst; // the geometry stays the level-0 lattice's: First places the block
+  (void)geometry;
   return owned;
 }
 } // namespace wsplat

@@ -17,7 +17,8 @@
  *   piece is global coefficient i + ReadBegin / 2^j and the piece's coarse lattices coincide with
  *   the global ones.
  * - ownership: level-j coefficient k belongs to the rank whose owned slices contain 2^j k; the
- *   last rank also owns every coefficient past the last slice (the padded tail of odd levels).
+ *   first rank also owns every coefficient before slice 0 and the last rank every one past the
+ *   last slice (the basis functions of coarse levels that overlap the domain's faces).
  *
  * Thread safety: plain functions of their arguments.
  */
@@ -46,16 +47,19 @@ SlabPiece SlabForRank(int slices, int rank, int ranks, int coarsestLevel);
 
 /**
  * The owned slices [first, end) of a level of the piece's pyramid, in the piece's coefficient
- * indices: `log2StepZ` is the level's step along the third axis, `pieceSlices` its number of
- * coefficient slices (the last rank owns them to the end, padding included).
+ * indices: `log2StepZ` is the level's step along the third axis, `latticeFirst` the lattice index
+ * of its coefficient 0 (wsplatPyramid.h), `pieceSlices` its number of coefficient slices (the
+ * first rank owns those before slice 0, the last rank those to the end).
  */
-void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, int pieceSlices, int& first, int& end);
+void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, long long latticeFirst, int pieceSlices, int& first, int& end);
 
 /**
  * The owned coefficients of one level of a piece's pyramid. `pieceLevel` views the level built
  * from the piece's slices [ReadBegin, ReadEnd]; `geometry` is the piece's level-0 geometry
  * (origin at slice ReadBegin) and is moved to the first owned coefficient's slice. The result
- * may have Size[2] = 0 (nothing owned at this level). Line summaries are dropped.
+ * may have Size[2] = 0 (nothing owned at this level). Line summaries are dropped. `geometry` is
+ * the piece's level-0 geometry (origin at slice ReadBegin) and stays so: the owned view's First
+ * (lattice index of its coefficient 0, wsplatPyramid.h) places it.
  */
 LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, VolumeGeometry& geometry);
 } // namespace wsplat

@@ -150,25 +150,31 @@ struct RowTally
   float Max = 0.0f;               // largest |value| written
 };
 
-/// Copy n coefficients (stride `step`) into a float row, zero where |c| <= skip, times `inverse`.
+/**
+ * Copy n coefficients (stride `step`) times their domain shares (rowShare x share[i shareStep];
+ * share may be null) into a float row, zero where |c'| <= skip, times `inverse`.
+ */
 template <class T, class S>
-RowTally CopyRow(const T* src, std::ptrdiff_t step, int n, double skip, S inverse, float* dst)
+RowTally CopyRow(const T* src, std::ptrdiff_t step, int n, double skip, S inverse, const double* share,
+  std::ptrdiff_t shareStep, double rowShare, float* dst)
 {
   RowTally t;
   // Four partial sums: the additions are independent chains.
   double total[4] = { 0, 0, 0, 0 }, skipped[4] = { 0, 0, 0, 0 }, kept[4] = { 0, 0, 0, 0 };
   float m[4] = { 0, 0, 0, 0 };
   std::size_t splats = 0;
+  const bool scaled = share || rowShare != 1.0;
   for (int i = 0; i < n; ++i)
   {
-    const T c = src[i * step];
-    const double mag = std::fabs(static_cast<double>(c));
+    const double c = scaled ? static_cast<double>(src[i * step]) * rowShare * (share ? share[i * shareStep] : 1.0)
+                            : static_cast<double>(src[i * step]);
+    const double mag = std::fabs(c);
     total[i & 3] += mag;
     const bool keep = mag > skip;
     const float value = static_cast<float>(c * inverse);
     dst[i] = keep ? value : 0.0f;
     skipped[i & 3] += keep ? 0.0 : mag;
-    kept[i & 3] += keep ? static_cast<double>(c) : 0.0;
+    kept[i & 3] += keep ? c : 0.0;
     m[i & 3] = std::max(m[i & 3], keep ? std::fabs(value) : 0.0f);
     if (keep)
     {
@@ -179,9 +185,9 @@ RowTally CopyRow(const T* src, std::ptrdiff_t step, int n, double skip, S invers
   }
   t.Splats = splats;
   t.Skipped = static_cast<std::size_t>(n) - splats;
-  t.Signed = (kept[0] + kept[1]) + (kept[2] + kept[3]);
   t.Total = (total[0] + total[1]) + (total[2] + total[3]);
   t.SkippedMass = (skipped[0] + skipped[1]) + (skipped[2] + skipped[3]);
+  t.Signed = (kept[0] + kept[1]) + (kept[2] + kept[3]);
   t.Max = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
   return t;
 }
@@ -387,10 +393,13 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
         float* dst = row + (in0 - cFirst[0]);
         const int n = static_cast<int>(in1 - in0 + 1);
         const std::ptrdiff_t src = first + (in0 - aFirst[0]) * step;
+        // Shares of the domain (coarse levels): one factor for the row, one per element.
+        const double rowShare = (v.Fraction[V] ? v.Fraction[V][idx[V]] : 1.0) * (v.Fraction[S] ? v.Fraction[S][u.Slice] : 1.0);
+        const double* share = v.Fraction[U] ? v.Fraction[U] + (this->P[0] * in0 + s0 - blk.Offset[U]) : nullptr;
         if (!elementwise)
         {
-          rt = v.Float ? CopyRow(v.Float + src, step, n, this->Skip, 1.0f, dst)
-                       : CopyRow(v.Double + src, step, n, this->Skip, inverse, dst);
+          rt = v.Float ? CopyRow(v.Float + src, step, n, this->Skip, 1.0f, share, this->P[0], rowShare, dst)
+                       : CopyRow(v.Double + src, step, n, this->Skip, inverse, share, this->P[0], rowShare, dst);
         }
         else
         {
@@ -413,7 +422,7 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
                 continue;
               }
             }
-            double c = v.At(src + i * step);
+            double c = v.At(src + i * step) * rowShare * (share ? share[i * this->P[0]] : 1.0);
             if (!this->Clip.Empty() && c != 0.0)
             {
               c *= this->Clip.KeptFraction(static_cast<double>(idx[0] + blk.Offset[0]),

@@ -39,11 +39,7 @@ Volume Build(const std::vector<S>& samples, const pyramid::Dims& size, const Par
 
 LevelView View(const pyramid::Level<double>& l)
 {
-  LevelView v;
-  v.Double = l.Approximation.data();
-  v.Size = l.Size;
-  v.Log2Step = l.Log2Step;
-  return v;
+  return ViewOf(l);
 }
 
 std::vector<double> BlobSamples(const pyramid::Dims& s, double sigmaScale, std::vector<GaussianBlob>& blobs)
@@ -132,14 +128,15 @@ double ImageMass(const std::vector<float>& img, const Screen& s)
   return m * s.Pixel * s.Pixel;
 }
 
-double ModelMass(const pyramid::Level<double>& l, const VolumeGeometry& g)
+/// Mass of the object every level models (wsplatPyramid.h): sum(c_0) |det A_0|.
+double ModelMass(const Volume& v, const VolumeGeometry& g)
 {
   double m = 0;
-  for (double c : l.Approximation)
+  for (double c : v.Levels[0].Approximation)
   {
     m += c;
   }
-  return m * std::fabs(glm::determinant(SplatRenderer::LatticeMatrix(g, l.Log2Step)));
+  return m * std::fabs(glm::determinant(SplatRenderer::LatticeMatrix(g, v.Levels[0].Log2Step)));
 }
 
 std::vector<glm::dvec3> StressDirections(int n)
@@ -267,7 +264,7 @@ Result Shapes(const Options& o)
           continue;
         }
         const auto img = ren.Render(View(v.Levels[j]), static_cast<int>(j), g, sc, opt).Image;
-        const double mm = ModelMass(v.Levels[j], g);
+        const double mm = ModelMass(v, g);
         char name[160];
         std::snprintf(name, sizeof(name), "%s, level %zu, t = (%.2g, %.2g, %.2g)", sh.Name, j, t.x, t.y, t.z);
         Keep(r, std::fabs(ImageMass(img, sc) - mm) / std::fabs(mm), name);
@@ -412,7 +409,7 @@ Result Parameters(const Options& o)
         opt.Parallel = o.Parallel;
         opt.Step = h;
         opt.GridDegree = ng;
-        const double mm = ModelMass(v.Levels[j], g);
+        const double mm = ModelMass(v, g);
         char name[96];
         // The image sum of the screen-aligned (table) grid: exact pixel splits for n_g = 0.
         opt.Kernel = SplatKernel::Table;
@@ -435,7 +432,7 @@ Result Parameters(const Options& o)
     opt.Method = SplatMethod::FullResolution;
     const Screen s1 = FineScreen(g, v.Size, f, 256, BasisReach(g, v.Levels[j]));
     const auto img = ren.Render(View(v.Levels[j]), static_cast<int>(j), g, s1, opt).Image;
-    const double mm = ModelMass(v.Levels[j], g);
+    const double mm = ModelMass(v, g);
     Keep(r, std::fabs(ImageMass(img, s1) - mm) / mm, "Method 1, level " + std::to_string(j));
   }
   return r;

@@ -90,9 +90,13 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
         }
         continue;
       }
+      // Shares of the domain (coarse levels): a factor per line and one per element.
+      const std::size_t ly = line % level.Size[1], lz = line / level.Size[1];
+      const double lineShare =
+        (level.Fraction[1] ? level.Fraction[1][ly] : 1.0) * (level.Fraction[2] ? level.Fraction[2][lz] : 1.0);
       for (std::size_t x = 0; x < nx; ++x)
       {
-        double coef = level.At(offset + x);
+        double coef = level.At(offset + x) * lineShare * (level.Fraction[0] ? level.Fraction[0][x] : 1.0);
         if (!clip.Empty() && coef != 0.0)
         {
           coef *= clip.KeptFraction(x0 + static_cast<double>(x), y, z);

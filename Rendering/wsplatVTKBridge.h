@@ -12,6 +12,7 @@
 #define wsplatVTKBridge_h
 
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
@@ -25,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace wsplat
@@ -53,10 +55,16 @@ inline bool LevelFromImage(vtkImageData* img, LevelView& view, VolumeGeometry& g
     return false;
   }
   vtkDataArray* steps = img->GetFieldData()->GetArray("Log2Step");
+  vtkDataArray* first = img->GetFieldData()->GetArray("LatticeFirst");
   for (int k = 0; k < 3; ++k)
   {
     view.Size[k] = static_cast<std::size_t>(dims[k]);
     view.Log2Step[k] = (steps && steps->GetNumberOfTuples() == 3) ? static_cast<int>(steps->GetTuple1(k)) : 0;
+    view.First[k] = (first && first->GetNumberOfTuples() == 3) ? static_cast<long long>(first->GetTuple1(k)) : 0;
+    // The share of each basis function's mass inside the object's domain (coarse pyramid levels).
+    vtkDoubleArray* share =
+      vtkDoubleArray::SafeDownCast(img->GetFieldData()->GetArray(("DomainFraction" + std::to_string(k)).c_str()));
+    view.Fraction[k] = share && share->GetNumberOfTuples() == dims[k] ? share->GetPointer(0) : nullptr;
   }
   double o[3], s[3];
   img->GetOrigin(o);
@@ -64,7 +72,12 @@ inline bool LevelFromImage(vtkImageData* img, LevelView& view, VolumeGeometry& g
   vtkMatrix3x3* d = img->GetDirectionMatrix();
   for (int r = 0; r < 3; ++r)
   {
+    // The geometry is the level-0 lattice's: the image origin is that of lattice index First.
     geometry.Origin[r] = o[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      geometry.Origin[r] -= d->GetElement(r, c) * s[c] * static_cast<double>(view.First[c]);
+    }
     geometry.Spacing[r] = s[r] / std::ldexp(1.0, view.Log2Step[r]);
     for (int c = 0; c < 3; ++c)
     {
@@ -124,9 +137,11 @@ inline std::vector<double> OwnedLevelEnergies(vtkSplineWaveletPyramid* p, const 
       int d[3];
       img->GetDimensions(d);
       vtkDataArray* steps = img->GetFieldData()->GetArray("Log2Step");
+      vtkDataArray* lattice = img->GetFieldData()->GetArray("LatticeFirst");
       const int log2z = (steps && steps->GetNumberOfTuples() == 3) ? static_cast<int>(steps->GetTuple1(2)) : 0;
+      const long long firstZ = (lattice && lattice->GetNumberOfTuples() == 3) ? static_cast<long long>(lattice->GetTuple1(2)) : 0;
       int first = 0, end = 0;
-      OwnedSliceRange(piece, log2z, d[2], first, end);
+      OwnedSliceRange(piece, log2z, firstZ, d[2], first, end);
       out = p->ComputeSliceEnergy(j, role, first, end);
     }
   }

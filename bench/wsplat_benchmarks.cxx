@@ -108,16 +108,17 @@ void BM_Pyramid(benchmark::State& state)
 
 void BM_Reduce3D(benchmark::State& state)
 {
-  // One REDUCE step of a level of size M^3: the cost per level of the pyramid.
+  // One REDUCE step of a level of size M^3 on its domain: the cost per level of the pyramid.
   const std::size_t M = state.range(0);
   const auto src = Noise(M * M * M);
-  const std::vector<float> c(src.begin(), src.end());
-  const wsplat::pyramid::Filters f(3);
-  wsplat::pyramid::Dims coarse;
+  wsplat::pyramid::Level<float> fine, coarse;
+  fine.Size = { { M, M, M } };
+  fine.Approximation.assign(src.begin(), src.end());
+  const wsplat::pyramid::Domain domain = wsplat::pyramid::Domain::Of(fine.Size, 3);
   for (auto _ : state)
   {
-    auto d = wsplat::pyramid::Reduce3D(c, { { M, M, M } }, coarse, f, wsplat::SMPParallelFor());
-    benchmark::DoNotOptimize(d.data());
+    wsplat::pyramid::Reduce3D(fine, { { true, true, true } }, domain, 3, coarse, wsplat::SMPParallelFor());
+    benchmark::DoNotOptimize(coarse.Approximation.data());
   }
 }
 
@@ -206,10 +207,7 @@ void BM_Frame(benchmark::State& state)
     levels = wsplat::pyramid::Build<float>(s.data(), { { M, M, M } }, o);
   }
   const int j = static_cast<int>(state.range(0));
-  wsplat::LevelView v;
-  v.Float = levels[j].Approximation.data();
-  v.Size = levels[j].Size;
-  v.Log2Step = levels[j].Log2Step;
+  const wsplat::LevelView v = wsplat::ViewOf(levels[j]);
   wsplat::VolumeGeometry g;
   const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
   const wsplat::Screen sc = wsplat::SplatRenderer::FitScreen(g, levels[0].Size, f, 512, 512);

@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The L2 spline pyramid: coarse-space invariance, Galerkin orthogonality of the
-// residual (inner products by exact quadrature of the B-splines, not by the
-// pyramid filters), exact reconstruction, odd and size-1 axes.
+// The L2 spline pyramid on the object's domain: coarse-space invariance, Galerkin orthogonality of
+// the residual on the domain and the mass of every level (inner products and integrals by exact
+// quadrature of the B-splines in the test, not by the pyramid's matrices), the paper's REDUCE in
+// the interior (an IIR implementation on a long line), Pythagoras, exact reconstruction, odd,
+// prime and single-slice axes.
 #include "wsplatBSpline.h"
 #include "wsplatPyramid.h"
 #include "wsplatTestQuadrature.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -27,28 +30,36 @@ std::vector<double> Random(std::size_t n, unsigned seed)
   return v;
 }
 
-// <beta^n(x - k), beta^n(x/2 - m)> by Gauss quadrature on the union of both knot sets.
-double CrossProduct(int n, long long k, long long m)
+/// The spline sum_i c[i] beta^n(x / 2^j - (first + i)) in level-0 units.
+double SplineAt(int n, const std::vector<double>& c, long long first, int j, double x)
 {
-  const double h1 = 0.5 * (n + 1);
-  const double lo = std::max(k - h1, 2 * (m - h1)), hi = std::min(k + h1, 2 * (m + h1));
-  if (lo >= hi)
+  const double s = std::ldexp(1.0, j);
+  double v = 0;
+  for (std::size_t i = 0; i < c.size(); ++i)
   {
-    return 0;
+    v += c[i] * bspline::Value(n, x / s - static_cast<double>(first + static_cast<long long>(i)));
   }
-  std::vector<double> knots;
-  for (double x = std::ceil(lo); x < hi; x += 1)
-  {
-    if (x > lo)
-    {
-      knots.push_back(x);
-    }
-  }
-  knots.insert(knots.begin(), lo);
+  return v;
+}
+
+/// Integral over [lo, hi] (level-0 units) of f, Gauss on every interval between the knots of the
+/// level-0 lattice (every knot of a coarser lattice is one of them for odd n).
+double OverDomain(const std::function<double(double)>& f, double lo, double hi, int nodes)
+{
+  std::vector<double> knots{ lo };
+  for (double x = std::floor(lo) + 1; x < hi; x += 1)
+    knots.push_back(x);
   knots.push_back(hi);
-  // For odd n all knots of both functions are integers.
-  return wsplattest::PiecewiseGauss(
-    [&](double x) { return bspline::Value(n, x - k) * bspline::Value(n, 0.5 * x - m); }, knots, n + 2);
+  return wsplattest::PiecewiseGauss(f, knots, nodes);
+}
+
+/// A 1D pyramid: level j of a line of N random coefficients.
+std::vector<pyramid::Level<double>> Line(std::size_t N, int n, unsigned seed)
+{
+  const auto s = Random(N, seed);
+  pyramid::BuildOptions opt;
+  opt.Degree = n;
+  return pyramid::Build<double>(s.data(), { { N, 1, 1 } }, opt);
 }
 } // namespace
 
@@ -59,91 +70,159 @@ TEST(Pyramid, Lengths)
   EXPECT_EQ(pyramid::ReducedLength(3), 2u);
   EXPECT_EQ(pyramid::ReducedLength(2), 2u);
   EXPECT_EQ(pyramid::ReducedLength(1), 1u);
-  EXPECT_EQ(pyramid::MaximumLevels({ { 1, 1, 1 } }), 0);
-  EXPECT_EQ(pyramid::MaximumLevels({ { 5, 1, 2 } }), 2); // 5 -> 3 -> 2
   EXPECT_EQ(pyramid::MirrorIndex(-3, 5), 3u);
   EXPECT_EQ(pyramid::MirrorIndex(6, 5), 2u);
   EXPECT_EQ(pyramid::MirrorIndex(9, 5), 1u);
+  // The coarse lattices hold every basis function that meets the domain (-2, N + 1) (cubic): level 1
+  // centres 2l, radius 4: l in (-3, 22.5); level 2 centres 4l, radius 8: l in (-2.5, 12.25).
+  const auto L = Line(40, 3, 1);
+  EXPECT_EQ(L[1].First[0], -2);
+  EXPECT_EQ(L[1].Size[0], 25u);
+  EXPECT_EQ(L[2].First[0], -2);
+  EXPECT_EQ(L[2].Size[0], 15u);
+  // Level 0's residual also holds the basis functions k = -3..-1 and N..N+2 that meet the domain.
+  EXPECT_EQ(L[0].DetailFirst[0], -3);
+  EXPECT_EQ(L[0].DetailSize[0], 46u);
 }
 
-TEST(Pyramid, ReduceIsIdentityOnTheCoarseSpace)
+TEST(Pyramid, CoarseSpaceIsInvariant)
 {
+  // REDUCE of a coarse spline (of the tied coarse space) written in the fine basis gives it back
+  // (a projection): on fine lattices that hold every basis function meeting the domain.
   for (int n : { 1, 3, 5 })
   {
-    const pyramid::Filters f(n);
-    for (std::size_t L : { 2u, 3u, 4u, 9u, 33u })
+    for (std::size_t N : { 7u, 16u, 33u })
     {
-      const auto d = Random(L, 11 + L);
-      const std::size_t N = 2 * L - 1;
-      std::vector<double> e(N), back(L);
-      pyramid::ExpandLine(d.data(), L, e.data(), N, f);
-      pyramid::ReduceLine(e.data(), N, back.data(), f);
-      for (std::size_t l = 0; l < L; ++l)
+      const pyramid::Filters f(n);
+      const pyramid::Domain d = pyramid::Domain::Of({ { N, 1, 1 } }, n);
+      for (int j = 0; j < 3; ++j)
       {
-        EXPECT_NEAR(back[l], d[l], 1e-12) << "n=" << n << " L=" << L << " l=" << l;
-      }
-    }
-  }
-}
-
-TEST(Pyramid, ExpandIsTheTwoScaleRefinement)
-{
-  // sum_l d(l) beta(x/2 - l) == sum_k e(k) beta(x - k) at arbitrary x (interior).
-  for (int n : { 1, 3, 5 })
-  {
-    const pyramid::Filters f(n);
-    const std::size_t L = 12, N = 2 * L - 1;
-    const auto d = Random(L, 5);
-    std::vector<double> e(N);
-    pyramid::ExpandLine(d.data(), L, e.data(), N, f);
-    for (double x = 6.0; x < 16.0; x += 0.37)
-    {
-      double coarse = 0, fine = 0;
-      for (long long l = -4; l < static_cast<long long>(L) + 4; ++l)
-      {
-        coarse += d[pyramid::MirrorIndex(l, L)] * bspline::Value(n, 0.5 * x - l);
-      }
-      for (long long k = -8; k < static_cast<long long>(N) + 8; ++k)
-      {
-        fine += e[pyramid::MirrorIndex(k, N)] * bspline::Value(n, x - k);
-      }
-      EXPECT_NEAR(coarse, fine, 1e-13);
-    }
-  }
-}
-
-TEST(Pyramid, ResidualIsOrthogonalToCoarseSpace)
-{
-  for (int n : { 1, 3, 5 })
-  {
-    const pyramid::Filters f(n);
-    for (std::size_t N : { 3u, 9u, 10u, 31u, 40u })
-    {
-      const auto c = Random(N, 100 + N);
-      const std::size_t L = pyramid::ReducedLength(N), Np = pyramid::PaddedLength(N);
-      std::vector<double> d(L), e(Np), r(Np);
-      pyramid::ReduceLine(c.data(), N, d.data(), f);
-      pyramid::ExpandLine(d.data(), L, e.data(), Np, f);
-      for (std::size_t k = 0; k < Np; ++k)
-      {
-        r[k] = (k < N ? c[k] : c[N - 2]) - e[k];
-      }
-      double rnorm = 0;
-      for (double v : r)
-      {
-        rnorm = std::max(rnorm, std::fabs(v));
-      }
-      EXPECT_GT(rnorm, 1e-3); // a random signal is not in the coarse space
-      const long long span = 2 * (n + 1);
-      for (long long m = 0; m < static_cast<long long>(L); ++m)
-      {
-        double g = 0;
-        for (long long k = 2 * m - span; k <= 2 * m + span; ++k)
+        const pyramid::AxisLattice fine = pyramid::LatticeOnDomain(n, j, d.Lo[0], d.Hi[0]);
+        const pyramid::AxisStep step(f, fine, d.Lo[0], d.Hi[0]);
+        const auto r = Random(step.Free(), 11 + static_cast<unsigned>(N) + j);
+        std::vector<double> c(step.Coarse().Count);
+        for (std::size_t i = 0; i < c.size(); ++i)
+          c[i] = r[std::min(step.Free() - 1, i < step.TiedLeft() ? 0 : i - step.TiedLeft())];
+        std::vector<double> e(fine.Count), back(step.Coarse().Count);
+        pyramid::ExpandLine(step.Coarse(), c.data(), fine, e.data(), f);
+        step.Reduce(e.data(), back.data());
+        for (std::size_t i = 0; i < c.size(); ++i)
         {
-          g += r[pyramid::MirrorIndex(k, Np)] * CrossProduct(n, k, m);
+          EXPECT_NEAR(back[i], c[i], 1e-11 * (1 + std::fabs(c[i]))) << "n " << n << " N " << N << " level " << j << " i " << i;
         }
-        EXPECT_NEAR(g, 0.0, 1e-13) << "n=" << n << " N=" << N << " m=" << m;
       }
+    }
+  }
+}
+
+TEST(Pyramid, ResidualIsOrthogonalToCoarseSpaceOnTheDomain)
+{
+  // <d_j, g>_D = 0 for every function g of the (tied) coarse space: the coarse basis functions,
+  // a tied group counting as the sum of its members.
+  for (int n : { 1, 3 })
+  {
+    for (std::size_t N : { 9u, 20u })
+    {
+      const auto L = Line(N, n, 300 + static_cast<unsigned>(N));
+      const pyramid::Domain d = pyramid::Domain::Of({ { N, 1, 1 } }, n);
+      const pyramid::Filters f(n);
+      for (std::size_t j = 0; j + 1 < L.size() && j < 3; ++j)
+      {
+        const pyramid::AxisStep step(f, L[j].Axis(0), d.Lo[0], d.Hi[0]);
+        const auto& r = L[j].Detail;
+        const double s = std::ldexp(1.0, static_cast<int>(j) + 1);
+        for (std::size_t p = 0; p < step.Free(); ++p)
+        {
+          auto g = [&](double x) {
+            double v = 0;
+            for (std::size_t i = 0; i < L[j + 1].Size[0]; ++i)
+              if (std::min(step.Free() - 1, i < step.TiedLeft() ? 0 : i - step.TiedLeft()) == p)
+                v += bspline::Value(n, x / s - static_cast<double>(L[j + 1].First[0] + static_cast<long long>(i)));
+            return v;
+          };
+          const double ip = OverDomain(
+            [&](double x) { return SplineAt(n, r, L[j].DetailFirst[0], static_cast<int>(j), x) * g(x); },
+            d.Lo[0], d.Hi[0], n + 2);
+          EXPECT_NEAR(ip, 0.0, 1e-11) << "n " << n << " N " << N << " level " << j << " free coefficient " << p;
+        }
+      }
+    }
+  }
+}
+
+TEST(Pyramid, EveryLevelHasTheMassOfTheObject)
+{
+  // int_D f_j = sum_k c_0(k): by quadrature in 1D, and by the level's domain shares in 3D.
+  for (int n : { 1, 3, 5 })
+  {
+    for (std::size_t N : { 1u, 2u, 5u, 13u, 40u })
+    {
+      const auto L = Line(N, n, 500 + static_cast<unsigned>(N));
+      const pyramid::Domain d = pyramid::Domain::Of({ { N, 1, 1 } }, n);
+      double mass0 = 0;
+      for (double c : L[0].Approximation)
+        mass0 += c;
+      for (std::size_t j = 0; j < L.size(); ++j)
+      {
+        const int lj = L[j].Log2Step[0];
+        const double q = OverDomain([&](double x) { return SplineAt(n, L[j].Approximation, L[j].First[0], lj, x); },
+          d.Lo[0], d.Hi[0], n + 2);
+        EXPECT_NEAR(q, mass0, 1e-10 * (1 + std::fabs(mass0))) << "n " << n << " N " << N << " level " << j;
+      }
+    }
+  }
+  for (const pyramid::Dims& dims : { pyramid::Dims{ { 40, 40, 40 } }, pyramid::Dims{ { 17, 13, 1 } },
+         pyramid::Dims{ { 31, 8, 5 } } })
+  {
+    const auto s = Random(dims[0] * dims[1] * dims[2], 99);
+    pyramid::BuildOptions opt;
+    const auto levels = pyramid::Build<double>(s.data(), dims, opt);
+    double mass0 = 0;
+    for (double c : levels[0].Approximation)
+      mass0 += c;
+    for (const auto& l : levels)
+    {
+      double m = 0;
+      for (std::size_t z = 0; z < l.Size[2]; ++z)
+        for (std::size_t y = 0; y < l.Size[1]; ++y)
+          for (std::size_t x = 0; x < l.Size[0]; ++x)
+            m += l.Approximation[x + l.Size[0] * (y + l.Size[1] * z)] * l.Fraction[0][x] * l.Fraction[1][y] * l.Fraction[2][z];
+      m *= std::ldexp(1.0, l.Log2Step[0] + l.Log2Step[1] + l.Log2Step[2]);
+      EXPECT_NEAR(m, mass0, 1e-9 * std::fabs(mass0) + 1e-9) << dims[0] << "x" << dims[1] << "x" << dims[2];
+    }
+  }
+}
+
+TEST(Pyramid, InteriorIsThePapersReduce)
+{
+  // Far from the faces a level is c' = 1/2 (b^{2n+1})^{-1} (u * b^{2n+1} * c) downsampled: here
+  // with the recursive filters of the direct transform on a long zero-padded line.
+  for (int n : { 1, 3, 5 })
+  {
+    const std::size_t N = 401;
+    const auto L = Line(N, n, 7);
+    const pyramid::Filters f(n);
+    const long long R = static_cast<long long>(f.Reduce.size() / 2), pad = 600;
+    std::vector<double> y((N + 2 * pad) / 2, 0.0);
+    for (std::size_t l = 0; l < y.size(); ++l)
+    {
+      const long long center = 2 * static_cast<long long>(l) - pad; // fine index of coarse node l
+      double s = 0;
+      for (long long t = -R; t <= R; ++t)
+      {
+        const long long k = center - t;
+        if (k >= 0 && k < static_cast<long long>(N))
+          s += f.Reduce[static_cast<std::size_t>(t + R)] * L[0].Approximation[static_cast<std::size_t>(k)];
+      }
+      y[l] = 0.5 * s;
+    }
+    bspline::DirectTransformLine(y.data(), y.size(), bspline::Poles(2 * n + 1));
+    for (std::size_t i = 0; i < L[1].Size[0]; ++i)
+    {
+      const long long l = L[1].First[0] + static_cast<long long>(i);
+      if (l < 70 || 2 * l > static_cast<long long>(N) - 140)
+        continue; // within 70 coarse steps of a face the domain's boundary acts
+      EXPECT_NEAR(L[1].Approximation[i], y[static_cast<std::size_t>(l + pad / 2)], 1e-9) << "n " << n << " l " << l;
     }
   }
 }
@@ -160,37 +239,58 @@ TEST(Pyramid, ExactReconstructionOddPrimeAndSingleSliceSizes)
       opt.Degree = n;
       const auto levels = pyramid::Build<double>(s.data(), dims, opt);
       ASSERT_EQ(static_cast<int>(levels.size()), pyramid::MaximumLevels(dims) + 1);
-      const pyramid::Filters f(n);
       for (std::size_t j = 0; j + 1 < levels.size(); ++j)
       {
-        const auto rec = pyramid::Reconstruct(levels[j], levels[j + 1], f);
-        ASSERT_EQ(rec.size(), levels[j].Approximation.size());
-        for (std::size_t i = 0; i < rec.size(); ++i)
-        {
-          ASSERT_NEAR(rec[i], levels[j].Approximation[i], 1e-12);
-        }
+        // On the residual's lattice: the level's coefficients, 0 on the extra basis functions.
+        const auto rec = pyramid::Reconstruct(levels[j], levels[j + 1], n);
+        const auto& L = levels[j];
+        ASSERT_EQ(rec.size(), L.DetailSize[0] * L.DetailSize[1] * L.DetailSize[2]);
+        for (std::size_t z = 0; z < L.DetailSize[2]; ++z)
+          for (std::size_t y = 0; y < L.DetailSize[1]; ++y)
+            for (std::size_t x = 0; x < L.DetailSize[0]; ++x)
+            {
+              const long long k[3] = { L.DetailFirst[0] + static_cast<long long>(x) - L.First[0],
+                L.DetailFirst[1] + static_cast<long long>(y) - L.First[1], L.DetailFirst[2] + static_cast<long long>(z) - L.First[2] };
+              bool in = true;
+              for (int a = 0; a < 3; ++a)
+                in = in && k[a] >= 0 && k[a] < static_cast<long long>(L.Size[a]);
+              const double want = in ? L.Approximation[k[0] + L.Size[0] * (k[1] + L.Size[1] * k[2])] : 0.0;
+              ASSERT_NEAR(rec[x + L.DetailSize[0] * (y + L.DetailSize[1] * z)], want, 1e-11 * (1 + std::fabs(want)));
+            }
       }
-      const auto& last = levels.back();
       for (int a = 0; a < 3; ++a)
       {
-        EXPECT_LE(last.Size[a], 2u);
-        EXPECT_EQ(last.Size[a] == 1 ? 0 : 1, dims[a] == 1 ? 0 : 1);
+        // Single-slice axes stay single slices; the others are reduced.
+        EXPECT_EQ(levels.back().Size[a] == 1, dims[a] == 1) << a;
       }
     }
   }
 }
 
-TEST(Pyramid, ConstantVolumeStaysConstant)
+TEST(Pyramid, ConstantVolumeIsConstantAwayFromTheFaces)
 {
-  const pyramid::Dims dims{ { 20, 9, 6 } };
-  std::vector<float> s(20 * 9 * 6, 3.5f);
+  // The object of a constant volume is that constant on the samples' box, falling to 0 over the
+  // last (n+1)/2 voxels: its projections equal the constant except within a few coarse steps of
+  // the faces, where the influence of the domain's boundary decays like |z|^d (z = -0.535, the
+  // Gram filter's pole, d in coarse steps).
+  const pyramid::Dims dims{ { 96, 1, 1 } };
+  std::vector<float> s(96, 3.5f);
   pyramid::BuildOptions opt;
+  opt.Levels = 2;
   const auto levels = pyramid::Build<float>(s.data(), dims, opt);
-  for (const auto& l : levels)
+  const pyramid::Domain d = pyramid::Domain::Of(dims, 3);
+  for (std::size_t j = 1; j < levels.size(); ++j)
   {
-    for (float v : l.Approximation)
+    const auto& l = levels[j];
+    const double step = std::ldexp(1.0, l.Log2Step[0]);
+    for (std::size_t i = 0; i < l.Size[0]; ++i)
     {
-      ASSERT_NEAR(v, 3.5f, 3.5e-6f);
+      const double x = (l.First[0] + static_cast<double>(i)) * step;
+      const double dist = std::min(x - d.Lo[0], d.Hi[0] - x) / step - 2; // coarse steps beyond the support
+      if (dist < 4)
+        continue;
+      const float v = l.Approximation[i];
+      EXPECT_NEAR(v, 3.5, 3.5 * 4.0 * std::pow(0.54, dist) + 1e-5) << "level " << j << " i " << i;
     }
   }
 }
@@ -207,59 +307,56 @@ TEST(Pyramid, AbortAndBadDegree)
 
 TEST(Pyramid, SplineEnergyAgainstQuadrature)
 {
-  // 1D in x (other axes of length 1 contribute b^{2n+1}(0) = int beta^2 each).
+  // 1D in x (the other axes of length 1 contribute b^{2n+1}(0) = int beta^2 each), at levels 0-2:
+  // the squared norm on the domain.
   for (int n : { 1, 3 })
   {
-    for (std::size_t N : { 2u, 5u, 12u })
+    for (std::size_t N : { 2u, 5u, 12u, 25u })
     {
-      const auto c = Random(N, 900 + N);
-      std::vector<double> knots;
-      for (std::size_t k = 0; k < N; ++k)
-      {
-        knots.push_back(static_cast<double>(k));
-      }
-      const double ref1 = wsplattest::PiecewiseGauss(
-        [&](double x) {
-          double f = 0;
-          for (long long k = -4; k < static_cast<long long>(N) + 4; ++k)
-          {
-            f += c[pyramid::MirrorIndex(k, N)] * bspline::Value(n, x - static_cast<double>(k));
-          }
-          return f * f;
-        },
-        knots, 2 * n + 2);
+      const auto L = Line(N, n, 900 + static_cast<unsigned>(N));
+      const pyramid::Domain d = pyramid::Domain::Of({ { N, 1, 1 } }, n);
       const double b0 = wsplattest::PiecewiseGauss(
-        [&](double x) { return bspline::Value(n, x) * bspline::Value(n, x); }, { -2, -1, 0, 1, 2 }, 8);
-      EXPECT_NEAR(pyramid::SplineEnergy(c, { { N, 1, 1 } }, n), ref1 * b0 * b0, 1e-12 * ref1) << n << " " << N;
+        [&](double x) { return bspline::Value(n, x) * bspline::Value(n, x); }, { -3, -2, -1, 0, 1, 2, 3 }, 8);
+      for (std::size_t j = 0; j < L.size() && j < 3; ++j)
+      {
+        const int lj = L[j].Log2Step[0];
+        const double ref = OverDomain(
+          [&](double x) {
+            const double f = SplineAt(n, L[j].Approximation, L[j].First[0], lj, x);
+            return f * f;
+          },
+          d.Lo[0], d.Hi[0], 2 * n + 2) / std::ldexp(1.0, lj); // level-j lattice units
+        EXPECT_NEAR(pyramid::SplineEnergy(L[j].Approximation, L[j].Lattice(), d, n), ref * b0 * b0, 1e-11 * ref)
+          << n << " " << N << " level " << j;
+      }
     }
   }
 }
 
-TEST(Pyramid, PythagorasOnOddLevels)
+TEST(Pyramid, PythagorasOnTheDomain)
 {
-  const pyramid::Dims dims{ { 17, 9, 5 } };
-  const auto s = Random(17 * 9 * 5, 77);
-  pyramid::BuildOptions opt;
-  const auto levels = pyramid::Build<double>(s.data(), dims, opt);
-  for (std::size_t j = 0; j + 1 < levels.size(); ++j)
+  for (const pyramid::Dims& dims : { pyramid::Dims{ { 17, 9, 5 } }, pyramid::Dims{ { 16, 10, 4 } } })
   {
-    bool odd = true;
-    for (int a = 0; a < 3; ++a)
+    const auto s = Random(dims[0] * dims[1] * dims[2], 77);
+    pyramid::BuildOptions opt;
+    const auto levels = pyramid::Build<double>(s.data(), dims, opt);
+    const pyramid::Domain d = pyramid::Domain::Of(dims, 3);
+    for (std::size_t j = 0; j + 1 < levels.size(); ++j)
     {
-      odd = odd && (levels[j].Size[a] % 2 == 1 || levels[j].Size[a] < 3);
+      // The coarse level in the fine basis (on the residual's lattice), energies on the domain.
+      const auto dl = levels[j].DetailLattice();
+      const auto e = pyramid::Expand3D(levels[j + 1], dl, 3);
+      const double ef = pyramid::SplineEnergy(levels[j].Approximation, levels[j].Lattice(), d, 3);
+      const double ec = pyramid::SplineEnergy(e, dl, d, 3);
+      const double ed = pyramid::SplineEnergy(levels[j].Detail, dl, d, 3);
+      const double ecc = pyramid::SplineEnergy(levels[j + 1].Approximation, levels[j + 1].Lattice(), d, 3);
+      EXPECT_NEAR(ef, ec + ed, 1e-10 * ef) << "level " << j;
+      EXPECT_NEAR(ec, ecc * std::ldexp(1.0, (levels[j + 1].Log2Step[0] - levels[j].Log2Step[0]) +
+                          (levels[j + 1].Log2Step[1] - levels[j].Log2Step[1]) +
+                          (levels[j + 1].Log2Step[2] - levels[j].Log2Step[2])),
+        1e-10 * ef)
+        << "level " << j;
+      EXPECT_GT(ed, 1e-3 * ef);
     }
-    if (!odd)
-    {
-      continue;
-    }
-    // The coarse level seen on the fine grid: its EXPAND, with the energy of the fine grid.
-    std::array<bool, 3> reduced{ { levels[j].Size[0] >= 3, levels[j].Size[1] >= 3, levels[j].Size[2] >= 3 } };
-    const auto e = pyramid::Expand3D(levels[j + 1].Approximation, levels[j + 1].Size, levels[j].DetailSize,
-      reduced, pyramid::Filters(3));
-    const double ef = pyramid::SplineEnergy(levels[j].Approximation, levels[j].Size, 3);
-    const double ec = pyramid::SplineEnergy(e, levels[j].DetailSize, 3);
-    const double ed = pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailSize, 3);
-    EXPECT_NEAR(ef, ec + ed, 1e-10 * ef) << "level " << j;
-    EXPECT_GT(ed, 1e-3 * ef);
   }
 }

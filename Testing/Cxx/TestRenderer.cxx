@@ -48,11 +48,7 @@ const Volume& Blobs48()
 
 LevelView View(const pyramid::Level<float>& l)
 {
-  LevelView v;
-  v.Float = l.Approximation.data();
-  v.Size = l.Size;
-  v.Log2Step = l.Log2Step;
-  return v;
+  return ViewOf(l);
 }
 
 double ErrorVsClosedForm(const std::vector<float>& img, const Screen& s, const std::vector<GaussianBlob>& b)
@@ -141,13 +137,14 @@ TEST(Renderer, MassIsConserved)
   const Volume& V = Blobs48();
   VolumeGeometry g;
   g.Spacing = glm::dvec3(0.8, 1.1, 1.3);
+  // Every level models the object of level 0: the same mass (wsplatPyramid.h).
+  double mass = 0;
+  for (float c : V.Levels[0].Approximation)
+    mass += c;
+  mass *= 0.8 * 1.1 * 1.3;
   for (int j = 0; j < 3; ++j)
   {
     const auto& L = V.Levels[j];
-    double mass = 0;
-    for (float c : L.Approximation)
-      mass += c;
-    mass *= 0.8 * 1.1 * 1.3 * std::ldexp(1.0, L.Log2Step[0] + L.Log2Step[1] + L.Log2Step[2]);
     for (int method = 0; method < 2; ++method)
     {
       const ScreenFrame f = FrameFromDirectionUp({ 0.3, 0.4, -0.85 }, { 0, 1, 0 });
@@ -167,18 +164,18 @@ TEST(Renderer, MassIsConserved)
 
 TEST(Renderer, SliceGridConservesMassToDoubleRounding)
 {
-  // The projected mass (the integral of the grid spline) against sum(c) |det A|, the integral of
-  // the level's spline model, for oblique views, an anisotropic lattice and grid steps h = p / m.
+  // The projected mass (the integral of the grid spline) against sum(c_0) |det A_0|, the mass of
+  // the object, for oblique views, an anisotropic lattice and grid steps h = p / m, levels 0-2.
   const Volume& V = Blobs48();
   VolumeGeometry g;
   g.Spacing = glm::dvec3(0.8, 1.1, 1.3);
+  double mass = 0; // the object's (level 0), which every level has (wsplatPyramid.h)
+  for (float c : V.Levels[0].Approximation)
+    mass += c;
+  mass *= 0.8 * 1.1 * 1.3;
   for (int j = 0; j < 3; ++j)
   {
     const auto& L = V.Levels[j];
-    double mass = 0;
-    for (float c : L.Approximation)
-      mass += c;
-    mass *= 0.8 * 1.1 * 1.3 * std::ldexp(1.0, L.Log2Step[0] + L.Log2Step[1] + L.Log2Step[2]);
     for (double h : { 0.5, 1.0, 2.0 / 3.0, 2.0 })
       for (const glm::dvec3& d : { glm::dvec3(0.3, 0.4, -0.85), glm::dvec3(0.9, -0.2, 0.3) })
       {
@@ -189,7 +186,8 @@ TEST(Renderer, SliceGridConservesMassToDoubleRounding)
         SplatRenderer r;
         const RenderResult res = r.Render(View(L), j, g, s, o);
         ASSERT_TRUE(res.SliceGrid);
-        EXPECT_NEAR(res.GridMass, mass, 1e-10 * mass) << "level " << j << " h " << h << " t " << d.x;
+        // Level 0 to double rounding; coarse levels hold float coefficients (rounded, ~1e-9 of the sum).
+        EXPECT_NEAR(res.GridMass, mass, (j == 0 ? 1e-10 : 1e-8) * mass) << "level " << j << " h " << h << " t " << d.x;
       }
   }
 }
@@ -550,6 +548,8 @@ TEST(Renderer, BlocksRenderLikeTheWholeLevel)
         b.View.Float = store.back().data();
         b.View.Size = { { x1 - x0, y1 - y0, z1 - z0 } };
         b.View.Log2Step = L.Log2Step;
+        b.View.First = L.First; // the level's lattice origin and domain shares, cut like the coefficients
+        b.View.Fraction = { { L.Fraction[0].data() + x0, L.Fraction[1].data() + y0, L.Fraction[2].data() + z0 } };
         b.Offset = { { static_cast<long long>(x0) + shift, static_cast<long long>(y0) + shift,
           static_cast<long long>(z0) + shift } };
         blocks.push_back(b);

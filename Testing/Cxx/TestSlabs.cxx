@@ -18,36 +18,6 @@ using namespace wsplat;
 
 namespace
 {
-std::size_t ReducedTimes(std::size_t n, int j, int& log2Step)
-{
-  log2Step = 0;
-  for (int k = 0; k < j; ++k)
-  {
-    const std::size_t r = pyramid::ReducedLength(n);
-    log2Step += r != n ? 1 : 0;
-    n = r;
-  }
-  return n;
-}
-
-LevelView ViewOf(const pyramid::Level<float>& l)
-{
-  LevelView v;
-  v.Float = l.Approximation.data();
-  v.Size = l.Size;
-  v.Log2Step = l.Log2Step;
-  return v;
-}
-
-LevelView ViewOf(const pyramid::Level<double>& l)
-{
-  LevelView v;
-  v.Double = l.Approximation.data();
-  v.Size = l.Size;
-  v.Log2Step = l.Log2Step;
-  return v;
-}
-
 // A deterministic rough volume (uniform noise in [0, 1)): the ghost bound must hold for any data.
 std::vector<double> Noise(std::size_t n)
 {
@@ -64,14 +34,21 @@ std::vector<double> Noise(std::size_t n)
 
 TEST(Slabs, OwnedCoefficientsPartitionEveryLevel)
 {
+  // Every level's lattice (the basis functions meeting the domain, wsplatPyramid.h) is split by
+  // the ranks' owned views without gap or overlap: global index of a piece's coefficient i is
+  // ReadBegin / 2^j + First + i.
+  pyramid::BuildOptions o;
+  o.ComputeDetails = false;
   for (int nz : { 1, 2, 3, 7, 17, 64, 100, 129, 300, 1000 })
-    for (int K = 1; K <= 6; ++K)
-      for (int L = 0; L <= 3; ++L)
-        for (int j = 0; j <= L; ++j)
+    for (int L = 0; L <= 3; ++L)
+    {
+      o.Levels = L;
+      const std::vector<float> ones(static_cast<std::size_t>(nz), 1.0f);
+      const auto global = pyramid::Build<float>(ones.data(), { { 1, 1, static_cast<std::size_t>(nz) } }, o);
+      for (int K = 1; K <= 6; ++K)
+        for (std::size_t j = 0; j < global.size(); ++j)
         {
-          int gStep = 0;
-          const int global = static_cast<int>(ReducedTimes(nz, j, gStep));
-          int next = 0; // the next global coefficient to be owned
+          long long next = global[j].First[2]; // the next global coefficient to be owned
           for (int r = 0; r < K; ++r)
           {
             const SlabPiece p = SlabForRank(nz, r, K, L);
@@ -80,24 +57,25 @@ TEST(Slabs, OwnedCoefficientsPartitionEveryLevel)
             ASSERT_EQ(p.ReadBegin % (1 << L), 0);
             ASSERT_LE(p.ReadBegin, p.OwnedBegin);
             ASSERT_GE(p.ReadEnd, p.OwnedEnd - 1);
-            LevelView v;
-            int step = 0;
-            v.Size = { { 1, 1, ReducedTimes(static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1), j, step) } };
-            v.Log2Step = { { 0, 0, step } };
-            ASSERT_EQ(step, gStep) << "nz " << nz << " K " << K << " L " << L << " j " << j;
-            std::vector<float> c(v.Size[2]);
-            v.Float = c.data();
+            const auto piece = pyramid::Build<float>(ones.data() + p.ReadBegin,
+              { { 1, 1, static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1) } }, o);
+            ASSERT_EQ(piece.size(), global.size()) << "nz " << nz << " K " << K << " L " << L;
+            ASSERT_EQ(piece[j].Log2Step[2], global[j].Log2Step[2]);
             VolumeGeometry g;
-            const LevelView o = OwnedSlices(v, p, g);
-            const int first = static_cast<int>(o.Float - c.data()) + p.ReadBegin / (1 << step);
-            EXPECT_NEAR(g.Origin.z, static_cast<double>((o.Float - c.data()) << step), 0.0);
-            if (o.Size[2] == 0)
+            const LevelView v = ViewOf(piece[j]);
+            const LevelView own = OwnedSlices(v, p, g);
+            EXPECT_EQ(g.Origin.z, 0.0); // the geometry stays level 0's: First places the view
+            if (own.Size[2] == 0)
               continue;
+            const long long first = (p.ReadBegin >> piece[j].Log2Step[2]) + own.First[2];
+            EXPECT_EQ(own.Float - v.Float, own.First[2] - v.First[2]);
             EXPECT_EQ(first, next) << "nz " << nz << " K " << K << " L " << L << " j " << j << " rank " << r;
-            next = first + static_cast<int>(o.Size[2]);
+            next = first + static_cast<long long>(own.Size[2]);
           }
-          EXPECT_EQ(next, global) << "nz " << nz << " K " << K << " L " << L << " j " << j;
+          EXPECT_EQ(next, global[j].First[2] + static_cast<long long>(global[j].Size[2]))
+            << "nz " << nz << " K " << K << " L " << L << " j " << j;
         }
+    }
 }
 
 TEST(Slabs, PieceCoefficientsEqualTheGlobalOnes)
@@ -122,8 +100,12 @@ TEST(Slabs, PieceCoefficientsEqualTheGlobalOnes)
       VolumeGeometry g;
       const LevelView own = OwnedSlices(v, p, g);
       const std::size_t n = own.Size[0] * own.Size[1] * own.Size[2];
-      const std::size_t first = static_cast<std::size_t>(own.Double - piece[j].Approximation.data()) +
-        global[j].Size[0] * global[j].Size[1] * static_cast<std::size_t>(p.ReadBegin >> piece[j].Log2Step[2]);
+      ASSERT_EQ(own.Size[0], global[j].Size[0]);
+      ASSERT_EQ(own.Size[1], global[j].Size[1]);
+      // The owned slices' place in the global level: global z index minus the level's First.
+      const long long z = (p.ReadBegin >> piece[j].Log2Step[2]) + own.First[2] - global[j].First[2];
+      ASSERT_GE(z, 0);
+      const std::size_t first = global[j].Size[0] * global[j].Size[1] * static_cast<std::size_t>(z);
       double cmax = 0;
       for (double c : global[j].Approximation)
         cmax = std::max(cmax, std::abs(c));

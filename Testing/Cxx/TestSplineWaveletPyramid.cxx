@@ -21,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -116,9 +117,32 @@ TEST(SplineWaveletPyramid, GeometryAndTags)
     double o[3], s[3];
     a->GetOrigin(o);
     a->GetSpacing(s);
-    EXPECT_DOUBLE_EQ(o[0], 1.5);
-    EXPECT_DOUBLE_EQ(o[1], -2.0);
+    // Coefficient 0 is lattice index First (wsplatPyramid.h): origin + D (spacing_j First).
+    vtkDataArray* first = a->GetFieldData()->GetArray("LatticeFirst");
+    ASSERT_NE(first, nullptr);
+    const double f0 = first->GetTuple1(0) * s[0], f1 = first->GetTuple1(1) * s[1];
+    EXPECT_EQ(first->GetTuple1(2), 0.0);
+    if (j == 0)
+    {
+      EXPECT_EQ(f0, 0.0);
+      EXPECT_EQ(f1, 0.0);
+    }
+    else
+    {
+      EXPECT_LT(f0, 0.0); // the coarse basis functions that meet the domain's lower face
+    }
+    vtkMatrix3x3* dm = a->GetDirectionMatrix();
+    EXPECT_NEAR(o[0], 1.5 + dm->GetElement(0, 0) * f0 + dm->GetElement(0, 1) * f1, 1e-12);
+    EXPECT_NEAR(o[1], -2.0 + dm->GetElement(1, 0) * f0 + dm->GetElement(1, 1) * f1, 1e-12);
     EXPECT_DOUBLE_EQ(o[2], 10.0);
+    for (int k = 0; k < 3; ++k)
+    {
+      vtkDataArray* share = a->GetFieldData()->GetArray(("DomainFraction" + std::to_string(k)).c_str());
+      ASSERT_NE(share, nullptr);
+      int dd[3];
+      a->GetDimensions(dd);
+      EXPECT_EQ(share->GetNumberOfTuples(), dd[k]);
+    }
     int d[3];
     a->GetDimensions(d);
     EXPECT_EQ(d[2], 1); // a single-slice axis is never reduced
@@ -137,10 +161,11 @@ TEST(SplineWaveletPyramid, GeometryAndTags)
       EXPECT_EQ(static_cast<int>(det->GetFieldData()->GetArray("Role")->GetTuple1(0)), 1);
     }
   }
-  // Level 1 of a 17-sample axis has 9 coefficients at twice the spacing.
+  // Level 1 of a 17-sample axis: the basis functions of twice the spacing (centres 2l, radius 4)
+  // that meet the domain (-2, 18): l = -2..10, 13 coefficients.
   int d1[3];
   p->GetLevelImage(1)->GetDimensions(d1);
-  EXPECT_EQ(d1[0], 9);
+  EXPECT_EQ(d1[0], 13);
   // Truncation error grows with the level and starts at 0.
   EXPECT_EQ(p->GetTruncationError(0), 0.0);
   for (int j = 1; j < n; ++j)
@@ -158,23 +183,31 @@ TEST(SplineWaveletPyramid, TruncationErrorIsTheL2NormOfTheDroppedSpline)
   p->SetInputData(img);
   p->SetOutputScalarTypeToDouble();
   p->Update();
-  auto energy = [](vtkImageData* im) {
+  const wsplat::pyramid::Domain domain = wsplat::pyramid::Domain::Of({ { 15, 11, 9 } }, 3);
+  auto energy = [&](vtkImageData* im) {
     int d[3];
     im->GetDimensions(d);
     double s[3];
     im->GetSpacing(s);
     vtkDataArray* a = im->GetPointData()->GetScalars();
+    vtkDataArray* first = im->GetFieldData()->GetArray("LatticeFirst");
+    vtkDataArray* steps = im->GetFieldData()->GetArray("Log2Step");
     std::vector<double> c(a->GetNumberOfTuples());
     for (std::size_t i = 0; i < c.size(); ++i)
     {
       c[i] = a->GetTuple1(static_cast<vtkIdType>(i));
     }
-    return s[0] * s[1] * s[2] *
-      wsplat::pyramid::SplineEnergy(c, { { std::size_t(d[0]), std::size_t(d[1]), std::size_t(d[2]) } }, 3);
+    std::array<wsplat::pyramid::AxisLattice, 3> lattice;
+    for (int k = 0; k < 3; ++k)
+    {
+      lattice[k] = { static_cast<long long>(first->GetTuple1(k)), static_cast<std::size_t>(d[k]),
+        static_cast<int>(steps->GetTuple1(k)) };
+    }
+    return s[0] * s[1] * s[2] * wsplat::pyramid::SplineEnergy(c, lattice, domain, 3);
   };
   const double e0 = energy(p->GetLevelImage(0)), e1 = energy(p->GetLevelImage(1));
   const double t = p->GetTruncationError(1);
-  // All sizes odd: no padding, so the identity is exact up to rounding.
+  // Projections in L2 of the object's domain: the identity is exact up to rounding.
   EXPECT_NEAR(t * t, (e0 - e1) / e0, 1e-10);
   EXPECT_GT(t, 0.01);
 }

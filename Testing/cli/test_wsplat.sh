@@ -94,7 +94,9 @@ check "--angles with --direction is refused" exits 2 "$W" render phantom:blobs:1
 
 # pyramid files
 check "pyramid writes approx_<j>.vti and detail_<j>.vti" bash -c "'$W' pyramid phantom:blobs:17 --levels 2 --output '$T/p' >/dev/null && test -f '$T/p/approx_0.vti' -a -f '$T/p/approx_2.vti' -a -f '$T/p/detail_0.vti' -a -f '$T/p/detail_1.vti' && ! test -f '$T/p/detail_2.vti'"
-check "pyramid level 1 has (17+1)/2 = 9 coefficients at spacing 2" bash -c "grep -q 'WholeExtent=\"0 8 0 8 0 8\"' '$T/p/approx_1.vti' && grep -q 'Spacing=\"2 2 2\"' '$T/p/approx_1.vti'"
+# Level 1 holds the basis functions of twice the spacing that meet the object's domain (-2, 18):
+# l = -2..10, so 13 per axis, the first at -4 (wsplatPyramid.h).
+check "pyramid level 1: 13 coefficients at spacing 2 from -4" bash -c "grep -q 'WholeExtent=\"0 12 0 12 0 12\"' '$T/p/approx_1.vti' && grep -q 'Spacing=\"2 2 2\"' '$T/p/approx_1.vti' && grep -q 'Origin=\"-4 -4 -4\"' '$T/p/approx_1.vti'"
 check "pyramid without --levels: exit 2" exits 2 "$W" pyramid phantom:blobs:8 --output "$T/q"
 
 # table1 JSON
