@@ -121,6 +121,7 @@ namespace
 // random data 10-1e5 times larger than the data, cancelling on the domain; at 0.05 they stay
 // below 1.3 times).
 constexpr double TieBelow = 0.05;
+constexpr int TieDegree = 0;
 
 long long FloorDiv2(long long a)
 {
@@ -173,24 +174,51 @@ AxisStep::AxisStep(const Filters& f, const AxisLattice& fine, double lo, double 
     }
   }
   // Basis functions with a small share of their energy in D (the outermost ones, which only graze
-  // a face) would make G_D nearly singular: each is tied to its inner neighbour (one coefficient
-  // for both, as extended B-splines do). The tied space still holds the constants, so mass is
-  // kept exactly; it loses only functions with less than 5 % of their energy in D.
+  // a face) would make G_D nearly singular. Each is tied to the free ones next to it, as extended
+  // B-splines are (Hollig, Reif, Wipper, SIAM J. Numer. Anal. 39(2), 2001): its coefficient is the
+  // polynomial extrapolation of degree TieDegree of the first free coefficients, so the tied space
+  // still holds the constants (mass is kept exactly). Measured on smooth lines that do not vanish
+  // at the faces (N = 40, cubic): degree 0 gives a level-1 L2(D) error of 2.7 % with boundary
+  // coefficients at most 1.3x the data; degree 1: 3.3 % and 8x; degree 3: 3.5 % and 170x; no ties:
+  // 1.2 % and 1e5x, which the splats, not clipped at D, would show outside the object.
   auto energyShare = [&](long long l) {
     return ProductIntegral(n, 2.0 * l, 2.0, 2.0 * l, 2.0, a, b) / (2.0 * f.Gram[static_cast<std::size_t>(n)]);
   };
   std::size_t tl = 0, tr = 0;
-  while (tl + tr + 1 < L && energyShare(l0 + static_cast<long long>(tl)) < TieBelow)
+  while (tl + tr + 2 < L && energyShare(l0 + static_cast<long long>(tl)) < TieBelow)
     ++tl;
-  while (tl + tr + 1 < L && energyShare(l0 + static_cast<long long>(L - 1 - tr)) < TieBelow)
+  while (tl + tr + 2 < L && energyShare(l0 + static_cast<long long>(L - 1 - tr)) < TieBelow)
     ++tr;
-  this->TiedLeftCount = tl;
-  this->FreeCount = L - tl - tr;
-  // G_D(l, m) for |l - m| <= n, folded onto the free coefficients (rep(l) = clamp(l - tl)):
-  // G_red = T^T G_D T; band [p][t] = G_red(p, p - t).
+  const std::size_t F = L - tl - tr;
+  this->FreeCount = F;
+  // T: coefficient i = sum_k TieWeights[i][k] free[TieFirst[i] + k].
+  this->TieFirstIndex.assign(L, 0);
+  this->TieWeightList.assign(L, std::vector<double>());
+  const int q = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(TieDegree), F - 1));
+  for (std::size_t i = 0; i < L; ++i)
+  {
+    if (i >= tl && i < tl + F)
+    {
+      this->TieFirstIndex[i] = i - tl;
+      this->TieWeightList[i] = { 1.0 };
+      continue;
+    }
+    const std::size_t first = i < tl ? 0 : F - 1 - static_cast<std::size_t>(q);
+    const double t = static_cast<double>(static_cast<long long>(i) - static_cast<long long>(tl) - static_cast<long long>(first));
+    this->TieFirstIndex[i] = first;
+    this->TieWeightList[i].resize(static_cast<std::size_t>(q) + 1);
+    for (int k = 0; k <= q; ++k)
+    {
+      double e = 1.0; // Lagrange basis polynomial k of the nodes 0..q at t
+      for (int m = 0; m <= q; ++m)
+        if (m != k)
+          e *= (t - m) / (k - m);
+      this->TieWeightList[i][static_cast<std::size_t>(k)] = e;
+    }
+  }
+  // G_D(l, m) for |l - m| <= n, folded onto the free coefficients: G_red = T^T G_D T, banded
+  // with the same width; [p][t] = G_red(p, p - t).
   const int w = n + 1;
-  const std::size_t F = this->FreeCount;
-  auto rep = [&](std::size_t i) { return std::min(F - 1, i < tl ? 0 : i - tl); };
   std::vector<double> G(F * w, 0.0);
   for (std::size_t i = 0; i < L; ++i)
   {
@@ -204,10 +232,19 @@ AxisStep::AxisStep(const Filters& f, const AxisLattice& fine, double lo, double 
       const double g = inside(2.0 * l, 2 * r) && inside(2.0 * m, 2 * r)
         ? 2.0 * f.Gram[static_cast<std::size_t>(n + t)]
         : ProductIntegral(n, 2.0 * l, 2.0, 2.0 * m, 2.0, a, b);
-      const std::size_t p = rep(i), q = rep(static_cast<std::size_t>(jj));
-      if (q <= p && p - q < static_cast<std::size_t>(w))
+      const auto& wi = this->TieWeightList[i];
+      const auto& wj = this->TieWeightList[static_cast<std::size_t>(jj)];
+      for (std::size_t u = 0; u < wi.size(); ++u)
       {
-        G[p * w + (p - q)] += g; // lower triangle (the symmetric entry is added from (jj, i))
+        const std::size_t p = this->TieFirstIndex[i] + u;
+        for (std::size_t v = 0; v < wj.size(); ++v)
+        {
+          const std::size_t pq = this->TieFirstIndex[static_cast<std::size_t>(jj)] + v;
+          if (pq <= p && p - pq < static_cast<std::size_t>(w))
+          {
+            G[p * w + (p - pq)] += wi[u] * wj[v] * g; // lower triangle
+          }
+        }
       }
     }
   }
@@ -262,14 +299,15 @@ void AxisStep::Reduce(const double* c, double* out) const
     }
     out[i] = s;
   }
-  // Fold the tied coefficients' right-hand sides onto their free neighbours, solve
-  // L L^T x = r on the free ones, and give the tied ones their neighbour's value.
+  // r_red = T^T r, solve L L^T x = r_red on the free coefficients, c = T x.
   const int w = this->Degree + 1;
-  const std::size_t F = this->FreeCount, tl = this->TiedLeftCount;
+  const std::size_t F = this->FreeCount;
   std::vector<double> x(F, 0.0);
   for (std::size_t i = 0; i < L; ++i)
   {
-    x[std::min(F - 1, i < tl ? 0 : i - tl)] += out[i];
+    const auto& wi = this->TieWeightList[i];
+    for (std::size_t u = 0; u < wi.size(); ++u)
+      x[this->TieFirstIndex[i] + u] += wi[u] * out[i];
   }
   for (std::size_t i = 0; i < F; ++i)
   {
@@ -291,7 +329,11 @@ void AxisStep::Reduce(const double* c, double* out) const
   }
   for (std::size_t i = 0; i < L; ++i)
   {
-    out[i] = x[std::min(F - 1, i < tl ? 0 : i - tl)];
+    const auto& wi = this->TieWeightList[i];
+    double v = 0.0;
+    for (std::size_t u = 0; u < wi.size(); ++u)
+      v += wi[u] * x[this->TieFirstIndex[i] + u];
+    out[i] = v;
   }
 }
 

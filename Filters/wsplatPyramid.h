@@ -24,8 +24,8 @@
  * L2(D): |f_j|^2 = |f_{j+1}|^2 + |d_j|^2.
  *
  * Lattices: level j holds every basis function that overlaps D; the outermost ones, with less than
- * 5 % of their energy in D, are tied to their inner neighbours (one coefficient for both, which
- * keeps the constants and G_D well conditioned). Coefficient index i of an axis is lattice index
+ * 5 % of their energy in D, are tied to the nearest free coefficient (extended B-splines of degree
+ * 0: the constants stay in the space and G_D well conditioned). Coefficient index i of an axis is lattice index
  * First + i, centred at 2^j (First + i) level-0 steps; First is 0 at level 0 and -1 or -2 at
  * coarse levels. Fraction[a][i] is the share of basis function i's mass inside D along axis a (1
  * in the interior): rendering level j means splatting c_j(k) Fraction(k) (the mass of f_j on D),
@@ -96,10 +96,11 @@ public:
   void Reduce(const double* fine, double* coarse) const;
   /// Share of each coarse basis function's mass inside the domain.
   const std::vector<double>& CoarseFraction() const { return this->Fraction; }
-  /// Coarse coefficients tied to their inner neighbour at the left end, and the untied (free) ones:
-  /// coefficient i equals free coefficient clamp(i - TiedLeft(), 0, Free() - 1).
-  std::size_t TiedLeft() const { return this->TiedLeftCount; }
+  /// The untied (free) coarse coefficients, and how coefficient i follows them:
+  /// c[i] = sum_k TieWeights(i)[k] free[TieFirst(i) + k] (one weight 1 for a free coefficient).
   std::size_t Free() const { return this->FreeCount; }
+  std::size_t TieFirst(std::size_t i) const { return this->TieFirstIndex[i]; }
+  const std::vector<double>& TieWeights(std::size_t i) const { return this->TieWeightList[i]; }
 
 private:
   int Degree;
@@ -109,7 +110,9 @@ private:
   int RowWidth = 0;
   std::vector<double> Rows;        // Coarse().Count x RowWidth
   std::vector<double> Band;        // Cholesky factor of the folded G_D: Free x (n + 1), [p][t] = L(p, p - t)
-  std::size_t TiedLeftCount = 0, FreeCount = 0; // coefficients tied at the left end; untied ones
+  std::size_t FreeCount = 0;                // untied coefficients
+  std::vector<std::size_t> TieFirstIndex;   // per coefficient: first free coefficient it follows
+  std::vector<std::vector<double>> TieWeightList;
   std::vector<double> Fraction;
 };
 

@@ -100,9 +100,10 @@ TEST(Pyramid, CoarseSpaceIsInvariant)
         const pyramid::AxisLattice fine = pyramid::LatticeOnDomain(n, j, d.Lo[0], d.Hi[0]);
         const pyramid::AxisStep step(f, fine, d.Lo[0], d.Hi[0]);
         const auto r = Random(step.Free(), 11 + static_cast<unsigned>(N) + j);
-        std::vector<double> c(step.Coarse().Count);
+        std::vector<double> c(step.Coarse().Count, 0.0);
         for (std::size_t i = 0; i < c.size(); ++i)
-          c[i] = r[std::min(step.Free() - 1, i < step.TiedLeft() ? 0 : i - step.TiedLeft())];
+          for (std::size_t k = 0; k < step.TieWeights(i).size(); ++k)
+            c[i] += step.TieWeights(i)[k] * r[step.TieFirst(i) + k];
         std::vector<double> e(fine.Count), back(step.Coarse().Count);
         pyramid::ExpandLine(step.Coarse(), c.data(), fine, e.data(), f);
         step.Reduce(e.data(), back.data());
@@ -117,8 +118,8 @@ TEST(Pyramid, CoarseSpaceIsInvariant)
 
 TEST(Pyramid, ResidualIsOrthogonalToCoarseSpaceOnTheDomain)
 {
-  // <d_j, g>_D = 0 for every function g of the (tied) coarse space: the coarse basis functions,
-  // a tied group counting as the sum of its members.
+  // <d_j, g>_D = 0 for every function g of the (tied) coarse space: the functions of its free
+  // coefficients, sum_i T(i, p) beta_i.
   for (int n : { 1, 3 })
   {
     for (std::size_t N : { 9u, 20u })
@@ -133,11 +134,14 @@ TEST(Pyramid, ResidualIsOrthogonalToCoarseSpaceOnTheDomain)
         const double s = std::ldexp(1.0, static_cast<int>(j) + 1);
         for (std::size_t p = 0; p < step.Free(); ++p)
         {
+          // The free coefficient p's function: sum_i T(i, p) beta_i.
           auto g = [&](double x) {
             double v = 0;
             for (std::size_t i = 0; i < L[j + 1].Size[0]; ++i)
-              if (std::min(step.Free() - 1, i < step.TiedLeft() ? 0 : i - step.TiedLeft()) == p)
-                v += bspline::Value(n, x / s - static_cast<double>(L[j + 1].First[0] + static_cast<long long>(i)));
+              for (std::size_t k = 0; k < step.TieWeights(i).size(); ++k)
+                if (step.TieFirst(i) + k == p)
+                  v += step.TieWeights(i)[k] *
+                    bspline::Value(n, x / s - static_cast<double>(L[j + 1].First[0] + static_cast<long long>(i)));
             return v;
           };
           const double ip = OverDomain(

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -189,6 +190,64 @@ TEST(Renderer, SliceGridConservesMassToDoubleRounding)
         // Level 0 to double rounding; coarse levels hold float coefficients (rounded, ~1e-9 of the sum).
         EXPECT_NEAR(res.GridMass, mass, (j == 0 ? 1e-10 : 1e-8) * mass) << "level " << j << " h " << h << " t " << d.x;
       }
+  }
+}
+
+TEST(Renderer, CoarseLevelsModelTheSameObject)
+{
+  // A smooth volume that does not vanish at its faces (and random data of a prime size): every
+  // level has the projected mass of level 0, and the level-j image converges to level 0's as j
+  // falls. (Before the pyramid lived on the object's domain, coarse levels grew by the mirror
+  // padding: +16 %, +32 %, +73 % of mass at levels 1-3 for random 40^3 data.)
+  for (int kind = 0; kind < 2; ++kind)
+  {
+    const std::size_t M = kind == 0 ? 48 : 41;
+    std::vector<float> samples(M * M * M);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> U(0, 1);
+    for (std::size_t z = 0; z < M; ++z)
+      for (std::size_t y = 0; y < M; ++y)
+        for (std::size_t x = 0; x < M; ++x)
+          samples[x + M * (y + M * z)] = static_cast<float>(kind == 0
+              ? 1.0 + 0.5 * std::sin(0.13 * x + 0.3) * std::cos(0.11 * y) + 0.3 * std::cos(0.09 * z + 0.2 * x)
+              : U(rng));
+    pyramid::BuildOptions po;
+    po.Levels = 3;
+    const auto levels = pyramid::Build<float>(samples.data(), { { M, M, M } }, po);
+    double mass = 0;
+    for (float c : levels[0].Approximation)
+      mass += c;
+    VolumeGeometry g;
+    g.Spacing = glm::dvec3(1.0, 0.9, 1.1);
+    mass *= 0.99;
+    const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.3, -0.4, 0.87)), { 0, 1, 0 });
+    const Screen s = SplatRenderer::FitScreen(g, levels[0].Size, f, 128, 128, 1.3);
+    RenderOptions o;
+    o.Step = 0.5;
+    SplatRenderer r;
+    std::vector<RenderResult> images;
+    for (int j = 0; j <= 3; ++j)
+    {
+      images.push_back(r.Render(View(levels[j]), j, g, s, o));
+      EXPECT_NEAR(images.back().GridMass, mass, 1e-7 * mass) << "kind " << kind << " level " << j;
+    }
+    if (kind == 1)
+      continue; // white noise has no scale: only its mass is compared
+    std::vector<double> d;
+    for (int j = 1; j <= 3; ++j)
+    {
+      double num = 0, den = 0;
+      for (std::size_t i = 0; i < images[0].Image.size(); ++i)
+      {
+        const double e = images[j].Image[i] - images[0].Image[i];
+        num += e * e;
+        den += static_cast<double>(images[0].Image[i]) * images[0].Image[i];
+      }
+      d.push_back(std::sqrt(num / den));
+    }
+    EXPECT_LT(d[0], 0.05) << "level 1 differs from level 0 by " << d[0];
+    EXPECT_LT(d[0], d[1]);
+    EXPECT_LT(d[1], d[2]);
   }
 }
 
