@@ -274,6 +274,13 @@ std::string GridJson(const wsplat::RenderResult& r)
   return s + ", \"projected_mass\": " + Json(r.GridMass);
 }
 
+/// What a render skipped: the fraction of the budget, the threshold, the budget and the L2 bound.
+std::string SkipJson(const wsplat::RenderResult& r, double fraction)
+{
+  return ", \"skip_fraction\": " + Json(fraction) + ", \"skip_threshold\": " + Json(r.SkipThreshold) +
+    ", \"skip_budget\": " + Json(r.SkipBudget) + ", \"skip_l2_bound\": " + Json(r.SkipL2Bound);
+}
+
 // ---------------------------------------------------------------------------------------------
 const char* MainHelp = R"(wsplat - progressive, error-controlled X-ray volume rendering with wavelet splats
 
@@ -341,6 +348,10 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --grid NAME         grid of a .vdb INPUT (default: the first; level sets become densities)
   --skip-below R      skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the
                       bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error
+  --skip-fraction F   skip, by default, the smallest coefficients whose splats together cannot
+                      change the image by more than F x the error budget in relative L2 (default
+                      0.1; 0: off; budget: --error-budget with --level auto, else the predicted
+                      error); the JSON reports skip_threshold, skip_budget and skip_l2_bound
   --sparse            .vdb INPUT: read only the 32^3 blocks around active voxels and build level-0
                       coefficients in bricks near them, never the dense box (level 0 only; the
                       JSON adds "sparse": blocks, voxels, bricks, coefficients, box_voxels)
@@ -803,6 +814,29 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
       return wsplat::ErrorFromEnergies(wsplat::EnergiesForLevel(levelEnergies, j), grid, false);
     });
   }
+  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error from
+  // the whole volume's energies (the same on every rank).
+  const std::array<double, 5> levelJ = wsplat::EnergiesForLevel(levelEnergies, J);
+  opt.SkipBudget = autoLevel ? budget : 0.0;
+  opt.LevelError = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
+  opt.DetailRatio = wsplat::DetailRatioFromEnergies(levelJ);
+  wsplat::LineSummary ownedLines;
+  wsplat::RenderOptions::SkipScene skipScene;
+  const wsplat::Reduction sumAll = [&](std::vector<double>& v) {
+    std::vector<double> out(v.size());
+    mpi->AllReduce(v.data(), out.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::SUM_OP);
+    v.swap(out);
+  };
+  const wsplat::Reduction minAll = [&](std::vector<double>& v) {
+    std::vector<double> out(v.size());
+    mpi->AllReduce(v.data(), out.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::MIN_OP);
+    v.swap(out);
+  };
+  if (!piece && opt.SkipFraction > 0)
+  {
+    wsplat::LevelView none;
+    wsplat::SkipSceneOfSlabs(none, slab, sumAll, minAll); // nothing owned: join the reductions
+  }
   // The owned coefficients of level J.
   std::vector<double> partial(static_cast<std::size_t>(N) * N, 0.0);
   double tables = 0, splat = 0, filters = 0;
@@ -815,7 +849,18 @@ int RenderDistributed(int& argc, char**& argv, const Args& a, wsplat::RenderOpti
     wsplat::LevelFromImage(p.Filter->GetLevelImage(J), v, gJ);
     // Owned level-J slices: global k with 2^J k in [z0, z1), all remaining ones on the last rank.
     wsplat::VolumeGeometry go = g0;
-    const wsplat::LevelView owned = wsplat::OwnedSlices(v, slab, go);
+    wsplat::LevelView owned = wsplat::OwnedSlices(v, slab, go);
+    if (opt.SkipFraction > 0)
+    {
+      ownedLines = wsplat::SummarizeLines(owned, opt.Parallel);
+      owned.Lines = &ownedLines;
+    }
+    // The automatic skip of the whole level (collective: every rank joins the reductions).
+    if (opt.SkipFraction > 0)
+    {
+      skipScene = wsplat::SkipSceneOfSlabs(owned, slab, sumAll, minAll);
+      opt.Scene = &skipScene;
+    }
     try
     {
       if (owned.Size[2] > 0)
@@ -1041,7 +1086,7 @@ int CmdRender(int argc, char** argv)
       { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
       { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
       { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--kernel", true }, { "--reference", false },
-      { "--grid", true }, { "--skip-below", true }, { "--sparse", false } },
+      { "--grid", true }, { "--skip-below", true }, { "--skip-fraction", true }, { "--sparse", false } },
     "render");
   if (a.Has("--help"))
   {
@@ -1131,6 +1176,11 @@ int CmdRender(int argc, char** argv)
     Fail("--kernel must be slices or table", 2);
   }
   opt.Kernel = kernel == "table" ? wsplat::SplatKernel::Table : wsplat::SplatKernel::SliceStencils;
+  opt.SkipFraction = ToDouble(a.Get("--skip-fraction", "0.1"), "--skip-fraction");
+  if (!(opt.SkipFraction >= 0) || opt.SkipFraction >= 1)
+  {
+    Fail("--skip-fraction must be in [0, 1)", 2);
+  }
   opt.Parallel = wsplat::SMPParallelFor();
   const std::string levelArg = a.Get("--level", "0");
   const bool autoLevel = levelArg == "auto";
@@ -1200,10 +1250,14 @@ int CmdRender(int argc, char** argv)
     Fail("--skip-below must be in [0, 1)", 2);
   }
   wsplat::LineSummary lines;
-  if (skipRel > 0)
+  double summarySeconds = 0;
+  if (skipRel > 0 || opt.SkipFraction > 0)
   {
-    // One pass: line maxima give the threshold and let the splat pass over empty lines.
-    lines = wsplat::SummarizeLines(view);
+    // One pass per volume: line maxima and the mass by exponent give the thresholds and let the
+    // splat pass over empty lines.
+    const auto tSummary = Clock::now();
+    lines = wsplat::SummarizeLines(view, opt.Parallel);
+    summarySeconds = Since(tSummary);
     view.Lines = &lines;
     double cmax = 0;
     for (float m : lines.MaxAbs)
@@ -1212,6 +1266,10 @@ int CmdRender(int argc, char** argv)
     }
     opt.SkipBelow = skipRel * cmax;
   }
+  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error.
+  opt.SkipBudget = autoLevel ? budget : 0.0;
+  opt.LevelError = truncation;
+  opt.DetailRatio = p.Filter->GetDetailRatio(level);
   wsplat::SplatRenderer renderer;
   wsplat::RenderResult r;
   try
@@ -1229,13 +1287,13 @@ int CmdRender(int argc, char** argv)
   int M = 0;
   if (a.Has("--reference") && wsplatcli::ParsePhantom(a.Positional[0], kind, M))
   {
-    if (kind == "blobs")
+    const auto blobs = wsplatcli::PhantomBlobs(kind, M);
+    if (!blobs.empty())
     {
-      const auto blobs = wsplat::DefaultBlobs(M);
       refError = RelativeError(r.Image, screen,
         [&](const glm::dvec3& q) { return wsplat::BlobProjection(blobs, q, screen.Frame.Direction); });
     }
-    else
+    else if (kind == "ellipsoid")
     {
       const double c = 0.5 * (M - 1);
       const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
@@ -1257,14 +1315,14 @@ int CmdRender(int argc, char** argv)
               << ", \"truncation_error\": " << Json(truncation) << ", \"size\": " << N
               << ", \"pixel\": " << Json(screen.Pixel) << ", \"splats\": " << r.Splats
               << ", \"skipped\": " << r.Skipped << ", \"skip_error_bound\": " << Json(r.SkipErrorBound())
-              << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]" << GridJson(r)
+              << SkipJson(r, opt.SkipFraction) << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]" << GridJson(r)
               << ", \"levels\": " << levels;
     if (refError >= 0)
     {
       std::cout << ", \"reference_error\": " << Json(refError);
     }
     std::cout << ", \"time_s\": {\"load\": " << Json(loadSeconds) << ", \"pyramid\": " << Json(p.Seconds)
-              << ", \"tables\": " << Json(r.TablesSeconds) << ", \"splat\": " << Json(r.SplatSeconds)
+              << ", \"summary\": " << Json(summarySeconds) << ", \"tables\": " << Json(r.TablesSeconds) << ", \"splat\": " << Json(r.SplatSeconds)
               << ", \"filters\": " << Json(r.FiltersSeconds) << ", \"frame\": " << Json(frameSeconds)
               << ", \"total\": " << Json(loadSeconds + p.Seconds + frameSeconds) << "}"
               << ", \"output\": \"" << outPath << "\"}\n";

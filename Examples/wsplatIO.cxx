@@ -224,6 +224,73 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
 }
 } // namespace
 
+std::vector<wsplat::GaussianBlob> PhantomBlobs(const std::string& kind, int M)
+{
+  if (kind == "blob")
+  {
+    // One small blob (sigma = M / 48), a little off the centre.
+    return { { glm::dvec3(0.47 * M, 0.52 * M, 0.49 * M), M / 48.0, 1.0 } };
+  }
+  if (kind == "sparse")
+  {
+    // 40 small blobs (sigma = M/64) at fixed pseudo-random places, about 5 % of the box above
+    // 1e-3 of the peak.
+    std::vector<wsplat::GaussianBlob> blobs;
+    unsigned seed = 7;
+    auto next = [&seed]() {
+      seed = seed * 1664525u + 1013904223u;
+      return (seed >> 8) / 16777216.0;
+    };
+    for (int b = 0; b < 40; ++b)
+    {
+      const double x = 0.15 * M + 0.7 * M * next(), y = 0.15 * M + 0.7 * M * next(), z = 0.15 * M + 0.7 * M * next();
+      blobs.push_back({ glm::dvec3(x, y, z), M / 64.0, 0.5 + next() });
+    }
+    return blobs;
+  }
+  if (kind == "blobs")
+  {
+    return wsplat::DefaultBlobs(M);
+  }
+  return {};
+}
+
+namespace
+{
+/// Smooth noise filling the box: uniform values in [0, 1) (a fixed LCG) smoothed by a separable
+/// binomial filter [1 4 6 4 1] / 16 applied twice per axis (edges clamped).
+void NoiseValues(int M, float* out)
+{
+  const std::size_t n = static_cast<std::size_t>(M) * M * M;
+  std::vector<float> v(n), t(n);
+  unsigned seed = 11;
+  for (float& x : v)
+  {
+    seed = seed * 1664525u + 1013904223u;
+    x = static_cast<float>((seed >> 8) / 16777216.0);
+  }
+  const std::size_t stride[3] = { 1, static_cast<std::size_t>(M), static_cast<std::size_t>(M) * M };
+  const float w[5] = { 1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f };
+  for (int pass = 0; pass < 6; ++pass)
+  {
+    const int axis = pass % 3;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const int k = static_cast<int>((i / stride[axis]) % M);
+      float s = 0;
+      for (int d = -2; d <= 2; ++d)
+      {
+        const int kk = std::min(M - 1, std::max(0, k + d));
+        s += w[d + 2] * v[i + (static_cast<std::ptrdiff_t>(kk) - k) * static_cast<std::ptrdiff_t>(stride[axis])];
+      }
+      t[i] = s;
+    }
+    v.swap(t);
+  }
+  std::copy(v.begin(), v.end(), out);
+}
+} // namespace
+
 bool ParsePhantom(const std::string& input, std::string& kind, int& size)
 {
   const std::string prefix = "phantom:";
@@ -260,9 +327,10 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       error = "phantom size must be in [1, 2048]: " + input;
       return nullptr;
     }
-    if (kind != "blobs" && kind != "ellipsoid" && kind != "sparse")
+    if (kind != "blobs" && kind != "ellipsoid" && kind != "sparse" && kind != "blob" && kind != "noise")
     {
-      error = "unknown phantom '" + kind + "' (use phantom:blobs[:M], phantom:ellipsoid[:M] or phantom:sparse[:M])";
+      error = "unknown phantom '" + kind +
+        "' (use phantom:blobs[:M], phantom:ellipsoid[:M], phantom:sparse[:M], phantom:blob[:M] or phantom:noise[:M])";
       return nullptr;
     }
     auto img = vtkSmartPointer<vtkImageData>::New();
@@ -270,39 +338,28 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     vtkNew<vtkFloatArray> a;
     a->SetName("density");
     a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
-    // "sparse": 40 small blobs (sigma = M/64) at fixed pseudo-random places, about 5 % of the box
-    // above 1e-3 of the peak; the rest is exactly 0 (air).
-    std::vector<wsplat::GaussianBlob> blobs = wsplat::DefaultBlobs(M);
-    if (kind == "sparse")
-    {
-      blobs.clear();
-      unsigned seed = 7;
-      auto next = [&seed]() {
-        seed = seed * 1664525u + 1013904223u;
-        return (seed >> 8) / 16777216.0;
-      };
-      for (int b = 0; b < 40; ++b)
-      {
-        const double x = 0.15 * M + 0.7 * M * next(), y = 0.15 * M + 0.7 * M * next(), z = 0.15 * M + 0.7 * M * next();
-        blobs.push_back({ glm::dvec3(x, y, z), M / 64.0, 0.5 + next() });
-      }
-    }
-    const double c = 0.5 * (M - 1);
-    const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
     float* p = a->GetPointer(0);
-    for (int z = 0; z < M; ++z)
+    if (kind == "noise")
     {
-      for (int y = 0; y < M; ++y)
+      NoiseValues(M, p);
+    }
+    else
+    {
+      const std::vector<wsplat::GaussianBlob> blobs = PhantomBlobs(kind, M);
+      const double c = 0.5 * (M - 1);
+      const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
+      // Air: "sparse" below 1e-6, "blob" below 1e-9 (exact zeros).
+      const float air = kind == "sparse" ? 1e-6f : kind == "blob" ? 1e-9f : 0.0f;
+      for (int z = 0; z < M; ++z)
       {
-        for (int x = 0; x < M; ++x)
+        for (int y = 0; y < M; ++y)
         {
-          const glm::dvec3 q(x, y, z);
-          float v = static_cast<float>(kind == "ellipsoid" ? wsplat::EllipsoidValue(e, q) : wsplat::BlobValue(blobs, q));
-          if (kind == "sparse" && v < 1e-6f)
+          for (int x = 0; x < M; ++x)
           {
-            v = 0.0f; // air
+            const glm::dvec3 q(x, y, z);
+            float v = static_cast<float>(kind == "ellipsoid" ? wsplat::EllipsoidValue(e, q) : wsplat::BlobValue(blobs, q));
+            *p++ = v < air ? 0.0f : v;
           }
-          *p++ = v;
         }
       }
     }

@@ -6,14 +6,19 @@
 #include "vtkImageData.h"
 #include "vtkSmartPointer.h"
 
+#include "wsplatPhantom.h"
+
 #include <string>
+#include <vector>
 
 namespace wsplatcli
 {
 /**
  * Read INPUT: .vti, .mha/.mhd, .nii/.nii.gz, .nrrd/.nhdr, .vdb (grid `grid`, default the
  * first; level sets become densities), a DICOM directory, or a
- * built-in phantom "phantom:blobs[:M]" / "phantom:ellipsoid[:M]" (M^3, default 128).
+ * built-in phantom "phantom:blobs[:M]" / "phantom:ellipsoid[:M]" / "phantom:sparse[:M]" (40 small
+ * blobs in air) / "phantom:blob[:M]" (one small blob, values below 1e-9 set to 0) /
+ * "phantom:noise[:M]" (smooth noise filling the box) (M^3, default 128).
  * Returns nullptr and sets `error` on failure.
  */
 vtkSmartPointer<vtkImageData> ReadVolume(
@@ -30,6 +35,10 @@ vtkSmartPointer<vtkImageData> ReadVolumePiece(const std::string& input, std::str
 
 /// Dimensions of INPUT without reading its voxels where the format allows; false on error.
 bool VolumeDimensions(const std::string& input, std::string& error, const std::string& grid, int dims[3]);
+
+/// The Gaussian blobs of phantom KIND of size M ("blobs", "blob", "sparse"; empty otherwise):
+/// their closed-form X-ray is the reference of --reference.
+std::vector<wsplat::GaussianBlob> PhantomBlobs(const std::string& kind, int M);
 
 /// True when INPUT names a built-in phantom; sets its kind and size.
 bool ParsePhantom(const std::string& input, std::string& kind, int& size);

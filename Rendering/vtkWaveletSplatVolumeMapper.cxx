@@ -85,6 +85,15 @@ struct Collective
       v.swap(r);
     }
   }
+  void Min(std::vector<double>& v) const
+  {
+    if (this->Active() && !v.empty())
+    {
+      std::vector<double> r(v.size());
+      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::MIN_OP);
+      v.swap(r);
+    }
+  }
   /// All processes agree; false everywhere when one of them failed.
   bool All(bool ok) const { return this->Min(ok ? 1 : 0) != 0; }
 };
@@ -96,7 +105,7 @@ std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wspl
   std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
     static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
     static_cast<double>(method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
-    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow,
+    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow, opt.SkipFraction, opt.SkipBudget,
     opt.Kernel == wsplat::SplatKernel::Table ? 1.0 : 0.0 };
   for (const glm::dvec4& pl : opt.ClipPlanes)
   {
@@ -154,6 +163,21 @@ struct vtkWaveletSplatVolumeMapper::Internals
   vtkMTimeType BricksTime = 0;
   int BricksDegree = -1;
 
+  /// Parallel renders: the whole volume's energies for level j, summed over the owned slices
+  /// (collective; cached per level and pyramid).
+  const std::array<double, 5>& LevelEnergies(vtkSplineWaveletPyramid* pyr, const Collective& all, int level)
+  {
+    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
+    if (all.Max(this->EnergiesTime != t || this->EnergiesLevel != level ? 1 : 0))
+    {
+      std::vector<double> sum = wsplat::OwnedLevelEnergies(pyr, this->Slab, level);
+      all.Sum(sum);
+      this->Energies = wsplat::EnergiesForLevel(sum, level);
+      this->EnergiesTime = t;
+      this->EnergiesLevel = level;
+    }
+    return this->Energies;
+  }
   /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
   bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const Collective& all,
     wsplat::Screen& screen);
@@ -787,7 +811,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ownedGeom = wsplat::TransformGeometry(ownedGeom, vol->GetMatrix());
   }
   wsplat::RenderOptions opt = I.Options(this, vol, interactive);
-  if (this->SkipBelow > 0 && !empty)
+  if ((this->SkipBelow > 0 || this->SkipFraction > 0) && !empty)
   {
     const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
     if (I.LinesTime != t)
@@ -811,6 +835,27 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (this->SkipBelow > 0)
   {
     opt.SkipBelow = all.Max(opt.SkipBelow); // the threshold of the global max|c|
+  }
+  // The automatic skip: a fraction of the frame's predicted error (wsplatSkip.h); in parallel the
+  // whole level's histogram and energies, so that every process skips what one process would.
+  opt.SkipFraction = this->SkipFraction;
+  wsplat::RenderOptions::SkipScene scene;
+  if (all.Active())
+  {
+    const std::array<double, 5>& e = I.LevelEnergies(pyr, all, level);
+    opt.LevelError = wsplat::ErrorFromEnergies(e, 0.0, true);
+    opt.DetailRatio = wsplat::DetailRatioFromEnergies(e);
+    if (opt.SkipFraction > 0)
+    {
+      scene = wsplat::SkipSceneOfSlabs(view, I.Slab, [&](std::vector<double>& v) { all.Sum(v); },
+        [&](std::vector<double>& v) { all.Min(v); }, wsplat::SMPParallelFor());
+      opt.Scene = &scene;
+    }
+  }
+  else
+  {
+    opt.LevelError = pyr->GetTruncationError(level);
+    opt.DetailRatio = pyr->GetDetailRatio(level);
   }
   opt.Parallel = wsplat::SMPParallelFor();
   const std::vector<double> key =
@@ -910,21 +955,13 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (all.Active())
   {
     // The serial formulas with the energies of the whole volume, summed over the owned slices.
-    std::array<double, 5> e{ { 0, 0, 0, 0, 0 } };
-    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
-    if (all.Max(I.EnergiesTime != t || I.EnergiesLevel != level ? 1 : 0))
-    {
-      std::vector<double> sum = wsplat::OwnedLevelEnergies(pyr, I.Slab, level);
-      all.Sum(sum);
-      I.Energies = wsplat::EnergiesForLevel(sum, level);
-      I.EnergiesTime = t;
-      I.EnergiesLevel = level;
-    }
-    e = I.Energies;
-    this->LastPredictedError = wsplat::ErrorFromEnergies(e, r.PredictedError, this->Method == FULL_RESOLUTION);
+    this->LastPredictedError =
+      wsplat::ErrorFromEnergies(I.LevelEnergies(pyr, all, level), r.PredictedError, this->Method == FULL_RESOLUTION);
   }
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
+  this->LastSkipThreshold = r.SkipThreshold;
+  this->LastSkipL2Bound = r.SkipL2Bound;
   this->LastFrameSeconds = this->TimeToDraw;
 }
 
@@ -991,6 +1028,7 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   // bound on the relative L1 error is reported in LastSkipErrorBound).
   const double skip = interactive && this->InteractiveAdjustLevel ? std::max(this->SkipBelow, 1e-4) : this->SkipBelow;
   opt.SkipBelow = skip * I.BricksMaxAbs;
+  opt.SkipFraction = this->SkipFraction; // level 0 only: the budget is the grid's predicted error
   const std::vector<double> key = FrameKey(0, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;
   this->LastFrameReused = key == I.LastKey;
@@ -1026,6 +1064,8 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   this->LastPredictedError = this->Method == FULL_RESOLUTION ? 0.0 : r.PredictedError;
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
+  this->LastSkipThreshold = r.SkipThreshold;
+  this->LastSkipL2Bound = r.SkipL2Bound;
   this->LastFrameSeconds = this->TimeToDraw;
 }
 
@@ -1051,6 +1091,7 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveAdjustLevel: " << this->InteractiveAdjustLevel << "\n";
   os << indent << "InteractiveLevel: " << this->InteractiveLevel << "\n";
   os << indent << "SkipBelow: " << this->SkipBelow << "\n";
+  os << indent << "SkipFraction: " << this->SkipFraction << "\n";
   os << indent << "FootprintLevel: " << this->FootprintLevel << "\n";
   os << indent << "PreClassify: " << this->PreClassify << "\n";
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";

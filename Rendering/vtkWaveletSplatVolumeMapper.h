@@ -200,6 +200,24 @@ public:
 
   ///@{
   /**
+   * Skip, without being asked, the smallest coefficients whose splats together cannot change the
+   * image by more than SkipFraction x the frame's predicted error (GetLastPredictedError), in L2
+   * relative to the whole projection (default 0.1, range [0, 0.999]; 0 turns it off). The bound
+   * is eq. (*) of wsplatSkip.h: sum of skipped |c| x ||splat||_2 against |sum c| |det A| /
+   * sqrt(projected area), so it holds for any data; on objects in air (zero background) it drops
+   * the prefilter's tails and the frame costs what the object occupies. The mass by exponent
+   * comes from line summaries kept per level (one pass over a level's coefficients, once).
+   * GetLastSkipThreshold: the |c| at or below which the last frame skipped; GetLastSkipL2Bound:
+   * the bound for what it skipped. Not applied with clipping planes or cropping.
+   */
+  vtkSetClampMacro(SkipFraction, double, 0.0, 0.999);
+  vtkGetMacro(SkipFraction, double);
+  vtkGetMacro(LastSkipThreshold, double);
+  vtkGetMacro(LastSkipL2Bound, double);
+  ///@}
+
+  ///@{
+  /**
    * Never render a level finer than the screen resolves: with this on (default), a still render
    * uses at least level floor(log2(pixel / voxel)), so zooming out gets faster.
    */
@@ -322,6 +340,9 @@ protected:
   int InteractiveLevel = -1;
   double SkipBelow = 0.0;
   double LastSkipErrorBound = 0.0;
+  double SkipFraction = 0.1;
+  double LastSkipThreshold = 0.0;
+  double LastSkipL2Bound = 0.0;
   vtkTypeBool FootprintLevel = 1;
   vtkTypeBool PreClassify = 0;
   vtkTypeBool AutomaticWindowLevel = 1;

@@ -263,9 +263,49 @@ void CubicRowBlocks(const double* c, int nu, int nv, double zu, double zv, doubl
   }
 }
 
-/// One pixel row of SplineToScreenAffine for grid degree N.
+/// Pixels i of a row whose grid position z + i dz lies in (lo, hi) for both axes: [first, end).
+void RowRange(double zu, double zv, double du, double dv, double lo, double hiU, double hiV, int width, int& first, int& end)
+{
+  double a = 0, b = width;
+  const double z[2] = { zu, zv }, d[2] = { du, dv }, hi[2] = { hiU, hiV };
+  for (int k = 0; k < 2; ++k)
+  {
+    if (d[k] == 0)
+    {
+      if (!(z[k] > lo && z[k] < hi[k]))
+        b = a;
+      continue;
+    }
+    const double t0 = (lo - z[k]) / d[k], t1 = (hi[k] - z[k]) / d[k];
+    a = std::max(a, std::min(t0, t1));
+    b = std::min(b, std::max(t0, t1));
+  }
+  // One pixel of slack on each side: the per-pixel tests below decide exactly.
+  first = b > a ? static_cast<int>(std::max(0.0, std::floor(a) - 1)) : 0;
+  end = b > a ? static_cast<int>(std::min<double>(width, std::ceil(b) + 1)) : 0;
+}
+
+template <int N>
+void AffineRowInside(const Grid2D& g, double zu, double zv, double du, double dv, int width, float* dst);
+
+/// One pixel row of SplineToScreenAffine for grid degree N: pixels no grid node reaches are 0, the
+/// others are evaluated.
 template <int N>
 void AffineRow(const Grid2D& g, double zu, double zv, double du, double dv, int width, float* dst)
+{
+  const double reach = 0.5 * (N + 1);
+  int first = 0, end = 0;
+  RowRange(zu, zv, du, dv, -reach, g.Nu - 1 + reach, g.Nv - 1 + reach, width, first, end);
+  std::fill(dst, dst + first, 0.0f);
+  std::fill(dst + std::max(first, end), dst + width, 0.0f);
+  if (end > first)
+  {
+    AffineRowInside<N>(g, zu + first * du, zv + first * dv, du, dv, end - first, dst + first);
+  }
+}
+
+template <int N>
+void AffineRowInside(const Grid2D& g, double zu, double zv, double du, double dv, int width, float* dst)
 {
   const double reach = 0.5 * (N + 1);
   double wu[N + 1], wv[N + 1];

@@ -8,21 +8,33 @@
 #ifndef wsplatLevelView_h
 #define wsplatLevelView_h
 
+#include "wsplatParallel.h"
 #include "wsplatPyramid.h"
+#include "wsplatSkip.h"
 
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <type_traits>
 #include <vector>
 
 namespace wsplat
 {
-/// Per x-line summaries of a level (Size[1] x Size[2] lines, y fastest): max |c| (rounded up to
-/// float) and sum |c|. With them, lines that a skip threshold would drop are not read at all.
+/// Per x-line summaries of a level (Size[1] x Size[2] lines, y fastest): max |c s| (rounded up
+/// to float) and sum |c s| (s: the domain share), and the level's mass by binary exponent. With
+/// them, lines that a skip threshold would drop are not read at all, and the renderer's automatic
+/// threshold (wsplatSkip.h) costs no pass over the coefficients.
 struct LineSummary
 {
   std::vector<float> MaxAbs;
   std::vector<double> SumAbs;
+  MagnitudeHistogram Histogram;
+  /// Per histogram bin: the box of the coefficients in that bin (indices of the view: x0, y0, z0,
+  /// x1, y1, z1 inclusive; x0 > x1 when the bin is empty). Coefficients above a threshold lie in
+  /// the union of the boxes of the bins above it (KeptBox).
+  std::vector<std::array<std::int32_t, 6>> Boxes;
+  /// The box of every coefficient with |c s| > threshold; false when there is none.
+  bool KeptBox(double threshold, std::array<long long, 3>& lo, std::array<long long, 3>& hi) const;
 };
 
 /// Read-only view of one level's coefficients (float or double).
@@ -61,10 +73,14 @@ struct LevelBlock
   /// skip threshold the block is passed over unread. Negative SumAbs: unknown.
   double MaxAbs = std::numeric_limits<double>::infinity();
   double SumAbs = -1.0;
+  /// Set by the renderer from the summaries' boxes: when Restricted, every coefficient outside the
+  /// block indices [KeptLo, KeptHi] is below the skip threshold (KeptLo > KeptHi: all of them).
+  bool Restricted = false;
+  std::array<long long, 3> KeptLo{ { 0, 0, 0 } }, KeptHi{ { -1, -1, -1 } };
 };
 
 /// Summaries of every x line of a level, for LevelView::Lines (one pass over the coefficients).
-LineSummary SummarizeLines(const LevelView& level);
+LineSummary SummarizeLines(const LevelView& level, const ParallelFor& pf = ParallelFor());
 
 template <class T>
 LevelView ViewOf(const pyramid::Level<T>& level)

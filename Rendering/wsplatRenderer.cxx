@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -45,19 +46,27 @@ std::vector<double> ViewKey(const glm::dmat3& A, const ScreenFrame& f, std::init
   return k;
 }
 
-/// f(k) for the lattice index k of every corner of every non-empty block.
+/// f(k) for the lattice index k of every corner of every non-empty block (of its kept box when
+/// `kept` and the block is Restricted).
 template <class F>
-void ForEachCorner(const std::vector<LevelBlock>& blocks, F f)
+void ForEachCorner(const std::vector<LevelBlock>& blocks, F f, bool kept = true)
 {
   for (const LevelBlock& b : blocks)
   {
     if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
       continue;
+    const bool restricted = kept && b.Restricted;
+    if (restricted && b.KeptLo[0] > b.KeptHi[0])
+      continue;
     for (int corner = 0; corner < 8; ++corner)
     {
       glm::dvec3 k;
       for (int a = 0; a < 3; ++a)
-        k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? b.View.Size[a] - 1.0 : 0.0);
+      {
+        const double lo = restricted ? static_cast<double>(b.KeptLo[a]) : 0.0;
+        const double hi = restricted ? static_cast<double>(b.KeptHi[a]) : b.View.Size[a] - 1.0;
+        k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? hi : lo);
+      }
       f(k);
     }
   }
@@ -70,31 +79,106 @@ int FilterMargin(int ng)
 }
 } // namespace
 
-LineSummary SummarizeLines(const LevelView& level)
+LineSummary SummarizeLines(const LevelView& level, const ParallelFor& pf)
 {
-  const std::size_t nx = level.Size[0], lines = level.Size[1] * level.Size[2];
+  const std::size_t nx = level.Size[0], ny = level.Size[1], lines = level.Size[1] * level.Size[2];
   LineSummary out;
   out.MaxAbs.assign(lines, 0.0f);
   out.SumAbs.assign(lines, 0.0);
-  for (std::size_t l = 0; l < lines; ++l)
+  // At most 64 chunks of lines (fixed by the size), histograms added in chunk order: the same sums
+  // for any thread count.
+  const std::size_t chunk = std::max<std::size_t>(256, (lines + 63) / 64), chunks = (lines + chunk - 1) / chunk;
+  std::vector<MagnitudeHistogram> parts(chunks);
+  using Box = std::array<std::int32_t, 6>;
+  const Box none{ { INT32_MAX, INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN, INT32_MIN } };
+  std::vector<std::vector<Box>> boxes(chunks);
+  RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c)
+    {
+      MagnitudeHistogram& h = parts[c];
+      std::vector<Box>& bx = boxes[c];
+      bx.assign(MagnitudeHistogram::Bins, none);
+      std::array<std::int32_t, MagnitudeHistogram::Bins> first, last;
+      first.fill(INT32_MAX);
+      std::vector<int> touched;
+      for (std::size_t l = c * chunk; l < std::min(lines, (c + 1) * chunk); ++l)
+      {
+        const double lineShare = (level.Fraction[1] ? level.Fraction[1][l % ny] : 1.0) *
+          (level.Fraction[2] ? level.Fraction[2][l / ny] : 1.0);
+        double v = 0, sum = 0;
+        for (std::size_t x = 0; x < nx; ++x)
+        {
+          const double c = level.At(l * nx + x) * lineShare * (level.Fraction[0] ? level.Fraction[0][x] : 1.0);
+          const double mag = std::fabs(c);
+          v = std::max(v, mag);
+          sum += mag;
+          const int b = MagnitudeHistogram::BinOf(mag);
+          h.Mass[b] += mag;
+          h.SignedMass += c;
+          if (first[b] == INT32_MAX)
+          {
+            first[b] = static_cast<std::int32_t>(x);
+            touched.push_back(b);
+          }
+          last[b] = static_cast<std::int32_t>(x);
+        }
+        const std::int32_t y = static_cast<std::int32_t>(l % ny), z = static_cast<std::int32_t>(l / ny);
+        for (int b : touched)
+        {
+          Box& q = bx[b];
+          q = { { std::min(q[0], first[b]), std::min(q[1], y), std::min(q[2], z), std::max(q[3], last[b]),
+            std::max(q[4], y), std::max(q[5], z) } };
+          first[b] = INT32_MAX;
+        }
+        touched.clear();
+        // Rounded up, so that a line is passed over only when every |c s| is at most the threshold.
+        float m = static_cast<float>(v);
+        if (static_cast<double>(m) < v)
+        {
+          m = std::nextafter(m, std::numeric_limits<float>::infinity());
+        }
+        out.MaxAbs[l] = m;
+        out.SumAbs[l] = sum;
+      }
+    }
+  });
+  out.Boxes.assign(MagnitudeHistogram::Bins, none);
+  for (std::size_t c = 0; c < chunks; ++c)
   {
-    double v = 0, sum = 0;
-    for (std::size_t x = 0; x < nx; ++x)
+    out.Histogram += parts[c];
+    for (int b = 0; b < MagnitudeHistogram::Bins; ++b)
     {
-      const double c = std::fabs(level.At(l * nx + x));
-      v = std::max(v, c);
-      sum += c;
+      Box& q = out.Boxes[b];
+      const Box& r = boxes[c][b];
+      q = { { std::min(q[0], r[0]), std::min(q[1], r[1]), std::min(q[2], r[2]), std::max(q[3], r[3]),
+        std::max(q[4], r[4]), std::max(q[5], r[5]) } };
     }
-    // Rounded up, so that a line is passed over only when every |c| is at most the threshold.
-    float m = static_cast<float>(v);
-    if (static_cast<double>(m) < v)
-    {
-      m = std::nextafter(m, std::numeric_limits<float>::infinity());
-    }
-    out.MaxAbs[l] = m;
-    out.SumAbs[l] = sum;
   }
   return out;
+}
+
+bool LineSummary::KeptBox(double threshold, std::array<long long, 3>& lo, std::array<long long, 3>& hi) const
+{
+  lo = { { LLONG_MAX, LLONG_MAX, LLONG_MAX } };
+  hi = { { LLONG_MIN, LLONG_MIN, LLONG_MIN } };
+  bool any = false;
+  for (int b = 0; b < static_cast<int>(this->Boxes.size()); ++b)
+  {
+    // Bin b holds |c s| < 2^(b + MinExponent) (the last bin: anything larger).
+    const bool above = b == MagnitudeHistogram::Bins - 1 || std::ldexp(1.0, b + MagnitudeHistogram::MinExponent) > threshold;
+    const std::array<std::int32_t, 6>& q = this->Boxes[b];
+    if (!above || q[0] > q[3])
+    {
+      continue;
+    }
+    any = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min<long long>(lo[a], q[a]);
+      hi[a] = std::max<long long>(hi[a], q[3 + a]);
+    }
+  }
+  return any;
 }
 
 /// The per-view set-ups of the last renders.
@@ -132,6 +216,12 @@ struct SplatRenderer::Frame
   double H = 1; // screen-aligned grid: step in world units
   int Q = 2;
   double Su0 = 0, Sv0 = 0; // offset of the first pixel from the screen centre
+  double Skip = 0; // |c s| at or below which coefficients are skipped
+  double SplatNorm = 0, SupportArea = 0, SignedMass = 0; // the terms of bound (*) of wsplatSkip.h
+  std::vector<LineSummary> OwnLines; // summaries the renderer made for blocks that had none
+  MagnitudeHistogram Local; // the blocks' mass by exponent (automatic skip)
+  bool MassFromHistogram = false; // kept boxes: the skipped mass is the histogram's
+  bool SkipAtBinEdge = false; // the automatic threshold decides (a power of two less one ulp)
   Grid2D Grid;
 };
 
@@ -262,6 +352,8 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   // 1. View set-up.
   const auto tSetUp = Clock::now();
   this->SetUpView(blocks, f, res);
+  this->ChooseSkip(blocks, f, res);
+  this->KeepAboveThreshold(blocks, f);
   res.TablesSeconds = Seconds(tSetUp, Clock::now());
   // 2. Splat onto the dual grid.
   const auto tSplat = Clock::now();
@@ -283,6 +375,18 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
     const double cell = f.UseSlices ? std::fabs(glm::determinant(f.Slices.Basis)) : (f.Lsq ? f.H * f.H : screen.Pixel * screen.Pixel);
     res.GridMass = sum * cell;
     this->ShowAtPixels(f, res);
+    if (f.MassFromHistogram)
+    {
+      // The skipped mass of the threshold from the histogram: also the coefficients whose slices or
+      // lines were passed over unread, or lay outside the kept boxes.
+      const double cellVolume = std::fabs(glm::determinant(f.A));
+      res.SkippedMass = f.Local.MassAtOrBelow(f.Skip) * cellVolume;
+      res.TotalMass = f.Local.AbsMass() * cellVolume;
+    }
+    if (f.SplatNorm > 0)
+    {
+      res.SkipL2Bound = SkipL2Bound(res.SkippedMass, f.SignedMass, f.SplatNorm, std::fabs(glm::determinant(f.A)), f.SupportArea);
+    }
     res.FiltersSeconds = Seconds(tFilters, Clock::now());
   }
   res.TotalSeconds = Seconds(tStart, Clock::now());
@@ -405,12 +509,120 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
   }
 }
 
+void SplatRenderer::ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
+  f.Skip = std::max(0.0, opt.SkipBelow);
+  res.SkipThreshold = f.Skip;
+  if (!(opt.SkipFraction > 0) || !opt.ClipPlanes.empty())
+  {
+    return;
+  }
+  // The level's mass by exponent: the scene's, or the blocks' (summarised here if they have none).
+  MagnitudeHistogram h;
+  glm::dvec3 kmin(std::numeric_limits<double>::infinity()), kmax(-std::numeric_limits<double>::infinity());
+  if (opt.Scene && opt.Scene->LatticeMin.x <= opt.Scene->LatticeMax.x)
+  {
+    h = opt.Scene->Histogram;
+    kmin = opt.Scene->LatticeMin;
+    kmax = opt.Scene->LatticeMax;
+  }
+  else
+  {
+    f.OwnLines.reserve(blocks.size());
+    for (LevelBlock& b : blocks)
+    {
+      if (!b.View.Lines)
+      {
+        f.OwnLines.push_back(SummarizeLines(b.View, opt.Parallel));
+        b.View.Lines = &f.OwnLines.back();
+      }
+      h += b.View.Lines->Histogram;
+    }
+    ForEachCorner(
+      blocks,
+      [&](const glm::dvec3& k) {
+        kmin = glm::min(kmin, k);
+        kmax = glm::max(kmax, k);
+      },
+      false);
+  }
+  if (!(kmin.x <= kmax.x))
+  {
+    return;
+  }
+  // Bound (*): the support of the X-ray lies in the projected box of the basis functions' supports.
+  const ScreenFrame& frame = f.View->Frame;
+  const double r = 0.5 * (opt.SplatDegree + 1);
+  double wu = 0, wv = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double len = kmax[a] - kmin[a] + 2 * r;
+    wu += len * std::fabs(glm::dot(f.A[a], frame.X));
+    wv += len * std::fabs(glm::dot(f.A[a], frame.Y));
+  }
+  f.SupportArea = wu * wv;
+  f.SplatNorm = SplatL2Norm(opt.SplatDegree, f.A, frame.Direction);
+  const double cell = std::fabs(glm::determinant(f.A));
+  f.SignedMass = h.SignedMass * cell;
+  const double g = opt.DetailRatio * res.PredictedError;
+  const double budget = opt.SkipBudget > 0 ? opt.SkipBudget : std::sqrt(opt.LevelError * opt.LevelError + g * g);
+  res.SkipBudget = budget;
+  const double automatic = AutoSkipThreshold(h, opt.SkipFraction * budget, f.SplatNorm, cell, f.SupportArea);
+  // A threshold on a bin edge: the histograms give the skipped mass exactly (KeepAboveThreshold).
+  f.SkipAtBinEdge = automatic > 0 && automatic >= f.Skip;
+  f.Skip = std::max(f.Skip, automatic);
+  res.SkipThreshold = f.Skip;
+  if (opt.Scene && opt.Scene->LatticeMin.x <= opt.Scene->LatticeMax.x)
+  {
+    for (LevelBlock& b : blocks)
+    {
+      if (!b.View.Lines)
+      {
+        f.OwnLines.push_back(SummarizeLines(b.View, opt.Parallel));
+        b.View.Lines = &f.OwnLines.back();
+      }
+    }
+  }
+}
+
+void SplatRenderer::KeepAboveThreshold(std::vector<LevelBlock>& blocks, Frame& f)
+{
+  if (!f.SkipAtBinEdge || !f.Opt->ClipPlanes.empty())
+  {
+    return;
+  }
+  // Every coefficient above the threshold lies in its block's kept box: the grid window, the
+  // slices splatted and the filters follow the boxes, not the blocks.
+  bool restricted = true;
+  for (const LevelBlock& b : blocks)
+  {
+    restricted = restricted && b.View.Lines && b.View.Lines->Boxes.size() == MagnitudeHistogram::Bins;
+  }
+  if (!restricted)
+  {
+    return; // every block or none (the skipped mass: the blocks' histograms or the tallies)
+  }
+  f.MassFromHistogram = true;
+  f.Local = MagnitudeHistogram();
+  for (LevelBlock& b : blocks)
+  {
+    f.Local += b.View.Lines->Histogram;
+    b.Restricted = true;
+    if (!b.View.Lines->KeptBox(f.Skip, b.KeptLo, b.KeptHi))
+    {
+      b.KeptLo = { { 0, 0, 0 } };
+      b.KeptHi = { { -1, -1, -1 } };
+    }
+  }
+}
+
 bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
 {
   const RenderOptions& opt = *f.Opt;
   const Screen& screen = *f.View;
   const ClipSet clip(opt.ClipPlanes, f.Geometry->Origin, f.A, opt.SplatDegree);
-  const double skipBelow = std::max(0.0, opt.SkipBelow);
+  const double skipBelow = f.Skip;
   std::size_t coefficients = 0;
   for (const LevelBlock& b : blocks)
   {

@@ -105,9 +105,34 @@ struct RenderOptions
    * voxels of a plane the cut is smoothed over the basis function's support.
    */
   std::vector<glm::dvec4> ClipPlanes;
-  /// Skip coefficients with |c| <= SkipBelow (default 0: only exact zeros). The skipped ones bound
-  /// the image error: |error|_1 <= sum_skipped |c| |det A| (RenderResult::SkippedMass).
+  /// Skip coefficients with |c s| <= SkipBelow (s: the domain share; default 0: only exact zeros).
+  /// The skipped ones bound the image error: |error|_1 <= sum_skipped |c s| |det A|
+  /// (RenderResult::SkippedMass).
   double SkipBelow = 0.0;
+  /**
+   * Automatic skip (wsplatSkip.h): also skip the smallest coefficients whose splats together
+   * cannot change the X-ray by more than SkipFraction x the skip budget, in L2 relative to the
+   * whole projection (a bound, eq. (*) of wsplatSkip.h, not an estimate). Default 0 (off; the
+   * mapper and the CLI use 0.1); range [0, 1). Off with clipping planes. Needs the level's mass by
+   * binary exponent: from the blocks' Lines, else one pass over the coefficients per render.
+   */
+  double SkipFraction = 0.0;
+  /// The budget of SkipFraction (relative L2). <= 0 (default): the frame's predicted error,
+  /// sqrt(LevelError^2 + (DetailRatio PredictedError)^2) (vtkSplineWaveletPyramid::PredictError).
+  double SkipBudget = 0.0;
+  /// For the default skip budget: the relative L2 error of the level against level 0
+  /// (vtkSplineWaveletPyramid::GetTruncationError; default 0) and the ratio by which the
+  /// volume's spectrum scales the per-splat error of eq. (10) (GetDetailRatio; default 1).
+  double LevelError = 0.0;
+  double DetailRatio = 1.0;
+  /// When the blocks are one piece of a larger level (parallel renders): the whole level's mass by
+  /// exponent and lattice box (index bounds, First included), so that every piece skips alike.
+  struct SkipScene
+  {
+    MagnitudeHistogram Histogram;
+    glm::dvec3 LatticeMin{ 0.0 }, LatticeMax{ -1.0 };
+  };
+  const SkipScene* Scene = nullptr;
   ParallelFor Parallel;
 };
 
@@ -128,6 +153,11 @@ struct RenderResult
   std::size_t Skipped = 0;  ///< zero, small (SkipBelow) or off-screen coefficients skipped
   double SkippedMass = 0;   ///< sum of |c| |det A| over coefficients skipped for being small
   double TotalMass = 0;     ///< sum of |c| |det A| over all coefficients
+  double SkipThreshold = 0; ///< the |c s| at or below which coefficients were skipped (SkipBelow or automatic)
+  double SkipBudget = 0;    ///< the budget the automatic skip used (0: no automatic skip)
+  /// Bound (*) of wsplatSkip.h on the L2 change of the image from the skipped small coefficients,
+  /// relative to the L2 norm of the whole projection.
+  double SkipL2Bound = 0;
   /// Integral of the rendered 2D function (sum of the grid's spline coefficients x cell area): the
   /// projected mass, whatever the pixels sample of it (Method 2; Method 1: sum of the image x P^2).
   double GridMass = 0;
@@ -173,6 +203,8 @@ private:
   struct Frame;
   std::unique_ptr<Cache> State;
   void SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
+  void ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
+  void KeepAboveThreshold(std::vector<LevelBlock>& blocks, Frame& f);
   bool SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void ShowAtPixels(Frame& f, RenderResult& res);
 };

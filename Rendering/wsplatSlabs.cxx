@@ -2,6 +2,7 @@
 #include "wsplatSlabs.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace wsplat
@@ -84,5 +85,45 @@ LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, Volum
   owned.First[2] += kFirst; // the geometry stays the level-0 lattice's: First places the block
   (void)geometry;
   return owned;
+}
+
+RenderOptions::SkipScene SkipSceneOfSlabs(const LevelView& owned, const SlabPiece& piece, const Reduction& sum,
+  const Reduction& min, const ParallelFor& pf)
+{
+  const bool any = !piece.Empty() && owned.Size[0] * owned.Size[1] * owned.Size[2] > 0;
+  MagnitudeHistogram h;
+  if (any)
+  {
+    h = owned.Lines ? owned.Lines->Histogram : SummarizeLines(owned, pf).Histogram;
+  }
+  std::vector<double> flat = h.Flat();
+  sum(flat);
+  RenderOptions::SkipScene scene;
+  scene.Histogram = MagnitudeHistogram::FromFlat(flat.data());
+  // The box in global lattice indices (the piece starts at slice ReadBegin = 2^J x an integer).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double shift = any ? static_cast<double>(piece.ReadBegin >> owned.Log2Step[2]) : 0.0;
+  std::vector<double> box(6, inf);
+  if (any)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const double first = static_cast<double>(owned.First[a]) + (a == 2 ? shift : 0.0);
+      box[a] = first;
+      box[3 + a] = -(first + static_cast<double>(owned.Size[a]) - 1.0);
+    }
+  }
+  min(box);
+  for (int a = 0; a < 3; ++a)
+  {
+    scene.LatticeMin[a] = box[a] - (a == 2 ? shift : 0.0);
+    scene.LatticeMax[a] = -box[3 + a] - (a == 2 ? shift : 0.0);
+  }
+  if (!(box[0] < inf))
+  {
+    scene.LatticeMin = glm::dvec3(0.0);
+    scene.LatticeMax = glm::dvec3(-1.0);
+  }
+  return scene;
 }
 } // namespace wsplat

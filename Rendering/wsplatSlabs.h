@@ -27,6 +27,9 @@
 
 #include "wsplatRenderer.h"
 
+#include <functional>
+#include <vector>
+
 namespace wsplat
 {
 /// One process's slab: owned slices [OwnedBegin, OwnedEnd), read slices [ReadBegin, ReadEnd].
@@ -62,5 +65,18 @@ void OwnedSliceRange(const SlabPiece& piece, int log2StepZ, long long latticeFir
  * (lattice index of its coefficient 0, wsplatPyramid.h) places it.
  */
 LevelView OwnedSlices(const LevelView& pieceLevel, const SlabPiece& piece, VolumeGeometry& geometry);
+
+/// In-place reduction of a vector across processes (every process calls it with the same length).
+using Reduction = std::function<void(std::vector<double>&)>;
+
+/**
+ * The automatic skip of a parallel render (RenderOptions::Scene): the whole level's mass by
+ * exponent (the owned coefficients' histograms summed) and lattice box, in the piece's lattice
+ * coordinates, so that every process computes the single-process threshold. `owned` as
+ * OwnedSlices returns it (summarised here when it has no Lines; Size[2] = 0 when nothing is
+ * owned). Every process must call it: two reductions, `sum` then `min`.
+ */
+RenderOptions::SkipScene SkipSceneOfSlabs(const LevelView& owned, const SlabPiece& piece, const Reduction& sum,
+  const Reduction& min, const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif

@@ -283,6 +283,10 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
   const double inverse = 1.0 / scale;
   // Lines or clipping need a look at every coefficient; otherwise a plain strided copy.
   const bool elementwise = (!rowsAreLines && v.Lines) || !this->Clip.Empty();
+  // Elements of one x line that this unit visits (the kept box's, when restricted).
+  const std::size_t lineCount = blk.Restricted && this->Clip.Empty()
+    ? static_cast<std::size_t>(std::max(0LL, std::min<long long>(blk.KeptHi[0], n0 - 1) - std::max(0LL, blk.KeptLo[0]) + 1))
+    : n0;
   for (int s1 = 0; s1 < this->P[1]; ++s1)
   {
     for (int s0 = 0; s0 < this->P[0]; ++s0)
@@ -298,6 +302,13 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
         const long long off = blk.Offset[this->G.Axes[a]], n = static_cast<long long>(v.Size[this->G.Axes[a]]);
         aFirst[a] = CeilDiv(off - sig[a], this->P[a]);
         aLast[a] = FloorDiv(off + n - 1 - sig[a], this->P[a]);
+        if (blk.Restricted && this->Clip.Empty())
+        {
+          // Outside the kept box every coefficient is below the threshold: not read.
+          const int axis = this->G.Axes[a];
+          aFirst[a] = std::max(aFirst[a], CeilDiv(off + blk.KeptLo[axis] - sig[a], this->P[a]));
+          aLast[a] = std::min(aLast[a], FloorDiv(off + blk.KeptHi[axis] - sig[a], this->P[a]));
+        }
         // Class elements whose stencil reaches the window.
         const long long d0 = this->St.First(a), w = this->St.Width(a);
         cFirst[a] = std::max(aFirst[a], CeilDiv(this->Lo[a] - I[a] - d0 - w + 1, this->M[a]));
@@ -348,7 +359,7 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
             }
             if (s0 == Mod(blk.Offset[U], this->P[0]))
             {
-              t.Skipped += n0;
+              t.Skipped += lineCount;
               t.SkippedMass += v.Lines->SumAbs[line];
               t.TotalMass += v.Lines->SumAbs[line];
             }
@@ -593,7 +604,22 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
     {
       throw std::invalid_argument("slice splat: a block lies outside the stencils' slice range");
     }
-    for (long long k = 0; k <= last - first; ++k)
+    // Slices outside the kept box hold only coefficients below the threshold: not read.
+    long long k0 = 0, k1 = last - first;
+    if (blk.Restricted && clip.Empty())
+    {
+      k0 = std::max(k0, blk.KeptLo[g.SliceAxis]);
+      k1 = std::min(k1, blk.KeptHi[g.SliceAxis]);
+      std::size_t kept = static_cast<std::size_t>(std::max(0LL, k1 - k0 + 1));
+      for (int a = 0; a < 2; ++a)
+      {
+        const int axis = g.Axes[a];
+        kept *= static_cast<std::size_t>(std::max(0LL, std::min<long long>(blk.KeptHi[axis], blk.View.Size[axis] - 1) -
+          std::max<long long>(blk.KeptLo[axis], 0) + 1));
+      }
+      blockTallies[b].Skipped = n - kept;
+    }
+    for (long long k = k0; k <= k1; ++k)
     {
       units.push_back({ b, k });
     }

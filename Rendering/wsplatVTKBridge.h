@@ -160,6 +160,12 @@ inline std::array<double, 5> EnergiesForLevel(const std::vector<double>& levelEn
   return e;
 }
 
+/// vtkSplineWaveletPyramid::GetDetailRatio from EnergiesForLevel.
+inline double DetailRatioFromEnergies(const std::array<double, 5>& e)
+{
+  return (e[4] > 0 || !(e[2] > 0)) ? 1.0 : std::min(1.0, std::sqrt(e[3] / e[2]));
+}
+
 /// vtkSplineWaveletPyramid::PredictError (or the truncation error alone) from EnergiesForLevel.
 inline double ErrorFromEnergies(const std::array<double, 5>& e, double splatError, bool truncationOnly)
 {
@@ -168,8 +174,7 @@ inline double ErrorFromEnergies(const std::array<double, 5>& e, double splatErro
   {
     return t;
   }
-  const double ratio = (e[4] > 0 || !(e[2] > 0)) ? 1.0 : std::min(1.0, std::sqrt(e[3] / e[2]));
-  const double g = splatError * ratio;
+  const double g = splatError * DetailRatioFromEnergies(e);
   return std::sqrt(t * t + g * g);
 }
 } // namespace wsplat

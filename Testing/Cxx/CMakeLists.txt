@@ -14,6 +14,7 @@ set(_wsplat_kernel_tests
   TestStress
   TestSlabs
   TestBricks
+  TestSkip
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)

@@ -345,6 +345,7 @@ int main(int argc, char* argv[])
     // The same blobs as 16^3 image blocks of one lattice (a vtkPartitionedDataSet, what
     // vtkOpenVDBSparseReader gives), blocks without a value above 1e-7 left out and smaller values
     // set to 0: the sparse path (bricks, no dense copy) renders the dense image and the closed form.
+    mapper->SetSkipFraction(0.0);
     win->Render();
     std::vector<float> dense(static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)),
       static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)) +
@@ -378,6 +379,7 @@ int main(int argc, char* argv[])
         }
     Check(n > 0 && n < 64, "some of the 64 blocks are left out");
     vtkNew<vtkWaveletSplatVolumeMapper> sparse;
+    sparse->SetSkipFraction(0.0); // the two paths compared without the automatic skip
     sparse->SetInputDataObject(blocks);
     volume->SetMapper(sparse);
     win->Render();
@@ -402,6 +404,27 @@ int main(int argc, char* argv[])
     Check(sparse->GetNumberOfLevels() == 1 && sparse->GetLastLevel() == 0, "the sparse path renders level 0");
     win->Render();
     Check(sparse->GetLastFrameReused(), "an unchanged sparse scene is not splatted again");
+    // The default automatic skip: the frame moves by at most 0.1 x its predicted error (relative
+    // L2 against the unskipped frame), and by at most its reported bound.
+    sparse->SetSkipFraction(0.1);
+    win->Render();
+    {
+      const float* pa = static_cast<float*>(sparse->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+      double num = 0, den = 0;
+      for (std::size_t i = 0; i < dense.size(); ++i)
+      {
+        num += (static_cast<double>(pa[i]) - pv0[i]) * (static_cast<double>(pa[i]) - pv0[i]);
+        den += static_cast<double>(pv0[i]) * pv0[i];
+      }
+      const double change = std::sqrt(num / den);
+      std::printf("default skip: threshold %.3e, change %.3e, bound %.3e, 0.1 x predicted %.3e\n",
+        sparse->GetLastSkipThreshold(), change, sparse->GetLastSkipL2Bound(), 0.1 * sparse->GetLastPredictedError());
+      Check(sparse->GetLastSkipThreshold() > 0, "the default skips small coefficients");
+      Check(change <= 0.1 * sparse->GetLastPredictedError() && change <= sparse->GetLastSkipL2Bound() + 1e-7,
+        "the default skip stays within 0.1 x the predicted error and its bound");
+    }
+    sparse->SetSkipFraction(0.0);
+    win->Render();
     // Interaction: more skipping instead of a coarser level, within the reported bound.
     win->SetDesiredUpdateRate(1000.0);
     win->Render();
