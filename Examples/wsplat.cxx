@@ -301,7 +301,9 @@ Options:
   --version  print the version
 
 INPUT is a .vti, .mha/.mhd, .nii/.nii.gz, .nrrd, .vdb file, a DICOM directory, or a built-in
-phantom: phantom:blobs[:M] (Gaussian blobs with closed-form X-ray) or phantom:ellipsoid[:M].
+phantom: phantom:blobs[:M] (Gaussian blobs with closed-form X-ray), phantom:ellipsoid[:M],
+         phantom:sparse[:M] (40 small blobs in air), phantom:blob[:M] (one small blob in air) or
+         phantom:noise[:M] (smooth noise filling the box).
 )";
 
 const char* PyramidHelp = R"(Usage: wsplat pyramid INPUT --levels J [--degree n] [--double] --output DIR

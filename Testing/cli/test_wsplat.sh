@@ -75,6 +75,25 @@ assert b["kernel"] == "table" and "slice_axis" not in b, b
 assert abs(a["projected_mass"] - b["projected_mass"]) < 1e-5 * a["projected_mass"], (a["projected_mass"], b["projected_mass"])
 assert b["reference_error"] < 2e-4, b
 PYEOF
+# The default automatic skip: one small blob in air (phantom:blob) splats a small part of its box,
+# moves the image by at most its reported L2 bound, and stays near the closed form; the dense noise
+# phantom skips nothing; --skip-fraction 0 turns it off.
+"$W" render phantom:blob:96 --size 96 --direction 0.48,-0.36,0.8 --json --reference --output "$T/b.vti" >"$T/b.json" 2>&1
+"$W" render phantom:blob:96 --size 96 --direction 0.48,-0.36,0.8 --json --reference --skip-fraction 0 --output "$T/b0.vti" >"$T/b0.json" 2>&1
+"$W" render phantom:noise:32 --size 32 --json --output "$T/n.vti" >"$T/n.json" 2>&1
+check "render skips by default within its bound" "$PY" - "$T/b.json" "$T/b0.json" "$T/n.json" "$T/b.vti" "$T/b0.vti" <<'PYEOF'
+import json, sys, re, struct, base64, math
+a, b, n = (json.load(open(f)) for f in sys.argv[1:4])
+for k in ["skip_fraction", "skip_threshold", "skip_budget", "skip_l2_bound"]:
+    assert k in a and k in b, k
+assert a["skip_fraction"] == 0.1 and b["skip_fraction"] == 0, (a, b)
+assert a["skip_threshold"] > 0 and a["skip_budget"] == a["predicted_error"], a
+assert a["splats"] < 0.05 * 96 ** 3 and b["splats"] > 0.3 * 96 ** 3, (a["splats"], b["splats"])
+assert 0 < a["skip_l2_bound"] <= 0.1 * a["skip_budget"] * (1 + 1e-9), a
+assert a["reference_error"] < 1e-3 and abs(a["reference_error"] - b["reference_error"]) <= a["skip_l2_bound"] + 1e-7, (a, b)
+assert n["skipped"] == 0 and n["skip_l2_bound"] == 0, n
+PYEOF
+check "render --skip-fraction out of range: exit 2" fails_with 2 'skip-fraction' "$W" render phantom:blobs:16 --skip-fraction 1 --output "$T/x.png"
 check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
 check "render .vti holds an N x N float image" grep -q 'WholeExtent="0 63 0 63 0 0"' "$T/r.vti"
 check "render .png" bash -c "'$W' render phantom:ellipsoid:24 --size 40 --level 1 --output '$T/e.png' >/dev/null && head -c 8 '$T/e.png' | od -c | grep -q 'P   N   G'"
