@@ -57,6 +57,7 @@
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
+#include "wsplatBudget.h"
 #include "wsplatSlabs.h"
 #include "wsplatBricks.h"
 #include "wsplatImageBlocks.h"
@@ -1088,7 +1089,7 @@ int CmdRender(int argc, char** argv)
       { "--size", true }, { "--pixel", true }, { "--level", true }, { "--error-budget", true },
       { "--step", true }, { "--grid-degree", true }, { "--method", true }, { "--output", true },
       { "--json", false }, { "--degree", true }, { "--oversampling", true }, { "--kernel", true }, { "--reference", false },
-      { "--grid", true }, { "--skip-below", true }, { "--skip-fraction", true }, { "--sparse", false } },
+      { "--grid", true }, { "--skip-below", true }, { "--skip-fraction", true }, { "--sparse", false }, { "--model-error", false } },
     "render");
   if (a.Has("--help"))
   {
@@ -1234,13 +1235,35 @@ int CmdRender(int argc, char** argv)
     }
   }
   double truncation = 0;
-  if (autoLevel)
+  double modelSeconds = 0, modelError = -1;
+  if (autoLevel || a.Has("--model-error"))
   {
-    // Screen footprint: never finer than the pixel resolves; error budget: the coarsest level
-    // whose grid error and dropped details together stay within it.
-    const double grid = AutoGridError(opt);
-    level = AutoLevel(levels, FootprintLevel(geom, screen.Pixel), budget,
-      [&](int j) { return p.Filter->PredictError(j, grid); });
+    // The error model of the pyramid (wsplatBudget.h): the cheapest level and grid step h whose
+    // modelled error meets the budget, never finer than the screen footprint; --step fixes h.
+    const auto tModel = Clock::now();
+    std::vector<wsplat::LevelView> all(static_cast<std::size_t>(std::min(levels, 4)));
+    for (std::size_t j = 0; j < all.size(); ++j)
+    {
+      wsplat::VolumeGeometry unused;
+      wsplat::LevelFromImage(p.Filter->GetLevelImage(static_cast<int>(j)), all[j], unused);
+    }
+    wsplat::ErrorModel model;
+    model.Build(all, geom, opt.SplatDegree, opt.Parallel);
+    const int footprint = std::min(static_cast<int>(all.size()) - 1, FootprintLevel(geom, screen.Pixel));
+    const wsplat::FrameChoice c = a.Has("--step")
+      ? wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget, opt.Step)
+      : wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget);
+    if (autoLevel)
+    {
+      level = c.Level;
+      opt.Step = c.Step;
+      modelError = c.PredictedError;
+    }
+    else
+    {
+      modelError = level < model.Levels() ? model.Predict(level, screen.Frame, opt.GridDegree, opt.Step, true) : -1;
+    }
+    modelSeconds = Since(tModel);
   }
   truncation = p.Filter->GetTruncationError(level);
   wsplat::LevelView view;
@@ -1315,6 +1338,7 @@ int CmdRender(int argc, char** argv)
               << ", \"method\": \"" << method << "\", \"predicted_error\": " << Json(predicted)
               << ", \"splat_error\": " << Json(r.PredictedError)
               << ", \"truncation_error\": " << Json(truncation) << ", \"size\": " << N
+              << (modelError >= 0 ? ", \"model_error\": " + Json(modelError) : std::string())
               << ", \"pixel\": " << Json(screen.Pixel) << ", \"splats\": " << r.Splats
               << ", \"skipped\": " << r.Skipped << ", \"skip_error_bound\": " << Json(r.SkipErrorBound())
               << SkipJson(r, opt.SkipFraction) << ", \"grid\": [" << r.GridNu << ", " << r.GridNv << "]" << GridJson(r)
@@ -1324,7 +1348,8 @@ int CmdRender(int argc, char** argv)
       std::cout << ", \"reference_error\": " << Json(refError);
     }
     std::cout << ", \"time_s\": {\"load\": " << Json(loadSeconds) << ", \"pyramid\": " << Json(p.Seconds)
-              << ", \"summary\": " << Json(summarySeconds) << ", \"tables\": " << Json(r.TablesSeconds) << ", \"splat\": " << Json(r.SplatSeconds)
+              << ", \"summary\": " << Json(summarySeconds) << ", \"model\": " << Json(modelSeconds)
+              << ", \"tables\": " << Json(r.TablesSeconds) << ", \"splat\": " << Json(r.SplatSeconds)
               << ", \"filters\": " << Json(r.FiltersSeconds) << ", \"frame\": " << Json(frameSeconds)
               << ", \"total\": " << Json(loadSeconds + p.Seconds + frameSeconds) << "}"
               << ", \"output\": \"" << outPath << "\"}\n";

@@ -1,0 +1,525 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatBudget.h"
+
+#include "wsplatBSpline.h"
+#include "wsplatErrorModel.h"
+#include "wsplatSliceGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+
+namespace wsplat
+{
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+
+/// A 2D spline on a lattice: values[u + Nu v] at lattice index (Fu + u, Fv + v).
+struct Plane
+{
+  std::vector<double> Values;
+  long long Nu = 0, Nv = 0, Fu = 0, Fv = 0;
+};
+
+/// The coefficients of `v` summed along axis a (domain shares included): the X-ray along that axis
+/// up to the factor of the basis function's length.
+Plane Project(const LevelView& v, int a)
+{
+  const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+  Plane p;
+  p.Nu = static_cast<long long>(v.Size[U]);
+  p.Nv = static_cast<long long>(v.Size[V]);
+  p.Fu = v.First[U];
+  p.Fv = v.First[V];
+  p.Values.assign(static_cast<std::size_t>(p.Nu * p.Nv), 0.0);
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < v.Size[2]; ++z)
+    for (std::size_t y = 0; y < v.Size[1]; ++y)
+    {
+      const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
+      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+      {
+        const double c = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
+        const std::size_t k[3] = { x, y, z };
+        p.Values[k[U] + static_cast<std::size_t>(p.Nu) * k[V]] += c;
+      }
+    }
+  return p;
+}
+
+/// One two-scale refinement of a plane along u (axis 0) or v (axis 1): beta(x/2) = sum_k h_k beta(x - k).
+Plane Refine(const Plane& in, int axis, int n)
+{
+  const int half = (n + 1) / 2;
+  std::vector<double> h(2 * half + 1);
+  for (int k = -half; k <= half; ++k)
+  {
+    double c = 1; // binomial (n + 1, k + half)
+    for (int i = 1; i <= k + half; ++i)
+      c = c * (n + 2 - i) / i;
+    h[k + half] = std::ldexp(c, -n);
+  }
+  Plane out = in;
+  const long long N = axis == 0 ? in.Nu : in.Nv, F = axis == 0 ? in.Fu : in.Fv;
+  const long long M = 2 * (N - 1) + 2 * half + 1;
+  if (axis == 0)
+  {
+    out.Nu = M;
+    out.Fu = 2 * F - half;
+  }
+  else
+  {
+    out.Nv = M;
+    out.Fv = 2 * F - half;
+  }
+  out.Values.assign(static_cast<std::size_t>(out.Nu * out.Nv), 0.0);
+  for (long long v = 0; v < in.Nv; ++v)
+    for (long long u = 0; u < in.Nu; ++u)
+    {
+      const double a = in.Values[static_cast<std::size_t>(u + in.Nu * v)];
+      if (a == 0)
+        continue;
+      for (int k = 0; k <= 2 * half; ++k)
+      {
+        const long long uu = axis == 0 ? 2 * u + k : u, vv = axis == 1 ? 2 * v + k : v;
+        out.Values[static_cast<std::size_t>(uu + out.Nu * vv)] += h[k] * a;
+      }
+    }
+  return out;
+}
+
+/// ||sum q_k beta^n(x - k)||^2 on the unit lattice (Gram sequence b^{2n+1}).
+double Energy(const Plane& p, int n)
+{
+  const int m = 2 * n + 1;
+  std::vector<double> g(2 * n + 1);
+  for (int k = -n; k <= n; ++k)
+    g[k + n] = bspline::Value(m, k);
+  double e = 0;
+  for (long long v = 0; v < p.Nv; ++v)
+    for (long long u = 0; u < p.Nu; ++u)
+    {
+      const double a = p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+      if (a == 0)
+        continue;
+      double s = 0;
+      for (int dv = -n; dv <= n; ++dv)
+      {
+        const long long vv = v + dv;
+        if (vv < 0 || vv >= p.Nv)
+          continue;
+        for (int du = -n; du <= n; ++du)
+        {
+          const long long uu = u + du;
+          if (uu >= 0 && uu < p.Nu)
+            s += g[du + n] * g[dv + n] * p.Values[static_cast<std::size_t>(uu + p.Nu * vv)];
+        }
+      }
+      e += a * s;
+    }
+  return e;
+}
+
+/// a - b on the union of their lattice windows.
+Plane Difference(const Plane& a, const Plane& b)
+{
+  Plane d;
+  d.Fu = std::min(a.Fu, b.Fu);
+  d.Fv = std::min(a.Fv, b.Fv);
+  d.Nu = std::max(a.Fu + a.Nu, b.Fu + b.Nu) - d.Fu;
+  d.Nv = std::max(a.Fv + a.Nv, b.Fv + b.Nv) - d.Fv;
+  d.Values.assign(static_cast<std::size_t>(d.Nu * d.Nv), 0.0);
+  auto add = [&](const Plane& p, double s) {
+    for (long long v = 0; v < p.Nv; ++v)
+      for (long long u = 0; u < p.Nu; ++u)
+        d.Values[static_cast<std::size_t>((p.Fu - d.Fu + u) + d.Nu * (p.Fv - d.Fv + v))] +=
+          s * p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+  };
+  add(a, 1.0);
+  add(b, -1.0);
+  return d;
+}
+
+void FFT(std::vector<std::complex<double>>& x)
+{
+  const std::size_t n = x.size();
+  for (std::size_t i = 1, j = 0; i < n; ++i)
+  {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1)
+      j ^= bit;
+    j ^= bit;
+    if (i < j)
+      std::swap(x[i], x[j]);
+  }
+  for (std::size_t len = 2; len <= n; len <<= 1)
+  {
+    const std::complex<double> w(std::cos(-2 * Pi / len), std::sin(-2 * Pi / len));
+    for (std::size_t i = 0; i < n; i += len)
+    {
+      std::complex<double> wk(1.0);
+      for (std::size_t k = 0; k < len / 2; ++k)
+      {
+        const std::complex<double> a = x[i + k], b = x[i + k + len / 2] * wk;
+        x[i + k] = a + b;
+        x[i + k + len / 2] = a - b;
+        wk *= w;
+      }
+    }
+  }
+}
+
+/// Add the power spectrum of a plane's coefficients to radial bins of |xi| in [0, pi sqrt 2].
+void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count)
+{
+  std::size_t P = 16;
+  while (P < static_cast<std::size_t>(2 * std::max(p.Nu, p.Nv)) && P < 1024)
+    P <<= 1;
+  const std::size_t Nu = std::min<std::size_t>(P, p.Nu), Nv = std::min<std::size_t>(P, p.Nv);
+  std::vector<std::complex<double>> g(P * P, 0.0), line(P);
+  for (std::size_t v = 0; v < Nv; ++v)
+    for (std::size_t u = 0; u < Nu; ++u)
+      g[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v];
+  for (std::size_t v = 0; v < P; ++v)
+  {
+    std::copy(g.begin() + v * P, g.begin() + (v + 1) * P, line.begin());
+    FFT(line);
+    std::copy(line.begin(), line.end(), g.begin() + v * P);
+  }
+  for (std::size_t u = 0; u < P; ++u)
+  {
+    for (std::size_t v = 0; v < P; ++v)
+      line[v] = g[u + P * v];
+    FFT(line);
+    for (std::size_t v = 0; v < P; ++v)
+      g[u + P * v] = line[v];
+  }
+  const double rmax = Pi * std::sqrt(2.0);
+  for (std::size_t v = 0; v < P; ++v)
+    for (std::size_t u = 0; u < P; ++u)
+    {
+      const double xu = 2 * Pi * (u < P / 2 ? double(u) : double(u) - P) / P;
+      const double xv = 2 * Pi * (v < P / 2 ? double(v) : double(v) - P) / P;
+      const double r = std::sqrt(xu * xu + xv * xv);
+      // Wedges around the plane's axes left out: the faces of the box (and any plane of the data
+      // normal to a lattice axis) put their energy on the frequency axes, which a generic view's
+      // plane does not contain.
+      if (r > 0 && std::min(std::fabs(xu), std::fabs(xv)) < 0.15 * r)
+        continue;
+      const int b = std::min(ErrorModel::Bins - 1, static_cast<int>(r / rmax * ErrorModel::Bins));
+      power[b] += std::norm(g[u + P * v]);
+      count[b] += 1;
+    }
+}
+
+/// Eq. (11) in tensor form for a 2D grid: 1 - prod_a |phi^(xi_a)|^2 / sum_n |phi^(xi_a + 2 pi n)|^2
+/// (the sampled kernel b^{2 n_g + 1} as a cosine series, its coefficients computed once).
+class GridKernel
+{
+public:
+  explicit GridKernel(int ng)
+    : Degree(ng)
+    , B(bspline::SampledKernel(2 * ng + 1))
+  {
+  }
+  double operator()(double x0, double x1) const { return 1.0 - this->Kept(x0) * this->Kept(x1); }
+
+private:
+  double Kept(double x) const
+  {
+    const int K = static_cast<int>(this->B.size()) / 2;
+    double a = this->B[K];
+    for (int k = 1; k <= K; ++k)
+      a += 2.0 * this->B[K + k] * std::cos(x * k);
+    const double b = bspline::FourierTransform(this->Degree, x);
+    return a > 0 ? std::min(1.0, b * b / a) : 0.0;
+  }
+  int Degree;
+  std::vector<double> B;
+};
+
+double Wrap(double x)
+{
+  return x - 2 * Pi * std::floor((x + Pi) / (2 * Pi));
+}
+/// Midpoint nodes (w, weight) on [-W, W]: steps of `fine` for |w| < near, `coarse` beyond, so that
+/// the narrow low-frequency peak of a large object is resolved.
+std::vector<std::pair<double, double>> Nodes(double W, double near, double fine, double coarse)
+{
+  std::vector<std::pair<double, double>> v;
+  const int nf = std::max(1, static_cast<int>(std::ceil(near / fine)));
+  const double f = near / nf;
+  const int nc = std::max(1, static_cast<int>(std::ceil((W - near) / coarse)));
+  const double c = (W - near) / nc;
+  for (int k = nc - 1; k >= 0; --k)
+    v.emplace_back(-(near + (k + 0.5) * c), c);
+  for (int k = nf - 1; k >= 0; --k)
+    v.emplace_back(-(k + 0.5) * f, f);
+  for (int k = 0; k < nf; ++k)
+    v.emplace_back((k + 0.5) * f, f);
+  for (int k = 0; k < nc; ++k)
+    v.emplace_back(near + (k + 0.5) * c, c);
+  return v;
+}
+} // namespace
+
+void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
+  const ParallelFor& pf)
+{
+  if (levels.empty())
+  {
+    throw std::invalid_argument("error model: no levels");
+  }
+  this->Geometry = geometry;
+  this->Degree = splatDegree;
+  const int L = static_cast<int>(levels.size());
+  this->Axis.assign(L, PerAxis());
+  this->Radial.assign(L, std::vector<double>(Bins, 0.0));
+  this->Log2Step.resize(L);
+  this->Sizes.resize(L);
+  std::vector<std::array<Plane, 3>> planes(L);
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      planes[i / 3][i % 3] = Project(levels[i / 3], static_cast<int>(i % 3));
+    }
+  });
+  for (int j = 0; j < L; ++j)
+  {
+    this->Log2Step[j] = levels[j].Log2Step;
+    this->Sizes[j] = levels[j].Size;
+  }
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const int j = static_cast<int>(i / 3), a = static_cast<int>(i % 3);
+      const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+      // World units: X-ray values scale with the basis function's length along a (2^j s_a), areas
+      // of level-0 cells with s_u s_v.
+      const double sa = geometry.Spacing[a], area = geometry.Spacing[U] * geometry.Spacing[V];
+      Plane r = planes[j][a];
+      for (double& x : r.Values)
+        x *= std::ldexp(sa, levels[j].Log2Step[a]);
+      for (int k = 0; k < levels[j].Log2Step[U]; ++k)
+        r = Refine(r, 0, splatDegree);
+      for (int k = 0; k < levels[j].Log2Step[V]; ++k)
+        r = Refine(r, 1, splatDegree);
+      Plane p0 = planes[0][a];
+      for (double& x : p0.Values)
+        x *= std::ldexp(sa, levels[0].Log2Step[a]);
+      this->Axis[j].Energy0[a] = area * Energy(p0, splatDegree);
+      this->Axis[j].EnergyDiff[a] = j == 0 ? 0.0 : area * Energy(Difference(p0, r), splatDegree);
+    }
+  });
+  RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j)
+    {
+      std::vector<double> power(Bins, 0.0), count(Bins, 0.0);
+      for (int a = 0; a < 3; ++a)
+        AddSpectrum(planes[j][a], power, count);
+      double last = 0;
+      for (int k = 0; k < Bins; ++k)
+      {
+        last = count[k] > 0 ? power[k] / count[k] : last;
+        this->Radial[j][k] = last;
+      }
+    }
+  });
+}
+
+double ErrorModel::AxisTruncation(int j, int a) const
+{
+  const PerAxis& p = this->Axis.at(j);
+  return p.Energy0[a] > 0 ? std::sqrt(std::max(0.0, p.EnergyDiff[a] / p.Energy0[a])) : 0.0;
+}
+
+double ErrorModel::Truncation(int j, const glm::dvec3& t) const
+{
+  if (j <= 0)
+  {
+    return 0.0;
+  }
+  // The view's direction in lattice axes (unit length), weights t_a^2.
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  glm::dvec3 w = glm::inverse(A) * t;
+  for (int a = 0; a < 3; ++a)
+    w[a] *= glm::length(A[a]);
+  w = glm::normalize(w);
+  const PerAxis& p = this->Axis.at(j);
+  double num = 0, den = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    num += w[a] * w[a] * p.EnergyDiff[a];
+    den += w[a] * w[a] * p.Energy0[a];
+  }
+  return den > 0 ? std::min(1.0, std::sqrt(num / den)) : 0.0;
+}
+
+std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int ng, const std::vector<double>& steps,
+  bool sliceGrid) const
+{
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  // nu = A^T w for w = wu X + wv Y: nu_i = a_i . (wu, wv), a_i the projected lattice axes.
+  glm::dvec2 a[3];
+  double amin = std::numeric_limits<double>::infinity(), amax = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    a[i] = glm::dvec2(glm::dot(A[i], frame.X), glm::dot(A[i], frame.Y));
+    amax = std::max(amax, glm::length(a[i]));
+  }
+  for (int i = 0; i < 3; ++i)
+    if (glm::length(a[i]) > 1e-3 * amax)
+      amin = std::min(amin, glm::length(a[i]));
+  // The splat spectrum decays with every factor: cut where the shortest projected axis reaches 6 pi.
+  // Fine nodes (0.02 rad of nu) up to |nu| = 0.4, where a large object's spectrum peaks narrowly.
+  const double W = 6 * Pi / amin;
+  const std::vector<std::pair<double, double>> nodes = Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
+  const std::vector<double>& R = this->Radial.at(j);
+  const double rmax = Pi * std::sqrt(2.0);
+  struct Point
+  {
+    double Wu, Wv, F;
+  };
+  std::vector<Point> points;
+  points.reserve(nodes.size() * nodes.size());
+  double den = 0;
+  for (const auto& nv : nodes)
+  {
+    for (const auto& nu_ : nodes)
+    {
+      double f = nu_.second * nv.second, r2 = 0;
+      for (int i = 0; i < 3; ++i)
+      {
+        const double nu = a[i].x * nu_.first + a[i].y * nv.first;
+        const double b = bspline::FourierTransform(this->Degree, nu);
+        f *= b * b;
+        const double wr = Wrap(nu);
+        r2 += wr * wr;
+      }
+      f *= R[std::min(Bins - 1, static_cast<int>(std::sqrt(r2) / rmax * Bins))];
+      if (f > 1e-300)
+      {
+        points.push_back({ nu_.first, nv.first, f });
+        den += f;
+      }
+    }
+  }
+  std::vector<double> out;
+  const GridKernel kernel(ng);
+  for (double step : steps)
+  {
+    const double Hw = step * std::ldexp(1.0, j) * sMin;
+    glm::dmat2 B(Hw, 0.0, 0.0, Hw); // grid basis: screen offsets of one grid step per grid axis
+    if (sliceGrid)
+    {
+      std::array<double, 3> targets;
+      for (int i = 0; i < 3; ++i)
+        targets[i] = Hw / glm::length(A[i]);
+      SliceGrid g;
+      if (MakeSliceGrid(A, glm::dvec3(0.0), frame, targets, g))
+        B = g.Basis;
+    }
+    double num = 0;
+    for (const Point& p : points)
+    {
+      const double x0 = B[0][0] * p.Wu + B[0][1] * p.Wv, x1 = B[1][0] * p.Wu + B[1][1] * p.Wv; // B^T w
+      num += kernel(x0, x1) * p.F;
+    }
+    out.push_back(den > 0 ? std::sqrt(num / den) : 0.0);
+  }
+  return out;
+}
+
+double ErrorModel::GridError(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid) const
+{
+  return this->GridErrors(j, frame, ng, { step }, sliceGrid)[0];
+}
+
+double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid) const
+{
+  const double t = this->Truncation(j, frame.Direction), g = this->GridError(j, frame, ng, step, sliceGrid);
+  return std::sqrt(t * t + g * g);
+}
+
+double ErrorModel::Cost(int j, const Screen& screen, double step) const
+{
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  const double Hw = step * std::ldexp(1.0, j) * sMin;
+  const std::array<std::size_t, 3>& n = this->Sizes.at(j);
+  double eu = 0, ev = 0, slices = 0, best = -1;
+  for (int i = 0; i < 3; ++i)
+  {
+    eu += (n[i] + this->Degree + 1.0) * std::fabs(glm::dot(A[i], screen.Frame.X));
+    ev += (n[i] + this->Degree + 1.0) * std::fabs(glm::dot(A[i], screen.Frame.Y));
+    const double along = std::fabs(glm::dot(glm::normalize(A[i]), screen.Frame.Direction));
+    if (along > best)
+    {
+      best = along;
+      slices = static_cast<double>(n[i]);
+    }
+  }
+  eu = std::min(eu, screen.Width * screen.Pixel);
+  ev = std::min(ev, screen.Height * screen.Pixel);
+  const double nodes = (eu / Hw + 12) * (ev / Hw + 12);
+  return FrameCost(static_cast<double>(n[0]) * n[1] * n[2], slices, step, nodes,
+    static_cast<double>(screen.Width) * screen.Height);
+}
+
+double FrameCost(double coefficients, double slices, double step, double nodes, double pixels)
+{
+  // Measured (docs/performance.md): 4.7 ns a splat at h >= 1, growing like h^-1.1 below; 8 us a
+  // slice (the same growth); 14 ns a grid node (Gram filter, display); 6.5 ns a pixel; 0.5 ms set-up.
+  const double finer = step < 1 ? std::pow(1.0 / step, 1.1) : 1.0;
+  return 4.7e-9 * coefficients * finer + 8e-6 * slices * finer + 14e-9 * nodes + 6.5e-9 * pixels + 5e-4 * finer;
+}
+
+namespace
+{
+FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
+  const std::vector<double>& steps)
+{
+  FrameChoice best, accurate;
+  best.Cost = std::numeric_limits<double>::infinity();
+  accurate.PredictedError = std::numeric_limits<double>::infinity();
+  minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
+  maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
+  for (int j = minLevel; j <= maxLevel; ++j)
+  {
+    const double t = model.Truncation(j, screen.Frame.Direction);
+    const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, steps, true);
+    for (std::size_t k = 0; k < steps.size(); ++k)
+    {
+      const double h = steps[k];
+      FrameChoice c;
+      c.Level = j;
+      c.Step = h;
+      c.PredictedError = std::sqrt(t * t + g[k] * g[k]);
+      c.Cost = model.Cost(j, screen, h);
+      if (c.PredictedError <= budget && c.Cost < best.Cost)
+        best = c;
+      if (c.PredictedError < accurate.PredictedError)
+        accurate = c;
+    }
+  }
+  return std::isfinite(best.Cost) ? best : accurate;
+}
+} // namespace
+
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget)
+{
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { 0.25, 1.0 / 3, 0.5, 2.0 / 3, 0.75, 1.0, 4.0 / 3, 1.5, 2.0 });
+}
+
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
+  double step)
+{
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { step });
+}
+} // namespace wsplat

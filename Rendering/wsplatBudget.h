@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatBudget.h
+ * @brief The error of a frame before it is rendered, for every level and grid step, and the
+ * cheapest configuration that meets an error budget (no VTK types).
+ *
+ * Contract. The relative L2 error of the image of level j on a grid of step h against the level-0
+ * X-ray P f_0 is modelled as e(j, h)^2 = T_j^2 + G_j(h)^2:
+ *
+ * - T_j = ||P (f_0 - f_j)|| / ||P f_0||, the dropped details as the view sees them. For the three
+ *   lattice axes it is exact: the X-ray of a level along an axis is the 2D spline of its
+ *   coefficients summed along that axis (shares included); the level-j one is refined to the
+ *   level-0 lattice with the two-scale filter and the energies of the 2D splines are exact (Gram
+ *   sequence b^{2n+1}). A view t gets the axis energies weighted by t_a^2 (t in lattice axes).
+ * - G_j(h) is eq. (10) with the data's spectrum in place of one splat's: with nu = A_j^T w,
+ *
+ *     G^2 = int E_grid(B^T w) |C_j^(nu)|^2 |beta^(nu)|^2 dw / int |C_j^(nu)|^2 |beta^(nu)|^2 dw
+ *
+ *   over the screen plane (Fourier slice theorem), B the grid basis (the slice grid of the view,
+ *   or h_j I for a screen-aligned grid), E_grid = 1 - prod_a (1 - E(xi_a)) the tensor form of
+ *   eq. (11), and |C_j^|^2 the coefficients' power spectrum, taken isotropic: the radial average
+ *   of its exact values on the three coordinate planes (2D FFTs of the axis projections).
+ *
+ * The cost of a frame is modelled from the splat count, the stencil size and the grid nodes
+ * (constants measured on the 2-core development machine; only their ratios matter here).
+ *
+ * Thread safety: ErrorModel is immutable after Build; its methods are const.
+ */
+#ifndef wsplatBudget_h
+#define wsplatBudget_h
+
+#include "wsplatLevelView.h"
+#include "wsplatParallel.h"
+#include "wsplatRenderer.h"
+#include "wsplatViewGeometry.h"
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <vector>
+
+namespace wsplat
+{
+class ErrorModel
+{
+public:
+  /// Build from the levels 0..L-1 of one pyramid (their views, shares and lattice origins).
+  void Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
+    const ParallelFor& pf = ParallelFor());
+
+  int Levels() const { return static_cast<int>(this->Axis.size()); }
+  /// T_j of a view along t (world), relative to ||P f_0||.
+  double Truncation(int level, const glm::dvec3& t) const;
+  /// T_j along lattice axis a (exact).
+  double AxisTruncation(int level, int axis) const;
+  /// G_j(h) on the grid of a render: the view's slice grid with steps targets (lattice steps of
+  /// level j), or a screen-aligned grid of world step H when `sliceGrid` is false.
+  double GridError(int level, const ScreenFrame& frame, int gridDegree, double step, bool sliceGrid) const;
+  /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
+  std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
+    bool sliceGrid) const;
+  /// Modelled seconds of a frame of level j, grid step h on `screen` (FrameCost).
+  double Cost(int level, const Screen& screen, double step) const;
+  /// e(j, h) = sqrt(T^2 + G^2).
+  double Predict(int level, const ScreenFrame& frame, int gridDegree, double step, bool sliceGrid) const;
+
+  /// The radial power spectrum of level j's coefficients (bins of |nu| over [0, pi sqrt 2]).
+  const std::vector<double>& Spectrum(int level) const { return this->Radial[level]; }
+  static constexpr int Bins = 96;
+
+private:
+  struct PerAxis
+  {
+    std::array<double, 3> Energy0{ { 0, 0, 0 } };    // ||P_a f_0||^2 (world units)
+    std::array<double, 3> EnergyDiff{ { 0, 0, 0 } }; // ||P_a (f_0 - f_j)||^2
+  };
+  std::vector<PerAxis> Axis;
+  std::vector<std::vector<double>> Radial;
+  std::vector<std::array<int, 3>> Log2Step;
+  std::vector<std::array<std::size_t, 3>> Sizes;
+  VolumeGeometry Geometry;
+  int Degree = 3;
+};
+
+/// A configuration of a frame and its modelled error and cost.
+struct FrameChoice
+{
+  int Level = 0;
+  double Step = 1.0;
+  double PredictedError = 0.0;
+  double Cost = 0.0; ///< modelled seconds (this machine's constants)
+};
+
+/// Modelled seconds of a frame: level j with `coefficients` to splat, `slices` slices, grid step h
+/// (lattice steps) and `nodes` grid nodes, on `pixels` pixels.
+double FrameCost(double coefficients, double slices, double step, double nodes, double pixels);
+
+/**
+ * The cheapest (level, h) among levels [minLevel, maxLevel] and h in {1/4, 1/3, 1/2, 2/3, 3/4, 1,
+ * 4/3, 3/2, 2} whose predicted error is at most `budget` (the most accurate one when none is).
+ */
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
+  double budget);
+/// The same with the grid step fixed to `step` (levels only).
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
+  double budget, double step);
+} // namespace wsplat
+#endif
