@@ -468,15 +468,19 @@ double ErrorModel::Cost(int j, const Screen& screen, double step) const
   eu = std::min(eu, screen.Width * screen.Pixel);
   ev = std::min(ev, screen.Height * screen.Pixel);
   const double nodes = (eu / Hw + 12) * (ev / Hw + 12);
+  // Steps P / M with P > 1 split every slice into P^2 classes of coefficients (wsplatSliceGrid.h).
+  RationalStep r;
+  const int P = SnapStep(step, r) ? r.P : 1;
   return FrameCost(static_cast<double>(n[0]) * n[1] * n[2], slices, step, nodes,
-    static_cast<double>(screen.Width) * screen.Height);
+    static_cast<double>(screen.Width) * screen.Height, P);
 }
 
-double FrameCost(double coefficients, double slices, double step, double nodes, double pixels)
+double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes)
 {
-  // Measured (docs/performance.md): 4.7 ns a splat at h >= 1, growing like h^-1.1 below; 8 us a
-  // slice (the same growth); 14 ns a grid node (Gram filter, display); 6.5 ns a pixel; 0.5 ms set-up.
-  const double finer = step < 1 ? std::pow(1.0 / step, 1.1) : 1.0;
+  // Measured (docs/performance.md): 4.7 ns a splat at h >= 1, growing like h^-1.1 below and by
+  // 1 + 0.1 (P^2 - 1) for steps P / M; 8 us a slice (the same growth); 14 ns a grid node (Gram
+  // filter, display); 6.5 ns a pixel; 0.5 ms set-up.
+  const double finer = (step < 1 ? std::pow(1.0 / step, 1.1) : 1.0) * (1.0 + 0.1 * (classes * classes - 1));
   return 4.7e-9 * coefficients * finer + 8e-6 * slices * finer + 14e-9 * nodes + 6.5e-9 * pixels + 5e-4 * finer;
 }
 

@@ -92,8 +92,8 @@ struct FrameChoice
 };
 
 /// Modelled seconds of a frame: level j with `coefficients` to splat, `slices` slices, grid step h
-/// (lattice steps) and `nodes` grid nodes, on `pixels` pixels.
-double FrameCost(double coefficients, double slices, double step, double nodes, double pixels);
+/// = P / M (lattice steps; `classes` = P) and `nodes` grid nodes, on `pixels` pixels.
+double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes = 1);
 
 /**
  * The cheapest (level, h) among levels [minLevel, maxLevel] and h in {1/4, 1/3, 1/2, 2/3, 3/4, 1,

@@ -78,8 +78,9 @@ then
 else
   bad "distributed predicted error"
 fi
-# --level auto under mpirun: the same level as one process (energies summed over the ranks).
-"$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --json --output "$T/a1.vti" >"$T/a1.json" 2>/dev/null
+# --level auto under mpirun: the same level as one process (energies summed over the ranks). Under
+# mpirun auto picks the level only (h stays --step), so the single process is asked for h = 1 too.
+"$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --step 1 --json --output "$T/a1.vti" >"$T/a1.json" 2>/dev/null
 timeout 120 $MPI -np 2 "$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --json \
   --output "$T/a2.vti" >"$T/a2.json" 2>/dev/null
 if "$PY" - "$T/a1.json" "$T/a2.json" <<'PYEOF' && compare "$T/a1.vti" "$T/a2.vti" >/dev/null
