@@ -227,7 +227,6 @@ public:
   }
   double operator()(double x0, double x1) const { return 1.0 - this->Kept(x0) * this->Kept(x1); }
 
-private:
   double Kept(double x) const
   {
     const int K = static_cast<int>(this->B.size()) / 2;
@@ -336,6 +335,72 @@ double ErrorModel::AxisTruncation(int j, int a) const
   return p.Energy0[a] > 0 ? std::sqrt(std::max(0.0, p.EnergyDiff[a] / p.Energy0[a])) : 0.0;
 }
 
+double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
+{
+  // int_plane E_j(nu) |f0^(nu)|^2 / int_plane |f0^(nu)|^2, E_j = 1 - prod_i rho(2^l_i nu_i) the
+  // shift-averaged error of the L2 projection onto level j, |f0^|^2 from the isotropic spectrum.
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const std::array<int, 3>& l2 = this->Log2Step.at(j);
+  glm::dvec2 a[3];
+  double amin = std::numeric_limits<double>::infinity(), amax = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    a[i] = glm::dvec2(glm::dot(A[i], frame.X), glm::dot(A[i], frame.Y));
+    amax = std::max(amax, glm::length(a[i]));
+  }
+  for (int i = 0; i < 3; ++i)
+    if (glm::length(a[i]) > 1e-3 * amax)
+      amin = std::min(amin, glm::length(a[i]));
+  const double W = 6 * Pi / amin;
+  const std::vector<std::pair<double, double>> nodes = Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
+  const std::vector<double>& R = this->Radial.at(0);
+  const double rmax = Pi * std::sqrt(2.0);
+  const GridKernel kept(this->Degree); // Kept(x) per axis: 1 - eq. (11) for the level's own splines
+  double num = 0, den = 0;
+  for (const auto& nv : nodes)
+    for (const auto& nu_ : nodes)
+    {
+      double f = nu_.second * nv.second, r2 = 0, keep = 1;
+      for (int i = 0; i < 3; ++i)
+      {
+        const double nu = a[i].x * nu_.first + a[i].y * nv.first;
+        const double b = bspline::FourierTransform(this->Degree, nu);
+        f *= b * b;
+        const double wr = Wrap(nu);
+        r2 += wr * wr;
+        keep *= kept.Kept(std::ldexp(nu, l2[i]));
+      }
+      f *= R[std::min(Bins - 1, static_cast<int>(std::sqrt(r2) / rmax * Bins))];
+      num += (1.0 - keep) * f;
+      den += f;
+    }
+  return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+double ErrorModel::Truncation(int j, const ScreenFrame& frame) const
+{
+  if (j <= 0)
+  {
+    return 0.0;
+  }
+  // The exact axis values, carried to the view by the spectral model's ratio of the view to the
+  // axes (the direction dependence; the exact values set the scale).
+  const double axes = this->Truncation(j, frame.Direction);
+  double sum = 0;
+  glm::dvec3 w = glm::normalize(glm::inverse(SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } })) * frame.Direction);
+  for (int a = 0; a < 3; ++a)
+  {
+    glm::dvec3 t(0.0);
+    t[a] = 1.0;
+    const ScreenFrame f = FrameFromDirectionUp(
+      SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } }) * t / glm::length(SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } }) * t),
+      a == 1 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    sum += w[a] * w[a] * this->SpectralLoss(j, f);
+  }
+  const double view = this->SpectralLoss(j, frame);
+  return sum > 0 ? std::min(1.0, axes * view / sum) : axes;
+}
+
 double ErrorModel::Truncation(int j, const glm::dvec3& t) const
 {
   if (j <= 0)
@@ -442,7 +507,7 @@ double ErrorModel::GridError(int j, const ScreenFrame& frame, int ng, double ste
 
 double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid) const
 {
-  const double t = this->Truncation(j, frame.Direction), g = this->GridError(j, frame, ng, step, sliceGrid);
+  const double t = this->Truncation(j, frame), g = this->GridError(j, frame, ng, step, sliceGrid);
   return std::sqrt(t * t + g * g);
 }
 
@@ -496,7 +561,7 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
   maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
   for (int j = minLevel; j <= maxLevel; ++j)
   {
-    const double t = model.Truncation(j, screen.Frame.Direction);
+    const double t = model.Truncation(j, screen.Frame);
     const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, steps, true);
     for (std::size_t k = 0; k < steps.size(); ++k)
     {

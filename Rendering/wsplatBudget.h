@@ -49,8 +49,14 @@ public:
     const ParallelFor& pf = ParallelFor());
 
   int Levels() const { return static_cast<int>(this->Axis.size()); }
-  /// T_j of a view along t (world), relative to ||P f_0||.
+  /// T_j of a view: the exact axis values weighted by t_a^2, times the ratio of SpectralLoss for
+  /// the view to the same weighting of SpectralLoss for the axes.
+  double Truncation(int level, const ScreenFrame& frame) const;
+  /// The exact axis values weighted by t_a^2 (t the view direction in lattice axes).
   double Truncation(int level, const glm::dvec3& t) const;
+  /// The shift-averaged loss of the L2 projection onto level j on the view's plane, from the
+  /// isotropic spectrum of level 0 (direction dependence of T_j).
+  double SpectralLoss(int level, const ScreenFrame& frame) const;
   /// T_j along lattice axis a (exact).
   double AxisTruncation(int level, int axis) const;
   /// G_j(h) on the grid of a render: the view's slice grid with steps targets (lattice steps of

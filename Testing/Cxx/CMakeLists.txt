@@ -15,6 +15,7 @@ set(_wsplat_kernel_tests
   TestSlabs
   TestBricks
   TestSkip
+  TestBudget
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)

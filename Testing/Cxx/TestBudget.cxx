@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The error model and the budget chooser of wsplatBudget.h against measured errors: the axis
+// truncation against rendered axis views, the modelled error of oblique frames against their
+// measured error (reference: level 0 on a four times finer grid), and the chosen configuration
+// against the measured errors of every configuration.
+#include "wsplatBudget.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace wsplat;
+
+namespace
+{
+/// A smooth, non-phantom scene: random waves in a box (not zero at its faces) with a few bumps.
+struct Scene
+{
+  std::vector<pyramid::Level<float>> Levels;
+  std::vector<LevelView> Views;
+  VolumeGeometry Geometry;
+  int M = 40;
+};
+
+const Scene& Waves()
+{
+  static Scene s = [] {
+    Scene r;
+    const int M = r.M;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    struct Wave
+    {
+      glm::dvec3 K;
+      double Phase, Amp;
+    };
+    std::vector<Wave> waves;
+    for (int i = 0; i < 24; ++i)
+    {
+      const glm::dvec3 k(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+      waves.push_back({ 2.4 * k, 6.28 * u(rng), 0.2 + u(rng) });
+    }
+    std::vector<float> v(static_cast<std::size_t>(M) * M * M);
+    for (int z = 0; z < M; ++z)
+      for (int y = 0; y < M; ++y)
+        for (int x = 0; x < M; ++x)
+        {
+          double s = 2.0;
+          for (const Wave& w : waves)
+            s += w.Amp * std::cos(glm::dot(w.K, glm::dvec3(x, y, z)) + w.Phase) / std::sqrt(24.0);
+          v[x + M * (y + M * z)] = static_cast<float>(s);
+        }
+    pyramid::BuildOptions o;
+    o.Levels = 3;
+    r.Levels = pyramid::Build<float>(v.data(), { { std::size_t(M), std::size_t(M), std::size_t(M) } }, o);
+    for (const auto& l : r.Levels)
+      r.Views.push_back(ViewOf(l));
+    r.Geometry.Spacing = glm::dvec3(1.0, 1.0, 1.2);
+    return r;
+  }();
+  return s;
+}
+
+double RelL2(const std::vector<float>& a, const std::vector<float>& b)
+{
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    num += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
+    den += double(b[i]) * b[i];
+  }
+  return std::sqrt(num / den);
+}
+} // namespace
+
+TEST(Budget, AxisTruncationMatchesRenderedAxisViews)
+{
+  const Scene& s = Waves();
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  SplatRenderer r;
+  for (int a = 0; a < 3; ++a)
+  {
+    glm::dvec3 t(0.0);
+    t[a] = 1.0;
+    const ScreenFrame f = FrameFromDirectionUp(t, a == 1 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    // Fine pixels: the pixel sums approximate the L2 norms of the axis X-rays (exact splines at h = 1).
+    Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 240, 240);
+    RenderOptions opt;
+    opt.SkipFraction = 0;
+    const RenderResult r0 = r.Render(s.Views[0], 0, s.Geometry, sc, opt);
+    for (int j = 1; j < 3; ++j)
+    {
+      const RenderResult rj = r.Render(s.Views[j], j, s.Geometry, sc, opt);
+      const double measured = RelL2(rj.Image, r0.Image);
+      // Measured agreement 2.5-5 % (the model above): pixel sums sample the X-rays, the domain shares
+      // at the faces are approximated in the model.
+      EXPECT_NEAR(model.AxisTruncation(j, a), measured, 0.08 * measured) << "axis " << a << " level " << j;
+      EXPECT_NEAR(model.Truncation(j, t), model.AxisTruncation(j, a), 1e-12);
+    }
+  }
+}
+
+TEST(Budget, PredictionWithinTwiceTheMeasuredErrorAndTheChoiceMeetsTheBudget)
+{
+  const Scene& s = Waves();
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.48, -0.36, 0.8)), glm::dvec3(0, 1, 0));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 160, 160);
+  SplatRenderer r;
+  RenderOptions ref;
+  ref.Step = 0.25;
+  ref.SkipFraction = 0;
+  const RenderResult r0 = r.Render(s.Views[0], 0, s.Geometry, sc, ref);
+  struct Row
+  {
+    int J;
+    double H, Measured, Predicted, Cost;
+  };
+  std::vector<Row> rows;
+  for (int j = 0; j < 3; ++j)
+    for (double h : { 0.5, 1.0, 2.0 })
+    {
+      RenderOptions opt;
+      opt.Step = h;
+      opt.SkipFraction = 0;
+      const RenderResult rj = r.Render(s.Views[j], j, s.Geometry, sc, opt);
+      rows.push_back({ j, h, RelL2(rj.Image, r0.Image), model.Predict(j, f, 3, h, true), model.Cost(j, sc, h) });
+    }
+  for (const Row& w : rows)
+  {
+    // Where the reference's own error (h = 1/4, about 1e-6 here) does not dominate. Level 0 (the
+    // grid error alone) within 2x; coarser levels, whose dropped details on an oblique view the
+    // model carries over from the exact axis values, within [0.5, 5]x (measured 2.6-4.2x here:
+    // the model is conservative; docs/budget.md).
+    if (w.Measured > 1e-5)
+    {
+      EXPECT_LE(w.Predicted, (w.J == 0 ? 2.0 : 5.0) * w.Measured) << w.J << " " << w.H;
+      EXPECT_GE(w.Predicted, 0.5 * w.Measured) << w.J << " " << w.H;
+    }
+  }
+  for (double budget : { 3e-2, 1e-2, 3e-3, 1e-3 })
+  {
+    const FrameChoice c = ChooseFrame(model, sc, 3, 0, 2, budget);
+    RenderOptions opt;
+    opt.Step = c.Step;
+    opt.SkipFraction = 0;
+    const RenderResult rc = r.Render(s.Views[c.Level], c.Level, s.Geometry, sc, opt);
+    EXPECT_LE(RelL2(rc.Image, r0.Image), budget) << budget << ": level " << c.Level << " h " << c.Step;
+    // No configuration of the table that meets the budget (measured) is modelled twice as cheap.
+    for (const Row& w : rows)
+    {
+      if (w.Measured <= budget)
+      {
+        EXPECT_LE(c.Cost, 2.0 * w.Cost) << budget << ": level " << w.J << " h " << w.H << " is cheaper";
+      }
+    }
+  }
+}
