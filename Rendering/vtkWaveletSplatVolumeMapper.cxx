@@ -32,6 +32,7 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
+#include "wsplatBudget.h"
 #include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
@@ -127,6 +128,10 @@ struct vtkWaveletSplatVolumeMapper::Internals
   vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
   wsplat::SplatRenderer Engine;
   vtkNew<vtkImageData> LastProjection;
+  // The error model of the pyramid (ErrorBudget), rebuilt when the pyramid changes.
+  wsplat::ErrorModel Model;
+  vtkMTimeType ModelTime = 0;
+  int ModelDegree = -1;
   std::vector<unsigned char> RGBA;
   // Pre-classified copy of the input and what it was made from.
   vtkNew<vtkImageData> Classified;
@@ -748,6 +753,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
   const bool interactive = desired >= this->InteractiveUpdateRate;
   int level = std::min(this->RequestedLevel, levels - 1);
+  int footprintLevel = 0;
   if (empty)
   {
     // No pyramid here: the level is the one the other processes choose.
@@ -758,13 +764,14 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
     const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
     const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    footprintLevel = std::min(levels - 1, footprint);
     level = std::min(levels - 1, std::max(level, footprint));
   }
   if (interactive && this->InteractiveAdjustLevel && this->InteractiveLevel >= 0)
   {
     level = std::min(this->InteractiveLevel, levels - 1);
   }
-  else if (interactive && this->InteractiveAdjustLevel && !empty)
+  else if (interactive && this->InteractiveAdjustLevel && !empty && !(this->InteractiveErrorBudget > 0 && !all.Active()))
   {
     double budget = vol->GetAllocatedRenderTime();
     if (!(budget > 0) || budget > 1e9)
@@ -796,6 +803,31 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     level = chosen;
   }
+  // An error budget (still or interactive): the cheapest level and grid step h whose modelled
+  // error meets it (wsplatBudget.h), never finer than the footprint; one process only.
+  double chosenStep = -1.0;
+  const double errorBudget = interactive && this->InteractiveAdjustLevel ? this->InteractiveErrorBudget : this->ErrorBudget;
+  if (errorBudget > 0 && !all.Active() && this->Method == LEAST_SQUARES)
+  {
+    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
+    if (I.ModelTime != t || I.ModelDegree != this->SplineDegree)
+    {
+      std::vector<wsplat::LevelView> views(static_cast<std::size_t>(std::min(levels, 4)));
+      for (std::size_t j = 0; j < views.size(); ++j)
+      {
+        wsplat::VolumeGeometry unused;
+        wsplat::LevelFromImage(pyr->GetLevelImage(static_cast<int>(j)), views[j], unused);
+      }
+      I.Model.Build(views, geom, this->SplineDegree, wsplat::SMPParallelFor());
+      I.ModelTime = t;
+      I.ModelDegree = this->SplineDegree;
+    }
+    const int finest = std::min(footprintLevel, I.Model.Levels() - 1);
+    const wsplat::FrameChoice c =
+      wsplat::ChooseFrame(I.Model, screen, this->GridDegree, finest, I.Model.Levels() - 1, errorBudget);
+    level = c.Level;
+    chosenStep = c.Step;
+  }
   level = std::min(all.Max(level), levels - 1);
 
   // The coefficients this process splats: all of them in serial, its owned slices in parallel.
@@ -811,6 +843,10 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ownedGeom = wsplat::TransformGeometry(ownedGeom, vol->GetMatrix());
   }
   wsplat::RenderOptions opt = I.Options(this, vol, interactive);
+  if (chosenStep > 0)
+  {
+    opt.Step = chosenStep;
+  }
   if ((this->SkipBelow > 0 || this->SkipFraction > 0) && !empty)
   {
     const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
@@ -946,7 +982,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   timer->StopTimer();
   this->TimeToDraw = timer->GetElapsedTime();
   this->LastLevel = level;
-  this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : this->Step;
+  this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : opt.Step;
   this->LastGridDegree = r.GridDegree;
   this->LastSplatError = r.PredictedError;
   this->LastPredictedError = empty ? 0.0
@@ -1058,7 +1094,7 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   timer->StopTimer();
   this->TimeToDraw = timer->GetElapsedTime();
   this->LastLevel = 0;
-  this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : this->Step;
+  this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : opt.Step;
   this->LastGridDegree = r.GridDegree;
   this->LastSplatError = r.PredictedError;
   this->LastPredictedError = this->Method == FULL_RESOLUTION ? 0.0 : r.PredictedError;
@@ -1092,6 +1128,8 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveLevel: " << this->InteractiveLevel << "\n";
   os << indent << "SkipBelow: " << this->SkipBelow << "\n";
   os << indent << "SkipFraction: " << this->SkipFraction << "\n";
+  os << indent << "ErrorBudget: " << this->ErrorBudget << "\n";
+  os << indent << "InteractiveErrorBudget: " << this->InteractiveErrorBudget << "\n";
   os << indent << "FootprintLevel: " << this->FootprintLevel << "\n";
   os << indent << "PreClassify: " << this->PreClassify << "\n";
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";

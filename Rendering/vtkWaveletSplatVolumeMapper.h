@@ -218,6 +218,22 @@ public:
 
   ///@{
   /**
+   * Error budgets (relative L2 against the level-0 X-ray; default 0: off). With ErrorBudget > 0 a
+   * still render uses the cheapest level (0-3) and grid step h (1/4 to 2, replacing
+   * RequestedLevel and Step) whose modelled error meets it (wsplatBudget.h: exact truncation on
+   * the axes carried to the view, eq. (10) with the data's spectrum, a frame cost model);
+   * InteractiveErrorBudget > 0 does the same for interactive renders instead of the time rule.
+   * The model is built once per pyramid (about 0.2 s for 197x233x189). One process only:
+   * parallel renders keep RequestedLevel and the time rule.
+   */
+  vtkSetClampMacro(ErrorBudget, double, 0.0, 1.0);
+  vtkGetMacro(ErrorBudget, double);
+  vtkSetClampMacro(InteractiveErrorBudget, double, 0.0, 1.0);
+  vtkGetMacro(InteractiveErrorBudget, double);
+  ///@}
+
+  ///@{
+  /**
    * Never render a level finer than the screen resolves: with this on (default), a still render
    * uses at least level floor(log2(pixel / voxel)), so zooming out gets faster.
    */
@@ -341,6 +357,8 @@ protected:
   double SkipBelow = 0.0;
   double LastSkipErrorBound = 0.0;
   double SkipFraction = 0.1;
+  double ErrorBudget = 0.0;
+  double InteractiveErrorBudget = 0.0;
   double LastSkipThreshold = 0.0;
   double LastSkipL2Bound = 0.0;
   vtkTypeBool FootprintLevel = 1;

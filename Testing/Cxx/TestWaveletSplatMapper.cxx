@@ -211,6 +211,32 @@ int main(int argc, char* argv[])
     Check(mapper->GetLastLevel() == 2 && mapper->GetLastInteractive(), "forced interactive level 2");
     std::printf("interactive level 2: predicted error %.3e\n", mapper->GetLastPredictedError());
   }
+  else if (scene == "budget")
+  {
+    // Error budgets: the chosen level and grid step meet each budget against the closed form, a
+    // looser budget never picks a finer level, and the interactive budget drives interactive frames.
+    int previous = -1, still = -1;
+    for (double budget : { 1e-4, 1e-3, 1e-2 })
+    {
+      mapper->SetErrorBudget(budget);
+      win->Render();
+      const double err = ProjectionError(mapper, cam, blobRef);
+      std::printf("budget %.0e: level %d, h %.3f, error vs closed form %.3e, %.4f s\n", budget, mapper->GetLastLevel(),
+        mapper->GetLastStep(), err, mapper->GetLastFrameSeconds());
+      Check(err <= budget, "the chosen level and step meet the error budget");
+      Check(mapper->GetLastLevel() >= previous, "a looser budget never picks a finer level");
+      previous = still = mapper->GetLastLevel();
+    }
+    Check(still > 0, "a budget of 1e-2 picks a coarse level");
+    mapper->SetErrorBudget(0.0);
+    mapper->SetInteractiveErrorBudget(1e-2);
+    win->SetDesiredUpdateRate(1000.0);
+    win->Render();
+    const double err = ProjectionError(mapper, cam, blobRef);
+    std::printf("interactive budget 1e-2: level %d, h %.3f, error %.3e\n", mapper->GetLastLevel(), mapper->GetLastStep(), err);
+    Check(mapper->GetLastInteractive() && mapper->GetLastLevel() == still && err <= 1e-2,
+      "the interactive budget picks the interactive level and step");
+  }
   else if (scene == "transformed")
   {
     vtkNew<vtkTransform> xf;
