@@ -555,6 +555,7 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
   const std::vector<double>& steps)
 {
   FrameChoice best, accurate;
+  std::vector<FrameChoice> all;
   best.Cost = std::numeric_limits<double>::infinity();
   accurate.PredictedError = std::numeric_limits<double>::infinity();
   minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
@@ -571,19 +572,34 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
       c.Step = h;
       c.PredictedError = std::sqrt(t * t + g[k] * g[k]);
       c.Cost = model.Cost(j, screen, h);
+      all.push_back(c);
       if (c.PredictedError <= budget && c.Cost < best.Cost)
         best = c;
       if (c.PredictedError < accurate.PredictedError)
         accurate = c;
     }
   }
-  return std::isfinite(best.Cost) ? best : accurate;
+  if (std::isfinite(best.Cost))
+  {
+    return best;
+  }
+  // The budget cannot be met at or above minLevel (a zoomed-out screen): the cheapest frame within
+  // sqrt 2 of the most accurate one, not the most accurate at any cost.
+  best = accurate;
+  for (const FrameChoice& c : all)
+  {
+    if (c.PredictedError <= std::sqrt(2.0) * accurate.PredictedError && c.Cost < best.Cost)
+      best = c;
+  }
+  return best;
 }
 } // namespace
 
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget)
 {
-  return Choose(model, screen, ng, minLevel, maxLevel, budget, { 0.25, 1.0 / 3, 0.5, 2.0 / 3, 0.75, 1.0, 4.0 / 3, 1.5, 2.0 });
+  // Steps P / M with both P > 1 and M > 1 (2/3, 3/4, 4/3, 3/2) are left out: measured, each is
+  // slower than the next finer of 1/2 and 1, which is also more accurate (docs/budget.md).
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { 0.25, 1.0 / 3, 0.5, 1.0, 2.0 });
 }
 
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,

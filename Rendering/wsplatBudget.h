@@ -102,8 +102,10 @@ struct FrameChoice
 double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes = 1);
 
 /**
- * The cheapest (level, h) among levels [minLevel, maxLevel] and h in {1/4, 1/3, 1/2, 2/3, 3/4, 1,
- * 4/3, 3/2, 2} whose predicted error is at most `budget` (the most accurate one when none is).
+ * The cheapest (level, h) among levels [minLevel, maxLevel] and h in {1/4, 1/3, 1/2, 1, 2} (the
+ * other snapped steps in [1/4, 2], 2/3, 3/4, 4/3 and 3/2, are slower than the next finer of these
+ * and less accurate) whose predicted error is at most `budget`; when none is (the footprint's minLevel is too coarse for
+ * the budget), the cheapest one within sqrt 2 of the most accurate.
  */
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
   double budget);
