@@ -333,8 +333,9 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --up x,y,z          view up (default 0,1,0)
   --size N            image size in pixels (default 512)
   --pixel P           pixel size in world units (default: the whole volume fits)
-  --level J|auto      pyramid level (default 0); auto picks it from --error-budget and the
-                      screen footprint (under mpirun among levels 0..3)
+  --level J|auto      pyramid level (default 0); auto picks the cheapest level (0-3) and grid
+                      step h whose modelled error meets --error-budget, never finer than the
+                      screen footprint (--step fixes h; under mpirun: the level only)
   --error-budget E    relative error budget for --level auto (default 0.02)
   --step H            grid step h of level 0, in voxels (default 1; grid step 2^J h)
   --grid-degree n     grid B-spline degree 0, 1, 3 (default) or 5
@@ -351,6 +352,7 @@ centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.
   --grid NAME         grid of a .vdb INPUT (default: the first; level sets become densities)
   --skip-below R      skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the
                       bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error
+  --model-error       add the error model's prediction for this level and h (model_error)
   --skip-fraction F   skip, by default, the smallest coefficients whose splats together cannot
                       change the image by more than F x the error budget in relative L2 (default
                       0.1; 0: off; budget: --error-budget with --level auto, else the predicted
