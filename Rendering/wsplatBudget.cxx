@@ -263,6 +263,45 @@ std::vector<std::pair<double, double>> Nodes(double W, double near, double fine,
     v.emplace_back(near + (k + 0.5) * c, c);
   return v;
 }
+/// Quadrature of the view's plane in frequency: nu = A^T w for w = wu X + wv Y, nu_i = a_i . (wu, wv)
+/// with a_i the projected lattice axes; midpoint nodes per axis out to where the shortest projected
+/// axis reaches 6 pi (every factor of the splat spectrum decays), 0.02 rad of nu up to |nu| = 0.4,
+/// where a large object's spectrum peaks narrowly.
+struct PlaneNodes
+{
+  glm::dvec2 Axes[3];
+  std::vector<std::pair<double, double>> Nodes;
+  PlaneNodes(const glm::dmat3& A, const ScreenFrame& frame)
+  {
+    double amin = std::numeric_limits<double>::infinity(), amax = 0;
+    for (int i = 0; i < 3; ++i)
+    {
+      this->Axes[i] = glm::dvec2(glm::dot(A[i], frame.X), glm::dot(A[i], frame.Y));
+      amax = std::max(amax, glm::length(this->Axes[i]));
+    }
+    for (int i = 0; i < 3; ++i)
+      if (glm::length(this->Axes[i]) > 1e-3 * amax)
+        amin = std::min(amin, glm::length(this->Axes[i]));
+    const double W = 6 * Pi / amin;
+    this->Nodes = wsplat::Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
+  }
+};
+/// |C^(nu)|^2 |beta^(nu)|^2 at nu = A^T w (the isotropic spectrum R of a level's coefficients in
+/// bins of |nu mod 2 pi| over [0, pi sqrt 2], the B-spline's spectrum exact); nu is returned too.
+double Density(const glm::dvec2* a, double wu, double wv, int degree, const std::vector<double>& R, glm::dvec3& nu)
+{
+  double f = 1, r2 = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    nu[i] = a[i].x * wu + a[i].y * wv;
+    const double b = bspline::FourierTransform(degree, nu[i]);
+    f *= b * b;
+    const double wr = Wrap(nu[i]);
+    r2 += wr * wr;
+  }
+  const int bins = static_cast<int>(R.size());
+  return f * R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))];
+}
 } // namespace
 
 void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
@@ -341,36 +380,20 @@ double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
   // shift-averaged error of the L2 projection onto level j, |f0^|^2 from the isotropic spectrum.
   const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
   const std::array<int, 3>& l2 = this->Log2Step.at(j);
-  glm::dvec2 a[3];
-  double amin = std::numeric_limits<double>::infinity(), amax = 0;
-  for (int i = 0; i < 3; ++i)
-  {
-    a[i] = glm::dvec2(glm::dot(A[i], frame.X), glm::dot(A[i], frame.Y));
-    amax = std::max(amax, glm::length(a[i]));
-  }
-  for (int i = 0; i < 3; ++i)
-    if (glm::length(a[i]) > 1e-3 * amax)
-      amin = std::min(amin, glm::length(a[i]));
-  const double W = 6 * Pi / amin;
-  const std::vector<std::pair<double, double>> nodes = Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
+  const PlaneNodes plane(A, frame);
+  const glm::dvec2* a = plane.Axes;
+  const std::vector<std::pair<double, double>>& nodes = plane.Nodes;
   const std::vector<double>& R = this->Radial.at(0);
-  const double rmax = Pi * std::sqrt(2.0);
   const GridKernel kept(this->Degree); // Kept(x) per axis: 1 - eq. (11) for the level's own splines
   double num = 0, den = 0;
   for (const auto& nv : nodes)
     for (const auto& nu_ : nodes)
     {
-      double f = nu_.second * nv.second, r2 = 0, keep = 1;
+      glm::dvec3 nu;
+      const double f = nu_.second * nv.second * Density(a, nu_.first, nv.first, this->Degree, R, nu);
+      double keep = 1;
       for (int i = 0; i < 3; ++i)
-      {
-        const double nu = a[i].x * nu_.first + a[i].y * nv.first;
-        const double b = bspline::FourierTransform(this->Degree, nu);
-        f *= b * b;
-        const double wr = Wrap(nu);
-        r2 += wr * wr;
-        keep *= kept.Kept(std::ldexp(nu, l2[i]));
-      }
-      f *= R[std::min(Bins - 1, static_cast<int>(std::sqrt(r2) / rmax * Bins))];
+        keep *= kept.Kept(std::ldexp(nu[i], l2[i]));
       num += (1.0 - keep) * f;
       den += f;
     }
@@ -429,23 +452,10 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
   const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
   const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
   const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-  // nu = A^T w for w = wu X + wv Y: nu_i = a_i . (wu, wv), a_i the projected lattice axes.
-  glm::dvec2 a[3];
-  double amin = std::numeric_limits<double>::infinity(), amax = 0;
-  for (int i = 0; i < 3; ++i)
-  {
-    a[i] = glm::dvec2(glm::dot(A[i], frame.X), glm::dot(A[i], frame.Y));
-    amax = std::max(amax, glm::length(a[i]));
-  }
-  for (int i = 0; i < 3; ++i)
-    if (glm::length(a[i]) > 1e-3 * amax)
-      amin = std::min(amin, glm::length(a[i]));
-  // The splat spectrum decays with every factor: cut where the shortest projected axis reaches 6 pi.
-  // Fine nodes (0.02 rad of nu) up to |nu| = 0.4, where a large object's spectrum peaks narrowly.
-  const double W = 6 * Pi / amin;
-  const std::vector<std::pair<double, double>> nodes = Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
+  const PlaneNodes plane(A, frame);
+  const glm::dvec2* a = plane.Axes;
+  const std::vector<std::pair<double, double>>& nodes = plane.Nodes;
   const std::vector<double>& R = this->Radial.at(j);
-  const double rmax = Pi * std::sqrt(2.0);
   struct Point
   {
     double Wu, Wv, F;
@@ -457,16 +467,8 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
   {
     for (const auto& nu_ : nodes)
     {
-      double f = nu_.second * nv.second, r2 = 0;
-      for (int i = 0; i < 3; ++i)
-      {
-        const double nu = a[i].x * nu_.first + a[i].y * nv.first;
-        const double b = bspline::FourierTransform(this->Degree, nu);
-        f *= b * b;
-        const double wr = Wrap(nu);
-        r2 += wr * wr;
-      }
-      f *= R[std::min(Bins - 1, static_cast<int>(std::sqrt(r2) / rmax * Bins))];
+      glm::dvec3 nu;
+      const double f = nu_.second * nv.second * Density(a, nu_.first, nv.first, this->Degree, R, nu);
       if (f > 1e-300)
       {
         points.push_back({ nu_.first, nv.first, f });

@@ -6,6 +6,7 @@
 #include "wsplatBudget.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestImages.h"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include <vector>
 
 using namespace wsplat;
+using wsplat::test::RelL2;
 
 namespace
 {
@@ -65,16 +67,6 @@ const Scene& Waves()
   return s;
 }
 
-double RelL2(const std::vector<float>& a, const std::vector<float>& b)
-{
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-  {
-    num += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-    den += double(b[i]) * b[i];
-  }
-  return std::sqrt(num / den);
-}
 } // namespace
 
 TEST(Budget, AxisTruncationMatchesRenderedAxisViews)

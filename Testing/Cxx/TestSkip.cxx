@@ -5,6 +5,7 @@
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestImages.h"
 #include "wsplatSkip.h"
 #include "wsplatSplat.h"
 
@@ -15,6 +16,7 @@
 #include <vector>
 
 using namespace wsplat;
+using wsplat::test::RelL2;
 
 namespace
 {
@@ -35,16 +37,6 @@ double BruteForceNorm(int n, const glm::dmat3& A, const ScreenFrame& frame)
   return std::sqrt(s * du * dv);
 }
 
-double RelL2(const std::vector<float>& a, const std::vector<float>& b)
-{
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-  {
-    num += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-    den += double(b[i]) * b[i];
-  }
-  return std::sqrt(num / den);
-}
 } // namespace
 
 TEST(Skip, BinsFollowFrexp)
