@@ -858,7 +858,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     auto it = I.Lines.find(level);
     if (it == I.Lines.end())
     {
-      it = I.Lines.emplace(level, wsplat::SummarizeLines(view)).first;
+      it = I.Lines.emplace(level, wsplat::SummarizeLines(view, wsplat::SMPParallelFor())).first;
     }
     view.Lines = &it->second;
     double cmax = 0;
