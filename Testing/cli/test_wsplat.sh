@@ -97,12 +97,14 @@ check "render --skip-fraction out of range: exit 2" fails_with 2 'skip-fraction'
 check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
 check "render .vti holds an N x N float image" grep -q 'WholeExtent="0 63 0 63 0 0"' "$T/r.vti"
 check "render .png" bash -c "'$W' render phantom:ellipsoid:24 --size 40 --level 1 --output '$T/e.png' >/dev/null && head -c 8 '$T/e.png' | od -c | grep -q 'P   N   G'"
-check "level auto within the budget" bash -c "'$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.01 --json --output '$T/auto.vti' > '$T/auto.json'"
-check "level auto picks a coarser level and meets the budget" "$PY" - "$T/auto.json" <<'PYEOF'
+check "level auto within the budget" bash -c "'$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.01 --json --reference --output '$T/auto.vti' > '$T/auto.json' && '$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.001 --json --reference --output '$T/auto3.vti' > '$T/auto3.json'"
+# The choice against the measured error (closed form), not against the model that made it.
+check "level auto picks a coarser level for a looser budget and meets each budget, measured" "$PY" - "$T/auto.json" "$T/auto3.json" <<'PYEOF'
 import json, sys
-d = json.load(open(sys.argv[1]))
-assert d["level"] >= 1, d
-assert d["predicted_error"] <= 0.01, d
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["reference_error"] <= 0.01 and b["reference_error"] <= 0.001, (a, b)
+assert a["level"] >= 1 and a["level"] > b["level"], (a["level"], b["level"])
+assert "model_error" in a and a["step"] > 0, a
 PYEOF
 # --angles 0,0: t = e_t = (-1,0,0), x = e_u = (0,0,-1), y = e_v = (0,1,0): the same screen as
 # --direction -1,0,0 --up 0,1,0 in VTK's convention (x = t x y).
