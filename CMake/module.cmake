@@ -9,7 +9,7 @@ foreach(_cls IN LISTS WSPLAT_VTK_CLASSES)
   list(APPEND _wsplat_vtk_headers "${_wsplat_root}/${_cls}.h")
 endforeach()
 vtk_module_add_module(WaveletSplat::WaveletSplat
-  SOURCES ${WSPLAT_KERNEL_SOURCES} ${_wsplat_vtk_sources}
+  SOURCES ${WSPLAT_KERNEL_SOURCES} ${_wsplat_vtk_sources} ${WSPLAT_VTK_PRIVATE_SOURCES}
   HEADERS ${_wsplat_vtk_headers}
   NOWRAP_HEADERS ${WSPLAT_KERNEL_HEADERS} ${WSPLAT_BRIDGE_HEADERS}
   PRIVATE_HEADERS ${WSPLAT_VTK_PRIVATE_HEADERS}

@@ -11,6 +11,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatGridFilters.cxx"
   "${_wsplat_root}/Rendering/wsplatLineKernels.cxx"
   "${_wsplat_root}/Rendering/wsplatSliceGrid.cxx"
+  "${_wsplat_root}/Rendering/wsplatSliceCorrelate.cxx"
   "${_wsplat_root}/Rendering/wsplatSliceSplat.cxx"
   "${_wsplat_root}/Rendering/wsplatClip.cxx"
   "${_wsplat_root}/Rendering/wsplatSkip.cxx"
@@ -34,6 +35,7 @@ set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Rendering/wsplatLevelView.h"
   "${_wsplat_root}/Rendering/wsplatLineKernels.h"
   "${_wsplat_root}/Rendering/wsplatSliceGrid.h"
+  "${_wsplat_root}/Rendering/wsplatSliceCorrelate.h"
   "${_wsplat_root}/Rendering/wsplatSliceSplat.h"
   "${_wsplat_root}/Rendering/wsplatClip.h"
   "${_wsplat_root}/Rendering/wsplatSkip.h"
@@ -55,6 +57,11 @@ set(WSPLAT_VTK_CLASSES
   )
 set(WSPLAT_VTK_PRIVATE_HEADERS
   "${_wsplat_root}/Filters/vtkWaveletSplatSMP.h"
+  "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.h"
+  )
+# Private implementation files of the VTK classes.
+set(WSPLAT_VTK_PRIVATE_SOURCES
+  "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.cxx"
   )
 # Headers that bridge VTK objects and the kernels (installed, not wrapped).
 set(WSPLAT_BRIDGE_HEADERS

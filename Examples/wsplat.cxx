@@ -1253,8 +1253,10 @@ int CmdRender(int argc, char** argv)
     model.Build(all, geom, opt.SplatDegree, opt.Parallel);
     const int footprint = std::min(static_cast<int>(all.size()) - 1, FootprintLevel(geom, screen.Pixel));
     const wsplat::FrameChoice c = a.Has("--step")
-      ? wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget, opt.Step)
-      : wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget);
+      ? wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget, opt.Step,
+          opt.Parallel)
+      : wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget,
+          opt.Parallel);
     if (autoLevel)
     {
       level = c.Level;

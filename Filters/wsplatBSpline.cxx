@@ -116,7 +116,12 @@ double FourierTransform(int n, double w)
   CheckDegree(n);
   const double h = 0.5 * w;
   const double s = (std::fabs(h) < 1e-8) ? 1.0 - h * h / 6.0 : std::sin(h) / h;
-  return std::pow(s, n + 1);
+  double p = s; // s^{n+1} by multiplication (std::pow dominated the error models' quadratures)
+  for (int k = 0; k < n; ++k)
+  {
+    p *= s;
+  }
+  return p;
 }
 
 int KernelRadius(int n)
@@ -161,12 +166,26 @@ std::vector<double> SampledKernel(int n)
 
 double SampledKernelFourier(int n, double w)
 {
-  const std::vector<double> b = SampledKernel(n);
+  CheckDegree(n);
+  // The kernels of every degree, computed once (static initialisation is thread-safe).
+  static const std::vector<std::vector<double>> kernels = [] {
+    std::vector<std::vector<double>> k;
+    for (int d = 0; d <= MaxDegree; ++d)
+      k.push_back(SampledKernel(d));
+    return k;
+  }();
+  const std::vector<double>& b = kernels[static_cast<std::size_t>(n)];
   const int K = n / 2;
   double s = b[K];
+  // cos(k w) by the Chebyshev recurrence cos(k w) = 2 cos(w) cos((k-1) w) - cos((k-2) w).
+  const double c1 = std::cos(w);
+  double previous = 1.0, current = c1;
   for (int k = 1; k <= K; ++k)
   {
-    s += 2.0 * b[K + k] * std::cos(w * k);
+    s += 2.0 * b[K + k] * current;
+    const double next = 2.0 * c1 * current - previous;
+    previous = current;
+    current = next;
   }
   return s;
 }

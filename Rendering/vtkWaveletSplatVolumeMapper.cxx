@@ -30,6 +30,7 @@
 #include "vtkVolumeProperty.h"
 
 #include "vtkSplineWaveletPyramid.h"
+#include "vtkWaveletSplatVolumeMapperInternals.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
 #include "wsplatBudget.h"
@@ -49,165 +50,8 @@
 vtkStandardNewMacro(vtkWaveletSplatVolumeMapper);
 vtkCxxSetObjectMacro(vtkWaveletSplatVolumeMapper, Controller, vtkMultiProcessController);
 
-namespace
-{
-// Collective reductions over the processes of a parallel render (identity in serial).
-struct Collective
-{
-  vtkMultiProcessController* C = nullptr;
-  bool Active() const { return this->C && this->C->GetNumberOfProcesses() > 1; }
-  int Min(int v) const
-  {
-    int r = v;
-    if (this->Active())
-      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MIN_OP);
-    return r;
-  }
-  int Max(int v) const
-  {
-    int r = v;
-    if (this->Active())
-      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
-    return r;
-  }
-  double Max(double v) const
-  {
-    double r = v;
-    if (this->Active())
-      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
-    return r;
-  }
-  void Sum(std::vector<double>& v) const
-  {
-    if (this->Active() && !v.empty())
-    {
-      std::vector<double> r(v.size());
-      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::SUM_OP);
-      v.swap(r);
-    }
-  }
-  void Min(std::vector<double>& v) const
-  {
-    if (this->Active() && !v.empty())
-    {
-      std::vector<double> r(v.size());
-      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::MIN_OP);
-      v.swap(r);
-    }
-  }
-  /// All processes agree; false everywhere when one of them failed.
-  bool All(bool ok) const { return this->Min(ok ? 1 : 0) != 0; }
-};
-
-/// Everything a frame's float image depends on: data, level, screen, geometry and settings.
-std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wsplat::RenderOptions& opt, int method,
-  vtkMTimeType dataTime, const wsplat::VolumeGeometry& geom)
-{
-  std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
-    static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
-    static_cast<double>(method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
-    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow, opt.SkipFraction, opt.SkipBudget,
-    opt.Kernel == wsplat::SplatKernel::Table ? 1.0 : 0.0 };
-  for (const glm::dvec4& pl : opt.ClipPlanes)
-  {
-    key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
-  }
-  for (int k = 0; k < 3; ++k)
-  {
-    key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
-                            geom.Origin[k], geom.Spacing[k], geom.Direction[k][0], geom.Direction[k][1],
-                            geom.Direction[k][2] });
-  }
-  return key;
-}
-} // namespace
-
-struct vtkWaveletSplatVolumeMapper::Internals
-{
-  vtkNew<vtkSplineWaveletPyramid> Pyramid;
-  vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
-  wsplat::SplatRenderer Engine;
-  vtkNew<vtkImageData> LastProjection;
-  // The error model of the pyramid (ErrorBudget), rebuilt when the pyramid changes.
-  wsplat::ErrorModel Model;
-  vtkMTimeType ModelTime = 0;
-  int ModelDegree = -1;
-  std::vector<unsigned char> RGBA;
-  // Pre-classified copy of the input and what it was made from.
-  vtkNew<vtkImageData> Classified;
-  vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;
-  vtkImageData* ClassifiedInput = nullptr;
-  // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
-  // The last frame and what it was made from: an unchanged scene is not splatted again.
-  std::vector<double> LastKey;
-  // Line summaries of the levels, for skipping empty lines without reading them.
-  std::map<int, wsplat::LineSummary> Lines;
-  vtkMTimeType LinesTime = 0;
-  wsplat::RenderResult LastResult;
-  double SecondsPerSplat = 2e-7;
-  double FixedSeconds = 0.01;
-  bool CostMeasured = false;
-  // This process's slab of a parallel render and the input extent it was read as.
-  wsplat::SlabPiece Slab;
-  int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
-  int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
-  double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
-  // Whole-volume energies of a parallel render's error prediction, for one level of one pyramid.
-  std::array<double, 5> Energies{ { 0, 0, 0, 0, 0 } };
-  vtkMTimeType EnergiesTime = 0;
-  int EnergiesLevel = -1;
-
-  // Image-block (sparse) input: its samples and level-0 bricks, and what they were made from.
-  wsplat::ImageBlockSamples BlockSamples;
-  std::vector<wsplat::CoefficientBrick> Bricks;
-  std::vector<wsplat::LineSummary> BrickLines;
-  std::vector<wsplat::LevelBlock> BrickViews;
-  wsplat::BrickStats BrickInfo;
-  double BricksMaxAbs = 0;
-  vtkDataObject* BricksInput = nullptr;
-  vtkMTimeType BricksTime = 0;
-  int BricksDegree = -1;
-
-  /// Parallel renders: the whole volume's energies for level j, summed over the owned slices
-  /// (collective; cached per level and pyramid).
-  const std::array<double, 5>& LevelEnergies(vtkSplineWaveletPyramid* pyr, const Collective& all, int level)
-  {
-    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
-    if (all.Max(this->EnergiesTime != t || this->EnergiesLevel != level ? 1 : 0))
-    {
-      std::vector<double> sum = wsplat::OwnedLevelEnergies(pyr, this->Slab, level);
-      all.Sum(sum);
-      this->Energies = wsplat::EnergiesForLevel(sum, level);
-      this->EnergiesTime = t;
-      this->EnergiesLevel = level;
-    }
-    return this->Energies;
-  }
-  /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
-  bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const Collective& all,
-    wsplat::Screen& screen);
-  /// The engine options of the mapper's settings (clipping planes included, no skip threshold).
-  wsplat::RenderOptions Options(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, bool interactive)
-  {
-    wsplat::RenderOptions opt;
-    opt.SplatDegree = self->SplineDegree;
-    opt.Step = self->Step;
-    opt.GridDegree = self->GridDegree == 2 ? 1 : (self->GridDegree == 4 ? 3 : self->GridDegree);
-    opt.Method = self->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
-                                                 : wsplat::SplatMethod::LeastSquares;
-    opt.Oversampling = self->Oversampling;
-    opt.Kernel = self->Kernel == KERNEL_TABLE ? wsplat::SplatKernel::Table : wsplat::SplatKernel::SliceStencils;
-    opt.AccurateError = !interactive;
-    opt.Parallel = wsplat::SMPParallelFor();
-    this->AddClipPlanes(self, vol, opt);
-    return opt;
-  }
-  /// Clipping planes and the cropping sub-volume as world half-spaces.
-  void AddClipPlanes(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt);
-  /// Keep the float image as LastProjection, map it through the transfer function and draw it.
-  void Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r,
-    const wsplat::Screen& screen);
-};
+using wsplat::detail::Collective;
+using wsplat::detail::FrameKey;
 
 vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
   : Internal(new Internals)
@@ -478,221 +322,6 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
   return true;
 }
 
-bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
-  vtkVolume* vol, const Collective& all, wsplat::Screen& screen)
-{
-  // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
-  // volume centre along the view direction, with the pixel size at the centre's depth.
-  int* size = ren->GetSize();
-  if (all.Min(size[0]) != all.Max(size[0]) || all.Min(size[1]) != all.Max(size[1]))
-  {
-    vtkErrorWithObjectMacro(self, "The processes of a parallel render have different viewport sizes.");
-    return false;
-  }
-  if (size[0] < 1 || size[1] < 1)
-  {
-    return false;
-  }
-  vtkCamera* cam = ren->GetActiveCamera();
-  screen.Width = size[0];
-  screen.Height = size[1];
-  double dop[3], up[3], fp[3], pos[3];
-  cam->GetDirectionOfProjection(dop);
-  cam->GetViewUp(up);
-  cam->GetFocalPoint(fp);
-  cam->GetPosition(pos);
-  try
-  {
-    screen.Frame = wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorWithObjectMacro(self, "Invalid camera: " << e.what());
-    return false;
-  }
-  const glm::dvec3 t = screen.Frame.Direction;
-  if (cam->GetParallelProjection())
-  {
-    screen.Center = glm::dvec3(fp[0], fp[1], fp[2]);
-    screen.Pixel = 2.0 * cam->GetParallelScale() / screen.Height;
-  }
-  else
-  {
-    const double* c = vol->GetCenter();
-    const glm::dvec3 p(pos[0], pos[1], pos[2]);
-    const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
-    screen.Center = p + depth * t;
-    screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
-      screen.Height;
-  }
-  // Window centre offsets shift the image on the screen.
-  double wc[2];
-  cam->GetWindowCenter(wc);
-  screen.Center -= 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
-    0.5 * wc[1] * screen.Height * screen.Pixel * screen.Frame.Y;
-
-  return true;
-}
-
-void vtkWaveletSplatVolumeMapper::Internals::AddClipPlanes(
-  vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt)
-{
-  // Clipping planes (world coordinates, the normal points into the kept half-space) and the
-  // cropping sub-volume (data coordinates, mapped through the volume's matrix).
-  if (self->ClippingPlanes)
-  {
-    self->ClippingPlanes->InitTraversal();
-    while (vtkPlane* plane = self->ClippingPlanes->GetNextItem())
-    {
-      double o[3], n[3];
-      plane->GetOrigin(o);
-      plane->GetNormal(n);
-      opt.ClipPlanes.emplace_back(n[0], n[1], n[2], -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]));
-    }
-  }
-  if (self->Cropping)
-  {
-    if (self->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
-    {
-      vtkWarningWithObjectMacro(self, "Only the sub-volume cropping mode (VTK_CROP_SUBVOLUME) is supported; cropping ignored.");
-    }
-    else
-    {
-      // Data-space planes x = c (normal +-e_a) -> world: n_w = M^-T n, d_w = d - n_w . t.
-      vtkMatrix4x4* m = vol->GetMatrix();
-      vtkNew<vtkMatrix4x4> inv;
-      vtkMatrix4x4::Invert(m, inv);
-      for (int a = 0; a < 3; ++a)
-      {
-        for (int side = 0; side < 2; ++side)
-        {
-          const double sign = side == 0 ? 1.0 : -1.0; // keep x >= min and x <= max
-          const double c = self->CroppingRegionPlanes[2 * a + side];
-          // Data plane: sign (x_a - c) >= 0, i.e. n = sign e_a, d = -sign c; world: x_d = inv x_w.
-          double nw[3], dw = -sign * c;
-          for (int k = 0; k < 3; ++k)
-          {
-            nw[k] = sign * inv->GetElement(a, k);
-          }
-          dw += sign * inv->GetElement(a, 3);
-          opt.ClipPlanes.emplace_back(nw[0], nw[1], nw[2], dw);
-        }
-      }
-    }
-  }
-}
-
-void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
-  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
-{
-  // The float projection.
-  vtkImageData* proj = this->LastProjection;
-  proj->SetDimensions(r.Width, r.Height, 1);
-  proj->SetSpacing(screen.Pixel, screen.Pixel, 1.0);
-  proj->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0.0);
-  vtkNew<vtkFloatArray> values;
-  values->SetName("LineIntegral");
-  values->SetNumberOfTuples(static_cast<vtkIdType>(r.Width) * r.Height);
-  std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
-  proj->GetPointData()->SetScalars(values);
-
-  // Window/level and transfer function -> premultiplied RGBA, through a table of 4096 levels of
-  // the normalised line integral x (colour x, alpha x).
-  double lo = self->Level - 0.5 * self->Window, hi = self->Level + 0.5 * self->Window;
-  if (self->AutomaticWindowLevel)
-  {
-    lo = 0.0;
-    float m = 0.0f;
-    for (float v : r.Image)
-    {
-      m = std::max(m, v);
-    }
-    hi = m;
-  }
-  if (!(hi > lo))
-  {
-    hi = lo + 1.0;
-  }
-  const int tableSize = 4096;
-  std::vector<float> rgb(3 * tableSize, 0.f);
-  vtkVolumeProperty* prop = vol->GetProperty();
-  bool haveTF = false;
-  if (prop && prop->GetColorChannels() == 3 && prop->GetRGBTransferFunction()->GetSize() > 0)
-  {
-    vtkColorTransferFunction* ctf = prop->GetRGBTransferFunction();
-    double range[2];
-    ctf->GetRange(range);
-    ctf->GetTable(range[0], range[1], tableSize, rgb.data());
-    haveTF = true;
-  }
-  else if (prop && prop->GetColorChannels() == 1 && prop->GetGrayTransferFunction()->GetSize() > 0)
-  {
-    vtkPiecewiseFunction* g = prop->GetGrayTransferFunction();
-    double range[2];
-    g->GetRange(range);
-    std::vector<float> gray(tableSize);
-    g->GetTable(range[0], range[1], tableSize, gray.data());
-    for (int k = 0; k < tableSize; ++k)
-    {
-      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = gray[k];
-    }
-    haveTF = true;
-  }
-  if (!haveTF)
-  {
-    for (int k = 0; k < tableSize; ++k)
-    {
-      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = static_cast<float>(k) / (tableSize - 1);
-    }
-  }
-  std::vector<unsigned char> lut(4 * tableSize);
-  for (int k = 0; k < tableSize; ++k)
-  {
-    const double x = static_cast<double>(k) / (tableSize - 1);
-    for (int c = 0; c < 3; ++c)
-    {
-      lut[4 * k + c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
-    }
-    lut[4 * k + 3] = static_cast<unsigned char>(std::lround(255.0 * x));
-  }
-  this->RGBA.resize(static_cast<std::size_t>(r.Width) * r.Height * 4);
-  const float flo = static_cast<float>(lo), fscale = static_cast<float>((tableSize - 1) / (hi - lo));
-  vtkSMPTools::For(0, static_cast<vtkIdType>(r.Height), 16, [&](vtkIdType j0, vtkIdType j1) {
-    for (vtkIdType j = j0; j < j1; ++j)
-    {
-      const float* v = r.Image.data() + j * r.Width;
-      unsigned char* px = this->RGBA.data() + 4 * j * r.Width;
-      for (int i = 0; i < r.Width; ++i)
-      {
-        const float x = std::min(static_cast<float>(tableSize - 1), std::max(0.0f, (v[i] - flo) * fscale));
-        std::memcpy(px + 4 * i, lut.data() + 4 * static_cast<int>(x + 0.5f), 4);
-      }
-    }
-  });
-  if (!this->Display)
-  {
-    // Created at the first render, so that the OpenGL override registered by then is found.
-    this->Display.TakeReference(vtkRayCastImageDisplayHelper::New());
-    if (this->Display)
-    {
-      this->Display->SetPreMultipliedColors(1);
-    }
-  }
-  if (this->Display)
-  {
-    int memSize[2] = { r.Width, r.Height };
-    int viewport[2] = { r.Width, r.Height };
-    int inUse[2] = { r.Width, r.Height };
-    int origin[2] = { 0, 0 };
-    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, -1.0f, this->RGBA.data());
-  }
-  else
-  {
-    vtkErrorWithObjectMacro(self, "No vtkRayCastImageDisplayHelper implementation: link VTK::RenderingVolumeOpenGL2.");
-  }
-
-}
-
 void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkNew<vtkTimerLog> timer;
@@ -809,22 +438,8 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double errorBudget = interactive && this->InteractiveAdjustLevel ? this->InteractiveErrorBudget : this->ErrorBudget;
   if (errorBudget > 0 && !all.Active() && this->Method == LEAST_SQUARES)
   {
-    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
-    if (I.ModelTime != t || I.ModelDegree != this->SplineDegree)
-    {
-      std::vector<wsplat::LevelView> views(static_cast<std::size_t>(std::min(levels, 4)));
-      for (std::size_t j = 0; j < views.size(); ++j)
-      {
-        wsplat::VolumeGeometry unused;
-        wsplat::LevelFromImage(pyr->GetLevelImage(static_cast<int>(j)), views[j], unused);
-      }
-      I.Model.Build(views, geom, this->SplineDegree, wsplat::SMPParallelFor());
-      I.ModelTime = t;
-      I.ModelDegree = this->SplineDegree;
-    }
-    const int finest = std::min(footprintLevel, I.Model.Levels() - 1);
     const wsplat::FrameChoice c =
-      wsplat::ChooseFrame(I.Model, screen, this->GridDegree, finest, I.Model.Levels() - 1, errorBudget);
+      I.ChooseWithinBudget(pyr, levels, geom, screen, this->SplineDegree, this->GridDegree, footprintLevel, errorBudget);
     level = c.Level;
     chosenStep = c.Step;
   }
@@ -847,52 +462,8 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     opt.Step = chosenStep;
   }
-  if ((this->SkipBelow > 0 || this->SkipFraction > 0) && !empty)
-  {
-    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
-    if (I.LinesTime != t)
-    {
-      I.Lines.clear();
-      I.LinesTime = t;
-    }
-    auto it = I.Lines.find(level);
-    if (it == I.Lines.end())
-    {
-      it = I.Lines.emplace(level, wsplat::SummarizeLines(view, wsplat::SMPParallelFor())).first;
-    }
-    view.Lines = &it->second;
-    double cmax = 0;
-    for (float m : it->second.MaxAbs)
-    {
-      cmax = std::max(cmax, static_cast<double>(m));
-    }
-    opt.SkipBelow = this->SkipBelow * cmax;
-  }
-  if (this->SkipBelow > 0)
-  {
-    opt.SkipBelow = all.Max(opt.SkipBelow); // the threshold of the global max|c|
-  }
-  // The automatic skip: a fraction of the frame's predicted error (wsplatSkip.h); in parallel the
-  // whole level's histogram and energies, so that every process skips what one process would.
-  opt.SkipFraction = this->SkipFraction;
   wsplat::RenderOptions::SkipScene scene;
-  if (all.Active())
-  {
-    const std::array<double, 5>& e = I.LevelEnergies(pyr, all, level);
-    opt.LevelError = wsplat::ErrorFromEnergies(e, 0.0, true);
-    opt.DetailRatio = wsplat::DetailRatioFromEnergies(e);
-    if (opt.SkipFraction > 0)
-    {
-      scene = wsplat::SkipSceneOfSlabs(view, I.Slab, [&](std::vector<double>& v) { all.Sum(v); },
-        [&](std::vector<double>& v) { all.Min(v); }, wsplat::SMPParallelFor());
-      opt.Scene = &scene;
-    }
-  }
-  else
-  {
-    opt.LevelError = pyr->GetTruncationError(level);
-    opt.DetailRatio = pyr->GetDetailRatio(level);
-  }
+  I.SetSkip(this, pyr, all, level, empty, view, opt, scene);
   opt.Parallel = wsplat::SMPParallelFor();
   const std::vector<double> key =
     FrameKey(level, screen, opt, this->Method, pyr->GetOutputDataObject(0)->GetMTime(), geom);
@@ -942,13 +513,16 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       // Sum the partial images (and the skip bookkeeping) in double on every process.
       std::vector<double> sum(r.Image.begin(), r.Image.end());
-      sum.insert(sum.end(), { r.SkippedMass, r.TotalMass, static_cast<double>(r.Splats) });
+      // The L2 bounds add up too: each is the process's skipped mass times the same factor (the
+      // whole level's signed mass and support).
+      sum.insert(sum.end(), { r.SkippedMass, r.TotalMass, static_cast<double>(r.Splats), r.SkipL2Bound });
       all.Sum(sum);
       const std::size_t n = r.Image.size();
       std::copy(sum.begin(), sum.begin() + static_cast<std::ptrdiff_t>(n), r.Image.begin());
       r.SkippedMass = sum[n];
       r.TotalMass = sum[n + 1];
       r.Splats = static_cast<std::size_t>(sum[n + 2]);
+      r.SkipL2Bound = sum[n + 3];
       r.PredictedError = all.Max(r.PredictedError);
     }
     I.LastKey = key;

@@ -53,15 +53,8 @@ Plane Project(const LevelView& v, int a)
 /// One two-scale refinement of a plane along u (axis 0) or v (axis 1): beta(x/2) = sum_k h_k beta(x - k).
 Plane Refine(const Plane& in, int axis, int n)
 {
-  const int half = (n + 1) / 2;
-  std::vector<double> h(2 * half + 1);
-  for (int k = -half; k <= half; ++k)
-  {
-    double c = 1; // binomial (n + 1, k + half)
-    for (int i = 1; i <= k + half; ++i)
-      c = c * (n + 2 - i) / i;
-    h[k + half] = std::ldexp(c, -n);
-  }
+  const std::vector<double> h = bspline::TwoScaleFilter(n);
+  const int half = static_cast<int>(h.size() / 2);
   Plane out = in;
   const long long N = axis == 0 ? in.Nu : in.Nv, F = axis == 0 ? in.Fu : in.Fv;
   const long long M = 2 * (N - 1) + 2 * half + 1;
@@ -94,10 +87,7 @@ Plane Refine(const Plane& in, int axis, int n)
 /// ||sum q_k beta^n(x - k)||^2 on the unit lattice (Gram sequence b^{2n+1}).
 double Energy(const Plane& p, int n)
 {
-  const int m = 2 * n + 1;
-  std::vector<double> g(2 * n + 1);
-  for (int k = -n; k <= n; ++k)
-    g[k + n] = bspline::Value(m, k);
+  const std::vector<double> g = bspline::SampledKernel(2 * n + 1); // b^{2n+1}(k), k = -n..n
   double e = 0;
   for (long long v = 0; v < p.Nv; ++v)
     for (long long u = 0; u < p.Nu; ++u)
@@ -175,10 +165,12 @@ void FFT(std::vector<std::complex<double>>& x)
 /// Add the power spectrum of a plane's coefficients to radial bins of |xi| in [0, pi sqrt 2].
 void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count)
 {
+  // Zero padding to twice the plane (up to 1024) for a finer spectral sampling; never cropped.
+  const std::size_t N = static_cast<std::size_t>(std::max(p.Nu, p.Nv));
   std::size_t P = 16;
-  while (P < static_cast<std::size_t>(2 * std::max(p.Nu, p.Nv)) && P < 1024)
+  while (P < N || (P < 2 * N && P < 1024))
     P <<= 1;
-  const std::size_t Nu = std::min<std::size_t>(P, p.Nu), Nv = std::min<std::size_t>(P, p.Nv);
+  const std::size_t Nu = static_cast<std::size_t>(p.Nu), Nv = static_cast<std::size_t>(p.Nv);
   std::vector<std::complex<double>> g(P * P, 0.0), line(P);
   for (std::size_t v = 0; v < Nv; ++v)
     for (std::size_t u = 0; u < Nu; ++u)
@@ -215,30 +207,11 @@ void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>
     }
 }
 
-/// Eq. (11) in tensor form for a 2D grid: 1 - prod_a |phi^(xi_a)|^2 / sum_n |phi^(xi_a + 2 pi n)|^2
-/// (the sampled kernel b^{2 n_g + 1} as a cosine series, its coefficients computed once).
-class GridKernel
+/// Eq. (11) in tensor form for a 2D grid: 1 - prod_a (1 - E(xi_a)), E the 1D kernel of eq. (11).
+double GridKernel(int ng, double x0, double x1)
 {
-public:
-  explicit GridKernel(int ng)
-    : Degree(ng)
-    , B(bspline::SampledKernel(2 * ng + 1))
-  {
-  }
-  double operator()(double x0, double x1) const { return 1.0 - this->Kept(x0) * this->Kept(x1); }
-
-  double Kept(double x) const
-  {
-    const int K = static_cast<int>(this->B.size()) / 2;
-    double a = this->B[K];
-    for (int k = 1; k <= K; ++k)
-      a += 2.0 * this->B[K + k] * std::cos(x * k);
-    const double b = bspline::FourierTransform(this->Degree, x);
-    return a > 0 ? std::min(1.0, b * b / a) : 0.0;
-  }
-  int Degree;
-  std::vector<double> B;
-};
+  return 1.0 - (1.0 - error::Kernel(ng, x0)) * (1.0 - error::Kernel(ng, x1));
+}
 
 double Wrap(double x)
 {
@@ -282,6 +255,8 @@ struct PlaneNodes
     for (int i = 0; i < 3; ++i)
       if (glm::length(this->Axes[i]) > 1e-3 * amax)
         amin = std::min(amin, glm::length(this->Axes[i]));
+    if (!(amax > 0) || !std::isfinite(amax) || !std::isfinite(amin))
+      return; // a degenerate lattice: no nodes (errors 0, never used: the renderer refuses it)
     const double W = 6 * Pi / amin;
     this->Nodes = wsplat::Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
   }
@@ -366,6 +341,21 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       }
     }
   });
+  // The spectral loss of the axis views, the denominator of every view's truncation ratio.
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  this->AxisLoss.assign(L, { { 0, 0, 0 } });
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const int j = static_cast<int>(i / 3), a = static_cast<int>(i % 3);
+      if (j > 0)
+      {
+        const ScreenFrame f =
+          FrameFromDirectionUp(glm::normalize(A0[a]), glm::normalize(A0[a == 1 ? 0 : 1]));
+        this->AxisLoss[j][a] = this->SpectralLoss(j, f);
+      }
+    }
+  });
 }
 
 double ErrorModel::AxisTruncation(int j, int a) const
@@ -384,7 +374,6 @@ double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
   const glm::dvec2* a = plane.Axes;
   const std::vector<std::pair<double, double>>& nodes = plane.Nodes;
   const std::vector<double>& R = this->Radial.at(0);
-  const GridKernel kept(this->Degree); // Kept(x) per axis: 1 - eq. (11) for the level's own splines
   double num = 0, den = 0;
   for (const auto& nv : nodes)
     for (const auto& nu_ : nodes)
@@ -393,7 +382,7 @@ double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
       const double f = nu_.second * nv.second * Density(a, nu_.first, nv.first, this->Degree, R, nu);
       double keep = 1;
       for (int i = 0; i < 3; ++i)
-        keep *= kept.Kept(std::ldexp(nu[i], l2[i]));
+        keep *= 1.0 - error::Kernel(this->Degree, std::ldexp(nu[i], l2[i])); // the level's own splines
       num += (1.0 - keep) * f;
       den += f;
     }
@@ -409,19 +398,24 @@ double ErrorModel::Truncation(int j, const ScreenFrame& frame) const
   // The exact axis values, carried to the view by the spectral model's ratio of the view to the
   // axes (the direction dependence; the exact values set the scale).
   const double axes = this->Truncation(j, frame.Direction);
+  const glm::dvec3 w = this->LatticeDirection(frame.Direction);
   double sum = 0;
-  glm::dvec3 w = glm::normalize(glm::inverse(SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } })) * frame.Direction);
   for (int a = 0; a < 3; ++a)
   {
-    glm::dvec3 t(0.0);
-    t[a] = 1.0;
-    const ScreenFrame f = FrameFromDirectionUp(
-      SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } }) * t / glm::length(SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } }) * t),
-      a == 1 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
-    sum += w[a] * w[a] * this->SpectralLoss(j, f);
+    sum += w[a] * w[a] * this->AxisLoss.at(j)[a];
   }
   const double view = this->SpectralLoss(j, frame);
   return sum > 0 ? std::min(1.0, axes * view / sum) : axes;
+}
+
+glm::dvec3 ErrorModel::LatticeDirection(const glm::dvec3& t) const
+{
+  // The direction in units of the lattice axes: components along the (unit) axes, normalised.
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  glm::dvec3 w = glm::inverse(A) * t;
+  for (int a = 0; a < 3; ++a)
+    w[a] *= glm::length(A[a]);
+  return glm::normalize(w);
 }
 
 double ErrorModel::Truncation(int j, const glm::dvec3& t) const
@@ -430,12 +424,7 @@ double ErrorModel::Truncation(int j, const glm::dvec3& t) const
   {
     return 0.0;
   }
-  // The view's direction in lattice axes (unit length), weights t_a^2.
-  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
-  glm::dvec3 w = glm::inverse(A) * t;
-  for (int a = 0; a < 3; ++a)
-    w[a] *= glm::length(A[a]);
-  w = glm::normalize(w);
+  const glm::dvec3 w = this->LatticeDirection(t); // weights t_a^2
   const PerAxis& p = this->Axis.at(j);
   double num = 0, den = 0;
   for (int a = 0; a < 3; ++a)
@@ -477,7 +466,6 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
     }
   }
   std::vector<double> out;
-  const GridKernel kernel(ng);
   for (double step : steps)
   {
     const double Hw = step * std::ldexp(1.0, j) * sMin;
@@ -495,7 +483,7 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
     for (const Point& p : points)
     {
       const double x0 = B[0][0] * p.Wu + B[0][1] * p.Wv, x1 = B[1][0] * p.Wu + B[1][1] * p.Wv; // B^T w
-      num += kernel(x0, x1) * p.F;
+      num += GridKernel(ng, x0, x1) * p.F;
     }
     out.push_back(den > 0 ? std::sqrt(num / den) : 0.0);
   }
@@ -554,32 +542,38 @@ double FrameCost(double coefficients, double slices, double step, double nodes, 
 namespace
 {
 FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
-  const std::vector<double>& steps)
+  const std::vector<double>& steps, const ParallelFor& pf)
 {
-  FrameChoice best, accurate;
-  std::vector<FrameChoice> all;
-  best.Cost = std::numeric_limits<double>::infinity();
-  accurate.PredictedError = std::numeric_limits<double>::infinity();
   minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
   maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
-  for (int j = minLevel; j <= maxLevel; ++j)
-  {
-    const double t = model.Truncation(j, screen.Frame);
-    const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, steps, true);
-    for (std::size_t k = 0; k < steps.size(); ++k)
+  // Every (level, h) modelled, the levels side by side.
+  const std::size_t levels = static_cast<std::size_t>(maxLevel - minLevel + 1);
+  std::vector<FrameChoice> all(levels * steps.size());
+  RunParallel(pf, levels, [&](std::size_t b, std::size_t e) {
+    for (std::size_t l = b; l < e; ++l)
     {
-      const double h = steps[k];
-      FrameChoice c;
-      c.Level = j;
-      c.Step = h;
-      c.PredictedError = std::sqrt(t * t + g[k] * g[k]);
-      c.Cost = model.Cost(j, screen, h);
-      all.push_back(c);
-      if (c.PredictedError <= budget && c.Cost < best.Cost)
-        best = c;
-      if (c.PredictedError < accurate.PredictedError)
-        accurate = c;
+      const int j = minLevel + static_cast<int>(l);
+      const double t = model.Truncation(j, screen.Frame);
+      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, steps, true);
+      for (std::size_t k = 0; k < steps.size(); ++k)
+      {
+        FrameChoice& c = all[l * steps.size() + k];
+        c.Level = j;
+        c.Step = steps[k];
+        c.PredictedError = std::sqrt(t * t + g[k] * g[k]);
+        c.Cost = model.Cost(j, screen, steps[k]);
+      }
     }
+  });
+  FrameChoice best, accurate;
+  best.Cost = std::numeric_limits<double>::infinity();
+  accurate.PredictedError = std::numeric_limits<double>::infinity();
+  for (const FrameChoice& c : all)
+  {
+    if (c.PredictedError <= budget && c.Cost < best.Cost)
+      best = c;
+    if (c.PredictedError < accurate.PredictedError)
+      accurate = c;
   }
   if (std::isfinite(best.Cost))
   {
@@ -597,16 +591,17 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
 }
 } // namespace
 
-FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget)
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
+  const ParallelFor& pf)
 {
   // Steps P / M with both P > 1 and M > 1 (2/3, 3/4, 4/3, 3/2) are left out: measured, each is
   // slower than the next finer of 1/2 and 1, which is also more accurate (docs/budget.md).
-  return Choose(model, screen, ng, minLevel, maxLevel, budget, { 0.25, 1.0 / 3, 0.5, 1.0, 2.0 });
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { 0.25, 1.0 / 3, 0.5, 1.0, 2.0 }, pf);
 }
 
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
-  double step)
+  double step, const ParallelFor& pf)
 {
-  return Choose(model, screen, ng, minLevel, maxLevel, budget, { step });
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { step }, pf);
 }
 } // namespace wsplat

@@ -22,7 +22,10 @@
  *   of its exact values on the three coordinate planes (2D FFTs of the axis projections).
  *
  * The cost of a frame is modelled from the splat count, the stencil size and the grid nodes
- * (constants measured on the 2-core development machine; only their ratios matter here).
+ * (constants measured on the 2-core development machine, docs/budget.md; only their ratios
+ * matter here). Cost of the model itself: Build about 0.2 s for 192^3 (once per pyramid);
+ * ChooseFrame about 30 ms serial for four levels (two quadratures of the view's plane per level),
+ * so interactive callers re-use a choice while the view direction stays within a few degrees.
  *
  * Thread safety: ErrorModel is immutable after Build; its methods are const.
  */
@@ -82,6 +85,8 @@ private:
   };
   std::vector<PerAxis> Axis;
   std::vector<std::vector<double>> Radial;
+  std::vector<std::array<double, 3>> AxisLoss; // SpectralLoss of the three axis views, per level
+  glm::dvec3 LatticeDirection(const glm::dvec3& t) const;
   std::vector<std::array<int, 3>> Log2Step;
   std::vector<std::array<std::size_t, 3>> Sizes;
   VolumeGeometry Geometry;
@@ -108,9 +113,9 @@ double FrameCost(double coefficients, double slices, double step, double nodes, 
  * the budget), the cheapest one within sqrt 2 of the most accurate.
  */
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
-  double budget);
+  double budget, const ParallelFor& pf = ParallelFor());
 /// The same with the grid step fixed to `step` (levels only).
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
-  double budget, double step);
+  double budget, double step, const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif

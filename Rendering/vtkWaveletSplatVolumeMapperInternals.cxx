@@ -1,0 +1,375 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkWaveletSplatVolumeMapperInternals.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSMPTools.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatVTKBridge.h"
+
+#include <algorithm>
+#include <cmath>
+
+using wsplat::detail::Collective;
+
+namespace wsplat
+{
+namespace detail
+{
+/// Everything a frame's float image depends on: data, level, screen, geometry and settings.
+std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wsplat::RenderOptions& opt, int method,
+  vtkMTimeType dataTime, const wsplat::VolumeGeometry& geom)
+{
+  std::vector<double> key = { static_cast<double>(level), static_cast<double>(screen.Width),
+    static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
+    static_cast<double>(method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
+    static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow, opt.SkipFraction, opt.SkipBudget,
+    opt.Kernel == wsplat::SplatKernel::Table ? 1.0 : 0.0 };
+  for (const glm::dvec4& pl : opt.ClipPlanes)
+  {
+    key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
+                            geom.Origin[k], geom.Spacing[k], geom.Direction[k][0], geom.Direction[k][1],
+                            geom.Direction[k][2] });
+  }
+  return key;
+}
+} // namespace detail
+} // namespace wsplat
+
+void vtkWaveletSplatVolumeMapper::Internals::SetSkip(vtkWaveletSplatVolumeMapper* self, vtkSplineWaveletPyramid* pyr,
+  const Collective& all, int level, bool empty, wsplat::LevelView& view, wsplat::RenderOptions& opt,
+  wsplat::RenderOptions::SkipScene& scene)
+{
+  if ((self->SkipBelow > 0 || self->SkipFraction > 0) && !empty)
+  {
+    const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
+    if (this->LinesTime != t)
+    {
+      this->Lines.clear();
+      this->LinesTime = t;
+    }
+    auto it = this->Lines.find(level);
+    if (it == this->Lines.end())
+    {
+      it = this->Lines.emplace(level, wsplat::SummarizeLines(view, wsplat::SMPParallelFor())).first;
+    }
+    view.Lines = &it->second;
+    double cmax = 0;
+    for (float m : it->second.MaxAbs)
+    {
+      cmax = std::max(cmax, static_cast<double>(m));
+    }
+    opt.SkipBelow = self->SkipBelow * cmax;
+  }
+  if (self->SkipBelow > 0)
+  {
+    opt.SkipBelow = all.Max(opt.SkipBelow); // the threshold of the global max|c|
+  }
+  // The automatic skip: a fraction of the frame's predicted error (wsplatSkip.h); in parallel the
+  // whole level's histogram and energies, so that every process skips what one process would.
+  opt.SkipFraction = self->SkipFraction;
+  if (all.Active())
+  {
+    const std::array<double, 5>& e = this->LevelEnergies(pyr, all, level);
+    opt.LevelError = wsplat::ErrorFromEnergies(e, 0.0, true);
+    opt.DetailRatio = wsplat::DetailRatioFromEnergies(e);
+    if (opt.SkipFraction > 0)
+    {
+      scene = wsplat::SkipSceneOfSlabs(view, this->Slab, [&](std::vector<double>& v) { all.Sum(v); },
+        [&](std::vector<double>& v) { all.Min(v); }, wsplat::SMPParallelFor());
+      opt.Scene = &scene;
+    }
+  }
+  else
+  {
+    opt.LevelError = pyr->GetTruncationError(level);
+    opt.DetailRatio = pyr->GetDetailRatio(level);
+  }
+}
+
+const std::array<double, 5>& vtkWaveletSplatVolumeMapper::Internals::LevelEnergies(
+  vtkSplineWaveletPyramid* pyr, const Collective& all, int level)
+{
+  const vtkMTimeType t = pyr->GetOutputDataObject(0)->GetMTime();
+  if (all.Max(this->EnergiesTime != t || this->EnergiesLevel != level ? 1 : 0))
+  {
+    std::vector<double> sum = wsplat::OwnedLevelEnergies(pyr, this->Slab, level);
+    all.Sum(sum);
+    this->Energies = wsplat::EnergiesForLevel(sum, level);
+    this->EnergiesTime = t;
+    this->EnergiesLevel = level;
+  }
+  return this->Energies;
+}
+
+wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(vtkSplineWaveletPyramid* pyr,
+  int levels, const wsplat::VolumeGeometry& geom, const wsplat::Screen& screen, int degree, int gridDegree, int finest,
+  double budget)
+{
+  std::vector<double> modelKey = { static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()),
+    static_cast<double>(degree), static_cast<double>(levels) };
+  for (int c = 0; c < 3; ++c)
+  {
+    modelKey.push_back(geom.Spacing[c]);
+    for (int r = 0; r < 3; ++r)
+      modelKey.push_back(geom.Direction[c][r]);
+  }
+  if (modelKey != this->ModelKey)
+  {
+    std::vector<wsplat::LevelView> views(static_cast<std::size_t>(std::min(levels, 4)));
+    for (std::size_t j = 0; j < views.size(); ++j)
+    {
+      wsplat::VolumeGeometry unused;
+      wsplat::LevelFromImage(pyr->GetLevelImage(static_cast<int>(j)), views[j], unused);
+    }
+    this->Model.Build(views, geom, degree, wsplat::SMPParallelFor());
+    this->ModelKey = modelKey;
+    this->ChoiceKey.clear();
+  }
+  finest = std::min(finest, this->Model.Levels() - 1);
+  const std::vector<double> choiceKey = { static_cast<double>(gridDegree), static_cast<double>(finest), budget,
+    static_cast<double>(screen.Width), static_cast<double>(screen.Height) };
+  const bool near = glm::dot(screen.Frame.Direction, this->ChoiceDirection) > std::cos(2.0 * 3.14159265358979 / 180) &&
+    std::fabs(screen.Pixel - this->ChoicePixel) <= 0.05 * this->ChoicePixel;
+  if (choiceKey != this->ChoiceKey || !near)
+  {
+    this->Choice = wsplat::ChooseFrame(
+      this->Model, screen, gridDegree, finest, this->Model.Levels() - 1, budget, wsplat::SMPParallelFor());
+    this->ChoiceKey = choiceKey;
+    this->ChoiceDirection = screen.Frame.Direction;
+    this->ChoicePixel = screen.Pixel;
+  }
+  return this->Choice;
+}
+
+bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
+  vtkVolume* vol, const Collective& all, wsplat::Screen& screen)
+{
+  // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
+  // volume centre along the view direction, with the pixel size at the centre's depth.
+  int* size = ren->GetSize();
+  if (all.Min(size[0]) != all.Max(size[0]) || all.Min(size[1]) != all.Max(size[1]))
+  {
+    vtkErrorWithObjectMacro(self, "The processes of a parallel render have different viewport sizes.");
+    return false;
+  }
+  if (size[0] < 1 || size[1] < 1)
+  {
+    return false;
+  }
+  vtkCamera* cam = ren->GetActiveCamera();
+  screen.Width = size[0];
+  screen.Height = size[1];
+  double dop[3], up[3], fp[3], pos[3];
+  cam->GetDirectionOfProjection(dop);
+  cam->GetViewUp(up);
+  cam->GetFocalPoint(fp);
+  cam->GetPosition(pos);
+  try
+  {
+    screen.Frame = wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, "Invalid camera: " << e.what());
+    return false;
+  }
+  const glm::dvec3 t = screen.Frame.Direction;
+  if (cam->GetParallelProjection())
+  {
+    screen.Center = glm::dvec3(fp[0], fp[1], fp[2]);
+    screen.Pixel = 2.0 * cam->GetParallelScale() / screen.Height;
+  }
+  else
+  {
+    const double* c = vol->GetCenter();
+    const glm::dvec3 p(pos[0], pos[1], pos[2]);
+    const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
+    screen.Center = p + depth * t;
+    screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
+      screen.Height;
+  }
+  // Window centre offsets shift the image on the screen.
+  double wc[2];
+  cam->GetWindowCenter(wc);
+  screen.Center -= 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
+    0.5 * wc[1] * screen.Height * screen.Pixel * screen.Frame.Y;
+
+  return true;
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::AddClipPlanes(
+  vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt)
+{
+  // Clipping planes (world coordinates, the normal points into the kept half-space) and the
+  // cropping sub-volume (data coordinates, mapped through the volume's matrix).
+  if (self->ClippingPlanes)
+  {
+    self->ClippingPlanes->InitTraversal();
+    while (vtkPlane* plane = self->ClippingPlanes->GetNextItem())
+    {
+      double o[3], n[3];
+      plane->GetOrigin(o);
+      plane->GetNormal(n);
+      opt.ClipPlanes.emplace_back(n[0], n[1], n[2], -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]));
+    }
+  }
+  if (self->Cropping)
+  {
+    if (self->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
+    {
+      vtkWarningWithObjectMacro(self, "Only the sub-volume cropping mode (VTK_CROP_SUBVOLUME) is supported; cropping ignored.");
+    }
+    else
+    {
+      // Data-space planes x = c (normal +-e_a) -> world: n_w = M^-T n, d_w = d - n_w . t.
+      vtkMatrix4x4* m = vol->GetMatrix();
+      vtkNew<vtkMatrix4x4> inv;
+      vtkMatrix4x4::Invert(m, inv);
+      for (int a = 0; a < 3; ++a)
+      {
+        for (int side = 0; side < 2; ++side)
+        {
+          const double sign = side == 0 ? 1.0 : -1.0; // keep x >= min and x <= max
+          const double c = self->CroppingRegionPlanes[2 * a + side];
+          // Data plane: sign (x_a - c) >= 0, i.e. n = sign e_a, d = -sign c; world: x_d = inv x_w.
+          double nw[3], dw = -sign * c;
+          for (int k = 0; k < 3; ++k)
+          {
+            nw[k] = sign * inv->GetElement(a, k);
+          }
+          dw += sign * inv->GetElement(a, 3);
+          opt.ClipPlanes.emplace_back(nw[0], nw[1], nw[2], dw);
+        }
+      }
+    }
+  }
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
+  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
+{
+  // The float projection.
+  vtkImageData* proj = this->LastProjection;
+  proj->SetDimensions(r.Width, r.Height, 1);
+  proj->SetSpacing(screen.Pixel, screen.Pixel, 1.0);
+  proj->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0.0);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("LineIntegral");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(r.Width) * r.Height);
+  std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
+  proj->GetPointData()->SetScalars(values);
+
+  // Window/level and transfer function -> premultiplied RGBA, through a table of 4096 levels of
+  // the normalised line integral x (colour x, alpha x).
+  double lo = self->Level - 0.5 * self->Window, hi = self->Level + 0.5 * self->Window;
+  if (self->AutomaticWindowLevel)
+  {
+    lo = 0.0;
+    float m = 0.0f;
+    for (float v : r.Image)
+    {
+      m = std::max(m, v);
+    }
+    hi = m;
+  }
+  if (!(hi > lo))
+  {
+    hi = lo + 1.0;
+  }
+  const int tableSize = 4096;
+  std::vector<float> rgb(3 * tableSize, 0.f);
+  vtkVolumeProperty* prop = vol->GetProperty();
+  bool haveTF = false;
+  if (prop && prop->GetColorChannels() == 3 && prop->GetRGBTransferFunction()->GetSize() > 0)
+  {
+    vtkColorTransferFunction* ctf = prop->GetRGBTransferFunction();
+    double range[2];
+    ctf->GetRange(range);
+    ctf->GetTable(range[0], range[1], tableSize, rgb.data());
+    haveTF = true;
+  }
+  else if (prop && prop->GetColorChannels() == 1 && prop->GetGrayTransferFunction()->GetSize() > 0)
+  {
+    vtkPiecewiseFunction* g = prop->GetGrayTransferFunction();
+    double range[2];
+    g->GetRange(range);
+    std::vector<float> gray(tableSize);
+    g->GetTable(range[0], range[1], tableSize, gray.data());
+    for (int k = 0; k < tableSize; ++k)
+    {
+      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = gray[k];
+    }
+    haveTF = true;
+  }
+  if (!haveTF)
+  {
+    for (int k = 0; k < tableSize; ++k)
+    {
+      rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = static_cast<float>(k) / (tableSize - 1);
+    }
+  }
+  std::vector<unsigned char> lut(4 * tableSize);
+  for (int k = 0; k < tableSize; ++k)
+  {
+    const double x = static_cast<double>(k) / (tableSize - 1);
+    for (int c = 0; c < 3; ++c)
+    {
+      lut[4 * k + c] = static_cast<unsigned char>(std::lround(255.0 * x * std::min(1.0f, std::max(0.0f, rgb[3 * k + c]))));
+    }
+    lut[4 * k + 3] = static_cast<unsigned char>(std::lround(255.0 * x));
+  }
+  this->RGBA.resize(static_cast<std::size_t>(r.Width) * r.Height * 4);
+  const float flo = static_cast<float>(lo), fscale = static_cast<float>((tableSize - 1) / (hi - lo));
+  vtkSMPTools::For(0, static_cast<vtkIdType>(r.Height), 16, [&](vtkIdType j0, vtkIdType j1) {
+    for (vtkIdType j = j0; j < j1; ++j)
+    {
+      const float* v = r.Image.data() + j * r.Width;
+      unsigned char* px = this->RGBA.data() + 4 * j * r.Width;
+      for (int i = 0; i < r.Width; ++i)
+      {
+        const float x = std::min(static_cast<float>(tableSize - 1), std::max(0.0f, (v[i] - flo) * fscale));
+        std::memcpy(px + 4 * i, lut.data() + 4 * static_cast<int>(x + 0.5f), 4);
+      }
+    }
+  });
+  if (!this->Display)
+  {
+    // Created at the first render, so that the OpenGL override registered by then is found.
+    this->Display.TakeReference(vtkRayCastImageDisplayHelper::New());
+    if (this->Display)
+    {
+      this->Display->SetPreMultipliedColors(1);
+    }
+  }
+  if (this->Display)
+  {
+    int memSize[2] = { r.Width, r.Height };
+    int viewport[2] = { r.Width, r.Height };
+    int inUse[2] = { r.Width, r.Height };
+    int origin[2] = { 0, 0 };
+    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, -1.0f, this->RGBA.data());
+  }
+  else
+  {
+    vtkErrorWithObjectMacro(self, "No vtkRayCastImageDisplayHelper implementation: link VTK::RenderingVolumeOpenGL2.");
+  }
+
+}

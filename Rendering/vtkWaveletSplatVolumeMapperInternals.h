@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file vtkWaveletSplatVolumeMapperInternals.h
+ * @brief Private state and helpers of vtkWaveletSplatVolumeMapper (not installed): the collective
+ * reductions of parallel renders, the frame key, and the Internals of the mapper (caches of the
+ * pyramid, line summaries, error model and the last frame; screen, skip, budget and display).
+ */
+#ifndef vtkWaveletSplatVolumeMapperInternals_h
+#define vtkWaveletSplatVolumeMapperInternals_h
+
+#include "vtkWaveletSplatVolumeMapper.h"
+
+#include "vtkImageData.h"
+#include "vtkMultiProcessController.h"
+#include "vtkNew.h"
+#include "vtkRayCastImageDisplayHelper.h"
+#include "vtkSmartPointer.h"
+
+#include "vtkSplineWaveletPyramid.h"
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatBricks.h"
+#include "wsplatBudget.h"
+#include "wsplatImageBlocks.h"
+#include "wsplatRenderer.h"
+#include "wsplatSlabs.h"
+
+#include <array>
+#include <map>
+#include <vector>
+
+class vtkRenderer;
+class vtkVolume;
+
+namespace wsplat
+{
+namespace detail
+{
+// Collective reductions over the processes of a parallel render (identity in serial).
+struct Collective
+{
+  vtkMultiProcessController* C = nullptr;
+  bool Active() const { return this->C && this->C->GetNumberOfProcesses() > 1; }
+  int Min(int v) const
+  {
+    int r = v;
+    if (this->Active())
+      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MIN_OP);
+    return r;
+  }
+  int Max(int v) const
+  {
+    int r = v;
+    if (this->Active())
+      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
+    return r;
+  }
+  double Max(double v) const
+  {
+    double r = v;
+    if (this->Active())
+      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
+    return r;
+  }
+  void Sum(std::vector<double>& v) const
+  {
+    if (this->Active() && !v.empty())
+    {
+      std::vector<double> r(v.size());
+      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::SUM_OP);
+      v.swap(r);
+    }
+  }
+  void Min(std::vector<double>& v) const
+  {
+    if (this->Active() && !v.empty())
+    {
+      std::vector<double> r(v.size());
+      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::MIN_OP);
+      v.swap(r);
+    }
+  }
+  /// All processes agree; false everywhere when one of them failed.
+  bool All(bool ok) const { return this->Min(ok ? 1 : 0) != 0; }
+};
+
+/// Everything a frame's float image depends on: data, level, screen, geometry and settings.
+std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wsplat::RenderOptions& opt, int method,
+  vtkMTimeType dataTime, const wsplat::VolumeGeometry& geom);
+} // namespace detail
+} // namespace wsplat
+
+
+struct vtkWaveletSplatVolumeMapper::Internals
+{
+  vtkNew<vtkSplineWaveletPyramid> Pyramid;
+  vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
+  wsplat::SplatRenderer Engine;
+  vtkNew<vtkImageData> LastProjection;
+  // The error model of the pyramid (ErrorBudget), rebuilt when the pyramid or the volume's
+  // placement changes, and the last choice with what it was made for.
+  wsplat::ErrorModel Model;
+  std::vector<double> ModelKey, ChoiceKey;
+  wsplat::FrameChoice Choice;
+  glm::dvec3 ChoiceDirection{ 0.0 };
+  double ChoicePixel = 0;
+
+  /**
+   * The skip settings of a frame: SkipBelow's threshold from the level's cached line summaries
+   * (also attached to `view`), and the automatic skip of SkipFraction, whose default budget needs
+   * the level's truncation error and detail ratio; in parallel the whole level's histogram and
+   * energies (collective), so that every process skips what one process would.
+   */
+  void SetSkip(vtkWaveletSplatVolumeMapper* self, vtkSplineWaveletPyramid* pyr, const wsplat::detail::Collective& all, int level,
+    bool empty, wsplat::LevelView& view, wsplat::RenderOptions& opt, wsplat::RenderOptions::SkipScene& scene);
+  /**
+   * The cheapest level and grid step within `budget` (wsplatBudget.h), never finer than `finest`.
+   * A choice costs about 30 ms: it is re-used while the view direction stays within 2 degrees and
+   * the pixel within 5 % of the one it was made for (and nothing else changed).
+   */
+  wsplat::FrameChoice ChooseWithinBudget(vtkSplineWaveletPyramid* pyr, int levels, const wsplat::VolumeGeometry& geom,
+    const wsplat::Screen& screen, int degree, int gridDegree, int finest, double budget);
+  std::vector<unsigned char> RGBA;
+  // Pre-classified copy of the input and what it was made from.
+  vtkNew<vtkImageData> Classified;
+  vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;
+  vtkImageData* ClassifiedInput = nullptr;
+  // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
+  // The last frame and what it was made from: an unchanged scene is not splatted again.
+  std::vector<double> LastKey;
+  // Line summaries of the levels, for skipping empty lines without reading them.
+  std::map<int, wsplat::LineSummary> Lines;
+  vtkMTimeType LinesTime = 0;
+  wsplat::RenderResult LastResult;
+  double SecondsPerSplat = 2e-7;
+  double FixedSeconds = 0.01;
+  bool CostMeasured = false;
+  // This process's slab of a parallel render and the input extent it was read as.
+  wsplat::SlabPiece Slab;
+  int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
+  // Whole-volume energies of a parallel render's error prediction, for one level of one pyramid.
+  std::array<double, 5> Energies{ { 0, 0, 0, 0, 0 } };
+  vtkMTimeType EnergiesTime = 0;
+  int EnergiesLevel = -1;
+
+  // Image-block (sparse) input: its samples and level-0 bricks, and what they were made from.
+  wsplat::ImageBlockSamples BlockSamples;
+  std::vector<wsplat::CoefficientBrick> Bricks;
+  std::vector<wsplat::LineSummary> BrickLines;
+  std::vector<wsplat::LevelBlock> BrickViews;
+  wsplat::BrickStats BrickInfo;
+  double BricksMaxAbs = 0;
+  vtkDataObject* BricksInput = nullptr;
+  vtkMTimeType BricksTime = 0;
+  int BricksDegree = -1;
+
+  /// Parallel renders: the whole volume's energies for level j, summed over the owned slices
+  /// (collective; cached per level and pyramid).
+  const std::array<double, 5>& LevelEnergies(vtkSplineWaveletPyramid* pyr, const wsplat::detail::Collective& all, int level);
+  /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
+  bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::detail::Collective& all,
+    wsplat::Screen& screen);
+  /// The engine options of the mapper's settings (clipping planes included, no skip threshold).
+  wsplat::RenderOptions Options(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, bool interactive)
+  {
+    wsplat::RenderOptions opt;
+    opt.SplatDegree = self->SplineDegree;
+    opt.Step = self->Step;
+    opt.GridDegree = self->GridDegree == 2 ? 1 : (self->GridDegree == 4 ? 3 : self->GridDegree);
+    opt.Method = self->Method == FULL_RESOLUTION ? wsplat::SplatMethod::FullResolution
+                                                 : wsplat::SplatMethod::LeastSquares;
+    opt.Oversampling = self->Oversampling;
+    opt.Kernel = self->Kernel == KERNEL_TABLE ? wsplat::SplatKernel::Table : wsplat::SplatKernel::SliceStencils;
+    opt.AccurateError = !interactive;
+    opt.Parallel = wsplat::SMPParallelFor();
+    this->AddClipPlanes(self, vol, opt);
+    return opt;
+  }
+  /// Clipping planes and the cropping sub-volume as world half-spaces.
+  void AddClipPlanes(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt);
+  /// Keep the float image as LastProjection, map it through the transfer function and draw it.
+  void Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r,
+    const wsplat::Screen& screen);
+};
+
+
+#endif

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatSliceCorrelate.h"
+
+#include <algorithm>
+#include <cstring>
+
+// The correlation kernel is compiled for AVX-512, AVX2+FMA and the baseline, picked at load time.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WSPLAT_NO_TARGET_CLONES)
+#define WSPLAT_TARGET_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define WSPLAT_TARGET_CLONES
+#endif
+
+namespace wsplat
+{
+#if defined(__GNUC__)
+// The 64-byte vector type is internal to this file (no ABI crosses it): the baseline clone's
+// warning about passing it by value does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+namespace
+{
+typedef float Float16 __attribute__((vector_size(64)));
+inline Float16 Load16(const float* p)
+{
+  Float16 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+} // namespace
+WSPLAT_TARGET_CLONES
+void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
+  double* out)
+{
+  for (int x = xa; x < xb; x += Lanes)
+  {
+    // Four accumulator pairs, one per tap column modulo 4: independent FMA chains.
+    Float16 acc[4][2] = {};
+    for (int b = 0; b < sh; ++b)
+    {
+      const float* row = img - b * stride + x;
+      const float* w = s + b * sw;
+      int a = 0;
+      for (; a + 4 <= sw; a += 4)
+      {
+        for (int k = 0; k < 4; ++k)
+        {
+          acc[k][0] += w[a + k] * Load16(row - a - k);
+          acc[k][1] += w[a + k] * Load16(row - a - k + 16);
+        }
+      }
+      for (; a < sw; ++a)
+      {
+        acc[0][0] += w[a] * Load16(row - a);
+        acc[0][1] += w[a] * Load16(row - a + 16);
+      }
+    }
+    const Float16 s0 = (acc[0][0] + acc[1][0]) + (acc[2][0] + acc[3][0]);
+    const Float16 s1 = (acc[0][1] + acc[1][1]) + (acc[2][1] + acc[3][1]);
+    float sum[Lanes];
+    std::memcpy(sum, &s0, sizeof(s0));
+    std::memcpy(sum + 16, &s1, sizeof(s1));
+    const int n = std::min(Lanes, xb - x);
+    for (int t = 0; t < n; ++t)
+    {
+      out[x + t] += scale * sum[t];
+    }
+  }
+}
+#else
+void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
+  double* out)
+{
+  for (int x = xa; x < xb; x += Lanes)
+  {
+    float acc[Lanes] = {};
+    for (int b = 0; b < sh; ++b)
+    {
+      const float* row = img - b * stride + x;
+      const float* w = s + b * sw;
+      for (int a = 0; a < sw; ++a)
+      {
+        for (int t = 0; t < Lanes; ++t)
+        {
+          acc[t] += w[a] * row[t - a];
+        }
+      }
+    }
+    const int n = std::min(Lanes, xb - x);
+    for (int t = 0; t < n; ++t)
+    {
+      out[x + t] += scale * acc[t];
+    }
+  }
+}
+#endif
+} // namespace wsplat

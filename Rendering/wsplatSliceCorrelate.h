@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatSliceCorrelate.h
+ * @brief The inner loop of the slice splat (wsplatSliceSplat.h): one output row of the float
+ * correlation of a slice image with a stencil, and the denormal guard around it (no VTK types).
+ *
+ * The correlation is compiled for AVX-512, AVX2+FMA and the baseline (GCC target clones, picked at
+ * load time). Thread safety: plain functions; DenormalsOff changes the calling thread's FP mode.
+ */
+#ifndef wsplatSliceCorrelate_h
+#define wsplatSliceCorrelate_h
+
+#include <cstddef>
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
+
+namespace wsplat
+{
+/// Flush denormal floats to zero in this thread while it lives (products of tiny coefficients and
+/// stencil tails are below float's normal range; denormal arithmetic is ~100x slower on x86).
+struct DenormalsOff
+{
+#if defined(__SSE__) || defined(__x86_64__)
+  unsigned Saved = _mm_getcsr();
+  DenormalsOff() { _mm_setcsr(this->Saved | 0x8040u); } // FTZ | DAZ
+  ~DenormalsOff() { _mm_setcsr(this->Saved); }
+#endif
+};
+
+constexpr int Lanes = 32; // output nodes per accumulator block (the image rows carry this much slack)
+
+/**
+ * out[x] += scale sum_{b < sh} sum_{a < sw} s[b sw + a] img[x - a - b stride] for x in [xa, xb): the
+ * float accumulation of one output row of one slice image, added to the double row once. The
+ * image rows must carry Lanes floats of slack past xb.
+ */
+void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
+  double* out);
+} // namespace wsplat
+#endif
