@@ -1238,10 +1238,22 @@ int CmdRender(int argc, char** argv)
   }
   double truncation = 0;
   double modelSeconds = 0, modelError = -1;
-  if (autoLevel || a.Has("--model-error"))
+  const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
+  if (a.Has("--model-error") && !lsq)
   {
-    // The error model of the pyramid (wsplatBudget.h): the cheapest level and grid step h whose
-    // modelled error meets the budget, never finer than the screen footprint; --step fixes h.
+    Fail("--model-error models Method 2 (--method lsq) only", 2);
+  }
+  if (autoLevel && !lsq)
+  {
+    // Method 1 samples the exact splats: only the dropped details err; never finer than the footprint.
+    level = AutoLevel(levels, FootprintLevel(geom, screen.Pixel), budget,
+      [&](int j) { return p.Filter->GetTruncationError(j); });
+  }
+  else if (autoLevel || a.Has("--model-error"))
+  {
+    // The error model of the pyramid (wsplatBudget.h): with --level auto the cheapest level and
+    // grid step h whose modelled error meets the budget, never finer than the screen footprint
+    // (--step fixes h); with --model-error the model's value for the given level and h.
     const auto tModel = Clock::now();
     std::vector<wsplat::LevelView> all(static_cast<std::size_t>(std::min(levels, 4)));
     for (std::size_t j = 0; j < all.size(); ++j)
@@ -1251,21 +1263,20 @@ int CmdRender(int argc, char** argv)
     }
     wsplat::ErrorModel model;
     model.Build(all, geom, opt.SplatDegree, opt.Parallel);
-    const int footprint = std::min(static_cast<int>(all.size()) - 1, FootprintLevel(geom, screen.Pixel));
-    const wsplat::FrameChoice c = a.Has("--step")
-      ? wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget, opt.Step,
-          opt.Parallel)
-      : wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, static_cast<int>(all.size()) - 1, budget,
-          opt.Parallel);
     if (autoLevel)
     {
+      const int footprint = std::min(static_cast<int>(all.size()) - 1, FootprintLevel(geom, screen.Pixel));
+      const int coarsest = static_cast<int>(all.size()) - 1;
+      const wsplat::FrameChoice c = a.Has("--step")
+        ? wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, coarsest, budget, opt.Step, opt.Parallel)
+        : wsplat::ChooseFrame(model, screen, opt.GridDegree, footprint, coarsest, budget, opt.Parallel);
       level = c.Level;
       opt.Step = c.Step;
       modelError = c.PredictedError;
     }
-    else
+    else if (level < model.Levels())
     {
-      modelError = level < model.Levels() ? model.Predict(level, screen.Frame, opt.GridDegree, opt.Step, true) : -1;
+      modelError = model.Predict(level, screen.Frame, opt.GridDegree, opt.Step, true);
     }
     modelSeconds = Since(tModel);
   }

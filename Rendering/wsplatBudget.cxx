@@ -532,7 +532,7 @@ double ErrorModel::Cost(int j, const Screen& screen, double step) const
 
 double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes)
 {
-  // Measured (docs/performance.md): 4.7 ns a splat at h >= 1, growing like h^-1.1 below and by
+  // Measured (docs/budget.md, "Cost"): 4.7 ns a splat at h >= 1, growing like h^-1.1 below and by
   // 1 + 0.1 (P^2 - 1) for steps P / M; 8 us a slice (the same growth); 14 ns a grid node (Gram
   // filter, display); 6.5 ns a pixel; 0.5 ms set-up.
   const double finer = (step < 1 ? std::pow(1.0 / step, 1.1) : 1.0) * (1.0 + 0.1 * (classes * classes - 1));

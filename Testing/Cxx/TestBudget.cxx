@@ -89,8 +89,7 @@ TEST(Budget, AxisTruncationMatchesRenderedAxisViews)
     {
       const RenderResult rj = r.Render(s.Views[j], j, s.Geometry, sc, opt);
       const double measured = RelL2(rj.Image, r0.Image);
-      // Measured agreement 2.5-5 % (the model above): pixel sums sample the X-rays, the domain shares
-      // at the faces are approximated in the model.
+      // Measured agreement 2.5-5 % (the model slightly above): the pixel sums sample the X-rays.
       EXPECT_NEAR(model.AxisTruncation(j, a), measured, 0.08 * measured) << "axis " << a << " level " << j;
       EXPECT_NEAR(model.Truncation(j, t), model.AxisTruncation(j, a), 1e-12);
     }
@@ -152,5 +151,25 @@ TEST(Budget, PredictionWithinTwiceTheMeasuredErrorAndTheChoiceMeetsTheBudget)
         EXPECT_LE(c.Cost, 2.0 * w.Cost) << budget << ": level " << w.J << " h " << w.H << " is cheaper";
       }
     }
+  }
+}
+
+TEST(Budget, ModelledCostFollowsTheWork)
+{
+  // The cost model is the chooser's only notion of speed: finer grids, more coefficients, more
+  // classes (steps P / M with P > 1) and finer levels cost more (its constants: docs/budget.md).
+  EXPECT_GT(FrameCost(1e6, 100, 0.25, 1e5, 1e5), FrameCost(1e6, 100, 0.5, 1e5, 1e5));
+  EXPECT_GT(FrameCost(1e6, 100, 0.5, 1e5, 1e5), FrameCost(1e6, 100, 1.0, 1e5, 1e5));
+  EXPECT_GT(FrameCost(2e6, 100, 1.0, 1e5, 1e5), FrameCost(1e6, 100, 1.0, 1e5, 1e5));
+  EXPECT_GT(FrameCost(1e6, 100, 1.5, 1e5, 1e5, 3), FrameCost(1e6, 100, 1.0, 1e5, 1e5, 1));
+  const Scene& s = Waves();
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.48, -0.36, 0.8)), glm::dvec3(0, 1, 0));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 160, 160);
+  for (int j = 0; j + 1 < model.Levels(); ++j)
+  {
+    EXPECT_GT(model.Cost(j, sc, 1.0), model.Cost(j + 1, sc, 1.0)) << j;
+    EXPECT_GT(model.Cost(j, sc, 0.25), model.Cost(j, sc, 1.0)) << j;
   }
 }
