@@ -52,7 +52,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonTransforms ImagingCore ParallelCore RenderingCore RenderingVolume RenderingOpenGL2
   RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOLegacy
   ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources ChartsCore ViewsContext2D
-  RenderingContextOpenGL2 CommonColor)
+  RenderingContextOpenGL2 CommonColor jsoncpp)
 
 # Distributed rendering (mpirun -np K wsplat render ...) when VTK has its MPI module.
 find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)

@@ -1,4 +1,6 @@
-add_executable(wsplat wsplat.cxx wsplatIO.cxx wsplatBench.cxx wsplatBenchRotate.cxx)
+add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
+  wsplatRender.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx wsplatBench.cxx
+  wsplatBenchRotate.cxx)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${PROJECT_VERSION}"
   WSPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/Filters")
@@ -7,7 +9,7 @@ target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
-  VTK::ImagingCore)
+  VTK::ImagingCore VTK::jsoncpp VTK::vtksys)
 if(TARGET VTK::ParallelMPI)
   target_link_libraries(wsplat PRIVATE VTK::ParallelMPI VTK::ParallelCore)
   target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_MPI=1)

@@ -1,0 +1,452 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `wsplat render`: the options, the dense path and the output routine shared by all paths.
+#include "wsplatRender.h"
+
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatBudget.h"
+#include "wsplatCommon.h"
+#include "wsplatVTKBridge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace wsplatcli
+{
+namespace
+{
+CommandLine RenderCommandLine()
+{
+  CommandLine c("render", "wsplat render INPUT [options] --output OUT.vti|OUT.png [--json]",
+    "Geometry: rays run along t = the normalised --direction (or e_t of eq. (2) from --angles, with\n"
+    "e_u, e_v as screen axes); otherwise screen x = t x v and y = v, v = --up made orthogonal to t.\n"
+    "The N x N screen is centred on the centre of the volume's world bounding box; pixel (i, j) is at\n"
+    "centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.\n"
+    "\n"
+    "Dense inputs render in this process; .vdb inputs with --sparse from their blocks; under mpirun\n"
+    "every rank renders a slab of the volume and rank 0 writes the sum. Every option below means the\n"
+    "same on every path, or the path refuses it with an error.\n");
+  c.Value("--direction", "x,y,z", "view direction (default 0,0,1)")
+    .Value("--angles", "a,b", "Euler angles alpha, beta in radians (instead of --direction/--up)")
+    .Value("--up", "x,y,z", "view up (default 0,1,0)")
+    .Value("--size", "N", "image size in pixels (default 512)")
+    .Value("--pixel", "P", "pixel size in world units (default: the whole volume fits)")
+    .Value("--level", "J|auto",
+      "pyramid level (default 0); auto picks the cheapest level (0-3) and grid\n"
+      "step h whose modelled error meets --error-budget, never finer than the\n"
+      "screen footprint (--step fixes h; under mpirun: the level only)")
+    .Value("--error-budget", "E", "relative error budget for --level auto (default 0.02)")
+    .Value("--step", "H", "grid step h of level 0, in voxels (default 1; grid step 2^J h)")
+    .Value("--grid-degree", "n", "grid B-spline degree 0, 1, 3 (default) or 5")
+    .Value("--method", "lsq|full",
+      "lsq: least-squares splats on the adaptive grid (Method 2, default);\n"
+      "full: full-resolution point splats (Method 1)")
+    .Value("--degree", "n", "volume spline degree 1, 3 (default) or 5")
+    .Value("--kernel", "K",
+      "Method 2's kernels: slices (default: the grid on the projected lattice,\n"
+      "exact stencils per slice) or table (the screen-aligned grid with a kernel\n"
+      "table, bilinear in the phase)")
+    .Value("--oversampling", "Q", "kernel-table points per grid step (default 32; table kernels, Method 1)")
+    .Value("--output", "FILE", ".vti: float line integrals (world units); .png: displayed image")
+    .Flag("--json", "print one JSON object with level, step, grid_degree, predicted_error, time_s")
+    .Flag("--reference", "also print the relative L2 error against the closed form (phantoms only)")
+    .Value("--grid", "NAME", "grid of a .vdb INPUT (default: the first; level sets become densities)")
+    .Value("--skip-below", "R",
+      "skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the\n"
+      "bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error")
+    .Flag("--model-error", "add the error model's prediction for this level and h (model_error)")
+    .Value("--skip-fraction", "F",
+      "skip, by default, the smallest coefficients whose splats together cannot\n"
+      "change the image by more than F x the error budget in relative L2 (default\n"
+      "0.1; 0: off; budget: --error-budget with --level auto, else the predicted\n"
+      "error); the JSON reports skip_threshold, skip_budget and skip_l2_bound")
+    .Flag("--sparse",
+      ".vdb INPUT: read only the 32^3 blocks around active voxels and build level-0\n"
+      "coefficients in bricks near them, never the dense box (level 0 only; the\n"
+      "JSON adds \"sparse\": blocks, voxels, bricks, coefficients, box_voxels)");
+  return c;
+}
+
+/// One of `allowed`, or Fail naming the option.
+std::string OneOf(const CommandLine& c, const std::string& name, const std::string& fallback,
+  const std::vector<std::string>& allowed)
+{
+  const std::string v = c.Get(name, fallback);
+  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+  {
+    std::string list;
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+    {
+      list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + allowed[i];
+    }
+    Fail(name + " must be " + list + ", got '" + v + "'", 2);
+  }
+  return v;
+}
+
+int OneOfInt(const CommandLine& c, const std::string& name, int fallback, const std::vector<int>& allowed)
+{
+  const int v = c.Int(name, fallback);
+  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+  {
+    std::string list;
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+    {
+      list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + std::to_string(allowed[i]);
+    }
+    Fail(name + " must be " + list, 2);
+  }
+  return v;
+}
+} // namespace
+
+bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
+{
+  CommandLine c = RenderCommandLine();
+  if (!c.Parse(argc, argv, 2))
+  {
+    return false;
+  }
+  if (c.Positional().size() != 1)
+  {
+    Fail("wsplat render: exactly one INPUT is needed (see 'wsplat render --help')", 2);
+  }
+  q.Input = c.Positional()[0];
+  if (!c.Has("--output"))
+  {
+    Fail("wsplat render: --output OUT.vti|OUT.png is required", 2);
+  }
+  q.Output = c.Get("--output");
+  if (!EndsWith(q.Output, ".vti") && !EndsWith(q.Output, ".png"))
+  {
+    Fail("wsplat render: --output must end in .vti or .png", 2);
+  }
+  c.Excludes("--angles", { "--direction", "--up" }, "the angles give both");
+  try
+  {
+    if (c.Has("--angles"))
+    {
+      const std::vector<std::string> ang = c.StringList("--angles", "");
+      if (ang.size() != 2)
+      {
+        Fail("--angles needs alpha,beta", 2);
+      }
+      q.Frame = wsplat::FrameFromAngles(ToDouble(ang[0], "--angles"), ToDouble(ang[1], "--angles"));
+    }
+    else
+    {
+      q.Frame = wsplat::FrameFromDirectionUp(
+        c.Vec3("--direction", glm::dvec3(0, 0, 1)), c.Vec3("--up", glm::dvec3(0, 1, 0)));
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what(), 2);
+  }
+  q.Size = c.Int("--size", 512);
+  if (q.Size < 1 || q.Size > 16384)
+  {
+    Fail("--size must be in [1, 16384]", 2);
+  }
+  q.Pixel = c.Double("--pixel", 0);
+  if (c.Has("--pixel") && !(q.Pixel > 0))
+  {
+    Fail("--pixel must be positive", 2);
+  }
+  wsplat::RenderOptions& opt = q.Options;
+  opt.Step = c.Double("--step", 1);
+  q.StepGiven = c.Has("--step");
+  if (!(opt.Step >= 1.0 / 64) || opt.Step > 64)
+  {
+    Fail("--step must be in [1/64, 64]", 2);
+  }
+  opt.GridDegree = OneOfInt(c, "--grid-degree", 3, { 0, 1, 3, 5 });
+  q.Method = OneOf(c, "--method", "lsq", { "lsq", "full" });
+  opt.Method = q.Method == "lsq" ? wsplat::SplatMethod::LeastSquares : wsplat::SplatMethod::FullResolution;
+  opt.SplatDegree = OneOfInt(c, "--degree", 3, { 1, 3, 5 });
+  opt.Oversampling = c.Int("--oversampling", 32);
+  if (opt.Oversampling < 1 || opt.Oversampling > 256)
+  {
+    Fail("--oversampling must be in [1, 256]", 2);
+  }
+  opt.Kernel = OneOf(c, "--kernel", "slices", { "slices", "table" }) == "table" ? wsplat::SplatKernel::Table
+                                                                              : wsplat::SplatKernel::SliceStencils;
+  opt.SkipFraction = c.Double("--skip-fraction", 0.1);
+  if (!(opt.SkipFraction >= 0) || opt.SkipFraction >= 1)
+  {
+    Fail("--skip-fraction must be in [0, 1)", 2);
+  }
+  q.SkipBelow = c.Double("--skip-below", 0);
+  if (!(q.SkipBelow >= 0) || q.SkipBelow >= 1)
+  {
+    Fail("--skip-below must be in [0, 1)", 2);
+  }
+  opt.Parallel = wsplat::SMPParallelFor();
+  q.AutoLevel = c.Get("--level") == "auto";
+  q.Level = q.AutoLevel ? 0 : c.Int("--level", 0);
+  if (q.Level < 0)
+  {
+    Fail("--level must be >= 0 or auto", 2);
+  }
+  q.Budget = c.Double("--error-budget", 0.02);
+  if (!(q.Budget > 0))
+  {
+    Fail("--error-budget must be positive", 2);
+  }
+  q.Grid = c.Get("--grid");
+  q.Json = c.Has("--json");
+  q.Reference = c.Has("--reference");
+  q.ModelError = c.Has("--model-error");
+  q.Sparse = c.Has("--sparse");
+  if (q.ModelError && opt.Method != wsplat::SplatMethod::LeastSquares)
+  {
+    Fail("--model-error models Method 2 (--method lsq) only", 2);
+  }
+  if (q.Reference && !HasClosedForm(q.Input))
+  {
+    Fail("--reference needs a phantom with a closed-form X-ray (phantom:blobs, blob, sparse or ellipsoid), "
+         "not '" + q.Input + "'", 2);
+  }
+  if (q.Sparse)
+  {
+    if (q.AutoLevel || q.Level != 0)
+    {
+      Fail("wsplat render: --sparse renders level 0 only (--level " + c.Get("--level") + ")", 2);
+    }
+    if (q.ModelError)
+    {
+      Fail("wsplat render: --model-error models the dense pyramid, not --sparse bricks", 2);
+    }
+  }
+  return true;
+}
+
+wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometry& g, const wsplat::pyramid::Dims& size)
+{
+  wsplat::Screen s = wsplat::SplatRenderer::FitScreen(g, size, q.Frame, q.Size, q.Size);
+  if (q.Pixel > 0)
+  {
+    s.Pixel = q.Pixel;
+  }
+  return s;
+}
+
+int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel)
+{
+  const double sMin = std::min({ g.Spacing[0], g.Spacing[1], g.Spacing[2] });
+  return std::max(0, static_cast<int>(std::floor(std::log2(pixel / sMin))));
+}
+
+int CoarsestWithin(int levels, int footprint, double budget, const std::function<double(int)>& predict)
+{
+  int best = 0;
+  for (int j = levels - 1; j >= 0; --j)
+  {
+    if (predict(j) <= budget)
+    {
+      best = j;
+      break;
+    }
+  }
+  return std::min(levels - 1, std::max(best, footprint));
+}
+
+RenderOutcome RenderDense(const RenderRequest& q)
+{
+  RenderOutcome out;
+  wsplat::RenderOptions opt = q.Options;
+  const auto tLoad = Clock::now();
+  auto img = Load(q.Input, q.Grid);
+  out.Times["load"] = Since(tLoad);
+  PyramidData p = BuildPyramid(img, opt.SplatDegree, q.AutoLevel ? -1 : q.Level + 1, true, false);
+  out.Times["pyramid"] = p.Seconds;
+  out.Levels = p.Filter->GetNumberOfOutputLevels();
+  int level = q.Level;
+  if (level >= out.Levels)
+  {
+    Fail("--level " + std::to_string(level) + " does not exist: this volume has levels 0.." +
+      std::to_string(out.Levels - 1));
+  }
+  wsplat::LevelView view0;
+  wsplat::VolumeGeometry geom;
+  wsplat::LevelFromImage(p.Filter->GetLevelImage(0), view0, geom);
+  out.Screen = RequestScreen(q, geom, view0.Size);
+  const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
+  double modelSeconds = 0;
+  if (q.AutoLevel && !lsq)
+  {
+    // Method 1 samples the exact splats: only the dropped details err; never finer than the footprint.
+    level = CoarsestWithin(out.Levels, FootprintLevel(geom, out.Screen.Pixel), q.Budget,
+      [&](int j) { return p.Filter->GetTruncationError(j); });
+  }
+  else if (q.AutoLevel || q.ModelError)
+  {
+    // The error model of the pyramid (wsplatBudget.h): with --level auto the cheapest level and
+    // grid step h whose modelled error meets the budget, never finer than the screen footprint
+    // (--step fixes h); with --model-error the model's value for the given level and h.
+    const auto tModel = Clock::now();
+    std::vector<wsplat::LevelView> all(static_cast<std::size_t>(std::min(out.Levels, 4)));
+    for (std::size_t j = 0; j < all.size(); ++j)
+    {
+      wsplat::VolumeGeometry unused;
+      wsplat::LevelFromImage(p.Filter->GetLevelImage(static_cast<int>(j)), all[j], unused);
+    }
+    wsplat::ErrorModel model;
+    model.Build(all, geom, opt.SplatDegree, opt.Parallel);
+    if (q.AutoLevel)
+    {
+      const int coarsest = static_cast<int>(all.size()) - 1;
+      const int footprint = std::min(coarsest, FootprintLevel(geom, out.Screen.Pixel));
+      const wsplat::FrameChoice choice = q.StepGiven
+        ? wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, footprint, coarsest, q.Budget, opt.Step, opt.Parallel)
+        : wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, footprint, coarsest, q.Budget, opt.Parallel);
+      level = choice.Level;
+      opt.Step = choice.Step;
+      out.ModelError = choice.PredictedError;
+    }
+    else if (level < model.Levels())
+    {
+      out.ModelError = model.Predict(level, out.Screen.Frame, opt.GridDegree, opt.Step, true);
+    }
+    modelSeconds = Since(tModel);
+  }
+  out.Times["model"] = modelSeconds;
+  out.Truncation = p.Filter->GetTruncationError(level);
+  wsplat::LevelView view;
+  wsplat::VolumeGeometry unused;
+  wsplat::LevelFromImage(p.Filter->GetLevelImage(level), view, unused);
+  wsplat::LineSummary lines;
+  double summarySeconds = 0;
+  if (q.SkipBelow > 0 || opt.SkipFraction > 0)
+  {
+    // One pass per volume: line maxima and the mass by exponent give the thresholds and let the
+    // splat pass over empty lines.
+    const auto tSummary = Clock::now();
+    lines = wsplat::SummarizeLines(view, opt.Parallel);
+    summarySeconds = Since(tSummary);
+    view.Lines = &lines;
+    double cmax = 0;
+    for (float m : lines.MaxAbs)
+    {
+      cmax = std::max(cmax, static_cast<double>(m));
+    }
+    opt.SkipBelow = q.SkipBelow * cmax;
+  }
+  out.Times["summary"] = summarySeconds;
+  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error.
+  opt.SkipBudget = q.AutoLevel ? q.Budget : 0.0;
+  opt.LevelError = out.Truncation;
+  opt.DetailRatio = p.Filter->GetDetailRatio(level);
+  wsplat::SplatRenderer renderer;
+  try
+  {
+    out.Result = renderer.Render(view, level, geom, out.Screen, opt);
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  // Method 1 samples the exact splats: only the dropped details (and the table) err.
+  out.Predicted = lsq ? p.Filter->PredictError(level, out.Result.PredictedError) : out.Truncation;
+  std::ostringstream line;
+  line << "level " << level << ", h = " << out.Result.Step << ", grid degree " << out.Result.GridDegree
+       << ", predicted error " << out.Predicted << ", frame "
+       << out.Result.TablesSeconds + out.Result.SplatSeconds + out.Result.FiltersSeconds << " s (pyramid "
+       << p.Seconds << " s)";
+  out.Summary = line.str();
+  return out;
+}
+
+void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
+{
+  if (!out.Writer)
+  {
+    return;
+  }
+  const wsplat::RenderResult& r = out.Result;
+  WriteImage(q.Output, r.Image, r.Width, r.Height, out.Screen.Pixel);
+  const double refError = q.Reference ? ReferenceError(q.Input, r.Image, out.Screen) : -1;
+  const double frame = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
+  if (!q.Json)
+  {
+    std::cout << out.Summary;
+    if (refError >= 0)
+    {
+      std::cout << ", error vs closed form " << refError;
+    }
+    std::cout << " -> " << q.Output << "\n";
+    return;
+  }
+  Json::Value d(Json::objectValue);
+  d["level"] = r.Level;
+  d["step"] = JsonNumber(r.Step);
+  d["grid_step"] = JsonNumber(r.GridStep);
+  d["grid_degree"] = r.GridDegree;
+  d["method"] = q.Method;
+  d["predicted_error"] = JsonNumber(out.Predicted);
+  d["splat_error"] = JsonNumber(r.PredictedError);
+  d["truncation_error"] = JsonNumber(out.Truncation);
+  if (out.ModelError >= 0)
+  {
+    d["model_error"] = JsonNumber(out.ModelError);
+  }
+  d["size"] = q.Size;
+  d["pixel"] = JsonNumber(out.Screen.Pixel);
+  d["splats"] = static_cast<Json::UInt64>(r.Splats);
+  d["skipped"] = static_cast<Json::UInt64>(r.Skipped);
+  d["skip_error_bound"] = JsonNumber(r.SkipErrorBound());
+  d["skip_fraction"] = JsonNumber(q.Options.SkipFraction);
+  d["skip_threshold"] = JsonNumber(r.SkipThreshold);
+  d["skip_budget"] = JsonNumber(r.SkipBudget);
+  d["skip_l2_bound"] = JsonNumber(r.SkipL2Bound);
+  d["grid"].append(r.GridNu);
+  d["grid"].append(r.GridNv);
+  d["kernel"] = r.SliceGrid ? "slices" : "table";
+  if (r.SliceGrid)
+  {
+    d["slice_axis"] = r.SliceAxis;
+    d["grid_steps"].append(JsonNumber(r.GridSteps[0]));
+    d["grid_steps"].append(JsonNumber(r.GridSteps[1]));
+  }
+  d["projected_mass"] = JsonNumber(r.GridMass);
+  d["levels"] = out.Levels;
+  if (refError >= 0)
+  {
+    d["reference_error"] = JsonNumber(refError);
+  }
+  Json::Value& t = out.Times;
+  t["tables"] = JsonNumber(r.TablesSeconds);
+  t["splat"] = JsonNumber(r.SplatSeconds);
+  t["filters"] = JsonNumber(r.FiltersSeconds);
+  t["frame"] = JsonNumber(frame);
+  if (!t.isMember("total"))
+  {
+    t["total"] = JsonNumber(t.get("load", 0.0).asDouble() + t.get("pyramid", 0.0).asDouble() + frame);
+  }
+  d["time_s"] = t;
+  for (const std::string& k : out.Extra.getMemberNames())
+  {
+    d[k] = out.Extra[k];
+  }
+  d["output"] = q.Output;
+  PrintJson(std::cout, d);
+}
+
+int CmdRender(int argc, char** argv)
+{
+  RenderRequest q;
+  if (!ParseRenderRequest(argc, argv, q))
+  {
+    return 0;
+  }
+  const int ranks = LaunchedRanks();
+  if (q.Sparse && ranks > 1)
+  {
+    Fail("wsplat render: --sparse renders in one process (launched on " + std::to_string(ranks) + " ranks)", 2);
+  }
+  RenderOutcome out = q.Sparse ? RenderSparse(q) : ranks > 1 ? RenderDistributed(argc, argv, q) : RenderDense(q);
+  WriteOutcome(q, out);
+  return 0;
+}
+} // namespace wsplatcli

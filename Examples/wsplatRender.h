@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatRender.h
+ * @brief `wsplat render`: one option parser, one request, three sources of a frame (the dense
+ * volume, the sparse OpenVDB bricks, the distributed slabs under mpirun) and one output routine.
+ *
+ * Every option is validated once, in ParseRenderRequest, and means the same on every path, or the
+ * path refuses it with an error that names the option (the sparse path renders level 0 only; the
+ * error model of --model-error needs the whole volume in one process; --reference needs a phantom
+ * with a closed form).
+ */
+#ifndef wsplatRender_h
+#define wsplatRender_h
+
+#include "wsplatCommandLine.h"
+#include "wsplatJson.h"
+#include "wsplatRenderer.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace wsplatcli
+{
+/// Everything `wsplat render` was asked, validated.
+struct RenderRequest
+{
+  std::string Input, Output, Grid, Method;
+  wsplat::ScreenFrame Frame;
+  int Size = 512;
+  double Pixel = 0; ///< 0: the whole volume fits
+  wsplat::RenderOptions Options;
+  int Level = 0;
+  bool AutoLevel = false;
+  bool StepGiven = false; ///< --step given: --level auto keeps h
+  double Budget = 0.02;
+  double SkipBelow = 0; ///< --skip-below R (relative to max |c|)
+  bool Json = false, Reference = false, ModelError = false, Sparse = false;
+};
+
+/// What a path rendered, for the output routine (only the writing rank fills it all).
+struct RenderOutcome
+{
+  bool Writer = true;         ///< this process writes the image and the report
+  wsplat::RenderResult Result; ///< image, grid, skip and timing of the frame (sums over ranks)
+  wsplat::Screen Screen;
+  int Levels = 1;
+  double Predicted = 0, Truncation = 0, ModelError = -1;
+  Json::Value Times{ Json::objectValue }; ///< load, pyramid, ... (the frame's stages are added)
+  Json::Value Extra{ Json::objectValue }; ///< path-specific keys: "sparse", "ranks", "per_rank"
+  std::string Summary;        ///< the text line without --json
+};
+
+/// Parse and validate `wsplat render` (argv[2..]); false after --help.
+bool ParseRenderRequest(int argc, char** argv, RenderRequest& request);
+
+/// The screen for a volume's geometry and size: fitted, or the request's --pixel.
+wsplat::Screen RequestScreen(const RenderRequest& request, const wsplat::VolumeGeometry& g, const wsplat::pyramid::Dims& size);
+
+RenderOutcome RenderDense(const RenderRequest& request);
+RenderOutcome RenderSparse(const RenderRequest& request);
+/// Ranks of an MPI launch (OpenMPI, MPICH/PMI); 1 otherwise or when built without MPI.
+int LaunchedRanks();
+RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& request);
+
+/// --level auto's rule where no grid model applies (Method 1, under mpirun): the coarsest of
+/// levels 0..levels-1 whose predicted error meets the budget, never finer than the footprint.
+int CoarsestWithin(int levels, int footprint, double budget, const std::function<double(int)>& predict);
+/// Screen footprint: the finest level the pixel still resolves, floor(log2(pixel / voxel)).
+int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel);
+
+/// Write the image and print the report (JSON or one line) of an outcome.
+void WriteOutcome(const RenderRequest& request, RenderOutcome& outcome);
+
+int CmdRender(int argc, char** argv);
+} // namespace wsplatcli
+#endif

@@ -1,0 +1,328 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * `mpirun -np K wsplat render ...`: rank r reads the slab of slices it owns plus ghost slices,
+ * builds the pyramid of that piece, splats the level-J coefficients it owns onto the same screen,
+ * and the float images are summed (in double) on rank 0. Ghosts: 24 + 26 2^J slices on each
+ * side, where the prefilter's pole (|z| = 0.27) and the REDUCE poles (|z| <= 0.54 per coarse
+ * sample) have decayed below 1e-13 and 1e-7; piece starts are aligned to 2^J slices so that coarse
+ * coefficient k of the piece is global coefficient k + start / 2^J. With --level auto the pieces
+ * are cut for levels up to DistributedAutoCoarsest, the level energies are summed over the owned
+ * slices of all ranks, and every rank picks the same level by the single-process rule. The skips
+ * (--skip-below, the automatic one) use the whole volume's maximum and histogram.
+ */
+#include "wsplatRender.h"
+
+#include "wsplatCommon.h"
+
+#ifdef WSPLAT_HAVE_MPI
+#include "vtkCommunicator.h"
+#include "vtkMPIController.h"
+#include "vtkNew.h"
+#include "wsplatErrorModel.h"
+#include "wsplatIO.h"
+#include "wsplatSlabs.h"
+#include "wsplatVTKBridge.h"
+#endif
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace wsplatcli
+{
+int LaunchedRanks()
+{
+#ifdef WSPLAT_HAVE_MPI
+  for (const char* v : { "OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS" })
+  {
+    const char* s = std::getenv(v);
+    if (s && std::atoi(s) > 1)
+    {
+      return std::atoi(s);
+    }
+  }
+#endif
+  return 1;
+}
+
+#ifdef WSPLAT_HAVE_MPI
+namespace
+{
+/// Coarsest level `--level auto` considers under mpirun (ghosts 24 + 26 2^3 slices).
+constexpr int DistributedAutoCoarsest = 3;
+
+/// The failure of a collective step, already reported by every rank: exit 1 without a message.
+[[noreturn]] void FailQuietly()
+{
+  Fail(std::string(), 1);
+}
+} // namespace
+
+RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
+{
+  if (q.ModelError)
+  {
+    Fail("wsplat render: --model-error needs the whole volume in one process (not under mpirun)", 2);
+  }
+  vtkNew<vtkMPIController> mpi;
+  mpi->Initialize(&argc, &argv);
+  struct Finalizer
+  {
+    vtkMPIController* C;
+    ~Finalizer() { this->C->Finalize(); }
+  } finalizer{ mpi };
+  const int rank = mpi->GetLocalProcessId(), K = mpi->GetNumberOfProcesses();
+  std::string error;
+  // Every rank agrees before each collective step, so a failing rank never leaves others waiting.
+  auto allOk = [&](bool ok) {
+    int mine = ok ? 1 : 0, all = 0;
+    mpi->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+    if (!all)
+    {
+      std::fprintf(stderr, "wsplat: error (rank %d of %d): %s\n", rank, K,
+        ok ? "another rank failed, see its message" : error.c_str());
+    }
+    return all != 0;
+  };
+  auto sum = [&](std::vector<double>& v, int op) {
+    std::vector<double> r(v.size());
+    mpi->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), op);
+    v.swap(r);
+  };
+  const wsplat::Reduction sumAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::SUM_OP); };
+  const wsplat::Reduction minAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::MIN_OP); };
+  const wsplat::Reduction maxAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::MAX_OP); };
+
+  RenderOutcome out;
+  out.Writer = rank == 0;
+  wsplat::RenderOptions opt = q.Options;
+  const auto tStart = Clock::now();
+  int dims[3] = { 0, 0, 0 };
+  if (!allOk(VolumeDimensions(q.Input, error, q.Grid, dims)))
+  {
+    FailQuietly();
+  }
+  int J = q.Level;
+  const int coarsest = q.AutoLevel ? DistributedAutoCoarsest : std::min(J, 20);
+  const wsplat::SlabPiece slab = wsplat::SlabForRank(dims[2], rank, K, coarsest);
+  const bool owns = slab.OwnedEnd > slab.OwnedBegin;
+  const auto tLoad = Clock::now();
+  vtkSmartPointer<vtkImageData> piece;
+  const char* failRank = std::getenv("WSPLAT_TEST_FAIL_RANK");
+  if (failRank && std::atoi(failRank) == rank)
+  {
+    error = "cannot read '" + q.Input + "' (failure injected by WSPLAT_TEST_FAIL_RANK)";
+  }
+  else if (owns)
+  {
+    piece = ReadVolumePiece(q.Input, error, q.Grid, slab.ReadBegin, slab.ReadEnd, dims);
+  }
+  const double loadSeconds = Since(tLoad);
+  if (!allOk(!owns || piece))
+  {
+    FailQuietly();
+  }
+  // Pyramid of the piece.
+  PyramidData p;
+  bool ok = true;
+  try
+  {
+    if (piece)
+    {
+      p = BuildPyramid(piece, opt.SplatDegree, coarsest + 1, true, false);
+      if (!q.AutoLevel && p.Filter->GetNumberOfOutputLevels() <= J)
+      {
+        throw std::runtime_error("--level " + std::to_string(J) + " does not exist for this volume");
+      }
+    }
+  }
+  catch (const Failure& f)
+  {
+    error = f.Message;
+    ok = false;
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+    ok = false;
+  }
+  if (!allOk(ok))
+  {
+    FailQuietly();
+  }
+  // Global geometry and the single-process screen.
+  wsplat::VolumeGeometry global;
+  if (piece)
+  {
+    wsplat::LevelView v0;
+    wsplat::VolumeGeometry g0;
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, g0);
+    global = g0;
+    global.Origin =
+      g0.Origin - wsplat::SplatRenderer::LatticeMatrix(g0, { { 0, 0, 0 } }) * glm::dvec3(0, 0, slab.ReadBegin);
+    out.Screen = RequestScreen(
+      q, global, { { std::size_t(dims[0]), std::size_t(dims[1]), std::size_t(dims[2]) } });
+  }
+  // Whole-volume energies of levels 0..coarsest, summed over the owned slices.
+  std::vector<double> levelEnergies = piece ? wsplat::OwnedLevelEnergies(p.Filter, slab, coarsest)
+                                            : std::vector<double>(2 * static_cast<std::size_t>(coarsest + 1), 0.0);
+  sumAll(levelEnergies);
+  int levels = 1;
+  {
+    int mine = piece ? p.Filter->GetNumberOfOutputLevels() : 1 << 30;
+    mpi->AllReduce(&mine, &levels, 1, vtkCommunicator::MIN_OP);
+  }
+  if (q.AutoLevel)
+  {
+    int mine = piece ? FootprintLevel(global, out.Screen.Pixel) : 0, footprint = 0;
+    mpi->AllReduce(&mine, &footprint, 1, vtkCommunicator::MAX_OP);
+    // The grid's share of the model: the 1D error of eq. (10) in both screen axes.
+    const double e1 = wsplat::error::Relative1D(opt.SplatDegree, opt.GridDegree, opt.Step);
+    const double grid = std::sqrt(std::max(0.0, 2 * e1 * e1 - e1 * e1 * e1 * e1));
+    J = CoarsestWithin(std::min(levels, coarsest + 1), footprint, q.Budget, [&](int j) {
+      return wsplat::ErrorFromEnergies(wsplat::EnergiesForLevel(levelEnergies, j), grid, false);
+    });
+  }
+  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error from
+  // the whole volume's energies (the same on every rank).
+  const std::array<double, 5> levelJ = wsplat::EnergiesForLevel(levelEnergies, J);
+  opt.SkipBudget = q.AutoLevel ? q.Budget : 0.0;
+  opt.LevelError = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
+  opt.DetailRatio = wsplat::DetailRatioFromEnergies(levelJ);
+  // The owned coefficients of level J: global k with 2^J k in [z0, z1), all remaining ones on the
+  // last rank.
+  wsplat::LevelView owned;
+  wsplat::VolumeGeometry go;
+  wsplat::LineSummary ownedLines;
+  if (piece)
+  {
+    wsplat::LevelView v0, v;
+    wsplat::VolumeGeometry g0, gJ;
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, g0);
+    wsplat::LevelFromImage(p.Filter->GetLevelImage(J), v, gJ);
+    go = g0;
+    owned = wsplat::OwnedSlices(v, slab, go);
+  }
+  const bool summarize = q.SkipBelow > 0 || opt.SkipFraction > 0;
+  if (summarize && piece)
+  {
+    ownedLines = wsplat::SummarizeLines(owned, opt.Parallel);
+    owned.Lines = &ownedLines;
+  }
+  if (q.SkipBelow > 0)
+  {
+    std::vector<double> cmax{ 0.0 };
+    for (float m : ownedLines.MaxAbs)
+    {
+      cmax[0] = std::max(cmax[0], static_cast<double>(m));
+    }
+    maxAll(cmax);
+    opt.SkipBelow = q.SkipBelow * cmax[0];
+  }
+  // The automatic skip of the whole level (collective: every rank joins the reductions).
+  wsplat::RenderOptions::SkipScene skipScene;
+  if (opt.SkipFraction > 0)
+  {
+    skipScene = wsplat::SkipSceneOfSlabs(owned, slab, sumAll, minAll);
+    opt.Scene = &skipScene;
+  }
+  wsplat::RenderResult& r = out.Result;
+  try
+  {
+    if (piece && owned.Size[2] > 0)
+    {
+      wsplat::SplatRenderer renderer;
+      r = renderer.Render(owned, J, go, out.Screen, opt);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    error = std::string("wsplat render: ") + e.what();
+    ok = false;
+  }
+  if (!allOk(ok))
+  {
+    FailQuietly();
+  }
+  // Sum the images on rank 0 (in double), the counts and masses everywhere; gather per-rank times.
+  const auto tReduce = Clock::now();
+  const std::size_t pixels = static_cast<std::size_t>(q.Size) * q.Size;
+  std::vector<double> partial(pixels, 0.0), image(pixels, 0.0);
+  std::copy(r.Image.begin(), r.Image.end(), partial.begin());
+  mpi->Reduce(partial.data(), image.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::SUM_OP, 0);
+  const double reduceSeconds = Since(tReduce);
+  std::vector<double> counts{ static_cast<double>(r.Splats), static_cast<double>(r.Skipped), r.SkippedMass,
+    r.TotalMass, r.GridMass, r.SkipL2Bound };
+  sumAll(counts);
+  std::vector<double> worst{ r.PredictedError, r.SkipThreshold, r.SkipBudget, r.TablesSeconds, r.SplatSeconds,
+    r.FiltersSeconds, out.Screen.Pixel };
+  maxAll(worst);
+  double mine[7] = { loadSeconds, p.Seconds, r.TablesSeconds, r.SplatSeconds, r.FiltersSeconds,
+    static_cast<double>(r.Splats), static_cast<double>(slab.OwnedEnd - slab.OwnedBegin) };
+  std::vector<double> all(7 * static_cast<std::size_t>(K), 0.0);
+  mpi->Gather(mine, all.data(), 7, 0);
+  if (!out.Writer)
+  {
+    return out;
+  }
+  r.Image.assign(image.begin(), image.end());
+  r.Width = r.Height = q.Size;
+  r.Level = J;
+  r.Splats = static_cast<std::size_t>(counts[0]);
+  r.Skipped = static_cast<std::size_t>(counts[1]);
+  r.SkippedMass = counts[2];
+  r.TotalMass = counts[3];
+  r.GridMass = counts[4];
+  r.SkipL2Bound = counts[5];
+  r.PredictedError = worst[0];
+  r.SkipThreshold = worst[1];
+  r.SkipBudget = worst[2];
+  r.TablesSeconds = worst[3];
+  r.SplatSeconds = worst[4];
+  r.FiltersSeconds = worst[5];
+  out.Screen.Pixel = worst[6];
+  out.Screen.Width = out.Screen.Height = q.Size;
+  // Predicted error: the single-process formulas on the energies summed over the owned slices.
+  const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
+  out.Predicted = wsplat::ErrorFromEnergies(levelJ, r.PredictedError, !lsq);
+  out.Truncation = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
+  out.Levels = levels;
+  double maxPyramid = 0;
+  Json::Value& per = out.Extra["per_rank"];
+  per = Json::Value(Json::arrayValue);
+  for (int k = 0; k < K; ++k)
+  {
+    const double* t = all.data() + 7 * k;
+    maxPyramid = std::max(maxPyramid, t[1]);
+    Json::Value e(Json::objectValue);
+    e["rank"] = k;
+    e["slices"] = static_cast<Json::Int64>(t[6]);
+    e["splats"] = static_cast<Json::Int64>(t[5]);
+    e["load"] = JsonNumber(t[0]);
+    e["pyramid"] = JsonNumber(t[1]);
+    e["tables"] = JsonNumber(t[2]);
+    e["splat"] = JsonNumber(t[3]);
+    e["filters"] = JsonNumber(t[4]);
+    per.append(e);
+  }
+  out.Extra["ranks"] = K;
+  out.Times["load"] = JsonNumber(loadSeconds);
+  out.Times["pyramid"] = JsonNumber(maxPyramid);
+  out.Times["summary"] = 0.0;
+  out.Times["model"] = 0.0;
+  out.Times["reduce"] = JsonNumber(reduceSeconds);
+  out.Times["total"] = JsonNumber(Since(tStart));
+  std::ostringstream line;
+  line << "level " << J << " on " << K << " ranks, predicted error " << out.Predicted << ", reduce " << reduceSeconds
+       << " s";
+  out.Summary = line.str();
+  return out;
+}
+#else
+RenderOutcome RenderDistributed(int&, char**&, const RenderRequest&)
+{
+  Fail("wsplat render: launched under mpirun, but this wsplat was built without MPI (WSPLAT_MPI=OFF)", 2);
+}
+#endif
+} // namespace wsplatcli

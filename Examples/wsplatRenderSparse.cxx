@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `wsplat render cloud.vdb --sparse`: vtkOpenVDBSparseReader's blocks around the active voxels,
+// level-0 coefficients in bricks near them (wsplatBricks.h), one render of all bricks. Memory
+// follows the occupied blocks, not the active bounding box.
+#include "wsplatRender.h"
+
+#include "wsplatCommon.h"
+
+#ifdef WSPLAT_HAVE_OPENVDB
+#include "vtkExecutive.h"
+#include "vtkNew.h"
+#include "vtkOpenVDBSparseReader.h"
+#include "vtkPartitionedDataSet.h"
+#include "wsplatBricks.h"
+#include "wsplatImageBlocks.h"
+#endif
+
+#include <algorithm>
+#include <sstream>
+
+namespace wsplatcli
+{
+RenderOutcome RenderSparse(const RenderRequest& q)
+{
+#ifdef WSPLAT_HAVE_OPENVDB
+  if (!EndsWith(q.Input, ".vdb"))
+  {
+    Fail("wsplat render: --sparse needs a .vdb INPUT", 2);
+  }
+  RenderOutcome out;
+  wsplat::RenderOptions opt = q.Options;
+  const auto tLoad = Clock::now();
+  vtkNew<vtkOpenVDBSparseReader> reader;
+  vtkNew<ErrorObserver> errors;
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->SetFileName(q.Input.c_str());
+  if (!q.Grid.empty())
+  {
+    reader->SetGridName(q.Grid.c_str());
+  }
+  reader->LevelSetToDensityOn();
+  reader->Update();
+  if (errors->Failed)
+  {
+    Fail("cannot read '" + q.Input + "': " + errors->Message);
+  }
+  out.Times["load"] = Since(tLoad);
+  wsplat::ImageBlockSamples samples;
+  std::string error;
+  if (!samples.Set(reader->GetOutput(), error))
+  {
+    Fail("'" + q.Input + "': " + error);
+  }
+  const auto tBricks = Clock::now();
+  wsplat::BrickOptions bo;
+  bo.Degree = opt.SplatDegree;
+  bo.Parallel = opt.Parallel;
+  wsplat::BrickStats st;
+  std::vector<wsplat::CoefficientBrick> bricks;
+  try
+  {
+    bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  out.Times["pyramid"] = Since(tBricks);
+  // The screen fits the blocks' bounding box, as the dense path fits the active box.
+  const wsplat::SparseSamples box = samples.Samples();
+  wsplat::VolumeGeometry fit = samples.GetGeometry();
+  fit.Origin += wsplat::SplatRenderer::LatticeMatrix(fit, { { 0, 0, 0 } }) *
+    glm::dvec3(static_cast<double>(box.Begin[0]), static_cast<double>(box.Begin[1]), static_cast<double>(box.Begin[2]));
+  const wsplat::pyramid::Dims boxSize{ { static_cast<std::size_t>(box.End[0] - box.Begin[0]),
+    static_cast<std::size_t>(box.End[1] - box.Begin[1]), static_cast<std::size_t>(box.End[2] - box.Begin[2]) } };
+  out.Screen = RequestScreen(q, fit, boxSize);
+  // Line summaries give the thresholds of --skip-below and the automatic skip, and let the splat
+  // pass over empty lines.
+  std::vector<wsplat::LineSummary> lines;
+  const bool summarize = q.SkipBelow > 0 || opt.SkipFraction > 0;
+  const auto tSummary = Clock::now();
+  if (summarize)
+  {
+    lines = wsplat::SummarizeBricks(bricks, opt.Parallel);
+    double cmax = 0;
+    for (const auto& l : lines)
+      for (float m : l.MaxAbs)
+        cmax = std::max(cmax, static_cast<double>(m));
+    opt.SkipBelow = q.SkipBelow * cmax;
+  }
+  out.Times["summary"] = Since(tSummary);
+  out.Times["model"] = 0.0;
+  wsplat::SplatRenderer renderer;
+  try
+  {
+    out.Result = renderer.Render(
+      wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), 0, samples.GetGeometry(), out.Screen, opt);
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  out.Predicted = out.Result.PredictedError;
+  Json::Value& s = out.Extra["sparse"];
+  s["blocks"] = static_cast<Json::UInt64>(samples.GetNumberOfBlocks());
+  s["voxels"] = static_cast<Json::UInt64>(samples.GetNumberOfSamples());
+  s["bricks"] = static_cast<Json::UInt64>(st.Built);
+  s["brick_candidates"] = static_cast<Json::UInt64>(st.Candidates);
+  s["coefficients"] = static_cast<Json::UInt64>(st.Coefficients);
+  s["ghost"] = static_cast<Json::UInt64>(st.Ghost);
+  s["box_voxels"] = JsonNumber(static_cast<double>(boxSize[0]) * boxSize[1] * boxSize[2]);
+  std::ostringstream line;
+  line << "level 0 (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "
+       << st.Candidates << "), predicted error " << out.Predicted << ", frame "
+       << out.Result.TablesSeconds + out.Result.SplatSeconds + out.Result.FiltersSeconds << " s (bricks "
+       << out.Times["pyramid"].asDouble() << " s)";
+  out.Summary = line.str();
+  return out;
+#else
+  (void)q;
+  Fail("wsplat render: --sparse needs the OpenVDB module (this wsplat was built with WSPLAT_OPENVDB=OFF)", 2);
+#endif
+}
+} // namespace wsplatcli
