@@ -54,13 +54,25 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources ChartsCore ViewsContext2D
   RenderingContextOpenGL2 CommonColor jsoncpp)
 
-# Distributed rendering (mpirun -np K wsplat render ...) when VTK has its MPI module.
-find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)
+# Optional parts; each can be turned off, and the tests that need it are then reported as skipped.
+#  WSPLAT_MPI          distributed rendering (mpirun -np K wsplat render ...), needs VTK's ParallelMPI
+#  WSPLAT_OPENVDB      vtkOpenVDBReader / vtkOpenVDBSparseReader (IO/), needs libopenvdb-dev
+#  WSPLAT_WRAP_PYTHON  the waveletsplat Python package, needs VTK's Python wrapping
+option(WSPLAT_MPI "Distributed rendering under mpirun (needs VTK's ParallelMPI module)" ON)
+set(WSPLAT_HAVE_MPI OFF)
+if(WSPLAT_MPI)
+  find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)
+  if(TARGET VTK::ParallelMPI)
+    set(WSPLAT_HAVE_MPI ON)
+  else()
+    message(STATUS "WSPLAT_MPI: VTK has no ParallelMPI module; distributed rendering left out")
+  endif()
+endif()
 set(_wsplat_module_dir "${CMAKE_BINARY_DIR}/_module")
 configure_file("${CMAKE_SOURCE_DIR}/vtk.module" "${_wsplat_module_dir}/vtk.module" COPYONLY)
 file(WRITE "${_wsplat_module_dir}/CMakeLists.txt"
   "include(\"${CMAKE_SOURCE_DIR}/CMake/module.cmake\")\n")
-option(WSPLAT_OPENVDB "Build vtkOpenVDBReader (IO/, needs libopenvdb-dev)" ON)
+option(WSPLAT_OPENVDB "Build vtkOpenVDBReader and vtkOpenVDBSparseReader (IO/, needs libopenvdb-dev)" ON)
 set(_wsplat_module_files "${_wsplat_module_dir}/vtk.module")
 set(_wsplat_requested WaveletSplat::WaveletSplat)
 if(WSPLAT_OPENVDB)

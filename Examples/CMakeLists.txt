@@ -10,7 +10,7 @@ target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
   VTK::ImagingCore VTK::jsoncpp VTK::vtksys)
-if(TARGET VTK::ParallelMPI)
+if(WSPLAT_HAVE_MPI)
   target_link_libraries(wsplat PRIVATE VTK::ParallelMPI VTK::ParallelCore)
   target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_MPI=1)
 endif()
@@ -31,7 +31,7 @@ vtk_module_autoinit(TARGETS SwapMapper MODULES VTK::RenderingOpenGL2 VTK::Render
   VTK::InteractionStyle)
 
 # The mapper in a parallel pipeline (every MPI process a piece, images summed), run by Testing/mpi.
-if(TARGET VTK::ParallelMPI)
+if(WSPLAT_HAVE_MPI)
   add_executable(ParallelPipeline ParallelPipeline.cxx)
   target_include_directories(ParallelPipeline PRIVATE "${CMAKE_SOURCE_DIR}/Rendering")
   target_link_libraries(ParallelPipeline PRIVATE WaveletSplat::WaveletSplat glm::glm VTK::CommonCore

@@ -413,6 +413,13 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       r->LevelSetToDensityOn();
       reader = r;
     }
+#else
+    else if (EndsWith(input, ".vdb"))
+    {
+      error = "cannot read '" + input + "': .vdb input needs the OpenVDB module (this wsplat was built with "
+        "WSPLAT_OPENVDB=OFF)";
+      return nullptr;
+    }
 #endif
     else if (EndsWith(input, ".nrrd") || EndsWith(input, ".nhdr"))
     {

@@ -22,11 +22,11 @@ namespace wsplatcli
 {
 RenderOutcome RenderSparse(const RenderRequest& q)
 {
-#ifdef WSPLAT_HAVE_OPENVDB
   if (!EndsWith(q.Input, ".vdb"))
   {
     Fail("wsplat render: --sparse needs a .vdb INPUT", 2);
   }
+#ifdef WSPLAT_HAVE_OPENVDB
   RenderOutcome out;
   wsplat::RenderOptions opt = q.Options;
   const auto tLoad = Clock::now();

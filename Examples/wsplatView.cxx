@@ -130,6 +130,12 @@ int CmdView(int argc, char** argv)
     win->Render(); // the status line of the still frame
     std::cout << "still: level " << mapper->GetLastLevel() << ", " << mapper->GetLastFrameSeconds()
               << " s, predicted error " << mapper->GetLastPredictedError() << "\n";
+    // The camera, in the geometry of `wsplat render` (a parallel view of the window's size).
+    vtkCamera* cam = ren->GetActiveCamera();
+    const double* dop = cam->GetDirectionOfProjection();
+    const double* up = cam->GetViewUp();
+    std::printf("camera: direction %.17g,%.17g,%.17g up %.17g,%.17g,%.17g pixel %.17g\n", dop[0], dop[1], dop[2],
+      up[0], up[1], up[2], 2 * cam->GetParallelScale() / N);
     vtkNew<vtkWindowToImageFilter> grab;
     grab->SetInput(win);
     grab->Update();
@@ -137,6 +143,10 @@ int CmdView(int argc, char** argv)
     w->SetFileName(a.Get("--snapshot").c_str());
     w->SetInputConnection(grab->GetOutputPort());
     w->Write();
+    if (w->GetErrorCode() != 0)
+    {
+      Fail("cannot write '" + a.Get("--snapshot") + "'");
+    }
     return errors->Failed ? 1 : 0;
   }
   vtkNew<vtkRenderWindowInteractor> iren;

@@ -365,7 +365,14 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
     int viewport[2] = { r.Width, r.Height };
     int inUse[2] = { r.Width, r.Height };
     int origin[2] = { 0, 0 };
-    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, -1.0f, this->RGBA.data());
+    // The image sits at the depth of the volume's centre. The helper's own default (a negative
+    // depth) places the quad at the centre's display z taken as a normalised device z, behind the
+    // centre (VTK 9.1), so geometry behind the centre showed through: pass the display z instead.
+    const double* centre = vol->GetCenter();
+    ren->SetWorldPoint(centre[0], centre[1], centre[2], 1.0);
+    ren->WorldToDisplay();
+    const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()[2])));
+    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, depth, this->RGBA.data());
   }
   else
   {

@@ -27,6 +27,12 @@ if(WSPLAT_KERNEL_TESTS_ONLY)
   return()
 endif()
 
+# A test whose optional part is off or missing stays in the list, reported as skipped with the reason.
+function(wsplat_skipped_test name reason)
+  add_test(NAME ${name} COMMAND bash -c "echo 'skipped: ${reason}'; exit 77")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS skipped)
+endfunction()
+
 # VTK-level tests: the pyramid filter and the mapper (regression images under Xvfb).
 add_executable(TestSplineWaveletPyramid TestSplineWaveletPyramid.cxx)
 target_link_libraries(TestSplineWaveletPyramid PRIVATE WaveletSplat::WaveletSplat GTest::gtest GTest::gtest_main
@@ -42,27 +48,31 @@ target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat 
   VTK::InteractionStyle VTK::IOImage VTK::ImagingCore)
 vtk_module_autoinit(TARGETS TestWaveletSplatMapper MODULES VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
-foreach(_scene still interactive transformed perspective actor)
+foreach(_scene still interactive transformed perspective)
   add_test(NAME Mapper.${_scene}
     COMMAND TestWaveletSplatMapper ${_scene}
       -V "${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/TestWaveletSplatMapper_${_scene}.png"
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
-foreach(_scene preclassify clipped blocks budget)
+foreach(_scene preclassify actor clipped blocks budget)
   add_test(NAME Mapper.${_scene} COMMAND TestWaveletSplatMapper ${_scene})
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
 
 # The wsplat command-line contract (help, errors, JSON keys, files, geometry conventions).
+set(_wsplat_have_openvdb 0)
+if(TARGET WaveletSplat::IOOpenVDB)
+  set(_wsplat_have_openvdb 1)
+endif()
 add_test(NAME CLI.contract COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/test_wsplat.sh" $<TARGET_FILE:wsplat>)
-set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300)
+set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "WSPLAT_HAVE_OPENVDB=${_wsplat_have_openvdb}")
 
 # Interactive viewer and Figure 2 (need X: run under Xvfb like the regression tests).
-add_test(NAME CLI.view_snapshot COMMAND $<TARGET_FILE:wsplat> view phantom:blobs:48 --size 200
-  --snapshot "${CMAKE_BINARY_DIR}/Testing/Temporary/view_snapshot.png")
-set_tests_properties(CLI.view_snapshot PROPERTIES LABELS rendering TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "still: level 0")
+add_test(NAME CLI.view_snapshot COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/cli/check_snapshot.py"
+  $<TARGET_FILE:wsplat> "${CMAKE_BINARY_DIR}/Testing/Temporary")
+set_tests_properties(CLI.view_snapshot PROPERTIES LABELS rendering TIMEOUT 120 PASS_REGULAR_EXPRESSION "1 passed")
 add_test(NAME CLI.figure2 COMMAND $<TARGET_FILE:wsplat> figure2
   --output "${CMAKE_BINARY_DIR}/Testing/Temporary/figure2.png")
 set_tests_properties(CLI.figure2 PROPERTIES LABELS rendering TIMEOUT 120 PASS_REGULAR_EXPRESSION "wrote")
@@ -72,6 +82,10 @@ if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.xray_gaussian COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/xray_gaussian.py")
   set_tests_properties(Python.xray_gaussian PROPERTIES LABELS "rendering;python" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}")
+elseif(NOT WSPLAT_WRAP_PYTHON)
+  wsplat_skipped_test(Python.xray_gaussian "built with WSPLAT_WRAP_PYTHON=OFF")
+else()
+  wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
 endif()
 
 add_test(NAME Example.SwapMapper COMMAND SwapMapper
@@ -98,6 +112,9 @@ if(TARGET WaveletSplat::IOOpenVDB)
 /usr/bin/python3 -c \"import json; d=json.load(open('${_out}.json')); s=d['sparse']; assert s['voxels'] < 0.1 * s['box_voxels'], s; print(s)\" && \
 /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_out}_dense.vti' '${_out}_sparse.vti' 1e-5 && echo '1 passed'")
   set_tests_properties(CLI.sparse_vdb PROPERTIES LABELS "cli;io" TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
+else()
+  wsplat_skipped_test(OpenVDBReader "built with WSPLAT_OPENVDB=OFF")
+  wsplat_skipped_test(CLI.sparse_vdb "built with WSPLAT_OPENVDB=OFF")
 endif()
 
 # The benchmark runs (a few configurations) and its CSV holds sane errors for our rows and
@@ -111,7 +128,13 @@ set_tests_properties(CLI.bench_rotate PROPERTIES LABELS rendering TIMEOUT 300 PA
 
 # Distributed rendering under mpirun (-np 1, 2, 4, oversubscribed on this 2-core machine).
 find_program(WSPLAT_MPIRUN NAMES mpirun orterun)
-if(WSPLAT_MPIRUN AND TARGET VTK::ParallelMPI)
+if(WSPLAT_MPIRUN AND WSPLAT_HAVE_MPI)
   add_test(NAME MPI.distributed COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/mpi/test_mpi.sh" $<TARGET_FILE:wsplat>)
   set_tests_properties(MPI.distributed PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
+elseif(NOT WSPLAT_MPI)
+  wsplat_skipped_test(MPI.distributed "built with WSPLAT_MPI=OFF")
+elseif(NOT WSPLAT_HAVE_MPI)
+  wsplat_skipped_test(MPI.distributed "VTK has no ParallelMPI module")
+else()
+  wsplat_skipped_test(MPI.distributed "no mpirun found")
 endif()

@@ -35,6 +35,7 @@
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -291,27 +292,57 @@ int main(int argc, char* argv[])
   }
   else if (scene == "preclassify")
   {
-    // ADDITIVE semantics: samples s become opacity(s) * s. A constant opacity 0.25 scales the
-    // line integrals by exactly 0.25 (the pipeline is linear).
-    win->Render();
-    std::vector<float> plain(static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)),
-      static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)) +
-        mapper->GetLastProjection()->GetNumberOfPoints());
+    // ADDITIVE semantics: samples s become opacity(s) * s. With an opacity ramp over the data's
+    // range (0 at 0, 1 at the maximum, 0.25 at a third) the result is not a multiple of the plain
+    // X-ray; the reference is a second mapper given the classified samples, computed here with
+    // vtkPiecewiseFunction::GetValue at every voxel.
+    double range[2];
+    image->GetPointData()->GetScalars()->GetRange(range);
     vtkNew<vtkPiecewiseFunction> opacity;
-    opacity->AddPoint(-10, 0.25);
-    opacity->AddPoint(10, 0.25);
+    opacity->AddPoint(0, 0);
+    opacity->AddPoint(range[1] / 3, 0.25);
+    opacity->AddPoint(range[1], 1);
     prop->SetScalarOpacity(opacity);
     mapper->PreClassifyOn();
     win->Render();
+    const vtkIdType n = mapper->GetLastProjection()->GetNumberOfPoints();
     const float* pc = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
-    double maxd = 0, maxv = 0;
-    for (std::size_t i = 0; i < plain.size(); ++i)
+    const std::vector<float> classified(pc, pc + n);
+    auto manual = vtkSmartPointer<vtkImageData>::New();
+    manual->DeepCopy(image);
+    vtkDataArray* a = manual->GetPointData()->GetScalars();
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
     {
-      maxd = std::max(maxd, std::fabs(pc[i] - 0.25 * plain[i]));
-      maxv = std::max(maxv, std::fabs(static_cast<double>(plain[i])));
+      const double v = a->GetTuple1(i);
+      a->SetTuple1(i, opacity->GetValue(v) * v);
     }
-    std::printf("pre-classified vs 0.25 x plain: max difference %.3e of %.3e\n", maxd, maxv);
-    Check(maxd <= 1e-5 * maxv, "PreClassify multiplies samples by the scalar opacity");
+    mapper->PreClassifyOff();
+    mapper->SetInputData(manual);
+    win->Render();
+    const float* pr = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    // The plain X-ray of the original samples, scaled to the same mass, must differ: the ramp is
+    // not a constant.
+    double maxd = 0, maxv = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      maxd = std::max(maxd, std::fabs(static_cast<double>(classified[i]) - pr[i]));
+      maxv = std::max(maxv, std::fabs(static_cast<double>(pr[i])));
+    }
+    std::printf("pre-classified vs classified by hand: max difference %.3e of %.3e\n", maxd, maxv);
+    Check(maxv > 0 && maxd <= 1e-5 * maxv, "PreClassify replaces each sample s by opacity(s) * s");
+    mapper->SetInputData(image);
+    win->Render();
+    const float* pp = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double sc = 0, sp = 0, cross = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      sc += classified[i] * static_cast<double>(classified[i]);
+      sp += pp[i] * static_cast<double>(pp[i]);
+      cross += classified[i] * static_cast<double>(pp[i]);
+    }
+    const double cosine = cross / std::sqrt(sc * sp);
+    std::printf("cosine between the classified and the plain X-ray: %.6f\n", cosine);
+    Check(cosine < 0.999, "the ramp changes the image beyond a scale factor");
   }
   else if (scene == "clipped")
   {
@@ -467,19 +498,77 @@ int main(int argc, char* argv[])
   }
   else if (scene == "actor")
   {
-    vtkNew<vtkSphereSource> sphere;
-    sphere->SetCenter(c + 12, c + 12, c - 40);
-    sphere->SetRadius(9);
-    sphere->SetThetaResolution(32);
-    sphere->SetPhiResolution(32);
-    vtkNew<vtkPolyDataMapper> pm;
-    pm->SetInputConnection(sphere->GetOutputPort());
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(pm);
-    actor->GetProperty()->SetColor(0.2, 0.8, 0.3);
-    ren->AddActor(actor);
+    // Depth compositing: the X-ray sits at the volume centre's depth, so an opaque sphere in front
+    // of the centre hides the volume and one behind it is covered by the volume's alpha. Both
+    // spheres are placed over bright parts of the projection; frames of the spheres alone, the
+    // volume alone and both are compared at the pixels of the spheres' centres.
+    const glm::dvec3 toCamera(0.48, -0.36, -0.8), centre(c);
+    const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp(-toCamera, { 0, 1, 0 });
+    // The brightest pixel of the projection, and the one a few pixels beside it, as world points.
     win->Render();
-    Check(mapper->GetLastLevel() == 0, "volume rendered beside an opaque actor");
+    vtkImageData* proj = mapper->GetLastProjection();
+    int d[3];
+    proj->GetDimensions(d);
+    double sp[3];
+    proj->GetSpacing(sp);
+    const float* pv = static_cast<float*>(proj->GetPointData()->GetScalars()->GetVoidPointer(0));
+    const int peak = static_cast<int>(std::max_element(pv, pv + d[0] * d[1]) - pv);
+    const glm::dvec3 onPeak = centre + ((peak % d[0]) - 0.5 * (d[0] - 1)) * sp[0] * f.X +
+      ((peak / d[0]) - 0.5 * (d[1] - 1)) * sp[1] * f.Y;
+    const glm::dvec3 besidePeak = onPeak + 4.2 * f.X;
+    const glm::dvec3 frontCentre = besidePeak + 30.0 * toCamera, backCentre = onPeak - 30.0 * toCamera;
+    vtkNew<vtkSphereSource> front, back;
+    front->SetCenter(frontCentre.x, frontCentre.y, frontCentre.z);
+    back->SetCenter(backCentre.x, backCentre.y, backCentre.z);
+    vtkNew<vtkActor> actors[2];
+    vtkSphereSource* spheres[2] = { front, back };
+    for (int k = 0; k < 2; ++k)
+    {
+      spheres[k]->SetRadius(2);
+      spheres[k]->SetThetaResolution(32);
+      spheres[k]->SetPhiResolution(32);
+      vtkNew<vtkPolyDataMapper> pm;
+      pm->SetInputConnection(spheres[k]->GetOutputPort());
+      actors[k]->SetMapper(pm);
+      actors[k]->GetProperty()->SetColor(0.2, 0.8, 0.3);
+      ren->AddActor(actors[k]);
+    }
+    // RGB at the display position of a world point, 0-255.
+    auto rgbAt = [&](const glm::dvec3& x) {
+      ren->SetWorldPoint(x.x, x.y, x.z, 1.0);
+      ren->WorldToDisplay();
+      double dp[3];
+      ren->GetDisplayPoint(dp);
+      const int px = static_cast<int>(std::lround(dp[0])), py = static_cast<int>(std::lround(dp[1]));
+      unsigned char* rgb = win->GetPixelData(px, py, px, py, 0);
+      const glm::dvec3 v(rgb[0], rgb[1], rgb[2]);
+      delete[] rgb;
+      return v;
+    };
+    auto frame = [&](bool vol, bool spheresOn) {
+      volume->SetVisibility(vol);
+      actors[0]->SetVisibility(spheresOn);
+      actors[1]->SetVisibility(spheresOn);
+      win->Render();
+      return std::array<glm::dvec3, 2>{ { rgbAt(frontCentre), rgbAt(backCentre) } };
+    };
+    const auto onlySpheres = frame(false, true), onlyVolume = frame(true, false), both = frame(true, true);
+    const glm::dvec3 background(0.1 * 255, 0.1 * 255, 0.2 * 255);
+    auto dist = [](const glm::dvec3& a, const glm::dvec3& b) { return glm::length(a - b); };
+    std::printf("front sphere pixel: spheres %.0f %.0f %.0f, volume %.0f %.0f %.0f, both %.0f %.0f %.0f\n",
+      onlySpheres[0].x, onlySpheres[0].y, onlySpheres[0].z, onlyVolume[0].x, onlyVolume[0].y, onlyVolume[0].z,
+      both[0].x, both[0].y, both[0].z);
+    std::printf("back sphere pixel:  spheres %.0f %.0f %.0f, volume %.0f %.0f %.0f, both %.0f %.0f %.0f\n",
+      onlySpheres[1].x, onlySpheres[1].y, onlySpheres[1].z, onlyVolume[1].x, onlyVolume[1].y, onlyVolume[1].z,
+      both[1].x, both[1].y, both[1].z);
+    Check(dist(onlyVolume[0], background) > 40 && dist(onlyVolume[1], background) > 40,
+      "both spheres lie over bright parts of the X-ray");
+    Check(dist(onlySpheres[0], onlyVolume[0]) > 60 && dist(onlySpheres[1], onlyVolume[1]) > 60,
+      "the spheres' colour differs from the volume's there");
+    Check(dist(both[0], onlySpheres[0]) <= 3, "an opaque sphere in front of the volume hides it");
+    Check(dist(both[1], onlySpheres[1]) >= 0.5 * dist(onlyVolume[1], background),
+      "the volume is drawn over an opaque sphere behind its centre");
+    Check(mapper->GetLastLevel() == 0, "volume rendered beside opaque actors at level 0");
   }
   else
   {

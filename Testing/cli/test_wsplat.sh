@@ -170,8 +170,13 @@ check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 -
 check "--sparse needs a .vdb INPUT: exit 2" fails_with 2 "needs a .vdb" "$W" render phantom:blobs:16 --sparse --output "$T/x.png"
 check "--sparse renders level 0 only: exit 2" fails_with 2 "level 0 only" "$W" render "$T/none.vdb" --sparse --level 2 --output "$T/x.png"
 echo nope > "$T/bad.vdb"
-check "a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --output "$T/x.png"
-check "--sparse on a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --sparse --output "$T/x.png"
+if [ "${WSPLAT_HAVE_OPENVDB:-1}" = 1 ]; then
+  check "a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --output "$T/x.png"
+  check "--sparse on a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --sparse --output "$T/x.png"
+else
+  check "built without OpenVDB: a .vdb is refused naming the option, exit 1" fails_with 1 'WSPLAT_OPENVDB=OFF' "$W" render "$T/bad.vdb" --output "$T/x.png"
+  check "built without OpenVDB: --sparse refused, exit 2" fails_with 2 'WSPLAT_OPENVDB=OFF' "$W" render "$T/bad.vdb" --sparse --output "$T/x.png"
+fi
 
 same() { "$PY" "$(dirname "$0")/../compare_vti.py" "$1" "$2" 1e-5 >/dev/null; }
 # Medical formats through VTK's readers: NIfTI sform/qform -> direction and rescale slope, NRRD,
