@@ -43,6 +43,7 @@ if(WSPLAT_KERNEL_TESTS_ONLY)
   target_include_directories(WaveletSplatKernels PUBLIC ${WSPLAT_KERNEL_INCLUDE_DIRS})
   target_link_libraries(WaveletSplatKernels PRIVATE glm::glm)
   set(WSPLAT_KERNEL_TARGET WaveletSplatKernels)
+  add_subdirectory(Testing/Support)
   add_subdirectory(Testing/Cxx)
   return()
 endif()
@@ -97,6 +98,19 @@ vtk_module_build(
   VERSION "${PROJECT_VERSION}")
 set(WSPLAT_KERNEL_TARGET WaveletSplat::WaveletSplat)
 
+# The package configuration of the install tree: find_package(WaveletSplat) in an outside project
+# (Testing/install/test_install.sh builds Examples/ that way).
+include(CMakePackageConfigHelpers)
+set(WSPLAT_VTK_DEPENDENCIES "CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
+  CommonTransforms ImagingCore ParallelCore RenderingCore RenderingVolume")
+string(REPLACE "\n" " " WSPLAT_VTK_DEPENDENCIES "${WSPLAT_VTK_DEPENDENCIES}")
+configure_package_config_file("${CMAKE_SOURCE_DIR}/CMake/WaveletSplatConfig.cmake.in"
+  "${CMAKE_BINARY_DIR}/WaveletSplatConfig.cmake" INSTALL_DESTINATION "lib/cmake/WaveletSplat")
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/WaveletSplatConfigVersion.cmake"
+  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_BINARY_DIR}/WaveletSplatConfig.cmake" "${CMAKE_BINARY_DIR}/WaveletSplatConfigVersion.cmake"
+  DESTINATION "lib/cmake/WaveletSplat")
+
 # Python wrapping: `import waveletsplat` with Debian's /usr/bin/python3 and its VTK.
 option(WSPLAT_WRAP_PYTHON "Wrap the VTK classes for Python" ON)
 if(WSPLAT_WRAP_PYTHON)
@@ -126,6 +140,7 @@ if(WSPLAT_WRAP_PYTHON)
   endif()
 endif()
 
+add_subdirectory(Testing/Support)
 add_subdirectory(Examples)
 add_subdirectory(Testing/Cxx)
 if(WSPLAT_BUILD_BENCHMARKS)

@@ -18,4 +18,5 @@ foreach(_dir IN LISTS WSPLAT_KERNEL_INCLUDE_DIRS)
   vtk_module_include(WaveletSplat::WaveletSplat PUBLIC "$<BUILD_INTERFACE:${_dir}>")
 endforeach()
 vtk_module_find_package(PACKAGE glm)
-vtk_module_link(WaveletSplat::WaveletSplat PRIVATE glm::glm)
+# The kernels' headers use glm types, so their users need glm too.
+vtk_module_link(WaveletSplat::WaveletSplat PUBLIC glm::glm)

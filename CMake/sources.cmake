@@ -19,7 +19,6 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatTableSplat.cxx"
   "${_wsplat_root}/Rendering/wsplatLevelView.cxx"
   "${_wsplat_root}/Rendering/wsplatRenderer.cxx"
-  "${_wsplat_root}/Rendering/wsplatStress.cxx"
   "${_wsplat_root}/Rendering/wsplatSlabs.cxx"
   "${_wsplat_root}/Rendering/wsplatBricks.cxx"
   )
@@ -42,7 +41,6 @@ set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Rendering/wsplatBudget.h"
   "${_wsplat_root}/Rendering/wsplatTableSplat.h"
   "${_wsplat_root}/Rendering/wsplatRenderer.h"
-  "${_wsplat_root}/Rendering/wsplatStress.h"
   "${_wsplat_root}/Rendering/wsplatSlabs.h"
   "${_wsplat_root}/Rendering/wsplatBricks.h"
   )
@@ -56,7 +54,6 @@ set(WSPLAT_VTK_CLASSES
   Rendering/vtkWaveletSplatVolumeMapper
   )
 set(WSPLAT_VTK_PRIVATE_HEADERS
-  "${_wsplat_root}/Filters/vtkWaveletSplatSMP.h"
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.h"
   )
 # Private implementation files of the VTK classes.
@@ -67,5 +64,5 @@ set(WSPLAT_VTK_PRIVATE_SOURCES
 set(WSPLAT_BRIDGE_HEADERS
   "${_wsplat_root}/Rendering/wsplatVTKBridge.h"
   "${_wsplat_root}/Rendering/wsplatImageBlocks.h"
-  "${_wsplat_root}/Rendering/wsplatPhantom.h"
+  "${_wsplat_root}/Filters/vtkWaveletSplatSMP.h"
   )

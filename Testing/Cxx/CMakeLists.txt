@@ -19,7 +19,7 @@ set(_wsplat_kernel_tests
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)
-  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} GTest::gtest GTest::gtest_main glm::glm Threads::Threads)
+  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} WaveletSplatTesting GTest::gtest GTest::gtest_main glm::glm Threads::Threads)
   gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernels)
 endforeach()
 
@@ -37,12 +37,10 @@ endfunction()
 add_executable(TestSplineWaveletPyramid TestSplineWaveletPyramid.cxx)
 target_link_libraries(TestSplineWaveletPyramid PRIVATE WaveletSplat::WaveletSplat GTest::gtest GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML)
-target_include_directories(TestSplineWaveletPyramid PRIVATE "${CMAKE_SOURCE_DIR}/Filters")
 gtest_discover_tests(TestSplineWaveletPyramid DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
 
 add_executable(TestWaveletSplatMapper TestWaveletSplatMapper.cxx)
-target_include_directories(TestWaveletSplatMapper PRIVATE "${CMAKE_SOURCE_DIR}/Filters")
-target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat glm::glm
+target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::RenderingCore
   VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::TestingRendering
   VTK::InteractionStyle VTK::IOImage VTK::ImagingCore)
@@ -96,13 +94,13 @@ if(TARGET WaveletSplat::IOOpenVDB)
   list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
   find_package(OpenVDB REQUIRED)
   add_executable(TestOpenVDBReader TestOpenVDBReader.cxx)
-  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB WaveletSplat::WaveletSplat glm::glm
+  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
     OpenVDB::openvdb GTest::gtest
     GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
   gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
   # A sparse cloud for the CLI: --sparse (blocks and bricks) renders what the dense path renders.
   add_executable(MakeTestVDB MakeTestVDB.cxx)
-  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Rendering")
+  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Support")
   target_link_libraries(MakeTestVDB PRIVATE OpenVDB::openvdb glm::glm)
   set(_vdb "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud.vdb")
   set(_out "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud")
@@ -138,3 +136,9 @@ elseif(NOT WSPLAT_HAVE_MPI)
 else()
   wsplat_skipped_test(MPI.distributed "no mpirun found")
 endif()
+
+# The installed package: an outside project (Examples/ on its own) finds it and builds against it.
+add_test(NAME Install.find_package COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/install/test_install.sh"
+  "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
+set_tests_properties(Install.find_package PROPERTIES LABELS install TIMEOUT 900 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "1 passed")
