@@ -4,6 +4,7 @@ set(_wsplat_root "${CMAKE_CURRENT_LIST_DIR}/..")
 set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Filters/wsplatBSpline.cxx"
   "${_wsplat_root}/Filters/wsplatPyramid.cxx"
+  "${_wsplat_root}/Filters/wsplatPyramidAxis.cxx"
   "${_wsplat_root}/Rendering/wsplatViewGeometry.cxx"
   "${_wsplat_root}/Rendering/wsplatSplat.cxx"
   "${_wsplat_root}/Rendering/wsplatErrorModel.cxx"

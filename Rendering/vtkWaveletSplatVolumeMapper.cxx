@@ -377,73 +377,12 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
 
-  // Scale from the interaction state.
+  // Scale from the interaction state, the footprint and the error budgets.
   vtkRenderWindow* win = ren->GetRenderWindow();
   const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
   const bool interactive = desired >= this->InteractiveUpdateRate;
-  int level = std::min(this->RequestedLevel, levels - 1);
-  int footprintLevel = 0;
-  if (empty)
-  {
-    // No pyramid here: the level is the one the other processes choose.
-  }
-  else if (this->FootprintLevel)
-  {
-    // The finest level whose voxels the pixels still resolve.
-    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
-    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
-    footprintLevel = std::min(levels - 1, footprint);
-    level = std::min(levels - 1, std::max(level, footprint));
-  }
-  if (interactive && this->InteractiveAdjustLevel && this->InteractiveLevel >= 0)
-  {
-    level = std::min(this->InteractiveLevel, levels - 1);
-  }
-  else if (interactive && this->InteractiveAdjustLevel && !empty && !(this->InteractiveErrorBudget > 0 && !all.Active()))
-  {
-    double budget = vol->GetAllocatedRenderTime();
-    if (!(budget > 0) || budget > 1e9)
-    {
-      budget = 1.0 / desired;
-    }
-    // Coarsest useful level: at least 8 coefficients along the longest axis.
-    int coarsest = level;
-    for (int j = level; j < levels; ++j)
-    {
-      int d[3];
-      pyr->GetLevelImage(j)->GetDimensions(d);
-      if (std::max({ d[0], d[1], d[2] }) >= 8)
-      {
-        coarsest = j;
-      }
-    }
-    int chosen = coarsest;
-    for (int j = level; j <= coarsest; ++j)
-    {
-      int d[3];
-      pyr->GetLevelImage(j)->GetDimensions(d);
-      const double count = static_cast<double>(d[0]) * d[1] * d[2];
-      if (I.FixedSeconds + count * I.SecondsPerSplat <= budget)
-      {
-        chosen = j;
-        break;
-      }
-    }
-    level = chosen;
-  }
-  // An error budget (still or interactive): the cheapest level and grid step h whose modelled
-  // error meets it (wsplatBudget.h), never finer than the footprint; one process only.
   double chosenStep = -1.0;
-  const double errorBudget = interactive && this->InteractiveAdjustLevel ? this->InteractiveErrorBudget : this->ErrorBudget;
-  if (errorBudget > 0 && !all.Active() && this->Method == LEAST_SQUARES)
-  {
-    const wsplat::FrameChoice c =
-      I.ChooseWithinBudget(pyr, levels, geom, screen, this->SplineDegree, this->GridDegree, footprintLevel, errorBudget);
-    level = c.Level;
-    chosenStep = c.Step;
-  }
-  level = std::min(all.Max(level), levels - 1);
+  const int level = I.ChooseLevel(this, vol, all, levels, empty, geom, screen, interactive, desired, chosenStep);
 
   // The coefficients this process splats: all of them in serial, its owned slices in parallel.
   wsplat::LevelView view;
@@ -511,41 +450,15 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     if (all.Active())
     {
-      // Sum the partial images (and the skip bookkeeping) in double on every process.
-      std::vector<double> sum(r.Image.begin(), r.Image.end());
-      // The L2 bounds add up too: each is the process's skipped mass times the same factor (the
-      // whole level's signed mass and support).
-      sum.insert(sum.end(), { r.SkippedMass, r.TotalMass, static_cast<double>(r.Splats), r.SkipL2Bound });
-      all.Sum(sum);
-      const std::size_t n = r.Image.size();
-      std::copy(sum.begin(), sum.begin() + static_cast<std::ptrdiff_t>(n), r.Image.begin());
-      r.SkippedMass = sum[n];
-      r.TotalMass = sum[n + 1];
-      r.Splats = static_cast<std::size_t>(sum[n + 2]);
-      r.SkipL2Bound = sum[n + 3];
-      r.PredictedError = all.Max(r.PredictedError);
+      I.SumOverProcesses(all, r);
     }
     I.LastKey = key;
     I.LastResult = r;
   }
   this->LastFrameReused = reused;
-  // Cost model update (exponential average of measured frames; not from re-used frames).
-  const std::size_t count = view.Size[0] * view.Size[1] * view.Size[2];
   if (!reused)
   {
-  const double perSplat = r.SplatSeconds / std::max<std::size_t>(1, count);
-  const double fixed = r.FiltersSeconds + (r.TableReused ? 0.0 : r.TablesSeconds);
-  if (!I.CostMeasured)
-  {
-    I.SecondsPerSplat = perSplat;
-    I.FixedSeconds = fixed;
-    I.CostMeasured = true;
-  }
-  else
-  {
-    I.SecondsPerSplat = 0.5 * (I.SecondsPerSplat + perSplat);
-    I.FixedSeconds = 0.5 * (I.FixedSeconds + fixed);
-  }
+    I.UpdateCostModel(r, view.Size[0] * view.Size[1] * view.Size[2]);
   }
 
   const double shown = vtkTimerLog::GetUniversalTime();

@@ -378,5 +378,108 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
   {
     vtkErrorWithObjectMacro(self, "No vtkRayCastImageDisplayHelper implementation: link VTK::RenderingVolumeOpenGL2.");
   }
+}
 
+int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol,
+  const wsplat::detail::Collective& all, int levels, bool empty, const wsplat::VolumeGeometry& geom,
+  const wsplat::Screen& screen, bool interactive, double desired, double& chosenStep)
+{
+  vtkSplineWaveletPyramid* pyr = this->Pyramid;
+  int level = std::min(self->RequestedLevel, levels - 1);
+  int footprintLevel = 0;
+  if (empty)
+  {
+    // No pyramid here: the level is the one the other processes choose.
+  }
+  else if (self->FootprintLevel)
+  {
+    // The finest level whose voxels the pixels still resolve.
+    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
+    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    footprintLevel = std::min(levels - 1, footprint);
+    level = std::min(levels - 1, std::max(level, footprint));
+  }
+  if (interactive && self->InteractiveAdjustLevel && self->InteractiveLevel >= 0)
+  {
+    level = std::min(self->InteractiveLevel, levels - 1);
+  }
+  else if (interactive && self->InteractiveAdjustLevel && !empty && !(self->InteractiveErrorBudget > 0 && !all.Active()))
+  {
+    double budget = vol->GetAllocatedRenderTime();
+    if (!(budget > 0) || budget > 1e9)
+    {
+      budget = 1.0 / desired;
+    }
+    // Coarsest useful level: at least 8 coefficients along the longest axis.
+    int coarsest = level;
+    for (int j = level; j < levels; ++j)
+    {
+      int d[3];
+      pyr->GetLevelImage(j)->GetDimensions(d);
+      if (std::max({ d[0], d[1], d[2] }) >= 8)
+      {
+        coarsest = j;
+      }
+    }
+    int chosen = coarsest;
+    for (int j = level; j <= coarsest; ++j)
+    {
+      int d[3];
+      pyr->GetLevelImage(j)->GetDimensions(d);
+      const double count = static_cast<double>(d[0]) * d[1] * d[2];
+      if (this->FixedSeconds + count * this->SecondsPerSplat <= budget)
+      {
+        chosen = j;
+        break;
+      }
+    }
+    level = chosen;
+  }
+  // An error budget (still or interactive): the cheapest level and grid step h whose modelled
+  // error meets it (wsplatBudget.h), never finer than the footprint; one process only.
+  const double errorBudget = interactive && self->InteractiveAdjustLevel ? self->InteractiveErrorBudget : self->ErrorBudget;
+  if (errorBudget > 0 && !all.Active() && self->Method == LEAST_SQUARES)
+  {
+    const wsplat::FrameChoice c =
+      this->ChooseWithinBudget(pyr, levels, geom, screen, self->SplineDegree, self->GridDegree, footprintLevel, errorBudget);
+    level = c.Level;
+    chosenStep = c.Step;
+  }
+  return std::min(all.Max(level), levels - 1);
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::SumOverProcesses(const wsplat::detail::Collective& all, wsplat::RenderResult& r)
+{
+  // Sum the partial images (and the skip bookkeeping) in double on every process.
+  std::vector<double> sum(r.Image.begin(), r.Image.end());
+  // The L2 bounds add up too: each is the process's skipped mass times the same factor (the
+  // whole level's signed mass and support).
+  sum.insert(sum.end(), { r.SkippedMass, r.TotalMass, static_cast<double>(r.Splats), r.SkipL2Bound });
+  all.Sum(sum);
+  const std::size_t n = r.Image.size();
+  std::copy(sum.begin(), sum.begin() + static_cast<std::ptrdiff_t>(n), r.Image.begin());
+  r.SkippedMass = sum[n];
+  r.TotalMass = sum[n + 1];
+  r.Splats = static_cast<std::size_t>(sum[n + 2]);
+  r.SkipL2Bound = sum[n + 3];
+  r.PredictedError = all.Max(r.PredictedError);
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::UpdateCostModel(const wsplat::RenderResult& r, std::size_t count)
+{
+  // Cost model update (exponential average of measured frames; not from re-used frames).
+  const double perSplat = r.SplatSeconds / std::max<std::size_t>(1, count);
+  const double fixed = r.FiltersSeconds + (r.TableReused ? 0.0 : r.TablesSeconds);
+  if (!this->CostMeasured)
+  {
+    this->SecondsPerSplat = perSplat;
+    this->FixedSeconds = fixed;
+    this->CostMeasured = true;
+  }
+  else
+  {
+    this->SecondsPerSplat = 0.5 * (this->SecondsPerSplat + perSplat);
+    this->FixedSeconds = 0.5 * (this->FixedSeconds + fixed);
+  }
 }

@@ -179,6 +179,19 @@ struct vtkWaveletSplatVolumeMapper::Internals
   }
   /// Clipping planes and the cropping sub-volume as world half-spaces.
   void AddClipPlanes(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, wsplat::RenderOptions& opt);
+  /**
+   * The level of a frame: the requested one, never finer than the footprint (FootprintLevel),
+   * while interacting the interactive level or the coarsest the measured cost model fits in the
+   * allocated time, and with an error budget the budget's choice (chosenStep: its h, else -1);
+   * the same on every process.
+   */
+  int ChooseLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, const wsplat::detail::Collective& all, int levels,
+    bool empty, const wsplat::VolumeGeometry& geom, const wsplat::Screen& screen, bool interactive, double desired,
+    double& chosenStep);
+  /// Parallel renders: the partial images and the skip bookkeeping summed in double everywhere.
+  void SumOverProcesses(const wsplat::detail::Collective& all, wsplat::RenderResult& r);
+  /// The frame cost model (exponential average of measured, not re-used, frames).
+  void UpdateCostModel(const wsplat::RenderResult& r, std::size_t count);
   /// Keep the float image as LastProjection, map it through the transfer function and draw it.
   void Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r,
     const wsplat::Screen& screen);

@@ -94,6 +94,36 @@ then
 else
   bad "--level auto under mpirun"
 fi
+# Options mean the same under mpirun: --skip-below (threshold from the whole volume's maximum)
+# and --reference give the single-process image, skip counts and error; --pixel 0 and
+# --model-error are refused with the option's name.
+"$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json --output "$T/s1.vti" >"$T/s1.json" 2>/dev/null
+timeout 120 $MPI -np 2 "$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json \
+  --output "$T/s2.vti" >"$T/s2.json" 2>/dev/null
+if "$PY" - "$T/s1.json" "$T/s2.json" <<'PYEOF' && compare "$T/s1.vti" "$T/s2.vti" >/dev/null
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("skip-below: skipped %d / %d, reference error %.3g / %.3g" % (a["skipped"], b["skipped"], a["reference_error"], b["reference_error"]))
+ok = a["skipped"] > 0 and a["splats"] + a["skipped"] >= b["splats"] and abs(a["reference_error"] - b["reference_error"]) <= 1e-6 + 1e-3 * a["reference_error"]
+ok = ok and abs(a["skip_error_bound"] - b["skip_error_bound"]) <= 1e-9 + 1e-6 * a["skip_error_bound"] and b["ranks"] == 2
+sys.exit(0 if ok else 1)
+PYEOF
+then
+  ok "--skip-below and --reference under mpirun match one process"
+else
+  bad "--skip-below and --reference under mpirun"
+  cat "$T/s1.json" "$T/s2.json"
+fi
+timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --pixel 0 --output "$T/z.vti" >"$T/log" 2>&1
+rc1=$?
+timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --model-error --output "$T/z.vti" >"$T/log2" 2>&1
+rc2=$?
+if [ "$rc1" -eq 2 ] && grep -q -- "--pixel" "$T/log" && [ "$rc2" -eq 2 ] && grep -q -- "--model-error" "$T/log2"; then
+  ok "--pixel 0 and --model-error refused under mpirun, naming the option"
+else
+  bad "--pixel 0 (rc $rc1) or --model-error (rc $rc2) under mpirun"
+  tail -3 "$T/log" "$T/log2"
+fi
 # The mapper in a parallel pipeline (Examples/ParallelPipeline.cxx): every process's source makes
 # only the slab the mapper asks for; the summed image equals the one-process image; rank 0
 # reports the error against the closed form.
