@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Usage (after scripts/setup.sh): Testing/faults/deliberate_faults.sh   -- not part of the test suite.
+# Deliberate faults: each patch must make its rewritten test fail. Reverted after each run.
+cd "$(dirname "$0")/../.."
+X='xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"'
+run() { # name file sed-expr test-regex
+  local name="$1" file="$2" expr="$3" test="$4"
+  cp "$file" /tmp/fault.bak
+  sed -i "$expr" "$file"
+  if cmp -s "$file" /tmp/fault.bak; then echo "PATCH DID NOT APPLY: $name"; return; fi
+  cmake --build build >/tmp/fault-build.log 2>&1 || { echo "BUILD FAILED: $name"; tail -5 /tmp/fault-build.log; }
+  (cd build && eval $X ctest -R "'$test'" --output-on-failure) > "/tmp/fault-$name.log" 2>&1
+  if grep -q '100% tests passed' "/tmp/fault-$name.log"; then echo "NOT CAUGHT: $name"; else echo "caught: $name"; grep -E 'FAILED|AssertionError|Spearman|assert' "/tmp/fault-$name.log" | head -4; fi
+  cp /tmp/fault.bak "$file"
+}
+run auto_one_level_coarser Examples/wsplatRender.cxx 's/      level = choice.Level;/      level = std::min(choice.Level + 1, coarsest);/' 'CLI.contract'
+run display_rows_flipped Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float\* v = r.Image.data() + j \* r.Width;/const float* v = r.Image.data() + (r.Height - 1 - j) * r.Width;/' 'CLI.view_snapshot'
+run mpi_auto_one_level_coarser Examples/wsplatRenderDistributed.cxx 's/^    J = CoarsestWithin(/    J = 1 + CoarsestWithin(/' 'MPI.distributed'
+run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapper.cxx 's/opacity->GetValue(v) \* v/opacity->GetValue(0.5 * v) * v/' 'Mapper.preclassify'
+run xray_quad_behind_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/origin, depth, this->RGBA/origin, -1.0f, this->RGBA/' 'Mapper.actor'
+run xray_without_depth_test Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()\[2\])));/const float depth = 1e-6f;/' 'Mapper.actor'
+cmake --build build >/dev/null 2>&1
+git status --short
