@@ -95,6 +95,14 @@ assert n["skipped"] == 0 and n["skip_l2_bound"] == 0, n
 PYEOF
 check "render --skip-fraction out of range: exit 2" fails_with 2 'skip-fraction' "$W" render phantom:blobs:16 --skip-fraction 1 --output "$T/x.png"
 check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
+# --json through a JSON library: a file name with a quote, a backslash and non-ASCII round-trips.
+odd="$T/we\"ird\\näme.vti"
+check "render --json escapes the output name" bash -c "'$W' render phantom:blobs:16 --size 16 --json --output '$odd' > '$T/odd.json' && '$PY' -c \"import json,sys; d=json.load(open(sys.argv[1], encoding='utf-8')); assert d['output'] == sys.argv[2], (d['output'], sys.argv[2])\" '$T/odd.json' '$odd'"
+check "--name=value and --name value parse alike" bash -c "'$W' render phantom:blobs:16 --size=16 --level=1 --output='$T/eq.vti' >/dev/null && '$W' render phantom:blobs:16 --size 16 --level 1 --output '$T/sp.vti' >/dev/null && cmp -s '$T/eq.vti' '$T/sp.vti'"
+check "a flag given a value: exit 2 naming it" fails_with 2 "'--json' takes no value" "$W" render phantom:blobs:16 --json=1 --output "$T/x.png"
+check "an option without its value: exit 2 naming it" fails_with 2 "'--size' needs a value" "$W" render phantom:blobs:16 --output "$T/x.png" --size
+check "--reference without a closed form: exit 2" fails_with 2 "closed-form" "$W" render phantom:noise:16 --reference --output "$T/x.png"
+check "render --help lists every option the parser takes" bash -c "for o in direction angles up size pixel level error-budget step grid-degree method degree kernel oversampling output json reference grid skip-below model-error skip-fraction sparse; do '$W' render --help | grep -q -- \"--\$o \\|--\$o\$\" || { echo missing \$o; exit 1; }; done"
 check "render .vti holds an N x N float image" grep -q 'WholeExtent="0 63 0 63 0 0"' "$T/r.vti"
 check "render .png" bash -c "'$W' render phantom:ellipsoid:24 --size 40 --level 1 --output '$T/e.png' >/dev/null && head -c 8 '$T/e.png' | od -c | grep -q 'P   N   G'"
 check "level auto within the budget" bash -c "'$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.01 --json --reference --output '$T/auto.vti' > '$T/auto.json' && '$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.001 --json --reference --output '$T/auto3.vti' > '$T/auto3.json'"
