@@ -5,13 +5,19 @@
  * cheapest configuration that meets an error budget (no VTK types).
  *
  * Contract. The relative L2 error of the image of level j on a grid of step h against the level-0
- * X-ray P f_0 is modelled as e(j, h)^2 = T_j^2 + G_j(h)^2:
+ * X-ray P f_0 is modelled as e(j, h)^2 = T_j^2 + G_j(h)^2 + F^2 (F the float rounding floor):
  *
  * - T_j = ||P (f_0 - f_j)|| / ||P f_0||, the dropped details as the view sees them. For the three
  *   lattice axes it is exact: the X-ray of a level along an axis is the 2D spline of its
  *   coefficients summed along that axis (shares included); the level-j one is refined to the
  *   level-0 lattice with the two-scale filter and the energies of the 2D splines are exact (Gram
- *   sequence b^{2n+1}). A view t gets the axis energies weighted by t_a^2 (t in lattice axes).
+ *   sequence b^{2n+1}). A view t gets the axis energies weighted by t_a^2 (t in lattice axes),
+ *   times the ratio of SpectralLoss for the view to the same weighting of it for the axes: the
+ *   projection onto level j in frequency (in-band attenuation, and the images of every input
+ *   frequency one coarse period away, each landing where it lands, not at its source), integrated
+ *   over the view's plane against the 3D power spectrum of level 0 (its low band from the 3D FFT
+ *   of level 2). An oblique plane misses the images of a smooth object that an axis plane
+ *   contains, which is most of the direction dependence.
  * - G_j(h) is eq. (10) with the data's spectrum in place of one splat's: with nu = A_j^T w,
  *
  *     G^2 = int E_grid(B^T w) |C_j^(nu)|^2 |beta^(nu)|^2 dw / int |C_j^(nu)|^2 |beta^(nu)|^2 dw
@@ -23,8 +29,8 @@
  *
  * The cost of a frame is modelled from the splat count, the stencil size and the grid nodes
  * (constants measured on the 2-core development machine, docs/budget.md; only their ratios
- * matter here). Cost of the model itself: Build about 0.2 s for 192^3 (once per pyramid);
- * ChooseFrame about 30 ms serial for four levels (two quadratures of the view's plane per level),
+ * matter here). Cost of the model itself: Build about 0.25 s for 192^3 (once per pyramid);
+ * ChooseFrame about 40 ms serial for four levels (quadratures of the view's plane per level),
  * so interactive callers re-use a choice while the view direction stays within a few degrees.
  *
  * Thread safety: ErrorModel is immutable after Build; its methods are const.
@@ -57,9 +63,20 @@ public:
   double Truncation(int level, const ScreenFrame& frame) const;
   /// The exact axis values weighted by t_a^2 (t the view direction in lattice axes).
   double Truncation(int level, const glm::dvec3& t) const;
-  /// The shift-averaged loss of the L2 projection onto level j on the view's plane, from the
-  /// isotropic spectrum of level 0 (direction dependence of T_j).
+  /**
+   * The loss of the L2 projection onto level j as the view's plane sees it (the direction
+   * dependence of T_j): with the incoherent-phase model of the projection in frequency, the error
+   * at a frequency w of the plane is the in-band attenuation (1 - |beta^|^2/A)^2 |F0(w)|^2 plus
+   * the images |beta^(nu)|^2 |beta^(nu + 2 pi k)|^2 / A(nu)^2 |F0(w + 2 pi k / 2^j)|^2 of the
+   * input frequencies one coarse period away (nu = 2^j w, k in {-1, 0, 1}^3 \ 0): an image lands
+   * on the plane only where the plane passes near its source, which makes smooth data lose far
+   * less along oblique views than along the axes. |F0|^2 is the level-0 spline's 3D power spectrum:
+   * at low frequencies from the 3D FFT of a coarse level (LowBand), elsewhere from the 3D FFT of
+   * level 0 when it fits 64^3 (FullBand), else the isotropic one.
+   */
   double SpectralLoss(int level, const ScreenFrame& frame) const;
+  /// |F0(nu)|^2, the power spectrum of the level-0 spline at lattice frequency nu (any, not wrapped).
+  double SpectrumAt(const glm::dvec3& nu) const;
   /// T_j along lattice axis a (exact).
   double AxisTruncation(int level, int axis) const;
   /// G_j(h) on the grid of a render: the view's slice grid with steps targets (lattice steps of
@@ -70,12 +87,16 @@ public:
     bool sliceGrid) const;
   /// Modelled seconds of a frame of level j, grid step h on `screen` (FrameCost).
   double Cost(int level, const Screen& screen, double step) const;
-  /// e(j, h) = sqrt(T^2 + G^2).
+  /// e(j, h) = sqrt(T^2 + G^2 + F^2), F = RoundingFloor.
   double Predict(int level, const ScreenFrame& frame, int gridDegree, double step, bool sliceGrid) const;
 
   /// The radial power spectrum of level j's coefficients (bins of |nu| over [0, pi sqrt 2]).
   const std::vector<double>& Spectrum(int level) const { return this->Radial[level]; }
   static constexpr int Bins = 96;
+  /// F: the float pipeline's own rounding (float slice correlations and image), relative L2 per
+  /// frame; measured: two level-0 frames of the blobs at h 1/4 and 1/8 differ by 7.7e-8 where the
+  /// grid terms give 2e-8, i.e. about 5.5e-8 each (docs/budget.md).
+  static constexpr double RoundingFloor = 5.5e-8;
 
 private:
   struct PerAxis
@@ -86,6 +107,25 @@ private:
   std::vector<PerAxis> Axis;
   std::vector<std::vector<double>> Radial;
   std::vector<std::array<double, 3>> AxisLoss; // SpectralLoss of the three axis views, per level
+  // 3D power spectra of coefficients (periodic tables of P[0] x P[1] x P[2] frequencies): LowBand
+  // |C_s^|^2 of a coarse level s, the low band of |F0|^2 at a fine frequency resolution; FullBand
+  // |C_0^|^2 of level 0 when it fits 64^3 (every other frequency; else the isotropic spectrum).
+  struct Band
+  {
+    std::vector<float> Power;
+    std::array<int, 3> P{ { 0, 0, 0 } };
+    std::array<int, 3> Log2{ { 0, 0, 0 } };
+  } LowBand, FullBand;
+  // |beta^n(x)|^2 and the Gram symbol A(x) = sum_k |beta^n(x + 2 pi k)|^2 tabulated on [0, Range]
+  // (even functions; linear interpolation, direct evaluation beyond), for the quadratures above.
+  struct Tables
+  {
+    std::vector<double> Beta2, Gram;
+    double Step = 0, Range = 0;
+    int Degree = -1;
+    double B2(double x) const;
+    double A(double x) const;
+  } Table;
   glm::dvec3 LatticeDirection(const glm::dvec3& t) const;
   std::vector<std::array<int, 3>> Log2Step;
   std::vector<std::array<std::size_t, 3>> Sizes;

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Error model and budget chooser of `wsplat render --level auto` against measured errors
 (docs/budget.md). For one INPUT and view: every level 0-3 and grid step h in [1/4, 2] is rendered
-(--model-error), its error measured against level 0 at h = 1/4 (relative L2 of the .vti images),
+(--model-error), its error measured against level 0 at h = 1/8 (relative L2 of the .vti images),
 and for each budget E the choice of --level auto is compared with the fastest configuration that
 meets E. Frame times: median of 3. Needs VTK's Python (Debian's /usr/bin/python3).
 
@@ -41,7 +41,8 @@ def main():
                             "--output", path] + args, capture_output=True, text=True, check=True)
         return json.loads(r.stdout)
 
-    render(["--level", "0", "--step", "0.25"], ref)
+    # The reference: level 0 on a grid of step 1/8, finer than every configuration measured.
+    render(["--level", "0", "--step", "0.125"], ref)
     reference = load(ref)
     steps = ["0.25", "0.3333333", "0.5", "0.6666667", "0.75", "1", "1.3333333", "1.5", "2"]
     rows = []

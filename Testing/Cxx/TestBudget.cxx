@@ -4,6 +4,7 @@
 // measured error (reference: level 0 on a four times finer grid), and the chosen configuration
 // against the measured errors of every configuration.
 #include "wsplatBudget.h"
+#include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestImages.h"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -125,13 +127,14 @@ TEST(Budget, PredictionWithinTwiceTheMeasuredErrorAndTheChoiceMeetsTheBudget)
     }
   for (const Row& w : rows)
   {
-    // Where the reference's own error (h = 1/4, about 1e-6 here) does not dominate. Level 0 (the
-    // grid error alone) within 2x; coarser levels, whose dropped details on an oblique view the
-    // model carries over from the exact axis values, within [0.5, 5]x (measured 2.6-4.2x here:
-    // the model is conservative; docs/budget.md).
+    // Where the reference's own error (h = 1/4, about 1e-6 here) does not dominate: within 2x
+    // at every level (the dropped details of an oblique view from the exact axis values and the
+    // image-located spectral ratio; docs/budget.md).
     if (w.Measured > 1e-5)
     {
-      EXPECT_LE(w.Predicted, (w.J == 0 ? 2.0 : 5.0) * w.Measured) << w.J << " " << w.H;
+      std::printf("level %d h %.2f: measured %.3e, model %.3e (%.2f)\n", w.J, w.H, w.Measured, w.Predicted,
+        w.Predicted / w.Measured);
+      EXPECT_LE(w.Predicted, 2.0 * w.Measured) << w.J << " " << w.H;
       EXPECT_GE(w.Predicted, 0.5 * w.Measured) << w.J << " " << w.H;
     }
   }
@@ -152,6 +155,59 @@ TEST(Budget, PredictionWithinTwiceTheMeasuredErrorAndTheChoiceMeetsTheBudget)
       }
     }
   }
+}
+
+TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
+{
+  // Gaussian blobs: an axis plane contains the images of the coarse lattice that an oblique plane
+  // misses, so level 1 loses far less along (0.48, -0.36, 0.8) than along x; the model follows the
+  // rendered truncation within 2x on axis, near-axis, diagonal and oblique views (reference: level 0
+  // on a grid of step 1/8; the grid step 1/4 of the coarse frames keeps their grid error small).
+  const int M = 64;
+  const std::vector<GaussianBlob> blobs = DefaultBlobs(M);
+  std::vector<float> v(static_cast<std::size_t>(M) * M * M);
+  for (int z = 0; z < M; ++z)
+    for (int y = 0; y < M; ++y)
+      for (int x = 0; x < M; ++x)
+        v[x + M * (y + M * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  pyramid::BuildOptions o;
+  o.Levels = 3;
+  const auto levels = pyramid::Build<float>(v.data(), { { std::size_t(M), std::size_t(M), std::size_t(M) } }, o);
+  std::vector<LevelView> views;
+  for (const auto& l : levels)
+    views.push_back(ViewOf(l));
+  VolumeGeometry g;
+  ErrorModel model;
+  model.Build(views, g, 3);
+  SplatRenderer r;
+  double axisLevel1 = 0, obliqueLevel1 = 0;
+  for (const glm::dvec3& t : { glm::dvec3(1, 0, 0), glm::dvec3(1, 0.1, 0), glm::dvec3(1, 1, 1),
+         glm::dvec3(0.48, -0.36, 0.8) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(glm::normalize(t), std::fabs(t.y) > 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0));
+    const Screen sc = SplatRenderer::FitScreen(g, views[0].Size, f, 128, 128);
+    RenderOptions ref;
+    ref.Step = 0.125;
+    ref.SkipFraction = 0;
+    const RenderResult r0 = r.Render(views[0], 0, g, sc, ref);
+    for (int j = 1; j <= 2; ++j)
+    {
+      RenderOptions opt;
+      opt.Step = 0.25;
+      opt.SkipFraction = 0;
+      const double measured = RelL2(r.Render(views[j], j, g, sc, opt).Image, r0.Image);
+      const double predicted = model.Predict(j, f, 3, 0.25, true);
+      std::printf("t (%.2f, %.2f, %.2f) level %d: measured %.3e, model %.3e (%.2f)\n", t.x, t.y, t.z, j, measured,
+        predicted, predicted / measured);
+      EXPECT_LE(predicted, 2.0 * measured) << j;
+      EXPECT_GE(predicted, 0.5 * measured) << j;
+      if (j == 1 && t.y == 0 && t.z == 0)
+        axisLevel1 = measured;
+      if (j == 1 && t.z == 0.8)
+        obliqueLevel1 = measured;
+    }
+  }
+  EXPECT_LT(obliqueLevel1, 0.2 * axisLevel1) << "the oblique view loses far less of the smooth blobs";
 }
 
 TEST(Budget, ModelledCostFollowsTheWork)
