@@ -17,6 +17,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatClip.cxx"
   "${_wsplat_root}/Rendering/wsplatSkip.cxx"
   "${_wsplat_root}/Rendering/wsplatBudget.cxx"
+  "${_wsplat_root}/Rendering/wsplatBudgetSpectrum.cxx"
   "${_wsplat_root}/Rendering/wsplatTableSplat.cxx"
   "${_wsplat_root}/Rendering/wsplatLevelView.cxx"
   "${_wsplat_root}/Rendering/wsplatRenderer.cxx"

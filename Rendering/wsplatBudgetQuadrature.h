@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatBudgetQuadrature.h
+ * @brief Internals of wsplatBudget.cxx and wsplatBudgetSpectrum.cxx (private: not installed): FFTs, 3D
+ * power spectra and the quadrature nodes of a view's plane in frequency.
+ */
+#ifndef wsplatBudgetQuadrature_h
+#define wsplatBudgetQuadrature_h
+
+#include "wsplatLevelView.h"
+#include "wsplatViewGeometry.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <utility>
+#include <vector>
+
+namespace wsplat
+{
+namespace budget
+{
+constexpr double Pi = 3.14159265358979323846;
+
+/// In-place radix-2 FFT (size a power of two).
+void FFT(std::vector<std::complex<double>>& x);
+/// In-place 3D FFT of an n[0] x n[1] x n[2] array (powers of two), x fastest.
+void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3]);
+/// x wrapped to [-pi, pi).
+inline double Wrap(double x)
+{
+  return x - 2 * Pi * std::floor((x + Pi) / (2 * Pi));
+}
+/// Midpoint nodes (w, weight) on [-W, W]: steps of `fine` for |w| < near, `coarse` beyond, so that
+/// the narrow low-frequency peak of a large object is resolved.
+std::vector<std::pair<double, double>> Nodes(double W, double near, double fine, double coarse);
+/// Midpoint nodes on [lo, hi]: steps of `fine` within `near` of c, `coarse` elsewhere.
+std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double c, double near, double fine,
+  double coarse);
+/// The 3D power spectrum of a level's coefficients (domain shares included) on a periodic table
+/// of P_a = a power of two >= the size (doubled once when below twice the size and 64).
+void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P);
+/// Periodic trilinear interpolation of a P[0] x P[1] x P[2] table at frequency nu (period 2 pi).
+double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const glm::dvec3& nu);
+
+/// Quadrature of the view's plane in frequency: nu = A^T w for w = wu X + wv Y, nu_i = a_i . (wu, wv)
+/// with a_i the projected lattice axes; midpoint nodes per axis out to where the second longest
+/// projected axis reaches 6 pi (every factor of the splat spectrum decays), 0.02 rad of nu up to
+/// |nu| = 0.4, where a large object's spectrum peaks narrowly.
+struct PlaneNodes
+{
+  glm::dvec2 Axes[3];
+  double Second = 0; ///< the second longest projected axis
+  std::vector<std::pair<double, double>> Nodes;
+  PlaneNodes(const glm::dmat3& A, const ScreenFrame& frame);
+};
+} // namespace budget
+} // namespace wsplat
+#endif
