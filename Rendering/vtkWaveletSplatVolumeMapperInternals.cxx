@@ -21,6 +21,7 @@
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 using wsplat::detail::Collective;
@@ -201,6 +202,22 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
   {
     const double* c = vol->GetCenter();
     const glm::dvec3 p(pos[0], pos[1], pos[2]);
+    // The parallel approximation needs the whole volume in front of the camera: a camera inside
+    // the volume's box (or with part of the box behind it) would draw rays that do not exist.
+    const double* b = vol->GetBounds();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 8; ++k)
+    {
+      const glm::dvec3 corner(b[k & 1], b[2 + ((k >> 1) & 1)], b[4 + ((k >> 2) & 1)]);
+      nearest = std::min(nearest, glm::dot(corner - p, t));
+    }
+    if (!(nearest > 0))
+    {
+      vtkErrorWithObjectMacro(self, "The perspective camera at (" << pos[0] << ", " << pos[1] << ", " << pos[2]
+        << ") is inside the volume's bounding box or has part of it behind: move the camera out "
+           "(Dolly out, or ResetCamera) or use a parallel projection. Frame skipped.");
+      return false;
+    }
     const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
     screen.Center = p + depth * t;
     screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /

@@ -8,6 +8,7 @@
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
@@ -289,6 +290,35 @@ int main(int argc, char* argv[])
     const double err = std::sqrt(num / den);
     std::printf("perspective (30 deg, distance 200): relative L2 error vs exact perspective rays %.3e\n", err);
     Check(err < 0.05, "perspective approximation error below 5%");
+  }
+  else if (scene == "camera_inside")
+  {
+    // A perspective camera inside the volume's box: a clear error and no image, not garbage; the
+    // frame after the camera moves back out renders again.
+    struct Errors : public vtkCommand
+    {
+      static Errors* New() { return new Errors; }
+      void Execute(vtkObject*, unsigned long, void* data) override
+      {
+        ++this->Count;
+        this->Last = data ? static_cast<const char*>(data) : "";
+      }
+      int Count = 0;
+      std::string Last;
+    };
+    vtkNew<Errors> errors;
+    mapper->AddObserver(vtkCommand::ErrorEvent, errors);
+    cam->ParallelProjectionOff();
+    cam->SetViewAngle(30);
+    cam->SetPosition(c + 5 * 0.48, c - 5 * 0.36, c - 5 * 0.8); // 5 voxels from the centre
+    win->Render();
+    std::printf("error: %s\n", errors->Last.c_str());
+    Check(errors->Count == 1 && errors->Last.find("inside the volume") != std::string::npos,
+      "a camera inside the volume's box is refused with a clear error");
+    cam->SetPosition(c + 200 * 0.48, c - 200 * 0.36, c - 200 * 0.8);
+    win->Render();
+    Check(errors->Count == 1 && mapper->GetLastLevel() == 0 && mapper->GetLastProjection()->GetNumberOfPoints() > 0,
+      "the camera moved out renders again");
   }
   else if (scene == "preclassify")
   {
