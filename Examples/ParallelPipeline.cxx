@@ -5,7 +5,7 @@
 // produces only the slab the mapper asks for (ghost slices included), and the X-ray images are
 // summed so that every process holds the whole picture. Rank 0 writes it.
 //
-//   mpirun -np K ParallelPipeline [volume.vti|.mha] [--size N] [--level J]
+//   mpirun -np K ParallelPipeline [volume.vti|.mha] [--size N] [--level J] [--error-budget E]
 //                                 [--direction x,y,z] [--output PREFIX]
 //
 // Default volume: three Gaussian blobs in a 128^3 lattice made by a piece-aware source, so that
@@ -115,6 +115,7 @@ int main(int argc, char* argv[])
 
   std::string input, prefix = "parallel";
   int size = 256, level = 0;
+  double budget = 0; // --error-budget E: the mapper's ErrorBudget (level and grid step from the model)
   double direction[3] = { 0.3, 0.5, 0.8 };
   for (int i = 1; i < argc; ++i)
   {
@@ -126,6 +127,8 @@ int main(int argc, char* argv[])
       level = std::atoi(argv[++i]);
     else if (a == "--output" && more)
       prefix = argv[++i];
+    else if (a == "--error-budget" && more)
+      budget = std::atof(argv[++i]);
     else if (a == "--direction" && more)
     {
       if (!ParseVector(argv[++i], direction))
@@ -142,9 +145,9 @@ int main(int argc, char* argv[])
       return 2;
     }
   }
-  if (size < 8 || size > 8192 || level < 0)
+  if (size < 8 || size > 8192 || level < 0 || budget < 0)
   {
-    std::fprintf(stderr, "ParallelPipeline: need 8 <= --size <= 8192 and --level >= 0\n");
+    std::fprintf(stderr, "ParallelPipeline: need 8 <= --size <= 8192, --level >= 0 and --error-budget >= 0\n");
     return 2;
   }
 
@@ -173,7 +176,8 @@ int main(int argc, char* argv[])
   mapper->SetInputConnection(source->GetOutputPort());
   mapper->SetRequestedLevel(level);
   mapper->SetFootprintLevel(false);
-  mapper->SetParallelCoarsestLevel(level); // the narrowest ghosts that serve this level
+  mapper->SetParallelCoarsestLevel(budget > 0 ? 3 : level); // the narrowest ghosts that serve the levels
+  mapper->SetErrorBudget(budget);
   vtkNew<vtkPiecewiseFunction> gray;
   gray->AddPoint(0.0, 0.0);
   gray->AddPoint(1.0, 1.0);
@@ -225,9 +229,9 @@ int main(int argc, char* argv[])
   png->SetFileName((prefix + ".png").c_str());
   png->SetInputConnection(grab->GetOutputPort());
   png->Write();
-  std::printf("level %d on %d processes, predicted error %.3g, frame %.3f s -> %s.vti, %s.png\n",
-    mapper->GetLastLevel(), ranks, mapper->GetLastPredictedError(), mapper->GetLastFrameSeconds(), prefix.c_str(),
-    prefix.c_str());
+  std::printf("level %d h %g on %d processes, predicted error %.3g, frame %.3f s -> %s.vti, %s.png\n",
+    mapper->GetLastLevel(), mapper->GetLastStep(), ranks, mapper->GetLastPredictedError(), mapper->GetLastFrameSeconds(),
+    prefix.c_str(), prefix.c_str());
   if (input.empty())
   {
     // Closed form: pixel (i, j) lies at focal point + (i - (W-1)/2) P X + (j - (H-1)/2) P Y.

@@ -35,7 +35,7 @@ CommandLine RenderCommandLine()
     .Value("--level", "J|auto",
       "pyramid level (default 0); auto picks the cheapest level (0-3) and grid\n"
       "step h whose modelled error meets --error-budget, never finer than the\n"
-      "screen footprint (--step fixes h; under mpirun: the level only)")
+      "screen footprint (--step fixes h; the same choice under mpirun)")
     .Value("--error-budget", "E", "relative error budget for --level auto (default 0.02)")
     .Value("--step", "H", "grid step h of level 0, in voxels (default 1; grid step 2^J h)")
     .Value("--grid-degree", "n", "grid B-spline degree 0, 1, 3 (default) or 5")

@@ -6,8 +6,9 @@
  * side, where the prefilter's pole (|z| = 0.27) and the REDUCE poles (|z| <= 0.54 per coarse
  * sample) have decayed below 1e-13 and 1e-7; piece starts are aligned to 2^J slices so that coarse
  * coefficient k of the piece is global coefficient k + start / 2^J. With --level auto the pieces
- * are cut for levels up to DistributedAutoCoarsest, the level energies are summed over the owned
- * slices of all ranks, and every rank picks the same level by the single-process rule. The skips
+ * are cut for levels up to DistributedAutoCoarsest and every rank builds the single-process error
+ * model of the whole volume (its axis projections and 3D spectra summed over the owned slices), so
+ * that all pick the same level and grid step h as one process would. The skips
  * (--skip-below, the automatic one) use the whole volume's maximum and histogram.
  */
 #include "wsplatRender.h"
@@ -18,6 +19,7 @@
 #include "vtkCommunicator.h"
 #include "vtkMPIController.h"
 #include "vtkNew.h"
+#include "wsplatBudget.h"
 #include "wsplatErrorModel.h"
 #include "wsplatIO.h"
 #include "wsplatSlabs.h"
@@ -173,16 +175,48 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
     int mine = piece ? p.Filter->GetNumberOfOutputLevels() : 1 << 30;
     mpi->AllReduce(&mine, &levels, 1, vtkCommunicator::MIN_OP);
   }
+  double modelSeconds = 0;
   if (q.AutoLevel)
   {
     int mine = piece ? FootprintLevel(global, out.Screen.Pixel) : 0, footprint = 0;
     mpi->AllReduce(&mine, &footprint, 1, vtkCommunicator::MAX_OP);
-    // The grid's share of the model: the 1D error of eq. (10) in both screen axes.
-    const double e1 = wsplat::error::Relative1D(opt.SplatDegree, opt.GridDegree, opt.Step);
-    const double grid = std::sqrt(std::max(0.0, 2 * e1 * e1 - e1 * e1 * e1 * e1));
-    J = CoarsestWithin(std::min(levels, coarsest + 1), footprint, q.Budget, [&](int j) {
-      return wsplat::ErrorFromEnergies(wsplat::EnergiesForLevel(levelEnergies, j), grid, false);
-    });
+    const int usable = std::min(levels, coarsest + 1);
+    if (opt.Method == wsplat::SplatMethod::LeastSquares)
+    {
+      // The single-process error model of the whole volume, its axis projections and spectra
+      // summed over the owned slices (wsplatBudget.h): level and grid step h (h fixed by --step).
+      const auto tModel = Clock::now();
+      std::vector<wsplat::LevelView> views(static_cast<std::size_t>(usable));
+      for (int j = 0; piece && j < usable; ++j)
+      {
+        wsplat::LevelView v;
+        wsplat::VolumeGeometry unused, go0 = global;
+        wsplat::LevelFromImage(p.Filter->GetLevelImage(j), v, unused);
+        views[j] = wsplat::OwnedSlices(v, slab, go0);
+        views[j].First[2] += slab.ReadBegin >> v.Log2Step[2]; // the whole volume's lattice
+      }
+      wsplat::ErrorModel model;
+      model.Build(views, global, opt.SplatDegree, opt.Parallel, sumAll, minAll);
+      const int top = model.Levels() - 1, finest = std::min(top, footprint);
+      const wsplat::FrameChoice c = q.StepGiven
+        ? wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, finest, top, q.Budget, opt.Step, opt.Parallel)
+        : wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, finest, top, q.Budget, opt.Parallel);
+      // Ranks without a piece have no screen: the choice of those that have one (all the same).
+      std::vector<double> choice{ piece ? double(c.Level) : -1.0, piece ? c.Step : -1.0,
+        piece ? c.PredictedError : -1.0 };
+      maxAll(choice);
+      J = static_cast<int>(choice[0]);
+      opt.Step = choice[1];
+      out.ModelError = choice[2];
+      modelSeconds = Since(tModel);
+    }
+    else
+    {
+      // Method 1 samples the exact splats: only the dropped details err.
+      J = CoarsestWithin(usable, footprint, q.Budget, [&](int j) {
+        return wsplat::ErrorFromEnergies(wsplat::EnergiesForLevel(levelEnergies, j), 0.0, true);
+      });
+    }
   }
   // The automatic skip's budget: --error-budget with --level auto, else the frame's own error from
   // the whole volume's energies (the same on every rank).
@@ -310,7 +344,7 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   out.Times["load"] = JsonNumber(loadSeconds);
   out.Times["pyramid"] = JsonNumber(maxPyramid);
   out.Times["summary"] = 0.0;
-  out.Times["model"] = 0.0;
+  out.Times["model"] = JsonNumber(modelSeconds);
   out.Times["reduce"] = JsonNumber(reduceSeconds);
   out.Times["total"] = JsonNumber(Since(tStart));
   std::ostringstream line;

@@ -223,9 +223,10 @@ public:
    * RequestedLevel and Step) whose modelled error meets it (wsplatBudget.h: exact truncation on
    * the axes carried to the view, eq. (10) with the data's spectrum, a frame cost model);
    * InteractiveErrorBudget > 0 does the same for interactive renders instead of the time rule.
-   * The model is built once per pyramid and volume placement (about 0.2 s for 197x233x189); a
-   * choice (about 30 ms) is re-used while the view direction stays within 2 degrees and the pixel
-   * size within 5 %. One process only: parallel renders keep RequestedLevel and the time rule.
+   * The model is built once per pyramid and volume placement (about 0.25 s for 197x233x189); a
+   * choice (about 40 ms) is re-used while the view direction stays within 2 degrees and the pixel
+   * size within 5 %. In a parallel render the model of the whole volume is built collectively
+   * from the owned slices, and every process makes the single-process choice.
    */
   vtkSetClampMacro(ErrorBudget, double, 0.0, 1.0);
   vtkGetMacro(ErrorBudget, double);

@@ -122,9 +122,9 @@ const std::array<double, 5>& vtkWaveletSplatVolumeMapper::Internals::LevelEnergi
 
 wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(vtkSplineWaveletPyramid* pyr,
   int levels, const wsplat::VolumeGeometry& geom, const wsplat::Screen& screen, int degree, int gridDegree, int finest,
-  double budget)
+  double budget, const Collective& all, bool empty)
 {
-  std::vector<double> modelKey = { static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()),
+  std::vector<double> modelKey = { empty ? 0.0 : static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()),
     static_cast<double>(degree), static_cast<double>(levels) };
   for (int c = 0; c < 3; ++c)
   {
@@ -132,27 +132,59 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
     for (int r = 0; r < 3; ++r)
       modelKey.push_back(geom.Direction[c][r]);
   }
-  if (modelKey != this->ModelKey)
+  // In a parallel render every process rebuilds, and re-uses, together (Build is collective).
+  if (!all.All(modelKey == this->ModelKey))
   {
     std::vector<wsplat::LevelView> views(static_cast<std::size_t>(std::min(levels, 4)));
-    for (std::size_t j = 0; j < views.size(); ++j)
+    for (std::size_t j = 0; !empty && j < views.size(); ++j)
     {
       wsplat::VolumeGeometry unused;
       wsplat::LevelFromImage(pyr->GetLevelImage(static_cast<int>(j)), views[j], unused);
+      if (all.Active())
+      {
+        // This process's owned slices, placed in the whole volume's lattice.
+        views[j] = wsplat::OwnedSlices(views[j], this->Slab, unused);
+        views[j].First[2] += this->Slab.ReadBegin >> views[j].Log2Step[2];
+      }
     }
-    this->Model.Build(views, geom, degree, wsplat::SMPParallelFor());
+    if (all.Active())
+    {
+      this->Model.Build(views, geom, degree, wsplat::SMPParallelFor(),
+        [&](std::vector<double>& v) { all.Sum(v); }, [&](std::vector<double>& v) { all.Min(v); });
+    }
+    else
+    {
+      this->Model.Build(views, geom, degree, wsplat::SMPParallelFor());
+    }
     this->ModelKey = modelKey;
     this->ChoiceKey.clear();
   }
-  finest = std::min(finest, this->Model.Levels() - 1);
+  finest = std::min(all.Max(finest), this->Model.Levels() - 1);
   const std::vector<double> choiceKey = { static_cast<double>(gridDegree), static_cast<double>(finest), budget,
     static_cast<double>(screen.Width), static_cast<double>(screen.Height) };
   const bool near = glm::dot(screen.Frame.Direction, this->ChoiceDirection) > std::cos(2.0 * 3.14159265358979 / 180) &&
     std::fabs(screen.Pixel - this->ChoicePixel) <= 0.05 * this->ChoicePixel;
-  if (choiceKey != this->ChoiceKey || !near)
+  if (!all.All(choiceKey == this->ChoiceKey && near))
   {
-    this->Choice = wsplat::ChooseFrame(
-      this->Model, screen, gridDegree, finest, this->Model.Levels() - 1, budget, wsplat::SMPParallelFor());
+    // A process without slices has no geometry of its own: the others' choice (all the same).
+    wsplat::FrameChoice c;
+    if (!empty)
+      c = wsplat::ChooseFrame(
+        this->Model, screen, gridDegree, finest, this->Model.Levels() - 1, budget, wsplat::SMPParallelFor());
+    std::vector<double> agreed{ empty ? -1.0 : double(c.Level), empty ? -1.0 : c.Step,
+      empty ? -1.0 : c.PredictedError, empty ? -1.0 : c.Cost };
+    if (all.Active())
+    {
+      for (double& x : agreed)
+        x = -x;
+      all.Min(agreed); // the maximum
+      for (double& x : agreed)
+        x = -x;
+    }
+    this->Choice.Level = static_cast<int>(agreed[0]);
+    this->Choice.Step = agreed[1];
+    this->Choice.PredictedError = agreed[2];
+    this->Choice.Cost = agreed[3];
     this->ChoiceKey = choiceKey;
     this->ChoiceDirection = screen.Frame.Direction;
     this->ChoicePixel = screen.Pixel;
@@ -421,7 +453,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
   {
     level = std::min(self->InteractiveLevel, levels - 1);
   }
-  else if (interactive && self->InteractiveAdjustLevel && !empty && !(self->InteractiveErrorBudget > 0 && !all.Active()))
+  else if (interactive && self->InteractiveAdjustLevel && !empty && !(self->InteractiveErrorBudget > 0))
   {
     double budget = vol->GetAllocatedRenderTime();
     if (!(budget > 0) || budget > 1e9)
@@ -454,12 +486,13 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
     level = chosen;
   }
   // An error budget (still or interactive): the cheapest level and grid step h whose modelled
-  // error meets it (wsplatBudget.h), never finer than the footprint; one process only.
+  // error meets it (wsplatBudget.h), never finer than the footprint; in a parallel render the
+  // model of the whole volume, built collectively, and the same choice on every process.
   const double errorBudget = interactive && self->InteractiveAdjustLevel ? self->InteractiveErrorBudget : self->ErrorBudget;
-  if (errorBudget > 0 && !all.Active() && self->Method == LEAST_SQUARES)
+  if (errorBudget > 0 && self->Method == LEAST_SQUARES)
   {
-    const wsplat::FrameChoice c =
-      this->ChooseWithinBudget(pyr, levels, geom, screen, self->SplineDegree, self->GridDegree, footprintLevel, errorBudget);
+    const wsplat::FrameChoice c = this->ChooseWithinBudget(
+      pyr, levels, geom, screen, self->SplineDegree, self->GridDegree, footprintLevel, errorBudget, all, empty);
     level = c.Level;
     chosenStep = c.Step;
   }

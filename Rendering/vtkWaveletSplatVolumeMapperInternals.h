@@ -114,11 +114,13 @@ struct vtkWaveletSplatVolumeMapper::Internals
     bool empty, wsplat::LevelView& view, wsplat::RenderOptions& opt, wsplat::RenderOptions::SkipScene& scene);
   /**
    * The cheapest level and grid step within `budget` (wsplatBudget.h), never finer than `finest`.
-   * A choice costs about 30 ms: it is re-used while the view direction stays within 2 degrees and
-   * the pixel within 5 % of the one it was made for (and nothing else changed).
+   * A choice costs about 40 ms: it is re-used while the view direction stays within 2 degrees and
+   * the pixel within 5 % of the one it was made for (and nothing else changed). Collective in a
+   * parallel render (the model of the whole volume from the owned slices; `empty`: none owned).
    */
   wsplat::FrameChoice ChooseWithinBudget(vtkSplineWaveletPyramid* pyr, int levels, const wsplat::VolumeGeometry& geom,
-    const wsplat::Screen& screen, int degree, int gridDegree, int finest, double budget);
+    const wsplat::Screen& screen, int degree, int gridDegree, int finest, double budget,
+    const wsplat::detail::Collective& all, bool empty);
   std::vector<unsigned char> RGBA;
   // Pre-classified copy of the input and what it was made from.
   vtkNew<vtkImageData> Classified;

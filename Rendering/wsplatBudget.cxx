@@ -208,6 +208,13 @@ double Density(const glm::dvec2* a, double wu, double wv, int degree, const std:
 void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
   const ParallelFor& pf)
 {
+  this->Build(levels, geometry, splatDegree, pf, nullptr, nullptr);
+}
+
+void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
+  const ParallelFor& pf, const std::function<void(std::vector<double>&)>& sum,
+  const std::function<void(std::vector<double>&)>& min)
+{
   if (levels.empty())
   {
     throw std::invalid_argument("error model: no levels");
@@ -248,6 +255,57 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
     this->Log2Step[j] = levels[j].Log2Step;
     this->Sizes[j] = levels[j].Size;
   }
+  const bool distributed = static_cast<bool>(sum);
+  if (distributed)
+  {
+    // Agree on each plane's lattice window (first index min, end max), widen every process's plane
+    // to it and sum: the planes of the whole volume. Empty pieces join with empty windows.
+    const double big = 1e18;
+    std::vector<double> window(static_cast<std::size_t>(15 * L));
+    for (int j = 0; j < L; ++j)
+    {
+      const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
+      for (int a = 0; a < 3; ++a)
+        window[12 * L + 3 * j + a] = none ? big : -double(levels[j].Log2Step[a]); // steps: max
+    }
+    for (int j = 0; j < L; ++j)
+      for (int a = 0; a < 3; ++a)
+      {
+        const Plane& p = planes[j][a];
+        const bool empty = p.Nu * p.Nv == 0;
+        double* w = window.data() + 12 * j + 4 * a;
+        w[0] = empty ? big : double(p.Fu);
+        w[1] = empty ? big : double(p.Fv);
+        w[2] = empty ? big : -double(p.Fu + p.Nu);
+        w[3] = empty ? big : -double(p.Fv + p.Nv);
+      }
+    min(window);
+    for (int j = 0; j < L; ++j)
+    {
+      for (int a = 0; a < 3; ++a)
+        this->Log2Step[j][a] = static_cast<int>(-window[12 * L + 3 * j + a]);
+      for (int a = 0; a < 3; ++a)
+      {
+        const double* w = window.data() + 12 * j + 4 * a;
+        Plane g;
+        g.Fu = static_cast<long long>(w[0]);
+        g.Fv = static_cast<long long>(w[1]);
+        g.Nu = static_cast<long long>(-w[2]) - g.Fu;
+        g.Nv = static_cast<long long>(-w[3]) - g.Fv;
+        g.Values.assign(static_cast<std::size_t>(g.Nu * g.Nv), 0.0);
+        const Plane& p = planes[j][a];
+        for (long long v = 0; v < p.Nv; ++v)
+          for (long long u = 0; u < p.Nu; ++u)
+            g.Values[static_cast<std::size_t>((p.Fu - g.Fu + u) + g.Nu * (p.Fv - g.Fv + v))] =
+              p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+        sum(g.Values);
+        planes[j][a] = std::move(g);
+      }
+      // The whole level's size: x and z from the plane along y, y from the plane along x.
+      this->Sizes[j] = { { static_cast<std::size_t>(planes[j][1].Nu), static_cast<std::size_t>(planes[j][0].Nu),
+        static_cast<std::size_t>(planes[j][0].Nv) } };
+    }
+  }
   RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
     {
@@ -258,14 +316,14 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       const double sa = geometry.Spacing[a], area = geometry.Spacing[U] * geometry.Spacing[V];
       Plane r = planes[j][a];
       for (double& x : r.Values)
-        x *= std::ldexp(sa, levels[j].Log2Step[a]);
-      for (int k = 0; k < levels[j].Log2Step[U]; ++k)
+        x *= std::ldexp(sa, this->Log2Step[j][a]);
+      for (int k = 0; k < this->Log2Step[j][U]; ++k)
         r = Refine(r, 0, splatDegree);
-      for (int k = 0; k < levels[j].Log2Step[V]; ++k)
+      for (int k = 0; k < this->Log2Step[j][V]; ++k)
         r = Refine(r, 1, splatDegree);
       Plane p0 = planes[0][a];
       for (double& x : p0.Values)
-        x *= std::ldexp(sa, levels[0].Log2Step[a]);
+        x *= std::ldexp(sa, this->Log2Step[0][a]);
       this->Axis[j].Energy0[a] = area * Energy(p0, splatDegree);
       this->Axis[j].EnergyDiff[a] = j == 0 ? 0.0 : area * Energy(Difference(p0, r), splatDegree);
     }
@@ -287,15 +345,21 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   // The low band of the level-0 spectrum in 3D, from the 3D FFT of level 2 (or the coarsest).
   {
     const int s = std::min(2, L - 1);
-    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P);
-    this->LowBand.Log2 = levels[s].Log2Step;
+    // Distributed: slices are placed at their index in the whole level (z window of the plane
+    // along x starts at the whole level's first slice).
+    const long long z0 = distributed ? levels[s].First[2] - planes[s][0].Fv : 0;
+    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P, distributed ? &this->Sizes[s] : nullptr, z0,
+      distributed ? &sum : nullptr);
+    this->LowBand.Log2 = this->Log2Step[s];
     // Every frequency exactly when level 0 fits 64^3 (block estimates of larger volumes leak the
     // low-frequency peak of a smooth object into the mid band through their windows, which
     // overstates its loss: the isotropic spectrum is used there instead).
     this->FullBand.Power.clear();
-    if (levels[0].Size[0] <= 64 && levels[0].Size[1] <= 64 && levels[0].Size[2] <= 64)
+    if (this->Sizes[0][0] <= 64 && this->Sizes[0][1] <= 64 && this->Sizes[0][2] <= 64)
     {
-      PowerSpectrum3D(levels[0], this->FullBand.Power, this->FullBand.P);
+      const long long zf = distributed ? levels[0].First[2] - planes[0][0].Fv : 0;
+      PowerSpectrum3D(levels[0], this->FullBand.Power, this->FullBand.P, distributed ? &this->Sizes[0] : nullptr, zf,
+        distributed ? &sum : nullptr);
     }
   }
   // The spectral loss of the axis views, the denominator of every view's truncation ratio.

@@ -46,6 +46,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace wsplat
@@ -56,6 +57,16 @@ public:
   /// Build from the levels 0..L-1 of one pyramid (their views, shares and lattice origins).
   void Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
     const ParallelFor& pf = ParallelFor());
+  /**
+   * The same model for a volume distributed in slabs along its third axis (MPI): `levels` are this
+   * process's owned slices of each level (Size[2] = 0 when it owns none), with First in the whole
+   * volume's lattice, and `geometry` is the whole volume's. The axis projections and the 3D
+   * spectra are summed over the processes with `sum`, their lattice windows agreed with `min`;
+   * every process must call it and gets the single-process model.
+   */
+  void Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
+    const ParallelFor& pf, const std::function<void(std::vector<double>&)>& sum,
+    const std::function<void(std::vector<double>&)>& min);
 
   int Levels() const { return static_cast<int>(this->Axis.size()); }
   /// T_j of a view: the exact axis values weighted by t_a^2, times the ratio of SpectralLoss for

@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -41,8 +42,12 @@ std::vector<std::pair<double, double>> Nodes(double W, double near, double fine,
 std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double c, double near, double fine,
   double coarse);
 /// The 3D power spectrum of a level's coefficients (domain shares included) on a periodic table
-/// of P_a = a power of two >= the size (doubled once when below twice the size and 64).
-void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P);
+/// of P_a = a power of two >= the size (doubled once when below twice the size and 64). Distributed
+/// (sum set): the whole level has `size`, this process's slices start at slice `zOffset` of it,
+/// and the complex transforms are summed over the processes before the power is taken.
+void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
+  const std::array<std::size_t, 3>* size = nullptr, long long zOffset = 0,
+  const std::function<void(std::vector<double>&)>* sum = nullptr);
 /// Periodic trilinear interpolation of a P[0] x P[1] x P[2] table at frequency nu (period 2 pi).
 double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const glm::dvec3& nu);
 

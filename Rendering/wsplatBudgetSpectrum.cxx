@@ -102,14 +102,16 @@ std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double 
   return v;
 }
 
-void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P)
+void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
+  const std::array<std::size_t, 3>* size, long long zOffset, const std::function<void(std::vector<double>&)>* sum)
 {
+  const std::array<std::size_t, 3> whole = size ? *size : v.Size;
   for (int a = 0; a < 3; ++a)
   {
     int n = 16;
-    while (n < static_cast<int>(v.Size[a]))
+    while (n < static_cast<int>(whole[a]))
       n <<= 1;
-    if (n < 2 * static_cast<int>(v.Size[a]) && 2 * n <= 64)
+    if (n < 2 * static_cast<int>(whole[a]) && 2 * n <= 64)
       n <<= 1;
     P[a] = n;
   }
@@ -120,11 +122,25 @@ void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<i
     for (std::size_t y = 0; y < v.Size[1]; ++y)
     {
       const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
+      const std::size_t zz = static_cast<std::size_t>(static_cast<long long>(z) + zOffset) % nz;
       for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
-        g[x + nx * (y + ny * z)] = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
+        g[x + nx * (y + ny * zz)] = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
     }
   const std::size_t n[3] = { nx, ny, nz };
   FFT3D(g, n);
+  if (sum)
+  {
+    // The transform is linear: the whole level's is the sum of the processes' zero-filled ones.
+    std::vector<double> flat(2 * g.size());
+    for (std::size_t k = 0; k < g.size(); ++k)
+    {
+      flat[2 * k] = g[k].real();
+      flat[2 * k + 1] = g[k].imag();
+    }
+    (*sum)(flat);
+    for (std::size_t k = 0; k < g.size(); ++k)
+      g[k] = std::complex<double>(flat[2 * k], flat[2 * k + 1]);
+  }
   power.resize(g.size());
   for (std::size_t k = 0; k < g.size(); ++k)
     power[k] = static_cast<float>(std::norm(g[k]));

@@ -78,22 +78,26 @@ then
 else
   bad "distributed predicted error"
 fi
-# --level auto under mpirun: the same level as one process (energies summed over the ranks). Under
-# mpirun auto picks the level only (h stays --step), so the single process is asked for h = 1 too.
-"$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --step 1 --json --output "$T/a1.vti" >"$T/a1.json" 2>/dev/null
-timeout 120 $MPI -np 2 "$W" render phantom:blobs:96 --size 64 --level auto --error-budget 5e-3 --json \
-  --output "$T/a2.vti" >"$T/a2.json" 2>/dev/null
-if "$PY" - "$T/a1.json" "$T/a2.json" <<'PYEOF' && compare "$T/a1.vti" "$T/a2.vti" >/dev/null
+# --level auto under mpirun: the same level, grid step h and model error as one process (every
+# rank builds the single-process error model from the projections and spectra summed over the
+# ranks), so the same image; the noise case chooses h = 1/2.
+for case in "phantom:blobs:96 5e-3" "phantom:noise:64 1e-4"; do
+  set -- $case
+  "$W" render "$1" --size 64 --direction 0.48,-0.36,0.8 --level auto --error-budget "$2" --json --output "$T/a1.vti" >"$T/a1.json" 2>/dev/null
+  timeout 120 $MPI -np 2 "$W" render "$1" --size 64 --direction 0.48,-0.36,0.8 --level auto --error-budget "$2" --json \
+    --output "$T/a2.vti" >"$T/a2.json" 2>/dev/null
+  if "$PY" - "$T/a1.json" "$T/a2.json" <<'PYEOF' && compare "$T/a1.vti" "$T/a2.vti" >/dev/null
 import json, sys
-a, b = (json.load(open(f))["level"] for f in sys.argv[1:3])
-print("auto level: 1 process %d, 2 processes %d" % (a, b))
-sys.exit(0 if a == b else 1)
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("auto: 1 process level %d h %g model %.6g, 2 processes level %d h %g model %.6g" % (a["level"], a["step"], a["model_error"], b["level"], b["step"], b["model_error"]))
+sys.exit(0 if a["level"] == b["level"] and a["step"] == b["step"] and abs(a["model_error"] - b["model_error"]) <= 1e-9 * a["model_error"] else 1)
 PYEOF
-then
-  ok "--level auto under mpirun picks the single-process level and image"
-else
-  bad "--level auto under mpirun"
-fi
+  then
+    ok "--level auto under mpirun picks the single-process level, h and image ($1, budget $2)"
+  else
+    bad "--level auto under mpirun ($1, budget $2)"
+  fi
+done
 # Options mean the same under mpirun: --skip-below (threshold from the whole volume's maximum)
 # and --reference give the single-process image, skip counts and error; --pixel 0 and
 # --model-error are refused with the option's name.
@@ -160,6 +164,21 @@ if [ -x "$PP" ]; then
       fi
     done
   done
+  # The mapper's ErrorBudget in a parallel pipeline: the model of the whole volume is built
+  # collectively, so every process count picks one process's level and h and draws its image, and
+  # the frame meets the budget against the closed form.
+  for np in 1 2; do
+    timeout 180 $MPI -np "$np" "$PP" --size 96 --error-budget 1e-3 --output "$T/ppb_$np" >"$T/ppb_$np.log" 2>&1
+  done
+  c1=$(grep -o '^level [0-9]* h [0-9.e-]*' "$T/ppb_1.log")
+  c2=$(grep -o '^level [0-9]* h [0-9.e-]*' "$T/ppb_2.log")
+  err=$(sed -n 's/^relative L2 error vs closed form: //p' "$T/ppb_1.log")
+  if [ -n "$c1" ] && [ "$c1" = "$c2" ] && compare "$T/ppb_1.vti" "$T/ppb_2.vti" >/dev/null &&
+    "$PY" -c "import sys; sys.exit(0 if 0 < float('$err') <= 1e-3 else 1)"; then
+    ok "ParallelPipeline ErrorBudget 1e-3: $c1 on 1 and 2 processes, same image, error $err"
+  else
+    bad "ParallelPipeline ErrorBudget ('$c1' / '$c2', error '$err')"
+  fi
   # A .vti file: vtkXMLImageDataReader answers the mapper's extent request with the slab only.
   "$PY" -c "
 from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
