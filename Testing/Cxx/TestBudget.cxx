@@ -12,7 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
+#include <thread>
 #include <random>
 #include <vector>
 
@@ -208,6 +211,120 @@ TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
     }
   }
   EXPECT_LT(obliqueLevel1, 0.2 * axisLevel1) << "the oblique view loses far less of the smooth blobs";
+}
+
+namespace
+{
+/// Reductions across K threads standing in for K processes: every thread deposits its vector,
+/// the last one to arrive combines them, all leave with the result.
+class ThreadReductions
+{
+public:
+  explicit ThreadReductions(int k)
+    : K(k)
+  {
+  }
+  void Reduce(std::vector<double>& v, bool min)
+  {
+    std::unique_lock<std::mutex> lock(this->Mutex);
+    const long long round = this->Round;
+    if (this->Arrived == 0)
+      this->Result = v;
+    else
+      for (std::size_t i = 0; i < v.size(); ++i)
+        this->Result[i] = min ? std::min(this->Result[i], v[i]) : this->Result[i] + v[i];
+    if (++this->Arrived == this->K)
+    {
+      this->Arrived = 0;
+      ++this->Round;
+      this->Done.notify_all();
+    }
+    else
+      this->Done.wait(lock, [&] { return this->Round != round; });
+    v = this->Result;
+    // Everyone copies before the next round starts: a second barrier.
+    if (++this->Left == this->K)
+    {
+      this->Left = 0;
+      ++this->LeftRound;
+      this->Done.notify_all();
+    }
+    else
+    {
+      const long long lr = this->LeftRound;
+      this->Done.wait(lock, [&] { return this->LeftRound != lr; });
+    }
+  }
+
+private:
+  int K, Arrived = 0, Left = 0;
+  long long Round = 0, LeftRound = 0;
+  std::vector<double> Result;
+  std::mutex Mutex;
+  std::condition_variable Done;
+};
+
+/// Slices [z0, z1) of a level, placed in the whole level's lattice (as OwnedSlices does).
+LevelView Slab(const LevelView& v, std::size_t z0, std::size_t z1)
+{
+  LevelView s = v;
+  s.Size[2] = z1 - z0;
+  s.Float += z0 * v.Size[0] * v.Size[1];
+  if (s.Fraction[2])
+    s.Fraction[2] += z0;
+  s.First[2] += static_cast<long long>(z0);
+  return s;
+}
+} // namespace
+
+TEST(Budget, DistributedModelEqualsTheSingleProcessOne)
+{
+  // The waves scene split into three slabs of every level (one of them empty at level 2), each
+  // built in its own thread with reductions across the threads: the same truncation, grid error
+  // and choice as one process.
+  const Scene& s = Waves();
+  ErrorModel whole;
+  whole.Build(s.Views, s.Geometry, 3);
+  const int K = 3;
+  ThreadReductions red(K);
+  std::vector<ErrorModel> parts(K);
+  std::vector<std::thread> threads;
+  int empties = 0;
+  for (const LevelView& v : s.Views)
+    empties += v.Size[2] < 16 ? 1 : 0;
+  EXPECT_GT(empties, 0) << "a thread owns no slice of some level";
+  for (int k = 0; k < K; ++k)
+    threads.emplace_back([&, k] {
+      std::vector<LevelView> mine;
+      for (const LevelView& v : s.Views)
+      {
+        const std::size_t n = v.Size[2], cut1 = n / 3, cut2 = n < 16 ? cut1 : 2 * n / 3; // thread 1: none of a small level
+        const std::size_t z0 = k == 0 ? 0 : (k == 1 ? cut1 : cut2), z1 = k == 0 ? cut1 : (k == 1 ? cut2 : n);
+        mine.push_back(Slab(v, z0, z1));
+      }
+      parts[k].Build(mine, s.Geometry, 3, ParallelFor(),
+        [&](std::vector<double>& v) { red.Reduce(v, false); }, [&](std::vector<double>& v) { red.Reduce(v, true); });
+    });
+  for (auto& t : threads)
+    t.join();
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.48, -0.36, 0.8)), glm::dvec3(0, 1, 0));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 160, 160);
+  for (int k = 0; k < K; ++k)
+  {
+    ASSERT_EQ(parts[k].Levels(), whole.Levels());
+    for (int j = 0; j < whole.Levels(); ++j)
+    {
+      EXPECT_NEAR(parts[k].Truncation(j, f), whole.Truncation(j, f), 1e-9 * whole.Truncation(j, f) + 1e-15) << k << " " << j;
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(parts[k].AxisTruncation(j, a), whole.AxisTruncation(j, a), 1e-9 * whole.AxisTruncation(j, a) + 1e-15);
+      EXPECT_NEAR(parts[k].GridError(j, f, 3, 0.5, true), whole.GridError(j, f, 3, 0.5, true),
+        1e-9 * whole.GridError(j, f, 3, 0.5, true));
+      EXPECT_NEAR(parts[k].Cost(j, sc, 1.0), whole.Cost(j, sc, 1.0), 1e-12 * whole.Cost(j, sc, 1.0));
+    }
+    const FrameChoice a = ChooseFrame(parts[k], sc, 3, 0, 2, 1e-2), b = ChooseFrame(whole, sc, 3, 0, 2, 1e-2);
+    EXPECT_EQ(a.Level, b.Level);
+    EXPECT_EQ(a.Step, b.Step);
+  }
 }
 
 TEST(Budget, ModelledCostFollowsTheWork)
