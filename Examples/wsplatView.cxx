@@ -39,13 +39,21 @@ namespace wsplatcli
 {
 int CmdView(int argc, char** argv)
 {
-  CommandLine a("view", "wsplat view INPUT [--size N] [--degree n] [--level J] [--snapshot OUT.png]",
+  CommandLine a("view",
+    "wsplat view INPUT [--size N] [--degree n] [--level J] [--error-budget E] [--interactive-error-budget E]\n"
+    "                   [--snapshot OUT.png]",
     "Opens a window with a trackball camera. While you drag, the mapper renders a coarse level that\n"
     "fits the interactive frame time; when you let go it renders the requested quality (--level,\n"
     "default 0). The text line shows level, frame time and predicted error. Press q to quit.\n");
   a.Value("--size", "N", "window size in pixels (default 600)")
     .Value("--degree", "n", "volume spline degree 1, 3 (default) or 5")
     .Value("--level", "J", "level of the still frames (default 0)")
+    .Value("--error-budget", "E",
+      "still frames: the cheapest level and grid step h whose modelled error\n"
+      "meets E (the mapper's ErrorBudget; default 0: --level)")
+    .Value("--interactive-error-budget", "E",
+      "frames while dragging: the same with budget E (InteractiveErrorBudget;\n"
+      "default 0: the coarsest level that fits the frame time)")
     .Value("--snapshot", "OUT.png",
       "render one interactive and one still frame offscreen, write the still one\n"
       "and exit (a VTK error exits 1)");
@@ -60,6 +68,11 @@ int CmdView(int argc, char** argv)
   const int N = a.Int("--size", 600);
   const int degree = a.Int("--degree", 3);
   const int level = a.Int("--level", 0);
+  const double budget = a.Double("--error-budget", 0), interactiveBudget = a.Double("--interactive-error-budget", 0);
+  if (!(budget >= 0 && budget < 1) || !(interactiveBudget >= 0 && interactiveBudget < 1))
+  {
+    Fail("wsplat view: --error-budget and --interactive-error-budget must be in [0, 1)", 2);
+  }
   if (N < 16 || N > 8192 || (degree != 1 && degree != 3 && degree != 5) || level < 0)
   {
     Fail("wsplat view: --size in [16, 8192], --degree 1, 3 or 5, --level >= 0", 2);
@@ -73,6 +86,8 @@ int CmdView(int argc, char** argv)
   mapper->SetInputData(img);
   mapper->SetSplineDegree(degree);
   mapper->SetRequestedLevel(level);
+  mapper->SetErrorBudget(budget);
+  mapper->SetInteractiveErrorBudget(interactiveBudget);
   if (mapper->GetNumberOfLevels() == 0 || errors->Failed)
   {
     Fail(errors->Failed ? errors->Message : std::string("cannot build the pyramid of ") + a.Positional()[0]);
@@ -108,8 +123,9 @@ int CmdView(int argc, char** argv)
     void Execute(vtkObject*, unsigned long, void*) override
     {
       char line[256];
-      std::snprintf(line, sizeof(line), "%s  level %d  %.1f ms  predicted error %.2e",
+      std::snprintf(line, sizeof(line), "%s  level %d  h %g  %.1f ms  predicted error %.2e",
         this->Mapper->GetLastInteractive() ? "interactive" : "still", this->Mapper->GetLastLevel(),
+        this->Mapper->GetLastStep(),
         1000 * this->Mapper->GetLastFrameSeconds(), this->Mapper->GetLastPredictedError());
       this->Text->SetInput(line);
     }
@@ -123,12 +139,14 @@ int CmdView(int argc, char** argv)
     win->SetOffScreenRendering(1);
     win->SetDesiredUpdateRate(30.0);
     win->Render();
-    std::cout << "interactive: level " << mapper->GetLastLevel() << ", " << mapper->GetLastFrameSeconds()
+    std::cout << "interactive: level " << mapper->GetLastLevel() << ", h " << mapper->GetLastStep() << ", "
+              << mapper->GetLastFrameSeconds()
               << " s, predicted error " << mapper->GetLastPredictedError() << "\n";
     win->SetDesiredUpdateRate(0.0001);
     win->Render();
     win->Render(); // the status line of the still frame
-    std::cout << "still: level " << mapper->GetLastLevel() << ", " << mapper->GetLastFrameSeconds()
+    std::cout << "still: level " << mapper->GetLastLevel() << ", h " << mapper->GetLastStep() << ", "
+              << mapper->GetLastFrameSeconds()
               << " s, predicted error " << mapper->GetLastPredictedError() << "\n";
     // The camera, in the geometry of `wsplat render` (a parallel view of the window's size).
     vtkCamera* cam = ren->GetActiveCamera();

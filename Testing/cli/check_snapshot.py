@@ -68,6 +68,20 @@ def main():
     rho = spearman([gray[i] for i in keep], [x[i] for i in keep])
     print("snapshot against wsplat render: Spearman %.4f over %d pixels" % (rho, len(keep)))
     assert rho > 0.98, rho
+    # --error-budget: the still frame is the budget's choice (a coarser level for a loose budget),
+    # and it still shows the same X-ray.
+    r2 = subprocess.run([wsplat, "view", inp, "--size", str(size), "--snapshot", snap, "--error-budget", "0.03"],
+                        capture_output=True, text=True)
+    print(r2.stdout + r2.stderr)
+    still = [l for l in r2.stdout.splitlines() if l.startswith("still: level")]
+    assert r2.returncode == 0 and still and int(still[0].split()[2].rstrip(",")) >= 1, still
+    pr.Modified()
+    pr.Update()
+    s2 = pr.GetOutput().GetPointData().GetScalars()
+    gray2 = [sum(s2.GetComponent(i, k) for k in range(3)) for i in range(s2.GetNumberOfTuples())]
+    rho2 = spearman([gray2[i] for i in keep], [x[i] for i in keep])
+    print("budget 0.03 snapshot against wsplat render: Spearman %.4f" % rho2)
+    assert rho2 > 0.95, rho2
     print("1 passed")
 
 main()
