@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <limits>
 #include <cmath>
+#include <cstring>
 
 using wsplat::detail::Collective;
 
@@ -255,10 +256,12 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
     screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
       screen.Height;
   }
-  // Window centre offsets shift the image on the screen.
+  // A window centre wc (viewport units, [-1, 1]) puts the focal point at wc / 2 of the window left
+  // and down of its middle: the middle shows focal point + wc / 2 x the window's world size (what
+  // tiled screenshots, e.g. ParaView's magnified ones, render tile by tile).
   double wc[2];
   cam->GetWindowCenter(wc);
-  screen.Center -= 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
+  screen.Center += 0.5 * wc[0] * screen.Width * screen.Pixel * screen.Frame.X +
     0.5 * wc[1] * screen.Height * screen.Pixel * screen.Frame.Y;
 
   return true;
@@ -338,6 +341,24 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
       m = std::max(m, v);
     }
     hi = m;
+    // A tile of a tiled (magnified) screenshot sees part of the image: it keeps the window of the
+    // last whole frame, so that the tiles match.
+    double wc[2];
+    ren->GetActiveCamera()->GetWindowCenter(wc);
+    int tile[2] = { 1, 1 };
+    if (ren->GetRenderWindow())
+    {
+      ren->GetRenderWindow()->GetTileScale(tile);
+    }
+    const bool tiled = wc[0] != 0 || wc[1] != 0 || tile[0] > 1 || tile[1] > 1;
+    if (tiled && this->WholeFrameMax > 0)
+    {
+      hi = this->WholeFrameMax;
+    }
+    else if (!tiled)
+    {
+      this->WholeFrameMax = hi;
+    }
   }
   if (!(hi > lo))
   {

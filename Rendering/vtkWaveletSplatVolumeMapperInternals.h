@@ -122,6 +122,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
     const wsplat::Screen& screen, int degree, int gridDegree, int finest, double budget,
     const wsplat::detail::Collective& all, bool empty);
   std::vector<unsigned char> RGBA;
+  double WholeFrameMax = 0; ///< the automatic window of the last untiled frame (tiles re-use it)
   // Pre-classified copy of the input and what it was made from.
   vtkNew<vtkImageData> Classified;
   vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;

@@ -21,6 +21,36 @@ if [ ! -f build/build.ninja ]; then
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi
 cmake --build build -j "$JOBS"
+# The ParaView plugin (ParaView/, against Debian's ParaView 5.11 and its own VTK). Optional: when a
+# step fails the plugin's test reports itself skipped and everything else goes on.
+PV_PKGS="paraview paraview-dev qtbase5-dev qttools5-dev libqt5svg5-dev libqt5opengl5-dev qtxmlpatterns5-dev-tools"
+pv_missing=""
+for p in $PV_PKGS; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || pv_missing="$pv_missing $p"
+done
+if [ -n "$pv_missing" ]; then
+  echo "[setup] installing (ParaView plugin):$pv_missing"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq || true
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $pv_missing ||
+    echo "[setup] ParaView packages not installed: the plugin is skipped"
+fi
+if [ -d /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11 ]; then
+  # pvbatch's Python (python3-paraview conflicts with python3-vtk9): unpacked into the build tree.
+  if [ ! -d build/paraview/python/usr/lib/python3/dist-packages/paraview ]; then
+    mkdir -p build/paraview/python
+    (cd build/paraview/python && apt-get download python3-paraview >/dev/null 2>&1 &&
+      dpkg -x python3-paraview_*.deb . && rm -f python3-paraview_*.deb) ||
+      echo "[setup] python3-paraview could not be unpacked: the plugin test is skipped"
+  fi
+  if [ ! -f build/paraview/build.ninja ]; then
+    cmake -S ParaView -B build/paraview -G Ninja -DCMAKE_BUILD_TYPE=Release >build/paraview-configure.log 2>&1 ||
+      { echo "[setup] ParaView plugin: configure failed (build/paraview-configure.log)"; rm -f build/paraview/build.ninja; }
+  fi
+  if [ -f build/paraview/build.ninja ]; then
+    cmake --build build/paraview -j "$JOBS" || echo "[setup] ParaView plugin: build failed"
+  fi
+fi
 if [ "${1:-}" = "--asan" ]; then
   if [ ! -f build-asan/build.ninja ]; then
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

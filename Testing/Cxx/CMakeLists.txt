@@ -53,7 +53,7 @@ foreach(_scene still interactive transformed perspective)
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
-foreach(_scene preclassify actor camera_inside clipped blocks budget)
+foreach(_scene preclassify actor camera_inside window_center clipped blocks budget)
   add_test(NAME Mapper.${_scene} COMMAND TestWaveletSplatMapper ${_scene})
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
@@ -142,3 +142,14 @@ add_test(NAME Install.find_package COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/ins
   "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
 set_tests_properties(Install.find_package PROPERTIES LABELS install TIMEOUT 900 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "1 passed")
+
+# The ParaView plugin (ParaView/, built by scripts/setup.sh against Debian's ParaView 5.11 into
+# build/paraview): pvbatch under Xvfb; reported as skipped when the plugin was not built.
+if(TARGET MakeTestVDB AND WSPLAT_PYTHON_PATH)
+  add_test(NAME ParaView.plugin COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/paraview/test_plugin.sh"
+    "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
+  set_tests_properties(ParaView.plugin PROPERTIES LABELS "paraview;rendering" TIMEOUT 600 SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "1 passed;skipped:")
+else()
+  wsplat_skipped_test(ParaView.plugin "needs the OpenVDB module and the Python wrapping (MakeTestVDB, waveletsplat)")
+endif()

@@ -291,6 +291,40 @@ int main(int argc, char* argv[])
     std::printf("perspective (30 deg, distance 200): relative L2 error vs exact perspective rays %.3e\n", err);
     Check(err < 0.05, "perspective approximation error below 5%");
   }
+  else if (scene == "window_center")
+  {
+    // A window centre (as tiled and magnified screenshots set it) shifts the image: with
+    // wc = (0.5, -0.25) on 256^2 the focal point moves 64 pixels left and 32 up, so the projection
+    // equals the centred one shifted by (-64, +32) pixels (VTK's convention, checked through
+    // vtkRenderer::WorldToDisplay of the focal point).
+    win->Render();
+    vtkImageData* p0 = mapper->GetLastProjection();
+    int d[3];
+    p0->GetDimensions(d);
+    const float* v0 = static_cast<float*>(p0->GetPointData()->GetScalars()->GetVoidPointer(0));
+    const std::vector<float> centred(v0, v0 + d[0] * d[1]);
+    cam->SetWindowCenter(0.5, -0.25);
+    win->Render();
+    ren->SetWorldPoint(c, c, c, 1.0);
+    ren->WorldToDisplay();
+    const double* fp = ren->GetDisplayPoint();
+    std::printf("focal point at display (%.1f, %.1f)\n", fp[0], fp[1]);
+    Check(std::fabs(fp[0] - 64) < 1e-6 && std::fabs(fp[1] - 160) < 1e-6, "VTK puts the focal point at (64, 160)");
+    const float* v1 = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+    double maxd = 0, maxv = 0;
+    for (int j = 0; j < d[1]; ++j)
+      for (int i = 0; i < d[0]; ++i)
+      {
+        const int si = i + 64, sj = j - 32; // the centred image's pixel shown at (i, j)
+        if (si < 0 || si >= d[0] || sj < 0 || sj >= d[1])
+          continue;
+        maxd = std::max(maxd, std::fabs(static_cast<double>(v1[j * d[0] + i]) - centred[sj * d[0] + si]));
+        maxv = std::max(maxv, std::fabs(static_cast<double>(centred[sj * d[0] + si])));
+      }
+    std::printf("window centre: max difference to the shifted centred image %.3e of %.3e\n", maxd, maxv);
+    Check(maxv > 0 && maxd <= 1e-4 * maxv, "a window centre shifts the image as VTK's camera does");
+    cam->SetWindowCenter(0, 0);
+  }
   else if (scene == "camera_inside")
   {
     // A perspective camera inside the volume's box: a clear error and no image, not garbage; the

@@ -1,0 +1,41 @@
+# pvbatch script of ParaView.plugin (run by test_plugin.sh): loads the plugin, reads a .vdb with
+# OpenVDBReader, runs SplineWaveletPyramid, shows the volume as "Wavelet Splat X-ray" with a
+# parallel camera on a black background, and writes the screenshot, the reader's output and the
+# camera (for `wsplat render` of the same view).
+# usage: pvbatch plugin_render.py PLUGIN.so INPUT.vdb OUTDIR
+import json, os, sys
+
+from paraview.simple import *
+
+plugin, vdb, out = sys.argv[1:4]
+LoadPlugin(plugin, remote=False, ns=globals())
+reader = OpenVDBReader(FileName=vdb)
+reader.UpdatePipeline()
+SaveData(os.path.join(out, "reader.vti"), proxy=reader)
+pyramid = SplineWaveletPyramid(Input=reader)
+pyramid.NumberOfLevels = 2
+pyramid.UpdatePipeline()
+levels = pyramid.GetDataInformation().GetNumberOfPoints()
+
+size = 200
+view = CreateRenderView()
+view.ViewSize = [size, size]
+view.OrientationAxesVisibility = 0
+view.UseColorPaletteForBackground = 0
+view.Background = [0, 0, 0]
+display = Show(reader, view)
+types = display.GetProperty("Representation").Available
+display.SetRepresentationType("Wavelet Splat X-ray")
+array = reader.PointData.keys()[0]
+ColorBy(display, ("POINTS", array))
+GetColorTransferFunction(array).ApplyPreset("Grayscale", True)
+view.CameraParallelProjection = 1
+view.ResetCamera()
+Render(view)
+SaveScreenshot(os.path.join(out, "paraview.png"), view, ImageResolution=[size, size])
+camera = view.GetActiveCamera()
+json.dump({"direction": camera.GetDirectionOfProjection(), "up": camera.GetViewUp(),
+           "focal_point": camera.GetFocalPoint(), "parallel_scale": camera.GetParallelScale(), "size": size,
+           "representations": [str(x) for x in types], "representation": str(display.Representation).strip("\x27"),
+           "pyramid_points": levels}, open(os.path.join(out, "paraview.json"), "w"))
+print("wrote", out)

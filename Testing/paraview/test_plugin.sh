@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# ParaView.plugin: the WaveletSplat plugin in Debian's ParaView 5.11 (pvbatch under Xvfb): the
+# OpenVDB reader's output equals the VTK 9.1 module's reader (waveletsplat Python), and the
+# "Wavelet Splat X-ray" screenshot follows `wsplat render` of the same parallel view (Spearman
+# rank correlation over the pixels the volume covers). Exits 77 (skipped) without the plugin.
+# Usage: test_plugin.sh BUILD_DIR SOURCE_DIR
+set -u
+B="$1"
+S="$2"
+PLUGIN=$(ls "$B"/paraview/lib/paraview-*/plugins/WaveletSplatPlugin/WaveletSplatPlugin.so 2>/dev/null | head -1)
+PVPY="$B/paraview/python/usr/lib/python3/dist-packages"
+if [ -z "$PLUGIN" ] || ! command -v pvbatch >/dev/null || [ ! -d "$PVPY/paraview" ]; then
+  echo "skipped: the ParaView plugin was not built (scripts/setup.sh builds it when ParaView installs)"
+  exit 77
+fi
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+"$B/bin/MakeTestVDB" "$T/cloud.vdb" --blobs 3 --box 60 >/dev/null || exit 1
+PYTHONPATH="$PVPY" timeout 300 pvbatch "$S/Testing/paraview/plugin_render.py" "$PLUGIN" "$T/cloud.vdb" "$T" >"$T/pv.log" 2>&1 ||
+  { tail -20 "$T/pv.log"; exit 1; }
+read -r DIR UP PIXEL < <(/usr/bin/python3 -c "
+import json; d = json.load(open('$T/paraview.json'))
+print(','.join('%.17g' % x for x in d['direction']), ','.join('%.17g' % x for x in d['up']), '%.17g' % (2 * d['parallel_scale'] / d['size']))")
+"$B/bin/wsplat" render "$T/cloud.vdb" --size 200 --direction "$DIR" --up "$UP" --pixel "$PIXEL" --output "$T/wsplat.vti" >/dev/null || exit 1
+PYTHONPATH="$B/python" /usr/bin/python3 - "$T" <<'PYEOF'
+import json, sys
+import vtk
+import waveletsplat
+t = sys.argv[1]
+info = json.load(open(t + "/paraview.json"))
+assert info["representation"] == "Wavelet Splat X-ray" and "Wavelet Splat X-ray" in info["representations"], info
+assert info["pyramid_points"] > 0, info
+def scalars(reader, path):
+    reader.SetFileName(path)
+    reader.Update()
+    return reader.GetOutput()
+# The reader in ParaView against the module's reader in VTK 9.1: same grid, same values.
+pv = scalars(vtk.vtkXMLImageDataReader(), t + "/reader.vti")
+ref = waveletsplat.vtkOpenVDBReader()
+ref.SetFileName(t + "/cloud.vdb")
+ref.Update()
+ref = ref.GetOutput()
+assert pv.GetDimensions() == ref.GetDimensions(), (pv.GetDimensions(), ref.GetDimensions())
+a, b = pv.GetPointData().GetScalars(), ref.GetPointData().GetScalars()
+diff = max(abs(a.GetValue(i) - b.GetValue(i)) for i in range(a.GetNumberOfTuples()))
+print("reader: %s points, max difference %.3g" % (a.GetNumberOfTuples(), diff))
+assert diff <= 1e-6 * max(abs(b.GetValue(i)) for i in range(b.GetNumberOfTuples()))
+# The screenshot against wsplat render of the same view.
+def ranks(v):
+    order = sorted(range(len(v)), key=v.__getitem__)
+    r = [0.0] * len(v)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            r[order[k]] = 0.5 * (i + j)
+        i = j + 1
+    return r
+png = vtk.vtkPNGReader()
+png.SetFileName(t + "/paraview.png")
+png.Update()
+s = png.GetOutput().GetPointData().GetScalars()
+gray = [sum(s.GetComponent(i, k) for k in range(3)) for i in range(s.GetNumberOfTuples())]
+x = scalars(vtk.vtkXMLImageDataReader(), t + "/wsplat.vti").GetPointData().GetScalars()
+x = [x.GetValue(i) for i in range(x.GetNumberOfTuples())]
+keep = [i for i in range(len(x)) if x[i] > 0.02 * max(x)]
+ra, rb = ranks([gray[i] for i in keep]), ranks([x[i] for i in keep])
+n = len(keep)
+ma, mb = sum(ra) / n, sum(rb) / n
+rho = sum((p - ma) * (q - mb) for p, q in zip(ra, rb)) / (sum((p - ma) ** 2 for p in ra) * sum((q - mb) ** 2 for q in rb)) ** 0.5
+print("ParaView X-ray against wsplat render: Spearman %.4f over %d pixels" % (rho, n))
+assert n > 200 and rho > 0.98, (n, rho)
+print("1 passed")
+PYEOF
