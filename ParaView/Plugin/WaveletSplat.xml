@@ -20,6 +20,26 @@
         <ReaderFactory extensions="vdb" file_description="OpenVDB Files"/>
       </Hints>
     </SourceProxy>
+    <SourceProxy name="OpenVDBSparseReader" class="vtkOpenVDBSparseReader" label="OpenVDB Sparse Reader">
+      <Documentation short_help="Read the active blocks of an OpenVDB grid, never the dense box.">
+        Reads the blocks of one grid that hold active voxels as a partitioned dataset of image data
+        (background 0 elsewhere): memory follows the occupied blocks, not the bounding box.
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The .vdb file.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="GridName" command="SetGridName" number_of_elements="1" default_values="">
+        <Documentation>The grid to read (empty: the first).</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="LevelSetToDensity" command="SetLevelSetToDensity" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Turn a level set (narrow band) into a density inside the surface.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="vdb" file_description="OpenVDB Files (sparse blocks)"/>
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
   <ProxyGroup name="filters">
     <SourceProxy name="SplineWaveletPyramid" class="vtkSplineWaveletPyramid" label="Spline Wavelet Pyramid">

@@ -2,16 +2,21 @@
 # OpenVDBReader, runs SplineWaveletPyramid, shows the volume as "Wavelet Splat X-ray" with a
 # parallel camera on a black background, and writes the screenshot, the reader's output and the
 # camera (for `wsplat render` of the same view).
-# usage: pvbatch plugin_render.py PLUGIN.so INPUT.vdb OUTDIR
+# usage: pvbatch plugin_render.py PLUGIN.so INPUT.vdb OUTDIR SPARSE.vdb
 import json, os, sys
 
 from paraview.simple import *
 
-plugin, vdb, out = sys.argv[1:4]
+plugin, vdb, out, sparse_vdb = sys.argv[1:5]
 LoadPlugin(plugin, remote=False, ns=globals())
 reader = OpenVDBReader(FileName=vdb)
 reader.UpdatePipeline()
 SaveData(os.path.join(out, "reader.vti"), proxy=reader)
+sparse = OpenVDBSparseReader(FileName=sparse_vdb)
+sparse.UpdatePipeline()
+sparse_info = sparse.GetDataInformation()
+b = sparse_info.GetBounds()
+box_points = (b[1] - b[0] + 1) * (b[3] - b[2] + 1) * (b[5] - b[4] + 1)
 pyramid = SplineWaveletPyramid(Input=reader)
 pyramid.NumberOfLevels = 2
 pyramid.UpdatePipeline()
@@ -37,5 +42,6 @@ camera = view.GetActiveCamera()
 json.dump({"direction": camera.GetDirectionOfProjection(), "up": camera.GetViewUp(),
            "focal_point": camera.GetFocalPoint(), "parallel_scale": camera.GetParallelScale(), "size": size,
            "representations": [str(x) for x in types], "representation": str(display.Representation).strip("\x27"),
-           "pyramid_points": levels}, open(os.path.join(out, "paraview.json"), "w"))
+           "pyramid_points": levels, "sparse_points": sparse_info.GetNumberOfPoints(),
+           "sparse_type": sparse_info.GetDataSetTypeAsString(), "box_points": box_points}, open(os.path.join(out, "paraview.json"), "w"))
 print("wrote", out)

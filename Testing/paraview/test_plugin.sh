@@ -16,7 +16,8 @@ fi
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 "$B/bin/MakeTestVDB" "$T/cloud.vdb" --blobs 3 --box 60 >/dev/null || exit 1
-PYTHONPATH="$PVPY" timeout 300 pvbatch "$S/Testing/paraview/plugin_render.py" "$PLUGIN" "$T/cloud.vdb" "$T" >"$T/pv.log" 2>&1 ||
+"$B/bin/MakeTestVDB" "$T/sparse.vdb" --blobs 3 --box 300 >/dev/null || exit 1
+PYTHONPATH="$PVPY" timeout 300 pvbatch "$S/Testing/paraview/plugin_render.py" "$PLUGIN" "$T/cloud.vdb" "$T" "$T/sparse.vdb" >"$T/pv.log" 2>&1 ||
   { tail -20 "$T/pv.log"; exit 1; }
 read -r DIR UP PIXEL < <(/usr/bin/python3 -c "
 import json; d = json.load(open('$T/paraview.json'))
@@ -30,6 +31,9 @@ t = sys.argv[1]
 info = json.load(open(t + "/paraview.json"))
 assert info["representation"] == "Wavelet Splat X-ray" and "Wavelet Splat X-ray" in info["representations"], info
 assert info["pyramid_points"] > 0, info
+# The sparse reader: the blocks around the active voxels, far fewer points than their box.
+assert info["sparse_type"] == "vtkPartitionedDataSet" and 0 < info["sparse_points"] < 0.5 * info["box_points"], info
+print("sparse reader: %d points in blocks, box %d" % (info["sparse_points"], info["box_points"]))
 def scalars(reader, path):
     reader.SetFileName(path)
     reader.Update()
