@@ -107,6 +107,14 @@
         <IntRangeDomain name="range" min="-1" max="8"/>
         <Documentation>Level of interactive renders (-1: from the frame time or the budget).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SplatLastLevel" command="GetLastLevel" information_only="1">
+        <SimpleIntInformationHelper/>
+        <Documentation>The level of the last frame.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="SplatLastInteractive" command="GetLastInteractive" information_only="1">
+        <SimpleIntInformationHelper/>
+        <Documentation>1 when the last frame was an interactive one.</Documentation>
+      </IntVectorProperty>
     </RepresentationProxy>
     <Extension name="UniformGridRepresentation">
       <RepresentationType subproxy="WaveletSplatXRay" text="Wavelet Splat X-ray"/>
@@ -123,6 +131,8 @@
           <Property name="SplatErrorBudget"/>
           <Property name="SplatInteractiveErrorBudget"/>
           <Property name="SplatInteractiveLevel"/>
+          <Property name="SplatLastLevel"/>
+          <Property name="SplatLastInteractive"/>
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -6,6 +6,7 @@
 import json, os, sys
 
 from paraview.simple import *
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 plugin, vdb, out, sparse_vdb = sys.argv[1:5]
 LoadPlugin(plugin, remote=False, ns=globals())
@@ -38,10 +39,34 @@ view.CameraParallelProjection = 1
 view.ResetCamera()
 Render(view)
 SaveScreenshot(os.path.join(out, "paraview.png"), view, ImageResolution=[size, size])
+
+
+def grab():
+    g = vtkWindowToImageFilter()
+    g.SetInput(view.GetRenderWindow())
+    g.ReadFrontBufferOff()
+    g.ShouldRerenderOff()
+    g.Update()
+    a = g.GetOutput().GetPointData().GetScalars()
+    return [a.GetValue(i) for i in range(a.GetNumberOfValues())]
+
+
+# ParaView's interactive render (what camera dragging does) draws the interactive level, a still
+# render the requested level again.
+display.SplatInteractiveLevel = 2
+Render(view)
+still = grab()
+view.InteractiveRender()
+moving = grab()
+Render(view)
+again = grab()
+interactive_diff = max(abs(a - b) for a, b in zip(still, moving))
+still_diff = max(abs(a - b) for a, b in zip(still, again))
 camera = view.GetActiveCamera()
 json.dump({"direction": camera.GetDirectionOfProjection(), "up": camera.GetViewUp(),
            "focal_point": camera.GetFocalPoint(), "parallel_scale": camera.GetParallelScale(), "size": size,
            "representations": [str(x) for x in types], "representation": str(display.Representation).strip("\x27"),
            "pyramid_points": levels, "sparse_points": sparse_info.GetNumberOfPoints(),
-           "sparse_type": sparse_info.GetDataSetTypeAsString(), "box_points": box_points}, open(os.path.join(out, "paraview.json"), "w"))
+           "sparse_type": sparse_info.GetDataSetTypeAsString(), "box_points": box_points,
+           "interactive_diff": interactive_diff, "still_diff": still_diff}, open(os.path.join(out, "paraview.json"), "w"))
 print("wrote", out)

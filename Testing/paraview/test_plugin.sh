@@ -31,6 +31,10 @@ t = sys.argv[1]
 info = json.load(open(t + "/paraview.json"))
 assert info["representation"] == "Wavelet Splat X-ray" and "Wavelet Splat X-ray" in info["representations"], info
 assert info["pyramid_points"] > 0, info
+# Interactive renders draw the interactive level (level 2 here): another image; still renders
+# level 0 again: the same image.
+assert info["interactive_diff"] > 2 and info["still_diff"] == 0, info
+print("interactive render differs from the still one by %d gray levels, still renders by %d" % (info["interactive_diff"], info["still_diff"]))
 # The sparse reader: the blocks around the active voxels, far fewer points than their box.
 assert info["sparse_type"] == "vtkPartitionedDataSet" and 0 < info["sparse_points"] < 0.5 * info["box_points"], info
 print("sparse reader: %d points in blocks, box %d" % (info["sparse_points"], info["box_points"]))

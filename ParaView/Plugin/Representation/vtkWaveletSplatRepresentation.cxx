@@ -20,6 +20,16 @@ vtkWaveletSplatVolumeMapper* vtkWaveletSplatRepresentation::GetSplatMapper()
   return vtkWaveletSplatVolumeMapper::SafeDownCast(this->VolumeMapper);
 }
 
+int vtkWaveletSplatRepresentation::GetLastLevel()
+{
+  return this->GetSplatMapper()->GetLastLevel();
+}
+
+int vtkWaveletSplatRepresentation::GetLastInteractive()
+{
+  return this->GetSplatMapper()->GetLastInteractive() ? 1 : 0;
+}
+
 void vtkWaveletSplatRepresentation::SetSplatLevel(int level)
 {
   this->GetSplatMapper()->SetRequestedLevel(level);

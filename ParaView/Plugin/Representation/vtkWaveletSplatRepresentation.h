@@ -38,6 +38,9 @@ public:
   ///@}
 
   vtkWaveletSplatVolumeMapper* GetSplatMapper();
+  /// The last frame's level and whether it was interactive (information properties of the panel).
+  int GetLastLevel();
+  int GetLastInteractive();
 
 protected:
   vtkWaveletSplatRepresentation();
