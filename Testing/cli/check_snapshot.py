@@ -10,27 +10,8 @@ import os, subprocess, sys
 
 import vtk
 
-def ranks(v):
-    order = sorted(range(len(v)), key=v.__getitem__)
-    r = [0.0] * len(v)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
-            j += 1
-        for k in range(i, j + 1):  # ties share their mean rank
-            r[order[k]] = 0.5 * (i + j)
-        i = j + 1
-    return r
-
-def spearman(a, b):
-    ra, rb = ranks(a), ranks(b)
-    n = len(a)
-    ma, mb = sum(ra) / n, sum(rb) / n
-    cov = sum((x - ma) * (y - mb) for x, y in zip(ra, rb))
-    va = sum((x - ma) ** 2 for x in ra)
-    vb = sum((y - mb) ** 2 for y in rb)
-    return cov / (va * vb) ** 0.5
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from rankcorr import spearman  # noqa: E402
 
 def main():
     wsplat, out = sys.argv[1], sys.argv[2]

@@ -23,11 +23,13 @@ read -r DIR UP PIXEL < <(/usr/bin/python3 -c "
 import json; d = json.load(open('$T/paraview.json'))
 print(','.join('%.17g' % x for x in d['direction']), ','.join('%.17g' % x for x in d['up']), '%.17g' % (2 * d['parallel_scale'] / d['size']))")
 "$B/bin/wsplat" render "$T/cloud.vdb" --size 200 --direction "$DIR" --up "$UP" --pixel "$PIXEL" --output "$T/wsplat.vti" >/dev/null || exit 1
-PYTHONPATH="$B/python" /usr/bin/python3 - "$T" <<'PYEOF'
+PYTHONPATH="$B/python" /usr/bin/python3 - "$T" "$S/Testing/cli" <<'PYEOF'
 import json, sys
 import vtk
 import waveletsplat
 t = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from rankcorr import spearman
 info = json.load(open(t + "/paraview.json"))
 assert info["representation"] == "Wavelet Splat X-ray" and "Wavelet Splat X-ray" in info["representations"], info
 assert info["pyramid_points"] > 0, info
@@ -54,18 +56,6 @@ diff = max(abs(a.GetValue(i) - b.GetValue(i)) for i in range(a.GetNumberOfTuples
 print("reader: %s points, max difference %.3g" % (a.GetNumberOfTuples(), diff))
 assert diff <= 1e-6 * max(abs(b.GetValue(i)) for i in range(b.GetNumberOfTuples()))
 # The screenshot against wsplat render of the same view.
-def ranks(v):
-    order = sorted(range(len(v)), key=v.__getitem__)
-    r = [0.0] * len(v)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
-            j += 1
-        for k in range(i, j + 1):
-            r[order[k]] = 0.5 * (i + j)
-        i = j + 1
-    return r
 png = vtk.vtkPNGReader()
 png.SetFileName(t + "/paraview.png")
 png.Update()
@@ -74,10 +64,8 @@ gray = [sum(s.GetComponent(i, k) for k in range(3)) for i in range(s.GetNumberOf
 x = scalars(vtk.vtkXMLImageDataReader(), t + "/wsplat.vti").GetPointData().GetScalars()
 x = [x.GetValue(i) for i in range(x.GetNumberOfTuples())]
 keep = [i for i in range(len(x)) if x[i] > 0.02 * max(x)]
-ra, rb = ranks([gray[i] for i in keep]), ranks([x[i] for i in keep])
 n = len(keep)
-ma, mb = sum(ra) / n, sum(rb) / n
-rho = sum((p - ma) * (q - mb) for p, q in zip(ra, rb)) / (sum((p - ma) ** 2 for p in ra) * sum((q - mb) ** 2 for q in rb)) ** 0.5
+rho = spearman([gray[i] for i in keep], [x[i] for i in keep])
 print("ParaView X-ray against wsplat render: Spearman %.4f over %d pixels" % (rho, n))
 assert n > 200 and rho > 0.98, (n, rho)
 print("1 passed")
