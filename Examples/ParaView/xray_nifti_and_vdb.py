@@ -6,7 +6,9 @@ WaveletSplat plugin ("Wavelet Splat X-ray" representation), in two parallel-proj
       build/paraview/lib/paraview-5.11/plugins/WaveletSplatPlugin/WaveletSplatPlugin.so \\
       Testing/Data/mni152_t1_1mm.nii.gz cloud.vdb xrays.png
 
-In the ParaView GUI: Tools > Manage Plugins > Load New... (or PV_PLUGIN_PATH), open the files,
+ParaView 5.11's NIfTI reader (its AnalyzeNIfTIReaderWriter plugin) reads .nii, not .nii.gz:
+`zcat mni152_t1_1mm.nii.gz > mni152_t1_1mm.nii` first. In the ParaView GUI: Tools > Manage
+Plugins > Load New... (or PV_PLUGIN_PATH), open the files,
 and pick "Wavelet Splat X-ray" in the representation menu. (`build/bin/MakeTestVDB cloud.vdb`
 writes a .vdb.)
 """

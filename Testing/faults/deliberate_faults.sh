@@ -19,5 +19,6 @@ run mpi_auto_one_level_coarser Examples/wsplatRenderDistributed.cxx 's/^    J = 
 run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapper.cxx 's/opacity->GetValue(v) \* v/opacity->GetValue(0.5 * v) * v/' 'Mapper.preclassify'
 run xray_quad_behind_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/origin, depth, this->RGBA/origin, -1.0f, this->RGBA/' 'Mapper.actor'
 run xray_without_depth_test Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()\[2\])));/const float depth = 1e-6f;/' 'Mapper.actor'
+run window_centre_sign Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/  screen.Center += 0.5 \* wc\[0\]/  screen.Center -= 0.5 * wc[0]/' 'Mapper.window_center'
 cmake --build build >/dev/null 2>&1
 git status --short
