@@ -69,4 +69,10 @@ json.dump({"direction": camera.GetDirectionOfProjection(), "up": camera.GetViewU
            "pyramid_points": levels, "sparse_points": sparse_info.GetNumberOfPoints(),
            "sparse_type": sparse_info.GetDataSetTypeAsString(), "box_points": box_points,
            "interactive_diff": interactive_diff, "still_diff": still_diff}, open(os.path.join(out, "paraview.json"), "w"))
+# A file that is not OpenVDB: errors in ParaView's output, no crash (pvbatch would exit non-zero).
+bad = os.path.join(out, "bad.vdb")
+open(bad, "w").write("not a vdb\n")
+broken = OpenVDBReader(FileName=bad)
+broken.UpdatePipeline()
+SplineWaveletPyramid(Input=broken).UpdatePipeline()
 print("wrote", out)
