@@ -68,36 +68,29 @@ CommandLine RenderCommandLine()
   return c;
 }
 
-/// One of `allowed`, or Fail naming the option.
-std::string OneOf(const CommandLine& c, const std::string& name, const std::string& fallback,
-  const std::vector<std::string>& allowed)
+std::string Text(const std::string& s)
 {
-  const std::string v = c.Get(name, fallback);
-  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
-  {
-    std::string list;
-    for (std::size_t i = 0; i < allowed.size(); ++i)
-    {
-      list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + allowed[i];
-    }
-    Fail(name + " must be " + list + ", got '" + v + "'", 2);
-  }
-  return v;
+  return s;
+}
+std::string Text(int v)
+{
+  return std::to_string(v);
 }
 
-int OneOfInt(const CommandLine& c, const std::string& name, int fallback, const std::vector<int>& allowed)
+/// `value` (of option `name`) is one of `allowed`, or Fail naming the option and the choices.
+template <class T>
+T OneOf(const std::string& name, const T& value, const std::vector<T>& allowed)
 {
-  const int v = c.Int(name, fallback);
-  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
   {
     std::string list;
     for (std::size_t i = 0; i < allowed.size(); ++i)
     {
-      list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + std::to_string(allowed[i]);
+      list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + Text(allowed[i]);
     }
-    Fail(name + " must be " + list, 2);
+    Fail(name + " must be " + list + ", got '" + Text(value) + "'", 2);
   }
-  return v;
+  return value;
 }
 } // namespace
 
@@ -161,17 +154,18 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail("--step must be in [1/64, 64]", 2);
   }
-  opt.GridDegree = OneOfInt(c, "--grid-degree", 3, { 0, 1, 3, 5 });
-  q.Method = OneOf(c, "--method", "lsq", { "lsq", "full" });
+  opt.GridDegree = OneOf<int>("--grid-degree", c.Int("--grid-degree", 3), { 0, 1, 3, 5 });
+  q.Method = OneOf<std::string>("--method", c.Get("--method", "lsq"), { "lsq", "full" });
   opt.Method = q.Method == "lsq" ? wsplat::SplatMethod::LeastSquares : wsplat::SplatMethod::FullResolution;
-  opt.SplatDegree = OneOfInt(c, "--degree", 3, { 1, 3, 5 });
+  opt.SplatDegree = OneOf<int>("--degree", c.Int("--degree", 3), { 1, 3, 5 });
   opt.Oversampling = c.Int("--oversampling", 32);
   if (opt.Oversampling < 1 || opt.Oversampling > 256)
   {
     Fail("--oversampling must be in [1, 256]", 2);
   }
-  opt.Kernel = OneOf(c, "--kernel", "slices", { "slices", "table" }) == "table" ? wsplat::SplatKernel::Table
-                                                                              : wsplat::SplatKernel::SliceStencils;
+  opt.Kernel = OneOf<std::string>("--kernel", c.Get("--kernel", "slices"), { "slices", "table" }) == "table"
+    ? wsplat::SplatKernel::Table
+    : wsplat::SplatKernel::SliceStencils;
   opt.SkipFraction = c.Double("--skip-fraction", 0.1);
   if (!(opt.SkipFraction >= 0) || opt.SkipFraction >= 1)
   {

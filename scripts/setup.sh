@@ -6,10 +6,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PKGS="cmake ninja-build g++ libvtk9-dev python3-vtk9 openmpi-bin libopenmpi-dev libopenvdb-dev libboost-iostreams-dev libglm-dev
       libgtest-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri"
-missing=""
-for p in $PKGS; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
-done
+# The packages of a list that are not installed.
+missing_of() {
+  local out=""
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || out="$out $p"
+  done
+  echo "$out"
+}
+missing=$(missing_of $PKGS)
 if [ -n "$missing" ]; then
   echo "[setup] installing:$missing"
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
@@ -24,10 +29,7 @@ cmake --build build -j "$JOBS"
 # The ParaView plugin (ParaView/, against Debian's ParaView 5.11 and its own VTK). Optional: when a
 # step fails the plugin's test reports itself skipped and everything else goes on.
 PV_PKGS="paraview paraview-dev qtbase5-dev qttools5-dev libqt5svg5-dev libqt5opengl5-dev qtxmlpatterns5-dev-tools"
-pv_missing=""
-for p in $PV_PKGS; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || pv_missing="$pv_missing $p"
-done
+pv_missing=$(missing_of $PV_PKGS)
 if [ -n "$pv_missing" ]; then
   echo "[setup] installing (ParaView plugin):$pv_missing"
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
