@@ -59,6 +59,207 @@ constexpr int DistributedAutoCoarsest = 3;
 {
   Fail(std::string(), 1);
 }
+
+/// The ranks of the launch; AllOk agrees on a collective step's success (a failing rank reports
+/// its error, the others that one failed), so that no rank is left waiting.
+struct Ranks
+{
+  vtkMPIController* MPI;
+  int Rank, K;
+  bool AllOk(bool ok, const std::string& error) const
+  {
+    int mine = ok ? 1 : 0, all = 0;
+    this->MPI->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+    if (!all)
+    {
+      std::fprintf(stderr, "wsplat: error (rank %d of %d): %s\n", this->Rank, this->K,
+        ok ? "another rank failed, see its message" : error.c_str());
+    }
+    return all != 0;
+  }
+};
+
+/// This rank's slab of INPUT (ghosts included; none when it owns no slice) and its pyramid;
+/// collective, every failure agreed on and reported.
+vtkSmartPointer<vtkImageData> ReadPieceAndPyramid(const RenderRequest& q, const Ranks& ranks,
+  const wsplat::SlabPiece& slab, int coarsest, int dims[3], PyramidData& p, double& loadSeconds)
+{
+  const int rank = ranks.Rank, J = q.Level;
+  const bool owns = slab.OwnedEnd > slab.OwnedBegin;
+  std::string error;
+  auto allOk = [&](bool ok) { return ranks.AllOk(ok, error); };
+  const auto tLoad = Clock::now();
+  vtkSmartPointer<vtkImageData> piece;
+  const char* failRank = std::getenv("WSPLAT_TEST_FAIL_RANK");
+  if (failRank && std::atoi(failRank) == rank)
+  {
+    error = "cannot read '" + q.Input + "' (failure injected by WSPLAT_TEST_FAIL_RANK)";
+  }
+  else if (owns)
+  {
+    piece = ReadVolumePiece(q.Input, error, q.Grid, slab.ReadBegin, slab.ReadEnd, dims);
+  }
+  loadSeconds = Since(tLoad);
+  if (!allOk(!owns || piece))
+  {
+    FailQuietly();
+  }
+  // Pyramid of the piece.
+  bool ok = true;
+  try
+  {
+    if (piece)
+    {
+      p = BuildPyramid(piece, q.Options.SplatDegree, coarsest + 1, true, false);
+      if (!q.AutoLevel && p.Filter->GetNumberOfOutputLevels() <= J)
+      {
+        throw std::runtime_error("--level " + std::to_string(J) + " does not exist for this volume");
+      }
+    }
+  }
+  catch (const Failure& f)
+  {
+    error = f.Message;
+    ok = false;
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+    ok = false;
+  }
+  if (!allOk(ok))
+  {
+    FailQuietly();
+  }
+  return piece;
+}
+
+/**
+ * --level auto with Method 2 under mpirun: every rank builds the single-process error model of
+ * the whole volume (its axis projections and spectra summed over the owned slices,
+ * wsplatBudget.h) and chooses level and grid step h (h fixed by --step). Ranks without a piece
+ * (p null) join the reductions and take the others' choice.
+ */
+wsplat::FrameChoice ModelChoice(const PyramidData* p, int usable, const wsplat::SlabPiece& slab,
+  const wsplat::VolumeGeometry& global, const wsplat::Screen& screen, const wsplat::RenderOptions& opt,
+  const RenderRequest& q, int footprint, const wsplat::Reduction& sumAll, const wsplat::Reduction& minAll,
+  const wsplat::Reduction& maxAll)
+{
+  std::vector<wsplat::LevelView> views(static_cast<std::size_t>(usable));
+  for (int j = 0; p && j < usable; ++j)
+  {
+    wsplat::LevelView v;
+    wsplat::VolumeGeometry unused, go0 = global;
+    wsplat::LevelFromImage(p->Filter->GetLevelImage(j), v, unused);
+    views[j] = wsplat::OwnedSlices(v, slab, go0);
+    views[j].First[2] += slab.ReadBegin >> v.Log2Step[2]; // the whole volume's lattice
+  }
+  wsplat::ErrorModel model;
+  model.Build(views, global, opt.SplatDegree, opt.Parallel, sumAll, minAll);
+  const int top = model.Levels() - 1, finest = std::min(top, footprint);
+  const wsplat::FrameChoice c = q.StepGiven
+    ? wsplat::ChooseFrame(model, screen, opt.GridDegree, finest, top, q.Budget, opt.Step, opt.Parallel)
+    : wsplat::ChooseFrame(model, screen, opt.GridDegree, finest, top, q.Budget, opt.Parallel);
+  // Ranks without a piece have no screen: the choice of those that have one (all the same).
+  std::vector<double> choice{ p ? double(c.Level) : -1.0, p ? c.Step : -1.0, p ? c.PredictedError : -1.0 };
+  maxAll(choice);
+  wsplat::FrameChoice agreed;
+  agreed.Level = static_cast<int>(choice[0]);
+  agreed.Step = choice[1];
+  agreed.PredictedError = choice[2];
+  return agreed;
+}
+
+/// This rank's coefficients of level J and what the skips need of the whole level.
+struct OwnedPart
+{
+  wsplat::LevelView View;
+  wsplat::VolumeGeometry Geometry;
+  wsplat::LineSummary Lines;
+  wsplat::RenderOptions::SkipScene Scene;
+};
+
+/**
+ * The owned coefficients of level J (global k with 2^J k in the owned slices, all remaining ones
+ * on the last rank), their line summaries, and the skips of the whole level: --skip-below from the
+ * maximum over all ranks, the automatic skip's histogram summed over them (collective; ranks
+ * without a piece, p null, join with nothing). Sets opt.SkipBelow and opt.Scene (into `part`).
+ */
+void OwnedLevel(const PyramidData* p, int J, const wsplat::SlabPiece& slab, const RenderRequest& q,
+  const wsplat::Reduction& sumAll, const wsplat::Reduction& minAll, const wsplat::Reduction& maxAll,
+  wsplat::RenderOptions& opt, OwnedPart& part)
+{
+  if (p)
+  {
+    wsplat::LevelView v0, v;
+    wsplat::VolumeGeometry g0, gJ;
+    wsplat::LevelFromImage(p->Filter->GetLevelImage(0), v0, g0);
+    wsplat::LevelFromImage(p->Filter->GetLevelImage(J), v, gJ);
+    part.Geometry = g0;
+    part.View = wsplat::OwnedSlices(v, slab, part.Geometry);
+  }
+  if (p && (q.SkipBelow > 0 || opt.SkipFraction > 0))
+  {
+    part.Lines = wsplat::SummarizeLines(part.View, opt.Parallel);
+    part.View.Lines = &part.Lines;
+  }
+  if (q.SkipBelow > 0)
+  {
+    std::vector<double> cmax{ 0.0 };
+    for (float m : part.Lines.MaxAbs)
+    {
+      cmax[0] = std::max(cmax[0], static_cast<double>(m));
+    }
+    maxAll(cmax);
+    opt.SkipBelow = q.SkipBelow * cmax[0];
+  }
+  if (opt.SkipFraction > 0)
+  {
+    part.Scene = wsplat::SkipSceneOfSlabs(part.View, slab, sumAll, minAll);
+    opt.Scene = &part.Scene;
+  }
+}
+
+/// The counts and masses summed over the ranks (counts) and the worst of their errors, thresholds
+/// and stage times (worst), into the writing rank's result.
+void ApplySums(const std::vector<double>& counts, const std::vector<double>& worst, wsplat::RenderResult& r)
+{
+  r.Splats = static_cast<std::size_t>(counts[0]);
+  r.Skipped = static_cast<std::size_t>(counts[1]);
+  r.SkippedMass = counts[2];
+  r.TotalMass = counts[3];
+  r.GridMass = counts[4];
+  r.SkipL2Bound = counts[5];
+  r.PredictedError = worst[0];
+  r.SkipThreshold = worst[1];
+  r.SkipBudget = worst[2];
+  r.TablesSeconds = worst[3];
+  r.SplatSeconds = worst[4];
+  r.FiltersSeconds = worst[5];
+}
+
+/// The JSON "per_rank" entries from the gathered (load, pyramid, tables, splat, filters, splats,
+/// slices) of every rank; maxPyramid gets the slowest pyramid.
+Json::Value PerRankReport(const std::vector<double>& all, int K, double& maxPyramid)
+{
+  Json::Value per(Json::arrayValue);
+  for (int k = 0; k < K; ++k)
+  {
+    const double* t = all.data() + 7 * k;
+    maxPyramid = std::max(maxPyramid, t[1]);
+    Json::Value e(Json::objectValue);
+    e["rank"] = k;
+    e["slices"] = static_cast<Json::Int64>(t[6]);
+    e["splats"] = static_cast<Json::Int64>(t[5]);
+    e["load"] = JsonNumber(t[0]);
+    e["pyramid"] = JsonNumber(t[1]);
+    e["tables"] = JsonNumber(t[2]);
+    e["splat"] = JsonNumber(t[3]);
+    e["filters"] = JsonNumber(t[4]);
+    per.append(e);
+  }
+  return per;
+}
 } // namespace
 
 RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
@@ -75,18 +276,9 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
     ~Finalizer() { this->C->Finalize(); }
   } finalizer{ mpi };
   const int rank = mpi->GetLocalProcessId(), K = mpi->GetNumberOfProcesses();
+  const Ranks ranks{ mpi, rank, K };
   std::string error;
-  // Every rank agrees before each collective step, so a failing rank never leaves others waiting.
-  auto allOk = [&](bool ok) {
-    int mine = ok ? 1 : 0, all = 0;
-    mpi->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
-    if (!all)
-    {
-      std::fprintf(stderr, "wsplat: error (rank %d of %d): %s\n", rank, K,
-        ok ? "another rank failed, see its message" : error.c_str());
-    }
-    return all != 0;
-  };
+  auto allOk = [&](bool ok) { return ranks.AllOk(ok, error); };
   auto sum = [&](std::vector<double>& v, int op) {
     std::vector<double> r(v.size());
     mpi->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), op);
@@ -108,51 +300,9 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   int J = q.Level;
   const int coarsest = q.AutoLevel ? DistributedAutoCoarsest : std::min(J, 20);
   const wsplat::SlabPiece slab = wsplat::SlabForRank(dims[2], rank, K, coarsest);
-  const bool owns = slab.OwnedEnd > slab.OwnedBegin;
-  const auto tLoad = Clock::now();
-  vtkSmartPointer<vtkImageData> piece;
-  const char* failRank = std::getenv("WSPLAT_TEST_FAIL_RANK");
-  if (failRank && std::atoi(failRank) == rank)
-  {
-    error = "cannot read '" + q.Input + "' (failure injected by WSPLAT_TEST_FAIL_RANK)";
-  }
-  else if (owns)
-  {
-    piece = ReadVolumePiece(q.Input, error, q.Grid, slab.ReadBegin, slab.ReadEnd, dims);
-  }
-  const double loadSeconds = Since(tLoad);
-  if (!allOk(!owns || piece))
-  {
-    FailQuietly();
-  }
-  // Pyramid of the piece.
   PyramidData p;
-  bool ok = true;
-  try
-  {
-    if (piece)
-    {
-      p = BuildPyramid(piece, opt.SplatDegree, coarsest + 1, true, false);
-      if (!q.AutoLevel && p.Filter->GetNumberOfOutputLevels() <= J)
-      {
-        throw std::runtime_error("--level " + std::to_string(J) + " does not exist for this volume");
-      }
-    }
-  }
-  catch (const Failure& f)
-  {
-    error = f.Message;
-    ok = false;
-  }
-  catch (const std::exception& e)
-  {
-    error = e.what();
-    ok = false;
-  }
-  if (!allOk(ok))
-  {
-    FailQuietly();
-  }
+  double loadSeconds = 0;
+  const vtkSmartPointer<vtkImageData> piece = ReadPieceAndPyramid(q, ranks, slab, coarsest, dims, p, loadSeconds);
   // Global geometry and the single-process screen.
   wsplat::VolumeGeometry global;
   if (piece)
@@ -183,31 +333,12 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
     const int usable = std::min(levels, coarsest + 1);
     if (opt.Method == wsplat::SplatMethod::LeastSquares)
     {
-      // The single-process error model of the whole volume, its axis projections and spectra
-      // summed over the owned slices (wsplatBudget.h): level and grid step h (h fixed by --step).
       const auto tModel = Clock::now();
-      std::vector<wsplat::LevelView> views(static_cast<std::size_t>(usable));
-      for (int j = 0; piece && j < usable; ++j)
-      {
-        wsplat::LevelView v;
-        wsplat::VolumeGeometry unused, go0 = global;
-        wsplat::LevelFromImage(p.Filter->GetLevelImage(j), v, unused);
-        views[j] = wsplat::OwnedSlices(v, slab, go0);
-        views[j].First[2] += slab.ReadBegin >> v.Log2Step[2]; // the whole volume's lattice
-      }
-      wsplat::ErrorModel model;
-      model.Build(views, global, opt.SplatDegree, opt.Parallel, sumAll, minAll);
-      const int top = model.Levels() - 1, finest = std::min(top, footprint);
-      const wsplat::FrameChoice c = q.StepGiven
-        ? wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, finest, top, q.Budget, opt.Step, opt.Parallel)
-        : wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, finest, top, q.Budget, opt.Parallel);
-      // Ranks without a piece have no screen: the choice of those that have one (all the same).
-      std::vector<double> choice{ piece ? double(c.Level) : -1.0, piece ? c.Step : -1.0,
-        piece ? c.PredictedError : -1.0 };
-      maxAll(choice);
-      J = static_cast<int>(choice[0]);
-      opt.Step = choice[1];
-      out.ModelError = choice[2];
+      const wsplat::FrameChoice c =
+        ModelChoice(piece ? &p : nullptr, usable, slab, global, out.Screen, opt, q, footprint, sumAll, minAll, maxAll);
+      J = c.Level;
+      opt.Step = c.Step;
+      out.ModelError = c.PredictedError;
       modelSeconds = Since(tModel);
     }
     else
@@ -224,50 +355,16 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   opt.SkipBudget = q.AutoLevel ? q.Budget : 0.0;
   opt.LevelError = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
   opt.DetailRatio = wsplat::DetailRatioFromEnergies(levelJ);
-  // The owned coefficients of level J: global k with 2^J k in [z0, z1), all remaining ones on the
-  // last rank.
-  wsplat::LevelView owned;
-  wsplat::VolumeGeometry go;
-  wsplat::LineSummary ownedLines;
-  if (piece)
-  {
-    wsplat::LevelView v0, v;
-    wsplat::VolumeGeometry g0, gJ;
-    wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, g0);
-    wsplat::LevelFromImage(p.Filter->GetLevelImage(J), v, gJ);
-    go = g0;
-    owned = wsplat::OwnedSlices(v, slab, go);
-  }
-  const bool summarize = q.SkipBelow > 0 || opt.SkipFraction > 0;
-  if (summarize && piece)
-  {
-    ownedLines = wsplat::SummarizeLines(owned, opt.Parallel);
-    owned.Lines = &ownedLines;
-  }
-  if (q.SkipBelow > 0)
-  {
-    std::vector<double> cmax{ 0.0 };
-    for (float m : ownedLines.MaxAbs)
-    {
-      cmax[0] = std::max(cmax[0], static_cast<double>(m));
-    }
-    maxAll(cmax);
-    opt.SkipBelow = q.SkipBelow * cmax[0];
-  }
-  // The automatic skip of the whole level (collective: every rank joins the reductions).
-  wsplat::RenderOptions::SkipScene skipScene;
-  if (opt.SkipFraction > 0)
-  {
-    skipScene = wsplat::SkipSceneOfSlabs(owned, slab, sumAll, minAll);
-    opt.Scene = &skipScene;
-  }
+  OwnedPart owned;
+  OwnedLevel(piece ? &p : nullptr, J, slab, q, sumAll, minAll, maxAll, opt, owned);
   wsplat::RenderResult& r = out.Result;
+  bool ok = true;
   try
   {
-    if (piece && owned.Size[2] > 0)
+    if (piece && owned.View.Size[2] > 0)
     {
       wsplat::SplatRenderer renderer;
-      r = renderer.Render(owned, J, go, out.Screen, opt);
+      r = renderer.Render(owned.View, J, owned.Geometry, out.Screen, opt);
     }
   }
   catch (const std::exception& e)
@@ -303,18 +400,7 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   r.Image.assign(image.begin(), image.end());
   r.Width = r.Height = q.Size;
   r.Level = J;
-  r.Splats = static_cast<std::size_t>(counts[0]);
-  r.Skipped = static_cast<std::size_t>(counts[1]);
-  r.SkippedMass = counts[2];
-  r.TotalMass = counts[3];
-  r.GridMass = counts[4];
-  r.SkipL2Bound = counts[5];
-  r.PredictedError = worst[0];
-  r.SkipThreshold = worst[1];
-  r.SkipBudget = worst[2];
-  r.TablesSeconds = worst[3];
-  r.SplatSeconds = worst[4];
-  r.FiltersSeconds = worst[5];
+  ApplySums(counts, worst, r);
   out.Screen.Pixel = worst[6];
   out.Screen.Width = out.Screen.Height = q.Size;
   // Predicted error: the single-process formulas on the energies summed over the owned slices.
@@ -323,23 +409,7 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   out.Truncation = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
   out.Levels = levels;
   double maxPyramid = 0;
-  Json::Value& per = out.Extra["per_rank"];
-  per = Json::Value(Json::arrayValue);
-  for (int k = 0; k < K; ++k)
-  {
-    const double* t = all.data() + 7 * k;
-    maxPyramid = std::max(maxPyramid, t[1]);
-    Json::Value e(Json::objectValue);
-    e["rank"] = k;
-    e["slices"] = static_cast<Json::Int64>(t[6]);
-    e["splats"] = static_cast<Json::Int64>(t[5]);
-    e["load"] = JsonNumber(t[0]);
-    e["pyramid"] = JsonNumber(t[1]);
-    e["tables"] = JsonNumber(t[2]);
-    e["splat"] = JsonNumber(t[3]);
-    e["filters"] = JsonNumber(t[4]);
-    per.append(e);
-  }
+  out.Extra["per_rank"] = PerRankReport(all, K, maxPyramid);
   out.Extra["ranks"] = K;
   out.Times["load"] = JsonNumber(loadSeconds);
   out.Times["pyramid"] = JsonNumber(maxPyramid);

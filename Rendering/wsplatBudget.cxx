@@ -203,6 +203,63 @@ double Density(const glm::dvec2* a, double wu, double wv, int degree, const std:
   return f * R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))];
 }
 
+
+/**
+ * Distributed Build: agree on each plane's lattice window (first index min, end max), widen every
+ * process's plane to it and sum, giving the planes of the whole volume, and the whole levels'
+ * steps and sizes. Empty pieces join with empty windows.
+ */
+void WholeVolumePlanes(const std::vector<LevelView>& levels, std::vector<std::array<Plane, 3>>& planes,
+  const std::function<void(std::vector<double>&)>& sum, const std::function<void(std::vector<double>&)>& min,
+  std::vector<std::array<int, 3>>& log2Step, std::vector<std::array<std::size_t, 3>>& sizes)
+{
+  const int L = static_cast<int>(levels.size());
+  const double big = 1e18;
+  std::vector<double> window(static_cast<std::size_t>(15 * L));
+  for (int j = 0; j < L; ++j)
+  {
+    const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
+    for (int a = 0; a < 3; ++a)
+      window[12 * L + 3 * j + a] = none ? big : -double(levels[j].Log2Step[a]); // steps: max
+  }
+  for (int j = 0; j < L; ++j)
+    for (int a = 0; a < 3; ++a)
+    {
+      const Plane& p = planes[j][a];
+      const bool empty = p.Nu * p.Nv == 0;
+      double* w = window.data() + 12 * j + 4 * a;
+      w[0] = empty ? big : double(p.Fu);
+      w[1] = empty ? big : double(p.Fv);
+      w[2] = empty ? big : -double(p.Fu + p.Nu);
+      w[3] = empty ? big : -double(p.Fv + p.Nv);
+    }
+  min(window);
+  for (int j = 0; j < L; ++j)
+  {
+    for (int a = 0; a < 3; ++a)
+      log2Step[j][a] = static_cast<int>(-window[12 * L + 3 * j + a]);
+    for (int a = 0; a < 3; ++a)
+    {
+      const double* w = window.data() + 12 * j + 4 * a;
+      Plane g;
+      g.Fu = static_cast<long long>(w[0]);
+      g.Fv = static_cast<long long>(w[1]);
+      g.Nu = static_cast<long long>(-w[2]) - g.Fu;
+      g.Nv = static_cast<long long>(-w[3]) - g.Fv;
+      g.Values.assign(static_cast<std::size_t>(g.Nu * g.Nv), 0.0);
+      const Plane& p = planes[j][a];
+      for (long long v = 0; v < p.Nv; ++v)
+        for (long long u = 0; u < p.Nu; ++u)
+          g.Values[static_cast<std::size_t>((p.Fu - g.Fu + u) + g.Nu * (p.Fv - g.Fv + v))] =
+            p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+      sum(g.Values);
+      planes[j][a] = std::move(g);
+    }
+    // The whole level's size: x and z from the plane along y, y from the plane along x.
+    sizes[j] = { { static_cast<std::size_t>(planes[j][1].Nu), static_cast<std::size_t>(planes[j][0].Nu),
+      static_cast<std::size_t>(planes[j][0].Nv) } };
+  }
+}
 } // namespace
 
 void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
@@ -258,53 +315,7 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   const bool distributed = static_cast<bool>(sum);
   if (distributed)
   {
-    // Agree on each plane's lattice window (first index min, end max), widen every process's plane
-    // to it and sum: the planes of the whole volume. Empty pieces join with empty windows.
-    const double big = 1e18;
-    std::vector<double> window(static_cast<std::size_t>(15 * L));
-    for (int j = 0; j < L; ++j)
-    {
-      const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
-      for (int a = 0; a < 3; ++a)
-        window[12 * L + 3 * j + a] = none ? big : -double(levels[j].Log2Step[a]); // steps: max
-    }
-    for (int j = 0; j < L; ++j)
-      for (int a = 0; a < 3; ++a)
-      {
-        const Plane& p = planes[j][a];
-        const bool empty = p.Nu * p.Nv == 0;
-        double* w = window.data() + 12 * j + 4 * a;
-        w[0] = empty ? big : double(p.Fu);
-        w[1] = empty ? big : double(p.Fv);
-        w[2] = empty ? big : -double(p.Fu + p.Nu);
-        w[3] = empty ? big : -double(p.Fv + p.Nv);
-      }
-    min(window);
-    for (int j = 0; j < L; ++j)
-    {
-      for (int a = 0; a < 3; ++a)
-        this->Log2Step[j][a] = static_cast<int>(-window[12 * L + 3 * j + a]);
-      for (int a = 0; a < 3; ++a)
-      {
-        const double* w = window.data() + 12 * j + 4 * a;
-        Plane g;
-        g.Fu = static_cast<long long>(w[0]);
-        g.Fv = static_cast<long long>(w[1]);
-        g.Nu = static_cast<long long>(-w[2]) - g.Fu;
-        g.Nv = static_cast<long long>(-w[3]) - g.Fv;
-        g.Values.assign(static_cast<std::size_t>(g.Nu * g.Nv), 0.0);
-        const Plane& p = planes[j][a];
-        for (long long v = 0; v < p.Nv; ++v)
-          for (long long u = 0; u < p.Nu; ++u)
-            g.Values[static_cast<std::size_t>((p.Fu - g.Fu + u) + g.Nu * (p.Fv - g.Fv + v))] =
-              p.Values[static_cast<std::size_t>(u + p.Nu * v)];
-        sum(g.Values);
-        planes[j][a] = std::move(g);
-      }
-      // The whole level's size: x and z from the plane along y, y from the plane along x.
-      this->Sizes[j] = { { static_cast<std::size_t>(planes[j][1].Nu), static_cast<std::size_t>(planes[j][0].Nu),
-        static_cast<std::size_t>(planes[j][0].Nv) } };
-    }
+    WholeVolumePlanes(levels, planes, sum, min, this->Log2Step, this->Sizes);
   }
   RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
