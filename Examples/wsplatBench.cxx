@@ -186,6 +186,14 @@ void WritePlot(const std::string& path, const std::string& title, const std::str
 }
 } // namespace
 
+/// "1.6" for 1.6 volume widths (scene names).
+static std::string ConeName(double widths)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", widths);
+  return buf;
+}
+
 /// What a scene builds once: our pyramid, VTK's B-spline coefficients (time, peak memory added).
 struct SceneSetup
 {
@@ -194,12 +202,16 @@ struct SceneSetup
   double PyramidSeconds = 0, PyramidMiB = -1, CoefficientSeconds = 0, CoefficientMiB = -1;
 };
 
-static void RunScene(const BenchOptions& o, const std::string& phantom, int M, int N, std::vector<Row>& rows,
-  std::vector<SceneSetup>& setups)
+/// One scene: every method on the phantom (M^3 -> N^2), rows appended to `rows`. With cone > 0 the
+/// cone beam of `wsplat render --camera-distance cone M --view-angle 30`, and only the methods with
+/// a cone-beam geometry (ours, RTK, plastimatch) run.
+static void RunScene(const BenchOptions& o, const std::string& phantom, int M, int N, double cone,
+  std::vector<Row>& rows, std::vector<SceneSetup>& setups)
 {
   const std::size_t firstRow = rows.size();
-  std::printf("wsplat bench: %d^3 %s -> %d^2, oblique view (0.48, -0.36, 0.8)\n", M,
-    phantom == "blobs" ? "Gaussian blobs" : "ellipsoid", N);
+  std::printf("wsplat bench: %d^3 %s -> %d^2, oblique view (0.48, -0.36, 0.8)%s\n", M,
+    phantom == "blobs" ? "Gaussian blobs" : "ellipsoid", N,
+    cone > 0 ? (", cone beam from " + std::to_string(cone) + " volume widths, 30 degrees").c_str() : "");
   // Scene: the blobs (each >= 6 sigma inside) or a constant ellipsoid (its X-ray: the chord length).
   const auto blobs = wsplat::DefaultBlobs(M);
   const double c = 0.5 * (M - 1);
@@ -220,15 +232,23 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   img->GetPointData()->SetScalars(a);
   const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
   wsplat::VolumeGeometry geom;
-  const wsplat::Screen screen = wsplat::SplatRenderer::FitScreen(geom, { { std::size_t(M), std::size_t(M), std::size_t(M) } }, frame, N, N);
+  wsplat::Screen screen = wsplat::SplatRenderer::FitScreen(geom, { { std::size_t(M), std::size_t(M), std::size_t(M) } }, frame, N, N);
+  if (cone > 0)
+  {
+    const double D = cone * M;
+    screen.Perspective = true;
+    screen.Camera = screen.Center - D * frame.Direction;
+    screen.Pixel = 2.0 * D * std::tan(15.0 * 3.14159265358979323846 / 180.0) / N;
+  }
   std::vector<double> ref(static_cast<std::size_t>(N) * N);
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < N; ++i)
     {
       const glm::dvec3 q =
         screen.Center + (i - 0.5 * (N - 1)) * screen.Pixel * frame.X + (j - 0.5 * (N - 1)) * screen.Pixel * frame.Y;
-      ref[static_cast<std::size_t>(j) * N + i] = isBlobs ? wsplat::BlobProjection(blobs, q, frame.Direction)
-                                                         : wsplat::EllipsoidProjection(ellipsoid, q, frame.Direction);
+      const glm::dvec3 t = wsplat::RayDirection(screen, q);
+      ref[static_cast<std::size_t>(j) * N + i] =
+        isBlobs ? wsplat::BlobProjection(blobs, q, t) : wsplat::EllipsoidProjection(ellipsoid, q, t);
     }
 
   // This mapper's engine (the mapper renders through it; tested to give the same image).
@@ -289,7 +309,7 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
         rows.push_back(row);
       }
     }
-    if (j <= 2)
+    if (j <= 2 && cone == 0)
     {
       wsplat::RenderOptions opt;
       opt.Method = wsplat::SplatMethod::FullResolution;
@@ -309,7 +329,8 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   setup.CoefficientMiB = coefficientMemory.MiB();
   setups.push_back(setup);
   const double halfDepth = 0.5 * std::sqrt(3.0) * M + 2;
-  const std::vector<double> dzs = o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 };
+  // Parallel rays only (vtkImageReslice slabs, the parallel GPU camera): not in cone-beam scenes.
+  const std::vector<double> dzs = cone > 0 ? std::vector<double>{} : o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 };
   for (int interp = 0; interp < 3; ++interp)
   {
     for (double dz : dzs)
@@ -376,7 +397,7 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   }
 
   // vtkGPUVolumeRayCastMapper ADDITIVE: 8-bit framebuffer, one fitted gain.
-  if (HaveDisplay())
+  if (HaveDisplay() && cone == 0)
   {
     double maxRef = 0;
     for (double r : ref)
@@ -467,15 +488,16 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
       rows.push_back(row);
     }
   }
-  else
+  else if (!HaveDisplay())
   {
     std::printf("no X display: vtkGPUVolumeRayCastMapper and the plots are skipped (run under xvfb-run)\n");
   }
   RunRtk(o, img, screen, ref, rows);
   RunPlastimatch(o, img, screen, ref, rows);
+  const std::string scene = cone > 0 ? phantom + "-cone" + ConeName(cone) : phantom;
   for (std::size_t i = firstRow; i < rows.size(); ++i)
   {
-    rows[i].Phantom = phantom;
+    rows[i].Phantom = scene;
     rows[i].M = M;
     rows[i].N = N;
   }
@@ -487,8 +509,8 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
       byMethod[rows[i].Method].push_back({ rows[i].Error, rows[i].Seconds });
     }
     std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> series(byMethod.begin(), byMethod.end());
-    WritePlot(o.Output + "/pareto_" + phantom + "_" + std::to_string(M) + "_" + std::to_string(N) + ".png",
-      "Frame time against error (" + phantom + ", " + std::to_string(M) + "^3 -> " + std::to_string(N) + "^2)",
+    WritePlot(o.Output + "/pareto_" + scene + "_" + std::to_string(M) + "_" + std::to_string(N) + ".png",
+      "Frame time against error (" + scene + ", " + std::to_string(M) + "^3 -> " + std::to_string(N) + "^2)",
       "relative L2 error vs closed form", "frame time (s)", series, true, true, true);
   }
 }
@@ -501,10 +523,13 @@ int RunBench(const BenchOptions& o)
   const std::vector<std::string> phantoms = o.Phantoms.empty() ? std::vector<std::string>{ "blobs" } : o.Phantoms;
   std::vector<Row> rows;
   std::vector<SceneSetup> setups;
-  for (const std::string& ph : phantoms)
-    for (int M : sizes)
-      for (int N : screens)
-        RunScene(o, ph, M, N, rows, setups);
+  std::vector<double> cones{ 0.0 };
+  cones.insert(cones.end(), o.ConeBeam.begin(), o.ConeBeam.end());
+  for (double cone : cones)
+    for (const std::string& ph : phantoms)
+      for (int M : sizes)
+        for (int N : screens)
+          RunScene(o, ph, M, N, cone, rows, setups);
   const int M = rows.empty() ? o.Size : rows.front().M, N = rows.empty() ? o.Screen : rows.front().N;
   const std::string rtk = RtkPython();
   std::printf("peers: plastimatch %s; RTK (itk-rtk) %s\n",

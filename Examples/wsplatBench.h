@@ -17,6 +17,9 @@ struct BenchOptions
   int Screen = 512;    ///< N: image N^2 (when Screens is empty)
   std::vector<int> Sizes, Screens;   ///< every combination is one scene (--size 64,128 --screen 256,512)
   std::vector<std::string> Phantoms; ///< "blobs" (default) and/or "ellipsoid"
+  /// Cone-beam scenes besides the parallel ones: camera distances in volume widths (view angle 30
+  /// degrees; the scene is named <phantom>-cone<D>).
+  std::vector<double> ConeBeam;
   std::string Output = "wsplat-bench";
   bool Quick = false;  ///< fewer configurations (for the tests)
   int Repeats = 3;     ///< frames timed per configuration (median)

@@ -66,10 +66,17 @@ std::string WritePeerVolume(const BenchOptions& o, vtkImageData* img)
 
 } // namespace
 
+/// The cone beam's camera distance D of a screen (0 for parallel rays).
+double ConeDistance(const wsplat::Screen& screen)
+{
+  return screen.Perspective ? glm::dot(screen.Center - screen.Camera, screen.Frame.Direction) : 0.0;
+}
+
 /**
  * plastimatch's DRR ("exact" voxel ray tracing, CPU) on the scene, when plastimatch is on the
- * PATH. Its source is a point: it is put 1e6 voxels away (magnification varies by 5.5e-5 across
- * a 128^3 volume), and the detector is scaled by SID / SAD = 2. Its output is in cm for mm input
+ * PATH. Its source is a point: for parallel screens it is put 1e6 voxels away (magnification
+ * varies by 5.5e-5 across a 128^3 volume), for a cone beam at the camera (SAD = D); the detector
+ * is scaled by SID / SAD = 2. Its output is in cm for mm input
  * (x 10), with rows and columns reversed against wsplat's screens (found against the closed
  * form). Times: plastimatch's own "Total time" (median of the repeats).
  */
@@ -81,7 +88,8 @@ void RunPlastimatch(const BenchOptions& o, vtkImageData* img, const wsplat::Scre
   const std::string vol = WritePeerVolume(o, img), prefix = o.Output + "/plastimatch_",
                     log = o.Output + "/plastimatch.log";
   const int N = screen.Width;
-  const double sad = 1e6, sid = 2e6, size = N * screen.Pixel * sid / sad; // 1e7 gives an empty image
+  const double cone = ConeDistance(screen);
+  const double sad = cone > 0 ? cone : 1e6, sid = 2 * sad, size = N * screen.Pixel * sid / sad; // 1e7 gives an empty image
   char cmd[2048];
   std::snprintf(cmd, sizeof(cmd),
     "plastimatch drr -I '%s' -O '%s' -t pfm -r '%d %d' -z '%.17g %.17g' -c '%.17g %.17g' -o '%.17g %.17g %.17g' "
@@ -123,7 +131,7 @@ void RunPlastimatch(const BenchOptions& o, vtkImageData* img, const wsplat::Scre
   std::sort(times.begin(), times.end());
   Row row;
   row.Method = "plastimatch drr, exact (CPU)";
-  row.Params = "point source at 1e6";
+  row.Params = cone > 0 ? "cone beam, source at D" : "point source at 1e6";
   row.Seconds = times[times.size() / 2];
   row.FirstSeconds = times.front();
   row.Error = RelL2(image.data(), ref);
@@ -142,10 +150,10 @@ void RunRtk(const BenchOptions& o, vtkImageData* img, const wsplat::Screen& scre
                     log = o.Output + "/rtk.json";
   char cmd[2048];
   const int N = screen.Width;
-  std::snprintf(cmd, sizeof(cmd), "'%s' '%s/bench/peers/rtk_joseph.py' '%s' '%s' %d %.17g %.17g,%.17g,%.17g %.17g,%.17g,%.17g %.17g,%.17g,%.17g %d > '%s'",
+  std::snprintf(cmd, sizeof(cmd), "'%s' '%s/bench/peers/rtk_joseph.py' '%s' '%s' %d %.17g %.17g,%.17g,%.17g %.17g,%.17g,%.17g %.17g,%.17g,%.17g %d %.17g > '%s'",
     python.c_str(), WSPLAT_SOURCE_DIR, vol.c_str(), out.c_str(), N, screen.Pixel, screen.Center.x, screen.Center.y,
     screen.Center.z, screen.Frame.X.x, screen.Frame.X.y, screen.Frame.X.z, screen.Frame.Y.x, screen.Frame.Y.y,
-    screen.Frame.Y.z, o.Repeats, log.c_str());
+    screen.Frame.Y.z, o.Repeats, ConeDistance(screen), log.c_str());
   if (std::system(cmd) != 0)
   {
     std::printf("RTK Joseph projector failed (see %s)\n", log.c_str());
@@ -175,7 +183,7 @@ void RunRtk(const BenchOptions& o, vtkImageData* img, const wsplat::Screen& scre
     img2[i] = static_cast<float>(a->GetComponent(static_cast<vtkIdType>(i), 0));
   Row row;
   row.Method = "RTK Joseph forward projector (itk-rtk, CPU)";
-  row.Params = "parallel geometry";
+  row.Params = screen.Perspective ? "cone-beam geometry" : "parallel geometry";
   row.Seconds = number("seconds");
   row.FirstSeconds = number("first_seconds");
   row.Error = RelL2(img2.data(), ref);

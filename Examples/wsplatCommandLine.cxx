@@ -244,6 +244,14 @@ std::vector<int> CommandLine::IntList(const std::string& name, const std::string
   return v;
 }
 
+void CommandLine::Requires(const std::string& option, const std::string& needed) const
+{
+  if (this->Has(option) && !this->Has(needed))
+  {
+    Fail("wsplat " + this->Name + ": " + option + " needs " + needed, 2);
+  }
+}
+
 void CommandLine::Excludes(
   const std::string& option, const std::vector<std::string>& names, const std::string& why) const
 {

@@ -76,6 +76,9 @@ public:
   /// Refuse the options `names` together with `option` ("--sparse renders level 0 only").
   void Excludes(const std::string& option, const std::vector<std::string>& names, const std::string& why) const;
 
+  /// Refuse `option` without `needed` ("--view-angle needs --camera-distance").
+  void Requires(const std::string& option, const std::string& needed) const;
+
   /// Usage, description and the option table, as --help prints them.
   std::string Help() const;
   const std::string& Command() const { return this->Name; }

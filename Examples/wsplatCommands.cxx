@@ -345,7 +345,7 @@ int CmdBench(int argc, char** argv)
 {
   CommandLine c("bench",
     "wsplat bench [--size M[,M...]] [--screen N[,N...]] [--phantom blobs,ellipsoid]\n"
-    "                    [--output DIR] [--quick] [--repeats K]\n"
+    "                    [--cone-beam D[,D...]] [--output DIR] [--quick] [--repeats K]\n"
     "       wsplat bench --rotate [--size M[,M...]] [--input FILE[,FILE...]] [--levels J[,J...]]\n"
     "                    [--screen N] [--frames F] [--no-gpu] [--output DIR]",
     "Renders a Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this\n"
@@ -358,6 +358,10 @@ int CmdBench(int argc, char** argv)
     "ellipsoid: a constant ellipsoid, whose X-ray is the chord length); the CSV adds phantom,\n"
     "volume_size, screen_size and peak_memory_mib (resident memory a method's frames added at their\n"
     "peak) and pareto_<phantom>_<M>_<N>.png is written per scene.\n"
+    "--cone-beam D: also cone-beam scenes, named <phantom>-cone<D>: the camera D volume widths before\n"
+    "the centre, view angle 30 degrees (wsplat render --camera-distance D M --view-angle 30), with\n"
+    "Method 2 and the peers' cone-beam geometries (RTK's Joseph projector, plastimatch drr with its\n"
+    "source at that distance); the parallel-only methods are left out of those scenes.\n"
     "\n"
     "--rotate: the mapper in an offscreen render window with a parallel camera turned 7.5 degrees\n"
     "every frame (a new view each frame: nothing that depends on the view is re-used), one row per\n"
@@ -369,6 +373,7 @@ int CmdBench(int argc, char** argv)
   c.Value("--size", "M[,M...]", "volume sizes (default 128; --rotate: 128,256)")
     .Value("--screen", "N[,N...]", "screen sizes (default 512; --rotate: one)")
     .Value("--phantom", "LIST", "blobs and/or ellipsoid (default blobs)")
+    .Value("--cone-beam", "D[,D...]", "also cone-beam scenes, camera distances in volume widths")
     .Value("--output", "DIR", "output directory (default wsplat-bench)")
     .Flag("--quick", "a few configurations")
     .Value("--repeats", "K", "frames per configuration, median taken (default 3, range [1, 20])")
@@ -383,7 +388,7 @@ int CmdBench(int argc, char** argv)
   }
   if (c.Has("--rotate"))
   {
-    c.Excludes("--rotate", { "--phantom", "--quick", "--repeats" }, "those set the time-against-error bench");
+    c.Excludes("--rotate", { "--phantom", "--quick", "--repeats", "--cone-beam" }, "those set the time-against-error bench");
     RotateOptions r;
     r.Sizes = c.IntList("--size", "128,256");
     r.Levels = c.IntList("--levels", "0,1,2,3");
@@ -425,6 +430,18 @@ int CmdBench(int argc, char** argv)
       Fail("wsplat bench: --phantom takes blobs and/or ellipsoid", 2);
     }
     o.Phantoms.push_back(item);
+  }
+  if (c.Has("--cone-beam"))
+  {
+    for (const std::string& item : c.StringList("--cone-beam", ""))
+    {
+      const double d = ToDouble(item, "--cone-beam");
+      if (!(d >= 1 && d <= 1000))
+      {
+        Fail("wsplat bench: --cone-beam distances must be in [1, 1000] volume widths (the camera outside the box)", 2);
+      }
+      o.ConeBeam.push_back(d);
+    }
   }
   o.Size = o.Sizes.empty() ? 128 : o.Sizes[0];
   o.Screen = o.Screens.empty() ? 512 : o.Screens[0];

@@ -183,14 +183,14 @@ double ReferenceError(const std::string& input, const std::vector<float>& image,
   if (!blobs.empty())
   {
     return RelativeError(image, screen,
-      [&](const glm::dvec3& q) { return wsplat::BlobProjection(blobs, q, screen.Frame.Direction); });
+      [&](const glm::dvec3& q) { return wsplat::BlobProjection(blobs, q, wsplat::RayDirection(screen, q)); });
   }
   if (kind == "ellipsoid")
   {
     const double c = 0.5 * (M - 1);
     const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
     return RelativeError(image, screen,
-      [&](const glm::dvec3& q) { return wsplat::EllipsoidProjection(e, q, screen.Frame.Direction); });
+      [&](const glm::dvec3& q) { return wsplat::EllipsoidProjection(e, q, wsplat::RayDirection(screen, q)); });
   }
   return -1;
 }

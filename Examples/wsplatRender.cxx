@@ -23,6 +23,9 @@ CommandLine RenderCommandLine()
     "e_u, e_v as screen axes); otherwise screen x = t x v and y = v, v = --up made orthogonal to t.\n"
     "The N x N screen is centred on the centre of the volume's world bounding box; pixel (i, j) is at\n"
     "centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.\n"
+    "Cone beam (--camera-distance D): the camera sits at centre - D t and the ray of pixel (i, j) runs\n"
+    "from it through that point, with P = 2 D tan(A/2) / N (A: --view-angle); values are line\n"
+    "integrals along each ray in world units.\n"
     "\n"
     "Dense inputs render in this process; .vdb inputs with --sparse from their blocks; under mpirun\n"
     "every rank renders a slab of the volume and rank 0 writes the sum. Every option below means the\n"
@@ -31,7 +34,11 @@ CommandLine RenderCommandLine()
     .Value("--angles", "a,b", "Euler angles alpha, beta in radians (instead of --direction/--up)")
     .Value("--up", "x,y,z", "view up (default 0,1,0)")
     .Value("--size", "N", "image size in pixels (default 512)")
-    .Value("--pixel", "P", "pixel size in world units (default: the whole volume fits)")
+    .Value("--pixel", "P", "pixel size in world units (default: the whole volume fits; parallel only)")
+    .Value("--camera-distance", "D",
+      "cone-beam X-ray from a camera at distance D (world units) before the centre,\n"
+      "along the direction (default: parallel rays)")
+    .Value("--view-angle", "A", "full view angle in degrees of the cone beam, in (0, 170) (default 30)")
     .Value("--level", "J|auto",
       "pyramid level (default 0); auto picks the cheapest level (0-3) and grid\n"
       "step h whose modelled error meets --error-budget, never finer than the\n"
@@ -147,6 +154,18 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail("--pixel must be positive", 2);
   }
+  c.Requires("--view-angle", "--camera-distance");
+  c.Excludes("--camera-distance", { "--pixel" }, "the view angle sets the pixel of a cone beam");
+  q.CameraDistance = c.Double("--camera-distance", 0);
+  if (c.Has("--camera-distance") && !(q.CameraDistance > 0 && std::isfinite(q.CameraDistance)))
+  {
+    Fail("--camera-distance must be positive and finite", 2);
+  }
+  q.ViewAngle = c.Double("--view-angle", 30);
+  if (!(q.ViewAngle > 0 && q.ViewAngle < 170))
+  {
+    Fail("--view-angle must be in (0, 170) degrees", 2);
+  }
   wsplat::RenderOptions& opt = q.Options;
   opt.Step = c.Double("--step", 1);
   q.StepGiven = c.Has("--step");
@@ -193,6 +212,10 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   q.Reference = c.Has("--reference");
   q.ModelError = c.Has("--model-error");
   q.Sparse = c.Has("--sparse");
+  if (q.CameraDistance > 0 && opt.Method != wsplat::SplatMethod::LeastSquares)
+  {
+    Fail("--camera-distance renders with Method 2 (--method lsq) only", 2);
+  }
   if (q.ModelError && opt.Method != wsplat::SplatMethod::LeastSquares)
   {
     Fail("--model-error models Method 2 (--method lsq) only", 2);
@@ -222,6 +245,13 @@ wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometr
   if (q.Pixel > 0)
   {
     s.Pixel = q.Pixel;
+  }
+  if (q.CameraDistance > 0)
+  {
+    // The cone beam of the contract: camera at centre - D t, P = 2 D tan(A / 2) / N.
+    s.Perspective = true;
+    s.Camera = s.Center - q.CameraDistance * s.Frame.Direction;
+    s.Pixel = 2.0 * q.CameraDistance * std::tan(0.5 * q.ViewAngle * 3.14159265358979323846 / 180.0) / q.Size;
   }
   return s;
 }
@@ -352,6 +382,41 @@ RenderOutcome RenderDense(const RenderRequest& q)
   return out;
 }
 
+namespace
+{
+Json::Value Vec3Json(const glm::dvec3& v)
+{
+  Json::Value a(Json::arrayValue);
+  for (int i = 0; i < 3; ++i)
+  {
+    a.append(JsonNumber(v[i]));
+  }
+  return a;
+}
+} // namespace
+
+Json::Value GeometryJson(const RenderRequest& q, const RenderOutcome& out)
+{
+  const wsplat::Screen& s = out.Screen;
+  Json::Value g(Json::objectValue);
+  g["projection"] = s.Perspective ? "cone_beam" : "parallel";
+  g["center"] = Vec3Json(s.Center);
+  g["direction"] = Vec3Json(s.Frame.Direction);
+  g["screen_x"] = Vec3Json(s.Frame.X);
+  g["screen_y"] = Vec3Json(s.Frame.Y);
+  g["pixel"] = JsonNumber(s.Pixel);
+  g["size"] = q.Size;
+  if (s.Perspective)
+  {
+    g["camera"] = Vec3Json(s.Camera);
+    g["camera_distance"] = JsonNumber(q.CameraDistance);
+    g["view_angle"] = JsonNumber(q.ViewAngle);
+    g["magnification"].append(JsonNumber(out.Result.MagnificationMin));
+    g["magnification"].append(JsonNumber(out.Result.MagnificationMax));
+  }
+  return g;
+}
+
 void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
 {
   if (!out.Writer)
@@ -387,6 +452,7 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
   }
   d["size"] = q.Size;
   d["pixel"] = JsonNumber(out.Screen.Pixel);
+  d["geometry"] = GeometryJson(q, out);
   d["splats"] = static_cast<Json::UInt64>(r.Splats);
   d["skipped"] = static_cast<Json::UInt64>(r.Skipped);
   d["skip_error_bound"] = JsonNumber(r.SkipErrorBound());

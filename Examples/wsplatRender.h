@@ -29,6 +29,8 @@ struct RenderRequest
   wsplat::ScreenFrame Frame;
   int Size = 512;
   double Pixel = 0; ///< 0: the whole volume fits
+  double CameraDistance = 0; ///< > 0: cone beam from centre - D t (--camera-distance)
+  double ViewAngle = 30;     ///< the cone beam's full view angle, degrees (--view-angle)
   wsplat::RenderOptions Options;
   int Level = 0;
   bool AutoLevel = false;
@@ -68,6 +70,9 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& re
 int CoarsestWithin(int levels, int footprint, double budget, const std::function<double(int)>& predict);
 /// Screen footprint: the finest level the pixel still resolves, floor(log2(pixel / voxel)).
 int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel);
+
+/// The "geometry" object of the JSON report: projection, centre, axes, pixel; camera for a cone beam.
+Json::Value GeometryJson(const RenderRequest& request, const RenderOutcome& outcome);
 
 /// Write the image and print the report (JSON or one line) of an outcome.
 void WriteOutcome(const RenderRequest& request, RenderOutcome& outcome);

@@ -25,10 +25,11 @@
  * refined-when-still without any code of its own.
  *
  * Geometry: the vtkVolume's matrix and the image's origin, spacing and
- * direction matrix are honoured exactly for parallel projection. A
- * perspective camera is approximated by the parallel projection through the
- * volume centre (one affine approximation for the whole volume); the
- * resulting error grows with the volume's angular size (see docs/).
+ * direction matrix are honoured for parallel and perspective cameras. A
+ * perspective camera renders the cone-beam X-ray: every coefficient at its
+ * exact projected centre with its local affine splat (magnification and ray
+ * direction through it) to second moments (wsplatPerspective.h); a camera
+ * inside the volume's box is refused with an error and the frame skipped.
  *
  * Display: the float image of the last render (GetLastProjection) is mapped
  * through the volume property's gray or RGB transfer function after a

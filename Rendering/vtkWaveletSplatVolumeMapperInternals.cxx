@@ -196,8 +196,8 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
 bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
   vtkVolume* vol, const Collective& all, wsplat::Screen& screen)
 {
-  // Screen from the camera. Parallel: exact. Perspective: the parallel projection through the
-  // volume centre along the view direction, with the pixel size at the centre's depth.
+  // Screen from the camera. Parallel: the focal point's plane. Perspective: the rays from the
+  // camera through the focal plane at the volume centre's depth (cone beam, exact).
   int* size = ren->GetSize();
   if (all.Min(size[0]) != all.Max(size[0]) || all.Min(size[1]) != all.Max(size[1]))
   {
@@ -235,8 +235,8 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
   {
     const double* c = vol->GetCenter();
     const glm::dvec3 p(pos[0], pos[1], pos[2]);
-    // The parallel approximation needs the whole volume in front of the camera: a camera inside
-    // the volume's box (or with part of the box behind it) would draw rays that do not exist.
+    // Rays start at the camera: a camera inside the volume's box (or with part of the box behind
+    // it) would draw rays that do not exist.
     const double* b = vol->GetBounds();
     double nearest = std::numeric_limits<double>::infinity();
     for (int k = 0; k < 8; ++k)
@@ -253,6 +253,8 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
     }
     const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
     screen.Center = p + depth * t;
+    screen.Perspective = true;
+    screen.Camera = p;
     screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
       screen.Height;
   }

@@ -4,6 +4,7 @@
 
 #include "wsplatBSpline.h"
 #include "wsplatErrorModel.h"
+#include "wsplatPerspective.h"
 #include "wsplatSliceGrid.h"
 
 #include <algorithm>
@@ -509,6 +510,29 @@ double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step,
   return std::sqrt(t * t + g * g + RoundingFloor * RoundingFloor);
 }
 
+glm::dvec2 ErrorModel::MagnificationRange(const Screen& screen) const
+{
+  PerspectiveCamera cam;
+  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    return glm::dvec2(1.0);
+  }
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  glm::dvec2 range(std::numeric_limits<double>::infinity(), 0.0);
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    glm::dvec3 k;
+    for (int a = 0; a < 3; ++a)
+    {
+      k[a] = ((corner >> a) & 1) ? static_cast<double>(this->Sizes[0][a]) - 1.0 : 0.0;
+    }
+    const double z = cam.CameraCoordinates(this->Geometry.Origin + A0 * k).z;
+    const double m = z > 0 ? cam.Distance / z : std::numeric_limits<double>::infinity();
+    range = glm::dvec2(std::min(range.x, m), std::max(range.y, m));
+  }
+  return range;
+}
+
 double ErrorModel::Cost(int j, const Screen& screen, double step) const
 {
   const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
@@ -554,6 +578,14 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
 {
   minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
   maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
+  // A perspective screen: the grid error of its least magnified splats (the grid step against
+  // them is h / m_min, as the renderer's prediction takes it).
+  const double mMin = screen.Perspective ? model.MagnificationRange(screen).x : 1.0;
+  std::vector<double> gridSteps = steps;
+  for (double& h : gridSteps)
+  {
+    h /= mMin;
+  }
   // Every (level, h) modelled, the levels side by side.
   const std::size_t levels = static_cast<std::size_t>(maxLevel - minLevel + 1);
   std::vector<FrameChoice> all(levels * steps.size());
@@ -562,7 +594,7 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
     {
       const int j = minLevel + static_cast<int>(l);
       const double t = model.Truncation(j, screen.Frame);
-      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, steps, true);
+      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective);
       for (std::size_t k = 0; k < steps.size(); ++k)
       {
         FrameChoice& c = all[l * steps.size() + k];

@@ -96,6 +96,9 @@ public:
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid) const;
+  /// A perspective screen's range (min, max) of the magnification D / z over the level-0 box
+  /// corners; (1, 1) for a parallel one.
+  glm::dvec2 MagnificationRange(const Screen& screen) const;
   /// Modelled seconds of a frame of level j, grid step h on `screen` (FrameCost).
   double Cost(int level, const Screen& screen, double step) const;
   /// e(j, h) = sqrt(T^2 + G^2 + F^2), F = RoundingFloor.

@@ -5,6 +5,7 @@
 #include "wsplatClip.h"
 #include "wsplatErrorModel.h"
 #include "wsplatGridFilters.h"
+#include "wsplatPerspective.h"
 #include "wsplatSliceGrid.h"
 #include "wsplatSliceSplat.h"
 #include "wsplatTableSplat.h"
@@ -113,6 +114,7 @@ struct SplatRenderer::Frame
   double H = 1; // screen-aligned grid: step in world units
   int Q = 2;
   double Su0 = 0, Sv0 = 0; // offset of the first pixel from the screen centre
+  std::unique_ptr<PerspectiveSplats> Splats; // perspective screens: the local affine splats
   double Skip = 0; // |c s| at or below which coefficients are skipped
   double SplatNorm = 0, SupportArea = 0, SignedMass = 0; // the terms of bound (*) of wsplatSkip.h
   std::vector<LineSummary> OwnLines; // summaries the renderer made for blocks that had none
@@ -239,6 +241,10 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   f.Su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
   f.Sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
   RenderResult res;
+  if (screen.Perspective)
+  {
+    PrepareCamera(blocks, f, res);
+  }
   res.Width = screen.Width;
   res.Height = screen.Height;
   res.Level = levelIndex;
@@ -290,13 +296,52 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   return res;
 }
 
+void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const Screen& screen = *f.View;
+  if (!f.Lsq)
+  {
+    throw std::invalid_argument("a perspective screen needs Method 2 (least squares)");
+  }
+  PerspectiveCamera cam;
+  if (!std::isfinite(screen.Camera.x) || !std::isfinite(screen.Camera.y) || !std::isfinite(screen.Camera.z) ||
+    !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    throw std::invalid_argument("the perspective camera must be finite and in front of the focal plane");
+  }
+  // Every basis function's support must lie in front of the camera (rays start there).
+  const double reach = 0.5 * (f.Opt->SplatDegree + 1);
+  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+  ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    const double z = cam.CameraCoordinates(f.Geometry->Origin + f.A * k).z;
+    zmin = std::min(zmin, z);
+    zmax = std::max(zmax, z);
+  }, false);
+  double support = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    support += reach * std::fabs(glm::dot(f.A[a], screen.Frame.Direction));
+  }
+  if (zmin <= zmax && !(zmin - support > 1e-9 * cam.Distance))
+  {
+    throw std::invalid_argument("the perspective camera is inside the volume's box or has part of the box behind it");
+  }
+  f.Splats.reset(new PerspectiveSplats(f.A, f.Opt->SplatDegree, cam));
+  res.Perspective = true;
+  if (zmin <= zmax)
+  {
+    res.MagnificationMin = cam.Distance / zmax;
+    res.MagnificationMax = cam.Distance / zmin;
+  }
+}
+
 void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
 {
   const RenderOptions& opt = *f.Opt;
   const ScreenFrame& frame = f.View->Frame;
   Cache& C = *this->State;
   const double Hw = opt.Step * std::ldexp(1.0, f.Level) * f.SMin; // requested grid step, world units
-  if (f.Lsq && opt.Kernel == SplatKernel::SliceStencils)
+  if (f.Lsq && opt.Kernel == SplatKernel::SliceStencils && !f.Splats)
   {
     std::array<double, 3> targets;
     for (int i = 0; i < 3; ++i)
@@ -378,6 +423,14 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
   }
   if (!f.Lsq)
   {
+    return;
+  }
+  if (f.Splats)
+  {
+    // Eq. (10) of the most reduced splat (magnification m_min: a grid step h / m_min against it),
+    // by the tensor model: the 2D one would cost a quadrature per camera position.
+    const double e = error::Relative1D(opt.SplatDegree, f.Ng, opt.Step / res.MagnificationMin);
+    res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
     return;
   }
   // Predicted error of the grid approximation, eq. (10).
@@ -588,7 +641,8 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
   }
   else
   {
-    // Screen-aligned grid: screen coordinates of the coefficient centres u(k) = u0 + k . du.
+    // Screen-aligned grid: screen coordinates of the coefficient centres u(k) = u0 + k . du
+    // (perspective: the exact projections; the box's projection is the hull of its corners').
     const KernelTable& T = this->State->Table;
     const glm::dvec3 base = f.Geometry->Origin - screen.Center;
     const double cu0 = glm::dot(base, screen.Frame.X), cv0 = glm::dot(base, screen.Frame.Y);
@@ -596,18 +650,24 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
     const glm::dvec3 dv(glm::dot(f.A[0], screen.Frame.Y), glm::dot(f.A[1], screen.Frame.Y), glm::dot(f.A[2], screen.Frame.Y));
     double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
     ForEachCorner(blocks, [&](const glm::dvec3& k) {
-      const double u = cu0 + glm::dot(k, du), v = cv0 + glm::dot(k, dv);
-      umin = std::min(umin, u);
-      umax = std::max(umax, u);
-      vmin = std::min(vmin, v);
-      vmax = std::max(vmax, v);
+      glm::dvec2 p(cu0 + glm::dot(k, du), cv0 + glm::dot(k, dv));
+      if (f.Splats)
+      {
+        const PerspectiveCamera& cam = f.Splats->Camera();
+        p = cam.Project(cam.CameraCoordinates(f.Geometry->Origin + f.A * k));
+      }
+      umin = std::min(umin, p.x);
+      umax = std::max(umax, p.x);
+      vmin = std::min(vmin, p.y);
+      vmax = std::max(vmax, p.y);
     });
     Grid2D& grid = f.Grid;
     const double H = f.H;
     grid.Step = H;
     if (f.Lsq)
     {
-      const int m = FilterMargin(f.Ng);
+      // Perspective: the heat step of wsplatPerspective.h reaches two nodes further.
+      const int m = FilterMargin(f.Ng) + (f.Splats ? 2 : 0);
       const double lu = std::max(umin - (T.RadiusU() + m) * H, f.Su0 - 2 * m * H);
       const double hu = std::min(umax + (T.RadiusU() + m) * H, -f.Su0 + 2 * m * H);
       const double lv = std::max(vmin - (T.RadiusV() + m) * H, f.Sv0 - 2 * m * H);
@@ -634,8 +694,18 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
       grid.Nu = screen.Width;
       grid.Nv = screen.Height;
     }
-    SplatWithTable(blocks, T, cu0, cv0, du, dv, skipBelow, clip, opt.FloatAccumulation, opt.MaxGridBytes,
-      opt.Parallel, grid, tally);
+    if (f.Splats)
+    {
+      std::vector<double> magnified;
+      SplatPerspective(blocks, T, f.Geometry->Origin, f.A, *f.Splats, skipBelow, clip, opt.MaxGridBytes,
+        opt.Parallel, grid, magnified, tally);
+      CorrectSecondMoments(grid, magnified, *f.Splats, opt.Parallel);
+    }
+    else
+    {
+      SplatWithTable(blocks, T, cu0, cv0, du, dv, skipBelow, clip, opt.FloatAccumulation, opt.MaxGridBytes,
+        opt.Parallel, grid, tally);
+    }
   }
   res.GridNu = f.Grid.Nu;
   res.GridNv = f.Grid.Nv;

@@ -22,7 +22,10 @@
  *
  * Output: image(i, j) = line integral (scalar x world length) of the level-j
  * spline model sum_k c_j(k) phi_{j,k} along Frame.Direction through the pixel
- * centre Center + (i - (W-1)/2) P X + (j - (H-1)/2) P Y; row-major, i fastest.
+ * centre Center + (i - (W-1)/2) P X + (j - (H-1)/2) P Y; row-major, i fastest. A perspective
+ * screen integrates along the ray from Screen::Camera through that point instead: every
+ * coefficient splatted at its exact projected centre with its local affine splat to second
+ * moments (wsplatPerspective.h), on a screen-aligned grid with the parallel splat's kernel table.
  *
  * Determinism: the work is split into pieces that depend only on the data and the grid, and
  * partial sums are added in a fixed order: the image is bit-identical for every thread count.
@@ -60,14 +63,26 @@ struct VolumeGeometry
   glm::dmat3 Direction{ 1.0 };
 };
 
-/// A parallel-projection screen.
+/**
+ * A screen: parallel projection along Frame.Direction by default. With Perspective, the rays run
+ * from Camera through the pixel centres on the focal plane (the plane normal to the direction
+ * through Center, which must lie in front of the camera): a cone-beam X-ray (wsplatPerspective.h).
+ */
 struct Screen
 {
   ScreenFrame Frame;
   glm::dvec3 Center{ 0.0 };
   int Width = 512, Height = 512;
-  double Pixel = 1.0; ///< world size of a pixel
+  double Pixel = 1.0; ///< world size of a pixel (on the focal plane)
+  bool Perspective = false;
+  glm::dvec3 Camera{ 0.0 }; ///< the perspective camera's position (world)
 };
+
+/// The unit direction of the ray through a point of the focal plane: Frame.Direction, or from the camera.
+inline glm::dvec3 RayDirection(const Screen& screen, const glm::dvec3& focalPoint)
+{
+  return screen.Perspective ? glm::normalize(focalPoint - screen.Camera) : screen.Frame.Direction;
+}
 
 enum class SplatMethod
 {
@@ -167,6 +182,9 @@ struct RenderResult
   int GridNu = 0, GridNv = 0;
   std::size_t StencilNodes = 0; ///< grid-node updates of the splat step (splats x stencil size)
   bool TableReused = false;
+  /// Perspective screens: the range of the magnification D / z over the coefficients' box corners.
+  bool Perspective = false;
+  double MagnificationMin = 1.0, MagnificationMax = 1.0;
 };
 
 class SplatRenderer
@@ -202,6 +220,7 @@ private:
   struct Cache;
   struct Frame;
   std::unique_ptr<Cache> State;
+  void PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void KeepAboveThreshold(std::vector<LevelBlock>& blocks, Frame& f);

@@ -7,10 +7,79 @@
 
 namespace wsplat
 {
-void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T, double cu0, double cv0,
-  const glm::dvec3& du, const glm::dvec3& dv, double skipBelow, const ClipSet& clip, bool floatAccumulation,
-  std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, SplatTally& tally)
+namespace
 {
+/// Parallel views: u(k) = (cu0 + k . du, cv0 + k . dv), affine along every line; unit weights.
+struct AffinePlacement
+{
+  static constexpr bool Magnified = false;
+  double Cu0, Cv0;
+  glm::dvec3 Du, Dv;
+  double OriginU, OriginV, InvH;
+  double Gu = 0, Gv = 0, Sgu = 0, Sgv = 0;
+  void Line(double x0, double y, double z)
+  {
+    this->Gu = (this->Cu0 + x0 * this->Du.x + y * this->Du.y + z * this->Du.z - this->OriginU) * this->InvH;
+    this->Gv = (this->Cv0 + x0 * this->Dv.x + y * this->Dv.y + z * this->Dv.z - this->OriginV) * this->InvH;
+    this->Sgu = this->Du.x * this->InvH;
+    this->Sgv = this->Dv.x * this->InvH;
+  }
+  /// Grid coordinates of the line's first and last coefficient.
+  void Ends(std::size_t nx, double& u0, double& v0, double& u1, double& v1) const
+  {
+    u0 = this->Gu;
+    v0 = this->Gv;
+    u1 = this->Gu + (static_cast<double>(nx) - 1) * this->Sgu;
+    v1 = this->Gv + (static_cast<double>(nx) - 1) * this->Sgv;
+  }
+  void At(std::size_t x, double& pu, double& pv, double& weight, double& magnification2) const
+  {
+    pu = this->Gu + x * this->Sgu;
+    pv = this->Gv + x * this->Sgv;
+    weight = 1.0;
+    magnification2 = 1.0;
+  }
+};
+
+/// Perspective views: every centre projected exactly, weighted by its local splat's mass.
+struct PerspectivePlacement
+{
+  static constexpr bool Magnified = true;
+  const PerspectiveSplats* Splats;
+  glm::dvec3 Q0;   // camera coordinates of lattice index 0
+  glm::dmat3 QA;   // camera coordinates of the lattice steps (columns)
+  double OriginU, OriginV, InvH;
+  glm::dvec3 Q = glm::dvec3(0.0), Dq = glm::dvec3(0.0);
+  void Line(double x0, double y, double z)
+  {
+    this->Q = this->Q0 + this->QA * glm::dvec3(x0, y, z);
+    this->Dq = this->QA[0];
+  }
+  void Ends(std::size_t nx, double& u0, double& v0, double& u1, double& v1) const
+  {
+    // A line projects onto a segment: its ends bound it.
+    const glm::dvec2 a = this->Splats->Camera().Project(this->Q);
+    const glm::dvec2 b = this->Splats->Camera().Project(this->Q + (static_cast<double>(nx) - 1) * this->Dq);
+    u0 = (a.x - this->OriginU) * this->InvH;
+    v0 = (a.y - this->OriginV) * this->InvH;
+    u1 = (b.x - this->OriginU) * this->InvH;
+    v1 = (b.y - this->OriginV) * this->InvH;
+  }
+  void At(std::size_t x, double& pu, double& pv, double& weight, double& magnification2) const
+  {
+    glm::dvec2 c;
+    this->Splats->Local(this->Q + static_cast<double>(x) * this->Dq, c, weight, magnification2);
+    pu = (c.x - this->OriginU) * this->InvH;
+    pv = (c.y - this->OriginV) * this->InvH;
+  }
+};
+
+template <class Placement>
+void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, const Placement& placement, double skipBelow,
+  const ClipSet& clip, bool floatAccumulation, std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid,
+  std::vector<double>* magnified, SplatTally& tally)
+{
+  constexpr bool magnify = Placement::Magnified;
   const std::size_t gridSize = static_cast<std::size_t>(grid.Nu) * grid.Nv;
   // Chunks of (y, z) lines of all blocks, one private grid each, summed in chunk order.
   std::vector<std::size_t> firstLine(blocks.size() + 1, 0); // global index of each block's first line
@@ -22,13 +91,19 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
   std::size_t chunks = std::min<std::size_t>(8, lines);
   chunks = std::max<std::size_t>(1,
     std::min(chunks, maxGridBytes / std::max<std::size_t>(1, gridSize * sizeof(double))));
+  if (magnify)
+  {
+    floatAccumulation = false;
+    chunks = std::max<std::size_t>(1, chunks / 2); // two grids per chunk
+  }
   std::vector<std::vector<double>> grids(floatAccumulation ? 0 : chunks);
+  std::vector<std::vector<double>> grids2(magnify ? chunks : 0);
   std::vector<std::vector<float>> gridsF(floatAccumulation ? chunks : 0);
   std::vector<SplatTally> tallies(chunks);
-  const double invH = 1.0 / grid.Step;
   const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
   // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
-  auto splatChunk = [&](std::size_t c, auto* g) {
+  auto splatChunk = [&](std::size_t c, auto* g, double* g2) {
+    Placement place = placement; // per chunk: it holds the current line
     using Acc = std::remove_pointer_t<decltype(g)>;
     const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
     // Local tallies (kept in registers in the scan over mostly-empty lines).
@@ -67,12 +142,11 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
       const double y = static_cast<double>(static_cast<long long>(line % level.Size[1]) + off[1]);
       const double z = static_cast<double>(static_cast<long long>(line / level.Size[1]) + off[2]);
       const std::size_t offset = line * nx;
-      const double gu = (cu0 + x0 * du.x + y * du.y + z * du.z - grid.OriginU) * invH;
-      const double gv = (cv0 + x0 * dv.x + y * dv.y + z * dv.z - grid.OriginV) * invH;
-      const double sgu = du.x * invH, sgv = dv.x * invH;
+      place.Line(x0, y, z);
       // Viewport culling: a line whose every stencil misses the grid is not splatted (its
       // coefficients still count in the mass totals).
-      const double uEnd = gu + (static_cast<double>(nx) - 1) * sgu, vEnd = gv + (static_cast<double>(nx) - 1) * sgv;
+      double gu, gv, uEnd, vEnd;
+      place.Ends(nx, gu, gv, uEnd, vEnd);
       if (std::max(gu, uEnd) < -Ru - 1.0 || std::min(gu, uEnd) > grid.Nu + Ru + 1.0 ||
         std::max(gv, vEnd) < -Rv - 1.0 || std::min(gv, vEnd) > grid.Nv + Rv + 1.0)
       {
@@ -109,7 +183,8 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
           ++nSkipped;
           continue;
         }
-        const double pu = gu + x * sgu, pv = gv + x * sgv;
+        double pu, pv, weight, m2;
+        place.At(x, pu, pv, weight, m2);
         const double fiu = std::floor(pu), fiv = std::floor(pv);
         const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
         const int au = iu - Ru, av = iv - Rv; // first node
@@ -123,6 +198,10 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
         const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
         const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
         const double tu = xq - phu, tv = yq - phv;
+        if (magnify)
+        {
+          coef *= weight;
+        }
         const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
         const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
         const float* s00 = T.Stencil(phu, phv);
@@ -133,9 +212,22 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
         {
           Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
           const int o = b * Wu;
-          for (int a = a0; a < a1; ++a)
+          if (magnify)
           {
-            row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+            double* row2 = g2 + static_cast<std::size_t>(av + b) * grid.Nu + au;
+            for (int a = a0; a < a1; ++a)
+            {
+              const Acc value = w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+              row[a] += value;
+              row2[a] += value * m2;
+            }
+          }
+          else
+          {
+            for (int a = a0; a < a1; ++a)
+            {
+              row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+            }
           }
         }
         ++nSplatted;
@@ -153,12 +245,16 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
       if (floatAccumulation)
       {
         gridsF[c].assign(gridSize, 0.0f);
-        splatChunk(c, gridsF[c].data());
+        splatChunk(c, gridsF[c].data(), nullptr);
       }
       else
       {
         grids[c].assign(gridSize, 0.0);
-        splatChunk(c, grids[c].data());
+        if (magnify)
+        {
+          grids2[c].assign(gridSize, 0.0);
+        }
+        splatChunk(c, grids[c].data(), magnify ? grids2[c].data() : nullptr);
       }
     }
   });
@@ -185,10 +281,41 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
       }
       std::vector<double>().swap(grids[c]);
     }
+    if (magnify)
+    {
+      magnified->swap(grids2[0]);
+      for (std::size_t c = 1; c < chunks; ++c)
+      {
+        for (std::size_t i = 0; i < gridSize; ++i)
+        {
+          (*magnified)[i] += grids2[c][i];
+        }
+      }
+    }
   }
   for (const SplatTally& t : tallies)
   {
     tally.Add(t);
   }
+}
+} // namespace
+
+void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T, double cu0, double cv0,
+  const glm::dvec3& du, const glm::dvec3& dv, double skipBelow, const ClipSet& clip, bool floatAccumulation,
+  std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, SplatTally& tally)
+{
+  const AffinePlacement place{ cu0, cv0, du, dv, grid.OriginU, grid.OriginV, 1.0 / grid.Step };
+  SplatLines(blocks, T, place, skipBelow, clip, floatAccumulation, maxGridBytes, pf, grid, nullptr, tally);
+}
+
+void SplatPerspective(const std::vector<LevelBlock>& blocks, const KernelTable& T, const glm::dvec3& origin,
+  const glm::dmat3& A, const PerspectiveSplats& splats, double skipBelow, const ClipSet& clip,
+  std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, std::vector<double>& magnified, SplatTally& tally)
+{
+  const PerspectiveCamera& cam = splats.Camera();
+  const glm::dmat3 R = glm::transpose(glm::dmat3(cam.Frame.X, cam.Frame.Y, cam.Frame.Direction));
+  PerspectivePlacement place{ &splats, cam.CameraCoordinates(origin), R * A, grid.OriginU, grid.OriginV,
+    1.0 / grid.Step };
+  SplatLines(blocks, T, place, skipBelow, clip, false, maxGridBytes, pf, grid, &magnified, tally);
 }
 } // namespace wsplat

@@ -11,6 +11,10 @@
  * the table variant of Method 2 (eq. (12) tabulated at Q phases per grid step); the default
  * Method 2 splats exact stencils on a slice grid instead (wsplatSliceSplat.h).
  *
+ * SplatPerspective is the same step for a perspective camera (wsplatPerspective.h): every centre
+ * projected exactly, the table kernel weighted by the local splat's mass, and the weights times
+ * m^2 added to a second grid for CorrectSecondMoments.
+ *
  * Determinism: lines are split into a number of chunks that depends only on the data and the grid
  * size, each chunk accumulates into a private grid, and the grids are summed in chunk order.
  *
@@ -23,6 +27,7 @@
 #include "wsplatGridFilters.h"
 #include "wsplatKernelTable.h"
 #include "wsplatLevelView.h"
+#include "wsplatPerspective.h"
 #include "wsplatSliceSplat.h"
 
 #include <glm/glm.hpp>
@@ -35,5 +40,14 @@ namespace wsplat
 void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& table, double cu0, double cv0,
   const glm::dvec3& du, const glm::dvec3& dv, double skipBelow, const ClipSet& clip, bool floatAccumulation,
   std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, SplatTally& tally);
+
+/**
+ * The perspective splat step: grid.Values receives G_0 and `magnified` G_2 (wsplatPerspective.h)
+ * of the coefficients of `blocks` on the lattice x(k) = origin + A k; `table` is the parallel
+ * splat's kernel table along the camera's direction, on the grid's step.
+ */
+void SplatPerspective(const std::vector<LevelBlock>& blocks, const KernelTable& table, const glm::dvec3& origin,
+  const glm::dmat3& A, const PerspectiveSplats& splats, double skipBelow, const ClipSet& clip,
+  std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, std::vector<double>& magnified, SplatTally& tally);
 } // namespace wsplat
 #endif

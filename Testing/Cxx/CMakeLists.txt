@@ -11,6 +11,7 @@ set(_wsplat_kernel_tests
   TestLineKernels
   TestSliceGrid
   TestRenderer
+  TestPerspective
   TestStress
   TestSlabs
   TestBricks

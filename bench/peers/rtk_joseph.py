@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""RTK's CPU Joseph forward projector in a parallel geometry, for `wsplat bench`.
+"""RTK's CPU Joseph forward projector in a parallel or cone-beam geometry, for `wsplat bench`.
 
-Usage: rtk_joseph.py VOLUME.mha OUT.mha N PIXEL CX,CY,CZ XX,XY,XZ YX,YY,YZ REPEATS
+Usage: rtk_joseph.py VOLUME.mha OUT.mha N PIXEL CX,CY,CZ XX,XY,XZ YX,YY,YZ REPEATS [D]
 
-Projects VOLUME along the unit normal of the screen axes X, Y (parallel rays, RTK's
+Projects VOLUME along the unit normal t = Y x X of the screen axes X, Y (parallel rays, RTK's
 SourceToDetectorDistance = 0) onto an N x N detector of PIXEL spacing whose pixel (i, j) lies at
-C + (i - (N-1)/2) PIXEL X + (j - (N-1)/2) PIXEL Y, the convention of wsplat's screens. Prints one
+C + (i - (N-1)/2) PIXEL X + (j - (N-1)/2) PIXEL Y, the convention of wsplat's screens. With D > 0
+the rays run from a point source at C - D t through those pixels (wsplat's --camera-distance D:
+RTK's SourceToIsocenterDistance = SourceToDetectorDistance = D, the detector through the isocentre). Prints one
 JSON line: {"seconds": median frame, "first_seconds": ...}. Needs `itk-rtk` (PyPI); install it in
 a virtual environment with scripts/setup-peers.sh.
 """
@@ -35,8 +37,9 @@ def euler_zxy(rows):
 
 
 def main():
-    if len(sys.argv) != 9:
+    if len(sys.argv) not in (9, 10):
         sys.exit(__doc__)
+    distance = float(sys.argv[9]) if len(sys.argv) == 10 else 0.0
     vol_path, out_path = sys.argv[1], sys.argv[2]
     n, pixel = int(sys.argv[3]), float(sys.argv[4])
     centre = [float(v) for v in sys.argv[5].split(",")]
@@ -53,7 +56,10 @@ def main():
     volume.SetOrigin(origin)
 
     geometry = rtk.ThreeDCircularProjectionGeometry.New()
-    geometry.AddProjection(1000.0, 0.0, gantry, 0.0, 0.0, out_of_plane, in_plane)
+    if distance > 0:
+        geometry.AddProjection(distance, distance, gantry, 0.0, 0.0, out_of_plane, in_plane)
+    else:
+        geometry.AddProjection(1000.0, 0.0, gantry, 0.0, 0.0, out_of_plane, in_plane)
     source = rtk.ConstantImageSource[image_type].New()
     source.SetOrigin([-0.5 * (n - 1) * pixel, -0.5 * (n - 1) * pixel, 0.0])
     source.SetSpacing([pixel, pixel, 1.0])

@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Perspective (cone-beam) screens: the local affine splat's moments against brute-force
+// quadrature of one basis function's rays, and whole images against the closed-form cone-beam
+// X-ray of Gaussian blobs (a Gaussian's integral along a whole line depends only on its centre's
+// distance to the line).
+#include "wsplatBSpline.h"
+#include "wsplatPerspective.h"
+#include "wsplatPhantom.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+using namespace wsplat;
+
+namespace
+{
+const double Pi = 3.14159265358979323846;
+
+struct Volume
+{
+  std::vector<pyramid::Level<float>> Levels;
+  std::vector<GaussianBlob> Blobs;
+};
+
+const Volume& Blobs(int M)
+{
+  static std::map<int, Volume> cache;
+  auto it = cache.find(M);
+  if (it != cache.end())
+    return it->second;
+  Volume r;
+  r.Blobs = DefaultBlobs(M);
+  std::vector<float> s(static_cast<std::size_t>(M) * M * M);
+  for (int z = 0; z < M; ++z)
+    for (int y = 0; y < M; ++y)
+      for (int x = 0; x < M; ++x)
+        s[x + M * (y + static_cast<std::size_t>(M) * z)] = static_cast<float>(BlobValue(r.Blobs, glm::dvec3(x, y, z)));
+  pyramid::BuildOptions o;
+  o.Levels = 3;
+  const std::size_t m = static_cast<std::size_t>(M);
+  r.Levels = pyramid::Build<float>(s.data(), { { m, m, m } }, o);
+  return cache.emplace(M, std::move(r)).first->second;
+}
+
+/// The cone beam of the CLI contract: camera at the centre minus D t, pixel 2 D tan(A/2) / N.
+Screen ConeBeam(const glm::dvec3& centre, const ScreenFrame& f, double D, double angleDegrees, int N)
+{
+  Screen s;
+  s.Frame = f;
+  s.Center = centre;
+  s.Width = s.Height = N;
+  s.Pixel = 2 * D * std::tan(0.5 * angleDegrees * Pi / 180.0) / N;
+  s.Perspective = true;
+  s.Camera = centre - D * f.Direction;
+  return s;
+}
+
+glm::dvec3 FocalPoint(const Screen& s, double i, double j)
+{
+  return s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X + (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
+}
+
+std::vector<double> ClosedForm(const Screen& s, const std::vector<GaussianBlob>& b)
+{
+  std::vector<double> r(static_cast<std::size_t>(s.Width) * s.Height);
+  for (int j = 0; j < s.Height; ++j)
+    for (int i = 0; i < s.Width; ++i)
+    {
+      const glm::dvec3 p = FocalPoint(s, i, j);
+      r[static_cast<std::size_t>(j) * s.Width + i] = BlobProjection(b, p, RayDirection(s, p));
+    }
+  return r;
+}
+
+double RelativeL2(const std::vector<float>& img, const std::vector<double>& ref)
+{
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+  {
+    const double e = img[i] - ref[i];
+    num += e * e;
+    den += ref[i] * ref[i];
+  }
+  return std::sqrt(num / den);
+}
+
+ParallelFor Threads(int n)
+{
+  return [n](std::size_t count, const ParallelBody& body) {
+    std::vector<std::thread> th;
+    for (int t = 0; t < n; ++t)
+      th.emplace_back([&, t] {
+        const std::size_t b = count * t / n, e = count * (t + 1) / n;
+        if (b < e)
+          body(b, e);
+      });
+    for (auto& x : th)
+      x.join();
+  };
+}
+
+/// The X-ray of one cubic basis function beta(w1) beta(w2) beta(w3), w = A^-1 (x - x0), along the
+/// ray from c through the point p: composite Gauss-Legendre over the ray's span of the support.
+double RayOfBasisFunction(const glm::dmat3& Ainv, const glm::dvec3& x0, const glm::dvec3& c, const glm::dvec3& p)
+{
+  const glm::dvec3 u = glm::normalize(p - c);
+  // The support is inside the ball of radius 2 |A| around x0: integrate over s where it may be.
+  const double reach = 2.0 * std::sqrt(3.0) / std::min({ 1.0 / glm::length(Ainv[0]), 1.0 / glm::length(Ainv[1]), 1.0 / glm::length(Ainv[2]) }) + 8.0;
+  const double s0 = glm::dot(x0 - c, u) - reach, s1 = s0 + 2 * reach;
+  static const double gx[4] = { -0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526 };
+  static const double gw[4] = { 0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538 };
+  const int pieces = 240;
+  double sum = 0;
+  for (int k = 0; k < pieces; ++k)
+  {
+    const double a = s0 + (s1 - s0) * k / pieces, b = s0 + (s1 - s0) * (k + 1) / pieces;
+    for (int g = 0; g < 4; ++g)
+    {
+      const double s = 0.5 * (a + b) + 0.5 * (b - a) * gx[g];
+      const glm::dvec3 w = Ainv * (c + s * u - x0);
+      sum += 0.5 * (b - a) * gw[g] * bspline::Value(3, w.x) * bspline::Value(3, w.y) * bspline::Value(3, w.z);
+    }
+  }
+  return sum;
+}
+} // namespace
+
+// The moments of the local splat (mass, centre, covariance; wsplatPerspective.h's closed forms)
+// against the moments of one basis function's cone-beam X-ray integrated ray by ray, for a
+// rotated anisotropic lattice close to the camera and off its axis.
+TEST(Perspective, LocalSplatMomentsMatchQuadrature)
+{
+  const glm::dmat3 rot = glm::dmat3(glm::dvec3(0.8, 0.6, 0), glm::dvec3(-0.6, 0.8, 0), glm::dvec3(0, 0, 1)) *
+    glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, 0.96, 0.28), glm::dvec3(0, -0.28, 0.96));
+  const glm::dmat3 A = rot * glm::dmat3(glm::dvec3(1.0, 0, 0), glm::dvec3(0, 0.7, 0), glm::dvec3(0, 0, 1.3));
+  const glm::dmat3 Ainv = glm::inverse(A);
+  const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(0.3, -0.2, 1.0), glm::dvec3(0, 1, 0));
+  const glm::dvec3 centre(0.0);
+  const double D = 30.0;
+  PerspectiveCamera cam;
+  ASSERT_TRUE(PerspectiveCamera::Make(centre - D * frame.Direction, centre, frame, cam));
+  const PerspectiveSplats splats(A, 3, cam);
+  for (const glm::dvec3 offset : { glm::dvec3(0.0), glm::dvec3(7.0, -5.0, 0.0), glm::dvec3(-6.0, 4.0, -12.0) })
+  {
+    const glm::dvec3 x0 = centre + offset.x * frame.X + offset.y * frame.Y + offset.z * frame.Direction;
+    const glm::dvec3 q = cam.CameraCoordinates(x0);
+    glm::dvec2 predicted;
+    double mass, m2;
+    splats.Local(q, predicted, mass, m2);
+    // Brute force: the X-ray on a fine lattice of the focal plane around the projected centre.
+    const glm::dvec2 y0 = cam.Project(q);
+    const double step = 0.08 * std::sqrt(m2), half = 6.5 * std::sqrt(m2);
+    const int n = static_cast<int>(2 * half / step) + 1;
+    double M0 = 0;
+    glm::dvec2 M1(0.0);
+    glm::dmat2 M2(0.0);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const glm::dvec2 y = y0 + glm::dvec2(-half + i * step, -half + j * step);
+        const double v = RayOfBasisFunction(Ainv, x0, cam.Position, centre + y.x * frame.X + y.y * frame.Y) * step * step;
+        M0 += v;
+        M1 += v * y;
+        M2 += v * glm::outerProduct(y, y);
+      }
+    const glm::dvec2 mean = M1 / M0;
+    const glm::dmat2 cov = M2 / M0 - glm::outerProduct(mean, mean);
+    const glm::dmat2 model = m2 * splats.Covariance(glm::dvec2(q.x, q.y) / q.z);
+    const double second = mass / (m2 * std::sqrt(1 + (q.x * q.x + q.y * q.y) / (q.z * q.z))) - 1;
+    std::printf("offset (%g, %g, %g): mass %.9f vs %.9f (second-order factor 1 + %.2e), centre shift %.5f (model %.5f, error %.2e), covariance %.5f %.5f %.5f vs %.5f %.5f %.5f\n",
+      offset.x, offset.y, offset.z, M0, mass * std::fabs(glm::determinant(A)), second, glm::length(mean - y0),
+      glm::length(predicted - y0), glm::length(mean - predicted), cov[0][0], cov[0][1], cov[1][1], model[0][0],
+      model[0][1], model[1][1]);
+    // The mass's second-order factor is 1 + 1e-4 ... 1e-3 here; what it leaves is of fourth order.
+    EXPECT_NEAR(M0 / (mass * std::fabs(glm::determinant(A))), 1.0, 1e-4);
+    // The second-order shift is 1e-2-3e-2 here; the model leaves less than 5 % of it.
+    EXPECT_LT(glm::length(mean - predicted), 0.05 * glm::length(predicted - y0) + 1e-5);
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        EXPECT_NEAR(cov[a][b], model[a][b], 0.02 * (model[0][0] + model[1][1]));
+  }
+}
+
+// Issue 18's target: 128^3 blobs, the camera 1.6 volume widths away, 30 degrees: level 0 within
+// 2e-4 of the closed form, level 2 within 1e-2 with at least 8x fewer node updates, where the
+// parallel projection through the centre is 0.7-2 % off.
+TEST(Perspective, ConeBeamOfGaussianBlobsMeetsTheIssueTargets)
+{
+  const Volume& V = Blobs(128);
+  VolumeGeometry g;
+  const glm::dvec3 centre(63.5);
+  for (const glm::dvec3& d : { glm::dvec3(0, 0, 1), glm::dvec3(0.48, -0.36, 0.8), glm::dvec3(1, 1, 1) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(d, glm::dvec3(0, 1, 0));
+    const Screen s = ConeBeam(centre, f, 1.6 * 128, 30.0, 256);
+    const std::vector<double> ref = ClosedForm(s, V.Blobs);
+    Screen parallel = s;
+    parallel.Perspective = false;
+    RenderOptions o;
+    o.Parallel = Threads(2);
+    SplatRenderer r;
+    const RenderResult fine = r.Render(ViewOf(V.Levels[0]), 0, g, s, o);
+    const RenderResult coarse = r.Render(ViewOf(V.Levels[2]), 2, g, s, o);
+    const RenderResult flat = r.Render(ViewOf(V.Levels[0]), 0, g, parallel, o);
+    const double e0 = RelativeL2(fine.Image, ref), e2 = RelativeL2(coarse.Image, ref), ep = RelativeL2(flat.Image, ref);
+    std::printf("direction (%g, %g, %g): level 0 %.3e, level 2 %.3e, parallel through the centre %.3e; magnification "
+                "%.3f-%.3f; node updates %zu / %zu\n",
+      d.x, d.y, d.z, e0, e2, ep, fine.MagnificationMin, fine.MagnificationMax, fine.StencilNodes, coarse.StencilNodes);
+    EXPECT_TRUE(fine.Perspective && !flat.Perspective);
+    EXPECT_LT(e0, 2e-4);
+    EXPECT_LT(e2, 1e-2);
+    EXPECT_GT(ep, 5e-3); // the scene does need the perspective
+    EXPECT_GE(static_cast<double>(fine.StencilNodes), 8.0 * static_cast<double>(coarse.StencilNodes));
+  }
+}
+
+// A far camera is a parallel view: the cone beam from 1e5 widths equals the parallel table render.
+TEST(Perspective, FarCameraIsTheParallelView)
+{
+  const Volume& V = Blobs(48);
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp(glm::dvec3(0.48, -0.36, 0.8), glm::dvec3(0, 1, 0));
+  Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 96, 96);
+  Screen far = s;
+  far.Perspective = true;
+  far.Camera = s.Center - 48e5 * f.Direction;
+  RenderOptions o;
+  o.Kernel = SplatKernel::Table;
+  SplatRenderer r;
+  const RenderResult a = r.Render(ViewOf(V.Levels[0]), 0, g, s, o);
+  const RenderResult b = r.Render(ViewOf(V.Levels[0]), 0, g, far, o);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < a.Image.size(); ++i)
+  {
+    num += (a.Image[i] - b.Image[i]) * (a.Image[i] - b.Image[i]);
+    den += a.Image[i] * a.Image[i];
+  }
+  EXPECT_LT(std::sqrt(num / den), 1e-5);
+  EXPECT_NEAR(b.MagnificationMin, 1.0, 1e-4);
+}
+
+// Bit-identical for every thread count, linear in the coefficients, and a clear refusal of
+// cameras that would need rays from inside the volume.
+TEST(Perspective, DeterministicAndRefusesCamerasInside)
+{
+  const Volume& V = Blobs(48);
+  VolumeGeometry g;
+  const ScreenFrame f = FrameFromDirectionUp(glm::dvec3(1, 1, 1), glm::dvec3(0, 1, 0));
+  const glm::dvec3 centre(23.5);
+  const Screen s = ConeBeam(centre, f, 80, 40, 128);
+  RenderOptions o;
+  SplatRenderer r;
+  const RenderResult one = r.Render(ViewOf(V.Levels[1]), 1, g, s, o);
+  o.Parallel = Threads(3);
+  const RenderResult three = r.Render(ViewOf(V.Levels[1]), 1, g, s, o);
+  ASSERT_EQ(one.Image.size(), three.Image.size());
+  for (std::size_t i = 0; i < one.Image.size(); ++i)
+    ASSERT_EQ(one.Image[i], three.Image[i]) << "pixel " << i;
+  const std::vector<double> ref = ClosedForm(s, V.Blobs);
+  EXPECT_LT(RelativeL2(three.Image, ref), 1e-2);
+
+  Screen inside = ConeBeam(centre, f, 30, 40, 128); // the camera inside the box
+  EXPECT_THROW(r.Render(ViewOf(V.Levels[0]), 0, g, inside, o), std::invalid_argument);
+  Screen behind = s;
+  behind.Camera = centre + 80.0 * f.Direction; // the focal plane behind the camera
+  EXPECT_THROW(r.Render(ViewOf(V.Levels[0]), 0, g, behind, o), std::invalid_argument);
+  o.Method = SplatMethod::FullResolution;
+  EXPECT_THROW(r.Render(ViewOf(V.Levels[0]), 0, g, s, o), std::invalid_argument);
+}
