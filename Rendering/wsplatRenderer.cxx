@@ -115,6 +115,7 @@ struct SplatRenderer::Frame
   int Q = 2;
   double Su0 = 0, Sv0 = 0; // offset of the first pixel from the screen centre
   std::unique_ptr<PerspectiveSplats> Splats; // perspective screens: the local affine splats
+  double Obliquity = 1; // perspective: the largest 1 / cos of a ray's angle to the axis over the box
   double Skip = 0; // |c s| at or below which coefficients are skipped
   double SplatNorm = 0, SupportArea = 0, SignedMass = 0; // the terms of bound (*) of wsplatSkip.h
   std::vector<LineSummary> OwnLines; // summaries the renderer made for blocks that had none
@@ -313,9 +314,13 @@ void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& 
   const double reach = 0.5 * (f.Opt->SplatDegree + 1);
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
   ForEachCorner(blocks, [&](const glm::dvec3& k) {
-    const double z = cam.CameraCoordinates(f.Geometry->Origin + f.A * k).z;
-    zmin = std::min(zmin, z);
-    zmax = std::max(zmax, z);
+    const glm::dvec3 q = cam.CameraCoordinates(f.Geometry->Origin + f.A * k);
+    zmin = std::min(zmin, q.z);
+    zmax = std::max(zmax, q.z);
+    if (q.z > 0)
+    {
+      f.Obliquity = std::max(f.Obliquity, glm::length(q) / q.z);
+    }
   }, false);
   double support = 0;
   for (int a = 0; a < 3; ++a)
@@ -515,6 +520,15 @@ void SplatRenderer::ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, Render
   f.SplatNorm = SplatL2Norm(opt.SplatDegree, f.A, frame.Direction);
   const double cell = std::fabs(glm::determinant(f.A));
   f.SignedMass = h.SignedMass * cell;
+  if (f.Splats)
+  {
+    // Perspective: a splat's L2 norm grows with m and the ray's obliquity, its mass with m^2, the
+    // support's area with m^2 (the bound then holds for data whose projected mass keeps the sign
+    // of its sum, e.g. nonnegative data).
+    f.SplatNorm *= res.MagnificationMax * f.Obliquity;
+    f.SupportArea *= res.MagnificationMax * res.MagnificationMax;
+    f.SignedMass *= res.MagnificationMin * res.MagnificationMin;
+  }
   const double g = opt.DetailRatio * res.PredictedError;
   const double budget = opt.SkipBudget > 0 ? opt.SkipBudget : std::sqrt(opt.LevelError * opt.LevelError + g * g);
   res.SkipBudget = budget;

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsplatTableSplat.h"
 
+#include "wsplatSliceCorrelate.h"
+
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <type_traits>
 
 namespace wsplat
@@ -104,6 +107,9 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
   // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
   auto splatChunk = [&](std::size_t c, auto* g, double* g2) {
     Placement place = placement; // per chunk: it holds the current line
+    // The float stencils of the tails of smooth data (~1e-40) would be denormal: flushed.
+    const std::unique_ptr<DenormalsOff> ftz(magnify ? new DenormalsOff : nullptr);
+    std::vector<float> stencil(magnify ? static_cast<std::size_t>(Wu) * Wv : 0);
     using Acc = std::remove_pointer_t<decltype(g)>;
     const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
     // Local tallies (kept in registers in the scan over mostly-empty lines).
@@ -202,32 +208,44 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
         {
           coef *= weight;
         }
-        const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
-        const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
         const float* s00 = T.Stencil(phu, phv);
         const float* s10 = T.Stencil(phu + 1, phv);
         const float* s01 = T.Stencil(phu, phv + 1);
         const float* s11 = T.Stencil(phu + 1, phv + 1);
-        for (int b = b0; b < b1; ++b)
+        if (magnify)
         {
-          Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
-          const int o = b * Wu;
-          if (magnify)
+          // The interpolated stencil once, in float (contiguous: vectorised), then added to both grids.
+          const float f00 = static_cast<float>(coef * (1 - tu) * (1 - tv)), f10 = static_cast<float>(coef * tu * (1 - tv));
+          const float f01 = static_cast<float>(coef * (1 - tu) * tv), f11 = static_cast<float>(coef * tu * tv);
+          float* st = stencil.data();
+          for (int i = 0; i < Wu * Wv; ++i)
           {
+            st[i] = f00 * s00[i] + f10 * s10[i] + f01 * s01[i] + f11 * s11[i];
+          }
+          for (int b = b0; b < b1; ++b)
+          {
+            Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
             double* row2 = g2 + static_cast<std::size_t>(av + b) * grid.Nu + au;
+            const float* sr = st + b * Wu;
             for (int a = a0; a < a1; ++a)
             {
-              const Acc value = w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
+              const double value = sr[a];
               row[a] += value;
               row2[a] += value * m2;
             }
           }
-          else
+          ++nSplatted;
+          continue;
+        }
+        const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
+        const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
+        for (int b = b0; b < b1; ++b)
+        {
+          Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
+          const int o = b * Wu;
+          for (int a = a0; a < a1; ++a)
           {
-            for (int a = a0; a < a1; ++a)
-            {
-              row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
-            }
+            row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
           }
         }
         ++nSplatted;

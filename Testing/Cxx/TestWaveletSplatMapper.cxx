@@ -265,7 +265,9 @@ int main(int argc, char* argv[])
   {
     cam->ParallelProjectionOff();
     cam->SetViewAngle(30);
-    cam->SetPosition(c + 200 * 0.48, c - 200 * 0.36, c - 200 * 0.8);
+    // 1.6 volume widths away (issue 18): front and back of the volume magnified 1.5-0.8x.
+    const double D = 1.6 * M;
+    cam->SetPosition(c + D * 0.48, c - D * 0.36, c - D * 0.8);
     win->Render();
     // Exact perspective reference: the ray from the eye through each pixel centre.
     vtkImageData* p = mapper->GetLastProjection();
@@ -288,8 +290,8 @@ int main(int argc, char* argv[])
         den += r * r;
       }
     const double err = std::sqrt(num / den);
-    std::printf("perspective (30 deg, distance 200): relative L2 error vs exact perspective rays %.3e\n", err);
-    Check(err < 0.05, "perspective approximation error below 5%");
+    std::printf("perspective (30 deg, 1.6 volume widths): relative L2 error vs exact perspective rays %.3e\n", err);
+    Check(err < 2e-4, "the cone-beam X-ray of every pixel's ray, within 2e-4 of the closed form");
   }
   else if (scene == "window_center")
   {
@@ -349,7 +351,9 @@ int main(int argc, char* argv[])
     std::printf("error: %s\n", errors->Last.c_str());
     Check(errors->Count == 1 && errors->Last.find("inside the volume") != std::string::npos,
       "a camera inside the volume's box is refused with a clear error");
-    cam->SetPosition(c + 200 * 0.48, c - 200 * 0.36, c - 200 * 0.8);
+    // 1.6 volume widths away (issue 18): front and back of the volume magnified 1.5-0.8x.
+    const double D = 1.6 * M;
+    cam->SetPosition(c + D * 0.48, c - D * 0.36, c - D * 0.8);
     win->Render();
     Check(errors->Count == 1 && mapper->GetLastLevel() == 0 && mapper->GetLastProjection()->GetNumberOfPoints() > 0,
       "the camera moved out renders again");

@@ -95,6 +95,58 @@ assert n["skipped"] == 0 and n["skip_l2_bound"] == 0, n
 PYEOF
 check "render --skip-fraction out of range: exit 2" fails_with 2 'skip-fraction' "$W" render phantom:blobs:16 --skip-fraction 1 --output "$T/x.png"
 check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
+# Cone beam (issue 18): the geometry of the contract, checked pixel by pixel against the closed
+# form computed here from that contract (not by wsplat's own reference), and the refusals.
+"$W" render phantom:blobs:64 --size 96 --direction 0.48,-0.36,0.8 --up 0,1,0 --camera-distance 102.4 --view-angle 30 --json --reference --output "$T/cb.vti" >"$T/cb.json" 2>"$T/cb.err"
+check "render --camera-distance: the cone beam of the contract, against the closed form" "$PY" - "$T/cb.json" "$T/cb.vti" "$T/r.json" <<'PYEOF'
+import json, math, sys
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+import numpy as np
+d, par = json.load(open(sys.argv[1])), json.load(open(sys.argv[3]))
+g = d["geometry"]
+assert par["geometry"]["projection"] == "parallel" and "camera" not in par["geometry"], par["geometry"]
+assert g["projection"] == "cone_beam" and g["camera_distance"] == 102.4 and g["view_angle"] == 30, g
+M, N, D = 64, 96, 102.4
+c = np.array([0.5 * (M - 1)] * 3)
+t = np.array([0.48, -0.36, 0.8]); t /= np.linalg.norm(t)
+y = np.array([0.0, 1.0, 0.0]); y -= y.dot(t) * t; y /= np.linalg.norm(y)
+x = np.cross(t, y)
+P = 2 * D * math.tan(math.radians(15)) / N
+assert np.allclose(g["center"], c) and np.allclose(g["direction"], t) and np.allclose(g["screen_x"], x), g
+assert np.allclose(g["camera"], c - D * t, atol=1e-8) and abs(g["pixel"] - P) < 1e-9 * P, g
+assert d["pixel"] == g["pixel"] and d["kernel"] == "table", d
+mmin, mmax = g["magnification"]
+assert 0.5 < mmin < 1 < mmax < 2.5, g
+r = vtk.vtkXMLImageDataReader(); r.SetFileName(sys.argv[2]); r.Update()
+img = vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).reshape(N, N)
+s = M / 16.0
+blobs = [(c + s * np.array([-0.5, 0.3, 0.0]), 1.0 * s, 1.0), (c + s * np.array([0.7, -0.4, 0.5]), 0.8 * s, 0.7),
+         (c + s * np.array([0.1, 0.9, -0.8]), 0.6 * s, 1.3)]
+cam = c - D * t
+ref = np.zeros((N, N))
+for j in range(N):
+    for i in range(N):
+        p = c + (i - (N - 1) / 2) * P * x + (j - (N - 1) / 2) * P * y
+        u = (p - cam) / np.linalg.norm(p - cam)
+        for mu, sig, a in blobs:
+            q = p - mu; q -= q.dot(u) * u
+            ref[j, i] += a * math.sqrt(2 * math.pi) * sig * math.exp(-q.dot(q) / (2 * sig * sig))
+err = np.linalg.norm(img - ref) / np.linalg.norm(ref)
+assert err < 2e-4 and abs(err - d["reference_error"]) < 1e-6, (err, d["reference_error"])
+PYEOF
+check "render --camera-distance with --pixel: exit 2 naming both" fails_with 2 "camera-distance excludes --pixel" "$W" render phantom:blobs:16 --camera-distance 40 --pixel 1 --output "$T/x.png"
+check "render --view-angle without --camera-distance: exit 2" fails_with 2 "view-angle needs --camera-distance" "$W" render phantom:blobs:16 --view-angle 20 --output "$T/x.png"
+check "render --view-angle out of range: exit 2" fails_with 2 "view-angle must be in" "$W" render phantom:blobs:16 --camera-distance 40 --view-angle 180 --output "$T/x.png"
+check "render --camera-distance inside the volume's box: exit 1, clear error" fails_with 1 "inside the volume's box" "$W" render phantom:blobs:32 --camera-distance 10 --output "$T/x.png"
+check "render --camera-distance with --method full: exit 2" fails_with 2 "Method 2" "$W" render phantom:blobs:16 --camera-distance 40 --method full --output "$T/x.png"
+"$W" render phantom:blobs:64 --size 96 --direction 0.48,-0.36,0.8 --camera-distance 102.4 --level auto --error-budget 0.005 --json --reference --output "$T/cba.vti" >"$T/cba.json" 2>&1
+check "render --camera-distance --level auto meets its budget, measured" "$PY" - "$T/cba.json" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["geometry"]["projection"] == "cone_beam" and d["level"] >= 1, d
+assert d["reference_error"] <= 0.005, d
+PYEOF
 # --json through a JSON library: a file name with a quote, a backslash and non-ASCII round-trips.
 odd="$T/we\"ird\\näme.vti"
 check "render --json escapes the output name" bash -c "'$W' render phantom:blobs:16 --size 16 --json --output '$odd' > '$T/odd.json' && '$PY' -c \"import json,sys; d=json.load(open(sys.argv[1], encoding='utf-8')); assert d['output'] == sys.argv[2], (d['output'], sys.argv[2])\" '$T/odd.json' '$odd'"
@@ -102,7 +154,7 @@ check "--name=value and --name value parse alike" bash -c "'$W' render phantom:b
 check "a flag given a value: exit 2 naming it" fails_with 2 "'--json' takes no value" "$W" render phantom:blobs:16 --json=1 --output "$T/x.png"
 check "an option without its value: exit 2 naming it" fails_with 2 "'--size' needs a value" "$W" render phantom:blobs:16 --output "$T/x.png" --size
 check "--reference without a closed form: exit 2" fails_with 2 "closed-form" "$W" render phantom:noise:16 --reference --output "$T/x.png"
-check "render --help lists every option the parser takes" bash -c "for o in direction angles up size pixel level error-budget step grid-degree method degree kernel oversampling output json reference grid skip-below model-error skip-fraction sparse; do '$W' render --help | grep -q -- \"--\$o \\|--\$o\$\" || { echo missing \$o; exit 1; }; done"
+check "render --help lists every option the parser takes" bash -c "for o in direction angles up size pixel camera-distance view-angle level error-budget step grid-degree method degree kernel oversampling output json reference grid skip-below model-error skip-fraction sparse; do '$W' render --help | grep -q -- \"--\$o \\|--\$o\$\" || { echo missing \$o; exit 1; }; done"
 check "render .vti holds an N x N float image" grep -q 'WholeExtent="0 63 0 63 0 0"' "$T/r.vti"
 check "render .png" bash -c "'$W' render phantom:ellipsoid:24 --size 40 --level 1 --output '$T/e.png' >/dev/null && head -c 8 '$T/e.png' | od -c | grep -q 'P   N   G'"
 check "level auto within the budget" bash -c "'$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.01 --json --reference --output '$T/auto.vti' > '$T/auto.json' && '$W' render phantom:blobs:64 --size 64 --level auto --error-budget 0.001 --json --reference --output '$T/auto3.vti' > '$T/auto3.json'"
