@@ -77,8 +77,8 @@ double ConeDistance(const wsplat::Screen& screen)
  * PATH. Its source is a point: for parallel screens it is put 1e6 voxels away (magnification
  * varies by 5.5e-5 across a 128^3 volume), for a cone beam at the camera (SAD = D); the detector
  * is scaled by SID / SAD = 2. Its output is in cm for mm input
- * (x 10), with rows and columns reversed against wsplat's screens (found against the closed
- * form). Times: plastimatch's own "Total time" (median of the repeats).
+ * (x 10), with rows and columns reversed against wsplat's screens (rows only with the source on
+ * the camera's side, -n = -t: found against the closed form). Times: plastimatch's own "Total time" (median of the repeats).
  */
 void RunPlastimatch(const BenchOptions& o, vtkImageData* img, const wsplat::Screen& screen,
   const std::vector<double>& ref, std::vector<Row>& rows)
@@ -90,12 +90,15 @@ void RunPlastimatch(const BenchOptions& o, vtkImageData* img, const wsplat::Scre
   const int N = screen.Width;
   const double cone = ConeDistance(screen);
   const double sad = cone > 0 ? cone : 1e6, sid = 2 * sad, size = N * screen.Pixel * sid / sad; // 1e7 gives an empty image
+  // -n points from the isocentre to the source: -t puts it at the camera (for parallel screens
+  // either side gives the same rays; t is kept there).
+  const glm::dvec3 normal = cone > 0 ? -screen.Frame.Direction : screen.Frame.Direction;
   char cmd[2048];
   std::snprintf(cmd, sizeof(cmd),
     "plastimatch drr -I '%s' -O '%s' -t pfm -r '%d %d' -z '%.17g %.17g' -c '%.17g %.17g' -o '%.17g %.17g %.17g' "
     "-n '%.17g %.17g %.17g' --vup '%.17g %.17g %.17g' --sad %.17g --sid %.17g -P none -i exact > '%s' 2>&1",
     vol.c_str(), prefix.c_str(), N, N, size, size, 0.5 * (N - 1), 0.5 * (N - 1), screen.Center.x, screen.Center.y,
-    screen.Center.z, screen.Frame.Direction.x, screen.Frame.Direction.y, screen.Frame.Direction.z, screen.Frame.Y.x,
+    screen.Center.z, normal.x, normal.y, normal.z, screen.Frame.Y.x,
     screen.Frame.Y.y, screen.Frame.Y.z, sad, sid, log.c_str());
   std::vector<double> times;
   for (int k = 0; k < std::max(1, o.Repeats); ++k)
@@ -127,7 +130,8 @@ void RunPlastimatch(const BenchOptions& o, vtkImageData* img, const wsplat::Scre
   pfm.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size() * sizeof(float)));
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < N; ++i)
-      image[static_cast<std::size_t>(j) * N + i] = 10.0f * raw[static_cast<std::size_t>(N - 1 - j) * N + (N - 1 - i)];
+      image[static_cast<std::size_t>(j) * N + i] =
+        10.0f * raw[static_cast<std::size_t>(N - 1 - j) * N + (cone > 0 ? i : N - 1 - i)];
   std::sort(times.begin(), times.end());
   Row row;
   row.Method = "plastimatch drr, exact (CPU)";

@@ -619,6 +619,7 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveErrorBudget: " << this->InteractiveErrorBudget << "\n";
   os << indent << "FootprintLevel: " << this->FootprintLevel << "\n";
   os << indent << "PreClassify: " << this->PreClassify << "\n";
+  os << indent << "ExactPerspective: " << this->ExactPerspective << "\n";
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";
   os << indent << "Window: " << this->Window << " Level: " << this->Level << "\n";
   os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->LastPredictedError

@@ -247,6 +247,19 @@ public:
 
   ///@{
   /**
+   * Perspective cameras: with this on (default) the cone-beam X-ray along every pixel's ray
+   * (exact centres, local affine splats; within 2e-4 of the closed form at level 0 for a volume
+   * 1.6 widths away in a 30-degree view). Off: the parallel projection through the volume centre
+   * with the pixel size at its depth, the approximation of earlier versions (1-2 % off at that
+   * distance), which splats on the faster slice grid (about 20x at level 0).
+   */
+  vtkSetMacro(ExactPerspective, vtkTypeBool);
+  vtkGetMacro(ExactPerspective, vtkTypeBool);
+  vtkBooleanMacro(ExactPerspective, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Replace every sample s by opacity(s) * s, with the scalar opacity function of
    * the volume property, before the pyramid (VTK's ADDITIVE semantics). Default off:
    * the projection is the plain line integral of the scalars.
@@ -366,6 +379,7 @@ protected:
   double LastSkipL2Bound = 0.0;
   vtkTypeBool FootprintLevel = 1;
   vtkTypeBool PreClassify = 0;
+  vtkTypeBool ExactPerspective = 1;
   vtkTypeBool AutomaticWindowLevel = 1;
   double Window = 1.0;
   double Level = 0.5;

@@ -39,14 +39,14 @@ std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wspl
     static_cast<double>(screen.Height), screen.Pixel, opt.Step, static_cast<double>(opt.GridDegree),
     static_cast<double>(method), static_cast<double>(opt.Oversampling), static_cast<double>(opt.SplatDegree),
     static_cast<double>(dataTime), opt.AccurateError ? 1.0 : 0.0, opt.SkipBelow, opt.SkipFraction, opt.SkipBudget,
-    opt.Kernel == wsplat::SplatKernel::Table ? 1.0 : 0.0 };
+    opt.Kernel == wsplat::SplatKernel::Table ? 1.0 : 0.0, screen.Perspective ? 1.0 : 0.0 };
   for (const glm::dvec4& pl : opt.ClipPlanes)
   {
     key.insert(key.end(), { pl.x, pl.y, pl.z, pl.w });
   }
   for (int k = 0; k < 3; ++k)
   {
-    key.insert(key.end(), { screen.Center[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
+    key.insert(key.end(), { screen.Center[k], screen.Camera[k], screen.Frame.Direction[k], screen.Frame.X[k], screen.Frame.Y[k],
                             geom.Origin[k], geom.Spacing[k], geom.Direction[k][0], geom.Direction[k][1],
                             geom.Direction[k][2] });
   }
@@ -253,7 +253,7 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
     }
     const double depth = std::max(1e-12, glm::dot(glm::dvec3(c[0], c[1], c[2]) - p, t));
     screen.Center = p + depth * t;
-    screen.Perspective = true;
+    screen.Perspective = self->GetExactPerspective() != 0;
     screen.Camera = p;
     screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
       screen.Height;

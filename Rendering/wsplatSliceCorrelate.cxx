@@ -4,12 +4,6 @@
 #include <algorithm>
 #include <cstring>
 
-// The correlation kernel is compiled for AVX-512, AVX2+FMA and the baseline, picked at load time.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WSPLAT_NO_TARGET_CLONES)
-#define WSPLAT_TARGET_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define WSPLAT_TARGET_CLONES
-#endif
 
 namespace wsplat
 {

@@ -15,6 +15,13 @@
 #include <xmmintrin.h>
 #endif
 
+// Inner loops compiled for AVX-512, AVX2+FMA and the baseline, picked at load time.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WSPLAT_NO_TARGET_CLONES)
+#define WSPLAT_TARGET_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define WSPLAT_TARGET_CLONES
+#endif
+
 namespace wsplat
 {
 /// Flush denormal floats to zero in this thread while it lives (products of tiny coefficients and

@@ -77,6 +77,32 @@ struct PerspectivePlacement
   }
 };
 
+/// The perspective splat's inner loop: the stencil interpolated between four table phases, in
+/// float, then added as (v, m2 v) to rows [b0, b1), columns [a0, a1) of a grid of pairs (`pairs`:
+/// the stencil's first node; `stride`: doubles per grid row).
+WSPLAT_TARGET_CLONES
+void AddStencilPair(const float* const phases[4], const float weights[4], int Wu, int Wv, int a0, int a1, int b0,
+  int b1, double m2, double* pairs, std::ptrdiff_t stride, float* scratch)
+{
+  const float *s0 = phases[0], *s1 = phases[1], *s2 = phases[2], *s3 = phases[3];
+  const float f0 = weights[0], f1 = weights[1], f2 = weights[2], f3 = weights[3];
+  for (int i = 0; i < Wu * Wv; ++i)
+  {
+    scratch[i] = f0 * s0[i] + f1 * s1[i] + f2 * s2[i] + f3 * s3[i];
+  }
+  for (int b = b0; b < b1; ++b)
+  {
+    double* row = pairs + b * stride;
+    const float* sr = scratch + b * Wu;
+    for (int a = a0; a < a1; ++a)
+    {
+      const double v = sr[a];
+      row[2 * a] += v;
+      row[2 * a + 1] += v * m2;
+    }
+  }
+}
+
 template <class Placement>
 void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, const Placement& placement, double skipBelow,
   const ClipSet& clip, bool floatAccumulation, std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid,
@@ -97,15 +123,14 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
   if (magnify)
   {
     floatAccumulation = false;
-    chunks = std::max<std::size_t>(1, chunks / 2); // two grids per chunk
+    chunks = std::max<std::size_t>(1, chunks / 2); // a grid of (G_0, G_2) pairs per chunk
   }
   std::vector<std::vector<double>> grids(floatAccumulation ? 0 : chunks);
-  std::vector<std::vector<double>> grids2(magnify ? chunks : 0);
   std::vector<std::vector<float>> gridsF(floatAccumulation ? chunks : 0);
   std::vector<SplatTally> tallies(chunks);
   const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
   // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
-  auto splatChunk = [&](std::size_t c, auto* g, double* g2) {
+  auto splatChunk = [&](std::size_t c, auto* g) {
     Placement place = placement; // per chunk: it holds the current line
     // The float stencils of the tails of smooth data (~1e-40) would be denormal: flushed.
     const std::unique_ptr<DenormalsOff> ftz(magnify ? new DenormalsOff : nullptr);
@@ -212,28 +237,16 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
         const float* s10 = T.Stencil(phu + 1, phv);
         const float* s01 = T.Stencil(phu, phv + 1);
         const float* s11 = T.Stencil(phu + 1, phv + 1);
-        if (magnify)
+        if constexpr (magnify && std::is_same<Acc, double>::value)
         {
-          // The interpolated stencil once, in float (contiguous: vectorised), then added to both grids.
-          const float f00 = static_cast<float>(coef * (1 - tu) * (1 - tv)), f10 = static_cast<float>(coef * tu * (1 - tv));
-          const float f01 = static_cast<float>(coef * (1 - tu) * tv), f11 = static_cast<float>(coef * tu * tv);
-          float* st = stencil.data();
-          for (int i = 0; i < Wu * Wv; ++i)
-          {
-            st[i] = f00 * s00[i] + f10 * s10[i] + f01 * s01[i] + f11 * s11[i];
-          }
-          for (int b = b0; b < b1; ++b)
-          {
-            Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
-            double* row2 = g2 + static_cast<std::size_t>(av + b) * grid.Nu + au;
-            const float* sr = st + b * Wu;
-            for (int a = a0; a < a1; ++a)
-            {
-              const double value = sr[a];
-              row[a] += value;
-              row2[a] += value * m2;
-            }
-          }
+          // g holds (G_0, G_2) pairs (wsplatPerspective.h).
+          const float* phases[4] = { s00, s10, s01, s11 };
+          const float weights[4] = { static_cast<float>(coef * (1 - tu) * (1 - tv)), static_cast<float>(coef * tu * (1 - tv)),
+            static_cast<float>(coef * (1 - tu) * tv), static_cast<float>(coef * tu * tv) };
+          // Row and column 0 of every stencil lie at the support's edge (RadiusU H >= its half-width),
+          // where the kernel is 0: left out.
+          AddStencilPair(phases, weights, Wu, Wv, std::max(a0, 1), a1, std::max(b0, 1), b1, m2,
+            g + 2 * (static_cast<std::ptrdiff_t>(av) * grid.Nu + au), 2 * static_cast<std::ptrdiff_t>(grid.Nu), stencil.data());
           ++nSplatted;
           continue;
         }
@@ -263,16 +276,12 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
       if (floatAccumulation)
       {
         gridsF[c].assign(gridSize, 0.0f);
-        splatChunk(c, gridsF[c].data(), nullptr);
+        splatChunk(c, gridsF[c].data());
       }
       else
       {
-        grids[c].assign(gridSize, 0.0);
-        if (magnify)
-        {
-          grids2[c].assign(gridSize, 0.0);
-        }
-        splatChunk(c, grids[c].data(), magnify ? grids2[c].data() : nullptr);
+        grids[c].assign(magnify ? 2 * gridSize : gridSize, 0.0);
+        splatChunk(c, grids[c].data());
       }
     }
   });
@@ -289,26 +298,29 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
   }
   else
   {
-    grid.Values.swap(grids[0]);
+    std::vector<double>& sum = grids[0];
     for (std::size_t c = 1; c < chunks; ++c)
     {
       const std::vector<double>& g = grids[c];
-      for (std::size_t i = 0; i < gridSize; ++i)
+      for (std::size_t i = 0; i < sum.size(); ++i)
       {
-        grid.Values[i] += g[i];
+        sum[i] += g[i];
       }
       std::vector<double>().swap(grids[c]);
     }
     if (magnify)
     {
-      magnified->swap(grids2[0]);
-      for (std::size_t c = 1; c < chunks; ++c)
+      grid.Values.resize(gridSize);
+      magnified->resize(gridSize);
+      for (std::size_t i = 0; i < gridSize; ++i)
       {
-        for (std::size_t i = 0; i < gridSize; ++i)
-        {
-          (*magnified)[i] += grids2[c][i];
-        }
+        grid.Values[i] = sum[2 * i];
+        (*magnified)[i] = sum[2 * i + 1];
       }
+    }
+    else
+    {
+      grid.Values.swap(sum);
     }
   }
   for (const SplatTally& t : tallies)

@@ -268,30 +268,40 @@ int main(int argc, char* argv[])
     // 1.6 volume widths away (issue 18): front and back of the volume magnified 1.5-0.8x.
     const double D = 1.6 * M;
     cam->SetPosition(c + D * 0.48, c - D * 0.36, c - D * 0.8);
+    // Exact perspective reference: the ray from the eye through each pixel centre (VTK's own
+    // display-to-world transform of the camera).
+    auto errorAgainstRays = [&]() {
+      vtkImageData* p = mapper->GetLastProjection();
+      int d[3];
+      p->GetDimensions(d);
+      double pos[3];
+      cam->GetPosition(pos);
+      const glm::dvec3 eye(pos[0], pos[1], pos[2]);
+      double num = 0, den = 0;
+      const float* v = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i)
+        {
+          ren->SetDisplayPoint(i + 0.5, j + 0.5, 0.5);
+          ren->DisplayToWorld();
+          const double* w = ren->GetWorldPoint();
+          const glm::dvec3 dir = glm::normalize(glm::dvec3(w[0] / w[3], w[1] / w[3], w[2] / w[3]) - eye);
+          const double r = wsplat::BlobProjection(blobs, eye, dir);
+          num += (v[j * d[0] + i] - r) * (v[j * d[0] + i] - r);
+          den += r * r;
+        }
+      return std::sqrt(num / den);
+    };
+    mapper->ExactPerspectiveOff();
     win->Render();
-    // Exact perspective reference: the ray from the eye through each pixel centre.
-    vtkImageData* p = mapper->GetLastProjection();
-    int d[3];
-    p->GetDimensions(d);
-    double pos[3];
-    cam->GetPosition(pos);
-    const glm::dvec3 eye(pos[0], pos[1], pos[2]);
-    double num = 0, den = 0;
-    const float* v = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
-    for (int j = 0; j < d[1]; ++j)
-      for (int i = 0; i < d[0]; ++i)
-      {
-        ren->SetDisplayPoint(i + 0.5, j + 0.5, 0.5);
-        ren->DisplayToWorld();
-        const double* w = ren->GetWorldPoint();
-        const glm::dvec3 dir = glm::normalize(glm::dvec3(w[0] / w[3], w[1] / w[3], w[2] / w[3]) - eye);
-        const double r = wsplat::BlobProjection(blobs, eye, dir);
-        num += (v[j * d[0] + i] - r) * (v[j * d[0] + i] - r);
-        den += r * r;
-      }
-    const double err = std::sqrt(num / den);
-    std::printf("perspective (30 deg, 1.6 volume widths): relative L2 error vs exact perspective rays %.3e\n", err);
+    const double approx = errorAgainstRays();
+    mapper->ExactPerspectiveOn();
+    win->Render();
+    const double err = errorAgainstRays();
+    std::printf("perspective (30 deg, 1.6 volume widths): relative L2 error vs exact perspective rays %.3e "
+                "(ExactPerspective off: %.3e)\n", err, approx);
     Check(err < 2e-4, "the cone-beam X-ray of every pixel's ray, within 2e-4 of the closed form");
+    Check(approx > 5e-3, "ExactPerspective off: the parallel approximation, measurably off at this distance");
   }
   else if (scene == "window_center")
   {

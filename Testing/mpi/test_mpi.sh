@@ -118,6 +118,25 @@ else
   bad "--skip-below and --reference under mpirun"
   cat "$T/s1.json" "$T/s2.json"
 fi
+# Cone beam (issue 18): every rank splats its slabs along the same rays; the sum is the
+# single-process image and meets the closed form.
+"$W" render phantom:blobs:64 --size 64 --direction 0.48,-0.36,0.8 --camera-distance 102.4 --reference --json --output "$T/c1.vti" >"$T/c1.json" 2>/dev/null
+timeout 120 $MPI -np 3 "$W" render phantom:blobs:64 --size 64 --direction 0.48,-0.36,0.8 --camera-distance 102.4 --reference --json \
+  --output "$T/c3.vti" >"$T/c3.json" 2>/dev/null
+if "$PY" - "$T/c1.json" "$T/c3.json" <<'PYEOF' && compare "$T/c1.vti" "$T/c3.vti" >/dev/null
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("cone beam: reference error %.3g (1 process) / %.3g (3 ranks)" % (a["reference_error"], b["reference_error"]))
+ok = b["ranks"] == 3 and b["geometry"]["projection"] == "cone_beam" and b["reference_error"] < 2e-4
+ok = ok and abs(a["reference_error"] - b["reference_error"]) <= 1e-6
+sys.exit(0 if ok else 1)
+PYEOF
+then
+  ok "--camera-distance under mpirun: the single-process cone beam"
+else
+  bad "--camera-distance under mpirun"
+  cat "$T/c1.json" "$T/c3.json"
+fi
 timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --pixel 0 --output "$T/z.vti" >"$T/log" 2>&1
 rc1=$?
 timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --model-error --output "$T/z.vti" >"$T/log2" 2>&1

@@ -6,8 +6,9 @@ Usage: rtk_joseph.py VOLUME.mha OUT.mha N PIXEL CX,CY,CZ XX,XY,XZ YX,YY,YZ REPEA
 Projects VOLUME along the unit normal t = Y x X of the screen axes X, Y (parallel rays, RTK's
 SourceToDetectorDistance = 0) onto an N x N detector of PIXEL spacing whose pixel (i, j) lies at
 C + (i - (N-1)/2) PIXEL X + (j - (N-1)/2) PIXEL Y, the convention of wsplat's screens. With D > 0
-the rays run from a point source at C - D t through those pixels (wsplat's --camera-distance D:
-RTK's SourceToIsocenterDistance = SourceToDetectorDistance = D, the detector through the isocentre). Prints one
+the rays run from a point source at C - D t through those pixels (wsplat's --camera-distance D):
+RTK's SourceToIsocenterDistance = D and, since RTK integrates from the source to the detector only,
+SourceToDetectorDistance = 2 D with the detector's pixels scaled by 2 (the same rays). Prints one
 JSON line: {"seconds": median frame, "first_seconds": ...}. Needs `itk-rtk` (PyPI); install it in
 a virtual environment with scripts/setup-peers.sh.
 """
@@ -56,13 +57,14 @@ def main():
     volume.SetOrigin(origin)
 
     geometry = rtk.ThreeDCircularProjectionGeometry.New()
+    scale = 2.0 if distance > 0 else 1.0
     if distance > 0:
-        geometry.AddProjection(distance, distance, gantry, 0.0, 0.0, out_of_plane, in_plane)
+        geometry.AddProjection(distance, 2.0 * distance, gantry, 0.0, 0.0, out_of_plane, in_plane)
     else:
         geometry.AddProjection(1000.0, 0.0, gantry, 0.0, 0.0, out_of_plane, in_plane)
     source = rtk.ConstantImageSource[image_type].New()
-    source.SetOrigin([-0.5 * (n - 1) * pixel, -0.5 * (n - 1) * pixel, 0.0])
-    source.SetSpacing([pixel, pixel, 1.0])
+    source.SetOrigin([-0.5 * (n - 1) * pixel * scale, -0.5 * (n - 1) * pixel * scale, 0.0])
+    source.SetSpacing([pixel * scale, pixel * scale, 1.0])
     source.SetSize([n, n, 1])
     source.SetConstant(0.0)
     source.Update()
