@@ -107,6 +107,12 @@
         <IntRangeDomain name="range" min="-1" max="8"/>
         <Documentation>Level of interactive renders (-1: from the frame time or the budget).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SplatExactPerspective" command="SetExactPerspective" number_of_elements="1"
+        default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Perspective cameras: the exact cone beam along every pixel's ray (on), or the
+          faster parallel projection through the volume centre (off).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="SplatLastLevel" command="GetLastLevel" information_only="1">
         <SimpleIntInformationHelper/>
         <Documentation>The level of the last frame.</Documentation>
@@ -131,6 +137,7 @@
           <Property name="SplatErrorBudget"/>
           <Property name="SplatInteractiveErrorBudget"/>
           <Property name="SplatInteractiveLevel"/>
+          <Property name="SplatExactPerspective"/>
           <Property name="SplatLastLevel"/>
           <Property name="SplatLastInteractive"/>
         </ExposedProperties>

@@ -69,6 +69,17 @@ json.dump({"direction": camera.GetDirectionOfProjection(), "up": camera.GetViewU
            "pyramid_points": levels, "sparse_points": sparse_info.GetNumberOfPoints(),
            "sparse_type": sparse_info.GetDataSetTypeAsString(), "box_points": box_points,
            "interactive_diff": interactive_diff, "still_diff": still_diff}, open(os.path.join(out, "paraview.json"), "w"))
+# A perspective camera (ParaView's default): the cone beam of the same view, for `wsplat render
+# --camera-distance`.
+display.SplatInteractiveLevel = -1
+view.CameraParallelProjection = 0
+view.ResetCamera()
+Render(view)
+SaveScreenshot(os.path.join(out, "paraview_perspective.png"), view, ImageResolution=[size, size])
+camera = view.GetActiveCamera()
+json.dump({"direction": camera.GetDirectionOfProjection(), "up": camera.GetViewUp(),
+           "focal_point": camera.GetFocalPoint(), "position": camera.GetPosition(),
+           "view_angle": camera.GetViewAngle(), "size": size}, open(os.path.join(out, "perspective.json"), "w"))
 # A file that is not OpenVDB: errors in ParaView's output, no crash (pvbatch would exit non-zero).
 bad = os.path.join(out, "bad.vdb")
 open(bad, "w").write("not a vdb\n")

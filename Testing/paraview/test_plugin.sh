@@ -23,6 +23,11 @@ read -r DIR UP PIXEL < <(/usr/bin/python3 -c "
 import json; d = json.load(open('$T/paraview.json'))
 print(','.join('%.17g' % x for x in d['direction']), ','.join('%.17g' % x for x in d['up']), '%.17g' % (2 * d['parallel_scale'] / d['size']))")
 "$B/bin/wsplat" render "$T/cloud.vdb" --size 200 --direction "$DIR" --up "$UP" --pixel "$PIXEL" --output "$T/wsplat.vti" >/dev/null || exit 1
+read -r PDIR PUP PDIST PANGLE < <(/usr/bin/python3 -c "
+import json, math; d = json.load(open('$T/perspective.json'))
+print(','.join('%.17g' % x for x in d['direction']), ','.join('%.17g' % x for x in d['up']),
+      '%.17g' % math.dist(d['position'], d['focal_point']), '%.17g' % d['view_angle'])")
+"$B/bin/wsplat" render "$T/cloud.vdb" --size 200 --direction "$PDIR" --up "$PUP" --camera-distance "$PDIST" --view-angle "$PANGLE" --output "$T/wsplat_perspective.vti" >/dev/null || exit 1
 PYTHONPATH="$B/python" /usr/bin/python3 - "$T" "$S/Testing/cli" <<'PYEOF'
 import json, sys
 import vtk
@@ -68,5 +73,19 @@ n = len(keep)
 rho = spearman([gray[i] for i in keep], [x[i] for i in keep])
 print("ParaView X-ray against wsplat render: Spearman %.4f over %d pixels" % (rho, n))
 assert n > 200 and rho > 0.98, (n, rho)
+# The perspective screenshot against wsplat's cone beam of that camera (and not its parallel view).
+def gray_of(path):
+    png.SetFileName(path)
+    png.Modified()
+    png.Update()
+    s = png.GetOutput().GetPointData().GetScalars()
+    return [sum(s.GetComponent(i, k) for k in range(3)) for i in range(s.GetNumberOfTuples())]
+pgray = gray_of(t + "/paraview_perspective.png")
+y = scalars(vtk.vtkXMLImageDataReader(), t + "/wsplat_perspective.vti").GetPointData().GetScalars()
+y = [y.GetValue(i) for i in range(y.GetNumberOfTuples())]
+keep = [i for i in range(len(y)) if y[i] > 0.02 * max(y)]
+rho_p = spearman([pgray[i] for i in keep], [y[i] for i in keep])
+print("ParaView perspective X-ray against wsplat render --camera-distance: Spearman %.4f over %d pixels" % (rho_p, len(keep)))
+assert len(keep) > 200 and rho_p > 0.98, (len(keep), rho_p)
 print("1 passed")
 PYEOF

@@ -60,6 +60,11 @@ void vtkWaveletSplatRepresentation::SetInteractiveLevel(int level)
   this->GetSplatMapper()->SetInteractiveLevel(level);
 }
 
+void vtkWaveletSplatRepresentation::SetExactPerspective(int exact)
+{
+  this->GetSplatMapper()->SetExactPerspective(exact);
+}
+
 void vtkWaveletSplatRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

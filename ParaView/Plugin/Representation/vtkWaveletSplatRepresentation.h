@@ -28,13 +28,15 @@ public:
 
   ///@{
   /// Forwarded to vtkWaveletSplatVolumeMapper (its defaults and ranges): the still level, the grid
-  /// step h, the grid degree, the error budgets and the interactive level (-1: from the frame time).
+  /// step h, the grid degree, the error budgets, the interactive level (-1: from the frame time)
+  /// and the exact cone beam of perspective cameras (ExactPerspective).
   void SetSplatLevel(int level);
   void SetSplatStep(double h);
   void SetGridDegree(int degree);
   void SetErrorBudget(double e);
   void SetInteractiveErrorBudget(double e);
   void SetInteractiveLevel(int level);
+  void SetExactPerspective(int exact);
   ///@}
 
   vtkWaveletSplatVolumeMapper* GetSplatMapper();
