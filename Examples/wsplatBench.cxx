@@ -272,14 +272,19 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   const std::vector<int> degrees = o.Quick ? std::vector<int>{ 3 } : std::vector<int>{ 0, 1, 3 };
   const int levels = o.Quick ? 3 : 5;
   // One engine configuration: median frame, peak memory, error, node updates.
+  // Cone-beam scenes also time the parallel projection through the centre on the same pixels (the
+  // mapper's ExactPerspective off, and every perspective frame before issue 18) against the cone beam.
+  wsplat::Screen central = screen;
+  central.Perspective = false;
   auto timeEngine = [&](const wsplat::LevelView& v, int j, wsplat::RenderOptions opt, const std::string& method,
-                      const std::string& params) {
+                      const std::string& params, bool centralParallel = false) {
     opt.Parallel = wsplat::SMPParallelFor();
     wsplat::SplatRenderer r;
     wsplat::RenderResult res;
     Row row;
     const PeakMemory mem;
-    row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, screen, opt); }, &row.FirstSeconds);
+    const wsplat::Screen& view = centralParallel ? central : screen;
+    row.Seconds = Median(o.Repeats, [&] { res = r.Render(v, j, geom, view, opt); }, &row.FirstSeconds);
     row.PeakMB = mem.MiB();
     row.Method = method;
     row.Params = params;
@@ -293,6 +298,11 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
     wsplat::LevelView v;
     wsplat::VolumeGeometry g;
     wsplat::LevelFromImage(pyr->GetLevelImage(j), v, g);
+    if (!wsplat::SplatRenderer::InFrontOfCamera(v, geom, screen, 3))
+    {
+      std::printf("level %d: its basis functions reach behind the camera, left out\n", j);
+      continue;
+    }
     for (double h : steps)
     {
       for (int ng : degrees)
@@ -308,6 +318,14 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
         row.GridDegree = ng;
         rows.push_back(row);
       }
+    }
+    if (cone > 0 && j <= 2)
+    {
+      wsplat::RenderOptions opt;
+      opt.AccurateError = false;
+      Row row = timeEngine(v, j, opt, "wavelet splat, central parallel approximation", "level " + std::to_string(j) + ", h 1.00, n_g 3", true);
+      row.Step = 1;
+      rows.push_back(row);
     }
     if (j <= 2 && cone == 0)
     {

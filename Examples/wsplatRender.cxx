@@ -320,7 +320,12 @@ RenderOutcome RenderDense(const RenderRequest& q)
     model.Build(all, geom, opt.SplatDegree, opt.Parallel);
     if (q.AutoLevel)
     {
-      const int coarsest = static_cast<int>(all.size()) - 1;
+      int coarsest = static_cast<int>(all.size()) - 1;
+      // A close cone beam: no level whose basis functions reach behind the camera.
+      while (coarsest > 0 && !wsplat::SplatRenderer::InFrontOfCamera(all[coarsest], geom, out.Screen, opt.SplatDegree))
+      {
+        --coarsest;
+      }
       const int footprint = std::min(coarsest, FootprintLevel(geom, out.Screen.Pixel));
       const wsplat::FrameChoice choice = q.StepGiven
         ? wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, footprint, coarsest, q.Budget, opt.Step, opt.Parallel)
@@ -331,7 +336,7 @@ RenderOutcome RenderDense(const RenderRequest& q)
     }
     else if (level < model.Levels())
     {
-      out.ModelError = model.Predict(level, out.Screen.Frame, opt.GridDegree, opt.Step, true);
+      out.ModelError = model.Predict(level, out.Screen, opt.GridDegree, opt.Step);
     }
     modelSeconds = Since(tModel);
   }

@@ -519,7 +519,26 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
     level = c.Level;
     chosenStep = c.Step;
   }
-  return std::min(all.Max(level), levels - 1);
+  level = std::min(all.Max(level), levels - 1);
+  if (screen.Perspective)
+  {
+    // A close perspective camera: the finest level the choice allows whose basis functions all
+    // lie in front of it (coarse supports are wide), agreed over the processes.
+    int usable = level;
+    while (usable > 0 && !empty)
+    {
+      wsplat::LevelView v;
+      wsplat::VolumeGeometry unused;
+      wsplat::LevelFromImage(pyr->GetLevelImage(usable), v, unused);
+      if (wsplat::SplatRenderer::InFrontOfCamera(v, geom, screen, self->SplineDegree))
+      {
+        break;
+      }
+      --usable;
+    }
+    level = all.Min(usable);
+  }
+  return level;
 }
 
 void vtkWaveletSplatVolumeMapper::Internals::SumOverProcesses(const wsplat::detail::Collective& all, wsplat::RenderResult& r)

@@ -318,6 +318,34 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   {
     WholeVolumePlanes(levels, planes, sum, min, this->Log2Step, this->Sizes);
   }
+  // Where the X-ray's energy lies (level 0's axis projections, squared): its centre and spread
+  // per lattice axis, each axis from the two planes that hold it (PerspectiveError).
+  {
+    glm::dvec3 mean(0.0), second(0.0), weight(0.0);
+    for (int a = 0; a < 3; ++a)
+    {
+      const Plane& p = planes[0][a];
+      const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+      for (long long j = 0; j < p.Nv; ++j)
+        for (long long i = 0; i < p.Nu; ++i)
+        {
+          const double v = p.Values[static_cast<std::size_t>(i + p.Nu * j)], w = v * v;
+          const double u = static_cast<double>(p.Fu + i), t = static_cast<double>(p.Fv + j);
+          mean[U] += w * u;
+          second[U] += w * u * u;
+          weight[U] += w;
+          mean[V] += w * t;
+          second[V] += w * t * t;
+          weight[V] += w;
+        }
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      const double centre = 0.5 * (static_cast<double>(this->Sizes[0][i]) - 1.0);
+      this->EnergyCentre[i] = weight[i] > 0 ? mean[i] / weight[i] : centre;
+      this->EnergySpread[i] = weight[i] > 0 ? std::sqrt(std::max(0.0, second[i] / weight[i] - this->EnergyCentre[i] * this->EnergyCentre[i])) : centre;
+    }
+  }
   RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
     {
@@ -510,6 +538,116 @@ double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step,
   return std::sqrt(t * t + g * g + RoundingFloor * RoundingFloor);
 }
 
+double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) const
+{
+  if (!screen.Perspective)
+  {
+    return this->Predict(j, screen.Frame, ng, step, true);
+  }
+  // The table grid against the least magnified splats (h / m_min), and the local affine splats'
+  // neglected terms.
+  const double t = this->Truncation(j, screen.Frame);
+  const double g = this->GridError(j, screen.Frame, ng, step / this->EnergyMagnification(screen), false);
+  const double p = this->PerspectiveError(j, screen);
+  return std::sqrt(t * t + g * g + p * p + TableFloor * TableFloor + RoundingFloor * RoundingFloor);
+}
+
+std::vector<std::pair<double, glm::dvec2>> ErrorModel::EnergySplats(const PerspectiveCamera& cam, std::vector<double>& weights) const
+{
+  // The splats where the X-ray's energy lies: at its centre and 1.5 spreads to either side along
+  // every lattice axis (the centre weighted 1/4, the six others 1/8 each).
+  std::vector<std::pair<double, glm::dvec2>> local;
+  weights.clear();
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  for (int k = 0; k < 7; ++k)
+  {
+    glm::dvec3 at = this->EnergyCentre;
+    if (k > 0)
+      at[(k - 1) / 2] += ((k & 1) ? 1.5 : -1.5) * this->EnergySpread[(k - 1) / 2];
+    const glm::dvec3 q = cam.CameraCoordinates(this->Geometry.Origin + A0 * at);
+    if (q.z > 0)
+    {
+      local.push_back({ cam.Distance / q.z, glm::dvec2(q.x, q.y) / q.z });
+      weights.push_back(k == 0 ? 0.25 : 0.125);
+    }
+  }
+  return local;
+}
+
+double ErrorModel::EnergyMagnification(const Screen& screen) const
+{
+  PerspectiveCamera cam;
+  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    return 1.0;
+  }
+  std::vector<double> weights;
+  double m = std::numeric_limits<double>::infinity();
+  for (const auto& s : this->EnergySplats(cam, weights))
+    m = std::min(m, s.first);
+  return std::isfinite(m) ? m : this->MagnificationRange(screen).x;
+}
+
+double ErrorModel::PerspectiveError(int j, const Screen& screen) const
+{
+  PerspectiveCamera cam;
+  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    return 0.0;
+  }
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
+  const PerspectiveSplats splats(A, this->Degree, cam);
+  const glm::dmat2 C0 = splats.Reference();
+  std::vector<double> weights;
+  const std::vector<std::pair<double, glm::dvec2>> local = this->EnergySplats(cam, weights);
+  // Their error in frequency, relative to the splat: the exact splat's transform against the
+  // reference's times the heat step, exp(-1/2 w^T dC w + dk4(w) / 24) / (1 - 1/2 w^T dC w) - 1
+  // = (w^T dC w)^2 / 8 + dk4(w) / 24 to fourth order, with dC = m^2 C(yhat) - C(0) and the change
+  // of the 4th cumulant dk4(w) = (m^4 - 1) k4 sum_a (w . P a_a)^4, k4 = -(n + 1) / 120 that of beta^n;
+  // weighted by the data's power on the view's plane as GridErrors weights the grid's error.
+  const PlaneNodes plane(A, screen.Frame);
+  const std::vector<double>& R = this->Radial.at(j);
+  glm::dvec2 P[3];
+  for (int a = 0; a < 3; ++a)
+    P[a] = glm::dvec2(glm::dot(A[a], screen.Frame.X), glm::dot(A[a], screen.Frame.Y));
+  const double k4 = -(this->Degree + 1) / 120.0;
+  double total = 0, weightSum = 0;
+  for (std::size_t s = 0; s < local.size(); ++s)
+  {
+    const double m = local[s].first;
+    const auto& mk = local[s];
+    const glm::dmat2 dC = m * m * splats.Covariance(mk.second) - C0;
+    double num = 0, den = 0;
+    for (const auto& nv : plane.Nodes)
+    {
+      for (const auto& nu_ : plane.Nodes)
+      {
+        glm::dvec3 nu;
+        const double f = nu_.second * nv.second * Density(plane.Axes, nu_.first, nv.first, this->Degree, R, nu);
+        if (!(f > 1e-300))
+          continue;
+        const glm::dvec2 w(nu_.first, nv.first);
+        const double q = glm::dot(w, dC * w);
+        double quartic = 0;
+        for (int a = 0; a < 3; ++a)
+        {
+          const double x = glm::dot(w, P[a]);
+          quartic += x * x * x * x;
+        }
+        const double e = 0.125 * q * q + (m * m * m * m - 1.0) * k4 * quartic / 24.0;
+        num += f * e * e;
+        den += f;
+      }
+    }
+    if (den > 0)
+    {
+      total += weights[s] * num / den;
+      weightSum += weights[s];
+    }
+  }
+  return weightSum > 0 ? std::min(1.0, std::sqrt(total / weightSum)) : 0.0;
+}
+
 glm::dvec2 ErrorModel::MagnificationRange(const Screen& screen) const
 {
   PerspectiveCamera cam;
@@ -578,9 +716,9 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
 {
   minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
   maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
-  // A perspective screen: the grid error of its least magnified splats (the grid step against
-  // them is h / m_min, as the renderer's prediction takes it).
-  const double mMin = screen.Perspective ? model.MagnificationRange(screen).x : 1.0;
+  // A perspective screen: the grid error of the least magnified splats where the X-ray's energy
+  // lies (the grid step against them is h / m).
+  const double mMin = screen.Perspective ? model.EnergyMagnification(screen) : 1.0;
   std::vector<double> gridSteps = steps;
   for (double& h : gridSteps)
   {
@@ -595,12 +733,15 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
       const int j = minLevel + static_cast<int>(l);
       const double t = model.Truncation(j, screen.Frame);
       const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective);
+      const double p = model.PerspectiveError(j, screen);
       for (std::size_t k = 0; k < steps.size(); ++k)
       {
         FrameChoice& c = all[l * steps.size() + k];
         c.Level = j;
         c.Step = steps[k];
-        c.PredictedError = std::sqrt(t * t + g[k] * g[k] + ErrorModel::RoundingFloor * ErrorModel::RoundingFloor);
+        const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor +
+          (screen.Perspective ? ErrorModel::TableFloor * ErrorModel::TableFloor : 0.0);
+        c.PredictedError = std::sqrt(t * t + g[k] * g[k] + p * p + floor2);
         c.Cost = model.Cost(j, screen, steps[k]);
       }
     }

@@ -51,6 +51,7 @@
 
 namespace wsplat
 {
+struct PerspectiveCamera;
 class ErrorModel
 {
 public:
@@ -96,6 +97,21 @@ public:
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid) const;
+  /// e(j, h) for a screen: Predict on the slice grid for parallel screens; for a perspective one
+  /// (wsplatPerspective.h) the table grid's error at h / m_min and PerspectiveError added.
+  double Predict(int level, const Screen& screen, int gridDegree, double step) const;
+  /**
+   * What the local affine splats of a perspective screen leave out, relative L2 on the image: to
+   * fourth order in frequency, (w^T dC w)^2 / 8 + dk4(w) / 24 per splat (dC: the change of
+   * covariance the heat step makes to first order only; dk4: the change of the fourth cumulant
+   * with the magnification), weighted by the data's power on the view's plane; the worst of the
+   * splats where the X-ray's energy lies (the centre and spread of level 0's axis projections,
+   * squared), in RMS. 0 for a parallel screen.
+   */
+  double PerspectiveError(int level, const Screen& screen) const;
+  /// The least magnification D / z of the splats where level 0's X-ray energy lies (1 for a
+  /// parallel screen): the grid step h / m those splats see sets the grid error of a cone beam.
+  double EnergyMagnification(const Screen& screen) const;
   /// A perspective screen's range (min, max) of the magnification D / z over the level-0 box
   /// corners; (1, 1) for a parallel one.
   glm::dvec2 MagnificationRange(const Screen& screen) const;
@@ -111,6 +127,10 @@ public:
   /// frame; measured: two level-0 frames of the blobs at h 1/4 and 1/8 differ by 7.7e-8 where the
   /// grid terms give 2e-8, i.e. about 5.5e-8 each (docs/budget.md).
   static constexpr double RoundingFloor = 5.5e-8;
+  /// The kernel table's own error (Q = 32 phases per grid step, bilinear), relative L2 per frame
+  /// of the perspective screens that use it; measured: the blobs 128^3 along (0.48, -0.36, 0.8)
+  /// give 9.5e-6 with the table and 2.8e-6 with the slice stencils, i.e. about 9e-6 (docs/method.md).
+  static constexpr double TableFloor = 9e-6;
 
 private:
   struct PerAxis
@@ -141,9 +161,11 @@ private:
     double A(double x) const;
   } Table;
   glm::dvec3 LatticeDirection(const glm::dvec3& t) const;
+  std::vector<std::pair<double, glm::dvec2>> EnergySplats(const PerspectiveCamera& camera, std::vector<double>& weights) const;
   std::vector<std::array<int, 3>> Log2Step;
   std::vector<std::array<std::size_t, 3>> Sizes;
   VolumeGeometry Geometry;
+  glm::dvec3 EnergyCentre{ 0.0 }, EnergySpread{ 0.0 }; // of level 0's X-ray energy, lattice units
   int Degree = 3;
 };
 

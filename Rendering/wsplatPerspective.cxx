@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsplatPerspective.h"
 
+#include <algorithm>
 #include <cstddef>
+#include <limits>
 
 namespace wsplat
 {
@@ -19,6 +21,23 @@ bool PerspectiveCamera::Make(const glm::dvec3& position, const glm::dvec3& scree
   camera.Distance = D;
   camera.PrincipalPoint = glm::dvec2(-glm::dot(r, frame.X), -glm::dot(r, frame.Y));
   return true;
+}
+
+double NearestSupportDepth(const PerspectiveCamera& camera, const glm::dvec3& origin, const glm::dmat3& A,
+  const glm::dvec3& lo, const glm::dvec3& hi, int degree)
+{
+  double reach = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    reach += 0.5 * (degree + 1) * std::fabs(glm::dot(A[a], camera.Frame.Direction));
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const glm::dvec3 k((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+    nearest = std::min(nearest, camera.CameraCoordinates(origin + A * k).z - reach);
+  }
+  return nearest;
 }
 
 PerspectiveSplats::PerspectiveSplats(const glm::dmat3& A, int degree, const PerspectiveCamera& camera)

@@ -73,6 +73,14 @@ struct PerspectiveCamera
   }
 };
 
+/**
+ * The nearest depth reached by a basis function of the lattice box [lo, hi] (lattice indices of
+ * x(k) = origin + A k, B-splines of `degree`): min over the box corners of z minus the support's
+ * reach along the view direction. Positive when every basis function lies in front of the camera.
+ */
+double NearestSupportDepth(const PerspectiveCamera& camera, const glm::dvec3& origin, const glm::dmat3& A,
+  const glm::dvec3& lo, const glm::dvec3& hi, int degree);
+
 /// The local affine splats of one lattice seen by one perspective camera.
 class PerspectiveSplats
 {

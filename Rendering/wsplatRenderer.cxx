@@ -137,6 +137,22 @@ const KernelTable* SplatRenderer::LastTable() const
   return this->State->TableValid ? &this->State->Table : nullptr;
 }
 
+bool SplatRenderer::InFrontOfCamera(const LevelView& level, const VolumeGeometry& g, const Screen& screen, int degree)
+{
+  PerspectiveCamera cam;
+  if (!screen.Perspective)
+  {
+    return true;
+  }
+  if (!PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    return false;
+  }
+  const glm::dvec3 lo(level.First[0], level.First[1], level.First[2]);
+  const glm::dvec3 hi = lo + glm::dvec3(level.Size[0], level.Size[1], level.Size[2]) - 1.0;
+  return NearestSupportDepth(cam, g.Origin, LatticeMatrix(g, level.Log2Step), lo, hi, degree) > 1e-9 * cam.Distance;
+}
+
 glm::dmat3 SplatRenderer::LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step)
 {
   glm::dmat3 S(0.0);
@@ -311,25 +327,32 @@ void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& 
     throw std::invalid_argument("the perspective camera must be finite and in front of the focal plane");
   }
   // Every basis function's support must lie in front of the camera (rays start there).
-  const double reach = 0.5 * (f.Opt->SplatDegree + 1);
-  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    lo = glm::min(lo, k);
+    hi = glm::max(hi, k);
     const glm::dvec3 q = cam.CameraCoordinates(f.Geometry->Origin + f.A * k);
-    zmin = std::min(zmin, q.z);
-    zmax = std::max(zmax, q.z);
     if (q.z > 0)
     {
       f.Obliquity = std::max(f.Obliquity, glm::length(q) / q.z);
     }
   }, false);
-  double support = 0;
-  for (int a = 0; a < 3; ++a)
+  const bool any = lo.x <= hi.x;
+  if (any && !(NearestSupportDepth(cam, f.Geometry->Origin, f.A, lo, hi, f.Opt->SplatDegree) > 1e-9 * cam.Distance))
   {
-    support += reach * std::fabs(glm::dot(f.A[a], screen.Frame.Direction));
+    throw std::invalid_argument("the perspective camera is inside the volume's box, or this level's basis functions "
+                                "reach behind it: move the camera away or render a finer level");
   }
-  if (zmin <= zmax && !(zmin - support > 1e-9 * cam.Distance))
+  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+  if (any)
   {
-    throw std::invalid_argument("the perspective camera is inside the volume's box or has part of the box behind it");
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const glm::dvec3 k((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+      const double z = cam.CameraCoordinates(f.Geometry->Origin + f.A * k).z;
+      zmin = std::min(zmin, z);
+      zmax = std::max(zmax, z);
+    }
   }
   f.Splats.reset(new PerspectiveSplats(f.A, f.Opt->SplatDegree, cam));
   res.Perspective = true;

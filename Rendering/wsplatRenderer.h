@@ -209,6 +209,11 @@ public:
   /// The kernel table of the last render that used one (valid until the next Render).
   const KernelTable* LastTable() const;
 
+  /// Whether a screen can render a level: true for parallel screens; for a perspective one, when
+  /// every basis function of the level lies in front of the camera (rays start there; a coarse
+  /// level's wide supports may reach behind a close camera that its finer levels clear).
+  static bool InFrontOfCamera(const LevelView& level, const VolumeGeometry& g, const Screen& screen, int splatDegree);
+
   /// Lattice-to-world matrix A of a level: Direction diag(Spacing 2^Log2Step).
   static glm::dmat3 LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step);
 

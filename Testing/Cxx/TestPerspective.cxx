@@ -4,10 +4,12 @@
 // X-ray of Gaussian blobs (a Gaussian's integral along a whole line depends only on its centre's
 // distance to the line).
 #include "wsplatBSpline.h"
+#include "wsplatBudget.h"
 #include "wsplatPerspective.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
 
@@ -92,20 +94,6 @@ double RelativeL2(const std::vector<float>& img, const std::vector<double>& ref)
   return std::sqrt(num / den);
 }
 
-ParallelFor Threads(int n)
-{
-  return [n](std::size_t count, const ParallelBody& body) {
-    std::vector<std::thread> th;
-    for (int t = 0; t < n; ++t)
-      th.emplace_back([&, t] {
-        const std::size_t b = count * t / n, e = count * (t + 1) / n;
-        if (b < e)
-          body(b, e);
-      });
-    for (auto& x : th)
-      x.join();
-  };
-}
 
 /// The X-ray of one cubic basis function beta(w1) beta(w2) beta(w3), w = A^-1 (x - x0), along the
 /// ray from c through the point p: composite Gauss-Legendre over the ray's span of the support.
@@ -205,7 +193,7 @@ TEST(Perspective, ConeBeamOfGaussianBlobsMeetsTheIssueTargets)
     Screen parallel = s;
     parallel.Perspective = false;
     RenderOptions o;
-    o.Parallel = Threads(2);
+    o.Parallel = test::Threads(2);
     SplatRenderer r;
     const RenderResult fine = r.Render(ViewOf(V.Levels[0]), 0, g, s, o);
     const RenderResult coarse = r.Render(ViewOf(V.Levels[2]), 2, g, s, o);
@@ -259,7 +247,7 @@ TEST(Perspective, DeterministicAndRefusesCamerasInside)
   RenderOptions o;
   SplatRenderer r;
   const RenderResult one = r.Render(ViewOf(V.Levels[1]), 1, g, s, o);
-  o.Parallel = Threads(3);
+  o.Parallel = test::Threads(3);
   const RenderResult three = r.Render(ViewOf(V.Levels[1]), 1, g, s, o);
   ASSERT_EQ(one.Image.size(), three.Image.size());
   for (std::size_t i = 0; i < one.Image.size(); ++i)
@@ -274,4 +262,49 @@ TEST(Perspective, DeterministicAndRefusesCamerasInside)
   EXPECT_THROW(r.Render(ViewOf(V.Levels[0]), 0, g, behind, o), std::invalid_argument);
   o.Method = SplatMethod::FullResolution;
   EXPECT_THROW(r.Render(ViewOf(V.Levels[0]), 0, g, s, o), std::invalid_argument);
+}
+
+// The error model of a cone beam (ErrorModel::Predict on a perspective screen: truncation, the
+// table grid at h / m where the X-ray's energy lies, the local affine splats' neglected terms and
+// the table's floor) against the measured error, levels 0-2 and h 1, 1/2; and the budget's choice
+// meets the budget, measured.
+TEST(Perspective, ErrorModelFollowsTheMeasuredError)
+{
+  // 128^3: the sampled blobs' own spline error (2.8e-6 in parallel) stays below what is modelled.
+  const Volume& V = Blobs(128);
+  VolumeGeometry g;
+  std::vector<LevelView> views;
+  for (const auto& l : V.Levels)
+    views.push_back(ViewOf(l));
+  ErrorModel model;
+  model.Build(views, g, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::dvec3(0.48, -0.36, 0.8), glm::dvec3(0, 1, 0));
+  const Screen s = ConeBeam(glm::dvec3(63.5), f, 1.6 * 128, 30.0, 128);
+  const std::vector<double> ref = ClosedForm(s, V.Blobs);
+  SplatRenderer r;
+  double lo = 1e9, hi = 0;
+  for (int level = 0; level <= 2; ++level)
+    for (double h : { 1.0, 0.5 })
+    {
+      RenderOptions o;
+      o.Step = h;
+      o.Parallel = test::Threads(2);
+      const double measured = RelativeL2(r.Render(views[level], level, g, s, o).Image, ref);
+      const double predicted = model.Predict(level, s, 3, h);
+      std::printf("level %d, h %g: model %.3e, measured %.3e\n", level, h, predicted, measured);
+      lo = std::min(lo, predicted / measured);
+      hi = std::max(hi, predicted / measured);
+    }
+  std::printf("model / measured: %.2f - %.2f\n", lo, hi);
+  EXPECT_GT(lo, 1.0 / 3);
+  EXPECT_LT(hi, 3.0);
+  for (double budget : { 1e-3, 1e-4 })
+  {
+    const FrameChoice c = ChooseFrame(model, s, 3, 0, 2, budget);
+    RenderOptions o;
+    o.Step = c.Step;
+    const double measured = RelativeL2(r.Render(views[c.Level], c.Level, g, s, o).Image, ref);
+    std::printf("budget %.0e: level %d, h %.3g, model %.3e, measured %.3e\n", budget, c.Level, c.Step, c.PredictedError, measured);
+    EXPECT_LE(measured, budget);
+  }
 }

@@ -6,6 +6,7 @@
 #include "wsplatPyramid.h"
 #include "wsplatErrorModel.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
 
@@ -68,20 +69,6 @@ double ErrorVsClosedForm(const std::vector<float>& img, const Screen& s, const s
   return std::sqrt(num / den);
 }
 
-ParallelFor Threads(int n)
-{
-  return [n](std::size_t count, const ParallelBody& body) {
-    std::vector<std::thread> th;
-    for (int t = 0; t < n; ++t)
-      th.emplace_back([&, t] {
-        const std::size_t b = count * t / n, e = count * (t + 1) / n;
-        if (b < e)
-          body(b, e);
-      });
-    for (auto& x : th)
-      x.join();
-  };
-}
 } // namespace
 
 TEST(Renderer, ClosedFormForEveryViewClass)
@@ -366,7 +353,7 @@ TEST(Renderer, LinearityReversalAndDeterminism)
   for (int n : { 2, 3 })
   {
     RenderOptions p = o;
-    p.Parallel = Threads(n);
+    p.Parallel = test::Threads(n);
     SplatRenderer rp;
     const auto ip = rp.Render(a, 1, g, s, p).Image;
     ASSERT_EQ(ip.size(), ia.size());
