@@ -35,6 +35,7 @@ struct RotateOptions
   int Frames = 24;         ///< timed frames per configuration (after two warm-up frames)
   double MaxSeconds = 20;  ///< stop a configuration after this long (at least 5 frames)
   bool GPU = true;         ///< also vtkGPUVolumeRayCastMapper ADDITIVE
+  double Perspective = 0;  ///< > 0: a perspective camera that many volume widths away (30 degrees)
   std::string Output = "wsplat-bench";
 };
 

@@ -77,7 +77,8 @@ Scene BlobScene(int M)
 }
 
 /// Relative L2 error of the mapper's last float image against the closed-form X-ray of the blobs,
-/// with the mapper's screen convention for a parallel camera (vtkWaveletSplatVolumeMapper.cxx).
+/// with the mapper's screen convention (vtkWaveletSplatVolumeMapper.cxx): parallel rays, or a
+/// perspective camera's rays through the focal plane at the focal point.
 double ErrorOfLastFrame(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, const Scene& s)
 {
   vtkImageData* img = m->GetLastProjection();
@@ -85,10 +86,12 @@ double ErrorOfLastFrame(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, const Sc
     return -1;
   int d[3];
   img->GetDimensions(d);
-  double dop[3], up[3], fp[3];
+  double dop[3], up[3], fp[3], pos[3];
   cam->GetDirectionOfProjection(dop);
   cam->GetViewUp(up);
   cam->GetFocalPoint(fp);
+  cam->GetPosition(pos);
+  const bool perspective = !cam->GetParallelProjection();
   const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp({ dop[0], dop[1], dop[2] }, { up[0], up[1], up[2] });
   const double pixel = img->GetSpacing()[0];
   const float* v = static_cast<float*>(img->GetPointData()->GetScalars()->GetVoidPointer(0));
@@ -98,7 +101,9 @@ double ErrorOfLastFrame(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, const Sc
     {
       const glm::dvec3 q = glm::dvec3(fp[0], fp[1], fp[2]) + (i - 0.5 * (d[0] - 1)) * pixel * f.X +
         (j - 0.5 * (d[1] - 1)) * pixel * f.Y;
-      const double r = wsplat::BlobProjection(s.Blobs, q, f.Direction);
+      // Perspective: the focal plane is the volume centre's (the focal point here), rays from the eye.
+      const glm::dvec3 t = perspective ? glm::normalize(q - glm::dvec3(pos[0], pos[1], pos[2])) : f.Direction;
+      const double r = wsplat::BlobProjection(s.Blobs, q, t);
       const double e = v[static_cast<std::size_t>(j) * d[0] + i] - r;
       num += e * e;
       den += r * r;
@@ -132,16 +137,19 @@ std::vector<double> Rotate(vtkRenderWindow* win, vtkRenderer* ren, int frames, d
   return wall;
 }
 
-void SetUpCamera(vtkRenderer* ren, vtkImageData* img)
+void SetUpCamera(vtkRenderer* ren, vtkImageData* img, double perspective)
 {
   double b[6];
   img->GetBounds(b);
   const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
   const double r = 0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
   vtkCamera* cam = ren->GetActiveCamera();
-  cam->ParallelProjectionOn();
+  // Perspective: the camera `perspective` volume widths (along x) before the centre, 30 degrees.
+  const double distance = perspective > 0 ? perspective * (b[1] - b[0]) : 4 * r;
+  cam->SetParallelProjection(perspective > 0 ? 0 : 1);
+  cam->SetViewAngle(30);
   cam->SetFocalPoint(c);
-  cam->SetPosition(c[0] - 4 * r * 0.48, c[1] + 4 * r * 0.36, c[2] - 4 * r * 0.8);
+  cam->SetPosition(c[0] - distance * 0.48, c[1] + distance * 0.36, c[2] - distance * 0.8);
   cam->SetViewUp(0, 1, 0);
   cam->OrthogonalizeViewUp();
   cam->SetParallelScale(1.02 * r);
@@ -156,7 +164,7 @@ void SetUpWindow(const RotateOptions& o, const Scene& s, vtkVolume* vol, vtkRend
   win->SetSize(o.Screen, o.Screen);
   win->SetMultiSamples(0);
   win->AddRenderer(ren);
-  SetUpCamera(ren, s.Image);
+  SetUpCamera(ren, s.Image, o.Perspective);
 }
 
 void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<RotateRow>& rows)
@@ -262,8 +270,8 @@ int RunRotateBench(const RotateOptions& o)
   {
     int d[3];
     s.Image->GetDimensions(d);
-    std::printf("wsplat bench --rotate: %s (%d x %d x %d) -> %d^2, camera turned 7.5 degrees every frame\n",
-      s.Name.c_str(), d[0], d[1], d[2], o.Screen);
+    std::printf("wsplat bench --rotate: %s (%d x %d x %d) -> %d^2, %s camera turned 7.5 degrees every frame\n",
+      s.Name.c_str(), d[0], d[1], d[2], o.Screen, o.Perspective > 0 ? "perspective (30 degrees)" : "parallel");
     for (int level : o.Levels)
     {
       RunOurs(o, s, level, rows);

@@ -347,7 +347,7 @@ int CmdBench(int argc, char** argv)
     "wsplat bench [--size M[,M...]] [--screen N[,N...]] [--phantom blobs,ellipsoid]\n"
     "                    [--cone-beam D[,D...]] [--output DIR] [--quick] [--repeats K]\n"
     "       wsplat bench --rotate [--size M[,M...]] [--input FILE[,FILE...]] [--levels J[,J...]]\n"
-    "                    [--screen N] [--frames F] [--no-gpu] [--output DIR]",
+    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D] [--output DIR]",
     "Renders a Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this\n"
     "mapper's Method 2 at levels 0-4, h in {0.25, 0.5, 1, 2}, n_g in {0, 1, 3}, with Method 1, with\n"
     "vtkImageReslice thick-slab SUM (trapezoid; linear, cubic, B-spline interpolation; sample distances\n"
@@ -381,7 +381,8 @@ int CmdBench(int argc, char** argv)
     .Value("--input", "FILE[,FILE...]", "--rotate: volumes to rotate instead of the phantom")
     .Value("--levels", "J[,J...]", "--rotate: levels (default 0,1,2,3)")
     .Value("--frames", "F", "--rotate: timed frames (default 24)")
-    .Flag("--no-gpu", "--rotate: leave out the GPU mapper");
+    .Flag("--no-gpu", "--rotate: leave out the GPU mapper")
+    .Value("--perspective", "D", "--rotate: a perspective camera D volume widths away, 30 degrees (default parallel)");
   if (!c.Parse(argc, argv, 2))
   {
     return 0;
@@ -395,6 +396,11 @@ int CmdBench(int argc, char** argv)
     r.Screen = c.Int("--screen", 512);
     r.Frames = c.Int("--frames", 24);
     r.GPU = !c.Has("--no-gpu");
+    r.Perspective = c.Double("--perspective", 0);
+    if (c.Has("--perspective") && !(r.Perspective >= 1 && r.Perspective <= 1000))
+    {
+      Fail("wsplat bench --rotate: --perspective must be in [1, 1000] volume widths", 2);
+    }
     r.Output = c.Get("--output", "wsplat-bench");
     if (c.Has("--input"))
     {
@@ -413,7 +419,7 @@ int CmdBench(int argc, char** argv)
     }
     return RunRotateBench(r);
   }
-  for (const char* only : { "--input", "--levels", "--frames", "--no-gpu" })
+  for (const char* only : { "--input", "--levels", "--frames", "--no-gpu", "--perspective" })
   {
     if (c.Has(only))
     {

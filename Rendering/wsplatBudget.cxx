@@ -549,7 +549,8 @@ double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) con
   const double t = this->Truncation(j, screen.Frame);
   const double g = this->GridError(j, screen.Frame, ng, step / this->EnergyMagnification(screen), false);
   const double p = this->PerspectiveError(j, screen);
-  return std::sqrt(t * t + g * g + p * p + TableFloor * TableFloor + RoundingFloor * RoundingFloor);
+  const double table = TableFloor * std::ldexp(1.0, 2 * std::max(0, j - 1)); // Q halved per level above 1
+  return std::sqrt(t * t + g * g + p * p + table * table + RoundingFloor * RoundingFloor);
 }
 
 std::vector<std::pair<double, glm::dvec2>> ErrorModel::EnergySplats(const PerspectiveCamera& cam, std::vector<double>& weights) const
@@ -739,8 +740,8 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
         FrameChoice& c = all[l * steps.size() + k];
         c.Level = j;
         c.Step = steps[k];
-        const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor +
-          (screen.Perspective ? ErrorModel::TableFloor * ErrorModel::TableFloor : 0.0);
+        const double table = screen.Perspective ? ErrorModel::TableFloor * std::ldexp(1.0, 2 * std::max(0, j - 1)) : 0.0;
+        const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor + table * table;
         c.PredictedError = std::sqrt(t * t + g[k] * g[k] + p * p + floor2);
         c.Cost = model.Cost(j, screen, steps[k]);
       }

@@ -129,7 +129,8 @@ public:
   static constexpr double RoundingFloor = 5.5e-8;
   /// The kernel table's own error (Q = 32 phases per grid step, bilinear), relative L2 per frame
   /// of the perspective screens that use it; measured: the blobs 128^3 along (0.48, -0.36, 0.8)
-  /// give 9.5e-6 with the table and 2.8e-6 with the slice stencils, i.e. about 9e-6 (docs/method.md).
+  /// give 9.5e-6 with the table and 2.8e-6 with the slice stencils, i.e. about 9e-6 (docs/method.md);
+  /// 4x that per level above 1, where the renderer halves Q.
   static constexpr double TableFloor = 9e-6;
 
 private:

@@ -427,9 +427,15 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
   const double voxel = std::ldexp(1.0, f.Level) * f.SMin;
   f.Q = f.Lsq ? std::max(2, static_cast<int>(std::ceil(opt.Oversampling * std::min(1.0, f.H / voxel))))
               : std::max(2, std::min(opt.Oversampling, static_cast<int>(std::ceil(opt.Oversampling * f.View->Pixel / voxel))));
+  if (f.Splats)
+  {
+    // Perspective: halve the phases per level above 1 (a new table per view direction while the
+    // camera turns; its error, about 9e-6 (32 / Q)^2, stays below the coarse levels' own).
+    f.Q = std::max(4, f.Q >> std::max(0, f.Level - 1));
+  }
   res.GridStep = f.H;
   const std::vector<double> key = ViewKey(f.A, frame,
-    { f.H, static_cast<double>(f.Ng), static_cast<double>(opt.Oversampling), f.Lsq ? 0.0 : 1.0,
+    { f.H, static_cast<double>(f.Ng), static_cast<double>(f.Q), f.Lsq ? 0.0 : 1.0,
       static_cast<double>(opt.SplatDegree) });
   if (!C.TableValid || key != C.TableKey)
   {
