@@ -202,22 +202,19 @@ struct SceneSetup
   double PyramidSeconds = 0, PyramidMiB = -1, CoefficientSeconds = 0, CoefficientMiB = -1;
 };
 
-/// One scene: every method on the phantom (M^3 -> N^2), rows appended to `rows`. With cone > 0 the
-/// cone beam of `wsplat render --camera-distance cone M --view-angle 30`, and only the methods with
-/// a cone-beam geometry (ours, RTK, plastimatch) run.
-static void RunScene(const BenchOptions& o, const std::string& phantom, int M, int N, double cone,
-  std::vector<Row>& rows, std::vector<SceneSetup>& setups)
+/**
+ * The scene's volume (the blobs, each >= 6 sigma inside, or a constant ellipsoid, whose X-ray is
+ * the chord length), its N x N screen along `frame` (with cone > 0 the cone beam from cone M, 30
+ * degrees) and the closed-form X-ray of every pixel's ray.
+ */
+static vtkSmartPointer<vtkImageData> MakeScene(const std::string& phantom, int M, int N, double cone,
+  const wsplat::ScreenFrame& frame, wsplat::Screen& screen, std::vector<double>& ref)
 {
-  const std::size_t firstRow = rows.size();
-  std::printf("wsplat bench: %d^3 %s -> %d^2, oblique view (0.48, -0.36, 0.8)%s\n", M,
-    phantom == "blobs" ? "Gaussian blobs" : "ellipsoid", N,
-    cone > 0 ? (", cone beam from " + std::to_string(cone) + " volume widths, 30 degrees").c_str() : "");
-  // Scene: the blobs (each >= 6 sigma inside) or a constant ellipsoid (its X-ray: the chord length).
   const auto blobs = wsplat::DefaultBlobs(M);
   const double c = 0.5 * (M - 1);
   const wsplat::Ellipsoid ellipsoid{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
   const bool isBlobs = phantom == "blobs";
-  vtkNew<vtkImageData> img;
+  auto img = vtkSmartPointer<vtkImageData>::New();
   img->SetDimensions(M, M, M);
   vtkNew<vtkFloatArray> a;
   a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
@@ -230,17 +227,12 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
         *p++ = static_cast<float>(isBlobs ? wsplat::BlobValue(blobs, q) : wsplat::EllipsoidValue(ellipsoid, q));
       }
   img->GetPointData()->SetScalars(a);
-  const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
-  wsplat::VolumeGeometry geom;
-  wsplat::Screen screen = wsplat::SplatRenderer::FitScreen(geom, { { std::size_t(M), std::size_t(M), std::size_t(M) } }, frame, N, N);
+  screen = wsplat::SplatRenderer::FitScreen(wsplat::VolumeGeometry(), { { std::size_t(M), std::size_t(M), std::size_t(M) } }, frame, N, N);
   if (cone > 0)
   {
-    const double D = cone * M;
-    screen.Perspective = true;
-    screen.Camera = screen.Center - D * frame.Direction;
-    screen.Pixel = 2.0 * D * std::tan(15.0 * 3.14159265358979323846 / 180.0) / N;
+    screen = wsplat::SplatRenderer::ConeBeam(screen, cone * M, 30.0);
   }
-  std::vector<double> ref(static_cast<std::size_t>(N) * N);
+  ref.assign(static_cast<std::size_t>(N) * N, 0.0);
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < N; ++i)
     {
@@ -250,6 +242,194 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
       ref[static_cast<std::size_t>(j) * N + i] =
         isBlobs ? wsplat::BlobProjection(blobs, q, t) : wsplat::EllipsoidProjection(ellipsoid, q, t);
     }
+  return img;
+}
+
+/// vtkImageReslice thick-slab SUM (trapezoid) along the view, linear, cubic and B-spline (on VTK's
+/// B-spline coefficients `coeffs`): a float ray sum of a parallel view.
+static void AddResliceRows(const BenchOptions& o, vtkImageData* img, vtkImageBSplineCoefficients* coeffs,
+  const wsplat::ScreenFrame& frame, const wsplat::Screen& screen, const std::vector<double>& ref, int M,
+  std::vector<Row>& rows)
+{
+  const int N = screen.Width;
+  const double halfDepth = 0.5 * std::sqrt(3.0) * M + 2;
+  const std::vector<double> dzs = o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 };
+  for (int interp = 0; interp < 3; ++interp)
+  {
+    for (double dz : dzs)
+    {
+      vtkNew<vtkImageReslice> rs;
+      vtkSmartPointer<vtkAbstractImageInterpolator> ip;
+      const char* name = nullptr;
+      if (interp < 2)
+      {
+        auto li = vtkSmartPointer<vtkImageInterpolator>::New();
+        if (interp == 0)
+          li->SetInterpolationModeToLinear();
+        else
+          li->SetInterpolationModeToCubic();
+        ip = li;
+        rs->SetInputData(img);
+        name = interp == 0 ? "vtkImageReslice SUM, linear" : "vtkImageReslice SUM, cubic";
+      }
+      else
+      {
+        auto bi = vtkSmartPointer<vtkImageBSplineInterpolator>::New();
+        bi->SetSplineDegree(3);
+        ip = bi;
+        rs->SetInputData(coeffs->GetOutput());
+        name = "vtkImageReslice SUM, B-spline";
+      }
+      ip->SetBorderModeToClamp();
+      rs->SetInterpolator(ip);
+      if (interp < 2)
+      {
+        // vtkImageReslice's own mode selects the kernel of its built-in interpolator path.
+        if (interp == 0)
+          rs->SetInterpolationModeToLinear();
+        else
+          rs->SetInterpolationModeToCubic();
+      }
+      rs->SetResliceAxesDirectionCosines(frame.X.x, frame.X.y, frame.X.z, frame.Y.x, frame.Y.y, frame.Y.z,
+        frame.Direction.x, frame.Direction.y, frame.Direction.z);
+      rs->SetResliceAxesOrigin(screen.Center.x, screen.Center.y, screen.Center.z);
+      rs->SetOutputDimensionality(2);
+      rs->SetOutputSpacing(screen.Pixel, screen.Pixel, dz);
+      rs->SetOutputOrigin(-0.5 * (N - 1) * screen.Pixel, -0.5 * (N - 1) * screen.Pixel, 0);
+      rs->SetOutputExtent(0, N - 1, 0, N - 1, 0, 0);
+      rs->SetSlabModeToSum();
+      rs->SlabTrapezoidIntegrationOn();
+      rs->SetSlabNumberOfSlices(2 * static_cast<int>(std::ceil(halfDepth / dz)) + 1);
+      rs->SetOutputScalarType(VTK_FLOAT);
+      rs->SetBackgroundLevel(0);
+      Row row;
+      const PeakMemory mem;
+      row.Seconds = Median(o.Repeats, [&] {
+        rs->Modified();
+        rs->Update();
+      }, &row.FirstSeconds);
+      row.PeakMB = mem.MiB();
+      row.Method = name;
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "sample distance %.2f", dz);
+      row.Params = buf;
+      row.Step = dz;
+      row.Error = RelL2(static_cast<float*>(rs->GetOutput()->GetPointData()->GetScalars()->GetVoidPointer(0)), ref, dz);
+      rows.push_back(row);
+    }
+  }
+}
+
+/// vtkGPUVolumeRayCastMapper ADDITIVE on a parallel camera: 8-bit framebuffer, one fitted gain.
+static void AddGpuRows(const BenchOptions& o, vtkImageData* img, const wsplat::ScreenFrame& frame,
+  const wsplat::Screen& screen, const std::vector<double>& ref, int M, std::vector<Row>& rows)
+{
+  const int N = screen.Width;
+  double maxRef = 0;
+  for (double r : ref)
+    maxRef = std::max(maxRef, r);
+  for (double sd : o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 })
+  {
+    vtkNew<vtkGPUVolumeRayCastMapper> gm;
+    gm->SetInputData(img);
+    gm->SetBlendModeToAdditive();
+    gm->SetAutoAdjustSampleDistances(0);
+    gm->SetSampleDistance(sd);
+    vtkNew<vtkVolumeProperty> vp;
+    vtkNew<vtkPiecewiseFunction> op;
+    vtkNew<vtkColorTransferFunction> ct;
+    ct->AddRGBPoint(0, 1, 1, 1);
+    ct->AddRGBPoint(2, 1, 1, 1);
+    vp->SetColor(ct);
+    vp->SetScalarOpacityUnitDistance(1.0);
+    vtkNew<vtkVolume> vol;
+    vol->SetMapper(gm);
+    vol->SetProperty(vp);
+    vtkNew<vtkRenderer> ren;
+    ren->SetBackground(0, 0, 0);
+    ren->AddVolume(vol);
+    vtkNew<vtkRenderWindow> win;
+    win->SetOffScreenRendering(1);
+    win->SetSize(N, N);
+    win->SetMultiSamples(0);
+    win->AddRenderer(ren);
+    vtkCamera* cam = ren->GetActiveCamera();
+    cam->ParallelProjectionOn();
+    cam->SetFocalPoint(screen.Center.x, screen.Center.y, screen.Center.z);
+    const glm::dvec3 pos = screen.Center - 4.0 * M * frame.Direction;
+    cam->SetPosition(pos.x, pos.y, pos.z);
+    cam->SetViewUp(frame.Y.x, frame.Y.y, frame.Y.z);
+    cam->SetParallelScale(0.5 * N * screen.Pixel);
+    cam->SetClippingRange(1, 16.0 * M);
+    double alpha = 0.9 / maxRef; // brightest ray below 1
+    std::vector<float> fb(static_cast<std::size_t>(N) * N);
+    double seconds = 0, first = 0;
+    const PeakMemory mem;
+    for (int attempt = 0; attempt < 6; ++attempt)
+    {
+      op->RemoveAllPoints();
+      op->AddPoint(0, alpha);
+      op->AddPoint(2, alpha);
+      vp->SetScalarOpacity(op);
+      vtkNew<vtkWindowToImageFilter> grab;
+      grab->SetInput(win);
+      grab->ReadFrontBufferOff();
+      seconds = Median(o.Repeats, [&] {
+        win->Render();
+        grab->Modified();
+        grab->Update();
+      }, &first);
+      vtkDataArray* px = grab->GetOutput()->GetPointData()->GetScalars();
+      const int nc = px->GetNumberOfComponents();
+      double mx = 0;
+      for (vtkIdType i = 0; i < px->GetNumberOfTuples() && i < static_cast<vtkIdType>(fb.size()); ++i)
+      {
+        fb[i] = static_cast<float>(px->GetComponent(i, 0));
+        mx = std::max(mx, static_cast<double>(fb[i]));
+        (void)nc;
+      }
+      if (mx < 254.5)
+      {
+        break;
+      }
+      alpha *= 0.5; // saturated: dim and retry
+    }
+    // One gain by least squares.
+    double sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < fb.size(); ++i)
+    {
+      sxy += fb[i] * ref[i];
+      sxx += static_cast<double>(fb[i]) * fb[i];
+    }
+    Row row;
+    row.Method = "vtkGPUVolumeRayCastMapper ADDITIVE (llvmpipe)";
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "sample distance %.2f", sd);
+    row.Params = buf;
+    row.Step = sd;
+    row.Seconds = seconds;
+    row.FirstSeconds = first;
+    row.PeakMB = mem.MiB(); // host memory only (textures live in the GL driver)
+    row.Error = sxx > 0 ? RelL2(fb.data(), ref, sxy / sxx) : 1.0;
+    rows.push_back(row);
+  }
+}
+
+/// One scene: every method on the phantom (M^3 -> N^2), rows appended to `rows`. With cone > 0 the
+/// cone beam of `wsplat render --camera-distance cone M --view-angle 30`, and only the methods with
+/// a cone-beam geometry (ours, RTK, plastimatch) run.
+static void RunScene(const BenchOptions& o, const std::string& phantom, int M, int N, double cone,
+  std::vector<Row>& rows, std::vector<SceneSetup>& setups)
+{
+  const std::size_t firstRow = rows.size();
+  std::printf("wsplat bench: %d^3 %s -> %d^2, oblique view (0.48, -0.36, 0.8)%s\n", M,
+    phantom == "blobs" ? "Gaussian blobs" : "ellipsoid", N,
+    cone > 0 ? (", cone beam from " + std::to_string(cone) + " volume widths, 30 degrees").c_str() : "");
+  const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp({ 0.48, -0.36, 0.8 }, { 0, 1, 0 });
+  wsplat::VolumeGeometry geom;
+  wsplat::Screen screen;
+  std::vector<double> ref;
+  vtkSmartPointer<vtkImageData> img = MakeScene(phantom, M, N, cone, frame, screen, ref);
 
   // This mapper's engine (the mapper renders through it; tested to give the same image).
   const auto tp = Clock::now();
@@ -346,167 +526,16 @@ static void RunScene(const BenchOptions& o, const std::string& phantom, int M, i
   setup.CoefficientSeconds = std::chrono::duration<double>(Clock::now() - tc).count();
   setup.CoefficientMiB = coefficientMemory.MiB();
   setups.push_back(setup);
-  const double halfDepth = 0.5 * std::sqrt(3.0) * M + 2;
-  // Parallel rays only (vtkImageReslice slabs, the parallel GPU camera): not in cone-beam scenes.
-  const std::vector<double> dzs = cone > 0 ? std::vector<double>{} : o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 };
-  for (int interp = 0; interp < 3; ++interp)
+  if (cone == 0)
   {
-    for (double dz : dzs)
+    // Parallel rays only: vtkImageReslice slabs and the parallel GPU camera.
+    AddResliceRows(o, img, coeffs, frame, screen, ref, M, rows);
+    if (HaveDisplay())
     {
-      vtkNew<vtkImageReslice> rs;
-      vtkSmartPointer<vtkAbstractImageInterpolator> ip;
-      const char* name = nullptr;
-      if (interp < 2)
-      {
-        auto li = vtkSmartPointer<vtkImageInterpolator>::New();
-        if (interp == 0)
-          li->SetInterpolationModeToLinear();
-        else
-          li->SetInterpolationModeToCubic();
-        ip = li;
-        rs->SetInputData(img);
-        name = interp == 0 ? "vtkImageReslice SUM, linear" : "vtkImageReslice SUM, cubic";
-      }
-      else
-      {
-        auto bi = vtkSmartPointer<vtkImageBSplineInterpolator>::New();
-        bi->SetSplineDegree(3);
-        ip = bi;
-        rs->SetInputData(coeffs->GetOutput());
-        name = "vtkImageReslice SUM, B-spline";
-      }
-      ip->SetBorderModeToClamp();
-      rs->SetInterpolator(ip);
-      if (interp < 2)
-      {
-        // vtkImageReslice's own mode selects the kernel of its built-in interpolator path.
-        if (interp == 0)
-          rs->SetInterpolationModeToLinear();
-        else
-          rs->SetInterpolationModeToCubic();
-      }
-      rs->SetResliceAxesDirectionCosines(frame.X.x, frame.X.y, frame.X.z, frame.Y.x, frame.Y.y, frame.Y.z,
-        frame.Direction.x, frame.Direction.y, frame.Direction.z);
-      rs->SetResliceAxesOrigin(screen.Center.x, screen.Center.y, screen.Center.z);
-      rs->SetOutputDimensionality(2);
-      rs->SetOutputSpacing(screen.Pixel, screen.Pixel, dz);
-      rs->SetOutputOrigin(-0.5 * (N - 1) * screen.Pixel, -0.5 * (N - 1) * screen.Pixel, 0);
-      rs->SetOutputExtent(0, N - 1, 0, N - 1, 0, 0);
-      rs->SetSlabModeToSum();
-      rs->SlabTrapezoidIntegrationOn();
-      rs->SetSlabNumberOfSlices(2 * static_cast<int>(std::ceil(halfDepth / dz)) + 1);
-      rs->SetOutputScalarType(VTK_FLOAT);
-      rs->SetBackgroundLevel(0);
-      Row row;
-      const PeakMemory mem;
-      row.Seconds = Median(o.Repeats, [&] {
-        rs->Modified();
-        rs->Update();
-      }, &row.FirstSeconds);
-      row.PeakMB = mem.MiB();
-      row.Method = name;
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "sample distance %.2f", dz);
-      row.Params = buf;
-      row.Step = dz;
-      row.Error = RelL2(static_cast<float*>(rs->GetOutput()->GetPointData()->GetScalars()->GetVoidPointer(0)), ref, dz);
-      rows.push_back(row);
+      AddGpuRows(o, img, frame, screen, ref, M, rows);
     }
   }
-
-  // vtkGPUVolumeRayCastMapper ADDITIVE: 8-bit framebuffer, one fitted gain.
-  if (HaveDisplay() && cone == 0)
-  {
-    double maxRef = 0;
-    for (double r : ref)
-      maxRef = std::max(maxRef, r);
-    for (double sd : o.Quick ? std::vector<double>{ 1.0 } : std::vector<double>{ 0.5, 1.0, 2.0 })
-    {
-      vtkNew<vtkGPUVolumeRayCastMapper> gm;
-      gm->SetInputData(img);
-      gm->SetBlendModeToAdditive();
-      gm->SetAutoAdjustSampleDistances(0);
-      gm->SetSampleDistance(sd);
-      vtkNew<vtkVolumeProperty> vp;
-      vtkNew<vtkPiecewiseFunction> op;
-      vtkNew<vtkColorTransferFunction> ct;
-      ct->AddRGBPoint(0, 1, 1, 1);
-      ct->AddRGBPoint(2, 1, 1, 1);
-      vp->SetColor(ct);
-      vp->SetScalarOpacityUnitDistance(1.0);
-      vtkNew<vtkVolume> vol;
-      vol->SetMapper(gm);
-      vol->SetProperty(vp);
-      vtkNew<vtkRenderer> ren;
-      ren->SetBackground(0, 0, 0);
-      ren->AddVolume(vol);
-      vtkNew<vtkRenderWindow> win;
-      win->SetOffScreenRendering(1);
-      win->SetSize(N, N);
-      win->SetMultiSamples(0);
-      win->AddRenderer(ren);
-      vtkCamera* cam = ren->GetActiveCamera();
-      cam->ParallelProjectionOn();
-      cam->SetFocalPoint(screen.Center.x, screen.Center.y, screen.Center.z);
-      const glm::dvec3 pos = screen.Center - 4.0 * M * frame.Direction;
-      cam->SetPosition(pos.x, pos.y, pos.z);
-      cam->SetViewUp(frame.Y.x, frame.Y.y, frame.Y.z);
-      cam->SetParallelScale(0.5 * N * screen.Pixel);
-      cam->SetClippingRange(1, 16.0 * M);
-      double alpha = 0.9 / maxRef; // brightest ray below 1
-      std::vector<float> fb(static_cast<std::size_t>(N) * N);
-      double seconds = 0, first = 0;
-      const PeakMemory mem;
-      for (int attempt = 0; attempt < 6; ++attempt)
-      {
-        op->RemoveAllPoints();
-        op->AddPoint(0, alpha);
-        op->AddPoint(2, alpha);
-        vp->SetScalarOpacity(op);
-        vtkNew<vtkWindowToImageFilter> grab;
-        grab->SetInput(win);
-        grab->ReadFrontBufferOff();
-        seconds = Median(o.Repeats, [&] {
-          win->Render();
-          grab->Modified();
-          grab->Update();
-        }, &first);
-        vtkDataArray* px = grab->GetOutput()->GetPointData()->GetScalars();
-        const int nc = px->GetNumberOfComponents();
-        double mx = 0;
-        for (vtkIdType i = 0; i < px->GetNumberOfTuples() && i < static_cast<vtkIdType>(fb.size()); ++i)
-        {
-          fb[i] = static_cast<float>(px->GetComponent(i, 0));
-          mx = std::max(mx, static_cast<double>(fb[i]));
-          (void)nc;
-        }
-        if (mx < 254.5)
-        {
-          break;
-        }
-        alpha *= 0.5; // saturated: dim and retry
-      }
-      // One gain by least squares.
-      double sxy = 0, sxx = 0;
-      for (std::size_t i = 0; i < fb.size(); ++i)
-      {
-        sxy += fb[i] * ref[i];
-        sxx += static_cast<double>(fb[i]) * fb[i];
-      }
-      Row row;
-      row.Method = "vtkGPUVolumeRayCastMapper ADDITIVE (llvmpipe)";
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "sample distance %.2f", sd);
-      row.Params = buf;
-      row.Step = sd;
-      row.Seconds = seconds;
-      row.FirstSeconds = first;
-      row.PeakMB = mem.MiB(); // host memory only (textures live in the GL driver)
-      row.Error = sxx > 0 ? RelL2(fb.data(), ref, sxy / sxx) : 1.0;
-      rows.push_back(row);
-    }
-  }
-  else if (!HaveDisplay())
+  if (!HaveDisplay())
   {
     std::printf("no X display: vtkGPUVolumeRayCastMapper and the plots are skipped (run under xvfb-run)\n");
   }

@@ -246,14 +246,8 @@ wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometr
   {
     s.Pixel = q.Pixel;
   }
-  if (q.CameraDistance > 0)
-  {
-    // The cone beam of the contract: camera at centre - D t, P = 2 D tan(A / 2) / N.
-    s.Perspective = true;
-    s.Camera = s.Center - q.CameraDistance * s.Frame.Direction;
-    s.Pixel = 2.0 * q.CameraDistance * std::tan(0.5 * q.ViewAngle * 3.14159265358979323846 / 180.0) / q.Size;
-  }
-  return s;
+  // The cone beam of the contract: camera at centre - D t, P = 2 D tan(A / 2) / N.
+  return q.CameraDistance > 0 ? wsplat::SplatRenderer::ConeBeam(s, q.CameraDistance, q.ViewAngle) : s;
 }
 
 int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel)

@@ -187,22 +187,6 @@ double GridKernel(int ng, double x0, double x1)
   return 1.0 - (1.0 - error::Kernel(ng, x0)) * (1.0 - error::Kernel(ng, x1));
 }
 
-/// |C^(nu)|^2 |beta^(nu)|^2 at nu = A^T w (the isotropic spectrum R of a level's coefficients in
-/// bins of |nu mod 2 pi| over [0, pi sqrt 2], the B-spline's spectrum exact); nu is returned too.
-double Density(const glm::dvec2* a, double wu, double wv, int degree, const std::vector<double>& R, glm::dvec3& nu)
-{
-  double f = 1, r2 = 0;
-  for (int i = 0; i < 3; ++i)
-  {
-    nu[i] = a[i].x * wu + a[i].y * wv;
-    const double b = bspline::FourierTransform(degree, nu[i]);
-    f *= b * b;
-    const double wr = Wrap(nu[i]);
-    r2 += wr * wr;
-  }
-  const int bins = static_cast<int>(R.size());
-  return f * R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))];
-}
 
 
 /**
@@ -262,6 +246,26 @@ void WholeVolumePlanes(const std::vector<LevelView>& levels, std::vector<std::ar
   }
 }
 } // namespace
+
+namespace budget
+{
+/// |C^(nu)|^2 |beta^(nu)|^2 at nu = A^T w (the isotropic spectrum R of a level's coefficients in
+/// bins of |nu mod 2 pi| over [0, pi sqrt 2], the B-spline's spectrum exact); nu is returned too.
+double Density(const glm::dvec2* a, double wu, double wv, int degree, const std::vector<double>& R, glm::dvec3& nu)
+{
+  double f = 1, r2 = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    nu[i] = a[i].x * wu + a[i].y * wv;
+    const double b = bspline::FourierTransform(degree, nu[i]);
+    f *= b * b;
+    const double wr = Wrap(nu[i]);
+    r2 += wr * wr;
+  }
+  const int bins = static_cast<int>(R.size());
+  return f * R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))];
+}
+} // namespace budget
 
 void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
   const ParallelFor& pf)
@@ -538,140 +542,6 @@ double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step,
   return std::sqrt(t * t + g * g + RoundingFloor * RoundingFloor);
 }
 
-double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) const
-{
-  if (!screen.Perspective)
-  {
-    return this->Predict(j, screen.Frame, ng, step, true);
-  }
-  // The table grid against the least magnified splats (h / m_min), and the local affine splats'
-  // neglected terms.
-  const double t = this->Truncation(j, screen.Frame);
-  const double g = this->GridError(j, screen.Frame, ng, step / this->EnergyMagnification(screen), false);
-  const double p = this->PerspectiveError(j, screen);
-  const double table = TableFloor * std::ldexp(1.0, 2 * std::max(0, j - 1)); // Q halved per level above 1
-  return std::sqrt(t * t + g * g + p * p + table * table + RoundingFloor * RoundingFloor);
-}
-
-std::vector<std::pair<double, glm::dvec2>> ErrorModel::EnergySplats(const PerspectiveCamera& cam, std::vector<double>& weights) const
-{
-  // The splats where the X-ray's energy lies: at its centre and 1.5 spreads to either side along
-  // every lattice axis (the centre weighted 1/4, the six others 1/8 each).
-  std::vector<std::pair<double, glm::dvec2>> local;
-  weights.clear();
-  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
-  for (int k = 0; k < 7; ++k)
-  {
-    glm::dvec3 at = this->EnergyCentre;
-    if (k > 0)
-      at[(k - 1) / 2] += ((k & 1) ? 1.5 : -1.5) * this->EnergySpread[(k - 1) / 2];
-    const glm::dvec3 q = cam.CameraCoordinates(this->Geometry.Origin + A0 * at);
-    if (q.z > 0)
-    {
-      local.push_back({ cam.Distance / q.z, glm::dvec2(q.x, q.y) / q.z });
-      weights.push_back(k == 0 ? 0.25 : 0.125);
-    }
-  }
-  return local;
-}
-
-double ErrorModel::EnergyMagnification(const Screen& screen) const
-{
-  PerspectiveCamera cam;
-  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
-  {
-    return 1.0;
-  }
-  std::vector<double> weights;
-  double m = std::numeric_limits<double>::infinity();
-  for (const auto& s : this->EnergySplats(cam, weights))
-    m = std::min(m, s.first);
-  return std::isfinite(m) ? m : this->MagnificationRange(screen).x;
-}
-
-double ErrorModel::PerspectiveError(int j, const Screen& screen) const
-{
-  PerspectiveCamera cam;
-  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
-  {
-    return 0.0;
-  }
-  const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
-  const PerspectiveSplats splats(A, this->Degree, cam);
-  const glm::dmat2 C0 = splats.Reference();
-  std::vector<double> weights;
-  const std::vector<std::pair<double, glm::dvec2>> local = this->EnergySplats(cam, weights);
-  // Their error in frequency, relative to the splat: the exact splat's transform against the
-  // reference's times the heat step, exp(-1/2 w^T dC w + dk4(w) / 24) / (1 - 1/2 w^T dC w) - 1
-  // = (w^T dC w)^2 / 8 + dk4(w) / 24 to fourth order, with dC = m^2 C(yhat) - C(0) and the change
-  // of the 4th cumulant dk4(w) = (m^4 - 1) k4 sum_a (w . P a_a)^4, k4 = -(n + 1) / 120 that of beta^n;
-  // weighted by the data's power on the view's plane as GridErrors weights the grid's error.
-  const PlaneNodes plane(A, screen.Frame);
-  const std::vector<double>& R = this->Radial.at(j);
-  glm::dvec2 P[3];
-  for (int a = 0; a < 3; ++a)
-    P[a] = glm::dvec2(glm::dot(A[a], screen.Frame.X), glm::dot(A[a], screen.Frame.Y));
-  const double k4 = -(this->Degree + 1) / 120.0;
-  double total = 0, weightSum = 0;
-  for (std::size_t s = 0; s < local.size(); ++s)
-  {
-    const double m = local[s].first;
-    const auto& mk = local[s];
-    const glm::dmat2 dC = m * m * splats.Covariance(mk.second) - C0;
-    double num = 0, den = 0;
-    for (const auto& nv : plane.Nodes)
-    {
-      for (const auto& nu_ : plane.Nodes)
-      {
-        glm::dvec3 nu;
-        const double f = nu_.second * nv.second * Density(plane.Axes, nu_.first, nv.first, this->Degree, R, nu);
-        if (!(f > 1e-300))
-          continue;
-        const glm::dvec2 w(nu_.first, nv.first);
-        const double q = glm::dot(w, dC * w);
-        double quartic = 0;
-        for (int a = 0; a < 3; ++a)
-        {
-          const double x = glm::dot(w, P[a]);
-          quartic += x * x * x * x;
-        }
-        const double e = 0.125 * q * q + (m * m * m * m - 1.0) * k4 * quartic / 24.0;
-        num += f * e * e;
-        den += f;
-      }
-    }
-    if (den > 0)
-    {
-      total += weights[s] * num / den;
-      weightSum += weights[s];
-    }
-  }
-  return weightSum > 0 ? std::min(1.0, std::sqrt(total / weightSum)) : 0.0;
-}
-
-glm::dvec2 ErrorModel::MagnificationRange(const Screen& screen) const
-{
-  PerspectiveCamera cam;
-  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
-  {
-    return glm::dvec2(1.0);
-  }
-  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
-  glm::dvec2 range(std::numeric_limits<double>::infinity(), 0.0);
-  for (int corner = 0; corner < 8; ++corner)
-  {
-    glm::dvec3 k;
-    for (int a = 0; a < 3; ++a)
-    {
-      k[a] = ((corner >> a) & 1) ? static_cast<double>(this->Sizes[0][a]) - 1.0 : 0.0;
-    }
-    const double z = cam.CameraCoordinates(this->Geometry.Origin + A0 * k).z;
-    const double m = z > 0 ? cam.Distance / z : std::numeric_limits<double>::infinity();
-    range = glm::dvec2(std::min(range.x, m), std::max(range.y, m));
-  }
-  return range;
-}
-
 double ErrorModel::Cost(int j, const Screen& screen, double step) const
 {
   const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
@@ -740,7 +610,7 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
         FrameChoice& c = all[l * steps.size() + k];
         c.Level = j;
         c.Step = steps[k];
-        const double table = screen.Perspective ? ErrorModel::TableFloor * std::ldexp(1.0, 2 * std::max(0, j - 1)) : 0.0;
+        const double table = screen.Perspective ? ErrorModel::PerspectiveTableFloor(j) : 0.0;
         const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor + table * table;
         c.PredictedError = std::sqrt(t * t + g[k] * g[k] + p * p + floor2);
         c.Cost = model.Cost(j, screen, steps[k]);

@@ -45,7 +45,9 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -112,9 +114,6 @@ public:
   /// The least magnification D / z of the splats where level 0's X-ray energy lies (1 for a
   /// parallel screen): the grid step h / m those splats see sets the grid error of a cone beam.
   double EnergyMagnification(const Screen& screen) const;
-  /// A perspective screen's range (min, max) of the magnification D / z over the level-0 box
-  /// corners; (1, 1) for a parallel one.
-  glm::dvec2 MagnificationRange(const Screen& screen) const;
   /// Modelled seconds of a frame of level j, grid step h on `screen` (FrameCost).
   double Cost(int level, const Screen& screen, double step) const;
   /// e(j, h) = sqrt(T^2 + G^2 + F^2), F = RoundingFloor.
@@ -132,6 +131,8 @@ public:
   /// give 9.5e-6 with the table and 2.8e-6 with the slice stencils, i.e. about 9e-6 (docs/method.md);
   /// 4x that per level above 1, where the renderer halves Q.
   static constexpr double TableFloor = 9e-6;
+  /// TableFloor at level j of a perspective screen: 4x per level above 1, where the renderer halves Q.
+  static double PerspectiveTableFloor(int level) { return TableFloor * std::ldexp(1.0, 2 * std::max(0, level - 1)); }
 
 private:
   struct PerAxis

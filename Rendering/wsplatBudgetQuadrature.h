@@ -55,6 +55,11 @@ double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const 
 /// with a_i the projected lattice axes; midpoint nodes per axis out to where the second longest
 /// projected axis reaches 6 pi (every factor of the splat spectrum decays), 0.02 rad of nu up to
 /// |nu| = 0.4, where a large object's spectrum peaks narrowly.
+/// |C^(nu)|^2 |beta^(nu)|^2 at nu = A^T w (the isotropic spectrum R of a level's coefficients in
+/// bins of |nu mod 2 pi| over [0, pi sqrt 2], the B-spline's spectrum exact); nu is returned too.
+/// `a`: the lattice axes projected on the view's plane.
+double Density(const glm::dvec2* a, double wu, double wv, int degree, const std::vector<double>& R, glm::dvec3& nu);
+
 struct PlaneNodes
 {
   glm::dvec2 Axes[3];

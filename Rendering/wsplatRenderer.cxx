@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsplatRenderer.h"
+#include "wsplatRendererFrame.h"
 
 #include "wsplatBSpline.h"
 #include "wsplatClip.h"
@@ -45,85 +46,9 @@ std::vector<double> ViewKey(const glm::dmat3& A, const ScreenFrame& f, std::init
   k.insert(k.end(), more.begin(), more.end());
   return k;
 }
-
-/// f(k) for the lattice index k of every corner of every non-empty block (of its kept box when
-/// `kept` and the block is Restricted).
-template <class F>
-void ForEachCorner(const std::vector<LevelBlock>& blocks, F f, bool kept = true)
-{
-  for (const LevelBlock& b : blocks)
-  {
-    if (b.View.Size[0] * b.View.Size[1] * b.View.Size[2] == 0)
-      continue;
-    const bool restricted = kept && b.Restricted;
-    if (restricted && b.KeptLo[0] > b.KeptHi[0])
-      continue;
-    for (int corner = 0; corner < 8; ++corner)
-    {
-      glm::dvec3 k;
-      for (int a = 0; a < 3; ++a)
-      {
-        const double lo = restricted ? static_cast<double>(b.KeptLo[a]) : 0.0;
-        const double hi = restricted ? static_cast<double>(b.KeptHi[a]) : b.View.Size[a] - 1.0;
-        k[a] = static_cast<double>(b.Offset[a]) + (((corner >> a) & 1) ? hi : lo);
-      }
-      f(k);
-    }
-  }
-}
-
-/// Grid nodes beyond the support that the dual -> spline filter needs (boundary error < 1e-9).
-int FilterMargin(int ng)
-{
-  return DualToSplineMargin(ng) + ng + 2;
-}
 } // namespace
-
-/// The per-view set-ups of the last renders.
-struct SplatRenderer::Cache
-{
-  // Slice grid: stencils and the eq. (10) error of its grid.
-  std::vector<double> SliceKey;
-  SliceStencils Stencils;
-  double SliceError = 0;
-  SliceWorkspacePtr Workspace = MakeSliceWorkspace();
-  // Screen-aligned grid: the kernel table and its predicted error.
-  std::vector<double> TableKey;
-  std::unique_ptr<BoxSplineSplat> Splat;
-  KernelTable Table;
-  bool TableValid = false;
-  std::vector<double> ErrorKey;
-  double Error = 0;
-  std::map<std::tuple<int, int, double>, double> Error1D;
-};
-
-/// One render's inputs and the state passed from stage to stage.
-struct SplatRenderer::Frame
-{
-  int Level = 0;
-  const VolumeGeometry* Geometry = nullptr;
-  const Screen* View = nullptr;
-  const RenderOptions* Opt = nullptr;
-  glm::dmat3 A{ 1.0 };
-  double SMin = 1;
-  bool Lsq = true;
-  int Ng = 3;
-  bool UseSlices = false;
-  SliceGrid Slices;
-  std::array<long long, 2> Lo{ { 0, 0 } }; // slice grid: node index of the grid's first node
-  double H = 1; // screen-aligned grid: step in world units
-  int Q = 2;
-  double Su0 = 0, Sv0 = 0; // offset of the first pixel from the screen centre
-  std::unique_ptr<PerspectiveSplats> Splats; // perspective screens: the local affine splats
-  double Obliquity = 1; // perspective: the largest 1 / cos of a ray's angle to the axis over the box
-  double Skip = 0; // |c s| at or below which coefficients are skipped
-  double SplatNorm = 0, SupportArea = 0, SignedMass = 0; // the terms of bound (*) of wsplatSkip.h
-  std::vector<LineSummary> OwnLines; // summaries the renderer made for blocks that had none
-  MagnitudeHistogram Local; // the blocks' mass by exponent (automatic skip)
-  bool MassFromHistogram = false; // kept boxes: the skipped mass is the histogram's
-  bool SkipAtBinEdge = false; // the automatic threshold decides (a power of two less one ulp)
-  Grid2D Grid;
-};
+using detail::FilterMargin;
+using detail::ForEachCorner;
 
 SplatRenderer::SplatRenderer()
   : State(new Cache)
@@ -135,22 +60,6 @@ SplatRenderer::~SplatRenderer() = default;
 const KernelTable* SplatRenderer::LastTable() const
 {
   return this->State->TableValid ? &this->State->Table : nullptr;
-}
-
-bool SplatRenderer::InFrontOfCamera(const LevelView& level, const VolumeGeometry& g, const Screen& screen, int degree)
-{
-  PerspectiveCamera cam;
-  if (!screen.Perspective)
-  {
-    return true;
-  }
-  if (!PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
-  {
-    return false;
-  }
-  const glm::dvec3 lo(level.First[0], level.First[1], level.First[2]);
-  const glm::dvec3 hi = lo + glm::dvec3(level.Size[0], level.Size[1], level.Size[2]) - 1.0;
-  return NearestSupportDepth(cam, g.Origin, LatticeMatrix(g, level.Log2Step), lo, hi, degree) > 1e-9 * cam.Distance;
 }
 
 glm::dmat3 SplatRenderer::LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step)
@@ -313,56 +222,6 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   return res;
 }
 
-void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
-{
-  const Screen& screen = *f.View;
-  if (!f.Lsq)
-  {
-    throw std::invalid_argument("a perspective screen needs Method 2 (least squares)");
-  }
-  PerspectiveCamera cam;
-  if (!std::isfinite(screen.Camera.x) || !std::isfinite(screen.Camera.y) || !std::isfinite(screen.Camera.z) ||
-    !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
-  {
-    throw std::invalid_argument("the perspective camera must be finite and in front of the focal plane");
-  }
-  // Every basis function's support must lie in front of the camera (rays start there).
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  ForEachCorner(blocks, [&](const glm::dvec3& k) {
-    lo = glm::min(lo, k);
-    hi = glm::max(hi, k);
-    const glm::dvec3 q = cam.CameraCoordinates(f.Geometry->Origin + f.A * k);
-    if (q.z > 0)
-    {
-      f.Obliquity = std::max(f.Obliquity, glm::length(q) / q.z);
-    }
-  }, false);
-  const bool any = lo.x <= hi.x;
-  if (any && !(NearestSupportDepth(cam, f.Geometry->Origin, f.A, lo, hi, f.Opt->SplatDegree) > 1e-9 * cam.Distance))
-  {
-    throw std::invalid_argument("the perspective camera is inside the volume's box, or this level's basis functions "
-                                "reach behind it: move the camera away or render a finer level");
-  }
-  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
-  if (any)
-  {
-    for (int corner = 0; corner < 8; ++corner)
-    {
-      const glm::dvec3 k((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
-      const double z = cam.CameraCoordinates(f.Geometry->Origin + f.A * k).z;
-      zmin = std::min(zmin, z);
-      zmax = std::max(zmax, z);
-    }
-  }
-  f.Splats.reset(new PerspectiveSplats(f.A, f.Opt->SplatDegree, cam));
-  res.Perspective = true;
-  if (zmin <= zmax)
-  {
-    res.MagnificationMin = cam.Distance / zmax;
-    res.MagnificationMax = cam.Distance / zmin;
-  }
-}
-
 void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
 {
   const RenderOptions& opt = *f.Opt;
@@ -490,123 +349,6 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
     }
     const double e = it->second;
     res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
-  }
-}
-
-void SplatRenderer::ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
-{
-  const RenderOptions& opt = *f.Opt;
-  f.Skip = std::max(0.0, opt.SkipBelow);
-  res.SkipThreshold = f.Skip;
-  if (!(opt.SkipFraction > 0) || !opt.ClipPlanes.empty())
-  {
-    return;
-  }
-  // The level's mass by exponent: the scene's, or the blocks' (summarised here if they have none).
-  MagnitudeHistogram h;
-  glm::dvec3 kmin(std::numeric_limits<double>::infinity()), kmax(-std::numeric_limits<double>::infinity());
-  if (opt.Scene && opt.Scene->LatticeMin.x <= opt.Scene->LatticeMax.x)
-  {
-    h = opt.Scene->Histogram;
-    kmin = opt.Scene->LatticeMin;
-    kmax = opt.Scene->LatticeMax;
-  }
-  else
-  {
-    f.OwnLines.reserve(blocks.size());
-    for (LevelBlock& b : blocks)
-    {
-      if (!b.View.Lines)
-      {
-        f.OwnLines.push_back(SummarizeLines(b.View, opt.Parallel));
-        b.View.Lines = &f.OwnLines.back();
-      }
-      h += b.View.Lines->Histogram;
-    }
-    ForEachCorner(
-      blocks,
-      [&](const glm::dvec3& k) {
-        kmin = glm::min(kmin, k);
-        kmax = glm::max(kmax, k);
-      },
-      false);
-  }
-  if (!(kmin.x <= kmax.x))
-  {
-    return;
-  }
-  // Bound (*): the support of the X-ray lies in the projected box of the basis functions' supports.
-  const ScreenFrame& frame = f.View->Frame;
-  const double r = 0.5 * (opt.SplatDegree + 1);
-  double wu = 0, wv = 0;
-  for (int a = 0; a < 3; ++a)
-  {
-    const double len = kmax[a] - kmin[a] + 2 * r;
-    wu += len * std::fabs(glm::dot(f.A[a], frame.X));
-    wv += len * std::fabs(glm::dot(f.A[a], frame.Y));
-  }
-  f.SupportArea = wu * wv;
-  f.SplatNorm = SplatL2Norm(opt.SplatDegree, f.A, frame.Direction);
-  const double cell = std::fabs(glm::determinant(f.A));
-  f.SignedMass = h.SignedMass * cell;
-  if (f.Splats)
-  {
-    // Perspective: a splat's L2 norm grows with m and the ray's obliquity, its mass with m^2, the
-    // support's area with m^2 (the bound then holds for data whose projected mass keeps the sign
-    // of its sum, e.g. nonnegative data).
-    f.SplatNorm *= res.MagnificationMax * f.Obliquity;
-    f.SupportArea *= res.MagnificationMax * res.MagnificationMax;
-    f.SignedMass *= res.MagnificationMin * res.MagnificationMin;
-  }
-  const double g = opt.DetailRatio * res.PredictedError;
-  const double budget = opt.SkipBudget > 0 ? opt.SkipBudget : std::sqrt(opt.LevelError * opt.LevelError + g * g);
-  res.SkipBudget = budget;
-  const double automatic = AutoSkipThreshold(h, opt.SkipFraction * budget, f.SplatNorm, cell, f.SupportArea);
-  // A threshold on a bin edge: the histograms give the skipped mass exactly (KeepAboveThreshold).
-  f.SkipAtBinEdge = automatic > 0 && automatic >= f.Skip;
-  f.Skip = std::max(f.Skip, automatic);
-  res.SkipThreshold = f.Skip;
-  if (opt.Scene && opt.Scene->LatticeMin.x <= opt.Scene->LatticeMax.x)
-  {
-    for (LevelBlock& b : blocks)
-    {
-      if (!b.View.Lines)
-      {
-        f.OwnLines.push_back(SummarizeLines(b.View, opt.Parallel));
-        b.View.Lines = &f.OwnLines.back();
-      }
-    }
-  }
-}
-
-void SplatRenderer::KeepAboveThreshold(std::vector<LevelBlock>& blocks, Frame& f)
-{
-  if (!f.SkipAtBinEdge || !f.Opt->ClipPlanes.empty())
-  {
-    return;
-  }
-  // Every coefficient above the threshold lies in its block's kept box: the grid window, the
-  // slices splatted and the filters follow the boxes, not the blocks.
-  bool restricted = true;
-  for (const LevelBlock& b : blocks)
-  {
-    restricted = restricted && b.View.Lines && b.View.Lines->Boxes.size() == MagnitudeHistogram::Bins;
-  }
-  if (!restricted)
-  {
-    return; // every block or none (the skipped mass: the blocks' histograms or the tallies)
-  }
-  f.MassFromHistogram = true;
-  f.Local = MagnitudeHistogram();
-  for (LevelBlock& b : blocks)
-  {
-    f.Local += b.View.Lines->Histogram;
-    b.Restricted = true;
-    if (!b.View.Lines->KeptBox(f.Skip, b.KeptLo, b.KeptHi))
-    {
-      b.KeptLo = { { 0, 0, 0 } };
-      b.KeptHi = { { -1, -1, -1 } };
-    }
   }
 }
 

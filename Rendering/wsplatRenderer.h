@@ -209,6 +209,10 @@ public:
   /// The kernel table of the last render that used one (valid until the next Render).
   const KernelTable* LastTable() const;
 
+  /// The cone beam of `screen` (its centre, frame and size kept): the camera at the centre minus
+  /// distance t, the pixel 2 distance tan(viewAngle / 2) / height (viewAngle in degrees).
+  static Screen ConeBeam(Screen screen, double distance, double viewAngleDegrees);
+
   /// Whether a screen can render a level: true for parallel screens; for a perspective one, when
   /// every basis function of the level lies in front of the camera (rays start there; a coarse
   /// level's wide supports may reach behind a close camera that its finer levels clear).

@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <optional>
 #include <type_traits>
 
 namespace wsplat
@@ -103,6 +103,85 @@ void AddStencilPair(const float* const phases[4], const float weights[4], int Wu
   }
 }
 
+/// The table splat's inner loop: the four phases' stencils, bilinearly weighted, added to rows
+/// [b0, b1), columns [a0, a1) of the grid (`first`: the stencil's first node; `stride`: row length).
+template <class Acc>
+inline void AddStencil(const float* s00, const float* s10, const float* s01, const float* s11, const Acc w[4], int Wu,
+  int a0, int a1, int b0, int b1, Acc* first, int stride)
+{
+  for (int b = b0; b < b1; ++b)
+  {
+    Acc* row = first + static_cast<std::size_t>(b) * stride;
+    const int o = b * Wu;
+    for (int a = a0; a < a1; ++a)
+    {
+      row[a] += w[0] * s00[o + a] + w[1] * s10[o + a] + w[2] * s01[o + a] + w[3] * s11[o + a];
+    }
+  }
+}
+
+/// grids[0] += grids[1] + ... in chunk order (the others released); returns grids[0].
+template <class T>
+std::vector<T>& SumInChunkOrder(std::vector<std::vector<T>>& grids)
+{
+  std::vector<T>& sum = grids[0];
+  for (std::size_t c = 1; c < grids.size(); ++c)
+  {
+    for (std::size_t i = 0; i < sum.size(); ++i)
+    {
+      sum[i] += grids[c][i];
+    }
+    std::vector<T>().swap(grids[c]);
+  }
+  return sum;
+}
+
+/// One coefficient's splat at grid coordinates (pu, pv): the table stencil at its phase, times
+/// coef (perspective: times its mass `weight`, and m2 into the pair grid). False when it misses
+/// the Nu x Nv grid.
+template <bool magnify, class Acc>
+inline bool SplatCoefficient(const KernelTable& T, int Nu, int Nv, double pu, double pv, double coef, double weight,
+  double m2, Acc* g, float* scratch)
+{
+  const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  const double fiu = std::floor(pu), fiv = std::floor(pv);
+  const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
+  const int au = iu - Ru, av = iv - Rv; // first node
+  const int a0 = std::max(0, -au), a1 = std::min(Wu, Nu - au);
+  const int b0 = std::max(0, -av), b1 = std::min(Wv, Nv - av);
+  if (a0 >= a1 || b0 >= b1)
+  {
+    return false;
+  }
+  const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
+  const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
+  const double tu = xq - phu, tv = yq - phv;
+  if (magnify)
+  {
+    coef *= weight;
+  }
+  const float* s00 = T.Stencil(phu, phv);
+  const float* s10 = T.Stencil(phu + 1, phv);
+  const float* s01 = T.Stencil(phu, phv + 1);
+  const float* s11 = T.Stencil(phu + 1, phv + 1);
+  if constexpr (magnify && std::is_same<Acc, double>::value)
+  {
+    // g holds (G_0, G_2) pairs (wsplatPerspective.h).
+    const float* phases[4] = { s00, s10, s01, s11 };
+    const float weights[4] = { static_cast<float>(coef * (1 - tu) * (1 - tv)), static_cast<float>(coef * tu * (1 - tv)),
+      static_cast<float>(coef * (1 - tu) * tv), static_cast<float>(coef * tu * tv) };
+    // Row and column 0 of every stencil lie at the support's edge (RadiusU H >= its half-width),
+    // where the kernel is 0: left out.
+    AddStencilPair(phases, weights, Wu, Wv, std::max(a0, 1), a1, std::max(b0, 1), b1, m2,
+      g + 2 * (static_cast<std::ptrdiff_t>(av) * Nu + au), 2 * static_cast<std::ptrdiff_t>(Nu), scratch);
+    return true;
+  }
+  const Acc weights[4] = { static_cast<Acc>(coef * (1 - tu) * (1 - tv)), static_cast<Acc>(coef * tu * (1 - tv)),
+    static_cast<Acc>(coef * (1 - tu) * tv), static_cast<Acc>(coef * tu * tv) };
+  AddStencil(s00, s10, s01, s11, weights, Wu, a0, a1, b0, b1, g + static_cast<std::size_t>(av) * Nu + au, Nu);
+  return true;
+}
+
 template <class Placement>
 void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, const Placement& placement, double skipBelow,
   const ClipSet& clip, bool floatAccumulation, std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid,
@@ -128,12 +207,16 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
   std::vector<std::vector<double>> grids(floatAccumulation ? 0 : chunks);
   std::vector<std::vector<float>> gridsF(floatAccumulation ? chunks : 0);
   std::vector<SplatTally> tallies(chunks);
-  const int Q = T.Oversampling(), Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  const int Wu = T.WidthU(), Wv = T.WidthV(), Ru = T.RadiusU(), Rv = T.RadiusV();
   // Splat the lines of one chunk into the accumulation grid g (double, or float for comparison).
   auto splatChunk = [&](std::size_t c, auto* g) {
     Placement place = placement; // per chunk: it holds the current line
     // The float stencils of the tails of smooth data (~1e-40) would be denormal: flushed.
-    const std::unique_ptr<DenormalsOff> ftz(magnify ? new DenormalsOff : nullptr);
+    std::optional<DenormalsOff> ftz;
+    if (magnify)
+    {
+      ftz.emplace();
+    }
     std::vector<float> stencil(magnify ? static_cast<std::size_t>(Wu) * Wv : 0);
     using Acc = std::remove_pointer_t<decltype(g)>;
     const std::size_t l0 = lines * c / chunks, l1 = lines * (c + 1) / chunks;
@@ -216,50 +299,10 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
         }
         double pu, pv, weight, m2;
         place.At(x, pu, pv, weight, m2);
-        const double fiu = std::floor(pu), fiv = std::floor(pv);
-        const int iu = static_cast<int>(fiu), iv = static_cast<int>(fiv);
-        const int au = iu - Ru, av = iv - Rv; // first node
-        const int a0 = std::max(0, -au), a1 = std::min(Wu, grid.Nu - au);
-        const int b0 = std::max(0, -av), b1 = std::min(Wv, grid.Nv - av);
-        if (a0 >= a1 || b0 >= b1)
+        if (!SplatCoefficient<magnify>(T, grid.Nu, grid.Nv, pu, pv, coef, weight, m2, g, stencil.data()))
         {
           ++nSkipped;
           continue;
-        }
-        const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
-        const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
-        const double tu = xq - phu, tv = yq - phv;
-        if (magnify)
-        {
-          coef *= weight;
-        }
-        const float* s00 = T.Stencil(phu, phv);
-        const float* s10 = T.Stencil(phu + 1, phv);
-        const float* s01 = T.Stencil(phu, phv + 1);
-        const float* s11 = T.Stencil(phu + 1, phv + 1);
-        if constexpr (magnify && std::is_same<Acc, double>::value)
-        {
-          // g holds (G_0, G_2) pairs (wsplatPerspective.h).
-          const float* phases[4] = { s00, s10, s01, s11 };
-          const float weights[4] = { static_cast<float>(coef * (1 - tu) * (1 - tv)), static_cast<float>(coef * tu * (1 - tv)),
-            static_cast<float>(coef * (1 - tu) * tv), static_cast<float>(coef * tu * tv) };
-          // Row and column 0 of every stencil lie at the support's edge (RadiusU H >= its half-width),
-          // where the kernel is 0: left out.
-          AddStencilPair(phases, weights, Wu, Wv, std::max(a0, 1), a1, std::max(b0, 1), b1, m2,
-            g + 2 * (static_cast<std::ptrdiff_t>(av) * grid.Nu + au), 2 * static_cast<std::ptrdiff_t>(grid.Nu), stencil.data());
-          ++nSplatted;
-          continue;
-        }
-        const Acc w00 = static_cast<Acc>(coef * (1 - tu) * (1 - tv)), w10 = static_cast<Acc>(coef * tu * (1 - tv));
-        const Acc w01 = static_cast<Acc>(coef * (1 - tu) * tv), w11 = static_cast<Acc>(coef * tu * tv);
-        for (int b = b0; b < b1; ++b)
-        {
-          Acc* row = g + static_cast<std::size_t>(av + b) * grid.Nu + au;
-          const int o = b * Wu;
-          for (int a = a0; a < a1; ++a)
-          {
-            row[a] += w00 * s00[o + a] + w10 * s10[o + a] + w01 * s01[o + a] + w11 * s11[o + a];
-          }
         }
         ++nSplatted;
       }
@@ -287,41 +330,23 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
   });
   if (floatAccumulation)
   {
-    for (std::size_t c = 1; c < chunks; ++c)
+    const std::vector<float>& sum = SumInChunkOrder(gridsF);
+    grid.Values.assign(sum.begin(), sum.end());
+  }
+  else if (magnify)
+  {
+    const std::vector<double>& sum = SumInChunkOrder(grids);
+    grid.Values.resize(gridSize);
+    magnified->resize(gridSize);
+    for (std::size_t i = 0; i < gridSize; ++i)
     {
-      for (std::size_t i = 0; i < gridSize; ++i)
-      {
-        gridsF[0][i] += gridsF[c][i];
-      }
+      grid.Values[i] = sum[2 * i];
+      (*magnified)[i] = sum[2 * i + 1];
     }
-    grid.Values.assign(gridsF[0].begin(), gridsF[0].end());
   }
   else
   {
-    std::vector<double>& sum = grids[0];
-    for (std::size_t c = 1; c < chunks; ++c)
-    {
-      const std::vector<double>& g = grids[c];
-      for (std::size_t i = 0; i < sum.size(); ++i)
-      {
-        sum[i] += g[i];
-      }
-      std::vector<double>().swap(grids[c]);
-    }
-    if (magnify)
-    {
-      grid.Values.resize(gridSize);
-      magnified->resize(gridSize);
-      for (std::size_t i = 0; i < gridSize; ++i)
-      {
-        grid.Values[i] = sum[2 * i];
-        (*magnified)[i] = sum[2 * i + 1];
-      }
-    }
-    else
-    {
-      grid.Values.swap(sum);
-    }
+    grid.Values.swap(SumInChunkOrder(grids));
   }
   for (const SplatTally& t : tallies)
   {

@@ -20,5 +20,9 @@ run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapper.cxx 's/opacit
 run xray_quad_behind_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/origin, depth, this->RGBA/origin, -1.0f, this->RGBA/' 'Mapper.actor'
 run xray_without_depth_test Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()\[2\])));/const float depth = 1e-6f;/' 'Mapper.actor'
 run window_centre_sign Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/  screen.Center += 0.5 \* wc\[0\]/  screen.Center -= 0.5 * wc[0]/' 'Mapper.window_center'
+run perspective_no_centre_shift Rendering/wsplatPerspective.h 's/    const double shift = m \* iz; \/\/ D \/ z^2/    const double shift = 0.0;/' 'Perspective.LocalSplatMoments'
+run perspective_no_mass_factor Rendering/wsplatPerspective.h 's/    mass = m \* m \* std::sqrt(w2) \* (1.0 + 0.5 \* hessian \* iz \* iz);/    mass = m * m * std::sqrt(w2);/' 'Perspective.LocalSplatMoments'
+run perspective_no_heat_step Rendering/wsplatRenderer.cxx 's/      CorrectSecondMoments(grid, magnified, \*f.Splats, opt.Parallel);//' 'Perspective.ConeBeam'
+run perspective_camera_ignored Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    screen.Perspective = self->GetExactPerspective() != 0;/    screen.Perspective = false;/' 'Mapper.perspective'
 cmake --build build >/dev/null 2>&1
 git status --short
