@@ -379,4 +379,181 @@ void SplineToScreenAffine(const Grid2D& g, int n, const double z00[2], const dou
     }
   });
 }
+namespace
+{
+/// The cubic interior pixels of one row of SplineToScreenProjective, blocks of 8: weights side by
+/// side (SIMD), then 16 taps per pixel. Pixels whose taps leave the grid are left (flag 0).
+WSPLAT_AFFINE_CLONES
+void CubicProjectiveBlocks(const double* c, int nu, int nv, const double* xs, const double* ys, const double* ws,
+  int first, int end, float* dst, unsigned char* done)
+{
+  constexpr int B = 8;
+  for (int i0 = first; i0 + B <= end; i0 += B)
+  {
+    double wu[4][B], wv[4][B];
+    int lu[B], lv[B];
+    bool inside = true;
+    for (int k = 0; k < B; ++k)
+    {
+      const double x = xs[i0 + k], y = ys[i0 + k];
+      const int fx = static_cast<int>(x) - (x < static_cast<int>(x) ? 1 : 0);
+      const int fy = static_cast<int>(y) - (y < static_cast<int>(y) ? 1 : 0);
+      const double t = x - fx, q = y - fy;
+      const double t2 = t * t, t3 = t2 * t, q2 = q * q, q3 = q2 * q;
+      wu[0][k] = (1 - t) * (1 - t) * (1 - t) * (1.0 / 6.0);
+      wu[1][k] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
+      wu[2][k] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
+      wu[3][k] = t3 * (1.0 / 6.0);
+      wv[0][k] = (1 - q) * (1 - q) * (1 - q) * (1.0 / 6.0);
+      wv[1][k] = (4.0 - 6.0 * q2 + 3.0 * q3) * (1.0 / 6.0);
+      wv[2][k] = (1.0 + 3.0 * (q + q2 - q3)) * (1.0 / 6.0);
+      wv[3][k] = q3 * (1.0 / 6.0);
+      lu[k] = fx - 1;
+      lv[k] = fy - 1;
+      inside = inside && ws[i0 + k] > 0 && x > 1.0 && x < nu - 3.0 && y > 1.0 && y < nv - 3.0;
+    }
+    if (!inside)
+    {
+      continue;
+    }
+    for (int k = 0; k < B; ++k)
+    {
+      const double* p = c + static_cast<std::ptrdiff_t>(lv[k]) * nu + lu[k];
+      double s = 0.0;
+      for (int b = 0; b < 4; ++b, p += nu)
+      {
+        s += wv[b][k] * (wu[0][k] * p[0] + wu[1][k] * p[1] + wu[2][k] * p[2] + wu[3][k] * p[3]);
+      }
+      dst[i0 + k] = static_cast<float>(ws[i0 + k] * s);
+      done[i0 + k] = 1;
+    }
+  }
+}
+
+/// One pixel row of SplineToScreenProjective for grid degree N on pixels [first, end) (the others
+/// are 0): grid coordinates x[i], y[i] and weights w[i] (w <= 0: no ray, the pixel is 0).
+template <int N>
+void ProjectiveRow(const Grid2D& g, const double* x, const double* y, const double* w, int first, int end, int width,
+  float* dst, unsigned char* done)
+{
+  const double reach = 0.5 * (N + 1);
+  double wu[N + 1], wv[N + 1];
+  std::fill(dst, dst + first, 0.0f);
+  std::fill(dst + std::max(first, end), dst + width, 0.0f);
+  std::fill(done + first, done + std::max(first, end), 0);
+  if (N == 3)
+  {
+    CubicProjectiveBlocks(g.Values.data(), g.Nu, g.Nv, x, y, w, first, end, dst, done);
+  }
+  for (int i = first; i < end; ++i)
+  {
+    if (N == 3 && done[i])
+    {
+      continue;
+    }
+    if (!(w[i] > 0) || !(x[i] > -reach) || !(x[i] < g.Nu - 1 + reach) || !(y[i] > -reach) || !(y[i] < g.Nv - 1 + reach))
+    {
+      dst[i] = 0.0f; // no ray, or no node of the grid reaches this pixel
+      continue;
+    }
+    const int lu = SplineWeights<N>(x[i], wu), lv = SplineWeights<N>(y[i], wv);
+    double s = 0.0;
+    for (int b = 0; b <= N; ++b)
+    {
+      const int m = lv + b;
+      if (m < 0 || m >= g.Nv)
+        continue;
+      double r = 0.0;
+      for (int a = 0; a <= N; ++a)
+      {
+        const int l = lu + a;
+        if (l >= 0 && l < g.Nu)
+          r += wu[a] * g.Values[static_cast<std::size_t>(m) * g.Nu + l];
+      }
+      s += wv[b] * r;
+    }
+    dst[i] = static_cast<float>(w[i] * s);
+  }
+}
+
+/// Pixels i of a row (D = d0 + d1 i > 0) whose projective coordinates (n_a0 + n_a1 i) / D lie in
+/// (lo, hi_a): [first, end), one pixel of slack on each side (the per-pixel tests decide).
+void ProjectiveRowRange(const double n0[2], const double n1[2], double d0, double d1, double lo, const double hi[2],
+  int width, int& first, int& end)
+{
+  double a = 0, b = width;
+  // Linear inequalities in i: D > 0, N_a - lo D > 0, hi_a D - N_a > 0.
+  auto positive = [&](double c0, double c1) {
+    if (c1 == 0)
+    {
+      if (!(c0 > 0))
+        b = a;
+      return;
+    }
+    const double r = -c0 / c1;
+    if (c1 > 0)
+      a = std::max(a, r);
+    else
+      b = std::min(b, r);
+  };
+  positive(d0, d1);
+  for (int k = 0; k < 2; ++k)
+  {
+    positive(n0[k] - lo * d0, n1[k] - lo * d1);
+    positive(hi[k] * d0 - n0[k], hi[k] * d1 - n1[k]);
+  }
+  first = b > a ? static_cast<int>(std::max(0.0, std::floor(a) - 1)) : 0;
+  end = b > a ? static_cast<int>(std::min<double>(width, std::ceil(b) + 1)) : 0;
+}
+} // namespace
+
+void SplineToScreenProjective(const Grid2D& g, int n, const double num[2][3], const double den[3], const double ray[3][3],
+  int width, int height, float* out, const ParallelFor& pf)
+{
+  if (n != 0 && n != 1 && n != 3 && n != 5)
+  {
+    throw std::invalid_argument("SplineToScreenProjective: grid degree 0, 1, 3 or 5");
+  }
+  const std::size_t rows = static_cast<std::size_t>(height);
+  const double reach = 0.5 * (n + 1), hi[2] = { g.Nu - 1 + reach, g.Nv - 1 + reach };
+  RunParallel(pf, (rows + 7) / 8, [&](std::size_t b, std::size_t e) {
+    std::vector<double> x(width), y(width), w(width);
+    std::vector<unsigned char> done(width);
+    for (std::size_t jj = 8 * b; jj < std::min(rows, 8 * e); ++jj)
+    {
+      const double j = static_cast<double>(jj);
+      const double n0[2] = { num[0][0] + j * num[0][2], num[1][0] + j * num[1][2] }, n1[2] = { num[0][1], num[1][1] };
+      const double d0 = den[0] + j * den[2];
+      int first = 0, end = 0;
+      ProjectiveRowRange(n0, n1, d0, den[1], -reach, hi, width, first, end);
+      for (int i = first; i < end; ++i)
+      {
+        const double d = d0 + i * den[1];
+        const double r0 = ray[0][0] + i * ray[0][1] + j * ray[0][2];
+        const double r1 = ray[1][0] + i * ray[1][1] + j * ray[1][2];
+        const double r2 = ray[2][0] + i * ray[2][1] + j * ray[2][2];
+        const double inv = d > 0 ? 1.0 / d : 0.0;
+        x[i] = (n0[0] + i * n1[0]) * inv;
+        y[i] = (n0[1] + i * n1[1]) * inv;
+        w[i] = std::sqrt(r0 * r0 + r1 * r1 + r2 * r2) * inv;
+      }
+      float* dst = out + jj * width;
+      switch (n)
+      {
+        case 0:
+          ProjectiveRow<0>(g, x.data(), y.data(), w.data(), first, end, width, dst, done.data());
+          break;
+        case 1:
+          ProjectiveRow<1>(g, x.data(), y.data(), w.data(), first, end, width, dst, done.data());
+          break;
+        case 3:
+          ProjectiveRow<3>(g, x.data(), y.data(), w.data(), first, end, width, dst, done.data());
+          break;
+        default:
+          ProjectiveRow<5>(g, x.data(), y.data(), w.data(), first, end, width, dst, done.data());
+          break;
+      }
+    }
+  });
+}
 } // namespace wsplat

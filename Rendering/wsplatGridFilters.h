@@ -55,5 +55,14 @@ void SplineToScreen(const Grid2D& grid, int degree, double u0, double v0, double
  */
 void SplineToScreenAffine(const Grid2D& grid, int degree, const double z00[2], const double dzdi[2],
   const double dzdj[2], int width, int height, float* out, const ParallelFor& pf = ParallelFor());
+/**
+ * The same for a projective map of the pixels onto the grid, times a weight: pixel (i, j) gets
+ * w(i, j) S(z(i, j)), z_a = N_a(i, j) / D(i, j), w = |R(i, j)| / D(i, j), with N_a, D and the three
+ * components of R affine in (i, j) (coefficients {constant, per i, per j}); pixels with D <= 0 are 0.
+ * The perspective slice grid's pixels (wsplatPerspectiveSlices.h): z the ray's base point, w its
+ * world length per unit of depth.
+ */
+void SplineToScreenProjective(const Grid2D& grid, int degree, const double num[2][3], const double den[3],
+  const double ray[3][3], int width, int height, float* out, const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif

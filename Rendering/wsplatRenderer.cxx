@@ -201,7 +201,11 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
     {
       sum += c;
     }
-    const double cell = f.UseSlices ? std::fabs(glm::determinant(f.Slices.Basis)) : (f.Lsq ? f.H * f.H : screen.Pixel * screen.Pixel);
+    // Perspective slice grid: cells of the base plane in lattice units times |det A|, so that the
+    // sum is the mass of the slices weighted by mu_k^2 (the base plane's ray-space mass).
+    const double cell = f.UsePerspectiveSlices
+      ? f.PerspectiveGrid.Steps.x * f.PerspectiveGrid.Steps.y * std::fabs(glm::determinant(f.A))
+      : (f.UseSlices ? std::fabs(glm::determinant(f.Slices.Basis)) : (f.Lsq ? f.H * f.H : screen.Pixel * screen.Pixel));
     res.GridMass = sum * cell;
     this->ShowAtPixels(f, res);
     if (f.MassFromHistogram)
@@ -228,6 +232,10 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
   const ScreenFrame& frame = f.View->Frame;
   Cache& C = *this->State;
   const double Hw = opt.Step * std::ldexp(1.0, f.Level) * f.SMin; // requested grid step, world units
+  if (f.Lsq && opt.Kernel == SplatKernel::SliceStencils && f.Splats && this->SetUpPerspectiveSlices(blocks, f, res))
+  {
+    return;
+  }
   if (f.Lsq && opt.Kernel == SplatKernel::SliceStencils && !f.Splats)
   {
     std::array<double, 3> targets;
@@ -362,6 +370,10 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
   for (const LevelBlock& b : blocks)
   {
     coefficients += b.View.Size[0] * b.View.Size[1] * b.View.Size[2];
+  }
+  if (f.UsePerspectiveSlices)
+  {
+    return this->SplatPerspectiveGrid(blocks, f, res);
   }
   SplatTally tally;
   const double inf = std::numeric_limits<double>::infinity();
@@ -506,7 +518,11 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
 void SplatRenderer::ShowAtPixels(Frame& f, RenderResult& res)
 {
   const Screen& screen = *f.View;
-  if (f.UseSlices)
+  if (f.UsePerspectiveSlices)
+  {
+    this->ShowPerspectivePixels(f, res);
+  }
+  else if (f.UseSlices)
   {
     // Pixel (i, j) in node coordinates of the grid window.
     const SliceGrid& g = f.Slices;

@@ -235,6 +235,10 @@ private:
   void KeepAboveThreshold(std::vector<LevelBlock>& blocks, Frame& f);
   bool SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void ShowAtPixels(Frame& f, RenderResult& res);
+  // Perspective screens on the perspective slice grid (wsplatPerspectiveSlices.h).
+  bool SetUpPerspectiveSlices(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
+  bool SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
+  void ShowPerspectivePixels(Frame& f, RenderResult& res);
 };
 } // namespace wsplat
 #endif

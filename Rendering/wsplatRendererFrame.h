@@ -11,6 +11,7 @@
 
 #include "wsplatGridFilters.h"
 #include "wsplatPerspective.h"
+#include "wsplatPerspectiveSlices.h"
 #include "wsplatRenderer.h"
 #include "wsplatSliceGrid.h"
 #include "wsplatSliceSplat.h"
@@ -73,6 +74,10 @@ struct SplatRenderer::Cache
   std::vector<double> ErrorKey;
   double Error = 0;
   std::map<std::tuple<int, int, double>, double> Error1D;
+  // Perspective slice grid: stencils and resampling polynomials of the last perspective view.
+  std::vector<double> PerspectiveKey;
+  PerspectiveSliceStencils PerspectiveStencils;
+  PerspectiveWorkspacePtr PerspectiveBuffers = MakePerspectiveWorkspace();
 };
 
 /// One render's inputs and the state passed from stage to stage.
@@ -93,6 +98,8 @@ struct SplatRenderer::Frame
   int Q = 2;
   double Su0 = 0, Sv0 = 0; // offset of the first pixel from the screen centre
   std::unique_ptr<PerspectiveSplats> Splats; // perspective screens: the local affine splats
+  bool UsePerspectiveSlices = false; // perspective screens on the perspective slice grid
+  PerspectiveSliceGrid PerspectiveGrid;
   double Obliquity = 1; // perspective: the largest 1 / cos of a ray's angle to the axis over the box
   double Skip = 0; // |c s| at or below which coefficients are skipped
   double SplatNorm = 0, SupportArea = 0, SignedMass = 0; // the terms of bound (*) of wsplatSkip.h

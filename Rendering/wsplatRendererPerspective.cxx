@@ -78,3 +78,245 @@ void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& 
   }
 }
 } // namespace wsplat
+
+// ---- The perspective slice grid (wsplatPerspectiveSlices.h) ----
+#include "wsplatErrorModel.h"
+#include "wsplatGridFilters.h"
+
+namespace wsplat
+{
+namespace
+{
+/// Grid coordinates of the base point of the ray from the camera through world point p; false
+/// when the ray never reaches the base plane.
+bool BasePoint(const PerspectiveSliceGrid& g, const glm::dmat3& Ainv, const glm::dvec3& origin, const glm::dvec3& camera,
+  const glm::dvec3& p, glm::dvec2& z)
+{
+  const glm::dvec3 r = Ainv * (p - camera);
+  const int S = g.SliceAxis;
+  const double lambda = (g.BaseDepth - g.Camera[S]) / r[S];
+  if (!(lambda > 0) || !std::isfinite(lambda))
+  {
+    return false;
+  }
+  (void)origin;
+  const glm::dvec2 uv = g.CameraUV() + lambda * glm::dvec2(r[g.Axes[0]], r[g.Axes[1]]);
+  z = uv / g.Steps;
+  return std::isfinite(z.x) && std::isfinite(z.y);
+}
+} // namespace
+
+bool SplatRenderer::SetUpPerspectiveSlices(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
+  Cache& C = *this->State;
+  const PerspectiveCamera& cam = f.Splats->Camera();
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    lo = glm::min(lo, k);
+    hi = glm::max(hi, k);
+  }, false);
+  if (!(lo.x <= hi.x))
+  {
+    return false;
+  }
+  const double Hw = opt.Step * std::ldexp(1.0, f.Level) * f.SMin; // requested grid step, world units
+  std::array<double, 3> targets;
+  for (int i = 0; i < 3; ++i)
+  {
+    targets[i] = Hw / glm::length(f.A[i]);
+  }
+  std::vector<glm::dvec3> corners;
+  for (int corner = 0; corner < 4; ++corner)
+  {
+    corners.push_back(f.View->Center + ((corner & 1) ? -f.Su0 : f.Su0) * f.View->Frame.X +
+      ((corner & 2) ? -f.Sv0 : f.Sv0) * f.View->Frame.Y);
+  }
+  PerspectiveSliceGrid g;
+  if (!MakePerspectiveSliceGrid(f.A, f.Geometry->Origin, cam, f.View->Center, targets, lo, hi, opt.SplatDegree, g, corners) ||
+    !(std::min(g.Steps.x, g.Steps.y) >= 1.0 / 16) || !(std::max(g.Steps.x, g.Steps.y) <= 16.0))
+  {
+    return false; // the cone-beam table path
+  }
+  f.PerspectiveGrid = g;
+  f.UsePerspectiveSlices = true;
+  const long long k0 = static_cast<long long>(lo[g.SliceAxis]), k1 = static_cast<long long>(hi[g.SliceAxis]);
+  std::vector<double> key;
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      key.push_back(f.A[c][r]);
+    }
+    key.push_back(f.Geometry->Origin[c]);
+    key.push_back(cam.Position[c]);
+    key.push_back(f.View->Center[c]);
+  }
+  key.insert(key.end(), { g.Steps.x, g.Steps.y, static_cast<double>(opt.SplatDegree), static_cast<double>(f.Ng),
+                          static_cast<double>(k0), static_cast<double>(k1) });
+  if (key != C.PerspectiveKey)
+  {
+    C.PerspectiveKey.clear();
+    C.PerspectiveStencils.Build(g, opt.SplatDegree, f.Ng, k0, k1, opt.Parallel);
+    C.PerspectiveKey = key;
+  }
+  else
+  {
+    res.TableReused = true;
+  }
+  // Eq. (10) of the least magnified slice (a grid step h / m_min against its lattice), tensor model;
+  // m_min rounded to three digits, so that a turning camera re-uses the quadratures.
+  const double mScale = std::pow(10.0, std::floor(std::log10(res.MagnificationMin)) - 2);
+  const double mRounded = std::round(res.MagnificationMin / mScale) * mScale;
+  const auto ekey = std::make_tuple(opt.SplatDegree, f.Ng, opt.Step / mRounded);
+  auto it = C.Error1D.find(ekey);
+  if (it == C.Error1D.end())
+  {
+    if (C.Error1D.size() > 4096)
+      C.Error1D.clear();
+    it = C.Error1D.emplace(ekey, error::Relative1D(opt.SplatDegree, f.Ng, opt.Step / mRounded)).first;
+  }
+  const double e = it->second;
+  res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
+  res.SliceGrid = true;
+  res.SliceAxis = g.SliceAxis;
+  res.GridSteps = { { g.Steps.x, g.Steps.y } };
+  res.Step = g.Steps.x * glm::length(f.A[g.Axes[0]]) / (std::ldexp(1.0, f.Level) * f.SMin);
+  res.GridStep = std::sqrt(g.Steps.x * g.Steps.y * glm::length(glm::cross(f.A[g.Axes[0]], f.A[g.Axes[1]])));
+  return true;
+}
+
+bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
+  const Screen& screen = *f.View;
+  const PerspectiveSliceGrid& g = f.PerspectiveGrid;
+  const PerspectiveSliceStencils& st = this->State->PerspectiveStencils;
+  const int n = opt.SplatDegree;
+  std::size_t coefficients = 0;
+  for (const LevelBlock& b : blocks)
+  {
+    coefficients += b.View.Size[0] * b.View.Size[1] * b.View.Size[2];
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  // The blocks' footprint on the base plane (the homothety of every corner), widened by the
+  // resampling's reach, the stencils and the filters' margins.
+  glm::dvec2 zmin(inf), zmax(-inf);
+  double muMax = 0;
+  ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    const glm::dvec2 z = g.Position(glm::dvec2(k[g.Axes[0]], k[g.Axes[1]]), k[g.SliceAxis]);
+    zmin = glm::min(zmin, z);
+    zmax = glm::max(zmax, z);
+    muMax = std::max(muMax, g.Magnification(k[g.SliceAxis]));
+  });
+  const glm::dmat3 Ainv = glm::inverse(f.A);
+  glm::dvec2 smin(inf), smax(-inf);
+  bool screenBounded = true;
+  for (int corner = 0; corner < 4; ++corner)
+  {
+    const glm::dvec3 p = screen.Center + ((corner & 1) ? -f.Su0 : f.Su0) * screen.Frame.X +
+      ((corner & 2) ? -f.Sv0 : f.Sv0) * screen.Frame.Y;
+    glm::dvec2 z;
+    if (!BasePoint(g, Ainv, f.Geometry->Origin, screen.Camera, p, z))
+    {
+      screenBounded = false;
+      break;
+    }
+    smin = glm::min(smin, z);
+    smax = glm::max(smax, z);
+  }
+  // The filters' margin: the two Gram inverses' composite response (double poles) needs a few
+  // nodes more than one; (H) reaches two nodes.
+  const int m = detail::FilterMargin(std::max(n, f.Ng)) + 6 + 2;
+  std::array<long long, 2> lo, hi;
+  for (int a = 0; a < 2; ++a)
+  {
+    if (!(zmin[a] <= zmax[a]))
+    {
+      res.Skipped = coefficients;
+      return false;
+    }
+    const double reach = 0.5 * (n + 1) * (1.0 + muMax / g.Steps[a]);
+    const double fl = std::floor(zmin[a] - reach) + st.First(a) - m;
+    const double fh = std::floor(zmax[a] + reach) + st.First(a) + st.Width(a) + m;
+    double l = fl, h = fh;
+    if (screenBounded)
+    {
+      l = std::max(fl, std::floor(smin[a]) - (f.Ng + 2) - 2 * m);
+      h = std::min(fh, std::ceil(smax[a]) + (f.Ng + 2) + 2 * m);
+    }
+    if (!(l <= h) || h - l > 1e9)
+    {
+      if (h - l > 1e9)
+        throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+      res.Skipped = coefficients;
+      return false; // nothing on screen
+    }
+    lo[a] = static_cast<long long>(l);
+    hi[a] = static_cast<long long>(h);
+  }
+  const double nodes = static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(hi[1] - lo[1] + 1);
+  if (3 * nodes * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
+  {
+    throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+  }
+  const std::array<int, 2> count{ { static_cast<int>(hi[0] - lo[0] + 1), static_cast<int>(hi[1] - lo[1] + 1) } };
+  const ClipSet clip(opt.ClipPlanes, f.Geometry->Origin, f.A, n);
+  SplatTally tally;
+  Grid2D g2;
+  f.Grid = Grid2D();
+  SplatPerspectiveSlices(blocks, st, lo, count, f.Skip, clip, opt.Parallel, *this->State->PerspectiveBuffers,
+    f.Grid.Values, g2.Values, tally);
+  f.Grid.Nu = g2.Nu = count[0];
+  f.Grid.Nv = g2.Nv = count[1];
+  f.Grid.Step = res.GridStep;
+  f.Lo = lo;
+  // The Gram inverse of the resampled lattices (step 1 of wsplatPerspectiveSlices.h), then (H).
+  DualToSpline(f.Grid, n, opt.Parallel);
+  DualToSpline(g2, n, opt.Parallel);
+  CorrectRayDirections(f.Grid.Values, g2.Values, lo, count, g, n, opt.Parallel);
+  res.GridNu = count[0];
+  res.GridNv = count[1];
+  const double cell = std::fabs(glm::determinant(f.A));
+  res.Splats = tally.Splats;
+  res.Skipped = tally.Skipped;
+  res.StencilNodes = tally.StencilNodes;
+  res.SkippedMass = tally.SkippedMass * cell;
+  res.TotalMass = tally.TotalMass * cell;
+  return true;
+}
+
+void SplatRenderer::ShowPerspectivePixels(Frame& f, RenderResult& res)
+{
+  const Screen& screen = *f.View;
+  const PerspectiveSliceGrid& g = f.PerspectiveGrid;
+  const glm::dmat3 Ainv = glm::inverse(f.A);
+  // The ray of pixel (i, j): R = P00 - camera + i P X + j P Y (world), r = A^-1 R (lattice).
+  const glm::dvec3 p00 = screen.Center + f.Su0 * screen.Frame.X + f.Sv0 * screen.Frame.Y;
+  const glm::dvec3 R[3] = { p00 - screen.Camera, screen.Pixel * screen.Frame.X, screen.Pixel * screen.Frame.Y };
+  glm::dvec3 r[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    r[k] = Ainv * R[k];
+  }
+  const int S = g.SliceAxis;
+  const double depth = g.BaseDepth - g.Camera[S];
+  const double sigma = depth > 0 ? 1.0 : -1.0;
+  double num[2][3], den[3], ray[3][3];
+  for (int k = 0; k < 3; ++k)
+  {
+    den[k] = sigma * r[k][S];
+    for (int a = 0; a < 2; ++a)
+    {
+      const int axis = g.Axes[a];
+      // z_a = (c_a + depth r_a / r_S) / h_a - Lo_a.
+      num[a][k] = sigma * ((g.Camera[axis] / g.Steps[a] - static_cast<double>(f.Lo[a])) * r[k][S] + depth / g.Steps[a] * r[k][axis]);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      ray[c][k] = R[k][c];
+    }
+  }
+  SplineToScreenProjective(f.Grid, f.Ng, num, den, ray, screen.Width, screen.Height, res.Image.data(), f.Opt->Parallel);
+}
+} // namespace wsplat

@@ -44,5 +44,10 @@ constexpr int Lanes = 32; // output nodes per accumulator block (the image rows 
  */
 void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
   double* out);
+
+/// The same float sums added to two rows: out0[x] += scale0 sum, out1[x] += scale1 sum (the
+/// perspective slice splat's G_0 and G_2, wsplatPerspectiveSlices.h).
+void CorrelateRowPair(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
+  double scale0, double* out0, double scale1, double* out1);
 } // namespace wsplat
 #endif

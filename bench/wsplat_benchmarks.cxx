@@ -188,9 +188,8 @@ void BM_SplineToScreenAffine(benchmark::State& state)
   }
 }
 
-void BM_Frame(benchmark::State& state)
+const std::vector<wsplat::pyramid::Level<float>>& BlobLevels()
 {
-  // One Method-2 frame (tables cached, as while the camera pans) of level j, 128^3 -> 512^2.
   static std::vector<wsplat::pyramid::Level<float>> levels;
   const std::size_t M = 128;
   if (levels.empty())
@@ -206,6 +205,13 @@ void BM_Frame(benchmark::State& state)
     o.ComputeDetails = false;
     levels = wsplat::pyramid::Build<float>(s.data(), { { M, M, M } }, o);
   }
+  return levels;
+}
+
+void BM_Frame(benchmark::State& state)
+{
+  // One Method-2 frame (tables cached, as while the camera pans) of level j, 128^3 -> 512^2.
+  const auto& levels = BlobLevels();
   const int j = static_cast<int>(state.range(0));
   const wsplat::LevelView v = wsplat::ViewOf(levels[j]);
   wsplat::VolumeGeometry g;
@@ -225,6 +231,44 @@ void BM_Frame(benchmark::State& state)
   }
   state.counters["splats"] = static_cast<double>(v.Size[0] * v.Size[1] * v.Size[2]);
 }
+
+// A frame of level j (arg 0) of the 128^3 blobs at 512^2 while the camera turns 0.5 degrees a
+// frame (a new view each frame: set-up included), parallel (arg 1 = 0) or a cone beam 1.6 widths
+// away with a 30-degree view (arg 1 = 1, the CLI's --camera-distance 204.8); grid step h = 1.
+void BM_TurningFrame(benchmark::State& state)
+{
+  const auto& levels = BlobLevels();
+  const int j = static_cast<int>(state.range(0));
+  const bool cone = state.range(1) == 1;
+  wsplat::LevelView v = wsplat::ViewOf(levels[j]);
+  const wsplat::LineSummary lines = wsplat::SummarizeLines(v); // as the mapper and the CLI keep them
+  v.Lines = &lines;
+  wsplat::VolumeGeometry g;
+  wsplat::RenderOptions o;
+  o.Parallel = wsplat::SMPParallelFor();
+  o.SkipFraction = 0.1;
+  wsplat::SplatRenderer r;
+  double angle = 0, setup = 0, splat = 0, filters = 0;
+  std::size_t frames = 0;
+  for (auto _ : state)
+  {
+    angle += 0.5 * 3.14159265358979 / 180;
+    const glm::dvec3 d(0.48 * std::cos(angle) + 0.36 * std::sin(angle), -0.36 * std::cos(angle) + 0.48 * std::sin(angle), 0.8);
+    const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp(d, { 0, 1, 0 });
+    wsplat::Screen sc = wsplat::SplatRenderer::FitScreen(g, levels[0].Size, f, 512, 512);
+    if (cone)
+      sc = wsplat::SplatRenderer::ConeBeam(sc, 1.6 * 128, 30.0);
+    auto res = r.Render(v, j, g, sc, o);
+    setup += res.TablesSeconds;
+    splat += res.SplatSeconds;
+    filters += res.FiltersSeconds;
+    ++frames;
+    benchmark::DoNotOptimize(res.Image.data());
+  }
+  state.counters["setup_ms"] = 1e3 * setup / std::max<std::size_t>(1, frames);
+  state.counters["splat_ms"] = 1e3 * splat / std::max<std::size_t>(1, frames);
+  state.counters["filters_ms"] = 1e3 * filters / std::max<std::size_t>(1, frames);
+}
 } // namespace
 
 BENCHMARK(BM_PrefilterOurs)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -237,4 +281,5 @@ BENCHMARK(BM_SliceStencils)->Args({ 4, 3 })->Args({ 2, 3 })->Args({ 1, 3 })->Arg
 BENCHMARK(BM_SliceGridError)->Args({ 4, 3 })->Args({ 1, 3 })->Args({ 4, 1 })->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SplineToScreenAffine)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Frame)->Args({ 0, 2 })->Args({ 2, 2 })->Args({ 0, 0 })->Args({ 1, 0 })->Args({ 2, 0 })->Args({ 3, 0 })->Args({ 4, 0 })->Args({ 0, 1 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TurningFrame)->Args({ 0, 0 })->Args({ 0, 1 })->Args({ 2, 0 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -1,0 +1,376 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The perspective slice grid: its geometry, the resampling cross-Gram tau_rho, the stencils of
+// its slices and the ray-direction step (H) (wsplatPerspectiveSlices.h).
+#include "wsplatPerspectiveSlices.h"
+
+#include "wsplatLineKernels.h"
+#include "wsplatSliceGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace wsplat
+{
+namespace
+{
+double Binomial(int n, int k)
+{
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i)
+  {
+    r = r * (n - k + i) / i;
+  }
+  return r;
+}
+
+/// The truncated-power terms of tau_rho: tau(x) = sum_i W_i (x + O_i)_+^(2n+1) for x <= 0.
+void GramTerms(int n, double rho, std::vector<double>& offsets, std::vector<double>& weights)
+{
+  if (n < 1 || n > 5 || n % 2 == 0)
+  {
+    throw std::invalid_argument("ScaledGram: the spline degree must be 1, 3 or 5");
+  }
+  if (!(rho > 0) || !std::isfinite(rho))
+  {
+    throw std::invalid_argument("ScaledGram: the scale must be positive and finite");
+  }
+  double factorial = 1.0;
+  for (int i = 2; i <= 2 * n + 1; ++i)
+  {
+    factorial *= i;
+  }
+  const double scale = 1.0 / (std::pow(rho, n) * factorial);
+  offsets.clear();
+  weights.clear();
+  for (int i = 0; i <= n + 1; ++i)
+  {
+    for (int j = 0; j <= n + 1; ++j)
+    {
+      offsets.push_back(0.5 * (n + 1) * (1.0 + rho) - i - rho * j);
+      weights.push_back(((i + j) % 2 ? -1.0 : 1.0) * Binomial(n + 1, i) * Binomial(n + 1, j) * scale);
+    }
+  }
+}
+
+// Fourth-order central differences (zero beyond the window), in units of the node spacing.
+inline double At(const double* f, long long i, long long n, std::ptrdiff_t s)
+{
+  return i >= 0 && i < n ? f[i * s] : 0.0;
+}
+inline double First(const double* f, long long i, long long n, std::ptrdiff_t s)
+{
+  return (At(f, i - 2, n, s) - 8.0 * At(f, i - 1, n, s) + 8.0 * At(f, i + 1, n, s) - At(f, i + 2, n, s)) / 12.0;
+}
+inline double Second(const double* f, long long i, long long n, std::ptrdiff_t s)
+{
+  return (-At(f, i - 2, n, s) + 16.0 * At(f, i - 1, n, s) - 30.0 * At(f, i, n, s) + 16.0 * At(f, i + 1, n, s) -
+           At(f, i + 2, n, s)) / 12.0;
+}
+} // namespace
+
+double ScaledGram(int n, double rho, double d)
+{
+  std::vector<double> o, w;
+  GramTerms(n, rho, o, w);
+  const double x = -std::fabs(d);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < o.size(); ++i)
+  {
+    const double t = x + o[i];
+    if (t > 0)
+    {
+      sum += w[i] * std::pow(t, 2 * n + 1);
+    }
+  }
+  return sum;
+}
+
+ScaledGramPolynomial::ScaledGramPolynomial(int n, double rho)
+{
+  std::vector<double> o, w;
+  GramTerms(n, rho, o, w);
+  this->R = 0.5 * (n + 1) * (1.0 + rho);
+  this->Terms = 2 * n + 2;
+  // Breakpoints of the left half [-R, 0]: -O_i where O_i >= 0.
+  std::vector<double> knots{ 0.0 };
+  for (double oi : o)
+  {
+    if (oi > 0)
+    {
+      knots.push_back(-oi);
+    }
+  }
+  std::sort(knots.begin(), knots.end());
+  std::vector<double> unique;
+  for (double k : knots)
+  {
+    if (unique.empty() || k - unique.back() > 1e-12 * this->R)
+    {
+      unique.push_back(k);
+    }
+  }
+  const int degree = 2 * n + 1;
+  double binomial[12];
+  for (int q = 0; q <= degree; ++q)
+  {
+    binomial[q] = Binomial(degree, q);
+  }
+  std::vector<double> c(this->Terms);
+  for (std::size_t p = 0; p + 1 < unique.size(); ++p)
+  {
+    const double a = unique[p], mid = 0.5 * (unique[p] + unique[p + 1]);
+    std::fill(c.begin(), c.end(), 0.0);
+    for (std::size_t i = 0; i < o.size(); ++i)
+    {
+      if (mid + o[i] <= 0)
+      {
+        continue; // inactive on this piece
+      }
+      // (t + a + o)^degree = sum_q C(degree, q) (a + o)^(degree - q) t^q.
+      const double base = a + o[i];
+      double power = w[i];
+      for (int q = degree; q >= 0; --q)
+      {
+        c[q] += binomial[q] * power;
+        power *= base;
+      }
+    }
+    this->Left.push_back(a);
+    this->Coefficients.insert(this->Coefficients.end(), c.begin(), c.end());
+  }
+}
+
+double ScaledGramPolynomial::Evaluate(double d) const
+{
+  const double x = -std::fabs(d);
+  if (!(x > -this->R) || this->Left.empty())
+  {
+    return 0.0;
+  }
+  // The last piece whose left end is at or below x.
+  std::size_t p = static_cast<std::size_t>(std::upper_bound(this->Left.begin(), this->Left.end(), x) - this->Left.begin());
+  p = p == 0 ? 0 : p - 1;
+  const double t = x - this->Left[p];
+  const double* c = this->Coefficients.data() + p * this->Terms;
+  double v = c[this->Terms - 1];
+  for (int q = this->Terms - 2; q >= 0; --q)
+  {
+    v = v * t + c[q];
+  }
+  return v;
+}
+
+void LineResample::Build(const ScaledGramPolynomial& tau, double rho, double y0, int count)
+{
+  const double R = tau.Radius();
+  // The integers of the open interval (y - R, y + R): at most ceil(2 R).
+  this->Width = std::max(1, static_cast<int>(std::ceil(2 * R)));
+  this->Offset.assign(std::max(0, count), 0);
+  this->Weights.assign(static_cast<std::size_t>(std::max(0, count)) * this->Width, 0.0);
+  if (count <= 0)
+  {
+    this->First = 0;
+    this->Outputs = 0;
+    return;
+  }
+  this->First = static_cast<long long>(std::floor(y0 - R)) + 1;
+  long long last = this->First;
+  for (int k = 0; k < count; ++k)
+  {
+    const double y = y0 + rho * k;
+    const long long m0 = static_cast<long long>(std::floor(y - R)) + 1;
+    this->Offset[k] = static_cast<int>(m0 - this->First);
+    double* w = this->Weights.data() + static_cast<std::size_t>(k) * this->Width;
+    for (int q = 0; q < this->Width; ++q)
+    {
+      w[q] = tau.Evaluate(static_cast<double>(m0 + q) - y);
+    }
+    last = std::max(last, m0 + this->Width - 1);
+  }
+  this->Outputs = static_cast<int>(last - this->First + 1);
+}
+
+glm::dvec2 PerspectiveSliceGrid::Phase(long long kS) const
+{
+  const glm::dvec2 z = this->Position(this->Reference, static_cast<double>(kS));
+  return z - glm::floor(z);
+}
+
+bool MakePerspectiveSliceGrid(const glm::dmat3& A, const glm::dvec3& origin, const PerspectiveCamera& camera,
+  const glm::dvec3& center, const std::array<double, 3>& targets, const glm::dvec3& lo, const glm::dvec3& hi,
+  int degree, PerspectiveSliceGrid& g, const std::vector<glm::dvec3>& screenCorners, double maxSlope, double maxTurn)
+{
+  if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
+  {
+    return false;
+  }
+  const glm::dmat3 Ainv = glm::inverse(A);
+  const glm::dvec3 c = Ainv * (camera.Position - origin);
+  const glm::dvec3 ctr = Ainv * (center - origin);
+  const glm::dvec3 t = center - camera.Position;
+  if (!std::isfinite(c.x + c.y + c.z + ctr.x + ctr.y + ctr.z) || !(glm::length(t) > 0))
+  {
+    return false;
+  }
+  // Every basis function of a slice lies within the support's reach of its slice (plus slack).
+  const double reach = 0.5 * (degree + 1) + 1e-6;
+  // Grid axis 1 is the lattice's contiguous axis x where it can be (the splat reads its rows).
+  static const int choices[3][3] = { { 2, 1, 0 }, { 1, 2, 0 }, { 0, 2, 1 } };
+  double best = 0.0;
+  int pick = -1;
+  for (int k = 0; k < 3; ++k)
+  {
+    const int S = choices[k][0], U = choices[k][1], V = choices[k][2];
+    const bool outside = c[S] < lo[S] - reach || c[S] > hi[S] + reach;
+    // The centre must lie on the slices' side of the camera (the base plane through it).
+    const bool sameSide = (ctr[S] - c[S]) * (0.5 * (lo[S] + hi[S]) - c[S]) > 0;
+    if (!outside || !sameSide)
+    {
+      continue;
+    }
+    // The reference ray's slope sets the stencils' smear; how far the rays through the box turn
+    // from it, the ray-direction step (H).
+    const glm::dvec2 s0 = (glm::dvec2(ctr[U], ctr[V]) - glm::dvec2(c[U], c[V])) / (ctr[S] - c[S]);
+    // Only rays on the screen count: the box corners' slopes clamped to the screen's slope range.
+    glm::dvec2 slo(-std::numeric_limits<double>::infinity()), shi(std::numeric_limits<double>::infinity());
+    if (screenCorners.size() == 4)
+    {
+      glm::dvec2 a(std::numeric_limits<double>::infinity()), b(-std::numeric_limits<double>::infinity());
+      bool all = true;
+      for (const glm::dvec3& p : screenCorners)
+      {
+        const glm::dvec3 r = Ainv * (p - camera.Position);
+        const double side = r[S] * (ctr[S] - c[S]);
+        all = all && side > 0;
+        const glm::dvec2 s(r[U] / r[S], r[V] / r[S]);
+        a = glm::min(a, s);
+        b = glm::max(b, s);
+      }
+      if (all)
+      {
+        slo = a;
+        shi = b;
+      }
+    }
+    double turn = 0.0;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      glm::dvec3 k3;
+      for (int a = 0; a < 3; ++a)
+      {
+        k3[a] = ((corner >> a) & 1) ? hi[a] : lo[a];
+      }
+      const glm::dvec2 s = glm::clamp((glm::dvec2(k3[U], k3[V]) - glm::dvec2(c[U], c[V])) / (k3[S] - c[S]), slo, shi);
+      turn = std::max({ turn, std::fabs(s.x - s0.x), std::fabs(s.y - s0.y) });
+    }
+    if (!(std::max(std::fabs(s0.x), std::fabs(s0.y)) <= maxSlope) || !(turn <= maxTurn))
+    {
+      continue;
+    }
+    const double area = std::fabs(glm::dot(glm::cross(A[U], A[V]), t));
+    if (area > best * (1.0 + 1e-12))
+    {
+      best = area;
+      pick = k;
+    }
+  }
+  if (pick < 0)
+  {
+    return false;
+  }
+  g.SliceAxis = choices[pick][0];
+  g.Axes = { { choices[pick][1], choices[pick][2] } };
+  g.Steps = glm::dvec2(targets[g.Axes[0]], targets[g.Axes[1]]);
+  if (!(g.Steps.x > 0) || !(g.Steps.y > 0) || !std::isfinite(g.Steps.x + g.Steps.y))
+  {
+    return false;
+  }
+  g.Camera = c;
+  g.BaseDepth = ctr[g.SliceAxis];
+  const glm::dvec2 cuv(ctr[g.Axes[0]], ctr[g.Axes[1]]);
+  g.Reference = glm::floor(cuv + 0.5);
+  g.Slope = (cuv - g.CameraUV()) / (g.BaseDepth - c[g.SliceAxis]);
+  return std::isfinite(g.Slope.x + g.Slope.y);
+}
+
+void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, int ng, long long firstSlice,
+  long long lastSlice, const ParallelFor& pf)
+{
+  if (lastSlice < firstSlice)
+  {
+    throw std::invalid_argument("perspective slice stencils: empty slice range");
+  }
+  this->Grid = grid;
+  this->FirstSlice = firstSlice;
+  this->LastSlice = lastSlice;
+  this->Degree = n;
+  const UniformPiecewisePolynomial& K = CachedScaledCorrelation(n, ng, 1, 1);
+  for (int a = 0; a < 2; ++a)
+  {
+    // The smear is largest at the slice nearest the camera (mu is monotonic in kS).
+    const double smear = std::max(std::fabs(grid.Smear(firstSlice)[a]), std::fabs(grid.Smear(lastSlice)[a]));
+    const double R = -K.GetBegin() + 0.5 * (n + 1) * smear;
+    this->D0[a] = static_cast<int>(std::floor(-R)) + 1;
+    this->W[a] = static_cast<int>(std::ceil(R + 1.0)) - this->D0[a];
+  }
+  const std::size_t slices = static_cast<std::size_t>(lastSlice - firstSlice + 1);
+  const std::size_t per = static_cast<std::size_t>(this->W[0]) * this->W[1];
+  this->Values.assign(slices * per, 0.0f);
+  this->Tau.assign(2 * slices, ScaledGramPolynomial());
+  RunParallel(pf, slices, [&](std::size_t s0, std::size_t s1) {
+    std::vector<double> G(per);
+    for (std::size_t s = s0; s < s1; ++s)
+    {
+      const long long kS = firstSlice + static_cast<long long>(s);
+      const glm::dvec2 c = grid.Smear(kS), phase = grid.Phase(kS);
+      std::fill(G.begin(), G.end(), 0.0);
+      AccumulateLineIntegral(n, K, K, c.x, c.y, phase.x, phase.y, this->D0[0], this->W[0], this->D0[1], this->W[1],
+        1.0, G.data());
+      RoundPreservingSum(G.data(), per, 1.0, this->Values.data() + s * per);
+      const double mu = grid.Magnification(static_cast<double>(kS));
+      for (int a = 0; a < 2; ++a)
+      {
+        this->Tau[2 * s + a] = ScaledGramPolynomial(n, mu / grid.Steps[a]);
+      }
+    }
+  });
+}
+
+void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::array<long long, 2>& lo,
+  const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int n, const ParallelFor& pf)
+{
+  const long long Nu = count[0], Nv = count[1];
+  const std::size_t nodes = static_cast<std::size_t>(Nu) * static_cast<std::size_t>(Nv);
+  if (nodes == 0 || g0.size() != nodes || g2.size() != nodes)
+  {
+    return;
+  }
+  const double variance = (n + 1) / 12.0;
+  const glm::dvec2 s0 = grid.Slope / grid.Steps;
+  // d_v G_2 once, for the mixed derivative.
+  std::vector<double> g2v(nodes);
+  RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t j0, std::size_t j1) {
+    for (std::size_t j = j0; j < j1; ++j)
+      for (long long i = 0; i < Nu; ++i)
+        g2v[j * Nu + i] = First(g2.data() + i, static_cast<long long>(j), Nv, Nu);
+  });
+  RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t j0, std::size_t j1) {
+    for (std::size_t j = j0; j < j1; ++j)
+    {
+      const double* row = g2.data() + j * Nu;
+      const double* rowv = g2v.data() + j * Nu;
+      for (long long i = 0; i < Nu; ++i)
+      {
+        const glm::dvec2 s = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0] + i), static_cast<double>(lo[1]) + j));
+        const double D00 = s.x * s.x - s0.x * s0.x, D01 = s.x * s.y - s0.x * s0.y, D11 = s.y * s.y - s0.y * s0.y;
+        const double uu = Second(row, i, Nu, 1);
+        const double uv = First(rowv, i, Nu, 1);
+        const double vv = Second(g2.data() + i, static_cast<long long>(j), Nv, Nu);
+        g0[j * Nu + i] += 0.5 * variance * (D00 * uu + 2.0 * D01 * uv + D11 * vv);
+      }
+    }
+  });
+}
+} // namespace wsplat

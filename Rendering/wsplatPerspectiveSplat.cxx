@@ -1,0 +1,515 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The splat step of the perspective slice grid (wsplatPerspectiveSlices.h): every slice of every
+// block resampled onto its unit lattice (the separable cross-Gram) and correlated with its stencil
+// into G_0 and mu^2 G_2.
+#include "wsplatPerspectiveSlices.h"
+
+#include "wsplatSliceCorrelate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace wsplat
+{
+namespace
+{
+/// One resampled slice as a zero-padded float image: element (i0, i1) is resampled node Node + i.
+struct SliceImage
+{
+  std::vector<float> Data;
+  int N0 = 0, N1 = 0;
+  std::ptrdiff_t Stride = 0;
+  std::array<long long, 2> Node{ { 0, 0 } };
+  long long Slice = 0;              // global slice index
+  std::vector<int> RowFirst, RowLast; // nonzero columns of each row (First > Last: none)
+  double Scale = 1.0;               // a power of two: the image holds b / Scale
+  double Weight2 = 1.0;             // mu^2
+  bool Empty = true;
+};
+
+struct Unit
+{
+  std::size_t Block;
+  long long Slice; // local index along the slice axis
+};
+
+/// Per-thread scratch of the gather and resampling.
+struct Scratch
+{
+  std::vector<double> Row, AlongU, Transposed, Rows;
+  LineResample TU, TV;
+};
+
+/// acc[i] += w src[i], i in [first, last].
+WSPLAT_TARGET_CLONES
+void AddScaledRow(double w, const double* src, int first, int last, double* acc)
+{
+  for (int i = first; i <= last; ++i)
+    acc[i] += w * src[i];
+}
+
+/// dst[i] = float(src[i] inverse) for i < n.
+WSPLAT_TARGET_CLONES
+void ToFloatRow(const double* src, int n, double inverse, float* dst)
+{
+  for (int i = 0; i < n; ++i)
+    dst[i] = static_cast<float>(src[i] * inverse);
+}
+
+class PerspectiveSplatter
+{
+public:
+  PerspectiveSplatter(const std::vector<LevelBlock>& blocks, const PerspectiveSliceStencils& st,
+    const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skip, const ClipSet& clip)
+    : Blocks(blocks)
+    , St(st)
+    , G(st.GetGrid())
+    , Lo(lo)
+    , Count(count)
+    , Skip(skip)
+    , Clip(clip)
+  {
+    for (int a = 0; a < 2; ++a)
+    {
+      this->Pad[a] = st.Width(a) - 1;
+    }
+  }
+  void Fill(const Unit& u, SliceImage& img, Scratch& s, SplatTally& t) const;
+  void RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* g0, double* g2) const;
+
+private:
+  /// The inputs along one axis whose resampled splat can reach the window: [first, last] (local).
+  void Reach(const LineResample& T, int a, long long& first, long long& last) const;
+  const std::vector<LevelBlock>& Blocks;
+  const PerspectiveSliceStencils& St;
+  const PerspectiveSliceGrid& G;
+  std::array<long long, 2> Lo;
+  std::array<int, 2> Count;
+  double Skip;
+  const ClipSet& Clip;
+  int Pad[2];
+};
+
+void PerspectiveSplatter::Reach(const LineResample& T, int a, long long& first, long long& last) const
+{
+  // Input k reaches the nodes [First + Offset_k + D0, First + Offset_k + Width - 1 + D0 + W - 1].
+  const long long d0 = this->St.First(a), w = this->St.Width(a);
+  const long long n = static_cast<long long>(T.Offset.size());
+  first = 0;
+  while (first < n && T.First + T.Offset[first] + T.Width - 1 + d0 + w - 1 < this->Lo[a])
+    ++first;
+  last = n - 1;
+  while (last >= first && T.First + T.Offset[last] + d0 > this->Lo[a] + this->Count[a] - 1)
+    --last;
+}
+
+/// Tallies of one gathered row.
+struct RowTally
+{
+  std::size_t Splats = 0;
+  double Total = 0, SkippedMass = 0, Signed = 0;
+  int First = 1 << 30, Last = -1; // kept elements
+};
+
+/**
+ * Copy the elements [a, b) of n coefficients (stride `step`) times their domain shares (rowShare x
+ * share[i]; share may be null) into dst, zero where |c'| <= skip; the others, [0, a) and [b, n),
+ * are out of the window's reach and only tallied.
+ */
+template <class T>
+RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, double skip, double rowShare, const double* share,
+  double* dst)
+{
+  RowTally t;
+  double total[2] = { 0, 0 }, skipped[2] = { 0, 0 }, kept[2] = { 0, 0 };
+  for (int i = 0; i < n; ++i)
+  {
+    const double c = static_cast<double>(src[i * step]) * rowShare * (share ? share[i] : 1.0);
+    const double mag = std::fabs(c);
+    const bool reached = i >= a && i < b;
+    const bool keep = mag > skip && reached;
+    total[i & 1] += mag;
+    skipped[i & 1] += mag <= skip ? mag : 0.0;
+    kept[i & 1] += keep ? c : 0.0;
+    dst[i] = keep ? c : 0.0;
+    if (keep)
+    {
+      t.First = std::min(t.First, i);
+      t.Last = i;
+      ++t.Splats;
+    }
+  }
+  t.Total = total[0] + total[1];
+  t.SkippedMass = skipped[0] + skipped[1];
+  t.Signed = kept[0] + kept[1];
+  return t;
+}
+
+void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, SplatTally& t) const
+{
+  const LevelBlock& blk = this->Blocks[u.Block];
+  const LevelView& v = blk.View;
+  // Rows of the gathered slice run along grid axis 1 (the lattice's contiguous axis where it can).
+  const int S = this->G.SliceAxis, R = this->G.Axes[0], C = this->G.Axes[1];
+  const std::size_t n0 = v.Size[0], n1 = v.Size[1];
+  const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
+  const long long K = blk.Offset[S] + u.Slice;
+  img.Slice = K;
+  img.Empty = true;
+  const double mu = this->G.Magnification(static_cast<double>(K));
+  img.Weight2 = mu * mu;
+  // The in-plane box visited (the kept box's, when restricted).
+  long long lo[2], hi[2];
+  const bool restricted = blk.Restricted && this->Clip.Empty();
+  for (int a = 0; a < 2; ++a)
+  {
+    const int axis = this->G.Axes[a];
+    lo[a] = 0;
+    hi[a] = static_cast<long long>(v.Size[axis]) - 1;
+    if (restricted)
+    {
+      lo[a] = std::max(lo[a], blk.KeptLo[axis]);
+      hi[a] = std::min(hi[a], blk.KeptHi[axis]);
+    }
+  }
+  if (lo[0] > hi[0] || lo[1] > hi[1])
+  {
+    return;
+  }
+  // The resampling of both axes: input k of axis a at grid coordinate Position - phase.
+  const glm::dvec2 phase = this->G.Phase(K);
+  LineResample* T[2] = { &s.TU, &s.TV };
+  long long reach0[2], reach1[2];
+  for (int a = 0; a < 2; ++a)
+  {
+    glm::dvec2 uv(0.0);
+    uv[a] = static_cast<double>(blk.Offset[this->G.Axes[a]] + lo[a]);
+    const double y0 = this->G.Position(uv, static_cast<double>(K))[a] - phase[a];
+    T[a]->Build(this->St.Gram(K, a), mu / this->G.Steps[a], y0, static_cast<int>(hi[a] - lo[a] + 1));
+    this->Reach(*T[a], a, reach0[a], reach1[a]);
+  }
+  const LineResample& T0 = *T[0];
+  const LineResample& T1 = *T[1];
+  const int w0 = static_cast<int>(hi[0] - lo[0] + 1), w1 = static_cast<int>(hi[1] - lo[1] + 1);
+  const int out0 = T0.Outputs, out1 = T1.Outputs;
+  // 1. Gather row r (shares, clipping, skip) and add it into the rows of its band along axis 0.
+  s.Row.resize(static_cast<std::size_t>(w1));
+  s.AlongU.assign(static_cast<std::size_t>(out0) * w1, 0.0);
+  int cFirst = w1, cLast = -1, mFirst = out0, mLast = -1;
+  const double shareS = v.Fraction[S] ? v.Fraction[S][u.Slice] : 1.0;
+  const bool rowsAreLines = C == 0;
+  const bool plain = this->Clip.Empty() && !(v.Lines && !rowsAreLines);
+  const int ca = static_cast<int>(std::max(0LL, reach0[1])), cb = static_cast<int>(std::min<long long>(w1, reach1[1] + 1));
+  for (int r = 0; r < w0; ++r)
+  {
+    long long idx[3];
+    idx[S] = u.Slice;
+    idx[R] = lo[0] + r;
+    idx[C] = lo[1];
+    if (rowsAreLines && v.Lines)
+    {
+      const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
+      if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
+      {
+        // The whole x line is below the threshold: not read.
+        t.Skipped += static_cast<std::size_t>(w1);
+        t.SkippedMass += v.Lines->SumAbs[line];
+        t.TotalMass += v.Lines->SumAbs[line];
+        continue;
+      }
+    }
+    const double rowShare = (v.Fraction[R] ? v.Fraction[R][idx[R]] : 1.0) * shareS;
+    const double* share = v.Fraction[C] ? v.Fraction[C] + lo[1] : nullptr;
+    const std::ptrdiff_t base = idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2];
+    const bool rowReached = r >= reach0[0] && r <= reach1[0];
+    double* row = s.Row.data();
+    RowTally rt;
+    if (plain)
+    {
+      rt = v.Float ? GatherRow(v.Float + base, stride[C], w1, rowReached ? ca : 0, rowReached ? cb : 0, this->Skip, rowShare, share, row)
+                   : GatherRow(v.Double + base, stride[C], w1, rowReached ? ca : 0, rowReached ? cb : 0, this->Skip, rowShare, share, row);
+    }
+    else
+    {
+      for (int i = 0; i < w1; ++i)
+      {
+        idx[C] = lo[1] + i;
+        row[i] = 0.0;
+        if (v.Lines && !rowsAreLines)
+        {
+          const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
+          if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
+          {
+            // A skipped line tallies its mass once: at its first element in this box.
+            ++t.Skipped;
+            if ((S == 0 && u.Slice == 0) || (R == 0 && r == 0))
+            {
+              t.SkippedMass += v.Lines->SumAbs[line];
+              t.TotalMass += v.Lines->SumAbs[line];
+            }
+            continue;
+          }
+        }
+        double c = v.At(base + i * stride[C]) * rowShare * (share ? share[i] : 1.0);
+        if (!this->Clip.Empty() && c != 0.0)
+        {
+          c *= this->Clip.KeptFraction(static_cast<double>(idx[0] + blk.Offset[0]),
+            static_cast<double>(idx[1] + blk.Offset[1]), static_cast<double>(idx[2] + blk.Offset[2]));
+        }
+        const double mag = std::fabs(c);
+        rt.Total += mag;
+        if (mag <= this->Skip)
+        {
+          rt.SkippedMass += mag;
+          continue;
+        }
+        if (!rowReached || i < ca || i >= cb)
+        {
+          continue;
+        }
+        row[i] = c;
+        rt.Signed += c;
+        rt.First = std::min(rt.First, i);
+        rt.Last = i;
+        ++rt.Splats;
+      }
+    }
+    t.TotalMass += rt.Total;
+    t.SkippedMass += rt.SkippedMass;
+    t.SplattedSum += rt.Signed;
+    t.Splats += rt.Splats;
+    t.Skipped += static_cast<std::size_t>(w1) - rt.Splats;
+    if (rt.Last < rt.First)
+      continue;
+    cFirst = std::min(cFirst, rt.First);
+    cLast = std::max(cLast, rt.Last);
+    const double* w = T0.Weights.data() + static_cast<std::size_t>(r) * T0.Width;
+    for (int q = 0; q < T0.Width; ++q)
+    {
+      if (w[q] != 0.0)
+        AddScaledRow(w[q], row, rt.First, rt.Last, s.AlongU.data() + static_cast<std::size_t>(T0.Offset[r] + q) * w1);
+    }
+    mFirst = std::min(mFirst, T0.Offset[r]);
+    mLast = std::max(mLast, T0.Offset[r] + T0.Width - 1);
+  }
+  if (cLast < cFirst)
+  {
+    return;
+  }
+  // 2. Transpose (columns of the gathered slice become rows), then the pass along axis 1, output
+  // row by output row (inputs c with Offset_c <= m < Offset_c + Width).
+  const int span = mLast - mFirst + 1;
+  s.Transposed.assign(static_cast<std::size_t>(w1) * span, 0.0);
+  for (int m = mFirst; m <= mLast; ++m)
+  {
+    const double* src = s.AlongU.data() + static_cast<std::size_t>(m) * w1;
+    for (int c = cFirst; c <= cLast; ++c)
+      s.Transposed[static_cast<std::size_t>(c) * span + (m - mFirst)] = src[c];
+  }
+  img.N0 = out0;
+  img.N1 = out1;
+  img.Node = { { T0.First, T1.First } };
+  img.Stride = img.N0 + 2 * this->Pad[0] + Lanes;
+  img.Data.resize(static_cast<std::size_t>(img.Stride) * (img.N1 + 2 * this->Pad[1]));
+  img.RowFirst.assign(static_cast<std::size_t>(out1), out0);
+  img.RowLast.assign(static_cast<std::size_t>(out1), -1);
+  s.Rows.assign(static_cast<std::size_t>(out1) * out0, 0.0);
+  double largest = 0.0;
+  int ja = cFirst;
+  for (int m = 0; m < out1; ++m)
+  {
+    while (ja <= cLast && T1.Offset[ja] + T1.Width - 1 < m)
+      ++ja;
+    double* out = s.Rows.data() + static_cast<std::size_t>(m) * out0;
+    bool any = false;
+    for (int c = ja; c <= cLast && T1.Offset[c] <= m; ++c)
+    {
+      const double w = T1.Weights[static_cast<std::size_t>(c) * T1.Width + (m - T1.Offset[c])];
+      if (w == 0.0)
+        continue;
+      AddScaledRow(w, s.Transposed.data() + static_cast<std::size_t>(c) * span - mFirst, mFirst, mLast, out);
+      any = true;
+    }
+    if (!any)
+      continue;
+    img.RowFirst[m] = mFirst;
+    img.RowLast[m] = mLast;
+    for (int i = mFirst; i <= mLast; ++i)
+      largest = std::max(largest, std::fabs(out[i]));
+  }
+  if (!(largest > 0) || !std::isfinite(largest))
+  {
+    return;
+  }
+  // The float image: b / 2^e (e of the largest |b|), so that float neither overflows nor underflows.
+  img.Scale = std::ldexp(1.0, std::ilogb(largest));
+  const double inverse = 1.0 / img.Scale;
+  float* d = img.Data.data();
+  std::fill(d, d + this->Pad[1] * img.Stride, 0.0f);
+  std::fill(d + (this->Pad[1] + img.N1) * img.Stride, d + img.Data.size(), 0.0f);
+  for (int m = 0; m < out1; ++m)
+  {
+    float* row = d + (this->Pad[1] + m) * img.Stride;
+    std::fill(row, row + this->Pad[0], 0.0f);
+    std::fill(row + this->Pad[0] + img.N0, row + img.Stride, 0.0f);
+    ToFloatRow(s.Rows.data() + static_cast<std::size_t>(m) * out0, out0, inverse, row + this->Pad[0]);
+  }
+  img.Empty = false;
+}
+
+void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* g0, double* g2) const
+{
+  const int sw = this->St.Width(0), sh = this->St.Width(1);
+  const int planeW = this->Count[0];
+  for (const SliceImage* ip : images)
+  {
+    const SliceImage& img = *ip;
+    // Output node of image element 0 with stencil offset 0 (window coordinates).
+    const long long outX0 = img.Node[0] + this->St.First(0) - this->Lo[0];
+    const long long outY0 = img.Node[1] + this->St.First(1) - this->Lo[1];
+    const float* stencil = this->St.Stencil(img.Slice);
+    const long long ya = std::max<long long>(y0 - outY0, 0);
+    const long long yb = std::min<long long>(y1 - outY0, img.N1 + sh - 1);
+    const long long xLo = std::max<long long>(0, -outX0);
+    const long long xHi = std::min<long long>(img.N0 + sw - 1, planeW - outX0);
+    for (long long y = ya; y < yb; ++y)
+    {
+      int first = img.N0, last = -1;
+      for (long long r = std::max<long long>(0, y - sh + 1); r <= std::min<long long>(y, img.N1 - 1); ++r)
+      {
+        first = std::min(first, img.RowFirst[r]);
+        last = std::max(last, img.RowLast[r]);
+      }
+      if (last < first)
+        continue;
+      const long long xa = std::max<long long>(xLo, first), xb = std::min<long long>(xHi, last + sw);
+      if (xa >= xb)
+        continue;
+      const float* origin = img.Data.data() + (y + this->Pad[1]) * img.Stride + this->Pad[0];
+      const std::size_t out = static_cast<std::size_t>(outY0 + y) * planeW + static_cast<std::size_t>(outX0);
+      CorrelateRowPair(origin, img.Stride, stencil, sw, sh, static_cast<int>(xa), static_cast<int>(xb), img.Scale,
+        g0 + out, img.Scale * img.Weight2, g2 + out);
+    }
+  }
+}
+} // namespace
+
+struct PerspectiveWorkspace
+{
+  std::vector<SliceImage> Images; // kept between renders: no page faults for the same sizes
+};
+
+PerspectiveWorkspacePtr MakePerspectiveWorkspace()
+{
+  return PerspectiveWorkspacePtr(new PerspectiveWorkspace, [](PerspectiveWorkspace* w) { delete w; });
+}
+
+void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const PerspectiveSliceStencils& st,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
+  const ParallelFor& pf, PerspectiveWorkspace& workspace, std::vector<double>& g0, std::vector<double>& g2,
+  SplatTally& tally)
+{
+  const PerspectiveSliceGrid& g = st.GetGrid();
+  if (count[0] < 1 || count[1] < 1)
+  {
+    throw std::invalid_argument("perspective slice splat: empty grid window");
+  }
+  const std::size_t nodes = static_cast<std::size_t>(count[0]) * count[1];
+  g0.assign(nodes, 0.0);
+  g2.assign(nodes, 0.0);
+  PerspectiveSplatter sp(blocks, st, lo, count, skipBelow, clip);
+  std::vector<Unit> units;
+  std::vector<SplatTally> blockTallies(blocks.size());
+  std::size_t perUnit = 1;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    const LevelBlock& blk = blocks[b];
+    const std::size_t n = blk.View.Size[0] * blk.View.Size[1] * blk.View.Size[2];
+    if (n == 0)
+      continue;
+    if (clip.Empty() && blk.MaxAbs <= skipBelow && blk.SumAbs >= 0)
+    {
+      blockTallies[b].Skipped = n;
+      blockTallies[b].SkippedMass = blockTallies[b].TotalMass = blk.SumAbs;
+      continue;
+    }
+    const long long first = blk.Offset[g.SliceAxis];
+    const long long last = first + static_cast<long long>(blk.View.Size[g.SliceAxis]) - 1;
+    if (first < st.GetFirstSlice() || last > st.GetLastSlice())
+    {
+      throw std::invalid_argument("perspective slice splat: a block lies outside the stencils' slice range");
+    }
+    long long k0 = 0, k1 = last - first;
+    if (blk.Restricted && clip.Empty())
+    {
+      k0 = std::max(k0, blk.KeptLo[g.SliceAxis]);
+      k1 = std::min(k1, blk.KeptHi[g.SliceAxis]);
+      std::size_t kept = static_cast<std::size_t>(std::max(0LL, k1 - k0 + 1));
+      for (int a = 0; a < 2; ++a)
+      {
+        const int axis = g.Axes[a];
+        kept *= static_cast<std::size_t>(std::max(0LL, std::min<long long>(blk.KeptHi[axis], blk.View.Size[axis] - 1) -
+          std::max<long long>(blk.KeptLo[axis], 0) + 1));
+      }
+      blockTallies[b].Skipped = n - kept;
+    }
+    for (long long k = k0; k <= k1; ++k)
+    {
+      units.push_back({ b, k });
+    }
+    // The largest resampled image of the block (mu at its nearest slice).
+    const double mu = std::max(g.Magnification(static_cast<double>(first)), g.Magnification(static_cast<double>(last)));
+    std::size_t bytes = sizeof(float);
+    for (int a = 0; a < 2; ++a)
+    {
+      bytes *= static_cast<std::size_t>(blk.View.Size[g.Axes[a]] * mu / g.Steps[a]) + 2 * st.Width(a) + 16 + (a == 0 ? Lanes : 0);
+    }
+    perUnit = std::max(perUnit, bytes);
+  }
+  for (const SplatTally& t : blockTallies)
+  {
+    tally.Add(t);
+  }
+  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / perUnit);
+  std::vector<SplatTally> unitTallies(units.size());
+  std::vector<SliceImage>& images = workspace.Images;
+  // Bands of output rows (at least 16 rows, about eight per window): each adds the slices in order.
+  const int rows = std::max(16, (count[1] + 7) / 8);
+  std::vector<std::pair<int, int>> bands;
+  for (int y = 0; y < count[1]; y += rows)
+    bands.push_back({ y, std::min(count[1], y + rows) });
+  for (std::size_t u0 = 0; u0 < units.size(); u0 += batch)
+  {
+    const std::size_t u1 = std::min(units.size(), u0 + batch);
+    if (images.size() < u1 - u0)
+      images.resize(u1 - u0);
+    RunParallel(pf, u1 - u0, [&](std::size_t b, std::size_t e) {
+      Scratch scratch;
+      for (std::size_t i = b; i < e; ++i)
+        sp.Fill(units[u0 + i], images[i], scratch, unitTallies[u0 + i]);
+    });
+    std::vector<const SliceImage*> filled;
+    for (std::size_t i = 0; i < u1 - u0; ++i)
+      if (!images[i].Empty)
+        filled.push_back(&images[i]);
+    RunParallel(pf, bands.size(), [&](std::size_t b, std::size_t e) {
+      const DenormalsOff ftz;
+      for (std::size_t i = b; i < e; ++i)
+        sp.RunBand(filled, bands[i].first, bands[i].second, g0.data(), g2.data());
+    });
+    for (const SliceImage* img : filled)
+    {
+      std::size_t dense = 0;
+      for (int r = 0; r < img->N1; ++r)
+        dense += img->RowLast[r] >= img->RowFirst[r] ? static_cast<std::size_t>(img->RowLast[r] - img->RowFirst[r] + 1) : 0;
+      unitTallies[u0 + static_cast<std::size_t>(img - images.data())].StencilNodes =
+        dense * static_cast<std::size_t>(st.Width(0)) * st.Width(1);
+    }
+  }
+  for (const SplatTally& t : unitTallies)
+  {
+    tally.Add(t);
+  }
+}
+} // namespace wsplat
