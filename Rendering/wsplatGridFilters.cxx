@@ -556,4 +556,108 @@ void SplineToScreenProjective(const Grid2D& g, int n, const double num[2][3], co
     }
   });
 }
+namespace
+{
+/// The Gram inverse of one pole along the rows' index of a block of `width` columns (rows of
+/// `stride` doubles, `n` of them): the steps of bspline::DirectTransformLine applied to every
+/// column at once (whole rows, SIMD across the columns).
+WSPLAT_AFFINE_CLONES
+void PoleAlongColumns(double* data, std::ptrdiff_t stride, int width, int n, double z, std::size_t horizon)
+{
+  const std::size_t period = 2 * static_cast<std::size_t>(n) - 2;
+  std::vector<double> sum(width, 0.0);
+  double zk = 1.0;
+  const std::size_t terms = horizon < period ? horizon + 1 : period;
+  for (std::size_t k = 0; k < terms; ++k, zk *= z)
+  {
+    const std::size_t m = k < static_cast<std::size_t>(n) ? k : period - k;
+    const double* r = data + static_cast<std::ptrdiff_t>(m) * stride;
+    for (int i = 0; i < width; ++i)
+      sum[i] += zk * r[i];
+  }
+  const double wrap = horizon < period ? 1.0 : 1.0 / (1.0 - zk);
+  for (int i = 0; i < width; ++i)
+    data[i] = sum[i] * wrap;
+  for (int k = 1; k < n; ++k)
+  {
+    double* r = data + k * stride;
+    const double* p = r - stride;
+    for (int i = 0; i < width; ++i)
+      r[i] += z * p[i];
+  }
+  double* last = data + (n - 1) * stride;
+  const double* before = last - stride;
+  const double g = z / (z * z - 1.0);
+  for (int i = 0; i < width; ++i)
+    last[i] = g * (last[i] + z * before[i]);
+  for (int k = n - 1; k-- > 0;)
+  {
+    double* r = data + k * stride;
+    const double* q = r + stride;
+    for (int i = 0; i < width; ++i)
+      r[i] = z * (q[i] - r[i]);
+  }
+}
+
+/// The Gram inverse with `poles` along the rows' index of columns [c0, c1) of an n-row block.
+void PolesAlongColumns(double* data, std::ptrdiff_t stride, int c0, int c1, int n, const std::vector<double>& poles)
+{
+  if (n < 2 || c1 <= c0)
+    return;
+  double lambda = 1.0;
+  for (double z : poles)
+    lambda *= (1.0 - z) * (1.0 - 1.0 / z);
+  for (int k = 0; k < n; ++k)
+  {
+    double* r = data + k * stride + c0;
+    for (int i = 0; i < c1 - c0; ++i)
+      r[i] *= lambda;
+  }
+  for (double z : poles)
+  {
+    const std::size_t horizon = static_cast<std::size_t>(std::ceil(std::log(1e-19) / std::log(std::fabs(z))));
+    PoleAlongColumns(data + c0, stride, c1 - c0, n, z, horizon);
+  }
+}
+} // namespace
+
+void DualToSpline(Grid2D& g, const std::vector<int>& degrees, const ParallelFor& pf)
+{
+  std::vector<double> poles;
+  for (int d : degrees)
+  {
+    if (d != 0)
+    {
+      const std::vector<double> p = bspline::Poles(2 * d + 1);
+      poles.insert(poles.end(), p.begin(), p.end());
+    }
+  }
+  if (poles.empty() || g.Nu < 1 || g.Nv < 1)
+  {
+    return;
+  }
+  const int nu = g.Nu, nv = g.Nv;
+  // Along v: whole rows, in blocks of 64 columns.
+  const std::size_t blocks = (static_cast<std::size_t>(nu) + 63) / 64;
+  RunParallel(pf, blocks, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k)
+      PolesAlongColumns(g.Values.data(), nu, static_cast<int>(64 * k), std::min(nu, static_cast<int>(64 * (k + 1))), nv, poles);
+  });
+  // Along u: 16 rows at a time transposed into a block of 16 columns.
+  const std::size_t groups = (static_cast<std::size_t>(nv) + 15) / 16;
+  RunParallel(pf, groups, [&](std::size_t b, std::size_t e) {
+    std::vector<double> t(static_cast<std::size_t>(nu) * 16);
+    for (std::size_t k = b; k < e; ++k)
+    {
+      const int j0 = static_cast<int>(16 * k), rows = std::min(16, nv - j0);
+      for (int r = 0; r < rows; ++r)
+        for (int i = 0; i < nu; ++i)
+          t[static_cast<std::size_t>(i) * 16 + r] = g.Values[static_cast<std::size_t>(j0 + r) * nu + i];
+      PolesAlongColumns(t.data(), 16, 0, rows, nu, poles);
+      for (int r = 0; r < rows; ++r)
+        for (int i = 0; i < nu; ++i)
+          g.Values[static_cast<std::size_t>(j0 + r) * nu + i] = t[static_cast<std::size_t>(i) * 16 + r];
+    }
+  });
+}
 } // namespace wsplat

@@ -35,6 +35,10 @@ struct Grid2D
 /// Apply (b^{2n+1} (x) b^{2n+1})^{-1} in place (n = grid degree; nothing to do for n = 0).
 void DualToSpline(Grid2D& grid, int degree, const ParallelFor& pf = ParallelFor());
 
+/// The same for several degrees at once, (b^{2 d_1 + 1} (x) ...)^{-1} for d in `degrees`, with the
+/// recursions run across whole rows (SIMD): the perspective slice grid's two Gram inverses.
+void DualToSpline(Grid2D& grid, const std::vector<int>& degrees, const ParallelFor& pf = ParallelFor());
+
 /// Nodes of an IIR margin: beyond it the dual -> spline boundary error is below tol (relative).
 int DualToSplineMargin(int degree, double tol = 1e-9);
 

@@ -307,28 +307,48 @@ void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, in
   this->LastSlice = lastSlice;
   this->Degree = n;
   const UniformPiecewisePolynomial& K = CachedScaledCorrelation(n, ng, 1, 1);
+  const std::size_t slices = static_cast<std::size_t>(lastSlice - firstSlice + 1);
+  // xi vanishes for |x_a| >= R_a = -Begin(K) + (n + 1) / 2 |c_a|; for a phase in [0, 1) the offsets
+  // d - phase lie in (-R_a, R_a). Every slice its own window; the common one holds them all.
+  this->SliceD0.assign(2 * slices, 0);
+  this->SliceW.assign(2 * slices, 0);
+  this->Offsets.assign(slices, 0);
+  this->D0 = { { 1 << 30, 1 << 30 } };
+  std::array<int, 2> end{ { -(1 << 30), -(1 << 30) } };
+  std::size_t total = 0;
+  for (std::size_t s = 0; s < slices; ++s)
+  {
+    const glm::dvec2 c = grid.Smear(firstSlice + static_cast<long long>(s));
+    for (int a = 0; a < 2; ++a)
+    {
+      const double R = -K.GetBegin() + 0.5 * (n + 1) * std::fabs(c[a]);
+      const int d0 = static_cast<int>(std::floor(-R)) + 1;
+      this->SliceD0[2 * s + a] = d0;
+      this->SliceW[2 * s + a] = static_cast<int>(std::ceil(R + 1.0)) - d0;
+      this->D0[a] = std::min(this->D0[a], d0);
+      end[a] = std::max(end[a], d0 + this->SliceW[2 * s + a]);
+    }
+    this->Offsets[s] = total;
+    total += static_cast<std::size_t>(this->SliceW[2 * s]) * this->SliceW[2 * s + 1];
+  }
   for (int a = 0; a < 2; ++a)
   {
-    // The smear is largest at the slice nearest the camera (mu is monotonic in kS).
-    const double smear = std::max(std::fabs(grid.Smear(firstSlice)[a]), std::fabs(grid.Smear(lastSlice)[a]));
-    const double R = -K.GetBegin() + 0.5 * (n + 1) * smear;
-    this->D0[a] = static_cast<int>(std::floor(-R)) + 1;
-    this->W[a] = static_cast<int>(std::ceil(R + 1.0)) - this->D0[a];
+    this->W[a] = end[a] - this->D0[a];
   }
-  const std::size_t slices = static_cast<std::size_t>(lastSlice - firstSlice + 1);
-  const std::size_t per = static_cast<std::size_t>(this->W[0]) * this->W[1];
-  this->Values.assign(slices * per, 0.0f);
+  this->Values.assign(total, 0.0f);
   this->Tau.assign(2 * slices, ScaledGramPolynomial());
   RunParallel(pf, slices, [&](std::size_t s0, std::size_t s1) {
-    std::vector<double> G(per);
+    std::vector<double> G;
     for (std::size_t s = s0; s < s1; ++s)
     {
       const long long kS = firstSlice + static_cast<long long>(s);
       const glm::dvec2 c = grid.Smear(kS), phase = grid.Phase(kS);
-      std::fill(G.begin(), G.end(), 0.0);
-      AccumulateLineIntegral(n, K, K, c.x, c.y, phase.x, phase.y, this->D0[0], this->W[0], this->D0[1], this->W[1],
+      const int w0 = this->SliceW[2 * s], w1 = this->SliceW[2 * s + 1];
+      const std::size_t per = static_cast<std::size_t>(w0) * w1;
+      G.assign(per, 0.0);
+      AccumulateLineIntegral(n, K, K, c.x, c.y, phase.x, phase.y, this->SliceD0[2 * s], w0, this->SliceD0[2 * s + 1], w1,
         1.0, G.data());
-      RoundPreservingSum(G.data(), per, 1.0, this->Values.data() + s * per);
+      RoundPreservingSum(G.data(), per, 1.0, this->Values.data() + this->Offsets[s]);
       const double mu = grid.Magnification(static_cast<double>(kS));
       for (int a = 0; a < 2; ++a)
       {

@@ -145,7 +145,7 @@ struct PerspectiveSliceGrid
 bool MakePerspectiveSliceGrid(const glm::dmat3& A, const glm::dvec3& origin, const PerspectiveCamera& camera,
   const glm::dvec3& center, const std::array<double, 3>& targets, const glm::dvec3& lo, const glm::dvec3& hi,
   int degree, PerspectiveSliceGrid& grid, const std::vector<glm::dvec3>& screenCorners = {}, double maxSlope = 1.5,
-  double maxTurn = 1.0);
+  double maxTurn = 3.0);
 
 /// The stencils and the resampling polynomials of slices [FirstSlice, LastSlice] of one view.
 class PerspectiveSliceStencils
@@ -153,14 +153,15 @@ class PerspectiveSliceStencils
 public:
   void Build(const PerspectiveSliceGrid& grid, int splatDegree, int gridDegree, long long firstSlice,
     long long lastSlice, const ParallelFor& pf = ParallelFor());
-  /// Offsets d of the stencils along grid axis a: [First(a), First(a) + Width(a)).
+  /// Offsets d of the stencils along grid axis a: [First(a), First(a) + Width(a)) holds every
+  /// slice's (the window of the slice nearest the camera, whose smear is the widest).
   int First(int a) const { return this->D0[a]; }
   int Width(int a) const { return this->W[a]; }
-  /// g(d) = xi(d - phi_k) of slice kS, Width(1) rows of Width(0) floats, summing to 1.
-  const float* Stencil(long long kS) const
-  {
-    return this->Values.data() + static_cast<std::size_t>(kS - this->FirstSlice) * this->W[0] * this->W[1];
-  }
+  /// The stencil of slice kS: offsets [First(kS, a), First(kS, a) + Width(kS, a)) per axis.
+  int First(long long kS, int a) const { return this->SliceD0[2 * static_cast<std::size_t>(kS - this->FirstSlice) + a]; }
+  int Width(long long kS, int a) const { return this->SliceW[2 * static_cast<std::size_t>(kS - this->FirstSlice) + a]; }
+  /// g(d) = xi(d - phi_k) of slice kS, Width(kS, 1) rows of Width(kS, 0) floats, summing to 1.
+  const float* Stencil(long long kS) const { return this->Values.data() + this->Offsets[static_cast<std::size_t>(kS - this->FirstSlice)]; }
   const ScaledGramPolynomial& Gram(long long kS, int a) const { return this->Tau[2 * static_cast<std::size_t>(kS - this->FirstSlice) + a]; }
   const PerspectiveSliceGrid& GetGrid() const { return this->Grid; }
   long long GetFirstSlice() const { return this->FirstSlice; }
@@ -172,6 +173,8 @@ private:
   long long FirstSlice = 0, LastSlice = -1;
   int Degree = 3;
   std::array<int, 2> D0{ { 0, 0 } }, W{ { 0, 0 } };
+  std::vector<int> SliceD0, SliceW;
+  std::vector<std::size_t> Offsets;
   std::vector<float> Values;
   std::vector<ScaledGramPolynomial> Tau;
 };

@@ -360,14 +360,14 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
 
 void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* g0, double* g2) const
 {
-  const int sw = this->St.Width(0), sh = this->St.Width(1);
   const int planeW = this->Count[0];
   for (const SliceImage* ip : images)
   {
     const SliceImage& img = *ip;
+    const int sw = this->St.Width(img.Slice, 0), sh = this->St.Width(img.Slice, 1);
     // Output node of image element 0 with stencil offset 0 (window coordinates).
-    const long long outX0 = img.Node[0] + this->St.First(0) - this->Lo[0];
-    const long long outY0 = img.Node[1] + this->St.First(1) - this->Lo[1];
+    const long long outX0 = img.Node[0] + this->St.First(img.Slice, 0) - this->Lo[0];
+    const long long outY0 = img.Node[1] + this->St.First(img.Slice, 1) - this->Lo[1];
     const float* stencil = this->St.Stencil(img.Slice);
     const long long ya = std::max<long long>(y0 - outY0, 0);
     const long long yb = std::min<long long>(y1 - outY0, img.N1 + sh - 1);
@@ -504,7 +504,7 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
       for (int r = 0; r < img->N1; ++r)
         dense += img->RowLast[r] >= img->RowFirst[r] ? static_cast<std::size_t>(img->RowLast[r] - img->RowFirst[r] + 1) : 0;
       unitTallies[u0 + static_cast<std::size_t>(img - images.data())].StencilNodes =
-        dense * static_cast<std::size_t>(st.Width(0)) * st.Width(1);
+        dense * static_cast<std::size_t>(st.Width(img->Slice, 0)) * st.Width(img->Slice, 1);
     }
   }
   for (const SplatTally& t : unitTallies)

@@ -192,7 +192,11 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   {
     // 3. Dual -> spline, 4. the spline's values at the pixels.
     const auto tFilters = Clock::now();
-    if (f.Lsq)
+    if (f.UsePerspectiveSlices)
+    {
+      DualToSpline(f.Grid, std::vector<int>{ f.Ng }, opt.Parallel); // the SIMD form of the same filter
+    }
+    else if (f.Lsq)
     {
       DualToSpline(f.Grid, f.Ng, opt.Parallel);
     }

@@ -271,9 +271,11 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   f.Grid.Nv = g2.Nv = count[1];
   f.Grid.Step = res.GridStep;
   f.Lo = lo;
-  // The Gram inverse of the resampled lattices (step 1 of wsplatPerspectiveSlices.h), then (H).
-  DualToSpline(f.Grid, n, opt.Parallel);
-  DualToSpline(g2, n, opt.Parallel);
+  // The resampled lattices' Gram inverse (step 1 of wsplatPerspectiveSlices.h) on both grids, then
+  // (H); D(z) does not commute with that inverse (their commutator is first order in grad D, 15 %
+  // of the step at level 2), so the order matters.
+  DualToSpline(f.Grid, std::vector<int>{ n }, opt.Parallel);
+  DualToSpline(g2, std::vector<int>{ n }, opt.Parallel);
   CorrectRayDirections(f.Grid.Values, g2.Values, lo, count, g, n, opt.Parallel);
   res.GridNu = count[0];
   res.GridNv = count[1];
