@@ -312,15 +312,24 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       planes[i / 3][i % 3] = Project(levels[i / 3], static_cast<int>(i % 3));
     }
   });
+  this->Firsts.resize(L);
   for (int j = 0; j < L; ++j)
   {
     this->Log2Step[j] = levels[j].Log2Step;
     this->Sizes[j] = levels[j].Size;
+    this->Firsts[j] = levels[j].First;
   }
   const bool distributed = static_cast<bool>(sum);
   if (distributed)
   {
     WholeVolumePlanes(levels, planes, sum, min, this->Log2Step, this->Sizes);
+    // The whole level's first slice (a process that owns none counts as far beyond it).
+    std::vector<double> first(L);
+    for (int j = 0; j < L; ++j)
+      first[j] = levels[j].Size[2] > 0 ? static_cast<double>(levels[j].First[2]) : 1e300;
+    min(first);
+    for (int j = 0; j < L; ++j)
+      this->Firsts[j][2] = first[j] < 1e299 ? static_cast<long long>(first[j]) : 0;
   }
   // Where the X-ray's energy lies (level 0's axis projections, squared): its centre and spread
   // per lattice axis, each axis from the two planes that hold it (PerspectiveError).
@@ -603,16 +612,17 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
     {
       const int j = minLevel + static_cast<int>(l);
       const double t = model.Truncation(j, screen.Frame);
-      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective);
-      const double p = model.PerspectiveError(j, screen);
+      // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict).
+      const ErrorModel::PerspectiveTerms p = model.Perspective(j, screen);
+      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective || p.Slices);
+      const std::vector<double> r = model.PerspectiveResampleErrors(j, screen, ng, steps);
       for (std::size_t k = 0; k < steps.size(); ++k)
       {
         FrameChoice& c = all[l * steps.size() + k];
         c.Level = j;
         c.Step = steps[k];
-        const double table = screen.Perspective ? ErrorModel::PerspectiveTableFloor(j) : 0.0;
-        const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor + table * table;
-        c.PredictedError = std::sqrt(t * t + g[k] * g[k] + p * p + floor2);
+        const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor + p.Floor * p.Floor;
+        c.PredictedError = std::sqrt(t * t + g[k] * g[k] + r[k] * r[k] + p.Neglected * p.Neglected + floor2);
         c.Cost = model.Cost(j, screen, steps[k]);
       }
     }

@@ -54,6 +54,7 @@
 namespace wsplat
 {
 struct PerspectiveCamera;
+struct PerspectiveSliceGrid;
 class ErrorModel
 {
 public:
@@ -114,6 +115,37 @@ public:
   /// The least magnification D / z of the splats where level 0's X-ray energy lies (1 for a
   /// parallel screen): the grid step h / m those splats see sets the grid error of a cone beam.
   double EnergyMagnification(const Screen& screen) const;
+  /// Whether the renderer draws level j of a perspective screen on the perspective slice grid
+  /// (wsplatPerspectiveSlices.h) rather than the cone-beam kernel table, and that grid.
+  bool PerspectiveSlices(int level, const Screen& screen, PerspectiveSliceGrid* grid = nullptr) const;
+  /**
+   * What the perspective slice grid leaves out, relative L2 on the image: the second order of its
+   * ray-direction step (H) and the change of the smear's fourth cumulant, per splat
+   * (w^T dC w)^2 / 8 + k4 ((w . v)^4 - (w . v_0)^4) / 24 (v, v_0: the smear of the ray through the
+   * splat and of the reference ray on the screen, dC = (n+1)/12 (v v^T - v_0 v_0^T), k4 = -(n+1)/120),
+   * weighted by the data's power on the view's plane; the splats where the X-ray's energy lies, in RMS.
+   */
+  double PerspectiveSliceError(int level, const Screen& screen) const;
+  /**
+   * What resampling the slices onto their unit lattices (wsplatPerspectiveSlices.h, step 1) adds, per
+   * grid step h: the slices' splines projected onto a lattice of another step (mu / h against it)
+   * lose what an in-plane grid of step h / m would, GridError along the slice axis, and the final
+   * grid projection keeps part of it; measured on the blobs 128^3 (D 1.6 widths, levels 0-1, h 1/2
+   * and 1): 0.41-0.47 of that in-plane error (level 2: 0.14-0.84), so 0.45 of it, times the share of
+   * a phase cycle the resampled lattices drift through where the X-ray's energy lies,
+   * min(1, |mu_max - mu_min| / h x its lateral spread): none for a far camera. Zero for parallel
+   * screens and the table path.
+   */
+  std::vector<double> PerspectiveResampleErrors(int level, const Screen& screen, int gridDegree,
+    const std::vector<double>& steps) const;
+  /// The terms of a perspective screen's e(j, h) besides T_j and G_j(h / m): whether the slice grid
+  /// draws it, the neglected terms (PerspectiveSliceError or PerspectiveError) and the floor.
+  struct PerspectiveTerms
+  {
+    bool Slices = false;
+    double Neglected = 0, Floor = 0;
+  };
+  PerspectiveTerms Perspective(int level, const Screen& screen) const;
   /// Modelled seconds of a frame of level j, grid step h on `screen` (FrameCost).
   double Cost(int level, const Screen& screen, double step) const;
   /// e(j, h) = sqrt(T^2 + G^2 + F^2), F = RoundingFloor.
@@ -131,6 +163,12 @@ public:
   /// give 9.5e-6 with the table and 2.8e-6 with the slice stencils, i.e. about 9e-6 (docs/method.md);
   /// 4x that per level above 1, where the renderer halves Q.
   static constexpr double TableFloor = 9e-6;
+  /// The perspective slice grid's own rounding, relative L2 per frame: its float stencil sums pass
+  /// through two Gram inverses (the resampled lattices' and the grid's), which amplify them near
+  /// the grid's Nyquist frequency; measured: the blobs 128^3 (0.48, -0.36, 0.8), D 1.6 widths,
+  /// level 0 at 512^2 give 4.3e-6 with float row sums and 3.1e-6 with every sum in double, at 128^2
+  /// 4.7e-6 and 2.7e-6 (docs/method.md): about 4e-6.
+  static constexpr double PerspectiveRoundingFloor = 4e-6;
   /// TableFloor at level j of a perspective screen: 4x per level above 1, where the renderer halves Q.
   static double PerspectiveTableFloor(int level) { return TableFloor * std::ldexp(1.0, 2 * std::max(0, level - 1)); }
 
@@ -166,6 +204,7 @@ private:
   std::vector<std::pair<double, glm::dvec2>> EnergySplats(const PerspectiveCamera& camera, std::vector<double>& weights) const;
   std::vector<std::array<int, 3>> Log2Step;
   std::vector<std::array<std::size_t, 3>> Sizes;
+  std::vector<std::array<long long, 3>> Firsts; // lattice index of each level's first coefficient
   VolumeGeometry Geometry;
   glm::dvec3 EnergyCentre{ 0.0 }, EnergySpread{ 0.0 }; // of level 0's X-ray energy, lattice units
   int Degree = 3;

@@ -291,7 +291,12 @@ TEST(Perspective, ErrorModelFollowsTheMeasuredError)
       o.Parallel = test::Threads(2);
       const double measured = RelativeL2(r.Render(views[level], level, g, s, o).Image, ref);
       const double predicted = model.Predict(level, s, 3, h);
-      std::printf("level %d, h %g: model %.3e, measured %.3e\n", level, h, predicted, measured);
+      const ErrorModel::PerspectiveTerms terms = model.Perspective(level, s);
+      std::printf("level %d, h %g: model %.3e (truncation %.2e, grid %.2e at h / %.3f, neglected %.2e, floor %.1e, %s), "
+                  "measured %.3e\n",
+        level, h, predicted, model.Truncation(level, s.Frame),
+        model.GridError(level, s.Frame, 3, h / model.EnergyMagnification(s), terms.Slices), model.EnergyMagnification(s),
+        terms.Neglected, terms.Floor, terms.Slices ? "slices" : "table", measured);
       lo = std::min(lo, predicted / measured);
       hi = std::max(hi, predicted / measured);
     }

@@ -98,7 +98,8 @@ check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' 
 # Cone beam (issue 18): the geometry of the contract, checked pixel by pixel against the closed
 # form computed here from that contract (not by wsplat's own reference), and the refusals.
 "$W" render phantom:blobs:64 --size 96 --direction 0.48,-0.36,0.8 --up 0,1,0 --camera-distance 102.4 --view-angle 30 --json --reference --output "$T/cb.vti" >"$T/cb.json" 2>"$T/cb.err"
-check "render --camera-distance: the cone beam of the contract, against the closed form" "$PY" - "$T/cb.json" "$T/cb.vti" "$T/r.json" <<'PYEOF'
+"$W" render phantom:blobs:64 --size 96 --direction 0.48,-0.36,0.8 --up 0,1,0 --camera-distance 102.4 --view-angle 30 --kernel table --json --output "$T/cbt.vti" >"$T/cbt.json" 2>"$T/cbt.err"
+check "render --camera-distance: the cone beam of the contract, against the closed form" "$PY" - "$T/cb.json" "$T/cb.vti" "$T/r.json" "$T/cbt.vti" "$T/cbt.json" <<'PYEOF'
 import json, math, sys
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
@@ -115,7 +116,8 @@ x = np.cross(t, y)
 P = 2 * D * math.tan(math.radians(15)) / N
 assert np.allclose(g["center"], c) and np.allclose(g["direction"], t) and np.allclose(g["screen_x"], x), g
 assert np.allclose(g["camera"], c - D * t, atol=1e-8) and abs(g["pixel"] - P) < 1e-9 * P, g
-assert d["pixel"] == g["pixel"] and d["kernel"] == "table", d
+# Issue 23: cone beams render on the perspective slice grid (the table with --kernel table).
+assert d["pixel"] == g["pixel"] and d["kernel"] == "slices" and d["slice_axis"] == 2, d
 mmin, mmax = g["magnification"]
 assert 0.5 < mmin < 1 < mmax < 2.5, g
 r = vtk.vtkXMLImageDataReader(); r.SetFileName(sys.argv[2]); r.Update()
@@ -133,7 +135,13 @@ for j in range(N):
             q = p - mu; q -= q.dot(u) * u
             ref[j, i] += a * math.sqrt(2 * math.pi) * sig * math.exp(-q.dot(q) / (2 * sig * sig))
 err = np.linalg.norm(img - ref) / np.linalg.norm(ref)
-assert err < 2e-4 and abs(err - d["reference_error"]) < 1e-6, (err, d["reference_error"])
+assert err < 1e-4 and abs(err - d["reference_error"]) < 1e-6, (err, d["reference_error"])
+# The kernel table's cone beam (--kernel table) renders the same contract.
+rt = vtk.vtkXMLImageDataReader(); rt.SetFileName(sys.argv[4]); rt.Update()
+tab = vtk_to_numpy(rt.GetOutput().GetPointData().GetScalars()).reshape(N, N)
+assert json.load(open(sys.argv[5]))["kernel"] == "table"
+errt = np.linalg.norm(tab - ref) / np.linalg.norm(ref)
+assert errt < 2e-4, errt
 PYEOF
 check "render --camera-distance with --pixel: exit 2 naming both" fails_with 2 "camera-distance excludes --pixel" "$W" render phantom:blobs:16 --camera-distance 40 --pixel 1 --output "$T/x.png"
 check "render --view-angle without --camera-distance: exit 2" fails_with 2 "view-angle needs --camera-distance" "$W" render phantom:blobs:16 --view-angle 20 --output "$T/x.png"
