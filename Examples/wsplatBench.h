@@ -36,6 +36,9 @@ struct RotateOptions
   double MaxSeconds = 20;  ///< stop a configuration after this long (at least 5 frames)
   bool GPU = true;         ///< also vtkGPUVolumeRayCastMapper ADDITIVE
   double Perspective = 0;  ///< > 0: a perspective camera that many volume widths away (30 degrees)
+  /// VTK's default camera (ResetCamera: perspective, 30 degrees, the bounding sphere in view), every
+  /// level once perspective and once with ParallelProjectionOn on the same camera path.
+  bool VtkCamera = false;
   std::string Output = "wsplat-bench";
 };
 

@@ -41,8 +41,9 @@ using Clock = std::chrono::steady_clock;
 
 struct RotateRow
 {
-  std::string Scene, Method;
+  std::string Scene, Method, Camera;
   int Level = -1;
+  double FirstFrame = 0;    ///< seconds of the first render of a fresh pipeline (pyramid included)
   int Frames = 0;
   double WallMedian = 0;    ///< seconds per win->Render() (+ glFinish), median
   double MapperMedian = 0;  ///< GetLastFrameSeconds(), median
@@ -137,7 +138,7 @@ std::vector<double> Rotate(vtkRenderWindow* win, vtkRenderer* ren, int frames, d
   return wall;
 }
 
-void SetUpCamera(vtkRenderer* ren, vtkImageData* img, double perspective)
+void SetUpCamera(vtkRenderer* ren, vtkImageData* img, double perspective, int defaultCamera)
 {
   double b[6];
   img->GetBounds(b);
@@ -153,21 +154,44 @@ void SetUpCamera(vtkRenderer* ren, vtkImageData* img, double perspective)
   cam->SetViewUp(0, 1, 0);
   cam->OrthogonalizeViewUp();
   cam->SetParallelScale(1.02 * r);
+  if (defaultCamera >= 0)
+  {
+    // VTK's default camera: ResetCamera puts the bounding sphere in the 30-degree view (perspective),
+    // defaultCamera = 1 then switches to ParallelProjectionOn (ResetCamera set its parallel scale too).
+    cam->SetParallelProjection(0);
+    ren->ResetCamera();
+    cam->SetParallelProjection(defaultCamera);
+  }
   ren->ResetCameraClippingRange();
 }
 
 /// An offscreen N x N window showing `vol`, the camera as SetUpCamera puts it.
-void SetUpWindow(const RotateOptions& o, const Scene& s, vtkVolume* vol, vtkRenderer* ren, vtkRenderWindow* win)
+void SetUpWindow(const RotateOptions& o, const Scene& s, vtkVolume* vol, vtkRenderer* ren, vtkRenderWindow* win,
+  int defaultCamera = -1)
 {
   ren->AddVolume(vol);
   win->SetOffScreenRendering(1);
   win->SetSize(o.Screen, o.Screen);
   win->SetMultiSamples(0);
   win->AddRenderer(ren);
-  SetUpCamera(ren, s.Image, o.Perspective);
+  SetUpCamera(ren, s.Image, o.Perspective, defaultCamera);
 }
 
-void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<RotateRow>& rows)
+/// The camera of a row: "parallel", "perspective D" or VTK's default camera.
+std::string CameraName(const RotateOptions& o, int defaultCamera)
+{
+  if (defaultCamera >= 0)
+    return defaultCamera ? "VTK default, ParallelProjectionOn" : "VTK default (perspective)";
+  if (o.Perspective > 0)
+  {
+    char b[64];
+    std::snprintf(b, sizeof(b), "perspective %g widths", o.Perspective);
+    return b;
+  }
+  return "parallel";
+}
+
+void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<RotateRow>& rows, int defaultCamera = -1)
 {
   vtkNew<vtkWaveletSplatVolumeMapper> m;
   m->SetInputData(s.Image);
@@ -180,8 +204,11 @@ void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<Rota
   vol->SetProperty(vp);
   vtkNew<vtkRenderer> ren;
   vtkNew<vtkRenderWindow> win;
-  SetUpWindow(o, s, vol, ren, win);
-  win->Render(); // the pyramid is built here (once per volume, not timed)
+  SetUpWindow(o, s, vol, ren, win, defaultCamera);
+  const auto first = Clock::now();
+  win->Render(); // the pyramid is built here (once per volume; reported as the first frame)
+  win->WaitForCompletion();
+  const double firstFrame = std::chrono::duration<double>(Clock::now() - first).count();
   std::vector<double> mapper, setup, splat, filters, display;
   const std::vector<double> wall = Rotate(win, ren, o.Frames, o.MaxSeconds, [&] {
     mapper.push_back(m->GetLastFrameSeconds());
@@ -193,6 +220,8 @@ void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<Rota
   RotateRow r;
   r.Scene = s.Name;
   r.Method = "wavelet splat mapper";
+  r.Camera = CameraName(o, defaultCamera);
+  r.FirstFrame = firstFrame;
   r.Level = m->GetLastLevel();
   r.Frames = static_cast<int>(wall.size());
   r.WallMedian = MedianOf(wall);
@@ -228,12 +257,13 @@ void RunGPU(const RotateOptions& o, const Scene& s, std::vector<RotateRow>& rows
   vol->SetProperty(vp);
   vtkNew<vtkRenderer> ren;
   vtkNew<vtkRenderWindow> win;
-  SetUpWindow(o, s, vol, ren, win);
+  SetUpWindow(o, s, vol, ren, win, o.VtkCamera ? 0 : -1);
   win->Render(); // texture upload
   const std::vector<double> wall = Rotate(win, ren, o.Frames, o.MaxSeconds, [] {});
   RotateRow r;
   r.Scene = s.Name;
   r.Method = "vtkGPUVolumeRayCastMapper ADDITIVE (llvmpipe), sample distance 1";
+  r.Camera = CameraName(o, o.VtkCamera ? 0 : -1);
   r.Frames = static_cast<int>(wall.size());
   r.WallMedian = MedianOf(wall);
   rows.push_back(r);
@@ -271,14 +301,19 @@ int RunRotateBench(const RotateOptions& o)
     int d[3];
     s.Image->GetDimensions(d);
     std::printf("wsplat bench --rotate: %s (%d x %d x %d) -> %d^2, %s camera turned 7.5 degrees every frame\n",
-      s.Name.c_str(), d[0], d[1], d[2], o.Screen, o.Perspective > 0 ? "perspective (30 degrees)" : "parallel");
+      s.Name.c_str(), d[0], d[1], d[2], o.Screen,
+      o.VtkCamera ? "VTK's default" : (o.Perspective > 0 ? "perspective (30 degrees)" : "parallel"));
     for (int level : o.Levels)
     {
-      RunOurs(o, s, level, rows);
-      const RotateRow& r = rows.back();
-      std::printf("  level %d: %.1f frames/s (mapper %.4f s: set-up %.4f, splat %.4f, filters %.4f, display %.4f)\n",
-        r.Level, r.WallMedian > 0 ? 1.0 / r.WallMedian : 0.0, r.MapperMedian, r.SetupMedian, r.SplatMedian,
-        r.FiltersMedian, r.DisplayMedian);
+      for (int cam : o.VtkCamera ? std::vector<int>{ 0, 1 } : std::vector<int>{ -1 })
+      {
+        RunOurs(o, s, level, rows, cam);
+        const RotateRow& r = rows.back();
+        std::printf("  level %d, %s: %.1f frames/s (mapper %.4f s: set-up %.4f, splat %.4f, filters %.4f, display "
+                    "%.4f; first frame %.3f s)\n",
+          r.Level, r.Camera.c_str(), r.WallMedian > 0 ? 1.0 / r.WallMedian : 0.0, r.MapperMedian, r.SetupMedian,
+          r.SplatMedian, r.FiltersMedian, r.DisplayMedian, r.FirstFrame);
+      }
     }
     if (o.GPU)
     {
@@ -288,26 +323,27 @@ int RunRotateBench(const RotateOptions& o)
   }
   std::ofstream csv(o.Output + "/rotate.csv"), md(o.Output + "/rotate.md");
   csv << "scene,method,level,frames,frames_per_s,render_s,mapper_frame_s,setup_s,splat_s,filters_s,display_s,"
-         "rel_l2_error\n";
-  md << "| scene | method | level | frames/s | render (s) | mapper frame (s) | per-view set-up (s) | splat (s) | "
-        "filters (s) | display (s) | error vs closed form |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "rel_l2_error,camera,first_frame_s\n";
+  md << "| scene | method | camera | level | frames/s | render (s) | mapper frame (s) | per-view set-up (s) | splat (s) | "
+        "filters (s) | display (s) | error vs closed form | first frame (s) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RotateRow& r : rows)
   {
     const double fps = r.WallMedian > 0 ? 1.0 / r.WallMedian : 0.0;
     csv << r.Scene << ",\"" << r.Method << "\"," << r.Level << "," << r.Frames << "," << fps << "," << r.WallMedian << ","
         << r.MapperMedian << "," << r.SetupMedian << "," << r.SplatMedian << "," << r.FiltersMedian << ","
-        << r.DisplayMedian << "," << r.Error << "\n";
+        << r.DisplayMedian << "," << r.Error << ",\"" << r.Camera << "\"," << r.FirstFrame << "\n";
     char line[512];
     char err[32] = "-";
     if (r.Error >= 0)
       std::snprintf(err, sizeof(err), "%.2e", r.Error);
     if (r.Level >= 0)
-      std::snprintf(line, sizeof(line), "| %s | %s | %d | %.1f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %s |\n",
-        r.Scene.c_str(), r.Method.c_str(), r.Level, fps, r.WallMedian, r.MapperMedian, r.SetupMedian, r.SplatMedian,
-        r.FiltersMedian, r.DisplayMedian, err);
+      std::snprintf(line, sizeof(line), "| %s | %s | %s | %d | %.1f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %s | %.3f |\n",
+        r.Scene.c_str(), r.Method.c_str(), r.Camera.c_str(), r.Level, fps, r.WallMedian, r.MapperMedian, r.SetupMedian,
+        r.SplatMedian, r.FiltersMedian, r.DisplayMedian, err, r.FirstFrame);
     else
-      std::snprintf(line, sizeof(line), "| %s | %s | - | %.1f | %.4f | - | - | - | - | - | - |\n", r.Scene.c_str(),
-        r.Method.c_str(), fps, r.WallMedian);
+      std::snprintf(line, sizeof(line), "| %s | %s | %s | - | %.1f | %.4f | - | - | - | - | - | - | - |\n", r.Scene.c_str(),
+        r.Method.c_str(), r.Camera.c_str(), fps, r.WallMedian);
     md << line;
   }
   std::printf("wrote %s/rotate.csv, %s/rotate.md\n", o.Output.c_str(), o.Output.c_str());

@@ -347,7 +347,7 @@ int CmdBench(int argc, char** argv)
     "wsplat bench [--size M[,M...]] [--screen N[,N...]] [--phantom blobs,ellipsoid]\n"
     "                    [--cone-beam D[,D...]] [--output DIR] [--quick] [--repeats K]\n"
     "       wsplat bench --rotate [--size M[,M...]] [--input FILE[,FILE...]] [--levels J[,J...]]\n"
-    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D] [--output DIR]",
+    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D | --vtk-camera] [--output DIR]",
     "Renders a Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this\n"
     "mapper's Method 2 at levels 0-4, h in {0.25, 0.5, 1, 2}, n_g in {0, 1, 3}, with Method 1, with\n"
     "vtkImageReslice thick-slab SUM (trapezoid; linear, cubic, B-spline interpolation; sample distances\n"
@@ -368,8 +368,11 @@ int CmdBench(int argc, char** argv)
     "volume and level (default Gaussian blobs 128^3 and 256^3, levels 0-3, 512^2, 24 frames after two\n"
     "warm-up frames, at most 20 s each), beside vtkGPUVolumeRayCastMapper ADDITIVE on the same camera\n"
     "path. Columns: frames/s of the render window, the mapper's GetLastFrameSeconds() and its stages\n"
-    "(per-view set-up, splat, filters, display), medians, and the last frame's error against the\n"
-    "closed form (blobs). Writes DIR/rotate.csv and rotate.md. Needs X (xvfb-run).\n");
+    "(per-view set-up, splat, filters, display), medians, the last frame's error against the closed\n"
+    "form (blobs) and the first frame of the fresh pipeline (pyramid included). --perspective D: a\n"
+    "perspective camera D volume widths away; --vtk-camera: VTK's default camera (ResetCamera,\n"
+    "perspective, 30 degrees), every level once perspective and once with ParallelProjectionOn.\n"
+    "Writes DIR/rotate.csv and rotate.md. Needs X (xvfb-run).\n");
   c.Value("--size", "M[,M...]", "volume sizes (default 128; --rotate: 128,256)")
     .Value("--screen", "N[,N...]", "screen sizes (default 512; --rotate: one)")
     .Value("--phantom", "LIST", "blobs and/or ellipsoid (default blobs)")
@@ -382,7 +385,8 @@ int CmdBench(int argc, char** argv)
     .Value("--levels", "J[,J...]", "--rotate: levels (default 0,1,2,3)")
     .Value("--frames", "F", "--rotate: timed frames (default 24)")
     .Flag("--no-gpu", "--rotate: leave out the GPU mapper")
-    .Value("--perspective", "D", "--rotate: a perspective camera D volume widths away, 30 degrees (default parallel)");
+    .Value("--perspective", "D", "--rotate: a perspective camera D volume widths away, 30 degrees (default parallel)")
+    .Flag("--vtk-camera", "--rotate: VTK's default camera, perspective and ParallelProjectionOn rows per level");
   if (!c.Parse(argc, argv, 2))
   {
     return 0;
@@ -397,6 +401,8 @@ int CmdBench(int argc, char** argv)
     r.Frames = c.Int("--frames", 24);
     r.GPU = !c.Has("--no-gpu");
     r.Perspective = c.Double("--perspective", 0);
+    r.VtkCamera = c.Has("--vtk-camera");
+    c.Excludes("--vtk-camera", { "--perspective" }, "it sets its own camera");
     if (c.Has("--perspective") && !(r.Perspective >= 1 && r.Perspective <= 1000))
     {
       Fail("wsplat bench --rotate: --perspective must be in [1, 1000] volume widths", 2);
@@ -419,7 +425,7 @@ int CmdBench(int argc, char** argv)
     }
     return RunRotateBench(r);
   }
-  for (const char* only : { "--input", "--levels", "--frames", "--no-gpu", "--perspective" })
+  for (const char* only : { "--input", "--levels", "--frames", "--no-gpu", "--perspective", "--vtk-camera" })
   {
     if (c.Has(only))
     {

@@ -573,11 +573,23 @@ double ErrorModel::Cost(int j, const Screen& screen, double step) const
   eu = std::min(eu, screen.Width * screen.Pixel);
   ev = std::min(ev, screen.Height * screen.Pixel);
   const double nodes = (eu / Hw + 12) * (ev / Hw + 12);
+  const double coefficients = static_cast<double>(n[0]) * n[1] * n[2];
+  const double pixels = static_cast<double>(screen.Width) * screen.Height;
+  if (screen.Perspective)
+  {
+    // Cone beams (measured, docs/budget.md "Cost"): on the perspective slice grid every slice is
+    // resampled (1.9x a parallel splat's cost a coefficient, the slices' magnification included) and
+    // has its stencil and cross-Gram set up (2.2x), the grid three Gram-type filters (1.5x) and the
+    // pixels a projective map (1.15x); grid steps are not snapped (no classes). The table path
+    // splats every coefficient with a table kernel: 8x.
+    if (this->PerspectiveSlices(j, screen))
+      return FrameCost(1.9 * coefficients, 2.2 * slices, step, 1.5 * nodes, 1.15 * pixels, 1);
+    return FrameCost(8.0 * coefficients, slices, step, nodes, pixels, 1);
+  }
   // Steps P / M with P > 1 split every slice into P^2 classes of coefficients (wsplatSliceGrid.h).
   RationalStep r;
   const int P = SnapStep(step, r) ? r.P : 1;
-  return FrameCost(static_cast<double>(n[0]) * n[1] * n[2], slices, step, nodes,
-    static_cast<double>(screen.Width) * screen.Height, P);
+  return FrameCost(coefficients, slices, step, nodes, pixels, P);
 }
 
 double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes)

@@ -162,6 +162,34 @@ double ScaledGramPolynomial::Evaluate(double d) const
   return v;
 }
 
+void ScaledGramPolynomial::EvaluateAscending(const double* d, int n, double* out) const
+{
+  const std::size_t pieces = this->Left.size();
+  std::size_t p = 0;
+  for (int i = 0; i < n; ++i)
+  {
+    const double x = -std::fabs(d[i]);
+    if (!(x > -this->R) || pieces == 0)
+    {
+      out[i] = 0.0;
+      continue;
+    }
+    // x rises to 0 and falls again: walk to the last piece whose left end is at or below x.
+    while (p + 1 < pieces && this->Left[p + 1] <= x)
+      ++p;
+    while (p > 0 && this->Left[p] > x)
+      --p;
+    const double t = x - this->Left[p];
+    const double* c = this->Coefficients.data() + p * this->Terms;
+    double v = c[this->Terms - 1];
+    for (int q = this->Terms - 2; q >= 0; --q)
+    {
+      v = v * t + c[q];
+    }
+    out[i] = v;
+  }
+}
+
 void LineResample::Build(const ScaledGramPolynomial& tau, double rho, double y0, int count)
 {
   const double R = tau.Radius();
@@ -183,9 +211,19 @@ void LineResample::Build(const ScaledGramPolynomial& tau, double rho, double y0,
     const long long m0 = static_cast<long long>(std::floor(y - R)) + 1;
     this->Offset[k] = static_cast<int>(m0 - this->First);
     double* w = this->Weights.data() + static_cast<std::size_t>(k) * this->Width;
-    for (int q = 0; q < this->Width; ++q)
+    double d[64];
+    for (int q = 0; q < this->Width && q < 64; ++q)
     {
-      w[q] = tau.Evaluate(static_cast<double>(m0 + q) - y);
+      d[q] = static_cast<double>(m0 + q) - y;
+    }
+    if (this->Width <= 64)
+    {
+      tau.EvaluateAscending(d, this->Width, w);
+    }
+    else
+    {
+      for (int q = 0; q < this->Width; ++q)
+        w[q] = tau.Evaluate(static_cast<double>(m0 + q) - y);
     }
     last = std::max(last, m0 + this->Width - 1);
   }
@@ -216,8 +254,8 @@ bool MakePerspectiveSliceGrid(const glm::dmat3& A, const glm::dvec3& origin, con
   }
   // Every basis function of a slice lies within the support's reach of its slice (plus slack).
   const double reach = 0.5 * (degree + 1) + 1e-6;
-  // Grid axis 1 is the lattice's contiguous axis x where it can be (the splat reads its rows).
-  static const int choices[3][3] = { { 2, 1, 0 }, { 1, 2, 0 }, { 0, 2, 1 } };
+  // Grid axis 0 is the lattice's contiguous axis x where it can be (the splat reads its rows).
+  static const int choices[3][3] = { { 2, 0, 1 }, { 1, 0, 2 }, { 0, 1, 2 } };
   double best = 0.0;
   int pick = -1;
   for (int k = 0; k < 3; ++k)

@@ -75,6 +75,8 @@ public:
   ScaledGramPolynomial() = default;
   ScaledGramPolynomial(int n, double rho);
   double Evaluate(double d) const;
+  /// out[i] = tau(d[i]) for ascending d[0..n) (the pieces walked, not searched).
+  void EvaluateAscending(const double* d, int n, double* out) const;
   /// tau vanishes for |d| >= Radius() = (n + 1)(1 + rho) / 2.
   double Radius() const { return this->R; }
 

@@ -37,24 +37,55 @@ struct Unit
 /// Per-thread scratch of the gather and resampling.
 struct Scratch
 {
-  std::vector<double> Row, AlongU, Transposed, Rows;
+  std::vector<double> Gathered, Along, Eight, EightOut;
   LineResample TU, TV;
 };
 
-/// acc[i] += w src[i], i in [first, last].
+/// out[i] = sum_k w[k] in[k][i] for i in [a, b] (K rows; K = 0: zeros).
 WSPLAT_TARGET_CLONES
-void AddScaledRow(double w, const double* src, int first, int last, double* acc)
+void CombineRows(const double* const* in, const double* w, int K, int a, int b, double* out)
 {
-  for (int i = first; i <= last; ++i)
-    acc[i] += w * src[i];
+  if (K == 0)
+  {
+    std::fill(out + a, out + b + 1, 0.0);
+    return;
+  }
+  const double* r0 = in[0];
+  const double w0 = w[0];
+  for (int i = a; i <= b; ++i)
+    out[i] = w0 * r0[i];
+  for (int k = 1; k < K; ++k)
+  {
+    const double* r = in[k];
+    const double wk = w[k];
+    for (int i = a; i <= b; ++i)
+      out[i] += wk * r[i];
+  }
 }
 
-/// dst[i] = float(src[i] inverse) for i < n.
+/// The pass along grid axis 0 for 8 rows side by side: out8[m][r] = sum_i W(i, m) a8[i][r] for the
+/// outputs m in [mFirst, mLast] and the inputs i in [iFirst, iLast] of the band of each (SIMD over r).
 WSPLAT_TARGET_CLONES
-void ToFloatRow(const double* src, int n, double inverse, float* dst)
+void ResampleEight(const double* a8, int iFirst, int iLast, const int* offset, const double* weights, int width,
+  int mFirst, int mLast, double* out8)
 {
-  for (int i = 0; i < n; ++i)
-    dst[i] = static_cast<float>(src[i] * inverse);
+  int ia = iFirst;
+  for (int m = mFirst; m <= mLast; ++m)
+  {
+    while (ia <= iLast && offset[ia] + width - 1 < m)
+      ++ia;
+    double acc[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
+    for (int i = ia; i <= iLast && offset[i] <= m; ++i)
+    {
+      const double w = weights[static_cast<std::size_t>(i) * width + (m - offset[i])];
+      const double* x = a8 + 8 * static_cast<std::size_t>(i);
+      for (int r = 0; r < 8; ++r)
+        acc[r] += w * x[r];
+    }
+    double* o = out8 + 8 * static_cast<std::size_t>(m);
+    for (int r = 0; r < 8; ++r)
+      o[r] = acc[r];
+  }
 }
 
 class PerspectiveSplatter
@@ -108,7 +139,7 @@ void PerspectiveSplatter::Reach(const LineResample& T, int a, long long& first, 
 struct RowTally
 {
   std::size_t Splats = 0;
-  double Total = 0, SkippedMass = 0, Signed = 0;
+  double Total = 0, SkippedMass = 0, Signed = 0, Max = 0;
   int First = 1 << 30, Last = -1; // kept elements
 };
 
@@ -122,7 +153,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
   double* dst)
 {
   RowTally t;
-  double total[2] = { 0, 0 }, skipped[2] = { 0, 0 }, kept[2] = { 0, 0 };
+  double total[2] = { 0, 0 }, skipped[2] = { 0, 0 }, kept[2] = { 0, 0 }, largest[2] = { 0, 0 };
   for (int i = 0; i < n; ++i)
   {
     const double c = static_cast<double>(src[i * step]) * rowShare * (share ? share[i] : 1.0);
@@ -132,6 +163,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
     total[i & 1] += mag;
     skipped[i & 1] += mag <= skip ? mag : 0.0;
     kept[i & 1] += keep ? c : 0.0;
+    largest[i & 1] = std::max(largest[i & 1], keep ? mag : 0.0);
     dst[i] = keep ? c : 0.0;
     if (keep)
     {
@@ -143,6 +175,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
   t.Total = total[0] + total[1];
   t.SkippedMass = skipped[0] + skipped[1];
   t.Signed = kept[0] + kept[1];
+  t.Max = std::max(largest[0], largest[1]);
   return t;
 }
 
@@ -150,8 +183,9 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
 {
   const LevelBlock& blk = this->Blocks[u.Block];
   const LevelView& v = blk.View;
-  // Rows of the gathered slice run along grid axis 1 (the lattice's contiguous axis where it can).
-  const int S = this->G.SliceAxis, R = this->G.Axes[0], C = this->G.Axes[1];
+  // Grid axis 0 (X) runs along the gathered rows (the lattice's contiguous axis where it can),
+  // grid axis 1 (Y) across them.
+  const int S = this->G.SliceAxis, X = this->G.Axes[0], Y = this->G.Axes[1];
   const std::size_t n0 = v.Size[0], n1 = v.Size[1];
   const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
   const long long K = blk.Offset[S] + u.Slice;
@@ -189,52 +223,53 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
     T[a]->Build(this->St.Gram(K, a), mu / this->G.Steps[a], y0, static_cast<int>(hi[a] - lo[a] + 1));
     this->Reach(*T[a], a, reach0[a], reach1[a]);
   }
-  const LineResample& T0 = *T[0];
-  const LineResample& T1 = *T[1];
-  const int w0 = static_cast<int>(hi[0] - lo[0] + 1), w1 = static_cast<int>(hi[1] - lo[1] + 1);
-  const int out0 = T0.Outputs, out1 = T1.Outputs;
-  // 1. Gather row r (shares, clipping, skip) and add it into the rows of its band along axis 0.
-  s.Row.resize(static_cast<std::size_t>(w1));
-  s.AlongU.assign(static_cast<std::size_t>(out0) * w1, 0.0);
-  int cFirst = w1, cLast = -1, mFirst = out0, mLast = -1;
+  const LineResample& TX = *T[0];
+  const LineResample& TY = *T[1];
+  const int wX = static_cast<int>(hi[0] - lo[0] + 1), wY = static_cast<int>(hi[1] - lo[1] + 1);
+  const int outX = TX.Outputs, outY = TY.Outputs;
+  // 1. Gather every row j (shares, clipping, skip), its nonzero range.
+  s.Gathered.resize(static_cast<std::size_t>(wY) * wX);
+  std::vector<char> rowUsed(static_cast<std::size_t>(wY), 0);
+  int iFirst = wX, iLast = -1;
+  double largest = 0.0;
   const double shareS = v.Fraction[S] ? v.Fraction[S][u.Slice] : 1.0;
-  const bool rowsAreLines = C == 0;
+  const bool rowsAreLines = X == 0;
   const bool plain = this->Clip.Empty() && !(v.Lines && !rowsAreLines);
-  const int ca = static_cast<int>(std::max(0LL, reach0[1])), cb = static_cast<int>(std::min<long long>(w1, reach1[1] + 1));
-  for (int r = 0; r < w0; ++r)
+  const int ia = static_cast<int>(std::max(0LL, reach0[0])), ib = static_cast<int>(std::min<long long>(wX, reach1[0] + 1));
+  for (int j = 0; j < wY; ++j)
   {
     long long idx[3];
     idx[S] = u.Slice;
-    idx[R] = lo[0] + r;
-    idx[C] = lo[1];
+    idx[Y] = lo[1] + j;
+    idx[X] = lo[0];
     if (rowsAreLines && v.Lines)
     {
       const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
       if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
       {
         // The whole x line is below the threshold: not read.
-        t.Skipped += static_cast<std::size_t>(w1);
+        t.Skipped += static_cast<std::size_t>(wX);
         t.SkippedMass += v.Lines->SumAbs[line];
         t.TotalMass += v.Lines->SumAbs[line];
         continue;
       }
     }
-    const double rowShare = (v.Fraction[R] ? v.Fraction[R][idx[R]] : 1.0) * shareS;
-    const double* share = v.Fraction[C] ? v.Fraction[C] + lo[1] : nullptr;
+    const double rowShare = (v.Fraction[Y] ? v.Fraction[Y][idx[Y]] : 1.0) * shareS;
+    const double* share = v.Fraction[X] ? v.Fraction[X] + lo[0] : nullptr;
     const std::ptrdiff_t base = idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2];
-    const bool rowReached = r >= reach0[0] && r <= reach1[0];
-    double* row = s.Row.data();
+    const bool rowReached = j >= reach0[1] && j <= reach1[1];
+    double* row = s.Gathered.data() + static_cast<std::size_t>(j) * wX;
     RowTally rt;
     if (plain)
     {
-      rt = v.Float ? GatherRow(v.Float + base, stride[C], w1, rowReached ? ca : 0, rowReached ? cb : 0, this->Skip, rowShare, share, row)
-                   : GatherRow(v.Double + base, stride[C], w1, rowReached ? ca : 0, rowReached ? cb : 0, this->Skip, rowShare, share, row);
+      rt = v.Float ? GatherRow(v.Float + base, stride[X], wX, rowReached ? ia : 0, rowReached ? ib : 0, this->Skip, rowShare, share, row)
+                   : GatherRow(v.Double + base, stride[X], wX, rowReached ? ia : 0, rowReached ? ib : 0, this->Skip, rowShare, share, row);
     }
     else
     {
-      for (int i = 0; i < w1; ++i)
+      for (int i = 0; i < wX; ++i)
       {
-        idx[C] = lo[1] + i;
+        idx[X] = lo[0] + i;
         row[i] = 0.0;
         if (v.Lines && !rowsAreLines)
         {
@@ -243,7 +278,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
           {
             // A skipped line tallies its mass once: at its first element in this box.
             ++t.Skipped;
-            if ((S == 0 && u.Slice == 0) || (R == 0 && r == 0))
+            if ((S == 0 && u.Slice == 0) || (Y == 0 && j == 0))
             {
               t.SkippedMass += v.Lines->SumAbs[line];
               t.TotalMass += v.Lines->SumAbs[line];
@@ -251,7 +286,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
             continue;
           }
         }
-        double c = v.At(base + i * stride[C]) * rowShare * (share ? share[i] : 1.0);
+        double c = v.At(base + i * stride[X]) * rowShare * (share ? share[i] : 1.0);
         if (!this->Clip.Empty() && c != 0.0)
         {
           c *= this->Clip.KeptFraction(static_cast<double>(idx[0] + blk.Offset[0]),
@@ -264,12 +299,13 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
           rt.SkippedMass += mag;
           continue;
         }
-        if (!rowReached || i < ca || i >= cb)
+        if (!rowReached || i < ia || i >= ib)
         {
           continue;
         }
         row[i] = c;
         rt.Signed += c;
+        rt.Max = std::max(rt.Max, mag);
         rt.First = std::min(rt.First, i);
         rt.Last = i;
         ++rt.Splats;
@@ -279,83 +315,99 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
     t.SkippedMass += rt.SkippedMass;
     t.SplattedSum += rt.Signed;
     t.Splats += rt.Splats;
-    t.Skipped += static_cast<std::size_t>(w1) - rt.Splats;
+    t.Skipped += static_cast<std::size_t>(wX) - rt.Splats;
     if (rt.Last < rt.First)
       continue;
-    cFirst = std::min(cFirst, rt.First);
-    cLast = std::max(cLast, rt.Last);
-    const double* w = T0.Weights.data() + static_cast<std::size_t>(r) * T0.Width;
-    for (int q = 0; q < T0.Width; ++q)
-    {
-      if (w[q] != 0.0)
-        AddScaledRow(w[q], row, rt.First, rt.Last, s.AlongU.data() + static_cast<std::size_t>(T0.Offset[r] + q) * w1);
-    }
-    mFirst = std::min(mFirst, T0.Offset[r]);
-    mLast = std::max(mLast, T0.Offset[r] + T0.Width - 1);
+    rowUsed[j] = 1;
+    iFirst = std::min(iFirst, rt.First);
+    iLast = std::max(iLast, rt.Last);
+    largest = std::max(largest, rt.Max);
   }
-  if (cLast < cFirst)
+  if (iLast < iFirst || !(largest > 0) || !std::isfinite(largest))
   {
     return;
   }
-  // 2. Transpose (columns of the gathered slice become rows), then the pass along axis 1, output
-  // row by output row (inputs c with Offset_c <= m < Offset_c + Width).
-  const int span = mLast - mFirst + 1;
-  s.Transposed.assign(static_cast<std::size_t>(w1) * span, 0.0);
-  for (int m = mFirst; m <= mLast; ++m)
+  // 2. Along Y, output row by output row (inputs j with Offset_j <= m < Offset_j + Width), the
+  // sums in registers: A(m, i) = sum_j TY(j, m) G(j, i); rows no input reaches are marked.
+  s.Along.resize(static_cast<std::size_t>(outY) * wX);
+  std::vector<char> reached(static_cast<std::size_t>(outY), 0);
+  const double* inputs[64];
+  double weights[64];
+  int ja = 0;
+  for (int m = 0; m < outY; ++m)
   {
-    const double* src = s.AlongU.data() + static_cast<std::size_t>(m) * w1;
-    for (int c = cFirst; c <= cLast; ++c)
-      s.Transposed[static_cast<std::size_t>(c) * span + (m - mFirst)] = src[c];
+    while (ja < wY && TY.Offset[ja] + TY.Width - 1 < m)
+      ++ja;
+    int n = 0;
+    for (int j = ja; j < wY && TY.Offset[j] <= m && n < 64; ++j)
+    {
+      const double w = TY.Weights[static_cast<std::size_t>(j) * TY.Width + (m - TY.Offset[j])];
+      if (!rowUsed[j] || w == 0.0)
+        continue;
+      inputs[n] = s.Gathered.data() + static_cast<std::size_t>(j) * wX;
+      weights[n++] = w;
+    }
+    if (n == 0)
+      continue;
+    // Rows are zero outside their own ranges: the union of the columns.
+    CombineRows(inputs, weights, n, iFirst, iLast, s.Along.data() + static_cast<std::size_t>(m) * wX);
+    reached[m] = 1;
   }
-  img.N0 = out0;
-  img.N1 = out1;
-  img.Node = { { T0.First, T1.First } };
+  // 3. Along X, eight rows at a time side by side, straight into the float image: b / 2^e with 2^e
+  // from a bound of |b| (the weights are positive and sum to rho per axis).
+  const int mFirst = TX.Offset[iFirst], mLast = TX.Offset[iLast] + TX.Width - 1;
+  img.N0 = outX;
+  img.N1 = outY;
+  img.Node = { { TX.First, TY.First } };
   img.Stride = img.N0 + 2 * this->Pad[0] + Lanes;
   img.Data.resize(static_cast<std::size_t>(img.Stride) * (img.N1 + 2 * this->Pad[1]));
-  img.RowFirst.assign(static_cast<std::size_t>(out1), out0);
-  img.RowLast.assign(static_cast<std::size_t>(out1), -1);
-  s.Rows.assign(static_cast<std::size_t>(out1) * out0, 0.0);
-  double largest = 0.0;
-  int ja = cFirst;
-  for (int m = 0; m < out1; ++m)
-  {
-    while (ja <= cLast && T1.Offset[ja] + T1.Width - 1 < m)
-      ++ja;
-    double* out = s.Rows.data() + static_cast<std::size_t>(m) * out0;
-    bool any = false;
-    for (int c = ja; c <= cLast && T1.Offset[c] <= m; ++c)
-    {
-      const double w = T1.Weights[static_cast<std::size_t>(c) * T1.Width + (m - T1.Offset[c])];
-      if (w == 0.0)
-        continue;
-      AddScaledRow(w, s.Transposed.data() + static_cast<std::size_t>(c) * span - mFirst, mFirst, mLast, out);
-      any = true;
-    }
-    if (!any)
-      continue;
-    img.RowFirst[m] = mFirst;
-    img.RowLast[m] = mLast;
-    for (int i = mFirst; i <= mLast; ++i)
-      largest = std::max(largest, std::fabs(out[i]));
-  }
-  if (!(largest > 0) || !std::isfinite(largest))
-  {
-    return;
-  }
-  // The float image: b / 2^e (e of the largest |b|), so that float neither overflows nor underflows.
-  img.Scale = std::ldexp(1.0, std::ilogb(largest));
+  img.RowFirst.assign(static_cast<std::size_t>(outY), outX);
+  img.RowLast.assign(static_cast<std::size_t>(outY), -1);
+  const double bound = largest * (mu / this->G.Steps[0]) * (mu / this->G.Steps[1]) * (1.0 + 1e-9);
+  img.Scale = std::ldexp(1.0, std::ilogb(bound));
   const double inverse = 1.0 / img.Scale;
   float* d = img.Data.data();
   std::fill(d, d + this->Pad[1] * img.Stride, 0.0f);
   std::fill(d + (this->Pad[1] + img.N1) * img.Stride, d + img.Data.size(), 0.0f);
-  for (int m = 0; m < out1; ++m)
+  s.Eight.resize(8 * static_cast<std::size_t>(wX));
+  s.EightOut.resize(8 * static_cast<std::size_t>(outX));
+  for (int m0 = 0; m0 < outY; m0 += 8)
   {
-    float* row = d + (this->Pad[1] + m) * img.Stride;
-    std::fill(row, row + this->Pad[0], 0.0f);
-    std::fill(row + this->Pad[0] + img.N0, row + img.Stride, 0.0f);
-    ToFloatRow(s.Rows.data() + static_cast<std::size_t>(m) * out0, out0, inverse, row + this->Pad[0]);
+    const int rows = std::min(8, outY - m0);
+    bool any = false;
+    for (int r = 0; r < rows; ++r)
+      any = any || reached[m0 + r];
+    if (any)
+    {
+      for (int r = 0; r < 8; ++r)
+      {
+        const double* src = s.Along.data() + static_cast<std::size_t>(m0 + r) * wX;
+        const bool use = r < rows && reached[m0 + r];
+        for (int i = iFirst; i <= iLast; ++i)
+          s.Eight[8 * static_cast<std::size_t>(i) + r] = use ? src[i] : 0.0;
+      }
+      ResampleEight(s.Eight.data(), iFirst, iLast, TX.Offset.data(), TX.Weights.data(), TX.Width, mFirst, mLast,
+        s.EightOut.data());
+    }
+    for (int r = 0; r < rows; ++r)
+    {
+      const int m = m0 + r;
+      float* row = d + (this->Pad[1] + m) * img.Stride;
+      if (!reached[m])
+      {
+        std::fill(row, row + img.Stride, 0.0f);
+        continue;
+      }
+      std::fill(row, row + this->Pad[0] + mFirst, 0.0f);
+      std::fill(row + this->Pad[0] + mLast + 1, row + img.Stride, 0.0f);
+      const double* o = s.EightOut.data() + r;
+      for (int x = mFirst; x <= mLast; ++x)
+        row[this->Pad[0] + x] = static_cast<float>(o[8 * static_cast<std::size_t>(x)] * inverse);
+      img.RowFirst[m] = mFirst;
+      img.RowLast[m] = mLast;
+      img.Empty = false;
+    }
   }
-  img.Empty = false;
 }
 
 void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* g0, double* g2) const

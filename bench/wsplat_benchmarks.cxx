@@ -7,6 +7,7 @@
 // display, and one frame per level for 128^3 -> 512^2 (slice stencils, the table kernel, Method 1).
 #include "vtkFloatArray.h"
 #include "vtkImageBSplineCoefficients.h"
+#include "vtkNIFTIImageReader.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -232,22 +233,56 @@ void BM_Frame(benchmark::State& state)
   state.counters["splats"] = static_cast<double>(v.Size[0] * v.Size[1] * v.Size[2]);
 }
 
-// A frame of level j (arg 0) of the 128^3 blobs at 512^2 while the camera turns 0.5 degrees a
-// frame (a new view each frame: set-up included), parallel (arg 1 = 0) or a cone beam 1.6 widths
-// away with a 30-degree view (arg 1 = 1, the CLI's --camera-distance 204.8); grid step h = 1.
+/// The MNI152 template of Testing/Data as a float pyramid (levels 0-3), its spacing and origin.
+const std::vector<wsplat::pyramid::Level<float>>& TemplateLevels(wsplat::VolumeGeometry& g)
+{
+  static std::vector<wsplat::pyramid::Level<float>> levels;
+  static wsplat::VolumeGeometry geometry;
+  if (levels.empty())
+  {
+    vtkNew<vtkNIFTIImageReader> r;
+    r->SetFileName(WSPLAT_TEST_DATA "/mni152_t1_1mm.nii.gz");
+    r->Update();
+    vtkImageData* img = r->GetOutput();
+    int d[3];
+    img->GetDimensions(d);
+    const std::size_t n = static_cast<std::size_t>(d[0]) * d[1] * d[2];
+    std::vector<float> s(n);
+    vtkDataArray* a = img->GetPointData()->GetScalars();
+    for (std::size_t i = 0; i < n; ++i)
+      s[i] = static_cast<float>(a->GetTuple1(static_cast<vtkIdType>(i)));
+    wsplat::pyramid::BuildOptions o;
+    o.Levels = 4;
+    o.ComputeDetails = false;
+    levels = wsplat::pyramid::Build<float>(s.data(),
+      { { static_cast<std::size_t>(d[0]), static_cast<std::size_t>(d[1]), static_cast<std::size_t>(d[2]) } }, o);
+    const double* sp = img->GetSpacing();
+    geometry.Spacing = glm::dvec3(sp[0], sp[1], sp[2]);
+  }
+  g = geometry;
+  return levels;
+}
+
+// A frame of level j (arg 0) at 512^2 while the camera turns 0.5 degrees a frame (a new view each
+// frame: set-up included). Arg 1, the camera: 0 parallel, the volume fitting the screen; 1 a cone
+// beam 1.6 widths away, 30 degrees (the CLI's --camera-distance 204.8 for 128^3); 2 VTK's default
+// camera (ResetCamera: the bounding sphere in a 30-degree view, perspective); 3 the same with
+// ParallelProjectionOn. Arg 2, the volume: 0 the blobs 128^3, 1 the MNI152 template. Grid step h = 1.
 void BM_TurningFrame(benchmark::State& state)
 {
-  const auto& levels = BlobLevels();
   const int j = static_cast<int>(state.range(0));
-  const bool cone = state.range(1) == 1;
+  const int camera = static_cast<int>(state.range(1));
+  wsplat::VolumeGeometry g;
+  const auto& levels = state.range(2) == 1 ? TemplateLevels(g) : BlobLevels();
   wsplat::LevelView v = wsplat::ViewOf(levels[j]);
   const wsplat::LineSummary lines = wsplat::SummarizeLines(v); // as the mapper and the CLI keep them
   v.Lines = &lines;
-  wsplat::VolumeGeometry g;
   wsplat::RenderOptions o;
   o.Parallel = wsplat::SMPParallelFor();
   o.SkipFraction = 0.1;
   wsplat::SplatRenderer r;
+  const glm::dvec3 extent = g.Spacing * glm::dvec3(levels[0].Size[0] - 1.0, levels[0].Size[1] - 1.0, levels[0].Size[2] - 1.0);
+  const double radius = 0.5 * glm::length(extent);
   double angle = 0, setup = 0, splat = 0, filters = 0;
   std::size_t frames = 0;
   for (auto _ : state)
@@ -256,8 +291,12 @@ void BM_TurningFrame(benchmark::State& state)
     const glm::dvec3 d(0.48 * std::cos(angle) + 0.36 * std::sin(angle), -0.36 * std::cos(angle) + 0.48 * std::sin(angle), 0.8);
     const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp(d, { 0, 1, 0 });
     wsplat::Screen sc = wsplat::SplatRenderer::FitScreen(g, levels[0].Size, f, 512, 512);
-    if (cone)
-      sc = wsplat::SplatRenderer::ConeBeam(sc, 1.6 * 128, 30.0);
+    if (camera == 1)
+      sc = wsplat::SplatRenderer::ConeBeam(sc, 1.6 * extent.x, 30.0);
+    else if (camera == 2)
+      sc = wsplat::SplatRenderer::ConeBeam(sc, radius / std::sin(15 * 3.14159265358979 / 180), 30.0);
+    else if (camera == 3)
+      sc.Pixel = 2 * radius / sc.Height;
     auto res = r.Render(v, j, g, sc, o);
     setup += res.TablesSeconds;
     splat += res.SplatSeconds;
@@ -281,5 +320,8 @@ BENCHMARK(BM_SliceStencils)->Args({ 4, 3 })->Args({ 2, 3 })->Args({ 1, 3 })->Arg
 BENCHMARK(BM_SliceGridError)->Args({ 4, 3 })->Args({ 1, 3 })->Args({ 4, 1 })->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SplineToScreenAffine)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Frame)->Args({ 0, 2 })->Args({ 2, 2 })->Args({ 0, 0 })->Args({ 1, 0 })->Args({ 2, 0 })->Args({ 3, 0 })->Args({ 4, 0 })->Args({ 0, 1 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TurningFrame)->Args({ 0, 0 })->Args({ 0, 1 })->Args({ 2, 0 })->Args({ 2, 1 })->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TurningFrame)
+  ->Args({ 0, 0, 0 })->Args({ 0, 1, 0 })->Args({ 2, 0, 0 })->Args({ 2, 1, 0 })
+  ->Args({ 0, 3, 1 })->Args({ 0, 2, 1 })->Args({ 2, 3, 1 })->Args({ 2, 2, 1 })
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
