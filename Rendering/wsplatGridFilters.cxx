@@ -476,6 +476,27 @@ void ProjectiveRow(const Grid2D& g, const double* x, const double* y, const doub
   }
 }
 
+/// The projective coordinates and weights of pixels [first, end) of row j (SIMD: no errno from sqrt).
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-math-errno")))
+#endif
+WSPLAT_AFFINE_CLONES
+void ProjectiveCoordinates(const double n0[2], const double n1[2], double d0, double d1, const double (*ray)[3], double j,
+  int first, int end, double* x, double* y, double* w)
+{
+  const double r00 = ray[0][0] + j * ray[0][2], r10 = ray[1][0] + j * ray[1][2], r20 = ray[2][0] + j * ray[2][2];
+  const double r01 = ray[0][1], r11 = ray[1][1], r21 = ray[2][1];
+  for (int i = first; i < end; ++i)
+  {
+    const double d = d0 + i * d1;
+    const double r0 = r00 + i * r01, r1 = r10 + i * r11, r2 = r20 + i * r21;
+    const double inv = d > 0 ? 1.0 / d : 0.0;
+    x[i] = (n0[0] + i * n1[0]) * inv;
+    y[i] = (n0[1] + i * n1[1]) * inv;
+    w[i] = std::sqrt(r0 * r0 + r1 * r1 + r2 * r2) * inv;
+  }
+}
+
 /// Pixels i of a row (D = d0 + d1 i > 0) whose projective coordinates (n_a0 + n_a1 i) / D lie in
 /// (lo, hi_a): [first, end), one pixel of slack on each side (the per-pixel tests decide).
 void ProjectiveRowRange(const double n0[2], const double n1[2], double d0, double d1, double lo, const double hi[2],
@@ -526,17 +547,7 @@ void SplineToScreenProjective(const Grid2D& g, int n, const double num[2][3], co
       const double d0 = den[0] + j * den[2];
       int first = 0, end = 0;
       ProjectiveRowRange(n0, n1, d0, den[1], -reach, hi, width, first, end);
-      for (int i = first; i < end; ++i)
-      {
-        const double d = d0 + i * den[1];
-        const double r0 = ray[0][0] + i * ray[0][1] + j * ray[0][2];
-        const double r1 = ray[1][0] + i * ray[1][1] + j * ray[1][2];
-        const double r2 = ray[2][0] + i * ray[2][1] + j * ray[2][2];
-        const double inv = d > 0 ? 1.0 / d : 0.0;
-        x[i] = (n0[0] + i * n1[0]) * inv;
-        y[i] = (n0[1] + i * n1[1]) * inv;
-        w[i] = std::sqrt(r0 * r0 + r1 * r1 + r2 * r2) * inv;
-      }
+      ProjectiveCoordinates(n0, n1, d0, den[1], ray, j, first, end, x.data(), y.data(), w.data());
       float* dst = out + jj * width;
       switch (n)
       {
