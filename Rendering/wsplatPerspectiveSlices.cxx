@@ -4,6 +4,7 @@
 #include "wsplatPerspectiveSlices.h"
 
 #include "wsplatLineKernels.h"
+#include "wsplatSliceCorrelate.h"
 #include "wsplatSliceGrid.h"
 
 #include <algorithm>
@@ -54,20 +55,6 @@ void GramTerms(int n, double rho, std::vector<double>& offsets, std::vector<doub
   }
 }
 
-// Fourth-order central differences (zero beyond the window), in units of the node spacing.
-inline double At(const double* f, long long i, long long n, std::ptrdiff_t s)
-{
-  return i >= 0 && i < n ? f[i * s] : 0.0;
-}
-inline double First(const double* f, long long i, long long n, std::ptrdiff_t s)
-{
-  return (At(f, i - 2, n, s) - 8.0 * At(f, i - 1, n, s) + 8.0 * At(f, i + 1, n, s) - At(f, i + 2, n, s)) / 12.0;
-}
-inline double Second(const double* f, long long i, long long n, std::ptrdiff_t s)
-{
-  return (-At(f, i - 2, n, s) + 16.0 * At(f, i - 1, n, s) - 30.0 * At(f, i, n, s) + 16.0 * At(f, i + 1, n, s) -
-           At(f, i + 2, n, s)) / 12.0;
-}
 } // namespace
 
 double ScaledGram(int n, double rho, double d)
@@ -396,38 +383,86 @@ void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, in
   });
 }
 
-void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::array<long long, 2>& lo,
-  const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int n, const ParallelFor& pf)
+namespace
+{
+/// The nodes of a window with two rows and columns of zeros around it (the differences read them).
+std::vector<double> Padded(const std::vector<double>& g, long long nu, long long nv)
+{
+  const long long w = nu + 4;
+  std::vector<double> p(static_cast<std::size_t>(w * (nv + 4)), 0.0);
+  for (long long j = 0; j < nv; ++j)
+    std::copy(g.begin() + j * nu, g.begin() + (j + 1) * nu, p.begin() + (j + 2) * w + 2);
+  return p;
+}
+
+/// Eq. (H) on one row j of the window: a (row j of the padded G_2), b (of the padded G_4, or null).
+WSPLAT_TARGET_CLONES
+void RayDirectionRow(double* g0, const double* a, const double* b, std::ptrdiff_t w, long long nu, glm::dvec2 s,
+  const glm::dvec2& ds, const glm::dvec2& s0, double variance, double k4)
+{
+  const double q00 = s0.x * s0.x, q01 = s0.x * s0.y, q11 = s0.y * s0.y;
+  const double p40 = q00 * q00, p31 = q00 * q01, p22 = q00 * q11, p13 = q01 * q11, p04 = q11 * q11;
+  for (long long i = 0; i < nu; ++i, s += ds)
+  {
+    const double D00 = s.x * s.x - q00, D01 = s.x * s.y - q01, D11 = s.y * s.y - q11;
+    const double* c = a + i;
+    // Fourth-order central differences of G_2.
+    const double uu = (-c[-2] + 16.0 * c[-1] - 30.0 * c[0] + 16.0 * c[1] - c[2]) / 12.0;
+    const double vv = (-c[-2 * w] + 16.0 * c[-w] - 30.0 * c[0] + 16.0 * c[w] - c[2 * w]) / 12.0;
+    auto du = [&](const double* r) { return (r[-2] - 8.0 * r[-1] + 8.0 * r[1] - r[2]) / 12.0; };
+    const double uv = (du(c - 2 * w) - 8.0 * du(c - w) + 8.0 * du(c + w) - du(c + 2 * w)) / 12.0;
+    double step = 0.5 * variance * (D00 * uu + 2.0 * D01 * uv + D11 * vv);
+    if (b)
+    {
+      // Second-order central differences of G_4: d_u^4, d_u^3 d_v, d_u^2 d_v^2, d_u d_v^3, d_v^4.
+      const double* e = b + i;
+      auto d1 = [](const double* r, std::ptrdiff_t k) { return 0.5 * (r[k] - r[-k]); };
+      auto d2 = [](const double* r, std::ptrdiff_t k) { return r[k] - 2.0 * r[0] + r[-k]; };
+      auto d3 = [](const double* r, std::ptrdiff_t k) { return 0.5 * (r[2 * k] - 2.0 * r[k] + 2.0 * r[-k] - r[-2 * k]); };
+      auto d4 = [](const double* r, std::ptrdiff_t k) { return r[2 * k] - 4.0 * r[k] + 6.0 * r[0] - 4.0 * r[-k] + r[-2 * k]; };
+      const double d40 = d4(e, 1), d04 = d4(e, w);
+      const double d31 = 0.5 * (d3(e + w, 1) - d3(e - w, 1));
+      const double d13 = 0.5 * (d3(e + 1, w) - d3(e - 1, w));
+      const double d22 = d2(e + w, 1) - 2.0 * d2(e, 1) + d2(e - w, 1);
+      (void)d1;
+      const double quartic =
+        D00 * D00 * d40 + 4 * D00 * D01 * d31 + (2 * D00 * D11 + 4 * D01 * D01) * d22 + 4 * D01 * D11 * d13 + D11 * D11 * d04;
+      // The smear's fourth cumulant: k4 / 24 ((s . grad)^4 - (s_0 . grad)^4).
+      const double x2 = s.x * s.x, y2 = s.y * s.y;
+      const double cumulant = (x2 * x2 - p40) * d40 + 4 * (x2 * s.x * s.y - p31) * d31 + 6 * (x2 * y2 - p22) * d22 +
+        4 * (s.x * s.y * y2 - p13) * d13 + (y2 * y2 - p04) * d04;
+      step += 0.125 * variance * variance * quartic + k4 / 24.0 * cumulant;
+    }
+    g0[i] += step;
+  }
+}
+} // namespace
+
+void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::vector<double>* g4,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int n,
+  const ParallelFor& pf)
 {
   const long long Nu = count[0], Nv = count[1];
   const std::size_t nodes = static_cast<std::size_t>(Nu) * static_cast<std::size_t>(Nv);
-  if (nodes == 0 || g0.size() != nodes || g2.size() != nodes)
+  if (nodes == 0 || g0.size() != nodes || g2.size() != nodes || (g4 && g4->size() != nodes))
   {
     return;
   }
-  const double variance = (n + 1) / 12.0;
+  const double variance = (n + 1) / 12.0, k4 = -(n + 1) / 120.0;
   const glm::dvec2 s0 = grid.Slope / grid.Steps;
-  // d_v G_2 once, for the mixed derivative.
-  std::vector<double> g2v(nodes);
-  RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t j0, std::size_t j1) {
-    for (std::size_t j = j0; j < j1; ++j)
-      for (long long i = 0; i < Nu; ++i)
-        g2v[j * Nu + i] = First(g2.data() + i, static_cast<long long>(j), Nv, Nu);
-  });
+  const std::vector<double> a = Padded(g2, Nu, Nv);
+  const std::vector<double> b = g4 ? Padded(*g4, Nu, Nv) : std::vector<double>();
+  const std::ptrdiff_t w = Nu + 4;
+  // The ray's slope is affine in the node: s(lo + (i, j)) = s(lo) + i du + j dv.
+  const glm::dvec2 sLo = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1])));
+  const glm::dvec2 du = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]) + 1, static_cast<double>(lo[1]))) - sLo;
+  const glm::dvec2 dv = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1]) + 1)) - sLo;
   RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t j0, std::size_t j1) {
     for (std::size_t j = j0; j < j1; ++j)
     {
-      const double* row = g2.data() + j * Nu;
-      const double* rowv = g2v.data() + j * Nu;
-      for (long long i = 0; i < Nu; ++i)
-      {
-        const glm::dvec2 s = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0] + i), static_cast<double>(lo[1]) + j));
-        const double D00 = s.x * s.x - s0.x * s0.x, D01 = s.x * s.y - s0.x * s0.y, D11 = s.y * s.y - s0.y * s0.y;
-        const double uu = Second(row, i, Nu, 1);
-        const double uv = First(rowv, i, Nu, 1);
-        const double vv = Second(g2.data() + i, static_cast<long long>(j), Nv, Nu);
-        g0[j * Nu + i] += 0.5 * variance * (D00 * uu + 2.0 * D01 * uv + D11 * vv);
-      }
+      const std::size_t off = (j + 2) * static_cast<std::size_t>(w) + 2;
+      RayDirectionRow(g0.data() + j * Nu, a.data() + off, g4 ? b.data() + off : nullptr, w, Nu,
+        sLo + static_cast<double>(j) * dv, du, s0, variance, k4);
     }
   });
 }

@@ -187,19 +187,26 @@ using PerspectiveWorkspacePtr = std::unique_ptr<PerspectiveWorkspace, void (*)(P
 PerspectiveWorkspacePtr MakePerspectiveWorkspace();
 
 /**
- * Steps 1-2 of the file comment: g0 (and g2, the same weighted by mu_k^2) receive, at the nodes
- * [lo[a], lo[a] + count[a]) of the base grid (row-major, axis 0 fastest), the stencils of every
- * resampled slice of `blocks` (c' = c x domain shares x kept fraction of the clipping planes, those
- * with |c'| <= skipBelow left out); the Gram inverse of the resampled lattice is not applied yet.
+ * Steps 1-2 of the file comment: g0 (and g2, g4: the same weighted by mu_k^2, mu_k^4; g4 may be
+ * null) receive, at the nodes [lo[a], lo[a] + count[a]) of the base grid (row-major, axis 0
+ * fastest), the stencils of every resampled slice of `blocks` (c' = c x domain shares x kept
+ * fraction of the clipping planes, those with |c'| <= skipBelow left out); the Gram inverse of the
+ * resampled lattice is not applied yet.
  */
 void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const PerspectiveSliceStencils& stencils,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
   const ParallelFor& pf, PerspectiveWorkspace& workspace, std::vector<double>& g0, std::vector<double>& g2,
-  SplatTally& tally);
+  std::vector<double>* g4, SplatTally& tally);
 
-/// Step 3, eq. (H): g0 += 1/2 (n+1)/12 D(z) : grad^2 g2 on the window [lo, lo + count) of the grid
-/// (fourth-order central differences, zero beyond the window).
-void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::array<long long, 2>& lo,
-  const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int splatDegree, const ParallelFor& pf = ParallelFor());
+/**
+ * Step 3, eq. (H) to second order on the window [lo, lo + count) of the grid:
+ *   g0 += 1/2 s2 D(z) : grad^2 g2 + 1/8 s2^2 (D(z) : grad^2)^2 g4,   s2 = (n+1)/12
+ * (the second term when g4 is given: the smear's Gaussian part exactly to second order in D);
+ * fourth-order central differences for the first term, second-order ones for the second, zero
+ * beyond the window.
+ */
+void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::vector<double>* g4,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int splatDegree,
+  const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif

@@ -107,7 +107,7 @@ public:
     }
   }
   void Fill(const Unit& u, SliceImage& img, Scratch& s, SplatTally& t) const;
-  void RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* g0, double* g2) const;
+  void RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* const* g, int moments) const;
 
 private:
   /// The inputs along one axis whose resampled splat can reach the window: [first, last] (local).
@@ -410,7 +410,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
   }
 }
 
-void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* g0, double* g2) const
+void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* const* g, int moments) const
 {
   const int planeW = this->Count[0];
   for (const SliceImage* ip : images)
@@ -440,8 +440,11 @@ void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, 
         continue;
       const float* origin = img.Data.data() + (y + this->Pad[1]) * img.Stride + this->Pad[0];
       const std::size_t out = static_cast<std::size_t>(outY0 + y) * planeW + static_cast<std::size_t>(outX0);
-      CorrelateRowPair(origin, img.Stride, stencil, sw, sh, static_cast<int>(xa), static_cast<int>(xb), img.Scale,
-        g0 + out, img.Scale * img.Weight2, g2 + out);
+      // G_0, G_2, G_4: the same splats weighted by 1, mu^2, mu^4.
+      const double scale[3] = { img.Scale, img.Scale * img.Weight2, img.Scale * img.Weight2 * img.Weight2 };
+      double* rows[3] = { g[0] + out, g[1] + out, moments > 2 ? g[2] + out : nullptr };
+      CorrelateRowMoments(origin, img.Stride, stencil, sw, sh, static_cast<int>(xa), static_cast<int>(xb), scale, rows,
+        moments);
     }
   }
 }
@@ -460,7 +463,7 @@ PerspectiveWorkspacePtr MakePerspectiveWorkspace()
 void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const PerspectiveSliceStencils& st,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
   const ParallelFor& pf, PerspectiveWorkspace& workspace, std::vector<double>& g0, std::vector<double>& g2,
-  SplatTally& tally)
+  std::vector<double>* g4, SplatTally& tally)
 {
   const PerspectiveSliceGrid& g = st.GetGrid();
   if (count[0] < 1 || count[1] < 1)
@@ -470,6 +473,10 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
   const std::size_t nodes = static_cast<std::size_t>(count[0]) * count[1];
   g0.assign(nodes, 0.0);
   g2.assign(nodes, 0.0);
+  if (g4)
+    g4->assign(nodes, 0.0);
+  double* grids[3] = { g0.data(), g2.data(), g4 ? g4->data() : nullptr };
+  const int moments = g4 ? 3 : 2;
   PerspectiveSplatter sp(blocks, st, lo, count, skipBelow, clip);
   std::vector<Unit> units;
   std::vector<SplatTally> blockTallies(blocks.size());
@@ -548,7 +555,7 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
     RunParallel(pf, bands.size(), [&](std::size_t b, std::size_t e) {
       const DenormalsOff ftz;
       for (std::size_t i = b; i < e; ++i)
-        sp.RunBand(filled, bands[i].first, bands[i].second, g0.data(), g2.data());
+        sp.RunBand(filled, bands[i].first, bands[i].second, grids, moments);
     });
     for (const SliceImage* img : filled)
     {

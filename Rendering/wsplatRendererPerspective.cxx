@@ -256,19 +256,19 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
     hi[a] = static_cast<long long>(h);
   }
   const double nodes = static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(hi[1] - lo[1] + 1);
-  if (3 * nodes * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
+  if (8 * nodes * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
   {
     throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
   }
   const std::array<int, 2> count{ { static_cast<int>(hi[0] - lo[0] + 1), static_cast<int>(hi[1] - lo[1] + 1) } };
   const ClipSet clip(opt.ClipPlanes, f.Geometry->Origin, f.A, n);
   SplatTally tally;
-  Grid2D g2;
+  Grid2D g2, g4;
   f.Grid = Grid2D();
   SplatPerspectiveSlices(blocks, st, lo, count, f.Skip, clip, opt.Parallel, *this->State->PerspectiveBuffers,
-    f.Grid.Values, g2.Values, tally);
-  f.Grid.Nu = g2.Nu = count[0];
-  f.Grid.Nv = g2.Nv = count[1];
+    f.Grid.Values, g2.Values, &g4.Values, tally);
+  f.Grid.Nu = g2.Nu = g4.Nu = count[0];
+  f.Grid.Nv = g2.Nv = g4.Nv = count[1];
   f.Grid.Step = res.GridStep;
   f.Lo = lo;
   // The resampled lattices' Gram inverse (step 1 of wsplatPerspectiveSlices.h) on both grids, then
@@ -276,7 +276,8 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   // of the step at level 2), so the order matters.
   DualToSpline(f.Grid, std::vector<int>{ n }, opt.Parallel);
   DualToSpline(g2, std::vector<int>{ n }, opt.Parallel);
-  CorrectRayDirections(f.Grid.Values, g2.Values, lo, count, g, n, opt.Parallel);
+  DualToSpline(g4, std::vector<int>{ n }, opt.Parallel);
+  CorrectRayDirections(f.Grid.Values, g2.Values, &g4.Values, lo, count, g, n, opt.Parallel);
   res.GridNu = count[0];
   res.GridNv = count[1];
   const double cell = std::fabs(glm::determinant(f.A));

@@ -68,8 +68,8 @@ void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int s
 typedef float Float8 __attribute__((vector_size(32)));
 typedef double Double8 __attribute__((vector_size(64)));
 WSPLAT_TARGET_CLONES
-void CorrelateRowPair(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
-  double scale0, double* out0, double scale1, double* out1)
+void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
+  const double* scale, double* const* out, int count)
 {
   for (int x = xa; x < xb; x += Lanes)
   {
@@ -105,10 +105,14 @@ void CorrelateRowPair(const float* img, std::ptrdiff_t stride, const float* s, i
     double sum[Lanes];
     std::memcpy(sum, total, sizeof(total));
     const int n = std::min(Lanes, xb - x);
-    for (int t = 0; t < n; ++t)
+    for (int k = 0; k < count; ++k)
     {
-      out0[x + t] += scale0 * sum[t];
-      out1[x + t] += scale1 * sum[t];
+      double* o = out[k] + x;
+      const double f = scale[k];
+      for (int t = 0; t < n; ++t)
+      {
+        o[t] += f * sum[t];
+      }
     }
   }
 }
@@ -138,8 +142,8 @@ void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int s
     }
   }
 }
-void CorrelateRowPair(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
-  double scale0, double* out0, double scale1, double* out1)
+void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
+  const double* scale, double* const* out, int count)
 {
   for (int x = xa; x < xb; x += Lanes)
   {
@@ -162,10 +166,12 @@ void CorrelateRowPair(const float* img, std::ptrdiff_t stride, const float* s, i
       }
     }
     const int n = std::min(Lanes, xb - x);
-    for (int t = 0; t < n; ++t)
+    for (int k = 0; k < count; ++k)
     {
-      out0[x + t] += scale0 * total[t];
-      out1[x + t] += scale1 * total[t];
+      for (int t = 0; t < n; ++t)
+      {
+        out[k][x + t] += scale[k] * total[t];
+      }
     }
   }
 }

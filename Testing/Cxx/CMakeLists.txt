@@ -12,6 +12,7 @@ set(_wsplat_kernel_tests
   TestSliceGrid
   TestRenderer
   TestPerspective
+  TestPerspectiveSlices
   TestStress
   TestSlabs
   TestBricks
