@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 namespace wsplat
 {
@@ -143,6 +145,65 @@ struct RowTally
   int First = 1 << 30, Last = -1; // kept elements
 };
 
+typedef double Double8 __attribute__((vector_size(64)));
+typedef float Float8 __attribute__((vector_size(32)));
+typedef long long Long8 __attribute__((vector_size(64)));
+
+/// The kept elements of n contiguous floats times `scale` into dst (zero where |c| <= skip), with
+/// their tallies: sums of |c|, of the skipped |c|, of the kept c, the largest kept |c| (SIMD).
+WSPLAT_TARGET_CLONES
+void GatherFloats(const float* src, int n, double skip, double scale, double* dst, double* sums, long long& kept)
+{
+  Double8 tot = {}, skp = {}, kep = {}, mx = {};
+  Long8 cnt = {};
+  const Double8 zero = {};
+  int i = 0;
+  for (; i + 8 <= n; i += 8)
+  {
+    Float8 f;
+    std::memcpy(&f, src + i, sizeof(f));
+    const Double8 c = __builtin_convertvector(f, Double8) * scale;
+    const Double8 m = c < zero ? -c : c;
+    const Long8 keep = m > skip;
+    tot += m;
+    skp += keep ? zero : m;
+    const Double8 k = keep ? c : zero;
+    kep += k;
+    mx = (k < zero ? -k : k) > mx ? (k < zero ? -k : k) : mx;
+    cnt -= keep; // true is -1
+    std::memcpy(dst + i, &k, sizeof(k));
+  }
+  double t[8], sk[8], ke[8], ma[8];
+  long long ct[8];
+  std::memcpy(t, &tot, sizeof(t));
+  std::memcpy(sk, &skp, sizeof(sk));
+  std::memcpy(ke, &kep, sizeof(ke));
+  std::memcpy(ma, &mx, sizeof(ma));
+  std::memcpy(ct, &cnt, sizeof(ct));
+  for (; i < n; ++i)
+  {
+    const double c = static_cast<double>(src[i]) * scale;
+    const double m = std::fabs(c);
+    const bool keep = m > skip;
+    t[0] += m;
+    sk[0] += keep ? 0.0 : m;
+    ke[0] += keep ? c : 0.0;
+    ma[0] = std::max(ma[0], keep ? m : 0.0);
+    ct[0] += keep ? 1 : 0;
+    dst[i] = keep ? c : 0.0;
+  }
+  sums[0] = sums[1] = sums[2] = sums[3] = 0.0;
+  kept = 0;
+  for (int k = 0; k < 8; ++k)
+  {
+    sums[0] += t[k];
+    sums[1] += sk[k];
+    sums[2] += ke[k];
+    sums[3] = std::max(sums[3], ma[k]);
+    kept += ct[k];
+  }
+}
+
 /**
  * Copy the elements [a, b) of n coefficients (stride `step`) times their domain shares (rowShare x
  * share[i]; share may be null) into dst, zero where |c'| <= skip; the others, [0, a) and [b, n),
@@ -153,7 +214,47 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
   double* dst)
 {
   RowTally t;
-  double total[2] = { 0, 0 }, skipped[2] = { 0, 0 }, kept[2] = { 0, 0 }, largest[2] = { 0, 0 };
+  if (std::is_same<T, float>::value && step == 1 && !share)
+  {
+    // The common case: contiguous floats, no shares (level 0).
+    double in[4], outside[4] = { 0, 0, 0, 0 };
+    long long kept = 0, ignored = 0;
+    if (b > a)
+      GatherFloats(reinterpret_cast<const float*>(src) + a, b - a, skip, rowShare, dst + a, in, kept);
+    else
+      in[0] = in[1] = in[2] = in[3] = 0.0;
+    // Out of reach: tallied only.
+    for (int i = 0; i < n; ++i)
+    {
+      if (i == a && b > a)
+      {
+        i = b - 1;
+        continue;
+      }
+      const double m = std::fabs(static_cast<double>(src[i]) * rowShare);
+      outside[0] += m;
+      outside[1] += m <= skip ? m : 0.0;
+      dst[i] = 0.0;
+    }
+    (void)ignored;
+    t.Total = in[0] + outside[0];
+    t.SkippedMass = in[1] + outside[1];
+    t.Signed = in[2];
+    t.Max = in[3];
+    t.Splats = static_cast<std::size_t>(kept);
+    if (kept > 0)
+    {
+      int f = a, l = b - 1;
+      while (dst[f] == 0.0)
+        ++f;
+      while (dst[l] == 0.0)
+        --l;
+      t.First = f;
+      t.Last = l;
+    }
+    return t;
+  }
+  double total[2] = { 0, 0 }, skipped[2] = { 0, 0 }, keptSum[2] = { 0, 0 }, largest[2] = { 0, 0 };
   for (int i = 0; i < n; ++i)
   {
     const double c = static_cast<double>(src[i * step]) * rowShare * (share ? share[i] : 1.0);
@@ -162,7 +263,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
     const bool keep = mag > skip && reached;
     total[i & 1] += mag;
     skipped[i & 1] += mag <= skip ? mag : 0.0;
-    kept[i & 1] += keep ? c : 0.0;
+    keptSum[i & 1] += keep ? c : 0.0;
     largest[i & 1] = std::max(largest[i & 1], keep ? mag : 0.0);
     dst[i] = keep ? c : 0.0;
     if (keep)
@@ -174,7 +275,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
   }
   t.Total = total[0] + total[1];
   t.SkippedMass = skipped[0] + skipped[1];
-  t.Signed = kept[0] + kept[1];
+  t.Signed = keptSum[0] + keptSum[1];
   t.Max = std::max(largest[0], largest[1]);
   return t;
 }
@@ -544,7 +645,7 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
     if (images.size() < u1 - u0)
       images.resize(u1 - u0);
     RunParallel(pf, u1 - u0, [&](std::size_t b, std::size_t e) {
-      Scratch scratch;
+      thread_local Scratch scratch; // kept between calls: no page faults for the same sizes
       for (std::size_t i = b; i < e; ++i)
         sp.Fill(units[u0 + i], images[i], scratch, unitTallies[u0 + i]);
     });
