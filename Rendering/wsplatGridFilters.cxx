@@ -643,6 +643,11 @@ void DualToSpline(Grid2D& g, const std::vector<int>& degrees, const ParallelFor&
       poles.insert(poles.end(), p.begin(), p.end());
     }
   }
+  ApplyPoles(g, poles, pf);
+}
+
+void ApplyPoles(Grid2D& g, const std::vector<double>& poles, const ParallelFor& pf)
+{
   if (poles.empty() || g.Nu < 1 || g.Nv < 1)
   {
     return;

@@ -38,6 +38,8 @@ void DualToSpline(Grid2D& grid, int degree, const ParallelFor& pf = ParallelFor(
 /// The same for several degrees at once, (b^{2 d_1 + 1} (x) ...)^{-1} for d in `degrees`, with the
 /// recursions run across whole rows (SIMD): the perspective slice grid's two Gram inverses.
 void DualToSpline(Grid2D& grid, const std::vector<int>& degrees, const ParallelFor& pf = ParallelFor());
+/// The same for any symmetric all-pole filter: its poles (in (-1, 1)), the gain prod (1 - z)(1 - 1/z).
+void ApplyPoles(Grid2D& grid, const std::vector<double>& poles, const ParallelFor& pf = ParallelFor());
 
 /// Nodes of an IIR margin: beyond it the dual -> spline boundary error is below tol (relative).
 int DualToSplineMargin(int degree, double tol = 1e-9);

@@ -3,6 +3,7 @@
 // its slices and the ray-direction step (H) (wsplatPerspectiveSlices.h).
 #include "wsplatPerspectiveSlices.h"
 
+#include "wsplatBSpline.h"
 #include "wsplatLineKernels.h"
 #include "wsplatSliceCorrelate.h"
 #include "wsplatSliceGrid.h"
@@ -177,7 +178,30 @@ void ScaledGramPolynomial::EvaluateAscending(const double* d, int n, double* out
   }
 }
 
-void LineResample::Build(const ScaledGramPolynomial& tau, double rho, double y0, int count)
+GramPreconditioner GramPreconditioner::For(int n)
+{
+  // q0 + 2 q1 = 1, q0 - 2 q1 = 1 / b^(pi); the roots r, 1/r of q1 z^2 + q0 z + q1 are real
+  // (q0 > 2 |q1|), so 1 / Q is a symmetric IIR of one pole r in (0, 1).
+  GramPreconditioner g;
+  const double inverse = 1.0 / bspline::SampledKernelFourier(2 * n + 1, 3.14159265358979323846);
+  g.Q0 = 0.5 * (1.0 + inverse);
+  g.Q1 = 0.25 * (1.0 - inverse);
+  const double b = g.Q0 / g.Q1; // z^2 + b z + 1 = 0
+  g.Pole = 0.5 * (-b - std::sqrt(b * b - 4.0));
+  if (std::fabs(g.Pole) > 1.0)
+    g.Pole = 1.0 / g.Pole;
+  return g;
+}
+
+std::vector<double> GramPreconditioner::Poles(int n) const
+{
+  std::vector<double> p = bspline::Poles(2 * n + 1);
+  if (this->Q1 != 0.0)
+    p.push_back(this->Pole);
+  return p;
+}
+
+void LineResample::Build(const ScaledGramPolynomial& tau, double rho, double y0, int count, const GramPreconditioner* pq)
 {
   const double R = tau.Radius();
   // The integers of the open interval (y - R, y + R): at most ceil(2 R).
@@ -215,6 +239,26 @@ void LineResample::Build(const ScaledGramPolynomial& tau, double rho, double y0,
     last = std::max(last, m0 + this->Width - 1);
   }
   this->Outputs = static_cast<int>(last - this->First + 1);
+  if (pq && pq->Q1 != 0.0)
+  {
+    // T' = Q * T: every input's weights convolved with [q1, q0, q1], one output earlier.
+    const int W = this->Width, W2 = W + 2;
+    std::vector<double> out(static_cast<std::size_t>(count) * W2);
+    for (int k = 0; k < count; ++k)
+    {
+      const double* w = this->Weights.data() + static_cast<std::size_t>(k) * W;
+      double* o = out.data() + static_cast<std::size_t>(k) * W2;
+      for (int p = 0; p < W2; ++p)
+      {
+        const double a = p < W ? w[p] : 0.0, b = p >= 1 && p - 1 < W ? w[p - 1] : 0.0, c = p >= 2 ? w[p - 2] : 0.0;
+        o[p] = pq->Q1 * a + pq->Q0 * b + pq->Q1 * c;
+      }
+    }
+    this->Weights.swap(out);
+    this->Width = W2;
+    this->First -= 1;
+    this->Outputs += 2;
+  }
 }
 
 glm::dvec2 PerspectiveSliceGrid::Phase(long long kS) const
@@ -331,6 +375,7 @@ void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, in
   this->FirstSlice = firstSlice;
   this->LastSlice = lastSlice;
   this->Degree = n;
+  this->Q = GramPreconditioner::For(n);
   const UniformPiecewisePolynomial& K = CachedScaledCorrelation(n, ng, 1, 1);
   const std::size_t slices = static_cast<std::size_t>(lastSlice - firstSlice + 1);
   // xi vanishes for |x_a| >= R_a = -Begin(K) + (n + 1) / 2 |c_a|; for a phase in [0, 1) the offsets

@@ -87,8 +87,24 @@ private:
   std::vector<double> Coefficients;      // per piece, Terms coefficients in (x - Left[i]), lowest first
 };
 
+/**
+ * The preconditioner of the resampled lattices' Gram inverse (b^{2n+1})^{-1}: the FIR
+ * Q = [q1, q0, q1] with Q^(0) = 1 and Q^(pi) = 1 / b^{2n+1}^(pi), applied to every resampled slice
+ * before its float correlation, and (b^{2n+1} Q)^{-1} to the summed grid after it (one more pole,
+ * `Pole`). The product is the same filter; but what the float sums round is then amplified near
+ * the grid's Nyquist frequency by about 1, not by 1 / b^{2n+1}^(pi) (18.5 per axis for n = 3).
+ */
+struct GramPreconditioner
+{
+  double Q0 = 1, Q1 = 0, Pole = 0;
+  static GramPreconditioner For(int n);
+  /// The poles of (b^{2n+1} Q)^{-1}.
+  std::vector<double> Poles(int n) const;
+};
+
 /// The banded cross-Gram of one lattice line resampled onto a unit lattice: input k (k < count)
-/// sits at y0 + rho k (units of the output lattice); output m receives tau_rho(m - y_k) c_k.
+/// sits at y0 + rho k (units of the output lattice); output m receives tau_rho(m - y_k) c_k
+/// (convolved with the preconditioner Q when one is given).
 struct LineResample
 {
   long long First = 0;          ///< first output index
@@ -96,7 +112,7 @@ struct LineResample
   int Width = 0;                ///< weights per input
   std::vector<int> Offset;      ///< per input: its first output, relative to First
   std::vector<double> Weights;  ///< per input: Width weights
-  void Build(const ScaledGramPolynomial& tau, double rho, double y0, int count);
+  void Build(const ScaledGramPolynomial& tau, double rho, double y0, int count, const GramPreconditioner* q = nullptr);
 };
 
 /// The perspective slice grid of one view of one level (see the file comment).
@@ -165,6 +181,7 @@ public:
   /// g(d) = xi(d - phi_k) of slice kS, Width(kS, 1) rows of Width(kS, 0) floats, summing to 1.
   const float* Stencil(long long kS) const { return this->Values.data() + this->Offsets[static_cast<std::size_t>(kS - this->FirstSlice)]; }
   const ScaledGramPolynomial& Gram(long long kS, int a) const { return this->Tau[2 * static_cast<std::size_t>(kS - this->FirstSlice) + a]; }
+  const GramPreconditioner& Preconditioner() const { return this->Q; }
   const PerspectiveSliceGrid& GetGrid() const { return this->Grid; }
   long long GetFirstSlice() const { return this->FirstSlice; }
   long long GetLastSlice() const { return this->LastSlice; }
@@ -179,6 +196,7 @@ private:
   std::vector<std::size_t> Offsets;
   std::vector<float> Values;
   std::vector<ScaledGramPolynomial> Tau;
+  GramPreconditioner Q;
 };
 
 /// Buffers that SplatPerspectiveSlices keeps between calls (one per renderer).

@@ -321,7 +321,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
     glm::dvec2 uv(0.0);
     uv[a] = static_cast<double>(blk.Offset[this->G.Axes[a]] + lo[a]);
     const double y0 = this->G.Position(uv, static_cast<double>(K))[a] - phase[a];
-    T[a]->Build(this->St.Gram(K, a), mu / this->G.Steps[a], y0, static_cast<int>(hi[a] - lo[a] + 1));
+    T[a]->Build(this->St.Gram(K, a), mu / this->G.Steps[a], y0, static_cast<int>(hi[a] - lo[a] + 1), &this->St.Preconditioner());
     this->Reach(*T[a], a, reach0[a], reach1[a]);
   }
   const LineResample& TX = *T[0];
@@ -464,7 +464,10 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
   img.Data.resize(static_cast<std::size_t>(img.Stride) * (img.N1 + 2 * this->Pad[1]));
   img.RowFirst.assign(static_cast<std::size_t>(outY), outX);
   img.RowLast.assign(static_cast<std::size_t>(outY), -1);
-  const double bound = largest * (mu / this->G.Steps[0]) * (mu / this->G.Steps[1]) * (1.0 + 1e-9);
+  // |T'| sums to at most rho (|q0| + 2 |q1|) per axis (the cross-Gram is positive).
+  const GramPreconditioner& q = this->St.Preconditioner();
+  const double spread = std::fabs(q.Q0) + 2 * std::fabs(q.Q1);
+  const double bound = largest * (mu / this->G.Steps[0]) * (mu / this->G.Steps[1]) * spread * spread * (1.0 + 1e-9);
   img.Scale = std::ldexp(1.0, std::ilogb(bound));
   const double inverse = 1.0 / img.Scale;
   float* d = img.Data.data();

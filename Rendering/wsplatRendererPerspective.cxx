@@ -225,9 +225,13 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
     smin = glm::min(smin, z);
     smax = glm::max(smax, z);
   }
-  // The filters' margin: the two Gram inverses' composite response (double poles) needs a few
-  // nodes more than one; (H) reaches two nodes.
-  const int m = detail::FilterMargin(std::max(n, f.Ng)) + 6 + 2;
+  // The filters' margin: beyond it the grid's Gram inverse and (b^{2n+1} Q)^{-1} (its slowest
+  // pole, and the double pole of equal degrees) leave less than 1e-9; (H) reaches two nodes.
+  double slowest = 0;
+  for (double z : st.Preconditioner().Poles(n))
+    slowest = std::max(slowest, std::fabs(z));
+  const int m = std::max(detail::FilterMargin(std::max(n, f.Ng)) + 6,
+                  static_cast<int>(std::ceil(std::log(1e-9) / std::log(slowest))) + f.Ng + 2) + 2;
   std::array<long long, 2> lo, hi;
   for (int a = 0; a < 2; ++a)
   {
@@ -274,9 +278,10 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   // The resampled lattices' Gram inverse (step 1 of wsplatPerspectiveSlices.h) on both grids, then
   // (H); D(z) does not commute with that inverse (their commutator is first order in grad D, 15 %
   // of the step at level 2), so the order matters.
-  DualToSpline(f.Grid, std::vector<int>{ n }, opt.Parallel);
-  DualToSpline(g2, std::vector<int>{ n }, opt.Parallel);
-  DualToSpline(g4, std::vector<int>{ n }, opt.Parallel);
+  const std::vector<double> poles = st.Preconditioner().Poles(n);
+  ApplyPoles(f.Grid, poles, opt.Parallel);
+  ApplyPoles(g2, poles, opt.Parallel);
+  ApplyPoles(g4, poles, opt.Parallel);
   CorrectRayDirections(f.Grid.Values, g2.Values, &g4.Values, lo, count, g, n, opt.Parallel);
   res.GridNu = count[0];
   res.GridNv = count[1];

@@ -65,45 +65,14 @@ void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int s
     }
   }
 }
-typedef float Float8 __attribute__((vector_size(32)));
-typedef double Double8 __attribute__((vector_size(64)));
 WSPLAT_TARGET_CLONES
 void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
   const double* scale, double* const* out, int count)
 {
   for (int x = xa; x < xb; x += Lanes)
   {
-    // Each stencil row's taps summed in float (four chains), the rows' sums added in double: the
-    // float rounding of a row's few terms, not of the whole stencil's (a 1/sh of it).
-    Double8 total[4] = {};
-    for (int b = 0; b < sh; ++b)
-    {
-      const float* row = img - b * stride + x;
-      const float* w = s + b * sw;
-      Float16 acc[4][2] = {};
-      int a = 0;
-      for (; a + 4 <= sw; a += 4)
-      {
-        for (int k = 0; k < 4; ++k)
-        {
-          acc[k][0] += w[a + k] * Load16(row - a - k);
-          acc[k][1] += w[a + k] * Load16(row - a - k + 16);
-        }
-      }
-      for (; a < sw; ++a)
-      {
-        acc[0][0] += w[a] * Load16(row - a);
-        acc[0][1] += w[a] * Load16(row - a + 16);
-      }
-      const Float16 r0 = (acc[0][0] + acc[1][0]) + (acc[2][0] + acc[3][0]);
-      const Float16 r1 = (acc[0][1] + acc[1][1]) + (acc[2][1] + acc[3][1]);
-      total[0] += __builtin_convertvector(__builtin_shufflevector(r0, r0, 0, 1, 2, 3, 4, 5, 6, 7), Double8);
-      total[1] += __builtin_convertvector(__builtin_shufflevector(r0, r0, 8, 9, 10, 11, 12, 13, 14, 15), Double8);
-      total[2] += __builtin_convertvector(__builtin_shufflevector(r1, r1, 0, 1, 2, 3, 4, 5, 6, 7), Double8);
-      total[3] += __builtin_convertvector(__builtin_shufflevector(r1, r1, 8, 9, 10, 11, 12, 13, 14, 15), Double8);
-    }
-    double sum[Lanes];
-    std::memcpy(sum, total, sizeof(total));
+    float sum[Lanes];
+    Block(img, stride, s, sw, sh, x, sum);
     const int n = std::min(Lanes, xb - x);
     for (int k = 0; k < count; ++k)
     {

@@ -45,10 +45,8 @@ constexpr int Lanes = 32; // output nodes per accumulator block (the image rows 
 void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
   double* out);
 
-/// The same sums added to `count` rows (at most 4), out[k][x] += scale[k] sum (the perspective
-/// slice splat's G_0, G_2 and G_4, wsplatPerspectiveSlices.h), each stencil row summed in float and
-/// the rows in double: a Gram inverse of the resampled lattice follows, which would amplify the
-/// float rounding of whole-stencil sums at the grid's Nyquist frequency about 18 times.
+/// The same float sums added to `count` rows, out[k][x] += scale[k] sum (the perspective slice
+/// splat's G_0, G_2 and G_4, wsplatPerspectiveSlices.h).
 void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
   const double* scale, double* const* out, int count);
 } // namespace wsplat
