@@ -51,10 +51,11 @@ double Kernel(int gridDegree, double w)
 
 double Relative1D(int nv, int ng, double h)
 {
-  // f^ = beta^nv^ decays like w^-(nv+1); integrate up to w = 400 pi (|f^|^2 < 1e-20 relative beyond
-  // for nv >= 1), panels of width pi/4 resolve both E(h w) and f^.
-  const double W = 400 * Pi;
-  const int panels = 1600;
+  // f^ = beta^nv^ decays like w^-(nv+1); integrate up to w = 400 pi for nv = 1 (|f^|^2 < 1e-20
+  // relative beyond), 40 pi for nv >= 3 (the tail of w^-8 is below 1e-16 of the whole there);
+  // panels of width pi/4 resolve both E(h w) and f^.
+  const double W = (nv <= 1 ? 400 : 40) * Pi;
+  const int panels = nv <= 1 ? 1600 : 160;
   const std::vector<double> gram = bspline::SampledKernel(2 * ng + 1);
   auto f2 = [&](double w) {
     const double f = bspline::FourierTransform(nv, w);

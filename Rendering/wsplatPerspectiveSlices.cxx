@@ -180,10 +180,12 @@ void ScaledGramPolynomial::EvaluateAscending(const double* d, int n, double* out
 
 GramPreconditioner GramPreconditioner::For(int n)
 {
-  // q0 + 2 q1 = 1, q0 - 2 q1 = 1 / b^(pi); the roots r, 1/r of q1 z^2 + q0 z + q1 are real
-  // (q0 > 2 |q1|), so 1 / Q is a symmetric IIR of one pole r in (0, 1).
+  // q0 + 2 q1 = 1, q0 - 2 q1 = b^(pi)^(-3/4): three quarters of the Nyquist amplification (in log)
+  // move before the float sums, and 1 / Q's pole stays faster than b^(2n+1)'s (0.50 against 0.535
+  // for n = 3), so the grid needs no wider margin. The roots r, 1/r of q1 z^2 + q0 z + q1 are real
+  // (q0 > 2 |q1|): 1 / Q is a symmetric IIR of one pole r in (0, 1).
   GramPreconditioner g;
-  const double inverse = 1.0 / bspline::SampledKernelFourier(2 * n + 1, 3.14159265358979323846);
+  const double inverse = std::pow(bspline::SampledKernelFourier(2 * n + 1, 3.14159265358979323846), -0.75);
   g.Q0 = 0.5 * (1.0 + inverse);
   g.Q1 = 0.25 * (1.0 - inverse);
   const double b = g.Q0 / g.Q1; // z^2 + b z + 1 = 0
@@ -440,14 +442,15 @@ std::vector<double> Padded(const std::vector<double>& g, long long nu, long long
   return p;
 }
 
-/// Eq. (H) on one row j of the window: a (row j of the padded G_2), b (of the padded G_4, or null).
+/// Eq. (H) on nodes [i0, i1) of one row of the window: a (that row of the padded G_2), b (of the
+/// padded G_4, or null), s the ray's slope at node i0.
 WSPLAT_TARGET_CLONES
-void RayDirectionRow(double* g0, const double* a, const double* b, std::ptrdiff_t w, long long nu, glm::dvec2 s,
-  const glm::dvec2& ds, const glm::dvec2& s0, double variance, double k4)
+void RayDirectionRow(double* g0, const double* a, const double* b, std::ptrdiff_t w, long long i0, long long i1,
+  glm::dvec2 s, const glm::dvec2& ds, const glm::dvec2& s0, double variance, double k4)
 {
   const double q00 = s0.x * s0.x, q01 = s0.x * s0.y, q11 = s0.y * s0.y;
   const double p40 = q00 * q00, p31 = q00 * q01, p22 = q00 * q11, p13 = q01 * q11, p04 = q11 * q11;
-  for (long long i = 0; i < nu; ++i, s += ds)
+  for (long long i = i0; i < i1; ++i, s += ds)
   {
     const double D00 = s.x * s.x - q00, D01 = s.x * s.y - q01, D11 = s.y * s.y - q11;
     const double* c = a + i;
@@ -498,6 +501,20 @@ void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2
   const std::vector<double> a = Padded(g2, Nu, Nv);
   const std::vector<double> b = g4 ? Padded(*g4, Nu, Nv) : std::vector<double>();
   const std::ptrdiff_t w = Nu + 4;
+  // The nonzero columns of every padded row of G_2 (G_4 has the same support): nodes whose
+  // differences read only zeros are left as they are.
+  std::vector<long long> first(static_cast<std::size_t>(Nv + 4), Nu + 4), last(static_cast<std::size_t>(Nv + 4), -1);
+  for (long long r = 0; r < Nv + 4; ++r)
+  {
+    const double* row = a.data() + r * w;
+    long long f = 0, l = w - 1;
+    while (f < w && row[f] == 0.0)
+      ++f;
+    while (l >= f && row[l] == 0.0)
+      --l;
+    first[r] = f;
+    last[r] = l;
+  }
   // The ray's slope is affine in the node: s(lo + (i, j)) = s(lo) + i du + j dv.
   const glm::dvec2 sLo = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1])));
   const glm::dvec2 du = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]) + 1, static_cast<double>(lo[1]))) - sLo;
@@ -505,9 +522,19 @@ void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2
   RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t j0, std::size_t j1) {
     for (std::size_t j = j0; j < j1; ++j)
     {
+      // Padded rows j .. j + 4 are read; their nonzero columns, widened by the differences' reach.
+      long long f = w, l = -1;
+      for (std::size_t r = j; r <= j + 4; ++r)
+      {
+        f = std::min(f, first[r]);
+        l = std::max(l, last[r]);
+      }
+      if (l < f)
+        continue;
+      const long long i0 = std::max(0LL, f - 4), i1 = std::min(Nu, l + 1); // padded column c is node c - 2
       const std::size_t off = (j + 2) * static_cast<std::size_t>(w) + 2;
-      RayDirectionRow(g0.data() + j * Nu, a.data() + off, g4 ? b.data() + off : nullptr, w, Nu,
-        sLo + static_cast<double>(j) * dv, du, s0, variance, k4);
+      RayDirectionRow(g0.data() + j * Nu, a.data() + off, g4 ? b.data() + off : nullptr, w, i0, i1,
+        sLo + static_cast<double>(j) * dv + static_cast<double>(i0) * du, du, s0, variance, k4);
     }
   });
 }

@@ -89,10 +89,11 @@ private:
 
 /**
  * The preconditioner of the resampled lattices' Gram inverse (b^{2n+1})^{-1}: the FIR
- * Q = [q1, q0, q1] with Q^(0) = 1 and Q^(pi) = 1 / b^{2n+1}^(pi), applied to every resampled slice
- * before its float correlation, and (b^{2n+1} Q)^{-1} to the summed grid after it (one more pole,
- * `Pole`). The product is the same filter; but what the float sums round is then amplified near
- * the grid's Nyquist frequency by about 1, not by 1 / b^{2n+1}^(pi) (18.5 per axis for n = 3).
+ * Q = [q1, q0, q1] with Q^(0) = 1 and Q^(pi) = b^{2n+1}^(pi)^(-3/4), applied to every resampled
+ * slice before its float correlation, and (b^{2n+1} Q)^{-1} to the summed grid after it (one more
+ * pole, `Pole`). The product is the same filter; but what the float sums round is then amplified
+ * near the grid's Nyquist frequency by 2.1 per axis for n = 3, not by 18.5 (the float noise of a
+ * level-0 frame: 3e-6 -> 3e-7).
  */
 struct GramPreconditioner
 {

@@ -634,7 +634,7 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
   {
     tally.Add(t);
   }
-  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / perUnit);
+  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(8) << 20) / perUnit);
   std::vector<SplatTally> unitTallies(units.size());
   std::vector<SliceImage>& images = workspace.Images;
   // Bands of output rows (at least 16 rows, about eight per window): each adds the slices in order.

@@ -83,10 +83,35 @@ void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& 
 #include "wsplatErrorModel.h"
 #include "wsplatGridFilters.h"
 
+#include <map>
+#include <mutex>
+#include <tuple>
+
 namespace wsplat
 {
 namespace
 {
+/// error::Relative1D once per argument set for the process (a quadrature of about a millisecond;
+/// thread-safe; the table is cleared past 4096 entries).
+double CachedRelative1D(int n, int ng, double h)
+{
+  static std::mutex mutex;
+  static std::map<std::tuple<int, int, double>, double> cache;
+  const auto key = std::make_tuple(n, ng, h);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end())
+      return it->second;
+  }
+  const double e = error::Relative1D(n, ng, h);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() > 4096)
+    cache.clear();
+  cache[key] = e;
+  return e;
+}
+
 /// Grid coordinates of the base point of the ray from the camera through world point p; false
 /// when the ray never reaches the base plane.
 bool BasePoint(const PerspectiveSliceGrid& g, const glm::dmat3& Ainv, const glm::dvec3& origin, const glm::dvec3& camera,
@@ -168,15 +193,7 @@ bool SplatRenderer::SetUpPerspectiveSlices(const std::vector<LevelBlock>& blocks
   // m_min rounded to three digits, so that a turning camera re-uses the quadratures.
   const double mScale = std::pow(10.0, std::floor(std::log10(res.MagnificationMin)) - 2);
   const double mRounded = std::round(res.MagnificationMin / mScale) * mScale;
-  const auto ekey = std::make_tuple(opt.SplatDegree, f.Ng, opt.Step / mRounded);
-  auto it = C.Error1D.find(ekey);
-  if (it == C.Error1D.end())
-  {
-    if (C.Error1D.size() > 4096)
-      C.Error1D.clear();
-    it = C.Error1D.emplace(ekey, error::Relative1D(opt.SplatDegree, f.Ng, opt.Step / mRounded)).first;
-  }
-  const double e = it->second;
+  const double e = CachedRelative1D(opt.SplatDegree, f.Ng, opt.Step / mRounded);
   res.PredictedError = std::sqrt(std::max(0.0, 2 * e * e - e * e * e * e));
   res.SliceGrid = true;
   res.SliceAxis = g.SliceAxis;
@@ -226,12 +243,13 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
     smax = glm::max(smax, z);
   }
   // The filters' margin: beyond it the grid's Gram inverse and (b^{2n+1} Q)^{-1} (its slowest
-  // pole, and the double pole of equal degrees) leave less than 1e-9; (H) reaches two nodes.
+  // pole, and the double pole of equal degrees: 6 nodes more than one) leave less than 1e-9; (H)
+  // reaches two nodes.
   double slowest = 0;
   for (double z : st.Preconditioner().Poles(n))
     slowest = std::max(slowest, std::fabs(z));
-  const int m = std::max(detail::FilterMargin(std::max(n, f.Ng)) + 6,
-                  static_cast<int>(std::ceil(std::log(1e-9) / std::log(slowest))) + f.Ng + 2) + 2;
+  const int m = std::max(detail::FilterMargin(std::max(n, f.Ng)),
+                  static_cast<int>(std::ceil(std::log(1e-9) / std::log(slowest))) + f.Ng + 2) + 6 + 2;
   std::array<long long, 2> lo, hi;
   for (int a = 0; a < 2; ++a)
   {

@@ -304,5 +304,7 @@ TEST(PerspectiveSlices, BlocksAndThreadsRenderTheSameFrame)
     den += one.Image[i] * one.Image[i];
   }
   std::printf("eight blocks against the whole level: %.2e\n", std::sqrt(num / den));
-  EXPECT_LT(std::sqrt(num / den), 1e-6);
+  // Float sums grouped otherwise (per block), through the preconditioned Gram inverse (2.1x per axis
+  // at Nyquist): a few 1e-7.
+  EXPECT_LT(std::sqrt(num / den), 2e-6);
 }
