@@ -164,11 +164,10 @@ public:
   /// 4x that per level above 1, where the renderer halves Q.
   static constexpr double TableFloor = 9e-6;
   /// The perspective slice grid's own rounding, relative L2 per frame: its float stencil sums pass
-  /// through two Gram inverses (the resampled lattices' and the grid's), which amplify them near
-  /// the grid's Nyquist frequency; measured: the blobs 128^3 (0.48, -0.36, 0.8), D 1.6 widths,
-  /// level 0 at 512^2 give 4.3e-6 with float row sums and 3.1e-6 with every sum in double, at 128^2
-  /// 4.7e-6 and 2.7e-6 (docs/method.md): about 4e-6.
-  static constexpr double PerspectiveRoundingFloor = 4e-6;
+  /// through two Gram inverses (the resampled lattices' and the grid's), the first preconditioned
+  /// (wsplatPerspectiveSlices.h); measured: the same frame from eight blocks and from the whole
+  /// level (their float sums grouped differently) differ by 4.9e-7, i.e. about 3.5e-7 each; 5e-7.
+  static constexpr double PerspectiveRoundingFloor = 5e-7;
   /// TableFloor at level j of a perspective screen: 4x per level above 1, where the renderer halves Q.
   static double PerspectiveTableFloor(int level) { return TableFloor * std::ldexp(1.0, 2 * std::max(0, level - 1)); }
 

@@ -177,9 +177,11 @@ TEST(Perspective, LocalSplatMomentsMatchQuadrature)
   }
 }
 
-// Issue 18's target: 128^3 blobs, the camera 1.6 volume widths away, 30 degrees: level 0 within
-// 2e-4 of the closed form, level 2 within 1e-2 with at least 8x fewer node updates, where the
-// parallel projection through the centre is 0.7-2 % off.
+// Issues 18 and 23: 128^3 blobs, the camera 1.6 volume widths away, 30 degrees. The perspective
+// slice grid (the default): level 0 within 3e-5 of the closed form, level 2 within 1e-2 with at
+// least 8x fewer node updates, where the parallel projection through the centre is 0.7-2 % off. The
+// cone-beam kernel table (Kernel = Table, per-coefficient local affine splats): level 0 within
+// 2e-4, level 2 within 1e-2.
 TEST(Perspective, ConeBeamOfGaussianBlobsMeetsTheIssueTargets)
 {
   const Volume& V = Blobs(128);
@@ -198,19 +200,68 @@ TEST(Perspective, ConeBeamOfGaussianBlobsMeetsTheIssueTargets)
     const RenderResult fine = r.Render(ViewOf(V.Levels[0]), 0, g, s, o);
     const RenderResult coarse = r.Render(ViewOf(V.Levels[2]), 2, g, s, o);
     const RenderResult flat = r.Render(ViewOf(V.Levels[0]), 0, g, parallel, o);
+    RenderOptions t = o;
+    t.Kernel = SplatKernel::Table;
+    const RenderResult tableFine = r.Render(ViewOf(V.Levels[0]), 0, g, s, t);
+    const RenderResult tableCoarse = r.Render(ViewOf(V.Levels[2]), 2, g, s, t);
     const double e0 = RelativeL2(fine.Image, ref), e2 = RelativeL2(coarse.Image, ref), ep = RelativeL2(flat.Image, ref);
-    std::printf("direction (%g, %g, %g): level 0 %.3e, level 2 %.3e, parallel through the centre %.3e; magnification "
-                "%.3f-%.3f; node updates %zu / %zu\n",
-      d.x, d.y, d.z, e0, e2, ep, fine.MagnificationMin, fine.MagnificationMax, fine.StencilNodes, coarse.StencilNodes);
+    const double t0 = RelativeL2(tableFine.Image, ref), t2 = RelativeL2(tableCoarse.Image, ref);
+    std::printf("direction (%g, %g, %g): level 0 %.3e, level 2 %.3e (kernel table %.3e, %.3e), parallel through the "
+                "centre %.3e; magnification %.3f-%.3f; node updates %zu / %zu\n",
+      d.x, d.y, d.z, e0, e2, t0, t2, ep, fine.MagnificationMin, fine.MagnificationMax, fine.StencilNodes, coarse.StencilNodes);
     EXPECT_TRUE(fine.Perspective && !flat.Perspective);
-    EXPECT_LT(e0, 2e-4);
+    EXPECT_TRUE(fine.SliceGrid && coarse.SliceGrid && !tableFine.SliceGrid);
+    EXPECT_LT(e0, 3e-5);
     EXPECT_LT(e2, 1e-2);
+    EXPECT_LT(t0, 2e-4);
+    EXPECT_LT(t2, 1e-2);
     EXPECT_GT(ep, 5e-3); // the scene does need the perspective
     EXPECT_GE(static_cast<double>(fine.StencilNodes), 8.0 * static_cast<double>(coarse.StencilNodes));
   }
 }
 
-// A far camera is a parallel view: the cone beam from 1e5 widths equals the parallel table render.
+// A far camera is a parallel view: on the perspective slice grid the cone beam from 1e4 widths
+// renders every level of the blobs as accurately as the parallel slice grid does (the two grids'
+// phases differ, so not the same image), and the slices' magnifications approach 1.
+TEST(Perspective, FarCameraOnTheSliceGridIsAsAccurateAsParallel)
+{
+  const Volume& V = Blobs(48);
+  VolumeGeometry g;
+  for (const glm::dvec3& d : { glm::dvec3(0.48, -0.36, 0.8), glm::dvec3(0.1, 0.2, 1.0) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(d, glm::dvec3(0, 1, 0));
+    const Screen s = SplatRenderer::FitScreen(g, V.Levels[0].Size, f, 96, 96);
+    Screen far = s;
+    far.Perspective = true;
+    far.Camera = s.Center - 48e4 * f.Direction;
+    Screen farRays = far; // the closed form along the far camera's rays
+    std::vector<double> refParallel(static_cast<std::size_t>(96) * 96), refFar(refParallel.size());
+    for (int j = 0; j < 96; ++j)
+      for (int i = 0; i < 96; ++i)
+      {
+        const glm::dvec3 p = FocalPoint(s, i, j);
+        refParallel[static_cast<std::size_t>(j) * 96 + i] = BlobProjection(V.Blobs, p, f.Direction);
+        refFar[static_cast<std::size_t>(j) * 96 + i] = BlobProjection(V.Blobs, p, RayDirection(farRays, p));
+      }
+    SplatRenderer r;
+    for (int level = 0; level < 3; ++level)
+    {
+      RenderOptions o;
+      const RenderResult a = r.Render(ViewOf(V.Levels[level]), level, g, s, o);
+      const RenderResult b = r.Render(ViewOf(V.Levels[level]), level, g, far, o);
+      const double ea = RelativeL2(a.Image, refParallel), eb = RelativeL2(b.Image, refFar);
+      std::printf("direction (%g, %g, %g), level %d: parallel %.3e, camera 1e4 widths away %.3e\n", d.x, d.y, d.z, level,
+        ea, eb);
+      EXPECT_TRUE(b.SliceGrid);
+      EXPECT_LT(eb, 1.5 * ea + 1e-6);
+      EXPECT_GT(eb, ea / 1.5 - 1e-6);
+      EXPECT_NEAR(b.MagnificationMin, 1.0, 1e-3);
+    }
+  }
+}
+
+// A far camera is a parallel view: the cone beam from 1e5 widths equals the parallel table render
+// (the kernel table: the grid is the screen's for both).
 TEST(Perspective, FarCameraIsTheParallelView)
 {
   const Volume& V = Blobs(48);
