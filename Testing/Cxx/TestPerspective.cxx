@@ -316,12 +316,12 @@ TEST(Perspective, DeterministicAndRefusesCamerasInside)
 }
 
 // The error model of a cone beam (ErrorModel::Predict on a perspective screen: truncation, the
-// table grid at h / m where the X-ray's energy lies, the local affine splats' neglected terms and
-// the table's floor) against the measured error, levels 0-2 and h 1, 1/2; and the budget's choice
-// meets the budget, measured.
+// slice grid at h / m where the X-ray's energy lies, the resampling, the neglected terms of (H)
+// and the rounding floor) against the measured error against level 0's own cone beam (level 0 at
+// h = 1/4), levels 0-2 and h 1, 1/2, within 2x either way; and the budget's choice meets the budget
+// against the closed form.
 TEST(Perspective, ErrorModelFollowsTheMeasuredError)
 {
-  // 128^3: the sampled blobs' own spline error (2.8e-6 in parallel) stays below what is modelled.
   const Volume& V = Blobs(128);
   VolumeGeometry g;
   std::vector<LevelView> views;
@@ -333,6 +333,12 @@ TEST(Perspective, ErrorModelFollowsTheMeasuredError)
   const Screen s = ConeBeam(glm::dvec3(63.5), f, 1.6 * 128, 30.0, 128);
   const std::vector<double> ref = ClosedForm(s, V.Blobs);
   SplatRenderer r;
+  // Level 0's own X-ray (the sampled blobs' spline differs from the closed form by 2.3e-6): h = 1/4.
+  RenderOptions fine;
+  fine.Step = 0.25;
+  fine.Parallel = test::Threads(2);
+  const std::vector<float> level0 = r.Render(views[0], 0, g, s, fine).Image;
+  const std::vector<double> own(level0.begin(), level0.end());
   double lo = 1e9, hi = 0;
   for (int level = 0; level <= 2; ++level)
     for (double h : { 1.0, 0.5 })
@@ -340,7 +346,7 @@ TEST(Perspective, ErrorModelFollowsTheMeasuredError)
       RenderOptions o;
       o.Step = h;
       o.Parallel = test::Threads(2);
-      const double measured = RelativeL2(r.Render(views[level], level, g, s, o).Image, ref);
+      const double measured = RelativeL2(r.Render(views[level], level, g, s, o).Image, own);
       const double predicted = model.Predict(level, s, 3, h);
       const ErrorModel::PerspectiveTerms terms = model.Perspective(level, s);
       std::printf("level %d, h %g: model %.3e (truncation %.2e, grid %.2e at h / %.3f, neglected %.2e, floor %.1e, %s), "
@@ -352,8 +358,8 @@ TEST(Perspective, ErrorModelFollowsTheMeasuredError)
       hi = std::max(hi, predicted / measured);
     }
   std::printf("model / measured: %.2f - %.2f\n", lo, hi);
-  EXPECT_GT(lo, 1.0 / 3);
-  EXPECT_LT(hi, 3.0);
+  EXPECT_GT(lo, 0.5);
+  EXPECT_LT(hi, 2.0);
   for (double budget : { 1e-3, 1e-4 })
   {
     const FrameChoice c = ChooseFrame(model, s, 3, 0, 2, budget);

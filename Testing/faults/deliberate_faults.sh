@@ -23,6 +23,14 @@ run window_centre_sign Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/  s
 run perspective_no_centre_shift Rendering/wsplatPerspective.h 's/    const double shift = m \* iz; \/\/ D \/ z^2/    const double shift = 0.0;/' 'Perspective.LocalSplatMoments'
 run perspective_no_mass_factor Rendering/wsplatPerspective.h 's/    mass = m \* m \* std::sqrt(w2) \* (1.0 + 0.5 \* hessian \* iz \* iz);/    mass = m * m * std::sqrt(w2);/' 'Perspective.LocalSplatMoments'
 run perspective_no_heat_step Rendering/wsplatRenderer.cxx 's/      CorrectSecondMoments(grid, magnified, \*f.Splats, opt.Parallel);//' 'Perspective.ConeBeam'
+# Issue 23: the perspective slice grid's terms.
+run slices_no_ray_step Rendering/wsplatRendererPerspective.cxx 's/^  CorrectRayDirections(f.Grid.Values, g2.Values, \&g4.Values, lo, count, g, n, opt.Parallel);//' 'Perspective.ConeBeam'
+run slices_first_order_ray_step Rendering/wsplatRendererPerspective.cxx 's/CorrectRayDirections(f.Grid.Values, g2.Values, \&g4.Values,/CorrectRayDirections(f.Grid.Values, g2.Values, nullptr,/' 'PerspectiveSlices.OneBasisFunction'
+run slices_no_fourth_cumulant Rendering/wsplatPerspectiveSlices.cxx 's/      step += 0.125 \* variance \* variance \* quartic + k4 \/ 24.0 \* cumulant;/      step += 0.125 * variance * variance * quartic;/' 'PerspectiveSlices.OneBasisFunction'
+run slices_no_gram_inverse Rendering/wsplatRendererPerspective.cxx 's/^  ApplyPoles(f.Grid, poles, opt.Parallel);//' 'Perspective.ConeBeam'
+run slices_no_mu2_weight Rendering/wsplatPerspectiveSplat.cxx 's/{ img.Scale, img.Scale \* img.Weight2, img.Scale \* img.Weight2 \* img.Weight2 }/{ img.Scale, img.Scale, img.Scale }/' 'Perspective.ConeBeam'
+run slices_no_ray_length Rendering/wsplatGridFilters.cxx 's/    w\[i\] = std::sqrt(r0 \* r0 + r1 \* r1 + r2 \* r2) \* inv;/    w[i] = inv > 0 ? 1.0 : 0.0;/' 'Perspective.ConeBeam'
+run slices_no_preconditioner Rendering/wsplatPerspectiveSlices.cxx 's/  g.Q1 = 0.25 \* (1.0 - inverse);/  g.Q1 = 0.0;/' 'PerspectiveSlices.BlocksAndThreads'
 run perspective_camera_ignored Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    screen.Perspective = self->GetExactPerspective() != 0;/    screen.Perspective = false;/' 'Mapper.perspective'
 cmake --build build >/dev/null 2>&1
 git status --short
