@@ -26,9 +26,10 @@
  *
  * Geometry: the vtkVolume's matrix and the image's origin, spacing and
  * direction matrix are honoured for parallel and perspective cameras. A
- * perspective camera renders the cone-beam X-ray: every coefficient at its
- * exact projected centre with its local affine splat (magnification and ray
- * direction through it) to second moments (wsplatPerspective.h); a camera
+ * perspective camera renders the cone-beam X-ray on the perspective slice
+ * grid (every lattice slice mapped to a base plane by its exact homothety and
+ * splatted as one dense correlation, the rays' directions to fourth order;
+ * wsplatPerspectiveSlices.h) at 1.4-1.9x the cost of a parallel view; a camera
  * inside the volume's box is refused with an error and the frame skipped.
  *
  * Display: the float image of the last render (GetLastProjection) is mapped
@@ -247,11 +248,11 @@ public:
 
   ///@{
   /**
-   * Perspective cameras: with this on (default) the cone-beam X-ray along every pixel's ray
-   * (exact centres, local affine splats; within 2e-4 of the closed form at level 0 for a volume
-   * 1.6 widths away in a 30-degree view). Off: the parallel projection through the volume centre
-   * with the pixel size at its depth, the approximation of earlier versions (1-2 % off at that
-   * distance), which splats on the faster slice grid (about 20x at level 0).
+   * Perspective cameras: with this on (default) the cone-beam X-ray along every pixel's ray (the
+   * perspective slice grid; within 3.1e-6 of the closed form at level 0 for a volume 1.6 widths
+   * away in a 30-degree view, 1.4-1.9x a parallel frame). Off: the parallel projection through the
+   * volume centre with the pixel size at its depth, the approximation of earlier versions (1-2 %
+   * off at that distance).
    */
   vtkSetMacro(ExactPerspective, vtkTypeBool);
   vtkGetMacro(ExactPerspective, vtkTypeBool);

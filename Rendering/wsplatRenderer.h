@@ -23,9 +23,11 @@
  * Output: image(i, j) = line integral (scalar x world length) of the level-j
  * spline model sum_k c_j(k) phi_{j,k} along Frame.Direction through the pixel
  * centre Center + (i - (W-1)/2) P X + (j - (H-1)/2) P Y; row-major, i fastest. A perspective
- * screen integrates along the ray from Screen::Camera through that point instead: every
- * coefficient splatted at its exact projected centre with its local affine splat to second
- * moments (wsplatPerspective.h), on a screen-aligned grid with the parallel splat's kernel table.
+ * screen integrates along the ray from Screen::Camera through that point instead: on the
+ * perspective slice grid (wsplatPerspectiveSlices.h: every slice's homothety onto a base plane,
+ * resampled and correlated, the rays' directions on the grid), or with Kernel = Table (and where
+ * no slice axis qualifies) every coefficient at its exact projected centre with its local affine
+ * splat (wsplatPerspective.h) on a screen-aligned grid with a kernel table.
  *
  * Determinism: the work is split into pieces that depend only on the data and the grid, and
  * partial sums are added in a fixed order: the image is bit-identical for every thread count.
