@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -158,6 +159,7 @@ TEST(Bricks, FarApartSamplesBuildOnlyTheirBricks)
   EXPECT_EQ(st.Coefficients, st.Built * 32u * 32u * 32u);
 }
 
+// Parallel and cone-beam screens (issue 23: the perspective slice grid renders bricks as blocks).
 TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
 {
   const BlobSource src = TwoBlobs();
@@ -168,39 +170,7 @@ TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
   g.Spacing = glm::dvec3(0.9, 1.1, 1.0);
   g.Origin = glm::dvec3(3.0, -2.0, 7.0);
   const ScreenFrame frame = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.4, -0.3, 0.85)), glm::dvec3(0, 1, 0));
-  Screen screen;
-  screen.Frame = frame;
-  screen.Width = screen.Height = 80;
-  screen.Pixel = 0.75;
-  const glm::dmat3 A = SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } });
-  screen.Center = g.Origin + A * glm::dvec3(2.0, 25.0, 14.0);
-  RenderOptions opt;
-  SplatRenderer renderer;
-  const RenderResult r = renderer.Render(BrickBlocks(bricks), 0, g, screen, opt);
-  // Closed form of the blobs placed by the geometry: amplitude, centre and covariance mapped by A.
-  double num = 0, den = 0;
-  for (int j = 0; j < screen.Height; ++j)
-    for (int i = 0; i < screen.Width; ++i)
-    {
-      const glm::dvec3 p = screen.Center + (i - 0.5 * (screen.Width - 1)) * screen.Pixel * frame.X +
-        (j - 0.5 * (screen.Height - 1)) * screen.Pixel * frame.Y;
-      // Line integral of f(A^-1 (x - o)) along t: integrate numerically over the blob supports.
-      double ref = 0;
-      const glm::dmat3 Ai = glm::inverse(A);
-      for (const auto& b : src.Blobs)
-      {
-        // x(s) = p + s t; lattice point k(s) = Ai (x - o): Gaussian in s, integral in closed form.
-        const glm::dvec3 k0 = Ai * (p - g.Origin) - b.Center, kt = Ai * frame.Direction;
-        const double a = glm::dot(kt, kt), bb = glm::dot(k0, kt), c = glm::dot(k0, k0);
-        const double s2 = b.Sigma * b.Sigma;
-        ref += b.Amplitude * std::sqrt(2 * M_PI * s2 / a) * std::exp(-(c - bb * bb / a) / (2 * s2));
-      }
-      const double e = r.Image[j * screen.Width + i] - ref;
-      num += e * e;
-      den += ref * ref;
-    }
-  EXPECT_LT(std::sqrt(num / den), 2e-4);
-  // The same volume densely (its box padded with 20 zeros): the images agree to float rounding.
+  // The same volume densely (its box padded with 20 zeros).
   const long long P = 20;
   pyramid::Dims n;
   for (int a = 0; a < 3; ++a)
@@ -216,15 +186,62 @@ TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
   whole.View.Float = dense.data();
   whole.View.Size = n;
   whole.Offset = { { src.Begin[0] - P, src.Begin[1] - P, src.Begin[2] - P } };
-  const RenderResult d = renderer.Render(std::vector<LevelBlock>{ whole }, 0, g, screen, opt);
-  double diff = 0, peak = 0;
-  for (std::size_t i = 0; i < d.Image.size(); ++i)
+  for (const bool cone : { false, true })
   {
-    diff = std::max(diff, std::fabs(static_cast<double>(d.Image[i]) - r.Image[i]));
-    peak = std::max(peak, std::fabs(static_cast<double>(d.Image[i])));
+    Screen screen;
+    screen.Frame = frame;
+    screen.Width = screen.Height = 80;
+    screen.Pixel = 0.75;
+    const glm::dmat3 A = SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } });
+    screen.Center = g.Origin + A * glm::dvec3(2.0, 25.0, 14.0);
+    if (cone)
+    {
+      // 150 units before the centre: the blobs span a magnification of 0.8-1.2.
+      screen.Perspective = true;
+      screen.Camera = screen.Center - 150.0 * frame.Direction;
+    }
+    RenderOptions opt;
+    SplatRenderer renderer;
+    const RenderResult r = renderer.Render(BrickBlocks(bricks), 0, g, screen, opt);
+    EXPECT_EQ(r.Perspective, cone);
+    EXPECT_TRUE(r.SliceGrid);
+    // Closed form of the blobs placed by the geometry: amplitude, centre and covariance mapped by A.
+    double num = 0, den = 0;
+    for (int j = 0; j < screen.Height; ++j)
+      for (int i = 0; i < screen.Width; ++i)
+      {
+        const glm::dvec3 p = screen.Center + (i - 0.5 * (screen.Width - 1)) * screen.Pixel * frame.X +
+          (j - 0.5 * (screen.Height - 1)) * screen.Pixel * frame.Y;
+        const glm::dvec3 t = cone ? glm::normalize(p - screen.Camera) : frame.Direction;
+        // Line integral of f(A^-1 (x - o)) along t: integrate numerically over the blob supports.
+        double ref = 0;
+        const glm::dmat3 Ai = glm::inverse(A);
+        for (const auto& b : src.Blobs)
+        {
+          // x(s) = p + s t; lattice point k(s) = Ai (x - o): Gaussian in s, integral in closed form.
+          const glm::dvec3 k0 = Ai * (p - g.Origin) - b.Center, kt = Ai * t;
+          const double a = glm::dot(kt, kt), bb = glm::dot(k0, kt), c = glm::dot(k0, k0);
+          const double s2 = b.Sigma * b.Sigma;
+          ref += b.Amplitude * std::sqrt(2 * M_PI * s2 / a) * std::exp(-(c - bb * bb / a) / (2 * s2));
+        }
+        const double e = r.Image[j * screen.Width + i] - ref;
+        num += e * e;
+        den += ref * ref;
+      }
+    std::printf("%s: bricks against the closed form %.3e\n", cone ? "cone beam" : "parallel", std::sqrt(num / den));
+    EXPECT_LT(std::sqrt(num / den), 2e-4);
+    // The dense volume: the images agree to float rounding.
+    const RenderResult d = renderer.Render(std::vector<LevelBlock>{ whole }, 0, g, screen, opt);
+    double diff = 0, peak = 0;
+    for (std::size_t i = 0; i < d.Image.size(); ++i)
+    {
+      diff = std::max(diff, std::fabs(static_cast<double>(d.Image[i]) - r.Image[i]));
+      peak = std::max(peak, std::fabs(static_cast<double>(d.Image[i])));
+    }
+    std::printf("%s: bricks against the dense volume %.3e of the peak\n", cone ? "cone beam" : "parallel", diff / peak);
+    EXPECT_LT(diff / peak, cone ? 2e-6 : 1e-6);
+    EXPECT_GT(peak, 0.0);
   }
-  EXPECT_LT(diff / peak, 1e-6);
-  EXPECT_GT(peak, 0.0);
 }
 
 TEST(Bricks, BadArguments)

@@ -118,8 +118,8 @@ else
   bad "--skip-below and --reference under mpirun"
   cat "$T/s1.json" "$T/s2.json"
 fi
-# Cone beam (issue 18): every rank splats its slabs along the same rays; the sum is the
-# single-process image and meets the closed form.
+# Cone beam (issues 18, 23): every rank splats its slabs along the same rays on the same base
+# plane (the perspective slice grid); the sum is the single-process image and meets the closed form.
 "$W" render phantom:blobs:64 --size 64 --direction 0.48,-0.36,0.8 --camera-distance 102.4 --reference --json --output "$T/c1.vti" >"$T/c1.json" 2>/dev/null
 timeout 120 $MPI -np 3 "$W" render phantom:blobs:64 --size 64 --direction 0.48,-0.36,0.8 --camera-distance 102.4 --reference --json \
   --output "$T/c3.vti" >"$T/c3.json" 2>/dev/null
@@ -127,7 +127,8 @@ if "$PY" - "$T/c1.json" "$T/c3.json" <<'PYEOF' && compare "$T/c1.vti" "$T/c3.vti
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
 print("cone beam: reference error %.3g (1 process) / %.3g (3 ranks)" % (a["reference_error"], b["reference_error"]))
-ok = b["ranks"] == 3 and b["geometry"]["projection"] == "cone_beam" and b["reference_error"] < 2e-4
+ok = b["ranks"] == 3 and b["geometry"]["projection"] == "cone_beam" and b["reference_error"] < 1e-4
+ok = ok and a.get("kernel") == "slices" and b.get("kernel", "slices") == "slices"
 ok = ok and abs(a["reference_error"] - b["reference_error"]) <= 1e-6
 sys.exit(0 if ok else 1)
 PYEOF
