@@ -14,6 +14,31 @@
 namespace wsplat
 {
 using namespace budget;
+namespace
+{
+/// The mean of e(w)^2 over the view's plane weighted by the data's power there (GridErrors' weights);
+/// false when the data have no power on the plane.
+template <class E>
+bool PlaneMeanSquare(const PlaneNodes& plane, const std::vector<double>& R, int degree, E e, double& mean)
+{
+  double num = 0, den = 0;
+  for (const auto& nv : plane.Nodes)
+  {
+    for (const auto& nu_ : plane.Nodes)
+    {
+      glm::dvec3 nu;
+      const double f = nu_.second * nv.second * Density(plane.Axes, nu_.first, nv.first, degree, R, nu);
+      if (!(f > 1e-300))
+        continue;
+      const double v = e(glm::dvec2(nu_.first, nv.first));
+      num += f * v * v;
+      den += f;
+    }
+  }
+  mean = den > 0 ? num / den : 0.0;
+  return den > 0;
+}
+} // namespace
 
 double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) const
 {
@@ -161,26 +186,15 @@ double ErrorModel::PerspectiveSliceError(int j, const Screen& screen) const
     const glm::dvec2 s = (glm::dvec2(q[U], q[V]) - grid.CameraUV()) / dz;
     const glm::dvec2 v = Q * (mu * s), v0 = Q * (mu * grid.Slope);
     const glm::dmat2 dC = variance * (glm::outerProduct(v, v) - glm::outerProduct(v0, v0));
-    double num = 0, den = 0;
-    for (const auto& nv : plane.Nodes)
-    {
-      for (const auto& nu_ : plane.Nodes)
-      {
-        glm::dvec3 nu;
-        const double f = nu_.second * nv.second * Density(plane.Axes, nu_.first, nv.first, this->Degree, R, nu);
-        if (!(f > 1e-300))
-          continue;
-        const glm::dvec2 w(nu_.first, nv.first);
-        const double c = glm::dot(w, dC * w), a = glm::dot(w, v), b = glm::dot(w, v0);
-        const double e = 0.125 * c * c + k4 * (a * a * a * a - b * b * b * b) / 24.0;
-        num += f * e * e;
-        den += f;
-      }
-    }
-    if (den > 0)
+    double mean = 0;
+    const bool any = PlaneMeanSquare(plane, R, this->Degree, [&](const glm::dvec2& w) {
+      const double c = glm::dot(w, dC * w), a = glm::dot(w, v), b = glm::dot(w, v0);
+      return 0.125 * c * c + k4 * (a * a * a * a - b * b * b * b) / 24.0;
+    }, mean);
+    if (any)
     {
       const double weight = k == 0 ? 0.25 : 0.125;
-      total += weight * num / den;
+      total += weight * mean;
       weightSum += weight;
     }
   }
@@ -252,31 +266,20 @@ double ErrorModel::PerspectiveError(int j, const Screen& screen) const
     const double m = local[s].first;
     const auto& mk = local[s];
     const glm::dmat2 dC = m * m * splats.Covariance(mk.second) - C0;
-    double num = 0, den = 0;
-    for (const auto& nv : plane.Nodes)
-    {
-      for (const auto& nu_ : plane.Nodes)
+    double mean = 0;
+    const bool any = PlaneMeanSquare(plane, R, this->Degree, [&](const glm::dvec2& w) {
+      const double q = glm::dot(w, dC * w);
+      double quartic = 0;
+      for (int a = 0; a < 3; ++a)
       {
-        glm::dvec3 nu;
-        const double f = nu_.second * nv.second * Density(plane.Axes, nu_.first, nv.first, this->Degree, R, nu);
-        if (!(f > 1e-300))
-          continue;
-        const glm::dvec2 w(nu_.first, nv.first);
-        const double q = glm::dot(w, dC * w);
-        double quartic = 0;
-        for (int a = 0; a < 3; ++a)
-        {
-          const double x = glm::dot(w, P[a]);
-          quartic += x * x * x * x;
-        }
-        const double e = 0.125 * q * q + (m * m * m * m - 1.0) * k4 * quartic / 24.0;
-        num += f * e * e;
-        den += f;
+        const double x = glm::dot(w, P[a]);
+        quartic += x * x * x * x;
       }
-    }
-    if (den > 0)
+      return 0.125 * q * q + (m * m * m * m - 1.0) * k4 * quartic / 24.0;
+    }, mean);
+    if (any)
     {
-      total += weights[s] * num / den;
+      total += weights[s] * mean;
       weightSum += weights[s];
     }
   }

@@ -214,6 +214,39 @@ inline int SplineWeights(double z, double* w)
 #define WSPLAT_AFFINE_CLONES
 #endif
 
+/// The cubic B-spline weights of point (x, y) into lane k of blocks of 8, and its first nodes.
+__attribute__((always_inline)) inline void CubicWeights(double x, double y, double (*wu)[8], double (*wv)[8], int* lu,
+  int* lv, int k)
+{
+  const int fx = static_cast<int>(x) - (x < static_cast<int>(x) ? 1 : 0);
+  const int fy = static_cast<int>(y) - (y < static_cast<int>(y) ? 1 : 0);
+  const double t = x - fx, q = y - fy;
+  const double t2 = t * t, t3 = t2 * t, q2 = q * q, q3 = q2 * q;
+  wu[0][k] = (1 - t) * (1 - t) * (1 - t) * (1.0 / 6.0);
+  wu[1][k] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
+  wu[2][k] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
+  wu[3][k] = t3 * (1.0 / 6.0);
+  wv[0][k] = (1 - q) * (1 - q) * (1 - q) * (1.0 / 6.0);
+  wv[1][k] = (4.0 - 6.0 * q2 + 3.0 * q3) * (1.0 / 6.0);
+  wv[2][k] = (1.0 + 3.0 * (q + q2 - q3)) * (1.0 / 6.0);
+  wv[3][k] = q3 * (1.0 / 6.0);
+  lu[k] = fx - 1;
+  lv[k] = fy - 1;
+}
+
+/// The 16 taps of lane k: sum_b wv[b] sum_a wu[a] c(lv + b, lu + a).
+__attribute__((always_inline)) inline double CubicTaps(const double* c, int nu, const double (*wu)[8],
+  const double (*wv)[8], const int* lu, const int* lv, int k)
+{
+  const double* p = c + static_cast<std::ptrdiff_t>(lv[k]) * nu + lu[k];
+  double s = 0.0;
+  for (int b = 0; b < 4; ++b, p += nu)
+  {
+    s += wv[b][k] * (wu[0][k] * p[0] + wu[1][k] * p[1] + wu[2][k] * p[2] + wu[3][k] * p[3]);
+  }
+  return s;
+}
+
 /// The cubic interior case of a pixel row, blocks of 8 pixels: weights computed side by side (SIMD),
 /// then 16 taps per pixel. Pixels whose taps leave the grid are left to the generic loop (flag 0).
 WSPLAT_AFFINE_CLONES
@@ -229,20 +262,7 @@ void CubicRowBlocks(const double* c, int nu, int nv, double zu, double zv, doubl
     for (int k = 0; k < B; ++k)
     {
       const double x = zu + (i0 + k) * du, y = zv + (i0 + k) * dv;
-      const int fx = static_cast<int>(x) - (x < static_cast<int>(x) ? 1 : 0);
-      const int fy = static_cast<int>(y) - (y < static_cast<int>(y) ? 1 : 0);
-      const double t = x - fx, q = y - fy;
-      const double t2 = t * t, t3 = t2 * t, q2 = q * q, q3 = q2 * q;
-      wu[0][k] = (1 - t) * (1 - t) * (1 - t) * (1.0 / 6.0);
-      wu[1][k] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
-      wu[2][k] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
-      wu[3][k] = t3 * (1.0 / 6.0);
-      wv[0][k] = (1 - q) * (1 - q) * (1 - q) * (1.0 / 6.0);
-      wv[1][k] = (4.0 - 6.0 * q2 + 3.0 * q3) * (1.0 / 6.0);
-      wv[2][k] = (1.0 + 3.0 * (q + q2 - q3)) * (1.0 / 6.0);
-      wv[3][k] = q3 * (1.0 / 6.0);
-      lu[k] = fx - 1;
-      lv[k] = fy - 1;
+      CubicWeights(x, y, wu, wv, lu, lv, k);
       inside = inside && x > 1.0 && x < nu - 3.0 && y > 1.0 && y < nv - 3.0;
     }
     if (!inside)
@@ -251,13 +271,7 @@ void CubicRowBlocks(const double* c, int nu, int nv, double zu, double zv, doubl
     }
     for (int k = 0; k < B; ++k)
     {
-      const double* p = c + static_cast<std::ptrdiff_t>(lv[k]) * nu + lu[k];
-      double s = 0.0;
-      for (int b = 0; b < 4; ++b, p += nu)
-      {
-        s += wv[b][k] * (wu[0][k] * p[0] + wu[1][k] * p[1] + wu[2][k] * p[2] + wu[3][k] * p[3]);
-      }
-      dst[i0 + k] = static_cast<float>(s);
+      dst[i0 + k] = static_cast<float>(CubicTaps(c, nu, wu, wv, lu, lv, k));
       done[i0 + k] = 1;
     }
   }
@@ -396,20 +410,7 @@ void CubicProjectiveBlocks(const double* c, int nu, int nv, const double* xs, co
     for (int k = 0; k < B; ++k)
     {
       const double x = xs[i0 + k], y = ys[i0 + k];
-      const int fx = static_cast<int>(x) - (x < static_cast<int>(x) ? 1 : 0);
-      const int fy = static_cast<int>(y) - (y < static_cast<int>(y) ? 1 : 0);
-      const double t = x - fx, q = y - fy;
-      const double t2 = t * t, t3 = t2 * t, q2 = q * q, q3 = q2 * q;
-      wu[0][k] = (1 - t) * (1 - t) * (1 - t) * (1.0 / 6.0);
-      wu[1][k] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
-      wu[2][k] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
-      wu[3][k] = t3 * (1.0 / 6.0);
-      wv[0][k] = (1 - q) * (1 - q) * (1 - q) * (1.0 / 6.0);
-      wv[1][k] = (4.0 - 6.0 * q2 + 3.0 * q3) * (1.0 / 6.0);
-      wv[2][k] = (1.0 + 3.0 * (q + q2 - q3)) * (1.0 / 6.0);
-      wv[3][k] = q3 * (1.0 / 6.0);
-      lu[k] = fx - 1;
-      lv[k] = fy - 1;
+      CubicWeights(x, y, wu, wv, lu, lv, k);
       inside = inside && ws[i0 + k] > 0 && x > 1.0 && x < nu - 3.0 && y > 1.0 && y < nv - 3.0;
     }
     if (!inside)
@@ -418,13 +419,7 @@ void CubicProjectiveBlocks(const double* c, int nu, int nv, const double* xs, co
     }
     for (int k = 0; k < B; ++k)
     {
-      const double* p = c + static_cast<std::ptrdiff_t>(lv[k]) * nu + lu[k];
-      double s = 0.0;
-      for (int b = 0; b < 4; ++b, p += nu)
-      {
-        s += wv[b][k] * (wu[0][k] * p[0] + wu[1][k] * p[1] + wu[2][k] * p[2] + wu[3][k] * p[3]);
-      }
-      dst[i0 + k] = static_cast<float>(ws[i0 + k] * s);
+      dst[i0 + k] = static_cast<float>(ws[i0 + k] * CubicTaps(c, nu, wu, wv, lu, lv, k));
       done[i0 + k] = 1;
     }
   }

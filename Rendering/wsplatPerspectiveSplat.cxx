@@ -30,11 +30,7 @@ struct SliceImage
   bool Empty = true;
 };
 
-struct Unit
-{
-  std::size_t Block;
-  long long Slice; // local index along the slice axis
-};
+using Unit = SliceUnit;
 
 /// Per-thread scratch of the gather and resampling.
 struct Scratch
@@ -582,45 +578,16 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
   double* grids[3] = { g0.data(), g2.data(), g4 ? g4->data() : nullptr };
   const int moments = g4 ? 3 : 2;
   PerspectiveSplatter sp(blocks, st, lo, count, skipBelow, clip);
-  std::vector<Unit> units;
-  std::vector<SplatTally> blockTallies(blocks.size());
+  std::vector<SplatTally> blockTallies;
+  const std::vector<Unit> units =
+    ListSliceUnits(blocks, g.SliceAxis, g.Axes, st.GetFirstSlice(), st.GetLastSlice(), skipBelow, clip, blockTallies);
   std::size_t perUnit = 1;
-  for (std::size_t b = 0; b < blocks.size(); ++b)
+  for (const LevelBlock& blk : blocks)
   {
-    const LevelBlock& blk = blocks[b];
-    const std::size_t n = blk.View.Size[0] * blk.View.Size[1] * blk.View.Size[2];
-    if (n == 0)
+    if (blk.View.Size[0] * blk.View.Size[1] * blk.View.Size[2] == 0)
       continue;
-    if (clip.Empty() && blk.MaxAbs <= skipBelow && blk.SumAbs >= 0)
-    {
-      blockTallies[b].Skipped = n;
-      blockTallies[b].SkippedMass = blockTallies[b].TotalMass = blk.SumAbs;
-      continue;
-    }
     const long long first = blk.Offset[g.SliceAxis];
     const long long last = first + static_cast<long long>(blk.View.Size[g.SliceAxis]) - 1;
-    if (first < st.GetFirstSlice() || last > st.GetLastSlice())
-    {
-      throw std::invalid_argument("perspective slice splat: a block lies outside the stencils' slice range");
-    }
-    long long k0 = 0, k1 = last - first;
-    if (blk.Restricted && clip.Empty())
-    {
-      k0 = std::max(k0, blk.KeptLo[g.SliceAxis]);
-      k1 = std::min(k1, blk.KeptHi[g.SliceAxis]);
-      std::size_t kept = static_cast<std::size_t>(std::max(0LL, k1 - k0 + 1));
-      for (int a = 0; a < 2; ++a)
-      {
-        const int axis = g.Axes[a];
-        kept *= static_cast<std::size_t>(std::max(0LL, std::min<long long>(blk.KeptHi[axis], blk.View.Size[axis] - 1) -
-          std::max<long long>(blk.KeptLo[axis], 0) + 1));
-      }
-      blockTallies[b].Skipped = n - kept;
-    }
-    for (long long k = k0; k <= k1; ++k)
-    {
-      units.push_back({ b, k });
-    }
     // The largest resampled image of the block (mu at its nearest slice).
     const double mu = std::max(g.Magnification(static_cast<double>(first)), g.Magnification(static_cast<double>(last)));
     std::size_t bytes = sizeof(float);

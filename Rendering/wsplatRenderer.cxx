@@ -508,14 +508,7 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
         opt.Parallel, grid, tally);
     }
   }
-  res.GridNu = f.Grid.Nu;
-  res.GridNv = f.Grid.Nv;
-  const double cell = std::fabs(glm::determinant(f.A));
-  res.Splats = tally.Splats;
-  res.Skipped = tally.Skipped;
-  res.StencilNodes = tally.StencilNodes;
-  res.SkippedMass = tally.SkippedMass * cell;
-  res.TotalMass = tally.TotalMass * cell;
+  detail::StoreTallies(tally, f.A, f.Grid.Nu, f.Grid.Nv, res);
   return true;
 }
 

@@ -51,6 +51,19 @@ inline void ForEachCorner(const std::vector<LevelBlock>& blocks, F f, bool kept 
   }
 }
 
+/// The splat step's tallies into a render's result (masses times the lattice cell's volume).
+inline void StoreTallies(const SplatTally& t, const glm::dmat3& A, int gridNu, int gridNv, RenderResult& res)
+{
+  res.GridNu = gridNu;
+  res.GridNv = gridNv;
+  const double cell = std::fabs(glm::determinant(A));
+  res.Splats = t.Splats;
+  res.Skipped = t.Skipped;
+  res.StencilNodes = t.StencilNodes;
+  res.SkippedMass = t.SkippedMass * cell;
+  res.TotalMass = t.TotalMass * cell;
+}
+
 /// Grid nodes beyond the support that the dual -> spline filter needs (boundary error < 1e-9).
 inline int FilterMargin(int ng)
 {

@@ -301,14 +301,7 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   ApplyPoles(g2, poles, opt.Parallel);
   ApplyPoles(g4, poles, opt.Parallel);
   CorrectRayDirections(f.Grid.Values, g2.Values, &g4.Values, lo, count, g, n, opt.Parallel);
-  res.GridNu = count[0];
-  res.GridNv = count[1];
-  const double cell = std::fabs(glm::determinant(f.A));
-  res.Splats = tally.Splats;
-  res.Skipped = tally.Skipped;
-  res.StencilNodes = tally.StencilNodes;
-  res.SkippedMass = tally.SkippedMass * cell;
-  res.TotalMass = tally.TotalMass * cell;
+  detail::StoreTallies(tally, f.A, count[0], count[1], res);
   return true;
 }
 

@@ -89,12 +89,7 @@ RowTally CopyRow(const T* src, std::ptrdiff_t step, int n, double skip, S invers
   return t;
 }
 
-/// One slice of one block.
-struct Unit
-{
-  std::size_t Block;
-  long long Slice; // local index along the slice axis
-};
+using Unit = SliceUnit;
 
 struct Job
 {
@@ -465,22 +460,11 @@ SliceWorkspacePtr MakeSliceWorkspace()
   return SliceWorkspacePtr(new SliceWorkspace, [](SliceWorkspace* w) { delete w; });
 }
 
-std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const SliceStencils& st,
-  const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
-  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally, bool conserveMass)
+std::vector<SliceUnit> ListSliceUnits(const std::vector<LevelBlock>& blocks, int sliceAxis, const std::array<int, 2>& axes,
+  long long firstSlice, long long lastSlice, double skipBelow, const ClipSet& clip, std::vector<SplatTally>& blockTallies)
 {
-  const SliceGrid& g = st.GetGrid();
-  const int M0 = g.Steps[0].M, M1 = g.Steps[1].M, classes = g.Steps[0].P * g.Steps[1].P;
-  if (Mod(lo[0], M0) != 0 || Mod(lo[1], M1) != 0 || count[0] < 1 || count[1] < 1)
-  {
-    throw std::invalid_argument("slice splat: the grid window must start on a multiple of M and not be empty");
-  }
-  const std::size_t nodes = static_cast<std::size_t>(count[0]) * count[1];
-  std::vector<double> grid(nodes, 0.0);
-  SliceSplatter sp(blocks, st, lo, count, skipBelow, clip);
-  // Units: the slices of every block (blocks below the threshold are passed over unread).
-  std::vector<Unit> units;
-  std::vector<SplatTally> blockTallies(blocks.size());
+  std::vector<SliceUnit> units;
+  blockTallies.assign(blocks.size(), SplatTally());
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
     const LevelBlock& blk = blocks[b];
@@ -495,9 +479,9 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
       blockTallies[b].SkippedMass = blockTallies[b].TotalMass = blk.SumAbs;
       continue;
     }
-    const long long first = blk.Offset[g.SliceAxis];
-    const long long last = first + static_cast<long long>(blk.View.Size[g.SliceAxis]) - 1;
-    if (first < st.GetFirstSlice() || last > st.GetLastSlice())
+    const long long first = blk.Offset[sliceAxis];
+    const long long last = first + static_cast<long long>(blk.View.Size[sliceAxis]) - 1;
+    if (first < firstSlice || last > lastSlice)
     {
       throw std::invalid_argument("slice splat: a block lies outside the stencils' slice range");
     }
@@ -505,12 +489,12 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
     long long k0 = 0, k1 = last - first;
     if (blk.Restricted && clip.Empty())
     {
-      k0 = std::max(k0, blk.KeptLo[g.SliceAxis]);
-      k1 = std::min(k1, blk.KeptHi[g.SliceAxis]);
+      k0 = std::max(k0, blk.KeptLo[sliceAxis]);
+      k1 = std::min(k1, blk.KeptHi[sliceAxis]);
       std::size_t kept = static_cast<std::size_t>(std::max(0LL, k1 - k0 + 1));
       for (int a = 0; a < 2; ++a)
       {
-        const int axis = g.Axes[a];
+        const int axis = axes[a];
         kept *= static_cast<std::size_t>(std::max(0LL, std::min<long long>(blk.KeptHi[axis], blk.View.Size[axis] - 1) -
           std::max<long long>(blk.KeptLo[axis], 0) + 1));
       }
@@ -521,6 +505,26 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
       units.push_back({ b, k });
     }
   }
+  return units;
+}
+
+std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const SliceStencils& st,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
+  const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally, bool conserveMass)
+{
+  const SliceGrid& g = st.GetGrid();
+  const int M0 = g.Steps[0].M, M1 = g.Steps[1].M, classes = g.Steps[0].P * g.Steps[1].P;
+  if (Mod(lo[0], M0) != 0 || Mod(lo[1], M1) != 0 || count[0] < 1 || count[1] < 1)
+  {
+    throw std::invalid_argument("slice splat: the grid window must start on a multiple of M and not be empty");
+  }
+  const std::size_t nodes = static_cast<std::size_t>(count[0]) * count[1];
+  std::vector<double> grid(nodes, 0.0);
+  SliceSplatter sp(blocks, st, lo, count, skipBelow, clip);
+  // Units: the slices of every block (blocks below the threshold are passed over unread).
+  std::vector<SplatTally> blockTallies;
+  const std::vector<Unit> units =
+    ListSliceUnits(blocks, g.SliceAxis, g.Axes, st.GetFirstSlice(), st.GetLastSlice(), skipBelow, clip, blockTallies);
   for (const SplatTally& t : blockTallies)
   {
     tally.Add(t);

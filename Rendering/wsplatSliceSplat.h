@@ -57,6 +57,23 @@ struct SplatTally
   }
 };
 
+/// One slice (local index along the slice axis) of one block: the unit of work of the slice splats.
+struct SliceUnit
+{
+  std::size_t Block;
+  long long Slice;
+};
+
+/**
+ * The slices of `blocks` along `sliceAxis` (in-plane axes `axes`) that a slice splat reads: every
+ * block's slices within its kept box (when Restricted and without clipping); a block whose summary
+ * is at or below skipBelow is passed over unread. blockTallies[b] receives what block b leaves
+ * unread (sized by the call). Throws std::invalid_argument when a block reaches beyond
+ * [firstSlice, lastSlice].
+ */
+std::vector<SliceUnit> ListSliceUnits(const std::vector<LevelBlock>& blocks, int sliceAxis, const std::array<int, 2>& axes,
+  long long firstSlice, long long lastSlice, double skipBelow, const ClipSet& clip, std::vector<SplatTally>& blockTallies);
+
 /// Buffers that SplatSlices keeps between calls (one per renderer; not shared by concurrent calls).
 struct SliceWorkspace;
 using SliceWorkspacePtr = std::unique_ptr<SliceWorkspace, void (*)(SliceWorkspace*)>;
