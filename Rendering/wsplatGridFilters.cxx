@@ -208,6 +208,30 @@ inline int SplineWeights(double z, double* w)
   return first;
 }
 
+/// The grid spline of degree N at grid coordinates (x, y), nodes beyond the grid taken as zero.
+template <int N>
+double SplineAt(const Grid2D& g, double x, double y)
+{
+  double wu[N + 1], wv[N + 1];
+  const int lu = SplineWeights<N>(x, wu), lv = SplineWeights<N>(y, wv);
+  double s = 0.0;
+  for (int b = 0; b <= N; ++b)
+  {
+    const int m = lv + b;
+    if (m < 0 || m >= g.Nv)
+      continue;
+    double r = 0.0;
+    for (int a = 0; a <= N; ++a)
+    {
+      const int l = lu + a;
+      if (l >= 0 && l < g.Nu)
+        r += wu[a] * g.Values[static_cast<std::size_t>(m) * g.Nu + l];
+    }
+    s += wv[b] * r;
+  }
+  return s;
+}
+
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WSPLAT_NO_TARGET_CLONES)
 #define WSPLAT_AFFINE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
@@ -322,7 +346,6 @@ template <int N>
 void AffineRowInside(const Grid2D& g, double zu, double zv, double du, double dv, int width, float* dst)
 {
   const double reach = 0.5 * (N + 1);
-  double wu[N + 1], wv[N + 1];
   std::vector<unsigned char> done(N == 3 ? width : 0, 0);
   if (N == 3)
   {
@@ -340,22 +363,7 @@ void AffineRowInside(const Grid2D& g, double zu, double zv, double du, double dv
       dst[i] = 0.0f; // no node of the grid reaches this pixel
       continue;
     }
-    const int lu = SplineWeights<N>(x, wu), lv = SplineWeights<N>(y, wv);
-    double s = 0.0;
-    for (int b = 0; b <= N; ++b)
-    {
-      const int m = lv + b;
-      if (m < 0 || m >= g.Nv)
-        continue;
-      double r = 0.0;
-      for (int a = 0; a <= N; ++a)
-      {
-        const int l = lu + a;
-        if (l >= 0 && l < g.Nu)
-          r += wu[a] * g.Values[static_cast<std::size_t>(m) * g.Nu + l];
-      }
-      s += wv[b] * r;
-    }
+    const double s = SplineAt<N>(g, x, y);
     dst[i] = static_cast<float>(s);
   }
 }
@@ -432,7 +440,6 @@ void ProjectiveRow(const Grid2D& g, const double* x, const double* y, const doub
   float* dst, unsigned char* done)
 {
   const double reach = 0.5 * (N + 1);
-  double wu[N + 1], wv[N + 1];
   std::fill(dst, dst + first, 0.0f);
   std::fill(dst + std::max(first, end), dst + width, 0.0f);
   std::fill(done + first, done + std::max(first, end), 0);
@@ -451,22 +458,7 @@ void ProjectiveRow(const Grid2D& g, const double* x, const double* y, const doub
       dst[i] = 0.0f; // no ray, or no node of the grid reaches this pixel
       continue;
     }
-    const int lu = SplineWeights<N>(x[i], wu), lv = SplineWeights<N>(y[i], wv);
-    double s = 0.0;
-    for (int b = 0; b <= N; ++b)
-    {
-      const int m = lv + b;
-      if (m < 0 || m >= g.Nv)
-        continue;
-      double r = 0.0;
-      for (int a = 0; a <= N; ++a)
-      {
-        const int l = lu + a;
-        if (l >= 0 && l < g.Nu)
-          r += wu[a] * g.Values[static_cast<std::size_t>(m) * g.Nu + l];
-      }
-      s += wv[b] * r;
-    }
+    const double s = SplineAt<N>(g, x[i], y[i]);
     dst[i] = static_cast<float>(w[i] * s);
   }
 }
