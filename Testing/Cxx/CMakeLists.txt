@@ -125,6 +125,10 @@ set_tests_properties(CLI.bench_quick PROPERTIES LABELS rendering TIMEOUT 300 PAS
 # closed form of the blobs (the camera turned 5 x 7.5 degrees).
 add_test(NAME CLI.bench_rotate COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --rotate --size 64 --levels 0,1 --frames 3 --screen 128 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/rotate' > /dev/null && /usr/bin/python3 -c \"import csv; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/rotate/rotate.csv'))); ours=[r for r in rows if r['level'] in ('0','1')]; gpu=[r for r in rows if 'GPU' in r['method']]; assert len(ours)==2 and len(gpu)==1, rows; assert all(float(r['frames_per_s'])>0 and float(r['mapper_frame_s'])>0 for r in ours), ours; e=[float(r['rel_l2_error']) for r in ours]; assert e[0]<2e-4 and e[0]<e[1]<2e-2, e; print('1 passed, 0 failed')\"")
 set_tests_properties(CLI.bench_rotate PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
+# VTK's default camera (issue 23): one perspective and one ParallelProjectionOn row per level, the
+# perspective frame as accurate as the parallel one against the closed form of its own rays.
+add_test(NAME CLI.bench_rotate_vtk_camera COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --rotate --vtk-camera --size 48 --levels 0 --frames 2 --no-gpu --screen 128 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/rotate_vtk' > /dev/null && /usr/bin/python3 -c \"import csv; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/rotate_vtk/rotate.csv'))); cams=[r['camera'] for r in rows]; assert cams==['VTK default (perspective)', 'VTK default, ParallelProjectionOn'], cams; e=[float(r['rel_l2_error']) for r in rows]; assert 0<e[0]<1.5*e[1]+2e-5 and e[1]<1e-3, e; assert all(float(r['first_frame_s'])>0 and float(r['mapper_frame_s'])>0 for r in rows), rows; print('1 passed, 0 failed')\"")
+set_tests_properties(CLI.bench_rotate_vtk_camera PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
 
 # Distributed rendering under mpirun (-np 1, 2, 4, oversubscribed on this 2-core machine).
 find_program(WSPLAT_MPIRUN NAMES mpirun orterun)
