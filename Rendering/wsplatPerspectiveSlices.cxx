@@ -488,7 +488,7 @@ void RayDirectionRow(double* g0, const double* a, const double* b, std::ptrdiff_
 
 void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::vector<double>* g4,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int n,
-  const ParallelFor& pf)
+  const ParallelFor& pf, const std::array<int, 4>* region)
 {
   const long long Nu = count[0], Nv = count[1];
   const std::size_t nodes = static_cast<std::size_t>(Nu) * static_cast<std::size_t>(Nv);
@@ -519,8 +519,16 @@ void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2
   const glm::dvec2 sLo = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1])));
   const glm::dvec2 du = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]) + 1, static_cast<double>(lo[1]))) - sLo;
   const glm::dvec2 dv = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1]) + 1)) - sLo;
-  RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t j0, std::size_t j1) {
-    for (std::size_t j = j0; j < j1; ++j)
+  const long long rowLo = region ? std::max(0, (*region)[2]) : 0;
+  const long long rowHi = region ? std::min<long long>(Nv - 1, (*region)[3]) : Nv - 1;
+  const long long colLo = region ? std::max(0, (*region)[0]) : 0;
+  const long long colHi = region ? std::min<long long>(Nu - 1, (*region)[1]) : Nu - 1;
+  if (rowHi < rowLo || colHi < colLo)
+  {
+    return;
+  }
+  RunParallel(pf, static_cast<std::size_t>(rowHi - rowLo + 1), [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t j = static_cast<std::size_t>(rowLo) + b0; j < static_cast<std::size_t>(rowLo) + b1; ++j)
     {
       // Padded rows j .. j + 4 are read; their nonzero columns, widened by the differences' reach.
       long long f = w, l = -1;
@@ -531,7 +539,9 @@ void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2
       }
       if (l < f)
         continue;
-      const long long i0 = std::max(0LL, f - 4), i1 = std::min(Nu, l + 1); // padded column c is node c - 2
+      const long long i0 = std::max(colLo, f - 4), i1 = std::min(colHi + 1, l + 1); // padded column c is node c - 2
+      if (i1 <= i0)
+        continue;
       const std::size_t off = (j + 2) * static_cast<std::size_t>(w) + 2;
       RayDirectionRow(g0.data() + j * Nu, a.data() + off, g4 ? b.data() + off : nullptr, w, i0, i1,
         sLo + static_cast<double>(j) * dv + static_cast<double>(i0) * du, du, s0, variance, k4);

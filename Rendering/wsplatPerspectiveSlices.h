@@ -222,10 +222,10 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
  *   g0 += 1/2 s2 D(z) : grad^2 g2 + 1/8 s2^2 (D(z) : grad^2)^2 g4,   s2 = (n+1)/12
  * (the second term when g4 is given: the smear's Gaussian part exactly to second order in D);
  * fourth-order central differences for the first term, second-order ones for the second, zero
- * beyond the window.
+ * beyond the window. With `region` (window nodes u0, u1, v0, v1, inclusive) only the nodes there.
  */
 void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::vector<double>* g4,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int splatDegree,
-  const ParallelFor& pf = ParallelFor());
+  const ParallelFor& pf = ParallelFor(), const std::array<int, 4>* region = nullptr);
 } // namespace wsplat
 #endif

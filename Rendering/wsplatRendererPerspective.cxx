@@ -296,11 +296,28 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   // The resampled lattices' Gram inverse (step 1 of wsplatPerspectiveSlices.h) on both grids, then
   // (H); D(z) does not commute with that inverse (their commutator is first order in grad D, 15 %
   // of the step at level 2), so the order matters.
+  // The nodes the splats reached; after the Gram inverses their tails decay like k 0.535^k, so
+  // beyond 40 nodes of them (1e-9 of the peak) the ray step's correction is left out.
+  std::array<int, 4> region{ { count[0], -1, count[1], -1 } };
+  for (int j = 0; j < count[1]; ++j)
+  {
+    const double* row = g2.Values.data() + static_cast<std::size_t>(j) * count[0];
+    int i0 = 0, i1 = count[0] - 1;
+    while (i0 <= i1 && row[i0] == 0.0)
+      ++i0;
+    while (i1 >= i0 && row[i1] == 0.0)
+      --i1;
+    if (i1 < i0)
+      continue;
+    region = { { std::min(region[0], i0), std::max(region[1], i1), std::min(region[2], j), std::max(region[3], j) } };
+  }
+  const int tail = 40;
+  region = { { region[0] - tail, region[1] + tail, region[2] - tail, region[3] + tail } };
   const std::vector<double> poles = st.Preconditioner().Poles(n);
   ApplyPoles(f.Grid, poles, opt.Parallel);
   ApplyPoles(g2, poles, opt.Parallel);
   ApplyPoles(g4, poles, opt.Parallel);
-  CorrectRayDirections(f.Grid.Values, g2.Values, &g4.Values, lo, count, g, n, opt.Parallel);
+  CorrectRayDirections(f.Grid.Values, g2.Values, &g4.Values, lo, count, g, n, opt.Parallel, &region);
   detail::StoreTallies(tally, f.A, count[0], count[1], res);
   return true;
 }
