@@ -16,6 +16,7 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <vector>
 
 namespace wsplat
@@ -31,6 +32,12 @@ public:
 
   /// Kept fraction of the basis function at lattice coordinates (x, y, z).
   double KeptFraction(double x, double y, double z) const;
+  /// The same at lattice index idx + offset (a block's local index and its offset).
+  double KeptFraction(const long long* idx, const std::array<long long, 3>& offset) const
+  {
+    return this->KeptFraction(static_cast<double>(idx[0] + offset[0]), static_cast<double>(idx[1] + offset[1]),
+      static_cast<double>(idx[2] + offset[2]));
+  }
 
 private:
   struct Plane

@@ -386,8 +386,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
         double c = v.At(base + i * stride[X]) * rowShare * (share ? share[i] : 1.0);
         if (!this->Clip.Empty() && c != 0.0)
         {
-          c *= this->Clip.KeptFraction(static_cast<double>(idx[0] + blk.Offset[0]),
-            static_cast<double>(idx[1] + blk.Offset[1]), static_cast<double>(idx[2] + blk.Offset[2]));
+          c *= this->Clip.KeptFraction(idx, blk.Offset);
         }
         const double mag = std::fabs(c);
         rt.Total += mag;
@@ -527,17 +526,11 @@ void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, 
     const long long xHi = std::min<long long>(img.N0 + sw - 1, planeW - outX0);
     for (long long y = ya; y < yb; ++y)
     {
-      int first = img.N0, last = -1;
-      for (long long r = std::max<long long>(0, y - sh + 1); r <= std::min<long long>(y, img.N1 - 1); ++r)
+      long long xa = 0, xb = 0;
+      if (!ReachedColumns(img.RowFirst.data(), img.RowLast.data(), img.N0, img.N1, y, sw, sh, xLo, xHi, xa, xb))
       {
-        first = std::min(first, img.RowFirst[r]);
-        last = std::max(last, img.RowLast[r]);
+        continue;
       }
-      if (last < first)
-        continue;
-      const long long xa = std::max<long long>(xLo, first), xb = std::min<long long>(xHi, last + sw);
-      if (xa >= xb)
-        continue;
       const float* origin = img.Data.data() + (y + this->Pad[1]) * img.Stride + this->Pad[0];
       const std::size_t out = static_cast<std::size_t>(outY0 + y) * planeW + static_cast<std::size_t>(outX0);
       // G_0, G_2, G_4: the same splats weighted by 1, mu^2, mu^4.

@@ -49,5 +49,28 @@ void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int s
 /// splat's G_0, G_2 and G_4, wsplatPerspectiveSlices.h).
 void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
   const double* scale, double* const* out, int count);
+
+/**
+ * The output columns [xa, xb) of row y that a sw x sh stencil reaches from the nonzero elements of
+ * image rows y - sh + 1 .. y (rowFirst/rowLast: each row's first and last nonzero column, last <
+ * first when none), clamped to [xLo, xHi). False when none.
+ */
+inline bool ReachedColumns(const int* rowFirst, const int* rowLast, int n0, long long n1, long long y, int sw, int sh,
+  long long xLo, long long xHi, long long& xa, long long& xb)
+{
+  int first = n0, last = -1;
+  for (long long r = (y - sh + 1 > 0 ? y - sh + 1 : 0); r <= (y < n1 - 1 ? y : n1 - 1); ++r)
+  {
+    first = rowFirst[r] < first ? rowFirst[r] : first;
+    last = rowLast[r] > last ? rowLast[r] : last;
+  }
+  if (last < first)
+  {
+    return false;
+  }
+  xa = xLo > first ? xLo : first;
+  xb = xHi < last + sw ? xHi : last + sw;
+  return xa < xb;
+}
 } // namespace wsplat
 #endif

@@ -328,8 +328,7 @@ void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
             double c = v.At(src + i * step) * rowShare * (share ? share[i * this->P[0]] : 1.0);
             if (!this->Clip.Empty() && c != 0.0)
             {
-              c *= this->Clip.KeptFraction(static_cast<double>(idx[0] + blk.Offset[0]),
-                static_cast<double>(idx[1] + blk.Offset[1]), static_cast<double>(idx[2] + blk.Offset[2]));
+              c *= this->Clip.KeptFraction(idx, blk.Offset);
             }
             const double mag = std::fabs(c);
             rt.Total += mag;
@@ -427,18 +426,8 @@ void SliceSplatter::RunBand(const std::vector<Job>& jobs, int y0, int y1, double
     for (long long y = ya; y < yb; ++y)
     {
       // Columns reached from the nonzero coefficients of rows y - Sh + 1 .. y.
-      int first = img.N0, last = -1;
-      for (long long r = std::max<long long>(0, y - j.Sh + 1); r <= std::min<long long>(y, img.N1 - 1); ++r)
-      {
-        first = std::min(first, img.RowFirst[r]);
-        last = std::max(last, img.RowLast[r]);
-      }
-      if (last < first)
-      {
-        continue;
-      }
-      const long long xa = std::max<long long>(xLo, first), xb = std::min<long long>(xHi, last + j.Sw);
-      if (xa >= xb)
+      long long xa = 0, xb = 0;
+      if (!ReachedColumns(img.RowFirst.data(), img.RowLast.data(), img.N0, img.N1, y, j.Sw, j.Sh, xLo, xHi, xa, xb))
       {
         continue;
       }
