@@ -29,8 +29,9 @@ else()
 endif()
 
 add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
-  wsplatRender.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx wsplatBench.cxx
-  wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
+  wsplatRender.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx wsplatFileCheck.cxx
+  wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
+find_package(ZLIB REQUIRED)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${_wsplat_version}"
   WSPLAT_SOURCE_DIR="${_wsplat_top}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -39,7 +40,7 @@ target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat WaveletSplatTest
   VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
-  VTK::jsoncpp VTK::vtksys)
+  VTK::jsoncpp VTK::vtksys ZLIB::ZLIB)
 if(WSPLAT_HAVE_MPI)
   target_link_libraries(wsplat PRIVATE VTK::ParallelMPI VTK::ParallelCore)
   target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_MPI=1)

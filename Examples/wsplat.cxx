@@ -12,6 +12,9 @@
 // Errors go to stderr with a non-zero exit status: 2 for usage, 1 for everything else.
 #include "wsplatCommandLine.h"
 #include "wsplatCommands.h"
+#include "wsplatVtkLog.h"
+
+#include <cstring>
 
 #include <exception>
 #include <iostream>
@@ -40,6 +43,7 @@ Commands:
 Options:
   --help     this help (also 'wsplat <command> --help')
   --version  print the version
+  --verbose  (any command) print VTK's own messages too, after wsplat's error line
 
 INPUT is a .vti, .mha/.mhd, .nii/.nii.gz, .nrrd, .vdb file, a DICOM directory, or a built-in
 phantom: phantom:blobs[:M] (Gaussian blobs with closed-form X-ray), phantom:ellipsoid[:M],
@@ -51,6 +55,30 @@ phantom: phantom:blobs[:M] (Gaussian blobs with closed-form X-ray), phantom:elli
 int main(int argc, char** argv)
 {
   using namespace wsplatcli;
+  // VTK's messages are collected; a failure prints its one line first and them only with --verbose.
+  vtklog::Install();
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i)
+  {
+    if (std::strcmp(argv[i], "--verbose") == 0)
+    {
+      verbose = true;
+      std::copy(argv + i + 1, argv + argc, argv + i);
+      --argc;
+      --i;
+    }
+  }
+  struct DumpWhenVerbose
+  {
+    bool On;
+    ~DumpWhenVerbose()
+    {
+      if (this->On)
+      {
+        vtklog::Dump(stderr);
+      }
+    }
+  } dump{ verbose };
   if (argc < 2)
   {
     std::cerr << MainHelp;

@@ -58,7 +58,7 @@ int CmdPyramid(int argc, char** argv)
   }
   const std::string dir = c.Get("--output");
   auto img = Load(c.Positional()[0], c.Get("--grid"));
-  PyramidData p = BuildPyramid(img, degree, levels, true, c.Has("--double"));
+  PyramidData p = BuildPyramid(img, degree, levels, true, c.Has("--double"), c.Positional()[0]);
   MakeDirs(dir);
   const int n = p.Filter->GetNumberOfOutputLevels();
   for (int j = 0; j < n; ++j)
@@ -223,7 +223,7 @@ int CmdDemo(int argc, char** argv)
             << vtkSMPTools::GetEstimatedNumberOfThreads() << " threads\n";
   const std::string input = "phantom:blobs:" + std::to_string(M);
   auto img = Load(input);
-  PyramidData p = BuildPyramid(img, 3, 4, true, false);
+  PyramidData p = BuildPyramid(img, 3, 4, true, false, input);
   wsplat::LevelView v0;
   wsplat::VolumeGeometry geom;
   wsplat::LevelFromImage(p.Filter->GetLevelImage(0), v0, geom);

@@ -11,6 +11,7 @@
 
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
+#include "wsplatVtkLog.h"
 
 #include <unistd.h>
 
@@ -25,7 +26,7 @@ void ErrorObserver::Execute(vtkObject*, unsigned long, void* data)
 {
   if (!this->Failed)
   {
-    this->Message = data ? static_cast<const char*>(data) : "unknown VTK error";
+    this->Message = data ? vtklog::Clean(static_cast<const char*>(data)) : "unknown VTK error";
   }
   this->Failed = true;
 }
@@ -43,7 +44,7 @@ struct Progress : public vtkCommand
 };
 } // namespace
 
-PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details, bool dbl)
+PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details, bool dbl, const std::string& source)
 {
   PyramidData p;
   p.Filter = vtkSmartPointer<vtkSplineWaveletPyramid>::New();
@@ -73,7 +74,8 @@ PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details
   }
   if (obs->Failed || p.Filter->GetNumberOfOutputLevels() == 0)
   {
-    Fail(obs->Failed ? obs->Message : std::string("pyramid build produced no output"));
+    const std::string what = obs->Failed ? obs->Message : std::string("pyramid build produced no output");
+    Fail(source.empty() ? what : source + ": " + what);
   }
   return p;
 }

@@ -38,8 +38,9 @@ struct PyramidData
 };
 
 /// The pyramid of `img` (levels < 0: as many as the size allows), with a progress line on a
-/// terminal; Fail on error.
-PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details, bool dbl);
+/// terminal; Fail on error, the message prefixed with `source` (the input's name) when given.
+PyramidData BuildPyramid(
+  vtkImageData* img, int degree, int levels, bool details, bool dbl, const std::string& source = std::string());
 
 /// ReadVolume (wsplatIO.h) or Fail.
 vtkSmartPointer<vtkImageData> Load(const std::string& input, const std::string& grid = std::string());

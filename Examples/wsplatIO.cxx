@@ -17,7 +17,9 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkXMLImageDataReader.h"
 
+#include "wsplatFileCheck.h"
 #include "wsplatPhantom.h"
+#include "wsplatVtkLog.h"
 #ifdef WSPLAT_HAVE_OPENVDB
 #include "vtkCommand.h"
 #include "vtkOpenVDBReader.h"
@@ -95,26 +97,37 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
   int dims[3] = { 0, 0, 0 };
   double orientation[6] = { 1, 0, 0, 0, 1, 0 }, pixel[2] = { 1, 1 };
   vtkNew<vtkDICOMImageReader> probe;
+  std::sort(files.begin(), files.end());
   for (const std::string& f : files)
   {
-    if (!probe->CanReadFile(f.c_str()))
+    std::string why;
+    const bool dicomName = LooksLikeDicom(f);
+    if (!dicomName && !probe->CanReadFile(f.c_str()))
     {
       continue; // not DICOM (a DICOMDIR, notes, ...)
     }
+    if (!CheckDicomFile(f, why) || !probe->CanReadFile(f.c_str()))
+    {
+      error = f + ": " + (why.empty() ? std::string("not a readable DICOM file") : why);
+      return nullptr;
+    }
     vtkNew<vtkDICOMImageReader> r;
     r->SetFileName(f.c_str());
+    const std::size_t mark = vtklog::Count();
     r->Update();
     vtkImageData* img = r->GetOutput();
     int d[3];
     img->GetDimensions(d);
-    if (r->GetErrorCode() != 0 || img->GetNumberOfPoints() == 0 || !img->GetPointData()->GetScalars())
+    const std::string problem = vtklog::FirstProblemSince(mark);
+    if (!problem.empty() || r->GetErrorCode() != 0 || img->GetNumberOfPoints() == 0 ||
+      !img->GetPointData()->GetScalars())
     {
-      error = "'" + f + "' in the DICOM directory could not be read";
+      error = f + ": " + (problem.empty() ? std::string("could not be read as a DICOM image") : problem);
       return nullptr;
     }
     if (d[2] != 1)
     {
-      error = "'" + f + "' is a multi-frame DICOM file (" + std::to_string(d[2]) +
+      error = f + ": a multi-frame DICOM file (" + std::to_string(d[2]) +
         " frames); only series of single-frame files are read";
       return nullptr;
     }
@@ -128,7 +141,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
     }
     else if (d[0] != dims[0] || d[1] != dims[1])
     {
-      error = "'" + dir + "': slices of different sizes (more than one series in the directory?)";
+      error = dir + ": slices of different sizes (more than one series in the directory?)";
       return nullptr;
     }
     else
@@ -137,7 +150,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
       {
         if (std::abs(iop[k] - orientation[k]) > 1e-4)
         {
-          error = "'" + dir + "': slices with different orientations (more than one series?)";
+          error = dir + ": slices with different orientations (more than one series?)";
           return nullptr;
         }
       }
@@ -150,7 +163,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
   }
   if (slices.empty())
   {
-    error = "'" + dir + "' holds no DICOM files";
+    error = dir + ": holds no DICOM files";
     return nullptr;
   }
   // Direction cosines: row (x, along a row), column (y, down the rows), normal.
@@ -166,7 +179,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
   const double nlen = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
   if (!(nlen > 0.5))
   {
-    error = "'" + dir + "': ImageOrientationPatient is degenerate";
+    error = dir + ": ImageOrientationPatient is degenerate";
     return nullptr;
   }
   for (auto& s : slices)
@@ -184,7 +197,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
       const double gap = slices[k].Along - slices[k - 1].Along;
       if (!(step > 0) || std::abs(gap - step) > 1e-3 * step + 1e-4)
       {
-        error = "'" + dir + "': slice positions are not evenly spaced (" + std::to_string(gap) + " mm after slice " +
+        error = dir + ": slice positions are not evenly spaced (" + std::to_string(gap) + " mm after slice " +
           std::to_string(k - 1) + ", mean " + std::to_string(step) + " mm); duplicate or missing slices?";
         return nullptr;
       }
@@ -370,10 +383,11 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
   struct stat st;
   if (stat(input.c_str(), &st) != 0)
   {
-    error = "cannot read '" + input + "': no such file or directory";
+    error = input + ": no such file or directory";
     return nullptr;
   }
   vtkSmartPointer<vtkImageData> out;
+  FileHeader header;
   if (S_ISDIR(st.st_mode))
   {
     out = ReadDicomSeries(input, error);
@@ -387,7 +401,14 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     std::ifstream probe(input, std::ios::binary);
     if (!probe.good())
     {
-      error = "cannot open '" + input + "' for reading";
+      error = input + ": cannot be opened for reading";
+      return nullptr;
+    }
+    // What the header promises, against the file, before any reader allocates (wsplatFileCheck.h).
+    std::string why;
+    if (!CheckVolumeFile(input, header, why))
+    {
+      error = input + ": " + why;
       return nullptr;
     }
     vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input); // .vti, .mha, .mhd
@@ -416,7 +437,7 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
 #else
     else if (EndsWith(input, ".vdb"))
     {
-      error = "cannot read '" + input + "': .vdb input needs the OpenVDB module (this wsplat was built with "
+      error = input + ": .vdb input needs the OpenVDB module (this wsplat was built with "
         "WSPLAT_OPENVDB=OFF)";
       return nullptr;
     }
@@ -429,20 +450,33 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     }
     else
     {
-      error = "unsupported file type '" + input +
-        "' (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, .vdb, a DICOM directory or phantom:NAME)";
+      error = input + ": unsupported file type (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, .vdb, a DICOM directory or phantom:NAME)";
       return nullptr;
     }
+    // Every error or warning of the reader is a failure that names the file.
+    const std::size_t mark = vtklog::Count();
     reader->Update();
     auto* r2 = vtkImageReader2::SafeDownCast(reader);
     vtkImageData* img = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
-    if ((r2 && r2->GetErrorCode() != 0) || reader->GetErrorCode() != 0 || !img ||
+    const std::string problem = vtklog::FirstProblemSince(mark);
+    if (!problem.empty() || (r2 && r2->GetErrorCode() != 0) || reader->GetErrorCode() != 0 || !img ||
       img->GetNumberOfPoints() == 0 || !img->GetPointData()->GetScalars())
     {
-      error = "'" + input + "' could not be read as a volume";
+      error = input + ": " + (problem.empty() ? std::string("could not be read as a volume") : problem);
       return nullptr;
     }
     out = img;
+    if (header.HasGeometry)
+    {
+      // The geometry VTK 9.1's MetaImage and NRRD readers drop (TransformMatrix, space directions,
+      // the sign of a spacing): a negative spacing flips its axis in the direction matrix.
+      auto copy = vtkSmartPointer<vtkImageData>::New();
+      copy->ShallowCopy(out);
+      copy->SetSpacing(header.Spacing.data());
+      copy->SetOrigin(header.Origin.data());
+      copy->SetDirectionMatrix(header.Direction.data());
+      out = copy;
+    }
     // NIfTI: the sform (else qform) gives the direction; the reader keeps it apart, and it
     // leaves the rescale slope and intercept (CT in Hounsfield units) to the caller.
     if (auto* nii = vtkNIFTIImageReader::SafeDownCast(reader))
@@ -514,12 +548,12 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     int nc = out->GetPointData()->GetScalars()->GetNumberOfComponents();
     if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz"))
     {
-      error = "'" + input + "' is a 4D (or vector) volume with " + std::to_string(nc) +
+      error = input + ": a 4D (or vector) volume with " + std::to_string(nc) +
         " components per voxel; extract one volume first (e.g. with fslroi)";
     }
     else
     {
-      error = "'" + input + "' has " + std::to_string(nc) + " components per voxel; 1 is needed";
+      error = input + ": has " + std::to_string(nc) + " components per voxel; 1 is needed";
     }
     return nullptr;
   }
@@ -545,7 +579,7 @@ bool VolumeDimensions(const std::string& input, std::string& error, const std::s
     std::ifstream probe(input, std::ios::binary);
     if (!probe.good())
     {
-      error = "cannot read '" + input + "': no such file or directory";
+      error = input + ": no such file or directory";
       return false;
     }
     reader->UpdateInformation();
@@ -557,7 +591,7 @@ bool VolumeDimensions(const std::string& input, std::string& error, const std::s
     }
     if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
     {
-      error = "'" + input + "' could not be read as a volume";
+      error = input + ": could not be read as a volume";
       return false;
     }
     return true;
@@ -605,7 +639,7 @@ vtkSmartPointer<vtkImageData> ReadVolumePiece(const std::string& input, std::str
     vtkImageData* out = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
     if (!out || !out->GetPointData()->GetScalars())
     {
-      error = "'" + input + "' could not be read as a volume";
+      error = input + ": could not be read as a volume";
       return nullptr;
     }
     piece = vtkSmartPointer<vtkImageData>::New();
@@ -643,7 +677,7 @@ vtkSmartPointer<vtkImageData> ReadVolumePiece(const std::string& input, std::str
   out->SetOrigin(origin);
   if (out->GetPointData()->GetScalars()->GetNumberOfComponents() != 1)
   {
-    error = "'" + input + "' has more than one component per voxel; 1 is needed";
+    error = input + ": has more than one component per voxel; 1 is needed";
     return nullptr;
   }
   return out;

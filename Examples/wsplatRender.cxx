@@ -5,6 +5,7 @@
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBudget.h"
 #include "wsplatCommon.h"
+#include "wsplatFileCheck.h"
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
@@ -121,6 +122,11 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   if (!EndsWith(q.Output, ".vti") && !EndsWith(q.Output, ".png"))
   {
     Fail("wsplat render: --output must end in .vti or .png", 2);
+  }
+  std::string unwritable;
+  if (!CheckWritable(q.Output, unwritable))
+  {
+    Fail(q.Output + ": " + unwritable); // before any work
   }
   c.Excludes("--angles", { "--direction", "--up" }, "the angles give both");
   try
@@ -277,7 +283,7 @@ RenderOutcome RenderDense(const RenderRequest& q)
   const auto tLoad = Clock::now();
   auto img = Load(q.Input, q.Grid);
   out.Times["load"] = Since(tLoad);
-  PyramidData p = BuildPyramid(img, opt.SplatDegree, q.AutoLevel ? -1 : q.Level + 1, true, false);
+  PyramidData p = BuildPyramid(img, opt.SplatDegree, q.AutoLevel ? -1 : q.Level + 1, true, false, q.Input);
   out.Times["pyramid"] = p.Seconds;
   out.Levels = p.Filter->GetNumberOfOutputLevels();
   int level = q.Level;

@@ -110,7 +110,7 @@ vtkSmartPointer<vtkImageData> ReadPieceAndPyramid(const RenderRequest& q, const 
   {
     if (piece)
     {
-      p = BuildPyramid(piece, q.Options.SplatDegree, coarsest + 1, true, false);
+      p = BuildPyramid(piece, q.Options.SplatDegree, coarsest + 1, true, false, q.Input);
       if (!q.AutoLevel && p.Filter->GetNumberOfOutputLevels() <= J)
       {
         throw std::runtime_error("--level " + std::to_string(J) + " does not exist for this volume");

@@ -5,6 +5,7 @@
 #include "wsplatRender.h"
 
 #include "wsplatCommon.h"
+#include "wsplatFileCheck.h"
 
 #ifdef WSPLAT_HAVE_OPENVDB
 #include "vtkExecutive.h"
@@ -30,6 +31,12 @@ RenderOutcome RenderSparse(const RenderRequest& q)
   RenderOutcome out;
   wsplat::RenderOptions opt = q.Options;
   const auto tLoad = Clock::now();
+  FileHeader header;
+  std::string bad;
+  if (!CheckVolumeFile(q.Input, header, bad))
+  {
+    Fail(q.Input + ": " + bad);
+  }
   vtkNew<vtkOpenVDBSparseReader> reader;
   vtkNew<ErrorObserver> errors;
   reader->AddObserver(vtkCommand::ErrorEvent, errors);
@@ -43,7 +50,7 @@ RenderOutcome RenderSparse(const RenderRequest& q)
   reader->Update();
   if (errors->Failed)
   {
-    Fail("cannot read '" + q.Input + "': " + errors->Message);
+    Fail(q.Input + ": " + errors->Message);
   }
   out.Times["load"] = Since(tLoad);
   wsplat::ImageBlockSamples samples;

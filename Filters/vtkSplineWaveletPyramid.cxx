@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <new>
 #include <type_traits>
 #include <string>
@@ -46,17 +47,22 @@ struct vtkSplineWaveletPyramid::Internals
 
 namespace
 {
+/// The first non-finite value (true and its index) and the largest magnitude of the others.
 template <class S>
-bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where)
+bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where, double& maxAbs)
 {
+  double m = 0;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    if (!std::isfinite(static_cast<double>(p[i])))
+    const double v = static_cast<double>(p[i]);
+    if (!std::isfinite(v))
     {
       where = i;
       return true;
     }
+    m = std::max(m, std::fabs(v));
   }
+  maxAbs = m;
   return false;
 }
 
@@ -343,10 +349,11 @@ int vtkSplineWaveletPyramid::RequestData(
   }
   vtkIdType bad = -1;
   bool nonFinite = false;
+  double maxAbs = 0;
   switch (scalars->GetDataType())
   {
     vtkTemplateMacro(nonFinite =
-        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad));
+        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad, maxAbs));
     default:
       vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
       return 0;
@@ -358,6 +365,18 @@ int vtkSplineWaveletPyramid::RequestData(
                                     << ", " << (bad / dims[0]) % dims[1] << ", "
                                     << bad / (static_cast<vtkIdType>(dims[0]) * dims[1])
                                     << "); replace non-finite values before building the pyramid.");
+    return 0;
+  }
+  // Coefficients and line integrals are floats: a value times the longest chord through the
+  // volume, with a margin of 1e3 for the prefilter's gain and the sums, must stay below FLT_MAX.
+  const double chord = std::max(1.0, std::sqrt(std::pow(dims[0] * spacing[0], 2) + std::pow(dims[1] * spacing[1], 2) +
+                                       std::pow(dims[2] * spacing[2], 2)));
+  if (maxAbs * chord * 1e3 > static_cast<double>(std::numeric_limits<float>::max()))
+  {
+    vtkErrorMacro("Input values reach " << maxAbs << ": their line integrals (chords up to " << chord
+                                        << " world units) would overflow float; rescale the input to "
+                                        << "|values| below " << std::numeric_limits<float>::max() / (chord * 1e3)
+                                        << ".");
     return 0;
   }
 

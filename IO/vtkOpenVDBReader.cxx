@@ -104,11 +104,19 @@ int vtkOpenVDBReader::RequestInformation(vtkInformation*, vtkInformationVector**
     return 0;
   }
   openvdb::CoordBBox box;
-  if (grid->metaValue<openvdb::Vec3i>("file_bbox_min") != openvdb::Vec3i(0) ||
-    grid->metaValue<openvdb::Vec3i>("file_bbox_max") != openvdb::Vec3i(0))
+  try
   {
-    box = openvdb::CoordBBox(openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_min")),
-      openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_max")));
+    if (grid->metaValue<openvdb::Vec3i>("file_bbox_min") != openvdb::Vec3i(0) ||
+      grid->metaValue<openvdb::Vec3i>("file_bbox_max") != openvdb::Vec3i(0))
+    {
+      box = openvdb::CoordBBox(openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_min")),
+        openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_max")));
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << e.what());
+    return 0;
   }
   int ext[6] = { 0, -1, 0, -1, 0, -1 };
   if (!box.empty())

@@ -117,6 +117,27 @@ else()
   wsplat_skipped_test(CLI.sparse_vdb "built with WSPLAT_OPENVDB=OFF")
 endif()
 
+# The CLI's volume input under ASan+UBSan (this target only; VTK itself is not instrumented): a
+# few hundred mutated headers and truncations per format, read in one process (Testing/cli).
+find_package(ZLIB REQUIRED)
+add_executable(FuzzReaders "${CMAKE_SOURCE_DIR}/Testing/cli/FuzzReaders.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatIO.cxx"
+  "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheck.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatVtkLog.cxx")
+target_include_directories(FuzzReaders PRIVATE "${CMAKE_SOURCE_DIR}/Examples")
+target_compile_options(FuzzReaders PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+target_link_options(FuzzReaders PRIVATE -fsanitize=address,undefined)
+target_link_libraries(FuzzReaders PRIVATE WaveletSplatTesting glm::glm VTK::CommonCore VTK::CommonDataModel
+  VTK::CommonExecutionModel VTK::CommonMath VTK::IOImage VTK::IOXML VTK::ImagingCore ZLIB::ZLIB)
+set(_fuzz_vdb none)
+if(TARGET WaveletSplat::IOOpenVDB)
+  target_link_libraries(FuzzReaders PRIVATE WaveletSplat::IOOpenVDB)
+  target_compile_definitions(FuzzReaders PRIVATE WSPLAT_HAVE_OPENVDB=1)
+  set(_fuzz_vdb $<TARGET_FILE:MakeTestVDB>)
+endif()
+add_test(NAME CLI.fuzz_readers COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/fuzz_readers.sh" $<TARGET_FILE:FuzzReaders>
+  ${_fuzz_vdb} 200)
+set_tests_properties(CLI.fuzz_readers PROPERTIES LABELS "cli;io" TIMEOUT 600
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:allocator_may_return_null=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+
 # The benchmark runs (a few configurations) and its CSV holds sane errors for our rows and
 # reslice B-spline against the closed form.
 add_test(NAME CLI.bench_quick COMMAND bash -c "'$<TARGET_FILE:wsplat>' bench --quick --size 48 --screen 64 --repeats 1 --output '${CMAKE_BINARY_DIR}/Testing/Temporary/bench' > /dev/null && /usr/bin/python3 -c \"import csv,sys; rows=list(csv.DictReader(open('${CMAKE_BINARY_DIR}/Testing/Temporary/bench/bench.csv'))); m2=[float(r['rel_l2_error']) for r in rows if 'Method 2' in r['method'] and r['level']=='0']; bs=[float(r['rel_l2_error']) for r in rows if 'B-spline' in r['method']]; assert m2 and bs and max(m2)<1e-3 and max(bs)<1e-3, (m2, bs); print('1 passed, 0 failed')\"")

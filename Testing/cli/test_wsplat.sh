@@ -282,5 +282,76 @@ else
   check "make_dicom.py writes the DICOM test series" false
 fi
 
+# Bad files (issue "promises kept"): exit 1, the first stderr line "wsplat: error: FILE: ...",
+# within seconds, no output written; VTK's own log only with --verbose.
+refuses() { # name-pattern, input, [extra args]: exit 1, one first line naming the file, no output
+  local input="$1"
+  shift
+  rm -f "$T/bad_out.png"
+  timeout 20 "$W" render "$input" --size 32 --output "$T/bad_out.png" "$@" >"$T/o4" 2>"$T/e4"
+  local rc=$?
+  [ "$rc" -eq 1 ] && [ ! -e "$T/bad_out.png" ] && head -1 "$T/e4" | grep -qF "wsplat: error: $input: " &&
+    [ "$(wc -l <"$T/e4")" -eq 1 ]
+}
+if "$PY" - "$T" <<'PY'
+import sys, os, struct
+t = sys.argv[1]
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkIOImage import vtkMetaImageWriter
+from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+from vtkmodules.util.vtkConstants import VTK_FLOAT
+import math
+n = 12
+v = vtkImageData(); v.SetDimensions(n, n, n); v.SetSpacing(1, 0.5, 2); v.AllocateScalars(VTK_FLOAT, 1)
+for i in range(n ** 3):
+    x, y, z = i % n, (i // n) % n, i // (n * n)
+    v.GetPointData().GetScalars().SetValue(i, math.exp(-((x - 4.0) ** 2 + (y - 6.5) ** 2 + (z - 7.0) ** 2) / 6.0))
+w = vtkMetaImageWriter(); w.SetFileName(t + "/good.mha"); w.SetInputData(v); w.SetCompression(False); w.Write()
+w = vtkMetaImageWriter(); w.SetFileName(t + "/good.mhd"); w.SetRAWFileName(t + "/good.raw"); w.SetInputData(v); w.SetCompression(False); w.Write()
+good = open(t + "/good.mha", "rb").read()
+open(t + "/trunc.mha", "wb").write(good[: len(good) // 2])
+open(t + "/empty.mha", "wb").write(b"")
+open(t + "/empty.nrrd", "wb").write(b"")
+open(t + "/missing.mhd", "w").write(open(t + "/good.mhd").read().replace("good.raw", "gone.raw"))
+hdr = good[: good.index(b"ElementDataFile")]
+open(t + "/huge.mha", "wb").write(hdr.replace(b"DimSize = 12 12 12", b"DimSize = 1000 1000 1000") + b"ElementDataFile = LOCAL\n" + b"\0" * 100)
+open(t + "/negdim.mha", "wb").write(hdr.replace(b"DimSize = 12 12 12", b"DimSize = 12 -12 12") + b"ElementDataFile = LOCAL\n" + good[len(hdr) + 24:])
+open(t + "/bigdim.mha", "wb").write(hdr.replace(b"DimSize = 12 12 12", b"DimSize = 4000000000 12 12") + b"ElementDataFile = LOCAL\n" + good[len(hdr) + 24:])
+# negative spacing along y: the same samples as the .vti whose direction flips y
+open(t + "/negsp.mha", "wb").write(good.replace(b"ElementSpacing = 1 0.5 2", b"ElementSpacing = 1 -0.5 2"))
+f = vtkImageData(); f.DeepCopy(v); f.SetDirectionMatrix(1, 0, 0, 0, -1, 0, 0, 0, 1)
+x = vtkXMLImageDataWriter(); x.SetFileName(t + "/flipped.vti"); x.SetInputData(f); x.Write()
+# a rotated MetaImage (TransformMatrix: axis 0 along y, axis 1 along -x) = the .vti with that direction
+open(t + "/rot.mha", "wb").write(good.replace(b"TransformMatrix = 1 0 0 0 1 0 0 0 1", b"TransformMatrix = 0 1 0 -1 0 0 0 0 1"))
+r = vtkImageData(); r.DeepCopy(v); r.SetDirectionMatrix(0, -1, 0, 1, 0, 0, 0, 0, 1)
+x = vtkXMLImageDataWriter(); x.SetFileName(t + "/rot.vti"); x.SetInputData(r); x.Write()
+big = vtkImageData(); big.DeepCopy(v); big.GetPointData().GetScalars().SetValue(100, 3e38)
+x = vtkXMLImageDataWriter(); x.SetFileName(t + "/float_limit.vti"); x.SetInputData(big); x.Write()
+nrrd = open(t + "/good.raw", "rb").read()
+open(t + "/trunc.nrrd", "wb").write(b"NRRD0004\ntype: float\ndimension: 3\nsizes: 12 12 12\nencoding: raw\nendian: little\n\n" + nrrd[:3000])
+PY
+then
+  for f in trunc.mha empty.mha empty.nrrd trunc.nrrd missing.mhd huge.mha negdim.mha bigdim.mha float_limit.vti; do
+    check "bad file $f: exit 1, one line naming it, no output" refuses "$T/$f"
+  done
+  head -c 700 "$T/ct.vti" >"$T/trunc.vti" 2>/dev/null
+  check "truncated .vti: one line, then VTK's log with --verbose" bash -c "'$W' render '$T/trunc.vti' --output '$T/x.png' 2>&1 | wc -l | grep -qx 1 && '$W' render '$T/trunc.vti' --verbose --output '$T/x.png' 2>&1 | { read -r first; rest=\$(cat); echo \"\$first\" | grep -q 'wsplat: error: $T/trunc.vti: ' && echo \"\$rest\" | grep -q 'vtkXMLImageDataReader'; }"
+  check "1000^3 header with 100 bytes: refused as truncated within seconds" fails_with 1 "truncated" timeout 10 "$W" render "$T/huge.mha" --output "$T/x.png"
+  "$W" render "$T/negsp.mha" --size 32 --direction 0.3,0.4,0.8 --output "$T/negsp.vti" >/dev/null 2>&1
+  "$W" render "$T/flipped.vti" --size 32 --direction 0.3,0.4,0.8 --output "$T/flipped.out.vti" >/dev/null 2>&1
+  check "negative spacing in .mha flips the axis (= the .vti whose direction flips it)" same "$T/flipped.out.vti" "$T/negsp.vti"
+  "$W" render "$T/rot.mha" --size 32 --direction 0.3,0.4,0.8 --output "$T/rot.mha.vti" >/dev/null 2>&1
+  "$W" render "$T/rot.vti" --size 32 --direction 0.3,0.4,0.8 --output "$T/rot.out.vti" >/dev/null 2>&1
+  check "MetaImage TransformMatrix = the .vti with that direction matrix" same "$T/rot.out.vti" "$T/rot.mha.vti"
+  check "unwritable --output: refused before reading" fails_with 1 "/nonexistent_dir/x.png: cannot be created" "$W" render "$T/huge.mha" --output /nonexistent_dir/x.png
+  if [ -d "$T/dcm" ]; then
+    mkdir -p "$T/dcm_half" && cp "$T"/dcm/*.dcm "$T/dcm_half/"
+    f="$T/dcm_half/IM0007.dcm"; head -c $(($(stat -c %s "$f") - 300)) "$f" >"$T/cut" && mv "$T/cut" "$f"
+    check "DICOM series with a half-truncated slice: exit 1 naming the slice" bash -c "'$W' render '$T/dcm_half' --output '$T/x.png' 2>&1 | grep -q 'wsplat: error: $T/dcm_half/IM0007.dcm: truncated'"
+  fi
+else
+  check "the bad-file writers (VTK's Python)" false
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
