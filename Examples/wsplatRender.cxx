@@ -262,18 +262,18 @@ int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel)
   return std::max(0, static_cast<int>(std::floor(std::log2(pixel / sMin))));
 }
 
-int CoarsestWithin(int levels, int footprint, double budget, const std::function<double(int)>& predict)
+int CoarsestWithin(int levels, double budget, const std::function<double(int)>& predict, bool& met)
 {
-  int best = 0;
   for (int j = levels - 1; j >= 0; --j)
   {
     if (predict(j) <= budget)
     {
-      best = j;
-      break;
+      met = true;
+      return j;
     }
   }
-  return std::min(levels - 1, std::max(best, footprint));
+  met = false;
+  return 0;
 }
 
 RenderOutcome RenderDense(const RenderRequest& q)
@@ -283,7 +283,10 @@ RenderOutcome RenderDense(const RenderRequest& q)
   const auto tLoad = Clock::now();
   auto img = Load(q.Input, q.Grid);
   out.Times["load"] = Since(tLoad);
-  PyramidData p = BuildPyramid(img, opt.SplatDegree, q.AutoLevel ? -1 : q.Level + 1, true, false, q.Input);
+  // The error model takes the low band of the spectrum from level 2 (wsplatBudget.h): with
+  // --model-error at least three levels (the coarser two cost 1/7 of level 0's work).
+  PyramidData p =
+    BuildPyramid(img, opt.SplatDegree, q.AutoLevel ? -1 : std::max(q.Level + 1, q.ModelError ? 3 : 1), true, false, q.Input);
   out.Times["pyramid"] = p.Seconds;
   out.Levels = p.Filter->GetNumberOfOutputLevels();
   int level = q.Level;
@@ -300,17 +303,19 @@ RenderOutcome RenderDense(const RenderRequest& q)
   double modelSeconds = 0;
   if (q.AutoLevel && !lsq)
   {
-    // Method 1 samples the exact splats: only the dropped details err; never finer than the footprint.
-    level = CoarsestWithin(out.Levels, FootprintLevel(geom, out.Screen.Pixel), q.Budget,
-      [&](int j) { return p.Filter->GetTruncationError(j); });
+    // Method 1 samples the exact splats: only the dropped details err.
+    bool met = true;
+    level = CoarsestWithin(out.Levels, q.Budget, [&](int j) { return p.Filter->GetTruncationError(j); }, met);
+    out.BudgetMet = met ? 1 : 0;
   }
   else if (q.AutoLevel || q.ModelError)
   {
-    // The error model of the pyramid (wsplatBudget.h): with --level auto the cheapest level and
-    // grid step h whose modelled error meets the budget, never finer than the screen footprint
-    // (--step fixes h); with --model-error the model's value for the given level and h.
+    // The error model of the pyramid (wsplatBudget.h), the one predicted error of Method 2: with
+    // --level auto the cheapest level and grid step h whose modelled error meets the budget (the
+    // one decision, from level 0; --step fixes h), else the model's value for the given level and h.
     const auto tModel = Clock::now();
-    std::vector<wsplat::LevelView> all(static_cast<std::size_t>(std::min(out.Levels, 4)));
+    const int modelled = q.AutoLevel ? std::min(out.Levels, 4) : std::min(out.Levels, std::max(level + 1, 3));
+    std::vector<wsplat::LevelView> all(static_cast<std::size_t>(modelled));
     for (std::size_t j = 0; j < all.size(); ++j)
     {
       wsplat::VolumeGeometry unused;
@@ -326,13 +331,13 @@ RenderOutcome RenderDense(const RenderRequest& q)
       {
         --coarsest;
       }
-      const int footprint = std::min(coarsest, FootprintLevel(geom, out.Screen.Pixel));
       const wsplat::FrameChoice choice = q.StepGiven
-        ? wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, footprint, coarsest, q.Budget, opt.Step, opt.Parallel)
-        : wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, footprint, coarsest, q.Budget, opt.Parallel);
+        ? wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, 0, coarsest, q.Budget, opt.Step, opt.Parallel)
+        : wsplat::ChooseFrame(model, out.Screen, opt.GridDegree, 0, coarsest, q.Budget, opt.Parallel);
       level = choice.Level;
       opt.Step = choice.Step;
       out.ModelError = choice.PredictedError;
+      out.BudgetMet = choice.BudgetMet ? 1 : 0;
     }
     else if (level < model.Levels())
     {
@@ -376,8 +381,16 @@ RenderOutcome RenderDense(const RenderRequest& q)
   {
     Fail(std::string("wsplat render: ") + e.what());
   }
-  // Method 1 samples the exact splats: only the dropped details (and the table) err.
-  out.Predicted = lsq ? p.Filter->PredictError(level, out.Result.PredictedError) : out.Truncation;
+  // Method 2: the error model's e(j, h) (wsplatBudget.h) where it models the frame; Method 1
+  // samples the exact splats: only the dropped details err.
+  out.Predicted = lsq ? (out.ModelError >= 0 ? out.ModelError : p.Filter->PredictError(level, out.Result.PredictedError))
+                      : out.Truncation;
+  if (out.BudgetMet == 0)
+  {
+    std::cerr << "wsplat: warning: no level and grid step meets --error-budget " << q.Budget
+              << "; rendering the most accurate one (level " << level << ", h " << out.Result.Step
+              << ", predicted error " << out.Predicted << ")\n";
+  }
   std::ostringstream line;
   line << "level " << level << ", h = " << out.Result.Step << ", grid degree " << out.Result.GridDegree
        << ", predicted error " << out.Predicted << ", frame "
@@ -453,7 +466,11 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
   d["truncation_error"] = JsonNumber(out.Truncation);
   if (out.ModelError >= 0)
   {
-    d["model_error"] = JsonNumber(out.ModelError);
+    d["model_error"] = JsonNumber(out.ModelError); // the same value as predicted_error (kept for scripts)
+  }
+  if (out.BudgetMet >= 0)
+  {
+    d["budget_met"] = out.BudgetMet == 1;
   }
   d["size"] = q.Size;
   d["pixel"] = JsonNumber(out.Screen.Pixel);

@@ -48,6 +48,7 @@ struct RenderOutcome
   wsplat::Screen Screen;
   int Levels = 1;
   double Predicted = 0, Truncation = 0, ModelError = -1;
+  int BudgetMet = -1; ///< --level auto: 1 when a configuration meets --error-budget, 0 when none does
   Json::Value Times{ Json::objectValue }; ///< load, pyramid, ... (the frame's stages are added)
   Json::Value Extra{ Json::objectValue }; ///< path-specific keys: "sparse", "ranks", "per_rank"
   std::string Summary;        ///< the text line without --json
@@ -65,9 +66,9 @@ RenderOutcome RenderSparse(const RenderRequest& request);
 int LaunchedRanks();
 RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& request);
 
-/// --level auto's rule where no grid model applies (Method 1, under mpirun): the coarsest of
-/// levels 0..levels-1 whose predicted error meets the budget, never finer than the footprint.
-int CoarsestWithin(int levels, int footprint, double budget, const std::function<double(int)>& predict);
+/// --level auto's rule where no grid model applies (Method 1): the coarsest of levels
+/// 0..levels-1 whose predicted error meets the budget; level 0 and `met` false when none does.
+int CoarsestWithin(int levels, double budget, const std::function<double(int)>& predict, bool& met);
 /// Screen footprint: the finest level the pixel still resolves, floor(log2(pixel / voxel)).
 int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel);
 

@@ -156,17 +156,21 @@ wsplat::FrameChoice ModelChoice(const PyramidData* p, int usable, const wsplat::
   }
   wsplat::ErrorModel model;
   model.Build(views, global, opt.SplatDegree, opt.Parallel, sumAll, minAll);
-  const int top = model.Levels() - 1, finest = std::min(top, footprint);
+  // The one budget decision (wsplatBudget.h): every level from 0; the footprint never overrides it.
+  (void)footprint;
+  const int top = model.Levels() - 1, finest = 0;
   const wsplat::FrameChoice c = q.StepGiven
     ? wsplat::ChooseFrame(model, screen, opt.GridDegree, finest, top, q.Budget, opt.Step, opt.Parallel)
     : wsplat::ChooseFrame(model, screen, opt.GridDegree, finest, top, q.Budget, opt.Parallel);
   // Ranks without a piece have no screen: the choice of those that have one (all the same).
-  std::vector<double> choice{ p ? double(c.Level) : -1.0, p ? c.Step : -1.0, p ? c.PredictedError : -1.0 };
+  std::vector<double> choice{ p ? double(c.Level) : -1.0, p ? c.Step : -1.0, p ? c.PredictedError : -1.0,
+    p ? (c.BudgetMet ? 0.0 : 1.0) : -1.0 };
   maxAll(choice);
   wsplat::FrameChoice agreed;
   agreed.Level = static_cast<int>(choice[0]);
   agreed.Step = choice[1];
   agreed.PredictedError = choice[2];
+  agreed.BudgetMet = choice[3] < 0.5;
   return agreed;
 }
 
@@ -339,14 +343,17 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
       J = c.Level;
       opt.Step = c.Step;
       out.ModelError = c.PredictedError;
+      out.BudgetMet = c.BudgetMet ? 1 : 0;
       modelSeconds = Since(tModel);
     }
     else
     {
       // Method 1 samples the exact splats: only the dropped details err.
-      J = CoarsestWithin(usable, footprint, q.Budget, [&](int j) {
+      bool met = true;
+      J = CoarsestWithin(usable, q.Budget, [&](int j) {
         return wsplat::ErrorFromEnergies(wsplat::EnergiesForLevel(levelEnergies, j), 0.0, true);
-      });
+      }, met);
+      out.BudgetMet = met ? 1 : 0;
     }
   }
   // The automatic skip's budget: --error-budget with --level auto, else the frame's own error from
@@ -405,7 +412,12 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   out.Screen.Width = out.Screen.Height = q.Size;
   // Predicted error: the single-process formulas on the energies summed over the owned slices.
   const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
-  out.Predicted = wsplat::ErrorFromEnergies(levelJ, r.PredictedError, !lsq);
+  out.Predicted = out.ModelError >= 0 ? out.ModelError : wsplat::ErrorFromEnergies(levelJ, r.PredictedError, !lsq);
+  if (out.BudgetMet == 0 && rank == 0)
+  {
+    std::cerr << "wsplat: warning: no level and grid step meets --error-budget " << q.Budget
+              << "; rendering the most accurate one (level " << J << ", predicted error " << out.Predicted << ")\n";
+  }
   out.Truncation = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
   out.Levels = levels;
   double maxPyramid = 0;

@@ -481,6 +481,18 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->LastPredictedError =
       wsplat::ErrorFromEnergies(I.LevelEnergies(pyr, all, level), r.PredictedError, this->Method == FULL_RESOLUTION);
   }
+  const int budgetMet = I.BudgetChoiceUsed ? (I.Choice.BudgetMet ? 1 : 0) : -1;
+  if (I.BudgetChoiceUsed && I.Choice.Level == level)
+  {
+    // The error model's e(j, h) of the budget decision: the one predicted error (wsplatBudget.h).
+    this->LastPredictedError = I.Choice.PredictedError;
+  }
+  if (budgetMet == 0 && this->LastBudgetMet != 0)
+  {
+    vtkWarningMacro("No level and grid step meets the error budget; rendering the most accurate one (level "
+      << level << ", h " << opt.Step << ", predicted error " << this->LastPredictedError << ").");
+  }
+  this->LastBudgetMet = budgetMet;
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastSkipThreshold = r.SkipThreshold;

@@ -225,6 +225,10 @@ public:
    * RequestedLevel and Step) whose modelled error meets it (wsplatBudget.h: exact truncation on
    * the axes carried to the view, eq. (10) with the data's spectrum, a frame cost model);
    * InteractiveErrorBudget > 0 does the same for interactive renders instead of the time rule.
+   * This is the one decision of wsplat::ChooseFrame, shared with the CLI: levels from 0 (the
+   * footprint rule never overrides a budget; coarse levels win where they meet it), and when no
+   * configuration meets the budget the most accurate one, a warning, and GetLastBudgetMet() 0.
+   * GetLastPredictedError() is then the model's e(j, h).
    * The model is built once per pyramid and volume placement (about 0.25 s for 197x233x189); a
    * choice (about 40 ms) is re-used while the view direction stays within 2 degrees and the pixel
    * size within 5 %. In a parallel render the model of the whole volume is built collectively
@@ -239,7 +243,8 @@ public:
   ///@{
   /**
    * Never render a level finer than the screen resolves: with this on (default), a still render
-   * uses at least level floor(log2(pixel / voxel)), so zooming out gets faster.
+   * uses at least level floor(log2(pixel / voxel)), so zooming out gets faster. With an error
+   * budget the budget decides alone (its cost model makes the coarse levels win where they meet it).
    */
   vtkSetMacro(FootprintLevel, vtkTypeBool);
   vtkGetMacro(FootprintLevel, vtkTypeBool);
@@ -294,6 +299,8 @@ public:
   vtkGetMacro(LastStep, double);
   vtkGetMacro(LastGridDegree, int);
   vtkGetMacro(LastPredictedError, double);
+  /// 1 when the last render's error budget was met, 0 when no configuration met it, -1 without a budget.
+  vtkGetMacro(LastBudgetMet, int);
   vtkGetMacro(LastSplatError, double);
   vtkGetMacro(LastInteractive, bool);
   vtkGetMacro(LastFrameSeconds, double);
@@ -389,6 +396,7 @@ protected:
   double LastStep = 0;
   int LastGridDegree = 0;
   double LastPredictedError = 0;
+  int LastBudgetMet = -1;
   double LastSplatError = 0;
   bool LastInteractive = false;
   double LastFrameSeconds = 0;

@@ -173,7 +173,7 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
       c = wsplat::ChooseFrame(
         this->Model, screen, gridDegree, finest, this->Model.Levels() - 1, budget, wsplat::SMPParallelFor());
     std::vector<double> agreed{ empty ? -1.0 : double(c.Level), empty ? -1.0 : c.Step,
-      empty ? -1.0 : c.PredictedError, empty ? -1.0 : c.Cost };
+      empty ? -1.0 : c.PredictedError, empty ? -1.0 : c.Cost, empty ? -1.0 : (c.BudgetMet ? 0.0 : 1.0) };
     if (all.Active())
     {
       for (double& x : agreed)
@@ -186,6 +186,7 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
     this->Choice.Step = agreed[1];
     this->Choice.PredictedError = agreed[2];
     this->Choice.Cost = agreed[3];
+    this->Choice.BudgetMet = agreed[4] < 0.5;
     this->ChoiceKey = choiceKey;
     this->ChoiceDirection = screen.Frame.Direction;
     this->ChoicePixel = screen.Pixel;
@@ -508,16 +509,21 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
     }
     level = chosen;
   }
-  // An error budget (still or interactive): the cheapest level and grid step h whose modelled
-  // error meets it (wsplatBudget.h), never finer than the footprint; in a parallel render the
-  // model of the whole volume, built collectively, and the same choice on every process.
+  // An error budget (still or interactive): the one decision of wsplatBudget.h, the cheapest level
+  // and grid step h whose modelled error meets it, from level 0 (the footprint never overrides the
+  // budget; coarse levels win where they meet it); the most accurate one when none does. In a
+  // parallel render the model of the whole volume, built collectively, and the same choice on
+  // every process.
+  (void)footprintLevel;
   const double errorBudget = interactive && self->InteractiveAdjustLevel ? self->InteractiveErrorBudget : self->ErrorBudget;
+  this->BudgetChoiceUsed = false;
   if (errorBudget > 0 && self->Method == LEAST_SQUARES)
   {
     const wsplat::FrameChoice c = this->ChooseWithinBudget(
-      pyr, levels, geom, screen, self->SplineDegree, self->GridDegree, footprintLevel, errorBudget, all, empty);
+      pyr, levels, geom, screen, self->SplineDegree, self->GridDegree, 0, errorBudget, all, empty);
     level = c.Level;
     chosenStep = c.Step;
+    this->BudgetChoiceUsed = true;
   }
   level = std::min(all.Max(level), levels - 1);
   if (screen.Perspective)

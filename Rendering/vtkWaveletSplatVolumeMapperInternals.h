@@ -101,6 +101,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
   wsplat::ErrorModel Model;
   std::vector<double> ModelKey, ChoiceKey;
   wsplat::FrameChoice Choice;
+  bool BudgetChoiceUsed = false; // the last ChooseLevel drew Choice (an error budget)
   glm::dvec3 ChoiceDirection{ 0.0 };
   double ChoicePixel = 0;
 

@@ -651,17 +651,12 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
   }
   if (std::isfinite(best.Cost))
   {
+    best.BudgetMet = true;
     return best;
   }
-  // The budget cannot be met at or above minLevel (a zoomed-out screen): the cheapest frame within
-  // sqrt 2 of the most accurate one, not the most accurate at any cost.
-  best = accurate;
-  for (const FrameChoice& c : all)
-  {
-    if (c.PredictedError <= std::sqrt(2.0) * accurate.PredictedError && c.Cost < best.Cost)
-      best = c;
-  }
-  return best;
+  // No configuration meets the budget: the most accurate one, marked so (callers warn).
+  accurate.BudgetMet = false;
+  return accurate;
 }
 } // namespace
 

@@ -216,6 +216,7 @@ struct FrameChoice
   double Step = 1.0;
   double PredictedError = 0.0;
   double Cost = 0.0; ///< modelled seconds (this machine's constants)
+  bool BudgetMet = true; ///< false: no configuration meets the budget; this is the most accurate one
 };
 
 /// Modelled seconds of a frame: level j with `coefficients` to splat, `slices` slices, grid step h
@@ -223,10 +224,13 @@ struct FrameChoice
 double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes = 1);
 
 /**
- * The cheapest (level, h) among levels [minLevel, maxLevel] and h in {1/4, 1/3, 1/2, 1, 2} (the
- * other snapped steps in [1/4, 2], 2/3, 3/4, 4/3 and 3/2, are slower than the next finer of these
- * and less accurate) whose predicted error is at most `budget`; when none is (the footprint's minLevel is too coarse for
- * the budget), the cheapest one within sqrt 2 of the most accurate.
+ * The one decision of level and grid step from an error budget (the CLI, the mapper and the
+ * ParaView representation call it): the cheapest (level, h) among levels [minLevel, maxLevel] and
+ * h in {1/4, 1/3, 1/2, 1, 2} (the other snapped steps in [1/4, 2], 2/3, 3/4, 4/3 and 3/2, are
+ * slower than the next finer of these and less accurate) whose predicted error is at most
+ * `budget`; when none is, the most accurate one with BudgetMet false. Callers pass minLevel 0: a
+ * zoomed-out screen's coarse levels are cheaper and win where they meet the budget, so the screen
+ * footprint never overrides it. The error is against the level-0 X-ray sampled at the same pixels.
  */
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
   double budget, const ParallelFor& pf = ParallelFor());

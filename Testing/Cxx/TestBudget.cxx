@@ -160,6 +160,57 @@ TEST(Budget, PredictionWithinTwiceTheMeasuredErrorAndTheChoiceMeetsTheBudget)
   }
 }
 
+TEST(Budget, UnmeetableBudgetGivesTheMostAccurateAndSaysSo)
+{
+  // No configuration meets 1e-12: the choice is the most accurate one (the least predicted error
+  // over every level and step the decision considers), marked BudgetMet false; a budget that one
+  // meets is marked met and honoured.
+  const Scene& s = Waves();
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.48, -0.36, 0.8)), glm::dvec3(0, 1, 0));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 160, 160);
+  double least = 1e300;
+  for (int j = 0; j < 3; ++j)
+    for (double h : { 0.25, 1.0 / 3, 0.5, 1.0, 2.0 })
+      least = std::min(least, model.Predict(j, sc, 3, h));
+  const FrameChoice none = ChooseFrame(model, sc, 3, 0, 2, 1e-12);
+  EXPECT_FALSE(none.BudgetMet);
+  EXPECT_NEAR(none.PredictedError, least, 1e-12 * least);
+  EXPECT_EQ(none.Level, 0);
+  const FrameChoice some = ChooseFrame(model, sc, 3, 0, 2, 1e-2);
+  EXPECT_TRUE(some.BudgetMet);
+  EXPECT_LE(some.PredictedError, 1e-2);
+}
+
+TEST(Budget, ZoomedOutScreenMeetsTheBudgetFromLevelZero)
+{
+  // Pixels of 4 voxels (the footprint rule would say level 2): the decision starts at level 0, so
+  // a budget that only level 0 meets is met, measured against level 0 on a grid of step 1/8 at
+  // the same pixels.
+  const Scene& s = Waves();
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.48, -0.36, 0.8)), glm::dvec3(0, 1, 0));
+  Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 40, 40);
+  const double voxel = std::min({ s.Geometry.Spacing[0], s.Geometry.Spacing[1], s.Geometry.Spacing[2] });
+  sc.Pixel = 4 * voxel;
+  SplatRenderer r;
+  RenderOptions ref;
+  ref.Step = 0.125;
+  ref.SkipFraction = 0;
+  const RenderResult r0 = r.Render(s.Views[0], 0, s.Geometry, sc, ref);
+  const double budget = 0.5 * model.Predict(1, sc, 3, 0.25); // below what level 1 can do
+  const FrameChoice c = ChooseFrame(model, sc, 3, 0, 2, budget);
+  ASSERT_TRUE(c.BudgetMet);
+  EXPECT_EQ(c.Level, 0);
+  RenderOptions opt;
+  opt.Step = c.Step;
+  opt.SkipFraction = 0;
+  const RenderResult rc = r.Render(s.Views[0], 0, s.Geometry, sc, opt);
+  EXPECT_LE(RelL2(rc.Image, r0.Image), budget) << "h " << c.Step;
+}
+
 TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
 {
   // Gaussian blobs: an axis plane contains the images of the coarse lattice that an oblique plane

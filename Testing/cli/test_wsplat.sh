@@ -353,5 +353,24 @@ else
   check "the bad-file writers (VTK's Python)" false
 fi
 
+# The one budget decision: pixels of 2 voxels (the footprint would say level 1) and a budget only
+# level 0 meets: --level auto meets it, measured against level 0 at h 1/8 on the same pixels; an
+# unmeetable budget renders the most accurate frame with a warning and "budget_met": false.
+"$W" render phantom:noise:48 --pixel 2 --size 48 --level 0 --step 0.125 --output "$T/budget_ref.vti" >/dev/null 2>&1
+"$W" render phantom:noise:48 --pixel 2 --size 48 --level auto --error-budget 1e-4 --json --output "$T/budget_auto.vti" >"$T/budget.json" 2>/dev/null
+check "--level auto at pixel 2 voxels meets 1e-4 against a fine level-0 render" "$PY" -c "
+import json, sys
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader
+def load(p):
+    r = vtkXMLImageDataReader(); r.SetFileName(p); r.Update(); s = r.GetOutput().GetPointData().GetScalars()
+    return [s.GetValue(i) for i in range(s.GetNumberOfTuples())]
+a, b = load('$T/budget_ref.vti'), load('$T/budget_auto.vti')
+e = (sum((x - y) ** 2 for x, y in zip(a, b)) / sum(x * x for x in a)) ** 0.5
+d = json.load(open('$T/budget.json'))
+assert d['budget_met'] is True and d['predicted_error'] <= 1e-4 and d['model_error'] == d['predicted_error'], d
+assert e <= 1e-4, (e, d['level'], d['step'])
+"
+check "unmeetable budget: the most accurate frame, a warning, budget_met false" bash -c "'$W' render phantom:noise:32 --level auto --error-budget 1e-12 --json --output '$T/x.vti' 2>'$T/warn.txt' | '$PY' -c \"import json,sys; d=json.load(sys.stdin); assert d['budget_met'] is False and d['level'] == 0, d\" && grep -q 'wsplat: warning: no level and grid step meets --error-budget' '$T/warn.txt'"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
