@@ -404,13 +404,6 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
       error = input + ": cannot be opened for reading";
       return nullptr;
     }
-    // What the header promises, against the file, before any reader allocates (wsplatFileCheck.h).
-    std::string why;
-    if (!CheckVolumeFile(input, header, why))
-    {
-      error = input + ": " + why;
-      return nullptr;
-    }
     vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input); // .vti, .mha, .mhd
     if (reader)
     {
@@ -451,6 +444,13 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& 
     else
     {
       error = input + ": unsupported file type (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, .vdb, a DICOM directory or phantom:NAME)";
+      return nullptr;
+    }
+    // What the header promises, against the file, before the reader allocates (wsplatFileCheck.h).
+    std::string why;
+    if (!CheckVolumeFile(input, header, why))
+    {
+      error = input + ": " + why;
       return nullptr;
     }
     // Every error or warning of the reader is a failure that names the file.
