@@ -29,8 +29,9 @@ else()
 endif()
 
 add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
-  wsplatRender.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx wsplatFileCheck.cxx
-  wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
+  wsplatRender.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx
+  wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx wsplatVtkLog.cxx wsplatBench.cxx
+  wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
 find_package(ZLIB REQUIRED)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${_wsplat_version}"
   WSPLAT_SOURCE_DIR="${_wsplat_top}")

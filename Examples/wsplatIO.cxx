@@ -61,17 +61,16 @@ vtkSmartPointer<vtkAlgorithm> StreamingReader(const std::string& input)
   return nullptr;
 }
 
-/**
- * A DICOM series directory as one volume in patient coordinates (DICOM's LPS, as ITK). Each file
- * is read by vtkDICOMImageReader (which applies the rescale slope and intercept and stores rows
- * bottom-up), the slices are sorted by ImagePositionPatient along the slice normal, and the
- * geometry comes from the header: origin = position of the first slice, direction columns = the
- * row and column cosines of ImageOrientationPatient and their cross product, spacing = (column
- * spacing, row spacing, distance between slice positions). PixelSpacing is "row spacing \ column
- * spacing", so x takes its second value (vtkDICOMImageReader's series mode takes the first, and
- * neither orders nor places slices by position).
- */
-vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::string& error)
+/// One slice of a DICOM series: its image, ImagePositionPatient and position along the normal.
+struct Slice
+{
+  vtkSmartPointer<vtkImageData> Image;
+  double Position[3];
+  double Along;
+};
+
+/// The regular files of `dir`, sorted by name.
+std::vector<std::string> DirectoryFiles(const std::string& dir)
 {
   std::vector<std::string> files;
   if (DIR* d = opendir(dir.c_str()))
@@ -87,17 +86,17 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
     }
     closedir(d);
   }
-  struct Slice
-  {
-    vtkSmartPointer<vtkImageData> Image;
-    double Position[3];
-    double Along;
-  };
-  std::vector<Slice> slices;
-  int dims[3] = { 0, 0, 0 };
-  double orientation[6] = { 1, 0, 0, 0, 1, 0 }, pixel[2] = { 1, 1 };
-  vtkNew<vtkDICOMImageReader> probe;
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// Every DICOM file of `dir` read by vtkDICOMImageReader (each checked first, wsplatFileCheck.h),
+/// with the first slice's size, orientation and pixel spacing; the series must agree on them.
+bool ReadDicomSlices(const std::string& dir, std::vector<Slice>& slices, int dims[3], double orientation[6],
+  double pixel[2], std::string& error)
+{
+  const std::vector<std::string> files = DirectoryFiles(dir);
+  vtkNew<vtkDICOMImageReader> probe;
   for (const std::string& f : files)
   {
     std::string why;
@@ -109,7 +108,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
     if (!CheckDicomFile(f, why) || !probe->CanReadFile(f.c_str()))
     {
       error = f + ": " + (why.empty() ? std::string("not a readable DICOM file") : why);
-      return nullptr;
+      return false;
     }
     vtkNew<vtkDICOMImageReader> r;
     r->SetFileName(f.c_str());
@@ -123,13 +122,13 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
       !img->GetPointData()->GetScalars())
     {
       error = f + ": " + (problem.empty() ? std::string("could not be read as a DICOM image") : problem);
-      return nullptr;
+      return false;
     }
     if (d[2] != 1)
     {
       error = f + ": a multi-frame DICOM file (" + std::to_string(d[2]) +
         " frames); only series of single-frame files are read";
-      return nullptr;
+      return false;
     }
     const float* iop = r->GetImageOrientationPatient();
     if (slices.empty())
@@ -142,7 +141,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
     else if (d[0] != dims[0] || d[1] != dims[1])
     {
       error = dir + ": slices of different sizes (more than one series in the directory?)";
-      return nullptr;
+      return false;
     }
     else
     {
@@ -151,7 +150,7 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
         if (std::abs(iop[k] - orientation[k]) > 1e-4)
         {
           error = dir + ": slices with different orientations (more than one series?)";
-          return nullptr;
+          return false;
         }
       }
     }
@@ -160,6 +159,28 @@ vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::strin
     const float* ipp = r->GetImagePositionPatient();
     std::copy(ipp, ipp + 3, s.Position);
     slices.push_back(s);
+  }
+  return true;
+}
+
+/**
+ * A DICOM series directory as one volume in patient coordinates (DICOM's LPS, as ITK). Each file
+ * is read by vtkDICOMImageReader (which applies the rescale slope and intercept and stores rows
+ * bottom-up), the slices are sorted by ImagePositionPatient along the slice normal, and the
+ * geometry comes from the header: origin = position of the first slice, direction columns = the
+ * row and column cosines of ImageOrientationPatient and their cross product, spacing = (column
+ * spacing, row spacing, distance between slice positions). PixelSpacing is "row spacing \ column
+ * spacing", so x takes its second value (vtkDICOMImageReader's series mode takes the first, and
+ * neither orders nor places slices by position).
+ */
+vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::string& error)
+{
+  std::vector<Slice> slices;
+  int dims[3] = { 0, 0, 0 };
+  double orientation[6] = { 1, 0, 0, 0, 1, 0 }, pixel[2] = { 1, 1 };
+  if (!ReadDicomSlices(dir, slices, dims, orientation, pixel, error))
+  {
+    return nullptr;
   }
   if (slices.empty())
   {
@@ -329,220 +350,244 @@ bool ParsePhantom(const std::string& input, std::string& kind, int& size)
   return true;
 }
 
+namespace
+{
+/// A built-in phantom of kind `kind` and size M^3 (ReadVolume's phantom:NAME[:M]).
+vtkSmartPointer<vtkImageData> MakePhantom(const std::string& kind, int M, const std::string& input, std::string& error)
+{
+  if (M < 1 || M > 2048)
+  {
+    error = "phantom size must be in [1, 2048]: " + input;
+    return nullptr;
+  }
+  if (kind != "blobs" && kind != "ellipsoid" && kind != "sparse" && kind != "blob" && kind != "noise")
+  {
+    error = "unknown phantom '" + kind +
+      "' (use phantom:blobs[:M], phantom:ellipsoid[:M], phantom:sparse[:M], phantom:blob[:M] or phantom:noise[:M])";
+    return nullptr;
+  }
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(M, M, M);
+  vtkNew<vtkFloatArray> a;
+  a->SetName("density");
+  a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
+  float* p = a->GetPointer(0);
+  if (kind == "noise")
+  {
+    NoiseValues(M, p);
+  }
+  else
+  {
+    const std::vector<wsplat::GaussianBlob> blobs = PhantomBlobs(kind, M);
+    const double c = 0.5 * (M - 1);
+    const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
+    // Air: "sparse" below 1e-6, "blob" below 1e-9 (exact zeros).
+    const float air = kind == "sparse" ? 1e-6f : kind == "blob" ? 1e-9f : 0.0f;
+    for (int z = 0; z < M; ++z)
+    {
+      for (int y = 0; y < M; ++y)
+      {
+        for (int x = 0; x < M; ++x)
+        {
+          const glm::dvec3 q(x, y, z);
+          float v = static_cast<float>(kind == "ellipsoid" ? wsplat::EllipsoidValue(e, q) : wsplat::BlobValue(blobs, q));
+          *p++ = v < air ? 0.0f : v;
+        }
+      }
+    }
+  }
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+/// The VTK reader of INPUT by its file type, or null and `error`.
+vtkSmartPointer<vtkAlgorithm> ReaderFor(const std::string& input, const std::string& grid, std::string& error)
+{
+  vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input); // .vti, .mha, .mhd
+  if (reader)
+  {
+    // nothing more to set
+  }
+  else if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz") || EndsWith(input, ".hdr"))
+  {
+    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    r->SetFileName(input.c_str());
+    reader = r;
+  }
+#ifdef WSPLAT_HAVE_OPENVDB
+  else if (EndsWith(input, ".vdb"))
+  {
+    auto r = vtkSmartPointer<vtkOpenVDBReader>::New();
+    r->SetFileName(input.c_str());
+    if (!grid.empty())
+    {
+      r->SetGridName(grid.c_str());
+    }
+    r->LevelSetToDensityOn();
+    reader = r;
+  }
+#else
+  else if (EndsWith(input, ".vdb"))
+  {
+    error = input + ": .vdb input needs the OpenVDB module (this wsplat was built with "
+      "WSPLAT_OPENVDB=OFF)";
+    return nullptr;
+  }
+#endif
+  else if (EndsWith(input, ".nrrd") || EndsWith(input, ".nhdr"))
+  {
+    auto r = vtkSmartPointer<vtkNrrdReader>::New();
+    r->SetFileName(input.c_str());
+    reader = r;
+  }
+  else
+  {
+    error = input + ": unsupported file type (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, .vdb, a DICOM directory or phantom:NAME)";
+    return nullptr;
+  }
+  return reader;
+}
+
+/// NIfTI's physical values and placement: the rescale slope and intercept applied (CT in
+/// Hounsfield units), the sform (else qform) as direction matrix and origin (the reader keeps it
+/// apart).
+vtkSmartPointer<vtkImageData> NiftiPhysical(vtkNIFTIImageReader* nii, vtkSmartPointer<vtkImageData> out)
+{
+  const double slope = nii->GetRescaleSlope(), intercept = nii->GetRescaleIntercept();
+  if ((slope != 0.0 && slope != 1.0) || intercept != 0.0)
+  {
+    vtkDataArray* sc = out->GetPointData()->GetScalars();
+    vtkNew<vtkFloatArray> scaled;
+    scaled->SetName(sc->GetName() ? sc->GetName() : "scalars");
+    scaled->SetNumberOfComponents(sc->GetNumberOfComponents());
+    scaled->SetNumberOfTuples(sc->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < sc->GetNumberOfValues(); ++i)
+    {
+      scaled->SetValue(i, static_cast<float>(sc->GetVariantValue(i).ToDouble() * (slope == 0.0 ? 1.0 : slope) + intercept));
+    }
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->ShallowCopy(out);
+    copy->GetPointData()->SetScalars(scaled);
+    out = copy;
+  }
+  vtkMatrix4x4* m = nii->GetSFormMatrix() ? nii->GetSFormMatrix() : nii->GetQFormMatrix();
+  if (m)
+  {
+    vtkNew<vtkMatrix3x3> d;
+    double o[3];
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        d->SetElement(r, c, m->GetElement(r, c));
+      }
+      o[r] = m->GetElement(r, 3);
+    }
+    // Columns of the sform carry the spacing: normalise them into the direction matrix.
+    double s[3];
+    out->GetSpacing(s);
+    for (int c = 0; c < 3; ++c)
+    {
+      double len = 0;
+      for (int r = 0; r < 3; ++r)
+      {
+        len += d->GetElement(r, c) * d->GetElement(r, c);
+      }
+      len = std::sqrt(len);
+      if (len > 0)
+      {
+        for (int r = 0; r < 3; ++r)
+        {
+          d->SetElement(r, c, d->GetElement(r, c) / len);
+        }
+      }
+    }
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->ShallowCopy(out);
+    copy->SetDirectionMatrix(d);
+    // Physical position of index (0,0,0) is the sform translation.
+    copy->SetOrigin(o);
+    out = copy;
+  }
+  return out;
+}
+
+/// A volume file through its VTK reader: the header checked against the file first
+/// (wsplatFileCheck.h), every reader error or warning a failure naming the file, the header's
+/// geometry where the reader drops it, NIfTI's physical values.
+vtkSmartPointer<vtkImageData> ReadFile(const std::string& input, const std::string& grid, std::string& error)
+{
+  std::ifstream probe(input, std::ios::binary);
+  if (!probe.good())
+  {
+    error = input + ": cannot be opened for reading";
+    return nullptr;
+  }
+  vtkSmartPointer<vtkAlgorithm> reader = ReaderFor(input, grid, error);
+  if (!reader)
+  {
+    return nullptr;
+  }
+  FileHeader header;
+  vtkSmartPointer<vtkImageData> out;
+  // What the header promises, against the file, before the reader allocates (wsplatFileCheck.h).
+  std::string why;
+  if (!CheckVolumeFile(input, header, why))
+  {
+    error = input + ": " + why;
+    return nullptr;
+  }
+  // Every error or warning of the reader is a failure that names the file.
+  const std::size_t mark = vtklog::Count();
+  reader->Update();
+  auto* r2 = vtkImageReader2::SafeDownCast(reader);
+  vtkImageData* img = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
+  const std::string problem = vtklog::FirstProblemSince(mark);
+  if (!problem.empty() || (r2 && r2->GetErrorCode() != 0) || reader->GetErrorCode() != 0 || !img ||
+    img->GetNumberOfPoints() == 0 || !img->GetPointData()->GetScalars())
+  {
+    error = input + ": " + (problem.empty() ? std::string("could not be read as a volume") : problem);
+    return nullptr;
+  }
+  out = img;
+  if (header.HasGeometry)
+  {
+    // The geometry VTK 9.1's MetaImage and NRRD readers drop (TransformMatrix, space directions,
+    // the sign of a spacing): a negative spacing flips its axis in the direction matrix.
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->ShallowCopy(out);
+    copy->SetSpacing(header.Spacing.data());
+    copy->SetOrigin(header.Origin.data());
+    copy->SetDirectionMatrix(header.Direction.data());
+    out = copy;
+  }
+  if (auto* nii = vtkNIFTIImageReader::SafeDownCast(reader))
+  {
+    out = NiftiPhysical(nii, out);
+  }
+  return out;
+}
+} // namespace
+
 vtkSmartPointer<vtkImageData> ReadVolume(const std::string& input, std::string& error, const std::string& grid)
 {
   std::string kind;
   int M = 0;
   if (ParsePhantom(input, kind, M))
   {
-    if (M < 1 || M > 2048)
-    {
-      error = "phantom size must be in [1, 2048]: " + input;
-      return nullptr;
-    }
-    if (kind != "blobs" && kind != "ellipsoid" && kind != "sparse" && kind != "blob" && kind != "noise")
-    {
-      error = "unknown phantom '" + kind +
-        "' (use phantom:blobs[:M], phantom:ellipsoid[:M], phantom:sparse[:M], phantom:blob[:M] or phantom:noise[:M])";
-      return nullptr;
-    }
-    auto img = vtkSmartPointer<vtkImageData>::New();
-    img->SetDimensions(M, M, M);
-    vtkNew<vtkFloatArray> a;
-    a->SetName("density");
-    a->SetNumberOfTuples(static_cast<vtkIdType>(M) * M * M);
-    float* p = a->GetPointer(0);
-    if (kind == "noise")
-    {
-      NoiseValues(M, p);
-    }
-    else
-    {
-      const std::vector<wsplat::GaussianBlob> blobs = PhantomBlobs(kind, M);
-      const double c = 0.5 * (M - 1);
-      const wsplat::Ellipsoid e{ glm::dvec3(c), glm::dvec3(0.35 * M, 0.25 * M, 0.3 * M), 1.0 };
-      // Air: "sparse" below 1e-6, "blob" below 1e-9 (exact zeros).
-      const float air = kind == "sparse" ? 1e-6f : kind == "blob" ? 1e-9f : 0.0f;
-      for (int z = 0; z < M; ++z)
-      {
-        for (int y = 0; y < M; ++y)
-        {
-          for (int x = 0; x < M; ++x)
-          {
-            const glm::dvec3 q(x, y, z);
-            float v = static_cast<float>(kind == "ellipsoid" ? wsplat::EllipsoidValue(e, q) : wsplat::BlobValue(blobs, q));
-            *p++ = v < air ? 0.0f : v;
-          }
-        }
-      }
-    }
-    img->GetPointData()->SetScalars(a);
-    return img;
+    return MakePhantom(kind, M, input, error);
   }
-
   struct stat st;
   if (stat(input.c_str(), &st) != 0)
   {
     error = input + ": no such file or directory";
     return nullptr;
   }
-  vtkSmartPointer<vtkImageData> out;
-  FileHeader header;
-  if (S_ISDIR(st.st_mode))
+  vtkSmartPointer<vtkImageData> out = S_ISDIR(st.st_mode) ? ReadDicomSeries(input, error) : ReadFile(input, grid, error);
+  if (!out)
   {
-    out = ReadDicomSeries(input, error);
-    if (!out)
-    {
-      return nullptr;
-    }
+    return nullptr;
   }
-  else
-  {
-    std::ifstream probe(input, std::ios::binary);
-    if (!probe.good())
-    {
-      error = input + ": cannot be opened for reading";
-      return nullptr;
-    }
-    vtkSmartPointer<vtkAlgorithm> reader = StreamingReader(input); // .vti, .mha, .mhd
-    if (reader)
-    {
-      // nothing more to set
-    }
-    else if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz") || EndsWith(input, ".hdr"))
-    {
-      auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
-      r->SetFileName(input.c_str());
-      reader = r;
-    }
-#ifdef WSPLAT_HAVE_OPENVDB
-    else if (EndsWith(input, ".vdb"))
-    {
-      auto r = vtkSmartPointer<vtkOpenVDBReader>::New();
-      r->SetFileName(input.c_str());
-      if (!grid.empty())
-      {
-        r->SetGridName(grid.c_str());
-      }
-      r->LevelSetToDensityOn();
-      reader = r;
-    }
-#else
-    else if (EndsWith(input, ".vdb"))
-    {
-      error = input + ": .vdb input needs the OpenVDB module (this wsplat was built with "
-        "WSPLAT_OPENVDB=OFF)";
-      return nullptr;
-    }
-#endif
-    else if (EndsWith(input, ".nrrd") || EndsWith(input, ".nhdr"))
-    {
-      auto r = vtkSmartPointer<vtkNrrdReader>::New();
-      r->SetFileName(input.c_str());
-      reader = r;
-    }
-    else
-    {
-      error = input + ": unsupported file type (use .vti, .mha, .mhd, .nii, .nii.gz, .nrrd, .vdb, a DICOM directory or phantom:NAME)";
-      return nullptr;
-    }
-    // What the header promises, against the file, before the reader allocates (wsplatFileCheck.h).
-    std::string why;
-    if (!CheckVolumeFile(input, header, why))
-    {
-      error = input + ": " + why;
-      return nullptr;
-    }
-    // Every error or warning of the reader is a failure that names the file.
-    const std::size_t mark = vtklog::Count();
-    reader->Update();
-    auto* r2 = vtkImageReader2::SafeDownCast(reader);
-    vtkImageData* img = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
-    const std::string problem = vtklog::FirstProblemSince(mark);
-    if (!problem.empty() || (r2 && r2->GetErrorCode() != 0) || reader->GetErrorCode() != 0 || !img ||
-      img->GetNumberOfPoints() == 0 || !img->GetPointData()->GetScalars())
-    {
-      error = input + ": " + (problem.empty() ? std::string("could not be read as a volume") : problem);
-      return nullptr;
-    }
-    out = img;
-    if (header.HasGeometry)
-    {
-      // The geometry VTK 9.1's MetaImage and NRRD readers drop (TransformMatrix, space directions,
-      // the sign of a spacing): a negative spacing flips its axis in the direction matrix.
-      auto copy = vtkSmartPointer<vtkImageData>::New();
-      copy->ShallowCopy(out);
-      copy->SetSpacing(header.Spacing.data());
-      copy->SetOrigin(header.Origin.data());
-      copy->SetDirectionMatrix(header.Direction.data());
-      out = copy;
-    }
-    // NIfTI: the sform (else qform) gives the direction; the reader keeps it apart, and it
-    // leaves the rescale slope and intercept (CT in Hounsfield units) to the caller.
-    if (auto* nii = vtkNIFTIImageReader::SafeDownCast(reader))
-    {
-      const double slope = nii->GetRescaleSlope(), intercept = nii->GetRescaleIntercept();
-      if ((slope != 0.0 && slope != 1.0) || intercept != 0.0)
-      {
-        vtkDataArray* sc = out->GetPointData()->GetScalars();
-        vtkNew<vtkFloatArray> scaled;
-        scaled->SetName(sc->GetName() ? sc->GetName() : "scalars");
-        scaled->SetNumberOfComponents(sc->GetNumberOfComponents());
-        scaled->SetNumberOfTuples(sc->GetNumberOfTuples());
-        for (vtkIdType i = 0; i < sc->GetNumberOfValues(); ++i)
-        {
-          scaled->SetValue(i, static_cast<float>(sc->GetVariantValue(i).ToDouble() * (slope == 0.0 ? 1.0 : slope) + intercept));
-        }
-        auto copy = vtkSmartPointer<vtkImageData>::New();
-        copy->ShallowCopy(out);
-        copy->GetPointData()->SetScalars(scaled);
-        out = copy;
-      }
-      vtkMatrix4x4* m = nii->GetSFormMatrix() ? nii->GetSFormMatrix() : nii->GetQFormMatrix();
-      if (m)
-      {
-        vtkNew<vtkMatrix3x3> d;
-        double o[3];
-        for (int r = 0; r < 3; ++r)
-        {
-          for (int c = 0; c < 3; ++c)
-          {
-            d->SetElement(r, c, m->GetElement(r, c));
-          }
-          o[r] = m->GetElement(r, 3);
-        }
-        // Columns of the sform carry the spacing: normalise them into the direction matrix.
-        double s[3];
-        out->GetSpacing(s);
-        for (int c = 0; c < 3; ++c)
-        {
-          double len = 0;
-          for (int r = 0; r < 3; ++r)
-          {
-            len += d->GetElement(r, c) * d->GetElement(r, c);
-          }
-          len = std::sqrt(len);
-          if (len > 0)
-          {
-            for (int r = 0; r < 3; ++r)
-            {
-              d->SetElement(r, c, d->GetElement(r, c) / len);
-            }
-          }
-        }
-        auto copy = vtkSmartPointer<vtkImageData>::New();
-        copy->ShallowCopy(out);
-        copy->SetDirectionMatrix(d);
-        // Physical position of index (0,0,0) is the sform translation.
-        int ext[6];
-        copy->GetExtent(ext);
-        copy->SetOrigin(o);
-        out = copy;
-      }
-    }
-  }
-  int dims[3];
-  out->GetDimensions(dims);
   if (out->GetPointData()->GetScalars()->GetNumberOfComponents() != 1)
   {
     int nc = out->GetPointData()->GetScalars()->GetNumberOfComponents();

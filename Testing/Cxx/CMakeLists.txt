@@ -121,7 +121,8 @@ endif()
 # few hundred mutated headers and truncations per format, read in one process (Testing/cli).
 find_package(ZLIB REQUIRED)
 add_executable(FuzzReaders "${CMAKE_SOURCE_DIR}/Testing/cli/FuzzReaders.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatIO.cxx"
-  "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheck.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatVtkLog.cxx")
+  "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheck.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheckText.cxx"
+  "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheckBinary.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatVtkLog.cxx")
 target_include_directories(FuzzReaders PRIVATE "${CMAKE_SOURCE_DIR}/Examples")
 target_compile_options(FuzzReaders PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
 target_link_options(FuzzReaders PRIVATE -fsanitize=address,undefined)

@@ -194,6 +194,247 @@ std::string Format(const std::string& seed)
   }
   return "dicom";
 }
+/// A valid input and what the mutations start from.
+struct Seed
+{
+  std::string Name, Path, Format, SeedDir, Work, Out;
+  bool Dicom = false, Gz = false;
+  std::vector<std::string> Slices; // DICOM: the files of the series
+  std::string Bytes, Plain;        // the file (DICOM: its middle slice), and inflated
+};
+
+Seed LoadSeed(const std::string& seeds, const std::string& name, const std::string& work)
+{
+  Seed s;
+  s.Name = name;
+  s.Path = seeds + "/" + name;
+  s.Format = Format(name);
+  s.SeedDir = seeds;
+  s.Work = work;
+  struct stat st;
+  stat(s.Path.c_str(), &st);
+  s.Dicom = S_ISDIR(st.st_mode);
+  if (s.Dicom)
+  {
+    if (DIR* d = opendir(s.Path.c_str()))
+    {
+      while (dirent* e = readdir(d))
+        if (e->d_name[0] != '.')
+          s.Slices.push_back(e->d_name);
+      closedir(d);
+    }
+    std::sort(s.Slices.begin(), s.Slices.end());
+  }
+  s.Bytes = !s.Dicom          ? ReadAll(s.Path)
+    : s.Slices.empty()        ? std::string()
+                              : ReadAll(s.Path + "/" + s.Slices[s.Slices.size() / 2]);
+  s.Gz = s.Format == "nii.gz";
+  s.Plain = s.Gz ? Gunzip(s.Path) : s.Bytes;
+  s.Out = work + "/" + (s.Dicom ? std::string("series") : "case." + s.Format);
+  return s;
+}
+
+/// A case that writes `data` as the seed's mutated copy (DICOM: the middle slice, beside the others).
+Case Mutated(const Seed& seed, const std::string& caseName, bool strict, const std::string& data, bool compress)
+{
+  return { caseName, strict, [seed, data, compress](const std::string&) {
+    if (seed.Dicom)
+    {
+      std::system(("rm -rf '" + seed.Out + "' && mkdir -p '" + seed.Out + "'").c_str());
+      for (const std::string& s : seed.Slices)
+        WriteAll(seed.Out + "/" + s, s == seed.Slices[seed.Slices.size() / 2] ? data : ReadAll(seed.Path + "/" + s));
+    }
+    else if (compress)
+      Gzip(seed.Out, data);
+    else
+      WriteAll(seed.Out, data);
+    if (seed.Format == "mhd")
+    {
+      const std::string raw = seed.Name.substr(0, seed.Name.size() - 4) + ".raw";
+      WriteAll(seed.Work + "/" + raw, ReadAll(seed.SeedDir + "/" + raw));
+    }
+  }, seed.Out };
+}
+
+/// Header fields no volume can have (strict cases), for the seed's format.
+std::vector<std::pair<std::string, std::string>> BadHeaders(const Seed& seed)
+{
+  const std::string &bytes = seed.Bytes, &plain = seed.Plain, &format = seed.Format;
+  const bool dicom = seed.Dicom;
+  std::vector<std::pair<std::string, std::string>> bad;
+  if (format == "mha" || format == "mhd")
+  {
+    for (const char* v : { "0 10 10", "10 -10 10", "10 10", "abc 10 10", "99999 99999 99999", "10 10 10 10",
+           "1e3 10 10", "2147483648000 1 1" })
+      bad.push_back({ std::string("DimSize = ") + v, SetField(bytes, "DimSize", " = ", v) });
+    for (const char* v : { "MET_FOO", "", "MET_UCHAR_ARRAY" })
+      bad.push_back({ std::string("ElementType = ") + v, SetField(bytes, "ElementType", " = ", v) });
+    for (const char* v : { "1", "4", "0", "-3" })
+      bad.push_back({ std::string("NDims = ") + v, SetField(bytes, "NDims", " = ", v) });
+    bad.push_back({ "ElementNumberOfChannels = 3", SetField(bytes, "ElementType", " = ", "MET_FLOAT\nElementNumberOfChannels = 3") });
+    if (format == "mhd")
+      bad.push_back({ "missing data file", SetField(bytes, "ElementDataFile", " = ", "nowhere.raw") });
+    bad.push_back({ "ElementSpacing = 1 0 1", SetField(bytes, "ElementSpacing", " = ", "1 0 1") });
+  }
+  else if (format == "nrrd")
+  {
+    for (const char* v : { "0 10 10", "10 -10 10", "10 10", "x 10 10", "99999 99999 99999", "10 10 10 10" })
+      bad.push_back({ std::string("sizes: ") + v, SetField(bytes, "sizes", ": ", v) });
+    for (const char* v : { "quaternion", "" })
+      bad.push_back({ std::string("type: ") + v, SetField(bytes, "type", ": ", v) });
+    for (const char* v : { "1", "4", "0" })
+      bad.push_back({ std::string("dimension: ") + v, SetField(bytes, "dimension", ": ", v) });
+    for (const char* v : { "bzip2", "hex", "gzip" })
+      bad.push_back({ std::string("encoding: ") + v, SetField(bytes, "encoding", ": ", v) });
+    bad.push_back({ "data file: nowhere.raw", SetField(bytes, "encoding", ": ", "raw\ndata file: nowhere.raw") });
+    bad.push_back({ "type: double", SetField(bytes, "type", ": ", "double") });
+  }
+  else if (format == "nii" || format == "nii.gz")
+  {
+    for (int16_t v : { 0, 8, -1 })
+      bad.push_back({ "dim[0] = " + std::to_string(v), Put<int16_t>(plain, 40, v) });
+    for (int16_t v : { 0, -3, 32767 })
+      bad.push_back({ "dim[1] = " + std::to_string(v), Put<int16_t>(plain, 42, v) });
+    for (int16_t v : { 0, 3, 9999, 64 })
+      bad.push_back({ "datatype = " + std::to_string(v), Put<int16_t>(plain, 70, v) });
+    bad.push_back({ "bitpix = 7", Put<int16_t>(plain, 72, 7) });
+    for (float v : { 0.0f, 1e9f, -352.0f, 1e30f })
+      bad.push_back({ "vox_offset = " + std::to_string(v), Put<float>(plain, 108, v) });
+    bad.push_back({ "sizeof_hdr = 0", Put<int32_t>(plain, 0, 0) });
+    bad.push_back({ "dim[4] = 5 volumes", Put<int16_t>(Put<int16_t>(plain, 40, 4), 48, 5) });
+  }
+  else if (format == "vti")
+  {
+    for (const char* v : { "0 -5 0 9 0 9", "0 99999 0 99999 0 99999", "0 19 0 9 0 9", "a b c d e f", "0 9 0 9" })
+      bad.push_back({ std::string("WholeExtent=") + v, SetAttribute(bytes, "WholeExtent", v) });
+    bad.push_back({ "Piece Extent beyond the data", SetAttribute(bytes.substr(0, bytes.find("<Piece")) +
+      SetAttribute(bytes.substr(bytes.find("<Piece")), "Extent", "0 19 0 19 0 19"), "WholeExtent", "0 19 0 19 0 19") });
+    bad.push_back({ "NumberOfComponents=3", SetAttribute(bytes, "NumberOfComponents", "3").empty()
+        ? std::string()
+        : SetAttribute(bytes, "NumberOfComponents", "3") });
+    bad.push_back({ "offset beyond the data", SetAttribute(bytes, "offset", "999999") });
+    bad.push_back({ "no ImageData", bytes.substr(0, bytes.find("<ImageData")) });
+  }
+  else if (format == "vdb")
+  {
+    bad.push_back({ "magic cleared", Put<uint32_t>(bytes, 0, 0) });
+    bad.push_back({ "empty", std::string(1, '\0') });
+  }
+  else if (dicom)
+  {
+    const std::size_t rows = DicomValue(bytes, 0x0028, 0x0010), cols = DicomValue(bytes, 0x0028, 0x0011);
+    const std::size_t bits = DicomValue(bytes, 0x0028, 0x0100);
+    const std::size_t pix = bytes.rfind(std::string("\xe0\x7f\x10\x00", 4));
+    if (rows != std::string::npos)
+      bad.push_back({ "Rows doubled", Put<uint16_t>(bytes, rows, 2 * static_cast<uint16_t>(static_cast<unsigned char>(bytes[rows]) | (static_cast<unsigned char>(bytes[rows + 1]) << 8))) });
+    if (cols != std::string::npos)
+      bad.push_back({ "Columns 65535", Put<uint16_t>(bytes, cols, 65535) });
+    if (bits != std::string::npos)
+      bad.push_back({ "BitsAllocated 32", Put<uint16_t>(bytes, bits, 32) });
+    if (pix != std::string::npos)
+    {
+      bad.push_back({ "pixel data length + 2", Put<uint32_t>(bytes, pix + 8, static_cast<uint32_t>(bytes.size() - pix - 12 + 2)) });
+      bad.push_back({ "pixel data length undefined", Put<uint32_t>(bytes, pix + 8, 0xffffffffu) });
+      bad.push_back({ "pixel data tag gone", Put<uint32_t>(bytes, pix, 0x12345678u) });
+    }
+    bad.push_back({ "empty slice", std::string(132, '\0').replace(128, 4, "DICM") });
+  }
+  return bad;
+}
+
+/// Truncations (at least 16 bytes cut; a gzip file: its inflated stream cut and recompressed, or
+/// the compressed bytes cut), the bad headers, then random header bytes (weak) up to `perSeed`.
+std::vector<Case> MakeCases(const Seed& seed, int perSeed)
+{
+  std::vector<Case> cases;
+  auto emit = [&](const std::string& caseName, bool strict, const std::string& data, bool compress) {
+    if (!data.empty())
+      cases.push_back(Mutated(seed, caseName, strict, data, compress));
+  };
+  Rng rng{ std::hash<std::string>()(seed.Name) | 1 };
+  const bool gz = seed.Gz;
+  for (int k = 0; k < perSeed / 3; ++k)
+  {
+    const std::string& b = gz && (k % 2) ? seed.Plain : seed.Bytes;
+    if (b.size() <= 16)
+      break;
+    const std::size_t keep = rng.Below(b.size() - 16);
+    emit("truncated to " + std::to_string(keep) + (gz && (k % 2) ? " inflated" : "") + " bytes", true, b.substr(0, keep),
+      gz && (k % 2));
+  }
+  for (const auto& b : BadHeaders(seed))
+    emit(b.first, true, b.second, gz);
+  const std::string& plain = seed.Plain;
+  const std::size_t head = std::min<std::size_t>(plain.size(), seed.Format == "vdb" ? 256 : seed.Dicom ? plain.size() : 400);
+  while (static_cast<int>(cases.size()) < perSeed && head > 0)
+  {
+    std::string b = plain;
+    const int flips = 1 + static_cast<int>(rng.Below(4));
+    for (int f = 0; f < flips; ++f)
+      b[rng.Below(head)] = static_cast<char>(rng.Next() & 0xff);
+    emit("random header bytes", false, b, gz);
+  }
+  return cases;
+}
+
+/// Run one case in a child; count it in `t`; true when it fails the contract.
+bool RunCase(const Seed& seed, const Case& c, Tally& t, int failures)
+{
+  const std::string& name = seed.Name;
+  const std::string& format = seed.Format;
+  const std::string& work = seed.Work;
+  c.Make(work);
+  std::string err;
+  const auto t0 = std::chrono::steady_clock::now();
+  const char r = ReadInChild(c.Input, work + "/stderr.txt", err);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++t.Cases;
+  t.Slowest = std::max(t.Slowest, s);
+  bool fail = false;
+  if (r == 'A')
+  {
+    ++t.Accepted;
+    fail = c.Strict;
+    if (fail)
+      std::fprintf(stderr, "FAIL %s (%s): accepted\n", name.c_str(), c.Name.c_str());
+  }
+  else if (r == 'R')
+  {
+    ++t.Refused;
+    const bool names = err.compare(0, c.Input.size(), c.Input) == 0;
+    if (!names || err.find('\n') != std::string::npos)
+    {
+      fail = true;
+      std::fprintf(stderr, "FAIL %s (%s): the message does not start with the file's name on one line: %s\n",
+        name.c_str(), c.Name.c_str(), err.c_str());
+    }
+  }
+  else if (format == "vdb" && err.find("libopenvdb") != std::string::npos &&
+    (err.find("requested allocation size") != std::string::npos ||
+      err.find("allocator is out of memory") != std::string::npos))
+  {
+    ++t.BadAlloc; // std::bad_alloc in a release build (see the top of this file)
+  }
+  else
+  {
+    fail = true;
+    std::fprintf(stderr, "FAIL %s (%s): crashed: %s\n", name.c_str(), c.Name.c_str(), err.c_str());
+  }
+  if (s > 10)
+  {
+    fail = true;
+    std::fprintf(stderr, "FAIL %s (%s): %.1f s\n", name.c_str(), c.Name.c_str(), s);
+  }
+  if (fail && std::getenv("WSPLAT_FUZZ_KEEP"))
+  {
+    // Keep the failing input for a rerun by hand.
+    const std::string keep = std::string(std::getenv("WSPLAT_FUZZ_KEEP")) + "/fail" + std::to_string(failures) + "_" +
+      name;
+    std::system(("cp -r '" + c.Input + "' '" + keep + "'").c_str());
+  }
+  return fail;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -222,212 +463,18 @@ int main(int argc, char** argv)
   int failures = 0;
   for (const std::string& name : inputs)
   {
-    const std::string seed = seeds + "/" + name, format = Format(name);
-    struct stat st;
-    stat(seed.c_str(), &st);
-    const bool dicom = S_ISDIR(st.st_mode);
-    std::vector<std::string> slices; // DICOM: the files of the series
-    if (dicom)
+    const Seed seed = LoadSeed(seeds, name, work);
+    std::string err;
+    if (ReadInChild(seed.Path, work + "/stderr.txt", err) != 'A') // the seed itself must read
     {
-      if (DIR* d = opendir(seed.c_str()))
-      {
-        while (dirent* e = readdir(d))
-          if (e->d_name[0] != '.')
-            slices.push_back(e->d_name);
-        closedir(d);
-      }
-      std::sort(slices.begin(), slices.end());
+      std::fprintf(stderr, "seed %s does not read: %s\n", seed.Path.c_str(), err.c_str());
+      ++failures;
+      continue;
     }
-    // The seed itself must read.
+    Tally& t = tally[seed.Format];
+    for (const Case& c : MakeCases(seed, perSeed))
     {
-      std::string err;
-      if (ReadInChild(seed, work + "/stderr.txt", err) != 'A')
-      {
-        std::fprintf(stderr, "seed %s does not read: %s\n", seed.c_str(), err.c_str());
-        ++failures;
-        continue;
-      }
-    }
-    const std::string bytes = dicom ? ReadAll(seed + "/" + slices[slices.size() / 2]) : ReadAll(seed);
-    const bool gz = format == "nii.gz";
-    const std::string plain = gz ? Gunzip(seed) : bytes;
-    Rng rng{ std::hash<std::string>()(name) | 1 };
-    std::vector<Case> cases;
-    const std::string out = work + "/" + (dicom ? std::string("series") : "case." + format);
-    // A mutated copy of the file (DICOM: of the middle slice, beside the others).
-    auto emit = [&](const std::string& caseName, bool strict, const std::string& data, bool compress) {
-      if (data.empty())
-        return;
-      cases.push_back({ caseName, strict, [=](const std::string&) {
-        if (dicom)
-        {
-          std::system(("rm -rf '" + out + "' && mkdir -p '" + out + "'").c_str());
-          for (const std::string& s : slices)
-            WriteAll(out + "/" + s, s == slices[slices.size() / 2] ? data : ReadAll(seed + "/" + s));
-        }
-        else if (compress)
-          Gzip(out, data);
-        else
-          WriteAll(out, data);
-        if (format == "mhd")
-          WriteAll(work + "/" + name.substr(0, name.size() - 4) + ".raw", ReadAll(seeds + "/" + name.substr(0, name.size() - 4) + ".raw"));
-      }, out });
-    };
-    // Truncations: at least 16 bytes cut (a gzip file: its inflated stream cut and recompressed,
-    // or the compressed bytes cut).
-    const int truncations = perSeed / 3;
-    for (int k = 0; k < truncations; ++k)
-    {
-      const std::string& b = gz && (k % 2) ? plain : bytes;
-      if (b.size() <= 16)
-        break;
-      const std::size_t keep = rng.Below(b.size() - 16);
-      emit("truncated to " + std::to_string(keep) + (gz && (k % 2) ? " inflated" : "") + " bytes", true, b.substr(0, keep),
-        gz && (k % 2));
-    }
-    // Header fields no volume can have.
-    std::vector<std::pair<std::string, std::string>> bad;
-    if (format == "mha" || format == "mhd")
-    {
-      for (const char* v : { "0 10 10", "10 -10 10", "10 10", "abc 10 10", "99999 99999 99999", "10 10 10 10",
-             "1e3 10 10", "2147483648000 1 1" })
-        bad.push_back({ std::string("DimSize = ") + v, SetField(bytes, "DimSize", " = ", v) });
-      for (const char* v : { "MET_FOO", "", "MET_UCHAR_ARRAY" })
-        bad.push_back({ std::string("ElementType = ") + v, SetField(bytes, "ElementType", " = ", v) });
-      for (const char* v : { "1", "4", "0", "-3" })
-        bad.push_back({ std::string("NDims = ") + v, SetField(bytes, "NDims", " = ", v) });
-      bad.push_back({ "ElementNumberOfChannels = 3", SetField(bytes, "ElementType", " = ", "MET_FLOAT\nElementNumberOfChannels = 3") });
-      if (format == "mhd")
-        bad.push_back({ "missing data file", SetField(bytes, "ElementDataFile", " = ", "nowhere.raw") });
-      bad.push_back({ "ElementSpacing = 1 0 1", SetField(bytes, "ElementSpacing", " = ", "1 0 1") });
-    }
-    else if (format == "nrrd")
-    {
-      for (const char* v : { "0 10 10", "10 -10 10", "10 10", "x 10 10", "99999 99999 99999", "10 10 10 10" })
-        bad.push_back({ std::string("sizes: ") + v, SetField(bytes, "sizes", ": ", v) });
-      for (const char* v : { "quaternion", "" })
-        bad.push_back({ std::string("type: ") + v, SetField(bytes, "type", ": ", v) });
-      for (const char* v : { "1", "4", "0" })
-        bad.push_back({ std::string("dimension: ") + v, SetField(bytes, "dimension", ": ", v) });
-      for (const char* v : { "bzip2", "hex", "gzip" })
-        bad.push_back({ std::string("encoding: ") + v, SetField(bytes, "encoding", ": ", v) });
-      bad.push_back({ "data file: nowhere.raw", SetField(bytes, "encoding", ": ", "raw\ndata file: nowhere.raw") });
-      bad.push_back({ "type: double", SetField(bytes, "type", ": ", "double") });
-    }
-    else if (format == "nii" || format == "nii.gz")
-    {
-      for (int16_t v : { 0, 8, -1 })
-        bad.push_back({ "dim[0] = " + std::to_string(v), Put<int16_t>(plain, 40, v) });
-      for (int16_t v : { 0, -3, 32767 })
-        bad.push_back({ "dim[1] = " + std::to_string(v), Put<int16_t>(plain, 42, v) });
-      for (int16_t v : { 0, 3, 9999, 64 })
-        bad.push_back({ "datatype = " + std::to_string(v), Put<int16_t>(plain, 70, v) });
-      bad.push_back({ "bitpix = 7", Put<int16_t>(plain, 72, 7) });
-      for (float v : { 0.0f, 1e9f, -352.0f, 1e30f })
-        bad.push_back({ "vox_offset = " + std::to_string(v), Put<float>(plain, 108, v) });
-      bad.push_back({ "sizeof_hdr = 0", Put<int32_t>(plain, 0, 0) });
-      bad.push_back({ "dim[4] = 5 volumes", Put<int16_t>(Put<int16_t>(plain, 40, 4), 48, 5) });
-    }
-    else if (format == "vti")
-    {
-      for (const char* v : { "0 -5 0 9 0 9", "0 99999 0 99999 0 99999", "0 19 0 9 0 9", "a b c d e f", "0 9 0 9" })
-        bad.push_back({ std::string("WholeExtent=") + v, SetAttribute(bytes, "WholeExtent", v) });
-      bad.push_back({ "Piece Extent beyond the data", SetAttribute(bytes.substr(0, bytes.find("<Piece")) +
-        SetAttribute(bytes.substr(bytes.find("<Piece")), "Extent", "0 19 0 19 0 19"), "WholeExtent", "0 19 0 19 0 19") });
-      bad.push_back({ "NumberOfComponents=3", SetAttribute(bytes, "NumberOfComponents", "3").empty()
-          ? std::string()
-          : SetAttribute(bytes, "NumberOfComponents", "3") });
-      bad.push_back({ "offset beyond the data", SetAttribute(bytes, "offset", "999999") });
-      bad.push_back({ "no ImageData", bytes.substr(0, bytes.find("<ImageData")) });
-    }
-    else if (format == "vdb")
-    {
-      bad.push_back({ "magic cleared", Put<uint32_t>(bytes, 0, 0) });
-      bad.push_back({ "empty", std::string(1, '\0') });
-    }
-    else if (dicom)
-    {
-      const std::size_t rows = DicomValue(bytes, 0x0028, 0x0010), cols = DicomValue(bytes, 0x0028, 0x0011);
-      const std::size_t bits = DicomValue(bytes, 0x0028, 0x0100);
-      const std::size_t pix = bytes.rfind(std::string("\xe0\x7f\x10\x00", 4));
-      if (rows != std::string::npos)
-        bad.push_back({ "Rows doubled", Put<uint16_t>(bytes, rows, 2 * static_cast<uint16_t>(static_cast<unsigned char>(bytes[rows]) | (static_cast<unsigned char>(bytes[rows + 1]) << 8))) });
-      if (cols != std::string::npos)
-        bad.push_back({ "Columns 65535", Put<uint16_t>(bytes, cols, 65535) });
-      if (bits != std::string::npos)
-        bad.push_back({ "BitsAllocated 32", Put<uint16_t>(bytes, bits, 32) });
-      if (pix != std::string::npos)
-      {
-        bad.push_back({ "pixel data length + 2", Put<uint32_t>(bytes, pix + 8, static_cast<uint32_t>(bytes.size() - pix - 12 + 2)) });
-        bad.push_back({ "pixel data length undefined", Put<uint32_t>(bytes, pix + 8, 0xffffffffu) });
-        bad.push_back({ "pixel data tag gone", Put<uint32_t>(bytes, pix, 0x12345678u) });
-      }
-      bad.push_back({ "empty slice", std::string(132, '\0').replace(128, 4, "DICM") });
-    }
-    for (const auto& b : bad)
-      emit(b.first, true, b.second, gz);
-    // Weak cases: random header bytes overwritten.
-    const std::size_t head = std::min<std::size_t>(plain.size(), format == "vdb" ? 256 : dicom ? plain.size() : 400);
-    while (static_cast<int>(cases.size()) < perSeed && head > 0)
-    {
-      std::string b = plain;
-      const int flips = 1 + static_cast<int>(rng.Below(4));
-      for (int f = 0; f < flips; ++f)
-        b[rng.Below(head)] = static_cast<char>(rng.Next() & 0xff);
-      emit("random header bytes", false, b, gz);
-    }
-    Tally& t = tally[format];
-    for (const Case& c : cases)
-    {
-      c.Make(work);
-      std::string err;
-      const auto t0 = std::chrono::steady_clock::now();
-      const char r = ReadInChild(c.Input, work + "/stderr.txt", err);
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      ++t.Cases;
-      t.Slowest = std::max(t.Slowest, s);
-      bool fail = false;
-      if (r == 'A')
-      {
-        ++t.Accepted;
-        fail = c.Strict;
-        if (fail)
-          std::fprintf(stderr, "FAIL %s (%s): accepted\n", name.c_str(), c.Name.c_str());
-      }
-      else if (r == 'R')
-      {
-        ++t.Refused;
-        const bool names = err.compare(0, c.Input.size(), c.Input) == 0;
-        if (!names || err.find('\n') != std::string::npos)
-        {
-          fail = true;
-          std::fprintf(stderr, "FAIL %s (%s): the message does not start with the file's name on one line: %s\n",
-            name.c_str(), c.Name.c_str(), err.c_str());
-        }
-      }
-      else if (format == "vdb" && err.find("libopenvdb") != std::string::npos &&
-        (err.find("requested allocation size") != std::string::npos ||
-          err.find("allocator is out of memory") != std::string::npos))
-      {
-        ++t.BadAlloc; // std::bad_alloc in a release build (see the top of this file)
-      }
-      else
-      {
-        fail = true;
-        std::fprintf(stderr, "FAIL %s (%s): crashed: %s\n", name.c_str(), c.Name.c_str(), err.c_str());
-      }
-      if (s > 10)
-      {
-        fail = true;
-        std::fprintf(stderr, "FAIL %s (%s): %.1f s\n", name.c_str(), c.Name.c_str(), s);
-      }
-      if (fail && std::getenv("WSPLAT_FUZZ_KEEP"))
-      {
-        // Keep the failing input for a rerun by hand.
-        const std::string keep = std::string(std::getenv("WSPLAT_FUZZ_KEEP")) + "/fail" + std::to_string(failures) + "_" +
-          name;
-        std::system(("cp -r '" + c.Input + "' '" + keep + "'").c_str());
-      }
+      const bool fail = RunCase(seed, c, t, failures);
       t.Failures += fail;
       failures += fail;
     }
