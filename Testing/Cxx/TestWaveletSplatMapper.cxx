@@ -89,6 +89,14 @@ wsplat::RenderResult EngineView(vtkWaveletSplatVolumeMapper* mapper, int M, wspl
 }
 
 /// Relative L2 error of the mapper's projection against a reference per pixel world position.
+/// Counts the events it observes (the mapper's warnings).
+struct CountEvents : public vtkCommand
+{
+  static CountEvents* New() { return new CountEvents; }
+  void Execute(vtkObject*, unsigned long, void*) override { ++this->Count; }
+  int Count = 0;
+};
+
 template <class F>
 double ProjectionError(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, F ref)
 {
@@ -227,9 +235,30 @@ int main(int argc, char* argv[])
         mapper->GetLastStep(), err, mapper->GetLastFrameSeconds());
       Check(err <= budget, "the chosen level and step meet the error budget");
       Check(mapper->GetLastLevel() >= previous, "a looser budget never picks a finer level");
+      Check(mapper->GetLastBudgetMet() == 1 && mapper->GetLastPredictedError() <= budget,
+        "a met budget is reported met, with the model's predicted error within it");
       previous = still = mapper->GetLastLevel();
     }
     Check(still > 0, "a budget of 1e-2 picks a coarse level");
+    // Zoomed out to pixels of 2 voxels (256 pixels over 4 M; the footprint rule alone would draw
+    // level 1, whose dropped details alone are 8e-4): the budget still decides, and meets 1e-4
+    // against the closed form.
+    cam->SetParallelScale(4.0 * M);
+    mapper->SetErrorBudget(1e-4);
+    win->Render();
+    const double zoomed = ProjectionError(mapper, cam, blobRef);
+    std::printf("pixels of 2 voxels, budget 1e-4: level %d, h %.3f, error %.3e\n", mapper->GetLastLevel(),
+      mapper->GetLastStep(), zoomed);
+    Check(zoomed <= 1e-4 && mapper->GetLastBudgetMet() == 1, "zoomed out, the footprint never overrides the budget");
+    cam->SetParallelScale(0.5 * M);
+    // A budget no configuration meets: the most accurate frame (level 0), one warning, BudgetMet 0.
+    vtkNew<CountEvents> warnings;
+    mapper->AddObserver(vtkCommand::WarningEvent, warnings);
+    mapper->SetErrorBudget(1e-12);
+    win->Render();
+    win->Render();
+    Check(mapper->GetLastBudgetMet() == 0 && mapper->GetLastLevel() == 0 && warnings->Count == 1,
+      "an unmeetable budget draws level 0, warns once and reports BudgetMet 0");
     mapper->SetErrorBudget(0.0);
     mapper->SetInteractiveErrorBudget(1e-2);
     win->SetDesiredUpdateRate(1000.0);
