@@ -42,8 +42,10 @@ CommandLine RenderCommandLine()
     .Value("--view-angle", "A", "full view angle in degrees of the cone beam, in (0, 170) (default 30)")
     .Value("--level", "J|auto",
       "pyramid level (default 0); auto picks the cheapest level (0-3) and grid\n"
-      "step h whose modelled error meets --error-budget, never finer than the\n"
-      "screen footprint (--step fixes h; the same choice under mpirun)")
+      "step h whose modelled error meets --error-budget (a zoomed-out screen's\n"
+      "coarse levels win only where they meet it too); when none does, the most\n"
+      "accurate one, a warning and \"budget_met\": false (--step fixes h; the same\n"
+      "choice under mpirun)")
     .Value("--error-budget", "E", "relative error budget for --level auto (default 0.02)")
     .Value("--step", "H", "grid step h of level 0, in voxels (default 1; grid step 2^J h)")
     .Value("--grid-degree", "n", "grid B-spline degree 0, 1, 3 (default) or 5")
@@ -368,8 +370,9 @@ RenderOutcome RenderDense(const RenderRequest& q)
     opt.SkipBelow = q.SkipBelow * cmax;
   }
   out.Times["summary"] = summarySeconds;
-  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error.
-  opt.SkipBudget = q.AutoLevel ? q.Budget : 0.0;
+  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error (the
+  // error model's where it is built, the one predicted_error reports).
+  opt.SkipBudget = q.AutoLevel ? q.Budget : (out.ModelError > 0 ? out.ModelError : 0.0);
   opt.LevelError = out.Truncation;
   opt.DetailRatio = p.Filter->GetDetailRatio(level);
   wsplat::SplatRenderer renderer;
@@ -462,6 +465,9 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
   d["grid_degree"] = r.GridDegree;
   d["method"] = q.Method;
   d["predicted_error"] = JsonNumber(out.Predicted);
+  // Where predicted_error comes from: the error model's e(j, h) (--level auto, --model-error), or
+  // the cheaper per-level estimate of a fixed --level, which overstates it (docs/budget.md).
+  d["predicted_error_source"] = out.ModelError >= 0 ? "model" : "estimate";
   d["splat_error"] = JsonNumber(r.PredictedError);
   d["truncation_error"] = JsonNumber(out.Truncation);
   if (out.ModelError >= 0)

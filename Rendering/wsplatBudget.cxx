@@ -137,7 +137,7 @@ Plane Difference(const Plane& a, const Plane& b)
 
 
 /// Add the power spectrum of a plane's coefficients to radial bins of |xi| in [0, pi sqrt 2].
-void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count)
+void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count, int zoneU, int zoneV)
 {
   // Zero padding to twice the plane (up to 1024) for a finer spectral sampling; never cropped.
   const std::size_t N = static_cast<std::size_t>(std::max(p.Nu, p.Nv));
@@ -146,9 +146,12 @@ void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>
     P <<= 1;
   const std::size_t Nu = static_cast<std::size_t>(p.Nu), Nv = static_cast<std::size_t>(p.Nv);
   std::vector<std::complex<double>> g(P * P, 0.0), line(P);
+  // Tapered next to the faces (FaceTaper): the data's jumps there are the face sheets'
+  // (ErrorModel::FaceSpectrum), which lie on the planes and lines of frequency normal to the faces.
   for (std::size_t v = 0; v < Nv; ++v)
     for (std::size_t u = 0; u < Nu; ++u)
-      g[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v];
+      g[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v] *
+        FaceTaper(static_cast<long long>(u), p.Nu, zoneU) * FaceTaper(static_cast<long long>(v), p.Nv, zoneV);
   for (std::size_t v = 0; v < P; ++v)
   {
     std::copy(g.begin() + v * P, g.begin() + (v + 1) * P, line.begin());
@@ -179,6 +182,26 @@ void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>
       power[b] += std::norm(g[u + P * v]);
       count[b] += 1;
     }
+}
+
+/**
+ * The share of the incoherent grid error (eq. (11)'s phase average) left where the slices line up:
+ * a view along a lattice axis sees every slice's splats as one 2D spline of the splats' degree on
+ * the slice lattice, which a grid of that degree and step 1 / M lattice steps (P = 1) holds exactly,
+ * so its grid error vanishes. A slight tilt spreads the slices' offsets over s = N_S |Shear mod 1|
+ * grid steps; the error grows linearly in s (measured: smoothed noise 96^3 along (0.002, 0.001, 1),
+ * s = 0.21, gives 0.36 of the incoherent value; 1.0 at s = 1): min(1, 2 s). 1 otherwise.
+ */
+double SliceCoherence(const SliceGrid& g, std::size_t slices, int gridDegree, int splatDegree)
+{
+  if (gridDegree != splatDegree || g.Steps[0].P != 1 || g.Steps[1].P != 1)
+    return 1.0;
+  double spread = 0;
+  for (int i = 0; i < 2; ++i)
+    spread = std::max(spread, std::fabs(g.Shear[i]) * static_cast<double>(slices));
+  for (int i = 0; i < 2; ++i)
+    spread = std::max(spread, std::fabs(g.Origin[i] - std::round(g.Origin[i]))); // off the grid's nodes
+  return std::min(1.0, 2 * spread);
 }
 
 /// Eq. (11) in tensor form for a 2D grid: 1 - prod_a (1 - E(xi_a)), E the 1D kernel of eq. (11).
@@ -381,12 +404,38 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       this->Axis[j].EnergyDiff[a] = j == 0 ? 0.0 : area * Energy(Difference(p0, r), splatDegree);
     }
   });
+  // The face sheets of every level (the planes' spectra below are tapered next to the faces).
+  this->Faces.assign(L, FaceSheets());
+  for (int j = 0; j < L; ++j)
+  {
+    for (int a = 0; a < 3; ++a)
+      this->Faces[j].Zone[a] = std::min<int>(FaceZone, static_cast<int>(this->Sizes[j][a] / 4));
+  }
+  if (distributed)
+  {
+    for (int j = 0; j < L; ++j)
+    {
+      const long long z0 = levels[j].First[2] - planes[j][0].Fv;
+      FaceSheetSpectra(levels[j], this->Sizes[j], z0, this->Faces[j].Zone, &sum, this->Faces[j].Power, this->Faces[j].P);
+    }
+  }
+  else
+  {
+    RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
+      for (std::size_t j = b; j < e; ++j)
+        FaceSheetSpectra(levels[j], this->Sizes[j], 0, this->Faces[j].Zone, nullptr, this->Faces[j].Power,
+          this->Faces[j].P);
+    });
+  }
   RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
     {
       std::vector<double> power(Bins, 0.0), count(Bins, 0.0);
       for (int a = 0; a < 3; ++a)
-        AddSpectrum(planes[j][a], power, count);
+      {
+        const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+        AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V]);
+      }
       double last = 0;
       for (int k = 0; k < Bins; ++k)
       {
@@ -486,7 +535,7 @@ double ErrorModel::Truncation(int j, const glm::dvec3& t) const
 }
 
 std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int ng, const std::vector<double>& steps,
-  bool sliceGrid) const
+  bool sliceGrid, bool phaseAverage) const
 {
   const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
   const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
@@ -494,7 +543,6 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
   const PlaneNodes plane(A, frame);
   const glm::dvec2* a = plane.Axes;
   const std::vector<std::pair<double, double>>& nodes = plane.Nodes;
-  const std::vector<double>& R = this->Radial.at(j);
   struct Point
   {
     double Wu, Wv, F;
@@ -507,7 +555,7 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
     for (const auto& nu_ : nodes)
     {
       glm::dvec3 nu;
-      const double f = nu_.second * nv.second * Density(a, nu_.first, nv.first, this->Degree, R, nu);
+      const double f = nu_.second * nv.second * this->PlaneDensity(j, a, nu_.first, nv.first, nu);
       if (f > 1e-300)
       {
         points.push_back({ nu_.first, nv.first, f });
@@ -520,6 +568,7 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
   {
     const double Hw = step * std::ldexp(1.0, j) * sMin;
     glm::dmat2 B(Hw, 0.0, 0.0, Hw); // grid basis: screen offsets of one grid step per grid axis
+    double coherence = 1;
     if (sliceGrid)
     {
       std::array<double, 3> targets;
@@ -527,7 +576,10 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
         targets[i] = Hw / glm::length(A[i]);
       SliceGrid g;
       if (MakeSliceGrid(A, glm::dvec3(0.0), frame, targets, g))
+      {
         B = g.Basis;
+        coherence = phaseAverage ? 1.0 : SliceCoherence(g, this->Sizes.at(j)[g.SliceAxis], ng, this->Degree);
+      }
     }
     double num = 0;
     for (const Point& p : points)
@@ -535,14 +587,14 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
       const double x0 = B[0][0] * p.Wu + B[0][1] * p.Wv, x1 = B[1][0] * p.Wu + B[1][1] * p.Wv; // B^T w
       num += GridKernel(ng, x0, x1) * p.F;
     }
-    out.push_back(den > 0 ? std::sqrt(num / den) : 0.0);
+    out.push_back(den > 0 ? coherence * std::sqrt(num / den) : 0.0);
   }
   return out;
 }
 
-double ErrorModel::GridError(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid) const
+double ErrorModel::GridError(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid, bool phaseAverage) const
 {
-  return this->GridErrors(j, frame, ng, { step }, sliceGrid)[0];
+  return this->GridErrors(j, frame, ng, { step }, sliceGrid, phaseAverage)[0];
 }
 
 double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid) const
@@ -626,7 +678,7 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
       const double t = model.Truncation(j, screen.Frame);
       // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict).
       const ErrorModel::PerspectiveTerms p = model.Perspective(j, screen);
-      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective || p.Slices);
+      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective || p.Slices, screen.Perspective);
       const std::vector<double> r = model.PerspectiveResampleErrors(j, screen, ng, steps);
       for (std::size_t k = 0; k < steps.size(); ++k)
       {

@@ -25,7 +25,11 @@
  *   over the screen plane (Fourier slice theorem), B the grid basis (the slice grid of the view,
  *   or h_j I for a screen-aligned grid), E_grid = 1 - prod_a (1 - E(xi_a)) the tensor form of
  *   eq. (11), and |C_j^|^2 the coefficients' power spectrum, taken isotropic: the radial average
- *   of its exact values on the three coordinate planes (2D FFTs of the axis projections).
+ *   of its exact values on the three coordinate planes (2D FFTs of the axis projections, tapered
+ *   next to the volume's faces), plus the face sheets (FaceSpectrum: the jumps of data that fill
+ *   the volume to its faces, on the lines and planes of frequency normal to the faces). A parallel
+ *   view along a lattice axis on a slice grid of step 1 / M holds the level's X-ray exactly: its G
+ *   is scaled by the slices' spread (GridError).
  *
  * The cost of a frame is modelled from the splat count, the stencil size and the grid nodes
  * (constants measured on the 2-core development machine, docs/budget.md; only their ratios
@@ -92,14 +96,31 @@ public:
   double SpectralLoss(int level, const ScreenFrame& frame) const;
   /// |F0(nu)|^2, the power spectrum of the level-0 spline at lattice frequency nu (any, not wrapped).
   double SpectrumAt(const glm::dvec3& nu) const;
+  /**
+   * The face sheets' part of the power spectrum of level j's coefficients at lattice frequency nu
+   * of that level: sum over axes a and both faces of |J^(nu_b, nu_c)|^2 Z(nu_a), J the faces' mean
+   * coefficients over the FaceZone slices next to them and Z the transform of the zone's profile
+   * 1 - W. The planes' spectra (Spectrum) are taken after the taper W, so that a volume the data
+   * fill to its faces (a cropped CT, a box of noise) puts the faces' jumps here, on the lines and
+   * planes of frequency where they lie, and not into the isotropic spectrum that every view's plane
+   * would see. 0 where the data vanish at the faces.
+   */
+  double FaceSpectrum(int level, const glm::dvec3& nu) const;
+  /// Slices of a level next to each face that the taper W (raised cosine) rolls off.
+  static constexpr int FaceZone = 4;
   /// T_j along lattice axis a (exact).
   double AxisTruncation(int level, int axis) const;
   /// G_j(h) on the grid of a render: the view's slice grid with steps targets (lattice steps of
-  /// level j), or a screen-aligned grid of world step H when `sliceGrid` is false.
-  double GridError(int level, const ScreenFrame& frame, int gridDegree, double step, bool sliceGrid) const;
+  /// level j), or a screen-aligned grid of world step H when `sliceGrid` is false. A parallel view
+  /// along a lattice axis on a slice grid of step 1 / M holds the level's X-ray exactly: there the
+  /// error falls to the share the slices' spread leaves (SliceCoherence in wsplatBudget.cxx), unless
+  /// `phaseAverage` asks for eq. (11)'s average over the grid's phases (cone beams, whose slices are
+  /// magnified apart).
+  double GridError(int level, const ScreenFrame& frame, int gridDegree, double step, bool sliceGrid,
+    bool phaseAverage = false) const;
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
-    bool sliceGrid) const;
+    bool sliceGrid, bool phaseAverage = false) const;
   /// e(j, h) for a screen: Predict on the slice grid for parallel screens; for a perspective one
   /// (wsplatPerspective.h) the table grid's error at h / m_min and PerspectiveError added.
   double Predict(int level, const Screen& screen, int gridDegree, double step) const;
@@ -189,6 +210,16 @@ private:
     std::array<int, 3> P{ { 0, 0, 0 } };
     std::array<int, 3> Log2{ { 0, 0, 0 } };
   } LowBand, FullBand;
+  // FaceSpectrum's tables per level: |J^|^2 of the faces low and high along axis a (Power[2 a + side])
+  // on periodic P[a][0] x P[a][1] tables of the face's axes (b, c) = (U, V) of axis a; Zone slices.
+  struct FaceSheets
+  {
+    std::array<std::vector<float>, 6> Power;
+    std::array<std::array<int, 2>, 3> P{ { { { 0, 0 } }, { { 0, 0 } }, { { 0, 0 } } } };
+    std::array<int, 3> Zone{ { 0, 0, 0 } };
+  };
+  std::vector<FaceSheets> Faces;
+  double PlaneDensity(int level, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const;
   // |beta^n(x)|^2 and the Gram symbol A(x) = sum_k |beta^n(x + 2 pi k)|^2 tabulated on [0, Range]
   // (even functions; linear interpolation, direct evaluation beyond), for the quadratures above.
   struct Tables

@@ -50,7 +50,7 @@ double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) con
   // grid's, or the table's; the neglected terms and the floor of the path the renderer takes.
   const PerspectiveTerms p = this->Perspective(j, screen);
   const double t = this->Truncation(j, screen.Frame);
-  const double g = this->GridError(j, screen.Frame, ng, step / this->EnergyMagnification(screen), p.Slices);
+  const double g = this->GridError(j, screen.Frame, ng, step / this->EnergyMagnification(screen), p.Slices, true);
   const double r = this->PerspectiveResampleErrors(j, screen, ng, { step })[0];
   return std::sqrt(
     t * t + g * g + r * r + p.Neglected * p.Neglected + p.Floor * p.Floor + RoundingFloor * RoundingFloor);
@@ -98,7 +98,7 @@ std::vector<double> ErrorModel::PerspectiveResampleErrors(int j, const Screen& s
   const double mE = this->EnergyMagnification(screen);
   for (double& h : scaled)
     h /= mE;
-  const std::vector<double> inPlane = this->GridErrors(j, along, ng, scaled, true);
+  const std::vector<double> inPlane = this->GridErrors(j, along, ng, scaled, true, true);
   for (std::size_t k = 0; k < steps.size(); ++k)
   {
     const double drift = std::min(1.0, (muMax - muMin) / steps[k] * lateral);

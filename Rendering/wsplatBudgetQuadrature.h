@@ -48,6 +48,21 @@ std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double 
 void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
   const std::array<std::size_t, 3>* size = nullptr, long long zOffset = 0,
   const std::function<void(std::vector<double>&)>* sum = nullptr);
+/// The taper of a level's planes and spectra next to the volume's faces: 1 beyond `zone` indices of
+/// either end of [0, n), a raised cosine rising from index 0 to `zone`.
+inline double FaceTaper(long long x, long long n, int zone)
+{
+  const long long d = std::min(x, n - 1 - x);
+  return d >= zone ? 1.0 : 0.5 * (1.0 - std::cos(Pi * (static_cast<double>(d) + 0.5) / zone));
+}
+/// The faces' coefficient means (weights 1 - FaceTaper over the zone) of a level: 2D DFT powers on
+/// periodic tables (powers of two >= the face's size), per axis and side (index 2 a + side).
+/// Distributed (sum set): the whole level has `size`, this process's slices start at `zOffset`.
+void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
+  const std::array<int, 3>& zone, const std::function<void(std::vector<double>&)>* sum,
+  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P);
+/// Periodic bilinear interpolation of a P[0] x P[1] table at frequency (x, y) (period 2 pi).
+double Periodic2D(const std::vector<float>& t, const std::array<int, 2>& P, double x, double y);
 /// Periodic trilinear interpolation of a P[0] x P[1] x P[2] table at frequency nu (period 2 pi).
 double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const glm::dvec3& nu);
 

@@ -102,6 +102,23 @@ std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double 
   return v;
 }
 
+namespace
+{
+/// g summed element-wise over the processes (`sum` adds real vectors across them).
+void SumOverProcesses(std::vector<std::complex<double>>& g, const std::function<void(std::vector<double>&)>& sum)
+{
+  std::vector<double> flat(2 * g.size());
+  for (std::size_t k = 0; k < g.size(); ++k)
+  {
+    flat[2 * k] = g[k].real();
+    flat[2 * k + 1] = g[k].imag();
+  }
+  sum(flat);
+  for (std::size_t k = 0; k < g.size(); ++k)
+    g[k] = std::complex<double>(flat[2 * k], flat[2 * k + 1]);
+}
+} // namespace
+
 void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
   const std::array<std::size_t, 3>* size, long long zOffset, const std::function<void(std::vector<double>&)>* sum)
 {
@@ -131,15 +148,7 @@ void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<i
   if (sum)
   {
     // The transform is linear: the whole level's is the sum of the processes' zero-filled ones.
-    std::vector<double> flat(2 * g.size());
-    for (std::size_t k = 0; k < g.size(); ++k)
-    {
-      flat[2 * k] = g[k].real();
-      flat[2 * k + 1] = g[k].imag();
-    }
-    (*sum)(flat);
-    for (std::size_t k = 0; k < g.size(); ++k)
-      g[k] = std::complex<double>(flat[2 * k], flat[2 * k + 1]);
+    SumOverProcesses(g, *sum);
   }
   power.resize(g.size());
   for (std::size_t k = 0; k < g.size(); ++k)
@@ -166,6 +175,100 @@ double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const 
   const double c01 = at(i0[0], i0[1], i1[2]) * (1 - f[0]) + at(i1[0], i0[1], i1[2]) * f[0];
   const double c11 = at(i0[0], i1[1], i1[2]) * (1 - f[0]) + at(i1[0], i1[1], i1[2]) * f[0];
   return ((c00 * (1 - f[1]) + c10 * f[1]) * (1 - f[2]) + (c01 * (1 - f[1]) + c11 * f[1]) * f[2]);
+}
+
+void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
+  const std::array<int, 3>& zone, const std::function<void(std::vector<double>&)>* sum,
+  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P)
+{
+  std::array<std::size_t, 6> base{};
+  std::size_t total = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    for (int k = 0; k < 2; ++k)
+    {
+      int n = 16;
+      while (n < static_cast<int>(size[k == 0 ? b : c]))
+        n <<= 1;
+      P[a][k] = n;
+    }
+    base[2 * a] = total;
+    base[2 * a + 1] = total + static_cast<std::size_t>(P[a][0]) * P[a][1];
+    total += 2 * static_cast<std::size_t>(P[a][0]) * P[a][1];
+  }
+  // The weighted means of the zone next to each face, placed at the whole level's indices.
+  std::vector<std::complex<double>> g(total, 0.0);
+  std::array<double, 3> norm{ { 0, 0, 0 } };
+  for (int a = 0; a < 3; ++a)
+    for (int x = 0; x < zone[a]; ++x)
+      norm[a] += 1.0 - FaceTaper(x, static_cast<long long>(size[a]), zone[a]);
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < v.Size[2]; ++z)
+    for (std::size_t y = 0; y < v.Size[1]; ++y)
+    {
+      const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
+      const long long gz = static_cast<long long>(z) + zOffset;
+      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+      {
+        const long long k[3] = { static_cast<long long>(x), static_cast<long long>(y), gz };
+        double c = -1;
+        for (int a = 0; a < 3; ++a)
+        {
+          const long long n = static_cast<long long>(size[a]);
+          const long long d = std::min(k[a], n - 1 - k[a]);
+          if (d >= zone[a] || !(norm[a] > 0))
+            continue;
+          if (c == -1)
+            c = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
+          const int b = a == 0 ? 1 : 0, cc = a == 2 ? 1 : 2;
+          const double w = (1.0 - FaceTaper(k[a], n, zone[a])) / norm[a];
+          const std::size_t at = base[2 * a + (k[a] == d ? 0 : 1)] + static_cast<std::size_t>(k[b]) +
+            static_cast<std::size_t>(P[a][0]) * static_cast<std::size_t>(k[cc]);
+          g[at] += w * c;
+        }
+      }
+    }
+  for (int f = 0; f < 6; ++f)
+  {
+    const int a = f / 2;
+    std::vector<std::complex<double>> t(g.begin() + base[f], g.begin() + base[f] + static_cast<std::size_t>(P[a][0]) * P[a][1]);
+    const std::size_t n[3] = { static_cast<std::size_t>(P[a][0]), static_cast<std::size_t>(P[a][1]), 1 };
+    FFT3D(t, n);
+    std::copy(t.begin(), t.end(), g.begin() + base[f]);
+  }
+  if (sum)
+  {
+    // Linear in the coefficients: the whole level's transforms are the sums of the processes'.
+    SumOverProcesses(g, *sum);
+  }
+  for (int f = 0; f < 6; ++f)
+  {
+    const int a = f / 2;
+    power[f].resize(static_cast<std::size_t>(P[a][0]) * P[a][1]);
+    for (std::size_t k = 0; k < power[f].size(); ++k)
+      power[f][k] = static_cast<float>(std::norm(g[base[f] + k]));
+  }
+}
+
+double Periodic2D(const std::vector<float>& t, const std::array<int, 2>& P, double x, double y)
+{
+  int i0[2], i1[2];
+  double f[2];
+  const double nu[2] = { x, y };
+  for (int a = 0; a < 2; ++a)
+  {
+    double u = nu[a] / (2 * Pi) * P[a];
+    u -= P[a] * std::floor(u / P[a]);
+    const int k = std::min(P[a] - 1, static_cast<int>(u));
+    f[a] = u - k;
+    i0[a] = k;
+    i1[a] = k + 1 == P[a] ? 0 : k + 1;
+  }
+  const std::size_t sy = static_cast<std::size_t>(P[0]);
+  auto at = [&](int u, int v) { return static_cast<double>(t[u + sy * v]); };
+  return (at(i0[0], i0[1]) * (1 - f[0]) + at(i1[0], i0[1]) * f[0]) * (1 - f[1]) +
+    (at(i0[0], i1[1]) * (1 - f[0]) + at(i1[0], i1[1]) * f[0]) * f[1];
 }
 
 PlaneNodes::PlaneNodes(const glm::dmat3& A, const ScreenFrame& frame)
@@ -245,7 +348,53 @@ double ErrorModel::SpectrumAt(const glm::dvec3& nu) const
   }
   const std::vector<double>& R = this->Radial.at(0);
   const int bins = static_cast<int>(R.size());
-  return b0 * R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))];
+  return b0 * (R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))] +
+                this->FaceSpectrum(0, wrapped));
+}
+
+double ErrorModel::FaceSpectrum(int j, const glm::dvec3& nu) const
+{
+  if (j < 0 || j >= static_cast<int>(this->Faces.size()))
+  {
+    return 0.0;
+  }
+  const FaceSheets& F = this->Faces[j];
+  double s = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (F.Power[2 * a].empty() || F.Zone[a] <= 0)
+      continue;
+    // Z(nu_a) = |sum_x (1 - W(x)) e^{-i nu_a x}|^2 over the zone (the other face alike).
+    std::complex<double> z(0.0);
+    const long long n = static_cast<long long>(this->Sizes.at(j)[a]);
+    for (int x = 0; x < F.Zone[a]; ++x)
+      z += (1.0 - FaceTaper(x, n, F.Zone[a])) * std::polar(1.0, -nu[a] * x);
+    const double Z = std::norm(z);
+    const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    s += Z * (Periodic2D(F.Power[2 * a], F.P[a], nu[b], nu[c]) + Periodic2D(F.Power[2 * a + 1], F.P[a], nu[b], nu[c]));
+  }
+  return s;
+}
+
+double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const
+{
+  double f = 1, r2 = 0;
+  glm::dvec3 wrapped;
+  for (int i = 0; i < 3; ++i)
+  {
+    nu[i] = a[i].x * wu + a[i].y * wv;
+    f *= this->Table.B2(nu[i]);
+    wrapped[i] = Wrap(nu[i]);
+    r2 += wrapped[i] * wrapped[i];
+  }
+  if (!(f > 1e-300))
+  {
+    return 0.0;
+  }
+  const std::vector<double>& R = this->Radial.at(j);
+  const int bins = static_cast<int>(R.size());
+  return f * (R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))] +
+               this->FaceSpectrum(j, wrapped));
 }
 
 double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const

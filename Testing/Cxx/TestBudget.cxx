@@ -8,6 +8,7 @@
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestImages.h"
+#include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
 
@@ -262,6 +263,158 @@ TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
     }
   }
   EXPECT_LT(obliqueLevel1, 0.2 * axisLevel1) << "the oblique view loses far less of the smooth blobs";
+}
+
+namespace
+{
+/// Gaussian-smoothed white noise (sigma 2 voxels) of unit spread about 4 in an Nx x Ny x Nz box:
+/// data that fill the volume to its faces, as a cropped CT does. Larger than 64 along x, so the
+/// model takes its isotropic spectrum and the face sheets, not the exact small-volume 3D spectrum.
+const Scene& SmoothNoiseBox()
+{
+  static Scene b = [] {
+    Scene r;
+    const std::size_t n[3] = { 80, 72, 68 };
+    std::vector<double> v(n[0] * n[1] * n[2]);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (double& x : v)
+      x = normal(rng);
+    // Separable Gaussian blur, sigma 2, clamped at the faces.
+    std::vector<double> g;
+    for (int k = -8; k <= 8; ++k)
+      g.push_back(std::exp(-k * k / 8.0));
+    const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
+    for (int a = 0; a < 3; ++a)
+    {
+      std::vector<double> out(v.size(), 0.0);
+      for (std::size_t i = 0; i < v.size(); ++i)
+      {
+        const long long c = static_cast<long long>((i / stride[a]) % n[a]);
+        for (int k = -8; k <= 8; ++k)
+        {
+          const long long m = std::min<long long>(std::max<long long>(c + k, 0), static_cast<long long>(n[a]) - 1);
+          out[i] += g[k + 8] * v[i + (m - c) * static_cast<long long>(stride[a])];
+        }
+      }
+      v.swap(out);
+    }
+    double mean = 0, sq = 0;
+    for (double x : v)
+    {
+      mean += x;
+      sq += x * x;
+    }
+    mean /= v.size();
+    const double spread = std::sqrt(sq / v.size() - mean * mean);
+    std::vector<float> f(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      f[i] = static_cast<float>(4.0 + (v[i] - mean) / spread);
+    pyramid::BuildOptions o;
+    o.Levels = 3;
+    r.Levels = pyramid::Build<float>(f.data(), { { n[0], n[1], n[2] } }, o);
+    for (const auto& l : r.Levels)
+      r.Views.push_back(ViewOf(l));
+    return r;
+  }();
+  return b;
+}
+} // namespace
+
+TEST(Budget, FaceSheetsOfAConstantBoxMatchTheClosedForm)
+{
+  // A box of constant M: the zone means are M on every face, so on the lattice frequencies of the
+  // tables the face sheets are, in closed form, sum_a 2 Z(nu_a) M^2 D_b(nu_b)^2 D_c(nu_c)^2 with
+  // D_n(x)^2 = sin^2(n x / 2) / sin^2(x / 2) (n^2 at 0) and Z the zone profile's transform.
+  const std::size_t n[3] = { 20, 24, 28 };
+  const double M = 2.5;
+  std::vector<float> c(n[0] * n[1] * n[2], static_cast<float>(M));
+  LevelView v;
+  v.Float = c.data();
+  v.Size = { { n[0], n[1], n[2] } };
+  ErrorModel model;
+  model.Build({ v }, VolumeGeometry(), 3);
+  auto D2 = [](double x, std::size_t len) {
+    const double s = std::sin(0.5 * x);
+    return std::fabs(s) < 1e-12 ? double(len * len) : std::pow(std::sin(0.5 * len * x) / s, 2);
+  };
+  auto Z = [](double x, std::size_t len) {
+    // 1 - the raised cosine 0.5 (1 - cos(pi (d + 1/2) / zone)) over the zone of 4 slices.
+    const int zone = std::min<int>(ErrorModel::FaceZone, static_cast<int>(len / 4));
+    double re = 0, im = 0;
+    for (int d = 0; d < zone; ++d)
+    {
+      const double w = 1.0 - 0.5 * (1.0 - std::cos(3.14159265358979323846 * (d + 0.5) / zone));
+      re += w * std::cos(x * d);
+      im -= w * std::sin(x * d);
+    }
+    return re * re + im * im;
+  };
+  const double step = 2 * 3.14159265358979323846 / 32; // a node of every table (32 >= 20, 24, 28)
+  for (const glm::dvec3& k : { glm::dvec3(0, 0, 0), glm::dvec3(3, 0, 0), glm::dvec3(0, 5, 0), glm::dvec3(1, 2, 7),
+         glm::dvec3(11, 0, 4) })
+  {
+    const glm::dvec3 nu = step * k;
+    double expected = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const int b = a == 0 ? 1 : 0, cc = a == 2 ? 1 : 2;
+      expected += 2 * Z(nu[a], n[a]) * M * M * D2(nu[b], n[b]) * D2(nu[cc], n[cc]);
+    }
+    ASSERT_GT(expected, 0.0);
+    EXPECT_NEAR(model.FaceSpectrum(0, nu), expected, 1e-5 * expected) << k.x << " " << k.y << " " << k.z;
+  }
+  // Data that vanish at the faces have none.
+  std::fill(c.begin(), c.end(), 0.0f);
+  c[10 + n[0] * (12 + n[1] * 14)] = 1.0f;
+  ErrorModel inside;
+  inside.Build({ v }, VolumeGeometry(), 3);
+  EXPECT_EQ(inside.FaceSpectrum(0, glm::dvec3(0.3, 0.2, 0.1)), 0.0);
+}
+
+TEST(Budget, VolumeFilledToItsFacesPredictedWithinThreeTimesAtEveryTilt)
+{
+  // Smoothed noise filling its box: the faces' jumps dominate what an axis view loses and barely
+  // reach an oblique one (their sheets lie on the lines and planes of frequency normal to the
+  // faces). The model follows the rendered error (reference: level 0 at h 1/8, same pixels) within
+  // 3x on oblique, tilted, near-axis and axis views; exactly along an axis at h 1 both are at the
+  // float floor (the grid holds the level's X-ray), and 0.002 off it the error is back.
+  const Scene& s = SmoothNoiseBox();
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  SplatRenderer r;
+  for (const glm::dvec3& t : { glm::dvec3(0.48, -0.36, 0.8), glm::dvec3(0.3, 0.1, 1), glm::dvec3(0.1, 0.05, 1),
+         glm::dvec3(0.002, 0.001, 1), glm::dvec3(0, 0, 1) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(glm::normalize(t), glm::dvec3(0, 1, 0));
+    Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 64, 64);
+    sc.Pixel = 2.0;
+    RenderOptions ref;
+    ref.Step = 0.125;
+    ref.SkipFraction = 0;
+    ref.Parallel = test::Threads(2);
+    const RenderResult r0 = r.Render(s.Views[0], 0, s.Geometry, sc, ref);
+    for (int j = 0; j <= 2; ++j)
+      for (double h : { 1.0, 0.5 })
+      {
+        RenderOptions opt = ref;
+        opt.Step = h;
+        const double measured = RelL2(r.Render(s.Views[j], j, s.Geometry, sc, opt).Image, r0.Image);
+        const double predicted = model.Predict(j, f, 3, h, true);
+        std::printf("t (%.3f, %.3f, %.2f) level %d h %.1f: measured %.3e, model %.3e (%.2f)\n", t.x, t.y, t.z, j, h,
+          measured, predicted, predicted / measured);
+        if (t.x == 0 && j == 0 && h == 1.0)
+        {
+          EXPECT_LT(measured, 1e-6);
+          EXPECT_LT(predicted, 1e-6);
+        }
+        else if (measured > 1e-5)
+        {
+          EXPECT_LE(predicted, 3.0 * measured) << j << " " << h;
+          EXPECT_GE(predicted, measured / 3.0) << j << " " << h;
+        }
+      }
+  }
 }
 
 namespace

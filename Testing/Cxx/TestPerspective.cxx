@@ -352,7 +352,7 @@ TEST(Perspective, ErrorModelFollowsTheMeasuredError)
       std::printf("level %d, h %g: model %.3e (truncation %.2e, grid %.2e at h / %.3f, neglected %.2e, floor %.1e, %s), "
                   "measured %.3e\n",
         level, h, predicted, model.Truncation(level, s.Frame),
-        model.GridError(level, s.Frame, 3, h / model.EnergyMagnification(s), terms.Slices), model.EnergyMagnification(s),
+        model.GridError(level, s.Frame, 3, h / model.EnergyMagnification(s), terms.Slices, true), model.EnergyMagnification(s),
         terms.Neglected, terms.Floor, terms.Slices ? "slices" : "table", measured);
       lo = std::min(lo, predicted / measured);
       hi = std::max(hi, predicted / measured);

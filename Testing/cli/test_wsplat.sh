@@ -88,10 +88,20 @@ for k in ["skip_fraction", "skip_threshold", "skip_budget", "skip_l2_bound"]:
     assert k in a and k in b, k
 assert a["skip_fraction"] == 0.1 and b["skip_fraction"] == 0, (a, b)
 assert a["skip_threshold"] > 0 and a["skip_budget"] == a["predicted_error"], a
+assert a["predicted_error_source"] == "estimate", a
 assert a["splats"] < 0.05 * 96 ** 3 and b["splats"] > 0.3 * 96 ** 3, (a["splats"], b["splats"])
 assert 0 < a["skip_l2_bound"] <= 0.1 * a["skip_budget"] * (1 + 1e-9), a
 assert a["reference_error"] < 1e-3 and abs(a["reference_error"] - b["reference_error"]) <= a["skip_l2_bound"] + 1e-7, (a, b)
 assert n["skipped"] == 0 and n["skip_l2_bound"] == 0, n
+PYEOF
+# With the error model built for a fixed level, the skip's budget is the model's error, the one
+# predicted_error reports.
+"$W" render phantom:blob:96 --size 96 --direction 0.48,-0.36,0.8 --json --model-error --output "$T/bm.vti" >"$T/bm.json" 2>&1
+check "render --model-error: one predicted error, also the skip's budget" "$PY" - "$T/bm.json" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["predicted_error_source"] == "model" and d["model_error"] == d["predicted_error"], d
+assert d["skip_budget"] == d["predicted_error"] and d["skip_l2_bound"] <= 0.1 * d["skip_budget"] * (1 + 1e-9), d
 PYEOF
 check "render --skip-fraction out of range: exit 2" fails_with 2 'skip-fraction' "$W" render phantom:blobs:16 --skip-fraction 1 --output "$T/x.png"
 check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
@@ -368,6 +378,7 @@ a, b = load('$T/budget_ref.vti'), load('$T/budget_auto.vti')
 e = (sum((x - y) ** 2 for x, y in zip(a, b)) / sum(x * x for x in a)) ** 0.5
 d = json.load(open('$T/budget.json'))
 assert d['budget_met'] is True and d['predicted_error'] <= 1e-4 and d['model_error'] == d['predicted_error'], d
+assert d['predicted_error_source'] == 'model', d
 assert e <= 1e-4, (e, d['level'], d['step'])
 "
 check "unmeetable budget: the most accurate frame, a warning, budget_met false" bash -c "'$W' render phantom:noise:32 --level auto --error-budget 1e-12 --json --output '$T/x.vti' 2>'$T/warn.txt' | '$PY' -c \"import json,sys; d=json.load(sys.stdin); assert d['budget_met'] is False and d['level'] == 0, d\" && grep -q 'wsplat: warning: no level and grid step meets --error-budget' '$T/warn.txt'"

@@ -6,7 +6,8 @@ For each data set, pixel (1, 2, 4 voxels), level (0-2) and grid step (1, 1/2): t
 a fine level-0 render at the same pixels (h 1/8); then `--level auto` for budgets 1e-4 and 1e-3:
 its measured error and time against the fastest measured configuration meeting the budget.
 
-Usage: /usr/bin/python3 bench/budget/model_check.py WSPLAT OUTDIR [--quick]
+Usage: /usr/bin/python3 bench/budget/model_check.py WSPLAT OUTDIR [--quick] [--vdb FILE] [--repeat R]
+(frame times: the least of R renders, default 1)
 Data (written to OUTDIR): Gaussian-smoothed white noise 128^3 of sigma 1, 2, 4 voxels (numpy, seed
 1), the MNI template (Testing/Data), an OpenVDB fog (MakeTestVDB, if given by --vdb FILE),
 phantom:ellipsoid:128 (sharp edges).
@@ -19,6 +20,8 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 W, OUT = sys.argv[1], sys.argv[2]
 quick = "--quick" in sys.argv
 vdb = sys.argv[sys.argv.index("--vdb") + 1] if "--vdb" in sys.argv else None
+# Frame times are the least of R renders (a 10 ms frame varies by +-50 % from run to run here).
+R_REPEAT = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
 os.makedirs(OUT, exist_ok=True)
 HERE = os.path.dirname(os.path.abspath(__file__))
 DIRECTION = "0.48,-0.36,0.8"
@@ -48,16 +51,20 @@ def image(path):
     return vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(np.float64)
 
 
-def render(inp, out, *args):
-    t = time.time()
-    p = subprocess.run([W, "render", inp, "--json", "--direction", DIRECTION, "--output", out] + list(args),
-                       capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(p.stderr)
-    d = json.loads(p.stdout)
-    d["wall"] = time.time() - t
-    d["stderr"] = p.stderr
-    return d
+def render(inp, out, *args, repeat=1):
+    best = None
+    for _ in range(repeat):
+        t = time.time()
+        p = subprocess.run([W, "render", inp, "--json", "--direction", DIRECTION, "--output", out] + list(args),
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            raise RuntimeError(p.stderr)
+        d = json.loads(p.stdout)
+        d["wall"] = time.time() - t
+        d["stderr"] = p.stderr
+        if best is None or d["time_s"]["frame"] < best["time_s"]["frame"]:
+            best = d
+    return best
 
 
 data = []
@@ -88,7 +95,7 @@ for name, inp, voxel, extent in data:
                 if quick and h in (2.0, 0.25):
                     continue
                 o = os.path.join(OUT, "x.vti")
-                d = render(inp, o, "--level", str(j), "--step", "%g" % h, "--model-error", *common)
+                d = render(inp, o, "--level", str(j), "--step", "%g" % h, "--model-error", *common, repeat=R_REPEAT)
                 e = np.linalg.norm(image(o) - R) / norm
                 measured[(j, h)] = (e, d["time_s"]["frame"])
                 rows.append(dict(data=name, pixel=px, level=j, h=h, measured=e, predicted=d["predicted_error"],
@@ -97,7 +104,7 @@ for name, inp, voxel, extent in data:
                       (name, px, j, h, e, d["predicted_error"], d.get("model_error", -1)), flush=True)
         for E in (1e-4, 1e-3):
             o = os.path.join(OUT, "x.vti")
-            d = render(inp, o, "--level", "auto", "--error-budget", "%g" % E, *common)
+            d = render(inp, o, "--level", "auto", "--error-budget", "%g" % E, *common, repeat=R_REPEAT)
             e = np.linalg.norm(image(o) - R) / norm
             ok = [(t, k) for k, (m, t) in measured.items() if m <= E]
             fastest = min(ok) if ok else None
