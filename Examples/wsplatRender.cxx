@@ -340,6 +340,7 @@ RenderOutcome RenderDense(const RenderRequest& q)
       opt.Step = choice.Step;
       out.ModelError = choice.PredictedError;
       out.BudgetMet = choice.BudgetMet ? 1 : 0;
+      out.SamplingMargin = choice.SamplingMargin;
     }
     else if (level < model.Levels())
     {
@@ -473,6 +474,10 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
   if (out.ModelError >= 0)
   {
     d["model_error"] = JsonNumber(out.ModelError); // the same value as predicted_error (kept for scripts)
+  }
+  if (out.SamplingMargin > 0)
+  {
+    d["sampling_margin"] = JsonNumber(out.SamplingMargin);
   }
   if (out.BudgetMet >= 0)
   {

@@ -49,6 +49,7 @@ struct RenderOutcome
   int Levels = 1;
   double Predicted = 0, Truncation = 0, ModelError = -1;
   int BudgetMet = -1; ///< --level auto: 1 when a configuration meets --error-budget, 0 when none does
+  double SamplingMargin = -1; ///< --level auto (Method 2): the decision's margin (ErrorModel::SamplingMargin)
   Json::Value Times{ Json::objectValue }; ///< load, pyramid, ... (the frame's stages are added)
   Json::Value Extra{ Json::objectValue }; ///< path-specific keys: "sparse", "ranks", "per_rank"
   std::string Summary;        ///< the text line without --json

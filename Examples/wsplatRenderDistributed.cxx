@@ -164,13 +164,14 @@ wsplat::FrameChoice ModelChoice(const PyramidData* p, int usable, const wsplat::
     : wsplat::ChooseFrame(model, screen, opt.GridDegree, finest, top, q.Budget, opt.Parallel);
   // Ranks without a piece have no screen: the choice of those that have one (all the same).
   std::vector<double> choice{ p ? double(c.Level) : -1.0, p ? c.Step : -1.0, p ? c.PredictedError : -1.0,
-    p ? (c.BudgetMet ? 0.0 : 1.0) : -1.0 };
+    p ? (c.BudgetMet ? 0.0 : 1.0) : -1.0, p ? c.SamplingMargin : -1.0 };
   maxAll(choice);
   wsplat::FrameChoice agreed;
   agreed.Level = static_cast<int>(choice[0]);
   agreed.Step = choice[1];
   agreed.PredictedError = choice[2];
   agreed.BudgetMet = choice[3] < 0.5;
+  agreed.SamplingMargin = choice[4];
   return agreed;
 }
 
@@ -344,6 +345,7 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
       opt.Step = c.Step;
       out.ModelError = c.PredictedError;
       out.BudgetMet = c.BudgetMet ? 1 : 0;
+      out.SamplingMargin = c.SamplingMargin;
       modelSeconds = Since(tModel);
     }
     else

@@ -325,6 +325,8 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   }
   const int L = static_cast<int>(levels.size());
   this->Axis.assign(L, PerAxis());
+  this->DetailCells = { { 0, 0, 0 } };
+  this->CellArea = { { 0, 0, 0 } };
   this->Radial.assign(L, std::vector<double>(Bins, 0.0));
   this->Log2Step.resize(L);
   this->Sizes.resize(L);
@@ -401,7 +403,26 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       for (double& x : p0.Values)
         x *= std::ldexp(sa, this->Log2Step[0][a]);
       this->Axis[j].Energy0[a] = area * Energy(p0, splatDegree);
-      this->Axis[j].EnergyDiff[a] = j == 0 ? 0.0 : area * Energy(Difference(p0, r), splatDegree);
+      if (j == 0)
+      {
+        this->Axis[j].EnergyDiff[a] = 0.0;
+        continue;
+      }
+      const Plane d = Difference(p0, r);
+      this->Axis[j].EnergyDiff[a] = area * Energy(d, splatDegree);
+      if (j == 1)
+      {
+        // Where the details lie: the participation ratio (sum d^2)^2 / sum d^4 of level 1's
+        // residual, in level-0 cells of this axis view (SamplingMargin).
+        double s2 = 0, s4 = 0;
+        for (double x : d.Values)
+        {
+          s2 += x * x;
+          s4 += x * x * x * x;
+        }
+        this->DetailCells[a] = s4 > 0 ? s2 * s2 / s4 : 0.0;
+        this->CellArea[a] = area;
+      }
     }
   });
   // The face sheets of every level (the planes' spectra below are tapered next to the faces).
@@ -603,6 +624,31 @@ double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step,
   return std::sqrt(t * t + g * g + RoundingFloor * RoundingFloor);
 }
 
+double ErrorModel::SamplingMargin(const Screen& screen) const
+{
+  const glm::dvec3 w = this->LatticeDirection(screen.Frame.Direction);
+  double cells = 0, area = 0, weight = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(this->DetailCells[a] > 0))
+      continue;
+    cells += w[a] * w[a] * this->DetailCells[a];
+    area += w[a] * w[a] * this->CellArea[a];
+    weight += w[a] * w[a];
+  }
+  if (!(weight > 0) || !(screen.Pixel > 0))
+  {
+    return 1.0; // one level (no residual) or no details: no margin
+  }
+  cells /= weight;
+  area /= weight;
+  // A cone beam's pixels, where its energy lies, cover Pixel / m of the object.
+  const double pixel = screen.Perspective ? screen.Pixel / this->EnergyMagnification(screen) : screen.Pixel;
+  const double samples = cells * std::min(1.0, area / (pixel * pixel));
+  const double spread = std::sqrt(2.0 / std::max(samples, 0.5)); // of the sampled error energy
+  return std::min(2.0, std::sqrt(1.0 + 2.0 * spread));
+}
+
 double ErrorModel::Cost(int j, const Screen& screen, double step) const
 {
   const glm::dmat3 A = SplatRenderer::LatticeMatrix(this->Geometry, this->Log2Step.at(j));
@@ -691,12 +737,16 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
       }
     }
   });
+  // The budget holds for the image's pixels: where few pixels carry the error, their sampled error
+  // strays from the modelled one, so the modelled error must meet the budget with a margin.
+  const double margin = model.SamplingMargin(screen);
   FrameChoice best, accurate;
   best.Cost = std::numeric_limits<double>::infinity();
   accurate.PredictedError = std::numeric_limits<double>::infinity();
-  for (const FrameChoice& c : all)
+  for (FrameChoice& c : all)
   {
-    if (c.PredictedError <= budget && c.Cost < best.Cost)
+    c.SamplingMargin = margin;
+    if (c.PredictedError * margin <= budget && c.Cost < best.Cost)
       best = c;
     if (c.PredictedError < accurate.PredictedError)
       accurate = c;

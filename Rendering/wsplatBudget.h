@@ -167,6 +167,17 @@ public:
     double Neglected = 0, Floor = 0;
   };
   PerspectiveTerms Perspective(int level, const Screen& screen) const;
+  /**
+   * The factor by which ChooseFrame wants the modelled error below the budget on `screen`: the
+   * model gives the image's continuous L2 error, the budget is for its pixels, and where the
+   * details lie in few pixels the sampled error strays from the continuous one (a small fog at
+   * pixels of 4 voxels: 0.57-1.6x of it as the screen shifts by half a pixel). With N the pixels
+   * that carry the error, the participation ratio (sum d^2)^2 / sum d^4 of level 1's axis
+   * residuals d in level-0 cells times min(1, cell / pixel area), the sampled energy spreads by
+   * about sqrt(2 / N): the margin is sqrt(1 + 2 sqrt(2 / N)) (two spreads), at most 2; 1 without
+   * a level 1. MNI template at pixels of 4 voxels: 1.12; the fog: 1.49; 1.03-1.14 at 1 voxel.
+   */
+  double SamplingMargin(const Screen& screen) const;
   /// Modelled seconds of a frame of level j, grid step h on `screen` (FrameCost).
   double Cost(int level, const Screen& screen, double step) const;
   /// e(j, h) = sqrt(T^2 + G^2 + F^2), F = RoundingFloor.
@@ -237,6 +248,8 @@ private:
   std::vector<std::array<long long, 3>> Firsts; // lattice index of each level's first coefficient
   VolumeGeometry Geometry;
   glm::dvec3 EnergyCentre{ 0.0 }, EnergySpread{ 0.0 }; // of level 0's X-ray energy, lattice units
+  std::array<double, 3> DetailCells{ { 0, 0, 0 } };     // SamplingMargin: level-0 cells of the details
+  std::array<double, 3> CellArea{ { 0, 0, 0 } };        // world area of a level-0 cell, per axis view
   int Degree = 3;
 };
 
@@ -248,6 +261,7 @@ struct FrameChoice
   double PredictedError = 0.0;
   double Cost = 0.0; ///< modelled seconds (this machine's constants)
   bool BudgetMet = true; ///< false: no configuration meets the budget; this is the most accurate one
+  double SamplingMargin = 1.0; ///< met means PredictedError x SamplingMargin <= budget (ErrorModel::SamplingMargin)
 };
 
 /// Modelled seconds of a frame: level j with `coefficients` to splat, `slices` slices, grid step h
@@ -261,7 +275,8 @@ double FrameCost(double coefficients, double slices, double step, double nodes, 
  * slower than the next finer of these and less accurate) whose predicted error is at most
  * `budget`; when none is, the most accurate one with BudgetMet false. Callers pass minLevel 0: a
  * zoomed-out screen's coarse levels are cheaper and win where they meet the budget, so the screen
- * footprint never overrides it. The error is against the level-0 X-ray sampled at the same pixels.
+ * footprint never overrides it. The error is against the level-0 X-ray sampled at the same pixels:
+ * a configuration meets the budget when its predicted error times the screen's SamplingMargin does.
  */
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
   double budget, const ParallelFor& pf = ParallelFor());

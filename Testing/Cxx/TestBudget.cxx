@@ -34,6 +34,19 @@ struct Scene
   int M = 40;
 };
 
+/// Three levels of an M^3 volume of samples v (unit spacing).
+Scene Pyramid(const std::vector<float>& v, int M)
+{
+  Scene r;
+  r.M = M;
+  pyramid::BuildOptions o;
+  o.Levels = 3;
+  r.Levels = pyramid::Build<float>(v.data(), { { std::size_t(M), std::size_t(M), std::size_t(M) } }, o);
+  for (const auto& l : r.Levels)
+    r.Views.push_back(ViewOf(l));
+  return r;
+}
+
 const Scene& Waves()
 {
   static Scene s = [] {
@@ -225,13 +238,9 @@ TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
     for (int y = 0; y < M; ++y)
       for (int x = 0; x < M; ++x)
         v[x + M * (y + M * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
-  pyramid::BuildOptions o;
-  o.Levels = 3;
-  const auto levels = pyramid::Build<float>(v.data(), { { std::size_t(M), std::size_t(M), std::size_t(M) } }, o);
-  std::vector<LevelView> views;
-  for (const auto& l : levels)
-    views.push_back(ViewOf(l));
-  VolumeGeometry g;
+  const Scene sc3 = Pyramid(v, M);
+  const std::vector<LevelView>& views = sc3.Views;
+  const VolumeGeometry g;
   ErrorModel model;
   model.Build(views, g, 3);
   SplatRenderer r;
@@ -415,6 +424,64 @@ TEST(Budget, VolumeFilledToItsFacesPredictedWithinThreeTimesAtEveryTilt)
         }
       }
   }
+}
+
+TEST(Budget, FewPixelsCarryingTheErrorGetASamplingMargin)
+{
+  // Three sharp 2-voxel cubes in 64^3: the error lies in a few cells, so at pixels of 4 voxels the
+  // sampled error of one frame changes with a sub-pixel shift of the screen. A budget that the
+  // model's continuous error of level 0 at h 1 meets by 20 % alone is still met, measured at every
+  // shift (reference: level 0 at h 1/8 on the same pixels), because the decision keeps the
+  // margin; the smoothed noise box, whose details spread along its faces and through it, gets less.
+  const int M = 64;
+  std::vector<float> v(static_cast<std::size_t>(M) * M * M, 0.0f);
+  for (const glm::ivec3& c : { glm::ivec3(20, 30, 28), glm::ivec3(40, 25, 36), glm::ivec3(31, 41, 22) })
+    for (int z = 0; z < 2; ++z)
+      for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 2; ++x)
+          v[(c.x + x) + M * ((c.y + y) + static_cast<std::size_t>(M) * (c.z + z))] = 1.0f;
+  const Scene sc3 = Pyramid(v, M);
+  const std::vector<LevelView>& views = sc3.Views;
+  const VolumeGeometry g;
+  ErrorModel model;
+  model.Build(views, g, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.48, -0.36, 0.8)), glm::dvec3(0, 1, 0));
+  Screen sc = SplatRenderer::FitScreen(g, views[0].Size, f, 24, 24);
+  sc.Pixel = 4.0;
+  const double margin = model.SamplingMargin(sc);
+  const double budget = 1.2 * model.Predict(0, sc, 3, 1.0);
+  const FrameChoice c = ChooseFrame(model, sc, 3, 0, 2, budget);
+  ASSERT_TRUE(c.BudgetMet);
+  EXPECT_EQ(c.SamplingMargin, margin);
+  std::printf("margin %.2f, budget %.3e: level %d h %.3g (model %.3e)\n", margin, budget, c.Level, c.Step,
+    c.PredictedError);
+  EXPECT_GT(margin, 1.2);
+  SplatRenderer r;
+  double lo = 1e9, hi = 0;
+  for (double shift : { 0.0, 0.25, 0.5, 0.75 })
+  {
+    Screen shifted = sc;
+    shifted.Center += shift * sc.Pixel * (f.X + f.Y);
+    RenderOptions ref;
+    ref.Step = 0.125;
+    ref.SkipFraction = 0;
+    const RenderResult r0 = r.Render(views[0], 0, g, shifted, ref);
+    RenderOptions opt = ref;
+    opt.Step = 1.0;
+    const double h1 = RelL2(r.Render(views[0], 0, g, shifted, opt).Image, r0.Image);
+    opt.Step = c.Step;
+    const double chosen = RelL2(r.Render(views[c.Level], c.Level, g, shifted, opt).Image, r0.Image);
+    std::printf("shift %.2f px: level 0 h 1 measures %.3e, the choice %.3e\n", shift, h1, chosen);
+    lo = std::min(lo, h1);
+    hi = std::max(hi, h1);
+    EXPECT_LE(chosen, budget) << "shift " << shift;
+  }
+  EXPECT_GT(hi, 1.2 * lo) << "the sampled error of one frame varies with the pixels' phase";
+  const Scene& noise = SmoothNoiseBox();
+  ErrorModel spread;
+  spread.Build(noise.Views, noise.Geometry, 3);
+  EXPECT_LT(spread.SamplingMargin(sc), 1.3);
+  EXPECT_LT(spread.SamplingMargin(sc), margin - 0.3);
 }
 
 namespace

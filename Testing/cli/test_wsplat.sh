@@ -378,7 +378,7 @@ a, b = load('$T/budget_ref.vti'), load('$T/budget_auto.vti')
 e = (sum((x - y) ** 2 for x, y in zip(a, b)) / sum(x * x for x in a)) ** 0.5
 d = json.load(open('$T/budget.json'))
 assert d['budget_met'] is True and d['predicted_error'] <= 1e-4 and d['model_error'] == d['predicted_error'], d
-assert d['predicted_error_source'] == 'model', d
+assert d['predicted_error_source'] == 'model' and 1 <= d['sampling_margin'] <= 2, d
 assert e <= 1e-4, (e, d['level'], d['step'])
 "
 check "unmeetable budget: the most accurate frame, a warning, budget_met false" bash -c "'$W' render phantom:noise:32 --level auto --error-budget 1e-12 --json --output '$T/x.vti' 2>'$T/warn.txt' | '$PY' -c \"import json,sys; d=json.load(sys.stdin); assert d['budget_met'] is False and d['level'] == 0, d\" && grep -q 'wsplat: warning: no level and grid step meets --error-budget' '$T/warn.txt'"
