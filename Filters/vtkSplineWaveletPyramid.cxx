@@ -414,27 +414,30 @@ int vtkSplineWaveletPyramid::RequestData(
         sp[a] = spacing[a] * std::ldexp(1.0, levels[j].Log2Step[a]);
       }
       const double cell = sp[0] * sp[1] * sp[2];
-      auto img = MakeImage<T>(levels[j].Approximation, levels[j].Lattice(), levels[j].Fraction, origin, sp,
-        direction, static_cast<int>(j), this->SplineDegree, 0);
-      output->SetBlock(block, img);
-      output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
-      ++block;
+      // Each array is released once its image holds a copy: at most one array is held twice.
       this->Internal->ApproximationEnergy.push_back(cell *
         wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Lattice(), domain, this->SplineDegree, opt.Parallel));
       if (j == 0)
       {
         this->Internal->Energy0 = this->Internal->ApproximationEnergy[0];
       }
+      auto img = MakeImage<T>(levels[j].Approximation, levels[j].Lattice(), levels[j].Fraction, origin, sp,
+        direction, static_cast<int>(j), this->SplineDegree, 0);
+      std::vector<T>().swap(levels[j].Approximation);
+      output->SetBlock(block, img);
+      output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
+      ++block;
       if (!levels[j].Detail.empty())
       {
+        this->Internal->DetailEnergy.push_back(cell *
+          wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailLattice(), domain, this->SplineDegree, opt.Parallel));
         auto det = MakeImage<T>(levels[j].Detail, levels[j].DetailLattice(), levels[j].Fraction, origin, sp,
           direction, static_cast<int>(j), this->SplineDegree, 1);
+        std::vector<T>().swap(levels[j].Detail);
         output->SetBlock(block, det);
         output->GetMetaData(block)->Set(
           vtkCompositeDataSet::NAME(), ("detail_" + std::to_string(j)).c_str());
         ++block;
-        this->Internal->DetailEnergy.push_back(cell *
-          wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailLattice(), domain, this->SplineDegree, opt.Parallel));
       }
       this->Internal->Lattices.push_back(levels[j].Lattice());
       this->Internal->DetailLattices.push_back(levels[j].DetailLattice());

@@ -26,7 +26,9 @@ std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, st
   std::vector<T> out(dout[0] * dout[1] * dout[2]);
   const std::size_t sin[3] = { 1, din[0], din[0] * din[1] };
   const std::size_t sout[3] = { 1, dout[0], dout[0] * dout[1] };
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  // Neighbouring lines start at neighbouring addresses (x fastest unless the lines run along x), so
+  // the lines of a chunk share their cache lines.
+  const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
   const std::size_t lines = din[a1] * din[a2];
   const std::size_t chunk = 64, chunks = (lines + chunk - 1) / chunk;
   const std::size_t nIn = din[axis];
@@ -218,38 +220,65 @@ template <class T>
 double SplineEnergy(const std::vector<T>& c, const std::array<AxisLattice, 3>& lattice, const Domain& domain,
   int degree, const ParallelFor& pf)
 {
-  // c^T (G_x (x) G_y (x) G_z) c with the Gram matrices of the lattice restricted to D.
-  std::vector<double> cur(c.begin(), c.end());
+  // c^T (G_z (x) G_y (x) G_x) c with the Gram matrices of the lattice restricted to D, streamed by
+  // slices: sum_k sum_d G_z(k, k + d) <T_k, c_{k+d}>, T_k = (G_y (x) G_x) c_k, so that no copy of
+  // the volume is made (one slice of doubles per thread) and every pass reads along x.
   const Dims size{ { lattice[0].Count, lattice[1].Count, lattice[2].Count } };
-  if (cur.size() != size[0] * size[1] * size[2])
+  if (c.size() != size[0] * size[1] * size[2])
   {
     throw std::invalid_argument("SplineEnergy: coefficient count does not match the lattice");
   }
-  const std::size_t stride[3] = { 1, size[0], size[0] * size[1] };
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const AxisGram gram(degree, lattice[axis], domain.Lo[axis], domain.Hi[axis]);
-    const std::size_t n = size[axis];
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    const std::size_t lines = size[a1] * size[a2], st = stride[axis];
-    const std::size_t chunk = 64, chunks = (lines + chunk - 1) / chunk;
-    RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
-      std::vector<double> in(n), out(n);
-      for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)
+  const AxisGram gx(degree, lattice[0], domain.Lo[0], domain.Hi[0]);
+  const AxisGram gy(degree, lattice[1], domain.Lo[1], domain.Hi[1]);
+  const AxisGram gz(degree, lattice[2], domain.Lo[2], domain.Hi[2]);
+  const std::size_t nx = size[0], ny = size[1], nz = size[2], slice = nx * ny;
+  const int n = gx.HalfWidth();
+  std::vector<double> perSlice(nz, 0.0);
+  RunParallel(pf, nz, [&](std::size_t k0, std::size_t k1) {
+    std::vector<double> rows(slice), t(slice), in(nx), out(nx);
+    for (std::size_t k = k0; k < k1; ++k)
+    {
+      const T* ck = c.data() + k * slice;
+      for (std::size_t y = 0; y < ny; ++y)
       {
-        double* p = cur.data() + (line % size[a1]) * stride[a1] + (line / size[a1]) * stride[a2];
-        for (std::size_t k = 0; k < n; ++k)
-          in[k] = p[k * st];
-        gram.Apply(in.data(), out.data());
-        for (std::size_t k = 0; k < n; ++k)
-          p[k * st] = out[k];
+        for (std::size_t x = 0; x < nx; ++x)
+          in[x] = static_cast<double>(ck[x + nx * y]);
+        gx.Apply(in.data(), out.data());
+        std::copy(out.begin(), out.end(), rows.begin() + static_cast<std::ptrdiff_t>(nx * y));
       }
-    });
-  }
+      for (std::size_t y = 0; y < ny; ++y)
+      {
+        double* ty = t.data() + nx * y;
+        std::fill(ty, ty + nx, 0.0);
+        for (int d = -n; d <= n; ++d)
+        {
+          const double g = gy.At(y, d);
+          if (g == 0.0)
+            continue;
+          const double* r = rows.data() + nx * static_cast<std::size_t>(static_cast<long long>(y) + d);
+          for (std::size_t x = 0; x < nx; ++x)
+            ty[x] += g * r[x];
+        }
+      }
+      double e = 0;
+      for (int d = -n; d <= n; ++d)
+      {
+        const double g = gz.At(k, d);
+        if (g == 0.0)
+          continue;
+        const T* ckd = c.data() + static_cast<std::size_t>(static_cast<long long>(k) + d) * slice;
+        double dot = 0;
+        for (std::size_t i = 0; i < slice; ++i)
+          dot += t[i] * static_cast<double>(ckd[i]);
+        e += g * dot;
+      }
+      perSlice[k] = e;
+    }
+  });
   double e = 0;
-  for (std::size_t i = 0; i < cur.size(); ++i)
+  for (double v : perSlice)
   {
-    e += cur[i] * static_cast<double>(c[i]);
+    e += v; // in slice order: the same sum for any number of threads
   }
   return e;
 }

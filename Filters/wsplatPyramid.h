@@ -133,6 +133,15 @@ public:
   AxisGram(int degree, const AxisLattice& lattice, double lo, double hi);
   /// out = G c (Count values).
   void Apply(const double* c, double* out) const;
+  /// The band's half width n (G(i, i + d) = 0 for |d| > n).
+  int HalfWidth() const { return this->Degree; }
+  /// G(i, i + d) for |d| <= HalfWidth(); 0 where i + d leaves the lattice.
+  double At(std::size_t i, int d) const
+  {
+    const long long j = static_cast<long long>(i) + d;
+    return j < 0 || j >= static_cast<long long>(this->Count) ? 0.0
+                                                             : this->Band[i * (2 * this->Degree + 1) + (d + this->Degree)];
+  }
 
 private:
   int Degree;
