@@ -364,6 +364,63 @@ void DirectTransformLine(double* c, std::size_t n, const std::vector<double>& po
   }
 }
 
+void DirectTransformLines(double* c, std::size_t n, std::size_t W, const std::vector<double>& poles)
+{
+  if (n < 2 || poles.empty())
+  {
+    return;
+  }
+  double lambda = 1.0;
+  for (double z : poles)
+  {
+    lambda *= (1.0 - z) * (1.0 - 1.0 / z);
+  }
+  for (std::size_t i = 0; i < n * W; ++i)
+  {
+    c[i] *= lambda;
+  }
+  const std::size_t period = 2 * n - 2;
+  std::vector<double> sum(W);
+  for (double z : poles)
+  {
+    const std::size_t horizon =
+      static_cast<std::size_t>(std::ceil(std::log(1e-19) / std::log(std::fabs(z))));
+    std::fill(sum.begin(), sum.end(), 0.0);
+    double zk = 1.0;
+    const std::size_t terms = horizon < period ? horizon + 1 : period;
+    for (std::size_t k = 0; k < terms; ++k, zk *= z)
+    {
+      const double* cm = c + (k < n ? k : period - k) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        sum[w] += zk * cm[w];
+    }
+    if (!(horizon < period))
+    {
+      for (std::size_t w = 0; w < W; ++w)
+        sum[w] /= (1.0 - zk); // zk = z^period
+    }
+    std::copy(sum.begin(), sum.end(), c);
+    for (std::size_t k = 1; k < n; ++k)
+    {
+      double* ck = c + k * W;
+      const double* cp = ck - W;
+      for (std::size_t w = 0; w < W; ++w)
+        ck[w] += z * cp[w];
+    }
+    // Anti-causal start for mirror boundaries (Unser 1999, eq. (A.9)).
+    double* last = c + (n - 1) * W;
+    for (std::size_t w = 0; w < W; ++w)
+      last[w] = (z / (z * z - 1.0)) * (last[w] + z * last[w - W]);
+    for (std::size_t k = n - 1; k-- > 0;)
+    {
+      double* ck = c + k * W;
+      const double* cn = ck + W;
+      for (std::size_t w = 0; w < W; ++w)
+        ck[w] = z * (cn[w] - ck[w]);
+    }
+  }
+}
+
 template <class T>
 void DirectTransform3DPoles(
   T* data, const std::array<std::size_t, 3>& dims, const std::vector<double>& poles, const ParallelFor& pf)
@@ -383,6 +440,35 @@ void DirectTransform3DPoles(
     // Neighbouring lines start at neighbouring addresses (x fastest unless the lines run along x).
     const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
     const std::size_t lines = dims[a1] * dims[a2];
+    if (axis != 0)
+    {
+      // Lines across x: tiles of `lanes` neighbouring lines filtered together, so that every read
+      // and write is a run along x.
+      const std::size_t lanes = 16, nx = dims[0], tilesX = (nx + lanes - 1) / lanes;
+      const std::size_t s = stride[axis], other = dims[a2];
+      RunParallel(pf, tilesX * other, [&](std::size_t t0, std::size_t t1) {
+        std::vector<double> buf(n * lanes);
+        for (std::size_t tile = t0; tile < t1; ++tile)
+        {
+          const std::size_t x0 = (tile % tilesX) * lanes, W = std::min(lanes, nx - x0);
+          T* p = data + x0 + (tile / tilesX) * stride[a2];
+          bool any = false;
+          for (std::size_t k = 0; k < n; ++k)
+            for (std::size_t w = 0; w < W; ++w)
+            {
+              buf[k * W + w] = static_cast<double>(p[k * s + w]);
+              any = any || buf[k * W + w] != 0.0;
+            }
+          if (!any)
+            continue; // zero lines stay zero
+          DirectTransformLines(buf.data(), n, W, poles);
+          for (std::size_t k = 0; k < n; ++k)
+            for (std::size_t w = 0; w < W; ++w)
+              p[k * s + w] = static_cast<T>(buf[k * W + w]);
+        }
+      });
+      continue;
+    }
     const std::size_t chunk = 64;
     const std::size_t chunks = (lines + chunk - 1) / chunk;
     RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {

@@ -74,6 +74,9 @@ std::vector<double> TwoScaleFilter(int n);
  * whose poles these are. n == 0 is a no-op, n == 1 leaves the sample as is.
  */
 void DirectTransformLine(double* line, std::size_t n, const std::vector<double>& poles);
+/// DirectTransformLine on `lanes` lines at once, stored interleaved: sample k of line w at
+/// c[k lanes + w] (the same operations per line, in the same order: the same results).
+void DirectTransformLines(double* c, std::size_t n, std::size_t lanes, const std::vector<double>& poles);
 
 /**
  * In-place separable direct transform of a 3D array (x fastest), every line

@@ -32,6 +32,30 @@ std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, st
   const std::size_t lines = din[a1] * din[a2];
   const std::size_t chunk = 64, chunks = (lines + chunk - 1) / chunk;
   const std::size_t nIn = din[axis];
+  if (axis != 0)
+  {
+    // Lines across x: tiles of 16 neighbouring lines gathered and scattered together, so that every
+    // read and write is a run along x (the operator still runs one line at a time).
+    const std::size_t lanes = 16, nx = din[0], tilesX = (nx + lanes - 1) / lanes;
+    RunParallel(pf, tilesX * din[a2], [&](std::size_t t0, std::size_t t1) {
+      std::vector<double> a(lanes * nIn), b(lanes * nOut);
+      for (std::size_t tile = t0; tile < t1; ++tile)
+      {
+        const std::size_t x0 = (tile % tilesX) * lanes, W = std::min(lanes, nx - x0), i2 = tile / tilesX;
+        const T* p = in.data() + x0 + i2 * sin[a2];
+        T* q = out.data() + x0 + i2 * sout[a2];
+        for (std::size_t k = 0; k < nIn; ++k)
+          for (std::size_t w = 0; w < W; ++w)
+            a[w * nIn + k] = static_cast<double>(p[k * sin[axis] + w]);
+        for (std::size_t w = 0; w < W; ++w)
+          op(a.data() + w * nIn, b.data() + w * nOut);
+        for (std::size_t k = 0; k < nOut; ++k)
+          for (std::size_t w = 0; w < W; ++w)
+            q[k * sout[axis] + w] = static_cast<T>(b[w * nOut + k]);
+      }
+    });
+    return out;
+  }
   RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
     std::vector<double> a(nIn), b(nOut);
     for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)

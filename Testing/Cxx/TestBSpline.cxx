@@ -218,6 +218,59 @@ TEST(BSpline, DirectTransform3DFloatAndDouble)
   EXPECT_GT(ef, 0.0); // float storage really is float
 }
 
+TEST(BSpline, InterleavedLinesEqualOneLineAtATime)
+{
+  // DirectTransformLines (the 3D transform's lines across x, 16 at a time) performs each line's
+  // operations in the scalar order: bit-identical to DirectTransformLine, short lines (horizon
+  // beyond the mirror period) and long ones, one pole and two.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int degree : { 3, 5 })
+    for (std::size_t n : { 2, 3, 5, 40, 700 })
+    {
+      const std::size_t W = 13;
+      std::vector<double> lanes(n * W);
+      for (double& v : lanes)
+        v = u(rng);
+      std::vector<std::vector<double>> lines(W, std::vector<double>(n));
+      for (std::size_t w = 0; w < W; ++w)
+        for (std::size_t k = 0; k < n; ++k)
+          lines[w][k] = lanes[k * W + w];
+      bspline::DirectTransformLines(lanes.data(), n, W, bspline::Poles(degree));
+      for (std::size_t w = 0; w < W; ++w)
+      {
+        bspline::DirectTransformLine(lines[w].data(), n, bspline::Poles(degree));
+        for (std::size_t k = 0; k < n; ++k)
+          ASSERT_EQ(lanes[k * W + w], lines[w][k]) << "degree " << degree << " n " << n << " line " << w;
+      }
+    }
+  // The 3D transform with partial tiles (37 = 2 x 16 + 5) against the lines one by one.
+  const pyramid::Dims dims{ { 37, 23, 19 } };
+  std::vector<float> v(37 * 23 * 19);
+  for (float& x : v)
+    x = static_cast<float>(u(rng));
+  std::vector<float> ref = v;
+  const std::size_t stride[3] = { 1, 37, 37 * 23 };
+  for (int a = 0; a < 3; ++a)
+  {
+    const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    std::vector<double> line(dims[a]);
+    for (std::size_t j = 0; j < dims[c]; ++j)
+      for (std::size_t i = 0; i < dims[b]; ++i)
+      {
+        float* p = ref.data() + i * stride[b] + j * stride[c];
+        for (std::size_t k = 0; k < dims[a]; ++k)
+          line[k] = p[k * stride[a]];
+        bspline::DirectTransformLine(line.data(), dims[a], bspline::Poles(3));
+        for (std::size_t k = 0; k < dims[a]; ++k)
+          p[k * stride[a]] = static_cast<float>(line[k]);
+      }
+  }
+  bspline::DirectTransform3D(v.data(), dims, 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    ASSERT_EQ(v[i], ref[i]) << i;
+}
+
 TEST(BSpline, BadDegree)
 {
   EXPECT_THROW(bspline::Value(12, 0.0), std::invalid_argument);
