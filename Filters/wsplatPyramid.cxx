@@ -16,14 +16,14 @@ namespace pyramid
 
 namespace
 {
-/// Apply a line operator along `axis`: in has dims `din`, out gets dims din with din[axis] = nOut.
-template <class T, class Op>
-std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, std::size_t nOut, Op op,
-  const ParallelFor& pf)
+/// Apply a line operator along `axis`: in has dims `din`, out (allocated) dims din with din[axis]
+/// = nOut; each result v goes into its element e by store(e, v).
+template <class T, class Op, class Store>
+void AlongAxisInto(const std::vector<T>& in, const Dims& din, int axis, std::size_t nOut, Op op,
+  const ParallelFor& pf, std::vector<T>& out, Store store)
 {
   Dims dout = din;
   dout[axis] = nOut;
-  std::vector<T> out(dout[0] * dout[1] * dout[2]);
   const std::size_t sin[3] = { 1, din[0], din[0] * din[1] };
   const std::size_t sout[3] = { 1, dout[0], dout[0] * dout[1] };
   // Neighbouring lines start at neighbouring addresses (x fastest unless the lines run along x), so
@@ -51,10 +51,10 @@ std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, st
           op(a.data() + w * nIn, b.data() + w * nOut);
         for (std::size_t k = 0; k < nOut; ++k)
           for (std::size_t w = 0; w < W; ++w)
-            q[k * sout[axis] + w] = static_cast<T>(b[w * nOut + k]);
+            store(q[k * sout[axis] + w], b[w * nOut + k]);
       }
     });
-    return out;
+    return;
   }
   RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
     std::vector<double> a(nIn), b(nOut);
@@ -70,10 +70,21 @@ std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, st
       op(a.data(), b.data());
       for (std::size_t k = 0; k < nOut; ++k)
       {
-        q[k * sout[axis]] = static_cast<T>(b[k]);
+        store(q[k * sout[axis]], b[k]);
       }
     }
   });
+}
+
+/// Apply a line operator along `axis`: in has dims `din`, out gets dims din with din[axis] = nOut.
+template <class T, class Op>
+std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, std::size_t nOut, Op op,
+  const ParallelFor& pf)
+{
+  Dims dout = din;
+  dout[axis] = nOut;
+  std::vector<T> out(dout[0] * dout[1] * dout[2]);
+  AlongAxisInto(in, din, axis, nOut, op, pf, out, [](T& e, double v) { e = static_cast<T>(v); });
   return out;
 }
 } // namespace
@@ -127,13 +138,17 @@ void Reduce3D(const Level<T>& fine, const std::array<bool, 3>& reduce, const Dom
   coarse.Approximation = std::move(cur);
 }
 
+namespace
+{
+/// EXPAND of `coarse` onto `target`; with `subtractFrom` set, the result is subtracted from it in
+/// the last pass (element by element, rounded to T first, as a separate subtraction would) instead
+/// of being returned, so that no full-size array is allocated for it.
 template <class T>
-std::vector<T> Expand3D(const Level<T>& coarse, const std::array<AxisLattice, 3>& target, int degree,
-  const ParallelFor& pf)
+std::vector<T> ExpandOrSubtract(const Level<T>& coarse, const std::array<AxisLattice, 3>& target, int degree,
+  const ParallelFor& pf, std::vector<T>* subtractFrom)
 {
   const Filters f(degree);
-  std::vector<T> cur = coarse.Approximation;
-  Dims d = coarse.Size;
+  int last = -1;
   for (int axis = 0; axis < 3; ++axis)
   {
     const AxisLattice from = coarse.Axis(axis), to = target[axis];
@@ -149,10 +164,39 @@ std::vector<T> Expand3D(const Level<T>& coarse, const std::array<AxisLattice, 3>
     {
       throw std::invalid_argument("Expand3D: the target lattice must be one step finer");
     }
-    cur = AlongAxis(cur, d, axis, to.Count, [&](const double* a, double* b) { ExpandLine(from, a, to, b, f); }, pf);
+    last = axis;
+  }
+  std::vector<T> cur = coarse.Approximation;
+  Dims d = coarse.Size;
+  for (int axis = 0; axis <= last; ++axis)
+  {
+    const AxisLattice from = coarse.Axis(axis), to = target[axis];
+    if (from.Log2Step == to.Log2Step)
+      continue;
+    auto op = [&](const double* a, double* b) { ExpandLine(from, a, to, b, f); };
+    if (axis == last && subtractFrom)
+    {
+      AlongAxisInto(cur, d, axis, to.Count, op, pf, *subtractFrom, [](T& e, double v) { e -= static_cast<T>(v); });
+      return {};
+    }
+    cur = AlongAxis(cur, d, axis, to.Count, op, pf);
     d[axis] = to.Count;
   }
+  if (subtractFrom)
+  {
+    for (std::size_t i = 0; i < cur.size(); ++i)
+      (*subtractFrom)[i] -= cur[i];
+    return {};
+  }
   return cur;
+}
+} // namespace
+
+template <class T>
+std::vector<T> Expand3D(const Level<T>& coarse, const std::array<AxisLattice, 3>& target, int degree,
+  const ParallelFor& pf)
+{
+  return ExpandOrSubtract<T>(coarse, target, degree, pf, nullptr);
 }
 
 int MaximumLevels(const Dims& size)
@@ -228,11 +272,7 @@ std::vector<Level<T>> Build(const S* samples, const Dims& size, const BuildOptio
     if (options.ComputeDetails)
     {
       fine.Detail = Embed(fine.Approximation, fine.Lattice(), detail);
-      const std::vector<T> e = Expand3D(coarse, detail, options.Degree, options.Parallel);
-      for (std::size_t i = 0; i < e.size(); ++i)
-      {
-        fine.Detail[i] -= e[i];
-      }
+      ExpandOrSubtract<T>(coarse, detail, options.Degree, options.Parallel, &fine.Detail);
     }
     progress((j + 1.5) / (levels + 1));
   }
