@@ -213,6 +213,40 @@ double GridKernel(int ng, double x0, double x1)
 
 
 /**
+ * Where the X-ray's energy lies (level 0's axis projections, squared): its centre and spread per
+ * lattice axis, each axis from the two planes that hold it (the middle of the level and its half
+ * size where the planes have no energy).
+ */
+void EnergyCentreAndSpread(const std::array<Plane, 3>& planes0, const std::array<std::size_t, 3>& size0,
+  glm::dvec3& energyCentre, glm::dvec3& energySpread)
+{
+  glm::dvec3 mean(0.0), second(0.0), weight(0.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    const Plane& p = planes0[a];
+    const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+    for (long long j = 0; j < p.Nv; ++j)
+      for (long long i = 0; i < p.Nu; ++i)
+      {
+        const double v = p.Values[static_cast<std::size_t>(i + p.Nu * j)], w = v * v;
+        const double u = static_cast<double>(p.Fu + i), t = static_cast<double>(p.Fv + j);
+        mean[U] += w * u;
+        second[U] += w * u * u;
+        weight[U] += w;
+        mean[V] += w * t;
+        second[V] += w * t * t;
+        weight[V] += w;
+      }
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    const double centre = 0.5 * (static_cast<double>(size0[i]) - 1.0);
+    energyCentre[i] = weight[i] > 0 ? mean[i] / weight[i] : centre;
+    energySpread[i] = weight[i] > 0 ? std::sqrt(std::max(0.0, second[i] / weight[i] - energyCentre[i] * energyCentre[i])) : centre;
+  }
+}
+
+/**
  * Distributed Build: agree on each plane's lattice window (first index min, end max), widen every
  * process's plane to it and sum, giving the planes of the whole volume, and the whole levels'
  * steps and sizes. Empty pieces join with empty windows.
@@ -356,34 +390,8 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
     for (int j = 0; j < L; ++j)
       this->Firsts[j][2] = first[j] < 1e299 ? static_cast<long long>(first[j]) : 0;
   }
-  // Where the X-ray's energy lies (level 0's axis projections, squared): its centre and spread
-  // per lattice axis, each axis from the two planes that hold it (PerspectiveError).
-  {
-    glm::dvec3 mean(0.0), second(0.0), weight(0.0);
-    for (int a = 0; a < 3; ++a)
-    {
-      const Plane& p = planes[0][a];
-      const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
-      for (long long j = 0; j < p.Nv; ++j)
-        for (long long i = 0; i < p.Nu; ++i)
-        {
-          const double v = p.Values[static_cast<std::size_t>(i + p.Nu * j)], w = v * v;
-          const double u = static_cast<double>(p.Fu + i), t = static_cast<double>(p.Fv + j);
-          mean[U] += w * u;
-          second[U] += w * u * u;
-          weight[U] += w;
-          mean[V] += w * t;
-          second[V] += w * t * t;
-          weight[V] += w;
-        }
-    }
-    for (int i = 0; i < 3; ++i)
-    {
-      const double centre = 0.5 * (static_cast<double>(this->Sizes[0][i]) - 1.0);
-      this->EnergyCentre[i] = weight[i] > 0 ? mean[i] / weight[i] : centre;
-      this->EnergySpread[i] = weight[i] > 0 ? std::sqrt(std::max(0.0, second[i] / weight[i] - this->EnergyCentre[i] * this->EnergyCentre[i])) : centre;
-    }
-  }
+  // Where the X-ray's energy lies (PerspectiveError).
+  EnergyCentreAndSpread(planes[0], this->Sizes[0], this->EnergyCentre, this->EnergySpread);
   RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
     {
@@ -426,28 +434,10 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
     }
   });
   // The face sheets of every level (the planes' spectra below are tapered next to the faces).
-  this->Faces.assign(L, FaceSheets());
-  for (int j = 0; j < L; ++j)
-  {
-    for (int a = 0; a < 3; ++a)
-      this->Faces[j].Zone[a] = std::min<int>(FaceZone, static_cast<int>(this->Sizes[j][a] / 4));
-  }
-  if (distributed)
-  {
-    for (int j = 0; j < L; ++j)
-    {
-      const long long z0 = levels[j].First[2] - planes[j][0].Fv;
-      FaceSheetSpectra(levels[j], this->Sizes[j], z0, this->Faces[j].Zone, &sum, this->Faces[j].Power, this->Faces[j].P);
-    }
-  }
-  else
-  {
-    RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
-      for (std::size_t j = b; j < e; ++j)
-        FaceSheetSpectra(levels[j], this->Sizes[j], 0, this->Faces[j].Zone, nullptr, this->Faces[j].Power,
-          this->Faces[j].P);
-    });
-  }
+  std::vector<long long> zOffsets(L, 0);
+  for (int j = 0; j < L && distributed; ++j)
+    zOffsets[j] = levels[j].First[2] - planes[j][0].Fv; // this process's first slice in the whole level
+  this->BuildFaceSheets(levels, zOffsets, distributed ? &sum : nullptr, pf);
   RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
     {
@@ -465,41 +455,8 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       }
     }
   });
-  // The low band of the level-0 spectrum in 3D, from the 3D FFT of level 2 (or the coarsest).
-  {
-    const int s = std::min(2, L - 1);
-    // Distributed: slices are placed at their index in the whole level (z window of the plane
-    // along x starts at the whole level's first slice).
-    const long long z0 = distributed ? levels[s].First[2] - planes[s][0].Fv : 0;
-    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P, distributed ? &this->Sizes[s] : nullptr, z0,
-      distributed ? &sum : nullptr);
-    this->LowBand.Log2 = this->Log2Step[s];
-    // Every frequency exactly when level 0 fits 64^3 (block estimates of larger volumes leak the
-    // low-frequency peak of a smooth object into the mid band through their windows, which
-    // overstates its loss: the isotropic spectrum is used there instead).
-    this->FullBand.Power.clear();
-    if (this->Sizes[0][0] <= 64 && this->Sizes[0][1] <= 64 && this->Sizes[0][2] <= 64)
-    {
-      const long long zf = distributed ? levels[0].First[2] - planes[0][0].Fv : 0;
-      PowerSpectrum3D(levels[0], this->FullBand.Power, this->FullBand.P, distributed ? &this->Sizes[0] : nullptr, zf,
-        distributed ? &sum : nullptr);
-    }
-  }
-  // The spectral loss of the axis views, the denominator of every view's truncation ratio.
-  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
-  this->AxisLoss.assign(L, { { 0, 0, 0 } });
-  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i)
-    {
-      const int j = static_cast<int>(i / 3), a = static_cast<int>(i % 3);
-      if (j > 0)
-      {
-        const ScreenFrame f =
-          FrameFromDirectionUp(glm::normalize(A0[a]), glm::normalize(A0[a == 1 ? 0 : 1]));
-        this->AxisLoss[j][a] = this->SpectralLoss(j, f);
-      }
-    }
-  });
+  // The 3D spectra (low band, small volumes' full band) and the axis views' spectral losses.
+  this->BuildBands(levels, zOffsets, distributed ? &sum : nullptr, pf);
 }
 
 double ErrorModel::AxisTruncation(int j, int a) const

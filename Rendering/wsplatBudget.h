@@ -231,6 +231,13 @@ private:
   };
   std::vector<FaceSheets> Faces;
   double PlaneDensity(int level, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const;
+  /// Faces of every level (zOffsets: each level's first slice here in the whole level; sum set when
+  /// distributed: every process must call it).
+  void BuildFaceSheets(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
+    const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf);
+  /// LowBand, FullBand and AxisLoss (after the faces and the radial spectra; the same arguments).
+  void BuildBands(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
+    const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf);
   // |beta^n(x)|^2 and the Gram symbol A(x) = sum_k |beta^n(x + 2 pi k)|^2 tabulated on [0, Range]
   // (even functions; linear interpolation, direct evaluation beyond), for the quadratures above.
   struct Tables

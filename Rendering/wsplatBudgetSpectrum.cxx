@@ -315,6 +315,72 @@ double ErrorModel::Tables::A(double x) const
   return this->Gram[k] + (t - k) * (this->Gram[k + 1] - this->Gram[k]);
 }
 
+void ErrorModel::BuildFaceSheets(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
+  const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf)
+{
+  const int L = static_cast<int>(levels.size());
+  this->Faces.assign(L, FaceSheets());
+  for (int j = 0; j < L; ++j)
+  {
+    for (int a = 0; a < 3; ++a)
+      this->Faces[j].Zone[a] = std::min<int>(FaceZone, static_cast<int>(this->Sizes[j][a] / 4));
+  }
+  if (sum)
+  {
+    for (int j = 0; j < L; ++j)
+    {
+      FaceSheetSpectra(levels[j], this->Sizes[j], zOffsets[j], this->Faces[j].Zone, sum, this->Faces[j].Power,
+        this->Faces[j].P);
+    }
+  }
+  else
+  {
+    RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
+      for (std::size_t j = b; j < e; ++j)
+        FaceSheetSpectra(levels[j], this->Sizes[j], 0, this->Faces[j].Zone, nullptr, this->Faces[j].Power,
+          this->Faces[j].P);
+    });
+  }
+}
+
+void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
+  const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf)
+{
+  const int L = static_cast<int>(levels.size());
+  // The low band of the level-0 spectrum in 3D, from the 3D FFT of level 2 (or the coarsest).
+  {
+    const int s = std::min(2, L - 1);
+    // Distributed: slices are placed at their index in the whole level (z window of the plane
+    // along x starts at the whole level's first slice).
+    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P, sum ? &this->Sizes[s] : nullptr, zOffsets[s], sum);
+    this->LowBand.Log2 = this->Log2Step[s];
+    // Every frequency exactly when level 0 fits 64^3 (block estimates of larger volumes leak the
+    // low-frequency peak of a smooth object into the mid band through their windows, which
+    // overstates its loss: the isotropic spectrum is used there instead).
+    this->FullBand.Power.clear();
+    if (this->Sizes[0][0] <= 64 && this->Sizes[0][1] <= 64 && this->Sizes[0][2] <= 64)
+    {
+      PowerSpectrum3D(levels[0], this->FullBand.Power, this->FullBand.P, sum ? &this->Sizes[0] : nullptr, zOffsets[0],
+        sum);
+    }
+  }
+  // The spectral loss of the axis views, the denominator of every view's truncation ratio.
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  this->AxisLoss.assign(L, { { 0, 0, 0 } });
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const int j = static_cast<int>(i / 3), a = static_cast<int>(i % 3);
+      if (j > 0)
+      {
+        const ScreenFrame f =
+          FrameFromDirectionUp(glm::normalize(A0[a]), glm::normalize(A0[a == 1 ? 0 : 1]));
+        this->AxisLoss[j][a] = this->SpectralLoss(j, f);
+      }
+    }
+  });
+}
+
 double ErrorModel::SpectrumAt(const glm::dvec3& nu) const
 {
   // |F0(nu)|^2 = |C0^(nu)|^2 |beta^(nu)|^2. Inside the band of the coarse level s (90 % of its
