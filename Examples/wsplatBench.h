@@ -39,6 +39,9 @@ struct RotateOptions
   /// VTK's default camera (ResetCamera: perspective, 30 degrees, the bounding sphere in view), every
   /// level once perspective and once with ParallelProjectionOn on the same camera path.
   bool VtkCamera = false;
+  /// Write each row's first frame (the mapper's float projection) as OUTPUT/first_<row>.vti, to
+  /// compare the still frames of two builds.
+  bool SaveFirst = false;
   std::string Output = "wsplat-bench";
 };
 

@@ -17,6 +17,7 @@
 #include "vtkSmartPointer.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkXMLImageDataWriter.h"
 
 #include "vtkWaveletSplatVolumeMapper.h"
 #include "wsplatIO.h"
@@ -24,6 +25,7 @@
 #include "wsplatViewGeometry.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -209,6 +211,17 @@ void RunOurs(const RotateOptions& o, const Scene& s, int level, std::vector<Rota
   win->Render(); // the pyramid is built here (once per volume; reported as the first frame)
   win->WaitForCompletion();
   const double firstFrame = std::chrono::duration<double>(Clock::now() - first).count();
+  if (o.SaveFirst && m->GetLastProjection())
+  {
+    std::string name = s.Name + "_level" + std::to_string(level) + (defaultCamera >= 0 ? "_cam" + std::to_string(defaultCamera) : "");
+    for (char& ch : name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '.')
+        ch = '_';
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetFileName((o.Output + "/first_" + name + ".vti").c_str());
+    w->SetInputData(m->GetLastProjection());
+    w->Write();
+  }
   std::vector<double> mapper, setup, splat, filters, display;
   const std::vector<double> wall = Rotate(win, ren, o.Frames, o.MaxSeconds, [&] {
     mapper.push_back(m->GetLastFrameSeconds());

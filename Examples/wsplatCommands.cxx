@@ -347,7 +347,7 @@ int CmdBench(int argc, char** argv)
     "wsplat bench [--size M[,M...]] [--screen N[,N...]] [--phantom blobs,ellipsoid]\n"
     "                    [--cone-beam D[,D...]] [--output DIR] [--quick] [--repeats K]\n"
     "       wsplat bench --rotate [--size M[,M...]] [--input FILE[,FILE...]] [--levels J[,J...]]\n"
-    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D | --vtk-camera] [--output DIR]",
+    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D | --vtk-camera] [--save-first] [--output DIR]",
     "Renders a Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this\n"
     "mapper's Method 2 at levels 0-4, h in {0.25, 0.5, 1, 2}, n_g in {0, 1, 3}, with Method 1, with\n"
     "vtkImageReslice thick-slab SUM (trapezoid; linear, cubic, B-spline interpolation; sample distances\n"
@@ -372,7 +372,8 @@ int CmdBench(int argc, char** argv)
     "form (blobs) and the first frame of the fresh pipeline (pyramid included). --perspective D: a\n"
     "perspective camera D volume widths away; --vtk-camera: VTK's default camera (ResetCamera,\n"
     "perspective, 30 degrees), every level once perspective and once with ParallelProjectionOn.\n"
-    "Writes DIR/rotate.csv and rotate.md. Needs X (xvfb-run).\n");
+    "Writes DIR/rotate.csv and rotate.md (--save-first: also DIR/first_<scene>_level<J>.vti, the first\n"
+    "frame's float line integrals, to compare two builds). Needs X (xvfb-run).\n");
   c.Value("--size", "M[,M...]", "volume sizes (default 128; --rotate: 128,256)")
     .Value("--screen", "N[,N...]", "screen sizes (default 512; --rotate: one)")
     .Value("--phantom", "LIST", "blobs and/or ellipsoid (default blobs)")
@@ -386,7 +387,8 @@ int CmdBench(int argc, char** argv)
     .Value("--frames", "F", "--rotate: timed frames (default 24)")
     .Flag("--no-gpu", "--rotate: leave out the GPU mapper")
     .Value("--perspective", "D", "--rotate: a perspective camera D volume widths away, 30 degrees (default parallel)")
-    .Flag("--vtk-camera", "--rotate: VTK's default camera, perspective and ParallelProjectionOn rows per level");
+    .Flag("--vtk-camera", "--rotate: VTK's default camera, perspective and ParallelProjectionOn rows per level")
+    .Flag("--save-first", "--rotate: also write each row's first frame (float line integrals) as DIR/first_<row>.vti");
   if (!c.Parse(argc, argv, 2))
   {
     return 0;
@@ -402,6 +404,7 @@ int CmdBench(int argc, char** argv)
     r.GPU = !c.Has("--no-gpu");
     r.Perspective = c.Double("--perspective", 0);
     r.VtkCamera = c.Has("--vtk-camera");
+    r.SaveFirst = c.Has("--save-first");
     c.Excludes("--vtk-camera", { "--perspective" }, "it sets its own camera");
     if (c.Has("--perspective") && !(r.Perspective >= 1 && r.Perspective <= 1000))
     {
@@ -425,7 +428,7 @@ int CmdBench(int argc, char** argv)
     }
     return RunRotateBench(r);
   }
-  for (const char* only : { "--input", "--levels", "--frames", "--no-gpu", "--perspective", "--vtk-camera" })
+  for (const char* only : { "--input", "--levels", "--frames", "--no-gpu", "--perspective", "--vtk-camera", "--save-first" })
   {
     if (c.Has(only))
     {

@@ -27,8 +27,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <new>
 #include <type_traits>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -66,8 +69,57 @@ bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where, double& maxAbs)
   return false;
 }
 
+/**
+ * Coefficient arrays handed to VTK without a copy: the level's std::vector moves into a holder
+ * kept here under its data pointer, and the vtkDataArray frees it through ReleaseAdopted (VTK's
+ * free callback gets only the pointer). Thread-safe; the table is never destroyed, so arrays that
+ * outlive static destruction still free safely.
+ */
+std::mutex& AdoptedMutex()
+{
+  static std::mutex* m = new std::mutex;
+  return *m;
+}
+std::unordered_map<const void*, std::shared_ptr<void>>& Adopted()
+{
+  static auto* table = new std::unordered_map<const void*, std::shared_ptr<void>>;
+  return *table;
+}
+void ReleaseAdopted(void* data)
+{
+  std::shared_ptr<void> holder; // destroyed after the lock is released
+  std::lock_guard<std::mutex> lock(AdoptedMutex());
+  auto it = Adopted().find(data);
+  if (it != Adopted().end())
+  {
+    holder = std::move(it->second);
+    Adopted().erase(it);
+  }
+}
+
+/// arr takes the values of v (left empty) without copying them.
+template <class T, class A>
+void AdoptValues(A* arr, std::vector<T>& v)
+{
+  if (v.empty())
+  {
+    arr->SetNumberOfTuples(0);
+    return;
+  }
+  auto holder = std::make_shared<std::vector<T>>(std::move(v));
+  T* data = holder->data();
+  const vtkIdType n = static_cast<vtkIdType>(holder->size());
+  {
+    std::lock_guard<std::mutex> lock(AdoptedMutex());
+    Adopted()[data] = std::move(holder);
+  }
+  arr->SetArray(data, n, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  arr->SetArrayFreeFunction(ReleaseAdopted);
+}
+
+/// The image of one level's coefficients; `values` moves into it (left empty).
 template <class T>
-vtkSmartPointer<vtkImageData> MakeImage(const std::vector<T>& values, const std::array<wsplat::pyramid::AxisLattice, 3>& lattice,
+vtkSmartPointer<vtkImageData> MakeImage(std::vector<T>& values, const std::array<wsplat::pyramid::AxisLattice, 3>& lattice,
   const std::array<std::vector<double>, 3>& fraction, const double origin[3], const double spacing[3],
   vtkMatrix3x3* direction, int level, int degree, int role)
 {
@@ -87,19 +139,10 @@ vtkSmartPointer<vtkImageData> MakeImage(const std::vector<T>& values, const std:
   img->SetOrigin(o);
   img->SetSpacing(spacing);
   img->SetDirectionMatrix(direction);
-  vtkSmartPointer<vtkDataArray> arr;
-  if (std::is_same<T, float>::value)
-  {
-    arr = vtkSmartPointer<vtkFloatArray>::New();
-  }
-  else
-  {
-    arr = vtkSmartPointer<vtkDoubleArray>::New();
-  }
+  using ArrayType = typename std::conditional<std::is_same<T, float>::value, vtkFloatArray, vtkDoubleArray>::type;
+  auto arr = vtkSmartPointer<ArrayType>::New();
   arr->SetName("Coefficients");
-  arr->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-  T* dst = static_cast<T*>(arr->GetVoidPointer(0));
-  std::copy(values.begin(), values.end(), dst);
+  AdoptValues(arr.GetPointer(), values);
   img->GetPointData()->SetScalars(arr);
   auto tag = [&](const char* name, int v) {
     auto a = vtkSmartPointer<vtkIntArray>::New();
@@ -414,7 +457,7 @@ int vtkSplineWaveletPyramid::RequestData(
         sp[a] = spacing[a] * std::ldexp(1.0, levels[j].Log2Step[a]);
       }
       const double cell = sp[0] * sp[1] * sp[2];
-      // Each array is released once its image holds a copy: at most one array is held twice.
+      // Each array moves into its image (no copy).
       this->Internal->ApproximationEnergy.push_back(cell *
         wsplat::pyramid::SplineEnergy(levels[j].Approximation, levels[j].Lattice(), domain, this->SplineDegree, opt.Parallel));
       if (j == 0)
@@ -423,7 +466,6 @@ int vtkSplineWaveletPyramid::RequestData(
       }
       auto img = MakeImage<T>(levels[j].Approximation, levels[j].Lattice(), levels[j].Fraction, origin, sp,
         direction, static_cast<int>(j), this->SplineDegree, 0);
-      std::vector<T>().swap(levels[j].Approximation);
       output->SetBlock(block, img);
       output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
       ++block;
@@ -433,7 +475,6 @@ int vtkSplineWaveletPyramid::RequestData(
           wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailLattice(), domain, this->SplineDegree, opt.Parallel));
         auto det = MakeImage<T>(levels[j].Detail, levels[j].DetailLattice(), levels[j].Fraction, origin, sp,
           direction, static_cast<int>(j), this->SplineDegree, 1);
-        std::vector<T>().swap(levels[j].Detail);
         output->SetBlock(block, det);
         output->GetMetaData(block)->Set(
           vtkCompositeDataSet::NAME(), ("detail_" + std::to_string(j)).c_str());

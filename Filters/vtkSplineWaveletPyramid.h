@@ -31,6 +31,11 @@
  * is refused with an error (no output). Threaded with vtkSMPTools (results
  * do not depend on the number of threads); reports progress; honours
  * AbortExecute between levels. Does not stream: the whole extent is used.
+ * Memory: the build peaks at about 8 bytes per input voxel beside the input
+ * itself (float levels: level 0 and its detail; the coarser levels add 1/7;
+ * the coefficient arrays are handed to the output without a copy), measured
+ * 12.8-14.5 bytes per voxel for a whole `wsplat render` of a float input of
+ * 384^3-1024^3 (docs/performance.md); about 25-40 ns per voxel on 2 cores.
  *
  * @sa vtkImageBSplineCoefficients vtkWaveletSplatVolumeMapper
  */

@@ -16,61 +16,54 @@ namespace pyramid
 
 namespace
 {
-/// Apply a line operator along `axis`: in has dims `din`, out (allocated) dims din with din[axis]
-/// = nOut; each result v goes into its element e by store(e, v).
+/// Apply an operator on AxisStep::Lanes interleaved lines (in[k * Lanes + w] -> out[i * Lanes + w])
+/// along `axis`: in has dims `din`, out (allocated) dims din with din[axis] = nOut; each result v
+/// goes into its element e by store(e, v). The lines of a tile are neighbours across x (across y
+/// for lines along x), so every gather and scatter reads and writes runs of neighbouring addresses.
 template <class T, class Op, class Store>
-void AlongAxisInto(const std::vector<T>& in, const Dims& din, int axis, std::size_t nOut, Op op,
-  const ParallelFor& pf, std::vector<T>& out, Store store)
+void AlongAxisInto(const T* in, const Dims& din, int axis, std::size_t nOut, Op op,
+  const ParallelFor& pf, T* out, Store store)
 {
+  constexpr std::size_t lanes = AxisStep::Lanes;
   Dims dout = din;
   dout[axis] = nOut;
   const std::size_t sin[3] = { 1, din[0], din[0] * din[1] };
   const std::size_t sout[3] = { 1, dout[0], dout[0] * dout[1] };
-  // Neighbouring lines start at neighbouring addresses (x fastest unless the lines run along x), so
-  // the lines of a chunk share their cache lines.
-  const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-  const std::size_t lines = din[a1] * din[a2];
-  const std::size_t chunk = 64, chunks = (lines + chunk - 1) / chunk;
-  const std::size_t nIn = din[axis];
-  if (axis != 0)
-  {
-    // Lines across x: tiles of 16 neighbouring lines gathered and scattered together, so that every
-    // read and write is a run along x (the operator still runs one line at a time).
-    const std::size_t lanes = 16, nx = din[0], tilesX = (nx + lanes - 1) / lanes;
-    RunParallel(pf, tilesX * din[a2], [&](std::size_t t0, std::size_t t1) {
-      std::vector<double> a(lanes * nIn), b(lanes * nOut);
-      for (std::size_t tile = t0; tile < t1; ++tile)
+  const int across = axis == 0 ? 1 : 0, other = axis == 2 ? 1 : 2;
+  const std::size_t nIn = din[axis], width = din[across], tiles = (width + lanes - 1) / lanes;
+  RunParallel(pf, tiles * din[other], [&](std::size_t t0, std::size_t t1) {
+    std::vector<double> a(lanes * nIn, 0.0), b(lanes * nOut);
+    for (std::size_t tile = t0; tile < t1; ++tile)
+    {
+      const std::size_t w0 = (tile % tiles) * lanes, W = std::min(lanes, width - w0), i2 = tile / tiles;
+      const T* p = in + w0 * sin[across] + i2 * sin[other];
+      T* q = out + w0 * sout[across] + i2 * sout[other];
+      if (W < lanes)
+        std::fill(a.begin(), a.end(), 0.0);
+      if (axis == 0)
       {
-        const std::size_t x0 = (tile % tilesX) * lanes, W = std::min(lanes, nx - x0), i2 = tile / tilesX;
-        const T* p = in.data() + x0 + i2 * sin[a2];
-        T* q = out.data() + x0 + i2 * sout[a2];
+        for (std::size_t w = 0; w < W; ++w)
+          for (std::size_t k = 0; k < nIn; ++k)
+            a[k * lanes + w] = static_cast<double>(p[w * sin[across] + k]);
+      }
+      else
+      {
         for (std::size_t k = 0; k < nIn; ++k)
           for (std::size_t w = 0; w < W; ++w)
-            a[w * nIn + k] = static_cast<double>(p[k * sin[axis] + w]);
-        for (std::size_t w = 0; w < W; ++w)
-          op(a.data() + w * nIn, b.data() + w * nOut);
-        for (std::size_t k = 0; k < nOut; ++k)
-          for (std::size_t w = 0; w < W; ++w)
-            store(q[k * sout[axis] + w], b[w * nOut + k]);
-      }
-    });
-    return;
-  }
-  RunParallel(pf, chunks, [&](std::size_t c0, std::size_t c1) {
-    std::vector<double> a(nIn), b(nOut);
-    for (std::size_t line = c0 * chunk; line < std::min(lines, c1 * chunk); ++line)
-    {
-      const std::size_t i1 = line % din[a1], i2 = line / din[a1];
-      const T* p = in.data() + i1 * sin[a1] + i2 * sin[a2];
-      T* q = out.data() + i1 * sout[a1] + i2 * sout[a2];
-      for (std::size_t k = 0; k < nIn; ++k)
-      {
-        a[k] = static_cast<double>(p[k * sin[axis]]);
+            a[k * lanes + w] = static_cast<double>(p[k * sin[axis] + w]);
       }
       op(a.data(), b.data());
-      for (std::size_t k = 0; k < nOut; ++k)
+      if (axis == 0)
       {
-        store(q[k * sout[axis]], b[k]);
+        for (std::size_t w = 0; w < W; ++w)
+          for (std::size_t k = 0; k < nOut; ++k)
+            store(q[w * sout[across] + k], b[k * lanes + w]);
+      }
+      else
+      {
+        for (std::size_t k = 0; k < nOut; ++k)
+          for (std::size_t w = 0; w < W; ++w)
+            store(q[k * sout[axis] + w], b[k * lanes + w]);
       }
     }
   });
@@ -84,7 +77,7 @@ std::vector<T> AlongAxis(const std::vector<T>& in, const Dims& din, int axis, st
   Dims dout = din;
   dout[axis] = nOut;
   std::vector<T> out(dout[0] * dout[1] * dout[2]);
-  AlongAxisInto(in, din, axis, nOut, op, pf, out, [](T& e, double v) { e = static_cast<T>(v); });
+  AlongAxisInto(in.data(), din, axis, nOut, op, pf, out.data(), [](T& e, double v) { e = static_cast<T>(v); });
   return out;
 }
 } // namespace
@@ -115,7 +108,8 @@ void Reduce3D(const Level<T>& fine, const std::array<bool, 3>& reduce, const Dom
   Level<T>& coarse, const ParallelFor& pf)
 {
   const Filters f(degree);
-  std::vector<T> cur = fine.Approximation;
+  std::vector<T> cur; // the first pass reads the fine level itself (no copy of it)
+  const std::vector<T>* src = &fine.Approximation;
   Dims d = fine.Size;
   coarse.First = fine.First;
   coarse.Log2Step = fine.Log2Step;
@@ -128,18 +122,70 @@ void Reduce3D(const Level<T>& fine, const std::array<bool, 3>& reduce, const Dom
     }
     const AxisStep step(f, fine.Axis(axis), domain.Lo[axis], domain.Hi[axis]);
     const std::size_t L = step.Coarse().Count;
-    cur = AlongAxis(cur, d, axis, L, [&](const double* a, double* b) { step.Reduce(a, b); }, pf);
+    cur = AlongAxis(*src, d, axis, L, [&](const double* a, double* b) { step.ReduceLanes(a, b); }, pf);
+    src = &cur;
     d[axis] = L;
     coarse.First[axis] = step.Coarse().First;
     coarse.Log2Step[axis] = step.Coarse().Log2Step;
     coarse.Fraction[axis] = step.CoarseFraction();
   }
   coarse.Size = d;
-  coarse.Approximation = std::move(cur);
+  coarse.Approximation = src == &cur ? std::move(cur) : *src;
 }
 
 namespace
 {
+/**
+ * detail -= EXPAND(coarse) onto `target` when z is expanded, by slabs of fine z-slices: each slab
+ * expands in x and y only the coarse slices its z pass reads, so the temporaries are a few slices
+ * (not half the volume). Every element gets the operations and roundings of the whole-volume
+ * passes, so the result is the same to the last bit.
+ */
+template <class T>
+void SubtractExpandedBySlabs(const Level<T>& coarse, const std::array<AxisLattice, 3>& target, const Filters& f,
+  const ParallelFor& pf, std::vector<T>& detail)
+{
+  const long long R = static_cast<long long>(f.TwoScale.size() / 2);
+  const AxisLattice cz = coarse.Axis(2), tz = target[2];
+  const std::size_t slab = 32, plane = coarse.Size[0] * coarse.Size[1];
+  const std::size_t fineSlice = target[0].Count * target[1].Count;
+  auto floorDiv2 = [](long long a) { return a >= 0 ? a / 2 : -((-a + 1) / 2); };
+  for (std::size_t k0 = 0; k0 < tz.Count; k0 += slab)
+  {
+    const std::size_t k1 = std::min(tz.Count, k0 + slab);
+    const long long kFirst = tz.First + static_cast<long long>(k0), kLast = tz.First + static_cast<long long>(k1) - 1;
+    // The coarse slices that meet fine slices [kFirst, kLast] (ExpandLanes's l range).
+    const long long l0 = std::max(cz.First, floorDiv2(kFirst - R + 1));
+    const long long l1 = std::min(cz.First + static_cast<long long>(cz.Count) - 1, floorDiv2(kLast + R));
+    const AxisLattice fineZ{ kFirst, k1 - k0, tz.Log2Step };
+    T* out = detail.data() + k0 * fineSlice;
+    if (l1 < l0)
+      continue; // no coarse slice reaches these fine slices: EXPAND is 0 there
+    const AxisLattice coarseZ{ l0, static_cast<std::size_t>(l1 - l0 + 1), cz.Log2Step };
+    Level<T> part;
+    part.First = coarse.First;
+    part.Log2Step = coarse.Log2Step;
+    part.Size = coarse.Size;
+    part.Size[2] = coarseZ.Count;
+    part.First[2] = l0;
+    const std::size_t off = static_cast<std::size_t>(l0 - cz.First) * plane;
+    std::vector<T> cur(coarse.Approximation.begin() + static_cast<std::ptrdiff_t>(off),
+      coarse.Approximation.begin() + static_cast<std::ptrdiff_t>(off + coarseZ.Count * plane));
+    Dims d = part.Size;
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      const AxisLattice from = part.Axis(axis), to = target[axis];
+      if (from.Log2Step == to.Log2Step)
+        continue;
+      cur = AlongAxis(cur, d, axis, to.Count, [&](const double* a, double* b) { ExpandLanes(from, a, to, b, f); }, pf);
+      d[axis] = to.Count;
+    }
+    AlongAxisInto(cur.data(), d, 2, fineZ.Count,
+      [&](const double* a, double* b) { ExpandLanes(coarseZ, a, fineZ, b, f); }, pf, out,
+      [](T& e, double v) { e -= static_cast<T>(v); });
+  }
+}
+
 /// EXPAND of `coarse` onto `target`; with `subtractFrom` set, the result is subtracted from it in
 /// the last pass (element by element, rounded to T first, as a separate subtraction would) instead
 /// of being returned, so that no full-size array is allocated for it.
@@ -166,6 +212,11 @@ std::vector<T> ExpandOrSubtract(const Level<T>& coarse, const std::array<AxisLat
     }
     last = axis;
   }
+  if (subtractFrom && last == 2)
+  {
+    SubtractExpandedBySlabs(coarse, target, f, pf, *subtractFrom);
+    return {};
+  }
   std::vector<T> cur = coarse.Approximation;
   Dims d = coarse.Size;
   for (int axis = 0; axis <= last; ++axis)
@@ -173,10 +224,11 @@ std::vector<T> ExpandOrSubtract(const Level<T>& coarse, const std::array<AxisLat
     const AxisLattice from = coarse.Axis(axis), to = target[axis];
     if (from.Log2Step == to.Log2Step)
       continue;
-    auto op = [&](const double* a, double* b) { ExpandLine(from, a, to, b, f); };
+    auto op = [&](const double* a, double* b) { ExpandLanes(from, a, to, b, f); };
     if (axis == last && subtractFrom)
     {
-      AlongAxisInto(cur, d, axis, to.Count, op, pf, *subtractFrom, [](T& e, double v) { e -= static_cast<T>(v); });
+      AlongAxisInto(cur.data(), d, axis, to.Count, op, pf, subtractFrom->data(),
+        [](T& e, double v) { e -= static_cast<T>(v); });
       return {};
     }
     cur = AlongAxis(cur, d, axis, to.Count, op, pf);
@@ -299,7 +351,7 @@ double SplineEnergy(const std::vector<T>& c, const std::array<AxisLattice, 3>& l
   const int n = gx.HalfWidth();
   std::vector<double> perSlice(nz, 0.0);
   RunParallel(pf, nz, [&](std::size_t k0, std::size_t k1) {
-    std::vector<double> rows(slice), t(slice), in(nx), out(nx);
+    std::vector<double> rows(slice), t(slice), u(slice), in(nx);
     for (std::size_t k = k0; k < k1; ++k)
     {
       const T* ck = c.data() + k * slice;
@@ -307,8 +359,7 @@ double SplineEnergy(const std::vector<T>& c, const std::array<AxisLattice, 3>& l
       {
         for (std::size_t x = 0; x < nx; ++x)
           in[x] = static_cast<double>(ck[x + nx * y]);
-        gx.Apply(in.data(), out.data());
-        std::copy(out.begin(), out.end(), rows.begin() + static_cast<std::ptrdiff_t>(nx * y));
+        gx.Apply(in.data(), rows.data() + nx * y);
       }
       for (std::size_t y = 0; y < ny; ++y)
       {
@@ -324,18 +375,29 @@ double SplineEnergy(const std::vector<T>& c, const std::array<AxisLattice, 3>& l
             ty[x] += g * r[x];
         }
       }
-      double e = 0;
+      // <T_k, sum_d G_z(k, k + d) c_{k+d}>, the sum over the slice in Partials interleaved partial
+      // sums (a fixed order: the same result for any number of threads).
+      std::fill(u.begin(), u.end(), 0.0);
       for (int d = -n; d <= n; ++d)
       {
         const double g = gz.At(k, d);
         if (g == 0.0)
           continue;
         const T* ckd = c.data() + static_cast<std::size_t>(static_cast<long long>(k) + d) * slice;
-        double dot = 0;
         for (std::size_t i = 0; i < slice; ++i)
-          dot += t[i] * static_cast<double>(ckd[i]);
-        e += g * dot;
+          u[i] += g * static_cast<double>(ckd[i]);
       }
+      constexpr std::size_t Partials = 8;
+      double part[Partials] = {};
+      std::size_t i = 0;
+      for (; i + Partials <= slice; i += Partials)
+        for (std::size_t p = 0; p < Partials; ++p)
+          part[p] += t[i + p] * u[i + p];
+      for (; i < slice; ++i)
+        part[0] += t[i] * u[i];
+      double e = 0;
+      for (double v : part)
+        e += v;
       perSlice[k] = e;
     }
   });

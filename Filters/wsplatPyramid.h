@@ -94,6 +94,12 @@ public:
   const AxisLattice& Coarse() const { return this->CoarseLattice; }
   /// coarse = G_D^-1 A_D fine (Fine().Count values in, Coarse().Count out).
   void Reduce(const double* fine, double* coarse) const;
+  /// Lines handled together by ReduceLanes and ExpandLanes.
+  static constexpr std::size_t Lanes = 16;
+  /// Reduce of Lanes interleaved lines, fine[k * Lanes + w] -> coarse[i * Lanes + w]: every line
+  /// gets Reduce's operations in Reduce's order (the same result to the last bit), vectorised
+  /// across the lines.
+  void ReduceLanes(const double* fine, double* coarse) const;
   /// Share of each coarse basis function's mass inside the domain.
   const std::vector<double>& CoarseFraction() const { return this->Fraction; }
   /// The untied (free) coarse coefficients, and how coefficient i follows them:
@@ -103,6 +109,8 @@ public:
   const std::vector<double>& TieWeights(std::size_t i) const { return this->TieWeightList[i]; }
 
 private:
+  template <std::size_t W>
+  void ReduceInterleaved(const double* fine, double* coarse) const;
   int Degree;
   AxisLattice FineLattice, CoarseLattice;
   std::vector<double> TwoScale;
@@ -122,6 +130,9 @@ private:
  * domain when `fine` holds every fine basis function that meets it.
  */
 void ExpandLine(const AxisLattice& coarse, const double* c, const AxisLattice& fine, double* e, const Filters& f);
+/// ExpandLine of AxisStep::Lanes interleaved lines (c[l * Lanes + w] -> e[i * Lanes + w]), each
+/// with ExpandLine's operations in its order.
+void ExpandLanes(const AxisLattice& coarse, const double* c, const AxisLattice& fine, double* e, const Filters& f);
 
 /// All basis functions of step 2^log2Step that meet the open domain (lo, hi) (level-0 steps).
 AxisLattice LatticeOnDomain(int degree, int log2Step, double lo, double hi);
@@ -147,6 +158,7 @@ private:
   int Degree;
   std::size_t Count;
   std::vector<double> Band; // Count x (2n + 1), [k][t] = G(k, k + t - n)
+  std::vector<double> BandByTap; // the same, (2n + 1) x Count
 };
 
 /// One level of the pyramid (coefficient arrays, x fastest).

@@ -285,57 +285,94 @@ AxisStep::AxisStep(const Filters& f, const AxisLattice& fine, double lo, double 
 
 void AxisStep::Reduce(const double* c, double* out) const
 {
+  this->ReduceInterleaved<1>(c, out);
+}
+
+void AxisStep::ReduceLanes(const double* c, double* out) const
+{
+  this->ReduceInterleaved<Lanes>(c, out);
+}
+
+template <std::size_t W>
+void AxisStep::ReduceInterleaved(const double* c, double* out) const
+{
+  // r = A_D c (the rows, exact at the faces), then r_red = T^T r, L L^T x = r_red on the free
+  // coefficients and c = T x; W lines at once, element w of each step at [.. * W + w].
   const std::size_t L = this->CoarseLattice.Count;
   const long long kFirst = this->FineLattice.First;
   const long long kEnd = kFirst + static_cast<long long>(this->FineLattice.Count);
   for (std::size_t i = 0; i < L; ++i)
   {
     const double* row = this->Rows.data() + i * this->RowWidth;
-    double s = 0.0;
+    double s[W] = {};
     const long long k0 = this->RowFirst[i];
     const int t0 = static_cast<int>(std::max(0LL, kFirst - k0));
     const int t1 = static_cast<int>(std::min<long long>(this->RowWidth, kEnd - k0));
     for (int t = t0; t < t1; ++t)
     {
-      s += row[t] * c[k0 + t - kFirst];
+      const double r = row[t];
+      const double* ct = c + static_cast<std::size_t>(k0 + t - kFirst) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        s[w] += r * ct[w];
     }
-    out[i] = s;
+    for (std::size_t w = 0; w < W; ++w)
+      out[i * W + w] = s[w];
   }
-  // r_red = T^T r, solve L L^T x = r_red on the free coefficients, c = T x.
-  const int w = this->Degree + 1;
+  const int bw = this->Degree + 1;
   const std::size_t F = this->FreeCount;
-  std::vector<double> x(F, 0.0);
+  std::vector<double> x(F * W, 0.0);
   for (std::size_t i = 0; i < L; ++i)
   {
     const auto& wi = this->TieWeightList[i];
     for (std::size_t u = 0; u < wi.size(); ++u)
-      x[this->TieFirstIndex[i] + u] += wi[u] * out[i];
+    {
+      double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        xp[w] += wi[u] * out[i * W + w];
+    }
   }
   for (std::size_t i = 0; i < F; ++i)
   {
-    double s = x[i];
-    for (int t = 1; t < w && static_cast<long long>(i) - t >= 0; ++t)
+    double s[W];
+    for (std::size_t w = 0; w < W; ++w)
+      s[w] = x[i * W + w];
+    for (int t = 1; t < bw && static_cast<long long>(i) - t >= 0; ++t)
     {
-      s -= this->Band[i * w + t] * x[i - t];
+      const double b = this->Band[i * bw + t];
+      for (std::size_t w = 0; w < W; ++w)
+        s[w] -= b * x[(i - t) * W + w];
     }
-    x[i] = s / this->Band[i * w];
+    const double d = this->Band[i * bw];
+    for (std::size_t w = 0; w < W; ++w)
+      x[i * W + w] = s[w] / d;
   }
   for (std::size_t i = F; i-- > 0;)
   {
-    double s = x[i];
-    for (int t = 1; t < w && i + t < F; ++t)
+    double s[W];
+    for (std::size_t w = 0; w < W; ++w)
+      s[w] = x[i * W + w];
+    for (int t = 1; t < bw && i + t < F; ++t)
     {
-      s -= this->Band[(i + t) * w + t] * x[i + t];
+      const double b = this->Band[(i + t) * bw + t];
+      for (std::size_t w = 0; w < W; ++w)
+        s[w] -= b * x[(i + t) * W + w];
     }
-    x[i] = s / this->Band[i * w];
+    const double d = this->Band[i * bw];
+    for (std::size_t w = 0; w < W; ++w)
+      x[i * W + w] = s[w] / d;
   }
   for (std::size_t i = 0; i < L; ++i)
   {
     const auto& wi = this->TieWeightList[i];
-    double v = 0.0;
+    double v[W] = {};
     for (std::size_t u = 0; u < wi.size(); ++u)
-      v += wi[u] * x[this->TieFirstIndex[i] + u];
-    out[i] = v;
+    {
+      const double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        v[w] += wi[u] * xp[w];
+    }
+    for (std::size_t w = 0; w < W; ++w)
+      out[i * W + w] = v[w];
   }
 }
 
@@ -360,24 +397,42 @@ AxisLattice LatticeOnDomain(int n, int log2Step, double lo, double hi)
   return a;
 }
 
-void ExpandLine(const AxisLattice& coarse, const double* d, const AxisLattice& fine, double* e, const Filters& f)
+namespace
+{
+template <std::size_t W>
+void ExpandInterleaved(const AxisLattice& coarse, const double* d, const AxisLattice& fine, double* e, const Filters& f)
 {
   const long long R = static_cast<long long>(f.TwoScale.size() / 2);
   const long long l0 = coarse.First, l1 = l0 + static_cast<long long>(coarse.Count) - 1;
   for (std::size_t i = 0; i < fine.Count; ++i)
   {
     const long long k = fine.First + static_cast<long long>(i);
-    double s = 0.0;
+    double s[W] = {};
     for (long long l = std::max(l0, FloorDiv2(k - R + 1)); l <= std::min(l1, FloorDiv2(k + R)); ++l)
     {
       const long long t = k - 2 * l;
       if (t >= -R && t <= R)
       {
-        s += f.TwoScale[static_cast<std::size_t>(t + R)] * d[l - l0];
+        const double u = f.TwoScale[static_cast<std::size_t>(t + R)];
+        const double* dl = d + static_cast<std::size_t>(l - l0) * W;
+        for (std::size_t w = 0; w < W; ++w)
+          s[w] += u * dl[w];
       }
     }
-    e[i] = s;
+    for (std::size_t w = 0; w < W; ++w)
+      e[i * W + w] = s[w];
   }
+}
+} // namespace
+
+void ExpandLine(const AxisLattice& coarse, const double* d, const AxisLattice& fine, double* e, const Filters& f)
+{
+  ExpandInterleaved<1>(coarse, d, fine, e, f);
+}
+
+void ExpandLanes(const AxisLattice& coarse, const double* d, const AxisLattice& fine, double* e, const Filters& f)
+{
+  ExpandInterleaved<AxisStep::Lanes>(coarse, d, fine, e, f);
 }
 
 AxisGram::AxisGram(int degree, const AxisLattice& lattice, double lo, double hi)
@@ -402,22 +457,43 @@ AxisGram::AxisGram(int degree, const AxisLattice& lattice, double lo, double hi)
       this->Band[i * w + t] = in ? gram[static_cast<std::size_t>(t)] : ProductIntegral(n, static_cast<double>(k), 1.0, static_cast<double>(m), 1.0, a, b);
     }
   }
+  this->BandByTap.resize(this->Band.size());
+  for (std::size_t i = 0; i < this->Count; ++i)
+    for (int t = 0; t < w; ++t)
+      this->BandByTap[static_cast<std::size_t>(t) * this->Count + i] = this->Band[i * w + t];
 }
 
 void AxisGram::Apply(const double* c, double* out) const
 {
-  const int w = 2 * this->Degree + 1;
-  for (std::size_t i = 0; i < this->Count; ++i)
-  {
+  const int w = 2 * this->Degree + 1, n = this->Degree;
+  const std::size_t N = this->Count;
+  auto edgeRow = [&](std::size_t i) {
     double s = 0.0;
     for (int t = 0; t < w; ++t)
     {
-      const long long j = static_cast<long long>(i) + t - this->Degree;
-      if (j >= 0 && j < static_cast<long long>(this->Count))
+      const long long j = static_cast<long long>(i) + t - n;
+      if (j >= 0 && j < static_cast<long long>(N))
         s += this->Band[i * w + t] * c[j];
     }
     out[i] = s;
+  };
+  const std::size_t n0 = std::min(N, static_cast<std::size_t>(n)), n1 = N > n0 + n ? N - n : n0;
+  for (std::size_t i = 0; i < n0; ++i)
+    edgeRow(i);
+  // Rows with every neighbour on the lattice: the same sum in the same order, across rows.
+  if (n1 > n0)
+  {
+    std::fill(out + n0, out + n1, 0.0);
+    for (int t = 0; t < w; ++t)
+    {
+      const double* b = this->BandByTap.data() + static_cast<std::size_t>(t) * N;
+      const double* ct = c + (t - n);
+      for (std::size_t i = n0; i < n1; ++i)
+        out[i] += b[i] * ct[i];
+    }
   }
+  for (std::size_t i = n1; i < N; ++i)
+    edgeRow(i);
 }
 
 Domain Domain::Of(const Dims& size, int degree)

@@ -271,6 +271,91 @@ TEST(Pyramid, ExactReconstructionOddPrimeAndSingleSliceSizes)
   }
 }
 
+TEST(Pyramid, InterleavedLinesEqualOneLineAtATime)
+{
+  // ReduceLanes and ExpandLanes (AxisStep::Lanes lines at once) against Reduce and ExpandLine on
+  // each line: the same numbers to the last bit, at the faces of the domain too.
+  constexpr std::size_t W = pyramid::AxisStep::Lanes;
+  for (int n : { 1, 3, 5 })
+  {
+    const pyramid::Filters f(n);
+    for (std::size_t N : { 3, 8, 41 })
+    {
+      const pyramid::Domain d = pyramid::Domain::Of({ { N, 1, 1 } }, n);
+      for (int j = 0; j < 2; ++j)
+      {
+        const pyramid::AxisLattice fine = pyramid::LatticeOnDomain(n, j, d.Lo[0], d.Hi[0]);
+        const pyramid::AxisStep step(f, fine, d.Lo[0], d.Hi[0]);
+        const std::size_t nf = fine.Count, nc = step.Coarse().Count;
+        const auto in = Random(W * nf, 5 + static_cast<unsigned>(N) + j);
+        std::vector<double> lanes(W * nc), line(nf), one(nc);
+        step.ReduceLanes(in.data(), lanes.data());
+        for (std::size_t w = 0; w < W; ++w)
+        {
+          for (std::size_t k = 0; k < nf; ++k)
+            line[k] = in[k * W + w];
+          step.Reduce(line.data(), one.data());
+          for (std::size_t i = 0; i < nc; ++i)
+            ASSERT_EQ(lanes[i * W + w], one[i]) << "reduce n " << n << " N " << N << " j " << j << " lane " << w << " i " << i;
+        }
+        const auto coarse = Random(W * nc, 9 + static_cast<unsigned>(N) + j);
+        std::vector<double> up(W * nf), c1(nc), e1(nf);
+        pyramid::ExpandLanes(step.Coarse(), coarse.data(), fine, up.data(), f);
+        for (std::size_t w = 0; w < W; ++w)
+        {
+          for (std::size_t i = 0; i < nc; ++i)
+            c1[i] = coarse[i * W + w];
+          pyramid::ExpandLine(step.Coarse(), c1.data(), fine, e1.data(), f);
+          for (std::size_t k = 0; k < nf; ++k)
+            ASSERT_EQ(up[k * W + w], e1[k]) << "expand n " << n << " N " << N << " j " << j << " lane " << w << " k " << k;
+        }
+      }
+    }
+  }
+}
+
+template <class T>
+void ExpectDetailIsTheWholeVolumeSubtraction(const pyramid::Dims& dims, int n)
+{
+  // Build computes detail j = c_j - EXPAND(c_{j+1}) in slabs of z; the reference here embeds c_j
+  // in the residual's lattice and subtracts Expand3D (whole-volume passes): equal to the last bit.
+  const auto s = Random(dims[0] * dims[1] * dims[2], 77);
+  pyramid::BuildOptions opt;
+  opt.Degree = n;
+  opt.Levels = 2;
+  const auto levels = pyramid::Build<T>(s.data(), dims, opt);
+  for (std::size_t j = 0; j + 1 < levels.size(); ++j)
+  {
+    const auto& L = levels[j];
+    const auto e = pyramid::Expand3D(levels[j + 1], L.DetailLattice(), n);
+    ASSERT_EQ(L.Detail.size(), e.size());
+    std::size_t i = 0;
+    for (std::size_t z = 0; z < L.DetailSize[2]; ++z)
+      for (std::size_t y = 0; y < L.DetailSize[1]; ++y)
+        for (std::size_t x = 0; x < L.DetailSize[0]; ++x, ++i)
+        {
+          const long long k[3] = { L.DetailFirst[0] + static_cast<long long>(x) - L.First[0],
+            L.DetailFirst[1] + static_cast<long long>(y) - L.First[1], L.DetailFirst[2] + static_cast<long long>(z) - L.First[2] };
+          bool in = true;
+          for (int a = 0; a < 3; ++a)
+            in = in && k[a] >= 0 && k[a] < static_cast<long long>(L.Size[a]);
+          T want = in ? L.Approximation[k[0] + L.Size[0] * (k[1] + L.Size[1] * k[2])] : T(0);
+          want -= e[i];
+          ASSERT_EQ(L.Detail[i], want) << "level " << j << " at " << x << " " << y << " " << z;
+        }
+  }
+}
+
+TEST(Pyramid, DetailBySlabsEqualsTheWholeVolumeSubtraction)
+{
+  for (int n : { 1, 3, 5 })
+  {
+    ExpectDetailIsTheWholeVolumeSubtraction<float>({ { 13, 10, 77 } }, n); // several slabs
+    ExpectDetailIsTheWholeVolumeSubtraction<double>({ { 9, 12, 70 } }, n);
+    ExpectDetailIsTheWholeVolumeSubtraction<float>({ { 21, 18, 2 } }, n); // z not reduced
+  }
+}
+
 TEST(Pyramid, ConstantVolumeIsConstantAwayFromTheFaces)
 {
   // The object of a constant volume is that constant on the samples' box, falling to 0 over the

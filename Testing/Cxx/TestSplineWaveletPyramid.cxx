@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 namespace
 {
@@ -210,6 +211,39 @@ TEST(SplineWaveletPyramid, TruncationErrorIsTheL2NormOfTheDroppedSpline)
   // Projections in L2 of the object's domain: the identity is exact up to rounding.
   EXPECT_NEAR(t * t, (e0 - e1) / e0, 1e-10);
   EXPECT_GT(t, 0.01);
+}
+
+TEST(SplineWaveletPyramid, LevelsOwnTheirArraysAfterTheFilterIsGone)
+{
+  // The coefficient arrays take the build's memory without a copy; they must stay valid when the
+  // filter is deleted or re-executes, and grow and free like any VTK array (ASan checks the frees).
+  auto img = MakeImage(VTK_FLOAT, 12, 10, 9);
+  auto p = vtkSmartPointer<vtkSplineWaveletPyramid>::New();
+  p->SetInputData(img);
+  p->Update();
+  auto kept = vtkSmartPointer<vtkMultiBlockDataSet>::New();
+  kept->ShallowCopy(p->GetPyramid());
+  vtkDataArray* a0 = p->GetLevelImage(0)->GetPointData()->GetScalars();
+  vtkDataArray* d0 = p->GetLevelImage(0, 1)->GetPointData()->GetScalars();
+  std::vector<double> before(static_cast<std::size_t>(a0->GetNumberOfTuples()));
+  for (std::size_t i = 0; i < before.size(); ++i)
+    before[i] = a0->GetTuple1(static_cast<vtkIdType>(i));
+  vtkSmartPointer<vtkDataArray> held = a0, detail = d0;
+  p->Modified();
+  p->Update(); // a new output: the old arrays live on in `kept` and `held`
+  p = nullptr;
+  kept = nullptr;
+  ASSERT_EQ(static_cast<std::size_t>(held->GetNumberOfTuples()), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i)
+    ASSERT_EQ(held->GetTuple1(static_cast<vtkIdType>(i)), before[i]) << i;
+  held->InsertNextTuple1(7.0); // reallocates: the build's memory is released, values moved
+  for (std::size_t i = 0; i < before.size(); ++i)
+    ASSERT_EQ(held->GetTuple1(static_cast<vtkIdType>(i)), before[i]) << i;
+  EXPECT_EQ(held->GetTuple1(static_cast<vtkIdType>(before.size())), 7.0);
+  const double d = detail->GetTuple1(0);
+  detail->Initialize(); // frees the build's memory
+  EXPECT_EQ(detail->GetNumberOfTuples(), 0);
+  EXPECT_TRUE(std::isfinite(d));
 }
 
 TEST(SplineWaveletPyramid, XMLRoundTrip)
