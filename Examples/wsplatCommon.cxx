@@ -4,7 +4,11 @@
 #include "vtkExecutive.h"
 #include "vtkFloatArray.h"
 #include "vtkNew.h"
+#include "vtkMetaImageWriter.h"
+#include "vtkNIFTIImageWriter.h"
 #include "vtkPNGWriter.h"
+#include "vtkTIFFWriter.h"
+#include "vtkUnsignedShortArray.h"
 #include "vtkPointData.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLImageDataWriter.h"
@@ -19,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 namespace wsplatcli
 {
@@ -91,57 +96,177 @@ vtkSmartPointer<vtkImageData> Load(const std::string& input, const std::string& 
   return img;
 }
 
-void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel)
+bool IsImageOutput(const std::string& path)
 {
+  for (const char* ext : { ".vti", ".mha", ".mhd", ".nii", ".nii.gz", ".tif", ".tiff", ".png" })
+  {
+    if (EndsWith(path, ext))
+      return true;
+  }
+  return false;
+}
+
+const char* ImageOutputTypes()
+{
+  return ".vti, .mha, .mhd, .nii, .nii.gz, .tif, .tiff or .png";
+}
+
+void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel,
+  const DisplayOptions& display)
+{
+  if (!IsImageOutput(path))
+  {
+    Fail(std::string("output must end in ") + ImageOutputTypes() + ": '" + path + "'", 2);
+  }
   auto out = vtkSmartPointer<vtkImageData>::New();
   out->SetDimensions(w, h, 1);
   out->SetSpacing(pixel, pixel, 1);
   out->SetOrigin(-0.5 * (w - 1) * pixel, -0.5 * (h - 1) * pixel, 0);
-  if (EndsWith(path, ".vti"))
+  auto written = [&](vtkImageWriter* wr) {
+    wr->SetFileName(path.c_str());
+    wr->SetInputData(out);
+    vtkNew<ErrorObserver> errors;
+    wr->AddObserver(vtkCommand::ErrorEvent, errors);
+    wr->Write();
+    if (wr->GetErrorCode() != 0 || errors->Failed)
+    {
+      Fail("cannot write '" + path + "'" + (errors->Failed ? ": " + errors->Message : std::string()));
+    }
+  };
+  if (!EndsWith(path, ".png"))
   {
     vtkNew<vtkFloatArray> a;
     a->SetName("LineIntegral");
     a->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
     std::copy(image.begin(), image.end(), a->GetPointer(0));
     out->GetPointData()->SetScalars(a);
-    vtkNew<vtkXMLImageDataWriter> wr;
-    wr->SetFileName(path.c_str());
-    wr->SetInputData(out);
-    if (wr->Write() != 1)
+    if (EndsWith(path, ".vti"))
     {
-      Fail("cannot write '" + path + "'");
+      vtkNew<vtkXMLImageDataWriter> wr;
+      wr->SetFileName(path.c_str());
+      wr->SetInputData(out);
+      if (wr->Write() != 1)
+      {
+        Fail("cannot write '" + path + "'");
+      }
+    }
+    else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
+    {
+      vtkNew<vtkMetaImageWriter> wr;
+      wr->SetCompression(false);
+      written(wr);
+    }
+    else if (EndsWith(path, ".tif") || EndsWith(path, ".tiff"))
+    {
+      vtkNew<vtkTIFFWriter> wr;
+      written(wr);
+    }
+    else
+    {
+      vtkNew<vtkNIFTIImageWriter> wr;
+      written(wr);
     }
     return;
   }
-  if (!EndsWith(path, ".png"))
+  double lo = 0, hi = 0;
+  if (display.Window)
   {
-    Fail("output must end in .vti or .png: '" + path + "'", 2);
+    lo = display.Low;
+    hi = display.High;
   }
-  float hi = 0;
-  for (float v : image)
+  else
   {
-    hi = std::max(hi, v);
+    for (float v : image)
+      hi = std::max(hi, static_cast<double>(v));
+    if (!(hi > 0))
+      hi = 1;
   }
-  if (!(hi > 0))
+  const double top = display.PngBits == 16 ? 65535.0 : 255.0;
+  auto level = [&](float v) {
+    double t = (static_cast<double>(v) - lo) / (hi - lo);
+    t = std::isfinite(t) ? std::min(1.0, std::max(0.0, t)) : 0.0;
+    return std::lround(top * (display.Invert ? 1.0 - t : t));
+  };
+  const vtkIdType n = static_cast<vtkIdType>(w) * h;
+  if (display.PngBits == 16)
   {
-    hi = 1;
+    vtkNew<vtkUnsignedShortArray> a;
+    a->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+      a->SetValue(i, static_cast<unsigned short>(level(image[static_cast<std::size_t>(i)])));
+    out->GetPointData()->SetScalars(a);
   }
-  vtkNew<vtkUnsignedCharArray> a;
-  a->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
-  for (std::size_t i = 0; i < image.size(); ++i)
+  else
   {
-    const double t = std::max(0.0, static_cast<double>(image[i])) / hi;
-    a->SetValue(static_cast<vtkIdType>(i), static_cast<unsigned char>(std::lround(255 * std::min(1.0, t))));
+    vtkNew<vtkUnsignedCharArray> a;
+    a->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+      a->SetValue(i, static_cast<unsigned char>(level(image[static_cast<std::size_t>(i)])));
+    out->GetPointData()->SetScalars(a);
   }
-  out->GetPointData()->SetScalars(a);
   vtkNew<vtkPNGWriter> wr;
-  wr->SetFileName(path.c_str());
-  wr->SetInputData(out);
-  wr->Write();
-  if (wr->GetErrorCode() != 0)
+  written(wr);
+}
+
+namespace
+{
+template <class S>
+void ToAttenuation(const S* hu, float* mu, vtkIdType n, double muWater)
+{
+  for (vtkIdType i = 0; i < n; ++i)
   {
-    Fail("cannot write '" + path + "'");
+    mu[i] = static_cast<float>(std::max(0.0, muWater * (1.0 + static_cast<double>(hu[i]) / 1000.0)));
   }
+}
+
+template <class S>
+double Smallest(const S* v, vtkIdType n)
+{
+  double m = std::numeric_limits<double>::infinity();
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    m = std::min(m, static_cast<double>(v[i]));
+  }
+  return m;
+}
+} // namespace
+
+vtkSmartPointer<vtkImageData> HounsfieldToAttenuation(vtkImageData* hu, double muWater)
+{
+  vtkDataArray* s = hu ? hu->GetPointData()->GetScalars() : nullptr;
+  if (!s || s->GetNumberOfComponents() != 1)
+  {
+    Fail("--hu needs a single-component volume");
+  }
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->CopyStructure(hu);
+  vtkNew<vtkFloatArray> mu;
+  mu->SetName("Attenuation");
+  const vtkIdType n = s->GetNumberOfTuples();
+  mu->SetNumberOfTuples(n);
+  switch (s->GetDataType())
+  {
+    vtkTemplateMacro(ToAttenuation(static_cast<const VTK_TT*>(s->GetVoidPointer(0)), mu->GetPointer(0), n, muWater));
+    default:
+      Fail(std::string("--hu: unsupported scalar type ") + s->GetDataTypeAsString());
+  }
+  out->GetPointData()->SetScalars(mu);
+  return out;
+}
+
+double SmallestValue(vtkImageData* img)
+{
+  vtkDataArray* s = img ? img->GetPointData()->GetScalars() : nullptr;
+  if (!s || s->GetNumberOfTuples() == 0)
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  switch (s->GetDataType())
+  {
+    vtkTemplateMacro(return Smallest(static_cast<const VTK_TT*>(s->GetVoidPointer(0)),
+      s->GetNumberOfTuples() * s->GetNumberOfComponents()));
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 namespace

@@ -45,8 +45,42 @@ PyramidData BuildPyramid(
 /// ReadVolume (wsplatIO.h) or Fail.
 vtkSmartPointer<vtkImageData> Load(const std::string& input, const std::string& grid = std::string());
 
-/// Write the float projection as .vti (line integrals) or as a windowed 8-bit .png; Fail on error.
-void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel);
+/// How a projection becomes a displayed PNG (the float formats ignore it).
+struct DisplayOptions
+{
+  int PngBits = 8;      ///< 8 or 16 (--png-bits)
+  bool Window = false;  ///< --window LO,HI given: LO -> black, HI -> white; else [0, max]
+  double Low = 0, High = 1;
+  bool Invert = false;  ///< --invert: white at LO, black at HI
+};
+
+/// The extensions WriteImage writes: float32 images (.vti, .mha, .mhd, .nii, .nii.gz, .tif, .tiff)
+/// and the displayed .png.
+bool IsImageOutput(const std::string& path);
+/// The extensions list for messages: ".vti, .mha, .mhd, .nii, .nii.gz, .tif, .tiff or .png".
+const char* ImageOutputTypes();
+
+/**
+ * Write the float projection (w x h, row j = screen y) with the screen's geometry (spacing `pixel`,
+ * origin -(w-1)/2 pixel, -(h-1)/2 pixel, the screen centre at 0): float32 values in .vti (XML),
+ * .mha/.mhd (MetaImage), .nii/.nii.gz (NIfTI-1) and .tif/.tiff; .png is the displayed image
+ * (`display`). Fail on error.
+ */
+void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel,
+  const DisplayOptions& display = DisplayOptions());
+
+/// --hu: the attenuation mu = muWater (1 + HU / 1000) of Hounsfield units, clamped at 0 (air and
+/// below), as a float image with the input's geometry.
+vtkSmartPointer<vtkImageData> HounsfieldToAttenuation(vtkImageData* hu, double muWater);
+
+/// The smallest scalar of `img` (+inf when it has none).
+double SmallestValue(vtkImageData* img);
+
+/// A minimum in [-3100, -900] looks like air in Hounsfield units (CT padding reaches -3024).
+inline bool LooksLikeHounsfield(double minimum)
+{
+  return minimum >= -3100 && minimum <= -900;
+}
 
 /// Relative L2 error of `image` on `screen` against the closed-form X-ray of phantom INPUT
 /// (blobs: Gaussian integrals; ellipsoid: chord length); -1 when INPUT has no closed form.

@@ -19,7 +19,7 @@ namespace
 {
 CommandLine RenderCommandLine()
 {
-  CommandLine c("render", "wsplat render INPUT [options] --output OUT.vti|OUT.png [--json]",
+  CommandLine c("render", "wsplat render INPUT [options] --output OUT.vti|.mha|.nii.gz|.tif|.png [--json]",
     "Geometry: rays run along t = the normalised --direction (or e_t of eq. (2) from --angles, with\n"
     "e_u, e_v as screen axes); otherwise screen x = t x v and y = v, v = --up made orthogonal to t.\n"
     "The N x N screen is centred on the centre of the volume's world bounding box; pixel (i, j) is at\n"
@@ -58,7 +58,23 @@ CommandLine RenderCommandLine()
       "exact stencils per slice) or table (the screen-aligned grid with a kernel\n"
       "table, bilinear in the phase)")
     .Value("--oversampling", "Q", "kernel-table points per grid step (default 32; table kernels, Method 1)")
-    .Value("--output", "FILE", ".vti: float line integrals (world units); .png: displayed image")
+    .Value("--output", "FILE",
+      ".vti, .mha, .mhd, .nii, .nii.gz, .tif, .tiff: float32 line integrals\n"
+      "(world units) with the screen's geometry (spacing = pixel, the screen\n"
+      "centre at 0; .tif and .png rows run from screen +y down, as images do);\n"
+      ".png: the displayed image (8-bit, or --png-bits 16)")
+    .Value("--png-bits", "B", ".png: 8 (default) or 16 bits per pixel")
+    .Value("--window", "LO,HI", ".png: LO black, HI white (default 0 and the image's maximum)")
+    .Flag("--invert", ".png: white at LO, black at HI (a radiograph's look)")
+    .Flag("--hu",
+      "INPUT is in Hounsfield units: render the attenuation mu = W (1 + HU / 1000),\n"
+      "clamped at 0 (air), W = --mu-water; the JSON says \"units\": \"attenuation\".\n"
+      "Without it, INPUT whose minimum lies in [-3100, -900] gets a warning")
+    .Value("--mu-water", "W",
+      "--hu: attenuation of water per world unit (default 0.0193, per mm: water\n"
+      "near 70 keV; 0.193 for volumes in cm)")
+    .Flag("--transmission", "write I0 exp(-line integral) (a radiograph) instead of the line integral")
+    .Value("--i0", "I", "--transmission: the unattenuated intensity (default 1)")
     .Flag("--json", "print one JSON object with level, step, grid_degree, predicted_error, time_s")
     .Flag("--reference", "also print the relative L2 error against the closed form (phantoms only)")
     .Value("--grid", "NAME", "grid of a .vdb INPUT (default: the first; level sets become densities)")
@@ -118,12 +134,12 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   q.Input = c.Positional()[0];
   if (!c.Has("--output"))
   {
-    Fail("wsplat render: --output OUT.vti|OUT.png is required", 2);
+    Fail(std::string("wsplat render: --output FILE is required (") + ImageOutputTypes() + ")", 2);
   }
   q.Output = c.Get("--output");
-  if (!EndsWith(q.Output, ".vti") && !EndsWith(q.Output, ".png"))
+  if (!IsImageOutput(q.Output))
   {
-    Fail("wsplat render: --output must end in .vti or .png", 2);
+    Fail(std::string("wsplat render: --output must end in ") + ImageOutputTypes(), 2);
   }
   std::string unwritable;
   if (!CheckWritable(q.Output, unwritable))
@@ -215,6 +231,44 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail("--error-budget must be positive", 2);
   }
+  for (const char* pngOnly : { "--png-bits", "--window", "--invert" })
+  {
+    if (c.Has(pngOnly) && !EndsWith(q.Output, ".png"))
+    {
+      Fail(std::string("wsplat render: ") + pngOnly + " sets the displayed .png, not '" + q.Output + "'", 2);
+    }
+  }
+  q.Display.PngBits = OneOf<int>("--png-bits", c.Int("--png-bits", 8), { 8, 16 });
+  if (c.Has("--window"))
+  {
+    const std::vector<std::string> w = c.StringList("--window", "");
+    if (w.size() != 2)
+    {
+      Fail("--window needs LO,HI", 2);
+    }
+    q.Display.Window = true;
+    q.Display.Low = ToDouble(w[0], "--window");
+    q.Display.High = ToDouble(w[1], "--window");
+    if (!(q.Display.High > q.Display.Low) || !std::isfinite(q.Display.Low) || !std::isfinite(q.Display.High))
+    {
+      Fail("--window needs finite LO < HI", 2);
+    }
+  }
+  q.Display.Invert = c.Has("--invert");
+  c.Requires("--mu-water", "--hu");
+  c.Requires("--i0", "--transmission");
+  q.Hounsfield = c.Has("--hu");
+  q.MuWater = c.Double("--mu-water", 0.0193);
+  if (!(q.MuWater > 0) || !std::isfinite(q.MuWater))
+  {
+    Fail("--mu-water must be positive and finite", 2);
+  }
+  q.Transmission = c.Has("--transmission");
+  q.I0 = c.Double("--i0", 1.0);
+  if (!(q.I0 > 0) || !std::isfinite(q.I0))
+  {
+    Fail("--i0 must be positive and finite", 2);
+  }
   q.Grid = c.Get("--grid");
   q.Json = c.Has("--json");
   q.Reference = c.Has("--reference");
@@ -233,6 +287,10 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
     Fail("--reference needs a phantom with a closed-form X-ray (phantom:blobs, blob, sparse or ellipsoid), "
          "not '" + q.Input + "'", 2);
   }
+  if (q.Reference && q.Hounsfield)
+  {
+    Fail("--reference compares with the phantom's own values, which --hu changes", 2);
+  }
   if (q.Sparse)
   {
     if (q.AutoLevel || q.Level != 0)
@@ -242,6 +300,10 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
     if (q.ModelError)
     {
       Fail("wsplat render: --model-error models the dense pyramid, not --sparse bricks", 2);
+    }
+    if (q.Hounsfield)
+    {
+      Fail("wsplat render: --hu needs a dense INPUT (an OpenVDB grid's background is 0, not air)", 2);
     }
   }
   return true;
@@ -278,12 +340,28 @@ int CoarsestWithin(int levels, double budget, const std::function<double(int)>& 
   return 0;
 }
 
+vtkSmartPointer<vtkImageData> RenderedValues(const RenderRequest& q, vtkImageData* input, bool warn)
+{
+  if (q.Hounsfield)
+  {
+    return HounsfieldToAttenuation(input, q.MuWater);
+  }
+  const double lowest = warn ? SmallestValue(input) : 0.0;
+  if (warn && LooksLikeHounsfield(lowest))
+  {
+    std::cerr << "wsplat: warning: '" << q.Input << "' reaches " << lowest
+              << ", which looks like air in Hounsfield units: its negative values subtract from the line "
+                 "integrals; --hu renders the attenuation mu = W (1 + HU / 1000) (--mu-water W)\n";
+  }
+  return input;
+}
+
 RenderOutcome RenderDense(const RenderRequest& q)
 {
   RenderOutcome out;
   wsplat::RenderOptions opt = q.Options;
   const auto tLoad = Clock::now();
-  auto img = Load(q.Input, q.Grid);
+  auto img = RenderedValues(q, Load(q.Input, q.Grid), true);
   out.Times["load"] = Since(tLoad);
   // The error model takes the low band of the spectrum from level 2 (wsplatBudget.h): with
   // --model-error at least three levels (the coarser two cost 1/7 of level 0's work).
@@ -446,7 +524,17 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
     return;
   }
   const wsplat::RenderResult& r = out.Result;
-  WriteImage(q.Output, r.Image, r.Width, r.Height, out.Screen.Pixel);
+  if (q.Transmission)
+  {
+    std::vector<float> radiograph(r.Image.size());
+    for (std::size_t i = 0; i < radiograph.size(); ++i)
+      radiograph[i] = static_cast<float>(q.I0 * std::exp(-static_cast<double>(r.Image[i])));
+    WriteImage(q.Output, radiograph, r.Width, r.Height, out.Screen.Pixel, q.Display);
+  }
+  else
+  {
+    WriteImage(q.Output, r.Image, r.Width, r.Height, out.Screen.Pixel, q.Display);
+  }
   const double refError = q.Reference ? ReferenceError(q.Input, r.Image, out.Screen) : -1;
   const double frame = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
   if (!q.Json)
@@ -503,6 +591,17 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
     d["grid_steps"].append(JsonNumber(r.GridSteps[1]));
   }
   d["projected_mass"] = JsonNumber(r.GridMass);
+  // What the volume's values are and what the file holds (the JSON's numbers are line integrals).
+  d["units"] = q.Hounsfield ? "attenuation" : "input";
+  if (q.Hounsfield)
+  {
+    d["mu_water"] = JsonNumber(q.MuWater);
+  }
+  d["output_values"] = q.Transmission ? "transmission" : "line_integral";
+  if (q.Transmission)
+  {
+    d["i0"] = JsonNumber(q.I0);
+  }
   d["levels"] = out.Levels;
   if (refError >= 0)
   {

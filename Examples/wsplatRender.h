@@ -14,6 +14,7 @@
 
 #include "wsplatCommandLine.h"
 #include "wsplatJson.h"
+#include "wsplatCommon.h"
 #include "wsplatRenderer.h"
 
 #include <functional>
@@ -38,6 +39,13 @@ struct RenderRequest
   double Budget = 0.02;
   double SkipBelow = 0; ///< --skip-below R (relative to max |c|)
   bool Json = false, Reference = false, ModelError = false, Sparse = false;
+  /// --hu: INPUT is in Hounsfield units, rendered as mu = MuWater (1 + HU / 1000) clamped at 0.
+  bool Hounsfield = false;
+  double MuWater = 0.0193; ///< --mu-water: per world unit (0.0193 per mm: water near 70 keV)
+  /// --transmission: the file holds I0 exp(-line integral) instead of the line integral.
+  bool Transmission = false;
+  double I0 = 1.0;
+  DisplayOptions Display; ///< --png-bits, --window, --invert
 };
 
 /// What a path rendered, for the output routine (only the writing rank fills it all).
@@ -60,6 +68,10 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& request);
 
 /// The screen for a volume's geometry and size: fitted, or the request's --pixel.
 wsplat::Screen RequestScreen(const RenderRequest& request, const wsplat::VolumeGeometry& g, const wsplat::pyramid::Dims& size);
+
+/// The values the request renders: --hu's attenuation, or the input itself (with a warning on
+/// standard error when `warn` and its minimum looks like air in Hounsfield units).
+vtkSmartPointer<vtkImageData> RenderedValues(const RenderRequest& request, vtkImageData* input, bool warn);
 
 RenderOutcome RenderDense(const RenderRequest& request);
 RenderOutcome RenderSparse(const RenderRequest& request);

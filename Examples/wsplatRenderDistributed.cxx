@@ -98,6 +98,10 @@ vtkSmartPointer<vtkImageData> ReadPieceAndPyramid(const RenderRequest& q, const 
   else if (owns)
   {
     piece = ReadVolumePiece(q.Input, error, q.Grid, slab.ReadBegin, slab.ReadEnd, dims);
+    if (piece)
+    {
+      piece = RenderedValues(q, piece, rank == 0); // --hu per piece (a pointwise map)
+    }
   }
   loadSeconds = Since(tLoad);
   if (!allOk(!owns || piece))

@@ -69,6 +69,12 @@ add_test(NAME CLI.contract COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/test_ws
 set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "WSPLAT_HAVE_OPENVDB=${_wsplat_have_openvdb}")
 
+# The DRR workflow (issue 27): Hounsfield units against a closed form, output files by extension.
+foreach(_drr hounsfield outputs)
+  add_test(NAME CLI.drr_${_drr} COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/drr_${_drr}.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
+  set_tests_properties(CLI.drr_${_drr} PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "checks passed")
+endforeach()
+
 # Interactive viewer and Figure 2 (need X: run under Xvfb like the regression tests).
 add_test(NAME CLI.view_snapshot COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/cli/check_snapshot.py"
   $<TARGET_FILE:wsplat> "${CMAKE_BINARY_DIR}/Testing/Temporary")
