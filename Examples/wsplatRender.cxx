@@ -75,6 +75,13 @@ CommandLine RenderCommandLine()
       "near 70 keV; 0.193 for volumes in cm)")
     .Flag("--transmission", "write I0 exp(-line integral) (a radiograph) instead of the line integral")
     .Value("--i0", "I", "--transmission: the unattenuated intensity (default 1)")
+    .Value("--poses", "POSES.json",
+      "render many poses of INPUT in one process, the pyramid and error model\n"
+      "built once: a JSON list of objects with \"direction\" and \"up\" (x,y,z) and\n"
+      "optionally \"camera_distance\" (0: parallel), \"view_angle\", \"pixel\",\n"
+      "\"size\", \"level\" (J or \"auto\"), each over the command line's value;\n"
+      "--output holds one %d (e.g. 'out_%03d.mha'), numbered from 0; --json\n"
+      "prints {\"poses\": [one render's object per pose], \"time_s\": ...}")
     .Flag("--json", "print one JSON object with level, step, grid_degree, predicted_error, time_s")
     .Flag("--reference", "also print the relative L2 error against the closed form (phantoms only)")
     .Value("--grid", "NAME", "grid of a .vdb INPUT (default: the first; level sets become densities)")
@@ -141,10 +148,16 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail(std::string("wsplat render: --output must end in ") + ImageOutputTypes(), 2);
   }
-  std::string unwritable;
-  if (!CheckWritable(q.Output, unwritable))
+  q.Poses = c.Get("--poses");
+  if (c.Has("--poses"))
   {
-    Fail(q.Output + ": " + unwritable); // before any work
+    c.Excludes("--poses", { "--direction", "--up", "--angles" }, "every pose gives its direction and up");
+  }
+  const std::string first = q.Poses.empty() ? q.Output : PoseFileName(q.Output, 0);
+  std::string unwritable;
+  if (!CheckWritable(first, unwritable))
+  {
+    Fail(first + ": " + unwritable); // before any work
   }
   c.Excludes("--angles", { "--direction", "--up" }, "the angles give both");
   try
@@ -356,17 +369,36 @@ vtkSmartPointer<vtkImageData> RenderedValues(const RenderRequest& q, vtkImageDat
   return input;
 }
 
+DenseScene LoadDenseScene(const RenderRequest& q, int levels)
+{
+  DenseScene s;
+  const auto tLoad = Clock::now();
+  s.Image = RenderedValues(q, Load(q.Input, q.Grid), true);
+  s.LoadSeconds = Since(tLoad);
+  s.Pyramid = BuildPyramid(s.Image, q.Options.SplatDegree, levels, true, false, q.Input);
+  wsplat::LevelFromImage(s.Pyramid.Filter->GetLevelImage(0), s.View0, s.Geometry);
+  return s;
+}
+
+int DensePyramidLevels(const RenderRequest& q)
+{
+  // The error model takes the low band of the spectrum from level 2 (wsplatBudget.h): with
+  // --model-error at least three levels (the coarser two cost 1/7 of level 0's work).
+  return q.AutoLevel ? -1 : std::max(q.Level + 1, q.ModelError ? 3 : 1);
+}
+
 RenderOutcome RenderDense(const RenderRequest& q)
+{
+  DenseScene scene = LoadDenseScene(q, DensePyramidLevels(q));
+  return RenderDensePose(q, scene);
+}
+
+RenderOutcome RenderDensePose(const RenderRequest& q, DenseScene& scene)
 {
   RenderOutcome out;
   wsplat::RenderOptions opt = q.Options;
-  const auto tLoad = Clock::now();
-  auto img = RenderedValues(q, Load(q.Input, q.Grid), true);
-  out.Times["load"] = Since(tLoad);
-  // The error model takes the low band of the spectrum from level 2 (wsplatBudget.h): with
-  // --model-error at least three levels (the coarser two cost 1/7 of level 0's work).
-  PyramidData p =
-    BuildPyramid(img, opt.SplatDegree, q.AutoLevel ? -1 : std::max(q.Level + 1, q.ModelError ? 3 : 1), true, false, q.Input);
+  out.Times["load"] = scene.LoadSeconds;
+  PyramidData& p = scene.Pyramid;
   out.Times["pyramid"] = p.Seconds;
   out.Levels = p.Filter->GetNumberOfOutputLevels();
   int level = q.Level;
@@ -375,10 +407,8 @@ RenderOutcome RenderDense(const RenderRequest& q)
     Fail("--level " + std::to_string(level) + " does not exist: this volume has levels 0.." +
       std::to_string(out.Levels - 1));
   }
-  wsplat::LevelView view0;
-  wsplat::VolumeGeometry geom;
-  wsplat::LevelFromImage(p.Filter->GetLevelImage(0), view0, geom);
-  out.Screen = RequestScreen(q, geom, view0.Size);
+  const wsplat::VolumeGeometry& geom = scene.Geometry;
+  out.Screen = RequestScreen(q, geom, scene.View0.Size);
   const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
   double modelSeconds = 0;
   if (q.AutoLevel && !lsq)
@@ -393,6 +423,7 @@ RenderOutcome RenderDense(const RenderRequest& q)
     // The error model of the pyramid (wsplatBudget.h), the one predicted error of Method 2: with
     // --level auto the cheapest level and grid step h whose modelled error meets the budget (the
     // one decision, from level 0; --step fixes h), else the model's value for the given level and h.
+    // Built once per scene and number of levels modelled (many poses share it).
     const auto tModel = Clock::now();
     const int modelled = q.AutoLevel ? std::min(out.Levels, 4) : std::min(out.Levels, std::max(level + 1, 3));
     std::vector<wsplat::LevelView> all(static_cast<std::size_t>(modelled));
@@ -401,8 +432,13 @@ RenderOutcome RenderDense(const RenderRequest& q)
       wsplat::VolumeGeometry unused;
       wsplat::LevelFromImage(p.Filter->GetLevelImage(static_cast<int>(j)), all[j], unused);
     }
-    wsplat::ErrorModel model;
-    model.Build(all, geom, opt.SplatDegree, opt.Parallel);
+    auto& cached = scene.Models[modelled];
+    if (!cached)
+    {
+      cached = std::make_shared<wsplat::ErrorModel>();
+      cached->Build(all, geom, opt.SplatDegree, opt.Parallel);
+    }
+    const wsplat::ErrorModel& model = *cached;
     if (q.AutoLevel)
     {
       int coarsest = static_cast<int>(all.size()) - 1;
@@ -431,18 +467,21 @@ RenderOutcome RenderDense(const RenderRequest& q)
   wsplat::LevelView view;
   wsplat::VolumeGeometry unused;
   wsplat::LevelFromImage(p.Filter->GetLevelImage(level), view, unused);
-  wsplat::LineSummary lines;
   double summarySeconds = 0;
   if (q.SkipBelow > 0 || opt.SkipFraction > 0)
   {
-    // One pass per volume: line maxima and the mass by exponent give the thresholds and let the
-    // splat pass over empty lines.
-    const auto tSummary = Clock::now();
-    lines = wsplat::SummarizeLines(view, opt.Parallel);
-    summarySeconds = Since(tSummary);
-    view.Lines = &lines;
+    // One pass per level of the scene: line maxima and the mass by exponent give the thresholds
+    // and let the splat pass over empty lines.
+    auto& lines = scene.Lines[level];
+    if (!lines)
+    {
+      const auto tSummary = Clock::now();
+      lines = std::make_shared<wsplat::LineSummary>(wsplat::SummarizeLines(view, opt.Parallel));
+      summarySeconds = Since(tSummary);
+    }
+    view.Lines = lines.get();
     double cmax = 0;
-    for (float m : lines.MaxAbs)
+    for (float m : lines->MaxAbs)
     {
       cmax = std::max(cmax, static_cast<double>(m));
     }
@@ -523,6 +562,20 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
   {
     return;
   }
+  std::string text;
+  const Json::Value d = WriteAndReport(q, out, text);
+  if (q.Json)
+  {
+    PrintJson(std::cout, d);
+  }
+  else
+  {
+    std::cout << text << "\n";
+  }
+}
+
+Json::Value WriteAndReport(const RenderRequest& q, RenderOutcome& out, std::string& text)
+{
   const wsplat::RenderResult& r = out.Result;
   if (q.Transmission)
   {
@@ -537,16 +590,14 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
   }
   const double refError = q.Reference ? ReferenceError(q.Input, r.Image, out.Screen) : -1;
   const double frame = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
-  if (!q.Json)
+  std::ostringstream line;
+  line << out.Summary;
+  if (refError >= 0)
   {
-    std::cout << out.Summary;
-    if (refError >= 0)
-    {
-      std::cout << ", error vs closed form " << refError;
-    }
-    std::cout << " -> " << q.Output << "\n";
-    return;
+    line << ", error vs closed form " << refError;
   }
+  line << " -> " << q.Output;
+  text = line.str();
   Json::Value d(Json::objectValue);
   d["level"] = r.Level;
   d["step"] = JsonNumber(r.Step);
@@ -622,7 +673,7 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
     d[k] = out.Extra[k];
   }
   d["output"] = q.Output;
-  PrintJson(std::cout, d);
+  return d;
 }
 
 int CmdRender(int argc, char** argv)
@@ -636,6 +687,14 @@ int CmdRender(int argc, char** argv)
   if (q.Sparse && ranks > 1)
   {
     Fail("wsplat render: --sparse renders in one process (launched on " + std::to_string(ranks) + " ranks)", 2);
+  }
+  if (!q.Poses.empty())
+  {
+    if (q.Sparse || ranks > 1)
+    {
+      Fail("wsplat render: --poses renders a dense INPUT in one process", 2);
+    }
+    return RenderPoses(argc, argv, q);
   }
   RenderOutcome out = q.Sparse ? RenderSparse(q) : ranks > 1 ? RenderDistributed(argc, argv, q) : RenderDense(q);
   WriteOutcome(q, out);

@@ -15,9 +15,13 @@
 #include "wsplatCommandLine.h"
 #include "wsplatJson.h"
 #include "wsplatCommon.h"
+#include "wsplatBudget.h"
+#include "wsplatLevelView.h"
 #include "wsplatRenderer.h"
 
 #include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,6 +50,7 @@ struct RenderRequest
   bool Transmission = false;
   double I0 = 1.0;
   DisplayOptions Display; ///< --png-bits, --window, --invert
+  std::string Poses;      ///< --poses POSES.json (Output is then a pattern with one %d)
 };
 
 /// What a path rendered, for the output routine (only the writing rank fills it all).
@@ -73,6 +78,25 @@ wsplat::Screen RequestScreen(const RenderRequest& request, const wsplat::VolumeG
 /// standard error when `warn` and its minimum looks like air in Hounsfield units).
 vtkSmartPointer<vtkImageData> RenderedValues(const RenderRequest& request, vtkImageData* input, bool warn);
 
+/// What every pose of one dense INPUT shares: the rendered values, the pyramid, the error models
+/// (by number of levels modelled) and the line summaries (by level), each built once.
+struct DenseScene
+{
+  vtkSmartPointer<vtkImageData> Image;
+  PyramidData Pyramid;
+  wsplat::LevelView View0;
+  wsplat::VolumeGeometry Geometry;
+  double LoadSeconds = 0;
+  std::map<int, std::shared_ptr<wsplat::ErrorModel>> Models;
+  std::map<int, std::shared_ptr<wsplat::LineSummary>> Lines;
+};
+
+/// Load INPUT (RenderedValues) and build its pyramid with `levels` REDUCE steps (-1: all).
+DenseScene LoadDenseScene(const RenderRequest& request, int levels);
+/// The REDUCE steps one request needs (-1: all, for --level auto).
+int DensePyramidLevels(const RenderRequest& request);
+/// One render of a loaded scene: what RenderDense does after the pyramid.
+RenderOutcome RenderDensePose(const RenderRequest& request, DenseScene& scene);
 RenderOutcome RenderDense(const RenderRequest& request);
 RenderOutcome RenderSparse(const RenderRequest& request);
 /// Ranks of an MPI launch (OpenMPI, MPICH/PMI); 1 otherwise or when built without MPI.
@@ -90,6 +114,15 @@ Json::Value GeometryJson(const RenderRequest& request, const RenderOutcome& outc
 
 /// Write the image and print the report (JSON or one line) of an outcome.
 void WriteOutcome(const RenderRequest& request, RenderOutcome& outcome);
+
+/// --poses: pattern with one printf %d conversion (flag 0 and a width allowed; %% for a percent
+/// sign) filled with `index`; Fail(..., 2) on any other pattern.
+std::string PoseFileName(const std::string& pattern, int index);
+/// `wsplat render INPUT --poses POSES.json ...` (wsplatRenderPoses.cxx): every pose rendered as
+/// its own `wsplat render` would render it, from one scene; returns the exit code.
+int RenderPoses(int argc, char** argv, const RenderRequest& request);
+/// Write the outcome's image and return the JSON report (`text`: the line printed without --json).
+Json::Value WriteAndReport(const RenderRequest& request, RenderOutcome& outcome, std::string& text);
 
 int CmdRender(int argc, char** argv);
 } // namespace wsplatcli
