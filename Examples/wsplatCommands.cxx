@@ -3,9 +3,11 @@
 #include "wsplatCommands.h"
 
 #include "vtkImageData.h"
+#include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
 #include "vtkSMPTools.h"
 #include "vtkXMLImageDataWriter.h"
+#include "vtkXMLMultiBlockDataWriter.h"
 
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBench.h"
@@ -24,15 +26,17 @@ namespace wsplatcli
 {
 int CmdPyramid(int argc, char** argv)
 {
-  CommandLine c("pyramid", "wsplat pyramid INPUT --levels J [--degree n] [--double] --output DIR",
+  CommandLine c("pyramid", "wsplat pyramid INPUT --levels J [--degree n] [--double] --output DIR|P.vtm",
     "Builds the L2-optimal spline pyramid and writes DIR/approx_<j>.vti (B-spline coefficients of\n"
     "level j; j = 0 holds the coefficients of the input's interpolating spline) and DIR/detail_<j>.vti\n"
     "(the residual between level j and the expansion of level j+1). Coefficient k of level j sits\n"
-    "at the world position of its basis function's centre (origin, spacing 2^j, direction kept).\n");
+    "at the world position of its basis function's centre (origin, spacing 2^j, direction kept).\n"
+    "--output P.vtm writes the whole pyramid as one multiblock file (P.vtm and its folder P/), with\n"
+    "the levels' energies: `wsplat render P.vtm` renders it without rebuilding.\n");
   c.Value("--levels", "J", "number of REDUCE steps (levels 0..J are written; clamped to the maximum)")
     .Value("--degree", "n", "spline degree 1, 3 (default) or 5")
     .Flag("--double", "double-precision coefficients (default float)")
-    .Value("--output", "DIR", "output directory (created)")
+    .Value("--output", "DIR|P.vtm", "output directory (created), or one .vtm file")
     .Value("--grid", "NAME", "grid of a .vdb INPUT (default: the first)");
   if (!c.Parse(argc, argv, 2))
   {
@@ -59,8 +63,24 @@ int CmdPyramid(int argc, char** argv)
   const std::string dir = c.Get("--output");
   auto img = Load(c.Positional()[0], c.Get("--grid"));
   PyramidData p = BuildPyramid(img, degree, levels, true, c.Has("--double"), c.Positional()[0]);
-  MakeDirs(dir);
   const int n = p.Filter->GetNumberOfOutputLevels();
+  if (EndsWith(dir, ".vtm"))
+  {
+    vtkNew<vtkXMLMultiBlockDataWriter> w;
+    w->SetFileName(dir.c_str());
+    w->SetInputData(p.Filter->GetPyramid());
+    if (w->Write() != 1)
+    {
+      Fail("cannot write '" + dir + "'");
+    }
+    for (int j = 0; j < n; ++j)
+    {
+      std::cout << "level " << j << ": truncation error " << p.Filter->GetTruncationError(j) << "\n";
+    }
+    std::cout << "pyramid of " << n << " levels in " << p.Seconds << " s -> " << dir << "\n";
+    return 0;
+  }
+  MakeDirs(dir);
   for (int j = 0; j < n; ++j)
   {
     for (int role = 0; role < 2; ++role)

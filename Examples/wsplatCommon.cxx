@@ -12,6 +12,7 @@
 #include "vtkPointData.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLImageDataWriter.h"
+#include "vtkXMLMultiBlockDataReader.h"
 
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
@@ -81,6 +82,40 @@ PyramidData BuildPyramid(vtkImageData* img, int degree, int levels, bool details
   {
     const std::string what = obs->Failed ? obs->Message : std::string("pyramid build produced no output");
     Fail(source.empty() ? what : source + ": " + what);
+  }
+  return p;
+}
+
+PyramidData LoadPyramidFile(const std::string& path, int degree)
+{
+  PyramidData p;
+  const auto t = Clock::now();
+  if (access(path.c_str(), R_OK) != 0)
+  {
+    Fail("'" + path + "': no such file or not readable");
+  }
+  vtkNew<vtkXMLMultiBlockDataReader> reader;
+  vtkNew<ErrorObserver> readErrors;
+  reader->AddObserver(vtkCommand::ErrorEvent, readErrors);
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, readErrors);
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  if (readErrors->Failed || !vtkSplineWaveletPyramid::IsPyramid(reader->GetOutputDataObject(0)))
+  {
+    Fail("'" + path + "': " +
+      (readErrors->Failed ? readErrors->Message : std::string("not a pyramid written by 'wsplat pyramid --output P.vtm'")));
+  }
+  p.Filter = vtkSmartPointer<vtkSplineWaveletPyramid>::New();
+  vtkNew<ErrorObserver> obs;
+  p.Filter->AddObserver(vtkCommand::ErrorEvent, obs);
+  p.Filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, obs);
+  p.Filter->SetInputData(reader->GetOutputDataObject(0));
+  p.Filter->SetSplineDegree(degree);
+  p.Filter->Update();
+  p.Seconds = Since(t);
+  if (obs->Failed || p.Filter->GetNumberOfOutputLevels() == 0)
+  {
+    Fail("'" + path + "': " + (obs->Failed ? obs->Message : std::string("the pyramid has no levels")));
   }
   return p;
 }

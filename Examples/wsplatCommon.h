@@ -42,6 +42,10 @@ struct PyramidData
 PyramidData BuildPyramid(
   vtkImageData* img, int degree, int levels, bool details, bool dbl, const std::string& source = std::string());
 
+/// A pyramid written by `wsplat pyramid --output P.vtm`, passed through the filter (no rebuild);
+/// Fail when it is not one or its degree is not `degree`.
+PyramidData LoadPyramidFile(const std::string& path, int degree);
+
 /// ReadVolume (wsplatIO.h) or Fail.
 vtkSmartPointer<vtkImageData> Load(const std::string& input, const std::string& grid = std::string());
 

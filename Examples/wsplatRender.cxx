@@ -300,6 +300,11 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
     Fail("--reference needs a phantom with a closed-form X-ray (phantom:blobs, blob, sparse or ellipsoid), "
          "not '" + q.Input + "'", 2);
   }
+  if (EndsWith(q.Input, ".vtm") && (q.Hounsfield || q.Sparse))
+  {
+    Fail("wsplat render: a .vtm pyramid holds coefficients: build it from the values you want rendered "
+         "(--hu and --sparse apply to volumes)", 2);
+  }
   if (q.Reference && q.Hounsfield)
   {
     Fail("--reference compares with the phantom's own values, which --hu changes", 2);
@@ -372,6 +377,15 @@ vtkSmartPointer<vtkImageData> RenderedValues(const RenderRequest& q, vtkImageDat
 DenseScene LoadDenseScene(const RenderRequest& q, int levels)
 {
   DenseScene s;
+  if (EndsWith(q.Input, ".vtm"))
+  {
+    // A written pyramid: its levels as they are (the file's degree must be --degree's).
+    s.Pyramid = LoadPyramidFile(q.Input, q.Options.SplatDegree);
+    s.LoadSeconds = s.Pyramid.Seconds;
+    s.Pyramid.Seconds = 0;
+    wsplat::LevelFromImage(s.Pyramid.Filter->GetLevelImage(0), s.View0, s.Geometry);
+    return s;
+  }
   const auto tLoad = Clock::now();
   s.Image = RenderedValues(q, Load(q.Input, q.Grid), true);
   s.LoadSeconds = Since(tLoad);
@@ -687,6 +701,10 @@ int CmdRender(int argc, char** argv)
   if (q.Sparse && ranks > 1)
   {
     Fail("wsplat render: --sparse renders in one process (launched on " + std::to_string(ranks) + " ranks)", 2);
+  }
+  if (EndsWith(q.Input, ".vtm") && ranks > 1)
+  {
+    Fail("wsplat render: a .vtm pyramid renders in one process (mpirun reads slabs of a volume)", 2);
   }
   if (!q.Poses.empty())
   {

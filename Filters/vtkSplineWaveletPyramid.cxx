@@ -117,6 +117,15 @@ void AdoptValues(A* arr, std::vector<T>& v)
   arr->SetArrayFreeFunction(ReleaseAdopted);
 }
 
+/// The block's spline energy (world units) as field data "SplineEnergy", kept in written files.
+void AddEnergy(vtkImageData* img, double energy)
+{
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName("SplineEnergy");
+  a->InsertNextValue(energy);
+  img->GetFieldData()->AddArray(a);
+}
+
 /// The image of one level's coefficients; `values` moves into it (left empty).
 template <class T>
 vtkSmartPointer<vtkImageData> MakeImage(std::vector<T>& values, const std::array<wsplat::pyramid::AxisLattice, 3>& lattice,
@@ -196,6 +205,116 @@ vtkSplineWaveletPyramid::vtkSplineWaveletPyramid()
 vtkSplineWaveletPyramid::~vtkSplineWaveletPyramid()
 {
   delete this->Internal;
+}
+
+int vtkSplineWaveletPyramid::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkMultiBlockDataSet");
+  return 1;
+}
+
+bool vtkSplineWaveletPyramid::IsPyramid(vtkDataObject* data)
+{
+  auto* mb = vtkMultiBlockDataSet::SafeDownCast(data);
+  for (unsigned int b = 0; mb && b < mb->GetNumberOfBlocks(); ++b)
+  {
+    vtkInformation* md = mb->HasMetaData(b) ? mb->GetMetaData(b) : nullptr;
+    auto* img = vtkImageData::SafeDownCast(mb->GetBlock(b));
+    if (md && md->Has(vtkCompositeDataSet::NAME()) && std::string("approx_0") == md->Get(vtkCompositeDataSet::NAME()))
+    {
+      vtkFieldData* fd = img ? img->GetFieldData() : nullptr;
+      return fd && fd->GetArray("Role") && fd->GetArray("Level") && fd->GetArray("Degree") &&
+        fd->GetArray("LatticeFirst") && fd->GetArray("Log2Step");
+    }
+  }
+  return false;
+}
+
+int vtkSplineWaveletPyramid::AdoptPyramid(vtkMultiBlockDataSet* input, vtkMultiBlockDataSet* output)
+{
+  // Pass a written pyramid through: the same blocks, the lattices and energies restored.
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  output->ShallowCopy(input);
+  auto tag = [](vtkImageData* img, const char* name, int k = 0) {
+    vtkDataArray* a = img ? img->GetFieldData()->GetArray(name) : nullptr;
+    return a && a->GetNumberOfTuples() > k ? static_cast<long long>(a->GetTuple1(k)) : -1LL;
+  };
+  auto lattice = [&](vtkImageData* img) {
+    std::array<wsplat::pyramid::AxisLattice, 3> l;
+    int d[3];
+    img->GetDimensions(d);
+    for (int a = 0; a < 3; ++a)
+    {
+      l[a] = { tag(img, "LatticeFirst", a), static_cast<std::size_t>(d[a]), static_cast<int>(tag(img, "Log2Step", a)) };
+    }
+    return l;
+  };
+  vtkImageData* a0 = this->GetLevelImage(0, 0);
+  if (!a0 || !a0->GetPointData()->GetScalars())
+  {
+    vtkErrorMacro("The input pyramid has no coefficients in block approx_0.");
+    output->Initialize();
+    return 0;
+  }
+  if (tag(a0, "Degree") != this->SplineDegree)
+  {
+    vtkErrorMacro("The input pyramid was built with spline degree " << tag(a0, "Degree") << ", not "
+                                                                  << this->SplineDegree << "; set SplineDegree (wsplat render --degree) to match.");
+    output->Initialize();
+    return 0;
+  }
+  int d0[3];
+  a0->GetDimensions(d0);
+  const wsplat::pyramid::Dims size{ { static_cast<std::size_t>(d0[0]), static_cast<std::size_t>(d0[1]),
+    static_cast<std::size_t>(d0[2]) } };
+  this->Internal->Domain = wsplat::pyramid::Domain::Of(size, this->SplineDegree);
+  auto energy = [&](vtkImageData* img) {
+    vtkDataArray* e = img->GetFieldData()->GetArray("SplineEnergy");
+    if (e && e->GetNumberOfTuples() == 1)
+    {
+      return e->GetTuple1(0);
+    }
+    vtkDataArray* c = img->GetPointData()->GetScalars();
+    std::vector<double> v(static_cast<std::size_t>(c->GetNumberOfTuples()));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] = c->GetComponent(static_cast<vtkIdType>(i), 0);
+    double sp[3];
+    img->GetSpacing(sp);
+    return sp[0] * sp[1] * sp[2] *
+      wsplat::pyramid::SplineEnergy(v, lattice(img), this->Internal->Domain, this->SplineDegree, wsplat::SMPParallelFor());
+  };
+  for (int j = 0;; ++j)
+  {
+    vtkImageData* a = this->GetLevelImage(j, 0);
+    if (!a)
+    {
+      break;
+    }
+    if (!a->GetPointData()->GetScalars() || tag(a, "Level") != j || tag(a, "Role") != 0)
+    {
+      vtkErrorMacro("The input pyramid's block approx_" << j << " has no coefficients or wrong tags.");
+      output->Initialize();
+      return 0;
+    }
+    this->Internal->Lattices.push_back(lattice(a));
+    this->Internal->ApproximationEnergy.push_back(energy(a));
+    vtkImageData* d = this->GetLevelImage(j, 1);
+    if (d && d->GetPointData()->GetScalars())
+    {
+      this->Internal->DetailLattices.push_back(lattice(d));
+      this->Internal->DetailEnergy.push_back(energy(d));
+    }
+    else
+    {
+      this->Internal->DetailLattices.push_back(lattice(a));
+    }
+  }
+  this->Internal->Energy0 = this->Internal->ApproximationEnergy[0];
+  timer->StopTimer();
+  this->LastBuildSeconds = timer->GetElapsedTime();
+  return 1;
 }
 
 int vtkSplineWaveletPyramid::FillOutputPortInformation(int, vtkInformation* info)
@@ -343,6 +462,17 @@ int vtkSplineWaveletPyramid::RequestData(
   this->Internal->DetailEnergy.clear();
   this->Internal->ApproximationEnergy.clear();
   this->Internal->Energy0 = 0;
+  this->Internal->Lattices.clear();
+  this->Internal->DetailLattices.clear();
+  if (auto* pyramid = vtkMultiBlockDataSet::GetData(inputVector[0]))
+  {
+    if (!IsPyramid(pyramid))
+    {
+      vtkErrorMacro("The multiblock input is not a pyramid of this filter (no tagged block approx_0).");
+      return 0;
+    }
+    return this->AdoptPyramid(pyramid, output);
+  }
   if (!input)
   {
     vtkErrorMacro("No input image.");
@@ -466,6 +596,7 @@ int vtkSplineWaveletPyramid::RequestData(
       }
       auto img = MakeImage<T>(levels[j].Approximation, levels[j].Lattice(), levels[j].Fraction, origin, sp,
         direction, static_cast<int>(j), this->SplineDegree, 0);
+      AddEnergy(img, this->Internal->ApproximationEnergy.back());
       output->SetBlock(block, img);
       output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), ("approx_" + std::to_string(j)).c_str());
       ++block;
@@ -475,6 +606,7 @@ int vtkSplineWaveletPyramid::RequestData(
           wsplat::pyramid::SplineEnergy(levels[j].Detail, levels[j].DetailLattice(), domain, this->SplineDegree, opt.Parallel));
         auto det = MakeImage<T>(levels[j].Detail, levels[j].DetailLattice(), levels[j].Fraction, origin, sp,
           direction, static_cast<int>(j), this->SplineDegree, 1);
+        AddEnergy(det, this->Internal->DetailEnergy.back());
         output->SetBlock(block, det);
         output->GetMetaData(block)->Set(
           vtkCompositeDataSet::NAME(), ("detail_" + std::to_string(j)).c_str());

@@ -13,13 +13,16 @@
  * spline pyramid", IEEE TPAMI 15(4), 1993). The numerics live in
  * wsplatPyramid.h and wsplatBSpline.h, free of VTK types.
  *
+ * Input: a vtkImageData, or a pyramid this filter wrote (IsPyramid: e.g. a
+ * .vtm file read back), which is passed through with its energies.
+ *
  * Output: a vtkMultiBlockDataSet whose blocks are vtkImageData named
  * "approx_<j>" (j = 0..L) and "detail_<j>" (j = 0..L-1, when details are
  * computed). Each keeps the input's origin and direction matrix; its spacing
  * is the input spacing times 2^j along every reduced axis, so that
  * coefficient k sits at the world position of its basis function's centre.
  * Field data "Level", "Degree" and "Role" (0 approximation, 1 detail) tag
- * each block, so the output can be written with vtkXMLMultiBlockDataWriter
+ * each block, "SplineEnergy" holds its spline's squared L2 norm (world units), so the output can be written with vtkXMLMultiBlockDataWriter
  * (or each block with vtkXMLImageDataWriter) and inspected in ParaView.
  *
  * This is the standard pyramid (odd degrees, coarse node l on fine node 2l),
@@ -93,8 +96,17 @@ public:
   void SetOutputScalarTypeToDouble() { this->SetOutputScalarType(VTK_DOUBLE); }
   ///@}
 
-  /// The output of the last update.
+  /// The output of the last update (GetOutput() is vtkImageAlgorithm's image output and returns
+  /// nullptr here: the output is this multiblock).
   vtkMultiBlockDataSet* GetPyramid();
+
+  /**
+   * True when `data` is a pyramid this filter wrote: a vtkMultiBlockDataSet with a block named
+   * "approx_0" tagged with Role, Level and Degree (e.g. read back from a .vtm file). Such an input
+   * is passed through (no rebuild): its energies come from the blocks' "SplineEnergy" field data,
+   * or are computed from the coefficients when absent; its degree must equal SplineDegree.
+   */
+  static bool IsPyramid(vtkDataObject* data);
 
   /// Number of approximation levels of the last update (REDUCE steps + 1), 0 before.
   int GetNumberOfOutputLevels();
@@ -136,7 +148,9 @@ protected:
   vtkSplineWaveletPyramid();
   ~vtkSplineWaveletPyramid() override;
 
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int AdoptPyramid(vtkMultiBlockDataSet* input, vtkMultiBlockDataSet* output);
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;

@@ -4,6 +4,7 @@
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCompositeDataSet.h"
+#include "vtkMultiBlockDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -103,7 +104,18 @@ double* vtkWaveletSplatVolumeMapper::GetBounds()
   if (!this->IsParallel() && this->GetNumberOfInputConnections(0) > 0)
   {
     this->UpdateInput();
-    if (auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+    vtkDataObject* in = this->GetInputDataObject(0, 0);
+    if (vtkSplineWaveletPyramid::IsPyramid(in))
+    {
+      // A pyramid input: the bounds of its samples (level 0's lattice).
+      this->UpdatePyramid(nullptr, true);
+      if (vtkImageData* a0 = this->Internal->Pyramid->GetLevelImage(0))
+      {
+        a0->GetBounds(this->Bounds);
+        return this->Bounds;
+      }
+    }
+    else if (auto* blocks = vtkCompositeDataSet::SafeDownCast(in))
     {
       blocks->GetBounds(this->Bounds);
       return this->Bounds;
@@ -149,6 +161,30 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
     {
       producer->Update(algPort);
     }
+    if (vtkSplineWaveletPyramid::IsPyramid(this->GetInputDataObject(0, 0)))
+    {
+      // A pyramid (reader -> vtkSplineWaveletPyramid -> mapper), rendered by UpdatePyramid's pass
+      // through: this process owns every slice of its level-0 lattice.
+      auto* mb = vtkMultiBlockDataSet::SafeDownCast(this->GetInputDataObject(0, 0));
+      int slices = 0;
+      for (unsigned int b = 0; b < mb->GetNumberOfBlocks(); ++b)
+      {
+        vtkInformation* md = mb->HasMetaData(b) ? mb->GetMetaData(b) : nullptr;
+        auto* img = vtkImageData::SafeDownCast(mb->GetBlock(b));
+        if (img && md && md->Has(vtkCompositeDataSet::NAME()) && std::string("approx_0") == md->Get(vtkCompositeDataSet::NAME()))
+        {
+          slices = img->GetDimensions()[2];
+          img->GetExtent(I.PieceExtent);
+          img->GetExtent(I.WholeExtent);
+        }
+      }
+      I.Slab = wsplat::SlabPiece();
+      I.Slab.OwnedEnd = slices;
+      I.Slab.ReadEnd = slices - 1;
+      I.Slab.Last = true;
+      std::copy(I.PieceExtent, I.PieceExtent + 6, this->LastPieceExtent);
+      return slices > 0;
+    }
     if (vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
     {
       return true; // image blocks: rendered by RenderBlocks
@@ -175,8 +211,8 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
   producer->UpdateInformation();
   if (vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
   {
-    vtkErrorMacro("Image-block (composite) input is rendered by one process only; use a vtkImageData "
-                  "producer in a parallel pipeline.");
+    vtkErrorMacro("Image-block or pyramid (composite) input is rendered by one process only; use a "
+                  "vtkImageData producer in a parallel pipeline.");
     return false;
   }
   if (!info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
@@ -254,7 +290,8 @@ void vtkWaveletSplatVolumeMapper::ReleaseGraphicsResources(vtkWindow* w)
 
 int vtkWaveletSplatVolumeMapper::GetNumberOfLevels()
 {
-  if (!this->IsParallel() && this->UpdateInput() && vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+  if (!this->IsParallel() && this->UpdateInput() && vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)) &&
+    !vtkSplineWaveletPyramid::IsPyramid(this->GetInputDataObject(0, 0)))
   {
     return 1; // image blocks: level 0 only
   }
@@ -275,6 +312,33 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
   if (this->IsParallel() && this->Internal->Slab.Empty())
   {
     return true; // this process owns no slice: it joins the reductions with an empty image
+  }
+  vtkSplineWaveletPyramid* p = this->Internal->Pyramid;
+  // The internal filter on `source`: an image's pyramid is built, a pyramid's passed through.
+  auto run = [&](vtkDataObject* source, const char* failure) {
+    if (p->GetInputDataObject(0, 0) != source)
+    {
+      p->SetInputData(source);
+    }
+    p->SetSplineDegree(this->SplineDegree);
+    p->Update();
+    if (p->GetNumberOfOutputLevels() == 0)
+    {
+      vtkErrorMacro(<< failure << " (see the error above).");
+      return false;
+    }
+    return true;
+  };
+  vtkDataObject* in = this->GetInputDataObject(0, 0);
+  if (!this->IsParallel() && vtkSplineWaveletPyramid::IsPyramid(in))
+  {
+    // A pyramid built upstream (or read from a .vtm): passed through, not rebuilt.
+    if (this->PreClassify)
+    {
+      vtkErrorMacro("PreClassify needs the volume's samples; the input is a pyramid of coefficients.");
+      return false;
+    }
+    return run(in, "The input pyramid could not be used");
   }
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
   if (!input || input->GetNumberOfPoints() == 0 || !input->GetPointData()->GetScalars())
@@ -307,19 +371,7 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
     }
     source = I.Classified;
   }
-  vtkSplineWaveletPyramid* p = this->Internal->Pyramid;
-  if (p->GetInput() != source)
-  {
-    p->SetInputData(source);
-  }
-  p->SetSplineDegree(this->SplineDegree);
-  p->Update();
-  if (p->GetNumberOfOutputLevels() == 0)
-  {
-    vtkErrorMacro("The spline pyramid of the input could not be built (see the error above).");
-    return false;
-  }
-  return true;
+  return run(source, "The spline pyramid of the input could not be built");
 }
 
 void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -333,7 +385,8 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const bool inputUpdated = !this->IsParallel() && this->UpdateInput();
   if (inputUpdated)
   {
-    if (auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+    auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0));
+    if (blocks && !vtkSplineWaveletPyramid::IsPyramid(blocks))
     {
       this->RenderBlocks(ren, vol, blocks);
       return;

@@ -44,6 +44,11 @@
  * with the fraction of its mass on the kept side, exact away from the planes and smoothed over
  * about two voxels next to them; other cropping modes are ignored with a warning.
  *
+ * Pyramid input: the output of a vtkSplineWaveletPyramid upstream, or a pyramid written as .vtm
+ * and read back (vtkSplineWaveletPyramid::IsPyramid), is rendered as it is (no rebuild): the
+ * frames equal those of the image it was built from. Its degree must be SplineDegree; PreClassify
+ * (which needs the samples) and parallel pipelines refuse it with an error.
+ *
  * Sparse input: a vtkPartitionedDataSet or vtkMultiBlockDataSet of vtkImageData blocks that are
  * windows of one lattice (vtkOpenVDBSparseReader's output; background 0 outside the blocks) is
  * rendered without a dense copy: level-0 coefficients are built in bricks around the samples

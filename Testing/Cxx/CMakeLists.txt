@@ -45,7 +45,7 @@ add_executable(TestWaveletSplatMapper TestWaveletSplatMapper.cxx)
 target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::RenderingCore
   VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::TestingRendering
-  VTK::InteractionStyle VTK::IOImage VTK::ImagingCore)
+  VTK::InteractionStyle VTK::IOImage VTK::IOXML VTK::ImagingCore)
 vtk_module_autoinit(TARGETS TestWaveletSplatMapper MODULES VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 foreach(_scene still interactive transformed perspective)
@@ -55,7 +55,7 @@ foreach(_scene still interactive transformed perspective)
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()
-foreach(_scene preclassify actor camera_inside window_center clipped blocks budget)
+foreach(_scene preclassify actor camera_inside window_center clipped blocks budget pyramid_input)
   add_test(NAME Mapper.${_scene} COMMAND TestWaveletSplatMapper ${_scene})
   set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
 endforeach()

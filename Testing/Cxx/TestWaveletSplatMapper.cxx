@@ -27,6 +27,8 @@
 #include "vtkTransform.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkXMLMultiBlockDataReader.h"
+#include "vtkXMLMultiBlockDataWriter.h"
 
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
@@ -41,6 +43,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -503,6 +506,78 @@ int main(int argc, char* argv[])
       cd = std::max(cd, std::fabs(static_cast<double>(cropped[i]) - pz[i]));
     Check(cd <= 1e-6 * maxv, "cropping sub-volume equals the same half-space as a clipping plane");
     mapper->RemoveAllClippingPlanes();
+  }
+  else if (scene == "pyramid_input")
+  {
+    // reader -> vtkSplineWaveletPyramid -> mapper, and a .vtm written and read back: the pyramid
+    // is passed through (not rebuilt) and the frames equal those of the image input, at levels 0
+    // and 2; a pyramid of another degree and PreClassify on a pyramid are refused with errors.
+    auto projection = [](vtkWaveletSplatVolumeMapper* m) {
+      vtkDataArray* a = m->GetLastProjection()->GetPointData()->GetScalars();
+      std::vector<double> v(static_cast<std::size_t>(a->GetNumberOfTuples()));
+      for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = a->GetTuple1(static_cast<vtkIdType>(i));
+      return v;
+    };
+    auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double d = 0, m = 0;
+      for (std::size_t i = 0; i < a.size() && a.size() == b.size(); ++i)
+      {
+        d = std::max(d, std::fabs(a[i] - b[i]));
+        m = std::max(m, std::fabs(a[i]));
+      }
+      std::printf("  max difference %.3e of %.3e\n", d, m);
+      return a.size() == b.size() && m > 0 && d <= 1e-6 * m;
+    };
+    vtkNew<vtkSplineWaveletPyramid> filter;
+    filter->SetInputData(image);
+    vtkNew<vtkXMLMultiBlockDataWriter> writer;
+    writer->SetFileName("pyramid_input.vtm");
+    writer->SetInputConnection(filter->GetOutputPort());
+    Check(writer->Write() == 1, "the pyramid is written as a .vtm");
+    vtkNew<vtkXMLMultiBlockDataReader> reader;
+    reader->SetFileName("pyramid_input.vtm");
+    for (int level : { 0, 2 })
+    {
+      mapper->SetRequestedLevel(level);
+      volume->SetMapper(mapper);
+      win->Render();
+      const auto direct = projection(mapper);
+      double b0[6], b1[6];
+      mapper->GetBounds(b0);
+      for (vtkAlgorithm* source : { static_cast<vtkAlgorithm*>(filter.GetPointer()), static_cast<vtkAlgorithm*>(reader.GetPointer()) })
+      {
+        vtkNew<vtkWaveletSplatVolumeMapper> m;
+        m->SetInputConnection(source->GetOutputPort());
+        m->SetRequestedLevel(level);
+        volume->SetMapper(m);
+        win->Render();
+        m->GetBounds(b1);
+        Check(m->GetLastLevel() == level && same(direct, projection(m)),
+          std::string(source == reader.GetPointer() ? ".vtm read back" : "vtkSplineWaveletPyramid") +
+            " -> mapper equals the image input at level " + std::to_string(level));
+        Check(std::equal(b0, b0 + 6, b1), "the pyramid input has the image's bounds");
+      }
+    }
+    vtkNew<vtkWaveletSplatVolumeMapper> m5;
+    m5->SetInputConnection(filter->GetOutputPort());
+    m5->SetSplineDegree(5);
+    vtkNew<CountEvents> errors;
+    m5->AddObserver(vtkCommand::ErrorEvent, errors);
+    m5->GetPyramidFilter()->AddObserver(vtkCommand::ErrorEvent, errors);
+    volume->SetMapper(m5);
+    win->Render();
+    Check(errors->Count > 0, "a pyramid of degree 3 under a degree-5 mapper is refused with an error");
+    vtkNew<vtkWaveletSplatVolumeMapper> mc;
+    mc->SetInputConnection(filter->GetOutputPort());
+    mc->PreClassifyOn();
+    vtkNew<CountEvents> errorsC;
+    mc->AddObserver(vtkCommand::ErrorEvent, errorsC);
+    volume->SetMapper(mc);
+    win->Render();
+    Check(errorsC->Count > 0, "PreClassify on a pyramid input is refused with an error");
+    volume->SetMapper(mapper);
+    std::remove("pyramid_input.vtm");
   }
   else if (scene == "blocks")
   {
