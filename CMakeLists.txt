@@ -133,7 +133,10 @@ if(WSPLAT_WRAP_PYTHON)
       "# Load the dependencies and the OpenGL overrides the mapper draws through.\n"
       "from vtkmodules import vtkCommonCore, vtkRenderingVolume, vtkRenderingOpenGL2, vtkRenderingVolumeOpenGL2\n"
       "from .WaveletSplat import *\n"
-      "try:\n    from .WaveletSplatIOOpenVDB import *\nexcept ImportError:\n    pass\n")
+      "try:\n    from .WaveletSplatIOOpenVDB import *\nexcept ImportError:\n    pass\n"
+      "# NumPy entry points (no render window): xray(), Pyramid.\n"
+      "try:\n    from .xray import xray, Pyramid\nexcept ImportError:  # numpy missing\n    pass\n")
+    configure_file("${CMAKE_SOURCE_DIR}/Wrapping/Python/xray.py" "${CMAKE_BINARY_DIR}/python/waveletsplat/xray.py" COPYONLY)
     set(WSPLAT_PYTHON_PATH "${CMAKE_BINARY_DIR}/python")
   else()
     message(STATUS "VTK Python wrapping not available: waveletsplat Python package skipped")

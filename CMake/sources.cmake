@@ -61,6 +61,7 @@ set(WSPLAT_KERNEL_INCLUDE_DIRS
 # VTK classes of the module (pipeline plumbing only).
 set(WSPLAT_VTK_CLASSES
   Filters/vtkSplineWaveletPyramid
+  Rendering/vtkWaveletSplatProjector
   Rendering/vtkWaveletSplatVolumeMapper
   )
 set(WSPLAT_VTK_PRIVATE_HEADERS

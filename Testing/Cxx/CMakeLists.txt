@@ -88,8 +88,13 @@ if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.xray_gaussian COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/xray_gaussian.py")
   set_tests_properties(Python.xray_gaussian PROPERTIES LABELS "rendering;python" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}")
+  # The NumPy X-ray without a display (waveletsplat.xray, Pyramid) against `wsplat render`.
+  add_test(NAME Python.numpy_xray COMMAND bash -c "d=$(mktemp -d) && env -u DISPLAY /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/Python/test_xray.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
+  set_tests_properties(Python.numpy_xray PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray checks passed")
 elseif(NOT WSPLAT_WRAP_PYTHON)
   wsplat_skipped_test(Python.xray_gaussian "built with WSPLAT_WRAP_PYTHON=OFF")
+  wsplat_skipped_test(Python.numpy_xray "built with WSPLAT_WRAP_PYTHON=OFF")
 else()
   wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
 endif()

@@ -29,6 +29,7 @@
 #include "vtkVolumeProperty.h"
 #include "vtkXMLMultiBlockDataReader.h"
 #include "vtkXMLMultiBlockDataWriter.h"
+#include <vtksys/SystemTools.hxx>
 
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
@@ -578,6 +579,7 @@ int main(int argc, char* argv[])
     Check(errorsC->Count > 0, "PreClassify on a pyramid input is refused with an error");
     volume->SetMapper(mapper);
     std::remove("pyramid_input.vtm");
+    vtksys::SystemTools::RemoveADirectory("pyramid_input");
   }
   else if (scene == "blocks")
   {

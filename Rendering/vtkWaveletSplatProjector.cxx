@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkWaveletSplatProjector.h"
+
+#include "vtkDataObject.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkSplineWaveletPyramid.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatRenderer.h"
+#include "wsplatVTKBridge.h"
+#include "wsplatViewGeometry.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+vtkStandardNewMacro(vtkWaveletSplatProjector);
+
+struct vtkWaveletSplatProjector::Internals
+{
+  vtkNew<vtkSplineWaveletPyramid> Pyramid;
+  // Line summaries of the levels of the pyramid output of time LinesTime (one pass each).
+  std::map<int, wsplat::LineSummary> Lines;
+  vtkMTimeType LinesTime = 0;
+};
+
+vtkWaveletSplatProjector::vtkWaveletSplatProjector()
+  : Internal(new Internals)
+{
+}
+
+vtkWaveletSplatProjector::~vtkWaveletSplatProjector()
+{
+  delete this->Internal;
+}
+
+vtkSplineWaveletPyramid* vtkWaveletSplatProjector::GetPyramidFilter()
+{
+  return this->Internal->Pyramid;
+}
+
+int vtkWaveletSplatProjector::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkMultiBlockDataSet");
+  return 1;
+}
+
+int vtkWaveletSplatProjector::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* out = outputVector->GetInformationObject(0);
+  const int ext[6] = { 0, this->Size - 1, 0, this->Size - 1, 0, 0 };
+  out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
+  vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT, 1);
+  return 1;
+}
+
+int vtkWaveletSplatProjector::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  if (in && in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  }
+  return 1;
+}
+
+int vtkWaveletSplatProjector::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0]);
+  this->LastLevel = -1;
+  if (!input)
+  {
+    vtkErrorMacro("No input.");
+    return 0;
+  }
+  if (this->GridDegree != 0 && this->GridDegree != 1 && this->GridDegree != 3 && this->GridDegree != 5)
+  {
+    vtkErrorMacro("GridDegree must be 0, 1, 3 or 5, not " << this->GridDegree << ".");
+    return 0;
+  }
+  if (this->CameraDistance > 0 && this->PixelSize > 0)
+  {
+    vtkErrorMacro("PixelSize applies to parallel rays; the view angle sets the pixel of a cone beam.");
+    return 0;
+  }
+  // The pyramid: built from an image (every level, so that a new level needs no rebuild), or a
+  // pyramid input passed through; the pipeline re-executes it only when the input changes.
+  vtkSplineWaveletPyramid* p = this->Internal->Pyramid;
+  if (p->GetInputDataObject(0, 0) != input)
+  {
+    p->SetInputData(input);
+  }
+  p->SetSplineDegree(this->SplineDegree);
+  const vtkMTimeType before = p->GetOutputDataObject(0) ? p->GetOutputDataObject(0)->GetMTime() : 0;
+  p->Update();
+  if (p->GetNumberOfOutputLevels() == 0)
+  {
+    vtkErrorMacro("The spline pyramid of the input could not be built (see the error above).");
+    return 0;
+  }
+  const vtkMTimeType built = p->GetOutputDataObject(0)->GetMTime();
+  this->LastPyramidSeconds = built != before ? p->GetLastBuildSeconds() : 0.0;
+  const int levels = p->GetNumberOfOutputLevels();
+  if (this->Level >= levels)
+  {
+    vtkErrorMacro("Level " << this->Level << " does not exist: this volume has levels 0.." << levels - 1 << ".");
+    return 0;
+  }
+  wsplat::LevelView view0, view;
+  wsplat::VolumeGeometry geom, unused;
+  if (!wsplat::LevelFromImage(p->GetLevelImage(0), view0, geom) ||
+    !wsplat::LevelFromImage(p->GetLevelImage(this->Level), view, unused))
+  {
+    vtkErrorMacro("Unexpected pyramid output.");
+    return 0;
+  }
+  // The screen and options of `wsplat render` (RequestScreen and RenderDensePose at a fixed level).
+  wsplat::Screen screen;
+  try
+  {
+    const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp(
+      glm::dvec3(this->Direction[0], this->Direction[1], this->Direction[2]),
+      glm::dvec3(this->ViewUp[0], this->ViewUp[1], this->ViewUp[2]));
+    screen = wsplat::SplatRenderer::FitScreen(geom, view0.Size, frame, this->Size, this->Size);
+    if (this->PixelSize > 0)
+    {
+      screen.Pixel = this->PixelSize;
+    }
+    if (this->CameraDistance > 0)
+    {
+      screen = wsplat::SplatRenderer::ConeBeam(screen, this->CameraDistance, this->ViewAngle);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Bad view: " << e.what());
+    return 0;
+  }
+  wsplat::RenderOptions opt;
+  opt.Step = this->Step;
+  opt.GridDegree = this->GridDegree;
+  opt.Method = wsplat::SplatMethod::LeastSquares;
+  opt.SplatDegree = this->SplineDegree;
+  opt.Kernel = wsplat::SplatKernel::SliceStencils;
+  opt.SkipFraction = this->SkipFraction;
+  opt.Parallel = wsplat::SMPParallelFor();
+  if (opt.SkipFraction > 0)
+  {
+    Internals& I = *this->Internal;
+    if (I.LinesTime != built)
+    {
+      I.Lines.clear();
+      I.LinesTime = built;
+    }
+    auto it = I.Lines.find(this->Level);
+    if (it == I.Lines.end())
+    {
+      it = I.Lines.emplace(this->Level, wsplat::SummarizeLines(view, opt.Parallel)).first;
+    }
+    view.Lines = &it->second;
+  }
+  opt.SkipBudget = 0.0; // the frame's own predicted error, as `wsplat render --level J`
+  opt.LevelError = p->GetTruncationError(this->Level);
+  opt.DetailRatio = p->GetDetailRatio(this->Level);
+  wsplat::RenderResult r;
+  try
+  {
+    wsplat::SplatRenderer renderer;
+    r = renderer.Render(view, this->Level, geom, screen, opt);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Render failed: " << e.what());
+    return 0;
+  }
+  output->SetExtent(0, r.Width - 1, 0, r.Height - 1, 0, 0);
+  output->SetSpacing(screen.Pixel, screen.Pixel, 1);
+  output->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0);
+  vtkNew<vtkFloatArray> a;
+  a->SetName("LineIntegral");
+  a->SetNumberOfTuples(static_cast<vtkIdType>(r.Image.size()));
+  std::copy(r.Image.begin(), r.Image.end(), a->GetPointer(0));
+  output->GetPointData()->SetScalars(a);
+  this->LastLevel = this->Level;
+  this->LastPredictedError = p->PredictError(this->Level, r.PredictedError);
+  this->LastFrameSeconds = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
+  return 1;
+}
+
+void vtkWaveletSplatProjector::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Direction: " << this->Direction[0] << ", " << this->Direction[1] << ", " << this->Direction[2] << "\n";
+  os << indent << "ViewUp: " << this->ViewUp[0] << ", " << this->ViewUp[1] << ", " << this->ViewUp[2] << "\n";
+  os << indent << "Size: " << this->Size << "\n";
+  os << indent << "PixelSize: " << this->PixelSize << "\n";
+  os << indent << "CameraDistance: " << this->CameraDistance << "\n";
+  os << indent << "ViewAngle: " << this->ViewAngle << "\n";
+  os << indent << "Level: " << this->Level << "\n";
+  os << indent << "Step: " << this->Step << "\n";
+  os << indent << "GridDegree: " << this->GridDegree << "\n";
+  os << indent << "SplineDegree: " << this->SplineDegree << "\n";
+  os << indent << "SkipFraction: " << this->SkipFraction << "\n";
+}

@@ -1,0 +1,110 @@
+"""waveletsplat.xray and waveletsplat.Pyramid (issue 27): the NumPy X-ray equals `wsplat render`'s
+image of the same volume (parallel, oblique, cone beam, level 2, a grid step, a pixel size,
+anisotropic spacing and an origin), a Gaussian blob's equals its closed form, a Pyramid renders
+many poses from one build, and bad input raises. No display is used.
+
+Usage: PYTHONPATH=build/python /usr/bin/python3 test_xray.py path/to/wsplat TMPDIR
+"""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import waveletsplat
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkIOImage import vtkMetaImageWriter
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader
+
+W, T = sys.argv[1], sys.argv[2]
+rng = np.random.default_rng(7)
+shape = (30, 36, 44)  # z, y, x
+spacing, origin = (0.875, 1.125, 1.25), (2.0, -3.0, 1.5)  # exact in float: MetaImage writes float spacings
+z, y, x = np.meshgrid(*[np.arange(n) for n in shape], indexing='ij')
+vol = (np.exp(-((x - 20) ** 2 + (y - 17) ** 2 + (z - 14) ** 2) / 40.0) + 0.05 * rng.standard_normal(shape)).astype(np.float32)
+
+img = vtkImageData()
+img.SetDimensions(shape[2], shape[1], shape[0])
+img.SetSpacing(*spacing)
+img.SetOrigin(*origin)
+a = numpy_support.numpy_to_vtk(vol.ravel(), deep=1)
+img.GetPointData().SetScalars(a)
+w = vtkMetaImageWriter()
+w.SetFileName(T + '/vol.mha')
+w.SetInputData(img)
+w.SetCompression(False)
+w.Write()
+
+
+def cli(args):
+    p = subprocess.run([W, 'render', T + '/vol.mha', '--output', T + '/cli.vti', '--json'] + args, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    r = vtkXMLImageDataReader()
+    r.SetFileName(T + '/cli.vti')
+    r.Update()
+    o = r.GetOutput()
+    nx, ny, _ = o.GetDimensions()
+    return numpy_support.vtk_to_numpy(o.GetPointData().GetScalars()).reshape(ny, nx).astype(np.float64)
+
+
+cases = [
+    (dict(direction=(0, 0, 1), up=(0, 1, 0), size=48, pixel=0.0), ['--size', '48']),
+    (dict(direction=(0.3, -0.5, 0.81), up=(0, 1, 0), size=40, pixel=1.7, level=2),
+     ['--direction', '0.3,-0.5,0.81', '--size', '40', '--pixel', '1.7', '--level', '2']),
+    (dict(direction=(1, 0.2, 0.1), up=(0, 0, 1), size=50, pixel=0.0, step=0.5),
+     ['--direction', '1,0.2,0.1', '--up', '0,0,1', '--size', '50', '--step', '0.5']),
+    (dict(direction=(0.2, 0.3, 0.93), up=(0, 1, 0), size=48, pixel=0.0, camera_distance=150.0, view_angle=25.0),
+     ['--direction', '0.2,0.3,0.93', '--size', '48', '--camera-distance', '150', '--view-angle', '25']),
+]
+pyr = waveletsplat.Pyramid(vol, spacing, origin)
+for i, (kw, args) in enumerate(cases):
+    kw = dict(kw)
+    ours = waveletsplat.xray(vol, spacing, kw.pop('direction'), kw.pop('up'), kw.pop('size'), kw.pop('pixel'), origin=origin, **kw)
+    ref = cli(args)
+    assert ours.dtype == np.float32 and ours.shape == ref.shape, (ours.shape, ref.shape)
+    e = np.linalg.norm(ours - ref) / np.linalg.norm(ref)
+    print('case %d: xray vs wsplat render, relative L2 %.1e' % (i, e))
+    assert e <= 1e-5, e
+    kw2 = dict(cases[i][0])
+    again = pyr.xray(kw2.pop('direction'), kw2.pop('up'), kw2.pop('size'), kw2.pop('pixel'), **kw2)
+    assert np.array_equal(again, ours), 'Pyramid.xray differs from xray'
+    if i > 0:
+        assert pyr._projector.GetLastPyramidSeconds() == 0.0, 'the Pyramid rebuilt for a new pose'
+print('Pyramid: one build for every pose, the same images')
+
+# A Gaussian blob (sigma 4 voxels, unit spacing) along z: the closed form A sqrt(2 pi) sigma e^{-r^2/2 s^2}.
+n, s = 48, 4.0
+zz, yy, xx = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing='ij')
+c = (23.0, 24.5, 22.0)  # x, y, z
+blob = np.exp(-((xx - c[0]) ** 2 + (yy - c[1]) ** 2 + (zz - c[2]) ** 2) / (2 * s * s))
+N, P = 64, 0.75
+im = waveletsplat.xray(blob, (1, 1, 1), (0, 0, 1), (0, 1, 0), N, P)
+centre = 0.5 * (n - 1)
+u = (np.arange(N) - 0.5 * (N - 1)) * P
+X = centre - u[None, :]  # screen x = t x v = (0,0,1) x (0,1,0) = (-1, 0, 0)
+Y = centre + u[:, None]
+ref = np.sqrt(2 * np.pi) * s * np.exp(-((X - c[0]) ** 2 + (Y - c[1]) ** 2) / (2 * s * s))
+e = np.linalg.norm(im - ref) / np.linalg.norm(ref)
+print('Gaussian blob against its closed form: relative L2 %.1e' % e)
+assert e < 1e-4, e
+
+# Bad input raises with a message.
+for bad, kind in [(np.zeros((4, 4)), ValueError), (np.full((4, 4, 4), np.nan), ValueError),
+                  (np.zeros((4, 4, 4), dtype=complex), TypeError)]:
+    try:
+        waveletsplat.xray(bad, (1, 1, 1), (0, 0, 1), (0, 1, 0), 8, 0.0)
+        raise AssertionError('accepted %s' % (bad.shape,))
+    except kind:
+        pass
+try:
+    waveletsplat.xray(vol, (1, 1, 1), (0, 1, 0), (0, 1, 0), 8, 0.0)  # up parallel to the direction
+    raise AssertionError('accepted a degenerate view')
+except RuntimeError as err:
+    assert 'parallel' in str(err), err
+try:
+    waveletsplat.xray(vol, (1, 1, 1), (0, 0, 1), (0, 1, 0), 8, 0.0, level=40)
+    raise AssertionError('accepted level 40')
+except RuntimeError as err:
+    assert 'does not exist' in str(err), err
+print('bad input raises')
+print('xray checks passed')

@@ -1,0 +1,113 @@
+"""NumPy entry points of WaveletSplat: the X-ray of a volume array, no render window needed.
+
+    import numpy as np, waveletsplat
+    img = waveletsplat.xray(volume, (1, 1, 1), (0, 0, 1), (0, 1, 0), 256, 0.0)  # volume[z, y, x]
+    pyr = waveletsplat.Pyramid(volume, (1, 1, 1))       # build once ...
+    img = pyr.xray((0.3, 0.4, 0.87), (0, 1, 0), 256, 0.0, level=1)  # ... render many poses
+
+Conventions, those of `wsplat render` (its --help): `volume[z, y, x]` holds the samples; spacing
+and origin are in (x, y, z) order, world units, as direction and up; rays run along the
+normalised direction, screen x = t x v and y = v (v: up made orthogonal to t); the screen is
+centred on the volume's world bounding box; pixel 0 fits the whole volume. camera_distance D > 0:
+the cone beam from centre - D t with the full view angle (degrees). The result is a float32 array
+`[row, col]`, row = screen y, col = screen x: the line integrals in world units, equal to the
+image `wsplat render` writes for the same volume and options (to float rounding).
+
+The work runs in C++ (vtkWaveletSplatProjector) on vtkSMPTools threads; VTK 9.1's wrapping keeps
+the GIL during the call. The exact adjoint (xray_adjoint) is not implemented yet.
+"""
+import numpy as np
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonDataModel import vtkImageData
+
+from .WaveletSplat import vtkWaveletSplatProjector
+
+
+class _Errors:
+    """Collects VTK error events of the objects it watches, to raise them in Python."""
+
+    def __init__(self, *objects):
+        self.messages = []
+        for o in objects:
+            o.AddObserver('ErrorEvent', self._on_error)
+
+    def _on_error(self, obj, event, data=None):
+        self.messages.append(str(data) if data is not None else obj.GetClassName() + ' error')
+
+    _on_error.CallDataType = 'string0'
+
+    def check(self):
+        if self.messages:
+            msg = self.messages[-1]
+            self.messages = []
+            raise RuntimeError(msg.strip().split('\n')[-1].strip() or msg)
+
+
+def _image(volume, spacing, origin):
+    a = np.asarray(volume)
+    if a.ndim != 3 or min(a.shape) < 1:
+        raise ValueError('volume must be a 3D array volume[z, y, x], got shape %s' % (a.shape,))
+    if a.dtype.kind not in 'fiu' or a.dtype.itemsize > 8:
+        raise TypeError('volume must hold integers or floats, got %s' % a.dtype)
+    if a.dtype.kind == 'f' and not np.all(np.isfinite(a)):
+        raise ValueError('volume holds NaN or Inf')
+    sp = tuple(float(s) for s in spacing)
+    if len(sp) != 3 or not all(s > 0 and np.isfinite(s) for s in sp):
+        raise ValueError('spacing must be 3 positive numbers (x, y, z), got %s' % (spacing,))
+    o = (0.0, 0.0, 0.0) if origin is None else tuple(float(v) for v in origin)
+    if len(o) != 3:
+        raise ValueError('origin must be 3 numbers (x, y, z)')
+    flat = np.ascontiguousarray(a).ravel()
+    img = vtkImageData()
+    img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
+    img.SetSpacing(*sp)
+    img.SetOrigin(*o)
+    arr = numpy_support.numpy_to_vtk(flat, deep=1)
+    arr.SetName('values')
+    img.GetPointData().SetScalars(arr)
+    return img
+
+
+class Pyramid:
+    """The spline wavelet pyramid of a volume, built once and rendered from many poses."""
+
+    def __init__(self, volume, spacing=(1.0, 1.0, 1.0), origin=None, degree=3):
+        self._image = _image(volume, spacing, origin)
+        self._projector = vtkWaveletSplatProjector()
+        self._projector.SetInputData(self._image)
+        self._projector.SetSplineDegree(int(degree))
+        self._errors = _Errors(self._projector, self._projector.GetPyramidFilter())
+
+    def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0):
+        p = self._projector
+        p.SetDirection(*[float(v) for v in direction])
+        p.SetViewUp(*[float(v) for v in up])
+        if not 1 <= int(size) <= 16384:
+            raise ValueError('size must be in [1, 16384]')
+        p.SetSize(int(size))
+        p.SetPixelSize(float(pixel or 0.0))
+        p.SetLevel(int(level))
+        p.SetStep(float(step))
+        p.SetCameraDistance(float(camera_distance or 0.0))
+        p.SetViewAngle(float(view_angle))
+        p.Modified()
+        p.Update()
+        self._errors.check()
+        out = p.GetOutput()
+        nx, ny, _ = out.GetDimensions()
+        return numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(ny, nx).copy()
+
+    @property
+    def last_predicted_error(self):
+        return self._projector.GetLastPredictedError()
+
+    @property
+    def last_frame_seconds(self):
+        return self._projector.GetLastFrameSeconds()
+
+
+def xray(volume, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0, view_angle=30.0,
+         origin=None):
+    """The X-ray of volume[z, y, x] as a float32 array [row, col] (see the module's docstring)."""
+    return Pyramid(volume, spacing, origin).xray(direction, up, size, pixel, level=level, step=step,
+                                                 camera_distance=camera_distance, view_angle=view_angle)
