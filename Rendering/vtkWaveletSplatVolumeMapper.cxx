@@ -3,6 +3,7 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkDataArray.h"
@@ -58,6 +59,13 @@ vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
   : Internal(new Internals)
 {
   this->SetController(vtkMultiProcessController::GetGlobalController());
+  // The pyramid build (the long part of a first frame) reports progress as this mapper's own.
+  vtkNew<vtkCallbackCommand> relay;
+  relay->SetClientData(this);
+  relay->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
+    static_cast<vtkWaveletSplatVolumeMapper*>(self)->UpdateProgress(static_cast<vtkAlgorithm*>(caller)->GetProgress());
+  });
+  this->Internal->Pyramid->AddObserver(vtkCommand::ProgressEvent, relay);
 }
 
 vtkWaveletSplatVolumeMapper::~vtkWaveletSplatVolumeMapper()

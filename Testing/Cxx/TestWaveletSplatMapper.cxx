@@ -175,7 +175,10 @@ int main(int argc, char* argv[])
 
   if (scene == "still")
   {
+    vtkNew<CountEvents> progress;
+    mapper->AddObserver(vtkCommand::ProgressEvent, progress);
     win->Render();
+    Check(progress->Count >= 2 && mapper->GetProgress() == 1.0, "the first frame reports the pyramid's progress");
     Check(mapper->GetLastLevel() == 0 && !mapper->GetLastInteractive(), "still render uses level 0");
     const double err = ProjectionError(mapper, cam, blobRef);
     std::printf("relative L2 error vs closed form: %.3e\n", err);

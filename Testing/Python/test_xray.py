@@ -57,6 +57,8 @@ cases = [
      ['--direction', '0.2,0.3,0.93', '--size', '48', '--camera-distance', '150', '--view-angle', '25']),
 ]
 pyr = waveletsplat.Pyramid(vol, spacing, origin)
+progress = []
+pyr._projector.AddObserver('ProgressEvent', lambda o, e: progress.append(o.GetProgress()))
 for i, (kw, args) in enumerate(cases):
     kw = dict(kw)
     ours = waveletsplat.xray(vol, spacing, kw.pop('direction'), kw.pop('up'), kw.pop('size'), kw.pop('pixel'), origin=origin, **kw)
@@ -70,7 +72,8 @@ for i, (kw, args) in enumerate(cases):
     assert np.array_equal(again, ours), 'Pyramid.xray differs from xray'
     if i > 0:
         assert pyr._projector.GetLastPyramidSeconds() == 0.0, 'the Pyramid rebuilt for a new pose'
-print('Pyramid: one build for every pose, the same images')
+assert len(progress) >= 2 and progress[-1] == 1.0, progress
+print('Pyramid: one build for every pose, the same images; the build reports progress')
 
 # A Gaussian blob (sigma 4 voxels, unit spacing) along z: the closed form A sqrt(2 pi) sigma e^{-r^2/2 s^2}.
 n, s = 48, 4.0
