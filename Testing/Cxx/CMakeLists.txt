@@ -41,6 +41,11 @@ target_link_libraries(TestSplineWaveletPyramid PRIVATE WaveletSplat::WaveletSpla
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML)
 gtest_discover_tests(TestSplineWaveletPyramid DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
 
+add_executable(TestProjector TestProjector.cxx)
+target_link_libraries(TestProjector PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting GTest::gtest GTest::gtest_main
+  glm::glm VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
+gtest_discover_tests(TestProjector DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
+
 add_executable(TestWaveletSplatMapper TestWaveletSplatMapper.cxx)
 target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::RenderingCore
@@ -70,7 +75,7 @@ set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "WSPLAT_HAVE_OPENVDB=${_wsplat_have_openvdb}")
 
 # The DRR workflow (issue 27): Hounsfield units against a closed form, output files by extension.
-foreach(_drr hounsfield outputs poses)
+foreach(_drr hounsfield outputs poses pyramid_file)
   add_test(NAME CLI.drr_${_drr} COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/drr_${_drr}.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
   set_tests_properties(CLI.drr_${_drr} PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "checks passed")
 endforeach()

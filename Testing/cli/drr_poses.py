@@ -2,10 +2,11 @@
 # equals its own `wsplat render` (parallel, oblique, cone beam, per-pose level, auto level, size and
 # pixel), numbered from 0; the JSON lists every pose; bad pose files and patterns exit 2.
 # Usage: drr_poses.py path/to/wsplat TMPDIR
-import json, os, subprocess, sys
+import json, os, sys
+
 import numpy as np
-import vtk
-from vtk.util import numpy_support as ns
+
+import drr_common
 
 W, T = sys.argv[1], sys.argv[2]
 src = ['phantom:blobs:40', '--size', '48']
@@ -25,16 +26,10 @@ json.dump(poses, open(T + '/poses.json', 'w'))
 
 
 def run(args, code=0):
-    p = subprocess.run([W, 'render'] + args, capture_output=True, text=True)
-    assert p.returncode == code, (args, p.returncode, p.stderr)
-    return p
+    return drr_common.run([W, 'render'] + args, code)
 
 
-def load(path):
-    r = vtk.vtkXMLImageDataReader()
-    r.SetFileName(path)
-    r.Update()
-    return ns.vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(np.float64)
+load = drr_common.load_vti
 
 
 d = json.loads(run(src + ['--poses', T + '/poses.json', '--output', T + '/pose_%03d.vti', '--json']).stdout)
