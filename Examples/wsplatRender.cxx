@@ -29,8 +29,8 @@ CommandLine RenderCommandLine()
     "integrals along each ray in world units.\n"
     "\n"
     "Dense inputs render in this process; .vdb inputs with --sparse from their blocks; under mpirun\n"
-    "every rank renders a slab of the volume and rank 0 writes the sum. Every option below means the\n"
-    "same on every path, or the path refuses it with an error.\n");
+    "every rank renders a slab of the volume (with --sparse: a share of the bricks) and rank 0 writes\n"
+    "the sum. Every option below means the same on every path, or the path refuses it with an error.\n");
   c.Value("--direction", "x,y,z", "view direction (default 0,0,1)")
     .Value("--angles", "a,b", "Euler angles alpha, beta in radians (instead of --direction/--up)")
     .Value("--up", "x,y,z", "view up (default 0,1,0)")
@@ -97,7 +97,8 @@ CommandLine RenderCommandLine()
     .Flag("--sparse",
       ".vdb INPUT: read only the 32^3 blocks around active voxels and build level-0\n"
       "coefficients in bricks near them, never the dense box (level 0 only; the\n"
-      "JSON adds \"sparse\": blocks, voxels, bricks, coefficients, box_voxels)");
+      "JSON adds \"sparse\": blocks, voxels, bricks, coefficients, box_voxels; under\n"
+      "mpirun every rank builds and splats 1/K of the bricks)");
   return c;
 }
 
@@ -698,10 +699,7 @@ int CmdRender(int argc, char** argv)
     return 0;
   }
   const int ranks = LaunchedRanks();
-  if (q.Sparse && ranks > 1)
-  {
-    Fail("wsplat render: --sparse renders in one process (launched on " + std::to_string(ranks) + " ranks)", 2);
-  }
+
   if (EndsWith(q.Input, ".vtm") && ranks > 1)
   {
     Fail("wsplat render: a .vtm pyramid renders in one process (mpirun reads slabs of a volume)", 2);
@@ -714,7 +712,9 @@ int CmdRender(int argc, char** argv)
     }
     return RenderPoses(argc, argv, q);
   }
-  RenderOutcome out = q.Sparse ? RenderSparse(q) : ranks > 1 ? RenderDistributed(argc, argv, q) : RenderDense(q);
+  RenderOutcome out = q.Sparse ? (ranks > 1 ? RenderSparseDistributed(argc, argv, q) : RenderSparse(q))
+    : ranks > 1 ? RenderDistributed(argc, argv, q)
+                : RenderDense(q);
   WriteOutcome(q, out);
   return 0;
 }

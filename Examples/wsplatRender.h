@@ -98,7 +98,20 @@ int DensePyramidLevels(const RenderRequest& request);
 /// One render of a loaded scene: what RenderDense does after the pyramid.
 RenderOutcome RenderDensePose(const RenderRequest& request, DenseScene& scene);
 RenderOutcome RenderDense(const RenderRequest& request);
-RenderOutcome RenderSparse(const RenderRequest& request);
+/// One rank's share of a collective render (mpirun): its part of the work and the reductions
+/// over all ranks, which every rank calls in the same order.
+struct RankShare
+{
+  int Rank = 0, Ranks = 1;
+  std::function<void(std::vector<double>&)> Sum, Min, Max;
+};
+/// `--sparse`: bricks around the active voxels (wsplatRenderSparse.cxx). With a share, this rank
+/// builds and splats its part of the bricks, with the skip of the whole volume; its Result holds
+/// its partial image and counts, which the caller sums (RenderSparseDistributed).
+RenderOutcome RenderSparse(const RenderRequest& request, const RankShare* share = nullptr);
+/// `mpirun -np K wsplat render X.vdb --sparse`: every rank reads the blocks, builds and splats 1/K
+/// of the bricks; the images are summed on rank 0 (wsplatRenderDistributed.cxx).
+RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderRequest& request);
 /// Ranks of an MPI launch (OpenMPI, MPICH/PMI); 1 otherwise or when built without MPI.
 int LaunchedRanks();
 RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& request);

@@ -60,6 +60,29 @@ constexpr int DistributedAutoCoarsest = 3;
   Fail(std::string(), 1);
 }
 
+/// MPI for one render: initialised here, finalised when it goes out of scope.
+struct MpiSession
+{
+  MpiSession(int& argc, char**& argv)
+  {
+    this->MPI->Initialize(&argc, &argv);
+    this->Rank = this->MPI->GetLocalProcessId();
+    this->K = this->MPI->GetNumberOfProcesses();
+  }
+  ~MpiSession() { this->MPI->Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  /// v = the reduction of v over all ranks (element by element; every rank calls it).
+  void Reduce(std::vector<double>& v, int op) const
+  {
+    std::vector<double> r(v.size());
+    this->MPI->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), op);
+    v.swap(r);
+  }
+  vtkNew<vtkMPIController> MPI;
+  int Rank = 0, K = 1;
+};
+
 /// The ranks of the launch; AllOk agrees on a collective step's success (a failing rank reports
 /// its error, the others that one failed), so that no rank is left waiting.
 struct Ranks
@@ -247,6 +270,32 @@ void ApplySums(const std::vector<double>& counts, const std::vector<double>& wor
   r.FiltersSeconds = worst[5];
 }
 
+/// The ranks' frames summed: the image on rank 0 (in double), the counts and masses on every rank,
+/// and the worst errors, thresholds and stage times (ApplySums's order, then `extraWorst`).
+struct SummedFrame
+{
+  std::vector<double> Image, Counts, Worst;
+  double Seconds = 0; ///< of the image's reduction
+};
+SummedFrame SumFrames(vtkMPIController* mpi, const wsplat::RenderResult& r, std::size_t pixels,
+  const wsplat::Reduction& sum, const wsplat::Reduction& max, const std::vector<double>& extraWorst = {})
+{
+  SummedFrame f;
+  const auto t = Clock::now();
+  std::vector<double> partial(pixels, 0.0);
+  std::copy(r.Image.begin(), r.Image.begin() + static_cast<std::ptrdiff_t>(std::min(pixels, r.Image.size())), partial.begin());
+  f.Image.assign(pixels, 0.0);
+  mpi->Reduce(partial.data(), f.Image.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::SUM_OP, 0);
+  f.Seconds = Since(t);
+  f.Counts = { static_cast<double>(r.Splats), static_cast<double>(r.Skipped), r.SkippedMass, r.TotalMass, r.GridMass,
+    r.SkipL2Bound };
+  sum(f.Counts);
+  f.Worst = { r.PredictedError, r.SkipThreshold, r.SkipBudget, r.TablesSeconds, r.SplatSeconds, r.FiltersSeconds };
+  f.Worst.insert(f.Worst.end(), extraWorst.begin(), extraWorst.end());
+  max(f.Worst);
+  return f;
+}
+
 /// The JSON "per_rank" entries from the gathered (load, pyramid, tables, splat, filters, splats,
 /// slices) of every rank; maxPyramid gets the slowest pyramid.
 Json::Value PerRankReport(const std::vector<double>& all, int K, double& maxPyramid)
@@ -277,22 +326,13 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   {
     Fail("wsplat render: --model-error needs the whole volume in one process (not under mpirun)", 2);
   }
-  vtkNew<vtkMPIController> mpi;
-  mpi->Initialize(&argc, &argv);
-  struct Finalizer
-  {
-    vtkMPIController* C;
-    ~Finalizer() { this->C->Finalize(); }
-  } finalizer{ mpi };
-  const int rank = mpi->GetLocalProcessId(), K = mpi->GetNumberOfProcesses();
+  MpiSession session(argc, argv);
+  vtkMPIController* mpi = session.MPI;
+  const int rank = session.Rank, K = session.K;
   const Ranks ranks{ mpi, rank, K };
   std::string error;
   auto allOk = [&](bool ok) { return ranks.AllOk(ok, error); };
-  auto sum = [&](std::vector<double>& v, int op) {
-    std::vector<double> r(v.size());
-    mpi->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), op);
-    v.swap(r);
-  };
+  auto sum = [&](std::vector<double>& v, int op) { session.Reduce(v, op); };
   const wsplat::Reduction sumAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::SUM_OP); };
   const wsplat::Reduction minAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::MIN_OP); };
   const wsplat::Reduction maxAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::MAX_OP); };
@@ -390,18 +430,12 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
     FailQuietly();
   }
   // Sum the images on rank 0 (in double), the counts and masses everywhere; gather per-rank times.
-  const auto tReduce = Clock::now();
-  const std::size_t pixels = static_cast<std::size_t>(q.Size) * q.Size;
-  std::vector<double> partial(pixels, 0.0), image(pixels, 0.0);
-  std::copy(r.Image.begin(), r.Image.end(), partial.begin());
-  mpi->Reduce(partial.data(), image.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::SUM_OP, 0);
-  const double reduceSeconds = Since(tReduce);
-  std::vector<double> counts{ static_cast<double>(r.Splats), static_cast<double>(r.Skipped), r.SkippedMass,
-    r.TotalMass, r.GridMass, r.SkipL2Bound };
-  sumAll(counts);
-  std::vector<double> worst{ r.PredictedError, r.SkipThreshold, r.SkipBudget, r.TablesSeconds, r.SplatSeconds,
-    r.FiltersSeconds, out.Screen.Pixel };
-  maxAll(worst);
+  const SummedFrame summed =
+    SumFrames(mpi, r, static_cast<std::size_t>(q.Size) * q.Size, sumAll, maxAll, { out.Screen.Pixel });
+  const std::vector<double>& image = summed.Image;
+  const std::vector<double>& counts = summed.Counts;
+  const std::vector<double>& worst = summed.Worst;
+  const double reduceSeconds = summed.Seconds;
   double mine[7] = { loadSeconds, p.Seconds, r.TablesSeconds, r.SplatSeconds, r.FiltersSeconds,
     static_cast<double>(r.Splats), static_cast<double>(slab.OwnedEnd - slab.OwnedBegin) };
   std::vector<double> all(7 * static_cast<std::size_t>(K), 0.0);
@@ -441,7 +475,56 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   out.Summary = line.str();
   return out;
 }
+RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderRequest& q)
+{
+  MpiSession session(argc, argv);
+  vtkMPIController* mpi = session.MPI;
+  const int rank = session.Rank, K = session.K;
+  auto reduce = [&](std::vector<double>& v, int op) { session.Reduce(v, op); };
+  RankShare share;
+  share.Rank = rank;
+  share.Ranks = K;
+  share.Sum = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::SUM_OP); };
+  share.Min = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::MIN_OP); };
+  share.Max = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::MAX_OP); };
+  const auto tStart = Clock::now();
+  // Every rank reads the blocks and builds 1/K of the bricks (a failing rank ends the launch).
+  RenderOutcome out = RenderSparse(q, &share);
+  out.Writer = rank == 0;
+  wsplat::RenderResult& r = out.Result;
+  const SummedFrame summed = SumFrames(
+    mpi, r, static_cast<std::size_t>(out.Screen.Width) * out.Screen.Height, share.Sum, share.Max);
+  const std::vector<double>& image = summed.Image;
+  const double reduceSeconds = summed.Seconds;
+  Json::Value& sp = out.Extra["sparse"];
+  std::vector<double> built{ sp["bricks"].asDouble(), sp["coefficients"].asDouble(), out.Times["pyramid"].asDouble() };
+  std::vector<double> builtSum = built, builtMax = built;
+  share.Sum(builtSum);
+  share.Max(builtMax);
+  if (!out.Writer)
+  {
+    return out;
+  }
+  r.Image.assign(image.begin(), image.end());
+  ApplySums(summed.Counts, summed.Worst, r);
+  out.Predicted = r.PredictedError;
+  sp["bricks"] = static_cast<Json::UInt64>(builtSum[0]);
+  sp["coefficients"] = static_cast<Json::UInt64>(builtSum[1]);
+  out.Extra["ranks"] = K;
+  out.Times["pyramid"] = JsonNumber(builtMax[2]); // the slowest rank's bricks
+  out.Times["reduce"] = JsonNumber(reduceSeconds);
+  out.Times["total"] = JsonNumber(Since(tStart));
+  std::ostringstream line;
+  line << "level 0 (sparse: " << sp["blocks"].asUInt64() << " blocks, " << sp["bricks"].asUInt64() << " bricks on " << K
+       << " ranks), predicted error " << out.Predicted << ", reduce " << reduceSeconds << " s";
+  out.Summary = line.str();
+  return out;
+}
 #else
+RenderOutcome RenderSparseDistributed(int&, char**&, const RenderRequest&)
+{
+  Fail("wsplat render: this wsplat was built without MPI (WSPLAT_MPI=OFF)", 2);
+}
 RenderOutcome RenderDistributed(int&, char**&, const RenderRequest&)
 {
   Fail("wsplat render: launched under mpirun, but this wsplat was built without MPI (WSPLAT_MPI=OFF)", 2);

@@ -17,11 +17,12 @@
 #endif
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 namespace wsplatcli
 {
-RenderOutcome RenderSparse(const RenderRequest& q)
+RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
 {
   if (!EndsWith(q.Input, ".vdb"))
   {
@@ -63,6 +64,11 @@ RenderOutcome RenderSparse(const RenderRequest& q)
   wsplat::BrickOptions bo;
   bo.Degree = opt.SplatDegree;
   bo.Parallel = opt.Parallel;
+  if (share)
+  {
+    bo.Part = share->Rank;
+    bo.Parts = share->Ranks;
+  }
   wsplat::BrickStats st;
   std::vector<wsplat::CoefficientBrick> bricks;
   try
@@ -87,6 +93,7 @@ RenderOutcome RenderSparse(const RenderRequest& q)
   std::vector<wsplat::LineSummary> lines;
   const bool summarize = q.SkipBelow > 0 || opt.SkipFraction > 0;
   const auto tSummary = Clock::now();
+  wsplat::RenderOptions::SkipScene scene;
   if (summarize)
   {
     lines = wsplat::SummarizeBricks(bricks, opt.Parallel);
@@ -94,6 +101,36 @@ RenderOutcome RenderSparse(const RenderRequest& q)
     for (const auto& l : lines)
       for (float m : l.MaxAbs)
         cmax = std::max(cmax, static_cast<double>(m));
+    if (share)
+    {
+      // The whole volume's maximum, mass by exponent and lattice box: every rank skips as one
+      // process does (the box of every brick's corners, as SplatRenderer::ChooseSkip forms it).
+      std::vector<double> m{ cmax };
+      share->Max(m);
+      cmax = m[0];
+      wsplat::MagnitudeHistogram h;
+      const double inf = std::numeric_limits<double>::infinity();
+      std::vector<double> box(6, inf);
+      for (std::size_t b = 0; b < bricks.size(); ++b)
+      {
+        h += lines[b].Histogram;
+        for (int a = 0; a < 3; ++a)
+        {
+          box[a] = std::min(box[a], static_cast<double>(bricks[b].Offset[a]));
+          box[3 + a] = std::min(box[3 + a], -(static_cast<double>(bricks[b].Offset[a]) + bricks[b].Size[a] - 1.0));
+        }
+      }
+      std::vector<double> flat = h.Flat();
+      share->Sum(flat);
+      share->Min(box);
+      scene.Histogram = wsplat::MagnitudeHistogram::FromFlat(flat.data());
+      for (int a = 0; a < 3; ++a)
+      {
+        scene.LatticeMin[a] = box[a];
+        scene.LatticeMax[a] = -box[3 + a];
+      }
+      opt.Scene = &scene;
+    }
     opt.SkipBelow = q.SkipBelow * cmax;
   }
   out.Times["summary"] = Since(tSummary);
@@ -101,8 +138,20 @@ RenderOutcome RenderSparse(const RenderRequest& q)
   wsplat::SplatRenderer renderer;
   try
   {
-    out.Result = renderer.Render(
-      wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), 0, samples.GetGeometry(), out.Screen, opt);
+    if (!bricks.empty())
+    {
+      out.Result = renderer.Render(
+        wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), 0, samples.GetGeometry(), out.Screen, opt);
+    }
+    else
+    {
+      // A rank without bricks adds a zero image.
+      out.Result.Width = out.Screen.Width;
+      out.Result.Height = out.Screen.Height;
+      out.Result.Image.assign(static_cast<std::size_t>(out.Screen.Width) * out.Screen.Height, 0.0f);
+      out.Result.Step = opt.Step;
+      out.Result.GridDegree = opt.GridDegree;
+    }
   }
   catch (const std::exception& e)
   {

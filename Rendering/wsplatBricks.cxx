@@ -81,6 +81,16 @@ std::vector<CoefficientBrick> BuildBricks(const SparseSamples& samples, const Br
           cubes.push_back(lo);
         }
       }
+  if (o.Parts < 1 || o.Part < 0 || o.Part >= o.Parts)
+  {
+    throw std::invalid_argument("BuildBricks: Part must be in [0, Parts)");
+  }
+  if (o.Parts > 1)
+  {
+    const std::size_t n = cubes.size(), P = static_cast<std::size_t>(o.Parts), k = static_cast<std::size_t>(o.Part);
+    std::vector<Index3>(cubes.begin() + static_cast<std::ptrdiff_t>(n * k / P),
+      cubes.begin() + static_cast<std::ptrdiff_t>(n * (k + 1) / P)).swap(cubes);
+  }
   std::vector<CoefficientBrick> bricks(cubes.size());
   const std::size_t side = static_cast<std::size_t>(B + 2 * ghost);
   const pyramid::Dims block{ { side, side, side } };

@@ -60,6 +60,10 @@ struct BrickOptions
   int BrickSize = 32; ///< coefficients per brick edge (>= 4)
   int Ghost = -1;     ///< samples read around a brick; -1: GhostFor(Degree, 1e-9)
   int Degree = 3;     ///< volume spline degree 1, 3 or 5
+  /// Build only part Part of Parts (0 <= Part < Parts): the occupied cubes, in brick-index order,
+  /// are cut into Parts contiguous runs of nearly equal length. Each brick is computed alone, so the
+  /// parts of all Part together are the bricks of one build, to the last bit (MPI ranks).
+  int Part = 0, Parts = 1;
   ParallelFor Parallel;
 };
 

@@ -244,6 +244,38 @@ TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
   }
 }
 
+TEST(Bricks, PartsTogetherAreTheWholeBuild)
+{
+  // BrickOptions::Part of Parts (one MPI rank's share): the parts, in order, are the bricks of one
+  // build, offsets and coefficients equal to the last bit.
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 12;
+  const auto whole = BuildBricks(src.Samples(), o);
+  ASSERT_GT(whole.size(), 6u);
+  for (int parts : { 2, 3, 5 })
+  {
+    std::vector<CoefficientBrick> joined;
+    for (int k = 0; k < parts; ++k)
+    {
+      o.Part = k;
+      o.Parts = parts;
+      const auto part = BuildBricks(src.Samples(), o);
+      EXPECT_GE(part.size() + 1, whole.size() / parts) << "parts of nearly equal length";
+      joined.insert(joined.end(), part.begin(), part.end());
+    }
+    ASSERT_EQ(joined.size(), whole.size()) << parts;
+    for (std::size_t b = 0; b < whole.size(); ++b)
+    {
+      ASSERT_EQ(joined[b].Offset, whole[b].Offset) << parts << " " << b;
+      ASSERT_EQ(joined[b].Coefficients, whole[b].Coefficients) << parts << " " << b;
+    }
+  }
+  o.Part = 3;
+  o.Parts = 3;
+  EXPECT_THROW(BuildBricks(src.Samples(), o), std::invalid_argument);
+}
+
 TEST(Bricks, BadArguments)
 {
   const BlobSource src = TwoBlobs();
