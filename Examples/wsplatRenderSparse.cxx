@@ -129,6 +129,15 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
         scene.LatticeMin[a] = box[a];
         scene.LatticeMax[a] = -box[3 + a];
       }
+      // A cone beam's depth and obliquity ranges over every rank's bricks (the skip's magnification).
+      const std::array<double, 3> ranges =
+        wsplat::SplatRenderer::PerspectiveRanges(wsplat::BrickBlocks(bricks), samples.GetGeometry(), out.Screen);
+      std::vector<double> low{ ranges[0] }, high{ ranges[1], ranges[2] };
+      share->Min(low);
+      share->Max(high);
+      scene.DepthMin = low[0];
+      scene.DepthMax = high[0];
+      scene.Obliquity = high[1];
       opt.Scene = &scene;
     }
     opt.SkipBelow = q.SkipBelow * cmax;

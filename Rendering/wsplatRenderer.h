@@ -148,6 +148,10 @@ struct RenderOptions
   {
     MagnitudeHistogram Histogram;
     glm::dvec3 LatticeMin{ 0.0 }, LatticeMax{ -1.0 };
+    /// Perspective screens: the camera-space depth range and the largest ray obliquity over the
+    /// corners of every block of the level (SplatRenderer::PerspectiveRanges, reduced over the
+    /// pieces), which set the skip's magnification; DepthMin > DepthMax: from the blocks given.
+    double DepthMin = 1.0, DepthMax = 0.0, Obliquity = 1.0;
   };
   const SkipScene* Scene = nullptr;
   ParallelFor Parallel;
@@ -219,6 +223,12 @@ public:
   /// every basis function of the level lies in front of the camera (rays start there; a coarse
   /// level's wide supports may reach behind a close camera that its finer levels clear).
   static bool InFrontOfCamera(const LevelView& level, const VolumeGeometry& g, const Screen& screen, int splatDegree);
+
+  /// Perspective screen: {depth min, depth max, largest obliquity} in camera space over the
+  /// corners of the blocks (a piece's share of SkipScene's ranges; {inf, -inf, 1} for no block or
+  /// a parallel screen).
+  static std::array<double, 3> PerspectiveRanges(
+    const std::vector<LevelBlock>& blocks, const VolumeGeometry& g, const Screen& screen);
 
   /// Lattice-to-world matrix A of a level: Direction diag(Spacing 2^Log2Step).
   static glm::dmat3 LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step);

@@ -36,6 +36,28 @@ bool SplatRenderer::InFrontOfCamera(const LevelView& level, const VolumeGeometry
   return NearestSupportDepth(cam, g.Origin, LatticeMatrix(g, level.Log2Step), lo, hi, degree) > 1e-9 * cam.Distance;
 }
 
+std::array<double, 3> SplatRenderer::PerspectiveRanges(
+  const std::vector<LevelBlock>& blocks, const VolumeGeometry& g, const Screen& screen)
+{
+  std::array<double, 3> r{ { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), 1.0 } };
+  PerspectiveCamera cam;
+  if (!screen.Perspective || blocks.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    return r;
+  }
+  const glm::dmat3 A = LatticeMatrix(g, blocks[0].View.Log2Step);
+  ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    const glm::dvec3 q = cam.CameraCoordinates(g.Origin + A * k);
+    r[0] = std::min(r[0], q.z);
+    r[1] = std::max(r[1], q.z);
+    if (q.z > 0)
+    {
+      r[2] = std::max(r[2], glm::length(q) / q.z);
+    }
+  }, false);
+  return r;
+}
+
 void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
 {
   const Screen& screen = *f.View;
@@ -68,6 +90,15 @@ void SplatRenderer::PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& 
   {
     throw std::invalid_argument("the perspective camera is inside the volume's box, or this level's basis functions "
                                 "reach behind it: move the camera away or render a finer level");
+  }
+  const RenderOptions::SkipScene* scene = f.Opt->Scene;
+  if (scene && scene->DepthMin <= scene->DepthMax)
+  {
+    // One piece of a larger level: the ranges of all its blocks, so that every piece skips as one
+    // process does (the depth check above stays the piece's own).
+    zmin = scene->DepthMin;
+    zmax = scene->DepthMax;
+    f.Obliquity = scene->Obliquity;
   }
   f.Splats.reset(new PerspectiveSplats(f.A, f.Opt->SplatDegree, cam));
   res.Perspective = true;

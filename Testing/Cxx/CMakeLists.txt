@@ -175,13 +175,14 @@ if(WSPLAT_MPIRUN AND WSPLAT_HAVE_MPI)
   set_tests_properties(MPI.distributed PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
   if(TARGET MakeTestVDB)
     # --sparse under mpirun (issue 24): every rank builds and splats 1/K of the bricks with the
-    # whole volume's skip; the sum equals one process (parallel view, the default skip and --skip-below).
+    # whole volume's skip; the sum equals one process (parallel views, the default skip and
+    # --skip-below; a cone beam, with the level's depth and obliquity ranges reduced).
     set(_svdb "${CMAKE_BINARY_DIR}/Testing/Temporary/mpi_sparse")
     set(_mpirun "'${WSPLAT_MPIRUN}' --allow-run-as-root --oversubscribe")
     add_test(NAME MPI.sparse COMMAND bash -c "set -e; '$<TARGET_FILE:MakeTestVDB>' '${_svdb}.vdb' --blobs 3 --box 300; \
-for opt in '' '--skip-below 1e-3'; do \
-'$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 --angles 0.3,0.5 $opt --output '${_svdb}_1.vti'; \
-for np in 2 3; do timeout 120 ${_mpirun} -np $np '$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 --angles 0.3,0.5 $opt --json --output '${_svdb}_n.vti' > '${_svdb}.json'; \
+for opt in '--angles 0.3,0.5' '--angles 0.3,0.5 --skip-below 1e-3' '--direction 0.2,0.3,0.93 --camera-distance 400'; do \
+'$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 $opt --output '${_svdb}_1.vti'; \
+for np in 2 3; do timeout 120 ${_mpirun} -np $np '$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 $opt --json --output '${_svdb}_n.vti' > '${_svdb}.json'; \
 /usr/bin/python3 -c \"import json; d=json.load(open('${_svdb}.json')); assert d['ranks'] == $np, d\"; \
 /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_svdb}_1.vti' '${_svdb}_n.vti' 1e-6; done; done; echo '1 passed'")
     set_tests_properties(MPI.sparse PROPERTIES LABELS "mpi;io" TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "1 passed")
