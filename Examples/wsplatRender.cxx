@@ -126,6 +126,49 @@ T OneOf(const std::string& name, const T& value, const std::vector<T>& allowed)
   }
   return value;
 }
+/// The values rendered and written: --png-bits, --window, --invert (.png only), --hu and
+/// --mu-water, --transmission and --i0.
+void ParseValueOptions(const CommandLine& c, RenderRequest& q)
+{
+  for (const char* pngOnly : { "--png-bits", "--window", "--invert" })
+  {
+    if (c.Has(pngOnly) && !EndsWith(q.Output, ".png"))
+    {
+      Fail(std::string("wsplat render: ") + pngOnly + " sets the displayed .png, not '" + q.Output + "'", 2);
+    }
+  }
+  q.Display.PngBits = OneOf<int>("--png-bits", c.Int("--png-bits", 8), { 8, 16 });
+  if (c.Has("--window"))
+  {
+    const std::vector<std::string> w = c.StringList("--window", "");
+    if (w.size() != 2)
+    {
+      Fail("--window needs LO,HI", 2);
+    }
+    q.Display.Window = true;
+    q.Display.Low = ToDouble(w[0], "--window");
+    q.Display.High = ToDouble(w[1], "--window");
+    if (!(q.Display.High > q.Display.Low) || !std::isfinite(q.Display.Low) || !std::isfinite(q.Display.High))
+    {
+      Fail("--window needs finite LO < HI", 2);
+    }
+  }
+  q.Display.Invert = c.Has("--invert");
+  c.Requires("--mu-water", "--hu");
+  c.Requires("--i0", "--transmission");
+  q.Hounsfield = c.Has("--hu");
+  q.MuWater = c.Double("--mu-water", 0.0193);
+  if (!(q.MuWater > 0) || !std::isfinite(q.MuWater))
+  {
+    Fail("--mu-water must be positive and finite", 2);
+  }
+  q.Transmission = c.Has("--transmission");
+  q.I0 = c.Double("--i0", 1.0);
+  if (!(q.I0 > 0) || !std::isfinite(q.I0))
+  {
+    Fail("--i0 must be positive and finite", 2);
+  }
+}
 } // namespace
 
 bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
@@ -245,44 +288,7 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail("--error-budget must be positive", 2);
   }
-  for (const char* pngOnly : { "--png-bits", "--window", "--invert" })
-  {
-    if (c.Has(pngOnly) && !EndsWith(q.Output, ".png"))
-    {
-      Fail(std::string("wsplat render: ") + pngOnly + " sets the displayed .png, not '" + q.Output + "'", 2);
-    }
-  }
-  q.Display.PngBits = OneOf<int>("--png-bits", c.Int("--png-bits", 8), { 8, 16 });
-  if (c.Has("--window"))
-  {
-    const std::vector<std::string> w = c.StringList("--window", "");
-    if (w.size() != 2)
-    {
-      Fail("--window needs LO,HI", 2);
-    }
-    q.Display.Window = true;
-    q.Display.Low = ToDouble(w[0], "--window");
-    q.Display.High = ToDouble(w[1], "--window");
-    if (!(q.Display.High > q.Display.Low) || !std::isfinite(q.Display.Low) || !std::isfinite(q.Display.High))
-    {
-      Fail("--window needs finite LO < HI", 2);
-    }
-  }
-  q.Display.Invert = c.Has("--invert");
-  c.Requires("--mu-water", "--hu");
-  c.Requires("--i0", "--transmission");
-  q.Hounsfield = c.Has("--hu");
-  q.MuWater = c.Double("--mu-water", 0.0193);
-  if (!(q.MuWater > 0) || !std::isfinite(q.MuWater))
-  {
-    Fail("--mu-water must be positive and finite", 2);
-  }
-  q.Transmission = c.Has("--transmission");
-  q.I0 = c.Double("--i0", 1.0);
-  if (!(q.I0 > 0) || !std::isfinite(q.I0))
-  {
-    Fail("--i0 must be positive and finite", 2);
-  }
+  ParseValueOptions(c, q);
   q.Grid = c.Get("--grid");
   q.Json = c.Has("--json");
   q.Reference = c.Has("--reference");

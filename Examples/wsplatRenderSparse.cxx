@@ -22,6 +22,56 @@
 
 namespace wsplatcli
 {
+#ifdef WSPLAT_HAVE_OPENVDB
+namespace
+{
+/**
+ * The skip of the whole volume for one rank's bricks (mpirun --sparse): the maximum |c| (cmax, in
+ * and out), the mass by exponent, the lattice box of every brick's corners (as
+ * SplatRenderer::ChooseSkip forms it) and a cone beam's depth and obliquity ranges, each reduced
+ * over the ranks, so that every rank skips as one process does.
+ */
+wsplat::RenderOptions::SkipScene WholeVolumeSkip(const RankShare& share, const std::vector<wsplat::CoefficientBrick>& bricks,
+  const std::vector<wsplat::LineSummary>& lines, const wsplat::VolumeGeometry& geometry, const wsplat::Screen& screen,
+  double& cmax)
+{
+  std::vector<double> m{ cmax };
+  share.Max(m);
+  cmax = m[0];
+  wsplat::MagnitudeHistogram h;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> box(6, inf);
+  for (std::size_t b = 0; b < bricks.size(); ++b)
+  {
+    h += lines[b].Histogram;
+    for (int a = 0; a < 3; ++a)
+    {
+      box[a] = std::min(box[a], static_cast<double>(bricks[b].Offset[a]));
+      box[3 + a] = std::min(box[3 + a], -(static_cast<double>(bricks[b].Offset[a]) + bricks[b].Size[a] - 1.0));
+    }
+  }
+  std::vector<double> flat = h.Flat();
+  share.Sum(flat);
+  share.Min(box);
+  wsplat::RenderOptions::SkipScene scene;
+  scene.Histogram = wsplat::MagnitudeHistogram::FromFlat(flat.data());
+  for (int a = 0; a < 3; ++a)
+  {
+    scene.LatticeMin[a] = box[a];
+    scene.LatticeMax[a] = -box[3 + a];
+  }
+  const std::array<double, 3> ranges = wsplat::SplatRenderer::PerspectiveRanges(wsplat::BrickBlocks(bricks), geometry, screen);
+  std::vector<double> low{ ranges[0] }, high{ ranges[1], ranges[2] };
+  share.Min(low);
+  share.Max(high);
+  scene.DepthMin = low[0];
+  scene.DepthMax = high[0];
+  scene.Obliquity = high[1];
+  return scene;
+}
+} // namespace
+#endif
+
 RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
 {
   if (!EndsWith(q.Input, ".vdb"))
@@ -103,41 +153,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
         cmax = std::max(cmax, static_cast<double>(m));
     if (share)
     {
-      // The whole volume's maximum, mass by exponent and lattice box: every rank skips as one
-      // process does (the box of every brick's corners, as SplatRenderer::ChooseSkip forms it).
-      std::vector<double> m{ cmax };
-      share->Max(m);
-      cmax = m[0];
-      wsplat::MagnitudeHistogram h;
-      const double inf = std::numeric_limits<double>::infinity();
-      std::vector<double> box(6, inf);
-      for (std::size_t b = 0; b < bricks.size(); ++b)
-      {
-        h += lines[b].Histogram;
-        for (int a = 0; a < 3; ++a)
-        {
-          box[a] = std::min(box[a], static_cast<double>(bricks[b].Offset[a]));
-          box[3 + a] = std::min(box[3 + a], -(static_cast<double>(bricks[b].Offset[a]) + bricks[b].Size[a] - 1.0));
-        }
-      }
-      std::vector<double> flat = h.Flat();
-      share->Sum(flat);
-      share->Min(box);
-      scene.Histogram = wsplat::MagnitudeHistogram::FromFlat(flat.data());
-      for (int a = 0; a < 3; ++a)
-      {
-        scene.LatticeMin[a] = box[a];
-        scene.LatticeMax[a] = -box[3 + a];
-      }
-      // A cone beam's depth and obliquity ranges over every rank's bricks (the skip's magnification).
-      const std::array<double, 3> ranges =
-        wsplat::SplatRenderer::PerspectiveRanges(wsplat::BrickBlocks(bricks), samples.GetGeometry(), out.Screen);
-      std::vector<double> low{ ranges[0] }, high{ ranges[1], ranges[2] };
-      share->Min(low);
-      share->Max(high);
-      scene.DepthMin = low[0];
-      scene.DepthMax = high[0];
-      scene.Obliquity = high[1];
+      scene = WholeVolumeSkip(*share, bricks, lines, samples.GetGeometry(), out.Screen, cmax);
       opt.Scene = &scene;
     }
     opt.SkipBelow = q.SkipBelow * cmax;
