@@ -29,7 +29,7 @@ else()
 endif()
 
 add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
-  wsplatRender.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx
+  wsplatRender.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx
   wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx wsplatVtkLog.cxx wsplatBench.cxx
   wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
 find_package(ZLIB REQUIRED)
