@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkWaveletSplatProjector.h"
 
-#include "vtkCallbackCommand.h"
 #include "vtkDataObject.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -37,12 +36,7 @@ vtkWaveletSplatProjector::vtkWaveletSplatProjector()
   : Internal(new Internals)
 {
   // The pyramid build reports progress as this filter's own.
-  vtkNew<vtkCallbackCommand> relay;
-  relay->SetClientData(this);
-  relay->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
-    static_cast<vtkWaveletSplatProjector*>(self)->UpdateProgress(static_cast<vtkAlgorithm*>(caller)->GetProgress());
-  });
-  this->Internal->Pyramid->AddObserver(vtkCommand::ProgressEvent, relay);
+  wsplat::RelayProgress(this->Internal->Pyramid, this);
 }
 
 vtkWaveletSplatProjector::~vtkWaveletSplatProjector()

@@ -3,7 +3,6 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
-#include "vtkCallbackCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkDataArray.h"
@@ -60,12 +59,7 @@ vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()
 {
   this->SetController(vtkMultiProcessController::GetGlobalController());
   // The pyramid build (the long part of a first frame) reports progress as this mapper's own.
-  vtkNew<vtkCallbackCommand> relay;
-  relay->SetClientData(this);
-  relay->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
-    static_cast<vtkWaveletSplatVolumeMapper*>(self)->UpdateProgress(static_cast<vtkAlgorithm*>(caller)->GetProgress());
-  });
-  this->Internal->Pyramid->AddObserver(vtkCommand::ProgressEvent, relay);
+  wsplat::RelayProgress(this->Internal->Pyramid, this);
 }
 
 vtkWaveletSplatVolumeMapper::~vtkWaveletSplatVolumeMapper()

@@ -11,12 +11,14 @@
 #ifndef wsplatVTKBridge_h
 #define wsplatVTKBridge_h
 
+#include "vtkCallbackCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
+#include "vtkNew.h"
 #include "vtkPointData.h"
 
 #include "vtkSplineWaveletPyramid.h"
@@ -31,6 +33,18 @@
 
 namespace wsplat
 {
+/// `to` reports the progress of `from` (an internal filter, e.g. its pyramid) as its own
+/// ProgressEvent; `to` must outlive `from`'s updates.
+inline void RelayProgress(vtkAlgorithm* from, vtkAlgorithm* to)
+{
+  vtkNew<vtkCallbackCommand> relay;
+  relay->SetClientData(to);
+  relay->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
+    static_cast<vtkAlgorithm*>(self)->UpdateProgress(static_cast<vtkAlgorithm*>(caller)->GetProgress());
+  });
+  from->AddObserver(vtkCommand::ProgressEvent, relay);
+}
+
 /// Fill a LevelView and the level-0 geometry from a pyramid level image; false if it is not one.
 inline bool LevelFromImage(vtkImageData* img, LevelView& view, VolumeGeometry& geometry)
 {

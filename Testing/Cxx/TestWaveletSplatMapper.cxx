@@ -6,6 +6,7 @@
 // Usage: TestWaveletSplatMapper <scene> -V baseline.png -T tempdir
 // scenes: still, interactive, transformed, perspective, actor
 #include "vtkActor.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
@@ -175,10 +176,17 @@ int main(int argc, char* argv[])
 
   if (scene == "still")
   {
-    vtkNew<CountEvents> progress;
+    // The pyramid's own steps, strictly between 0 and 1 (the pipeline alone reports 0 and 1).
+    int steps = 0;
+    vtkNew<vtkCallbackCommand> progress;
+    progress->SetClientData(&steps);
+    progress->SetCallback([](vtkObject* caller, unsigned long, void* n, void*) {
+      const double p = static_cast<vtkAlgorithm*>(caller)->GetProgress();
+      *static_cast<int*>(n) += p > 0.0 && p < 1.0 ? 1 : 0;
+    });
     mapper->AddObserver(vtkCommand::ProgressEvent, progress);
     win->Render();
-    Check(progress->Count >= 2 && mapper->GetProgress() == 1.0, "the first frame reports the pyramid's progress");
+    Check(steps >= 1 && mapper->GetProgress() == 1.0, "the first frame reports the pyramid's progress");
     Check(mapper->GetLastLevel() == 0 && !mapper->GetLastInteractive(), "still render uses level 0");
     const double err = ProjectionError(mapper, cam, blobRef);
     std::printf("relative L2 error vs closed form: %.3e\n", err);

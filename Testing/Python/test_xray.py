@@ -72,7 +72,7 @@ for i, (kw, args) in enumerate(cases):
     assert np.array_equal(again, ours), 'Pyramid.xray differs from xray'
     if i > 0:
         assert pyr._projector.GetLastPyramidSeconds() == 0.0, 'the Pyramid rebuilt for a new pose'
-assert len(progress) >= 2 and progress[-1] == 1.0, progress
+assert any(0 < p < 1 for p in progress) and progress[-1] == 1.0, progress  # the pyramid's own steps
 print('Pyramid: one build for every pose, the same images; the build reports progress')
 
 # A Gaussian blob (sigma 4 voxels, unit spacing) along z: the closed form A sqrt(2 pi) sigma e^{-r^2/2 s^2}.
