@@ -46,6 +46,7 @@
 #include <cstring>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <vector>
 
 vtkStandardNewMacro(vtkWaveletSplatVolumeMapper);
@@ -127,8 +128,25 @@ double* vtkWaveletSplatVolumeMapper::GetBounds()
   {
     return this->Superclass::GetBounds();
   }
-  // The whole extent placed by the pipeline's origin, spacing and direction.
   Internals& I = *this->Internal;
+  if (this->HasDeliveredWholeExtent())
+  {
+    // The whole volume, as the last PrepareFrame agreed it over the processes (IceT crops the
+    // drawing process's image to these bounds); before the first frame, the local guess.
+    if (!I.AgreedBoundsValid)
+    {
+      vtkNew<vtkImageData> frame;
+      if (auto* in = vtkImageData::SafeDownCast(this->GetInput()))
+      {
+        frame->CopyStructure(in);
+      }
+      frame->SetExtent(this->DeliveredWholeExtent);
+      frame->GetBounds(I.Bounds);
+    }
+    std::copy(I.Bounds, I.Bounds + 6, this->Bounds);
+    return this->Bounds;
+  }
+  // The whole extent placed by the pipeline's origin, spacing and direction.
   vtkMath::UninitializeBounds(I.Bounds);
   vtkAlgorithm* producer = this->GetInputAlgorithm();
   vtkInformation* info = this->GetInputInformation();
@@ -204,6 +222,10 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
     std::copy(I.PieceExtent, I.PieceExtent + 6, this->LastPieceExtent);
     return input != nullptr;
   }
+  if (this->HasDeliveredWholeExtent())
+  {
+    return this->UpdateDeliveredInput(producer, algPort);
+  }
   // Parallel: request this process's slab (owned slices plus ghosts) of the whole extent.
   vtkInformation* info = this->GetInputInformation();
   if (!producer || !info)
@@ -269,6 +291,81 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
   I.Slab.ReadEnd = got[5] - w[4];
   std::copy(got, got + 6, I.PieceExtent);
   std::copy(got, got + 6, this->LastPieceExtent);
+  return true;
+}
+
+bool vtkWaveletSplatVolumeMapper::HasDeliveredWholeExtent() const
+{
+  const int* w = this->DeliveredWholeExtent;
+  return w[0] <= w[1] && w[2] <= w[3] && w[4] <= w[5];
+}
+
+void vtkWaveletSplatVolumeMapper::ComputePieceExtent(const int whole[6], int piece[6])
+{
+  const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+  std::copy(empty, empty + 6, piece);
+  if (whole[1] < whole[0] || whole[3] < whole[2] || whole[5] < whole[4])
+  {
+    return;
+  }
+  if (!this->IsParallel())
+  {
+    std::copy(whole, whole + 6, piece);
+    return;
+  }
+  const wsplat::SlabPiece slab = wsplat::SlabForRank(whole[5] - whole[4] + 1, this->Controller->GetLocalProcessId(),
+    this->Controller->GetNumberOfProcesses(), this->ParallelCoarsestLevel);
+  if (!slab.Empty())
+  {
+    const int e[6] = { whole[0], whole[1], whole[2], whole[3], whole[4] + slab.ReadBegin, whole[4] + slab.ReadEnd };
+    std::copy(e, e + 6, piece);
+  }
+}
+
+bool vtkWaveletSplatVolumeMapper::UpdateDeliveredInput(vtkAlgorithm* producer, int port)
+{
+  // The pipeline has delivered this process's piece (ComputePieceExtent): use it as it came,
+  // provided it covers the slab and keeps the alignment; AgreeOnDeliveredSlabs settles the rest.
+  Internals& I = *this->Internal;
+  if (producer)
+  {
+    producer->Update(port);
+  }
+  std::copy(this->DeliveredWholeExtent, this->DeliveredWholeExtent + 6, I.WholeExtent);
+  const int* w = I.WholeExtent;
+  I.Slab = wsplat::SlabForRank(w[5] - w[4] + 1, this->Controller->GetLocalProcessId(),
+    this->Controller->GetNumberOfProcesses(), this->ParallelCoarsestLevel);
+  I.HoldsWhole = false;
+  I.AgreedBoundsValid = false;
+  I.DeliveryProblem.clear();
+  const int none[6] = { 0, -1, 0, -1, 0, -1 };
+  std::copy(none, none + 6, I.PieceExtent);
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  int got[6] = { 0, -1, 0, -1, 0, -1 };
+  if (input && input->GetNumberOfPoints() > 0 && input->GetPointData()->GetScalars())
+  {
+    input->GetExtent(got);
+    std::copy(got, got + 6, I.PieceExtent);
+    I.HoldsWhole = std::equal(got, got + 6, w);
+  }
+  std::copy(I.PieceExtent, I.PieceExtent + 6, this->LastPieceExtent);
+  if (I.Slab.Empty())
+  {
+    return true;
+  }
+  const int readBegin = w[4] + I.Slab.ReadBegin, readEnd = w[4] + I.Slab.ReadEnd;
+  if (got[0] != w[0] || got[1] != w[1] || got[2] != w[2] || got[3] != w[3] || got[4] > readBegin || got[5] < readEnd ||
+    (got[4] - w[4]) % (1 << this->ParallelCoarsestLevel) != 0)
+  {
+    std::ostringstream why;
+    why << "the pipeline delivered extent [" << got[0] << ", " << got[1] << ", " << got[2] << ", " << got[3] << ", "
+        << got[4] << ", " << got[5] << "] to this process, which needs slices " << readBegin << " to " << readEnd
+        << " of the whole extent";
+    I.DeliveryProblem = why.str();
+    return false;
+  }
+  I.Slab.ReadBegin = got[4] - w[4];
+  I.Slab.ReadEnd = got[5] - w[4];
   return true;
 }
 
@@ -378,34 +475,80 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
 
 void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
-  vtkNew<vtkTimerLog> timer;
-  timer->StartTimer();
+  Internals& I = *this->Internal;
   if (!ren || !vol)
   {
     return;
   }
+  // A frame prepared for this render (by a parallel engine on every process) is shown as it is;
+  // otherwise it is made now.
+  if (!I.FramePending && !this->PrepareFrame(ren, vol))
+  {
+    return;
+  }
+  I.FramePending = false;
+  const double shown = vtkTimerLog::GetUniversalTime();
+  const bool draws = !this->IsParallel() || this->DisplayProcess < 0 ||
+    this->DisplayProcess == this->Controller->GetLocalProcessId();
+  if (draws)
+  {
+    I.Show(this, ren, vol, I.Frame, I.FrameScreen);
+  }
+  this->LastDisplaySeconds = vtkTimerLog::GetUniversalTime() - shown;
+  this->TimeToDraw = I.FramePrepareSeconds + this->LastDisplaySeconds;
+  this->LastFrameSeconds = this->TimeToDraw;
+}
+
+bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
+{
+  Internals& I = *this->Internal;
+  I.FramePending = false;
+  if (!ren || !vol)
+  {
+    return false;
+  }
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
   const bool inputUpdated = !this->IsParallel() && this->UpdateInput();
   if (inputUpdated)
   {
     auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0));
     if (blocks && !vtkSplineWaveletPyramid::IsPyramid(blocks))
     {
-      this->RenderBlocks(ren, vol, blocks);
-      return;
+      I.FramePending = this->PrepareBlocks(ren, vol, blocks);
+      timer->StopTimer();
+      I.FramePrepareSeconds = timer->GetElapsedTime();
+      return I.FramePending;
     }
   }
   // In a parallel render every step below that others wait on is agreed by all processes.
   const Collective all{ this->IsParallel() ? this->Controller : nullptr };
-  const bool built = this->UpdatePyramid(vol, inputUpdated);
+  bool built = false;
+  if (all.Active())
+  {
+    bool got = this->UpdateInput();
+    if (this->HasDeliveredWholeExtent())
+    {
+      got = I.AgreeOnDeliveredSlabs(this, all, got);
+    }
+    built = got && this->UpdatePyramid(vol, true);
+    if (!got)
+    {
+      vtkErrorMacro("No input image with point scalars to render.");
+    }
+  }
+  else
+  {
+    built = this->UpdatePyramid(vol, inputUpdated);
+  }
   if (!all.All(built))
   {
     if (built)
     {
       vtkErrorMacro("Another process could not prepare its piece (see its error); frame skipped.");
     }
-    return;
+    return false;
   }
-  Internals& I = *this->Internal;
   vtkSplineWaveletPyramid* pyr = I.Pyramid;
   // A process owning no slice splats nothing and only joins the reductions.
   const bool empty = all.Active() && I.Slab.Empty();
@@ -421,7 +564,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!empty && !wsplat::LevelFromImage(pyr->GetLevelImage(0), view0, dataGeom))
   {
     vtkErrorMacro("Unexpected pyramid output.");
-    return;
+    return false;
   }
   geom = wsplat::TransformGeometry(dataGeom, vol->GetMatrix());
 
@@ -429,7 +572,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   wsplat::Screen screen;
   if (!I.MakeScreen(this, ren, vol, all, screen))
   {
-    return;
+    return false;
   }
 
   // Scale from the interaction state, the footprint and the error budgets.
@@ -501,7 +644,7 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         vtkErrorMacro("Another process failed to splat its piece (see its error); frame skipped.");
       }
       I.LastKey.clear();
-      return;
+      return false;
     }
     if (all.Active())
     {
@@ -516,13 +659,21 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     I.UpdateCostModel(r, view.Size[0] * view.Size[1] * view.Size[2]);
   }
 
-  const double shown = vtkTimerLog::GetUniversalTime();
-  I.Show(this, ren, vol, r, screen);
+  if (all.Active() && this->HasDeliveredWholeExtent())
+  {
+    // The whole volume's bounds, agreed (a process without samples knows no origin or spacing).
+    I.AgreeOnBounds(all, vtkImageData::SafeDownCast(this->GetInput()), this->DeliveredWholeExtent);
+  }
   this->SetStageTimes(reused || r.TableReused ? 0.0 : r.TablesSeconds, reused ? 0.0 : r.SplatSeconds,
-    reused ? 0.0 : r.FiltersSeconds, vtkTimerLog::GetUniversalTime() - shown);
+    reused ? 0.0 : r.FiltersSeconds, 0.0);
+  I.Frame = r;
+  I.FrameScreen = screen;
+  I.KeepProjection(r, screen);
+  I.FramePending = true;
 
   timer->StopTimer();
-  this->TimeToDraw = timer->GetElapsedTime();
+  I.FramePrepareSeconds = timer->GetElapsedTime();
+  this->TimeToDraw = I.FramePrepareSeconds;
   this->LastLevel = level;
   this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : opt.Step;
   this->LastGridDegree = r.GridDegree;
@@ -553,12 +704,11 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastSkipThreshold = r.SkipThreshold;
   this->LastSkipL2Bound = r.SkipL2Bound;
   this->LastFrameSeconds = this->TimeToDraw;
+  return true;
 }
 
-void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks)
+bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks)
 {
-  vtkNew<vtkTimerLog> timer;
-  timer->StartTimer();
   Internals& I = *this->Internal;
   if (this->PreClassify)
   {
@@ -575,7 +725,7 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
     if (!I.BlockSamples.Set(blocks, error))
     {
       vtkErrorMacro("Cannot render the image blocks: " << error << ".");
-      return;
+      return false;
     }
     wsplat::BrickOptions bo;
     bo.Degree = this->SplineDegree;
@@ -587,7 +737,7 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
     catch (const std::exception& e)
     {
       vtkErrorMacro("Cannot build the coefficient bricks: " << e.what());
-      return;
+      return false;
     }
     // Line summaries: the threshold of SkipBelow, and empty lines passed over unread.
     I.BrickLines = wsplat::SummarizeBricks(I.Bricks, bo.Parallel);
@@ -603,12 +753,12 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   }
   if (I.BrickViews.empty())
   {
-    return; // nothing near any sample: an empty picture
+    return false; // nothing near any sample: an empty picture
   }
   wsplat::Screen screen;
   if (!I.MakeScreen(this, ren, vol, Collective(), screen))
   {
-    return;
+    return false;
   }
   const wsplat::VolumeGeometry geom = wsplat::TransformGeometry(I.BlockSamples.GetGeometry(), vol->GetMatrix());
   vtkRenderWindow* win = ren->GetRenderWindow();
@@ -635,18 +785,16 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
     catch (const std::exception& e)
     {
       vtkErrorMacro("Splatting failed: " << e.what());
-      return;
+      return false;
     }
     I.LastKey = key;
     I.LastResult = r;
   }
-  const double shown = vtkTimerLog::GetUniversalTime();
-  I.Show(this, ren, vol, r, screen);
   this->SetStageTimes(this->LastFrameReused || r.TableReused ? 0.0 : r.TablesSeconds,
-    this->LastFrameReused ? 0.0 : r.SplatSeconds, this->LastFrameReused ? 0.0 : r.FiltersSeconds,
-    vtkTimerLog::GetUniversalTime() - shown);
-  timer->StopTimer();
-  this->TimeToDraw = timer->GetElapsedTime();
+    this->LastFrameReused ? 0.0 : r.SplatSeconds, this->LastFrameReused ? 0.0 : r.FiltersSeconds, 0.0);
+  I.Frame = r;
+  I.FrameScreen = screen;
+  I.KeepProjection(r, screen);
   this->LastLevel = 0;
   this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : opt.Step;
   this->LastGridDegree = r.GridDegree;
@@ -656,7 +804,7 @@ void vtkWaveletSplatVolumeMapper::RenderBlocks(vtkRenderer* ren, vtkVolume* vol,
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastSkipThreshold = r.SkipThreshold;
   this->LastSkipL2Bound = r.SkipL2Bound;
-  this->LastFrameSeconds = this->TimeToDraw;
+  return true;
 }
 
 void vtkWaveletSplatVolumeMapper::SetStageTimes(double setup, double splat, double filters, double display)
@@ -689,6 +837,13 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ExactPerspective: " << this->ExactPerspective << "\n";
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";
   os << indent << "Window: " << this->Window << " Level: " << this->Level << "\n";
+  os << indent << "DisplayProcess: " << this->DisplayProcess << "\n";
+  os << indent << "DeliveredWholeExtent:";
+  for (int k = 0; k < 6; ++k)
+  {
+    os << " " << this->DeliveredWholeExtent[k];
+  }
+  os << "\n";
   os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->LastPredictedError
      << " LastFrameSeconds: " << this->LastFrameSeconds << "\n";
 }

@@ -68,6 +68,13 @@
  * processes, so a process that cannot read its piece makes every process skip the frame with an
  * error instead of hanging. Every process must render every frame with the same camera.
  *
+ * Engines that render only on some processes (ParaView's IceT compositing skips a process whose
+ * piece is empty or off screen) call PrepareFrame on every process before the render: it holds
+ * every collective step, and the Render that follows shows the prepared frame without
+ * communication. There the pipeline, not the mapper, delivers each process's slab
+ * (ComputePieceExtent gives the extent to request; SetDeliveredWholeExtent says that it did), and
+ * DisplayProcess names the one process that draws the summed image for the compositor.
+ *
  * Limits: within a process the work runs on vtkSMPTools threads, with output independent of the
  * thread count; parallel renders use levels 0..ParallelCoarsestLevel only.
  *
@@ -93,6 +100,15 @@ public:
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
+
+  /**
+   * The collective part of Render: updates the input and the pyramid, chooses the level, splats
+   * and (in a parallel pipeline) sums the X-ray of this renderer's camera on every process. The
+   * next Render shows this frame without any communication, so a parallel engine calls it on
+   * every process first and may then render on any subset of them. Returns false when the frame
+   * is skipped (the error says why; in parallel every process returns false).
+   */
+  bool PrepareFrame(vtkRenderer* ren, vtkVolume* vol);
 
   enum
   {
@@ -342,6 +358,35 @@ public:
   vtkGetMacro(ParallelCoarsestLevel, int);
   ///@}
 
+  ///@{
+  /**
+   * The process that draws the summed X-ray of a parallel render (default -1: every process
+   * draws it; range [-1, 1023]). A compositor that blends the processes' images (IceT in
+   * ParaView) needs exactly one; the others then draw nothing.
+   */
+  vtkSetClampMacro(DisplayProcess, int, -1, 1023);
+  vtkGetMacro(DisplayProcess, int);
+  ///@}
+
+  ///@{
+  /**
+   * For pipelines that deliver the pieces themselves (ParaView's representation): the whole
+   * extent of the distributed image. Unset (default, an empty extent): in a parallel pipeline the
+   * mapper asks its producer for its slab. Set: the producer already holds this process's piece,
+   * requested with ComputePieceExtent; a producer that could only give the whole image to one
+   * process (a reader without piece support) makes that process render the whole volume alone.
+   */
+  vtkSetVector6Macro(DeliveredWholeExtent, int);
+  vtkGetVector6Macro(DeliveredWholeExtent, int);
+  ///@}
+
+  /**
+   * The extent this process renders from in a parallel pipeline (its slab with ghost slices,
+   * wsplatSlabs.h) of an image whose whole extent is `whole`; empty (0, -1, ...) when it owns no
+   * slice; `whole` itself with one process.
+   */
+  void ComputePieceExtent(const int whole[6], int piece[6]);
+
   /**
    * Extent of the input this process rendered from in the last render (ghost slices included;
    * the whole extent in serial; empty when the process owned no slice).
@@ -410,13 +455,17 @@ protected:
   vtkMultiProcessController* Controller = nullptr;
   int ParallelCoarsestLevel = 2;
   int LastPieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  int DisplayProcess = -1;
+  int DeliveredWholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
 
 private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
   bool UpdatePyramid(vtkVolume* vol, bool inputUpdated = false);
-  void RenderBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
+  bool PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool UpdateInput();
+  bool UpdateDeliveredInput(vtkAlgorithm* producer, int port);
+  bool HasDeliveredWholeExtent() const;
   bool IsParallel() const;
   void SetStageTimes(double setup, double splat, double filters, double display);
   struct Internals;

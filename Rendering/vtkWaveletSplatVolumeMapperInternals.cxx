@@ -21,8 +21,9 @@
 #include "wsplatVTKBridge.h"
 
 #include <algorithm>
-#include <limits>
+#include <climits>
 #include <cmath>
+#include <limits>
 #include <cstring>
 
 using wsplat::detail::Collective;
@@ -318,10 +319,8 @@ void vtkWaveletSplatVolumeMapper::Internals::AddClipPlanes(
   }
 }
 
-void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
-  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
+void vtkWaveletSplatVolumeMapper::Internals::KeepProjection(const wsplat::RenderResult& r, const wsplat::Screen& screen)
 {
-  // The float projection.
   vtkImageData* proj = this->LastProjection;
   proj->SetDimensions(r.Width, r.Height, 1);
   proj->SetSpacing(screen.Pixel, screen.Pixel, 1.0);
@@ -331,7 +330,51 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
   values->SetNumberOfTuples(static_cast<vtkIdType>(r.Width) * r.Height);
   std::copy(r.Image.begin(), r.Image.end(), values->GetPointer(0));
   proj->GetPointData()->SetScalars(values);
+}
 
+void vtkWaveletSplatVolumeMapper::Internals::PlaceImage(
+  vtkRenderer* ren, const wsplat::RenderResult& r, const wsplat::Screen& screen, int viewport[2], int origin[2])
+{
+  // The image's first and last pixel centres through the projection in use, in normalised device
+  // coordinates: [-1, 1] edge to edge for a screen made from this viewport, another rectangle where
+  // IceT installs its own projection (the quarter of the window of a reduced-resolution render).
+  // As the display helper's integers: the image fills [origin, origin + size] of a viewport.
+  auto ndc = [&](double i, double j, double out[2]) {
+    const glm::dvec3 p = screen.Center + (i - 0.5 * (r.Width - 1)) * screen.Pixel * screen.Frame.X +
+      (j - 0.5 * (r.Height - 1)) * screen.Pixel * screen.Frame.Y;
+    ren->SetWorldPoint(p.x, p.y, p.z, 1.0);
+    ren->WorldToView();
+    out[0] = ren->GetViewPoint()[0];
+    out[1] = ren->GetViewPoint()[1];
+  };
+  if (r.Width < 2 || r.Height < 2)
+  {
+    return;
+  }
+  double lo[2], hi[2];
+  ndc(0, 0, lo);
+  ndc(r.Width - 1, r.Height - 1, hi);
+  const int size[2] = { r.Width, r.Height };
+  for (int a = 0; a < 2; ++a)
+  {
+    const double perPixel = (hi[a] - lo[a]) / (size[a] - 1);
+    if (!(perPixel > 0) || !std::isfinite(perPixel))
+    {
+      return; // keep the whole viewport
+    }
+    const double v = std::round(2.0 / perPixel), o = std::round((lo[a] - 0.5 * perPixel + 1.0) / perPixel);
+    if (v < 1 || v > 1e8 || std::fabs(o) > 1e8)
+    {
+      return;
+    }
+    viewport[a] = static_cast<int>(v);
+    origin[a] = static_cast<int>(o);
+  }
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
+  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
+{
   // Window/level and transfer function -> premultiplied RGBA, through a table of 4096 levels of
   // the normalised line integral x (colour x, alpha x).
   double lo = self->Level - 0.5 * self->Window, hi = self->Level + 0.5 * self->Window;
@@ -438,6 +481,7 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
     int viewport[2] = { r.Width, r.Height };
     int inUse[2] = { r.Width, r.Height };
     int origin[2] = { 0, 0 };
+    PlaceImage(ren, r, screen, viewport, origin);
     // The image sits at the depth of the volume's centre. The helper's own default (a negative
     // depth) places the quad at the centre's display z taken as a normalised device z, behind the
     // centre (VTK 9.1), so geometry behind the centre showed through: pass the display z instead.
@@ -562,6 +606,60 @@ void vtkWaveletSplatVolumeMapper::Internals::SumOverProcesses(const wsplat::deta
   r.Splats = static_cast<std::size_t>(sum[n + 2]);
   r.SkipL2Bound = sum[n + 3];
   r.PredictedError = all.Max(r.PredictedError);
+}
+
+bool vtkWaveletSplatVolumeMapper::Internals::AgreeOnDeliveredSlabs(
+  vtkWaveletSplatVolumeMapper* self, const wsplat::detail::Collective& all, bool got)
+{
+  if (all.Min(got ? 1 : 0) == 1)
+  {
+    return true;
+  }
+  const int rank = all.C->GetLocalProcessId();
+  const int alone = all.Min(this->HoldsWhole ? rank : INT_MAX);
+  if (alone == INT_MAX)
+  {
+    if (!got)
+    {
+      vtkErrorWithObjectMacro(self, "Cannot render the distributed image: " << this->DeliveryProblem << ".");
+    }
+    return false;
+  }
+  // A reader without piece support: one process holds everything and renders it alone.
+  const int* w = this->WholeExtent;
+  this->Slab = wsplat::SlabPiece();
+  if (rank == alone)
+  {
+    this->Slab.OwnedEnd = w[5] - w[4] + 1;
+    this->Slab.ReadEnd = w[5] - w[4];
+    this->Slab.Last = true;
+  }
+  return true;
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBounds(
+  const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6])
+{
+  // Min of (x_min, -x_max, ...) over the processes; a process without samples adds +inf.
+  std::vector<double> b(6, std::numeric_limits<double>::infinity());
+  if (input && input->GetNumberOfPoints() > 0)
+  {
+    vtkNew<vtkImageData> frame;
+    frame->CopyStructure(input);
+    frame->SetExtent(const_cast<int*>(whole));
+    double local[6];
+    frame->GetBounds(local);
+    for (int k = 0; k < 6; ++k)
+    {
+      b[k] = k % 2 ? -local[k] : local[k];
+    }
+  }
+  all.Min(b);
+  this->AgreedBoundsValid = std::isfinite(b[0]);
+  for (int k = 0; k < 6 && this->AgreedBoundsValid; ++k)
+  {
+    this->Bounds[k] = k % 2 ? -b[k] : b[k];
+  }
 }
 
 void vtkWaveletSplatVolumeMapper::Internals::UpdateCostModel(const wsplat::RenderResult& r, std::size_t count)

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <map>
+#include <string>
 #include <vector>
 
 class vtkRenderer;
@@ -143,6 +144,28 @@ struct vtkWaveletSplatVolumeMapper::Internals
   int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
+  // A pipeline-delivered piece (SetDeliveredWholeExtent): whether it is the whole image, what was
+  // wrong with it, and whether Bounds holds the whole volume's bounds agreed by the processes.
+  bool HoldsWhole = false;
+  std::string DeliveryProblem;
+  bool AgreedBoundsValid = false;
+
+  /**
+   * Collective: with delivered pieces, every process renders its slab when all received theirs;
+   * otherwise the lowest process holding the whole image renders all of it (a reader without
+   * piece support gives the whole image to one process) and the others nothing. False on every
+   * process when neither holds (each process that lacks its slab says why).
+   */
+  bool AgreeOnDeliveredSlabs(vtkWaveletSplatVolumeMapper* self, const wsplat::detail::Collective& all, bool got);
+  /// Collective: Bounds = the whole extent placed by the origin, spacing and direction of the
+  /// processes' inputs (`input` nullptr or empty on a process that holds no samples).
+  void AgreeOnBounds(const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6]);
+
+  // The frame PrepareFrame made, shown by the next Render.
+  bool FramePending = false;
+  wsplat::RenderResult Frame;
+  wsplat::Screen FrameScreen;
+  double FramePrepareSeconds = 0;
   // Whole-volume energies of a parallel render's error prediction, for one level of one pyramid.
   std::array<double, 5> Energies{ { 0, 0, 0, 0, 0 } };
   vtkMTimeType EnergiesTime = 0;
@@ -196,7 +219,12 @@ struct vtkWaveletSplatVolumeMapper::Internals
   void SumOverProcesses(const wsplat::detail::Collective& all, wsplat::RenderResult& r);
   /// The frame cost model (exponential average of measured, not re-used, frames).
   void UpdateCostModel(const wsplat::RenderResult& r, std::size_t count);
-  /// Keep the float image as LastProjection, map it through the transfer function and draw it.
+  /// Keep the float image of a prepared frame as LastProjection (every process).
+  void KeepProjection(const wsplat::RenderResult& r, const wsplat::Screen& screen);
+  /// The display helper's viewport and origin that put the image where the projection in use maps it.
+  static void PlaceImage(vtkRenderer* ren, const wsplat::RenderResult& r, const wsplat::Screen& screen,
+    int viewport[2], int origin[2]);
+  /// Map the float image through the transfer function and draw it.
   void Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r,
     const wsplat::Screen& screen);
 };

@@ -125,10 +125,12 @@ inline VolumeGeometry TransformGeometry(const VolumeGeometry& g, vtkMatrix4x4* m
   return out;
 }
 /**
- * Spline energies (world units) over the slices a piece owns, for levels 0..maxLevel:
- * {E(c_0), E(d_0), E(c_1), E(d_1), ...}, with E(d_j) = NaN where level j has no detail. Summed
- * over the processes of a distributed render they give the whole volume's energies (up to the
- * coupling of neighbouring slices across piece boundaries); an empty piece gives zeros.
+ * Spline energies (world units) of the slices a piece owns, for levels 0..maxLevel:
+ * {E(c_0), E(d_0), E(c_1), E(d_1), ...}, with E(d_j) = NaN where level j has no detail. Each is
+ * the owned rows of the quadratic form c^T G c with all its columns: with L and R the `band`
+ * slices on either side of the owned ones O (ghosts of the piece), (E(L+O) + E(O+R) - E(L) - E(R)) / 2
+ * = E(O) + the cross terms of O with its neighbours. Summed over the processes of a distributed
+ * render they give the whole volume's energies (to the ghosts' 1e-7); an empty piece gives zeros.
  */
 inline std::vector<double> OwnedLevelEnergies(vtkSplineWaveletPyramid* p, const SlabPiece& piece, int maxLevel)
 {
@@ -156,7 +158,15 @@ inline std::vector<double> OwnedLevelEnergies(vtkSplineWaveletPyramid* p, const 
       const long long firstZ = (lattice && lattice->GetNumberOfTuples() == 3) ? static_cast<long long>(lattice->GetTuple1(2)) : 0;
       int first = 0, end = 0;
       OwnedSliceRange(piece, log2z, firstZ, d[2], first, end);
-      out = p->ComputeSliceEnergy(j, role, first, end);
+      if (end <= first)
+      {
+        continue;
+      }
+      // Basis functions of degree n couple slices less than n + 1 apart.
+      const int band = p->GetSplineDegree() + 1;
+      out = 0.5 *
+        (p->ComputeSliceEnergy(j, role, first - band, end) + p->ComputeSliceEnergy(j, role, first, end + band) -
+          p->ComputeSliceEnergy(j, role, first - band, first) - p->ComputeSliceEnergy(j, role, end, end + band));
     }
   }
   return e;

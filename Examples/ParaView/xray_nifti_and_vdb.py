@@ -6,8 +6,8 @@ WaveletSplat plugin ("Wavelet Splat X-ray" representation), in two parallel-proj
       build/paraview/lib/paraview-5.11/plugins/WaveletSplatPlugin/WaveletSplatPlugin.so \\
       Testing/Data/mni152_t1_1mm.nii.gz cloud.vdb xrays.png
 
-ParaView 5.11's NIfTI reader (its AnalyzeNIfTIReaderWriter plugin) reads .nii, not .nii.gz:
-`zcat mni152_t1_1mm.nii.gz > mni152_t1_1mm.nii` first. In the ParaView GUI: Tools > Manage
+The NIfTI file goes through the plugin's NIfTIImageReader (VTK's vtkNIFTIImageReader: .nii and
+.nii.gz, parallel-safe). In the ParaView GUI: Tools > Manage
 Plugins > Load New... (or PV_PLUGIN_PATH), open the files,
 and pick "Wavelet Splat X-ray" in the representation menu. (`build/bin/MakeTestVDB cloud.vdb`
 writes a .vdb.)
@@ -18,11 +18,6 @@ from paraview.simple import *
 
 plugin, nifti, vdb, out = sys.argv[1:5]
 LoadPlugin(plugin, remote=False, ns=globals())
-# ParaView reads NIfTI through one of its own plugins (next to ours: paraview-5.11/plugins).
-import glob, os
-for candidate in glob.glob("/usr/lib/*/paraview-*/plugins/AnalyzeNIfTIReaderWriter/AnalyzeNIfTIReaderWriter.so"):
-    LoadPlugin(candidate, remote=False, ns=globals())
-    break
 
 layout = CreateLayout("X-rays")
 views = []
@@ -30,7 +25,7 @@ for path in (nifti, vdb):
     if path.endswith(".vdb"):
         source = OpenVDBReader(FileName=path)
     elif path.endswith((".nii", ".nii.gz")):
-        source = NIfTIVolumereader(FileName=path)
+        source = NIfTIImageReader(FileName=path)
     else:
         source = OpenDataFile(path)
     view = CreateRenderView()

@@ -40,6 +40,19 @@
         <ReaderFactory extensions="vdb" file_description="OpenVDB Files (sparse blocks)"/>
       </Hints>
     </SourceProxy>
+    <SourceProxy name="NIfTIImageReader" class="vtkNIFTIImageReader" label="NIfTI Image Reader">
+      <Documentation short_help="Read a NIfTI-1/NIfTI-2 volume (.nii, .nii.gz) with VTK's reader.">
+        VTK's vtkNIFTIImageReader: .nii, .nii.gz and .hdr/.img pairs, scaled by the file's slope and
+        intercept. It reads any sub-extent, so in parallel each rank reads only its slab.
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The NIfTI file.</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="nii nii.gz hdr img" file_description="NIfTI Files (VTK reader)"/>
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
   <ProxyGroup name="filters">
     <SourceProxy name="SplineWaveletPyramid" class="vtkSplineWaveletPyramid" label="Spline Wavelet Pyramid">
@@ -113,6 +126,11 @@
         <Documentation>Perspective cameras: the exact cone beam along every pixel's ray (on), or the
           faster parallel projection through the volume centre (off).</Documentation>
       </IntVectorProperty>
+      <StringVectorProperty name="SplatProjectionFileName" command="SetProjectionFileName" number_of_elements="1"
+        default_values="" panel_visibility="never">
+        <Documentation>Where rank 0 writes the float X-ray (line integrals) of every render, as .vti
+          (empty: nowhere); for regression tests.</Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="SplatLastLevel" command="GetLastLevel" information_only="1">
         <SimpleIntInformationHelper/>
         <Documentation>The level of the last frame.</Documentation>
@@ -138,6 +156,7 @@
           <Property name="SplatInteractiveErrorBudget"/>
           <Property name="SplatInteractiveLevel"/>
           <Property name="SplatExactPerspective"/>
+          <Property name="SplatProjectionFileName"/>
           <Property name="SplatLastLevel"/>
           <Property name="SplatLastInteractive"/>
         </ExposedProperties>

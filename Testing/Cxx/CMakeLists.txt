@@ -208,6 +208,12 @@ if(TARGET MakeTestVDB AND WSPLAT_PYTHON_PATH)
     "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
   set_tests_properties(ParaView.plugin PROPERTIES LABELS "paraview;rendering" TIMEOUT 600 SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "1 passed;skipped:")
+  # mpirun -np 1, 2, 3 pvbatch: the X-ray representation in ParaView's parallel rendering.
+  add_test(NAME ParaView.parallel COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/paraview/test_parallel.sh"
+    "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
+  set_tests_properties(ParaView.parallel PROPERTIES LABELS "paraview;mpi;rendering" TIMEOUT 900 SKIP_RETURN_CODE 77
+    RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION " 0 failed;skipped:")
 else()
   wsplat_skipped_test(ParaView.plugin "needs the OpenVDB module and the Python wrapping (MakeTestVDB, waveletsplat)")
+  wsplat_skipped_test(ParaView.parallel "needs the OpenVDB module (MakeTestVDB)")
 endif()

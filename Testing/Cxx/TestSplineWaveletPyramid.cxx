@@ -18,6 +18,8 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "wsplatBSpline.h"
 #include "wsplatPyramid.h"
+#include "wsplatSlabs.h"
+#include "wsplatVTKBridge.h"
 
 #include <gtest/gtest.h>
 
@@ -211,6 +213,52 @@ TEST(SplineWaveletPyramid, TruncationErrorIsTheL2NormOfTheDroppedSpline)
   // Projections in L2 of the object's domain: the identity is exact up to rounding.
   EXPECT_NEAR(t * t, (e0 - e1) / e0, 1e-10);
   EXPECT_GT(t, 0.01);
+}
+
+TEST(SplineWaveletPyramid, OwnedEnergiesOfTheSlabsAddUpToTheWholeVolume)
+{
+  // A distributed render's error model: every process sums the energies of the slices it owns
+  // (OwnedLevelEnergies, cross terms to the neighbouring slices included). Over the slabs of
+  // 2, 3 and 5 processes they must give the pyramid's own energies of the whole volume.
+  auto img = MakeImage(VTK_DOUBLE, 13, 11, 47);
+  vtkNew<vtkSplineWaveletPyramid> p;
+  p->SetInputData(img);
+  p->SetOutputScalarTypeToDouble();
+  p->SetNumberOfLevels(2);
+  p->Update();
+  ASSERT_EQ(p->GetNumberOfOutputLevels(), 3);
+  for (int ranks : { 2, 3, 5 })
+  {
+    std::vector<double> sum(6, 0.0);
+    for (int r = 0; r < ranks; ++r)
+    {
+      // The whole pyramid stands for each process's piece (its ghosts reach everywhere).
+      wsplat::SlabPiece piece = wsplat::SlabForRank(47, r, ranks, 2);
+      piece.ReadBegin = 0;
+      piece.ReadEnd = 46;
+      const std::vector<double> e = wsplat::OwnedLevelEnergies(p, piece, 2);
+      for (int k = 0; k < 6; ++k)
+      {
+        sum[k] += std::isnan(e[k]) ? 0.0 : e[k];
+      }
+    }
+    for (int j = 0; j <= 2; ++j)
+    {
+      const double whole = p->GetApproximationEnergy(j);
+      EXPECT_NEAR(sum[2 * j], whole, 1e-12 * whole) << ranks << " ranks, level " << j;
+      const double sliced = p->ComputeSliceEnergy(j, 0, 0, 1 << 20);
+      EXPECT_NEAR(sliced, whole, 1e-12 * whole);
+    }
+    // Without the cross terms (each slab's energy alone) the sum misses them: the test can tell.
+    double alone = 0;
+    for (int r = 0; r < ranks; ++r)
+    {
+      const wsplat::SlabPiece piece = wsplat::SlabForRank(47, r, ranks, 2);
+      const int end = piece.Last ? 1 << 20 : piece.OwnedEnd;
+      alone += p->ComputeSliceEnergy(0, 0, piece.OwnedBegin, end);
+    }
+    EXPECT_GT(std::fabs(alone - p->GetApproximationEnergy(0)), 1e-6 * p->GetApproximationEnergy(0));
+  }
 }
 
 TEST(SplineWaveletPyramid, LevelsOwnTheirArraysAfterTheFilterIsGone)

@@ -1,8 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkWaveletSplatRepresentation.h"
 
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
+#include "vtkRenderer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkWaveletSplatVolumeMapper.h"
+#include "vtkXMLImageDataWriter.h"
+
+#include <algorithm>
 
 vtkStandardNewMacro(vtkWaveletSplatRepresentation);
 
@@ -13,7 +24,88 @@ vtkWaveletSplatRepresentation::vtkWaveletSplatRepresentation()
   this->VolumeMapper = vtkSmartPointer<vtkWaveletSplatVolumeMapper>::New();
 }
 
-vtkWaveletSplatRepresentation::~vtkWaveletSplatRepresentation() = default;
+vtkWaveletSplatRepresentation::~vtkWaveletSplatRepresentation()
+{
+  this->SetProjectionFileName(nullptr);
+}
+
+int vtkWaveletSplatRepresentation::RequestUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  if (!this->Superclass::RequestUpdateExtent(request, inputVector, outputVector))
+  {
+    return 0;
+  }
+  const int none[6] = { 0, -1, 0, -1, 0, -1 };
+  std::copy(none, none + 6, this->InputWholeExtent);
+  vtkWaveletSplatVolumeMapper* mapper = this->GetSplatMapper();
+  vtkMultiProcessController* c = mapper->GetController();
+  if (!c || c->GetNumberOfProcesses() < 2 || inputVector[0]->GetNumberOfInformationObjects() != 1)
+  {
+    return 1;
+  }
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  vtkDataObject* data = in->Get(vtkDataObject::DATA_OBJECT());
+  if (!vtkImageData::SafeDownCast(data) || !in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return 1; // composite or rectilinear input: ParaView's own pieces
+  }
+  // Image input: this rank's slab with the mapper's ghost slices, in place of ParaView's piece
+  // (whose ghost cells the image volume representation would crop).
+  in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), this->InputWholeExtent);
+  int piece[6];
+  mapper->ComputePieceExtent(this->InputWholeExtent, piece);
+  // An extent request, not a piece request: the executive would translate a piece number back
+  // into ParaView's own split (along any axis, without ghosts).
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), piece, 6);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  return 1;
+}
+
+int vtkWaveletSplatRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type != vtkPVView::REQUEST_RENDER())
+  {
+    return 1;
+  }
+  // Every rendering rank gets REQUEST_RENDER before the render window renders: the frame's
+  // collective steps run here, on all of them (IceT draws only some).
+  vtkWaveletSplatVolumeMapper* mapper = this->GetSplatMapper();
+  vtkMultiProcessController* c = mapper->GetController();
+  const bool parallel = c && c->GetNumberOfProcesses() > 1;
+  auto* view = vtkPVRenderView::SafeDownCast(inInfo->Get(vtkPVView::VIEW()));
+  if (!view || !this->Actor->GetVisibility() || mapper->GetNumberOfInputConnections(0) == 0)
+  {
+    return 1;
+  }
+  if (parallel && this->InputWholeExtent[0] <= this->InputWholeExtent[1])
+  {
+    mapper->SetDeliveredWholeExtent(this->InputWholeExtent);
+    mapper->SetDisplayProcess(0);
+  }
+  else
+  {
+    const int none[6] = { 0, -1, 0, -1, 0, -1 };
+    mapper->SetDeliveredWholeExtent(const_cast<int*>(none));
+    mapper->SetDisplayProcess(-1);
+  }
+  const bool ok = mapper->PrepareFrame(view->GetRenderer(), this->Actor);
+  if (ok && this->ProjectionFileName && *this->ProjectionFileName && (!parallel || c->GetLocalProcessId() == 0))
+  {
+    vtkNew<vtkXMLImageDataWriter> writer;
+    writer->SetInputData(mapper->GetLastProjection());
+    writer->SetFileName(this->ProjectionFileName);
+    writer->Write();
+  }
+  return 1;
+}
 
 vtkWaveletSplatVolumeMapper* vtkWaveletSplatRepresentation::GetSplatMapper()
 {
@@ -69,4 +161,5 @@ void vtkWaveletSplatRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SplatMapper: " << this->VolumeMapper << "\n";
+  os << indent << "ProjectionFileName: " << (this->ProjectionFileName ? this->ProjectionFileName : "(none)") << "\n";
 }

@@ -9,6 +9,18 @@
  * dragging) use InteractiveLevel or InteractiveErrorBudget, still renders SplatLevel or
  * ErrorBudget, as in `wsplat view`.
  *
+ * Parallel (pvbatch, pvserver with several ranks): each rank asks its input for the slab the
+ * mapper renders (vtkWaveletSplatVolumeMapper::ComputePieceExtent: owned slices plus ghost
+ * slices), and in REQUEST_RENDER, which ParaView sends to every rendering rank, the mapper
+ * prepares the frame collectively: every rank splats the coefficients it owns, a rank with an
+ * empty piece contributes zero, and the float images are summed. IceT then composites: rank 0
+ * alone draws the summed image (with the whole volume's bounds), so no collective call waits
+ * inside IceT's draw, which skips ranks with nothing visible. A reader without piece support
+ * (its whole image on rank 0, nothing elsewhere) is rendered by rank 0 alone.
+ *
+ * ProjectionFileName (empty by default): when set, rank 0 writes the float X-ray of every
+ * render there (.vti), for regression tests and scripts that want the line integrals.
+ *
  * @sa vtkWaveletSplatVolumeMapper vtkImageVolumeRepresentation
  */
 #ifndef vtkWaveletSplatRepresentation_h
@@ -39,6 +51,12 @@ public:
   void SetExactPerspective(int exact);
   ///@}
 
+  /// Where rank 0 writes the float X-ray of each render (.vti); empty (default): nowhere.
+  vtkSetStringMacro(ProjectionFileName);
+  vtkGetStringMacro(ProjectionFileName);
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo) override;
+
   vtkWaveletSplatVolumeMapper* GetSplatMapper();
   /// The last frame's level and whether it was interactive (information properties of the panel).
   int GetLastLevel();
@@ -47,6 +65,12 @@ public:
 protected:
   vtkWaveletSplatRepresentation();
   ~vtkWaveletSplatRepresentation() override;
+  /// Asks the input for this rank's slab (image input in a parallel session).
+  int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  char* ProjectionFileName = nullptr;
+  int InputWholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
 
 private:
   vtkWaveletSplatRepresentation(const vtkWaveletSplatRepresentation&) = delete;

@@ -1,0 +1,76 @@
+# pvbatch script of ParaView.parallel (run by test_parallel.sh under mpirun -np K): shows one
+# volume (.nii/.nii.gz through the plugin's NIfTI Image Reader, .vdb through OpenVDBReader) as
+# "Wavelet Splat X-ray" with a parallel camera, and writes for a still render and for an
+# interactive one (view.InteractiveRender, level 2) the screenshot OUT_still.png / OUT_moving.png,
+# the float X-ray OUT_still.vti / OUT_moving.vti (SplatProjectionFileName, from rank 0) and the
+# levels and times in OUT.json; OUT_reduced.png is the interactive render at ParaView's default
+# image reduction.
+# usage: pvbatch parallel_render.py PLUGIN.so INPUT OUT
+import json, sys, time
+
+from paraview.simple import *
+from paraview import servermanager
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+from vtkmodules.vtkIOImage import vtkPNGWriter
+
+plugin, path, out = sys.argv[1:4]
+LoadPlugin(plugin, remote=False, ns=globals())
+ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+start = time.time()
+reader = NIfTIImageReader(FileName=path) if path.endswith((".nii", ".nii.gz")) else OpenVDBReader(FileName=path)
+size = 200
+view = CreateRenderView()
+view.ViewSize = [size, size]
+view.OrientationAxesVisibility = 0
+view.UseColorPaletteForBackground = 0
+view.Background = [0, 0, 0]
+display = Show(reader, view)
+display.SetRepresentationType("Wavelet Splat X-ray")
+array = reader.PointData.keys()[0]
+ColorBy(display, ("POINTS", array))
+GetColorTransferFunction(array).ApplyPreset("Grayscale", True)
+display.SplatInteractiveLevel = 2
+view.CameraParallelProjection = 1
+view.ResetCamera()
+view.CameraPosition = [view.CameraFocalPoint[0] + 3, view.CameraFocalPoint[1] - 2, view.CameraFocalPoint[2] + 4]
+view.ResetCamera()
+
+
+def grab(name):
+    # The composited frame as the user sees it (after IceT), without rendering again.
+    g = vtkWindowToImageFilter()
+    g.SetInput(view.GetRenderWindow())
+    g.ReadFrontBufferOff()
+    g.ShouldRerenderOff()
+    g.Update()
+    w = vtkPNGWriter()
+    w.SetInputConnection(g.GetOutputPort())
+    w.SetFileName(out + "_" + name + ".png")
+    w.Write()
+
+
+camera = view.GetActiveCamera()
+info = {"ranks": ranks, "focal_point": camera.GetFocalPoint(), "position": camera.GetPosition(),
+        "view_up": camera.GetViewUp(), "parallel_scale": camera.GetParallelScale()}
+display.SplatProjectionFileName = out + "_still.vti"
+Render(view)
+info["still_seconds"] = time.time() - start
+display.UpdatePropertyInformation()
+info["still_level"] = display.GetPropertyValue("SplatLastLevel")
+grab("still")
+# ParaView's default interactive image reduction (2 with several ranks; none with one): IceT
+# renders a quarter of the window under its own projection, the mapper must place the image there.
+view.InteractiveRender()
+grab("reduced")
+view.ImageReductionFactor = 1
+display.SplatProjectionFileName = out + "_moving.vti"
+t = time.time()
+view.InteractiveRender()
+info["moving_seconds"] = time.time() - t
+display.UpdatePropertyInformation()
+info["moving_level"] = display.GetPropertyValue("SplatLastLevel")
+info["moving_interactive"] = display.GetPropertyValue("SplatLastInteractive")
+grab("moving")
+json.dump(info, open(out + ".json", "w"))
+print("ranks %d: still level %d in %.2f s, interactive level %d in %.2f s" % (
+    ranks, info["still_level"], info["still_seconds"], info["moving_level"], info["moving_seconds"]))

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# ParaView.parallel: `mpirun -np K pvbatch` (K = 2, 3) renders the "Wavelet Splat X-ray" of a NIfTI
+# volume (the MNI template, through the plugin's NIfTI Image Reader) and of an OpenVDB fog equal to
+# `-np 1`: screenshots within 1 gray level on average with rank correlation >= 0.999, float X-rays
+# within 1e-5 of the maximum (float rounding of the partial images through the grid filters), for a
+# still render (level 0) and an interactive one (InteractiveRender: level 2 on every rank, else the
+# sum would mix levels); at ParaView's default interactive image reduction (2) the half-resolution
+# screenshot stays within 1 gray level (rank correlation >= 0.95; the misplaced image of a wrong
+# projection scored -0.85). Each run has a time limit, so a
+# hang is a failure.
+# Exits 77 (skipped) without the plugin or mpirun.
+# Usage: test_parallel.sh BUILD_DIR SOURCE_DIR
+set -u
+B="$1"
+S="$2"
+PLUGIN=$(ls "$B"/paraview/lib/paraview-*/plugins/WaveletSplatPlugin/WaveletSplatPlugin.so 2>/dev/null | head -1)
+PVPY="$B/paraview/python/usr/lib/python3/dist-packages"
+if [ -z "$PLUGIN" ] || ! command -v pvbatch >/dev/null || [ ! -d "$PVPY/paraview" ] || ! command -v mpirun >/dev/null; then
+  echo "skipped: the ParaView plugin or mpirun is missing (scripts/setup.sh builds the plugin when ParaView installs)"
+  exit 77
+fi
+if [ -z "${DISPLAY:-}" ]; then
+  command -v xvfb-run >/dev/null || { echo "skipped: no X display and no xvfb-run"; exit 77; }
+  exec xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" bash "$0" "$@"
+fi
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+"$B/bin/MakeTestVDB" "$T/fog.vdb" --blobs 12 --box 80 >/dev/null || exit 1
+pass=0
+fail=0
+check() { # what reference other max_gray min_rank_correlation
+  if /usr/bin/python3 "$S/Testing/paraview/compare_screens.py" "$2" "$3" "$4" "$5" 1e-5 >"$T/cmp.txt"; then
+    echo "ok: $1: $(cat "$T/cmp.txt")"
+    pass=$((pass + 1))
+  else
+    echo "FAILED: $1: $(cat "$T/cmp.txt")"
+    fail=$((fail + 1))
+  fi
+}
+for input in "$S/Testing/Data/mni152_t1_1mm.nii.gz" "$T/fog.vdb"; do
+  name=$(basename "$input" | cut -d. -f1)
+  for np in 1 2 3; do
+    if ! PYTHONPATH="$PVPY" timeout 120 mpirun --allow-run-as-root --oversubscribe -np "$np" \
+      pvbatch "$S/Testing/paraview/parallel_render.py" "$PLUGIN" "$input" "$T/${name}_$np" >"$T/${name}_$np.log" 2>&1; then
+      echo "FAILED: $name, $np ranks (exit or time limit of 120 s)"
+      tail -5 "$T/${name}_$np.log"
+      fail=$((fail + 1))
+      continue
+    fi
+    grep "^ranks" "$T/${name}_$np.log"
+    [ "$np" -eq 1 ] && continue
+    for frame in still moving; do
+      check "$name $frame, $np ranks against 1" "$T/${name}_1_$frame" "$T/${name}_${np}_$frame" 1.0 0.999
+    done
+    # At ParaView's default reduction (half resolution while interacting): same place, blurrier
+    # (the float X-ray is the full-resolution one, not compared again).
+    cp "$T/${name}_1_moving.vti" "$T/${name}_${np}_reduced.vti"
+    check "$name interactive at image reduction 2, $np ranks against 1" "$T/${name}_1_moving" "$T/${name}_${np}_reduced" 1.0 0.95
+  done
+  # The interactive frame is another level (not the still image again).
+  if /usr/bin/python3 -c "
+import json, sys
+a = json.load(open('$T/${name}_1.json')); b = json.load(open('$T/${name}_3.json'))
+sys.exit(0 if a['still_level'] == b['still_level'] == 0 and a['moving_level'] == b['moving_level'] == 2 and b['moving_interactive'] == 1 else 1)" &&
+    ! /usr/bin/python3 "$S/Testing/paraview/compare_screens.py" "$T/${name}_1_still" "$T/${name}_1_moving" 1.0 0.9999 1e-5 >/dev/null; then
+    echo "ok: $name interactive renders draw level 2, still renders level 0"
+    pass=$((pass + 1))
+  else
+    echo "FAILED: $name interactive level"
+    fail=$((fail + 1))
+  fi
+done
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
