@@ -6,6 +6,7 @@
 # levels and times in OUT.json; OUT_reduced.png is the interactive render at ParaView's default
 # image reduction.
 # usage: pvbatch parallel_render.py PLUGIN.so INPUT OUT
+#    or: python3 parallel_render.py PLUGIN.so INPUT OUT PORT (a client of pvserver on localhost:PORT)
 import json, sys, time
 
 from paraview.simple import *
@@ -14,8 +15,11 @@ from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 from vtkmodules.vtkIOImage import vtkPNGWriter
 
 plugin, path, out = sys.argv[1:4]
+if len(sys.argv) > 4:
+    Connect("localhost", int(sys.argv[4]))
+    LoadPlugin(plugin, remote=True, ns=globals())
 LoadPlugin(plugin, remote=False, ns=globals())
-ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+ranks = servermanager.ActiveConnection.GetNumberOfDataPartitions()
 start = time.time()
 reader = NIfTIImageReader(FileName=path) if path.endswith((".nii", ".nii.gz")) else OpenVDBReader(FileName=path)
 size = 200

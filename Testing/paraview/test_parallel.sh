@@ -7,7 +7,7 @@
 # sum would mix levels); at ParaView's default interactive image reduction (2) the half-resolution
 # screenshot stays within 1 gray level (rank correlation >= 0.95; the misplaced image of a wrong
 # projection scored -0.85). Each run has a time limit, so a
-# hang is a failure.
+# hang is a failure. A client of `mpirun -np 2 pvserver` gets the same images.
 # Exits 77 (skipped) without the plugin or mpirun.
 # Usage: test_parallel.sh BUILD_DIR SOURCE_DIR
 set -u
@@ -70,5 +70,25 @@ sys.exit(0 if a['still_level'] == b['still_level'] == 0 and a['moving_level'] ==
     fail=$((fail + 1))
   fi
 done
+# Client-server: `mpirun -np 2 pvserver` on localhost and a Python client (ParaView's modules on
+# /usr/bin/python3; Debian ships no pvpython): the server ranks render and composite, the client
+# shows the delivered image, equal to pvbatch -np 1's.
+PORT=$((20000 + $$ % 20000))
+mpirun --allow-run-as-root --oversubscribe -np 2 pvserver --server-port="$PORT" >"$T/server.log" 2>&1 &
+SERVER=$!
+for _ in $(seq 60); do grep -q "Accepting connection" "$T/server.log" && break; sleep 0.5; done
+if ! grep -q "Accepting connection" "$T/server.log"; then
+  echo "FAILED: pvserver -np 2 did not start"; tail -5 "$T/server.log"; fail=$((fail + 1))
+elif PYTHONPATH="$PVPY" timeout 120 /usr/bin/python3 "$S/Testing/paraview/parallel_render.py" "$PLUGIN" "$T/fog.vdb" \
+  "$T/client" "$PORT" >"$T/client.log" 2>&1; then
+  grep "^ranks" "$T/client.log"
+  check "fog still, client of pvserver -np 2 against pvbatch -np 1" "$T/fog_1_still" "$T/client_still" 1.0 0.999
+  # ParaView sends interactive frames to the client with lossy compression.
+  check "fog moving, client of pvserver -np 2 against pvbatch -np 1" "$T/fog_1_moving" "$T/client_moving" 1.0 0.95
+else
+  echo "FAILED: the client of pvserver -np 2 (exit or time limit of 120 s)"; tail -5 "$T/client.log"; fail=$((fail + 1))
+fi
+kill "$SERVER" 2>/dev/null
+wait "$SERVER" 2>/dev/null
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

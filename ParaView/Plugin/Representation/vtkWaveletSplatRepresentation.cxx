@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkWaveletSplatRepresentation.h"
 
+#include "vtkCompositeDataSet.h"
+#include "vtkDataSet.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -84,6 +86,21 @@ int vtkWaveletSplatRepresentation::ProcessViewRequest(
   if (!view || !this->Actor->GetVisibility() || mapper->GetNumberOfInputConnections(0) == 0)
   {
     return 1;
+  }
+  if (!parallel)
+  {
+    // The client of a pvserver holds no data (the server renders and sends the image).
+    if (vtkAlgorithm* producer = mapper->GetInputAlgorithm())
+    {
+      producer->Update();
+    }
+    vtkDataObject* data = mapper->GetInputDataObject(0, 0);
+    auto* image = vtkDataSet::SafeDownCast(data);
+    auto* blocks = vtkCompositeDataSet::SafeDownCast(data);
+    if (!data || (image && image->GetNumberOfPoints() == 0) || (blocks && blocks->GetNumberOfPoints() == 0))
+    {
+      return 1;
+    }
   }
   if (parallel && this->InputWholeExtent[0] <= this->InputWholeExtent[1])
   {
