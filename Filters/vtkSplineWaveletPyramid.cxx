@@ -330,13 +330,25 @@ int vtkSplineWaveletPyramid::RequestInformation(
 }
 
 int vtkSplineWaveletPyramid::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  // The pyramid of a piece is not a piece of the pyramid (the prefilter and every REDUCE reach
+  // across the whole image): piece 0 of a parallel request builds the whole pyramid, the other
+  // pieces leave the request as it came (an empty extent would hang some readers, VTK 9's NIfTI
+  // reader among them) and are empty. Piece 0's request is an extent one, as piece 0 of 1, so
+  // that the executive does not turn it back into the piece's own extent.
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  if (piece == 0 && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
     inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
       inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
   }
   return 1;
 }
@@ -477,6 +489,12 @@ int vtkSplineWaveletPyramid::RequestData(
   {
     vtkErrorMacro("No input image.");
     return 0;
+  }
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0)
+  {
+    return 1; // a parallel request's other pieces: piece 0 holds the whole pyramid
   }
   vtkDataArray* scalars = input->GetPointData()->GetScalars();
   int dims[3];

@@ -34,6 +34,9 @@
  * is refused with an error (no output). Threaded with vtkSMPTools (results
  * do not depend on the number of threads); reports progress; honours
  * AbortExecute between levels. Does not stream: the whole extent is used.
+ * In a parallel pipeline (pieces, as ParaView asks for them) the pyramid of a piece would not be
+ * a piece of the pyramid, so piece 0 builds the whole image's pyramid and the other pieces are
+ * empty, without error (vtkWaveletSplatVolumeMapper distributes the splatting itself).
  * Memory: the build peaks at about 8 bytes per input voxel beside the input
  * itself (float levels: level 0 and its detail; the coarser levels add 1/7;
  * the coefficient arrays are handed to the output without a copy), measured

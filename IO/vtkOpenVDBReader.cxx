@@ -13,7 +13,9 @@
 
 #include "vtkOpenVDBInternals.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 
@@ -39,9 +41,49 @@ void Fill(const GridT& grid, const openvdb::CoordBBox& box, Out* out, int comps,
 }
 } // namespace
 
+struct vtkOpenVDBReader::LoadedGrid
+{
+  openvdb::GridBase::Ptr Grid;
+  openvdb::CoordBBox Box; ///< active voxels of Grid
+  std::string File, Name;
+  bool ToDensity = false;
+  std::filesystem::file_time_type Time;
+};
+
 vtkOpenVDBReader::vtkOpenVDBReader()
 {
   this->SetNumberOfInputPorts(0);
+}
+
+bool vtkOpenVDBReader::Load(std::string& error)
+{
+  std::error_code ec;
+  const auto time = std::filesystem::last_write_time(this->FileName, ec);
+  const std::string name = this->GridName ? this->GridName : "";
+  const bool toDensity = this->LevelSetToDensity != 0;
+  LoadedGrid* l = this->Loaded.get();
+  if (l && l->Grid && l->File == this->FileName && l->Name == name && l->ToDensity == toDensity && !ec && l->Time == time)
+  {
+    return true;
+  }
+  this->Loaded.reset();
+  try
+  {
+    auto loaded = std::make_unique<LoadedGrid>();
+    loaded->Grid = LoadGrid(this->FileName, this->GridName, toDensity);
+    loaded->Box = loaded->Grid->evalActiveVoxelBoundingBox();
+    loaded->File = this->FileName;
+    loaded->Name = name;
+    loaded->ToDensity = toDensity;
+    loaded->Time = time;
+    this->Loaded = std::move(loaded);
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+    return false;
+  }
+  return true;
 }
 
 vtkOpenVDBReader::~vtkOpenVDBReader()
@@ -103,21 +145,14 @@ int vtkOpenVDBReader::RequestInformation(vtkInformation*, vtkInformationVector**
                            << "); only linear transforms map to vtkImageData.");
     return 0;
   }
-  openvdb::CoordBBox box;
-  try
+  // The whole extent: the active box of the grid as RequestData reads it (kept for the pieces).
+  std::string error;
+  if (!this->Load(error))
   {
-    if (grid->metaValue<openvdb::Vec3i>("file_bbox_min") != openvdb::Vec3i(0) ||
-      grid->metaValue<openvdb::Vec3i>("file_bbox_max") != openvdb::Vec3i(0))
-    {
-      box = openvdb::CoordBBox(openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_min")),
-        openvdb::Coord(grid->metaValue<openvdb::Vec3i>("file_bbox_max")));
-    }
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << e.what());
+    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << error);
     return 0;
   }
+  const openvdb::CoordBBox box = this->Loaded->Box;
   int ext[6] = { 0, -1, 0, -1, 0, -1 };
   if (!box.empty())
   {
@@ -130,13 +165,14 @@ int vtkOpenVDBReader::RequestInformation(vtkInformation*, vtkInformationVector**
   double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 }, direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
   if (!box.empty())
   {
-    BoxGeometry(xf, box, origin, spacing, direction); // else known only after reading (RequestData)
+    BoxGeometry(xf, box, origin, spacing, direction); // an empty grid: RequestData says so
   }
   vtkInformation* info = outputVector->GetInformationObject(0);
   info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
   info->Set(vtkDataObject::ORIGIN(), origin, 3);
   info->Set(vtkDataObject::SPACING(), spacing, 3);
   info->Set(vtkDataObject::DIRECTION(), direction, 9);
+  info->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
   return 1;
 }
 
@@ -144,29 +180,45 @@ int vtkOpenVDBReader::RequestData(vtkInformation*, vtkInformationVector**, vtkIn
 {
   vtkImageData* output = vtkImageData::GetData(outputVector);
   output->Initialize();
-  openvdb::GridBase::Ptr grid;
-  try
+  std::string error;
+  if (!this->Load(error))
   {
-    grid = LoadGrid(this->FileName, this->GridName, this->LevelSetToDensity != 0);
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << e.what());
+    vtkErrorMacro("OpenVDB file '" << this->FileName << "': " << error);
     return 0;
   }
-  // The output covers the active voxels (of the converted grid, for a fog volume).
-  openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
-  if (box.empty())
+  const openvdb::GridBase::Ptr grid = this->Loaded->Grid;
+  // The output covers the active voxels (of the converted grid, for a fog volume), or the piece
+  // of them the pipeline asks for.
+  const openvdb::CoordBBox whole = this->Loaded->Box;
+  if (whole.empty())
   {
     vtkErrorMacro("Grid '" << grid->getName() << "' has no active voxels.");
     return 0;
   }
+  const openvdb::Coord d = whole.dim();
+  int ext[6] = { 0, d.x() - 1, 0, d.y() - 1, 0, d.z() - 1 };
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    int u[6];
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), u);
+    for (int a = 0; a < 3; ++a)
+    {
+      ext[2 * a] = std::max(ext[2 * a], u[2 * a]);
+      ext[2 * a + 1] = std::min(ext[2 * a + 1], u[2 * a + 1]);
+    }
+  }
+  if (ext[1] < ext[0] || ext[3] < ext[2] || ext[5] < ext[4])
+  {
+    return 1; // an empty piece
+  }
+  const openvdb::CoordBBox box(whole.min() + openvdb::Coord(ext[0], ext[2], ext[4]),
+    whole.min() + openvdb::Coord(ext[1], ext[3], ext[5]));
   double origin[3], spacing[3], direction[9];
-  BoxGeometry(grid->transform(), box, origin, spacing, direction);
+  BoxGeometry(grid->transform(), whole, origin, spacing, direction);
   vtkNew<vtkMatrix3x3> dir;
   dir->DeepCopy(direction);
-  const openvdb::Coord d = box.dim();
-  output->SetExtent(0, d.x() - 1, 0, d.y() - 1, 0, d.z() - 1);
+  output->SetExtent(ext);
   output->SetOrigin(origin);
   output->SetSpacing(spacing);
   output->SetDirectionMatrix(dir);

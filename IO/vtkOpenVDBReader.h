@@ -21,6 +21,12 @@
  * renders one scalar field; it never downsamples; the output type follows
  * the grid (float, double, int, long long, unsigned char for bool/mask).
  *
+ * Pieces: the whole extent is the active box of the grid as read (after a level set's
+ * conversion), so RequestInformation loads the grid once and keeps it (its sparse tree, not a
+ * dense copy) until FileName, GridName, LevelSetToDensity or the file's modification time
+ * changes; any sub-extent is then filled from it (CAN_PRODUCE_SUB_EXTENT), so each process of a
+ * parallel pipeline holds only its piece. An empty update extent gives an empty image.
+ *
  * Errors (vtkErrorMacro, no output): missing or unreadable file, unknown
  * grid name, a non-affine (e.g. frustum) transform, an unsupported value
  * type, an empty grid. Not thread-safe across instances sharing a file.
@@ -33,6 +39,7 @@
 #include "WaveletSplatIOOpenVDBModule.h" // for export macro
 #include "vtkImageAlgorithm.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -95,5 +102,8 @@ private:
   void operator=(const vtkOpenVDBReader&) = delete;
   std::vector<std::string> GridNames, GridTypes;
   int Extent[6] = { 0, -1, 0, -1, 0, -1 };
+  struct LoadedGrid;
+  std::unique_ptr<LoadedGrid> Loaded; ///< the grid as read, and what it was read from
+  bool Load(std::string& error);
 };
 #endif

@@ -3,6 +3,7 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkDataArray.h"
@@ -129,21 +130,25 @@ double* vtkWaveletSplatVolumeMapper::GetBounds()
     return this->Superclass::GetBounds();
   }
   Internals& I = *this->Internal;
+  const bool blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)) != nullptr;
+  if (I.AgreedBoundsValid && (this->HasDeliveredWholeExtent() || blocks))
+  {
+    // Delivered pieces or image blocks: the whole volume, as the last PrepareFrame agreed it over
+    // the processes (with the splats' reach when asked: IceT crops the drawing process's image).
+    const double* b = this->BoundsIncludeSplatReach ? I.ReachBounds : I.Bounds;
+    std::copy(b, b + 6, this->Bounds);
+    return this->Bounds;
+  }
   if (this->HasDeliveredWholeExtent())
   {
-    // The whole volume, as the last PrepareFrame agreed it over the processes (IceT crops the
-    // drawing process's image to these bounds); before the first frame, the local guess.
-    if (!I.AgreedBoundsValid)
+    // Before the first frame: the local guess.
+    vtkNew<vtkImageData> frame;
+    if (auto* in = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0)))
     {
-      vtkNew<vtkImageData> frame;
-      if (auto* in = vtkImageData::SafeDownCast(this->GetInput()))
-      {
-        frame->CopyStructure(in);
-      }
-      frame->SetExtent(this->DeliveredWholeExtent);
-      frame->GetBounds(I.Bounds);
+      frame->CopyStructure(in);
     }
-    std::copy(I.Bounds, I.Bounds + 6, this->Bounds);
+    frame->SetExtent(this->DeliveredWholeExtent);
+    frame->GetBounds(this->Bounds);
     return this->Bounds;
   }
   // The whole extent placed by the pipeline's origin, spacing and direction.
@@ -209,7 +214,7 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
     {
       return true; // image blocks: rendered by RenderBlocks
     }
-    vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+    vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
     if (input)
     {
       input->GetExtent(I.PieceExtent);
@@ -233,11 +238,16 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
     return false;
   }
   producer->UpdateInformation();
+  if (vtkSplineWaveletPyramid::IsPyramid(this->GetInputDataObject(0, 0)))
+  {
+    vtkErrorMacro("A pyramid input is rendered by one process only; use a vtkImageData producer in a "
+                  "parallel pipeline.");
+    return false;
+  }
   if (vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
   {
-    vtkErrorMacro("Image-block or pyramid (composite) input is rendered by one process only; use a "
-                  "vtkImageData producer in a parallel pipeline.");
-    return false;
+    producer->Update(algPort); // image blocks: PrepareFrame renders them on one process
+    return true;
   }
   if (!info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
@@ -269,7 +279,7 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
   {
     return true;
   }
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
   if (!input)
   {
     return false;
@@ -292,6 +302,28 @@ bool vtkWaveletSplatVolumeMapper::UpdateInput()
   std::copy(got, got + 6, I.PieceExtent);
   std::copy(got, got + 6, this->LastPieceExtent);
   return true;
+}
+
+vtkDataSet* vtkWaveletSplatVolumeMapper::GetInput()
+{
+  vtkDataObject* in = this->GetNumberOfInputConnections(0) ? this->GetInputDataObject(0, 0) : nullptr;
+  auto* blocks = vtkCompositeDataSet::SafeDownCast(in);
+  if (!blocks || vtkSplineWaveletPyramid::IsPyramid(blocks))
+  {
+    return vtkDataSet::SafeDownCast(in);
+  }
+  // Image blocks: the first block with samples (ParaView's vtkPVLODVolume draws a volume only
+  // when its mapper's input has scalars).
+  auto iter = vtk::TakeSmartPointer(blocks->NewIterator());
+  for (iter->InitTraversal(); !iter->IsDoneWithTraversal(); iter->GoToNextItem())
+  {
+    auto* block = vtkDataSet::SafeDownCast(iter->GetCurrentDataObject());
+    if (block && block->GetNumberOfPoints() > 0 && block->GetPointData()->GetScalars())
+    {
+      return block;
+    }
+  }
+  return nullptr;
 }
 
 bool vtkWaveletSplatVolumeMapper::HasDeliveredWholeExtent() const
@@ -340,7 +372,7 @@ bool vtkWaveletSplatVolumeMapper::UpdateDeliveredInput(vtkAlgorithm* producer, i
   I.DeliveryProblem.clear();
   const int none[6] = { 0, -1, 0, -1, 0, -1 };
   std::copy(none, none + 6, I.PieceExtent);
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
   int got[6] = { 0, -1, 0, -1, 0, -1 };
   if (input && input->GetNumberOfPoints() > 0 && input->GetPointData()->GetScalars())
   {
@@ -439,7 +471,7 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
     }
     return run(in, "The input pyramid could not be used");
   }
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
   if (!input || input->GetNumberOfPoints() == 0 || !input->GetPointData()->GetScalars())
   {
     vtkErrorMacro("No input image with point scalars to render.");
@@ -523,6 +555,23 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   }
   // In a parallel render every step below that others wait on is agreed by all processes.
   const Collective all{ this->IsParallel() ? this->Controller : nullptr };
+  if (all.Active() && !this->HasDeliveredWholeExtent())
+  {
+    int port = 0;
+    vtkAlgorithm* producer = this->GetNumberOfInputConnections(0) ? this->GetInputAlgorithm(0, 0, port) : nullptr;
+    auto* data = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0));
+    if (producer && data && !vtkSplineWaveletPyramid::IsPyramid(data))
+    {
+      producer->Update(port);
+      if (auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)))
+      {
+        const bool ok = this->PrepareBlocksInParallel(ren, vol, blocks, all);
+        timer->StopTimer();
+        I.FramePrepareSeconds = timer->GetElapsedTime();
+        return ok;
+      }
+    }
+  }
   bool built = false;
   if (all.Active())
   {
@@ -662,7 +711,11 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   if (all.Active() && this->HasDeliveredWholeExtent())
   {
     // The whole volume's bounds, agreed (a process without samples knows no origin or spacing).
-    I.AgreeOnBounds(all, vtkImageData::SafeDownCast(this->GetInput()), this->DeliveredWholeExtent);
+    // Grown by the reach of the level's splats: half the support of the basis function, 2^j
+    // voxels per coefficient, and of the grid's spline of step h_j.
+    const double reach =
+      0.5 * (this->SplineDegree + 1 + (opt.GridDegree + 1) * opt.Step) * std::ldexp(1.0, level) + 1.0;
+    I.AgreeOnBounds(all, vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0)), this->DeliveredWholeExtent, reach);
   }
   this->SetStageTimes(reused || r.TableReused ? 0.0 : r.TablesSeconds, reused ? 0.0 : r.SplatSeconds,
     reused ? 0.0 : r.FiltersSeconds, 0.0);
@@ -804,6 +857,57 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastSkipThreshold = r.SkipThreshold;
   this->LastSkipL2Bound = r.SkipL2Bound;
+  return true;
+}
+
+bool vtkWaveletSplatVolumeMapper::PrepareBlocksInParallel(
+  vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks, const Collective& all)
+{
+  // Image blocks in a parallel pipeline: a reader of blocks gives them to one process (piece 0)
+  // and nothing to the others, so the lowest process holding blocks renders them all and the
+  // others add zero images to the sum.
+  Internals& I = *this->Internal;
+  I.AgreedBoundsValid = false;
+  const int rank = this->Controller->GetLocalProcessId();
+  const int alone = all.Min(blocks->GetNumberOfPoints() > 0 ? rank : INT_MAX);
+  if (alone == INT_MAX)
+  {
+    return false; // no process holds a sample: nothing to draw
+  }
+  bool ok = true;
+  double box[6] = { 1, -1, 1, -1, 1, -1 };
+  if (rank == alone)
+  {
+    ok = this->PrepareBlocks(ren, vol, blocks);
+    blocks->GetBounds(box);
+  }
+  else
+  {
+    ok = I.MakeScreen(this, ren, vol, Collective(), I.FrameScreen);
+    I.Frame = wsplat::RenderResult();
+    I.Frame.Width = I.FrameScreen.Width;
+    I.Frame.Height = I.FrameScreen.Height;
+    I.Frame.Image.assign(static_cast<std::size_t>(I.Frame.Width) * I.Frame.Height, 0.0f);
+  }
+  if (!all.All(ok))
+  {
+    if (ok)
+    {
+      vtkErrorMacro("Another process could not render its image blocks (see its error); frame skipped.");
+    }
+    return false;
+  }
+  I.SumOverProcesses(all, I.Frame);
+  // The blocks' box grown by the reach of level-0 splats (the basis function's and the grid's).
+  double spacing = 0;
+  if (rank == alone)
+  {
+    const glm::dvec3 s = I.BlockSamples.GetGeometry().Spacing;
+    spacing = std::max({ std::fabs(s.x), std::fabs(s.y), std::fabs(s.z) });
+  }
+  I.AgreeOnBox(all, box, (0.5 * (this->SplineDegree + this->GridDegree + 2) * this->Step + 1.0) * spacing);
+  I.KeepProjection(I.Frame, I.FrameScreen);
+  I.FramePending = true;
   return true;
 }
 

@@ -54,7 +54,8 @@
  * rendered without a dense copy: level-0 coefficients are built in bricks around the samples
  * (wsplatBricks.h; coefficients farther than the ghost width from every sample, below 7e-10 of
  * the neighbouring ones for cubic, are never formed) and all bricks are splatted onto one grid.
- * This path renders level 0 only (no pyramid) in one process; while interacting it skips
+ * This path renders level 0 only (no pyramid) in one process (in a parallel pipeline the lowest
+ * process holding blocks renders them all, the others add zero images); while interacting it skips
  * coefficients with |c| <= 1e-4 max|c| instead of coarsening (error bound in GetLastSkipErrorBound).
  *
  * Parallel pipelines (pvbatch/pvserver style): with a controller of more than one process
@@ -87,6 +88,13 @@
 #include "vtkVolumeMapper.h"
 
 class vtkCompositeDataSet;
+namespace wsplat
+{
+namespace detail
+{
+struct Collective;
+}
+}
 class vtkImageData;
 class vtkMultiProcessController;
 class vtkSplineWaveletPyramid;
@@ -370,6 +378,18 @@ public:
 
   ///@{
   /**
+   * Whether GetBounds of a parallel render (delivered pieces or image blocks) includes the reach
+   * of the last frame's splats past the samples (half the basis function's and the grid spline's
+   * support, 2^j voxels per coefficient). Default off: the samples' box, for camera resets. A
+   * compositor that crops each process's image to its bounds (IceT) needs it on while it draws;
+   * vtkWaveletSplatRepresentation turns it on in REQUEST_RENDER and off in REQUEST_UPDATE.
+   */
+  vtkSetMacro(BoundsIncludeSplatReach, bool);
+  vtkGetMacro(BoundsIncludeSplatReach, bool);
+  ///@}
+
+  ///@{
+  /**
    * For pipelines that deliver the pieces themselves (ParaView's representation): the whole
    * extent of the distributed image. Unset (default, an empty extent): in a parallel pipeline the
    * mapper asks its producer for its slab. Set: the producer already holds this process's piece,
@@ -396,6 +416,14 @@ public:
   /// In a parallel pipeline these update only this process's slab of the input.
   void Update(int port) override;
   void Update() override;
+
+  /**
+   * The input image; for image-block input its first block with point scalars (so that props
+   * which check a volume mapper's input before drawing, as ParaView's vtkPVLODVolume does, draw
+   * the blocks), nullptr when none has samples.
+   */
+  vtkDataSet* GetInput() override;
+  using vtkVolumeMapper::GetInput;
 
   /// Bounds of the whole input (in a parallel pipeline: of the whole extent, not the piece).
   double* GetBounds() VTK_SIZEHINT(6) override;
@@ -456,6 +484,7 @@ protected:
   int ParallelCoarsestLevel = 2;
   int LastPieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
   int DisplayProcess = -1;
+  bool BoundsIncludeSplatReach = false;
   int DeliveredWholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
 
 private:
@@ -463,6 +492,8 @@ private:
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
   bool UpdatePyramid(vtkVolume* vol, bool inputUpdated = false);
   bool PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
+  bool PrepareBlocksInParallel(
+    vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks, const wsplat::detail::Collective& all);
   bool UpdateInput();
   bool UpdateDeliveredInput(vtkAlgorithm* producer, int port);
   bool HasDeliveredWholeExtent() const;

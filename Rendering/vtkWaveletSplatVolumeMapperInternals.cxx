@@ -638,20 +638,34 @@ bool vtkWaveletSplatVolumeMapper::Internals::AgreeOnDeliveredSlabs(
 }
 
 void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBounds(
-  const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6])
+  const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6], double margin)
 {
-  // Min of (x_min, -x_max, ...) over the processes; a process without samples adds +inf.
-  std::vector<double> b(6, std::numeric_limits<double>::infinity());
+  double local[6] = { 1, -1, 1, -1, 1, -1 };
+  double grow = 0;
   if (input && input->GetNumberOfPoints() > 0)
   {
     vtkNew<vtkImageData> frame;
     frame->CopyStructure(input);
     frame->SetExtent(const_cast<int*>(whole));
-    double local[6];
     frame->GetBounds(local);
+    const double* sp = frame->GetSpacing();
+    grow = margin * std::max({ std::fabs(sp[0]), std::fabs(sp[1]), std::fabs(sp[2]) });
+  }
+  this->AgreeOnBox(all, local, grow);
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBox(
+  const wsplat::detail::Collective& all, const double local[6], double grow)
+{
+  // Min of (x_min, -x_max, ...) over the processes, without and with the growth; a process with
+  // an empty box adds +inf.
+  std::vector<double> b(12, std::numeric_limits<double>::infinity());
+  if (local[0] <= local[1] && local[2] <= local[3] && local[4] <= local[5])
+  {
     for (int k = 0; k < 6; ++k)
     {
       b[k] = k % 2 ? -local[k] : local[k];
+      b[6 + k] = b[k] - grow;
     }
   }
   all.Min(b);
@@ -659,6 +673,7 @@ void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBounds(
   for (int k = 0; k < 6 && this->AgreedBoundsValid; ++k)
   {
     this->Bounds[k] = k % 2 ? -b[k] : b[k];
+    this->ReachBounds[k] = k % 2 ? -b[6 + k] : b[6 + k];
   }
 }
 

@@ -149,6 +149,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
   bool HoldsWhole = false;
   std::string DeliveryProblem;
   bool AgreedBoundsValid = false;
+  double ReachBounds[6] = { 0, -1, 0, -1, 0, -1 }; ///< Bounds grown by the splats' reach
 
   /**
    * Collective: with delivered pieces, every process renders its slab when all received theirs;
@@ -158,8 +159,12 @@ struct vtkWaveletSplatVolumeMapper::Internals
    */
   bool AgreeOnDeliveredSlabs(vtkWaveletSplatVolumeMapper* self, const wsplat::detail::Collective& all, bool got);
   /// Collective: Bounds = the whole extent placed by the origin, spacing and direction of the
-  /// processes' inputs (`input` nullptr or empty on a process that holds no samples).
-  void AgreeOnBounds(const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6]);
+  /// processes' inputs (`input` nullptr or empty on a process that holds no samples);
+  /// ReachBounds grown by `margin` voxels: the splats of a coarse level reach past the samples.
+  void AgreeOnBounds(const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6], double margin);
+  /// Collective: Bounds = the union of the processes' boxes (`local`; an empty one adds nothing),
+  /// ReachBounds the same with each box grown by `grow` on every side.
+  void AgreeOnBox(const wsplat::detail::Collective& all, const double local[6], double grow);
 
   // The frame PrepareFrame made, shown by the next Render.
   bool FramePending = false;

@@ -8,10 +8,12 @@
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
 #include "vtkMatrix3x3.h"
 #include "vtkNew.h"
 #include "vtkPartitionedDataSet.h"
 #include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 
 #include "vtkOpenVDBReader.h"
 #include "vtkOpenVDBSparseReader.h"
@@ -29,6 +31,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -147,6 +150,38 @@ TEST(OpenVDBReader, NoiseVoxelByVoxelWithTransform)
     for (int y = 0; y < d[1]; ++y)
       for (int x = 0; x < d[0]; ++x)
         ASSERT_EQ(img->GetScalarComponentAsDouble(x, y, z, 0), acc.getValue(openvdb::Coord(x + 2, y, z - 3)));
+}
+
+TEST(OpenVDBReader, PiecesReadOnlyTheirSubExtent)
+{
+  // A parallel pipeline asks each process for a slab (an update extent): the reader fills just
+  // that box from the grid it loaded in RequestInformation, at the whole image's geometry.
+  vtkNew<vtkOpenVDBReader> r;
+  r->SetFileName(VdbTestFile().c_str());
+  r->SetGridName("noise");
+  r->UpdateInformation();
+  int whole[6];
+  r->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  EXPECT_EQ(whole[5], 7);
+  EXPECT_EQ(r->GetOutputInformation(0)->Get(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT()), 1);
+  r->UpdateExtent(std::array<int, 6>{ { 1, 5, 0, 5, 3, 6 } }.data());
+  vtkImageData* img = r->GetOutput();
+  int e[6];
+  img->GetExtent(e);
+  EXPECT_EQ(e[0], 1);
+  EXPECT_EQ(e[1], 5);
+  EXPECT_EQ(e[4], 3);
+  EXPECT_EQ(e[5], 6);
+  EXPECT_DOUBLE_EQ(img->GetOrigin()[2], 1.75); // the whole image's origin: index 0 at voxel z = -3
+  auto g = Reopen<openvdb::FloatGrid>("noise");
+  auto acc = g->getConstAccessor();
+  for (int z = e[4]; z <= e[5]; ++z)
+    for (int y = e[2]; y <= e[3]; ++y)
+      for (int x = e[0]; x <= e[1]; ++x)
+        ASSERT_EQ(img->GetScalarComponentAsDouble(x, y, z, 0), acc.getValue(openvdb::Coord(x + 2, y, z - 3)));
+  // The whole extent again, from the same loaded grid.
+  r->UpdateWholeExtent();
+  EXPECT_EQ(r->GetOutput()->GetNumberOfPoints(), 7 * 6 * 8);
 }
 
 TEST(OpenVDBReader, LevelSetAndFog)

@@ -1,5 +1,6 @@
 # pvbatch script of ParaView.parallel (run by test_parallel.sh under mpirun -np K): shows one
-# volume (.nii/.nii.gz through the plugin's NIfTI Image Reader, .vdb through OpenVDBReader) as
+# volume (.nii/.nii.gz through the plugin's NIfTI Image Reader, .vti through ParaView's XML reader,
+# *_sparse.vdb through OpenVDBSparseReader, other .vdb through OpenVDBReader) as
 # "Wavelet Splat X-ray" with a parallel camera, and writes for a still render and for an
 # interactive one (view.InteractiveRender, level 2) the screenshot OUT_still.png / OUT_moving.png,
 # the float X-ray OUT_still.vti / OUT_moving.vti (SplatProjectionFileName, from rank 0) and the
@@ -21,7 +22,22 @@ if len(sys.argv) > 4:
 LoadPlugin(plugin, remote=False, ns=globals())
 ranks = servermanager.ActiveConnection.GetNumberOfDataPartitions()
 start = time.time()
-reader = NIfTIImageReader(FileName=path) if path.endswith((".nii", ".nii.gz")) else OpenVDBReader(FileName=path)
+if path.endswith((".nii", ".nii.gz")):
+    reader = NIfTIImageReader(FileName=path)
+elif path.endswith(".vti"):
+    reader = XMLImageDataReader(FileName=[path])
+elif path.endswith("_sparse.vdb"):
+    reader = OpenVDBSparseReader(FileName=path)
+else:
+    reader = OpenVDBReader(FileName=path)
+# The pyramid filter in parallel: piece 0 holds the whole pyramid, the other pieces are empty.
+pyramid_points = -1
+if not path.endswith("_sparse.vdb"):
+    pyramid = SplineWaveletPyramid(Input=reader)
+    pyramid.NumberOfLevels = 2
+    pyramid.UpdatePipeline()
+    pyramid_points = pyramid.GetDataInformation().GetNumberOfPoints()
+    Delete(pyramid)
 size = 200
 view = CreateRenderView()
 view.ViewSize = [size, size]
@@ -54,7 +70,7 @@ def grab(name):
 
 
 camera = view.GetActiveCamera()
-info = {"ranks": ranks, "focal_point": camera.GetFocalPoint(), "position": camera.GetPosition(),
+info = {"ranks": ranks, "pyramid_points": pyramid_points, "focal_point": camera.GetFocalPoint(), "position": camera.GetPosition(),
         "view_up": camera.GetViewUp(), "parallel_scale": camera.GetParallelScale()}
 display.SplatProjectionFileName = out + "_still.vti"
 Render(view)

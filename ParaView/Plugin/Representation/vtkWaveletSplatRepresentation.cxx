@@ -6,8 +6,11 @@
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkOutlineSource.h"
+#include "vtkPartitionedDataSet.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkRenderer.h"
@@ -29,6 +32,35 @@ vtkWaveletSplatRepresentation::vtkWaveletSplatRepresentation()
 vtkWaveletSplatRepresentation::~vtkWaveletSplatRepresentation()
 {
   this->SetProjectionFileName(nullptr);
+}
+
+int vtkWaveletSplatRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkPartitionedDataSet* blocks =
+    inputVector[0]->GetNumberOfInformationObjects() == 1 ? vtkPartitionedDataSet::GetData(inputVector[0], 0) : nullptr;
+  if (!blocks)
+  {
+    return this->Superclass::RequestData(request, inputVector, outputVector);
+  }
+  // What the image volume representation does for an image, for image blocks (it would warn
+  // that it cannot render them and leave the mapper without input).
+  vtkNew<vtkPartitionedDataSet> cache;
+  cache->ShallowCopy(blocks);
+  this->Cache = cache.GetPointer();
+  this->Actor->SetEnableLOD(0);
+  this->VolumeMapper->SetInputDataObject(0, cache);
+  vtkMath::UninitializeBounds(this->DataBounds);
+  if (cache->GetNumberOfPoints() > 0)
+  {
+    cache->GetBounds(this->DataBounds);
+    this->OutlineSource->SetBounds(this->DataBounds);
+    this->OutlineSource->Update();
+  }
+  this->DataSize = cache->GetActualMemorySize();
+  const int none[6] = { 0, -1, 0, -1, 0, -1 };
+  std::copy(none, none + 6, this->WholeExtent);
+  return this->vtkVolumeRepresentation::RequestData(request, inputVector, outputVector);
 }
 
 int vtkWaveletSplatRepresentation::RequestUpdateExtent(
@@ -57,6 +89,14 @@ int vtkWaveletSplatRepresentation::RequestUpdateExtent(
   in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), this->InputWholeExtent);
   int piece[6];
   mapper->ComputePieceExtent(this->InputWholeExtent, piece);
+  if (piece[1] < piece[0])
+  {
+    // A rank that owns no slice renders nothing from its input: one voxel, not an empty extent
+    // (which hangs some readers, VTK 9's NIfTI reader among them).
+    const int* w = this->InputWholeExtent;
+    const int one[6] = { w[0], w[0], w[2], w[2], w[4], w[4] };
+    std::copy(one, one + 6, piece);
+  }
   // An extent request, not a piece request: the executive would translate a piece number back
   // into ParaView's own split (along any axis, without ghosts).
   in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), piece, 6);
@@ -72,6 +112,12 @@ int vtkWaveletSplatRepresentation::ProcessViewRequest(
   if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
   {
     return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    // The view gathers its geometry bounds (camera resets) from the props after this request:
+    // the samples' box, not the splats' reach that IceT needs while drawing.
+    this->GetSplatMapper()->SetBoundsIncludeSplatReach(false);
   }
   if (request_type != vtkPVView::REQUEST_RENDER())
   {
@@ -102,18 +148,14 @@ int vtkWaveletSplatRepresentation::ProcessViewRequest(
       return 1;
     }
   }
-  if (parallel && this->InputWholeExtent[0] <= this->InputWholeExtent[1])
-  {
-    mapper->SetDeliveredWholeExtent(this->InputWholeExtent);
-    mapper->SetDisplayProcess(0);
-  }
-  else
-  {
-    const int none[6] = { 0, -1, 0, -1, 0, -1 };
-    mapper->SetDeliveredWholeExtent(const_cast<int*>(none));
-    mapper->SetDisplayProcess(-1);
-  }
+  // An image: the slabs requested in RequestUpdateExtent; image blocks: as they came.
+  const int none[6] = { 0, -1, 0, -1, 0, -1 };
+  const bool slabs = parallel && this->InputWholeExtent[0] <= this->InputWholeExtent[1];
+  mapper->SetDeliveredWholeExtent(slabs ? this->InputWholeExtent : const_cast<int*>(none));
+  // IceT blends the ranks' images: one of them draws the sum.
+  mapper->SetDisplayProcess(parallel ? 0 : -1);
   const bool ok = mapper->PrepareFrame(view->GetRenderer(), this->Actor);
+  mapper->SetBoundsIncludeSplatReach(parallel);
   if (ok && this->ProjectionFileName && *this->ProjectionFileName && (!parallel || c->GetLocalProcessId() == 0))
   {
     vtkNew<vtkXMLImageDataWriter> writer;

@@ -18,6 +18,10 @@
  * inside IceT's draw, which skips ranks with nothing visible. A reader without piece support
  * (its whole image on rank 0, nothing elsewhere) is rendered by rank 0 alone.
  *
+ * Sparse input: the image blocks of vtkOpenVDBSparseReader (a partitioned dataset), which
+ * ParaView's image volume representation renders only through vtkMultiBlockVolumeMapper, go to
+ * the mapper as they are (its brick path); in parallel the rank holding them renders them.
+ *
  * ProjectionFileName (empty by default): when set, rank 0 writes the float X-ray of every
  * render there (.vti), for regression tests and scripts that want the line integrals.
  *
@@ -65,6 +69,8 @@ public:
 protected:
   vtkWaveletSplatRepresentation();
   ~vtkWaveletSplatRepresentation() override;
+  /// Image blocks (OpenVDBSparseReader's partitioned dataset) go to the mapper as they are.
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
   /// Asks the input for this rank's slab (image input in a parallel session).
   int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
