@@ -513,8 +513,11 @@ void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   // A frame prepared for this render (by a parallel engine on every process) is shown as it is;
-  // otherwise it is made now.
-  if (!I.FramePending && !this->PrepareFrame(ren, vol))
+  // otherwise it is made now. Under an engine that names the drawing process a render never
+  // communicates: a second draw of the same frame (a render pass that draws volumes twice)
+  // shows the prepared frame again.
+  const bool engine = this->IsParallel() && this->DisplayProcess >= 0;
+  if (!I.FramePending && (engine ? !I.FramePrepared : !this->PrepareFrame(ren, vol)))
   {
     return;
   }
@@ -535,6 +538,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& I = *this->Internal;
   I.FramePending = false;
+  I.FramePrepared = false;
   if (!ren || !vol)
   {
     return false;
@@ -547,7 +551,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     auto* blocks = vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0));
     if (blocks && !vtkSplineWaveletPyramid::IsPyramid(blocks))
     {
-      I.FramePending = this->PrepareBlocks(ren, vol, blocks);
+      I.FramePending = I.FramePrepared = this->PrepareBlocks(ren, vol, blocks);
       timer->StopTimer();
       I.FramePrepareSeconds = timer->GetElapsedTime();
       return I.FramePending;
@@ -723,6 +727,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   I.FrameScreen = screen;
   I.KeepProjection(r, screen);
   I.FramePending = true;
+  I.FramePrepared = true;
 
   timer->StopTimer();
   I.FramePrepareSeconds = timer->GetElapsedTime();
@@ -908,6 +913,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocksInParallel(
   I.AgreeOnBox(all, box, (0.5 * (this->SplineDegree + this->GridDegree + 2) * this->Step + 1.0) * spacing);
   I.KeepProjection(I.Frame, I.FrameScreen);
   I.FramePending = true;
+  I.FramePrepared = true;
   return true;
 }
 
@@ -942,6 +948,7 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";
   os << indent << "Window: " << this->Window << " Level: " << this->Level << "\n";
   os << indent << "DisplayProcess: " << this->DisplayProcess << "\n";
+  os << indent << "BoundsIncludeSplatReach: " << this->BoundsIncludeSplatReach << "\n";
   os << indent << "DeliveredWholeExtent:";
   for (int k = 0; k < 6; ++k)
   {

@@ -114,7 +114,9 @@ public:
    * and (in a parallel pipeline) sums the X-ray of this renderer's camera on every process. The
    * next Render shows this frame without any communication, so a parallel engine calls it on
    * every process first and may then render on any subset of them. Returns false when the frame
-   * is skipped (the error says why; in parallel every process returns false).
+   * is skipped (the error says why; in parallel every process returns false). With a
+   * DisplayProcess set in a parallel pipeline, Render never communicates: it shows the frame the
+   * last PrepareFrame made (again, if a render pass draws volumes twice; nothing if it failed).
    */
   bool PrepareFrame(vtkRenderer* ren, vtkVolume* vol);
 

@@ -168,6 +168,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
 
   // The frame PrepareFrame made, shown by the next Render.
   bool FramePending = false;
+  bool FramePrepared = false; ///< the last PrepareFrame succeeded (Frame holds its frame)
   wsplat::RenderResult Frame;
   wsplat::Screen FrameScreen;
   double FramePrepareSeconds = 0;
