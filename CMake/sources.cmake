@@ -69,6 +69,7 @@ set(WSPLAT_VTK_PRIVATE_HEADERS
   )
 # Private implementation files of the VTK classes.
 set(WSPLAT_VTK_PRIVATE_SOURCES
+  "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInput.cxx"
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.cxx"
   )
 # Headers that bridge VTK objects and the kernels (installed, not wrapped).

@@ -90,6 +90,11 @@
 class vtkCompositeDataSet;
 namespace wsplat
 {
+struct LevelView;
+struct RenderOptions;
+struct RenderResult;
+struct Screen;
+struct VolumeGeometry;
 namespace detail
 {
 struct Collective;
@@ -496,6 +501,13 @@ private:
   bool PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool PrepareBlocksInParallel(
     vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks, const wsplat::detail::Collective& all);
+  vtkCompositeDataSet* UpdateBlocksInParallel();
+  bool PreparePyramid(vtkVolume* vol, const wsplat::detail::Collective& all, bool inputUpdated);
+  bool SplatFrame(const wsplat::LevelView& view, int level, const wsplat::VolumeGeometry& geom,
+    const wsplat::Screen& screen, const wsplat::RenderOptions& opt, bool empty, const wsplat::detail::Collective& all,
+    wsplat::RenderResult& r);
+  void RecordFrame(int level, const wsplat::RenderOptions& opt, const wsplat::RenderResult& r, bool interactive,
+    bool empty, const wsplat::detail::Collective& all);
   bool UpdateInput();
   bool UpdateDeliveredInput(vtkAlgorithm* producer, int port);
   bool HasDeliveredWholeExtent() const;
