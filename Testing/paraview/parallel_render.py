@@ -8,12 +8,15 @@
 # image reduction.
 # usage: pvbatch parallel_render.py PLUGIN.so INPUT OUT
 #    or: python3 parallel_render.py PLUGIN.so INPUT OUT PORT (a client of pvserver on localhost:PORT)
-import json, sys, time
+import json, os, sys, time
 
 from paraview.simple import *
 from paraview import servermanager
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 from vtkmodules.vtkIOImage import vtkPNGWriter
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from xray_view import xray_view
 
 plugin, path, out = sys.argv[1:4]
 if len(sys.argv) > 4:
@@ -39,16 +42,7 @@ if not path.endswith("_sparse.vdb"):
     pyramid_points = pyramid.GetDataInformation().GetNumberOfPoints()
     Delete(pyramid)
 size = 200
-view = CreateRenderView()
-view.ViewSize = [size, size]
-view.OrientationAxesVisibility = 0
-view.UseColorPaletteForBackground = 0
-view.Background = [0, 0, 0]
-display = Show(reader, view)
-display.SetRepresentationType("Wavelet Splat X-ray")
-array = reader.PointData.keys()[0]
-ColorBy(display, ("POINTS", array))
-GetColorTransferFunction(array).ApplyPreset("Grayscale", True)
+view, display, _ = xray_view(reader, size)
 display.SplatInteractiveLevel = 2
 view.CameraParallelProjection = 1
 view.ResetCamera()

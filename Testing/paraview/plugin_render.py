@@ -8,6 +8,9 @@ import json, os, sys
 from paraview.simple import *
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from xray_view import xray_view
+
 plugin, vdb, out, sparse_vdb = sys.argv[1:5]
 LoadPlugin(plugin, remote=False, ns=globals())
 reader = OpenVDBReader(FileName=vdb)
@@ -24,17 +27,7 @@ pyramid.UpdatePipeline()
 levels = pyramid.GetDataInformation().GetNumberOfPoints()
 
 size = 200
-view = CreateRenderView()
-view.ViewSize = [size, size]
-view.OrientationAxesVisibility = 0
-view.UseColorPaletteForBackground = 0
-view.Background = [0, 0, 0]
-display = Show(reader, view)
-types = display.GetProperty("Representation").Available
-display.SetRepresentationType("Wavelet Splat X-ray")
-array = reader.PointData.keys()[0]
-ColorBy(display, ("POINTS", array))
-GetColorTransferFunction(array).ApplyPreset("Grayscale", True)
+view, display, types = xray_view(reader, size)
 view.CameraParallelProjection = 1
 view.ResetCamera()
 Render(view)
