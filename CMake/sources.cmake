@@ -29,6 +29,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatRendererSkip.cxx"
   "${_wsplat_root}/Rendering/wsplatSlabs.cxx"
   "${_wsplat_root}/Rendering/wsplatBricks.cxx"
+  "${_wsplat_root}/Rendering/wsplatBrickPyramid.cxx"
   )
 set(WSPLAT_KERNEL_HEADERS
   "${_wsplat_root}/Filters/wsplatParallel.h"

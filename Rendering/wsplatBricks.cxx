@@ -154,6 +154,7 @@ std::vector<LevelBlock> BrickBlocks(const std::vector<CoefficientBrick>& bricks,
     LevelBlock lb;
     lb.View.Float = b.Coefficients.data();
     lb.View.Size = b.Size;
+    lb.View.Log2Step = { { b.Log2Step, b.Log2Step, b.Log2Step } };
     lb.View.Lines = lines ? &(*lines)[i] : nullptr;
     lb.Offset = b.Offset;
     lb.MaxAbs = b.MaxAbs();

@@ -19,7 +19,7 @@
  * Cubes farther than Ghost from every sample are never touched: their coefficients are below
  * |z_1|^Ghost max|f| (|z_1|^Ghost = 7e-10 for cubic with the default Ghost of 16 = ceil(log(1e-9) /
  * log|z_1|); 25 for quintic, 0 for linear, whose prefilter is the identity). The bricks render
- * with SplatRenderer::Render(blocks, ...) as one volume.
+ * with SplatRenderer::Render(blocks, ...) as one volume; ReduceBricks makes the coarser levels.
  *
  * The model differs from the dense path only at the bounding box of the samples: the dense path
  * mirrors the samples there, the sparse path continues with the background 0 (which is what an
@@ -64,6 +64,10 @@ struct BrickOptions
   /// are cut into Parts contiguous runs of nearly equal length. Each brick is computed alone, so the
   /// parts of all Part together are the bricks of one build, to the last bit (MPI ranks).
   int Part = 0, Parts = 1;
+  /// ReduceBricks: the relative size below which the coarse levels' tails are cut (the ghost of
+  /// the inverse Gram filter, and tiles whose max |c| is at most this x the level's max |c|), in
+  /// (0, 1e-3).
+  double ReduceTolerance = 1e-7;
   ParallelFor Parallel;
 };
 
@@ -74,6 +78,7 @@ struct CoefficientBrick
 {
   Index3 Offset{ { 0, 0, 0 } }; ///< lattice index of the first coefficient
   pyramid::Dims Size{ { 0, 0, 0 } };
+  int Log2Step = 0; ///< the level: lattice step 2^Log2Step level-0 samples on every axis
   std::vector<float> Coefficients; ///< x fastest
   /// Summaries of the coefficients: smallest, largest, sum of |c|, sum of c^2 (the spline's
   /// energy in lattice units up to the Gram weights; a bound on what skipping the brick drops).
@@ -97,6 +102,40 @@ struct BrickStats
  */
 std::vector<CoefficientBrick> BuildBricks(
   const SparseSamples& samples, const BrickOptions& options, BrickStats* stats = nullptr);
+
+/**
+ * One L2-optimal REDUCE of a level's bricks on Z^3 (the sparse path's pyramid): the coarse
+ * coefficients, on the lattice of twice the step (coarse node l on fine node 2l), of the
+ * orthogonal projection in L2(R^3) of the bricks' spline onto the splines of twice the step:
+ *
+ *   2 b^{2n+1} * c_{j+1} = [u_2^n * b^{2n+1} * c_j]_{down 2}   per axis (eqs. (3.8)-(3.10) of Unser,
+ *   Aldroubi and Eden, "The L2 polynomial spline pyramid", IEEE TPAMI 15(4), 1993)
+ *
+ * which is the dense pyramid's REDUCE (wsplatPyramid.h) away from the faces of its domain; the
+ * sparse volume has no faces: it continues with the background 0. Each axis is one pass over
+ * runs of bricks along whole lines; the inverse Gram filter runs as the causal / anti-causal
+ * recursions of the poles of b^{2n+1} with zero initial values, Ghost coarse samples beyond
+ * what the data reach (options.Ghost; -1: ReduceGhostFor(Degree, ReduceTolerance): 26 for cubic,
+ * where the dominant pole is -0.535). After each pass, tiles whose values are all at most
+ * ReduceTolerance x the largest are dropped (the filter's tails far from the data). The coarse
+ * bricks are the cubes left (the input's size: cubes of one size at multiples of it), in
+ * brick-index order, with Log2Step + 1. The mass is kept (sum c_{j+1} = sum c_j / 8) up to the
+ * tolerance. Uses Degree, Ghost, ReduceTolerance and Parallel of the options (not Part:
+ * a coarse brick needs fine bricks of every part; render a part with PartOfBricks). Throws
+ * std::invalid_argument for bricks of mixed sizes, levels or alignment, or none.
+ *
+ * Thread safety: reentrant; rows of bricks run through options.Parallel, each row's sums in a
+ * fixed order (the same result for any number of threads).
+ */
+std::vector<CoefficientBrick> ReduceBricks(
+  const std::vector<CoefficientBrick>& fine, const BrickOptions& options, BrickStats* stats = nullptr);
+
+/// Coarse samples the inverse Gram filter of degree 2n+1 needs for `tolerance` (|z_1|^Ghost).
+int ReduceGhostFor(int degree, double tolerance);
+
+/// Part `part` of `parts` of bricks: contiguous runs of nearly equal length in their order (the
+/// split of BrickOptions::Part), so that the parts together are the bricks.
+std::vector<CoefficientBrick> PartOfBricks(std::vector<CoefficientBrick> bricks, int part, int parts);
 
 /// Render views of bricks (valid while the bricks live), with their line summaries when given
 /// (one per brick, SummarizeBricks) so that a skip threshold passes over empty lines unread, and

@@ -346,3 +346,247 @@ TEST(Bricks, SummariesAndWholeBrickSkipping)
   EXPECT_NEAR(a.SkippedMass, b.SkippedMass, 1e-9 * b.SkippedMass);
   EXPECT_NEAR(a.TotalMass, b.TotalMass, 1e-9 * b.TotalMass);
 }
+
+namespace
+{
+/// The bricks' coefficients in the box [lo, lo + n) of their lattice (0 elsewhere), x fastest.
+std::vector<double> Densify(const std::vector<CoefficientBrick>& bricks, const Index3& lo, const pyramid::Dims& n)
+{
+  std::vector<double> out(n[0] * n[1] * n[2], 0.0);
+  for (const CoefficientBrick& b : bricks)
+    for (std::size_t z = 0; z < b.Size[2]; ++z)
+      for (std::size_t y = 0; y < b.Size[1]; ++y)
+        for (std::size_t x = 0; x < b.Size[0]; ++x)
+        {
+          const long long p[3] = { b.Offset[0] + static_cast<long long>(x) - lo[0],
+            b.Offset[1] + static_cast<long long>(y) - lo[1], b.Offset[2] + static_cast<long long>(z) - lo[2] };
+          if (p[0] < 0 || p[1] < 0 || p[2] < 0 || p[0] >= static_cast<long long>(n[0]) ||
+            p[1] >= static_cast<long long>(n[1]) || p[2] >= static_cast<long long>(n[2]))
+          {
+            ADD_FAILURE() << "a brick leaves the reference box";
+            return out;
+          }
+          out[(static_cast<std::size_t>(p[2]) * n[1] + static_cast<std::size_t>(p[1])) * n[0] + static_cast<std::size_t>(p[0])] =
+            b.Coefficients[(z * b.Size[1] + y) * b.Size[0] + x];
+        }
+  return out;
+}
+
+/// The bricks' box of lattice indices, [lo, hi).
+void BrickBox(const std::vector<CoefficientBrick>& bricks, Index3& lo, Index3& hi)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = std::numeric_limits<long long>::max();
+    hi[a] = std::numeric_limits<long long>::min();
+  }
+  for (const CoefficientBrick& b : bricks)
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], b.Offset[a]);
+      hi[a] = std::max(hi[a], b.Offset[a] + static_cast<long long>(b.Size[a]));
+    }
+}
+} // namespace
+
+// Each sparse REDUCE equals the dense pyramid's REDUCE (wsplatPyramid.h: the banded Cholesky of the
+// restricted Gram matrix, another implementation) of the same coefficients zero-padded so far
+// that the dense domain's faces cannot reach them, at every level, degree and brick size.
+TEST(BrickPyramid, EveryReduceEqualsTheDenseReduceOfTheZeroPaddedLevel)
+{
+  const BlobSource src = TwoBlobs();
+  for (const int degree : { 1, 3, 5 })
+    for (const int B : { 16, 32 })
+    {
+      BrickOptions o;
+      o.Degree = degree;
+      o.BrickSize = B;
+      std::vector<CoefficientBrick> fine = BuildBricks(src.Samples(), o);
+      for (int level = 1; level <= 3; ++level)
+      {
+        BrickStats st;
+        const std::vector<CoefficientBrick> coarse = ReduceBricks(fine, o, &st);
+        ASSERT_FALSE(coarse.empty());
+        EXPECT_EQ(coarse[0].Log2Step, level);
+        // Reference: the fine bricks in a box padded by Q (even start: coarse node l on fine 2l).
+        const long long Q = 2 * (st.Ghost + B + 8);
+        Index3 lo, hi;
+        BrickBox(fine, lo, hi);
+        pyramid::Dims n;
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] -= Q; // bricks start at multiples of B: lo stays even
+          n[a] = static_cast<std::size_t>(hi[a] + Q - lo[a]);
+        }
+        pyramid::Level<double> dense;
+        dense.Size = n;
+        dense.Approximation = Densify(fine, lo, n);
+        pyramid::Level<double> reduced;
+        pyramid::Reduce3D(dense, { { true, true, true } }, pyramid::Domain::Of(n, degree), degree, reduced);
+        // Every dense coefficient against the bricks' (0 where no brick is).
+        Index3 clo;
+        for (int a = 0; a < 3; ++a)
+          clo[a] = lo[a] / 2 + reduced.First[a];
+        Index3 blo, bhi;
+        BrickBox(coarse, blo, bhi);
+        for (int a = 0; a < 3; ++a)
+        {
+          EXPECT_GE(blo[a], clo[a]);
+          EXPECT_LE(bhi[a], clo[a] + static_cast<long long>(reduced.Size[a]));
+        }
+        const std::vector<double> mine = Densify(coarse, clo, reduced.Size);
+        double peak = 0, diff = 0, massFine = 0, massCoarse = 0;
+        for (std::size_t i = 0; i < mine.size(); ++i)
+        {
+          peak = std::max(peak, std::fabs(reduced.Approximation[i]));
+          diff = std::max(diff, std::fabs(reduced.Approximation[i] - mine[i]));
+          massCoarse += mine[i];
+        }
+        for (const auto& b : fine)
+          for (float c : b.Coefficients)
+            massFine += c;
+        std::printf("degree %d, bricks %d, level %d: %zu bricks, max |sparse - dense| / max %.2e, mass ratio - 1 %.2e\n",
+          degree, B, level, coarse.size(), diff / peak, 8 * massCoarse / massFine - 1);
+        EXPECT_LT(diff, 3e-7 * peak); // float storage (6e-8) and the ghosts (0.535^30 = 7e-9)
+        // L2 projections keep the mass; the tails cut at 1e-7 of the peak change it by about 1e-6.
+        EXPECT_NEAR(8 * massCoarse, massFine, 5e-6 * std::fabs(massFine));
+        fine = coarse;
+      }
+    }
+}
+
+TEST(BrickPyramid, ThreadsAndPartsDoNotChangeTheBricks)
+{
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 16;
+  const std::vector<CoefficientBrick> fine = BuildBricks(src.Samples(), o);
+  const std::vector<CoefficientBrick> serial = ReduceBricks(fine, o);
+  o.Parallel = [](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+    // Uneven chunks in reverse order: a stand-in for any thread schedule.
+    for (std::size_t e = n; e > 0;)
+    {
+      const std::size_t b = e > 3 ? e - 3 : 0;
+      body(b, e);
+      e = b;
+    }
+  };
+  const std::vector<CoefficientBrick> chunked = ReduceBricks(fine, o);
+  ASSERT_EQ(serial.size(), chunked.size());
+  for (std::size_t b = 0; b < serial.size(); ++b)
+  {
+    EXPECT_EQ(serial[b].Offset, chunked[b].Offset);
+    EXPECT_EQ(serial[b].Coefficients, chunked[b].Coefficients);
+  }
+  std::size_t total = 0;
+  for (int part = 0; part < 3; ++part)
+  {
+    const std::vector<CoefficientBrick> p = PartOfBricks(serial, part, 3);
+    for (std::size_t b = 0; b < p.size(); ++b)
+      EXPECT_EQ(p[b].Offset, serial[total + b].Offset);
+    total += p.size();
+  }
+  EXPECT_EQ(total, serial.size());
+  EXPECT_THROW(PartOfBricks(serial, 3, 3), std::invalid_argument);
+  EXPECT_THROW(ReduceBricks({}, o), std::invalid_argument);
+  std::vector<CoefficientBrick> mixed = fine;
+  mixed[0].Offset[0] += 1;
+  EXPECT_THROW(ReduceBricks(mixed, o), std::invalid_argument);
+}
+
+// The coarse bricks render what the dense pyramid's level renders: level 1 against the dense
+// pyramid (pyramid::Build) of the zero-padded samples, parallel and cone beam; levels 2 and 3
+// against their own coefficients as one dense block (the bricks' offsets and steps; each REDUCE
+// against the dense one is checked above).
+TEST(BrickPyramid, CoarseBricksRenderTheDenseLevel)
+{
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 16;
+  std::vector<std::vector<CoefficientBrick>> levels{ BuildBricks(src.Samples(), o) };
+  for (int j = 1; j <= 3; ++j)
+    levels.push_back(ReduceBricks(levels.back(), o));
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(0.9, 1.1, 1.0);
+  g.Origin = glm::dvec3(3.0, -2.0, 7.0);
+  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } });
+  const ScreenFrame frame = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.4, -0.3, 0.85)), glm::dvec3(0, 1, 0));
+  // Level 1 densely: the samples in a box padded by 2 (26 + 16 + 8) zeros, starting at an even index.
+  const long long P = 100;
+  Index3 lo;
+  pyramid::Dims n;
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = src.Begin[a] - P - ((src.Begin[a] - P) % 2 != 0 ? 1 : 0);
+    n[a] = static_cast<std::size_t>(src.End[a] + P - lo[a]);
+  }
+  std::vector<float> samples(n[0] * n[1] * n[2]);
+  for (std::size_t z = 0; z < n[2]; ++z)
+    for (std::size_t y = 0; y < n[1]; ++y)
+      for (std::size_t x = 0; x < n[0]; ++x)
+        samples[(z * n[1] + y) * n[0] + x] = static_cast<float>(src.Value(
+          lo[0] + static_cast<long long>(x), lo[1] + static_cast<long long>(y), lo[2] + static_cast<long long>(z)));
+  pyramid::BuildOptions bo;
+  bo.Levels = 1;
+  bo.ComputeDetails = false;
+  const auto dense = pyramid::Build<double>(samples.data(), n, bo);
+  for (const bool cone : { false, true })
+  {
+    Screen screen;
+    screen.Frame = frame;
+    screen.Width = screen.Height = 64;
+    screen.Pixel = 1.0;
+    screen.Center = g.Origin + A0 * glm::dvec3(2.0, 25.0, 14.0);
+    if (cone)
+    {
+      screen.Perspective = true;
+      screen.Camera = screen.Center - 700.0 * frame.Direction; // outside level 3's bricks
+    }
+    RenderOptions opt;
+    SplatRenderer renderer;
+    for (int j = 1; j <= 3; ++j)
+    {
+      const RenderResult r = renderer.Render(BrickBlocks(levels[j]), j, g, screen, opt);
+      // The reference on the bricks' box (so that a cone beam's depth range and slices are the same).
+      Index3 blo, bhi;
+      BrickBox(levels[j], blo, bhi);
+      const pyramid::Dims bn{ { static_cast<std::size_t>(bhi[0] - blo[0]), static_cast<std::size_t>(bhi[1] - blo[1]),
+        static_cast<std::size_t>(bhi[2] - blo[2]) } };
+      std::vector<double> whole = Densify(levels[j], blo, bn);
+      if (j == 1)
+      {
+        // The dense pyramid's level 1 there (coefficient i: lattice index lo / 2 + First + i; its
+        // coefficients outside the box are below 1e-7 of the peak).
+        const auto& L = dense[1];
+        for (std::size_t z = 0; z < bn[2]; ++z)
+          for (std::size_t y = 0; y < bn[1]; ++y)
+            for (std::size_t x = 0; x < bn[0]; ++x)
+            {
+              const long long q[3] = { blo[0] + static_cast<long long>(x) - lo[0] / 2 - L.First[0],
+                blo[1] + static_cast<long long>(y) - lo[1] / 2 - L.First[1],
+                blo[2] + static_cast<long long>(z) - lo[2] / 2 - L.First[2] };
+              ASSERT_TRUE(q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < static_cast<long long>(L.Size[0]) &&
+                q[1] < static_cast<long long>(L.Size[1]) && q[2] < static_cast<long long>(L.Size[2]));
+              whole[(z * bn[1] + y) * bn[0] + x] = L.Approximation[(static_cast<std::size_t>(q[2]) * L.Size[1] +
+                static_cast<std::size_t>(q[1])) * L.Size[0] + static_cast<std::size_t>(q[0])];
+            }
+      }
+      LevelBlock block;
+      block.View.Double = whole.data();
+      block.View.Size = bn;
+      block.View.Log2Step = { { j, j, j } };
+      block.Offset = blo;
+      const RenderResult d = renderer.Render(std::vector<LevelBlock>{ block }, j, g, screen, opt);
+      double diff = 0, peak = 0;
+      for (std::size_t i = 0; i < d.Image.size(); ++i)
+      {
+        diff = std::max(diff, std::fabs(static_cast<double>(d.Image[i]) - r.Image[i]));
+        peak = std::max(peak, std::fabs(static_cast<double>(d.Image[i])));
+      }
+      std::printf("%s, level %d: bricks against the dense level %.3e of the peak\n", cone ? "cone beam" : "parallel", j,
+        diff / peak);
+      EXPECT_GT(peak, 0.0);
+      EXPECT_LT(diff / peak, 1e-5);
+    }
+  }
+}
