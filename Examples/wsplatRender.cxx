@@ -96,9 +96,11 @@ CommandLine RenderCommandLine()
       "error); the JSON reports skip_threshold, skip_budget and skip_l2_bound")
     .Flag("--sparse",
       ".vdb INPUT: read only the 32^3 blocks around active voxels and build level-0\n"
-      "coefficients in bricks near them, never the dense box (level 0 only; the\n"
-      "JSON adds \"sparse\": blocks, voxels, bricks, coefficients, box_voxels; under\n"
-      "mpirun every rank builds and splats 1/K of the bricks)");
+      "coefficients in bricks near them, never the dense box; --level J > 0 reduces\n"
+      "the bricks J times on the unbounded lattice (the L2 projection; --level auto\n"
+      "is for dense inputs). The JSON adds \"sparse\": blocks, voxels, bricks,\n"
+      "coefficients, box_voxels and per level \"levels\"; under mpirun every rank\n"
+      "builds the bricks of --level J and splats 1/K of them");
   return c;
 }
 
@@ -318,9 +320,14 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   }
   if (q.Sparse)
   {
-    if (q.AutoLevel || q.Level != 0)
+    if (q.AutoLevel)
     {
-      Fail("wsplat render: --sparse renders level 0 only (--level " + c.Get("--level") + ")", 2);
+      Fail("wsplat render: --sparse renders the level you give (--level J, 0 <= J <= 6); --level auto "
+           "models the dense pyramid", 2);
+    }
+    if (q.Level > 6)
+    {
+      Fail("wsplat render: --sparse renders levels 0 to 6 (--level " + c.Get("--level") + ")", 2);
     }
     if (q.ModelError)
     {

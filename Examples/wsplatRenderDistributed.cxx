@@ -488,7 +488,8 @@ RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderReque
   share.Min = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::MIN_OP); };
   share.Max = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::MAX_OP); };
   const auto tStart = Clock::now();
-  // Every rank reads the blocks and builds 1/K of the bricks (a failing rank ends the launch).
+  // Every rank reads the blocks and builds 1/K of the level-0 bricks, or all bricks of levels 0 .. J
+  // and splats 1/K of level J's (a failing rank ends the launch).
   RenderOutcome out = RenderSparse(q, &share);
   out.Writer = rank == 0;
   wsplat::RenderResult& r = out.Result;
@@ -515,7 +516,7 @@ RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderReque
   out.Times["reduce"] = JsonNumber(reduceSeconds);
   out.Times["total"] = JsonNumber(Since(tStart));
   std::ostringstream line;
-  line << "level 0 (sparse: " << sp["blocks"].asUInt64() << " blocks, " << sp["bricks"].asUInt64() << " bricks on " << K
+  line << "level " << q.Level << " (sparse: " << sp["blocks"].asUInt64() << " blocks, " << sp["bricks"].asUInt64() << " bricks on " << K
        << " ranks), predicted error " << out.Predicted << ", reduce " << reduceSeconds << " s";
   out.Summary = line.str();
   return out;

@@ -114,22 +114,53 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   wsplat::BrickOptions bo;
   bo.Degree = opt.SplatDegree;
   bo.Parallel = opt.Parallel;
-  if (share)
+  // Level 0 in parts (each rank its share); a coarse brick needs the fine bricks of every part,
+  // so coarse levels are reduced from all of level 0 and then shared.
+  if (share && q.Level == 0)
   {
     bo.Part = share->Rank;
     bo.Parts = share->Ranks;
   }
   wsplat::BrickStats st;
   std::vector<wsplat::CoefficientBrick> bricks;
+  Json::Value levelStats(Json::arrayValue);
+  auto record = [&](const wsplat::BrickStats& s) {
+    Json::Value l;
+    l["bricks"] = static_cast<Json::UInt64>(s.Built);
+    l["coefficients"] = static_cast<Json::UInt64>(s.Coefficients);
+    l["ghost"] = static_cast<Json::UInt64>(s.Ghost);
+    levelStats.append(l);
+  };
   try
   {
     bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
+    record(st);
+    for (int j = 1; j <= q.Level; ++j)
+    {
+      if (!q.Json && (!share || share->Rank == 0))
+      {
+        std::fprintf(stderr, "\rwsplat render: sparse level %d of %d (%zu bricks)", j, q.Level, bricks.size());
+        std::fflush(stderr);
+      }
+      wsplat::BrickStats reduced;
+      bricks = wsplat::ReduceBricks(std::move(bricks), bo, &reduced);
+      record(reduced);
+    }
+    if (q.Level > 0 && !q.Json && (!share || share->Rank == 0))
+    {
+      std::fprintf(stderr, "\n");
+    }
+    if (share && q.Level > 0)
+    {
+      bricks = wsplat::PartOfBricks(std::move(bricks), share->Rank, share->Ranks);
+    }
   }
   catch (const std::exception& e)
   {
     Fail(std::string("wsplat render: ") + e.what());
   }
   out.Times["pyramid"] = Since(tBricks);
+  out.Levels = q.Level + 1;
   // The screen fits the blocks' bounding box, as the dense path fits the active box.
   const wsplat::SparseSamples box = samples.Samples();
   wsplat::VolumeGeometry fit = samples.GetGeometry();
@@ -166,7 +197,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
     if (!bricks.empty())
     {
       out.Result = renderer.Render(
-        wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), 0, samples.GetGeometry(), out.Screen, opt);
+        wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), q.Level, samples.GetGeometry(), out.Screen, opt);
     }
     else
     {
@@ -176,6 +207,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
       out.Result.Image.assign(static_cast<std::size_t>(out.Screen.Width) * out.Screen.Height, 0.0f);
       out.Result.Step = opt.Step;
       out.Result.GridDegree = opt.GridDegree;
+      out.Result.Level = q.Level;
     }
   }
   catch (const std::exception& e)
@@ -186,14 +218,25 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   Json::Value& s = out.Extra["sparse"];
   s["blocks"] = static_cast<Json::UInt64>(samples.GetNumberOfBlocks());
   s["voxels"] = static_cast<Json::UInt64>(samples.GetNumberOfSamples());
-  s["bricks"] = static_cast<Json::UInt64>(st.Built);
+  // The bricks rendered (--level J's, this rank's share under mpirun); "levels": what this process
+  // built of each level 0 .. J.
+  std::size_t coefficients = 0;
+  for (const auto& b : bricks)
+    coefficients += b.Coefficients.size();
+  s["bricks"] = static_cast<Json::UInt64>(bricks.size());
   s["brick_candidates"] = static_cast<Json::UInt64>(st.Candidates);
-  s["coefficients"] = static_cast<Json::UInt64>(st.Coefficients);
+  s["coefficients"] = static_cast<Json::UInt64>(coefficients);
   s["ghost"] = static_cast<Json::UInt64>(st.Ghost);
+  s["levels"] = levelStats;
   s["box_voxels"] = JsonNumber(static_cast<double>(boxSize[0]) * boxSize[1] * boxSize[2]);
   std::ostringstream line;
-  line << "level 0 (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "
-       << st.Candidates << "), predicted error " << out.Predicted << ", frame "
+  line << "level " << q.Level << " (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "
+       << st.Candidates;
+  if (q.Level > 0)
+  {
+    line << ", " << bricks.size() << " at level " << q.Level;
+  }
+  line << "), predicted error " << out.Predicted << ", frame "
        << out.Result.TablesSeconds + out.Result.SplatSeconds + out.Result.FiltersSeconds << " s (bricks "
        << out.Times["pyramid"].asDouble() << " s)";
   out.Summary = line.str();

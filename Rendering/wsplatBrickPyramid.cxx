@@ -23,11 +23,29 @@ long long FloorDiv(long long a, long long b)
 }
 
 /// Values on Z^3 in tiles of B^3 (x fastest) at tile coordinates Keys; 0 outside the tiles.
+/// Stored in float, as the dense pyramid stores its passes; each line is computed in double.
 struct TileField
 {
   std::vector<Index3> Keys;
-  std::vector<std::vector<double>> Data;
+  std::vector<std::vector<float>> Data;
 };
+
+/// Read-only tiles of values of type T (the level's float bricks, or a pass's double tiles).
+template <class T>
+struct TileView
+{
+  std::vector<Index3> Keys;
+  std::vector<const T*> Data;
+};
+
+TileView<float> ViewOf(const TileField& f)
+{
+  TileView<float> v;
+  v.Keys = f.Keys;
+  for (const auto& d : f.Data)
+    v.Data.push_back(d.data());
+  return v;
+}
 
 /// What one axis pass needs: the interior REDUCE filter h = u_2^n * b^{2n+1} (radius R) and the
 /// poles of b^{2n+1} (the coarse Gram matrix 2 b^{2n+1}).
@@ -74,7 +92,8 @@ void InverseGram(double* c, std::size_t n, const AxisReduce& r)
  * two other tile coordinates) are cut into runs whose reaches do not meet; each run is one
  * segment of every line, computed alone (the map is linear, so what two runs reach is summed).
  */
-TileField ReduceAlong(const TileField& in, int a, long long B, const AxisReduce& r, const ParallelFor& pf)
+template <class T>
+TileField ReduceAlong(const TileView<T>& in, int a, long long B, const AxisReduce& r, const ParallelFor& pf)
 {
   const int b = (a + 1) % 3, c = (a + 2) % 3;
   std::vector<std::size_t> order(in.Keys.size());
@@ -125,20 +144,20 @@ TileField ReduceAlong(const TileField& in, int a, long long B, const AxisReduce&
         const long long T0 = FloorDiv(ylo - r.Ghost, B), T1 = FloorDiv(yhi + r.Ghost, B);
         const long long ls = T0 * B, le = (T1 + 1) * B; // coarse samples [ls, le)
         // The fine tiles of the run by position (nullptr in its gaps).
-        std::vector<const double*> tiles(static_cast<std::size_t>(t1 - t0 + 1), nullptr);
+        std::vector<const T*> tiles(static_cast<std::size_t>(t1 - t0 + 1), nullptr);
         for (std::size_t k = i; k < j; ++k)
         {
-          tiles[static_cast<std::size_t>(in.Keys[order[k]][a] - t0)] = in.Data[order[k]].data();
+          tiles[static_cast<std::size_t>(in.Keys[order[k]][a] - t0)] = in.Data[order[k]];
         }
         std::vector<double*> outs;
-        for (long long T = T0; T <= T1; ++T)
+        for (long long tile = T0; tile <= T1; ++tile)
         {
-          auto& tile = outTiles[T];
-          if (tile.empty())
+          auto& values = outTiles[tile];
+          if (values.empty())
           {
-            tile.assign(static_cast<std::size_t>(B * B * B), 0.0);
+            values.assign(static_cast<std::size_t>(B * B * B), 0.0);
           }
-          outs.push_back(tile.data());
+          outs.push_back(values.data());
         }
         const long long fineFirst = 2 * ls - r.R; // fine samples read: [2 ls - R, 2 (le - 1) + R]
         fine.assign(static_cast<std::size_t>(2 * (le - ls) + 2 * r.R), 0.0);
@@ -152,11 +171,11 @@ TileField ReduceAlong(const TileField& in, int a, long long B, const AxisReduce&
             {
               if (!tiles[t])
                 continue;
-              const double* src = tiles[t] + cross;
+              const T* src = tiles[t] + cross;
               double* dst = fine.data() + ((t0 + static_cast<long long>(t)) * B - fineFirst);
               for (long long k = 0; k < B; ++k)
               {
-                dst[k] = src[static_cast<std::size_t>(k) * strideA];
+                dst[k] = static_cast<double>(src[static_cast<std::size_t>(k) * strideA]);
               }
             }
             // y(l) = sum_k h(k - 2l) c(k) (eq. (3.9) of the pyramid's paper: A = u * b^{2n+1}).
@@ -172,10 +191,10 @@ TileField ReduceAlong(const TileField& in, int a, long long B, const AxisReduce&
               coarse[static_cast<std::size_t>(l - ls)] = s;
             }
             InverseGram(coarse.data(), coarse.size(), r);
-            for (long long T = T0; T <= T1; ++T)
+            for (long long tile = T0; tile <= T1; ++tile)
             {
-              double* dst = outs[static_cast<std::size_t>(T - T0)] + cross;
-              const double* src = coarse.data() + (T - T0) * B;
+              double* dst = outs[static_cast<std::size_t>(tile - T0)] + cross;
+              const double* src = coarse.data() + (tile - T0) * B;
               for (long long k = 0; k < B; ++k)
               {
                 dst[static_cast<std::size_t>(k) * strideA] += src[k];
@@ -191,7 +210,7 @@ TileField ReduceAlong(const TileField& in, int a, long long B, const AxisReduce&
         Index3 k = key;
         k[a] = t.first;
         out.Keys.push_back(k);
-        out.Data.push_back(std::move(t.second));
+        out.Data.emplace_back(t.second.begin(), t.second.end());
       }
     }
   });
@@ -213,8 +232,8 @@ void DropSmallTiles(TileField& field, double tolerance, const ParallelFor& pf)
   std::vector<double> peak(field.Data.size(), 0.0);
   RunParallel(pf, field.Data.size(), [&](std::size_t t0, std::size_t t1) {
     for (std::size_t t = t0; t < t1; ++t)
-      for (double v : field.Data[t])
-        peak[t] = std::max(peak[t], std::fabs(v));
+      for (float v : field.Data[t])
+        peak[t] = std::max(peak[t], std::fabs(static_cast<double>(v)));
   });
   if (peak.empty())
   {
@@ -237,6 +256,34 @@ void DropSmallTiles(TileField& field, double tolerance, const ParallelFor& pf)
   field.Keys.resize(kept);
   field.Data.resize(kept);
 }
+/// The tiles of B^3 cut into tiles of Bo^3 (Bo divides B), in the order of the tiles.
+TileField SplitTiles(const TileField& in, long long B, long long Bo, const ParallelFor& pf)
+{
+  const long long k = B / Bo;
+  const std::size_t parts = static_cast<std::size_t>(k * k * k);
+  TileField out;
+  out.Keys.resize(in.Keys.size() * parts);
+  out.Data.resize(in.Keys.size() * parts);
+  RunParallel(pf, in.Keys.size(), [&](std::size_t t0, std::size_t t1) {
+    for (std::size_t t = t0; t < t1; ++t)
+      for (long long sz = 0; sz < k; ++sz)
+        for (long long sy = 0; sy < k; ++sy)
+          for (long long sx = 0; sx < k; ++sx)
+          {
+            const std::size_t o = t * parts + static_cast<std::size_t>((sz * k + sy) * k + sx);
+            out.Keys[o] = { { in.Keys[t][0] * k + sx, in.Keys[t][1] * k + sy, in.Keys[t][2] * k + sz } };
+            std::vector<float>& d = out.Data[o];
+            d.resize(static_cast<std::size_t>(Bo * Bo * Bo));
+            for (long long z = 0; z < Bo; ++z)
+              for (long long y = 0; y < Bo; ++y)
+              {
+                const float* src = in.Data[t].data() + ((sz * Bo + z) * B + (sy * Bo + y)) * B + sx * Bo;
+                std::copy(src, src + Bo, d.data() + (z * Bo + y) * Bo);
+              }
+          }
+  });
+  return out;
+}
 } // namespace
 
 int ReduceGhostFor(int degree, double tolerance)
@@ -244,7 +291,7 @@ int ReduceGhostFor(int degree, double tolerance)
   return GhostFor(2 * degree + 1, tolerance);
 }
 
-std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& fine, const BrickOptions& o, BrickStats* stats)
+std::vector<CoefficientBrick> ReduceBricks(std::vector<CoefficientBrick> fine, const BrickOptions& o, BrickStats* stats)
 {
   if (o.Degree != 1 && o.Degree != 3 && o.Degree != 5)
   {
@@ -260,9 +307,9 @@ std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& 
   {
     throw std::invalid_argument("ReduceBricks: bricks must be at least 4 coefficients wide");
   }
-  TileField field;
-  field.Keys.reserve(fine.size());
-  field.Data.reserve(fine.size());
+  TileView<float> bricks; // the first pass reads the float bricks in place
+  bricks.Keys.reserve(fine.size());
+  bricks.Data.reserve(fine.size());
   for (const CoefficientBrick& brick : fine)
   {
     Index3 key;
@@ -278,8 +325,8 @@ std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& 
     {
       throw std::invalid_argument("ReduceBricks: bricks must belong to one level and hold Size coefficients");
     }
-    field.Keys.push_back(key);
-    field.Data.emplace_back(brick.Coefficients.begin(), brick.Coefficients.end());
+    bricks.Keys.push_back(key);
+    bricks.Data.push_back(brick.Coefficients.data());
   }
   const pyramid::Filters filters(o.Degree);
   AxisReduce r;
@@ -298,9 +345,25 @@ std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& 
     throw std::invalid_argument("ReduceBricks: ReduceTolerance must be in (0, 1e-3)");
   }
   r.Ghost = o.Ghost >= 0 ? o.Ghost : ReduceGhostFor(o.Degree, tolerance);
-  for (int a = 0; a < 3; ++a)
+  TileField field = ReduceAlong(bricks, 0, B, r, o.Parallel);
+  const std::size_t fineCount = fine.size();
+  std::vector<CoefficientBrick>().swap(fine); // the fine level is no longer needed (when moved in)
+  DropSmallTiles(field, tolerance, o.Parallel);
+  for (int a = 1; a < 3; ++a)
   {
-    field = ReduceAlong(field, a, B, r, o.Parallel);
+    field = ReduceAlong(ViewOf(field), a, B, r, o.Parallel);
+    DropSmallTiles(field, tolerance, o.Parallel);
+  }
+  // Smaller coarse bricks follow the data more closely (the tails are cut by the cube).
+  long long Bo = B;
+  if (o.CoarseBrickSize > 0 && o.CoarseBrickSize < B)
+  {
+    Bo = o.CoarseBrickSize;
+    if (Bo < 4 || B % Bo != 0)
+    {
+      throw std::invalid_argument("ReduceBricks: CoarseBrickSize must be >= 4 and divide the bricks' size");
+    }
+    field = SplitTiles(field, B, Bo, o.Parallel);
     DropSmallTiles(field, tolerance, o.Parallel);
   }
   // Bricks in brick-index order (z, then y, then x), as BuildBricks orders them.
@@ -317,17 +380,17 @@ std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& 
       const std::size_t src = order[b];
       CoefficientBrick& brick = out[b];
       brick.Log2Step = log2Step + 1;
-      brick.Size = { { static_cast<std::size_t>(B), static_cast<std::size_t>(B), static_cast<std::size_t>(B) } };
+      brick.Size = { { static_cast<std::size_t>(Bo), static_cast<std::size_t>(Bo), static_cast<std::size_t>(Bo) } };
       for (int a = 0; a < 3; ++a)
       {
-        brick.Offset[a] = field.Keys[src][a] * B;
+        brick.Offset[a] = field.Keys[src][a] * Bo;
       }
       brick.Coefficients.resize(field.Data[src].size());
       brick.Min = std::numeric_limits<float>::max();
       brick.Max = std::numeric_limits<float>::lowest();
       for (std::size_t k = 0; k < brick.Coefficients.size(); ++k)
       {
-        const float v = static_cast<float>(field.Data[src][k]);
+        const float v = field.Data[src][k];
         brick.Coefficients[k] = v;
         brick.Min = std::min(brick.Min, v);
         brick.Max = std::max(brick.Max, v);
@@ -340,8 +403,8 @@ std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& 
   {
     stats->Candidates = out.size();
     stats->Built = out.size();
-    stats->SamplesRead = fine.size() * static_cast<std::size_t>(B * B * B);
-    stats->Coefficients = out.size() * static_cast<std::size_t>(B * B * B);
+    stats->SamplesRead = fineCount * static_cast<std::size_t>(B * B * B);
+    stats->Coefficients = out.size() * static_cast<std::size_t>(Bo * Bo * Bo);
     stats->Ghost = r.Ghost;
   }
   return out;

@@ -67,7 +67,10 @@ struct BrickOptions
   /// ReduceBricks: the relative size below which the coarse levels' tails are cut (the ghost of
   /// the inverse Gram filter, and tiles whose max |c| is at most this x the level's max |c|), in
   /// (0, 1e-3).
-  double ReduceTolerance = 1e-7;
+  double ReduceTolerance = 1e-6;
+  /// ReduceBricks: the coarse bricks' edge (0 or >= the input's: the input's size); must divide the
+  /// input's size. Smaller coarse bricks follow the data (and cut the tails) more closely.
+  int CoarseBrickSize = 16;
   ParallelFor Parallel;
 };
 
@@ -115,20 +118,24 @@ std::vector<CoefficientBrick> BuildBricks(
  * sparse volume has no faces: it continues with the background 0. Each axis is one pass over
  * runs of bricks along whole lines; the inverse Gram filter runs as the causal / anti-causal
  * recursions of the poles of b^{2n+1} with zero initial values, Ghost coarse samples beyond
- * what the data reach (options.Ghost; -1: ReduceGhostFor(Degree, ReduceTolerance): 26 for cubic,
+ * what the data reach (options.Ghost; -1: ReduceGhostFor(Degree, ReduceTolerance): 23 for cubic,
  * where the dominant pole is -0.535). After each pass, tiles whose values are all at most
  * ReduceTolerance x the largest are dropped (the filter's tails far from the data). The coarse
- * bricks are the cubes left (the input's size: cubes of one size at multiples of it), in
- * brick-index order, with Log2Step + 1. The mass is kept (sum c_{j+1} = sum c_j / 8) up to the
- * tolerance. Uses Degree, Ghost, ReduceTolerance and Parallel of the options (not Part:
+ * bricks are the cubes left, cut to CoarseBrickSize (cubes of one size at multiples of it) and
+ * dropped by the same rule, in brick-index order, with Log2Step + 1. The mass is kept (sum c_{j+1} = sum c_j / 8) up to the
+ * tolerance. Uses Degree, Ghost, ReduceTolerance, CoarseBrickSize and Parallel of the options (not Part:
  * a coarse brick needs fine bricks of every part; render a part with PartOfBricks). Throws
  * std::invalid_argument for bricks of mixed sizes, levels or alignment, or none.
+ *
+ * Memory: the first pass reads the float bricks in place and frees them once it is done (move the
+ * level in to let it go); the passes store float tiles (as the dense pyramid's passes), each line
+ * computed in double.
  *
  * Thread safety: reentrant; rows of bricks run through options.Parallel, each row's sums in a
  * fixed order (the same result for any number of threads).
  */
 std::vector<CoefficientBrick> ReduceBricks(
-  const std::vector<CoefficientBrick>& fine, const BrickOptions& options, BrickStats* stats = nullptr);
+  std::vector<CoefficientBrick> fine, const BrickOptions& options, BrickStats* stats = nullptr);
 
 /// Coarse samples the inverse Gram filter of degree 2n+1 needs for `tolerance` (|z_1|^Ghost).
 int ReduceGhostFor(int degree, double tolerance);

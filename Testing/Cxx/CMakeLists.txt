@@ -128,9 +128,27 @@ if(TARGET WaveletSplat::IOOpenVDB)
 /usr/bin/python3 -c \"import json; d=json.load(open('${_out}.json')); s=d['sparse']; assert s['voxels'] < 0.1 * s['box_voxels'], s; print(s)\" && \
 /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_out}_dense.vti' '${_out}_sparse.vti' 1e-5 && echo '1 passed'")
   set_tests_properties(CLI.sparse_vdb PROPERTIES LABELS "cli;io" TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed")
+  # Sparse levels (issue 24): --sparse --level J (bricks reduced on the unbounded lattice) equals
+  # the dense path's level J of the same samples, zero-padded so far (200 voxels) that the dense
+  # domain's faces do not reach them and aligned so that both levels share their nodes (the box
+  # starts at a multiple of 8). No skip, so that both splat every coefficient.
+  set(_lvl "${CMAKE_BINARY_DIR}/Testing/Temporary/sparse_levels")
+  add_test(NAME CLI.sparse_levels COMMAND bash -c "set -e; '$<TARGET_FILE:MakeTestVDB>' '${_lvl}.vdb' --blobs 2 --box 64 \
+--dense '${_lvl}_dense.mha' --pad 200 --align 8; \
+for opt in '--pixel 0.4 --level 1' '--pixel 0.4 --level 2' '--pixel 0.4 --level 3' \
+  '--level 2 --camera-distance 400 --view-angle 4 --degree 5'; do \
+'$<TARGET_FILE:wsplat>' render '${_lvl}.vdb' --sparse --size 64 --direction 0.3,0.5,0.8 --skip-fraction 0 $opt \
+--json --output '${_lvl}_sparse.vti' > '${_lvl}.json'; \
+/usr/bin/python3 -c \"import json; d=json.load(open('${_lvl}.json')); s=d['sparse']; assert len(s['levels']) == d['level'] + 1, s; print(s['levels'])\"; \
+'$<TARGET_FILE:wsplat>' render '${_lvl}_dense.mha' --size 64 --direction 0.3,0.5,0.8 --skip-fraction 0 $opt \
+--output '${_lvl}_dense.vti'; \
+/usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_lvl}_dense.vti' '${_lvl}_sparse.vti' 1e-5; done; \
+rm -f '${_lvl}_dense.mha'; echo '1 passed'")
+  set_tests_properties(CLI.sparse_levels PROPERTIES LABELS "cli;io" TIMEOUT 600 PASS_REGULAR_EXPRESSION "1 passed")
 else()
   wsplat_skipped_test(OpenVDBReader "built with WSPLAT_OPENVDB=OFF")
   wsplat_skipped_test(CLI.sparse_vdb "built with WSPLAT_OPENVDB=OFF")
+  wsplat_skipped_test(CLI.sparse_levels "built with WSPLAT_OPENVDB=OFF")
 endif()
 
 # The CLI's volume input under ASan+UBSan (this target only; VTK itself is not instrumented): a
@@ -176,11 +194,13 @@ if(WSPLAT_MPIRUN AND WSPLAT_HAVE_MPI)
   if(TARGET MakeTestVDB)
     # --sparse under mpirun (issue 24): every rank builds and splats 1/K of the bricks with the
     # whole volume's skip; the sum equals one process (parallel views, the default skip and
-    # --skip-below; a cone beam, with the level's depth and obliquity ranges reduced).
+    # --skip-below; a cone beam, with the level's depth and obliquity ranges reduced; coarse
+    # levels, whose bricks every rank reduces from all of level 0 before splatting 1/K of them).
     set(_svdb "${CMAKE_BINARY_DIR}/Testing/Temporary/mpi_sparse")
     set(_mpirun "'${WSPLAT_MPIRUN}' --allow-run-as-root --oversubscribe")
     add_test(NAME MPI.sparse COMMAND bash -c "set -e; '$<TARGET_FILE:MakeTestVDB>' '${_svdb}.vdb' --blobs 3 --box 300; \
-for opt in '--angles 0.3,0.5' '--angles 0.3,0.5 --skip-below 1e-3' '--direction 0.2,0.3,0.93 --camera-distance 400'; do \
+for opt in '--angles 0.3,0.5' '--angles 0.3,0.5 --skip-below 1e-3' '--direction 0.2,0.3,0.93 --camera-distance 400' \
+  '--angles 0.3,0.5 --level 2' '--direction 0.2,0.3,0.93 --camera-distance 400 --level 1'; do \
 '$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 $opt --output '${_svdb}_1.vti'; \
 for np in 2 3; do timeout 120 ${_mpirun} -np $np '$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 $opt --json --output '${_svdb}_n.vti' > '${_svdb}.json'; \
 /usr/bin/python3 -c \"import json; d=json.load(open('${_svdb}.json')); assert d['ranks'] == $np, d\"; \

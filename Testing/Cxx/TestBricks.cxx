@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -395,12 +396,17 @@ void BrickBox(const std::vector<CoefficientBrick>& bricks, Index3& lo, Index3& h
 TEST(BrickPyramid, EveryReduceEqualsTheDenseReduceOfTheZeroPaddedLevel)
 {
   const BlobSource src = TwoBlobs();
+  // Brick sizes: level 0's, and the coarse levels' (0: the same).
+  const std::array<std::array<int, 2>, 3> sizes{ { { { 16, 16 } }, { { 32, 16 } }, { { 32, 0 } } } };
   for (const int degree : { 1, 3, 5 })
-    for (const int B : { 16, 32 })
+    for (const auto& size : sizes)
     {
+      const int B = size[0];
       BrickOptions o;
       o.Degree = degree;
       o.BrickSize = B;
+      o.CoarseBrickSize = size[1];
+      o.ReduceTolerance = 1e-7; // tighter than the default 1e-6: the comparison sees the passes
       std::vector<CoefficientBrick> fine = BuildBricks(src.Samples(), o);
       for (int level = 1; level <= 3; ++level)
       {
@@ -445,8 +451,8 @@ TEST(BrickPyramid, EveryReduceEqualsTheDenseReduceOfTheZeroPaddedLevel)
         for (const auto& b : fine)
           for (float c : b.Coefficients)
             massFine += c;
-        std::printf("degree %d, bricks %d, level %d: %zu bricks, max |sparse - dense| / max %.2e, mass ratio - 1 %.2e\n",
-          degree, B, level, coarse.size(), diff / peak, 8 * massCoarse / massFine - 1);
+        std::printf("degree %d, bricks %d/%d, level %d: %zu bricks, max |sparse - dense| / max %.2e, mass ratio - 1 %.2e\n",
+          degree, B, size[1], level, coarse.size(), diff / peak, 8 * massCoarse / massFine - 1);
         EXPECT_LT(diff, 3e-7 * peak); // float storage (6e-8) and the ghosts (0.535^30 = 7e-9)
         // L2 projections keep the mass; the tails cut at 1e-7 of the peak change it by about 1e-6.
         EXPECT_NEAR(8 * massCoarse, massFine, 5e-6 * std::fabs(massFine));
