@@ -126,7 +126,7 @@ int vtkWaveletSplatVolumeMapper::GetNumberOfLevels()
   if (!this->IsParallel() && this->UpdateInput() && vtkCompositeDataSet::SafeDownCast(this->GetInputDataObject(0, 0)) &&
     !vtkSplineWaveletPyramid::IsPyramid(this->GetInputDataObject(0, 0)))
   {
-    return 1; // image blocks: level 0 only
+    return 7; // image blocks: levels 0-6, reduced from the bricks when a frame needs them
   }
   if (!this->UpdatePyramid(nullptr))
   {

@@ -54,9 +54,13 @@
  * rendered without a dense copy: level-0 coefficients are built in bricks around the samples
  * (wsplatBricks.h; coefficients farther than the ghost width from every sample, below 7e-10 of
  * the neighbouring ones for cubic, are never formed) and all bricks are splatted onto one grid.
- * This path renders level 0 only (no pyramid) in one process (in a parallel pipeline the lowest
- * process holding blocks renders them all, the others add zero images); while interacting it skips
- * coefficients with |c| <= 1e-4 max|c| instead of coarsening (error bound in GetLastSkipErrorBound).
+ * Coarser levels are the bricks' L2 REDUCE on the unbounded lattice (ReduceBricks), built from
+ * level 0 when a frame first needs them and kept with the input. Levels follow the dense rules:
+ * RequestedLevel (at most 6) when still, raised by FootprintLevel; while interacting
+ * InteractiveLevel, or (-1) the finest of levels 0-3 whose measured cost fits the frame time (a
+ * level-0 interactive frame also skips |c| <= 1e-4 max|c|, as before). ErrorBudget models the
+ * dense pyramid and does not apply here. The blocks render in one process (in a parallel
+ * pipeline the lowest process holding blocks renders them all, the others add zero images).
  *
  * Parallel pipelines (pvbatch/pvserver style): with a controller of more than one process
  * (SetController; default the global controller), every process renders collectively. The mapper
@@ -445,7 +449,8 @@ public:
   /// The pyramid filter the mapper runs (for its settings and truncation errors).
   vtkSplineWaveletPyramid* GetPyramidFilter();
 
-  /// Number of pyramid levels of the current input (updates the pyramid).
+  /// Number of pyramid levels of the current input (updates the pyramid; image blocks: 7, the
+  /// levels 0-6 the bricks reduce to).
   int GetNumberOfLevels();
 
 protected:

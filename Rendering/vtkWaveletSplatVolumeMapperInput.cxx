@@ -354,6 +354,20 @@ bool vtkWaveletSplatVolumeMapper::UpdateDeliveredInput(vtkAlgorithm* producer, i
   return true;
 }
 
+void vtkWaveletSplatVolumeMapper::Internals::FinishBrickLevel(BrickLevel& level)
+{
+  // Line summaries: the threshold of SkipBelow, and empty lines passed over unread.
+  level.Lines = wsplat::SummarizeBricks(level.Bricks, wsplat::SMPParallelFor());
+  level.Views = wsplat::BrickBlocks(level.Bricks, &level.Lines);
+  level.MaxAbs = 0;
+  level.Coefficients = 0;
+  for (const auto& l : level.Lines)
+    for (float m : l.MaxAbs)
+      level.MaxAbs = std::max(level.MaxAbs, static_cast<double>(m));
+  for (const auto& b : level.Bricks)
+    level.Coefficients += b.Coefficients.size();
+}
+
 bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks)
 {
   Internals& I = *this->Internal;
@@ -364,9 +378,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   if (I.BricksInput != blocks || I.BricksTime != blocks->GetMTime() || I.BricksDegree != this->SplineDegree)
   {
     // Level-0 coefficients near the blocks' samples, in bricks (wsplatBricks.h), once per input.
-    I.Bricks.clear();
-    I.BrickViews.clear();
-    I.BrickLines.clear();
+    I.BrickLevels.clear();
     I.BricksInput = nullptr;
     std::string error;
     if (!I.BlockSamples.Set(blocks, error))
@@ -377,28 +389,24 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
     wsplat::BrickOptions bo;
     bo.Degree = this->SplineDegree;
     bo.Parallel = wsplat::SMPParallelFor();
+    Internals::BrickLevel level0;
     try
     {
-      I.Bricks = wsplat::BuildBricks(I.BlockSamples.Samples(), bo, &I.BrickInfo);
+      level0.Bricks = wsplat::BuildBricks(I.BlockSamples.Samples(), bo, &I.BrickInfo);
     }
     catch (const std::exception& e)
     {
       vtkErrorMacro("Cannot build the coefficient bricks: " << e.what());
       return false;
     }
-    // Line summaries: the threshold of SkipBelow, and empty lines passed over unread.
-    I.BrickLines = wsplat::SummarizeBricks(I.Bricks, bo.Parallel);
-    I.BrickViews = wsplat::BrickBlocks(I.Bricks, &I.BrickLines);
-    I.BricksMaxAbs = 0;
-    for (const auto& l : I.BrickLines)
-      for (float m : l.MaxAbs)
-        I.BricksMaxAbs = std::max(I.BricksMaxAbs, static_cast<double>(m));
+    Internals::FinishBrickLevel(level0);
+    I.BrickLevels.push_back(std::move(level0));
     I.BricksInput = blocks;
     I.BricksTime = blocks->GetMTime();
     I.BricksDegree = this->SplineDegree;
     I.LastKey.clear();
   }
-  if (I.BrickViews.empty())
+  if (I.BrickLevels.empty() || I.BrickLevels[0].Views.empty())
   {
     return false; // nothing near any sample: an empty picture
   }
@@ -409,14 +417,75 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   }
   const wsplat::VolumeGeometry geom = wsplat::TransformGeometry(I.BlockSamples.GetGeometry(), vol->GetMatrix());
   vtkRenderWindow* win = ren->GetRenderWindow();
-  const bool interactive = (win ? win->GetDesiredUpdateRate() : 0.0) >= this->InteractiveUpdateRate;
+  const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
+  const bool interactive = desired >= this->InteractiveUpdateRate;
+  // The level, by the dense path's rules (ChooseLevel) without its error model.
+  const int finest = 6, coarsestInteractive = 3;
+  int level = std::min(this->RequestedLevel, finest);
+  if (this->FootprintLevel)
+  {
+    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
+    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    level = std::max(level, std::min(footprint, coarsestInteractive));
+  }
+  if (interactive && this->InteractiveAdjustLevel && this->InteractiveLevel >= 0)
+  {
+    level = std::min(this->InteractiveLevel, finest);
+  }
+  else if (interactive && this->InteractiveAdjustLevel)
+  {
+    double budget = vol->GetAllocatedRenderTime();
+    if (!(budget > 0) || budget > 1e9)
+    {
+      budget = 1.0 / desired;
+    }
+    // Levels not built yet: the coefficients of level 0 over 8 per REDUCE.
+    int chosen = std::max(level, coarsestInteractive);
+    for (int j = level; j <= coarsestInteractive; ++j)
+    {
+      const double count = j < static_cast<int>(I.BrickLevels.size())
+        ? static_cast<double>(I.BrickLevels[j].Coefficients)
+        : static_cast<double>(I.BrickLevels[0].Coefficients) / std::ldexp(1.0, 3 * j);
+      if (I.FixedSeconds + count * I.SecondsPerSplat <= budget)
+      {
+        chosen = j;
+        break;
+      }
+    }
+    level = chosen;
+  }
+  while (static_cast<int>(I.BrickLevels.size()) <= level)
+  {
+    wsplat::BrickOptions bo;
+    bo.Degree = this->SplineDegree;
+    bo.Parallel = wsplat::SMPParallelFor();
+    Internals::BrickLevel coarse;
+    try
+    {
+      coarse.Bricks = wsplat::ReduceBricks(I.BrickLevels.back().Bricks, bo);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("Cannot reduce the coefficient bricks to level " << I.BrickLevels.size() << ": " << e.what());
+      return false;
+    }
+    Internals::FinishBrickLevel(coarse);
+    I.BrickLevels.push_back(std::move(coarse));
+  }
+  const Internals::BrickLevel& bricks = I.BrickLevels[level];
+  if (bricks.Views.empty())
+  {
+    return false;
+  }
   wsplat::RenderOptions opt = I.Options(this, vol, interactive);
-  // No coarse levels here: while the user drags, skip more instead (|c| <= 1e-4 max|c|, whose
-  // bound on the relative L1 error is reported in LastSkipErrorBound).
-  const double skip = interactive && this->InteractiveAdjustLevel ? std::max(this->SkipBelow, 1e-4) : this->SkipBelow;
-  opt.SkipBelow = skip * I.BricksMaxAbs;
-  opt.SkipFraction = this->SkipFraction; // level 0 only: the budget is the grid's predicted error
-  const std::vector<double> key = FrameKey(0, screen, opt, this->Method, blocks->GetMTime(), geom);
+  // A level-0 interactive frame also skips |c| <= 1e-4 max|c| (its bound on the relative L1 error
+  // is reported in LastSkipErrorBound).
+  const double skip =
+    interactive && this->InteractiveAdjustLevel && level == 0 ? std::max(this->SkipBelow, 1e-4) : this->SkipBelow;
+  opt.SkipBelow = skip * bricks.MaxAbs;
+  opt.SkipFraction = this->SkipFraction; // the budget is the grid's predicted error
+  const std::vector<double> key = FrameKey(level, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;
   this->LastFrameReused = key == I.LastKey;
   if (this->LastFrameReused)
@@ -427,7 +496,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   {
     try
     {
-      r = I.Engine.Render(I.BrickViews, 0, geom, screen, opt);
+      r = I.Engine.Render(bricks.Views, level, geom, screen, opt);
     }
     catch (const std::exception& e)
     {
@@ -436,13 +505,14 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
     }
     I.LastKey = key;
     I.LastResult = r;
+    I.UpdateCostModel(r, bricks.Coefficients);
   }
   this->SetStageTimes(this->LastFrameReused || r.TableReused ? 0.0 : r.TablesSeconds,
     this->LastFrameReused ? 0.0 : r.SplatSeconds, this->LastFrameReused ? 0.0 : r.FiltersSeconds, 0.0);
   I.Frame = r;
   I.FrameScreen = screen;
   I.KeepProjection(r, screen);
-  this->LastLevel = 0;
+  this->LastLevel = level;
   this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : opt.Step;
   this->LastGridDegree = r.GridDegree;
   this->LastSplatError = r.PredictedError;

@@ -177,13 +177,21 @@ struct vtkWaveletSplatVolumeMapper::Internals
   vtkMTimeType EnergiesTime = 0;
   int EnergiesLevel = -1;
 
-  // Image-block (sparse) input: its samples and level-0 bricks, and what they were made from.
+  // Image-block (sparse) input: its samples and the bricks of its levels (level 0 first, coarser
+  // ones reduced when a frame first needs them), and what they were made from.
+  struct BrickLevel
+  {
+    std::vector<wsplat::CoefficientBrick> Bricks;
+    std::vector<wsplat::LineSummary> Lines;
+    std::vector<wsplat::LevelBlock> Views;
+    double MaxAbs = 0;
+    std::size_t Coefficients = 0;
+  };
   wsplat::ImageBlockSamples BlockSamples;
-  std::vector<wsplat::CoefficientBrick> Bricks;
-  std::vector<wsplat::LineSummary> BrickLines;
-  std::vector<wsplat::LevelBlock> BrickViews;
+  std::vector<BrickLevel> BrickLevels;
   wsplat::BrickStats BrickInfo;
-  double BricksMaxAbs = 0;
+  /// Summaries and views of bricks just built (or reduced) into a level.
+  static void FinishBrickLevel(BrickLevel& level);
   vtkDataObject* BricksInput = nullptr;
   vtkMTimeType BricksTime = 0;
   int BricksDegree = -1;

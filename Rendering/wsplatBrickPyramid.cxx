@@ -284,6 +284,9 @@ TileField SplitTiles(const TileField& in, long long B, long long Bo, const Paral
   });
   return out;
 }
+
+std::vector<CoefficientBrick> ReduceLevel(
+  const std::vector<CoefficientBrick>& fine, std::vector<CoefficientBrick>* release, const BrickOptions& o, BrickStats* stats);
 } // namespace
 
 int ReduceGhostFor(int degree, double tolerance)
@@ -291,7 +294,21 @@ int ReduceGhostFor(int degree, double tolerance)
   return GhostFor(2 * degree + 1, tolerance);
 }
 
-std::vector<CoefficientBrick> ReduceBricks(std::vector<CoefficientBrick> fine, const BrickOptions& o, BrickStats* stats)
+std::vector<CoefficientBrick> ReduceBricks(const std::vector<CoefficientBrick>& fine, const BrickOptions& o, BrickStats* stats)
+{
+  return ReduceLevel(fine, nullptr, o, stats);
+}
+
+std::vector<CoefficientBrick> ReduceBricks(std::vector<CoefficientBrick>&& fine, const BrickOptions& o, BrickStats* stats)
+{
+  std::vector<CoefficientBrick> level = std::move(fine);
+  return ReduceLevel(level, &level, o, stats);
+}
+
+namespace
+{
+std::vector<CoefficientBrick> ReduceLevel(
+  const std::vector<CoefficientBrick>& fine, std::vector<CoefficientBrick>* release, const BrickOptions& o, BrickStats* stats)
 {
   if (o.Degree != 1 && o.Degree != 3 && o.Degree != 5)
   {
@@ -347,7 +364,10 @@ std::vector<CoefficientBrick> ReduceBricks(std::vector<CoefficientBrick> fine, c
   r.Ghost = o.Ghost >= 0 ? o.Ghost : ReduceGhostFor(o.Degree, tolerance);
   TileField field = ReduceAlong(bricks, 0, B, r, o.Parallel);
   const std::size_t fineCount = fine.size();
-  std::vector<CoefficientBrick>().swap(fine); // the fine level is no longer needed (when moved in)
+  if (release)
+  {
+    std::vector<CoefficientBrick>().swap(*release); // the fine level is no longer needed (moved in)
+  }
   DropSmallTiles(field, tolerance, o.Parallel);
   for (int a = 1; a < 3; ++a)
   {
@@ -409,6 +429,8 @@ std::vector<CoefficientBrick> ReduceBricks(std::vector<CoefficientBrick> fine, c
   }
   return out;
 }
+
+} // namespace
 
 std::vector<CoefficientBrick> PartOfBricks(std::vector<CoefficientBrick> bricks, int part, int parts)
 {

@@ -135,7 +135,10 @@ std::vector<CoefficientBrick> BuildBricks(
  * fixed order (the same result for any number of threads).
  */
 std::vector<CoefficientBrick> ReduceBricks(
-  std::vector<CoefficientBrick> fine, const BrickOptions& options, BrickStats* stats = nullptr);
+  std::vector<CoefficientBrick>&& fine, const BrickOptions& options, BrickStats* stats = nullptr);
+/// ReduceBricks of a level that stays (not freed).
+std::vector<CoefficientBrick> ReduceBricks(
+  const std::vector<CoefficientBrick>& fine, const BrickOptions& options, BrickStats* stats = nullptr);
 
 /// Coarse samples the inverse Gram filter of degree 2n+1 needs for `tolerance` (|z_1|^Ghost).
 int ReduceGhostFor(int degree, double tolerance);

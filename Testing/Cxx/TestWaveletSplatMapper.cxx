@@ -653,7 +653,7 @@ int main(int argc, char* argv[])
     double b[6];
     sparse->GetBounds(b);
     Check(b[0] >= 0 && b[1] <= M - 1 && b[1] > b[0], "bounds of the blocks");
-    Check(sparse->GetNumberOfLevels() == 1 && sparse->GetLastLevel() == 0, "the sparse path renders level 0");
+    Check(sparse->GetNumberOfLevels() == 7 && sparse->GetLastLevel() == 0, "the sparse path renders level 0 when still");
     win->Render();
     Check(sparse->GetLastFrameReused(), "an unchanged sparse scene is not splatted again");
     // The default automatic skip: the frame moves by at most 0.1 x its predicted error (relative
@@ -677,7 +677,8 @@ int main(int argc, char* argv[])
     }
     sparse->SetSkipFraction(0.0);
     win->Render();
-    // Interaction: more skipping instead of a coarser level, within the reported bound.
+    // Interaction at level 0 (InteractiveLevel 0): more skipping, within the reported bound.
+    sparse->SetInteractiveLevel(0);
     win->SetDesiredUpdateRate(1000.0);
     win->Render();
     const float* pi = static_cast<float*>(sparse->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
@@ -690,6 +691,48 @@ int main(int argc, char* argv[])
     std::printf("interactive blocks: L1 %.3e, bound %.3e\n", l1 / ref1, sparse->GetLastSkipErrorBound());
     Check(sparse->GetLastInteractive() && sparse->GetLastSkipErrorBound() > 0, "interaction skips small coefficients");
     Check(l1 / ref1 <= sparse->GetLastSkipErrorBound() + 1e-6, "the interactive frame stays within its bound");
+    // Interaction with the automatic level (the default -1): at 1000 frames per second the
+    // coarsest interactive level. The bricks' REDUCE is the L2 projection on the unbounded
+    // lattice; the dense pyramid projects on the 64^3 box, whose faces its level 1 does not feel
+    // here (equal to 1e-5 of the peak) and its levels 2 and 3 do (printed only; CLI.sparse_levels
+    // compares every level with a zero-padded dense volume).
+    sparse->SetInteractiveLevel(-1);
+    win->Render();
+    const int coarse = sparse->GetLastLevel();
+    Check(sparse->GetLastInteractive() && coarse == 3, "dragging renders the sparse path's coarse level 3");
+    const std::vector<float> pc(static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0)),
+      static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0)) + dense.size());
+    for (const int j : { 1, 2, 3 })
+    {
+      sparse->SetInteractiveLevel(j);
+      mapper->SetInteractiveLevel(j);
+      volume->SetMapper(sparse);
+      win->Render();
+      const std::vector<float> ps(static_cast<float*>(sparse->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)),
+        static_cast<float*>(sparse->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0)) + dense.size());
+      if (j == 3)
+      {
+        Check(ps == pc, "InteractiveLevel 3 draws the automatic choice's frame");
+      }
+      volume->SetMapper(mapper);
+      win->Render();
+      const float* pd = static_cast<float*>(mapper->GetLastProjection()->GetPointData()->GetScalars()->GetVoidPointer(0));
+      double md = 0, mv = 0;
+      for (std::size_t i = 0; i < dense.size(); ++i)
+      {
+        md = std::max(md, std::fabs(static_cast<double>(ps[i]) - pd[i]));
+        mv = std::max(mv, std::fabs(static_cast<double>(pd[i])));
+      }
+      std::printf("interactive level %d: blocks vs dense %.3e of %.3e\n", j, md, mv);
+      Check(sparse->GetLastLevel() == j && mapper->GetLastLevel() == j, "both render the level asked for");
+      if (j == 1)
+      {
+        Check(md <= 1e-5 * mv, "the blocks' level 1 renders the dense level 1 (1e-5 of the peak)");
+      }
+    }
+    volume->SetMapper(mapper);
+    mapper->SetInteractiveLevel(-1);
+    win->SetDesiredUpdateRate(0.0001);
   }
   else if (scene == "actor")
   {
