@@ -27,6 +27,7 @@
 #endif
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -508,7 +509,7 @@ RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderReque
   }
   r.Image.assign(image.begin(), image.end());
   ApplySums(summed.Counts, summed.Worst, r);
-  out.Predicted = r.PredictedError;
+  out.Predicted = std::sqrt(out.Truncation * out.Truncation + r.PredictedError * r.PredictedError);
   sp["bricks"] = static_cast<Json::UInt64>(builtSum[0]);
   sp["coefficients"] = static_cast<Json::UInt64>(builtSum[1]);
   out.Extra["ranks"] = K;

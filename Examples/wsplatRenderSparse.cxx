@@ -17,6 +17,7 @@
 #endif
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -131,10 +132,16 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
     l["ghost"] = static_cast<Json::UInt64>(s.Ghost);
     levelStats.append(l);
   };
+  // The level's relative L2 error against level 0, by Pythagoras from the bricks' energies.
+  double energy0 = 0, energyJ = 0;
   try
   {
     bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
     record(st);
+    if (q.Level > 0)
+    {
+      energy0 = wsplat::BrickEnergy(bricks, bo.Degree, bo.Parallel);
+    }
     for (int j = 1; j <= q.Level; ++j)
     {
       if (!q.Json && (!share || share->Rank == 0))
@@ -149,6 +156,11 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
     if (q.Level > 0 && !q.Json && (!share || share->Rank == 0))
     {
       std::fprintf(stderr, "\n");
+    }
+    if (q.Level > 0)
+    {
+      energyJ = std::ldexp(wsplat::BrickEnergy(bricks, bo.Degree, bo.Parallel), 3 * q.Level);
+      out.Truncation = energy0 > 0 ? std::sqrt(std::max(0.0, 1.0 - energyJ / energy0)) : 0.0;
     }
     if (share && q.Level > 0)
     {
@@ -191,6 +203,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   }
   out.Times["summary"] = Since(tSummary);
   out.Times["model"] = 0.0;
+  opt.LevelError = out.Truncation; // the automatic skip's budget, as on the dense path
   wsplat::SplatRenderer renderer;
   try
   {
@@ -214,7 +227,8 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   {
     Fail(std::string("wsplat render: ") + e.what());
   }
-  out.Predicted = out.Result.PredictedError;
+  // As the dense path predicts (with a detail ratio of 1: the details are not formed here).
+  out.Predicted = std::sqrt(out.Truncation * out.Truncation + out.Result.PredictedError * out.Result.PredictedError);
   Json::Value& s = out.Extra["sparse"];
   s["blocks"] = static_cast<Json::UInt64>(samples.GetNumberOfBlocks());
   s["voxels"] = static_cast<Json::UInt64>(samples.GetNumberOfSamples());

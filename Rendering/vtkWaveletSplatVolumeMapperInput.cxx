@@ -354,7 +354,7 @@ bool vtkWaveletSplatVolumeMapper::UpdateDeliveredInput(vtkAlgorithm* producer, i
   return true;
 }
 
-void vtkWaveletSplatVolumeMapper::Internals::FinishBrickLevel(BrickLevel& level)
+void vtkWaveletSplatVolumeMapper::Internals::FinishBrickLevel(BrickLevel& level, int degree)
 {
   // Line summaries: the threshold of SkipBelow, and empty lines passed over unread.
   level.Lines = wsplat::SummarizeBricks(level.Bricks, wsplat::SMPParallelFor());
@@ -366,6 +366,9 @@ void vtkWaveletSplatVolumeMapper::Internals::FinishBrickLevel(BrickLevel& level)
       level.MaxAbs = std::max(level.MaxAbs, static_cast<double>(m));
   for (const auto& b : level.Bricks)
     level.Coefficients += b.Coefficients.size();
+  level.Energy = level.Bricks.empty()
+    ? 0.0
+    : std::ldexp(wsplat::BrickEnergy(level.Bricks, degree, wsplat::SMPParallelFor()), 3 * level.Bricks[0].Log2Step);
 }
 
 bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks)
@@ -399,7 +402,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
       vtkErrorMacro("Cannot build the coefficient bricks: " << e.what());
       return false;
     }
-    Internals::FinishBrickLevel(level0);
+    Internals::FinishBrickLevel(level0, this->SplineDegree);
     I.BrickLevels.push_back(std::move(level0));
     I.BricksInput = blocks;
     I.BricksTime = blocks->GetMTime();
@@ -470,7 +473,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
       vtkErrorMacro("Cannot reduce the coefficient bricks to level " << I.BrickLevels.size() << ": " << e.what());
       return false;
     }
-    Internals::FinishBrickLevel(coarse);
+    Internals::FinishBrickLevel(coarse, this->SplineDegree);
     I.BrickLevels.push_back(std::move(coarse));
   }
   const Internals::BrickLevel& bricks = I.BrickLevels[level];
@@ -484,7 +487,12 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   const double skip =
     interactive && this->InteractiveAdjustLevel && level == 0 ? std::max(this->SkipBelow, 1e-4) : this->SkipBelow;
   opt.SkipBelow = skip * bricks.MaxAbs;
-  opt.SkipFraction = this->SkipFraction; // the budget is the grid's predicted error
+  opt.SkipFraction = this->SkipFraction;
+  // The level's relative L2 error against level 0 (Pythagoras on the bricks' energies), which the
+  // automatic skip's budget and the predicted error include, as on the dense path.
+  const double e0 = I.BrickLevels[0].Energy;
+  const double truncation = level > 0 && e0 > 0 ? std::sqrt(std::max(0.0, 1.0 - bricks.Energy / e0)) : 0.0;
+  opt.LevelError = truncation;
   const std::vector<double> key = FrameKey(level, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;
   this->LastFrameReused = key == I.LastKey;
@@ -516,7 +524,9 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   this->LastStep = this->Method == FULL_RESOLUTION ? 0.0 : opt.Step;
   this->LastGridDegree = r.GridDegree;
   this->LastSplatError = r.PredictedError;
-  this->LastPredictedError = this->Method == FULL_RESOLUTION ? 0.0 : r.PredictedError;
+  this->LastPredictedError = this->Method == FULL_RESOLUTION
+    ? truncation
+    : std::sqrt(truncation * truncation + r.PredictedError * r.PredictedError);
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastSkipThreshold = r.SkipThreshold;

@@ -186,12 +186,13 @@ struct vtkWaveletSplatVolumeMapper::Internals
     std::vector<wsplat::LevelBlock> Views;
     double MaxAbs = 0;
     std::size_t Coefficients = 0;
+    double Energy = 0; ///< BrickEnergy in level-0 units (8^j x the lattice's)
   };
   wsplat::ImageBlockSamples BlockSamples;
   std::vector<BrickLevel> BrickLevels;
   wsplat::BrickStats BrickInfo;
-  /// Summaries and views of bricks just built (or reduced) into a level.
-  static void FinishBrickLevel(BrickLevel& level);
+  /// Summaries, views and energy of bricks just built (or reduced) into a level.
+  static void FinishBrickLevel(BrickLevel& level, int degree);
   vtkDataObject* BricksInput = nullptr;
   vtkMTimeType BricksTime = 0;
   int BricksDegree = -1;

@@ -120,7 +120,8 @@ TileField ReduceAlong(const TileView<T>& in, int a, long long B, const AxisReduc
   const std::size_t rows = rowStart.size() - 1;
   std::vector<TileField> perRow(rows);
   // Two runs of tiles are computed apart when no coarse value reaches both.
-  const long long reach = 2LL * (2 * r.Ghost + r.R) + 2 * B;
+  const long long D = 2;
+  const long long reach = D * 2 * r.Ghost + 2LL * r.R + 2 * B;
   const std::size_t strideA = a == 0 ? 1 : (a == 1 ? static_cast<std::size_t>(B) : static_cast<std::size_t>(B * B));
   const std::size_t strideB = b == 0 ? 1 : (b == 1 ? static_cast<std::size_t>(B) : static_cast<std::size_t>(B * B));
   const std::size_t strideC = c == 0 ? 1 : (c == 1 ? static_cast<std::size_t>(B) : static_cast<std::size_t>(B * B));
@@ -140,7 +141,7 @@ TileField ReduceAlong(const TileView<T>& in, int a, long long B, const AxisReduc
         }
         const long long t0 = in.Keys[order[i]][a], t1 = in.Keys[order[j - 1]][a];
         const long long f0 = t0 * B, f1 = (t1 + 1) * B; // fine samples [f0, f1)
-        const long long ylo = -FloorDiv(-(f0 - r.R), 2), yhi = FloorDiv(f1 - 1 + r.R, 2);
+        const long long ylo = -FloorDiv(-(f0 - r.R), D), yhi = FloorDiv(f1 - 1 + r.R, D);
         const long long T0 = FloorDiv(ylo - r.Ghost, B), T1 = FloorDiv(yhi + r.Ghost, B);
         const long long ls = T0 * B, le = (T1 + 1) * B; // coarse samples [ls, le)
         // The fine tiles of the run by position (nullptr in its gaps).
@@ -159,8 +160,8 @@ TileField ReduceAlong(const TileView<T>& in, int a, long long B, const AxisReduc
           }
           outs.push_back(values.data());
         }
-        const long long fineFirst = 2 * ls - r.R; // fine samples read: [2 ls - R, 2 (le - 1) + R]
-        fine.assign(static_cast<std::size_t>(2 * (le - ls) + 2 * r.R), 0.0);
+        const long long fineFirst = D * ls - r.R; // fine samples read: [D ls - R, D (le - 1) + R]
+        fine.assign(static_cast<std::size_t>(D * (le - ls) + 2 * r.R), 0.0);
         coarse.resize(static_cast<std::size_t>(le - ls));
         for (long long q = 0; q < B; ++q)
           for (long long p = 0; p < B; ++p)
@@ -182,7 +183,7 @@ TileField ReduceAlong(const TileView<T>& in, int a, long long B, const AxisReduc
             std::fill(coarse.begin(), coarse.end(), 0.0);
             for (long long l = std::max(ylo, ls); l <= std::min(yhi, le - 1); ++l)
             {
-              const double* f = fine.data() + (2 * l - r.R - fineFirst);
+              const double* f = fine.data() + (D * l - r.R - fineFirst);
               double s = 0;
               for (int k = 0; k <= 2 * r.R; ++k)
               {
@@ -431,6 +432,96 @@ std::vector<CoefficientBrick> ReduceLevel(
 }
 
 } // namespace
+
+double BrickEnergy(const std::vector<CoefficientBrick>& bricks, int degree, const ParallelFor& pf)
+{
+  if (bricks.empty())
+  {
+    return 0.0;
+  }
+  const long long B = static_cast<long long>(bricks[0].Size[0]);
+  std::map<Index3, std::size_t> where;
+  for (std::size_t i = 0; i < bricks.size(); ++i)
+  {
+    const CoefficientBrick& b = bricks[i];
+    if (static_cast<long long>(b.Size[0]) != B || static_cast<long long>(b.Size[1]) != B ||
+      static_cast<long long>(b.Size[2]) != B || b.Coefficients.size() != static_cast<std::size_t>(B * B * B))
+    {
+      throw std::invalid_argument("BrickEnergy: bricks must be cubes of one size");
+    }
+    where[{ { FloorDiv(b.Offset[0], B), FloorDiv(b.Offset[1], B), FloorDiv(b.Offset[2], B) } }] = i;
+  }
+  // Per brick: c . (G c) with G = b^{2n+1} (x) b^{2n+1} (x) b^{2n+1} (the lattice's Gram matrix in its
+  // own units), G c from the brick and R = n coefficients of its neighbours, in double.
+  const std::vector<double> g = bspline::SampledKernel(2 * degree + 1);
+  const long long R = static_cast<long long>(g.size() / 2), W = B + 2 * R;
+  std::vector<double> parts(bricks.size(), 0.0);
+  RunParallel(pf, bricks.size(), [&](std::size_t b0, std::size_t b1) {
+    std::vector<double> block(static_cast<std::size_t>(W * W * W)), px(static_cast<std::size_t>(B * W * W)),
+      py(static_cast<std::size_t>(B * B * W));
+    for (std::size_t i = b0; i < b1; ++i)
+    {
+      const CoefficientBrick& brick = bricks[i];
+      const Index3 key{ { FloorDiv(brick.Offset[0], B), FloorDiv(brick.Offset[1], B), FloorDiv(brick.Offset[2], B) } };
+      std::fill(block.begin(), block.end(), 0.0);
+      for (long long dz = -1; dz <= 1; ++dz)
+        for (long long dy = -1; dy <= 1; ++dy)
+          for (long long dx = -1; dx <= 1; ++dx)
+          {
+            const auto it = where.find({ { key[0] + dx, key[1] + dy, key[2] + dz } });
+            if (it == where.end())
+              continue;
+            const std::vector<float>& c = bricks[it->second].Coefficients;
+            // Block index w holds brick-relative index w - R; neighbour (dx, dy, dz) holds d B + k.
+            const long long d[3] = { dx, dy, dz };
+            long long lo[3], hi[3];
+            for (int a = 0; a < 3; ++a)
+            {
+              lo[a] = std::max<long long>(0, d[a] * B + R);
+              hi[a] = std::min<long long>(W, d[a] * B + R + B);
+            }
+            for (long long z = lo[2]; z < hi[2]; ++z)
+              for (long long y = lo[1]; y < hi[1]; ++y)
+                for (long long x = lo[0]; x < hi[0]; ++x)
+                  block[static_cast<std::size_t>((z * W + y) * W + x)] = static_cast<double>(
+                    c[static_cast<std::size_t>(((z - R - dz * B) * B + (y - R - dy * B)) * B + (x - R - dx * B))]);
+          }
+      for (long long z = 0; z < W; ++z)
+        for (long long y = 0; y < W; ++y)
+          for (long long x = 0; x < B; ++x)
+          {
+            double v = 0;
+            for (long long k = 0; k <= 2 * R; ++k)
+              v += g[static_cast<std::size_t>(k)] * block[static_cast<std::size_t>((z * W + y) * W + x + k)];
+            px[static_cast<std::size_t>((z * W + y) * B + x)] = v;
+          }
+      for (long long z = 0; z < W; ++z)
+        for (long long y = 0; y < B; ++y)
+          for (long long x = 0; x < B; ++x)
+          {
+            double v = 0;
+            for (long long k = 0; k <= 2 * R; ++k)
+              v += g[static_cast<std::size_t>(k)] * px[static_cast<std::size_t>((z * W + y + k) * B + x)];
+            py[static_cast<std::size_t>((z * B + y) * B + x)] = v;
+          }
+      double sum = 0;
+      for (long long z = 0; z < B; ++z)
+        for (long long y = 0; y < B; ++y)
+          for (long long x = 0; x < B; ++x)
+          {
+            double v = 0;
+            for (long long k = 0; k <= 2 * R; ++k)
+              v += g[static_cast<std::size_t>(k)] * py[static_cast<std::size_t>(((z + k) * B + y) * B + x)];
+            sum += static_cast<double>(brick.Coefficients[static_cast<std::size_t>((z * B + y) * B + x)]) * v;
+          }
+      parts[i] = sum;
+    }
+  });
+  double energy = 0;
+  for (double e : parts)
+    energy += e;
+  return energy;
+}
 
 std::vector<CoefficientBrick> PartOfBricks(std::vector<CoefficientBrick> bricks, int part, int parts)
 {

@@ -143,6 +143,17 @@ std::vector<CoefficientBrick> ReduceBricks(
 /// Coarse samples the inverse Gram filter of degree 2n+1 needs for `tolerance` (|z_1|^Ghost).
 int ReduceGhostFor(int degree, double tolerance);
 
+/**
+ * The energy of the bricks' spline on Z^3 in lattice units of its step, c^T (G (x) G (x) G) c with
+ * G = b^{2n+1} (multiply by the cell volume 8^Log2Step for level-0 units). With it the relative
+ * L2 error of level J against level 0 is sqrt(1 - 8^J E_J / E_0) (Pythagoras: each level is the
+ * orthogonal projection of the finer one; CLI.sparse_levels: within 3e-7 of the dense pyramid's,
+ * which sums its details). The float coefficients limit 1 - 8^J E_J / E_0 to about 1e-7 of E_0.
+ * Each brick's G c reads n coefficients of its neighbours; one block of (B + 2n)^3 doubles per
+ * worker. Throws std::invalid_argument for bricks of mixed sizes.
+ */
+double BrickEnergy(const std::vector<CoefficientBrick>& bricks, int degree, const ParallelFor& pf = ParallelFor());
+
 /// Part `part` of `parts` of bricks: contiguous runs of nearly equal length in their order (the
 /// split of BrickOptions::Part), so that the parts together are the bricks.
 std::vector<CoefficientBrick> PartOfBricks(std::vector<CoefficientBrick> bricks, int part, int parts);

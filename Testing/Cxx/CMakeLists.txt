@@ -131,7 +131,8 @@ if(TARGET WaveletSplat::IOOpenVDB)
   # Sparse levels (issue 24): --sparse --level J (bricks reduced on the unbounded lattice) equals
   # the dense path's level J of the same samples, zero-padded so far (200 voxels) that the dense
   # domain's faces do not reach them and aligned so that both levels share their nodes (the box
-  # starts at a multiple of 8). No skip, so that both splat every coefficient.
+  # starts at a multiple of 8). No skip, so that both splat every coefficient. The level's
+  # truncation error (Pythagoras on the bricks' energies) equals the dense pyramid's (its details).
   set(_lvl "${CMAKE_BINARY_DIR}/Testing/Temporary/sparse_levels")
   add_test(NAME CLI.sparse_levels COMMAND bash -c "set -e; '$<TARGET_FILE:MakeTestVDB>' '${_lvl}.vdb' --blobs 2 --box 64 \
 --dense '${_lvl}_dense.mha' --pad 200 --align 8; \
@@ -141,7 +142,10 @@ for opt in '--pixel 0.4 --level 1' '--pixel 0.4 --level 2' '--pixel 0.4 --level 
 --json --output '${_lvl}_sparse.vti' > '${_lvl}.json'; \
 /usr/bin/python3 -c \"import json; d=json.load(open('${_lvl}.json')); s=d['sparse']; assert len(s['levels']) == d['level'] + 1, s; print(s['levels'])\"; \
 '$<TARGET_FILE:wsplat>' render '${_lvl}_dense.mha' --size 64 --direction 0.3,0.5,0.8 --skip-fraction 0 $opt \
---output '${_lvl}_dense.vti'; \
+--json --output '${_lvl}_dense.vti' > '${_lvl}_dense.json'; \
+/usr/bin/python3 -c \"import json; s=json.load(open('${_lvl}.json'))['truncation_error']; \
+d=json.load(open('${_lvl}_dense.json'))['truncation_error']; print('truncation: sparse', s, 'dense', d); \
+assert d > 1e-3 and abs(s - d) <= 1e-5 + 1e-4 * d\"; \
 /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_lvl}_dense.vti' '${_lvl}_sparse.vti' 1e-5; done; \
 rm -f '${_lvl}_dense.mha'; echo '1 passed'")
   set_tests_properties(CLI.sparse_levels PROPERTIES LABELS "cli;io" TIMEOUT 600 PASS_REGULAR_EXPRESSION "1 passed")

@@ -596,3 +596,58 @@ TEST(BrickPyramid, CoarseBricksRenderTheDenseLevel)
     }
   }
 }
+
+// The bricks' energy equals the dense SplineEnergy (restricted Gram matrices, another
+// implementation) of the zero-padded coefficients, and Pythagoras gives the level's error:
+// E_0 - 8 E_1 = |f_0 - f_1|^2, with f_1 expanded densely (pyramid::Expand3D) onto level 0.
+TEST(BrickPyramid, EnergiesGiveTheLevelsL2Error)
+{
+  const BlobSource src = TwoBlobs();
+  BrickOptions o;
+  o.BrickSize = 16;
+  o.ReduceTolerance = 1e-7;
+  const std::vector<CoefficientBrick> fine = BuildBricks(src.Samples(), o);
+  const std::vector<CoefficientBrick> coarse = ReduceBricks(fine, o);
+  const double e0 = BrickEnergy(fine, 3), e1 = BrickEnergy(coarse, 3);
+  // Dense references on a box padded by 2 (23 + 16 + 8) zeros (even start).
+  Index3 lo, hi;
+  BrickBox(fine, lo, hi);
+  const long long Q = 2 * (23 + 16 + 8);
+  pyramid::Dims n;
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] -= Q;
+    n[a] = static_cast<std::size_t>(hi[a] + Q - lo[a]);
+  }
+  const std::vector<double> c0 = Densify(fine, lo, n);
+  const pyramid::Domain domain = pyramid::Domain::Of(n, 3);
+  std::array<pyramid::AxisLattice, 3> lattice0;
+  for (int a = 0; a < 3; ++a)
+    lattice0[a] = { 0, n[a], 0 };
+  const double d0 = pyramid::SplineEnergy(c0, lattice0, domain, 3);
+  // Level 1 on the lattice of the dense domain's level 1 (First -1 or -2: lo / 2 + First + i).
+  pyramid::Level<double> l1;
+  std::array<pyramid::AxisLattice, 3> lattice1;
+  Index3 clo;
+  for (int a = 0; a < 3; ++a)
+  {
+    lattice1[a] = pyramid::LatticeOnDomain(3, 1, domain.Lo[a], domain.Hi[a]);
+    l1.Size[a] = lattice1[a].Count;
+    l1.First[a] = lattice1[a].First;
+    l1.Log2Step[a] = 1;
+    clo[a] = lo[a] / 2 + lattice1[a].First;
+  }
+  l1.Approximation = Densify(coarse, clo, l1.Size);
+  const double d1 = pyramid::SplineEnergy(l1.Approximation, lattice1, domain, 3);
+  std::vector<double> diff = pyramid::Expand3D(l1, lattice0, 3);
+  ASSERT_EQ(diff.size(), c0.size());
+  for (std::size_t i = 0; i < diff.size(); ++i)
+    diff[i] = c0[i] - diff[i];
+  const double dd = pyramid::SplineEnergy(diff, lattice0, domain, 3);
+  std::printf("energies: level 0 %.9g (dense %.9g), level 1 %.9g (dense %.9g); E0 - 8 E1 %.6g, |f0 - f1|^2 %.6g\n", e0,
+    d0, e1, d1, e0 - 8 * e1, dd);
+  EXPECT_NEAR(e0, d0, 1e-9 * d0);
+  EXPECT_NEAR(e1, d1, 1e-7 * d1);
+  EXPECT_NEAR(e0 - 8 * e1, dd, 1e-3 * dd);
+  EXPECT_GT(dd, 1e-5 * d0); // a difference well above the float floor (2e-5 of E_0 here)
+}

@@ -246,7 +246,8 @@ check "big-endian int16 file renders like the little-endian one" cmp -s "$T/le.v
 check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 --output "$T/flat.vti"
 
 check "--sparse needs a .vdb INPUT: exit 2" fails_with 2 "needs a .vdb" "$W" render phantom:blobs:16 --sparse --output "$T/x.png"
-check "--sparse renders level 0 only: exit 2" fails_with 2 "level 0 only" "$W" render "$T/none.vdb" --sparse --level 2 --output "$T/x.png"
+check "--sparse --level auto (the dense pyramid's model): exit 2" fails_with 2 "level auto" "$W" render "$T/none.vdb" --sparse --level auto --output "$T/x.png"
+check "--sparse renders levels 0 to 6: exit 2" fails_with 2 "levels 0 to 6" "$W" render "$T/none.vdb" --sparse --level 7 --output "$T/x.png"
 echo nope > "$T/bad.vdb"
 if [ "${WSPLAT_HAVE_OPENVDB:-1}" = 1 ]; then
   check "a .vdb that is not OpenVDB: clear error, exit 1" fails_with 1 'not an OpenVDB file' "$W" render "$T/bad.vdb" --output "$T/x.png"
