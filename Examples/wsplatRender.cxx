@@ -97,10 +97,11 @@ CommandLine RenderCommandLine()
     .Flag("--sparse",
       ".vdb INPUT: read only the 32^3 blocks around active voxels and build level-0\n"
       "coefficients in bricks near them, never the dense box; --level J > 0 reduces\n"
-      "the bricks J times on the unbounded lattice (the L2 projection; --level auto\n"
-      "is for dense inputs). The JSON adds \"sparse\": blocks, voxels, bricks,\n"
-      "coefficients, box_voxels and per level \"levels\"; under mpirun every rank\n"
-      "builds the bricks of --level J and splats 1/K of them");
+      "the bricks J times on the unbounded lattice (the L2 projection, J <= 6);\n"
+      "--level auto: the coarsest of levels 0-3 whose truncation error (Pythagoras on\n"
+      "the bricks' energies) meets --error-budget. The JSON adds \"sparse\": blocks,\n"
+      "voxels, bricks, coefficients, box_voxels and per level \"levels\"; under mpirun\n"
+      "every rank builds the bricks of the level and splats 1/K of them");
   return c;
 }
 
@@ -320,11 +321,6 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   }
   if (q.Sparse)
   {
-    if (q.AutoLevel)
-    {
-      Fail("wsplat render: --sparse renders the level you give (--level J, 0 <= J <= 6); --level auto "
-           "models the dense pyramid", 2);
-    }
     if (q.Level > 6)
     {
       Fail("wsplat render: --sparse renders levels 0 to 6 (--level " + c.Get("--level") + ")", 2);

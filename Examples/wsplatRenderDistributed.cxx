@@ -27,6 +27,7 @@
 #endif
 
 #include <algorithm>
+#include <iostream>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -510,6 +511,15 @@ RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderReque
   r.Image.assign(image.begin(), image.end());
   ApplySums(summed.Counts, summed.Worst, r);
   out.Predicted = std::sqrt(out.Truncation * out.Truncation + r.PredictedError * r.PredictedError);
+  if (q.AutoLevel)
+  {
+    out.BudgetMet = out.Predicted <= q.Budget ? 1 : 0;
+    if (out.BudgetMet == 0)
+    {
+      std::cerr << "wsplat: warning: sparse level " << r.Level << " (the coarsest whose truncation error meets --error-budget "
+                << q.Budget << ") predicts " << out.Predicted << " with its grid error (detail ratio 1: the sparse path forms no details)\n";
+    }
+  }
   sp["bricks"] = static_cast<Json::UInt64>(builtSum[0]);
   sp["coefficients"] = static_cast<Json::UInt64>(builtSum[1]);
   out.Extra["ranks"] = K;
@@ -517,7 +527,7 @@ RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderReque
   out.Times["reduce"] = JsonNumber(reduceSeconds);
   out.Times["total"] = JsonNumber(Since(tStart));
   std::ostringstream line;
-  line << "level " << q.Level << " (sparse: " << sp["blocks"].asUInt64() << " blocks, " << sp["bricks"].asUInt64() << " bricks on " << K
+  line << "level " << r.Level << " (sparse: " << sp["blocks"].asUInt64() << " blocks, " << sp["bricks"].asUInt64() << " bricks on " << K
        << " ranks), predicted error " << out.Predicted << ", reduce " << reduceSeconds << " s";
   out.Summary = line.str();
   return out;

@@ -17,6 +17,7 @@
 #endif
 
 #include <algorithm>
+#include <iostream>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -116,8 +117,9 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   bo.Degree = opt.SplatDegree;
   bo.Parallel = opt.Parallel;
   // Level 0 in parts (each rank its share); a coarse brick needs the fine bricks of every part,
-  // so coarse levels are reduced from all of level 0 and then shared.
-  if (share && q.Level == 0)
+  // so coarse levels (and --level auto) are reduced from all of level 0 and then shared.
+  const bool reduced = q.Level > 0 || q.AutoLevel;
+  if (share && !reduced)
   {
     bo.Part = share->Rank;
     bo.Parts = share->Ranks;
@@ -132,37 +134,70 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
     l["ghost"] = static_cast<Json::UInt64>(s.Ghost);
     levelStats.append(l);
   };
+  const bool talk = !q.Json && (!share || share->Rank == 0);
   // The level's relative L2 error against level 0, by Pythagoras from the bricks' energies.
-  double energy0 = 0, energyJ = 0;
+  double energy0 = 0;
+  auto truncationOf = [&](const std::vector<wsplat::CoefficientBrick>& b) {
+    const double e = b.empty() ? 0.0 : std::ldexp(wsplat::BrickEnergy(b, bo.Degree, bo.Parallel), 3 * b[0].Log2Step);
+    return energy0 > 0 ? std::sqrt(std::max(0.0, 1.0 - e / energy0)) : 0.0;
+  };
+  int level = q.Level;
   try
   {
     bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
     record(st);
-    if (q.Level > 0)
+    if (reduced)
     {
       energy0 = wsplat::BrickEnergy(bricks, bo.Degree, bo.Parallel);
     }
-    for (int j = 1; j <= q.Level; ++j)
+    if (q.AutoLevel)
     {
-      if (!q.Json && (!share || share->Rank == 0))
+      // The coarsest of levels 0-3 whose truncation error meets --error-budget (the error grows
+      // with the level: each is the projection of the finer one).
+      level = 0;
+      for (int j = 1; j <= 3; ++j)
       {
-        std::fprintf(stderr, "\rwsplat render: sparse level %d of %d (%zu bricks)", j, q.Level, bricks.size());
-        std::fflush(stderr);
+        if (talk)
+        {
+          std::fprintf(stderr, "\rwsplat render: sparse level %d of at most 3 (%zu bricks)", j, bricks.size());
+          std::fflush(stderr);
+        }
+        wsplat::BrickStats next;
+        std::vector<wsplat::CoefficientBrick> coarse = wsplat::ReduceBricks(bricks, bo, &next);
+        const double t = truncationOf(coarse);
+        if (t > q.Budget)
+        {
+          break;
+        }
+        record(next);
+        bricks = std::move(coarse);
+        level = j;
+        out.Truncation = t;
       }
-      wsplat::BrickStats reduced;
-      bricks = wsplat::ReduceBricks(std::move(bricks), bo, &reduced);
-      record(reduced);
     }
-    if (q.Level > 0 && !q.Json && (!share || share->Rank == 0))
+    else
+    {
+      for (int j = 1; j <= q.Level; ++j)
+      {
+        if (talk)
+        {
+          std::fprintf(stderr, "\rwsplat render: sparse level %d of %d (%zu bricks)", j, q.Level, bricks.size());
+          std::fflush(stderr);
+        }
+        wsplat::BrickStats next;
+        bricks = wsplat::ReduceBricks(std::move(bricks), bo, &next);
+        record(next);
+      }
+      if (q.Level > 0)
+      {
+        out.Truncation = truncationOf(bricks);
+      }
+    }
+    if (reduced && talk)
     {
       std::fprintf(stderr, "\n");
     }
-    if (q.Level > 0)
-    {
-      energyJ = std::ldexp(wsplat::BrickEnergy(bricks, bo.Degree, bo.Parallel), 3 * q.Level);
-      out.Truncation = energy0 > 0 ? std::sqrt(std::max(0.0, 1.0 - energyJ / energy0)) : 0.0;
-    }
-    if (share && q.Level > 0)
+    if (share && reduced)
     {
       bricks = wsplat::PartOfBricks(std::move(bricks), share->Rank, share->Ranks);
     }
@@ -172,7 +207,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
     Fail(std::string("wsplat render: ") + e.what());
   }
   out.Times["pyramid"] = Since(tBricks);
-  out.Levels = q.Level + 1;
+  out.Levels = level + 1;
   // The screen fits the blocks' bounding box, as the dense path fits the active box.
   const wsplat::SparseSamples box = samples.Samples();
   wsplat::VolumeGeometry fit = samples.GetGeometry();
@@ -204,13 +239,14 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   out.Times["summary"] = Since(tSummary);
   out.Times["model"] = 0.0;
   opt.LevelError = out.Truncation; // the automatic skip's budget, as on the dense path
+  opt.SkipBudget = q.AutoLevel ? q.Budget : 0.0;
   wsplat::SplatRenderer renderer;
   try
   {
     if (!bricks.empty())
     {
       out.Result = renderer.Render(
-        wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), q.Level, samples.GetGeometry(), out.Screen, opt);
+        wsplat::BrickBlocks(bricks, summarize ? &lines : nullptr), level, samples.GetGeometry(), out.Screen, opt);
     }
     else
     {
@@ -220,7 +256,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
       out.Result.Image.assign(static_cast<std::size_t>(out.Screen.Width) * out.Screen.Height, 0.0f);
       out.Result.Step = opt.Step;
       out.Result.GridDegree = opt.GridDegree;
-      out.Result.Level = q.Level;
+      out.Result.Level = level;
     }
   }
   catch (const std::exception& e)
@@ -229,6 +265,15 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   }
   // As the dense path predicts (with a detail ratio of 1: the details are not formed here).
   out.Predicted = std::sqrt(out.Truncation * out.Truncation + out.Result.PredictedError * out.Result.PredictedError);
+  if (q.AutoLevel)
+  {
+    out.BudgetMet = out.Predicted <= q.Budget ? 1 : 0;
+    if (!share && out.BudgetMet == 0)
+    {
+      std::cerr << "wsplat: warning: sparse level " << level << " (the coarsest whose truncation error meets --error-budget "
+                << q.Budget << ") predicts " << out.Predicted << " with its grid error (detail ratio 1: the sparse path forms no details)\n";
+    }
+  }
   Json::Value& s = out.Extra["sparse"];
   s["blocks"] = static_cast<Json::UInt64>(samples.GetNumberOfBlocks());
   s["voxels"] = static_cast<Json::UInt64>(samples.GetNumberOfSamples());
@@ -244,11 +289,11 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   s["levels"] = levelStats;
   s["box_voxels"] = JsonNumber(static_cast<double>(boxSize[0]) * boxSize[1] * boxSize[2]);
   std::ostringstream line;
-  line << "level " << q.Level << " (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "
+  line << "level " << level << " (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "
        << st.Candidates;
-  if (q.Level > 0)
+  if (level > 0)
   {
-    line << ", " << bricks.size() << " at level " << q.Level;
+    line << ", " << bricks.size() << " at level " << level;
   }
   line << "), predicted error " << out.Predicted << ", frame "
        << out.Result.TablesSeconds + out.Result.SplatSeconds + out.Result.FiltersSeconds << " s (bricks "

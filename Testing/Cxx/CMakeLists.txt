@@ -132,7 +132,9 @@ if(TARGET WaveletSplat::IOOpenVDB)
   # the dense path's level J of the same samples, zero-padded so far (200 voxels) that the dense
   # domain's faces do not reach them and aligned so that both levels share their nodes (the box
   # starts at a multiple of 8). No skip, so that both splat every coefficient. The level's
-  # truncation error (Pythagoras on the bricks' energies) equals the dense pyramid's (its details).
+  # truncation error (Pythagoras on the bricks' energies) equals the dense pyramid's (its details),
+  # and --level auto picks the coarsest level whose truncation error meets the budget
+  # (truncation 0.0046, 0.166, 0.652 at levels 1-3 here).
   set(_lvl "${CMAKE_BINARY_DIR}/Testing/Temporary/sparse_levels")
   add_test(NAME CLI.sparse_levels COMMAND bash -c "set -e; '$<TARGET_FILE:MakeTestVDB>' '${_lvl}.vdb' --blobs 2 --box 64 \
 --dense '${_lvl}_dense.mha' --pad 200 --align 8; \
@@ -147,7 +149,12 @@ for opt in '--pixel 0.4 --level 1' '--pixel 0.4 --level 2' '--pixel 0.4 --level 
 d=json.load(open('${_lvl}_dense.json'))['truncation_error']; print('truncation: sparse', s, 'dense', d); \
 assert d > 1e-3 and abs(s - d) <= 1e-5 + 1e-4 * d\"; \
 /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_lvl}_dense.vti' '${_lvl}_sparse.vti' 1e-5; done; \
-rm -f '${_lvl}_dense.mha'; echo '1 passed'")
+rm -f '${_lvl}_dense.mha'; \
+for b in '0.01 1' '0.2 2' '0.7 3'; do set -- $b; \
+'$<TARGET_FILE:wsplat>' render '${_lvl}.vdb' --sparse --size 64 --direction 0.3,0.5,0.8 --level auto --error-budget $1 \
+--json --output '${_lvl}_sparse.vti' > '${_lvl}.json'; \
+/usr/bin/python3 -c \"import json; d=json.load(open('${_lvl}.json')); print('budget', $1, 'level', d['level'], d['truncation_error']); \
+assert d['level'] == $2 and d['truncation_error'] <= $1 and 'budget_met' in d, d\"; done; echo '1 passed'")
   set_tests_properties(CLI.sparse_levels PROPERTIES LABELS "cli;io" TIMEOUT 600 PASS_REGULAR_EXPRESSION "1 passed")
 else()
   wsplat_skipped_test(OpenVDBReader "built with WSPLAT_OPENVDB=OFF")
@@ -204,7 +211,8 @@ if(WSPLAT_MPIRUN AND WSPLAT_HAVE_MPI)
     set(_mpirun "'${WSPLAT_MPIRUN}' --allow-run-as-root --oversubscribe")
     add_test(NAME MPI.sparse COMMAND bash -c "set -e; '$<TARGET_FILE:MakeTestVDB>' '${_svdb}.vdb' --blobs 3 --box 300; \
 for opt in '--angles 0.3,0.5' '--angles 0.3,0.5 --skip-below 1e-3' '--direction 0.2,0.3,0.93 --camera-distance 400' \
-  '--angles 0.3,0.5 --level 2' '--direction 0.2,0.3,0.93 --camera-distance 400 --level 1'; do \
+  '--angles 0.3,0.5 --level 2' '--direction 0.2,0.3,0.93 --camera-distance 400 --level 1' \
+  '--angles 0.3,0.5 --level auto --error-budget 0.3'; do \
 '$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 $opt --output '${_svdb}_1.vti'; \
 for np in 2 3; do timeout 120 ${_mpirun} -np $np '$<TARGET_FILE:wsplat>' render '${_svdb}.vdb' --sparse --size 96 $opt --json --output '${_svdb}_n.vti' > '${_svdb}.json'; \
 /usr/bin/python3 -c \"import json; d=json.load(open('${_svdb}.json')); assert d['ranks'] == $np, d\"; \

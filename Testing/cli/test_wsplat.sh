@@ -246,7 +246,6 @@ check "big-endian int16 file renders like the little-endian one" cmp -s "$T/le.v
 check "2D image renders as a single slice" "$W" render "$T/flat.mha" --size 16 --output "$T/flat.vti"
 
 check "--sparse needs a .vdb INPUT: exit 2" fails_with 2 "needs a .vdb" "$W" render phantom:blobs:16 --sparse --output "$T/x.png"
-check "--sparse --level auto (the dense pyramid's model): exit 2" fails_with 2 "level auto" "$W" render "$T/none.vdb" --sparse --level auto --output "$T/x.png"
 check "--sparse renders levels 0 to 6: exit 2" fails_with 2 "levels 0 to 6" "$W" render "$T/none.vdb" --sparse --level 7 --output "$T/x.png"
 echo nope > "$T/bad.vdb"
 if [ "${WSPLAT_HAVE_OPENVDB:-1}" = 1 ]; then
