@@ -58,8 +58,9 @@
  * level 0 when a frame first needs them and kept with the input. Levels follow the dense rules:
  * RequestedLevel (at most 6) when still, raised by FootprintLevel; while interacting
  * InteractiveLevel, or (-1) the finest of levels 0-3 whose measured cost fits the frame time (a
- * level-0 interactive frame also skips |c| <= 1e-4 max|c|, as before). ErrorBudget models the
- * dense pyramid and does not apply here. The blocks render in one process (in a parallel
+ * level-0 interactive frame also skips |c| <= 1e-4 max|c|, as before). With ErrorBudget (or
+ * InteractiveErrorBudget while dragging) the coarsest of levels 0-3 whose truncation error
+ * (Pythagoras on the bricks' energies) meets it; the grid's error is not modelled for bricks. The blocks render in one process (in a parallel
  * pipeline the lowest process holding blocks renders them all, the others add zero images).
  *
  * Parallel pipelines (pvbatch/pvserver style): with a controller of more than one process

@@ -436,7 +436,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   {
     level = std::min(this->InteractiveLevel, finest);
   }
-  else if (interactive && this->InteractiveAdjustLevel)
+  else if (interactive && this->InteractiveAdjustLevel && !(this->InteractiveErrorBudget > 0))
   {
     double budget = vol->GetAllocatedRenderTime();
     if (!(budget > 0) || budget > 1e9)
@@ -458,23 +458,54 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
     }
     level = chosen;
   }
-  while (static_cast<int>(I.BrickLevels.size()) <= level)
+  // Levels are reduced from the finer ones when a frame first needs them.
+  auto buildTo = [&](int j) {
+    while (static_cast<int>(I.BrickLevels.size()) <= j)
+    {
+      wsplat::BrickOptions bo;
+      bo.Degree = this->SplineDegree;
+      bo.Parallel = wsplat::SMPParallelFor();
+      Internals::BrickLevel coarse;
+      try
+      {
+        coarse.Bricks = wsplat::ReduceBricks(I.BrickLevels.back().Bricks, bo);
+      }
+      catch (const std::exception& e)
+      {
+        vtkErrorMacro("Cannot reduce the coefficient bricks to level " << I.BrickLevels.size() << ": " << e.what());
+        return false;
+      }
+      Internals::FinishBrickLevel(coarse, this->SplineDegree);
+      I.BrickLevels.push_back(std::move(coarse));
+    }
+    return true;
+  };
+  auto truncationOf = [&](int j) {
+    const double e0 = I.BrickLevels[0].Energy;
+    return j > 0 && e0 > 0 ? std::sqrt(std::max(0.0, 1.0 - I.BrickLevels[j].Energy / e0)) : 0.0;
+  };
+  // An error budget (still or interactive): the coarsest of levels 0-3 whose truncation error
+  // meets it (the grid's error is not modelled for bricks).
+  const double errorBudget = interactive && this->InteractiveAdjustLevel ? this->InteractiveErrorBudget : this->ErrorBudget;
+  if (errorBudget > 0)
   {
-    wsplat::BrickOptions bo;
-    bo.Degree = this->SplineDegree;
-    bo.Parallel = wsplat::SMPParallelFor();
-    Internals::BrickLevel coarse;
-    try
+    level = 0;
+    for (int j = 1; j <= coarsestInteractive; ++j)
     {
-      coarse.Bricks = wsplat::ReduceBricks(I.BrickLevels.back().Bricks, bo);
+      if (!buildTo(j))
+      {
+        return false;
+      }
+      if (truncationOf(j) > errorBudget)
+      {
+        break;
+      }
+      level = j;
     }
-    catch (const std::exception& e)
-    {
-      vtkErrorMacro("Cannot reduce the coefficient bricks to level " << I.BrickLevels.size() << ": " << e.what());
-      return false;
-    }
-    Internals::FinishBrickLevel(coarse, this->SplineDegree);
-    I.BrickLevels.push_back(std::move(coarse));
+  }
+  if (!buildTo(level))
+  {
+    return false;
   }
   const Internals::BrickLevel& bricks = I.BrickLevels[level];
   if (bricks.Views.empty())
@@ -490,8 +521,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   opt.SkipFraction = this->SkipFraction;
   // The level's relative L2 error against level 0 (Pythagoras on the bricks' energies), which the
   // automatic skip's budget and the predicted error include, as on the dense path.
-  const double e0 = I.BrickLevels[0].Energy;
-  const double truncation = level > 0 && e0 > 0 ? std::sqrt(std::max(0.0, 1.0 - bricks.Energy / e0)) : 0.0;
+  const double truncation = truncationOf(level);
   opt.LevelError = truncation;
   const std::vector<double> key = FrameKey(level, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;

@@ -733,6 +733,21 @@ int main(int argc, char* argv[])
     volume->SetMapper(mapper);
     mapper->SetInteractiveLevel(-1);
     win->SetDesiredUpdateRate(0.0001);
+    // A still frame's error budget: the coarsest level whose truncation error meets it.
+    volume->SetMapper(sparse);
+    int chosen[2];
+    const double budgets[2] = { 1e-9, 0.99 };
+    for (int k = 0; k < 2; ++k)
+    {
+      sparse->SetErrorBudget(budgets[k]);
+      win->Render();
+      chosen[k] = sparse->GetLastLevel();
+    }
+    std::printf("error budget 1e-9: level %d; 0.99: level %d (predicted %.3g)\n", chosen[0], chosen[1],
+      sparse->GetLastPredictedError());
+    Check(chosen[0] == 0 && chosen[1] == 3, "the blocks' error budget picks level 0 (1e-9) and level 3 (0.99)");
+    sparse->SetErrorBudget(0.0);
+    volume->SetMapper(mapper);
   }
   else if (scene == "actor")
   {
