@@ -103,10 +103,9 @@ sys.exit(0 if a['pyramid_points'] == b['pyramid_points'] > 0 else 1)"; then
     cp "$T/${name}_1_moving.vti" "$T/${name}_${np}_reduced.vti"
     check "$name interactive at image reduction 2, $np ranks against 1" "$T/${name}_1_moving" "$T/${name}_${np}_reduced" 1.0 0.9
   done
-  # The interactive frame is another level (not the still image again); image blocks have level
-  # 0 only (they skip more while interacting).
+  # The interactive frame is another level (not the still image again); image blocks too (their
+  # bricks reduced to level 2).
   moving=2
-  [ "$name" = fog_sparse ] && moving=0
   if /usr/bin/python3 -c "
 import json, sys
 a = json.load(open('$T/${name}_1.json')); b = json.load(open('$T/${name}_3.json'))
