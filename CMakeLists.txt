@@ -137,6 +137,11 @@ if(WSPLAT_WRAP_PYTHON)
       "# NumPy entry points (no render window): xray(), Pyramid.\n"
       "try:\n    from .xray import xray, Pyramid\nexcept ImportError:  # numpy missing\n    pass\n")
     configure_file("${CMAKE_SOURCE_DIR}/Wrapping/Python/xray.py" "${CMAKE_BINARY_DIR}/python/waveletsplat/xray.py" COPYONLY)
+    # waveletsplat._unlocked: Update() with the GIL released (VTK 9.1's wrapping holds it).
+    add_library(wsplat_unlocked MODULE Wrapping/Python/wsplatUnlocked.cxx)
+    target_link_libraries(wsplat_unlocked PRIVATE VTK::WrappingPythonCore VTK::CommonExecutionModel VTK::Python)
+    set_target_properties(wsplat_unlocked PROPERTIES PREFIX "" OUTPUT_NAME "_unlocked"
+      LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/waveletsplat")
     set(WSPLAT_PYTHON_PATH "${CMAKE_BINARY_DIR}/python")
   else()
     message(STATUS "VTK Python wrapping not available: waveletsplat Python package skipped")

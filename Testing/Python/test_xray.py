@@ -1,7 +1,8 @@
 """waveletsplat.xray and waveletsplat.Pyramid (issue 27): the NumPy X-ray equals `wsplat render`'s
 image of the same volume (parallel, oblique, cone beam, level 2, a grid step, a pixel size,
 anisotropic spacing and an origin), a Gaussian blob's equals its closed form, a Pyramid renders
-many poses from one build, and bad input raises. No display is used.
+many poses from one build, bad input raises, and another Python thread runs while an X-ray is
+computed (the GIL is released). No display is used.
 
 Usage: PYTHONPATH=build/python /usr/bin/python3 test_xray.py path/to/wsplat TMPDIR
 """
@@ -110,4 +111,33 @@ try:
 except RuntimeError as err:
     assert 'does not exist' in str(err), err
 print('bad input raises')
+
+# The GIL is released while the X-ray is computed: a busy Python thread keeps running meanwhile.
+# With the GIL held (VTK 9.1's own Update) it stands still for each C++ call: its longest pause
+# measured 160-220 ms here against 7-9 ms with the release.
+import threading
+import time
+import waveletsplat._unlocked  # noqa: F401  (the extension is built, not the fallback)
+def longest_pause(event):
+    pause, last = 0.0, time.perf_counter()
+    while not event.is_set():
+        now = time.perf_counter()
+        pause = max(pause, now - last)
+        last = now
+    return pause
+done = threading.Event()
+big2 = np.random.default_rng(4).random((160, 160, 160), dtype=np.float32)
+def work():
+    p3 = waveletsplat.Pyramid(big2, (1, 1, 1))
+    p3.xray((0.3, 0.4, 0.87), (0, 1, 0), 1024, 0.0)  # the pyramid build and one X-ray, in C++
+    done.set()
+worker = threading.Thread(target=work)
+t0 = time.perf_counter()
+worker.start()
+pause = longest_pause(done)
+elapsed = time.perf_counter() - t0
+worker.join()
+print('while a pyramid and an X-ray were built in another thread (%.2f s), this thread paused %.1f ms at most'
+      % (elapsed, 1e3 * pause))
+assert pause < 0.08 and elapsed > 0.1, (pause, elapsed)
 print('xray checks passed')

@@ -13,14 +13,22 @@ the cone beam from centre - D t with the full view angle (degrees). The result i
 `[row, col]`, row = screen y, col = screen x: the line integrals in world units, equal to the
 image `wsplat render` writes for the same volume and options (to float rounding).
 
-The work runs in C++ (vtkWaveletSplatProjector) on vtkSMPTools threads; VTK 9.1's wrapping keeps
-the GIL during the call. The exact adjoint (xray_adjoint) is not implemented yet.
+The work runs in C++ (vtkWaveletSplatProjector) on vtkSMPTools threads, with the GIL released
+(waveletsplat._unlocked; VTK 9.1's own wrapping would hold it): other Python threads run while an
+X-ray is computed. A Pyramid must not be used from two threads at once; give each thread its own.
+The exact adjoint (xray_adjoint) is not implemented yet.
 """
 import numpy as np
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonDataModel import vtkImageData
 
 from .WaveletSplat import vtkWaveletSplatProjector
+
+try:
+    from ._unlocked import update as _update  # Update() with the GIL released
+except ImportError:  # a build without the extension: VTK's wrapping, which holds the GIL
+    def _update(algorithm):
+        algorithm.Update()
 
 
 class _Errors:
@@ -91,7 +99,7 @@ class Pyramid:
         p.SetCameraDistance(float(camera_distance or 0.0))
         p.SetViewAngle(float(view_angle))
         p.Modified()
-        p.Update()
+        _update(p)
         self._errors.check()
         out = p.GetOutput()
         nx, ny, _ = out.GetDimensions()
