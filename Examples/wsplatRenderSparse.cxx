@@ -71,6 +71,118 @@ wsplat::RenderOptions::SkipScene WholeVolumeSkip(const RankShare& share, const s
   scene.Obliquity = high[1];
   return scene;
 }
+
+/// The bricks of the level --sparse renders (--level J, or auto's choice by the truncation
+/// error), this rank's share under mpirun, with what each level built.
+struct SparseLevel
+{
+  std::vector<wsplat::CoefficientBrick> Bricks;
+  wsplat::BrickStats Level0;
+  Json::Value Levels{ Json::arrayValue }; ///< bricks, coefficients and ghost per level built
+  int Level = 0;
+  double Truncation = 0; ///< the level's relative L2 error against level 0
+};
+
+SparseLevel BuildSparseLevel(const RenderRequest& q, const wsplat::ImageBlockSamples& samples, const RankShare* share,
+  const wsplat::RenderOptions& opt)
+{
+  wsplat::BrickOptions bo;
+  bo.Degree = opt.SplatDegree;
+  bo.Parallel = opt.Parallel;
+  // Level 0 in parts (each rank its share); a coarse brick needs the fine bricks of every part,
+  // so coarse levels (and --level auto) are reduced from all of level 0 and then shared.
+  const bool reduced = q.Level > 0 || q.AutoLevel;
+  if (share && !reduced)
+  {
+    bo.Part = share->Rank;
+    bo.Parts = share->Ranks;
+  }
+  SparseLevel built;
+  wsplat::BrickStats& st = built.Level0;
+  std::vector<wsplat::CoefficientBrick>& bricks = built.Bricks;
+  Json::Value& levelStats = built.Levels;
+  auto record = [&](const wsplat::BrickStats& s) {
+    Json::Value l;
+    l["bricks"] = static_cast<Json::UInt64>(s.Built);
+    l["coefficients"] = static_cast<Json::UInt64>(s.Coefficients);
+    l["ghost"] = static_cast<Json::UInt64>(s.Ghost);
+    levelStats.append(l);
+  };
+  const bool talk = !q.Json && (!share || share->Rank == 0);
+  // The level's relative L2 error against level 0, by Pythagoras from the bricks' energies.
+  double energy0 = 0;
+  auto truncationOf = [&](const std::vector<wsplat::CoefficientBrick>& b) {
+    const double e = b.empty() ? 0.0 : std::ldexp(wsplat::BrickEnergy(b, bo.Degree, bo.Parallel), 3 * b[0].Log2Step);
+    return energy0 > 0 ? std::sqrt(std::max(0.0, 1.0 - e / energy0)) : 0.0;
+  };
+  int& level = built.Level;
+  level = q.Level;
+  try
+  {
+    bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
+    record(st);
+    if (reduced)
+    {
+      energy0 = wsplat::BrickEnergy(bricks, bo.Degree, bo.Parallel);
+    }
+    if (q.AutoLevel)
+    {
+      // The coarsest of levels 0-3 whose truncation error meets --error-budget (the error grows
+      // with the level: each is the projection of the finer one).
+      level = 0;
+      for (int j = 1; j <= 3; ++j)
+      {
+        if (talk)
+        {
+          std::fprintf(stderr, "\rwsplat render: sparse level %d of at most 3 (%zu bricks)", j, bricks.size());
+          std::fflush(stderr);
+        }
+        wsplat::BrickStats next;
+        std::vector<wsplat::CoefficientBrick> coarse = wsplat::ReduceBricks(bricks, bo, &next);
+        const double t = truncationOf(coarse);
+        if (t > q.Budget)
+        {
+          break;
+        }
+        record(next);
+        bricks = std::move(coarse);
+        level = j;
+        built.Truncation = t;
+      }
+    }
+    else
+    {
+      for (int j = 1; j <= q.Level; ++j)
+      {
+        if (talk)
+        {
+          std::fprintf(stderr, "\rwsplat render: sparse level %d of %d (%zu bricks)", j, q.Level, bricks.size());
+          std::fflush(stderr);
+        }
+        wsplat::BrickStats next;
+        bricks = wsplat::ReduceBricks(std::move(bricks), bo, &next);
+        record(next);
+      }
+      if (q.Level > 0)
+      {
+        built.Truncation = truncationOf(bricks);
+      }
+    }
+    if (reduced && talk)
+    {
+      std::fprintf(stderr, "\n");
+    }
+    if (share && reduced)
+    {
+      bricks = wsplat::PartOfBricks(std::move(bricks), share->Rank, share->Ranks);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what());
+  }
+  return built;
+}
 } // namespace
 #endif
 
@@ -113,99 +225,11 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
     Fail("'" + q.Input + "': " + error);
   }
   const auto tBricks = Clock::now();
-  wsplat::BrickOptions bo;
-  bo.Degree = opt.SplatDegree;
-  bo.Parallel = opt.Parallel;
-  // Level 0 in parts (each rank its share); a coarse brick needs the fine bricks of every part,
-  // so coarse levels (and --level auto) are reduced from all of level 0 and then shared.
-  const bool reduced = q.Level > 0 || q.AutoLevel;
-  if (share && !reduced)
-  {
-    bo.Part = share->Rank;
-    bo.Parts = share->Ranks;
-  }
-  wsplat::BrickStats st;
-  std::vector<wsplat::CoefficientBrick> bricks;
-  Json::Value levelStats(Json::arrayValue);
-  auto record = [&](const wsplat::BrickStats& s) {
-    Json::Value l;
-    l["bricks"] = static_cast<Json::UInt64>(s.Built);
-    l["coefficients"] = static_cast<Json::UInt64>(s.Coefficients);
-    l["ghost"] = static_cast<Json::UInt64>(s.Ghost);
-    levelStats.append(l);
-  };
-  const bool talk = !q.Json && (!share || share->Rank == 0);
-  // The level's relative L2 error against level 0, by Pythagoras from the bricks' energies.
-  double energy0 = 0;
-  auto truncationOf = [&](const std::vector<wsplat::CoefficientBrick>& b) {
-    const double e = b.empty() ? 0.0 : std::ldexp(wsplat::BrickEnergy(b, bo.Degree, bo.Parallel), 3 * b[0].Log2Step);
-    return energy0 > 0 ? std::sqrt(std::max(0.0, 1.0 - e / energy0)) : 0.0;
-  };
-  int level = q.Level;
-  try
-  {
-    bricks = wsplat::BuildBricks(samples.Samples(), bo, &st);
-    record(st);
-    if (reduced)
-    {
-      energy0 = wsplat::BrickEnergy(bricks, bo.Degree, bo.Parallel);
-    }
-    if (q.AutoLevel)
-    {
-      // The coarsest of levels 0-3 whose truncation error meets --error-budget (the error grows
-      // with the level: each is the projection of the finer one).
-      level = 0;
-      for (int j = 1; j <= 3; ++j)
-      {
-        if (talk)
-        {
-          std::fprintf(stderr, "\rwsplat render: sparse level %d of at most 3 (%zu bricks)", j, bricks.size());
-          std::fflush(stderr);
-        }
-        wsplat::BrickStats next;
-        std::vector<wsplat::CoefficientBrick> coarse = wsplat::ReduceBricks(bricks, bo, &next);
-        const double t = truncationOf(coarse);
-        if (t > q.Budget)
-        {
-          break;
-        }
-        record(next);
-        bricks = std::move(coarse);
-        level = j;
-        out.Truncation = t;
-      }
-    }
-    else
-    {
-      for (int j = 1; j <= q.Level; ++j)
-      {
-        if (talk)
-        {
-          std::fprintf(stderr, "\rwsplat render: sparse level %d of %d (%zu bricks)", j, q.Level, bricks.size());
-          std::fflush(stderr);
-        }
-        wsplat::BrickStats next;
-        bricks = wsplat::ReduceBricks(std::move(bricks), bo, &next);
-        record(next);
-      }
-      if (q.Level > 0)
-      {
-        out.Truncation = truncationOf(bricks);
-      }
-    }
-    if (reduced && talk)
-    {
-      std::fprintf(stderr, "\n");
-    }
-    if (share && reduced)
-    {
-      bricks = wsplat::PartOfBricks(std::move(bricks), share->Rank, share->Ranks);
-    }
-  }
-  catch (const std::exception& e)
-  {
-    Fail(std::string("wsplat render: ") + e.what());
-  }
+  SparseLevel built = BuildSparseLevel(q, samples, share, opt);
+  std::vector<wsplat::CoefficientBrick> bricks = std::move(built.Bricks);
+  const wsplat::BrickStats& st = built.Level0;
+  const int level = built.Level;
+  out.Truncation = built.Truncation;
   out.Times["pyramid"] = Since(tBricks);
   out.Levels = level + 1;
   // The screen fits the blocks' bounding box, as the dense path fits the active box.
@@ -286,7 +310,7 @@ RenderOutcome RenderSparse(const RenderRequest& q, const RankShare* share)
   s["brick_candidates"] = static_cast<Json::UInt64>(st.Candidates);
   s["coefficients"] = static_cast<Json::UInt64>(coefficients);
   s["ghost"] = static_cast<Json::UInt64>(st.Ghost);
-  s["levels"] = levelStats;
+  s["levels"] = built.Levels;
   s["box_voxels"] = JsonNumber(static_cast<double>(boxSize[0]) * boxSize[1] * boxSize[2]);
   std::ostringstream line;
   line << "level " << level << " (sparse: " << samples.GetNumberOfBlocks() << " blocks, " << st.Built << " bricks of "

@@ -371,6 +371,137 @@ void vtkWaveletSplatVolumeMapper::Internals::FinishBrickLevel(BrickLevel& level,
     : std::ldexp(wsplat::BrickEnergy(level.Bricks, degree, wsplat::SMPParallelFor()), 3 * level.Bricks[0].Log2Step);
 }
 
+bool vtkWaveletSplatVolumeMapper::Internals::UpdateBrickLevel0(vtkWaveletSplatVolumeMapper* self, vtkCompositeDataSet* blocks)
+{
+  if (this->BricksInput == blocks && this->BricksTime == blocks->GetMTime() && this->BricksDegree == self->SplineDegree)
+  {
+    return true;
+  }
+  // Level-0 coefficients near the blocks' samples, in bricks (wsplatBricks.h), once per input.
+  this->BrickLevels.clear();
+  this->BricksInput = nullptr;
+  std::string error;
+  if (!this->BlockSamples.Set(blocks, error))
+  {
+    vtkErrorWithObjectMacro(self, "Cannot render the image blocks: " << error << ".");
+    return false;
+  }
+  wsplat::BrickOptions bo;
+  bo.Degree = self->SplineDegree;
+  bo.Parallel = wsplat::SMPParallelFor();
+  BrickLevel level0;
+  try
+  {
+    level0.Bricks = wsplat::BuildBricks(this->BlockSamples.Samples(), bo, &this->BrickInfo);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, "Cannot build the coefficient bricks: " << e.what());
+    return false;
+  }
+  FinishBrickLevel(level0, self->SplineDegree);
+  this->BrickLevels.push_back(std::move(level0));
+  this->BricksInput = blocks;
+  this->BricksTime = blocks->GetMTime();
+  this->BricksDegree = self->SplineDegree;
+  this->LastKey.clear();
+  return true;
+}
+
+bool vtkWaveletSplatVolumeMapper::Internals::BuildBrickLevels(vtkWaveletSplatVolumeMapper* self, int level)
+{
+  // Levels are reduced from the finer ones when a frame first needs them.
+  while (static_cast<int>(this->BrickLevels.size()) <= level)
+  {
+    wsplat::BrickOptions bo;
+    bo.Degree = self->SplineDegree;
+    bo.Parallel = wsplat::SMPParallelFor();
+    BrickLevel coarse;
+    try
+    {
+      coarse.Bricks = wsplat::ReduceBricks(this->BrickLevels.back().Bricks, bo);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorWithObjectMacro(
+        self, "Cannot reduce the coefficient bricks to level " << this->BrickLevels.size() << ": " << e.what());
+      return false;
+    }
+    FinishBrickLevel(coarse, self->SplineDegree);
+    this->BrickLevels.push_back(std::move(coarse));
+  }
+  return true;
+}
+
+double vtkWaveletSplatVolumeMapper::Internals::BrickTruncation(int level) const
+{
+  // Pythagoras: each level is the orthogonal projection of the finer one.
+  const double e0 = this->BrickLevels[0].Energy;
+  return level > 0 && e0 > 0 ? std::sqrt(std::max(0.0, 1.0 - this->BrickLevels[level].Energy / e0)) : 0.0;
+}
+
+int vtkWaveletSplatVolumeMapper::Internals::ChooseBlocksLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol,
+  const wsplat::Screen& screen, const wsplat::VolumeGeometry& geom, bool interactive, double desired)
+{
+  // The level, by the dense path's rules (ChooseLevel), with the truncation error for a budget;
+  // the levels it needs are built. -1 when one fails.
+  const int finest = 6, coarsestInteractive = 3;
+  int level = std::min(self->RequestedLevel, finest);
+  if (self->FootprintLevel)
+  {
+    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
+    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    level = std::max(level, std::min(footprint, coarsestInteractive));
+  }
+  if (interactive && self->InteractiveAdjustLevel && self->InteractiveLevel >= 0)
+  {
+    level = std::min(self->InteractiveLevel, finest);
+  }
+  else if (interactive && self->InteractiveAdjustLevel && !(self->InteractiveErrorBudget > 0))
+  {
+    double budget = vol->GetAllocatedRenderTime();
+    if (!(budget > 0) || budget > 1e9)
+    {
+      budget = 1.0 / desired;
+    }
+    // Levels not built yet: the coefficients of level 0 over 8 per REDUCE.
+    int chosen = std::max(level, coarsestInteractive);
+    for (int j = level; j <= coarsestInteractive; ++j)
+    {
+      const double count = j < static_cast<int>(this->BrickLevels.size())
+        ? static_cast<double>(this->BrickLevels[j].Coefficients)
+        : static_cast<double>(this->BrickLevels[0].Coefficients) / std::ldexp(1.0, 3 * j);
+      if (this->FixedSeconds + count * this->SecondsPerSplat <= budget)
+      {
+        chosen = j;
+        break;
+      }
+    }
+    level = chosen;
+  }
+  // An error budget (still or interactive): the coarsest of levels 0-3 whose truncation error
+  // meets it (the grid's error is not modelled for bricks).
+  const double errorBudget = interactive && self->InteractiveAdjustLevel ? self->InteractiveErrorBudget : self->ErrorBudget;
+  if (errorBudget > 0)
+  {
+    level = 0;
+    for (int j = 1; j <= coarsestInteractive; ++j)
+    {
+      if (!this->BuildBrickLevels(self, j))
+      {
+        return -1;
+      }
+      if (this->BrickTruncation(j) > errorBudget)
+      {
+        break;
+      }
+      level = j;
+    }
+  }
+  return this->BuildBrickLevels(self, level) ? level : -1;
+}
+
 bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks)
 {
   Internals& I = *this->Internal;
@@ -378,36 +509,9 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   {
     vtkWarningMacro("PreClassify is not applied to image-block input; rendering the plain line integral.");
   }
-  if (I.BricksInput != blocks || I.BricksTime != blocks->GetMTime() || I.BricksDegree != this->SplineDegree)
+  if (!I.UpdateBrickLevel0(this, blocks))
   {
-    // Level-0 coefficients near the blocks' samples, in bricks (wsplatBricks.h), once per input.
-    I.BrickLevels.clear();
-    I.BricksInput = nullptr;
-    std::string error;
-    if (!I.BlockSamples.Set(blocks, error))
-    {
-      vtkErrorMacro("Cannot render the image blocks: " << error << ".");
-      return false;
-    }
-    wsplat::BrickOptions bo;
-    bo.Degree = this->SplineDegree;
-    bo.Parallel = wsplat::SMPParallelFor();
-    Internals::BrickLevel level0;
-    try
-    {
-      level0.Bricks = wsplat::BuildBricks(I.BlockSamples.Samples(), bo, &I.BrickInfo);
-    }
-    catch (const std::exception& e)
-    {
-      vtkErrorMacro("Cannot build the coefficient bricks: " << e.what());
-      return false;
-    }
-    Internals::FinishBrickLevel(level0, this->SplineDegree);
-    I.BrickLevels.push_back(std::move(level0));
-    I.BricksInput = blocks;
-    I.BricksTime = blocks->GetMTime();
-    I.BricksDegree = this->SplineDegree;
-    I.LastKey.clear();
+    return false;
   }
   if (I.BrickLevels.empty() || I.BrickLevels[0].Views.empty())
   {
@@ -422,88 +526,8 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   vtkRenderWindow* win = ren->GetRenderWindow();
   const double desired = win ? win->GetDesiredUpdateRate() : 0.0;
   const bool interactive = desired >= this->InteractiveUpdateRate;
-  // The level, by the dense path's rules (ChooseLevel) without its error model.
-  const int finest = 6, coarsestInteractive = 3;
-  int level = std::min(this->RequestedLevel, finest);
-  if (this->FootprintLevel)
-  {
-    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
-    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
-    level = std::max(level, std::min(footprint, coarsestInteractive));
-  }
-  if (interactive && this->InteractiveAdjustLevel && this->InteractiveLevel >= 0)
-  {
-    level = std::min(this->InteractiveLevel, finest);
-  }
-  else if (interactive && this->InteractiveAdjustLevel && !(this->InteractiveErrorBudget > 0))
-  {
-    double budget = vol->GetAllocatedRenderTime();
-    if (!(budget > 0) || budget > 1e9)
-    {
-      budget = 1.0 / desired;
-    }
-    // Levels not built yet: the coefficients of level 0 over 8 per REDUCE.
-    int chosen = std::max(level, coarsestInteractive);
-    for (int j = level; j <= coarsestInteractive; ++j)
-    {
-      const double count = j < static_cast<int>(I.BrickLevels.size())
-        ? static_cast<double>(I.BrickLevels[j].Coefficients)
-        : static_cast<double>(I.BrickLevels[0].Coefficients) / std::ldexp(1.0, 3 * j);
-      if (I.FixedSeconds + count * I.SecondsPerSplat <= budget)
-      {
-        chosen = j;
-        break;
-      }
-    }
-    level = chosen;
-  }
-  // Levels are reduced from the finer ones when a frame first needs them.
-  auto buildTo = [&](int j) {
-    while (static_cast<int>(I.BrickLevels.size()) <= j)
-    {
-      wsplat::BrickOptions bo;
-      bo.Degree = this->SplineDegree;
-      bo.Parallel = wsplat::SMPParallelFor();
-      Internals::BrickLevel coarse;
-      try
-      {
-        coarse.Bricks = wsplat::ReduceBricks(I.BrickLevels.back().Bricks, bo);
-      }
-      catch (const std::exception& e)
-      {
-        vtkErrorMacro("Cannot reduce the coefficient bricks to level " << I.BrickLevels.size() << ": " << e.what());
-        return false;
-      }
-      Internals::FinishBrickLevel(coarse, this->SplineDegree);
-      I.BrickLevels.push_back(std::move(coarse));
-    }
-    return true;
-  };
-  auto truncationOf = [&](int j) {
-    const double e0 = I.BrickLevels[0].Energy;
-    return j > 0 && e0 > 0 ? std::sqrt(std::max(0.0, 1.0 - I.BrickLevels[j].Energy / e0)) : 0.0;
-  };
-  // An error budget (still or interactive): the coarsest of levels 0-3 whose truncation error
-  // meets it (the grid's error is not modelled for bricks).
-  const double errorBudget = interactive && this->InteractiveAdjustLevel ? this->InteractiveErrorBudget : this->ErrorBudget;
-  if (errorBudget > 0)
-  {
-    level = 0;
-    for (int j = 1; j <= coarsestInteractive; ++j)
-    {
-      if (!buildTo(j))
-      {
-        return false;
-      }
-      if (truncationOf(j) > errorBudget)
-      {
-        break;
-      }
-      level = j;
-    }
-  }
-  if (!buildTo(level))
+  const int level = I.ChooseBlocksLevel(this, vol, screen, geom, interactive, desired);
+  if (level < 0)
   {
     return false;
   }
@@ -521,7 +545,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   opt.SkipFraction = this->SkipFraction;
   // The level's relative L2 error against level 0 (Pythagoras on the bricks' energies), which the
   // automatic skip's budget and the predicted error include, as on the dense path.
-  const double truncation = truncationOf(level);
+  const double truncation = I.BrickTruncation(level);
   opt.LevelError = truncation;
   const std::vector<double> key = FrameKey(level, screen, opt, this->Method, blocks->GetMTime(), geom);
   wsplat::RenderResult r;

@@ -193,6 +193,16 @@ struct vtkWaveletSplatVolumeMapper::Internals
   wsplat::BrickStats BrickInfo;
   /// Summaries, views and energy of bricks just built (or reduced) into a level.
   static void FinishBrickLevel(BrickLevel& level, int degree);
+  /// Level 0's bricks of the blocks, rebuilt when the input or the degree changed (false: an error
+  /// was reported).
+  bool UpdateBrickLevel0(vtkWaveletSplatVolumeMapper* self, vtkCompositeDataSet* blocks);
+  /// Reduce the bricks up to `level` (false: an error was reported).
+  bool BuildBrickLevels(vtkWaveletSplatVolumeMapper* self, int level);
+  /// A built level's relative L2 error against level 0 (Pythagoras on the energies).
+  double BrickTruncation(int level) const;
+  /// The blocks' level for this frame (built), by the dense rules; -1 when building one failed.
+  int ChooseBlocksLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, const wsplat::Screen& screen,
+    const wsplat::VolumeGeometry& geom, bool interactive, double desired);
   vtkDataObject* BricksInput = nullptr;
   vtkMTimeType BricksTime = 0;
   int BricksDegree = -1;
