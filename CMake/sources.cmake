@@ -25,6 +25,7 @@ set(WSPLAT_KERNEL_SOURCES
   "${_wsplat_root}/Rendering/wsplatTableSplat.cxx"
   "${_wsplat_root}/Rendering/wsplatLevelView.cxx"
   "${_wsplat_root}/Rendering/wsplatRenderer.cxx"
+  "${_wsplat_root}/Rendering/wsplatRendererAdjoint.cxx"
   "${_wsplat_root}/Rendering/wsplatRendererPerspective.cxx"
   "${_wsplat_root}/Rendering/wsplatRendererSkip.cxx"
   "${_wsplat_root}/Rendering/wsplatSlabs.cxx"
@@ -62,11 +63,13 @@ set(WSPLAT_KERNEL_INCLUDE_DIRS
 # VTK classes of the module (pipeline plumbing only).
 set(WSPLAT_VTK_CLASSES
   Filters/vtkSplineWaveletPyramid
+  Rendering/vtkWaveletSplatBackProjector
   Rendering/vtkWaveletSplatProjector
   Rendering/vtkWaveletSplatVolumeMapper
   )
 set(WSPLAT_VTK_PRIVATE_HEADERS
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.h"
+  "${_wsplat_root}/Rendering/vtkWaveletSplatProjectorView.h"
   )
 # Private implementation files of the VTK classes.
 set(WSPLAT_VTK_PRIVATE_SOURCES

@@ -364,6 +364,19 @@ void DirectTransformLine(double* c, std::size_t n, const std::vector<double>& po
   }
 }
 
+void DirectTransformLineTransposed(double* c, std::size_t n, const std::vector<double>& poles)
+{
+  if (n < 2 || poles.empty())
+  {
+    return;
+  }
+  c[0] *= 2.0;
+  c[n - 1] *= 2.0;
+  DirectTransformLine(c, n, poles);
+  c[0] *= 0.5;
+  c[n - 1] *= 0.5;
+}
+
 void DirectTransformLines(double* c, std::size_t n, std::size_t W, const std::vector<double>& poles)
 {
   if (n < 2 || poles.empty())

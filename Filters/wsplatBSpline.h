@@ -77,6 +77,13 @@ void DirectTransformLine(double* line, std::size_t n, const std::vector<double>&
 /// DirectTransformLine on `lanes` lines at once, stored interleaved: sample k of line w at
 /// c[k lanes + w] (the same operations per line, in the same order: the same results).
 void DirectTransformLines(double* c, std::size_t n, std::size_t lanes, const std::vector<double>& poles);
+/**
+ * The transpose of DirectTransformLine, in place: with mirror boundaries the interpolation matrix
+ * B satisfies B^T = W B W^-1, W = diag(1/2, 1, ..., 1, 1/2) (the sample at either end stands for
+ * one element of the (2n-2)-periodic extension, the inner ones for two), so the transpose of
+ * c = B^-1 s is W B^-1 W^-1: the end samples doubled, DirectTransformLine, the ends halved.
+ */
+void DirectTransformLineTransposed(double* line, std::size_t n, const std::vector<double>& poles);
 
 /**
  * In-place separable direct transform of a 3D array (x fastest), every line

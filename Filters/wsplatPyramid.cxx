@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -264,6 +265,105 @@ int MaximumLevels(const Dims& size)
     ++levels;
   }
   return levels;
+}
+
+namespace
+{
+/// The REDUCE steps of Build along every axis up to `level`: steps[a][j] (empty where axis a is not
+/// reduced at step j), and the level's lattices and shares.
+struct LevelChain
+{
+  std::array<std::vector<std::unique_ptr<AxisStep>>, 3> Steps;
+  Level<double> Shape;
+  LevelChain(const Dims& size, int degree, int level)
+  {
+    if (level < 0 || level > MaximumLevels(size))
+    {
+      throw std::invalid_argument("level " + std::to_string(level) + " does not exist: this volume has levels 0.." +
+        std::to_string(MaximumLevels(size)));
+    }
+    const Filters f(degree);
+    const Domain domain = Domain::Of(size, degree);
+    Level<double>& l = this->Shape;
+    l.Size = size;
+    for (int a = 0; a < 3; ++a)
+      l.Fraction[a].assign(size[a], 1.0);
+    Dims nominal = size;
+    for (int j = 0; j < level; ++j)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        const bool reduce = nominal[a] >= 3;
+        nominal[a] = ReducedLength(nominal[a]);
+        if (!reduce)
+        {
+          this->Steps[a].emplace_back();
+          continue;
+        }
+        this->Steps[a].emplace_back(new AxisStep(f, l.Axis(a), domain.Lo[a], domain.Hi[a]));
+        const AxisStep& st = *this->Steps[a].back();
+        l.Size[a] = st.Coarse().Count;
+        l.First[a] = st.Coarse().First;
+        l.Log2Step[a] = st.Coarse().Log2Step;
+        l.Fraction[a] = st.CoarseFraction();
+      }
+    }
+  }
+};
+} // namespace
+
+Level<double> LevelShape(const Dims& size, int degree, int level)
+{
+  return LevelChain(size, degree, level).Shape;
+}
+
+std::vector<double> LevelAdjoint(const std::vector<double>& w, const Dims& size, int degree, int level, const ParallelFor& pf)
+{
+  const LevelChain chain(size, degree, level);
+  Dims d = chain.Shape.Size;
+  if (w.size() != d[0] * d[1] * d[2])
+  {
+    throw std::invalid_argument("LevelAdjoint: the values do not fill the level's lattice");
+  }
+  const std::vector<double> poles = bspline::Poles(degree);
+  constexpr std::size_t lanes = AxisStep::Lanes;
+  std::vector<double> cur = w;
+  for (int a = 0; a < 3; ++a)
+  {
+    // M_a = R_J ... R_1 P along axis a, so M_a^T = P^T R_1^T ... R_J^T: the coarsest step first.
+    for (int j = level; j-- > 0;)
+    {
+      if (!chain.Steps[a][j])
+        continue;
+      const AxisStep& st = *chain.Steps[a][j];
+      const std::size_t nc = st.Coarse().Count, nf = st.Fine().Count;
+      cur = AlongAxis(cur, d, a, nf, [&](const double* in, double* out) {
+        std::vector<double> c(nc), f(nf);
+        for (std::size_t l = 0; l < lanes; ++l)
+        {
+          for (std::size_t k = 0; k < nc; ++k)
+            c[k] = in[k * lanes + l];
+          st.ReduceTransposed(c.data(), f.data());
+          for (std::size_t k = 0; k < nf; ++k)
+            out[k * lanes + l] = f[k];
+        }
+      }, pf);
+      d[a] = nf;
+    }
+    const std::size_t n = d[a];
+    cur = AlongAxis(cur, d, a, n, [&](const double* in, double* out) {
+      std::vector<double> c(n);
+      for (std::size_t l = 0; l < lanes; ++l)
+      {
+        for (std::size_t k = 0; k < n; ++k)
+          c[k] = in[k * lanes + l];
+        bspline::DirectTransformLineTransposed(c.data(), n, poles);
+        for (std::size_t k = 0; k < n; ++k)
+          out[k * lanes + l] = c[k];
+      }
+    }, pf);
+  }
+  return cur;
 }
 
 template <class T, class S>

@@ -100,6 +100,9 @@ public:
   /// gets Reduce's operations in Reduce's order (the same result to the last bit), vectorised
   /// across the lines.
   void ReduceLanes(const double* fine, double* coarse) const;
+  /// The transpose of Reduce: fine = A_D^T T (T^T G_D T)^-1 T^T coarse (T: the ties), the same
+  /// factors in reverse order (Coarse().Count values in, Fine().Count out).
+  void ReduceTransposed(const double* coarse, double* fine) const;
   /// Share of each coarse basis function's mass inside the domain.
   const std::vector<double>& CoarseFraction() const { return this->Fraction; }
   /// The untied (free) coarse coefficients, and how coefficient i follows them:
@@ -236,6 +239,23 @@ std::vector<T> Expand3D(const Level<T>& coarse, const std::array<AxisLattice, 3>
  */
 template <class T>
 double SplineEnergy(const std::vector<T>& c, const std::array<AxisLattice, 3>& lattice, const Domain& domain, int degree,
+  const ParallelFor& pf = ParallelFor());
+
+/**
+ * The lattices and domain shares of level `level` of Build's pyramid of a volume of `size`
+ * (Size, First, Log2Step, Fraction; no coefficients), as Build makes them. Throws
+ * std::invalid_argument beyond MaximumLevels(size).
+ */
+Level<double> LevelShape(const Dims& size, int degree, int level);
+
+/**
+ * The adjoint of Build's linear map from the samples (x fastest, `size`) to the coefficients of
+ * level `level`: w holds values on that level's lattice (LevelShape), the result values on the
+ * samples. Separable: per axis the transposes of the REDUCE steps (AxisStep::ReduceTransposed)
+ * from the coarsest down, then of the interpolation prefilter (DirectTransformLineTransposed).
+ * <Build(x)_level, w> = <x, LevelAdjoint(w)> to double rounding.
+ */
+std::vector<double> LevelAdjoint(const std::vector<double>& w, const Dims& size, int degree, int level,
   const ParallelFor& pf = ParallelFor());
 
 /// Reconstruct level j's coefficients from level j+1 and detail j, on the residual's lattice

@@ -376,6 +376,52 @@ void AxisStep::ReduceInterleaved(const double* c, double* out) const
   }
 }
 
+void AxisStep::ReduceTransposed(const double* coarse, double* fine) const
+{
+  // Reduce is c = T S^-1 T^T A_D f with S = L L^T: its transpose f = A_D^T T S^-1 T^T c.
+  const std::size_t L = this->CoarseLattice.Count, F = this->FreeCount;
+  const int bw = this->Degree + 1;
+  std::vector<double> x(F, 0.0), v(L, 0.0);
+  for (std::size_t i = 0; i < L; ++i)
+  {
+    const auto& wi = this->TieWeightList[i];
+    for (std::size_t u = 0; u < wi.size(); ++u)
+      x[this->TieFirstIndex[i] + u] += wi[u] * coarse[i];
+  }
+  for (std::size_t i = 0; i < F; ++i)
+  {
+    double s = x[i];
+    for (int t = 1; t < bw && static_cast<long long>(i) - t >= 0; ++t)
+      s -= this->Band[i * bw + t] * x[i - t];
+    x[i] = s / this->Band[i * bw];
+  }
+  for (std::size_t i = F; i-- > 0;)
+  {
+    double s = x[i];
+    for (int t = 1; t < bw && i + t < F; ++t)
+      s -= this->Band[(i + t) * bw + t] * x[i + t];
+    x[i] = s / this->Band[i * bw];
+  }
+  for (std::size_t i = 0; i < L; ++i)
+  {
+    const auto& wi = this->TieWeightList[i];
+    for (std::size_t u = 0; u < wi.size(); ++u)
+      v[i] += wi[u] * x[this->TieFirstIndex[i] + u];
+  }
+  const long long kFirst = this->FineLattice.First;
+  const long long kEnd = kFirst + static_cast<long long>(this->FineLattice.Count);
+  std::fill(fine, fine + this->FineLattice.Count, 0.0);
+  for (std::size_t i = 0; i < L; ++i)
+  {
+    const double* row = this->Rows.data() + i * this->RowWidth;
+    const long long k0 = this->RowFirst[i];
+    const int t0 = static_cast<int>(std::max(0LL, kFirst - k0));
+    const int t1 = static_cast<int>(std::min<long long>(this->RowWidth, kEnd - k0));
+    for (int t = t0; t < t1; ++t)
+      fine[k0 + t - kFirst] += row[t] * v[i];
+  }
+}
+
 AxisLattice LatticeOnDomain(int n, int log2Step, double lo, double hi)
 {
   // Basis functions beta(x / s - l) (centre s l, radius s r) that meet the open interval (lo, hi).

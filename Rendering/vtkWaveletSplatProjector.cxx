@@ -13,6 +13,7 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
+#include "vtkWaveletSplatProjectorView.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatRenderer.h"
 #include "wsplatVTKBridge.h"
@@ -21,8 +22,56 @@
 #include <algorithm>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 vtkStandardNewMacro(vtkWaveletSplatProjector);
+
+namespace wsplat
+{
+Screen ProjectorScreen(vtkWaveletSplatProjector* p, const VolumeGeometry& geom, const pyramid::Dims& size)
+{
+  const double* d = p->GetDirection();
+  const double* u = p->GetViewUp();
+  const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(d[0], d[1], d[2]), glm::dvec3(u[0], u[1], u[2]));
+  Screen screen = SplatRenderer::FitScreen(geom, size, frame, p->GetSize(), p->GetSize());
+  if (p->GetPixelSize() > 0)
+  {
+    screen.Pixel = p->GetPixelSize();
+  }
+  if (p->GetCameraDistance() > 0)
+  {
+    screen = SplatRenderer::ConeBeam(screen, p->GetCameraDistance(), p->GetViewAngle());
+  }
+  return screen;
+}
+
+std::string ProjectorParameterError(vtkWaveletSplatProjector* p)
+{
+  const int ng = p->GetGridDegree();
+  if (ng != 0 && ng != 1 && ng != 3 && ng != 5)
+  {
+    return "GridDegree must be 0, 1, 3 or 5, not " + std::to_string(ng) + ".";
+  }
+  if (p->GetCameraDistance() > 0 && p->GetPixelSize() > 0)
+  {
+    return "PixelSize applies to parallel rays; the view angle sets the pixel of a cone beam.";
+  }
+  return std::string();
+}
+
+RenderOptions ProjectorOptions(vtkWaveletSplatProjector* p)
+{
+  RenderOptions opt;
+  opt.Step = p->GetStep();
+  opt.GridDegree = p->GetGridDegree();
+  opt.Method = SplatMethod::LeastSquares;
+  opt.SplatDegree = p->GetSplineDegree();
+  opt.Kernel = SplatKernel::SliceStencils;
+  opt.SkipFraction = p->GetSkipFraction();
+  opt.Parallel = SMPParallelFor();
+  return opt;
+}
+} // namespace wsplat
 
 struct vtkWaveletSplatProjector::Internals
 {
@@ -89,14 +138,10 @@ int vtkWaveletSplatProjector::RequestData(
     vtkErrorMacro("No input.");
     return 0;
   }
-  if (this->GridDegree != 0 && this->GridDegree != 1 && this->GridDegree != 3 && this->GridDegree != 5)
+  const std::string bad = wsplat::ProjectorParameterError(this);
+  if (!bad.empty())
   {
-    vtkErrorMacro("GridDegree must be 0, 1, 3 or 5, not " << this->GridDegree << ".");
-    return 0;
-  }
-  if (this->CameraDistance > 0 && this->PixelSize > 0)
-  {
-    vtkErrorMacro("PixelSize applies to parallel rays; the view angle sets the pixel of a cone beam.");
+    vtkErrorMacro(<< bad);
     return 0;
   }
   // The pyramid: built from an image (every level, so that a new level needs no rebuild), or a
@@ -134,32 +179,14 @@ int vtkWaveletSplatProjector::RequestData(
   wsplat::Screen screen;
   try
   {
-    const wsplat::ScreenFrame frame = wsplat::FrameFromDirectionUp(
-      glm::dvec3(this->Direction[0], this->Direction[1], this->Direction[2]),
-      glm::dvec3(this->ViewUp[0], this->ViewUp[1], this->ViewUp[2]));
-    screen = wsplat::SplatRenderer::FitScreen(geom, view0.Size, frame, this->Size, this->Size);
-    if (this->PixelSize > 0)
-    {
-      screen.Pixel = this->PixelSize;
-    }
-    if (this->CameraDistance > 0)
-    {
-      screen = wsplat::SplatRenderer::ConeBeam(screen, this->CameraDistance, this->ViewAngle);
-    }
+    screen = wsplat::ProjectorScreen(this, geom, view0.Size);
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro("Bad view: " << e.what());
     return 0;
   }
-  wsplat::RenderOptions opt;
-  opt.Step = this->Step;
-  opt.GridDegree = this->GridDegree;
-  opt.Method = wsplat::SplatMethod::LeastSquares;
-  opt.SplatDegree = this->SplineDegree;
-  opt.Kernel = wsplat::SplatKernel::SliceStencils;
-  opt.SkipFraction = this->SkipFraction;
-  opt.Parallel = wsplat::SMPParallelFor();
+  wsplat::RenderOptions opt = wsplat::ProjectorOptions(this);
   if (opt.SkipFraction > 0)
   {
     Internals& I = *this->Internal;

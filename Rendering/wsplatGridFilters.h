@@ -70,5 +70,22 @@ void SplineToScreenAffine(const Grid2D& grid, int degree, const double z00[2], c
  */
 void SplineToScreenProjective(const Grid2D& grid, int degree, const double num[2][3], const double den[3],
   const double ray[3][3], int width, int height, float* out, const ParallelFor& pf = ParallelFor());
+
+/**
+ * Transposes (adjoints) of the filters above, for the X-ray's adjoint (SplatRenderer::Adjoint):
+ * <F a, b> = <a, F^T b> to double rounding. The mirror-boundary Gram inverses are W F W^-1 with W
+ * halving the end nodes of every line (bspline::DirectTransformLineTransposed); the samplings at
+ * the pixels scatter every pixel's value with the weights that its forward evaluation gathers.
+ */
+void DualToSplineAdjoint(Grid2D& grid, int degree, const ParallelFor& pf = ParallelFor());
+void DualToSplineAdjoint(Grid2D& grid, const std::vector<int>& degrees, const ParallelFor& pf = ParallelFor());
+void ApplyPolesAdjoint(Grid2D& grid, const std::vector<double>& poles, const ParallelFor& pf = ParallelFor());
+/// Adds the transpose of SplineToScreenAffine applied to `image` (width x height) to grid.Values
+/// (Nu x Nv, sized by the caller).
+void SplineToScreenAffineAdjoint(const double* image, int degree, const double z00[2], const double dzdi[2],
+  const double dzdj[2], int width, int height, Grid2D& grid);
+/// Adds the transpose of SplineToScreenProjective applied to `image` to grid.Values.
+void SplineToScreenProjectiveAdjoint(const double* image, int degree, const double num[2][3], const double den[3],
+  const double ray[3][3], int width, int height, Grid2D& grid);
 } // namespace wsplat
 #endif

@@ -548,4 +548,78 @@ void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2
     }
   });
 }
+
+void CorrectRayDirectionsAdjoint(const std::vector<double>& y0, std::vector<double>& y2, std::vector<double>& y4,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int n,
+  const ParallelFor& pf)
+{
+  const long long Nu = count[0], Nv = count[1];
+  const std::size_t nodes = static_cast<std::size_t>(Nu) * static_cast<std::size_t>(Nv);
+  y2.assign(nodes, 0.0);
+  y4.assign(nodes, 0.0);
+  if (nodes == 0 || y0.size() != nodes)
+  {
+    return;
+  }
+  // RayDirectionRow's coefficients at every node, times y0: the weights of each difference.
+  const double variance = (n + 1) / 12.0, k4 = -(n + 1) / 120.0;
+  const glm::dvec2 s0 = grid.Slope / grid.Steps;
+  const double q00 = s0.x * s0.x, q01 = s0.x * s0.y, q11 = s0.y * s0.y;
+  const double p40 = q00 * q00, p31 = q00 * q01, p22 = q00 * q11, p13 = q01 * q11, p04 = q11 * q11;
+  const glm::dvec2 sLo = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1])));
+  const glm::dvec2 du = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]) + 1, static_cast<double>(lo[1]))) - sLo;
+  const glm::dvec2 dv = grid.SlopeAt(glm::dvec2(static_cast<double>(lo[0]), static_cast<double>(lo[1]) + 1)) - sLo;
+  const std::ptrdiff_t w = Nu + 4;
+  const std::size_t padded = static_cast<std::size_t>(w * (Nv + 4));
+  std::vector<std::vector<double>> W(8, std::vector<double>(padded, 0.0)); // uu, uv, vv, d40, d31, d22, d13, d04
+  for (long long j = 0; j < Nv; ++j)
+  {
+    for (long long i = 0; i < Nu; ++i)
+    {
+      const double y = y0[static_cast<std::size_t>(j * Nu + i)];
+      if (y == 0.0)
+        continue;
+      const glm::dvec2 s = sLo + static_cast<double>(j) * dv + static_cast<double>(i) * du;
+      const double D00 = s.x * s.x - q00, D01 = s.x * s.y - q01, D11 = s.y * s.y - q11;
+      const double x2 = s.x * s.x, yy2 = s.y * s.y;
+      const double h = 0.125 * variance * variance, c = k4 / 24.0;
+      const double coef[8] = { 0.5 * variance * D00, 0.5 * variance * 2.0 * D01, 0.5 * variance * D11,
+        h * D00 * D00 + c * (x2 * x2 - p40), h * 4 * D00 * D01 + c * 4 * (x2 * s.x * s.y - p31),
+        h * (2 * D00 * D11 + 4 * D01 * D01) + c * 6 * (x2 * yy2 - p22), h * 4 * D01 * D11 + c * 4 * (s.x * s.y * yy2 - p13),
+        h * D11 * D11 + c * (yy2 * yy2 - p04) };
+      const std::size_t p = static_cast<std::size_t>((j + 2) * w + i + 2);
+      for (int k = 0; k < 8; ++k)
+        W[k][p] = coef[k] * y;
+    }
+  }
+  RunParallel(pf, static_cast<std::size_t>(Nv), [&](std::size_t b0, std::size_t b1) {
+    auto du4 = [](const double* r) { return (r[-2] - 8.0 * r[-1] + 8.0 * r[1] - r[2]) / 12.0; };
+    auto d2 = [](const double* r, std::ptrdiff_t k) { return r[k] - 2.0 * r[0] + r[-k]; };
+    auto d3 = [](const double* r, std::ptrdiff_t k) { return 0.5 * (r[2 * k] - 2.0 * r[k] + 2.0 * r[-k] - r[-2 * k]); };
+    auto d4 = [](const double* r, std::ptrdiff_t k) { return r[2 * k] - 4.0 * r[k] + 6.0 * r[0] - 4.0 * r[-k] + r[-2 * k]; };
+    for (std::size_t j = b0; j < b1; ++j)
+    {
+      for (long long i = 0; i < Nu; ++i)
+      {
+        const std::size_t p = static_cast<std::size_t>((static_cast<long long>(j) + 2) * w + i + 2);
+        const double* a = W[0].data() + p;
+        const double uu = (-a[-2] + 16.0 * a[-1] - 30.0 * a[0] + 16.0 * a[1] - a[2]) / 12.0;
+        const double* b = W[1].data() + p;
+        const double uv = (du4(b - 2 * w) - 8.0 * du4(b - w) + 8.0 * du4(b + w) - du4(b + 2 * w)) / 12.0;
+        const double* c = W[2].data() + p;
+        const double vv = (-c[-2 * w] + 16.0 * c[-w] - 30.0 * c[0] + 16.0 * c[w] - c[2 * w]) / 12.0;
+        const double* e40 = W[3].data() + p;
+        const double* e31 = W[4].data() + p;
+        const double* e22 = W[5].data() + p;
+        const double* e13 = W[6].data() + p;
+        const double* e04 = W[7].data() + p;
+        const double quartic = d4(e40, 1) + 0.5 * (d3(e31 + w, 1) - d3(e31 - w, 1)) +
+          (d2(e22 + w, 1) - 2.0 * d2(e22, 1) + d2(e22 - w, 1)) + 0.5 * (d3(e13 + 1, w) - d3(e13 - 1, w)) + d4(e04, w);
+        const std::size_t q = j * static_cast<std::size_t>(Nu) + static_cast<std::size_t>(i);
+        y2[q] = uu + uv + vv;
+        y4[q] = quartic;
+      }
+    }
+  });
+}
 } // namespace wsplat

@@ -227,5 +227,23 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
 void CorrectRayDirections(std::vector<double>& g0, const std::vector<double>& g2, const std::vector<double>* g4,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int splatDegree,
   const ParallelFor& pf = ParallelFor(), const std::array<int, 4>* region = nullptr);
+
+/**
+ * The transposes of SplatPerspectiveSlices (no skip, no clipping) and of CorrectRayDirections
+ * (on the whole window), for the X-ray's adjoint (SplatRenderer::Adjoint).
+ *
+ * SplatPerspectiveSlicesAdjoint: out(k) = share(k) sum over slice k_S's resampled nodes m of
+ * T(m, k) sum_l (y0 + mu^2 y2 + mu^4 y4)(l) s(l - m), with the forward's float stencils s and
+ * cross-Gram weights T (preconditioned), for every coefficient of `block` (x fastest).
+ * CorrectRayDirectionsAdjoint: y2 = L2^T y0 and y4 = L4^T y0 for g0 += L2 g2 + L4 g4 (eq. (H));
+ * the difference operators are even, so each transpose is the same differences of the node-
+ * weighted y0.
+ */
+void SplatPerspectiveSlicesAdjoint(const LevelBlock& block, const PerspectiveSliceStencils& stencils,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, const double* y0, const double* y2,
+  const double* y4, double* out, const ParallelFor& pf);
+void CorrectRayDirectionsAdjoint(const std::vector<double>& y0, std::vector<double>& y2, std::vector<double>& y4,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, const PerspectiveSliceGrid& grid, int splatDegree,
+  const ParallelFor& pf = ParallelFor());
 } // namespace wsplat
 #endif

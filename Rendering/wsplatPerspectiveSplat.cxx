@@ -635,4 +635,109 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
     tally.Add(t);
   }
 }
+
+void SplatPerspectiveSlicesAdjoint(const LevelBlock& blk, const PerspectiveSliceStencils& st,
+  const std::array<long long, 2>& lo, const std::array<int, 2>& count, const double* y0, const double* y2,
+  const double* y4, double* out, const ParallelFor& pf)
+{
+  const PerspectiveSliceGrid& G = st.GetGrid();
+  const LevelView& v = blk.View;
+  const int S = G.SliceAxis, X = G.Axes[0], Y = G.Axes[1];
+  const std::size_t n0 = v.Size[0], n1 = v.Size[1];
+  const std::size_t stride[3] = { 1, n0, n0 * n1 };
+  const int wX = static_cast<int>(v.Size[X]), wY = static_cast<int>(v.Size[Y]);
+  const long long Nu = count[0], Nv = count[1];
+  RunParallel(pf, v.Size[S], [&](std::size_t s0, std::size_t s1) {
+    LineResample TX, TY;
+    std::vector<double> img, along, gathered;
+    for (std::size_t is = s0; is < s1; ++is)
+    {
+      // As PerspectiveSplatter::Fill: the resampling of both axes, the slice's stencil.
+      const long long K = blk.Offset[S] + static_cast<long long>(is);
+      const double mu = G.Magnification(static_cast<double>(K)), mu2 = mu * mu;
+      const glm::dvec2 phase = G.Phase(K);
+      LineResample* T[2] = { &TX, &TY };
+      for (int a = 0; a < 2; ++a)
+      {
+        glm::dvec2 uv(0.0);
+        uv[a] = static_cast<double>(blk.Offset[G.Axes[a]]);
+        const double start = G.Position(uv, static_cast<double>(K))[a] - phase[a];
+        T[a]->Build(st.Gram(K, a), mu / G.Steps[a], start, static_cast<int>(v.Size[G.Axes[a]]), &st.Preconditioner());
+      }
+      const int outX = TX.Outputs, outY = TY.Outputs;
+      const int sw = st.Width(K, 0), sh = st.Width(K, 1);
+      const float* stencil = st.Stencil(K);
+      const long long outX0 = TX.First + st.First(K, 0) - lo[0];
+      const long long outY0 = TY.First + st.First(K, 1) - lo[1];
+      // 1. The correlation's transpose: img(x, y) = sum_ab s(a, b) y(outX0 + x + a, outY0 + y + b).
+      img.assign(static_cast<std::size_t>(outX) * outY, 0.0);
+      for (int y = 0; y < outY; ++y)
+      {
+        for (int b = 0; b < sh; ++b)
+        {
+          const long long row = outY0 + y + b;
+          if (row < 0 || row >= Nv)
+            continue;
+          const std::size_t r = static_cast<std::size_t>(row) * Nu;
+          for (int a = 0; a < sw; ++a)
+          {
+            const double sab = stencil[b * sw + a];
+            if (sab == 0.0)
+              continue;
+            const long long xa = std::max<long long>(0, -(outX0 + a)), xb = std::min<long long>(outX, Nu - outX0 - a);
+            double* dst = img.data() + static_cast<std::size_t>(y) * outX;
+            for (long long x = xa; x < xb; ++x)
+            {
+              const std::size_t l = r + static_cast<std::size_t>(outX0 + x + a);
+              dst[x] += sab * (y0[l] + mu2 * (y2[l] + mu2 * (y4 ? y4[l] : 0.0)));
+            }
+          }
+        }
+      }
+      // 2. Along X: along(m, i) = sum_x TX(i, x) img(m, x); 3. along Y: gathered(j, i) = sum_m TY(j, m) along(m, i).
+      along.assign(static_cast<std::size_t>(outY) * wX, 0.0);
+      for (int m = 0; m < outY; ++m)
+      {
+        const double* src = img.data() + static_cast<std::size_t>(m) * outX;
+        double* dst = along.data() + static_cast<std::size_t>(m) * wX;
+        for (int i = 0; i < wX; ++i)
+        {
+          const double* w = TX.Weights.data() + static_cast<std::size_t>(i) * TX.Width;
+          const double* p = src + TX.Offset[i];
+          double sum = 0.0;
+          for (int t = 0; t < TX.Width; ++t)
+            sum += w[t] * p[t];
+          dst[i] = sum;
+        }
+      }
+      gathered.assign(static_cast<std::size_t>(wY) * wX, 0.0);
+      for (int j = 0; j < wY; ++j)
+      {
+        double* dst = gathered.data() + static_cast<std::size_t>(j) * wX;
+        const double* w = TY.Weights.data() + static_cast<std::size_t>(j) * TY.Width;
+        for (int t = 0; t < TY.Width; ++t)
+        {
+          const double* src = along.data() + static_cast<std::size_t>(TY.Offset[j] + t) * wX;
+          for (int i = 0; i < wX; ++i)
+            dst[i] += w[t] * src[i];
+        }
+      }
+      // 4. The shares.
+      const double shareS = v.Fraction[S] ? v.Fraction[S][is] : 1.0;
+      for (int j = 0; j < wY; ++j)
+      {
+        const double rowShare = (v.Fraction[Y] ? v.Fraction[Y][j] : 1.0) * shareS;
+        for (int i = 0; i < wX; ++i)
+        {
+          std::size_t idx[3];
+          idx[S] = is;
+          idx[Y] = static_cast<std::size_t>(j);
+          idx[X] = static_cast<std::size_t>(i);
+          out[idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2]] =
+            gathered[static_cast<std::size_t>(j) * wX + i] * rowShare * (v.Fraction[X] ? v.Fraction[X][i] : 1.0);
+        }
+      }
+    }
+  });
+}
 } // namespace wsplat

@@ -105,10 +105,9 @@ RenderResult SplatRenderer::Render(const LevelView& level, int levelIndex, const
   return this->Render(std::vector<LevelBlock>{ LevelBlock{ level, { { 0, 0, 0 } } } }, levelIndex, geometry, screen, opt);
 }
 
-RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int levelIndex,
-  const VolumeGeometry& geometry, const Screen& screen, const RenderOptions& opt)
+std::vector<LevelBlock> SplatRenderer::BeginFrame(const std::vector<LevelBlock>& input, int levelIndex,
+  const VolumeGeometry& geometry, const Screen& screen, const RenderOptions& opt, Frame& f)
 {
-  const auto tStart = Clock::now();
   if (input.empty())
   {
     throw std::invalid_argument("no coefficients to render");
@@ -125,10 +124,6 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   }
   for (const LevelBlock& b : blocks)
   {
-    if (!b.View.Float && !b.View.Double)
-    {
-      throw std::invalid_argument("no coefficients to render");
-    }
     if (b.View.Log2Step != blocks[0].View.Log2Step)
     {
       throw std::invalid_argument("blocks of one render must belong to one level (same Log2Step)");
@@ -146,7 +141,6 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   {
     throw std::invalid_argument("grid step h must be positive and finite");
   }
-  Frame f;
   f.Level = levelIndex;
   f.Geometry = &geometry;
   f.View = &screen;
@@ -166,6 +160,22 @@ RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int lev
   }
   f.Su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
   f.Sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
+  return blocks;
+}
+
+RenderResult SplatRenderer::Render(const std::vector<LevelBlock>& input, int levelIndex,
+  const VolumeGeometry& geometry, const Screen& screen, const RenderOptions& opt)
+{
+  const auto tStart = Clock::now();
+  for (const LevelBlock& b : input)
+  {
+    if (!b.View.Float && !b.View.Double)
+    {
+      throw std::invalid_argument("no coefficients to render");
+    }
+  }
+  Frame f;
+  std::vector<LevelBlock> blocks = this->BeginFrame(input, levelIndex, geometry, screen, opt, f);
   RenderResult res;
   if (screen.Perspective)
   {
@@ -364,6 +374,61 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
   }
 }
 
+bool SplatRenderer::SliceWindow(const std::vector<LevelBlock>& blocks, const Frame& f, std::array<long long, 2>& lo,
+  std::array<long long, 2>& hi, bool& whole) const
+{
+  const Screen& screen = *f.View;
+  const double inf = std::numeric_limits<double>::infinity();
+  // The window of grid nodes: the blocks' footprint (stencil and filter margin included) within
+  // the screen's (with the same margin).
+  const SliceGrid& g = f.Slices;
+  const SliceStencils& st = this->State->Stencils;
+  glm::dvec2 zmin(inf), zmax(-inf);
+  ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    const glm::dvec2 z = g.Position(k);
+    zmin = glm::min(zmin, z);
+    zmax = glm::max(zmax, z);
+  });
+  const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
+  glm::dvec2 smin(inf), smax(-inf);
+  for (int corner = 0; corner < 4; ++corner)
+  {
+    const glm::dvec2 p = cs + glm::dvec2((corner & 1) ? -f.Su0 : f.Su0, (corner & 2) ? -f.Sv0 : f.Sv0);
+    const glm::dvec2 z = g.Inverse * p;
+    smin = glm::min(smin, z);
+    smax = glm::max(smax, z);
+  }
+  const int m = FilterMargin(f.Ng);
+  whole = true;
+  for (int a = 0; a < 2; ++a)
+  {
+    if (!(zmin[a] <= zmax[a]) || !std::isfinite(smin[a]) || !std::isfinite(smax[a]))
+    {
+      return false;
+    }
+    const double fl = std::floor(zmin[a]) + st.First(a) - m, fh = std::floor(zmax[a]) + st.First(a) + st.Width(a) + m;
+    const double l = std::max(fl, std::floor(smin[a]) - (f.Ng + 2) - 2 * m);
+    const double h = std::min(fh, std::ceil(smax[a]) + (f.Ng + 2) + 2 * m);
+    whole = whole && l == fl && h == fh;
+    if (!(l <= h) || h - l > 1e9)
+    {
+      if (h - l > 1e9)
+        throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+      return false; // nothing on screen
+    }
+    const long long M = g.Steps[a].M;
+    lo[a] = static_cast<long long>(l);
+    lo[a] -= ((lo[a] % M) + M) % M; // a multiple of M
+    hi[a] = static_cast<long long>(h);
+  }
+  const double nodes = static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(hi[1] - lo[1] + 1);
+  if (nodes * sizeof(double) > static_cast<double>(f.Opt->MaxGridBytes))
+  {
+    throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+  }
+  return true;
+}
+
 bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
 {
   const RenderOptions& opt = *f.Opt;
@@ -383,56 +448,14 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
   const double inf = std::numeric_limits<double>::infinity();
   if (f.UseSlices)
   {
-    // The window of grid nodes: the blocks' footprint (stencil and filter margin included) within
-    // the screen's (with the same margin).
-    const SliceGrid& g = f.Slices;
-    const SliceStencils& st = this->State->Stencils;
-    glm::dvec2 zmin(inf), zmax(-inf);
-    ForEachCorner(blocks, [&](const glm::dvec3& k) {
-      const glm::dvec2 z = g.Position(k);
-      zmin = glm::min(zmin, z);
-      zmax = glm::max(zmax, z);
-    });
-    const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
-    glm::dvec2 smin(inf), smax(-inf);
-    for (int corner = 0; corner < 4; ++corner)
-    {
-      const glm::dvec2 p = cs + glm::dvec2((corner & 1) ? -f.Su0 : f.Su0, (corner & 2) ? -f.Sv0 : f.Sv0);
-      const glm::dvec2 z = g.Inverse * p;
-      smin = glm::min(smin, z);
-      smax = glm::max(smax, z);
-    }
-    const int m = FilterMargin(f.Ng);
     std::array<long long, 2> lo, hi;
     bool whole = true; // the window holds every stencil (not cut by the screen)
-    for (int a = 0; a < 2; ++a)
+    if (!this->SliceWindow(blocks, f, lo, hi, whole))
     {
-      if (!(zmin[a] <= zmax[a]) || !std::isfinite(smin[a]) || !std::isfinite(smax[a]))
-      {
-        res.Skipped = coefficients;
-        return false;
-      }
-      const double fl = std::floor(zmin[a]) + st.First(a) - m, fh = std::floor(zmax[a]) + st.First(a) + st.Width(a) + m;
-      const double l = std::max(fl, std::floor(smin[a]) - (f.Ng + 2) - 2 * m);
-      const double h = std::min(fh, std::ceil(smax[a]) + (f.Ng + 2) + 2 * m);
-      whole = whole && l == fl && h == fh;
-      if (!(l <= h) || h - l > 1e9)
-      {
-        if (h - l > 1e9)
-          throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
-        res.Skipped = coefficients;
-        return false; // nothing on screen
-      }
-      const long long M = g.Steps[a].M;
-      lo[a] = static_cast<long long>(l);
-      lo[a] -= ((lo[a] % M) + M) % M; // a multiple of M
-      hi[a] = static_cast<long long>(h);
+      res.Skipped = coefficients;
+      return false; // nothing on screen
     }
-    const double nodes = static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(hi[1] - lo[1] + 1);
-    if (nodes * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
-    {
-      throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
-    }
+    const SliceStencils& st = this->State->Stencils;
     f.Lo = lo;
     f.Grid.Nu = static_cast<int>(hi[0] - lo[0] + 1);
     f.Grid.Nv = static_cast<int>(hi[1] - lo[1] + 1);
@@ -512,6 +535,22 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
   return true;
 }
 
+void SplatRenderer::SlicePixels(const Frame& f, double z00[2], double dzdi[2], double dzdj[2]) const
+{
+  const Screen& screen = *f.View;
+  // Pixel (i, j) in node coordinates of the grid window.
+  const SliceGrid& g = f.Slices;
+  const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
+  const glm::dvec2 z = g.Inverse * (cs + glm::dvec2(f.Su0, f.Sv0)) - glm::dvec2(f.Lo[0], f.Lo[1]);
+  const glm::dvec2 di = g.Inverse * glm::dvec2(screen.Pixel, 0.0), dj = g.Inverse * glm::dvec2(0.0, screen.Pixel);
+  z00[0] = z.x;
+  z00[1] = z.y;
+  dzdi[0] = di.x;
+  dzdi[1] = di.y;
+  dzdj[0] = dj.x;
+  dzdj[1] = dj.y;
+}
+
 void SplatRenderer::ShowAtPixels(Frame& f, RenderResult& res)
 {
   const Screen& screen = *f.View;
@@ -521,12 +560,8 @@ void SplatRenderer::ShowAtPixels(Frame& f, RenderResult& res)
   }
   else if (f.UseSlices)
   {
-    // Pixel (i, j) in node coordinates of the grid window.
-    const SliceGrid& g = f.Slices;
-    const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
-    const glm::dvec2 z = g.Inverse * (cs + glm::dvec2(f.Su0, f.Sv0)) - glm::dvec2(f.Lo[0], f.Lo[1]);
-    const glm::dvec2 di = g.Inverse * glm::dvec2(screen.Pixel, 0.0), dj = g.Inverse * glm::dvec2(0.0, screen.Pixel);
-    const double z00[2] = { z.x, z.y }, dzdi[2] = { di.x, di.y }, dzdj[2] = { dj.x, dj.y };
+    double z00[2], dzdi[2], dzdj[2];
+    this->SlicePixels(f, z00, dzdi, dzdj);
     SplineToScreenAffine(f.Grid, f.Ng, z00, dzdi, dzdj, screen.Width, screen.Height, res.Image.data(), f.Opt->Parallel);
   }
   else if (f.Lsq)

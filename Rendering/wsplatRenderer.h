@@ -212,6 +212,21 @@ public:
   RenderResult Render(const std::vector<LevelBlock>& blocks, int levelIndex, const VolumeGeometry& geometry,
     const Screen& screen, const RenderOptions& options);
 
+  /**
+   * The adjoint (transpose) of Render's linear map from the coefficients of `level` to the image,
+   * for the same arguments: out(k) = sum_pixels image(p) d image(p) / d c(k), every coefficient of
+   * the level (its lattice, x fastest; the view's values are not read). It is the exact
+   * transpose, to rounding, of the map Render computes with no skipping (SkipFraction and
+   * SkipBelow 0), no clipping planes, Method 2 on the slice grid (parallel) or the perspective
+   * slice grid (cone beam); the views that need the kernel-table paths are refused
+   * (std::invalid_argument). Two parts of Render are not linear and are left out: the slice
+   * splat's final mass correction (a scale within about 1e-9 of 1) and the limit of eq. (H)'s ray
+   * correction to 40 nodes around the splatted ones (taken here on the whole grid window; the
+   * terms beyond are below 1e-9 of the peak).
+   */
+  std::vector<double> Adjoint(const LevelView& level, int levelIndex, const VolumeGeometry& geometry,
+    const Screen& screen, const RenderOptions& options, const double* image);
+
   /// The kernel table of the last render that used one (valid until the next Render).
   const KernelTable* LastTable() const;
 
@@ -241,6 +256,16 @@ private:
   struct Cache;
   struct Frame;
   std::unique_ptr<Cache> State;
+  std::vector<LevelBlock> BeginFrame(const std::vector<LevelBlock>& input, int levelIndex,
+    const VolumeGeometry& geometry, const Screen& screen, const RenderOptions& options, Frame& f);
+  // The grid window of a slice grid (false: nothing on screen) and its pixels' grid coordinates.
+  bool SliceWindow(const std::vector<LevelBlock>& blocks, const Frame& f, std::array<long long, 2>& lo,
+    std::array<long long, 2>& hi, bool& whole) const;
+  void SlicePixels(const Frame& f, double z00[2], double dzdi[2], double dzdj[2]) const;
+  // The same for the perspective slice grid (the pixels' projective map).
+  bool PerspectiveWindow(const std::vector<LevelBlock>& blocks, const Frame& f, std::array<long long, 2>& lo,
+    std::array<long long, 2>& hi) const;
+  void PerspectivePixels(const Frame& f, double num[2][3], double den[3], double ray[3][3]) const;
   void PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);

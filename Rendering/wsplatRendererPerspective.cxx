@@ -234,18 +234,14 @@ bool SplatRenderer::SetUpPerspectiveSlices(const std::vector<LevelBlock>& blocks
   return true;
 }
 
-bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+bool SplatRenderer::PerspectiveWindow(const std::vector<LevelBlock>& blocks, const Frame& f, std::array<long long, 2>& lo,
+  std::array<long long, 2>& hi) const
 {
   const RenderOptions& opt = *f.Opt;
   const Screen& screen = *f.View;
   const PerspectiveSliceGrid& g = f.PerspectiveGrid;
   const PerspectiveSliceStencils& st = this->State->PerspectiveStencils;
   const int n = opt.SplatDegree;
-  std::size_t coefficients = 0;
-  for (const LevelBlock& b : blocks)
-  {
-    coefficients += b.View.Size[0] * b.View.Size[1] * b.View.Size[2];
-  }
   const double inf = std::numeric_limits<double>::infinity();
   // The blocks' footprint on the base plane (the homothety of every corner), widened by the
   // resampling's reach, the stencils and the filters' margins.
@@ -281,12 +277,10 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
     slowest = std::max(slowest, std::fabs(z));
   const int m = std::max(detail::FilterMargin(std::max(n, f.Ng)),
                   static_cast<int>(std::ceil(std::log(1e-9) / std::log(slowest))) + f.Ng + 2) + 6 + 2;
-  std::array<long long, 2> lo, hi;
   for (int a = 0; a < 2; ++a)
   {
     if (!(zmin[a] <= zmax[a]))
     {
-      res.Skipped = coefficients;
       return false;
     }
     const double reach = 0.5 * (n + 1) * (1.0 + muMax / g.Steps[a]);
@@ -302,7 +296,6 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
     {
       if (h - l > 1e9)
         throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
-      res.Skipped = coefficients;
       return false; // nothing on screen
     }
     lo[a] = static_cast<long long>(l);
@@ -312,6 +305,27 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   if (8 * nodes * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
   {
     throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+  }
+  return true;
+}
+
+bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
+  const Screen& screen = *f.View;
+  const PerspectiveSliceGrid& g = f.PerspectiveGrid;
+  const PerspectiveSliceStencils& st = this->State->PerspectiveStencils;
+  const int n = opt.SplatDegree;
+  std::size_t coefficients = 0;
+  for (const LevelBlock& b : blocks)
+  {
+    coefficients += b.View.Size[0] * b.View.Size[1] * b.View.Size[2];
+  }
+  std::array<long long, 2> lo, hi;
+  if (!this->PerspectiveWindow(blocks, f, lo, hi))
+  {
+    res.Skipped = coefficients;
+    return false; // nothing on screen
   }
   const std::array<int, 2> count{ { static_cast<int>(hi[0] - lo[0] + 1), static_cast<int>(hi[1] - lo[1] + 1) } };
   const ClipSet clip(opt.ClipPlanes, f.Geometry->Origin, f.A, n);
@@ -353,7 +367,7 @@ bool SplatRenderer::SplatPerspectiveGrid(const std::vector<LevelBlock>& blocks, 
   return true;
 }
 
-void SplatRenderer::ShowPerspectivePixels(Frame& f, RenderResult& res)
+void SplatRenderer::PerspectivePixels(const Frame& f, double num[2][3], double den[3], double ray[3][3]) const
 {
   const Screen& screen = *f.View;
   const PerspectiveSliceGrid& g = f.PerspectiveGrid;
@@ -369,7 +383,6 @@ void SplatRenderer::ShowPerspectivePixels(Frame& f, RenderResult& res)
   const int S = g.SliceAxis;
   const double depth = g.BaseDepth - g.Camera[S];
   const double sigma = depth > 0 ? 1.0 : -1.0;
-  double num[2][3], den[3], ray[3][3];
   for (int k = 0; k < 3; ++k)
   {
     den[k] = sigma * r[k][S];
@@ -384,6 +397,13 @@ void SplatRenderer::ShowPerspectivePixels(Frame& f, RenderResult& res)
       ray[c][k] = R[k][c];
     }
   }
+}
+
+void SplatRenderer::ShowPerspectivePixels(Frame& f, RenderResult& res)
+{
+  const Screen& screen = *f.View;
+  double num[2][3], den[3], ray[3][3];
+  this->PerspectivePixels(f, num, den, ray);
   SplineToScreenProjective(f.Grid, f.Ng, num, den, ray, screen.Width, screen.Height, res.Image.data(), f.Opt->Parallel);
 }
 } // namespace wsplat

@@ -622,4 +622,73 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
   }
   return grid;
 }
+
+void SplatSlicesAdjoint(const LevelBlock& blk, const SliceStencils& st, const std::array<long long, 2>& lo,
+  const std::array<int, 2>& count, const double* grid, double* out, const ParallelFor& pf)
+{
+  const SliceGrid& g = st.GetGrid();
+  const LevelView& v = blk.View;
+  const int S = g.SliceAxis, U = g.Axes[0], V = g.Axes[1];
+  const std::array<int, 2> P{ { g.Steps[0].P, g.Steps[1].P } }, M{ { g.Steps[0].M, g.Steps[1].M } };
+  const std::size_t n0 = v.Size[0], n1 = v.Size[1];
+  const std::size_t stride[3] = { 1, n0, n0 * n1 };
+  const int W0 = st.Width(0), W1 = st.Width(1), D0 = st.First(0), D1 = st.First(1);
+  const long long Nu = count[0], Nv = count[1];
+  RunParallel(pf, v.Size[S], [&](std::size_t s0, std::size_t s1) {
+    std::vector<double> taps(static_cast<std::size_t>(W0) * W1);
+    for (std::size_t is = s0; is < s1; ++is)
+    {
+      const long long kS = blk.Offset[S] + static_cast<long long>(is);
+      for (int c1 = 0; c1 < P[1]; ++c1)
+      {
+        for (int c0 = 0; c0 < P[0]; ++c0)
+        {
+          const std::size_t key = st.Key(kS, c0, c1);
+          for (int d1 = 0; d1 < W1; ++d1)
+            for (int d0 = 0; d0 < W0; ++d0)
+              taps[static_cast<std::size_t>(d1) * W0 + d0] = st.At(key, D0 + d0, D1 + d1);
+          const std::array<long long, 2>& I = st.Base(key);
+          // The block's coefficients of this class: local indices i with Offset + i = P alpha + c.
+          const long long f0 = Mod(c0 - blk.Offset[U], P[0]), f1 = Mod(c1 - blk.Offset[V], P[1]);
+          for (long long iv = f1; iv < static_cast<long long>(v.Size[V]); iv += P[1])
+          {
+            const long long a1 = FloorDiv(blk.Offset[V] + iv - c1, P[1]);
+            const long long y0 = M[1] * a1 + I[1] + D1 - lo[1]; // window row of tap row 0
+            const int t1a = static_cast<int>(std::max<long long>(0, -y0));
+            const int t1b = static_cast<int>(std::min<long long>(W1, Nv - y0));
+            const double rowShare = (v.Fraction[V] ? v.Fraction[V][iv] : 1.0) * (v.Fraction[S] ? v.Fraction[S][is] : 1.0);
+            for (long long iu = f0; iu < static_cast<long long>(v.Size[U]); iu += P[0])
+            {
+              std::size_t idx[3];
+              idx[S] = is;
+              idx[V] = static_cast<std::size_t>(iv);
+              idx[U] = static_cast<std::size_t>(iu);
+              double& o = out[idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2]];
+              o = 0.0;
+              if (t1b <= t1a)
+                continue;
+              const long long a0 = FloorDiv(blk.Offset[U] + iu - c0, P[0]);
+              const long long x0 = M[0] * a0 + I[0] + D0 - lo[0];
+              const int t0a = static_cast<int>(std::max<long long>(0, -x0));
+              const int t0b = static_cast<int>(std::min<long long>(W0, Nu - x0));
+              if (t0b <= t0a)
+                continue;
+              double sum = 0.0;
+              for (int t1 = t1a; t1 < t1b; ++t1)
+              {
+                const double* row = grid + static_cast<std::size_t>(y0 + t1) * Nu + x0;
+                const double* tp = taps.data() + static_cast<std::size_t>(t1) * W0;
+                double r = 0.0;
+                for (int t0 = t0a; t0 < t0b; ++t0)
+                  r += tp[t0] * row[t0];
+                sum += r;
+              }
+              o = sum * rowShare * (v.Fraction[U] ? v.Fraction[U][iu] : 1.0);
+            }
+          }
+        }
+      }
+    }
+  });
+}
 } // namespace wsplat

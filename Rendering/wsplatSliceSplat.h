@@ -87,5 +87,14 @@ SliceWorkspacePtr MakeSliceWorkspace();
 std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const SliceStencils& stencils,
   const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skipBelow, const ClipSet& clip,
   const ParallelFor& pf, SliceWorkspace& workspace, SplatTally& tally, bool conserveMass = false);
+
+/**
+ * The transpose of SplatSlices (no skip, no clipping) for one block: out(k) = share(k) sum_l
+ * grid(l) g_k(l) over the window [lo, lo + count), g_k the float stencil of k's slice and class
+ * (SliceStencils::At) and share(k) the block's domain shares, for every coefficient of the block
+ * (out: its lattice, x fastest; the view's values are not read). Slices run through pf.
+ */
+void SplatSlicesAdjoint(const LevelBlock& block, const SliceStencils& stencils, const std::array<long long, 2>& lo,
+  const std::array<int, 2>& count, const double* grid, double* out, const ParallelFor& pf);
 } // namespace wsplat
 #endif

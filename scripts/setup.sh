@@ -4,7 +4,7 @@
 # Usage: scripts/setup.sh [--asan]   (--asan also configures and builds build-asan/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PKGS="cmake ninja-build g++ libvtk9-dev python3-vtk9 openmpi-bin libopenmpi-dev libopenvdb-dev libboost-iostreams-dev zlib1g-dev libglm-dev
+PKGS="cmake ninja-build g++ libvtk9-dev python3-vtk9 python3-numpy openmpi-bin libopenmpi-dev libopenvdb-dev libboost-iostreams-dev zlib1g-dev libglm-dev
       libgtest-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri"
 # The packages of a list that are not installed.
 missing_of() {

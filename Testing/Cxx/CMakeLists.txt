@@ -18,6 +18,7 @@ set(_wsplat_kernel_tests
   TestBricks
   TestSkip
   TestBudget
+  TestAdjoint
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)
@@ -97,11 +98,17 @@ if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.numpy_xray COMMAND bash -c "d=$(mktemp -d) && env -u DISPLAY /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/Python/test_xray.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
   set_tests_properties(Python.numpy_xray PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray checks passed")
+  # Its exact adjoint (waveletsplat.xray_adjoint): the dot-product identity and a closed form.
+  add_test(NAME Python.xray_adjoint COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/Python/test_xray_adjoint.py")
+  set_tests_properties(Python.xray_adjoint PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray_adjoint checks passed")
 elseif(NOT WSPLAT_WRAP_PYTHON)
   wsplat_skipped_test(Python.xray_gaussian "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.numpy_xray "built with WSPLAT_WRAP_PYTHON=OFF")
+  wsplat_skipped_test(Python.xray_adjoint "built with WSPLAT_WRAP_PYTHON=OFF")
 else()
   wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
+  wsplat_skipped_test(Python.xray_adjoint "VTK's Python wrapping was not found")
 endif()
 
 add_test(NAME Example.SwapMapper COMMAND SwapMapper

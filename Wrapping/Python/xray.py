@@ -16,13 +16,19 @@ image `wsplat render` writes for the same volume and options (to float rounding)
 The work runs in C++ (vtkWaveletSplatProjector) on vtkSMPTools threads, with the GIL released
 (waveletsplat._unlocked; VTK 9.1's own wrapping would hold it): other Python threads run while an
 X-ray is computed. A Pyramid must not be used from two threads at once; give each thread its own.
-The exact adjoint (xray_adjoint) is not implemented yet.
+
+xray_adjoint(image, shape, spacing, ...) is the exact adjoint (transpose) of that linear map from
+samples to pixels, with the same keywords: <xray(x), y> = <x, xray_adjoint(y)> to rounding for
+every x and y (the matched backprojector of iterative reconstruction; the gradient of a loss of
+the image with respect to the volume). The map is linear with skip=0: xray's default automatic
+skip (0.1 of the predicted error, as `wsplat render`) leaves out small coefficients by their
+size; pass skip=0 for the exact linear map.
 """
 import numpy as np
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonDataModel import vtkImageData
 
-from .WaveletSplat import vtkWaveletSplatProjector
+from .WaveletSplat import vtkWaveletSplatBackProjector, vtkWaveletSplatProjector
 
 try:
     from ._unlocked import update as _update  # Update() with the GIL released
@@ -76,34 +82,89 @@ def _image(volume, spacing, origin):
     return img
 
 
+def _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle):
+    p.SetDirection(*[float(v) for v in direction])
+    p.SetViewUp(*[float(v) for v in up])
+    if not 1 <= int(size) <= 16384:
+        raise ValueError('size must be in [1, 16384]')
+    p.SetSize(int(size))
+    p.SetPixelSize(float(pixel or 0.0))
+    p.SetLevel(int(level))
+    p.SetStep(float(step))
+    p.SetCameraDistance(float(camera_distance or 0.0))
+    p.SetViewAngle(float(view_angle))
+
+
+def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, level, step, camera_distance,
+             view_angle):
+    y = np.asarray(image)
+    if y.ndim != 2 or y.shape[0] != y.shape[1] or y.shape[0] < 1:
+        raise ValueError('image must be a square 2D array [row, col], as xray returns, got shape %s' % (y.shape,))
+    if y.dtype.kind not in 'fiu':
+        raise TypeError('image must hold integers or floats, got %s' % y.dtype)
+    if not np.all(np.isfinite(y)):
+        raise ValueError('image holds NaN or Inf')
+    if size is not None and int(size) != y.shape[0]:
+        raise ValueError('size %d does not match the image (%d x %d)' % (int(size), y.shape[0], y.shape[1]))
+    shape = tuple(int(n) for n in shape)
+    if len(shape) != 3 or min(shape) < 1:
+        raise ValueError('shape must be the volume\'s (nz, ny, nx), got %s' % (shape,))
+    sp = tuple(float(s) for s in spacing)
+    if len(sp) != 3 or not all(s > 0 and np.isfinite(s) for s in sp):
+        raise ValueError('spacing must be 3 positive numbers (x, y, z), got %s' % (spacing,))
+    o = (0.0, 0.0, 0.0) if origin is None else tuple(float(v) for v in origin)
+    if len(o) != 3:
+        raise ValueError('origin must be 3 numbers (x, y, z)')
+    img = vtkImageData()
+    img.SetDimensions(y.shape[1], y.shape[0], 1)
+    arr = numpy_support.numpy_to_vtk(np.ascontiguousarray(y, dtype=np.float64).ravel(), deep=1)
+    arr.SetName('image')
+    img.GetPointData().SetScalars(arr)
+    b = vtkWaveletSplatBackProjector()
+    errors = _Errors(b)
+    b.SetInputData(img)
+    b.SetVolumeDimensions(shape[2], shape[1], shape[0])
+    b.SetVolumeSpacing(*sp)
+    b.SetVolumeOrigin(*o)
+    b.SetSplineDegree(int(degree))
+    _set_view(b, direction, up, y.shape[0], pixel, level, step, camera_distance, view_angle)
+    _update(b)
+    errors.check()
+    out = b.GetOutput()
+    return numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(shape).copy()
+
+
 class Pyramid:
     """The spline wavelet pyramid of a volume, built once and rendered from many poses."""
 
     def __init__(self, volume, spacing=(1.0, 1.0, 1.0), origin=None, degree=3):
         self._image = _image(volume, spacing, origin)
+        self._shape = tuple(np.asarray(volume).shape)
+        self._spacing = self._image.GetSpacing()
+        self._origin = self._image.GetOrigin()
+        self._degree = int(degree)
         self._projector = vtkWaveletSplatProjector()
         self._projector.SetInputData(self._image)
         self._projector.SetSplineDegree(int(degree))
         self._errors = _Errors(self._projector, self._projector.GetPyramidFilter())
 
-    def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0):
+    def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0, skip=0.1):
         p = self._projector
-        p.SetDirection(*[float(v) for v in direction])
-        p.SetViewUp(*[float(v) for v in up])
-        if not 1 <= int(size) <= 16384:
-            raise ValueError('size must be in [1, 16384]')
-        p.SetSize(int(size))
-        p.SetPixelSize(float(pixel or 0.0))
-        p.SetLevel(int(level))
-        p.SetStep(float(step))
-        p.SetCameraDistance(float(camera_distance or 0.0))
-        p.SetViewAngle(float(view_angle))
+        _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle)
+        p.SetSkipFraction(float(skip))
         p.Modified()
         _update(p)
         self._errors.check()
         out = p.GetOutput()
         nx, ny, _ = out.GetDimensions()
         return numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(ny, nx).copy()
+
+    def xray_adjoint(self, image, direction, up, size=None, pixel=0.0, level=0, step=1.0, camera_distance=0.0,
+                     view_angle=30.0):
+        """The adjoint of xray(..., skip=0) of this pyramid's volume: a volume-shaped float64 array [z, y, x]."""
+        nz, ny, nx = self._shape
+        return _adjoint(image, (nz, ny, nx), self._spacing, self._origin, self._degree, direction, up, size, pixel,
+                        level, step, camera_distance, view_angle)
 
     @property
     def last_predicted_error(self):
@@ -115,7 +176,16 @@ class Pyramid:
 
 
 def xray(volume, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0, view_angle=30.0,
-         origin=None):
+         origin=None, skip=0.1):
     """The X-ray of volume[z, y, x] as a float32 array [row, col] (see the module's docstring)."""
     return Pyramid(volume, spacing, origin).xray(direction, up, size, pixel, level=level, step=step,
-                                                 camera_distance=camera_distance, view_angle=view_angle)
+                                                 camera_distance=camera_distance, view_angle=view_angle, skip=skip)
+
+
+def xray_adjoint(image, shape, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0,
+                 view_angle=30.0, origin=None):
+    """The exact adjoint of xray(..., skip=0) applied to image [row, col]: a float64 array of the
+    volume's shape [z, y, x] (see the module's docstring). Needs no volume: shape, spacing and origin
+    place it; it runs in C++ (vtkWaveletSplatBackProjector) with the GIL released."""
+    return _adjoint(image, shape, spacing, origin, 3, direction, up, size, pixel, level, step, camera_distance,
+                    view_angle)

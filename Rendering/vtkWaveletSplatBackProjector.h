@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkWaveletSplatBackProjector
+ * @brief   The exact adjoint of vtkWaveletSplatProjector: an image back to a volume
+ *
+ * vtkWaveletSplatProjector is a linear map A from a volume's samples to an X-ray (with its
+ * SkipFraction at 0; the automatic skip drops coefficients by their size). This filter computes
+ * A^T y for an image y (its input: a Size x Size x 1 vtkImageData, one float or double
+ * component) as a volume of VolumeDimensions samples with VolumeSpacing and VolumeOrigin (the
+ * geometry the projector's input would have, axis-aligned), double "Adjoint": <A x, y> =
+ * <x, A^T y> to rounding for every x, the matched backprojector of iterative reconstruction and
+ * the gradient of image losses (`waveletsplat.xray_adjoint`).
+ *
+ * It takes the projector's view parameters (Direction, ViewUp, Size, PixelSize, CameraDistance,
+ * ViewAngle, Level, Step, GridDegree, SplineDegree; it derives from it for them; SkipFraction is
+ * not used) and runs the forward's stages transposed in reverse order: the pixels' sampling, the
+ * grid's Gram inverse, the slice splats (parallel or cone-beam slice grid), the REDUCE steps and
+ * the interpolation prefilter (SplatRenderer::Adjoint, wsplat::pyramid::LevelAdjoint). Views that
+ * the projector renders with the kernel table (grid steps beyond the slice grid's range, cone
+ * beams no slice axis suits) are refused with an error.
+ *
+ * Thread safety: one Update at a time per object; threaded with vtkSMPTools inside.
+ *
+ * @sa vtkWaveletSplatProjector vtkSplineWaveletPyramid
+ */
+#ifndef vtkWaveletSplatBackProjector_h
+#define vtkWaveletSplatBackProjector_h
+
+#include "WaveletSplatModule.h" // for export macro
+#include "vtkWaveletSplatProjector.h"
+
+class WAVELETSPLAT_EXPORT vtkWaveletSplatBackProjector : public vtkWaveletSplatProjector
+{
+public:
+  static vtkWaveletSplatBackProjector* New();
+  vtkTypeMacro(vtkWaveletSplatBackProjector, vtkWaveletSplatProjector);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The volume's samples per axis (default 1, 1, 1), spacing (default 1, 1, 1) and the world
+  /// position of sample (0, 0, 0) (default 0, 0, 0).
+  vtkSetVector3Macro(VolumeDimensions, int);
+  vtkGetVector3Macro(VolumeDimensions, int);
+  vtkSetVector3Macro(VolumeSpacing, double);
+  vtkGetVector3Macro(VolumeSpacing, double);
+  vtkSetVector3Macro(VolumeOrigin, double);
+  vtkGetVector3Macro(VolumeOrigin, double);
+  ///@}
+
+protected:
+  vtkWaveletSplatBackProjector() = default;
+  ~vtkWaveletSplatBackProjector() override = default;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int VolumeDimensions[3] = { 1, 1, 1 };
+  double VolumeSpacing[3] = { 1, 1, 1 };
+  double VolumeOrigin[3] = { 0, 0, 0 };
+
+private:
+  vtkWaveletSplatBackProjector(const vtkWaveletSplatBackProjector&) = delete;
+  void operator=(const vtkWaveletSplatBackProjector&) = delete;
+};
+#endif
