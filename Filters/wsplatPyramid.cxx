@@ -330,38 +330,40 @@ std::vector<double> LevelAdjoint(const std::vector<double>& w, const Dims& size,
   std::vector<double> cur = w;
   for (int a = 0; a < 3; ++a)
   {
-    // M_a = R_J ... R_1 P along axis a, so M_a^T = P^T R_1^T ... R_J^T: the coarsest step first.
-    for (int j = level; j-- > 0;)
-    {
-      if (!chain.Steps[a][j])
-        continue;
-      const AxisStep& st = *chain.Steps[a][j];
-      const std::size_t nc = st.Coarse().Count, nf = st.Fine().Count;
-      cur = AlongAxis(cur, d, a, nf, [&](const double* in, double* out) {
-        std::vector<double> c(nc), f(nf);
-        for (std::size_t l = 0; l < lanes; ++l)
-        {
-          for (std::size_t k = 0; k < nc; ++k)
-            c[k] = in[k * lanes + l];
-          st.ReduceTransposed(c.data(), f.data());
-          for (std::size_t k = 0; k < nf; ++k)
-            out[k * lanes + l] = f[k];
-        }
-      }, pf);
-      d[a] = nf;
-    }
-    const std::size_t n = d[a];
+    // M_a = R_J ... R_1 P along axis a, so M_a^T = P^T R_1^T ... R_J^T: the coarsest step first,
+    // all in one pass over the lines of axis a.
+    const std::size_t n = size[a];
     cur = AlongAxis(cur, d, a, n, [&](const double* in, double* out) {
-      std::vector<double> c(n);
+      thread_local std::vector<double> buffer[2];
+      const double* src = in;
+      int turn = 0; // the buffers alternate: each step reads the other's output
+      for (int j = level; j-- > 0;)
+      {
+        if (!chain.Steps[a][j])
+          continue;
+        const AxisStep& st = *chain.Steps[a][j];
+        std::vector<double>& dst = buffer[turn++ % 2];
+        dst.resize(st.Fine().Count * lanes);
+        st.ReduceTransposedLanes(src, dst.data());
+        src = dst.data();
+      }
+      // P^T = W P W^-1 on every lane: the ends doubled, DirectTransformLines, the ends halved.
+      std::copy(src, src + n * lanes, out);
+      if (n < 2 || poles.empty())
+        return;
       for (std::size_t l = 0; l < lanes; ++l)
       {
-        for (std::size_t k = 0; k < n; ++k)
-          c[k] = in[k * lanes + l];
-        bspline::DirectTransformLineTransposed(c.data(), n, poles);
-        for (std::size_t k = 0; k < n; ++k)
-          out[k * lanes + l] = c[k];
+        out[l] *= 2.0;
+        out[(n - 1) * lanes + l] *= 2.0;
+      }
+      bspline::DirectTransformLines(out, n, lanes, poles);
+      for (std::size_t l = 0; l < lanes; ++l)
+      {
+        out[l] *= 0.5;
+        out[(n - 1) * lanes + l] *= 0.5;
       }
     }, pf);
+    d[a] = n;
   }
   return cur;
 }

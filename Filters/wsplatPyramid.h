@@ -103,6 +103,8 @@ public:
   /// The transpose of Reduce: fine = A_D^T T (T^T G_D T)^-1 T^T coarse (T: the ties), the same
   /// factors in reverse order (Coarse().Count values in, Fine().Count out).
   void ReduceTransposed(const double* coarse, double* fine) const;
+  /// ReduceTransposed of Lanes interleaved lines (the layout of ReduceLanes).
+  void ReduceTransposedLanes(const double* coarse, double* fine) const;
   /// Share of each coarse basis function's mass inside the domain.
   const std::vector<double>& CoarseFraction() const { return this->Fraction; }
   /// The untied (free) coarse coefficients, and how coefficient i follows them:
@@ -114,6 +116,8 @@ public:
 private:
   template <std::size_t W>
   void ReduceInterleaved(const double* fine, double* coarse) const;
+  template <std::size_t W>
+  void ReduceTransposedInterleaved(const double* coarse, double* fine) const;
   int Degree;
   AxisLattice FineLattice, CoarseLattice;
   std::vector<double> TwoScale;

@@ -378,39 +378,74 @@ void AxisStep::ReduceInterleaved(const double* c, double* out) const
 
 void AxisStep::ReduceTransposed(const double* coarse, double* fine) const
 {
+  this->ReduceTransposedInterleaved<1>(coarse, fine);
+}
+
+void AxisStep::ReduceTransposedLanes(const double* coarse, double* fine) const
+{
+  this->ReduceTransposedInterleaved<Lanes>(coarse, fine);
+}
+
+template <std::size_t W>
+void AxisStep::ReduceTransposedInterleaved(const double* coarse, double* fine) const
+{
   // Reduce is c = T S^-1 T^T A_D f with S = L L^T: its transpose f = A_D^T T S^-1 T^T c.
   const std::size_t L = this->CoarseLattice.Count, F = this->FreeCount;
   const int bw = this->Degree + 1;
-  std::vector<double> x(F, 0.0), v(L, 0.0);
+  std::vector<double> x(F * W, 0.0), v(L * W, 0.0);
   for (std::size_t i = 0; i < L; ++i)
   {
     const auto& wi = this->TieWeightList[i];
     for (std::size_t u = 0; u < wi.size(); ++u)
-      x[this->TieFirstIndex[i] + u] += wi[u] * coarse[i];
+    {
+      double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        xp[w] += wi[u] * coarse[i * W + w];
+    }
   }
   for (std::size_t i = 0; i < F; ++i)
   {
-    double s = x[i];
+    double s[W];
+    for (std::size_t w = 0; w < W; ++w)
+      s[w] = x[i * W + w];
     for (int t = 1; t < bw && static_cast<long long>(i) - t >= 0; ++t)
-      s -= this->Band[i * bw + t] * x[i - t];
-    x[i] = s / this->Band[i * bw];
+    {
+      const double b = this->Band[i * bw + t];
+      for (std::size_t w = 0; w < W; ++w)
+        s[w] -= b * x[(i - t) * W + w];
+    }
+    const double d = this->Band[i * bw];
+    for (std::size_t w = 0; w < W; ++w)
+      x[i * W + w] = s[w] / d;
   }
   for (std::size_t i = F; i-- > 0;)
   {
-    double s = x[i];
+    double s[W];
+    for (std::size_t w = 0; w < W; ++w)
+      s[w] = x[i * W + w];
     for (int t = 1; t < bw && i + t < F; ++t)
-      s -= this->Band[(i + t) * bw + t] * x[i + t];
-    x[i] = s / this->Band[i * bw];
+    {
+      const double b = this->Band[(i + t) * bw + t];
+      for (std::size_t w = 0; w < W; ++w)
+        s[w] -= b * x[(i + t) * W + w];
+    }
+    const double d = this->Band[i * bw];
+    for (std::size_t w = 0; w < W; ++w)
+      x[i * W + w] = s[w] / d;
   }
   for (std::size_t i = 0; i < L; ++i)
   {
     const auto& wi = this->TieWeightList[i];
     for (std::size_t u = 0; u < wi.size(); ++u)
-      v[i] += wi[u] * x[this->TieFirstIndex[i] + u];
+    {
+      const double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        v[i * W + w] += wi[u] * xp[w];
+    }
   }
   const long long kFirst = this->FineLattice.First;
   const long long kEnd = kFirst + static_cast<long long>(this->FineLattice.Count);
-  std::fill(fine, fine + this->FineLattice.Count, 0.0);
+  std::fill(fine, fine + this->FineLattice.Count * W, 0.0);
   for (std::size_t i = 0; i < L; ++i)
   {
     const double* row = this->Rows.data() + i * this->RowWidth;
@@ -418,7 +453,12 @@ void AxisStep::ReduceTransposed(const double* coarse, double* fine) const
     const int t0 = static_cast<int>(std::max(0LL, kFirst - k0));
     const int t1 = static_cast<int>(std::min<long long>(this->RowWidth, kEnd - k0));
     for (int t = t0; t < t1; ++t)
-      fine[k0 + t - kFirst] += row[t] * v[i];
+    {
+      const double r = row[t];
+      double* fp = fine + static_cast<std::size_t>(k0 + t - kFirst) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        fp[w] += r * v[i * W + w];
+    }
   }
 }
 
