@@ -13,7 +13,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -305,6 +307,8 @@ TEST(Adjoint, RendererParallelAndConeBeam)
   VolumeGeometry g;
   g.Spacing = glm::dvec3(1.0, 1.25, 0.8);
   g.Origin = glm::dvec3(-3.0, 2.0, 1.0);
+  double worst[2] = { 0.0, 0.0 }; // parallel, cone beam
+  int behind = 0;
   for (int degree : { 1, 3, 5 })
   {
     for (int level : { 0, 2 })
@@ -317,18 +321,35 @@ TEST(Adjoint, RendererParallelAndConeBeam)
         const ScreenFrame frame = FrameFromDirectionUp(dir, glm::dvec3(0, 1, 0));
         Screen s = SplatRenderer::FitScreen(g, size, frame, 48, 40);
         bool slices = false;
-        EXPECT_LT(RendererMismatch(L, level, g, s, opt, &slices), 1e-6) << "parallel degree " << degree << " level " << level;
+        const double e = RendererMismatch(L, level, g, s, opt, &slices);
+        EXPECT_LT(e, 1e-6) << "parallel degree " << degree << " level " << level;
         EXPECT_TRUE(slices);
         // Zoomed in: the screen cuts the projection.
         Screen z = s;
         z.Pixel *= 0.4;
-        EXPECT_LT(RendererMismatch(L, level, g, z, opt), 1e-6) << "zoomed degree " << degree << " level " << level;
-        const Screen c = SplatRenderer::ConeBeam(s, 60.0, 30.0);
-        EXPECT_LT(RendererMismatch(L, level, g, c, opt, &slices), 1e-6) << "cone degree " << degree << " level " << level;
-        EXPECT_TRUE(slices);
+        const double ez = RendererMismatch(L, level, g, z, opt);
+        EXPECT_LT(ez, 1e-6) << "zoomed degree " << degree << " level " << level;
+        // Cone beams, one close (magnifications about 0.7-1.5 across the volume).
+        for (double D : { 80.0, 48.0 })
+        {
+          const Screen c = SplatRenderer::ConeBeam(s, D, 30.0);
+          if (!SplatRenderer::InFrontOfCamera(L.View, g, c, degree))
+          {
+            ++behind; // a coarse level's wide supports reach behind the close camera
+            continue;
+          }
+          const double ec = RendererMismatch(L, level, g, c, opt, &slices);
+          EXPECT_LT(ec, 1e-6) << "cone " << D << " degree " << degree << " level " << level;
+          EXPECT_TRUE(slices);
+          worst[1] = std::max(worst[1], ec);
+        }
+        worst[0] = std::max({ worst[0], e, ez });
       }
     }
   }
+  std::printf("worst dot-product mismatch: parallel %.1e, cone beam %.1e (%d cone beams too close for their level)\n",
+    worst[0], worst[1], behind);
+  EXPECT_LE(behind, 6);
 }
 
 TEST(Adjoint, KernelTableViewsAreRefused)
