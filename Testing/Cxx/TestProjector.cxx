@@ -10,6 +10,8 @@
 #include "vtkSmartPointer.h"
 
 #include "vtkSplineWaveletPyramid.h"
+#include "vtkDoubleArray.h"
+#include "vtkWaveletSplatBackProjector.h"
 #include "vtkWaveletSplatProjector.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
@@ -20,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace
@@ -189,4 +192,112 @@ TEST(Projector, BadViewsAndInputsAreRefusedWithErrors)
   p->SetInputData(empty);
   p->Update();
   EXPECT_GT(errors->Count, 0);
+}
+
+namespace
+{
+/// The back projector of a size^2 image onto an n^3 volume (spacing, origin), not yet updated.
+vtkSmartPointer<vtkWaveletSplatBackProjector> BackProjector(vtkImageData* image, int size, int n, double spacing, double origin)
+{
+  auto b = vtkSmartPointer<vtkWaveletSplatBackProjector>::New();
+  b->SetInputData(image);
+  b->SetSize(size);
+  b->SetVolumeDimensions(n, n, n);
+  b->SetVolumeSpacing(spacing, spacing, spacing);
+  b->SetVolumeOrigin(origin, origin, origin);
+  return b;
+}
+
+vtkSmartPointer<vtkImageData> RandomImage(int nx, int ny, int nz, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(nx, ny, nz);
+  vtkNew<vtkDoubleArray> a;
+  a->SetNumberOfTuples(static_cast<vtkIdType>(nx) * ny * nz);
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    a->SetValue(i, u(rng));
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+double Dot(vtkImageData* a, vtkImageData* b)
+{
+  vtkDataArray* x = a->GetPointData()->GetScalars();
+  vtkDataArray* y = b->GetPointData()->GetScalars();
+  double s = 0.0;
+  for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+    s += x->GetComponent(i, 0) * y->GetComponent(i, 0);
+  return s;
+}
+} // namespace
+
+TEST(BackProjector, IsTheProjectorsAdjoint)
+{
+  // <P x, y> = <x, B y> with the projector's skip off, levels 0 and 2, parallel and cone beam.
+  const int n = 24, size = 40;
+  auto x = RandomImage(n, n, n, 1);
+  x->SetSpacing(0.9, 0.9, 0.9);
+  x->SetOrigin(-4, -4, -4);
+  auto y = RandomImage(size, size, 1, 2);
+  for (int level : { 0, 2 })
+  {
+    for (double distance : { 0.0, 70.0 })
+    {
+      auto p = Projector(x, size, 0.0);
+      p->SetDirection(0.3, 0.4, 0.87);
+      p->SetLevel(level);
+      p->SetCameraDistance(distance);
+      p->Update();
+      auto b = BackProjector(y, size, n, 0.9, -4);
+      b->SetDirection(0.3, 0.4, 0.87);
+      b->SetLevel(level);
+      b->SetCameraDistance(distance);
+      b->Update();
+      ASSERT_EQ(b->GetLastLevel(), level);
+      int d[3];
+      b->GetOutput()->GetDimensions(d);
+      EXPECT_EQ(d[0], n);
+      EXPECT_EQ(d[2], n);
+      EXPECT_DOUBLE_EQ(b->GetOutput()->GetSpacing()[0], 0.9);
+      const double lhs = Dot(p->GetOutput(), y), rhs = Dot(x, b->GetOutput());
+      EXPECT_LT(std::fabs(lhs - rhs), 1e-6 * std::fabs(lhs)) << "level " << level << " distance " << distance;
+    }
+  }
+}
+
+TEST(BackProjector, BadInputsAreRefusedWithErrors)
+{
+  struct Case
+  {
+    const char* What;
+    int Size, Nx, Ny, Nz;
+    double Value;
+    void (*Set)(vtkWaveletSplatBackProjector*);
+    const char* Message;
+  };
+  const Case cases[] = {
+    { "an image of another size", 16, 20, 20, 1, 1.0, [](vtkWaveletSplatBackProjector*) {}, "16 x 16 x 1" },
+    { "a 3D image", 16, 16, 16, 2, 1.0, [](vtkWaveletSplatBackProjector*) {}, "16 x 16 x 1" },
+    { "NaN", 16, 16, 16, 1, std::nan(""), [](vtkWaveletSplatBackProjector*) {}, "NaN" },
+    { "no volume", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetVolumeDimensions(0, 4, 4); },
+      "VolumeDimensions" },
+    { "a level the volume lacks", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetLevel(30); },
+      "does not exist" },
+    { "a kernel-table view", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetStep(16); }, "slice grid" },
+    { "grid degree 2", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetGridDegree(2); }, "GridDegree" },
+  };
+  for (const Case& c : cases)
+  {
+    auto y = RandomImage(c.Nx, c.Ny, c.Nz, 3);
+    y->GetPointData()->GetScalars()->SetComponent(5, 0, c.Value);
+    auto b = BackProjector(y, c.Size, 12, 1.0, 0.0);
+    vtkNew<wsplattest::ErrorCounter> errors;
+    b->AddObserver(vtkCommand::ErrorEvent, errors);
+    c.Set(b);
+    b->Update();
+    EXPECT_GT(errors->Count, 0) << c.What;
+    EXPECT_NE(errors->Text.find(c.Message), std::string::npos) << c.What << ": " << errors->Text;
+  }
 }
