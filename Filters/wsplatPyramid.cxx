@@ -327,6 +327,30 @@ std::vector<double> LevelAdjoint(const std::vector<double>& w, const Dims& size,
   }
   const std::vector<double> poles = bspline::Poles(degree);
   constexpr std::size_t lanes = AxisStep::Lanes;
+  if (level == 0)
+  {
+    // P^T of the whole volume in place: P^T = W P W^-1 per axis (DirectTransformLineTransposed),
+    // and the W of the three axes commute: the faces' samples doubled (edges 4x, corners 8x), the
+    // forward prefilter, the faces halved.
+    std::vector<double> cur = w;
+    auto scaleFaces = [&](double f) {
+      const std::size_t st[3] = { 1, size[0], size[0] * size[1] };
+      for (int a = 0; a < 3; ++a)
+      {
+        if (size[a] < 2)
+          continue;
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        for (std::size_t face : { std::size_t(0), size[a] - 1 })
+          for (std::size_t i = 0; i < size[b]; ++i)
+            for (std::size_t k = 0; k < size[c]; ++k)
+              cur[face * st[a] + i * st[b] + k * st[c]] *= f;
+      }
+    };
+    scaleFaces(2.0);
+    bspline::DirectTransform3DPoles(cur.data(), size, poles, pf);
+    scaleFaces(0.5);
+    return cur;
+  }
   std::vector<double> cur = w;
   for (int a = 0; a < 3; ++a)
   {
@@ -347,7 +371,7 @@ std::vector<double> LevelAdjoint(const std::vector<double>& w, const Dims& size,
         st.ReduceTransposedLanes(src, dst.data());
         src = dst.data();
       }
-      // P^T = W P W^-1 on every lane: the ends doubled, DirectTransformLines, the ends halved.
+      // P^T on every lane: the ends doubled, DirectTransformLines, the ends halved.
       std::copy(src, src + n * lanes, out);
       if (n < 2 || poles.empty())
         return;

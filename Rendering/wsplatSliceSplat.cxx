@@ -634,8 +634,14 @@ void SplatSlicesAdjoint(const LevelBlock& blk, const SliceStencils& st, const st
   const std::size_t stride[3] = { 1, n0, n0 * n1 };
   const int W0 = st.Width(0), W1 = st.Width(1), D0 = st.First(0), D1 = st.First(1);
   const long long Nu = count[0], Nv = count[1];
+  // The window inside a stencil's width of zeros on every side: every tap of a coefficient that
+  // reaches the window reads inside this buffer, with no test.
+  const long long PW = Nu + 2 * W0, PH = Nv + 2 * W1;
+  std::vector<double> padded(static_cast<std::size_t>(PW * PH), 0.0);
+  for (long long j = 0; j < Nv; ++j)
+    std::copy(grid + j * Nu, grid + (j + 1) * Nu, padded.begin() + (j + W1) * PW + W0);
   RunParallel(pf, v.Size[S], [&](std::size_t s0, std::size_t s1) {
-    std::vector<double> taps(static_cast<std::size_t>(W0) * W1);
+    std::vector<double> taps(static_cast<std::size_t>(W0) * W1), acc;
     for (std::size_t is = s0; is < s1; ++is)
     {
       const long long kS = blk.Offset[S] + static_cast<long long>(is);
@@ -648,42 +654,58 @@ void SplatSlicesAdjoint(const LevelBlock& blk, const SliceStencils& st, const st
             for (int d0 = 0; d0 < W0; ++d0)
               taps[static_cast<std::size_t>(d1) * W0 + d0] = st.At(key, D0 + d0, D1 + d1);
           const std::array<long long, 2>& I = st.Base(key);
-          // The block's coefficients of this class: local indices i with Offset + i = P alpha + c.
+          // The block's coefficients of this class: local indices i with Offset + i = P alpha + c;
+          // along a row, consecutive ones are consecutive alpha, M nodes apart.
           const long long f0 = Mod(c0 - blk.Offset[U], P[0]), f1 = Mod(c1 - blk.Offset[V], P[1]);
+          const long long K = f0 < static_cast<long long>(v.Size[U]) ? (static_cast<long long>(v.Size[U]) - 1 - f0) / P[0] + 1 : 0;
+          const long long x0 = M[0] * FloorDiv(blk.Offset[U] + f0 - c0, P[0]) + I[0] + D0 - lo[0]; // window column of tap 0, k = 0
+          // The coefficients k whose stencil reaches the window's columns: -W0 < x0 + M k < Nu.
+          const long long kLo = std::max<long long>(0, CeilDiv(-W0 + 1 - x0, M[0]));
+          const long long kHi = std::min<long long>(K, CeilDiv(Nu - x0, M[0]));
           for (long long iv = f1; iv < static_cast<long long>(v.Size[V]); iv += P[1])
           {
             const long long a1 = FloorDiv(blk.Offset[V] + iv - c1, P[1]);
             const long long y0 = M[1] * a1 + I[1] + D1 - lo[1]; // window row of tap row 0
-            const int t1a = static_cast<int>(std::max<long long>(0, -y0));
-            const int t1b = static_cast<int>(std::min<long long>(W1, Nv - y0));
             const double rowShare = (v.Fraction[V] ? v.Fraction[V][iv] : 1.0) * (v.Fraction[S] ? v.Fraction[S][is] : 1.0);
-            for (long long iu = f0; iu < static_cast<long long>(v.Size[U]); iu += P[0])
+            std::size_t idx[3];
+            idx[S] = is;
+            idx[V] = static_cast<std::size_t>(iv);
+            const bool rowReaches = y0 > -W1 && y0 < Nv && kLo < kHi;
+            acc.assign(static_cast<std::size_t>(rowReaches ? kHi - kLo : 0), 0.0);
+            if (rowReaches)
             {
-              std::size_t idx[3];
-              idx[S] = is;
-              idx[V] = static_cast<std::size_t>(iv);
-              idx[U] = static_cast<std::size_t>(iu);
-              double& o = out[idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2]];
-              o = 0.0;
-              if (t1b <= t1a)
-                continue;
-              const long long a0 = FloorDiv(blk.Offset[U] + iu - c0, P[0]);
-              const long long x0 = M[0] * a0 + I[0] + D0 - lo[0];
-              const int t0a = static_cast<int>(std::max<long long>(0, -x0));
-              const int t0b = static_cast<int>(std::min<long long>(W0, Nu - x0));
-              if (t0b <= t0a)
-                continue;
-              double sum = 0.0;
-              for (int t1 = t1a; t1 < t1b; ++t1)
+              for (int t1 = 0; t1 < W1; ++t1)
               {
-                const double* row = grid + static_cast<std::size_t>(y0 + t1) * Nu + x0;
+                const double* prow = padded.data() + (y0 + W1 + t1) * PW + W0 + x0 + M[0] * kLo;
                 const double* tp = taps.data() + static_cast<std::size_t>(t1) * W0;
-                double r = 0.0;
-                for (int t0 = t0a; t0 < t0b; ++t0)
-                  r += tp[t0] * row[t0];
-                sum += r;
+                for (int t0 = 0; t0 < W0; ++t0)
+                {
+                  const double w = tp[t0];
+                  if (w == 0.0)
+                    continue;
+                  const double* p = prow + t0;
+                  double* a = acc.data();
+                  const long long n = kHi - kLo;
+                  if (M[0] == 1)
+                  {
+                    for (long long k = 0; k < n; ++k)
+                      a[k] += w * p[k];
+                  }
+                  else
+                  {
+                    for (long long k = 0; k < n; ++k)
+                      a[k] += w * p[M[0] * k];
+                  }
+                }
               }
-              o = sum * rowShare * (v.Fraction[U] ? v.Fraction[U][iu] : 1.0);
+            }
+            for (long long k = 0; k < K; ++k)
+            {
+              const long long iu = f0 + k * P[0];
+              idx[U] = static_cast<std::size_t>(iu);
+              const double sum = rowReaches && k >= kLo && k < kHi ? acc[static_cast<std::size_t>(k - kLo)] : 0.0;
+              out[idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2]] =
+                sum * rowShare * (v.Fraction[U] ? v.Fraction[U][iu] : 1.0);
             }
           }
         }

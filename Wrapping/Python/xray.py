@@ -131,7 +131,8 @@ def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, 
     _update(b)
     errors.check()
     out = b.GetOutput()
-    return numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(shape).copy()
+    # The array keeps its VTK buffer alive (a new one per update): no copy of the volume.
+    return numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(shape)
 
 
 class Pyramid:
