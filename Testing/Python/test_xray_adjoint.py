@@ -97,6 +97,15 @@ print('Gaussian image (sigma %.0f) backprojected: relative L2 error %.2e against
       % (sigma, err, ratio))
 assert err < 5e-3 and abs(ratio - 1) < 1e-4, (err, ratio)
 
+# The returned array owns its VTK buffer: it survives its filter and later calls unchanged.
+import gc
+kept = back.copy()
+for _ in range(3):
+    waveletsplat.xray_adjoint(rng.random((M, M)), shape, spacing, tuple(t), tuple(up), M, pixel, origin=origin)
+    gc.collect()
+assert np.array_equal(back, kept)
+print('the result outlives its filter')
+
 # Bad input.
 for bad, kind in ((np.zeros((4, 5)), ValueError), (np.zeros((4, 4, 4)), ValueError),
                   (np.full((8, 8), np.nan), ValueError), (np.zeros((8, 8), complex), TypeError)):
