@@ -3,6 +3,7 @@
 
 #include "wsplatBSpline.h"
 #include "wsplatSplat.h"
+#include "wsplatSplineWeights.h"
 
 #include <algorithm>
 #include <cmath>
@@ -166,47 +167,8 @@ void SplineToScreen(const Grid2D& g, int n, double u0, double v0, double pixel, 
 
 namespace
 {
-/// floor(z) for |z| < 2^31 without a libm call (the baseline x86-64 has no rounding instruction).
-inline int FloorInt(double z)
-{
-  const int i = static_cast<int>(z);
-  return i - (z < static_cast<double>(i) ? 1 : 0);
-}
-
-/// The N + 1 weights beta^N(z - l), l = first .. first + N, of the nodes around z; returns first.
-template <int N>
-inline int SplineWeights(double z, double* w)
-{
-  if (N == 0)
-  {
-    w[0] = 1.0;
-    return FloorInt(z + 0.5);
-  }
-  if (N == 1)
-  {
-    const int f = FloorInt(z);
-    const double t = z - f;
-    w[0] = 1.0 - t;
-    w[1] = t;
-    return f;
-  }
-  if (N == 3)
-  {
-    const int f = FloorInt(z);
-    const double t = z - f, t2 = t * t, t3 = t2 * t, u = 1.0 - t;
-    w[0] = u * u * u * (1.0 / 6.0);
-    w[1] = (4.0 - 6.0 * t2 + 3.0 * t3) * (1.0 / 6.0);
-    w[2] = (1.0 + 3.0 * (t + t2 - t3)) * (1.0 / 6.0);
-    w[3] = t3 * (1.0 / 6.0);
-    return f - 1;
-  }
-  const int first = FloorInt(z - 0.5 * (N + 1)) + 1;
-  for (int k = 0; k <= N; ++k)
-  {
-    w[k] = FastBSpline(N, z - (first + k));
-  }
-  return first;
-}
+using detail::FloorInt;
+using detail::SplineWeights;
 
 /// The grid spline of degree N at grid coordinates (x, y), nodes beyond the grid taken as zero.
 template <int N>
@@ -662,158 +624,5 @@ void ApplyPoles(Grid2D& g, const std::vector<double>& poles, const ParallelFor& 
           g.Values[static_cast<std::size_t>(j0 + r) * nu + i] = t[static_cast<std::size_t>(i) * 16 + r];
     }
   });
-}
-
-namespace
-{
-/// Scale the end nodes of every line of a grid (both axes; lines of one node have no ends).
-void ScaleEnds(Grid2D& g, double f)
-{
-  if (g.Nu >= 2)
-  {
-    for (int j = 0; j < g.Nv; ++j)
-    {
-      g.At(0, j) *= f;
-      g.At(g.Nu - 1, j) *= f;
-    }
-  }
-  if (g.Nv >= 2)
-  {
-    for (int i = 0; i < g.Nu; ++i)
-    {
-      g.At(i, 0) *= f;
-      g.At(i, g.Nv - 1) *= f;
-    }
-  }
-}
-
-/// F^T = W F W^-1 for a separable mirror-boundary all-pole filter F (see DirectTransformLineTransposed).
-template <class F>
-void MirrorTransposed(Grid2D& g, F forward)
-{
-  ScaleEnds(g, 2.0);
-  forward(g);
-  ScaleEnds(g, 0.5);
-}
-
-/// grid += value x the weights of SplineAt<N> at (x, y) (nodes beyond the grid dropped).
-template <int N>
-void SplineScatter(Grid2D& g, double x, double y, double value)
-{
-  double wu[N + 1], wv[N + 1];
-  const int lu = SplineWeights<N>(x, wu), lv = SplineWeights<N>(y, wv);
-  for (int b = 0; b <= N; ++b)
-  {
-    const int m = lv + b;
-    if (m < 0 || m >= g.Nv)
-      continue;
-    double* row = g.Values.data() + static_cast<std::size_t>(m) * g.Nu;
-    const double r = wv[b] * value;
-    for (int a = 0; a <= N; ++a)
-    {
-      const int l = lu + a;
-      if (l >= 0 && l < g.Nu)
-        row[l] += wu[a] * r;
-    }
-  }
-}
-
-template <int N>
-void AffineAdjoint(const double* image, const double z00[2], const double dzdi[2], const double dzdj[2], int width,
-  int height, Grid2D& g)
-{
-  const double reach = 0.5 * (N + 1);
-  for (int j = 0; j < height; ++j)
-  {
-    const double zu = z00[0] + j * dzdj[0], zv = z00[1] + j * dzdj[1];
-    const double* src = image + static_cast<std::size_t>(j) * width;
-    for (int i = 0; i < width; ++i)
-    {
-      const double x = zu + i * dzdi[0], y = zv + i * dzdi[1];
-      if (src[i] == 0.0 || !(x > -reach) || !(x < g.Nu - 1 + reach) || !(y > -reach) || !(y < g.Nv - 1 + reach))
-        continue;
-      SplineScatter<N>(g, x, y, src[i]);
-    }
-  }
-}
-
-template <int N>
-void ProjectiveAdjoint(const double* image, const double num[2][3], const double den[3], const double ray[3][3],
-  int width, int height, Grid2D& g)
-{
-  const double reach = 0.5 * (N + 1);
-  for (int jj = 0; jj < height; ++jj)
-  {
-    const double j = static_cast<double>(jj);
-    const double* src = image + static_cast<std::size_t>(jj) * width;
-    const double r00 = ray[0][0] + j * ray[0][2], r10 = ray[1][0] + j * ray[1][2], r20 = ray[2][0] + j * ray[2][2];
-    for (int i = 0; i < width; ++i)
-    {
-      // As ProjectiveCoordinates and ProjectiveRow: z = N / D, weight |R| / D, no ray for D <= 0.
-      const double d = den[0] + j * den[2] + i * den[1];
-      if (src[i] == 0.0 || !(d > 0))
-        continue;
-      const double inv = 1.0 / d;
-      const double x = (num[0][0] + j * num[0][2] + i * num[0][1]) * inv;
-      const double y = (num[1][0] + j * num[1][2] + i * num[1][1]) * inv;
-      const double r0 = r00 + i * ray[0][1], r1 = r10 + i * ray[1][1], r2 = r20 + i * ray[2][1];
-      const double w = std::sqrt(r0 * r0 + r1 * r1 + r2 * r2) * inv;
-      if (!(w > 0) || !(x > -reach) || !(x < g.Nu - 1 + reach) || !(y > -reach) || !(y < g.Nv - 1 + reach))
-        continue;
-      SplineScatter<N>(g, x, y, w * src[i]);
-    }
-  }
-}
-} // namespace
-
-void DualToSplineAdjoint(Grid2D& g, int degree, const ParallelFor& pf)
-{
-  MirrorTransposed(g, [&](Grid2D& x) { DualToSpline(x, degree, pf); });
-}
-
-void DualToSplineAdjoint(Grid2D& g, const std::vector<int>& degrees, const ParallelFor& pf)
-{
-  MirrorTransposed(g, [&](Grid2D& x) { DualToSpline(x, degrees, pf); });
-}
-
-void ApplyPolesAdjoint(Grid2D& g, const std::vector<double>& poles, const ParallelFor& pf)
-{
-  MirrorTransposed(g, [&](Grid2D& x) { ApplyPoles(x, poles, pf); });
-}
-
-void SplineToScreenAffineAdjoint(const double* image, int n, const double z00[2], const double dzdi[2],
-  const double dzdj[2], int width, int height, Grid2D& g)
-{
-  switch (n)
-  {
-    case 0:
-      return AffineAdjoint<0>(image, z00, dzdi, dzdj, width, height, g);
-    case 1:
-      return AffineAdjoint<1>(image, z00, dzdi, dzdj, width, height, g);
-    case 3:
-      return AffineAdjoint<3>(image, z00, dzdi, dzdj, width, height, g);
-    case 5:
-      return AffineAdjoint<5>(image, z00, dzdi, dzdj, width, height, g);
-    default:
-      throw std::invalid_argument("SplineToScreenAffineAdjoint: grid degree 0, 1, 3 or 5");
-  }
-}
-
-void SplineToScreenProjectiveAdjoint(const double* image, int n, const double num[2][3], const double den[3],
-  const double ray[3][3], int width, int height, Grid2D& g)
-{
-  switch (n)
-  {
-    case 0:
-      return ProjectiveAdjoint<0>(image, num, den, ray, width, height, g);
-    case 1:
-      return ProjectiveAdjoint<1>(image, num, den, ray, width, height, g);
-    case 3:
-      return ProjectiveAdjoint<3>(image, num, den, ray, width, height, g);
-    case 5:
-      return ProjectiveAdjoint<5>(image, num, den, ray, width, height, g);
-    default:
-      throw std::invalid_argument("SplineToScreenProjectiveAdjoint: grid degree 0, 1, 3 or 5");
-  }
 }
 } // namespace wsplat
