@@ -134,8 +134,8 @@ if(WSPLAT_WRAP_PYTHON)
       "from vtkmodules import vtkCommonCore, vtkRenderingVolume, vtkRenderingOpenGL2, vtkRenderingVolumeOpenGL2\n"
       "from .WaveletSplat import *\n"
       "try:\n    from .WaveletSplatIOOpenVDB import *\nexcept ImportError:\n    pass\n"
-      "# NumPy entry points (no render window): xray(), xray_adjoint(), Pyramid.\n"
-      "try:\n    from .xray import xray, xray_adjoint, Pyramid\nexcept ImportError:  # numpy missing\n    pass\n")
+      "# NumPy entry points (no render window): xray(), xray_adjoint(), xray_adjoint_sum(), Pyramid.\n"
+      "try:\n    from .xray import xray, xray_adjoint, xray_adjoint_sum, Pyramid\nexcept ImportError:  # numpy missing\n    pass\n")
     configure_file("${CMAKE_SOURCE_DIR}/Wrapping/Python/xray.py" "${CMAKE_BINARY_DIR}/python/waveletsplat/xray.py" COPYONLY)
     # waveletsplat._unlocked: Update() with the GIL released (VTK 9.1's wrapping holds it).
     add_library(wsplat_unlocked MODULE Wrapping/Python/wsplatUnlocked.cxx)

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <new>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkWaveletSplatBackProjector);
@@ -43,6 +44,77 @@ int vtkWaveletSplatBackProjector::RequestInformation(
   return 1;
 }
 
+void vtkWaveletSplatBackProjector::AddView(
+  const double direction[3], const double viewUp[3], double cameraDistance, double viewAngle, double pixelSize)
+{
+  this->Views.insert(this->Views.end(), { direction[0], direction[1], direction[2], viewUp[0], viewUp[1], viewUp[2],
+                                          cameraDistance, viewAngle, pixelSize });
+  this->Modified();
+}
+
+void vtkWaveletSplatBackProjector::RemoveAllViews()
+{
+  if (!this->Views.empty())
+  {
+    this->Views.clear();
+    this->Modified();
+  }
+}
+
+int vtkWaveletSplatBackProjector::GetNumberOfViews()
+{
+  return static_cast<int>(this->Views.size() / 9);
+}
+
+namespace
+{
+/// The views to backproject: the added ones, or the inherited one when none was added.
+std::vector<wsplat::ProjectorView> ListViews(vtkWaveletSplatProjector* self, const std::vector<double>& added)
+{
+  std::vector<wsplat::ProjectorView> views;
+  if (added.empty())
+  {
+    views.push_back(wsplat::ProjectorOwnView(self));
+    return views;
+  }
+  for (std::size_t k = 0; k + 9 <= added.size(); k += 9)
+  {
+    wsplat::ProjectorView v;
+    std::copy(&added[k], &added[k] + 3, v.Direction);
+    std::copy(&added[k] + 3, &added[k] + 6, v.ViewUp);
+    v.Size = self->GetSize();
+    v.CameraDistance = added[k + 6];
+    v.ViewAngle = added[k + 7];
+    v.PixelSize = added[k + 8];
+    views.push_back(v);
+  }
+  return views;
+}
+
+/// Why a view cannot be used (empty when it can): the projector's clamps, stated.
+std::string ViewError(const wsplat::ProjectorView& v)
+{
+  const double values[] = { v.Direction[0], v.Direction[1], v.Direction[2], v.ViewUp[0], v.ViewUp[1], v.ViewUp[2],
+    v.CameraDistance, v.ViewAngle, v.PixelSize };
+  for (double x : values)
+  {
+    if (!std::isfinite(x))
+    {
+      return "its parameters hold NaN or Inf";
+    }
+  }
+  if (v.CameraDistance < 0 || v.PixelSize < 0)
+  {
+    return "the camera distance and the pixel size must be >= 0";
+  }
+  if (!(v.ViewAngle > 0 && v.ViewAngle < 170))
+  {
+    return "the view angle must lie in (0, 170) degrees";
+  }
+  return std::string();
+}
+} // namespace
+
 int vtkWaveletSplatBackProjector::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -55,13 +127,16 @@ int vtkWaveletSplatBackProjector::RequestData(
     vtkErrorMacro("No input image (scalars).");
     return 0;
   }
+  const std::vector<wsplat::ProjectorView> views = ListViews(this, this->Views);
+  const int K = static_cast<int>(views.size());
   int dims[3];
   input->GetDimensions(dims);
-  if (dims[0] != this->Size || dims[1] != this->Size || dims[2] != 1 || y->GetNumberOfComponents() != 1)
+  if (dims[0] != this->Size || dims[1] != this->Size || dims[2] != K || y->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("The input must be a " << this->Size << " x " << this->Size << " x 1 image of one component (the "
-                                         << "projector's Size), not " << dims[0] << " x " << dims[1] << " x " << dims[2]
-                                         << " with " << y->GetNumberOfComponents() << ".");
+    vtkErrorMacro("The input must be a " << this->Size << " x " << this->Size << " x " << K
+                                         << " image of one component (the projector's Size, one slice per view), not "
+                                         << dims[0] << " x " << dims[1] << " x " << dims[2] << " with "
+                                         << y->GetNumberOfComponents() << ".");
     return 0;
   }
   for (int a = 0; a < 3; ++a)
@@ -73,15 +148,23 @@ int vtkWaveletSplatBackProjector::RequestData(
       return 0;
     }
   }
-  const std::string bad = wsplat::ProjectorParameterError(this);
-  if (!bad.empty())
+  for (int k = 0; k < K; ++k)
   {
-    vtkErrorMacro(<< bad);
-    return 0;
+    std::string bad = ViewError(views[k]);
+    if (bad.empty())
+    {
+      bad = wsplat::ProjectorParameterError(this, views[k]);
+    }
+    if (!bad.empty())
+    {
+      vtkErrorMacro(<< (K > 1 ? "View " + std::to_string(k) + ": " : std::string()) << bad);
+      return 0;
+    }
   }
   const wsplat::pyramid::Dims size{ { static_cast<std::size_t>(this->VolumeDimensions[0]),
     static_cast<std::size_t>(this->VolumeDimensions[1]), static_cast<std::size_t>(this->VolumeDimensions[2]) } };
-  std::vector<double> image(static_cast<std::size_t>(this->Size) * this->Size);
+  const std::size_t pixels = static_cast<std::size_t>(this->Size) * this->Size;
+  std::vector<double> image(pixels * K);
   for (std::size_t i = 0; i < image.size(); ++i)
   {
     image[i] = y->GetComponent(static_cast<vtkIdType>(i), 0);
@@ -92,28 +175,45 @@ int vtkWaveletSplatBackProjector::RequestData(
     }
   }
   std::vector<double> samples;
+  int view = 0;
   try
   {
     // The level's lattice (the pyramid's, without building it) and the volume's geometry.
     const wsplat::pyramid::Level<double> shape = wsplat::pyramid::LevelShape(size, this->SplineDegree, this->Level);
-    wsplat::LevelView view;
+    wsplat::LevelView level;
     for (int a = 0; a < 3; ++a)
     {
-      view.Size[a] = shape.Size[a];
-      view.First[a] = shape.First[a];
-      view.Log2Step[a] = shape.Log2Step[a];
-      view.Fraction[a] = shape.Fraction[a].data();
+      level.Size[a] = shape.Size[a];
+      level.First[a] = shape.First[a];
+      level.Log2Step[a] = shape.Log2Step[a];
+      level.Fraction[a] = shape.Fraction[a].data();
     }
     wsplat::VolumeGeometry geom;
     geom.Origin = glm::dvec3(this->VolumeOrigin[0], this->VolumeOrigin[1], this->VolumeOrigin[2]);
     geom.Spacing = glm::dvec3(this->VolumeSpacing[0], this->VolumeSpacing[1], this->VolumeSpacing[2]);
-    const wsplat::Screen screen = wsplat::ProjectorScreen(this, geom, size);
     wsplat::RenderOptions opt = wsplat::ProjectorOptions(this);
     opt.SkipFraction = 0.0;
-    this->UpdateProgress(0.1);
+    this->UpdateProgress(0.05);
     wsplat::SplatRenderer renderer;
-    const std::vector<double> w = renderer.Adjoint(view, this->Level, geom, screen, opt, image.data());
-    this->UpdateProgress(0.6);
+    // sum_k A_k^T y_k = L^T sum_k S_k^T y_k: the views' splat transposes S_k^T summed on the
+    // level's coefficients, the level's transpose L^T (REDUCE and prefilter) once.
+    std::vector<double> w;
+    for (view = 0; view < K; ++view)
+    {
+      const wsplat::Screen screen = wsplat::ProjectorScreen(views[view], geom, size);
+      const std::vector<double> wk = renderer.Adjoint(level, this->Level, geom, screen, opt, image.data() + pixels * view);
+      if (w.empty())
+      {
+        w = wk;
+      }
+      else
+      {
+        for (std::size_t i = 0; i < w.size(); ++i)
+          w[i] += wk[i];
+      }
+      this->UpdateProgress(0.05 + 0.6 * (view + 1) / K);
+    }
+    view = -1;
     samples = wsplat::pyramid::LevelAdjoint(w, size, this->SplineDegree, this->Level, opt.Parallel);
   }
   catch (const std::bad_alloc&)
@@ -123,7 +223,8 @@ int vtkWaveletSplatBackProjector::RequestData(
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro("Adjoint failed: " << e.what());
+    vtkErrorMacro("Adjoint failed" << (K > 1 && view >= 0 ? " (view " + std::to_string(view) + ")" : std::string())
+                                   << ": " << e.what());
     return 0;
   }
   output->SetExtent(0, this->VolumeDimensions[0] - 1, 0, this->VolumeDimensions[1] - 1, 0, this->VolumeDimensions[2] - 1);
@@ -148,4 +249,5 @@ void vtkWaveletSplatBackProjector::PrintSelf(ostream& os, vtkIndent indent)
      << this->VolumeSpacing[2] << "\n";
   os << indent << "VolumeOrigin: " << this->VolumeOrigin[0] << ", " << this->VolumeOrigin[1] << ", "
      << this->VolumeOrigin[2] << "\n";
+  os << indent << "NumberOfViews: " << this->GetNumberOfViews() << "\n";
 }

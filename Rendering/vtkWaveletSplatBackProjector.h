@@ -29,6 +29,8 @@
 #include "WaveletSplatModule.h" // for export macro
 #include "vtkWaveletSplatProjector.h"
 
+#include <vector> // for Views
+
 class WAVELETSPLAT_EXPORT vtkWaveletSplatBackProjector : public vtkWaveletSplatProjector
 {
 public:
@@ -47,6 +49,19 @@ public:
   vtkGetVector3Macro(VolumeOrigin, double);
   ///@}
 
+  ///@{
+  /**
+   * The views of a many-view adjoint (default none: the one view of the inherited parameters).
+   * Each view: direction t and up (not parallel), camera distance (0: parallel rays), full view
+   * angle in degrees (cone beams) and pixel size (0: the whole volume fits; parallel rays only),
+   * as the projector's Set/Get groups of the same names. With K views the input has K slices.
+   */
+  void AddView(const double direction[3], const double viewUp[3], double cameraDistance, double viewAngle,
+    double pixelSize);
+  void RemoveAllViews();
+  int GetNumberOfViews();
+  ///@}
+
 protected:
   vtkWaveletSplatBackProjector() = default;
   ~vtkWaveletSplatBackProjector() override = default;
@@ -58,6 +73,7 @@ protected:
   int VolumeDimensions[3] = { 1, 1, 1 };
   double VolumeSpacing[3] = { 1, 1, 1 };
   double VolumeOrigin[3] = { 0, 0, 0 };
+  std::vector<double> Views; // 9 numbers per view: direction, up, distance, angle, pixel
 
 private:
   vtkWaveletSplatBackProjector(const vtkWaveletSplatBackProjector&) = delete;

@@ -28,35 +28,57 @@ vtkStandardNewMacro(vtkWaveletSplatProjector);
 
 namespace wsplat
 {
-Screen ProjectorScreen(vtkWaveletSplatProjector* p, const VolumeGeometry& geom, const pyramid::Dims& size)
+ProjectorView ProjectorOwnView(vtkWaveletSplatProjector* p)
 {
-  const double* d = p->GetDirection();
-  const double* u = p->GetViewUp();
+  ProjectorView v;
+  p->GetDirection(v.Direction);
+  p->GetViewUp(v.ViewUp);
+  v.Size = p->GetSize();
+  v.PixelSize = p->GetPixelSize();
+  v.CameraDistance = p->GetCameraDistance();
+  v.ViewAngle = p->GetViewAngle();
+  return v;
+}
+
+Screen ProjectorScreen(const ProjectorView& v, const VolumeGeometry& geom, const pyramid::Dims& size)
+{
+  const double* d = v.Direction;
+  const double* u = v.ViewUp;
   const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(d[0], d[1], d[2]), glm::dvec3(u[0], u[1], u[2]));
-  Screen screen = SplatRenderer::FitScreen(geom, size, frame, p->GetSize(), p->GetSize());
-  if (p->GetPixelSize() > 0)
+  Screen screen = SplatRenderer::FitScreen(geom, size, frame, v.Size, v.Size);
+  if (v.PixelSize > 0)
   {
-    screen.Pixel = p->GetPixelSize();
+    screen.Pixel = v.PixelSize;
   }
-  if (p->GetCameraDistance() > 0)
+  if (v.CameraDistance > 0)
   {
-    screen = SplatRenderer::ConeBeam(screen, p->GetCameraDistance(), p->GetViewAngle());
+    screen = SplatRenderer::ConeBeam(screen, v.CameraDistance, v.ViewAngle);
   }
   return screen;
 }
 
-std::string ProjectorParameterError(vtkWaveletSplatProjector* p)
+Screen ProjectorScreen(vtkWaveletSplatProjector* p, const VolumeGeometry& geom, const pyramid::Dims& size)
+{
+  return ProjectorScreen(ProjectorOwnView(p), geom, size);
+}
+
+std::string ProjectorParameterError(vtkWaveletSplatProjector* p, const ProjectorView& v)
 {
   const int ng = p->GetGridDegree();
   if (ng != 0 && ng != 1 && ng != 3 && ng != 5)
   {
     return "GridDegree must be 0, 1, 3 or 5, not " + std::to_string(ng) + ".";
   }
-  if (p->GetCameraDistance() > 0 && p->GetPixelSize() > 0)
+  if (v.CameraDistance > 0 && v.PixelSize > 0)
   {
     return "PixelSize applies to parallel rays; the view angle sets the pixel of a cone beam.";
   }
   return std::string();
+}
+
+std::string ProjectorParameterError(vtkWaveletSplatProjector* p)
+{
+  return ProjectorParameterError(p, ProjectorOwnView(p));
 }
 
 RenderOptions ProjectorOptions(vtkWaveletSplatProjector* p)

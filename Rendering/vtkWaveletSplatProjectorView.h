@@ -15,9 +15,23 @@
 
 namespace wsplat
 {
-/// The screen of `wsplat render` for the projector's view of a volume (throws on a bad view).
+/// One view's parameters, as the projector's Set/Get groups state them.
+struct ProjectorView
+{
+  double Direction[3] = { 0, 0, 1 };
+  double ViewUp[3] = { 0, 1, 0 };
+  int Size = 512;
+  double PixelSize = 0.0;
+  double CameraDistance = 0.0;
+  double ViewAngle = 30.0;
+};
+/// The projector's own view.
+ProjectorView ProjectorOwnView(vtkWaveletSplatProjector* p);
+/// The screen of `wsplat render` for a view of a volume (throws on a bad view).
+Screen ProjectorScreen(const ProjectorView& view, const VolumeGeometry& geometry, const pyramid::Dims& size);
 Screen ProjectorScreen(vtkWaveletSplatProjector* p, const VolumeGeometry& geometry, const pyramid::Dims& size);
-/// What is wrong with the projector's parameters (empty when nothing).
+/// What is wrong with the projector's parameters and its view (empty when nothing).
+std::string ProjectorParameterError(vtkWaveletSplatProjector* p, const ProjectorView& view);
 std::string ProjectorParameterError(vtkWaveletSplatProjector* p);
 /// Method 2 on slice stencils with the projector's step, degrees and skip, threaded by vtkSMPTools.
 RenderOptions ProjectorOptions(vtkWaveletSplatProjector* p);

@@ -267,6 +267,93 @@ TEST(BackProjector, IsTheProjectorsAdjoint)
   }
 }
 
+TEST(BackProjector, ManyViewsAreTheSumOfTheirAdjoints)
+{
+  // With K views the input's slice k is view k's image and the output sum_k A_k^T y_k: equal to
+  // the K one-view backprojections summed, and the adjoint of the K projections stacked.
+  const int n = 20, size = 32, K = 3;
+  auto x = RandomImage(n, n, n, 4);
+  x->SetSpacing(1.1, 1.1, 1.1);
+  x->SetOrigin(-5, -5, -5);
+  struct View
+  {
+    double Direction[3], Up[3], Distance, Angle, Pixel;
+  };
+  const View views[K] = { { { 0.3, 0.4, 0.87 }, { 0, 1, 0 }, 0.0, 30.0, 0.0 },
+    { { 1.0, 0.2, 0.1 }, { 0, 0, 1 }, 60.0, 40.0, 0.0 }, { { -0.6, 0.2, 0.5 }, { 0, 0, 1 }, 0.0, 30.0, 0.9 } };
+  auto stack = RandomImage(size, size, K, 5);
+  const vtkIdType pixels = static_cast<vtkIdType>(size) * size;
+  for (int level : { 0, 2 })
+  {
+    auto b = BackProjector(stack, size, n, 1.1, -5);
+    b->SetLevel(level);
+    for (const View& v : views)
+      b->AddView(v.Direction, v.Up, v.Distance, v.Angle, v.Pixel);
+    ASSERT_EQ(b->GetNumberOfViews(), K);
+    b->Update();
+    ASSERT_EQ(b->GetLastLevel(), level);
+    vtkDataArray* sum = b->GetOutput()->GetPointData()->GetScalars();
+    std::vector<double> singles(static_cast<std::size_t>(n) * n * n, 0.0);
+    double forward = 0.0;
+    for (int k = 0; k < K; ++k)
+    {
+      auto yk = RandomImage(size, size, 1, 0);
+      for (vtkIdType i = 0; i < pixels; ++i)
+        yk->GetPointData()->GetScalars()->SetComponent(i, 0, stack->GetPointData()->GetScalars()->GetComponent(k * pixels + i, 0));
+      auto one = BackProjector(yk, size, n, 1.1, -5);
+      one->SetLevel(level);
+      one->SetDirection(views[k].Direction);
+      one->SetViewUp(views[k].Up);
+      one->SetCameraDistance(views[k].Distance);
+      one->SetViewAngle(views[k].Angle);
+      one->SetPixelSize(views[k].Pixel);
+      one->Update();
+      vtkDataArray* a = one->GetOutput()->GetPointData()->GetScalars();
+      for (std::size_t i = 0; i < singles.size(); ++i)
+        singles[i] += a->GetComponent(static_cast<vtkIdType>(i), 0);
+      auto p = Projector(x, size, 0.0);
+      p->SetLevel(level);
+      p->SetDirection(views[k].Direction);
+      p->SetViewUp(views[k].Up);
+      p->SetCameraDistance(views[k].Distance);
+      p->SetViewAngle(views[k].Angle);
+      p->SetPixelSize(views[k].Pixel);
+      p->Update();
+      forward += Dot(p->GetOutput(), yk);
+    }
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t i = 0; i < singles.size(); ++i)
+    {
+      worst = std::max(worst, std::fabs(sum->GetComponent(static_cast<vtkIdType>(i), 0) - singles[i]));
+      peak = std::max(peak, std::fabs(singles[i]));
+    }
+    EXPECT_LT(worst, 1e-12 * peak) << "level " << level;
+    const double back = Dot(x, b->GetOutput());
+    EXPECT_LT(std::fabs(forward - back), 1e-6 * std::fabs(forward)) << "level " << level;
+  }
+  // The input must have one slice per view; each view is checked.
+  vtkNew<wsplattest::ErrorCounter> errors;
+  auto b = BackProjector(RandomImage(size, size, 2, 6), size, n, 1.0, 0.0);
+  b->AddObserver(vtkCommand::ErrorEvent, errors);
+  for (const View& v : views)
+    b->AddView(v.Direction, v.Up, v.Distance, v.Angle, v.Pixel);
+  b->Update();
+  EXPECT_NE(errors->Text.find("x 3 image"), std::string::npos) << errors->Text;
+  b->RemoveAllViews();
+  const double up[3] = { 0, 1, 0 }, t[3] = { 0, 0, 1 };
+  b->AddView(t, up, 50.0, 30.0, 0.0);
+  b->AddView(t, up, 50.0, 30.0, 0.5);
+  errors->Text.clear();
+  b->Update();
+  EXPECT_NE(errors->Text.find("View 1: PixelSize applies to parallel rays"), std::string::npos) << errors->Text;
+  b->RemoveAllViews();
+  b->AddView(t, up, 0.0, std::nan(""), 0.0);
+  b->AddView(t, up, 0.0, 30.0, 0.0);
+  errors->Text.clear();
+  b->Update();
+  EXPECT_NE(errors->Text.find("View 0: its parameters hold NaN"), std::string::npos) << errors->Text;
+}
+
 TEST(BackProjector, BadInputsAreRefusedWithErrors)
 {
   struct Case

@@ -11,6 +11,8 @@
   is the pixels' sampling of each sample's footprint: with pixels of one voxel it is 1.1 % and
   does not fall with a wider Gaussian (it ripples from sample to sample; the sum stays within
   1e-5). Within two samples of a face the interpolation's mirror boundary adds 4 %.
+- xray_adjoint_sum (many views, one level transpose) equals the views' adjoints summed within
+  1e-12 and passes the dot-product identity of the stacked projections.
 - Bad input raises. No display is used.
 
 Usage: PYTHONPATH=build/python /usr/bin/python3 test_xray_adjoint.py
@@ -70,6 +72,53 @@ for degree in (1, 5):
         kw['camera_distance'] = 150
         check('degree %d level %d cone (Pyramid)' % (degree, level), lambda v: pyr.xray(size=N, skip=0.0, **kw),
               lambda im: pyr.xray_adjoint(im, **kw), x, y)
+
+# Many views at once: xray_adjoint_sum is the sum of the views' adjoints (one level transpose for
+# the sum), and the adjoint of the stacked projections.
+poses = [dict(direction=(0.3, 0.4, 0.87), up=(0, 1, 0)),
+         dict(direction=(1, 0.2, 0.1), up=(0, 0, 1), camera_distance=120, view_angle=35),
+         dict(direction=(-0.6, 0.2, 0.5), up=(0, 0, 1), pixel=0.75, size=N),
+         dict(direction=(0, -1, 0.1), up=(1, 0, 0), camera_distance=90, level=2)]
+for level in (0, 2):
+    use = poses if level == 2 else poses[:3]
+    ys = rng.random((len(use), N, N))
+    total = waveletsplat.xray_adjoint_sum(ys, use, shape, spacing, level=level, origin=origin)
+    assert total.shape == shape and total.dtype == np.float64
+    kws = [dict(direction=p['direction'], up=p['up'], pixel=p.get('pixel', 0.0), camera_distance=p.get('camera_distance', 0),
+                view_angle=p.get('view_angle', 30), level=level) for p in use]
+    singles = sum(waveletsplat.xray_adjoint(ys[k], shape, spacing, size=N, origin=origin, **kw) for k, kw in enumerate(kws))
+    agree = np.abs(total - singles).max() / np.abs(singles).max()
+    x = rng.random(shape)
+    lhs = sum(float(np.dot(waveletsplat.xray(x, spacing, size=N, origin=origin, skip=0.0, **kw).astype(np.float64).ravel(),
+                           ys[k].ravel())) for k, kw in enumerate(kws))
+    rel = abs(lhs - float(np.dot(x.ravel(), total.ravel()))) / abs(lhs)
+    print('xray_adjoint_sum, level %d, %d views: equals the views\' adjoints summed within %.1e, dot-product identity %.1e'
+          % (level, len(use), agree, rel))
+    assert agree < 1e-12 and rel < 1e-6, (agree, rel)
+pyr5 = waveletsplat.Pyramid(rng.random(shape), spacing, origin=origin, degree=5)
+ys = rng.random((2, N, N))
+total = pyr5.xray_adjoint_sum(ys, poses[:2], level=1)
+singles = sum(pyr5.xray_adjoint(ys[k], p['direction'], p['up'], camera_distance=p.get('camera_distance', 0),
+                                view_angle=p.get('view_angle', 30), level=1) for k, p in enumerate(poses[:2]))
+assert np.abs(total - singles).max() < 1e-12 * np.abs(singles).max()
+for bad_poses, bad_images, text in (
+        (poses[:2], rng.random((3, N, N)), 'one dict per image'),
+        ([dict(direction=(0, 0, 1))], rng.random((1, N, N)), '"direction" and "up"'),
+        ([dict(direction=(0, 0, 1), up=(0, 1, 0), zoom=2)], rng.random((1, N, N)), 'unknown keys'),
+        ([dict(direction=(0, 0, 1), up=(0, 1, 0), size=N + 1)], rng.random((1, N, N)), 'size'),
+        ([dict(direction=(0, 0, 1), up=(0, 1, 0), level=3)], rng.random((1, N, N)), 'one level per sum'),
+        (poses[:1], rng.random((N, N)), 'stack of square 2D arrays')):
+    try:
+        waveletsplat.xray_adjoint_sum(bad_images, bad_poses, shape, spacing)
+        raise AssertionError('accepted: %s' % text)
+    except ValueError as err:
+        assert text in str(err), err
+try:
+    waveletsplat.xray_adjoint_sum(rng.random((2, N, N)), [poses[0], dict(poses[1], pixel=0.5)], shape, spacing)
+    raise AssertionError('accepted a cone beam with a pixel size')
+except RuntimeError as err:
+    assert 'View 1: PixelSize' in str(err), err
+print('xray_adjoint_sum checks passed')
 
 # Closed form: along parallel rays t, A^T y (sample k) = dV / P^2 y(P x_k) for a smooth image y.
 t = np.array([0.3, 0.4, 0.87])

@@ -23,6 +23,11 @@ every x and y (the matched backprojector of iterative reconstruction; the gradie
 the image with respect to the volume). The map is linear with skip=0: xray's default automatic
 skip (0.1 of the predicted error, as `wsplat render`) leaves out small coefficients by their
 size; pass skip=0 for the exact linear map.
+
+xray_adjoint_sum(images, poses, shape, spacing, ...) (and Pyramid.xray_adjoint_sum) backprojects a
+whole set of projections at once: sum_k A_k^T y_k for images[k] seen from poses[k] (dicts with the
+keys of `wsplat render --poses`: direction, up and optionally camera_distance, view_angle, pixel),
+with the REDUCE steps and the prefilter transposed once for the sum rather than once per view.
 """
 import numpy as np
 from vtkmodules.util import numpy_support
@@ -95,17 +100,49 @@ def _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_
     p.SetViewAngle(float(view_angle))
 
 
-def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, level, step, camera_distance,
-             view_angle):
-    y = np.asarray(image)
-    if y.ndim != 2 or y.shape[0] != y.shape[1] or y.shape[0] < 1:
-        raise ValueError('image must be a square 2D array [row, col], as xray returns, got shape %s' % (y.shape,))
+def _images(images, stacked):
+    """Images [row, col] (stacked: [view, row, col]) checked: square, finite, integers or floats."""
+    y = np.asarray(images)
+    what = 'images must be a stack of square 2D arrays [view, row, col]' if stacked else \
+        'image must be a square 2D array [row, col], as xray returns'
+    if y.ndim != (3 if stacked else 2) or y.shape[-1] != y.shape[-2] or min(y.shape) < 1:
+        raise ValueError('%s, got shape %s' % (what, y.shape))
     if y.dtype.kind not in 'fiu':
-        raise TypeError('image must hold integers or floats, got %s' % y.dtype)
+        raise TypeError('images must hold integers or floats, got %s' % y.dtype)
     if not np.all(np.isfinite(y)):
-        raise ValueError('image holds NaN or Inf')
-    if size is not None and int(size) != y.shape[0]:
-        raise ValueError('size %d does not match the image (%d x %d)' % (int(size), y.shape[0], y.shape[1]))
+        raise ValueError('images hold NaN or Inf' if stacked else 'image holds NaN or Inf')
+    return y
+
+
+def _pose_views(poses, count, size, level):
+    """(direction, up, camera_distance, view_angle, pixel) of each pose dict, as `--poses` reads them."""
+    if isinstance(poses, dict) or len(poses) != count:
+        raise ValueError('poses must be a list of one dict per image (%d images)' % count)
+    views = []
+    for k, pose in enumerate(poses):
+        if not isinstance(pose, dict) or 'direction' not in pose or 'up' not in pose:
+            raise ValueError('pose %d must be a dict with "direction" and "up"' % k)
+        unknown = set(pose) - {'direction', 'up', 'camera_distance', 'view_angle', 'pixel', 'size', 'level'}
+        if unknown:
+            raise ValueError('pose %d: unknown keys %s' % (k, sorted(unknown)))
+        if 'size' in pose and int(pose['size']) != size:
+            raise ValueError('pose %d: size %d, but the images are %d x %d' % (k, int(pose['size']), size, size))
+        if 'level' in pose and int(pose['level']) != int(level):
+            raise ValueError('pose %d: level %d, but this sum is at level %d (one level per sum)'
+                             % (k, int(pose['level']), int(level)))
+        d, u = [tuple(float(v) for v in pose[key]) for key in ('direction', 'up')]
+        if len(d) != 3 or len(u) != 3:
+            raise ValueError('pose %d: direction and up must be 3 numbers each' % k)
+        views.append((d, u, float(pose.get('camera_distance') or 0.0), float(pose.get('view_angle', 30.0)),
+                      float(pose.get('pixel') or 0.0)))
+    return views
+
+
+def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, level, step, camera_distance,
+             view_angle, poses=None):
+    y = _images(image, poses is not None)
+    if size is not None and int(size) != y.shape[-1]:
+        raise ValueError('size %d does not match the image (%d x %d)' % (int(size), y.shape[-2], y.shape[-1]))
     shape = tuple(int(n) for n in shape)
     if len(shape) != 3 or min(shape) < 1:
         raise ValueError('shape must be the volume\'s (nz, ny, nx), got %s' % (shape,))
@@ -116,7 +153,7 @@ def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, 
     if len(o) != 3:
         raise ValueError('origin must be 3 numbers (x, y, z)')
     img = vtkImageData()
-    img.SetDimensions(y.shape[1], y.shape[0], 1)
+    img.SetDimensions(y.shape[-1], y.shape[-2], 1 if y.ndim == 2 else y.shape[0])
     arr = numpy_support.numpy_to_vtk(np.ascontiguousarray(y, dtype=np.float64).ravel(), deep=1)
     arr.SetName('image')
     img.GetPointData().SetScalars(arr)
@@ -127,7 +164,12 @@ def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, 
     b.SetVolumeSpacing(*sp)
     b.SetVolumeOrigin(*o)
     b.SetSplineDegree(int(degree))
-    _set_view(b, direction, up, y.shape[0], pixel, level, step, camera_distance, view_angle)
+    if poses is None:
+        _set_view(b, direction, up, y.shape[0], pixel, level, step, camera_distance, view_angle)
+    else:
+        _set_view(b, (0, 0, 1), (0, 1, 0), y.shape[-1], 0.0, level, step, 0.0, 30.0)
+        for d, u, distance, angle, px in _pose_views(poses, y.shape[0], y.shape[-1], level):
+            b.AddView(d, u, distance, angle, px)
     _update(b)
     errors.check()
     out = b.GetOutput()
@@ -167,6 +209,12 @@ class Pyramid:
         return _adjoint(image, (nz, ny, nx), self._spacing, self._origin, self._degree, direction, up, size, pixel,
                         level, step, camera_distance, view_angle)
 
+    def xray_adjoint_sum(self, images, poses, level=0, step=1.0):
+        """sum_k A_k^T images[k], A_k the xray(..., skip=0) of poses[k]: a float64 array [z, y, x]."""
+        nz, ny, nx = self._shape
+        return _adjoint(images, (nz, ny, nx), self._spacing, self._origin, self._degree, None, None, None, None,
+                        level, step, None, None, poses=poses)
+
     @property
     def last_predicted_error(self):
         return self._projector.GetLastPredictedError()
@@ -190,3 +238,11 @@ def xray_adjoint(image, shape, spacing, direction, up, size, pixel, level=0, ste
     place it; it runs in C++ (vtkWaveletSplatBackProjector) with the GIL released."""
     return _adjoint(image, shape, spacing, origin, 3, direction, up, size, pixel, level, step, camera_distance,
                     view_angle)
+
+
+def xray_adjoint_sum(images, poses, shape, spacing, level=0, step=1.0, origin=None):
+    """The backprojection of a set of projections: sum_k xray_adjoint(images[k], ..., **poses[k]) for
+    images [view, row, col] and one pose dict per view (direction, up, and optionally
+    camera_distance, view_angle, pixel; size and level, when given, must match), computed with one
+    transpose of the REDUCE steps and the prefilter for the whole sum: a float64 array [z, y, x]."""
+    return _adjoint(images, shape, spacing, origin, 3, None, None, None, None, level, step, None, None, poses=poses)
