@@ -102,13 +102,19 @@ if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.xray_adjoint COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/Python/test_xray_adjoint.py")
   set_tests_properties(Python.xray_adjoint PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray_adjoint checks passed")
+  # Iterative reconstruction (CGLS) from closed-form projections with xray and xray_adjoint_sum.
+  add_test(NAME Python.reconstruct_cgls COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/reconstruct_cgls.py" --check)
+  set_tests_properties(Python.reconstruct_cgls PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "CGLS checks passed")
 elseif(NOT WSPLAT_WRAP_PYTHON)
   wsplat_skipped_test(Python.xray_gaussian "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.numpy_xray "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.xray_adjoint "built with WSPLAT_WRAP_PYTHON=OFF")
+  wsplat_skipped_test(Python.reconstruct_cgls "built with WSPLAT_WRAP_PYTHON=OFF")
 else()
   wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.xray_adjoint "VTK's Python wrapping was not found")
+  wsplat_skipped_test(Python.reconstruct_cgls "VTK's Python wrapping was not found")
 endif()
 
 add_test(NAME Example.SwapMapper COMMAND SwapMapper
