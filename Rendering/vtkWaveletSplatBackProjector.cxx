@@ -3,6 +3,7 @@
 
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -91,6 +92,30 @@ std::vector<wsplat::ProjectorView> ListViews(vtkWaveletSplatProjector* self, con
   return views;
 }
 
+/// The array's values as doubles (direct reads for float and double arrays); false on NaN or Inf.
+bool CopyFiniteValues(vtkDataArray* y, std::vector<double>& out)
+{
+  bool finite = true;
+  if (auto* d = vtkDoubleArray::FastDownCast(y))
+  {
+    const double* p = d->GetPointer(0);
+    std::copy(p, p + out.size(), out.begin());
+  }
+  else if (auto* f = vtkFloatArray::FastDownCast(y))
+  {
+    const float* p = f->GetPointer(0);
+    std::copy(p, p + out.size(), out.begin());
+  }
+  else
+  {
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = y->GetComponent(static_cast<vtkIdType>(i), 0);
+  }
+  for (double v : out)
+    finite = finite && std::isfinite(v);
+  return finite;
+}
+
 /// Why a view cannot be used (empty when it can): the projector's clamps, stated.
 std::string ViewError(const wsplat::ProjectorView& v)
 {
@@ -165,14 +190,10 @@ int vtkWaveletSplatBackProjector::RequestData(
     static_cast<std::size_t>(this->VolumeDimensions[1]), static_cast<std::size_t>(this->VolumeDimensions[2]) } };
   const std::size_t pixels = static_cast<std::size_t>(this->Size) * this->Size;
   std::vector<double> image(pixels * K);
-  for (std::size_t i = 0; i < image.size(); ++i)
+  if (!CopyFiniteValues(y, image))
   {
-    image[i] = y->GetComponent(static_cast<vtkIdType>(i), 0);
-    if (!std::isfinite(image[i]))
-    {
-      vtkErrorMacro("The input image holds NaN or Inf.");
-      return 0;
-    }
+    vtkErrorMacro("The input image holds NaN or Inf.");
+    return 0;
   }
   std::vector<double> samples;
   int view = 0;

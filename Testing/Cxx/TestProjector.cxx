@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -352,6 +353,42 @@ TEST(BackProjector, ManyViewsAreTheSumOfTheirAdjoints)
   errors->Text.clear();
   b->Update();
   EXPECT_NE(errors->Text.find("View 0: its parameters hold NaN"), std::string::npos) << errors->Text;
+}
+
+TEST(BackProjector, ReadsTheProjectorsFloatImage)
+{
+  // The projector's float output connected straight to the back projector (A^T A x) equals the
+  // same image as doubles; an Inf in it is refused.
+  const int n = 16, size = 24;
+  auto x = RandomImage(n, n, n, 8);
+  auto p = Projector(x, size, 0.0);
+  p->SetDirection(0.2, -0.3, 0.9);
+  auto b = vtkSmartPointer<vtkWaveletSplatBackProjector>::New();
+  b->SetInputConnection(p->GetOutputPort());
+  b->SetSize(size);
+  b->SetDirection(0.2, -0.3, 0.9);
+  b->SetVolumeDimensions(n, n, n);
+  b->Update();
+  ASSERT_TRUE(vtkFloatArray::SafeDownCast(p->GetOutput()->GetPointData()->GetScalars()));
+  auto copy = RandomImage(size, size, 1, 0);
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(size) * size; ++i)
+    copy->GetPointData()->GetScalars()->SetComponent(i, 0, p->GetOutput()->GetPointData()->GetScalars()->GetComponent(i, 0));
+  auto d = BackProjector(copy, size, n, 1.0, 0.0);
+  d->SetDirection(0.2, -0.3, 0.9);
+  d->Update();
+  vtkDataArray* a = b->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* e = d->GetOutput()->GetPointData()->GetScalars();
+  ASSERT_EQ(a->GetNumberOfTuples(), static_cast<vtkIdType>(n) * n * n);
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    ASSERT_EQ(a->GetComponent(i, 0), e->GetComponent(i, 0)) << i;
+  auto bad = vtkSmartPointer<vtkImageData>::New();
+  bad->DeepCopy(p->GetOutput());
+  vtkFloatArray::SafeDownCast(bad->GetPointData()->GetScalars())->SetValue(7, std::numeric_limits<float>::infinity());
+  auto r = BackProjector(bad, size, n, 1.0, 0.0);
+  vtkNew<wsplattest::ErrorCounter> errors;
+  r->AddObserver(vtkCommand::ErrorEvent, errors);
+  r->Update();
+  EXPECT_NE(errors->Text.find("NaN or Inf"), std::string::npos) << errors->Text;
 }
 
 TEST(BackProjector, BadInputsAreRefusedWithErrors)
