@@ -14,10 +14,11 @@
  * It takes the projector's view parameters (Direction, ViewUp, Size, PixelSize, CameraDistance,
  * ViewAngle, Level, Step, GridDegree, SplineDegree; it derives from it for them; SkipFraction is
  * not used) and runs the forward's stages transposed in reverse order: the pixels' sampling, the
- * grid's Gram inverse, the slice splats (parallel or cone-beam slice grid), the REDUCE steps and
- * the interpolation prefilter (SplatRenderer::Adjoint, wsplat::pyramid::LevelAdjoint). Views that
- * the projector renders with the kernel table (grid steps beyond the slice grid's range, cone
- * beams no slice axis suits) are refused with an error.
+ * grid's Gram inverse, the splats (parallel or cone-beam slice grid, or the kernel table's
+ * screen-aligned grid for parallel views beyond the slice grid's range), the REDUCE steps and the
+ * interpolation prefilter (SplatRenderer::Adjoint, wsplat::pyramid::LevelAdjoint). Cone beams
+ * that the projector renders with the kernel table (no slice axis suits them, as for slices 20
+ * times thicker than the pixels seen from the side) are refused with an error.
  *
  * Thread safety: one Update at a time per object; threaded with vtkSMPTools inside.
  *

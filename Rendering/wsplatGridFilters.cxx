@@ -93,29 +93,10 @@ void SplineToScreen(const Grid2D& g, int n, double u0, double v0, double pixel, 
 {
   const int taps = n + 1;
   // Per-pixel first node and weights along each axis.
-  auto weights = [&](int count, double p0, double origin, int nodes, std::vector<int>& first,
-                   std::vector<double>& w) {
-    first.resize(count);
-    w.assign(static_cast<std::size_t>(count) * taps, 0.0);
-    for (int i = 0; i < count; ++i)
-    {
-      const double x = (p0 + i * pixel - origin) / g.Step; // continuous node coordinate
-      // Nodes with |x - l| < (n+1)/2; for n = 0 the node nearest x (ties upwards).
-      const int l0 = n == 0 ? static_cast<int>(std::floor(x + 0.5))
-                            : static_cast<int>(std::floor(x - 0.5 * (n + 1))) + 1;
-      first[i] = l0;
-      for (int t = 0; t < taps; ++t)
-      {
-        const int l = l0 + t;
-        w[static_cast<std::size_t>(i) * taps + t] =
-          (l >= 0 && l < nodes) ? (n == 0 ? 1.0 : FastBSpline(n, x - l)) : 0.0;
-      }
-    }
-  };
   std::vector<int> fu, fv;
   std::vector<double> wu, wv;
-  weights(width, u0, g.OriginU, g.Nu, fu, wu);
-  weights(height, v0, g.OriginV, g.Nv, fv, wv);
+  detail::ScreenAxisWeights(width, u0, pixel, g.OriginU, g.Step, g.Nu, n, fu, wu);
+  detail::ScreenAxisWeights(height, v0, pixel, g.OriginV, g.Step, g.Nv, n, fv, wv);
   // Along u for the grid rows that some pixel row needs.
   std::vector<double> tmp(static_cast<std::size_t>(g.Nv) * width, 0.0);
   RunParallel(pf, static_cast<std::size_t>(g.Nv), [&](std::size_t b, std::size_t e) {

@@ -80,6 +80,10 @@ void SplineToScreenProjective(const Grid2D& grid, int degree, const double num[2
 void DualToSplineAdjoint(Grid2D& grid, int degree, const ParallelFor& pf = ParallelFor());
 void DualToSplineAdjoint(Grid2D& grid, const std::vector<int>& degrees, const ParallelFor& pf = ParallelFor());
 void ApplyPolesAdjoint(Grid2D& grid, const std::vector<double>& poles, const ParallelFor& pf = ParallelFor());
+/// Adds the transpose of SplineToScreen applied to `image` (width x height) to grid.Values (Nu x
+/// Nv, sized by the caller; its OriginU, OriginV and Step place it as in the forward).
+void SplineToScreenAdjoint(const double* image, int degree, double u0, double v0, double pixel, int width, int height,
+  Grid2D& grid);
 /// Adds the transpose of SplineToScreenAffine applied to `image` (width x height) to grid.Values
 /// (Nu x Nv, sized by the caller).
 void SplineToScreenAffineAdjoint(const double* image, int degree, const double z00[2], const double dzdi[2],

@@ -128,6 +128,46 @@ void ApplyPolesAdjoint(Grid2D& g, const std::vector<double>& poles, const Parall
   MirrorTransposed(g, [&](Grid2D& x) { ApplyPoles(x, poles, pf); });
 }
 
+void SplineToScreenAdjoint(const double* image, int n, double u0, double v0, double pixel, int width, int height,
+  Grid2D& g)
+{
+  const int taps = n + 1;
+  std::vector<int> fu, fv;
+  std::vector<double> wu, wv;
+  detail::ScreenAxisWeights(width, u0, pixel, g.OriginU, g.Step, g.Nu, n, fu, wu);
+  detail::ScreenAxisWeights(height, v0, pixel, g.OriginV, g.Step, g.Nv, n, fv, wv);
+  // The forward in reverse: along v (pixel rows -> grid rows), then along u.
+  std::vector<double> tmp(static_cast<std::size_t>(g.Nv) * width, 0.0);
+  for (int j = 0; j < height; ++j)
+  {
+    const double* src = image + static_cast<std::size_t>(j) * width;
+    for (int t = 0; t < taps; ++t)
+    {
+      const int m = fv[j] + t;
+      if (m < 0 || m >= g.Nv)
+        continue;
+      const double w = wv[static_cast<std::size_t>(j) * taps + t];
+      double* dst = tmp.data() + static_cast<std::size_t>(m) * width;
+      for (int i = 0; i < width; ++i)
+        dst[i] += w * src[i];
+    }
+  }
+  for (int m = 0; m < g.Nv; ++m)
+  {
+    const double* src = tmp.data() + static_cast<std::size_t>(m) * width;
+    double* row = g.Values.data() + static_cast<std::size_t>(m) * g.Nu;
+    for (int i = 0; i < width; ++i)
+    {
+      for (int t = 0; t < taps; ++t)
+      {
+        const int l = fu[i] + t;
+        if (l >= 0 && l < g.Nu)
+          row[l] += wu[static_cast<std::size_t>(i) * taps + t] * src[i];
+      }
+    }
+  }
+}
+
 void SplineToScreenAffineAdjoint(const double* image, int n, const double z00[2], const double dzdi[2],
   const double dzdj[2], int width, int height, Grid2D& g)
 {

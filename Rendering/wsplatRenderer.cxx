@@ -429,10 +429,71 @@ bool SplatRenderer::SliceWindow(const std::vector<LevelBlock>& blocks, const Fra
   return true;
 }
 
-bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+bool SplatRenderer::TableGrid(const std::vector<LevelBlock>& blocks, Frame& f, double& cu0, double& cv0, glm::dvec3& du,
+  glm::dvec3& dv) const
 {
   const RenderOptions& opt = *f.Opt;
   const Screen& screen = *f.View;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Screen-aligned grid: screen coordinates of the coefficient centres u(k) = u0 + k . du
+  // (perspective: the exact projections; the box's projection is the hull of its corners').
+  const KernelTable& T = this->State->Table;
+  const glm::dvec3 base = f.Geometry->Origin - screen.Center;
+  cu0 = glm::dot(base, screen.Frame.X);
+  cv0 = glm::dot(base, screen.Frame.Y);
+  du = glm::dvec3(glm::dot(f.A[0], screen.Frame.X), glm::dot(f.A[1], screen.Frame.X), glm::dot(f.A[2], screen.Frame.X));
+  dv = glm::dvec3(glm::dot(f.A[0], screen.Frame.Y), glm::dot(f.A[1], screen.Frame.Y), glm::dot(f.A[2], screen.Frame.Y));
+  double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
+  ForEachCorner(blocks, [&](const glm::dvec3& k) {
+    glm::dvec2 p(cu0 + glm::dot(k, du), cv0 + glm::dot(k, dv));
+    if (f.Splats)
+    {
+      const PerspectiveCamera& cam = f.Splats->Camera();
+      p = cam.Project(cam.CameraCoordinates(f.Geometry->Origin + f.A * k));
+    }
+    umin = std::min(umin, p.x);
+    umax = std::max(umax, p.x);
+    vmin = std::min(vmin, p.y);
+    vmax = std::max(vmax, p.y);
+  });
+  Grid2D& grid = f.Grid;
+  const double H = f.H;
+  grid.Step = H;
+  if (f.Lsq)
+  {
+    // Perspective: the heat step of wsplatPerspective.h reaches two nodes further.
+    const int m = FilterMargin(f.Ng) + (f.Splats ? 2 : 0);
+    const double lu = std::max(umin - (T.RadiusU() + m) * H, f.Su0 - 2 * m * H);
+    const double hu = std::min(umax + (T.RadiusU() + m) * H, -f.Su0 + 2 * m * H);
+    const double lv = std::max(vmin - (T.RadiusV() + m) * H, f.Sv0 - 2 * m * H);
+    const double hv = std::min(vmax + (T.RadiusV() + m) * H, -f.Sv0 + 2 * m * H);
+    if (!(lu < hu) || !(lv < hv))
+    {
+      return false; // nothing on screen
+    }
+    grid.OriginU = H * std::floor(lu / H);
+    grid.OriginV = H * std::floor(lv / H);
+    const double nu = std::floor((hu - grid.OriginU) / H) + 1, nv = std::floor((hv - grid.OriginV) / H) + 1;
+    if (nu * nv * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
+    {
+      throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
+    }
+    grid.Nu = static_cast<int>(nu);
+    grid.Nv = static_cast<int>(nv);
+  }
+  else
+  {
+    grid.OriginU = f.Su0;
+    grid.OriginV = f.Sv0;
+    grid.Nu = screen.Width;
+    grid.Nv = screen.Height;
+  }
+  return true;
+}
+
+bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res)
+{
+  const RenderOptions& opt = *f.Opt;
   const ClipSet clip(opt.ClipPlanes, f.Geometry->Origin, f.A, opt.SplatDegree);
   const double skipBelow = f.Skip;
   std::size_t coefficients = 0;
@@ -445,7 +506,6 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
     return this->SplatPerspectiveGrid(blocks, f, res);
   }
   SplatTally tally;
-  const double inf = std::numeric_limits<double>::infinity();
   if (f.UseSlices)
   {
     std::array<long long, 2> lo, hi;
@@ -465,59 +525,15 @@ bool SplatRenderer::SplatOntoGrid(const std::vector<LevelBlock>& blocks, Frame& 
   }
   else
   {
-    // Screen-aligned grid: screen coordinates of the coefficient centres u(k) = u0 + k . du
-    // (perspective: the exact projections; the box's projection is the hull of its corners').
+    double cu0, cv0;
+    glm::dvec3 du, dv;
+    if (!this->TableGrid(blocks, f, cu0, cv0, du, dv))
+    {
+      res.Skipped = coefficients;
+      return false; // nothing on screen
+    }
     const KernelTable& T = this->State->Table;
-    const glm::dvec3 base = f.Geometry->Origin - screen.Center;
-    const double cu0 = glm::dot(base, screen.Frame.X), cv0 = glm::dot(base, screen.Frame.Y);
-    const glm::dvec3 du(glm::dot(f.A[0], screen.Frame.X), glm::dot(f.A[1], screen.Frame.X), glm::dot(f.A[2], screen.Frame.X));
-    const glm::dvec3 dv(glm::dot(f.A[0], screen.Frame.Y), glm::dot(f.A[1], screen.Frame.Y), glm::dot(f.A[2], screen.Frame.Y));
-    double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
-    ForEachCorner(blocks, [&](const glm::dvec3& k) {
-      glm::dvec2 p(cu0 + glm::dot(k, du), cv0 + glm::dot(k, dv));
-      if (f.Splats)
-      {
-        const PerspectiveCamera& cam = f.Splats->Camera();
-        p = cam.Project(cam.CameraCoordinates(f.Geometry->Origin + f.A * k));
-      }
-      umin = std::min(umin, p.x);
-      umax = std::max(umax, p.x);
-      vmin = std::min(vmin, p.y);
-      vmax = std::max(vmax, p.y);
-    });
     Grid2D& grid = f.Grid;
-    const double H = f.H;
-    grid.Step = H;
-    if (f.Lsq)
-    {
-      // Perspective: the heat step of wsplatPerspective.h reaches two nodes further.
-      const int m = FilterMargin(f.Ng) + (f.Splats ? 2 : 0);
-      const double lu = std::max(umin - (T.RadiusU() + m) * H, f.Su0 - 2 * m * H);
-      const double hu = std::min(umax + (T.RadiusU() + m) * H, -f.Su0 + 2 * m * H);
-      const double lv = std::max(vmin - (T.RadiusV() + m) * H, f.Sv0 - 2 * m * H);
-      const double hv = std::min(vmax + (T.RadiusV() + m) * H, -f.Sv0 + 2 * m * H);
-      if (!(lu < hu) || !(lv < hv))
-      {
-        res.Skipped = coefficients;
-        return false; // nothing on screen
-      }
-      grid.OriginU = H * std::floor(lu / H);
-      grid.OriginV = H * std::floor(lv / H);
-      const double nu = std::floor((hu - grid.OriginU) / H) + 1, nv = std::floor((hv - grid.OriginV) / H) + 1;
-      if (nu * nv * sizeof(double) > static_cast<double>(opt.MaxGridBytes))
-      {
-        throw std::invalid_argument("splat grid too large: raise the grid step h or the level");
-      }
-      grid.Nu = static_cast<int>(nu);
-      grid.Nv = static_cast<int>(nv);
-    }
-    else
-    {
-      grid.OriginU = f.Su0;
-      grid.OriginV = f.Sv0;
-      grid.Nu = screen.Width;
-      grid.Nv = screen.Height;
-    }
     if (f.Splats)
     {
       std::vector<double> magnified;

@@ -217,9 +217,9 @@ public:
    * for the same arguments: out(k) = sum_pixels image(p) d image(p) / d c(k), every coefficient of
    * the level (its lattice, x fastest; the view's values are not read). It is the exact
    * transpose, to rounding, of the map Render computes with no skipping (SkipFraction and
-   * SkipBelow 0), no clipping planes, Method 2 on the slice grid (parallel) or the perspective
-   * slice grid (cone beam); the views that need the kernel-table paths are refused
-   * (std::invalid_argument). Two parts of Render are not linear and are left out: the slice
+   * SkipBelow 0), no clipping planes, Method 2 on the slice grid or the kernel table's
+   * screen-aligned grid (parallel) or the perspective slice grid (cone beam); cone beams on the
+   * kernel table are refused (std::invalid_argument). Two parts of Render are not linear and are left out: the slice
    * splat's final mass correction (a scale within about 1e-9 of 1) and the limit of eq. (H)'s ray
    * correction to 40 nodes around the splatted ones (taken here on the whole grid window; the
    * terms beyond are below 1e-9 of the peak).
@@ -266,6 +266,10 @@ private:
   bool PerspectiveWindow(const std::vector<LevelBlock>& blocks, const Frame& f, std::array<long long, 2>& lo,
     std::array<long long, 2>& hi) const;
   void PerspectivePixels(const Frame& f, double num[2][3], double den[3], double ray[3][3]) const;
+  // The screen-aligned grid of a kernel-table view (f.Grid's origin, step and size; false:
+  // nothing on screen) and the coefficient centres' screen offsets u(k) = (cu0 + k . du, cv0 + k . dv).
+  bool TableGrid(const std::vector<LevelBlock>& blocks, Frame& f, double& cu0, double& cv0, glm::dvec3& du,
+    glm::dvec3& dv) const;
   void PrepareCamera(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);
   void ChooseSkip(std::vector<LevelBlock>& blocks, Frame& f, RenderResult& res);

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // SplatRenderer::Adjoint: the transpose of a frame's linear map, stage by stage in reverse order
 // (pixels -> dual -> spline grid -> splat), each stage the exact transpose of the forward's
-// (wsplatGridFilters.h, wsplatSliceSplat.h, wsplatPerspectiveSlices.h).
+// (wsplatGridFilters.h, wsplatSliceSplat.h, wsplatPerspectiveSlices.h, wsplatTableSplat.h).
 #include "wsplatRenderer.h"
 #include "wsplatRendererFrame.h"
 
 #include "wsplatGridFilters.h"
 #include "wsplatPerspectiveSlices.h"
 #include "wsplatSliceSplat.h"
+#include "wsplatTableSplat.h"
 
 #include <stdexcept>
 
@@ -20,9 +21,9 @@ std::vector<double> SplatRenderer::Adjoint(const LevelView& level, int levelInde
   {
     throw std::invalid_argument("adjoint: no image");
   }
-  if (opt.Method != SplatMethod::LeastSquares || opt.Kernel != SplatKernel::SliceStencils || !opt.ClipPlanes.empty())
+  if (opt.Method != SplatMethod::LeastSquares || !opt.ClipPlanes.empty())
   {
-    throw std::invalid_argument("the adjoint is implemented for Method 2 with slice stencils and no clipping planes");
+    throw std::invalid_argument("the adjoint is implemented for Method 2 (least squares) with no clipping planes");
   }
   Frame f;
   const std::vector<LevelBlock> blocks =
@@ -38,8 +39,25 @@ std::vector<double> SplatRenderer::Adjoint(const LevelView& level, int levelInde
   f.Skip = 0.0;
   if (!f.UseSlices && !f.UsePerspectiveSlices)
   {
-    throw std::invalid_argument("the adjoint needs the slice grid, and this view renders with the kernel table "
-                                "(a grid step outside [1/16, 4] lattice steps, or a cone beam no slice axis suits)");
+    if (f.Splats)
+    {
+      throw std::invalid_argument("the adjoint of a cone beam needs the perspective slice grid, and this view "
+                                  "renders with the kernel table (no slice axis suits it, or its grid step is outside "
+                                  "the slice grid's range)");
+    }
+    // The screen-aligned grid of the kernel table: pixels -> dual -> spline grid -> table splat.
+    double cu0, cv0;
+    glm::dvec3 du, dv;
+    if (!this->TableGrid(blocks, f, cu0, cv0, du, dv))
+    {
+      return out;
+    }
+    Grid2D y = f.Grid;
+    y.Values.assign(static_cast<std::size_t>(y.Nu) * y.Nv, 0.0);
+    SplineToScreenAdjoint(image, f.Ng, f.Su0, f.Sv0, screen.Pixel, screen.Width, screen.Height, y);
+    DualToSplineAdjoint(y, f.Ng, opt.Parallel);
+    SplatWithTableAdjoint(block, this->State->Table, cu0, cv0, du, dv, y, out.data(), opt.Parallel);
+    return out;
   }
   std::array<long long, 2> lo, hi;
   if (f.UseSlices)

@@ -10,6 +10,9 @@
 
 #include "wsplatSplat.h"
 
+#include <cmath>
+#include <vector>
+
 namespace wsplat
 {
 namespace detail
@@ -54,6 +57,28 @@ inline int SplineWeights(double z, double* w)
     w[k] = FastBSpline(N, z - (first + k));
   }
   return first;
+}
+/// Per pixel i < count at p0 + i pixel of an axis of `nodes` grid nodes (origin, step): its first
+/// node and its n + 1 weights beta^n (nodes beyond the grid weigh 0; n = 0: the nearest node,
+/// ties upwards). SplineToScreen and its transpose.
+inline void ScreenAxisWeights(int count, double p0, double pixel, double origin, double step, int nodes, int n,
+  std::vector<int>& first, std::vector<double>& w)
+{
+  const int taps = n + 1;
+  first.resize(count);
+  w.assign(static_cast<std::size_t>(count) * taps, 0.0);
+  for (int i = 0; i < count; ++i)
+  {
+    const double x = (p0 + i * pixel - origin) / step; // continuous node coordinate
+    // Nodes with |x - l| < (n+1)/2; for n = 0 the node nearest x (ties upwards).
+    const int l0 = n == 0 ? static_cast<int>(std::floor(x + 0.5)) : static_cast<int>(std::floor(x - 0.5 * (n + 1))) + 1;
+    first[i] = l0;
+    for (int t = 0; t < taps; ++t)
+    {
+      const int l = l0 + t;
+      w[static_cast<std::size_t>(i) * taps + t] = (l >= 0 && l < nodes) ? (n == 0 ? 1.0 : FastBSpline(n, x - l)) : 0.0;
+    }
+  }
 }
 } // namespace detail
 } // namespace wsplat

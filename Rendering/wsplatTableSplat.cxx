@@ -363,6 +363,66 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& T,
   SplatLines(blocks, T, place, skipBelow, clip, floatAccumulation, maxGridBytes, pf, grid, nullptr, tally);
 }
 
+void SplatWithTableAdjoint(const LevelBlock& blk, const KernelTable& T, double cu0, double cv0, const glm::dvec3& du,
+  const glm::dvec3& dv, const Grid2D& grid, double* out, const ParallelFor& pf)
+{
+  const LevelView& level = blk.View;
+  const std::size_t nx = level.Size[0], lines = level.Size[1] * level.Size[2];
+  const int Q = T.Oversampling(), Wu = T.WidthU(), Ru = T.RadiusU(), Rv = T.RadiusV();
+  const int Nu = grid.Nu, Nv = grid.Nv;
+  const AffinePlacement placement{ cu0, cv0, du, dv, grid.OriginU, grid.OriginV, 1.0 / grid.Step };
+  RunParallel(pf, lines, [&](std::size_t l0, std::size_t l1) {
+    AffinePlacement place = placement;
+    for (std::size_t line = l0; line < l1; ++line)
+    {
+      double* dst = out + line * nx;
+      std::fill(dst, dst + nx, 0.0);
+      const std::size_t ly = line % level.Size[1], lz = line / level.Size[1];
+      const double y = static_cast<double>(static_cast<long long>(ly) + blk.Offset[1]);
+      const double z = static_cast<double>(static_cast<long long>(lz) + blk.Offset[2]);
+      place.Line(static_cast<double>(blk.Offset[0]), y, z);
+      double gu, gv, uEnd, vEnd;
+      place.Ends(nx, gu, gv, uEnd, vEnd);
+      if (std::max(gu, uEnd) < -Ru - 1.0 || std::min(gu, uEnd) > Nu + Ru + 1.0 || std::max(gv, vEnd) < -Rv - 1.0 ||
+        std::min(gv, vEnd) > Nv + Rv + 1.0)
+      {
+        continue; // culled by the forward too
+      }
+      const double lineShare =
+        (level.Fraction[1] ? level.Fraction[1][ly] : 1.0) * (level.Fraction[2] ? level.Fraction[2][lz] : 1.0);
+      for (std::size_t x = 0; x < nx; ++x)
+      {
+        // SplatCoefficient's stencil, gathered.
+        double pu, pv, weight, m2;
+        place.At(x, pu, pv, weight, m2);
+        const double fiu = std::floor(pu), fiv = std::floor(pv);
+        const int au = static_cast<int>(fiu) - Ru, av = static_cast<int>(fiv) - Rv;
+        const int a0 = std::max(0, -au), a1 = std::min(Wu, Nu - au);
+        const int b0 = std::max(0, -av), b1 = std::min(T.WidthV(), Nv - av);
+        if (a0 >= a1 || b0 >= b1)
+          continue;
+        const double xq = (pu - fiu) * Q, yq = (pv - fiv) * Q;
+        const int phu = std::min(Q - 1, static_cast<int>(xq)), phv = std::min(Q - 1, static_cast<int>(yq));
+        const double tu = xq - phu, tv = yq - phv;
+        const float* s00 = T.Stencil(phu, phv);
+        const float* s10 = T.Stencil(phu + 1, phv);
+        const float* s01 = T.Stencil(phu, phv + 1);
+        const float* s11 = T.Stencil(phu + 1, phv + 1);
+        const double w[4] = { (1 - tu) * (1 - tv), tu * (1 - tv), (1 - tu) * tv, tu * tv };
+        double sum = 0.0;
+        for (int b = b0; b < b1; ++b)
+        {
+          const double* row = grid.Values.data() + static_cast<std::size_t>(av + b) * Nu + au;
+          const int o = b * Wu;
+          for (int a = a0; a < a1; ++a)
+            sum += (w[0] * s00[o + a] + w[1] * s10[o + a] + w[2] * s01[o + a] + w[3] * s11[o + a]) * row[a];
+        }
+        dst[x] = sum * lineShare * (level.Fraction[0] ? level.Fraction[0][x] : 1.0);
+      }
+    }
+  });
+}
+
 void SplatPerspective(const std::vector<LevelBlock>& blocks, const KernelTable& T, const glm::dvec3& origin,
   const glm::dmat3& A, const PerspectiveSplats& splats, double skipBelow, const ClipSet& clip,
   std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, std::vector<double>& magnified, SplatTally& tally)

@@ -42,6 +42,15 @@ void SplatWithTable(const std::vector<LevelBlock>& blocks, const KernelTable& ta
   std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid, SplatTally& tally);
 
 /**
+ * The transpose of SplatWithTable for one block with no skip and no clipping, for the X-ray's
+ * adjoint: out[k] (the block's coefficients, in its order) = the share of coefficient k times
+ * the dot product of its bilinearly weighted table stencil with `grid` (the same placement,
+ * phases and culling as the forward). Threaded over the block's lines.
+ */
+void SplatWithTableAdjoint(const LevelBlock& block, const KernelTable& table, double cu0, double cv0,
+  const glm::dvec3& du, const glm::dvec3& dv, const Grid2D& grid, double* out, const ParallelFor& pf);
+
+/**
  * The perspective splat step: grid.Values receives G_0 and `magnified` G_2 (wsplatPerspective.h)
  * of the coefficients of `blocks` on the lattice x(k) = origin + A k; `table` is the parallel
  * splat's kernel table along the camera's direction, on the grid's step.

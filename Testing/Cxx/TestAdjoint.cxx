@@ -215,6 +215,18 @@ TEST(Adjoint, PixelSamplingTransposes)
     std::fill(t.Values.begin(), t.Values.end(), 0.0);
     SplineToScreenAffineAdjoint(y.data(), ng, z00, dzdi, dzdj, W, H, t);
     EXPECT_LT(DotMismatch(Dot(std::vector<double>(img.begin(), img.end()), y), Dot(g.Values, t.Values)), 1e-6) << ng;
+    // Axis-aligned (the kernel table's grid), partly off the grid, pixels of 0.7 nodes.
+    {
+      Grid2D a = g;
+      a.OriginU = -2.3;
+      a.OriginV = 1.1;
+      a.Step = 0.9;
+      SplineToScreen(a, ng, -4.0, 0.35, 0.63, W, H, img.data());
+      Grid2D at = a;
+      std::fill(at.Values.begin(), at.Values.end(), 0.0);
+      SplineToScreenAdjoint(y.data(), ng, -4.0, 0.35, 0.63, W, H, at);
+      EXPECT_LT(DotMismatch(Dot(std::vector<double>(img.begin(), img.end()), y), Dot(a.Values, at.Values)), 1e-6) << ng;
+    }
     // Projective, with a horizon (D <= 0) crossing the screen.
     const double num[2][3] = { { 3.0173, 0.9129, -0.0523 }, { -1.0411, 0.0217, 0.8062 } }, den[3] = { 0.4137, 0.0103, 0.0211 };
     const double ray[3][3] = { { 1.0, 0.1, 0.0 }, { 0.3, 0.0, 0.1 }, { 5.0, 0.0, 0.0 } };
@@ -352,17 +364,57 @@ TEST(Adjoint, RendererParallelAndConeBeam)
   EXPECT_LE(behind, 6);
 }
 
-TEST(Adjoint, KernelTableViewsAreRefused)
+TEST(Adjoint, KernelTableViewsTranspose)
 {
+  // Parallel views on the screen-aligned grid of the kernel table: the table kernel (SplatKernel::
+  // Table) and grid steps beyond the slice grid's range (8 lattice steps; a lattice 20 times
+  // thinner along one axis, cubic at level 0), degrees 1, 3, 5, levels 0 and 2, zoomed in.
+  const pyramid::Dims size{ { 20, 17, 14 } };
+  double worst = 0.0;
+  for (int degree : { 1, 3, 5 })
+  {
+    for (int level : { 0, 2 })
+    {
+      const RandomLevel L(size, degree, level, 60 + level);
+      struct Case
+      {
+        SplatKernel Kernel;
+        double Step;
+        glm::dvec3 Spacing;
+      };
+      for (const Case& c : { Case{ SplatKernel::Table, 1.0, glm::dvec3(1.0) }, Case{ SplatKernel::SliceStencils, 8.0, glm::dvec3(1.0) },
+             Case{ SplatKernel::SliceStencils, 1.0, glm::dvec3(0.25, 0.25, 5.0) } })
+      {
+        if (c.Spacing.z > 1.0 && (degree != 3 || level != 0))
+          continue; // the long splats' tables take seconds to build: one degree and level
+        VolumeGeometry g;
+        g.Spacing = c.Spacing;
+        g.Origin = glm::dvec3(1.5, -2.0, 0.5);
+        RenderOptions opt;
+        opt.SplatDegree = degree;
+        opt.Kernel = c.Kernel;
+        opt.Step = c.Step;
+        const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(0.9, 0.3, 0.35), glm::dvec3(0, 0, 1));
+        Screen s = SplatRenderer::FitScreen(g, size, frame, 40, 36);
+        bool slices = true;
+        const double e = RendererMismatch(L, level, g, s, opt, &slices);
+        EXPECT_FALSE(slices) << "the case must use the kernel table";
+        s.Pixel *= 0.5;
+        const double ez = c.Spacing.z > 1.0 ? 0.0 : RendererMismatch(L, level, g, s, opt);
+        EXPECT_LT(e, 1e-6) << "degree " << degree << " level " << level << " step " << c.Step;
+        EXPECT_LT(ez, 1e-6) << "zoomed degree " << degree << " level " << level << " step " << c.Step;
+        worst = std::max({ worst, e, ez });
+      }
+    }
+  }
+  std::printf("kernel-table views: worst dot-product mismatch %.1e\n", worst);
+  // Cone beams on the kernel table are refused.
   const RandomLevel L({ { 8, 8, 8 } }, 3, 0, 1);
   RenderOptions opt;
   opt.Kernel = SplatKernel::Table;
-  const Screen s = SplatRenderer::FitScreen(VolumeGeometry(), L.View.Size,
-    FrameFromDirectionUp(glm::dvec3(0, 0, 1), glm::dvec3(0, 1, 0)), 16, 16);
+  const Screen s = SplatRenderer::ConeBeam(SplatRenderer::FitScreen(VolumeGeometry(), L.View.Size,
+    FrameFromDirectionUp(glm::dvec3(0, 0, 1), glm::dvec3(0, 1, 0)), 16, 16), 60.0, 30.0);
   const std::vector<double> y(256, 1.0);
   SplatRenderer r;
-  EXPECT_THROW(r.Adjoint(L.View, 0, VolumeGeometry(), s, opt, y.data()), std::invalid_argument);
-  opt.Kernel = SplatKernel::SliceStencils;
-  opt.Step = 8.0; // beyond the slice grid's 4 lattice steps: the table path
   EXPECT_THROW(r.Adjoint(L.View, 0, VolumeGeometry(), s, opt, y.data()), std::invalid_argument);
 }

@@ -409,7 +409,14 @@ TEST(BackProjector, BadInputsAreRefusedWithErrors)
       "VolumeDimensions" },
     { "a level the volume lacks", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetLevel(30); },
       "does not exist" },
-    { "a kernel-table view", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetStep(16); }, "slice grid" },
+    { "a cone beam on the kernel table", 16, 16, 16, 1, 1.0,
+      [](vtkWaveletSplatBackProjector* b) {
+        b->SetVolumeSpacing(0.4, 0.4, 8.0); // slices 20 times thicker than the pixels, seen from the side
+        b->SetDirection(1, 0, 0);
+        b->SetViewUp(0, 0, 1);
+        b->SetCameraDistance(300);
+      },
+      "perspective slice grid" },
     { "grid degree 2", 16, 16, 16, 1, 1.0, [](vtkWaveletSplatBackProjector* b) { b->SetGridDegree(2); }, "GridDegree" },
   };
   for (const Case& c : cases)

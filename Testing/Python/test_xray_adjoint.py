@@ -4,6 +4,8 @@
   [0, 1), and signed normal ones against |A x| |y|) at levels 0 and 2, parallel and cone beam,
   oblique, with a pixel size, a grid step of 0.5, degrees 1 and 5 (Pyramid.xray_adjoint),
   anisotropic spacing and an origin.
+- The kernel table's parallel views (grid steps beyond the slice grid's range, very thick slices
+  seen from the side) pass the same identity; a cone beam on the kernel table is refused.
 - Against a closed form: the backprojection of a smooth image along parallel rays is the volume
   y(P x) (constant along every ray), times voxel volume / pixel area for these discrete inner
   products. A Gaussian image's adjoint (128^2 pixels of half a voxel) equals it within 2.7e-3
@@ -59,6 +61,14 @@ for level in (0, 2):
         d = abs(float(np.dot(ax.astype(np.float64).ravel(), ys.ravel())) - float(np.dot(xs.ravel(), aty.ravel())))
         assert d <= 1e-6 * np.linalg.norm(ax) * np.linalg.norm(ys), (label, d)
 print('dot-product identity: worst relative mismatch %.1e (the test asks <= 1e-6)' % worst)
+
+# Parallel views on the kernel table's screen-aligned grid: a grid step of 16 lattice steps, and
+# slices 20 times thicker than the pixels seen from the side.
+for label, sh, sp, kw in (('kernel table, grid step 16', shape, spacing, dict(direction=(0.3, 0.4, 0.87), up=(0, 1, 0), step=16)),
+                          ('kernel table, slices 20x thicker', (12, 40, 40), (0.4, 0.4, 8.0), dict(direction=(1, 0.1, 0), up=(0, 0, 1)))):
+    A = lambda v: waveletsplat.xray(v, sp, size=N, pixel=0.0, skip=0.0, **kw)
+    AT = lambda im: waveletsplat.xray_adjoint(im, sh, sp, size=N, pixel=0.0, **kw)
+    worst = max(worst, check(label, A, AT, rng.random(sh), rng.random((N, N))))
 
 # Other spline degrees through a Pyramid (its geometry and degree).
 for degree in (1, 5):
@@ -169,9 +179,10 @@ try:
 except RuntimeError as err:
     assert 'does not exist' in str(err), err
 try:
-    waveletsplat.xray_adjoint(np.zeros((8, 8)), shape, spacing, (0, 0, 1), (0, 1, 0), 8, 0.0, step=16)
-    raise AssertionError('accepted a kernel-table view')
+    waveletsplat.xray_adjoint(np.zeros((8, 8)), (24, 48, 48), (0.4, 0.4, 8.0), (1, 0, 0), (0, 0, 1), 8, 0.0,
+                              camera_distance=300)
+    raise AssertionError('accepted a cone beam on the kernel table')
 except RuntimeError as err:
-    assert 'slice grid' in str(err), err
+    assert 'perspective slice grid' in str(err), err
 print('bad input raises')
 print('xray_adjoint checks passed')
