@@ -611,7 +611,10 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
       sum += v;
     }
     const double exact = g.MassFactor * splatted.SplattedSum;
-    if (sum != 0.0 && std::isfinite(exact / sum))
+    // The scale depends on the data: only a scale within 1e-6 of 1 is taken, so that the map stays
+    // linear to that level (signed data whose sum nearly cancels leaves the float rounding large
+    // against the sum, and the grid as it is).
+    if (sum != 0.0 && std::isfinite(exact / sum) && std::fabs(exact / sum - 1.0) <= 1e-6)
     {
       const double f = exact / sum;
       for (double& v : grid)

@@ -18,7 +18,8 @@
  * double level across slices. With `conserveMass` (every stencil lies wholly in the window) the
  * grid is then scaled so that its sum is exactly MassFactor x the sum of the splatted c' (the
  * float rounding leaves ~1e-9 of it; the scale changes no node by more than that), unless that
- * sum nearly cancels (|sum c'| < 1e-6 sum |c'|). Output rows are shared out in bands, every band adds the slices in
+ * sum nearly cancels (|sum c'| < 1e-6 sum |c'|) or the scale would differ from 1 by more than
+ * 1e-6 (signed data whose sum nearly cancels: the scale would depend on the data's rounding). Output rows are shared out in bands, every band adds the slices in
  * the same order: the grid is bit-identical for every thread count. Rows of zero coefficients
  * are passed over; lines whose summary is below the threshold are not read; a block whose
  * summary is below it is passed over unread.

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -293,6 +294,75 @@ TEST(Adjoint, SliceSplatTransposes)
       std::vector<double> out(L.Values.size());
       SplatSlicesAdjoint(blk, st, lo, count, y.data(), out.data(), ParallelFor());
       EXPECT_LT(DotMismatch(Dot(grid, y), Dot(L.AsDouble(), out)), 1e-6) << "level " << level << " step " << step;
+    }
+  }
+}
+
+TEST(Adjoint, SliceSplatMassScaleStaysLinear)
+{
+  // The slice splat's mass correction scales the grid to the exact mass of the splatted
+  // coefficients. That scale depends on the data, so it must stay within 1e-6 of 1: for signed
+  // data whose sum nearly cancels (here 2e-6 of its absolute mass) the float rounding of the sum
+  // is no longer small against it, and the scale is left out.
+  const pyramid::Dims size{ { 21, 17, 14 } };
+  const glm::dmat3 A = SplatRenderer::LatticeMatrix(VolumeGeometry(), { { 0, 0, 0 } });
+  const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(0.3, 0.4, 0.87), glm::dvec3(0, 1, 0));
+  SliceGrid g;
+  ASSERT_TRUE(MakeSliceGrid(A, glm::dvec3(0.0), frame, { { 1.0, 1.0, 1.0 } }, g));
+  for (double lo : { 0.0, -1.0 })
+  {
+    RandomLevel L(size, 3, 0, 77, lo);
+    if (lo < 0)
+    {
+      // Shift to a sum of 2e-6 of the absolute mass (in float, twice to settle the rounding).
+      for (int pass = 0; pass < 2; ++pass)
+      {
+        double sum = 0.0, abs = 0.0;
+        for (float v : L.Values)
+        {
+          sum += v;
+          abs += std::fabs(v);
+        }
+        const float shift = static_cast<float>((2e-6 * abs - sum) / static_cast<double>(L.Values.size()));
+        for (float& v : L.Values)
+          v += shift;
+      }
+    }
+    const LevelBlock blk{ L.View, { { 0, 0, 0 } } };
+    SliceStencils st;
+    st.Build(g, 3, 3, 0, static_cast<long long>(size[g.SliceAxis]) - 1);
+    // A window that holds every stencil.
+    std::array<long long, 2> wlo{ { std::numeric_limits<long long>::max(), std::numeric_limits<long long>::max() } };
+    std::array<long long, 2> whi{ { std::numeric_limits<long long>::min(), std::numeric_limits<long long>::min() } };
+    for (int c = 0; c < 8; ++c)
+    {
+      const glm::dvec2 z = g.Position(glm::dvec3((c & 1) ? size[0] - 1.0 : 0.0, (c & 2) ? size[1] - 1.0 : 0.0,
+        (c & 4) ? size[2] - 1.0 : 0.0));
+      for (int a = 0; a < 2; ++a)
+      {
+        wlo[a] = std::min(wlo[a], static_cast<long long>(std::floor(z[a])) - st.Width(a) - 4);
+        whi[a] = std::max(whi[a], static_cast<long long>(std::ceil(z[a])) + st.Width(a) + 4);
+      }
+    }
+    const std::array<int, 2> count{ { static_cast<int>(whi[0] - wlo[0] + 1), static_cast<int>(whi[1] - wlo[1] + 1) } };
+    auto ws = MakeSliceWorkspace();
+    SplatTally t1, t2;
+    const ClipSet clip({}, glm::dvec3(0.0), A, 3);
+    const std::vector<double> plain = SplatSlices({ blk }, st, wlo, count, 0.0, clip, ParallelFor(), *ws, t1, false);
+    const std::vector<double> kept = SplatSlices({ blk }, st, wlo, count, 0.0, clip, ParallelFor(), *ws, t2, true);
+    double peak = 0.0, change = 0.0, sum = 0.0, mass = 0.0;
+    for (std::size_t i = 0; i < plain.size(); ++i)
+    {
+      peak = std::max(peak, std::fabs(plain[i]));
+      change = std::max(change, std::fabs(kept[i] - plain[i]));
+      sum += kept[i];
+    }
+    for (float v : L.Values)
+      mass += v;
+    EXPECT_LE(change, 1e-6 * peak) << (lo < 0 ? "signed" : "positive");
+    if (lo >= 0)
+    {
+      EXPECT_NEAR(sum, g.MassFactor * mass, 1e-12 * g.MassFactor * mass) << "the scale restores the mass";
     }
   }
 }
