@@ -219,10 +219,11 @@ public:
    * transpose, to rounding, of the map Render computes with no skipping (SkipFraction and
    * SkipBelow 0), no clipping planes, Method 2 on the slice grid or the kernel table's
    * screen-aligned grid (parallel) or the perspective slice grid (cone beam); cone beams on the
-   * kernel table are refused (std::invalid_argument). Two parts of Render are not linear and are left out: the slice
-   * splat's final mass correction (a scale within about 1e-9 of 1) and the limit of eq. (H)'s ray
-   * correction to 40 nodes around the splatted ones (taken here on the whole grid window; the
-   * terms beyond are below 1e-9 of the peak).
+   * kernel table are refused (std::invalid_argument). Two parts of Render are not linear and
+   * are left out: the slice splat's final mass correction (a scale within about 1e-9 of 1 for
+   * data of one sign, taken only within 1e-6 of 1) and the limit of eq. (H)'s ray correction to
+   * 40 nodes around the splatted ones (taken here on the whole grid window; the terms beyond are
+   * below 1e-9 of the peak).
    */
   std::vector<double> Adjoint(const LevelView& level, int levelIndex, const VolumeGeometry& geometry,
     const Screen& screen, const RenderOptions& options, const double* image);
