@@ -101,9 +101,9 @@ done
 # Options mean the same under mpirun: --skip-below (threshold from the whole volume's maximum)
 # and --reference give the single-process image, skip counts and error; --pixel 0 and
 # --model-error are refused with the option's name.
-"$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json --output "$T/s1.vti" >"$T/s1.json" 2>/dev/null
+"$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json --output "$T/s1.vti" >"$T/s1.json" 2>"$T/s1.err"
 timeout 120 $MPI -np 2 "$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json \
-  --output "$T/s2.vti" >"$T/s2.json" 2>/dev/null
+  --output "$T/s2.vti" >"$T/s2.json" 2>"$T/s2.err"
 if "$PY" - "$T/s1.json" "$T/s2.json" <<'PYEOF' && compare "$T/s1.vti" "$T/s2.vti" >/dev/null
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
@@ -117,6 +117,7 @@ then
 else
   bad "--skip-below and --reference under mpirun"
   cat "$T/s1.json" "$T/s2.json"
+  tail -n 20 "$T/s1.err" "$T/s2.err" # what the runs said (a run that wrote no JSON)
 fi
 # Cone beam (issues 18, 23): every rank splats its slabs along the same rays on the same base
 # plane (the perspective slice grid); the sum is the single-process image and meets the closed form.
