@@ -118,6 +118,8 @@ private:
   void ReduceInterleaved(const double* fine, double* coarse) const;
   template <std::size_t W>
   void ReduceTransposedInterleaved(const double* coarse, double* fine) const;
+  template <std::size_t W>
+  void SolveTied(const double* in, double* out) const; // T S^-1 T^T, W lines interleaved
   int Degree;
   AxisLattice FineLattice, CoarseLattice;
   std::vector<double> TwoScale;

@@ -283,43 +283,13 @@ AxisStep::AxisStep(const Filters& f, const AxisLattice& fine, double lo, double 
   }
 }
 
-void AxisStep::Reduce(const double* c, double* out) const
-{
-  this->ReduceInterleaved<1>(c, out);
-}
-
-void AxisStep::ReduceLanes(const double* c, double* out) const
-{
-  this->ReduceInterleaved<Lanes>(c, out);
-}
-
 template <std::size_t W>
-void AxisStep::ReduceInterleaved(const double* c, double* out) const
+void AxisStep::SolveTied(const double* in, double* out) const
 {
-  // r = A_D c (the rows, exact at the faces), then r_red = T^T r, L L^T x = r_red on the free
-  // coefficients and c = T x; W lines at once, element w of each step at [.. * W + w].
-  const std::size_t L = this->CoarseLattice.Count;
-  const long long kFirst = this->FineLattice.First;
-  const long long kEnd = kFirst + static_cast<long long>(this->FineLattice.Count);
-  for (std::size_t i = 0; i < L; ++i)
-  {
-    const double* row = this->Rows.data() + i * this->RowWidth;
-    double s[W] = {};
-    const long long k0 = this->RowFirst[i];
-    const int t0 = static_cast<int>(std::max(0LL, kFirst - k0));
-    const int t1 = static_cast<int>(std::min<long long>(this->RowWidth, kEnd - k0));
-    for (int t = t0; t < t1; ++t)
-    {
-      const double r = row[t];
-      const double* ct = c + static_cast<std::size_t>(k0 + t - kFirst) * W;
-      for (std::size_t w = 0; w < W; ++w)
-        s[w] += r * ct[w];
-    }
-    for (std::size_t w = 0; w < W; ++w)
-      out[i * W + w] = s[w];
-  }
+  // out = T S^-1 T^T in on the coarse lattice (S = L L^T the Gram matrix of the free
+  // coefficients, T their ties at the faces); in and out may be the same.
+  const std::size_t L = this->CoarseLattice.Count, F = this->FreeCount;
   const int bw = this->Degree + 1;
-  const std::size_t F = this->FreeCount;
   std::vector<double> x(F * W, 0.0);
   for (std::size_t i = 0; i < L; ++i)
   {
@@ -328,7 +298,7 @@ void AxisStep::ReduceInterleaved(const double* c, double* out) const
     {
       double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
       for (std::size_t w = 0; w < W; ++w)
-        xp[w] += wi[u] * out[i * W + w];
+        xp[w] += wi[u] * in[i * W + w];
     }
   }
   for (std::size_t i = 0; i < F; ++i)
@@ -376,6 +346,44 @@ void AxisStep::ReduceInterleaved(const double* c, double* out) const
   }
 }
 
+void AxisStep::Reduce(const double* c, double* out) const
+{
+  this->ReduceInterleaved<1>(c, out);
+}
+
+void AxisStep::ReduceLanes(const double* c, double* out) const
+{
+  this->ReduceInterleaved<Lanes>(c, out);
+}
+
+template <std::size_t W>
+void AxisStep::ReduceInterleaved(const double* c, double* out) const
+{
+  // r = A_D c (the rows, exact at the faces), then r_red = T^T r, L L^T x = r_red on the free
+  // coefficients and c = T x; W lines at once, element w of each step at [.. * W + w].
+  const std::size_t L = this->CoarseLattice.Count;
+  const long long kFirst = this->FineLattice.First;
+  const long long kEnd = kFirst + static_cast<long long>(this->FineLattice.Count);
+  for (std::size_t i = 0; i < L; ++i)
+  {
+    const double* row = this->Rows.data() + i * this->RowWidth;
+    double s[W] = {};
+    const long long k0 = this->RowFirst[i];
+    const int t0 = static_cast<int>(std::max(0LL, kFirst - k0));
+    const int t1 = static_cast<int>(std::min<long long>(this->RowWidth, kEnd - k0));
+    for (int t = t0; t < t1; ++t)
+    {
+      const double r = row[t];
+      const double* ct = c + static_cast<std::size_t>(k0 + t - kFirst) * W;
+      for (std::size_t w = 0; w < W; ++w)
+        s[w] += r * ct[w];
+    }
+    for (std::size_t w = 0; w < W; ++w)
+      out[i * W + w] = s[w];
+  }
+  this->SolveTied<W>(out, out);
+}
+
 void AxisStep::ReduceTransposed(const double* coarse, double* fine) const
 {
   this->ReduceTransposedInterleaved<1>(coarse, fine);
@@ -390,59 +398,9 @@ template <std::size_t W>
 void AxisStep::ReduceTransposedInterleaved(const double* coarse, double* fine) const
 {
   // Reduce is c = T S^-1 T^T A_D f with S = L L^T: its transpose f = A_D^T T S^-1 T^T c.
-  const std::size_t L = this->CoarseLattice.Count, F = this->FreeCount;
-  const int bw = this->Degree + 1;
-  std::vector<double> x(F * W, 0.0), v(L * W, 0.0);
-  for (std::size_t i = 0; i < L; ++i)
-  {
-    const auto& wi = this->TieWeightList[i];
-    for (std::size_t u = 0; u < wi.size(); ++u)
-    {
-      double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
-      for (std::size_t w = 0; w < W; ++w)
-        xp[w] += wi[u] * coarse[i * W + w];
-    }
-  }
-  for (std::size_t i = 0; i < F; ++i)
-  {
-    double s[W];
-    for (std::size_t w = 0; w < W; ++w)
-      s[w] = x[i * W + w];
-    for (int t = 1; t < bw && static_cast<long long>(i) - t >= 0; ++t)
-    {
-      const double b = this->Band[i * bw + t];
-      for (std::size_t w = 0; w < W; ++w)
-        s[w] -= b * x[(i - t) * W + w];
-    }
-    const double d = this->Band[i * bw];
-    for (std::size_t w = 0; w < W; ++w)
-      x[i * W + w] = s[w] / d;
-  }
-  for (std::size_t i = F; i-- > 0;)
-  {
-    double s[W];
-    for (std::size_t w = 0; w < W; ++w)
-      s[w] = x[i * W + w];
-    for (int t = 1; t < bw && i + t < F; ++t)
-    {
-      const double b = this->Band[(i + t) * bw + t];
-      for (std::size_t w = 0; w < W; ++w)
-        s[w] -= b * x[(i + t) * W + w];
-    }
-    const double d = this->Band[i * bw];
-    for (std::size_t w = 0; w < W; ++w)
-      x[i * W + w] = s[w] / d;
-  }
-  for (std::size_t i = 0; i < L; ++i)
-  {
-    const auto& wi = this->TieWeightList[i];
-    for (std::size_t u = 0; u < wi.size(); ++u)
-    {
-      const double* xp = x.data() + (this->TieFirstIndex[i] + u) * W;
-      for (std::size_t w = 0; w < W; ++w)
-        v[i * W + w] += wi[u] * xp[w];
-    }
-  }
+  const std::size_t L = this->CoarseLattice.Count;
+  std::vector<double> v(L * W);
+  this->SolveTied<W>(coarse, v.data());
   const long long kFirst = this->FineLattice.First;
   const long long kEnd = kFirst + static_cast<long long>(this->FineLattice.Count);
   std::fill(fine, fine + this->FineLattice.Count * W, 0.0);

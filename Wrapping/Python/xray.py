@@ -62,6 +62,17 @@ class _Errors:
             raise RuntimeError(msg.strip().split('\n')[-1].strip() or msg)
 
 
+def _geometry(spacing, origin):
+    """spacing and origin (x, y, z) checked: 3 positive finite numbers, 3 numbers (default 0)."""
+    sp = tuple(float(s) for s in spacing)
+    if len(sp) != 3 or not all(s > 0 and np.isfinite(s) for s in sp):
+        raise ValueError('spacing must be 3 positive numbers (x, y, z), got %s' % (spacing,))
+    o = (0.0, 0.0, 0.0) if origin is None else tuple(float(v) for v in origin)
+    if len(o) != 3:
+        raise ValueError('origin must be 3 numbers (x, y, z)')
+    return sp, o
+
+
 def _image(volume, spacing, origin):
     a = np.asarray(volume)
     if a.ndim != 3 or min(a.shape) < 1:
@@ -70,12 +81,7 @@ def _image(volume, spacing, origin):
         raise TypeError('volume must hold integers or floats, got %s' % a.dtype)
     if a.dtype.kind == 'f' and not np.all(np.isfinite(a)):
         raise ValueError('volume holds NaN or Inf')
-    sp = tuple(float(s) for s in spacing)
-    if len(sp) != 3 or not all(s > 0 and np.isfinite(s) for s in sp):
-        raise ValueError('spacing must be 3 positive numbers (x, y, z), got %s' % (spacing,))
-    o = (0.0, 0.0, 0.0) if origin is None else tuple(float(v) for v in origin)
-    if len(o) != 3:
-        raise ValueError('origin must be 3 numbers (x, y, z)')
+    sp, o = _geometry(spacing, origin)
     flat = np.ascontiguousarray(a).ravel()
     img = vtkImageData()
     img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
@@ -146,12 +152,7 @@ def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, 
     shape = tuple(int(n) for n in shape)
     if len(shape) != 3 or min(shape) < 1:
         raise ValueError('shape must be the volume\'s (nz, ny, nx), got %s' % (shape,))
-    sp = tuple(float(s) for s in spacing)
-    if len(sp) != 3 or not all(s > 0 and np.isfinite(s) for s in sp):
-        raise ValueError('spacing must be 3 positive numbers (x, y, z), got %s' % (spacing,))
-    o = (0.0, 0.0, 0.0) if origin is None else tuple(float(v) for v in origin)
-    if len(o) != 3:
-        raise ValueError('origin must be 3 numbers (x, y, z)')
+    sp, o = _geometry(spacing, origin)
     img = vtkImageData()
     img.SetDimensions(y.shape[-1], y.shape[-2], 1 if y.ndim == 2 else y.shape[0])
     arr = numpy_support.numpy_to_vtk(np.ascontiguousarray(y, dtype=np.float64).ravel(), deep=1)
