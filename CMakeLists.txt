@@ -38,12 +38,9 @@ find_package(GTest REQUIRED)
 find_package(glm REQUIRED)
 
 if(WSPLAT_KERNEL_TESTS_ONLY)
-  include(CMake/sources.cmake)
-  add_library(WaveletSplatKernels STATIC ${WSPLAT_KERNEL_SOURCES})
-  target_include_directories(WaveletSplatKernels PUBLIC ${WSPLAT_KERNEL_INCLUDE_DIRS})
-  target_link_libraries(WaveletSplatKernels PRIVATE glm::glm)
+  # The kernels' objects linked straight into their unit tests: no VTK anywhere in this build.
+  include(CMake/kernels.cmake)
   set(WSPLAT_KERNEL_TARGET WaveletSplatKernels)
-  add_subdirectory(Testing/Support)
   add_subdirectory(Testing/Cxx)
   return()
 endif()
@@ -99,7 +96,7 @@ vtk_module_build(
 set(WSPLAT_KERNEL_TARGET WaveletSplat::WaveletSplat)
 
 # The package configuration of the install tree: find_package(WaveletSplat) in an outside project
-# (Testing/install/test_install.sh builds Examples/ that way).
+# (Testing/install/test_install.sh builds Applications/wsplat and Examples/ that way).
 include(CMakePackageConfigHelpers)
 set(WSPLAT_VTK_DEPENDENCIES "CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
   CommonTransforms ImagingCore ParallelCore RenderingCore RenderingVolume")
@@ -148,7 +145,7 @@ if(WSPLAT_WRAP_PYTHON)
   endif()
 endif()
 
-add_subdirectory(Testing/Support)
+add_subdirectory(Applications/wsplat)
 add_subdirectory(Examples)
 add_subdirectory(Testing/Cxx)
 if(WSPLAT_BUILD_BENCHMARKS)

@@ -1,4 +1,4 @@
-# The examples: the wsplat CLI, the mapper swap (README) and the parallel pipeline. Built as part
+# The examples: the mapper swap (README) and the parallel pipeline. Built as part
 # of the WaveletSplat tree, or as a project of its own against an installed WaveletSplat:
 #   cmake -S Examples -B build-examples -DCMAKE_PREFIX_PATH=<install prefix>
 # (Testing/install/test_install.sh does that after `cmake --install`).
@@ -13,45 +13,18 @@ if(NOT TARGET WaveletSplat::WaveletSplat)
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonMath
     CommonTransforms CommonColor IOImage IOXML IOLegacy ImagingCore RenderingCore RenderingVolume
     RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
-    RenderingContextOpenGL2 TestingRendering jsoncpp)
+    RenderingContextOpenGL2 TestingRendering)
   find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)
   set(WSPLAT_HAVE_MPI OFF)
   if(TARGET VTK::ParallelMPI)
     set(WSPLAT_HAVE_MPI ON)
   endif()
-  set(WSPLAT_KERNEL_TARGET WaveletSplat::WaveletSplat)
-  add_subdirectory("${CMAKE_CURRENT_SOURCE_DIR}/../Testing/Support" support)
   set(_wsplat_top "${CMAKE_CURRENT_SOURCE_DIR}/..")
   set(_wsplat_version "${WaveletSplat_VERSION}")
 else()
   set(_wsplat_top "${CMAKE_SOURCE_DIR}")
   set(_wsplat_version "${PROJECT_VERSION}")
 endif()
-
-add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
-  wsplatRender.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx
-  wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx wsplatVtkLog.cxx wsplatBench.cxx
-  wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
-find_package(ZLIB REQUIRED)
-target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${_wsplat_version}"
-  WSPLAT_SOURCE_DIR="${_wsplat_top}")
-target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath
-  VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
-  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
-  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
-  VTK::jsoncpp VTK::vtksys ZLIB::ZLIB)
-if(WSPLAT_HAVE_MPI)
-  target_link_libraries(wsplat PRIVATE VTK::ParallelMPI VTK::ParallelCore)
-  target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_MPI=1)
-endif()
-if(TARGET WaveletSplat::IOOpenVDB)
-  target_link_libraries(wsplat PRIVATE WaveletSplat::IOOpenVDB)
-  target_compile_definitions(wsplat PRIVATE WSPLAT_HAVE_OPENVDB=1)
-endif()
-vtk_module_autoinit(TARGETS wsplat MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
-  VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingContextOpenGL2)
 
 # The mapper swap in an existing pipeline (README), with a regression-image test.
 add_executable(SwapMapper SwapMapper.cxx)
@@ -65,7 +38,7 @@ vtk_module_autoinit(TARGETS SwapMapper MODULES VTK::RenderingOpenGL2 VTK::Render
 # The mapper in a parallel pipeline (every MPI process a piece, images summed), run by Testing/mpi.
 if(WSPLAT_HAVE_MPI)
   add_executable(ParallelPipeline ParallelPipeline.cxx)
-  target_link_libraries(ParallelPipeline PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
+  target_link_libraries(ParallelPipeline PRIVATE WaveletSplat::WaveletSplat glm::glm
     VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::ParallelCore VTK::ParallelMPI VTK::IOImage
     VTK::IOXML VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
   vtk_module_autoinit(TARGETS ParallelPipeline MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)

@@ -35,7 +35,7 @@
 #include "vtkWaveletSplatVolumeMapperInternals.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
-#include "wsplatBudget.h"
+#include "wsplatErrorModel.h"
 #include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
@@ -439,7 +439,7 @@ void vtkWaveletSplatVolumeMapper::RecordFrame(int level, const wsplat::RenderOpt
   const int budgetMet = I.BudgetChoiceUsed ? (I.Choice.BudgetMet ? 1 : 0) : -1;
   if (I.BudgetChoiceUsed && I.Choice.Level == level)
   {
-    // The error model's e(j, h) of the budget decision: the one predicted error (wsplatBudget.h).
+    // The error model's e(j, h) of the budget decision: the one predicted error (wsplatErrorModel.h).
     this->LastPredictedError = I.Choice.PredictedError;
   }
   if (budgetMet == 0 && this->LastBudgetMet != 0)

@@ -263,7 +263,7 @@ public:
   /**
    * Error budgets (relative L2 against the level-0 X-ray; default 0: off). With ErrorBudget > 0 a
    * still render uses the cheapest level (0-3) and grid step h (1/4 to 2, replacing
-   * RequestedLevel and Step) whose modelled error meets it (wsplatBudget.h: exact truncation on
+   * RequestedLevel and Step) whose modelled error meets it (wsplatErrorModel.h: exact truncation on
    * the axes carried to the view, eq. (10) with the data's spectrum, a frame cost model);
    * InteractiveErrorBudget > 0 does the same for interactive renders instead of the time rule.
    * This is the one decision of wsplat::ChooseFrame, shared with the CLI: levels from 0 (the

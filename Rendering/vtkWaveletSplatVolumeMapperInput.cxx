@@ -38,7 +38,7 @@
 #include "vtkWaveletSplatVolumeMapperInternals.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
-#include "wsplatBudget.h"
+#include "wsplatErrorModel.h"
 #include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
@@ -449,7 +449,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseBlocksLevel(vtkWaveletSplatVol
   int level = std::min(self->RequestedLevel, finest);
   if (self->FootprintLevel)
   {
-    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
+    const glm::dmat3 A0 = wsplat::LatticeMatrix(geom, { { 0, 0, 0 } });
     const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
     const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
     level = std::max(level, std::min(footprint, coarsestInteractive));

@@ -511,7 +511,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
   else if (self->FootprintLevel)
   {
     // The finest level whose voxels the pixels still resolve.
-    const glm::dmat3 A0 = wsplat::SplatRenderer::LatticeMatrix(geom, { { 0, 0, 0 } });
+    const glm::dmat3 A0 = wsplat::LatticeMatrix(geom, { { 0, 0, 0 } });
     const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
     const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
     footprintLevel = std::min(levels - 1, footprint);
@@ -553,7 +553,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
     }
     level = chosen;
   }
-  // An error budget (still or interactive): the one decision of wsplatBudget.h, the cheapest level
+  // An error budget (still or interactive): the one decision of wsplatErrorModel.h, the cheapest level
   // and grid step h whose modelled error meets it, from level 0 (the footprint never overrides the
   // budget; coarse levels win where they meet it); the most accurate one when none does. In a
   // parallel render the model of the whole volume, built collectively, and the same choice on

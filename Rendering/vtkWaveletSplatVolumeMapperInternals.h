@@ -19,7 +19,7 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
-#include "wsplatBudget.h"
+#include "wsplatErrorModel.h"
 #include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
@@ -115,7 +115,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
   void SetSkip(vtkWaveletSplatVolumeMapper* self, vtkSplineWaveletPyramid* pyr, const wsplat::detail::Collective& all, int level,
     bool empty, wsplat::LevelView& view, wsplat::RenderOptions& opt, wsplat::RenderOptions::SkipScene& scene);
   /**
-   * The cheapest level and grid step within `budget` (wsplatBudget.h), never finer than `finest`.
+   * The cheapest level and grid step within `budget` (wsplatErrorModel.h), never finer than `finest`.
    * A choice costs about 40 ms: it is re-used while the view direction stays within 2 degrees and
    * the pixel within 5 % of the one it was made for (and nothing else changed). Collective in a
    * parallel render (the model of the whole volume from the owned slices; `empty`: none owned).

@@ -4,6 +4,6 @@ if(NOT benchmark_FOUND)
   return()
 endif()
 add_executable(wsplat_benchmarks wsplat_benchmarks.cxx)
-target_link_libraries(wsplat_benchmarks PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm benchmark::benchmark
+target_link_libraries(wsplat_benchmarks PRIVATE WaveletSplat::WaveletSplat glm::glm benchmark::benchmark
   VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore VTK::IOImage)
 target_compile_definitions(wsplat_benchmarks PRIVATE WSPLAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../Testing/Data")

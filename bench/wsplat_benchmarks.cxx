@@ -15,7 +15,7 @@
 
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBSpline.h"
-#include "wsplatErrorModel.h"
+#include "wsplatApproximationError.h"
 #include "wsplatKernelTable.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"

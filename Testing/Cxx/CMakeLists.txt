@@ -6,7 +6,7 @@ set(_wsplat_kernel_tests
   TestPyramid
   TestViewGeometry
   TestSplat
-  TestErrorModel
+  TestApproximationError
   TestKernelTable
   TestLineKernels
   TestSliceGrid
@@ -22,7 +22,7 @@ set(_wsplat_kernel_tests
   )
 foreach(_t IN LISTS _wsplat_kernel_tests)
   add_executable(${_t} ${_t}.cxx)
-  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} WaveletSplatTesting GTest::gtest GTest::gtest_main glm::glm Threads::Threads)
+  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} GTest::gtest GTest::gtest_main glm::glm Threads::Threads)
   gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernels)
 endforeach()
 
@@ -43,12 +43,12 @@ target_link_libraries(TestSplineWaveletPyramid PRIVATE WaveletSplat::WaveletSpla
 gtest_discover_tests(TestSplineWaveletPyramid DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
 
 add_executable(TestProjector TestProjector.cxx)
-target_link_libraries(TestProjector PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting GTest::gtest GTest::gtest_main
+target_link_libraries(TestProjector PRIVATE WaveletSplat::WaveletSplat GTest::gtest GTest::gtest_main
   glm::glm VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
 gtest_discover_tests(TestProjector DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
 
 add_executable(TestWaveletSplatMapper TestWaveletSplatMapper.cxx)
-target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
+target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::RenderingCore
   VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::TestingRendering
   VTK::InteractionStyle VTK::IOImage VTK::IOXML VTK::ImagingCore)
@@ -125,13 +125,13 @@ if(TARGET WaveletSplat::IOOpenVDB)
   list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
   find_package(OpenVDB REQUIRED)
   add_executable(TestOpenVDBReader TestOpenVDBReader.cxx)
-  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB WaveletSplat::WaveletSplat WaveletSplatTesting glm::glm
+  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB WaveletSplat::WaveletSplat glm::glm
     OpenVDB::openvdb GTest::gtest
     GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
   gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
   # A sparse cloud for the CLI: --sparse (blocks and bricks) renders what the dense path renders.
   add_executable(MakeTestVDB MakeTestVDB.cxx)
-  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Support")
+  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Rendering/Verification")
   target_link_libraries(MakeTestVDB PRIVATE OpenVDB::openvdb glm::glm)
   set(_vdb "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud.vdb")
   set(_out "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud")
@@ -178,13 +178,14 @@ endif()
 # The CLI's volume input under ASan+UBSan (this target only; VTK itself is not instrumented): a
 # few hundred mutated headers and truncations per format, read in one process (Testing/cli).
 find_package(ZLIB REQUIRED)
-add_executable(FuzzReaders "${CMAKE_SOURCE_DIR}/Testing/cli/FuzzReaders.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatIO.cxx"
-  "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheck.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheckText.cxx"
-  "${CMAKE_SOURCE_DIR}/Examples/wsplatFileCheckBinary.cxx" "${CMAKE_SOURCE_DIR}/Examples/wsplatVtkLog.cxx")
-target_include_directories(FuzzReaders PRIVATE "${CMAKE_SOURCE_DIR}/Examples")
+set(_wsplat_app "${CMAKE_SOURCE_DIR}/Applications/wsplat")
+add_executable(FuzzReaders "${CMAKE_SOURCE_DIR}/Testing/cli/FuzzReaders.cxx" "${_wsplat_app}/wsplatIO.cxx"
+  "${_wsplat_app}/wsplatFileCheck.cxx" "${_wsplat_app}/wsplatFileCheckText.cxx"
+  "${_wsplat_app}/wsplatFileCheckBinary.cxx" "${_wsplat_app}/wsplatVtkLog.cxx")
+target_include_directories(FuzzReaders PRIVATE "${_wsplat_app}")
 target_compile_options(FuzzReaders PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
 target_link_options(FuzzReaders PRIVATE -fsanitize=address,undefined)
-target_link_libraries(FuzzReaders PRIVATE WaveletSplatTesting glm::glm VTK::CommonCore VTK::CommonDataModel
+target_link_libraries(FuzzReaders PRIVATE WaveletSplat::WaveletSplat glm::glm VTK::CommonCore VTK::CommonDataModel
   VTK::CommonExecutionModel VTK::CommonMath VTK::IOImage VTK::IOXML VTK::ImagingCore ZLIB::ZLIB)
 set(_fuzz_vdb none)
 if(TARGET WaveletSplat::IOOpenVDB)

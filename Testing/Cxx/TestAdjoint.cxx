@@ -264,7 +264,7 @@ TEST(Adjoint, SliceSplatTransposes)
     const RandomLevel L(size, 3, level, 9 + level);
     for (double step : { 1.0, 0.5, 1.5 })
     {
-      const glm::dmat3 A = SplatRenderer::LatticeMatrix(VolumeGeometry(), L.View.Log2Step);
+      const glm::dmat3 A = LatticeMatrix(VolumeGeometry(), L.View.Log2Step);
       const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(0.3, 0.4, 0.87), glm::dvec3(0, 1, 0));
       std::array<double, 3> targets;
       for (int i = 0; i < 3; ++i)
@@ -305,7 +305,7 @@ TEST(Adjoint, SliceSplatMassScaleStaysLinear)
   // data whose sum nearly cancels (here 2e-6 of its absolute mass) the float rounding of the sum
   // is no longer small against it, and the scale is left out.
   const pyramid::Dims size{ { 21, 17, 14 } };
-  const glm::dmat3 A = SplatRenderer::LatticeMatrix(VolumeGeometry(), { { 0, 0, 0 } });
+  const glm::dmat3 A = LatticeMatrix(VolumeGeometry(), { { 0, 0, 0 } });
   const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(0.3, 0.4, 0.87), glm::dvec3(0, 1, 0));
   SliceGrid g;
   ASSERT_TRUE(MakeSliceGrid(A, glm::dvec3(0.0), frame, { { 1.0, 1.0, 1.0 } }, g));

@@ -193,7 +193,7 @@ TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
     screen.Frame = frame;
     screen.Width = screen.Height = 80;
     screen.Pixel = 0.75;
-    const glm::dmat3 A = SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } });
+    const glm::dmat3 A = LatticeMatrix(g, { { 0, 0, 0 } });
     screen.Center = g.Origin + A * glm::dvec3(2.0, 25.0, 14.0);
     if (cone)
     {
@@ -515,7 +515,7 @@ TEST(BrickPyramid, CoarseBricksRenderTheDenseLevel)
   VolumeGeometry g;
   g.Spacing = glm::dvec3(0.9, 1.1, 1.0);
   g.Origin = glm::dvec3(3.0, -2.0, 7.0);
-  const glm::dmat3 A0 = SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } });
+  const glm::dmat3 A0 = LatticeMatrix(g, { { 0, 0, 0 } });
   const ScreenFrame frame = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.4, -0.3, 0.85)), glm::dvec3(0, 1, 0));
   // Level 1 densely: the samples in a box padded by 2 (26 + 16 + 8) zeros, starting at an even index.
   const long long P = 100;

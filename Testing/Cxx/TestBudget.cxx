@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The error model and the budget chooser of wsplatBudget.h against measured errors: the axis
+// The error model and the budget chooser of wsplatErrorModel.h against measured errors: the axis
 // truncation against rendered axis views, the modelled error of oblique frames against their
 // measured error (reference: level 0 on a four times finer grid), and the chosen configuration
 // against the measured errors of every configuration.
-#include "wsplatBudget.h"
+#include "wsplatErrorModel.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"

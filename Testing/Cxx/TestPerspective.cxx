@@ -4,7 +4,7 @@
 // X-ray of Gaussian blobs (a Gaussian's integral along a whole line depends only on its centre's
 // distance to the line).
 #include "wsplatBSpline.h"
-#include "wsplatBudget.h"
+#include "wsplatErrorModel.h"
 #include "wsplatPerspective.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"

@@ -4,7 +4,7 @@
 // bit-identical output for any thread count.
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
-#include "wsplatErrorModel.h"
+#include "wsplatApproximationError.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestThreads.h"
 
@@ -268,7 +268,7 @@ TEST(Renderer, SliceStencilsMatchAFineKernelTable)
       }
       EXPECT_LT(std::sqrt(num / den), 2e-6) << "t " << d.x << "," << d.y << "," << d.z << " level " << j;
       // The same eq. (10) for the same grid (exact lattice formula against the Fourier quadrature).
-      EXPECT_NEAR(a.PredictedError, error::RelativeSplat(3, SplatRenderer::LatticeMatrix(g, V.Levels[j].Log2Step) / b.GridStep,
+      EXPECT_NEAR(a.PredictedError, error::RelativeSplat(3, LatticeMatrix(g, V.Levels[j].Log2Step) / b.GridStep,
         f, 3, 1.0), 2e-3 * a.PredictedError);
     }
   }
@@ -577,7 +577,7 @@ TEST(Renderer, BlocksRenderLikeTheWholeLevel)
   std::vector<LevelBlock> blocks;
   const long long shift = -9; // the blocks' lattice indices start at -9 ...
   VolumeGeometry gs = g;      // ... and the origin moves by +9 lattice steps of level 1
-  gs.Origin = g.Origin - SplatRenderer::LatticeMatrix(g, L.Log2Step) * glm::dvec3(shift);
+  gs.Origin = g.Origin - LatticeMatrix(g, L.Log2Step) * glm::dvec3(shift);
   for (int bz = 0; bz < 2; ++bz)
     for (int by = 0; by < 2; ++by)
       for (int bx = 0; bx < 2; ++bx)

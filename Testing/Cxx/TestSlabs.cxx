@@ -156,7 +156,7 @@ TEST(Slabs, SumOfPieceImagesEqualsTheWholeImage)
         { { M, M, static_cast<std::size_t>(p.ReadEnd - p.ReadBegin + 1) } }, o);
       const LevelView v = ViewOf(piece[j]);
       VolumeGeometry gp = g;
-      gp.Origin += SplatRenderer::LatticeMatrix(g, { { 0, 0, 0 } }) * glm::dvec3(0, 0, p.ReadBegin);
+      gp.Origin += LatticeMatrix(g, { { 0, 0, 0 } }) * glm::dvec3(0, 0, p.ReadBegin);
       const LevelView own = OwnedSlices(v, p, gp);
       if (own.Size[2] == 0)
         continue;

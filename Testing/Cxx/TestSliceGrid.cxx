@@ -2,9 +2,9 @@
 // The slice grid of a view against independent references: its geometry against the direct
 // projection of lattice points, its stencils against eq. (12) integrated by brute force from the
 // exact splat (wsplatSplat.h), their mass against the closed form |det A| / |det Basis|, and the
-// exact eq. (10) of the grid against the paper's Fourier-domain quadrature (wsplatErrorModel.h).
+// exact eq. (10) of the grid against the paper's Fourier-domain quadrature (wsplatApproximationError.h).
 #include "wsplatBSpline.h"
-#include "wsplatErrorModel.h"
+#include "wsplatApproximationError.h"
 #include "wsplatSliceGrid.h"
 #include "wsplatSplat.h"
 #include "wsplatTestQuadrature.h"

@@ -1,0 +1,553 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `wsplat render`: the options, the dense path and the output routine shared by all paths.
+#include "wsplatRender.h"
+
+#include "vtkWaveletSplatSMP.h"
+#include "wsplatErrorModel.h"
+#include "wsplatCommon.h"
+#include "wsplatFileCheck.h"
+#include "wsplatVTKBridge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace wsplatcli
+{
+namespace
+{
+CommandLine RenderCommandLine()
+{
+  CommandLine c("render", "wsplat render INPUT [options] --output OUT.vti|.mha|.nii.gz|.tif|.png [--json]",
+    "Geometry: rays run along t = the normalised --direction (or e_t of eq. (2) from --angles, with\n"
+    "e_u, e_v as screen axes); otherwise screen x = t x v and y = v, v = --up made orthogonal to t.\n"
+    "The N x N screen is centred on the centre of the volume's world bounding box; pixel (i, j) is at\n"
+    "centre + (i - (N-1)/2) P x + (j - (N-1)/2) P y.\n"
+    "Cone beam (--camera-distance D): the camera sits at centre - D t and the ray of pixel (i, j) runs\n"
+    "from it through that point, with P = 2 D tan(A/2) / N (A: --view-angle); values are line\n"
+    "integrals along each ray in world units.\n"
+    "\n"
+    "Dense inputs render in this process; .vdb inputs with --sparse from their blocks; under mpirun\n"
+    "every rank renders a slab of the volume (with --sparse: a share of the bricks) and rank 0 writes\n"
+    "the sum. Every option below means the same on every path, or the path refuses it with an error.\n");
+  c.Value("--direction", "x,y,z", "view direction (default 0,0,1)")
+    .Value("--angles", "a,b", "Euler angles alpha, beta in radians (instead of --direction/--up)")
+    .Value("--up", "x,y,z", "view up (default 0,1,0)")
+    .Value("--size", "N", "image size in pixels (default 512)")
+    .Value("--pixel", "P", "pixel size in world units (default: the whole volume fits; parallel only)")
+    .Value("--camera-distance", "D",
+      "cone-beam X-ray from a camera at distance D (world units) before the centre,\n"
+      "along the direction (default: parallel rays)")
+    .Value("--view-angle", "A", "full view angle in degrees of the cone beam, in (0, 170) (default 30)")
+    .Value("--level", "J|auto",
+      "pyramid level (default 0); auto picks the cheapest level (0-3) and grid\n"
+      "step h whose modelled error meets --error-budget (a zoomed-out screen's\n"
+      "coarse levels win only where they meet it too); when none does, the most\n"
+      "accurate one, a warning and \"budget_met\": false (--step fixes h; the same\n"
+      "choice under mpirun)")
+    .Value("--error-budget", "E", "relative error budget for --level auto (default 0.02)")
+    .Value("--step", "H", "grid step h of level 0, in voxels (default 1; grid step 2^J h)")
+    .Value("--grid-degree", "n", "grid B-spline degree 0, 1, 3 (default) or 5")
+    .Value("--method", "lsq|full",
+      "lsq: least-squares splats on the adaptive grid (Method 2, default);\n"
+      "full: full-resolution point splats (Method 1)")
+    .Value("--degree", "n", "volume spline degree 1, 3 (default) or 5")
+    .Value("--kernel", "K",
+      "Method 2's kernels: slices (default: the grid on the projected lattice,\n"
+      "exact stencils per slice) or table (the screen-aligned grid with a kernel\n"
+      "table, bilinear in the phase)")
+    .Value("--oversampling", "Q", "kernel-table points per grid step (default 32; table kernels, Method 1)")
+    .Value("--output", "FILE",
+      ".vti, .mha, .mhd, .nii, .nii.gz, .tif, .tiff: float32 line integrals\n"
+      "(world units) with the screen's geometry (spacing = pixel, the screen\n"
+      "centre at 0; .tif and .png rows run from screen +y down, as images do);\n"
+      ".png: the displayed image (8-bit, or --png-bits 16)")
+    .Value("--png-bits", "B", ".png: 8 (default) or 16 bits per pixel")
+    .Value("--window", "LO,HI", ".png: LO black, HI white (default 0 and the image's maximum)")
+    .Flag("--invert", ".png: white at LO, black at HI (a radiograph's look)")
+    .Flag("--hu",
+      "INPUT is in Hounsfield units: render the attenuation mu = W (1 + HU / 1000),\n"
+      "clamped at 0 (air), W = --mu-water; the JSON says \"units\": \"attenuation\".\n"
+      "Without it, INPUT whose minimum lies in [-3100, -900] gets a warning")
+    .Value("--mu-water", "W",
+      "--hu: attenuation of water per world unit (default 0.0193, per mm: water\n"
+      "near 70 keV; 0.193 for volumes in cm)")
+    .Flag("--transmission", "write I0 exp(-line integral) (a radiograph) instead of the line integral")
+    .Value("--i0", "I", "--transmission: the unattenuated intensity (default 1)")
+    .Value("--poses", "POSES.json",
+      "render many poses of INPUT in one process, the pyramid and error model\n"
+      "built once: a JSON list of objects with \"direction\" and \"up\" (x,y,z) and\n"
+      "optionally \"camera_distance\" (0: parallel), \"view_angle\", \"pixel\",\n"
+      "\"size\", \"level\" (J or \"auto\"), each over the command line's value;\n"
+      "--output holds one %d (e.g. 'out_%03d.mha'), numbered from 0; --json\n"
+      "prints {\"poses\": [one render's object per pose], \"time_s\": ...}")
+    .Flag("--json", "print one JSON object with level, step, grid_degree, predicted_error, time_s")
+    .Flag("--reference", "also print the relative L2 error against the closed form (phantoms only)")
+    .Value("--grid", "NAME", "grid of a .vdb INPUT (default: the first; level sets become densities)")
+    .Value("--skip-below", "R",
+      "skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the\n"
+      "bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error")
+    .Flag("--model-error", "add the error model's prediction for this level and h (model_error)")
+    .Value("--skip-fraction", "F",
+      "skip, by default, the smallest coefficients whose splats together cannot\n"
+      "change the image by more than F x the error budget in relative L2 (default\n"
+      "0.1; 0: off; budget: --error-budget with --level auto, else the predicted\n"
+      "error); the JSON reports skip_threshold, skip_budget and skip_l2_bound")
+    .Flag("--sparse",
+      ".vdb INPUT: read only the 32^3 blocks around active voxels and build level-0\n"
+      "coefficients in bricks near them, never the dense box; --level J > 0 reduces\n"
+      "the bricks J times on the unbounded lattice (the L2 projection, J <= 6);\n"
+      "--level auto: the coarsest of levels 0-3 whose truncation error (Pythagoras on\n"
+      "the bricks' energies) meets --error-budget. The JSON adds \"sparse\": blocks,\n"
+      "voxels, bricks, coefficients, box_voxels and per level \"levels\"; under mpirun\n"
+      "every rank builds the bricks of the level and splats 1/K of them");
+  return c;
+}
+
+std::string Text(const std::string& s)
+{
+  return s;
+}
+std::string Text(int v)
+{
+  return std::to_string(v);
+}
+
+/// `value` (of option `name`) is one of `allowed`, or Fail naming the option and the choices.
+template <class T>
+T OneOf(const std::string& name, const T& value, const std::vector<T>& allowed)
+{
+  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
+  {
+    std::string list;
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+    {
+      list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + Text(allowed[i]);
+    }
+    Fail(name + " must be " + list + ", got '" + Text(value) + "'", 2);
+  }
+  return value;
+}
+/// The values rendered and written: --png-bits, --window, --invert (.png only), --hu and
+/// --mu-water, --transmission and --i0.
+void ParseValueOptions(const CommandLine& c, RenderRequest& q)
+{
+  for (const char* pngOnly : { "--png-bits", "--window", "--invert" })
+  {
+    if (c.Has(pngOnly) && !EndsWith(q.Output, ".png"))
+    {
+      Fail(std::string("wsplat render: ") + pngOnly + " sets the displayed .png, not '" + q.Output + "'", 2);
+    }
+  }
+  q.Display.PngBits = OneOf<int>("--png-bits", c.Int("--png-bits", 8), { 8, 16 });
+  if (c.Has("--window"))
+  {
+    const std::vector<std::string> w = c.StringList("--window", "");
+    if (w.size() != 2)
+    {
+      Fail("--window needs LO,HI", 2);
+    }
+    q.Display.Window = true;
+    q.Display.Low = ToDouble(w[0], "--window");
+    q.Display.High = ToDouble(w[1], "--window");
+    if (!(q.Display.High > q.Display.Low) || !std::isfinite(q.Display.Low) || !std::isfinite(q.Display.High))
+    {
+      Fail("--window needs finite LO < HI", 2);
+    }
+  }
+  q.Display.Invert = c.Has("--invert");
+  c.Requires("--mu-water", "--hu");
+  c.Requires("--i0", "--transmission");
+  q.Hounsfield = c.Has("--hu");
+  q.MuWater = c.Double("--mu-water", 0.0193);
+  if (!(q.MuWater > 0) || !std::isfinite(q.MuWater))
+  {
+    Fail("--mu-water must be positive and finite", 2);
+  }
+  q.Transmission = c.Has("--transmission");
+  q.I0 = c.Double("--i0", 1.0);
+  if (!(q.I0 > 0) || !std::isfinite(q.I0))
+  {
+    Fail("--i0 must be positive and finite", 2);
+  }
+}
+} // namespace
+
+bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
+{
+  CommandLine c = RenderCommandLine();
+  if (!c.Parse(argc, argv, 2))
+  {
+    return false;
+  }
+  if (c.Positional().size() != 1)
+  {
+    Fail("wsplat render: exactly one INPUT is needed (see 'wsplat render --help')", 2);
+  }
+  q.Input = c.Positional()[0];
+  if (!c.Has("--output"))
+  {
+    Fail(std::string("wsplat render: --output FILE is required (") + ImageOutputTypes() + ")", 2);
+  }
+  q.Output = c.Get("--output");
+  if (!IsImageOutput(q.Output))
+  {
+    Fail(std::string("wsplat render: --output must end in ") + ImageOutputTypes(), 2);
+  }
+  q.Poses = c.Get("--poses");
+  if (c.Has("--poses"))
+  {
+    c.Excludes("--poses", { "--direction", "--up", "--angles" }, "every pose gives its direction and up");
+  }
+  const std::string first = q.Poses.empty() ? q.Output : PoseFileName(q.Output, 0);
+  std::string unwritable;
+  if (!CheckWritable(first, unwritable))
+  {
+    Fail(first + ": " + unwritable); // before any work
+  }
+  c.Excludes("--angles", { "--direction", "--up" }, "the angles give both");
+  try
+  {
+    if (c.Has("--angles"))
+    {
+      const std::vector<std::string> ang = c.StringList("--angles", "");
+      if (ang.size() != 2)
+      {
+        Fail("--angles needs alpha,beta", 2);
+      }
+      q.Frame = wsplat::FrameFromAngles(ToDouble(ang[0], "--angles"), ToDouble(ang[1], "--angles"));
+    }
+    else
+    {
+      q.Frame = wsplat::FrameFromDirectionUp(
+        c.Vec3("--direction", glm::dvec3(0, 0, 1)), c.Vec3("--up", glm::dvec3(0, 1, 0)));
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    Fail(std::string("wsplat render: ") + e.what(), 2);
+  }
+  q.Size = c.Int("--size", 512);
+  if (q.Size < 1 || q.Size > 16384)
+  {
+    Fail("--size must be in [1, 16384]", 2);
+  }
+  q.Pixel = c.Double("--pixel", 0);
+  if (c.Has("--pixel") && !(q.Pixel > 0))
+  {
+    Fail("--pixel must be positive", 2);
+  }
+  c.Requires("--view-angle", "--camera-distance");
+  c.Excludes("--camera-distance", { "--pixel" }, "the view angle sets the pixel of a cone beam");
+  q.CameraDistance = c.Double("--camera-distance", 0);
+  if (c.Has("--camera-distance") && !(q.CameraDistance > 0 && std::isfinite(q.CameraDistance)))
+  {
+    Fail("--camera-distance must be positive and finite", 2);
+  }
+  q.ViewAngle = c.Double("--view-angle", 30);
+  if (!(q.ViewAngle > 0 && q.ViewAngle < 170))
+  {
+    Fail("--view-angle must be in (0, 170) degrees", 2);
+  }
+  wsplat::RenderOptions& opt = q.Options;
+  opt.Step = c.Double("--step", 1);
+  q.StepGiven = c.Has("--step");
+  if (!(opt.Step >= 1.0 / 64) || opt.Step > 64)
+  {
+    Fail("--step must be in [1/64, 64]", 2);
+  }
+  opt.GridDegree = OneOf<int>("--grid-degree", c.Int("--grid-degree", 3), { 0, 1, 3, 5 });
+  q.Method = OneOf<std::string>("--method", c.Get("--method", "lsq"), { "lsq", "full" });
+  opt.Method = q.Method == "lsq" ? wsplat::SplatMethod::LeastSquares : wsplat::SplatMethod::FullResolution;
+  opt.SplatDegree = OneOf<int>("--degree", c.Int("--degree", 3), { 1, 3, 5 });
+  opt.Oversampling = c.Int("--oversampling", 32);
+  if (opt.Oversampling < 1 || opt.Oversampling > 256)
+  {
+    Fail("--oversampling must be in [1, 256]", 2);
+  }
+  opt.Kernel = OneOf<std::string>("--kernel", c.Get("--kernel", "slices"), { "slices", "table" }) == "table"
+    ? wsplat::SplatKernel::Table
+    : wsplat::SplatKernel::SliceStencils;
+  opt.SkipFraction = c.Double("--skip-fraction", 0.1);
+  if (!(opt.SkipFraction >= 0) || opt.SkipFraction >= 1)
+  {
+    Fail("--skip-fraction must be in [0, 1)", 2);
+  }
+  q.SkipBelow = c.Double("--skip-below", 0);
+  if (!(q.SkipBelow >= 0) || q.SkipBelow >= 1)
+  {
+    Fail("--skip-below must be in [0, 1)", 2);
+  }
+  opt.Parallel = wsplat::SMPParallelFor();
+  q.AutoLevel = c.Get("--level") == "auto";
+  q.Level = q.AutoLevel ? 0 : c.Int("--level", 0);
+  if (q.Level < 0)
+  {
+    Fail("--level must be >= 0 or auto", 2);
+  }
+  q.Budget = c.Double("--error-budget", 0.02);
+  if (!(q.Budget > 0))
+  {
+    Fail("--error-budget must be positive", 2);
+  }
+  ParseValueOptions(c, q);
+  q.Grid = c.Get("--grid");
+  q.Json = c.Has("--json");
+  q.Reference = c.Has("--reference");
+  q.ModelError = c.Has("--model-error");
+  q.Sparse = c.Has("--sparse");
+  if (q.CameraDistance > 0 && opt.Method != wsplat::SplatMethod::LeastSquares)
+  {
+    Fail("--camera-distance renders with Method 2 (--method lsq) only", 2);
+  }
+  if (q.ModelError && opt.Method != wsplat::SplatMethod::LeastSquares)
+  {
+    Fail("--model-error models Method 2 (--method lsq) only", 2);
+  }
+  if (q.Reference && !HasClosedForm(q.Input))
+  {
+    Fail("--reference needs a phantom with a closed-form X-ray (phantom:blobs, blob, sparse or ellipsoid), "
+         "not '" + q.Input + "'", 2);
+  }
+  if (EndsWith(q.Input, ".vtm") && (q.Hounsfield || q.Sparse))
+  {
+    Fail("wsplat render: a .vtm pyramid holds coefficients: build it from the values you want rendered "
+         "(--hu and --sparse apply to volumes)", 2);
+  }
+  if (q.Reference && q.Hounsfield)
+  {
+    Fail("--reference compares with the phantom's own values, which --hu changes", 2);
+  }
+  if (q.Sparse)
+  {
+    if (q.Level > 6)
+    {
+      Fail("wsplat render: --sparse renders levels 0 to 6 (--level " + c.Get("--level") + ")", 2);
+    }
+    if (q.ModelError)
+    {
+      Fail("wsplat render: --model-error models the dense pyramid, not --sparse bricks", 2);
+    }
+    if (q.Hounsfield)
+    {
+      Fail("wsplat render: --hu needs a dense INPUT (an OpenVDB grid's background is 0, not air)", 2);
+    }
+  }
+  return true;
+}
+
+wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometry& g, const wsplat::pyramid::Dims& size)
+{
+  wsplat::Screen s = wsplat::SplatRenderer::FitScreen(g, size, q.Frame, q.Size, q.Size);
+  if (q.Pixel > 0)
+  {
+    s.Pixel = q.Pixel;
+  }
+  // The cone beam of the contract: camera at centre - D t, P = 2 D tan(A / 2) / N.
+  return q.CameraDistance > 0 ? wsplat::SplatRenderer::ConeBeam(s, q.CameraDistance, q.ViewAngle) : s;
+}
+
+int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel)
+{
+  const double sMin = std::min({ g.Spacing[0], g.Spacing[1], g.Spacing[2] });
+  return std::max(0, static_cast<int>(std::floor(std::log2(pixel / sMin))));
+}
+
+int CoarsestWithin(int levels, double budget, const std::function<double(int)>& predict, bool& met)
+{
+  for (int j = levels - 1; j >= 0; --j)
+  {
+    if (predict(j) <= budget)
+    {
+      met = true;
+      return j;
+    }
+  }
+  met = false;
+  return 0;
+}
+
+namespace
+{
+Json::Value Vec3Json(const glm::dvec3& v)
+{
+  Json::Value a(Json::arrayValue);
+  for (int i = 0; i < 3; ++i)
+  {
+    a.append(JsonNumber(v[i]));
+  }
+  return a;
+}
+} // namespace
+
+Json::Value GeometryJson(const RenderRequest& q, const RenderOutcome& out)
+{
+  const wsplat::Screen& s = out.Screen;
+  Json::Value g(Json::objectValue);
+  g["projection"] = s.Perspective ? "cone_beam" : "parallel";
+  g["center"] = Vec3Json(s.Center);
+  g["direction"] = Vec3Json(s.Frame.Direction);
+  g["screen_x"] = Vec3Json(s.Frame.X);
+  g["screen_y"] = Vec3Json(s.Frame.Y);
+  g["pixel"] = JsonNumber(s.Pixel);
+  g["size"] = q.Size;
+  if (s.Perspective)
+  {
+    g["camera"] = Vec3Json(s.Camera);
+    g["camera_distance"] = JsonNumber(q.CameraDistance);
+    g["view_angle"] = JsonNumber(q.ViewAngle);
+    g["magnification"].append(JsonNumber(out.Result.MagnificationMin));
+    g["magnification"].append(JsonNumber(out.Result.MagnificationMax));
+  }
+  return g;
+}
+
+void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
+{
+  if (!out.Writer)
+  {
+    return;
+  }
+  std::string text;
+  const Json::Value d = WriteAndReport(q, out, text);
+  if (q.Json)
+  {
+    PrintJson(std::cout, d);
+  }
+  else
+  {
+    std::cout << text << "\n";
+  }
+}
+
+Json::Value WriteAndReport(const RenderRequest& q, RenderOutcome& out, std::string& text)
+{
+  const wsplat::RenderResult& r = out.Result;
+  if (q.Transmission)
+  {
+    std::vector<float> radiograph(r.Image.size());
+    for (std::size_t i = 0; i < radiograph.size(); ++i)
+      radiograph[i] = static_cast<float>(q.I0 * std::exp(-static_cast<double>(r.Image[i])));
+    WriteImage(q.Output, radiograph, r.Width, r.Height, out.Screen.Pixel, q.Display);
+  }
+  else
+  {
+    WriteImage(q.Output, r.Image, r.Width, r.Height, out.Screen.Pixel, q.Display);
+  }
+  const double refError = q.Reference ? ReferenceError(q.Input, r.Image, out.Screen) : -1;
+  const double frame = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
+  std::ostringstream line;
+  line << out.Summary;
+  if (refError >= 0)
+  {
+    line << ", error vs closed form " << refError;
+  }
+  line << " -> " << q.Output;
+  text = line.str();
+  Json::Value d(Json::objectValue);
+  d["level"] = r.Level;
+  d["step"] = JsonNumber(r.Step);
+  d["grid_step"] = JsonNumber(r.GridStep);
+  d["grid_degree"] = r.GridDegree;
+  d["method"] = q.Method;
+  d["predicted_error"] = JsonNumber(out.Predicted);
+  // Where predicted_error comes from: the error model's e(j, h) (--level auto, --model-error), or
+  // the cheaper per-level estimate of a fixed --level, which overstates it (docs/budget.md).
+  d["predicted_error_source"] = out.ModelError >= 0 ? "model" : "estimate";
+  d["splat_error"] = JsonNumber(r.PredictedError);
+  d["truncation_error"] = JsonNumber(out.Truncation);
+  if (out.ModelError >= 0)
+  {
+    d["model_error"] = JsonNumber(out.ModelError); // the same value as predicted_error (kept for scripts)
+  }
+  if (out.SamplingMargin > 0)
+  {
+    d["sampling_margin"] = JsonNumber(out.SamplingMargin);
+  }
+  if (out.BudgetMet >= 0)
+  {
+    d["budget_met"] = out.BudgetMet == 1;
+  }
+  d["size"] = q.Size;
+  d["pixel"] = JsonNumber(out.Screen.Pixel);
+  d["geometry"] = GeometryJson(q, out);
+  d["splats"] = static_cast<Json::UInt64>(r.Splats);
+  d["skipped"] = static_cast<Json::UInt64>(r.Skipped);
+  d["skip_error_bound"] = JsonNumber(r.SkipErrorBound());
+  d["skip_fraction"] = JsonNumber(q.Options.SkipFraction);
+  d["skip_threshold"] = JsonNumber(r.SkipThreshold);
+  d["skip_budget"] = JsonNumber(r.SkipBudget);
+  d["skip_l2_bound"] = JsonNumber(r.SkipL2Bound);
+  d["grid"].append(r.GridNu);
+  d["grid"].append(r.GridNv);
+  d["kernel"] = r.SliceGrid ? "slices" : "table";
+  if (r.SliceGrid)
+  {
+    d["slice_axis"] = r.SliceAxis;
+    d["grid_steps"].append(JsonNumber(r.GridSteps[0]));
+    d["grid_steps"].append(JsonNumber(r.GridSteps[1]));
+  }
+  d["projected_mass"] = JsonNumber(r.GridMass);
+  // What the volume's values are and what the file holds (the JSON's numbers are line integrals).
+  d["units"] = q.Hounsfield ? "attenuation" : "input";
+  if (q.Hounsfield)
+  {
+    d["mu_water"] = JsonNumber(q.MuWater);
+  }
+  d["output_values"] = q.Transmission ? "transmission" : "line_integral";
+  if (q.Transmission)
+  {
+    d["i0"] = JsonNumber(q.I0);
+  }
+  d["levels"] = out.Levels;
+  if (refError >= 0)
+  {
+    d["reference_error"] = JsonNumber(refError);
+  }
+  Json::Value& t = out.Times;
+  t["tables"] = JsonNumber(r.TablesSeconds);
+  t["splat"] = JsonNumber(r.SplatSeconds);
+  t["filters"] = JsonNumber(r.FiltersSeconds);
+  t["frame"] = JsonNumber(frame);
+  if (!t.isMember("total"))
+  {
+    t["total"] = JsonNumber(t.get("load", 0.0).asDouble() + t.get("pyramid", 0.0).asDouble() + frame);
+  }
+  d["time_s"] = t;
+  for (const std::string& k : out.Extra.getMemberNames())
+  {
+    d[k] = out.Extra[k];
+  }
+  d["output"] = q.Output;
+  return d;
+}
+
+int CmdRender(int argc, char** argv)
+{
+  RenderRequest q;
+  if (!ParseRenderRequest(argc, argv, q))
+  {
+    return 0;
+  }
+  const int ranks = LaunchedRanks();
+
+  if (EndsWith(q.Input, ".vtm") && ranks > 1)
+  {
+    Fail("wsplat render: a .vtm pyramid renders in one process (mpirun reads slabs of a volume)", 2);
+  }
+  if (!q.Poses.empty())
+  {
+    if (q.Sparse || ranks > 1)
+    {
+      Fail("wsplat render: --poses renders a dense INPUT in one process", 2);
+    }
+    return RenderPoses(argc, argv, q);
+  }
+  RenderOutcome out = q.Sparse ? (ranks > 1 ? RenderSparseDistributed(argc, argv, q) : RenderSparse(q))
+    : ranks > 1 ? RenderDistributed(argc, argv, q)
+                : RenderDense(q);
+  WriteOutcome(q, out);
+  return 0;
+}
+} // namespace wsplatcli

@@ -1,0 +1,735 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsplatErrorModel.h"
+#include "wsplatErrorModelSpectra.h"
+
+#include "wsplatBSpline.h"
+#include "wsplatApproximationError.h"
+#include "wsplatPerspective.h"
+#include "wsplatSliceGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+
+namespace wsplat
+{
+using namespace budget;
+namespace
+{
+
+/// A 2D spline on a lattice: values[u + Nu v] at lattice index (Fu + u, Fv + v).
+struct Plane
+{
+  std::vector<double> Values;
+  long long Nu = 0, Nv = 0, Fu = 0, Fv = 0;
+};
+
+/// The coefficients of `v` summed along axis a (domain shares included): the X-ray along that axis
+/// up to the factor of the basis function's length.
+Plane Project(const LevelView& v, int a)
+{
+  const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+  Plane p;
+  p.Nu = static_cast<long long>(v.Size[U]);
+  p.Nv = static_cast<long long>(v.Size[V]);
+  p.Fu = v.First[U];
+  p.Fv = v.First[V];
+  p.Values.assign(static_cast<std::size_t>(p.Nu * p.Nv), 0.0);
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < v.Size[2]; ++z)
+    for (std::size_t y = 0; y < v.Size[1]; ++y)
+    {
+      const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
+      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+      {
+        const double c = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
+        const std::size_t k[3] = { x, y, z };
+        p.Values[k[U] + static_cast<std::size_t>(p.Nu) * k[V]] += c;
+      }
+    }
+  return p;
+}
+
+/// One two-scale refinement of a plane along u (axis 0) or v (axis 1): beta(x/2) = sum_k h_k beta(x - k).
+Plane Refine(const Plane& in, int axis, int n)
+{
+  const std::vector<double> h = bspline::TwoScaleFilter(n);
+  const int half = static_cast<int>(h.size() / 2);
+  Plane out = in;
+  const long long N = axis == 0 ? in.Nu : in.Nv, F = axis == 0 ? in.Fu : in.Fv;
+  const long long M = 2 * (N - 1) + 2 * half + 1;
+  if (axis == 0)
+  {
+    out.Nu = M;
+    out.Fu = 2 * F - half;
+  }
+  else
+  {
+    out.Nv = M;
+    out.Fv = 2 * F - half;
+  }
+  out.Values.assign(static_cast<std::size_t>(out.Nu * out.Nv), 0.0);
+  for (long long v = 0; v < in.Nv; ++v)
+    for (long long u = 0; u < in.Nu; ++u)
+    {
+      const double a = in.Values[static_cast<std::size_t>(u + in.Nu * v)];
+      if (a == 0)
+        continue;
+      for (int k = 0; k <= 2 * half; ++k)
+      {
+        const long long uu = axis == 0 ? 2 * u + k : u, vv = axis == 1 ? 2 * v + k : v;
+        out.Values[static_cast<std::size_t>(uu + out.Nu * vv)] += h[k] * a;
+      }
+    }
+  return out;
+}
+
+/// ||sum q_k beta^n(x - k)||^2 on the unit lattice (Gram sequence b^{2n+1}).
+double Energy(const Plane& p, int n)
+{
+  const std::vector<double> g = bspline::SampledKernel(2 * n + 1); // b^{2n+1}(k), k = -n..n
+  double e = 0;
+  for (long long v = 0; v < p.Nv; ++v)
+    for (long long u = 0; u < p.Nu; ++u)
+    {
+      const double a = p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+      if (a == 0)
+        continue;
+      double s = 0;
+      for (int dv = -n; dv <= n; ++dv)
+      {
+        const long long vv = v + dv;
+        if (vv < 0 || vv >= p.Nv)
+          continue;
+        for (int du = -n; du <= n; ++du)
+        {
+          const long long uu = u + du;
+          if (uu >= 0 && uu < p.Nu)
+            s += g[du + n] * g[dv + n] * p.Values[static_cast<std::size_t>(uu + p.Nu * vv)];
+        }
+      }
+      e += a * s;
+    }
+  return e;
+}
+
+/// a - b on the union of their lattice windows.
+Plane Difference(const Plane& a, const Plane& b)
+{
+  Plane d;
+  d.Fu = std::min(a.Fu, b.Fu);
+  d.Fv = std::min(a.Fv, b.Fv);
+  d.Nu = std::max(a.Fu + a.Nu, b.Fu + b.Nu) - d.Fu;
+  d.Nv = std::max(a.Fv + a.Nv, b.Fv + b.Nv) - d.Fv;
+  d.Values.assign(static_cast<std::size_t>(d.Nu * d.Nv), 0.0);
+  auto add = [&](const Plane& p, double s) {
+    for (long long v = 0; v < p.Nv; ++v)
+      for (long long u = 0; u < p.Nu; ++u)
+        d.Values[static_cast<std::size_t>((p.Fu - d.Fu + u) + d.Nu * (p.Fv - d.Fv + v))] +=
+          s * p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+  };
+  add(a, 1.0);
+  add(b, -1.0);
+  return d;
+}
+
+
+/// Add the power spectrum of a plane's coefficients to radial bins of |xi| in [0, pi sqrt 2].
+void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count, int zoneU, int zoneV)
+{
+  // Zero padding to twice the plane (up to 1024) for a finer spectral sampling; never cropped.
+  const std::size_t N = static_cast<std::size_t>(std::max(p.Nu, p.Nv));
+  std::size_t P = 16;
+  while (P < N || (P < 2 * N && P < 1024))
+    P <<= 1;
+  const std::size_t Nu = static_cast<std::size_t>(p.Nu), Nv = static_cast<std::size_t>(p.Nv);
+  std::vector<std::complex<double>> g(P * P, 0.0), line(P);
+  // Tapered next to the faces (FaceTaper): the data's jumps there are the face sheets'
+  // (ErrorModel::FaceSpectrum), which lie on the planes and lines of frequency normal to the faces.
+  for (std::size_t v = 0; v < Nv; ++v)
+    for (std::size_t u = 0; u < Nu; ++u)
+      g[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v] *
+        FaceTaper(static_cast<long long>(u), p.Nu, zoneU) * FaceTaper(static_cast<long long>(v), p.Nv, zoneV);
+  for (std::size_t v = 0; v < P; ++v)
+  {
+    std::copy(g.begin() + v * P, g.begin() + (v + 1) * P, line.begin());
+    FFT(line);
+    std::copy(line.begin(), line.end(), g.begin() + v * P);
+  }
+  for (std::size_t u = 0; u < P; ++u)
+  {
+    for (std::size_t v = 0; v < P; ++v)
+      line[v] = g[u + P * v];
+    FFT(line);
+    for (std::size_t v = 0; v < P; ++v)
+      g[u + P * v] = line[v];
+  }
+  const double rmax = Pi * std::sqrt(2.0);
+  for (std::size_t v = 0; v < P; ++v)
+    for (std::size_t u = 0; u < P; ++u)
+    {
+      const double xu = 2 * Pi * (u < P / 2 ? double(u) : double(u) - P) / P;
+      const double xv = 2 * Pi * (v < P / 2 ? double(v) : double(v) - P) / P;
+      const double r = std::sqrt(xu * xu + xv * xv);
+      // Wedges around the plane's axes left out: the faces of the box (and any plane of the data
+      // normal to a lattice axis) put their energy on the frequency axes, which a generic view's
+      // plane does not contain.
+      if (r > 0 && std::min(std::fabs(xu), std::fabs(xv)) < 0.15 * r)
+        continue;
+      const int b = std::min(ErrorModel::Bins - 1, static_cast<int>(r / rmax * ErrorModel::Bins));
+      power[b] += std::norm(g[u + P * v]);
+      count[b] += 1;
+    }
+}
+
+/**
+ * The share of the incoherent grid error (eq. (11)'s phase average) left where the slices line up:
+ * a view along a lattice axis sees every slice's splats as one 2D spline of the splats' degree on
+ * the slice lattice, which a grid of that degree and step 1 / M lattice steps (P = 1) holds exactly,
+ * so its grid error vanishes. A slight tilt spreads the slices' offsets over s = N_S |Shear mod 1|
+ * grid steps; the error grows linearly in s (measured: smoothed noise 96^3 along (0.002, 0.001, 1),
+ * s = 0.21, gives 0.36 of the incoherent value; 1.0 at s = 1): min(1, 2 s). 1 otherwise.
+ */
+double SliceCoherence(const SliceGrid& g, std::size_t slices, int gridDegree, int splatDegree)
+{
+  if (gridDegree != splatDegree || g.Steps[0].P != 1 || g.Steps[1].P != 1)
+    return 1.0;
+  double spread = 0;
+  for (int i = 0; i < 2; ++i)
+    spread = std::max(spread, std::fabs(g.Shear[i]) * static_cast<double>(slices));
+  for (int i = 0; i < 2; ++i)
+    spread = std::max(spread, std::fabs(g.Origin[i] - std::round(g.Origin[i]))); // off the grid's nodes
+  return std::min(1.0, 2 * spread);
+}
+
+/// Eq. (11) in tensor form for a 2D grid: 1 - prod_a (1 - E(xi_a)), E the 1D kernel of eq. (11).
+double GridKernel(int ng, double x0, double x1)
+{
+  return 1.0 - (1.0 - error::Kernel(ng, x0)) * (1.0 - error::Kernel(ng, x1));
+}
+
+
+
+/**
+ * Where the X-ray's energy lies (level 0's axis projections, squared): its centre and spread per
+ * lattice axis, each axis from the two planes that hold it (the middle of the level and its half
+ * size where the planes have no energy).
+ */
+void EnergyCentreAndSpread(const std::array<Plane, 3>& planes0, const std::array<std::size_t, 3>& size0,
+  glm::dvec3& energyCentre, glm::dvec3& energySpread)
+{
+  glm::dvec3 mean(0.0), second(0.0), weight(0.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    const Plane& p = planes0[a];
+    const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+    for (long long j = 0; j < p.Nv; ++j)
+      for (long long i = 0; i < p.Nu; ++i)
+      {
+        const double v = p.Values[static_cast<std::size_t>(i + p.Nu * j)], w = v * v;
+        const double u = static_cast<double>(p.Fu + i), t = static_cast<double>(p.Fv + j);
+        mean[U] += w * u;
+        second[U] += w * u * u;
+        weight[U] += w;
+        mean[V] += w * t;
+        second[V] += w * t * t;
+        weight[V] += w;
+      }
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    const double centre = 0.5 * (static_cast<double>(size0[i]) - 1.0);
+    energyCentre[i] = weight[i] > 0 ? mean[i] / weight[i] : centre;
+    energySpread[i] = weight[i] > 0 ? std::sqrt(std::max(0.0, second[i] / weight[i] - energyCentre[i] * energyCentre[i])) : centre;
+  }
+}
+
+/**
+ * Distributed Build: agree on each plane's lattice window (first index min, end max), widen every
+ * process's plane to it and sum, giving the planes of the whole volume, and the whole levels'
+ * steps and sizes. Empty pieces join with empty windows.
+ */
+void WholeVolumePlanes(const std::vector<LevelView>& levels, std::vector<std::array<Plane, 3>>& planes,
+  const std::function<void(std::vector<double>&)>& sum, const std::function<void(std::vector<double>&)>& min,
+  std::vector<std::array<int, 3>>& log2Step, std::vector<std::array<std::size_t, 3>>& sizes)
+{
+  const int L = static_cast<int>(levels.size());
+  const double big = 1e18;
+  std::vector<double> window(static_cast<std::size_t>(15 * L));
+  for (int j = 0; j < L; ++j)
+  {
+    const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
+    for (int a = 0; a < 3; ++a)
+      window[12 * L + 3 * j + a] = none ? big : -double(levels[j].Log2Step[a]); // steps: max
+  }
+  for (int j = 0; j < L; ++j)
+    for (int a = 0; a < 3; ++a)
+    {
+      const Plane& p = planes[j][a];
+      const bool empty = p.Nu * p.Nv == 0;
+      double* w = window.data() + 12 * j + 4 * a;
+      w[0] = empty ? big : double(p.Fu);
+      w[1] = empty ? big : double(p.Fv);
+      w[2] = empty ? big : -double(p.Fu + p.Nu);
+      w[3] = empty ? big : -double(p.Fv + p.Nv);
+    }
+  min(window);
+  for (int j = 0; j < L; ++j)
+  {
+    for (int a = 0; a < 3; ++a)
+      log2Step[j][a] = static_cast<int>(-window[12 * L + 3 * j + a]);
+    for (int a = 0; a < 3; ++a)
+    {
+      const double* w = window.data() + 12 * j + 4 * a;
+      Plane g;
+      g.Fu = static_cast<long long>(w[0]);
+      g.Fv = static_cast<long long>(w[1]);
+      g.Nu = static_cast<long long>(-w[2]) - g.Fu;
+      g.Nv = static_cast<long long>(-w[3]) - g.Fv;
+      g.Values.assign(static_cast<std::size_t>(g.Nu * g.Nv), 0.0);
+      const Plane& p = planes[j][a];
+      for (long long v = 0; v < p.Nv; ++v)
+        for (long long u = 0; u < p.Nu; ++u)
+          g.Values[static_cast<std::size_t>((p.Fu - g.Fu + u) + g.Nu * (p.Fv - g.Fv + v))] =
+            p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+      sum(g.Values);
+      planes[j][a] = std::move(g);
+    }
+    // The whole level's size: x and z from the plane along y, y from the plane along x.
+    sizes[j] = { { static_cast<std::size_t>(planes[j][1].Nu), static_cast<std::size_t>(planes[j][0].Nu),
+      static_cast<std::size_t>(planes[j][0].Nv) } };
+  }
+}
+} // namespace
+
+namespace budget
+{
+/// |C^(nu)|^2 |beta^(nu)|^2 at nu = A^T w (the isotropic spectrum R of a level's coefficients in
+/// bins of |nu mod 2 pi| over [0, pi sqrt 2], the B-spline's spectrum exact); nu is returned too.
+double Density(const glm::dvec2* a, double wu, double wv, int degree, const std::vector<double>& R, glm::dvec3& nu)
+{
+  double f = 1, r2 = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    nu[i] = a[i].x * wu + a[i].y * wv;
+    const double b = bspline::FourierTransform(degree, nu[i]);
+    f *= b * b;
+    const double wr = Wrap(nu[i]);
+    r2 += wr * wr;
+  }
+  const int bins = static_cast<int>(R.size());
+  return f * R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))];
+}
+} // namespace budget
+
+void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
+  const ParallelFor& pf)
+{
+  this->Build(levels, geometry, splatDegree, pf, nullptr, nullptr);
+}
+
+void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometry& geometry, int splatDegree,
+  const ParallelFor& pf, const std::function<void(std::vector<double>&)>& sum,
+  const std::function<void(std::vector<double>&)>& min)
+{
+  if (levels.empty())
+  {
+    throw std::invalid_argument("error model: no levels");
+  }
+  this->Geometry = geometry;
+  this->Degree = splatDegree;
+  if (this->Table.Degree != splatDegree)
+  {
+    this->Table.Degree = splatDegree;
+    this->Table.Step = 1e-3;
+    this->Table.Range = 16 * Pi;
+    const std::size_t n = static_cast<std::size_t>(this->Table.Range / this->Table.Step) + 2;
+    this->Table.Beta2.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double b = bspline::FourierTransform(splatDegree, k * this->Table.Step);
+      this->Table.Beta2[k] = b * b;
+    }
+    const std::size_t m = static_cast<std::size_t>(Pi / this->Table.Step) + 2;
+    this->Table.Gram.resize(m);
+    for (std::size_t k = 0; k < m; ++k)
+      this->Table.Gram[k] = bspline::SampledKernelFourier(2 * splatDegree + 1, k * this->Table.Step);
+  }
+  const int L = static_cast<int>(levels.size());
+  this->Axis.assign(L, PerAxis());
+  this->DetailCells = { { 0, 0, 0 } };
+  this->CellArea = { { 0, 0, 0 } };
+  this->Radial.assign(L, std::vector<double>(Bins, 0.0));
+  this->Log2Step.resize(L);
+  this->Sizes.resize(L);
+  std::vector<std::array<Plane, 3>> planes(L);
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      planes[i / 3][i % 3] = Project(levels[i / 3], static_cast<int>(i % 3));
+    }
+  });
+  this->Firsts.resize(L);
+  for (int j = 0; j < L; ++j)
+  {
+    this->Log2Step[j] = levels[j].Log2Step;
+    this->Sizes[j] = levels[j].Size;
+    this->Firsts[j] = levels[j].First;
+  }
+  const bool distributed = static_cast<bool>(sum);
+  if (distributed)
+  {
+    WholeVolumePlanes(levels, planes, sum, min, this->Log2Step, this->Sizes);
+    // The whole level's first slice (a process that owns none counts as far beyond it).
+    std::vector<double> first(L);
+    for (int j = 0; j < L; ++j)
+      first[j] = levels[j].Size[2] > 0 ? static_cast<double>(levels[j].First[2]) : 1e300;
+    min(first);
+    for (int j = 0; j < L; ++j)
+      this->Firsts[j][2] = first[j] < 1e299 ? static_cast<long long>(first[j]) : 0;
+  }
+  // Where the X-ray's energy lies (PerspectiveError).
+  EnergyCentreAndSpread(planes[0], this->Sizes[0], this->EnergyCentre, this->EnergySpread);
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const int j = static_cast<int>(i / 3), a = static_cast<int>(i % 3);
+      const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+      // World units: X-ray values scale with the basis function's length along a (2^j s_a), areas
+      // of level-0 cells with s_u s_v.
+      const double sa = geometry.Spacing[a], area = geometry.Spacing[U] * geometry.Spacing[V];
+      Plane r = planes[j][a];
+      for (double& x : r.Values)
+        x *= std::ldexp(sa, this->Log2Step[j][a]);
+      for (int k = 0; k < this->Log2Step[j][U]; ++k)
+        r = Refine(r, 0, splatDegree);
+      for (int k = 0; k < this->Log2Step[j][V]; ++k)
+        r = Refine(r, 1, splatDegree);
+      Plane p0 = planes[0][a];
+      for (double& x : p0.Values)
+        x *= std::ldexp(sa, this->Log2Step[0][a]);
+      this->Axis[j].Energy0[a] = area * Energy(p0, splatDegree);
+      if (j == 0)
+      {
+        this->Axis[j].EnergyDiff[a] = 0.0;
+        continue;
+      }
+      const Plane d = Difference(p0, r);
+      this->Axis[j].EnergyDiff[a] = area * Energy(d, splatDegree);
+      if (j == 1)
+      {
+        // Where the details lie: the participation ratio (sum d^2)^2 / sum d^4 of level 1's
+        // residual, in level-0 cells of this axis view (SamplingMargin).
+        double s2 = 0, s4 = 0;
+        for (double x : d.Values)
+        {
+          s2 += x * x;
+          s4 += x * x * x * x;
+        }
+        this->DetailCells[a] = s4 > 0 ? s2 * s2 / s4 : 0.0;
+        this->CellArea[a] = area;
+      }
+    }
+  });
+  // The face sheets of every level (the planes' spectra below are tapered next to the faces).
+  std::vector<long long> zOffsets(L, 0);
+  for (int j = 0; j < L && distributed; ++j)
+    zOffsets[j] = levels[j].First[2] - planes[j][0].Fv; // this process's first slice in the whole level
+  this->BuildFaceSheets(levels, zOffsets, distributed ? &sum : nullptr, pf);
+  RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j)
+    {
+      std::vector<double> power(Bins, 0.0), count(Bins, 0.0);
+      for (int a = 0; a < 3; ++a)
+      {
+        const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+        AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V]);
+      }
+      double last = 0;
+      for (int k = 0; k < Bins; ++k)
+      {
+        last = count[k] > 0 ? power[k] / count[k] : last;
+        this->Radial[j][k] = last;
+      }
+    }
+  });
+  // The 3D spectra (low band, small volumes' full band) and the axis views' spectral losses.
+  this->BuildBands(levels, zOffsets, distributed ? &sum : nullptr, pf);
+}
+
+double ErrorModel::AxisTruncation(int j, int a) const
+{
+  const PerAxis& p = this->Axis.at(j);
+  return p.Energy0[a] > 0 ? std::sqrt(std::max(0.0, p.EnergyDiff[a] / p.Energy0[a])) : 0.0;
+}
+
+
+double ErrorModel::Truncation(int j, const ScreenFrame& frame) const
+{
+  if (j <= 0)
+  {
+    return 0.0;
+  }
+  // The exact axis values, carried to the view by the spectral model's ratio of the view to the
+  // axes (the direction dependence; the exact values set the scale).
+  const double axes = this->Truncation(j, frame.Direction);
+  const glm::dvec3 w = this->LatticeDirection(frame.Direction);
+  double sum = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    sum += w[a] * w[a] * this->AxisLoss.at(j)[a];
+  }
+  const double view = this->SpectralLoss(j, frame);
+  return sum > 0 ? std::min(1.0, axes * view / sum) : axes;
+}
+
+glm::dvec3 ErrorModel::LatticeDirection(const glm::dvec3& t) const
+{
+  // The direction in units of the lattice axes: components along the (unit) axes, normalised.
+  const glm::dmat3 A = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  glm::dvec3 w = glm::inverse(A) * t;
+  for (int a = 0; a < 3; ++a)
+    w[a] *= glm::length(A[a]);
+  return glm::normalize(w);
+}
+
+double ErrorModel::Truncation(int j, const glm::dvec3& t) const
+{
+  if (j <= 0)
+  {
+    return 0.0;
+  }
+  const glm::dvec3 w = this->LatticeDirection(t); // weights t_a^2
+  const PerAxis& p = this->Axis.at(j);
+  double num = 0, den = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    num += w[a] * w[a] * p.EnergyDiff[a];
+    den += w[a] * w[a] * p.Energy0[a];
+  }
+  return den > 0 ? std::min(1.0, std::sqrt(num / den)) : 0.0;
+}
+
+std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int ng, const std::vector<double>& steps,
+  bool sliceGrid, bool phaseAverage) const
+{
+  const glm::dmat3 A = LatticeMatrix(this->Geometry, this->Log2Step.at(j));
+  const glm::dmat3 A0 = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  const PlaneNodes plane(A, frame);
+  const glm::dvec2* a = plane.Axes;
+  const std::vector<std::pair<double, double>>& nodes = plane.Nodes;
+  struct Point
+  {
+    double Wu, Wv, F;
+  };
+  std::vector<Point> points;
+  points.reserve(nodes.size() * nodes.size());
+  double den = 0;
+  for (const auto& nv : nodes)
+  {
+    for (const auto& nu_ : nodes)
+    {
+      glm::dvec3 nu;
+      const double f = nu_.second * nv.second * this->PlaneDensity(j, a, nu_.first, nv.first, nu);
+      if (f > 1e-300)
+      {
+        points.push_back({ nu_.first, nv.first, f });
+        den += f;
+      }
+    }
+  }
+  std::vector<double> out;
+  for (double step : steps)
+  {
+    const double Hw = step * std::ldexp(1.0, j) * sMin;
+    glm::dmat2 B(Hw, 0.0, 0.0, Hw); // grid basis: screen offsets of one grid step per grid axis
+    double coherence = 1;
+    if (sliceGrid)
+    {
+      std::array<double, 3> targets;
+      for (int i = 0; i < 3; ++i)
+        targets[i] = Hw / glm::length(A[i]);
+      SliceGrid g;
+      if (MakeSliceGrid(A, glm::dvec3(0.0), frame, targets, g))
+      {
+        B = g.Basis;
+        coherence = phaseAverage ? 1.0 : SliceCoherence(g, this->Sizes.at(j)[g.SliceAxis], ng, this->Degree);
+      }
+    }
+    double num = 0;
+    for (const Point& p : points)
+    {
+      const double x0 = B[0][0] * p.Wu + B[0][1] * p.Wv, x1 = B[1][0] * p.Wu + B[1][1] * p.Wv; // B^T w
+      num += GridKernel(ng, x0, x1) * p.F;
+    }
+    out.push_back(den > 0 ? coherence * std::sqrt(num / den) : 0.0);
+  }
+  return out;
+}
+
+double ErrorModel::GridError(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid, bool phaseAverage) const
+{
+  return this->GridErrors(j, frame, ng, { step }, sliceGrid, phaseAverage)[0];
+}
+
+double ErrorModel::Predict(int j, const ScreenFrame& frame, int ng, double step, bool sliceGrid) const
+{
+  const double t = this->Truncation(j, frame), g = this->GridError(j, frame, ng, step, sliceGrid);
+  return std::sqrt(t * t + g * g + RoundingFloor * RoundingFloor);
+}
+
+double ErrorModel::SamplingMargin(const Screen& screen) const
+{
+  const glm::dvec3 w = this->LatticeDirection(screen.Frame.Direction);
+  double cells = 0, area = 0, weight = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(this->DetailCells[a] > 0))
+      continue;
+    cells += w[a] * w[a] * this->DetailCells[a];
+    area += w[a] * w[a] * this->CellArea[a];
+    weight += w[a] * w[a];
+  }
+  if (!(weight > 0) || !(screen.Pixel > 0))
+  {
+    return 1.0; // one level (no residual) or no details: no margin
+  }
+  cells /= weight;
+  area /= weight;
+  // A cone beam's pixels, where its energy lies, cover Pixel / m of the object.
+  const double pixel = screen.Perspective ? screen.Pixel / this->EnergyMagnification(screen) : screen.Pixel;
+  const double samples = cells * std::min(1.0, area / (pixel * pixel));
+  const double spread = std::sqrt(2.0 / std::max(samples, 0.5)); // of the sampled error energy
+  return std::min(2.0, std::sqrt(1.0 + 2.0 * spread));
+}
+
+double ErrorModel::Cost(int j, const Screen& screen, double step) const
+{
+  const glm::dmat3 A = LatticeMatrix(this->Geometry, this->Log2Step.at(j));
+  const glm::dmat3 A0 = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  const double Hw = step * std::ldexp(1.0, j) * sMin;
+  const std::array<std::size_t, 3>& n = this->Sizes.at(j);
+  double eu = 0, ev = 0, slices = 0, best = -1;
+  for (int i = 0; i < 3; ++i)
+  {
+    eu += (n[i] + this->Degree + 1.0) * std::fabs(glm::dot(A[i], screen.Frame.X));
+    ev += (n[i] + this->Degree + 1.0) * std::fabs(glm::dot(A[i], screen.Frame.Y));
+    const double along = std::fabs(glm::dot(glm::normalize(A[i]), screen.Frame.Direction));
+    if (along > best)
+    {
+      best = along;
+      slices = static_cast<double>(n[i]);
+    }
+  }
+  eu = std::min(eu, screen.Width * screen.Pixel);
+  ev = std::min(ev, screen.Height * screen.Pixel);
+  const double nodes = (eu / Hw + 12) * (ev / Hw + 12);
+  const double coefficients = static_cast<double>(n[0]) * n[1] * n[2];
+  const double pixels = static_cast<double>(screen.Width) * screen.Height;
+  if (screen.Perspective)
+  {
+    // Cone beams (measured, docs/budget.md "Cost"): on the perspective slice grid every slice is
+    // resampled (1.9x a parallel splat's cost a coefficient, the slices' magnification included) and
+    // has its stencil and cross-Gram set up (2.2x), the grid three Gram-type filters (1.5x) and the
+    // pixels a projective map (1.15x); grid steps are not snapped (no classes). The table path
+    // splats every coefficient with a table kernel: 8x.
+    if (this->PerspectiveSlices(j, screen))
+      return FrameCost(1.9 * coefficients, 2.2 * slices, step, 1.5 * nodes, 1.15 * pixels, 1);
+    return FrameCost(8.0 * coefficients, slices, step, nodes, pixels, 1);
+  }
+  // Steps P / M with P > 1 split every slice into P^2 classes of coefficients (wsplatSliceGrid.h).
+  RationalStep r;
+  const int P = SnapStep(step, r) ? r.P : 1;
+  return FrameCost(coefficients, slices, step, nodes, pixels, P);
+}
+
+double FrameCost(double coefficients, double slices, double step, double nodes, double pixels, int classes)
+{
+  // Measured (docs/budget.md, "Cost"): 4.7 ns a splat at h >= 1, growing like h^-1.1 below and by
+  // 1 + 0.1 (P^2 - 1) for steps P / M; 8 us a slice (the same growth); 14 ns a grid node (Gram
+  // filter, display); 6.5 ns a pixel; 0.5 ms set-up.
+  const double finer = (step < 1 ? std::pow(1.0 / step, 1.1) : 1.0) * (1.0 + 0.1 * (classes * classes - 1));
+  return 4.7e-9 * coefficients * finer + 8e-6 * slices * finer + 14e-9 * nodes + 6.5e-9 * pixels + 5e-4 * finer;
+}
+
+namespace
+{
+FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
+  const std::vector<double>& steps, const ParallelFor& pf)
+{
+  minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
+  maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
+  // A perspective screen: the grid error of the least magnified splats where the X-ray's energy
+  // lies (the grid step against them is h / m).
+  const double mMin = screen.Perspective ? model.EnergyMagnification(screen) : 1.0;
+  std::vector<double> gridSteps = steps;
+  for (double& h : gridSteps)
+  {
+    h /= mMin;
+  }
+  // Every (level, h) modelled, the levels side by side.
+  const std::size_t levels = static_cast<std::size_t>(maxLevel - minLevel + 1);
+  std::vector<FrameChoice> all(levels * steps.size());
+  RunParallel(pf, levels, [&](std::size_t b, std::size_t e) {
+    for (std::size_t l = b; l < e; ++l)
+    {
+      const int j = minLevel + static_cast<int>(l);
+      const double t = model.Truncation(j, screen.Frame);
+      // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict).
+      const ErrorModel::PerspectiveTerms p = model.Perspective(j, screen);
+      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective || p.Slices, screen.Perspective);
+      const std::vector<double> r = model.PerspectiveResampleErrors(j, screen, ng, steps);
+      for (std::size_t k = 0; k < steps.size(); ++k)
+      {
+        FrameChoice& c = all[l * steps.size() + k];
+        c.Level = j;
+        c.Step = steps[k];
+        const double floor2 = ErrorModel::RoundingFloor * ErrorModel::RoundingFloor + p.Floor * p.Floor;
+        c.PredictedError = std::sqrt(t * t + g[k] * g[k] + r[k] * r[k] + p.Neglected * p.Neglected + floor2);
+        c.Cost = model.Cost(j, screen, steps[k]);
+      }
+    }
+  });
+  // The budget holds for the image's pixels: where few pixels carry the error, their sampled error
+  // strays from the modelled one, so the modelled error must meet the budget with a margin.
+  const double margin = model.SamplingMargin(screen);
+  FrameChoice best, accurate;
+  best.Cost = std::numeric_limits<double>::infinity();
+  accurate.PredictedError = std::numeric_limits<double>::infinity();
+  for (FrameChoice& c : all)
+  {
+    c.SamplingMargin = margin;
+    if (c.PredictedError * margin <= budget && c.Cost < best.Cost)
+      best = c;
+    if (c.PredictedError < accurate.PredictedError)
+      accurate = c;
+  }
+  if (std::isfinite(best.Cost))
+  {
+    best.BudgetMet = true;
+    return best;
+  }
+  // No configuration meets the budget: the most accurate one, marked so (callers warn).
+  accurate.BudgetMet = false;
+  return accurate;
+}
+} // namespace
+
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
+  const ParallelFor& pf)
+{
+  // Steps P / M with both P > 1 and M > 1 (2/3, 3/4, 4/3, 3/2) are left out: measured, each is
+  // slower than the next finer of 1/2 and 1, which is also more accurate (docs/budget.md).
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { 0.25, 1.0 / 3, 0.5, 1.0, 2.0 }, pf);
+}
+
+FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, int minLevel, int maxLevel, double budget,
+  double step, const ParallelFor& pf)
+{
+  return Choose(model, screen, ng, minLevel, maxLevel, budget, { step }, pf);
+}
+} // namespace wsplat

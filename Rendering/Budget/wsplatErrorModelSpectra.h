@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatErrorModelSpectra.h
+ * @brief Internals of wsplatErrorModel.cxx and wsplatErrorModelSpectrum.cxx (private: not installed): FFTs, 3D
+ * power spectra and the quadrature nodes of a view's plane in frequency.
+ */
+#ifndef wsplatErrorModelSpectra_h
+#define wsplatErrorModelSpectra_h
+
+#include "wsplatLevelView.h"
+#include "wsplatViewGeometry.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace wsplat
+{
+namespace budget
+{
+constexpr double Pi = 3.14159265358979323846;
+
+/// In-place radix-2 FFT (size a power of two).
+void FFT(std::vector<std::complex<double>>& x);
+/// In-place 3D FFT of an n[0] x n[1] x n[2] array (powers of two), x fastest.
+void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3]);
+/// x wrapped to [-pi, pi).
+inline double Wrap(double x)
+{
+  return x - 2 * Pi * std::floor((x + Pi) / (2 * Pi));
+}
+/// Midpoint nodes (w, weight) on [-W, W]: steps of `fine` for |w| < near, `coarse` beyond, so that
+/// the narrow low-frequency peak of a large object is resolved.
+std::vector<std::pair<double, double>> Nodes(double W, double near, double fine, double coarse);
+/// Midpoint nodes on [lo, hi]: steps of `fine` within `near` of c, `coarse` elsewhere.
+std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double c, double near, double fine,
+  double coarse);
+/// The 3D power spectrum of a level's coefficients (domain shares included) on a periodic table
+/// of P_a = a power of two >= the size (doubled once when below twice the size and 64). Distributed
+/// (sum set): the whole level has `size`, this process's slices start at slice `zOffset` of it,
+/// and the complex transforms are summed over the processes before the power is taken.
+void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
+  const std::array<std::size_t, 3>* size = nullptr, long long zOffset = 0,
+  const std::function<void(std::vector<double>&)>* sum = nullptr);
+/// The taper of a level's planes and spectra next to the volume's faces: 1 beyond `zone` indices of
+/// either end of [0, n), a raised cosine rising from index 0 to `zone`.
+inline double FaceTaper(long long x, long long n, int zone)
+{
+  const long long d = std::min(x, n - 1 - x);
+  return d >= zone ? 1.0 : 0.5 * (1.0 - std::cos(Pi * (static_cast<double>(d) + 0.5) / zone));
+}
+/// The faces' coefficient means (weights 1 - FaceTaper over the zone) of a level: 2D DFT powers on
+/// periodic tables (powers of two >= the face's size), per axis and side (index 2 a + side).
+/// Distributed (sum set): the whole level has `size`, this process's slices start at `zOffset`.
+void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
+  const std::array<int, 3>& zone, const std::function<void(std::vector<double>&)>* sum,
+  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P);
+/// Periodic bilinear interpolation of a P[0] x P[1] table at frequency (x, y) (period 2 pi).
+double Periodic2D(const std::vector<float>& t, const std::array<int, 2>& P, double x, double y);
+/// Periodic trilinear interpolation of a P[0] x P[1] x P[2] table at frequency nu (period 2 pi).
+double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const glm::dvec3& nu);
+
+/// Quadrature of the view's plane in frequency: nu = A^T w for w = wu X + wv Y, nu_i = a_i . (wu, wv)
+/// with a_i the projected lattice axes; midpoint nodes per axis out to where the second longest
+/// projected axis reaches 6 pi (every factor of the splat spectrum decays), 0.02 rad of nu up to
+/// |nu| = 0.4, where a large object's spectrum peaks narrowly.
+/// |C^(nu)|^2 |beta^(nu)|^2 at nu = A^T w (the isotropic spectrum R of a level's coefficients in
+/// bins of |nu mod 2 pi| over [0, pi sqrt 2], the B-spline's spectrum exact); nu is returned too.
+/// `a`: the lattice axes projected on the view's plane.
+double Density(const glm::dvec2* a, double wu, double wv, int degree, const std::vector<double>& R, glm::dvec3& nu);
+
+struct PlaneNodes
+{
+  glm::dvec2 Axes[3];
+  double Second = 0; ///< the second longest projected axis
+  std::vector<std::pair<double, double>> Nodes;
+  PlaneNodes(const glm::dmat3& A, const ScreenFrame& frame);
+};
+} // namespace budget
+} // namespace wsplat
+#endif

@@ -1,0 +1,545 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The error model's spectra: FFTs, the 3D power spectra of the levels, |F0|^2 at any frequency and
+// the loss of the L2 projection onto a level as a view's plane sees it (wsplatErrorModel.h).
+#include "wsplatErrorModel.h"
+#include "wsplatErrorModelSpectra.h"
+
+#include "wsplatBSpline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+
+namespace wsplat
+{
+namespace budget
+{
+void FFT(std::vector<std::complex<double>>& x)
+{
+  const std::size_t n = x.size();
+  for (std::size_t i = 1, j = 0; i < n; ++i)
+  {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1)
+      j ^= bit;
+    j ^= bit;
+    if (i < j)
+      std::swap(x[i], x[j]);
+  }
+  for (std::size_t len = 2; len <= n; len <<= 1)
+  {
+    const std::complex<double> w(std::cos(-2 * Pi / len), std::sin(-2 * Pi / len));
+    for (std::size_t i = 0; i < n; i += len)
+    {
+      std::complex<double> wk(1.0);
+      for (std::size_t k = 0; k < len / 2; ++k)
+      {
+        const std::complex<double> a = x[i + k], b = x[i + k + len / 2] * wk;
+        x[i + k] = a + b;
+        x[i + k + len / 2] = a - b;
+        wk *= w;
+      }
+    }
+  }
+}
+
+/// In-place 3D FFT of an nx x ny x nz array (powers of two).
+void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3])
+{
+  const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
+  for (int a = 0; a < 3; ++a)
+  {
+    std::vector<std::complex<double>> line(n[a]);
+    const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    for (std::size_t ic = 0; ic < n[c]; ++ic)
+      for (std::size_t ib = 0; ib < n[b]; ++ib)
+      {
+        const std::size_t base = ib * stride[b] + ic * stride[c];
+        for (std::size_t k = 0; k < n[a]; ++k)
+          line[k] = g[base + k * stride[a]];
+        FFT(line);
+        for (std::size_t k = 0; k < n[a]; ++k)
+          g[base + k * stride[a]] = line[k];
+      }
+  }
+}
+
+std::vector<std::pair<double, double>> Nodes(double W, double near, double fine, double coarse)
+{
+  std::vector<std::pair<double, double>> v;
+  const int nf = std::max(1, static_cast<int>(std::ceil(near / fine)));
+  const double f = near / nf;
+  const int nc = std::max(1, static_cast<int>(std::ceil((W - near) / coarse)));
+  const double c = (W - near) / nc;
+  for (int k = nc - 1; k >= 0; --k)
+    v.emplace_back(-(near + (k + 0.5) * c), c);
+  for (int k = nf - 1; k >= 0; --k)
+    v.emplace_back(-(k + 0.5) * f, f);
+  for (int k = 0; k < nf; ++k)
+    v.emplace_back((k + 0.5) * f, f);
+  for (int k = 0; k < nc; ++k)
+    v.emplace_back(near + (k + 0.5) * c, c);
+  return v;
+}
+
+std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double c, double near, double fine,
+  double coarse)
+{
+  std::vector<std::pair<double, double>> v;
+  auto segment = [&](double a, double b, double step) {
+    if (!(b > a))
+      return;
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a) / step)));
+    const double d = (b - a) / n;
+    for (int k = 0; k < n; ++k)
+      v.emplace_back(a + (k + 0.5) * d, d);
+  };
+  const double f0 = std::max(lo, std::min(hi, c - near)), f1 = std::max(lo, std::min(hi, c + near));
+  segment(lo, f0, coarse);
+  segment(f0, f1, fine);
+  segment(f1, hi, coarse);
+  return v;
+}
+
+namespace
+{
+/// g summed element-wise over the processes (`sum` adds real vectors across them).
+void SumOverProcesses(std::vector<std::complex<double>>& g, const std::function<void(std::vector<double>&)>& sum)
+{
+  std::vector<double> flat(2 * g.size());
+  for (std::size_t k = 0; k < g.size(); ++k)
+  {
+    flat[2 * k] = g[k].real();
+    flat[2 * k + 1] = g[k].imag();
+  }
+  sum(flat);
+  for (std::size_t k = 0; k < g.size(); ++k)
+    g[k] = std::complex<double>(flat[2 * k], flat[2 * k + 1]);
+}
+} // namespace
+
+void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
+  const std::array<std::size_t, 3>* size, long long zOffset, const std::function<void(std::vector<double>&)>* sum)
+{
+  const std::array<std::size_t, 3> whole = size ? *size : v.Size;
+  for (int a = 0; a < 3; ++a)
+  {
+    int n = 16;
+    while (n < static_cast<int>(whole[a]))
+      n <<= 1;
+    if (n < 2 * static_cast<int>(whole[a]) && 2 * n <= 64)
+      n <<= 1;
+    P[a] = n;
+  }
+  const std::size_t nx = P[0], ny = P[1], nz = P[2];
+  std::vector<std::complex<double>> g(nx * ny * nz, 0.0);
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < v.Size[2]; ++z)
+    for (std::size_t y = 0; y < v.Size[1]; ++y)
+    {
+      const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
+      const std::size_t zz = static_cast<std::size_t>(static_cast<long long>(z) + zOffset) % nz;
+      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+        g[x + nx * (y + ny * zz)] = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
+    }
+  const std::size_t n[3] = { nx, ny, nz };
+  FFT3D(g, n);
+  if (sum)
+  {
+    // The transform is linear: the whole level's is the sum of the processes' zero-filled ones.
+    SumOverProcesses(g, *sum);
+  }
+  power.resize(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k)
+    power[k] = static_cast<float>(std::norm(g[k]));
+}
+
+double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const glm::dvec3& nu)
+{
+  int i0[3], i1[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    double x = nu[a] / (2 * Pi) * P[a];
+    x -= P[a] * std::floor(x / P[a]);
+    const int k = std::min(P[a] - 1, static_cast<int>(x));
+    f[a] = x - k;
+    i0[a] = k;
+    i1[a] = k + 1 == P[a] ? 0 : k + 1;
+  }
+  const std::size_t sy = static_cast<std::size_t>(P[0]), sz = sy * static_cast<std::size_t>(P[1]);
+  auto at = [&](int x, int y, int z) { return static_cast<double>(t[x + sy * y + sz * z]); };
+  const double c00 = at(i0[0], i0[1], i0[2]) * (1 - f[0]) + at(i1[0], i0[1], i0[2]) * f[0];
+  const double c10 = at(i0[0], i1[1], i0[2]) * (1 - f[0]) + at(i1[0], i1[1], i0[2]) * f[0];
+  const double c01 = at(i0[0], i0[1], i1[2]) * (1 - f[0]) + at(i1[0], i0[1], i1[2]) * f[0];
+  const double c11 = at(i0[0], i1[1], i1[2]) * (1 - f[0]) + at(i1[0], i1[1], i1[2]) * f[0];
+  return ((c00 * (1 - f[1]) + c10 * f[1]) * (1 - f[2]) + (c01 * (1 - f[1]) + c11 * f[1]) * f[2]);
+}
+
+void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
+  const std::array<int, 3>& zone, const std::function<void(std::vector<double>&)>* sum,
+  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P)
+{
+  std::array<std::size_t, 6> base{};
+  std::size_t total = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    for (int k = 0; k < 2; ++k)
+    {
+      int n = 16;
+      while (n < static_cast<int>(size[k == 0 ? b : c]))
+        n <<= 1;
+      P[a][k] = n;
+    }
+    base[2 * a] = total;
+    base[2 * a + 1] = total + static_cast<std::size_t>(P[a][0]) * P[a][1];
+    total += 2 * static_cast<std::size_t>(P[a][0]) * P[a][1];
+  }
+  // The weighted means of the zone next to each face, placed at the whole level's indices.
+  std::vector<std::complex<double>> g(total, 0.0);
+  std::array<double, 3> norm{ { 0, 0, 0 } };
+  for (int a = 0; a < 3; ++a)
+    for (int x = 0; x < zone[a]; ++x)
+      norm[a] += 1.0 - FaceTaper(x, static_cast<long long>(size[a]), zone[a]);
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < v.Size[2]; ++z)
+    for (std::size_t y = 0; y < v.Size[1]; ++y)
+    {
+      const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
+      const long long gz = static_cast<long long>(z) + zOffset;
+      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+      {
+        const long long k[3] = { static_cast<long long>(x), static_cast<long long>(y), gz };
+        double c = -1;
+        for (int a = 0; a < 3; ++a)
+        {
+          const long long n = static_cast<long long>(size[a]);
+          const long long d = std::min(k[a], n - 1 - k[a]);
+          if (d >= zone[a] || !(norm[a] > 0))
+            continue;
+          if (c == -1)
+            c = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
+          const int b = a == 0 ? 1 : 0, cc = a == 2 ? 1 : 2;
+          const double w = (1.0 - FaceTaper(k[a], n, zone[a])) / norm[a];
+          const std::size_t at = base[2 * a + (k[a] == d ? 0 : 1)] + static_cast<std::size_t>(k[b]) +
+            static_cast<std::size_t>(P[a][0]) * static_cast<std::size_t>(k[cc]);
+          g[at] += w * c;
+        }
+      }
+    }
+  for (int f = 0; f < 6; ++f)
+  {
+    const int a = f / 2;
+    std::vector<std::complex<double>> t(g.begin() + base[f], g.begin() + base[f] + static_cast<std::size_t>(P[a][0]) * P[a][1]);
+    const std::size_t n[3] = { static_cast<std::size_t>(P[a][0]), static_cast<std::size_t>(P[a][1]), 1 };
+    FFT3D(t, n);
+    std::copy(t.begin(), t.end(), g.begin() + base[f]);
+  }
+  if (sum)
+  {
+    // Linear in the coefficients: the whole level's transforms are the sums of the processes'.
+    SumOverProcesses(g, *sum);
+  }
+  for (int f = 0; f < 6; ++f)
+  {
+    const int a = f / 2;
+    power[f].resize(static_cast<std::size_t>(P[a][0]) * P[a][1]);
+    for (std::size_t k = 0; k < power[f].size(); ++k)
+      power[f][k] = static_cast<float>(std::norm(g[base[f] + k]));
+  }
+}
+
+double Periodic2D(const std::vector<float>& t, const std::array<int, 2>& P, double x, double y)
+{
+  int i0[2], i1[2];
+  double f[2];
+  const double nu[2] = { x, y };
+  for (int a = 0; a < 2; ++a)
+  {
+    double u = nu[a] / (2 * Pi) * P[a];
+    u -= P[a] * std::floor(u / P[a]);
+    const int k = std::min(P[a] - 1, static_cast<int>(u));
+    f[a] = u - k;
+    i0[a] = k;
+    i1[a] = k + 1 == P[a] ? 0 : k + 1;
+  }
+  const std::size_t sy = static_cast<std::size_t>(P[0]);
+  auto at = [&](int u, int v) { return static_cast<double>(t[u + sy * v]); };
+  return (at(i0[0], i0[1]) * (1 - f[0]) + at(i1[0], i0[1]) * f[0]) * (1 - f[1]) +
+    (at(i0[0], i1[1]) * (1 - f[0]) + at(i1[0], i1[1]) * f[0]) * f[1];
+}
+
+PlaneNodes::PlaneNodes(const glm::dmat3& A, const ScreenFrame& frame)
+{
+  double len[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    this->Axes[i] = glm::dvec2(glm::dot(A[i], frame.X), glm::dot(A[i], frame.Y));
+    len[i] = glm::length(this->Axes[i]);
+  }
+  std::sort(len, len + 3);
+  const double amax = len[2];
+  this->Second = len[1];
+  if (!(this->Second > 1e-3 * amax) || !std::isfinite(amax))
+    return; // a degenerate lattice: no nodes (errors 0, never used: the renderer refuses it)
+  // The plane's spectrum is a product over the three axes: the two longest projected axes bound
+  // the region where every factor is non-negligible (a short one only adds a slow factor).
+  const double W = 6 * Pi / this->Second;
+  this->Nodes = budget::Nodes(W, 0.4 / amax, 0.02 / amax, 2 * W / 100);
+}
+} // namespace budget
+
+using namespace budget;
+
+double ErrorModel::Tables::B2(double x) const
+{
+  x = std::fabs(x);
+  if (x >= this->Range)
+  {
+    const double b = bspline::FourierTransform(this->Degree, x);
+    return b * b;
+  }
+  const double t = x / this->Step;
+  const std::size_t k = static_cast<std::size_t>(t);
+  return this->Beta2[k] + (t - k) * (this->Beta2[k + 1] - this->Beta2[k]);
+}
+
+double ErrorModel::Tables::A(double x) const
+{
+  // 2 pi periodic and even: fold into [0, pi].
+  x = std::fabs(Wrap(x));
+  const double t = x / this->Step;
+  const std::size_t k = std::min(this->Gram.size() - 2, static_cast<std::size_t>(t));
+  return this->Gram[k] + (t - k) * (this->Gram[k + 1] - this->Gram[k]);
+}
+
+void ErrorModel::BuildFaceSheets(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
+  const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf)
+{
+  const int L = static_cast<int>(levels.size());
+  this->Faces.assign(L, FaceSheets());
+  for (int j = 0; j < L; ++j)
+  {
+    for (int a = 0; a < 3; ++a)
+      this->Faces[j].Zone[a] = std::min<int>(FaceZone, static_cast<int>(this->Sizes[j][a] / 4));
+  }
+  if (sum)
+  {
+    for (int j = 0; j < L; ++j)
+    {
+      FaceSheetSpectra(levels[j], this->Sizes[j], zOffsets[j], this->Faces[j].Zone, sum, this->Faces[j].Power,
+        this->Faces[j].P);
+    }
+  }
+  else
+  {
+    RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
+      for (std::size_t j = b; j < e; ++j)
+        FaceSheetSpectra(levels[j], this->Sizes[j], 0, this->Faces[j].Zone, nullptr, this->Faces[j].Power,
+          this->Faces[j].P);
+    });
+  }
+}
+
+void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
+  const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf)
+{
+  const int L = static_cast<int>(levels.size());
+  // The low band of the level-0 spectrum in 3D, from the 3D FFT of level 2 (or the coarsest).
+  {
+    const int s = std::min(2, L - 1);
+    // Distributed: slices are placed at their index in the whole level (z window of the plane
+    // along x starts at the whole level's first slice).
+    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P, sum ? &this->Sizes[s] : nullptr, zOffsets[s], sum);
+    this->LowBand.Log2 = this->Log2Step[s];
+    // Every frequency exactly when level 0 fits 64^3 (block estimates of larger volumes leak the
+    // low-frequency peak of a smooth object into the mid band through their windows, which
+    // overstates its loss: the isotropic spectrum is used there instead).
+    this->FullBand.Power.clear();
+    if (this->Sizes[0][0] <= 64 && this->Sizes[0][1] <= 64 && this->Sizes[0][2] <= 64)
+    {
+      PowerSpectrum3D(levels[0], this->FullBand.Power, this->FullBand.P, sum ? &this->Sizes[0] : nullptr, zOffsets[0],
+        sum);
+    }
+  }
+  // The spectral loss of the axis views, the denominator of every view's truncation ratio.
+  const glm::dmat3 A0 = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  this->AxisLoss.assign(L, { { 0, 0, 0 } });
+  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const int j = static_cast<int>(i / 3), a = static_cast<int>(i % 3);
+      if (j > 0)
+      {
+        const ScreenFrame f =
+          FrameFromDirectionUp(glm::normalize(A0[a]), glm::normalize(A0[a == 1 ? 0 : 1]));
+        this->AxisLoss[j][a] = this->SpectralLoss(j, f);
+      }
+    }
+  });
+}
+
+double ErrorModel::SpectrumAt(const glm::dvec3& nu) const
+{
+  // |F0(nu)|^2 = |C0^(nu)|^2 |beta^(nu)|^2. Inside the band of the coarse level s (90 % of its
+  // Nyquist per axis, nu wrapped to the principal period) |C0^(nu)|^2 ~= prod 4^l_a |C_s^(2^l nu)|^2
+  // |beta^(2^l nu)|^2 / |beta^(nu)|^2 (level s reproduces level 0 there); elsewhere the isotropic
+  // spectrum of level 0.
+  double b0 = 1, r2 = 0;
+  glm::dvec3 wrapped;
+  bool inBand = !this->LowBand.Power.empty();
+  for (int i = 0; i < 3; ++i)
+  {
+    b0 *= this->Table.B2(nu[i]);
+    wrapped[i] = Wrap(nu[i]);
+    r2 += wrapped[i] * wrapped[i];
+    inBand = inBand && std::fabs(std::ldexp(wrapped[i], this->LowBand.Log2[i])) <= 0.9 * Pi;
+  }
+  if (inBand)
+  {
+    glm::dvec3 ns;
+    double scale = 1;
+    for (int i = 0; i < 3; ++i)
+    {
+      ns[i] = std::ldexp(wrapped[i], this->LowBand.Log2[i]);
+      scale *= std::ldexp(1.0, 2 * this->LowBand.Log2[i]) * this->Table.B2(ns[i]) / this->Table.B2(wrapped[i]);
+    }
+    return b0 * scale * Periodic(this->LowBand.Power, this->LowBand.P, ns);
+  }
+  if (!this->FullBand.Power.empty())
+  {
+    return b0 * Periodic(this->FullBand.Power, this->FullBand.P, wrapped);
+  }
+  const std::vector<double>& R = this->Radial.at(0);
+  const int bins = static_cast<int>(R.size());
+  return b0 * (R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))] +
+                this->FaceSpectrum(0, wrapped));
+}
+
+double ErrorModel::FaceSpectrum(int j, const glm::dvec3& nu) const
+{
+  if (j < 0 || j >= static_cast<int>(this->Faces.size()))
+  {
+    return 0.0;
+  }
+  const FaceSheets& F = this->Faces[j];
+  double s = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (F.Power[2 * a].empty() || F.Zone[a] <= 0)
+      continue;
+    // Z(nu_a) = |sum_x (1 - W(x)) e^{-i nu_a x}|^2 over the zone (the other face alike).
+    std::complex<double> z(0.0);
+    const long long n = static_cast<long long>(this->Sizes.at(j)[a]);
+    for (int x = 0; x < F.Zone[a]; ++x)
+      z += (1.0 - FaceTaper(x, n, F.Zone[a])) * std::polar(1.0, -nu[a] * x);
+    const double Z = std::norm(z);
+    const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    s += Z * (Periodic2D(F.Power[2 * a], F.P[a], nu[b], nu[c]) + Periodic2D(F.Power[2 * a + 1], F.P[a], nu[b], nu[c]));
+  }
+  return s;
+}
+
+double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const
+{
+  double f = 1, r2 = 0;
+  glm::dvec3 wrapped;
+  for (int i = 0; i < 3; ++i)
+  {
+    nu[i] = a[i].x * wu + a[i].y * wv;
+    f *= this->Table.B2(nu[i]);
+    wrapped[i] = Wrap(nu[i]);
+    r2 += wrapped[i] * wrapped[i];
+  }
+  if (!(f > 1e-300))
+  {
+    return 0.0;
+  }
+  const std::vector<double>& R = this->Radial.at(j);
+  const int bins = static_cast<int>(R.size());
+  return f * (R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))] +
+               this->FaceSpectrum(j, wrapped));
+}
+
+double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
+{
+  const glm::dmat3 A = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const std::array<int, 3>& l2 = this->Log2Step.at(j);
+  const PlaneNodes plane(A, frame);
+  const glm::dvec2* a = plane.Axes;
+  if (plane.Nodes.empty())
+  {
+    return 0.0;
+  }
+  const Tables& T = this->Table;
+  auto rho = [&](double x) { return T.B2(x) / T.A(x); };
+  // In-band attenuation and the denominator, on the plane's nodes (fine near the origin).
+  double num = 0, den = 0;
+  for (const auto& nv : plane.Nodes)
+    for (const auto& nu_ : plane.Nodes)
+    {
+      const double w = nu_.second * nv.second;
+      glm::dvec3 nu0;
+      double keep = 1;
+      for (int i = 0; i < 3; ++i)
+      {
+        nu0[i] = a[i].x * nu_.first + a[i].y * nv.first;
+        keep *= rho(std::ldexp(nu0[i], l2[i]));
+      }
+      const double s = this->SpectrumAt(nu0);
+      num += (1 - keep) * (1 - keep) * s * w;
+      den += s * w;
+    }
+  // The images of the input frequencies nu0 + p, p_i = 2 pi k_i / 2^l_i: on nodes centred on the
+  // plane's point nearest to -p (where a narrow low-frequency peak of the input lands), out to
+  // |2^l nu0| = 2.5 pi along the shortest projected axis.
+  double amax = 0;
+  int lmin = 64;
+  glm::dmat2 MtM(0.0);
+  for (int i = 0; i < 3; ++i)
+  {
+    amax = std::max(amax, glm::length(a[i]));
+    MtM += glm::outerProduct(a[i], a[i]);
+    lmin = std::min(lmin, l2[i]);
+  }
+  const double W = 2.5 * Pi / (std::ldexp(1.0, lmin) * plane.Second);
+  const glm::dmat2 inv = glm::inverse(MtM);
+  // k and -k contribute alike (|F0|^2 and every factor are even): half of {-1, 0, 1}^3 \ 0, doubled.
+  for (int kz = 0; kz <= 1; ++kz)
+    for (int ky = -1; ky <= 1; ++ky)
+      for (int kx = -1; kx <= 1; ++kx)
+      {
+        if (kz == 0 && (ky < 0 || (ky == 0 && kx <= 0)))
+          continue;
+        const int k[3] = { kx, ky, kz };
+        glm::dvec3 p;
+        glm::dvec2 mtp(0.0);
+        for (int i = 0; i < 3; ++i)
+        {
+          p[i] = 2 * Pi * k[i] / std::ldexp(1.0, l2[i]);
+          mtp += a[i] * p[i];
+        }
+        glm::dvec2 c = -(inv * mtp);
+        c = glm::clamp(c, glm::dvec2(-W), glm::dvec2(W));
+        const auto nu_s = NodesAround(-W, W, c.x, 0.3 / amax, 0.03 / amax, 2 * W / 40);
+        const auto nv_s = NodesAround(-W, W, c.y, 0.3 / amax, 0.03 / amax, 2 * W / 40);
+        for (const auto& nv : nv_s)
+          for (const auto& nu_ : nu_s)
+          {
+            glm::dvec3 nu0;
+            double f = 2 * nu_.second * nv.second;
+            for (int i = 0; i < 3 && f > 1e-300; ++i)
+            {
+              nu0[i] = a[i].x * nu_.first + a[i].y * nv.first;
+              const double x = std::ldexp(nu0[i], l2[i]), A1 = T.A(x);
+              f *= T.B2(x) * T.B2(x + 2 * Pi * k[i]) / (A1 * A1);
+            }
+            if (f > 1e-300)
+              num += f * this->SpectrumAt(nu0 + p);
+          }
+      }
+  return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+} // namespace wsplat

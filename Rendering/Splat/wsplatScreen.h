@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file wsplatScreen.h
+ * @brief Where the volume sits in the world and what the screen sees of it (no VTK types).
+ *
+ * VolumeGeometry places the level-0 lattice in the world, Screen is one view (parallel, or a cone
+ * beam from Screen::Camera), and LatticeMatrix is the lattice-to-world matrix A of a level: the
+ * A of the splat chi(A^{-1} x) that every stage (splat, error model, engine) shares.
+ *
+ * Thread safety: plain value types and functions.
+ */
+#ifndef wsplatScreen_h
+#define wsplatScreen_h
+
+#include "wsplatViewGeometry.h"
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cmath>
+
+namespace wsplat
+{
+/// World placement of the level-0 lattice: x(k) = Origin + Direction (Spacing * k).
+struct VolumeGeometry
+{
+  glm::dvec3 Origin{ 0.0 };
+  glm::dvec3 Spacing{ 1.0 };
+  glm::dmat3 Direction{ 1.0 };
+};
+
+/**
+ * A screen: parallel projection along Frame.Direction by default. With Perspective, the rays run
+ * from Camera through the pixel centres on the focal plane (the plane normal to the direction
+ * through Center, which must lie in front of the camera): a cone-beam X-ray (wsplatPerspective.h).
+ */
+struct Screen
+{
+  ScreenFrame Frame;
+  glm::dvec3 Center{ 0.0 };
+  int Width = 512, Height = 512;
+  double Pixel = 1.0; ///< world size of a pixel (on the focal plane)
+  bool Perspective = false;
+  glm::dvec3 Camera{ 0.0 }; ///< the perspective camera's position (world)
+};
+
+/// The unit direction of the ray through a point of the focal plane: Frame.Direction, or from the camera.
+inline glm::dvec3 RayDirection(const Screen& screen, const glm::dvec3& focalPoint)
+{
+  return screen.Perspective ? glm::normalize(focalPoint - screen.Camera) : screen.Frame.Direction;
+}
+
+/// Lattice-to-world matrix A of a level: Direction diag(Spacing 2^Log2Step).
+inline glm::dmat3 LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3>& log2Step)
+{
+  glm::dmat3 S(0.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    S[a][a] = g.Spacing[a] * std::ldexp(1.0, log2Step[a]);
+  }
+  return g.Direction * S;
+}
+} // namespace wsplat
+
+#endif
