@@ -22,6 +22,7 @@ set(_wsplat_vtk_private_sources
 # Headers that bridge VTK objects and the kernels (installed, not wrapped).
 set(_wsplat_bridge_headers
   "${_wsplat_root}/Rendering/wsplatVTKBridge.h"
+  "${_wsplat_root}/Rendering/wsplatCollective.h"
   "${_wsplat_root}/Rendering/wsplatImageBlocks.h"
   "${_wsplat_root}/Filters/vtkWaveletSplatSMP.h"
   )

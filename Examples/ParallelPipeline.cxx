@@ -36,6 +36,7 @@
 #include "vtkXMLImageDataWriter.h"
 
 #include "vtkWaveletSplatVolumeMapper.h"
+#include "wsplatCollective.h"
 #include "wsplatPhantom.h"
 #include "wsplatViewGeometry.h"
 
@@ -95,6 +96,82 @@ bool ParseVector(const std::string& s, double v[3])
 {
   return std::sscanf(s.c_str(), "%lf,%lf,%lf", v, v + 1, v + 2) == 3;
 }
+/// The command line of the example.
+struct Options
+{
+  std::string Input, Prefix = "parallel";
+  int Size = 256, Level = 0;
+  double Budget = 0; // --error-budget E: the mapper's ErrorBudget (level and grid step from the model)
+  double Direction[3] = { 0.3, 0.5, 0.8 };
+};
+
+/// Parse the command line into o: 0, or the exit code of a bad one (with its message).
+int ParseOptions(int argc, char* argv[], Options& o)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    const bool more = i + 1 < argc;
+    if (a == "--size" && more)
+      o.Size = std::atoi(argv[++i]);
+    else if (a == "--level" && more)
+      o.Level = std::atoi(argv[++i]);
+    else if (a == "--output" && more)
+      o.Prefix = argv[++i];
+    else if (a == "--error-budget" && more)
+      o.Budget = std::atof(argv[++i]);
+    else if (a == "--direction" && more)
+    {
+      if (!ParseVector(argv[++i], o.Direction))
+      {
+        std::fprintf(stderr, "ParallelPipeline: --direction needs x,y,z\n");
+        return 2;
+      }
+    }
+    else if (!a.empty() && a[0] != '-' && o.Input.empty())
+      o.Input = a;
+    else
+    {
+      std::fprintf(stderr, "ParallelPipeline: unknown or incomplete option '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  if (o.Size < 8 || o.Size > 8192 || o.Level < 0 || o.Budget < 0)
+  {
+    std::fprintf(stderr, "ParallelPipeline: need 8 <= --size <= 8192, --level >= 0 and --error-budget >= 0\n");
+    return 2;
+  }
+  return 0;
+}
+
+/// Relative L2 error of the projection of the default blobs (M^3) against their closed form.
+double ClosedFormError(vtkImageData* projection, vtkCamera* camera, int M)
+{
+  // Closed form: pixel (i, j) lies at focal point + (i - (W-1)/2) P X + (j - (H-1)/2) P Y.
+  double dop[3], up[3], fp[3];
+  camera->GetDirectionOfProjection(dop);
+  camera->GetViewUp(up);
+  camera->GetFocalPoint(fp);
+  const wsplat::ScreenFrame frame =
+    wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
+  int d[3];
+  projection->GetDimensions(d);
+  const double pixel = projection->GetSpacing()[0];
+  const auto truth = wsplat::DefaultBlobs(M);
+  vtkDataArray* values = projection->GetPointData()->GetScalars();
+  double num = 0, den = 0;
+  for (int j = 0; j < d[1]; ++j)
+    for (int i = 0; i < d[0]; ++i)
+    {
+      const glm::dvec3 p = glm::dvec3(fp[0], fp[1], fp[2]) + (i - 0.5 * (d[0] - 1)) * pixel * frame.X +
+        (j - 0.5 * (d[1] - 1)) * pixel * frame.Y;
+      const double ref = wsplat::BlobProjection(truth, p, frame.Direction);
+      const double e = values->GetComponent(i + d[0] * j, 0) - ref;
+      num += e * e;
+      den += ref * ref;
+    }
+  return std::sqrt(num / den);
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -113,43 +190,16 @@ int main(int argc, char* argv[])
     }
   } finalize{ controller };
 
-  std::string input, prefix = "parallel";
-  int size = 256, level = 0;
-  double budget = 0; // --error-budget E: the mapper's ErrorBudget (level and grid step from the model)
-  double direction[3] = { 0.3, 0.5, 0.8 };
-  for (int i = 1; i < argc; ++i)
+  Options o;
+  if (const int rc = ParseOptions(argc, argv, o))
   {
-    const std::string a = argv[i];
-    const bool more = i + 1 < argc;
-    if (a == "--size" && more)
-      size = std::atoi(argv[++i]);
-    else if (a == "--level" && more)
-      level = std::atoi(argv[++i]);
-    else if (a == "--output" && more)
-      prefix = argv[++i];
-    else if (a == "--error-budget" && more)
-      budget = std::atof(argv[++i]);
-    else if (a == "--direction" && more)
-    {
-      if (!ParseVector(argv[++i], direction))
-      {
-        std::fprintf(stderr, "ParallelPipeline: --direction needs x,y,z\n");
-        return 2;
-      }
-    }
-    else if (!a.empty() && a[0] != '-' && input.empty())
-      input = a;
-    else
-    {
-      std::fprintf(stderr, "ParallelPipeline: unknown or incomplete option '%s'\n", a.c_str());
-      return 2;
-    }
+    return rc;
   }
-  if (size < 8 || size > 8192 || level < 0 || budget < 0)
-  {
-    std::fprintf(stderr, "ParallelPipeline: need 8 <= --size <= 8192, --level >= 0 and --error-budget >= 0\n");
-    return 2;
-  }
+  const std::string& input = o.Input;
+  const std::string& prefix = o.Prefix;
+  const int size = o.Size, level = o.Level;
+  const double budget = o.Budget;
+  const double* direction = o.Direction;
 
   // The pipeline every process builds: only the source differs with the input kind.
   vtkSmartPointer<vtkAlgorithm> source;
@@ -205,9 +255,8 @@ int main(int argc, char* argv[])
   std::printf("rank %d of %d: piece extent [%d %d %d %d %d %d]\n", rank, ranks, piece[0], piece[1], piece[2],
     piece[3], piece[4], piece[5]);
   std::fflush(stdout);
-  int rendered = mapper->GetLastLevel() >= 0 ? 1 : 0, all = 0;
-  controller->AllReduce(&rendered, &all, 1, vtkCommunicator::MIN_OP);
-  if (!all)
+  // Every process agrees whether all of them rendered (wsplatCollective.h, as the mapper does).
+  if (!wsplat::Collective{ controller }.All(mapper->GetLastLevel() >= 0))
   {
     std::fprintf(stderr, "ParallelPipeline: rank %d: the frame could not be rendered\n", rank);
     return 1;
@@ -234,30 +283,7 @@ int main(int argc, char* argv[])
     prefix.c_str(), prefix.c_str());
   if (input.empty())
   {
-    // Closed form: pixel (i, j) lies at focal point + (i - (W-1)/2) P X + (j - (H-1)/2) P Y.
-    double dop[3], up[3], fp[3];
-    camera->GetDirectionOfProjection(dop);
-    camera->GetViewUp(up);
-    camera->GetFocalPoint(fp);
-    const wsplat::ScreenFrame frame =
-      wsplat::FrameFromDirectionUp(glm::dvec3(dop[0], dop[1], dop[2]), glm::dvec3(up[0], up[1], up[2]));
-    int d[3];
-    projection->GetDimensions(d);
-    const double pixel = projection->GetSpacing()[0];
-    const auto truth = wsplat::DefaultBlobs(blobs->M);
-    vtkDataArray* values = projection->GetPointData()->GetScalars();
-    double num = 0, den = 0;
-    for (int j = 0; j < d[1]; ++j)
-      for (int i = 0; i < d[0]; ++i)
-      {
-        const glm::dvec3 p = glm::dvec3(fp[0], fp[1], fp[2]) + (i - 0.5 * (d[0] - 1)) * pixel * frame.X +
-          (j - 0.5 * (d[1] - 1)) * pixel * frame.Y;
-        const double ref = wsplat::BlobProjection(truth, p, frame.Direction);
-        const double e = values->GetComponent(i + d[0] * j, 0) - ref;
-        num += e * e;
-        den += ref * ref;
-      }
-    std::printf("relative L2 error vs closed form: %.3g\n", std::sqrt(num / den));
+    std::printf("relative L2 error vs closed form: %.3g\n", ClosedFormError(projection, camera, blobs->M));
   }
   return 0;
 }

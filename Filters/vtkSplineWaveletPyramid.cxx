@@ -195,6 +195,88 @@ vtkSmartPointer<vtkImageData> MakeImage(std::vector<T>& values, const std::array
   img->GetFieldData()->AddArray(r);
   return img;
 }
+
+/**
+ * The input's checks before the pyramid is built: point scalars of one component and supported
+ * type, positive finite spacing, no NaN or Inf, line integrals within float; the filter's degree and
+ * output type. Fills dims and spacing; false (with the error reported on self) on any failure.
+ */
+bool CheckInput(vtkSplineWaveletPyramid* self, vtkImageData* input, int dims[3], double spacing[3])
+{
+  vtkDataArray* scalars = input->GetPointData()->GetScalars();
+  input->GetDimensions(dims);
+  const vtkIdType count = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
+  if (!scalars || count <= 0 || dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0)
+  {
+    vtkErrorWithObjectMacro(self, "Input image is empty (no points or no point scalars).");
+    return false;
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    vtkErrorWithObjectMacro(self, "Input scalars have " << scalars->GetNumberOfComponents()
+                                                       << " components; the spline pyramid needs exactly 1.");
+    return false;
+  }
+  if (scalars->GetNumberOfTuples() != count)
+  {
+    vtkErrorWithObjectMacro(
+      self, "Input scalars have " << scalars->GetNumberOfTuples() << " tuples for " << count << " points.");
+    return false;
+  }
+  if (self->GetSplineDegree() != 1 && self->GetSplineDegree() != 3 && self->GetSplineDegree() != 5)
+  {
+    vtkErrorWithObjectMacro(self, "SplineDegree must be 1, 3 or 5, not " << self->GetSplineDegree() << ".");
+    return false;
+  }
+  if (self->GetOutputScalarType() != VTK_FLOAT && self->GetOutputScalarType() != VTK_DOUBLE)
+  {
+    vtkErrorWithObjectMacro(self, "OutputScalarType must be VTK_FLOAT or VTK_DOUBLE.");
+    return false;
+  }
+  input->GetSpacing(spacing);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(spacing[a] > 0) || !std::isfinite(spacing[a]))
+    {
+      vtkErrorWithObjectMacro(
+        self, "Input spacing must be positive and finite (axis " << a << " has " << spacing[a] << ").");
+      return false;
+    }
+  }
+  vtkIdType bad = -1;
+  bool nonFinite = false;
+  double maxAbs = 0;
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(nonFinite =
+        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad, maxAbs));
+    default:
+      vtkErrorWithObjectMacro(self, "Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
+      return false;
+  }
+  if (nonFinite)
+  {
+    const double v = scalars->GetComponent(bad, 0);
+    vtkErrorWithObjectMacro(self, "Input contains " << (std::isnan(v) ? "NaN" : "Inf") << " at point ("
+                                                   << bad % dims[0] << ", " << (bad / dims[0]) % dims[1] << ", "
+                                                   << bad / (static_cast<vtkIdType>(dims[0]) * dims[1])
+                                                   << "); replace non-finite values before building the pyramid.");
+    return false;
+  }
+  // Coefficients and line integrals are floats: a value times the longest chord through the
+  // volume, with a margin of 1e3 for the prefilter's gain and the sums, must stay below FLT_MAX.
+  const double chord = std::max(1.0, std::sqrt(std::pow(dims[0] * spacing[0], 2) + std::pow(dims[1] * spacing[1], 2) +
+                                       std::pow(dims[2] * spacing[2], 2)));
+  if (maxAbs * chord * 1e3 > static_cast<double>(std::numeric_limits<float>::max()))
+  {
+    vtkErrorWithObjectMacro(self, "Input values reach "
+        << maxAbs << ": their line integrals (chords up to " << chord
+        << " world units) would overflow float; rescale the input to |values| below "
+        << std::numeric_limits<float>::max() / (chord * 1e3) << ".");
+    return false;
+  }
+  return true;
+}
 } // namespace
 
 vtkSplineWaveletPyramid::vtkSplineWaveletPyramid()
@@ -498,76 +580,9 @@ int vtkSplineWaveletPyramid::RequestData(
   }
   vtkDataArray* scalars = input->GetPointData()->GetScalars();
   int dims[3];
-  input->GetDimensions(dims);
-  const vtkIdType count = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
-  if (!scalars || count <= 0 || dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0)
-  {
-    vtkErrorMacro("Input image is empty (no points or no point scalars).");
-    return 0;
-  }
-  if (scalars->GetNumberOfComponents() != 1)
-  {
-    vtkErrorMacro("Input scalars have " << scalars->GetNumberOfComponents()
-                                        << " components; the spline pyramid needs exactly 1.");
-    return 0;
-  }
-  if (scalars->GetNumberOfTuples() != count)
-  {
-    vtkErrorMacro("Input scalars have " << scalars->GetNumberOfTuples() << " tuples for "
-                                        << count << " points.");
-    return 0;
-  }
-  if (this->SplineDegree != 1 && this->SplineDegree != 3 && this->SplineDegree != 5)
-  {
-    vtkErrorMacro("SplineDegree must be 1, 3 or 5, not " << this->SplineDegree << ".");
-    return 0;
-  }
-  if (this->OutputScalarType != VTK_FLOAT && this->OutputScalarType != VTK_DOUBLE)
-  {
-    vtkErrorMacro("OutputScalarType must be VTK_FLOAT or VTK_DOUBLE.");
-    return 0;
-  }
   double spacing[3];
-  input->GetSpacing(spacing);
-  for (int a = 0; a < 3; ++a)
+  if (!CheckInput(this, input, dims, spacing))
   {
-    if (!(spacing[a] > 0) || !std::isfinite(spacing[a]))
-    {
-      vtkErrorMacro("Input spacing must be positive and finite (axis " << a << " has " << spacing[a]
-                                                                      << ").");
-      return 0;
-    }
-  }
-  vtkIdType bad = -1;
-  bool nonFinite = false;
-  double maxAbs = 0;
-  switch (scalars->GetDataType())
-  {
-    vtkTemplateMacro(nonFinite =
-        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad, maxAbs));
-    default:
-      vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
-      return 0;
-  }
-  if (nonFinite)
-  {
-    const double v = scalars->GetComponent(bad, 0);
-    vtkErrorMacro("Input contains " << (std::isnan(v) ? "NaN" : "Inf") << " at point (" << bad % dims[0]
-                                    << ", " << (bad / dims[0]) % dims[1] << ", "
-                                    << bad / (static_cast<vtkIdType>(dims[0]) * dims[1])
-                                    << "); replace non-finite values before building the pyramid.");
-    return 0;
-  }
-  // Coefficients and line integrals are floats: a value times the longest chord through the
-  // volume, with a margin of 1e3 for the prefilter's gain and the sums, must stay below FLT_MAX.
-  const double chord = std::max(1.0, std::sqrt(std::pow(dims[0] * spacing[0], 2) + std::pow(dims[1] * spacing[1], 2) +
-                                       std::pow(dims[2] * spacing[2], 2)));
-  if (maxAbs * chord * 1e3 > static_cast<double>(std::numeric_limits<float>::max()))
-  {
-    vtkErrorMacro("Input values reach " << maxAbs << ": their line integrals (chords up to " << chord
-                                        << " world units) would overflow float; rescale the input to "
-                                        << "|values| below " << std::numeric_limits<float>::max() / (chord * 1e3)
-                                        << ".");
     return 0;
   }
 

@@ -53,7 +53,7 @@
 vtkStandardNewMacro(vtkWaveletSplatVolumeMapper);
 vtkCxxSetObjectMacro(vtkWaveletSplatVolumeMapper, Controller, vtkMultiProcessController);
 
-using wsplat::detail::Collective;
+using wsplat::Collective;
 using wsplat::detail::FrameKey;
 
 vtkWaveletSplatVolumeMapper::vtkWaveletSplatVolumeMapper()

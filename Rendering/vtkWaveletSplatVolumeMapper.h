@@ -100,10 +100,7 @@ struct RenderOptions;
 struct RenderResult;
 struct Screen;
 struct VolumeGeometry;
-namespace detail
-{
 struct Collective;
-}
 }
 class vtkImageData;
 class vtkMultiProcessController;
@@ -506,14 +503,14 @@ private:
   bool UpdatePyramid(vtkVolume* vol, bool inputUpdated = false);
   bool PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool PrepareBlocksInParallel(
-    vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks, const wsplat::detail::Collective& all);
+    vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks, const wsplat::Collective& all);
   vtkCompositeDataSet* UpdateBlocksInParallel();
-  bool PreparePyramid(vtkVolume* vol, const wsplat::detail::Collective& all, bool inputUpdated);
+  bool PreparePyramid(vtkVolume* vol, const wsplat::Collective& all, bool inputUpdated);
   bool SplatFrame(const wsplat::LevelView& view, int level, const wsplat::VolumeGeometry& geom,
-    const wsplat::Screen& screen, const wsplat::RenderOptions& opt, bool empty, const wsplat::detail::Collective& all,
+    const wsplat::Screen& screen, const wsplat::RenderOptions& opt, bool empty, const wsplat::Collective& all,
     wsplat::RenderResult& r);
   void RecordFrame(int level, const wsplat::RenderOptions& opt, const wsplat::RenderResult& r, bool interactive,
-    bool empty, const wsplat::detail::Collective& all);
+    bool empty, const wsplat::Collective& all);
   bool UpdateInput();
   bool UpdateDeliveredInput(vtkAlgorithm* producer, int port);
   bool HasDeliveredWholeExtent() const;

@@ -53,7 +53,7 @@
 #include <sstream>
 #include <vector>
 
-using wsplat::detail::Collective;
+using wsplat::Collective;
 using wsplat::detail::FrameKey;
 
 double* vtkWaveletSplatVolumeMapper::GetBounds()
@@ -449,9 +449,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseBlocksLevel(vtkWaveletSplatVol
   int level = std::min(self->RequestedLevel, finest);
   if (self->FootprintLevel)
   {
-    const glm::dmat3 A0 = wsplat::LatticeMatrix(geom, { { 0, 0, 0 } });
-    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    const int footprint = wsplat::FootprintLevel(geom, screen.Pixel);
     level = std::max(level, std::min(footprint, coarsestInteractive));
   }
   if (interactive && self->InteractiveAdjustLevel && self->InteractiveLevel >= 0)

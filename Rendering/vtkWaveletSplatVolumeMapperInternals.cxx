@@ -16,6 +16,7 @@
 #include "vtkSMPTools.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "wsplatMath.h"
 
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatVTKBridge.h"
@@ -26,7 +27,7 @@
 #include <limits>
 #include <cstring>
 
-using wsplat::detail::Collective;
+using wsplat::Collective;
 
 namespace wsplat
 {
@@ -164,7 +165,7 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
   finest = std::min(all.Max(finest), this->Model.Levels() - 1);
   const std::vector<double> choiceKey = { static_cast<double>(gridDegree), static_cast<double>(finest), budget,
     static_cast<double>(screen.Width), static_cast<double>(screen.Height) };
-  const bool near = glm::dot(screen.Frame.Direction, this->ChoiceDirection) > std::cos(2.0 * 3.14159265358979 / 180) &&
+  const bool near = glm::dot(screen.Frame.Direction, this->ChoiceDirection) > std::cos(2.0 * wsplat::Pi / 180) &&
     std::fabs(screen.Pixel - this->ChoicePixel) <= 0.05 * this->ChoicePixel;
   if (!all.All(choiceKey == this->ChoiceKey && near))
   {
@@ -257,8 +258,7 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
     screen.Center = p + depth * t;
     screen.Perspective = self->GetExactPerspective() != 0;
     screen.Camera = p;
-    screen.Pixel = 2.0 * depth * std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0) /
-      screen.Height;
+    screen.Pixel = wsplat::ConeBeamPixel(depth, cam->GetViewAngle(), screen.Height);
   }
   // A window centre wc (viewport units, [-1, 1]) puts the focal point at wc / 2 of the window left
   // and down of its middle: the middle shows focal point + wc / 2 x the window's world size (what
@@ -498,7 +498,7 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
 }
 
 int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol,
-  const wsplat::detail::Collective& all, int levels, bool empty, const wsplat::VolumeGeometry& geom,
+  const wsplat::Collective& all, int levels, bool empty, const wsplat::VolumeGeometry& geom,
   const wsplat::Screen& screen, bool interactive, double desired, double& chosenStep)
 {
   vtkSplineWaveletPyramid* pyr = this->Pyramid;
@@ -511,9 +511,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
   else if (self->FootprintLevel)
   {
     // The finest level whose voxels the pixels still resolve.
-    const glm::dmat3 A0 = wsplat::LatticeMatrix(geom, { { 0, 0, 0 } });
-    const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-    const int footprint = screen.Pixel > voxel ? static_cast<int>(std::floor(std::log2(screen.Pixel / voxel))) : 0;
+    const int footprint = wsplat::FootprintLevel(geom, screen.Pixel);
     footprintLevel = std::min(levels - 1, footprint);
     level = std::min(levels - 1, std::max(level, footprint));
   }
@@ -591,7 +589,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
   return level;
 }
 
-void vtkWaveletSplatVolumeMapper::Internals::SumOverProcesses(const wsplat::detail::Collective& all, wsplat::RenderResult& r)
+void vtkWaveletSplatVolumeMapper::Internals::SumOverProcesses(const wsplat::Collective& all, wsplat::RenderResult& r)
 {
   // Sum the partial images (and the skip bookkeeping) in double on every process.
   std::vector<double> sum(r.Image.begin(), r.Image.end());
@@ -609,7 +607,7 @@ void vtkWaveletSplatVolumeMapper::Internals::SumOverProcesses(const wsplat::deta
 }
 
 bool vtkWaveletSplatVolumeMapper::Internals::AgreeOnDeliveredSlabs(
-  vtkWaveletSplatVolumeMapper* self, const wsplat::detail::Collective& all, bool got)
+  vtkWaveletSplatVolumeMapper* self, const wsplat::Collective& all, bool got)
 {
   if (all.Min(got ? 1 : 0) == 1)
   {
@@ -638,7 +636,7 @@ bool vtkWaveletSplatVolumeMapper::Internals::AgreeOnDeliveredSlabs(
 }
 
 void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBounds(
-  const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6], double margin)
+  const wsplat::Collective& all, vtkImageData* input, const int whole[6], double margin)
 {
   double local[6] = { 1, -1, 1, -1, 1, -1 };
   double grow = 0;
@@ -655,7 +653,7 @@ void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBounds(
 }
 
 void vtkWaveletSplatVolumeMapper::Internals::AgreeOnBox(
-  const wsplat::detail::Collective& all, const double local[6], double grow)
+  const wsplat::Collective& all, const double local[6], double grow)
 {
   // Min of (x_min, -x_max, ...) over the processes, without and with the growth; a process with
   // an empty box adds +inf.

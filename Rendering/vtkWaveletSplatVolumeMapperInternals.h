@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file vtkWaveletSplatVolumeMapperInternals.h
- * @brief Private state and helpers of vtkWaveletSplatVolumeMapper (not installed): the collective
- * reductions of parallel renders, the frame key, and the Internals of the mapper (caches of the
+ * @brief Private state and helpers of vtkWaveletSplatVolumeMapper (not installed): the frame key, and the Internals of the mapper (caches of the
  * pyramid, line summaries, error model and the last frame; screen, skip, budget and display).
  */
 #ifndef vtkWaveletSplatVolumeMapperInternals_h
@@ -19,6 +18,7 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
+#include "wsplatCollective.h"
 #include "wsplatErrorModel.h"
 #include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
@@ -36,53 +36,6 @@ namespace wsplat
 {
 namespace detail
 {
-// Collective reductions over the processes of a parallel render (identity in serial).
-struct Collective
-{
-  vtkMultiProcessController* C = nullptr;
-  bool Active() const { return this->C && this->C->GetNumberOfProcesses() > 1; }
-  int Min(int v) const
-  {
-    int r = v;
-    if (this->Active())
-      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MIN_OP);
-    return r;
-  }
-  int Max(int v) const
-  {
-    int r = v;
-    if (this->Active())
-      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
-    return r;
-  }
-  double Max(double v) const
-  {
-    double r = v;
-    if (this->Active())
-      this->C->AllReduce(&v, &r, 1, vtkCommunicator::MAX_OP);
-    return r;
-  }
-  void Sum(std::vector<double>& v) const
-  {
-    if (this->Active() && !v.empty())
-    {
-      std::vector<double> r(v.size());
-      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::SUM_OP);
-      v.swap(r);
-    }
-  }
-  void Min(std::vector<double>& v) const
-  {
-    if (this->Active() && !v.empty())
-    {
-      std::vector<double> r(v.size());
-      this->C->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), vtkCommunicator::MIN_OP);
-      v.swap(r);
-    }
-  }
-  /// All processes agree; false everywhere when one of them failed.
-  bool All(bool ok) const { return this->Min(ok ? 1 : 0) != 0; }
-};
 
 /// Everything a frame's float image depends on: data, level, screen, geometry and settings.
 std::vector<double> FrameKey(int level, const wsplat::Screen& screen, const wsplat::RenderOptions& opt, int method,
@@ -112,7 +65,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
    * the level's truncation error and detail ratio; in parallel the whole level's histogram and
    * energies (collective), so that every process skips what one process would.
    */
-  void SetSkip(vtkWaveletSplatVolumeMapper* self, vtkSplineWaveletPyramid* pyr, const wsplat::detail::Collective& all, int level,
+  void SetSkip(vtkWaveletSplatVolumeMapper* self, vtkSplineWaveletPyramid* pyr, const wsplat::Collective& all, int level,
     bool empty, wsplat::LevelView& view, wsplat::RenderOptions& opt, wsplat::RenderOptions::SkipScene& scene);
   /**
    * The cheapest level and grid step within `budget` (wsplatErrorModel.h), never finer than `finest`.
@@ -122,7 +75,7 @@ struct vtkWaveletSplatVolumeMapper::Internals
    */
   wsplat::FrameChoice ChooseWithinBudget(vtkSplineWaveletPyramid* pyr, int levels, const wsplat::VolumeGeometry& geom,
     const wsplat::Screen& screen, int degree, int gridDegree, int finest, double budget,
-    const wsplat::detail::Collective& all, bool empty);
+    const wsplat::Collective& all, bool empty);
   std::vector<unsigned char> RGBA;
   double WholeFrameMax = 0; ///< the automatic window of the last untiled frame (tiles re-use it)
   // Pre-classified copy of the input and what it was made from.
@@ -157,14 +110,14 @@ struct vtkWaveletSplatVolumeMapper::Internals
    * piece support gives the whole image to one process) and the others nothing. False on every
    * process when neither holds (each process that lacks its slab says why).
    */
-  bool AgreeOnDeliveredSlabs(vtkWaveletSplatVolumeMapper* self, const wsplat::detail::Collective& all, bool got);
+  bool AgreeOnDeliveredSlabs(vtkWaveletSplatVolumeMapper* self, const wsplat::Collective& all, bool got);
   /// Collective: Bounds = the whole extent placed by the origin, spacing and direction of the
   /// processes' inputs (`input` nullptr or empty on a process that holds no samples);
   /// ReachBounds grown by `margin` voxels: the splats of a coarse level reach past the samples.
-  void AgreeOnBounds(const wsplat::detail::Collective& all, vtkImageData* input, const int whole[6], double margin);
+  void AgreeOnBounds(const wsplat::Collective& all, vtkImageData* input, const int whole[6], double margin);
   /// Collective: Bounds = the union of the processes' boxes (`local`; an empty one adds nothing),
   /// ReachBounds the same with each box grown by `grow` on every side.
-  void AgreeOnBox(const wsplat::detail::Collective& all, const double local[6], double grow);
+  void AgreeOnBox(const wsplat::Collective& all, const double local[6], double grow);
 
   // The frame PrepareFrame made, shown by the next Render.
   bool FramePending = false;
@@ -209,9 +162,9 @@ struct vtkWaveletSplatVolumeMapper::Internals
 
   /// Parallel renders: the whole volume's energies for level j, summed over the owned slices
   /// (collective; cached per level and pyramid).
-  const std::array<double, 5>& LevelEnergies(vtkSplineWaveletPyramid* pyr, const wsplat::detail::Collective& all, int level);
+  const std::array<double, 5>& LevelEnergies(vtkSplineWaveletPyramid* pyr, const wsplat::Collective& all, int level);
   /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
-  bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::detail::Collective& all,
+  bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::Collective& all,
     wsplat::Screen& screen);
   /// The engine options of the mapper's settings (clipping planes included, no skip threshold).
   wsplat::RenderOptions Options(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, bool interactive)
@@ -237,11 +190,11 @@ struct vtkWaveletSplatVolumeMapper::Internals
    * allocated time, and with an error budget the budget's choice (chosenStep: its h, else -1);
    * the same on every process.
    */
-  int ChooseLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, const wsplat::detail::Collective& all, int levels,
+  int ChooseLevel(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, const wsplat::Collective& all, int levels,
     bool empty, const wsplat::VolumeGeometry& geom, const wsplat::Screen& screen, bool interactive, double desired,
     double& chosenStep);
   /// Parallel renders: the partial images and the skip bookkeeping summed in double everywhere.
-  void SumOverProcesses(const wsplat::detail::Collective& all, wsplat::RenderResult& r);
+  void SumOverProcesses(const wsplat::Collective& all, wsplat::RenderResult& r);
   /// The frame cost model (exponential average of measured, not re-used, frames).
   void UpdateCostModel(const wsplat::RenderResult& r, std::size_t count);
   /// Keep the float image of a prepared frame as LastProjection (every process).

@@ -14,14 +14,15 @@
 #include "vtkSMPTools.h"
 
 #include "vtkWaveletSplatSMP.h"
-#include "wsplatBSpline.h"
 #include "wsplatApproximationError.h"
+#include "wsplatBSpline.h"
+#include "wsplatGridFilters.h"
 #include "wsplatKernelTable.h"
+#include "wsplatMath.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 #include "wsplatSliceGrid.h"
-#include "wsplatGridFilters.h"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -287,14 +288,14 @@ void BM_TurningFrame(benchmark::State& state)
   std::size_t frames = 0;
   for (auto _ : state)
   {
-    angle += 0.5 * 3.14159265358979 / 180;
+    angle += 0.5 * wsplat::Pi / 180;
     const glm::dvec3 d(0.48 * std::cos(angle) + 0.36 * std::sin(angle), -0.36 * std::cos(angle) + 0.48 * std::sin(angle), 0.8);
     const wsplat::ScreenFrame f = wsplat::FrameFromDirectionUp(d, { 0, 1, 0 });
     wsplat::Screen sc = wsplat::SplatRenderer::FitScreen(g, levels[0].Size, f, 512, 512);
     if (camera == 1)
       sc = wsplat::SplatRenderer::ConeBeam(sc, 1.6 * extent.x, 30.0);
     else if (camera == 2)
-      sc = wsplat::SplatRenderer::ConeBeam(sc, radius / std::sin(15 * 3.14159265358979 / 180), 30.0);
+      sc = wsplat::SplatRenderer::ConeBeam(sc, radius / std::sin(15 * wsplat::Pi / 180), 30.0);
     else if (camera == 3)
       sc.Pixel = 2 * radius / sc.Height;
     auto res = r.Render(v, j, g, sc, o);

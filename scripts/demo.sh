@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# README command 1: set up (if needed), build, and run the main job on the built-in phantom.
+# README command 1: set up (if needed), build the wsplat application, and run the main job on the
+# built-in phantom. Installs only what the main job needs (scripts/setup.sh --main).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --main
 build/bin/wsplat demo --output out/demo

@@ -1,11 +1,20 @@
 #!/usr/bin/env bash
 # WaveletSplat: one idempotent set-up on Debian 12.
 # Installs what is missing from Debian's packages, configures (Release, Ninja) and builds.
-# Usage: scripts/setup.sh [--asan]   (--asan also configures and builds build-asan/)
+# Usage: scripts/setup.sh [--main | --asan]
+#   --main  only what the main job (scripts/demo.sh: wsplat demo) needs: the packages of the
+#           library and the wsplat application, and the wsplat target (a tree configured before
+#           keeps its options)
+#   (none)  everything the tests need: the test packages, the whole tree, the ParaView plugin
+#   --asan  as (none), and also configures and builds build-asan/
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PKGS="cmake ninja-build g++ libvtk9-dev python3-vtk9 python3-numpy openmpi-bin libopenmpi-dev libopenvdb-dev libboost-iostreams-dev zlib1g-dev libglm-dev
+MODE="${1:-}"
+MAIN_PKGS="cmake ninja-build g++ libvtk9-dev libglm-dev zlib1g-dev"
+TEST_PKGS="python3-vtk9 python3-numpy openmpi-bin libopenmpi-dev libopenvdb-dev libboost-iostreams-dev
       libgtest-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri"
+PKGS="$MAIN_PKGS"
+[ "$MODE" = "--main" ] || PKGS="$MAIN_PKGS $TEST_PKGS"
 # The packages of a list that are not installed.
 missing_of() {
   local out=""
@@ -22,9 +31,17 @@ if [ -n "$missing" ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
 fi
 JOBS=$(nproc)
-if [ ! -f build/build.ninja ]; then
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+if [ "$MODE" = "--main" ]; then
+  if [ ! -f build/build.ninja ]; then
+    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DWSPLAT_BUILD_TESTING=OFF \
+      -DWSPLAT_BUILD_BENCHMARKS=OFF -DWSPLAT_OPENVDB=OFF -DWSPLAT_WRAP_PYTHON=OFF
+  fi
+  cmake --build build -j "$JOBS" --target wsplat
+  exit 0
 fi
+# The tests' configuration (also over a tree that scripts/demo.sh configured for the main job).
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DWSPLAT_BUILD_TESTING=ON \
+  -DWSPLAT_BUILD_BENCHMARKS=ON -DWSPLAT_OPENVDB=ON -DWSPLAT_WRAP_PYTHON=ON >/dev/null
 cmake --build build -j "$JOBS"
 # The ParaView plugin (ParaView/, against Debian's ParaView 5.11 and its own VTK). Optional: when a
 # step fails the plugin's test reports itself skipped and everything else goes on.
@@ -53,7 +70,7 @@ if [ -d /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11 ]; then
     cmake --build build/paraview -j "$JOBS" || echo "[setup] ParaView plugin: build failed"
   fi
 fi
-if [ "${1:-}" = "--asan" ]; then
+if [ "$MODE" = "--asan" ]; then
   if [ ! -f build-asan/build.ninja ]; then
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DWSPLAT_SANITIZE=ON -DWSPLAT_KERNEL_TESTS_ONLY=ON

@@ -172,15 +172,9 @@ void ParseValueOptions(const CommandLine& c, RenderRequest& q)
     Fail("--i0 must be positive and finite", 2);
   }
 }
-} // namespace
-
-bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
+/// INPUT, --output and --poses; the first output file must be writable before any work.
+void ParseInputOutput(CommandLine& c, RenderRequest& q)
 {
-  CommandLine c = RenderCommandLine();
-  if (!c.Parse(argc, argv, 2))
-  {
-    return false;
-  }
   if (c.Positional().size() != 1)
   {
     Fail("wsplat render: exactly one INPUT is needed (see 'wsplat render --help')", 2);
@@ -206,6 +200,11 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail(first + ": " + unwritable); // before any work
   }
+}
+
+/// The view: --angles or --direction/--up, --size, --pixel, the cone beam's distance and angle.
+void ParseView(CommandLine& c, RenderRequest& q)
+{
   c.Excludes("--angles", { "--direction", "--up" }, "the angles give both");
   try
   {
@@ -250,6 +249,11 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail("--view-angle must be in (0, 170) degrees", 2);
   }
+}
+
+/// How to splat: grid step, degrees, method, kernel, skipping, level and error budget.
+void ParseSplatOptions(CommandLine& c, RenderRequest& q)
+{
   wsplat::RenderOptions& opt = q.Options;
   opt.Step = c.Double("--step", 1);
   q.StepGiven = c.Has("--step");
@@ -291,17 +295,16 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   {
     Fail("--error-budget must be positive", 2);
   }
-  ParseValueOptions(c, q);
-  q.Grid = c.Get("--grid");
-  q.Json = c.Has("--json");
-  q.Reference = c.Has("--reference");
-  q.ModelError = c.Has("--model-error");
-  q.Sparse = c.Has("--sparse");
-  if (q.CameraDistance > 0 && opt.Method != wsplat::SplatMethod::LeastSquares)
+}
+
+/// Options that contradict each other or the input (exit 2 with the reason).
+void CheckContradictions(CommandLine& c, RenderRequest& q)
+{
+  if (q.CameraDistance > 0 && q.Options.Method != wsplat::SplatMethod::LeastSquares)
   {
     Fail("--camera-distance renders with Method 2 (--method lsq) only", 2);
   }
-  if (q.ModelError && opt.Method != wsplat::SplatMethod::LeastSquares)
+  if (q.ModelError && q.Options.Method != wsplat::SplatMethod::LeastSquares)
   {
     Fail("--model-error models Method 2 (--method lsq) only", 2);
   }
@@ -334,6 +337,26 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
       Fail("wsplat render: --hu needs a dense INPUT (an OpenVDB grid's background is 0, not air)", 2);
     }
   }
+}
+} // namespace
+
+bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
+{
+  CommandLine c = RenderCommandLine();
+  if (!c.Parse(argc, argv, 2))
+  {
+    return false;
+  }
+  ParseInputOutput(c, q);
+  ParseView(c, q);
+  ParseSplatOptions(c, q);
+  ParseValueOptions(c, q);
+  q.Grid = c.Get("--grid");
+  q.Json = c.Has("--json");
+  q.Reference = c.Has("--reference");
+  q.ModelError = c.Has("--model-error");
+  q.Sparse = c.Has("--sparse");
+  CheckContradictions(c, q);
   return true;
 }
 
@@ -346,12 +369,6 @@ wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometr
   }
   // The cone beam of the contract: camera at centre - D t, P = 2 D tan(A / 2) / N.
   return q.CameraDistance > 0 ? wsplat::SplatRenderer::ConeBeam(s, q.CameraDistance, q.ViewAngle) : s;
-}
-
-int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel)
-{
-  const double sMin = std::min({ g.Spacing[0], g.Spacing[1], g.Spacing[2] });
-  return std::max(0, static_cast<int>(std::floor(std::log2(pixel / sMin))));
 }
 
 int CoarsestWithin(int levels, double budget, const std::function<double(int)>& predict, bool& met)

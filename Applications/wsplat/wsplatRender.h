@@ -119,8 +119,6 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& re
 /// --level auto's rule where no grid model applies (Method 1): the coarsest of levels
 /// 0..levels-1 whose predicted error meets the budget; level 0 and `met` false when none does.
 int CoarsestWithin(int levels, double budget, const std::function<double(int)>& predict, bool& met);
-/// Screen footprint: the finest level the pixel still resolves, floor(log2(pixel / voxel)).
-int FootprintLevel(const wsplat::VolumeGeometry& g, double pixel);
 
 /// The "geometry" object of the JSON report: projection, centre, axes, pixel; camera for a cone beam.
 Json::Value GeometryJson(const RenderRequest& request, const RenderOutcome& outcome);

@@ -19,8 +19,9 @@
 #include "vtkCommunicator.h"
 #include "vtkMPIController.h"
 #include "vtkNew.h"
-#include "wsplatErrorModel.h"
 #include "wsplatApproximationError.h"
+#include "wsplatCollective.h"
+#include "wsplatErrorModel.h"
 #include "wsplatIO.h"
 #include "wsplatSlabs.h"
 #include "wsplatVTKBridge.h"
@@ -74,13 +75,8 @@ struct MpiSession
   ~MpiSession() { this->MPI->Finalize(); }
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
-  /// v = the reduction of v over all ranks (element by element; every rank calls it).
-  void Reduce(std::vector<double>& v, int op) const
-  {
-    std::vector<double> r(v.size());
-    this->MPI->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), op);
-    v.swap(r);
-  }
+  /// The reductions and agreements over all ranks (wsplatCollective.h, as the mapper's).
+  wsplat::Collective All() const { return wsplat::Collective{ this->MPI }; }
   vtkNew<vtkMPIController> MPI;
   int Rank = 0, K = 1;
 };
@@ -89,18 +85,17 @@ struct MpiSession
 /// its error, the others that one failed), so that no rank is left waiting.
 struct Ranks
 {
-  vtkMPIController* MPI;
+  wsplat::Collective All;
   int Rank, K;
   bool AllOk(bool ok, const std::string& error) const
   {
-    int mine = ok ? 1 : 0, all = 0;
-    this->MPI->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+    const bool all = this->All.All(ok);
     if (!all)
     {
       std::fprintf(stderr, "wsplat: error (rank %d of %d): %s\n", this->Rank, this->K,
         ok ? "another rank failed, see its message" : error.c_str());
     }
-    return all != 0;
+    return all;
   }
 };
 
@@ -331,13 +326,13 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   MpiSession session(argc, argv);
   vtkMPIController* mpi = session.MPI;
   const int rank = session.Rank, K = session.K;
-  const Ranks ranks{ mpi, rank, K };
+  const wsplat::Collective all = session.All();
+  const Ranks ranks{ all, rank, K };
   std::string error;
   auto allOk = [&](bool ok) { return ranks.AllOk(ok, error); };
-  auto sum = [&](std::vector<double>& v, int op) { session.Reduce(v, op); };
-  const wsplat::Reduction sumAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::SUM_OP); };
-  const wsplat::Reduction minAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::MIN_OP); };
-  const wsplat::Reduction maxAll = [&](std::vector<double>& v) { sum(v, vtkCommunicator::MAX_OP); };
+  const wsplat::Reduction sumAll = [&](std::vector<double>& v) { all.Sum(v); };
+  const wsplat::Reduction minAll = [&](std::vector<double>& v) { all.Min(v); };
+  const wsplat::Reduction maxAll = [&](std::vector<double>& v) { all.Max(v); };
 
   RenderOutcome out;
   out.Writer = rank == 0;
@@ -371,16 +366,11 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   std::vector<double> levelEnergies = piece ? wsplat::OwnedLevelEnergies(p.Filter, slab, coarsest)
                                             : std::vector<double>(2 * static_cast<std::size_t>(coarsest + 1), 0.0);
   sumAll(levelEnergies);
-  int levels = 1;
-  {
-    int mine = piece ? p.Filter->GetNumberOfOutputLevels() : 1 << 30;
-    mpi->AllReduce(&mine, &levels, 1, vtkCommunicator::MIN_OP);
-  }
+  const int levels = all.Min(piece ? p.Filter->GetNumberOfOutputLevels() : 1 << 30);
   double modelSeconds = 0;
   if (q.AutoLevel)
   {
-    int mine = piece ? FootprintLevel(global, out.Screen.Pixel) : 0, footprint = 0;
-    mpi->AllReduce(&mine, &footprint, 1, vtkCommunicator::MAX_OP);
+    const int footprint = all.Max(piece ? wsplat::FootprintLevel(global, out.Screen.Pixel) : 0);
     const int usable = std::min(levels, coarsest + 1);
     if (opt.Method == wsplat::SplatMethod::LeastSquares)
     {
@@ -440,8 +430,8 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   const double reduceSeconds = summed.Seconds;
   double mine[7] = { loadSeconds, p.Seconds, r.TablesSeconds, r.SplatSeconds, r.FiltersSeconds,
     static_cast<double>(r.Splats), static_cast<double>(slab.OwnedEnd - slab.OwnedBegin) };
-  std::vector<double> all(7 * static_cast<std::size_t>(K), 0.0);
-  mpi->Gather(mine, all.data(), 7, 0);
+  std::vector<double> perRank(7 * static_cast<std::size_t>(K), 0.0);
+  mpi->Gather(mine, perRank.data(), 7, 0);
   if (!out.Writer)
   {
     return out;
@@ -463,7 +453,7 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   out.Truncation = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
   out.Levels = levels;
   double maxPyramid = 0;
-  out.Extra["per_rank"] = PerRankReport(all, K, maxPyramid);
+  out.Extra["per_rank"] = PerRankReport(perRank, K, maxPyramid);
   out.Extra["ranks"] = K;
   out.Times["load"] = JsonNumber(loadSeconds);
   out.Times["pyramid"] = JsonNumber(maxPyramid);
@@ -482,13 +472,13 @@ RenderOutcome RenderSparseDistributed(int& argc, char**& argv, const RenderReque
   MpiSession session(argc, argv);
   vtkMPIController* mpi = session.MPI;
   const int rank = session.Rank, K = session.K;
-  auto reduce = [&](std::vector<double>& v, int op) { session.Reduce(v, op); };
+  const wsplat::Collective all = session.All();
   RankShare share;
   share.Rank = rank;
   share.Ranks = K;
-  share.Sum = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::SUM_OP); };
-  share.Min = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::MIN_OP); };
-  share.Max = [&](std::vector<double>& v) { reduce(v, vtkCommunicator::MAX_OP); };
+  share.Sum = [&](std::vector<double>& v) { all.Sum(v); };
+  share.Min = [&](std::vector<double>& v) { all.Min(v); };
+  share.Max = [&](std::vector<double>& v) { all.Max(v); };
   const auto tStart = Clock::now();
   // Every rank reads the blocks and builds 1/K of the level-0 bricks, or all bricks of levels 0 .. J
   // and splats 1/K of level J's (a failing rank ends the launch).

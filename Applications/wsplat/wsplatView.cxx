@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // wsplat view (the mapper in an interactive window) and wsplat figure2 (eq. (10) as a plot).
 #include "wsplatCommands.h"
+#include "wsplatMath.h"
 
 #include "vtkAxis.h"
 #include "vtkCamera.h"
@@ -235,7 +236,7 @@ int CmdFigure2(int argc, char** argv)
     double best = 1e300, worst = -1;
     for (int k = 0; k < 36; ++k)
     {
-      const double g = k * 3.14159265358979323846 / 36;
+      const double g = k * wsplat::Pi / 36;
       double m0 = 0, m2 = 0;
       for (int i = 0; i < 400; ++i)
       {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The pyramid's 1D operators on the object's domain: two-scale filters, the restricted Gram and
 // REDUCE of one axis, lattices and domain shares (the 3D pyramid is in wsplatPyramid.cxx).
+#include "wsplatMath.h"
 #include "wsplatPyramid.h"
 
 #include "wsplatBSpline.h"
@@ -85,20 +86,8 @@ double ProductIntegral(int n, double c1, double s1, double c2, double s2, double
   }
   br[nb++] = hi;
   std::sort(br + 1, br + nb - 1);
-  static const double gx[6][6] = { { 0 }, { -0.57735026918962576451, 0.57735026918962576451 },
-    { -0.77459666924148337704, 0, 0.77459666924148337704 },
-    { -0.86113631159405257522, -0.33998104358485626480, 0.33998104358485626480, 0.86113631159405257522 },
-    { -0.90617984593866399280, -0.53846931010568309104, 0, 0.53846931010568309104, 0.90617984593866399280 },
-    { -0.93246951420315202781, -0.66120938646626451366, -0.23861918608319690863, 0.23861918608319690863,
-      0.66120938646626451366, 0.93246951420315202781 } };
-  static const double gw[6][6] = { { 2 }, { 1, 1 },
-    { 0.55555555555555555556, 0.88888888888888888889, 0.55555555555555555556 },
-    { 0.34785484513745385737, 0.65214515486254614263, 0.65214515486254614263, 0.34785484513745385737 },
-    { 0.23692688505618908751, 0.47862867049936646804, 0.56888888888888888889, 0.47862867049936646804,
-      0.23692688505618908751 },
-    { 0.17132449237917034504, 0.36076157304813860757, 0.46791393457269104739, 0.46791393457269104739,
-      0.36076157304813860757, 0.17132449237917034504 } };
   const int g = std::min(5, n); // n + 1 nodes (n <= 5)
+  const GaussRule& rule = GaussRuleOf(g + 1);
   double sum = 0.0;
   for (int b = 0; b + 1 < nb; ++b)
   {
@@ -108,8 +97,8 @@ double ProductIntegral(int n, double c1, double s1, double c2, double s2, double
     double piece = 0.0;
     for (int k = 0; k <= g; ++k)
     {
-      const double x = c + h * gx[g][k];
-      piece += gw[g][k] * bspline::Value(n, (x - c1) / s1) * bspline::Value(n, (x - c2) / s2);
+      const double x = c + h * rule.X[k];
+      piece += rule.W[k] * bspline::Value(n, (x - c1) / s1) * bspline::Value(n, (x - c2) / s2);
     }
     sum += h * piece;
   }

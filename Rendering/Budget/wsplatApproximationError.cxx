@@ -3,6 +3,7 @@
 
 #include "wsplatBSpline.h"
 #include "wsplatLineKernels.h"
+#include "wsplatMath.h"
 #include "wsplatSplat.h"
 
 #include <algorithm>
@@ -15,7 +16,6 @@ namespace error
 {
 namespace
 {
-constexpr double Pi = 3.14159265358979323846;
 
 // 16-point Gauss-Legendre on [-1, 1] (positive half; symmetric).
 const double GX[8] = { 0.09501250983763744, 0.28160355077925891, 0.45801677765722739,

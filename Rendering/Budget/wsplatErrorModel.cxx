@@ -732,4 +732,10 @@ FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int ng, i
 {
   return Choose(model, screen, ng, minLevel, maxLevel, budget, { step }, pf);
 }
+int FootprintLevel(const VolumeGeometry& g, double pixel)
+{
+  const glm::dmat3 A0 = LatticeMatrix(g, { { 0, 0, 0 } });
+  const double voxel = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  return pixel > voxel ? static_cast<int>(std::floor(std::log2(pixel / voxel))) : 0;
+}
 } // namespace wsplat

@@ -290,5 +290,13 @@ FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridD
 /// The same with the grid step fixed to `step` (levels only).
 FrameChoice ChooseFrame(const ErrorModel& model, const Screen& screen, int gridDegree, int minLevel, int maxLevel,
   double budget, double step, const ParallelFor& pf = ParallelFor());
+
+/**
+ * The footprint level of a screen without an error budget: the coarsest level whose voxels its
+ * pixels still resolve, floor(log2(pixel / voxel)) with voxel the shortest lattice step of level 0
+ * in world units (the columns of LatticeMatrix), and 0 where the pixels are not larger. The mapper
+ * (FootprintLevel) and `wsplat render --level auto` under mpirun (Method 1) call it.
+ */
+int FootprintLevel(const VolumeGeometry& g, double pixel);
 } // namespace wsplat
 #endif

@@ -8,6 +8,7 @@
 #define wsplatErrorModelSpectra_h
 
 #include "wsplatLevelView.h"
+#include "wsplatMath.h"
 #include "wsplatViewGeometry.h"
 
 #include <glm/glm.hpp>
@@ -24,7 +25,6 @@ namespace wsplat
 {
 namespace budget
 {
-constexpr double Pi = 3.14159265358979323846;
 
 /// In-place radix-2 FFT (size a power of two).
 void FFT(std::vector<std::complex<double>>& x);

@@ -4,6 +4,7 @@
 #include "wsplatBricks.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatMath.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,11 +18,6 @@ namespace wsplat
 {
 namespace
 {
-long long FloorDiv(long long a, long long b)
-{
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
 /// Values on Z^3 in tiles of B^3 (x fastest) at tile coordinates Keys; 0 outside the tiles.
 /// Stored in float, as the dense pyramid stores its passes; each line is computed in double.
 struct TileField

@@ -2,6 +2,7 @@
 #include "wsplatBricks.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatMath.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,15 +11,6 @@
 
 namespace wsplat
 {
-namespace
-{
-long long FloorDiv(long long a, long long b)
-{
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
-} // namespace
-
 int GhostFor(int degree, double tolerance)
 {
   const std::vector<double> poles = bspline::Poles(degree);

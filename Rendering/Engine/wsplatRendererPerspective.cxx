@@ -16,7 +16,7 @@ Screen SplatRenderer::ConeBeam(Screen screen, double distance, double viewAngleD
 {
   screen.Perspective = true;
   screen.Camera = screen.Center - distance * screen.Frame.Direction;
-  screen.Pixel = 2.0 * distance * std::tan(0.5 * viewAngleDegrees * 3.14159265358979323846 / 180.0) / screen.Height;
+  screen.Pixel = ConeBeamPixel(distance, viewAngleDegrees, screen.Height);
   return screen;
 }
 

@@ -91,12 +91,11 @@ Grid2D UpsampleByTwo(const Grid2D& g, int degree, const ParallelFor& pf)
 void SplineToScreen(const Grid2D& g, int n, double u0, double v0, double pixel, int width, int height,
   float* out, const ParallelFor& pf)
 {
-  const int taps = n + 1;
   // Per-pixel first node and weights along each axis.
-  std::vector<int> fu, fv;
-  std::vector<double> wu, wv;
-  detail::ScreenAxisWeights(width, u0, pixel, g.OriginU, g.Step, g.Nu, n, fu, wu);
-  detail::ScreenAxisWeights(height, v0, pixel, g.OriginV, g.Step, g.Nv, n, fv, wv);
+  const detail::ScreenWeights weights = detail::ScreenWeightsOf(g, n, u0, v0, pixel, width, height);
+  const int taps = weights.Taps;
+  const std::vector<int>&fu = weights.FirstU, &fv = weights.FirstV;
+  const std::vector<double>&wu = weights.WeightU, &wv = weights.WeightV;
   // Along u for the grid rows that some pixel row needs.
   std::vector<double> tmp(static_cast<std::size_t>(g.Nv) * width, 0.0);
   RunParallel(pf, static_cast<std::size_t>(g.Nv), [&](std::size_t b, std::size_t e) {

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 namespace wsplat
 {
@@ -13,6 +15,26 @@ using detail::SplineWeights;
 
 namespace
 {
+/// f(std::integral_constant<int, n>()) for a grid degree n of 0, 1, 3 or 5; `who` names the caller
+/// in the error for any other n.
+template <class F>
+void WithGridDegree(int n, const char* who, F&& f)
+{
+  switch (n)
+  {
+    case 0:
+      return f(std::integral_constant<int, 0>());
+    case 1:
+      return f(std::integral_constant<int, 1>());
+    case 3:
+      return f(std::integral_constant<int, 3>());
+    case 5:
+      return f(std::integral_constant<int, 5>());
+    default:
+      throw std::invalid_argument(std::string(who) + ": grid degree 0, 1, 3 or 5");
+  }
+}
+
 /// Scale the end nodes of every line of a grid (both axes; lines of one node have no ends).
 void ScaleEnds(Grid2D& g, double f)
 {
@@ -131,11 +153,10 @@ void ApplyPolesAdjoint(Grid2D& g, const std::vector<double>& poles, const Parall
 void SplineToScreenAdjoint(const double* image, int n, double u0, double v0, double pixel, int width, int height,
   Grid2D& g)
 {
-  const int taps = n + 1;
-  std::vector<int> fu, fv;
-  std::vector<double> wu, wv;
-  detail::ScreenAxisWeights(width, u0, pixel, g.OriginU, g.Step, g.Nu, n, fu, wu);
-  detail::ScreenAxisWeights(height, v0, pixel, g.OriginV, g.Step, g.Nv, n, fv, wv);
+  const detail::ScreenWeights weights = detail::ScreenWeightsOf(g, n, u0, v0, pixel, width, height);
+  const int taps = weights.Taps;
+  const std::vector<int>&fu = weights.FirstU, &fv = weights.FirstV;
+  const std::vector<double>&wu = weights.WeightU, &wv = weights.WeightV;
   // The forward in reverse: along v (pixel rows -> grid rows), then along u.
   std::vector<double> tmp(static_cast<std::size_t>(g.Nv) * width, 0.0);
   for (int j = 0; j < height; ++j)
@@ -171,36 +192,14 @@ void SplineToScreenAdjoint(const double* image, int n, double u0, double v0, dou
 void SplineToScreenAffineAdjoint(const double* image, int n, const double z00[2], const double dzdi[2],
   const double dzdj[2], int width, int height, Grid2D& g)
 {
-  switch (n)
-  {
-    case 0:
-      return AffineAdjoint<0>(image, z00, dzdi, dzdj, width, height, g);
-    case 1:
-      return AffineAdjoint<1>(image, z00, dzdi, dzdj, width, height, g);
-    case 3:
-      return AffineAdjoint<3>(image, z00, dzdi, dzdj, width, height, g);
-    case 5:
-      return AffineAdjoint<5>(image, z00, dzdi, dzdj, width, height, g);
-    default:
-      throw std::invalid_argument("SplineToScreenAffineAdjoint: grid degree 0, 1, 3 or 5");
-  }
+  WithGridDegree(n, "SplineToScreenAffineAdjoint",
+    [&](auto degree) { AffineAdjoint<decltype(degree)::value>(image, z00, dzdi, dzdj, width, height, g); });
 }
 
 void SplineToScreenProjectiveAdjoint(const double* image, int n, const double num[2][3], const double den[3],
   const double ray[3][3], int width, int height, Grid2D& g)
 {
-  switch (n)
-  {
-    case 0:
-      return ProjectiveAdjoint<0>(image, num, den, ray, width, height, g);
-    case 1:
-      return ProjectiveAdjoint<1>(image, num, den, ray, width, height, g);
-    case 3:
-      return ProjectiveAdjoint<3>(image, num, den, ray, width, height, g);
-    case 5:
-      return ProjectiveAdjoint<5>(image, num, den, ray, width, height, g);
-    default:
-      throw std::invalid_argument("SplineToScreenProjectiveAdjoint: grid degree 0, 1, 3 or 5");
-  }
+  WithGridDegree(n, "SplineToScreenProjectiveAdjoint",
+    [&](auto degree) { ProjectiveAdjoint<decltype(degree)::value>(image, num, den, ray, width, height, g); });
 }
 } // namespace wsplat

@@ -2,6 +2,7 @@
 #include "wsplatKernelTable.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatMath.h"
 
 #include <algorithm>
 #include <chrono>
@@ -182,12 +183,7 @@ double KernelTable::Direct(double du, double dv) const
     return this->Splat->Evaluate(du, dv);
   }
   // Product Gauss on sub-cells of the grid B-spline's knot cells.
-  static const double gx[6] = { -0.93246951420315202781, -0.66120938646626451366,
-    -0.23861918608319690863, 0.23861918608319690863, 0.66120938646626451366,
-    0.93246951420315202781 };
-  static const double gw[6] = { 0.17132449237917034504, 0.36076157304813860757,
-    0.46791393457269104739, 0.46791393457269104739, 0.36076157304813860757,
-    0.17132449237917034504 };
+  const GaussRule& rule = GaussRuleOf(6);
   const int n = this->GridDeg;
   const double half = 0.5 * (n + 1);
   const int sub = 8;
@@ -200,11 +196,11 @@ double KernelTable::Direct(double du, double dv) const
       const double x0 = -half + static_cast<double>(cx) / sub, x1 = x0 + 1.0 / sub;
       for (int a = 0; a < 6; ++a)
       {
-        const double ty = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * gx[a];
+        const double ty = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * rule.X[a];
         for (int b = 0; b < 6; ++b)
         {
-          const double tx = 0.5 * (x0 + x1) + 0.5 * (x1 - x0) * gx[b];
-          sum += gw[a] * gw[b] * bspline::Value(n, tx) * bspline::Value(n, ty) *
+          const double tx = 0.5 * (x0 + x1) + 0.5 * (x1 - x0) * rule.X[b];
+          sum += rule.W[a] * rule.W[b] * bspline::Value(n, tx) * bspline::Value(n, ty) *
             this->Splat->Evaluate(du + tx * this->H, dv + ty * this->H);
         }
       }

@@ -2,6 +2,7 @@
 #include "wsplatLineKernels.h"
 
 #include "wsplatBSpline.h"
+#include "wsplatMath.h"
 #include "wsplatSplat.h"
 
 #include <algorithm>
@@ -15,7 +16,6 @@ namespace wsplat
 {
 namespace
 {
-constexpr double Pi = 3.14159265358979323846;
 constexpr int MaxGaussNodes = 64;
 
 GaussLegendreRule BuildRule(int n)

@@ -28,6 +28,8 @@
 #ifndef wsplatLineKernels_h
 #define wsplatLineKernels_h
 
+#include "wsplatMath.h"
+
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
@@ -143,12 +145,11 @@ UniformPiecewisePolynomial UniformPiecewisePolynomial::Fit(double begin, double 
     throw std::invalid_argument("UniformPiecewisePolynomial: degree above 63");
   }
   std::vector<double> values(degree + 1);
-  const double pi = 3.14159265358979323846;
   for (int i = 0; i < pieces; ++i)
   {
     for (int k = 0; k <= degree; ++k)
     {
-      const double s = degree == 0 ? 0.0 : std::cos(pi * k / degree);
+      const double s = degree == 0 ? 0.0 : std::cos(Pi * k / degree);
       values[k] = f(begin + (i + 0.5 * (s + 1.0)) / density);
     }
     double c[64];

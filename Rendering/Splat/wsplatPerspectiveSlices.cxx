@@ -5,6 +5,7 @@
 
 #include "wsplatBSpline.h"
 #include "wsplatLineKernels.h"
+#include "wsplatMath.h"
 #include "wsplatSliceCorrelate.h"
 #include "wsplatSliceGrid.h"
 
@@ -185,7 +186,7 @@ GramPreconditioner GramPreconditioner::For(int n)
   // for n = 3), so the grid needs no wider margin. The roots r, 1/r of q1 z^2 + q0 z + q1 are real
   // (q0 > 2 |q1|): 1 / Q is a symmetric IIR of one pole r in (0, 1).
   GramPreconditioner g;
-  const double inverse = std::pow(bspline::SampledKernelFourier(2 * n + 1, 3.14159265358979323846), -0.75);
+  const double inverse = std::pow(bspline::SampledKernelFourier(2 * n + 1, Pi), -0.75);
   g.Q0 = 0.5 * (1.0 + inverse);
   g.Q1 = 0.25 * (1.0 - inverse);
   const double b = g.Q0 / g.Q1; // z^2 + b z + 1 = 0

@@ -16,18 +16,13 @@ namespace wsplat
 {
 namespace
 {
-/// One resampled slice as a zero-padded float image: element (i0, i1) is resampled node Node + i.
-struct SliceImage
+/// One resampled slice as a zero-padded float image: element (i0, i1) is resampled node Node + i;
+/// the image holds b / Scale.
+struct SliceImage : PaddedImage
 {
-  std::vector<float> Data;
-  int N0 = 0, N1 = 0;
-  std::ptrdiff_t Stride = 0;
   std::array<long long, 2> Node{ { 0, 0 } };
-  long long Slice = 0;              // global slice index
-  std::vector<int> RowFirst, RowLast; // nonzero columns of each row (First > Last: none)
-  double Scale = 1.0;               // a power of two: the image holds b / Scale
-  double Weight2 = 1.0;             // mu^2
-  bool Empty = true;
+  long long Slice = 0;  // global slice index
+  double Weight2 = 1.0; // mu^2
 };
 
 using Unit = SliceUnit;
@@ -86,14 +81,44 @@ void ResampleEight(const double* a8, int iFirst, int iLast, const int* offset, c
   }
 }
 
+/// Tallies of one gathered row.
+struct RowTally
+{
+  std::size_t Splats = 0;
+  double Total = 0, SkippedMass = 0, Signed = 0, Max = 0;
+  int First = 1 << 30, Last = -1; // kept elements
+};
+
+/// The in-plane box of one slice that a unit visits, its size, and the inputs along each axis whose
+/// resampled splat can reach the window ([Reach0, Reach1], local).
+struct GatherBox
+{
+  long long Lo[2], Hi[2];
+  int W[2];
+  long long Reach0[2], Reach1[2];
+};
+
+/// The gathered rows of a slice: which rows hold a kept coefficient, the union of their columns,
+/// the largest kept |c|.
+struct GatheredRows
+{
+  std::vector<char> Used;
+  int First = 0, Last = -1;
+  double Largest = 0.0;
+};
+
+/// Stage 2 of PerspectiveSplatter::Fill: the gathered rows resampled along Y into Scratch::Along;
+/// the output rows that some input reaches.
+std::vector<char> ResampleAlongY(const LineResample& TY, const GatheredRows& rows, int wX, Scratch& s);
+
 class PerspectiveSplatter
 {
 public:
   PerspectiveSplatter(const std::vector<LevelBlock>& blocks, const PerspectiveSliceStencils& st,
     const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skip, const ClipSet& clip)
     : Blocks(blocks)
-    , St(st)
-    , G(st.GetGrid())
+    , Stencils(st)
+    , Grid(st.GetGrid())
     , Lo(lo)
     , Count(count)
     , Skip(skip)
@@ -110,9 +135,18 @@ public:
 private:
   /// The inputs along one axis whose resampled splat can reach the window: [first, last] (local).
   void Reach(const LineResample& T, int a, long long& first, long long& last) const;
+  /// Stage 1 of Fill: every row of the box gathered into Scratch::Gathered (shares, clipping, skip).
+  GatheredRows GatherRows(const Unit& u, const GatherBox& box, Scratch& s, SplatTally& t) const;
+  /// One row of GatherRows where lines or clipping need a look at every coefficient.
+  RowTally GatherRowElementwise(const Unit& u, const GatherBox& box, int j, std::ptrdiff_t base, std::ptrdiff_t step,
+    double rowShare, const double* share, int a, int b, long long idx[3], double* row, SplatTally& t) const;
+  /// Stage 3 of Fill: along X, eight rows at a time, into the slice's float image.
+  void ResampleAlongX(const LineResample& TX, const LineResample& TY, const GatheredRows& rows,
+    const std::vector<char>& reached, int wX, double mu, Scratch& s, SliceImage& img) const;
+
   const std::vector<LevelBlock>& Blocks;
-  const PerspectiveSliceStencils& St;
-  const PerspectiveSliceGrid& G;
+  const PerspectiveSliceStencils& Stencils;
+  const PerspectiveSliceGrid& Grid;
   std::array<long long, 2> Lo;
   std::array<int, 2> Count;
   double Skip;
@@ -123,7 +157,7 @@ private:
 void PerspectiveSplatter::Reach(const LineResample& T, int a, long long& first, long long& last) const
 {
   // Input k reaches the nodes [First + Offset_k + D0, First + Offset_k + Width - 1 + D0 + W - 1].
-  const long long d0 = this->St.First(a), w = this->St.Width(a);
+  const long long d0 = this->Stencils.First(a), w = this->Stencils.Width(a);
   const long long n = static_cast<long long>(T.Offset.size());
   first = 0;
   while (first < n && T.First + T.Offset[first] + T.Width - 1 + d0 + w - 1 < this->Lo[a])
@@ -132,14 +166,6 @@ void PerspectiveSplatter::Reach(const LineResample& T, int a, long long& first, 
   while (last >= first && T.First + T.Offset[last] + d0 > this->Lo[a] + this->Count[a] - 1)
     --last;
 }
-
-/// Tallies of one gathered row.
-struct RowTally
-{
-  std::size_t Splats = 0;
-  double Total = 0, SkippedMass = 0, Signed = 0, Max = 0;
-  int First = 1 << 30, Last = -1; // kept elements
-};
 
 typedef double Double8 __attribute__((vector_size(64)));
 typedef float Float8 __attribute__((vector_size(32)));
@@ -280,65 +306,80 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
 {
   const LevelBlock& blk = this->Blocks[u.Block];
   const LevelView& v = blk.View;
-  // Grid axis 0 (X) runs along the gathered rows (the lattice's contiguous axis where it can),
-  // grid axis 1 (Y) across them.
-  const int S = this->G.SliceAxis, X = this->G.Axes[0], Y = this->G.Axes[1];
-  const std::size_t n0 = v.Size[0], n1 = v.Size[1];
-  const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
-  const long long K = blk.Offset[S] + u.Slice;
+  const long long K = blk.Offset[this->Grid.SliceAxis] + u.Slice;
   img.Slice = K;
   img.Empty = true;
-  const double mu = this->G.Magnification(static_cast<double>(K));
+  const double mu = this->Grid.Magnification(static_cast<double>(K));
   img.Weight2 = mu * mu;
   // The in-plane box visited (the kept box's, when restricted).
-  long long lo[2], hi[2];
+  GatherBox box;
   const bool restricted = blk.Restricted && this->Clip.Empty();
   for (int a = 0; a < 2; ++a)
   {
-    const int axis = this->G.Axes[a];
-    lo[a] = 0;
-    hi[a] = static_cast<long long>(v.Size[axis]) - 1;
+    const int axis = this->Grid.Axes[a];
+    box.Lo[a] = 0;
+    box.Hi[a] = static_cast<long long>(v.Size[axis]) - 1;
     if (restricted)
     {
-      lo[a] = std::max(lo[a], blk.KeptLo[axis]);
-      hi[a] = std::min(hi[a], blk.KeptHi[axis]);
+      box.Lo[a] = std::max(box.Lo[a], blk.KeptLo[axis]);
+      box.Hi[a] = std::min(box.Hi[a], blk.KeptHi[axis]);
     }
   }
-  if (lo[0] > hi[0] || lo[1] > hi[1])
+  if (box.Lo[0] > box.Hi[0] || box.Lo[1] > box.Hi[1])
   {
     return;
   }
   // The resampling of both axes: input k of axis a at grid coordinate Position - phase.
-  const glm::dvec2 phase = this->G.Phase(K);
+  const glm::dvec2 phase = this->Grid.Phase(K);
   LineResample* T[2] = { &s.TU, &s.TV };
-  long long reach0[2], reach1[2];
   for (int a = 0; a < 2; ++a)
   {
     glm::dvec2 uv(0.0);
-    uv[a] = static_cast<double>(blk.Offset[this->G.Axes[a]] + lo[a]);
-    const double y0 = this->G.Position(uv, static_cast<double>(K))[a] - phase[a];
-    T[a]->Build(this->St.Gram(K, a), mu / this->G.Steps[a], y0, static_cast<int>(hi[a] - lo[a] + 1), &this->St.Preconditioner());
-    this->Reach(*T[a], a, reach0[a], reach1[a]);
+    uv[a] = static_cast<double>(blk.Offset[this->Grid.Axes[a]] + box.Lo[a]);
+    const double y0 = this->Grid.Position(uv, static_cast<double>(K))[a] - phase[a];
+    T[a]->Build(this->Stencils.Gram(K, a), mu / this->Grid.Steps[a], y0, static_cast<int>(box.Hi[a] - box.Lo[a] + 1),
+      &this->Stencils.Preconditioner());
+    this->Reach(*T[a], a, box.Reach0[a], box.Reach1[a]);
   }
-  const LineResample& TX = *T[0];
-  const LineResample& TY = *T[1];
-  const int wX = static_cast<int>(hi[0] - lo[0] + 1), wY = static_cast<int>(hi[1] - lo[1] + 1);
-  const int outX = TX.Outputs, outY = TY.Outputs;
+  box.W[0] = static_cast<int>(box.Hi[0] - box.Lo[0] + 1);
+  box.W[1] = static_cast<int>(box.Hi[1] - box.Lo[1] + 1);
   // 1. Gather every row j (shares, clipping, skip), its nonzero range.
+  const GatheredRows rows = this->GatherRows(u, box, s, t);
+  if (rows.Last < rows.First || !(rows.Largest > 0) || !std::isfinite(rows.Largest))
+  {
+    return;
+  }
+  // 2. Along Y, then 3. along X into the float image.
+  const std::vector<char> reached = ResampleAlongY(s.TV, rows, box.W[0], s);
+  this->ResampleAlongX(s.TU, s.TV, rows, reached, box.W[0], mu, s, img);
+}
+
+GatheredRows PerspectiveSplatter::GatherRows(
+  const Unit& u, const GatherBox& box, Scratch& s, SplatTally& t) const
+{
+  const LevelBlock& blk = this->Blocks[u.Block];
+  const LevelView& v = blk.View;
+  // Grid axis 0 (X) runs along the gathered rows (the lattice's contiguous axis where it can),
+  // grid axis 1 (Y) across them.
+  const int S = this->Grid.SliceAxis, X = this->Grid.Axes[0], Y = this->Grid.Axes[1];
+  const std::size_t n0 = v.Size[0], n1 = v.Size[1];
+  const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
+  const int wX = box.W[0], wY = box.W[1];
   s.Gathered.resize(static_cast<std::size_t>(wY) * wX);
-  std::vector<char> rowUsed(static_cast<std::size_t>(wY), 0);
-  int iFirst = wX, iLast = -1;
-  double largest = 0.0;
+  GatheredRows out;
+  out.Used.assign(static_cast<std::size_t>(wY), 0);
+  out.First = wX;
   const double shareS = v.Fraction[S] ? v.Fraction[S][u.Slice] : 1.0;
   const bool rowsAreLines = X == 0;
   const bool plain = this->Clip.Empty() && !(v.Lines && !rowsAreLines);
-  const int ia = static_cast<int>(std::max(0LL, reach0[0])), ib = static_cast<int>(std::min<long long>(wX, reach1[0] + 1));
+  const int ia = static_cast<int>(std::max(0LL, box.Reach0[0]));
+  const int ib = static_cast<int>(std::min<long long>(wX, box.Reach1[0] + 1));
   for (int j = 0; j < wY; ++j)
   {
     long long idx[3];
     idx[S] = u.Slice;
-    idx[Y] = lo[1] + j;
-    idx[X] = lo[0];
+    idx[Y] = box.Lo[1] + j;
+    idx[X] = box.Lo[0];
     if (rowsAreLines && v.Lines)
     {
       const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
@@ -352,61 +393,15 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
       }
     }
     const double rowShare = (v.Fraction[Y] ? v.Fraction[Y][idx[Y]] : 1.0) * shareS;
-    const double* share = v.Fraction[X] ? v.Fraction[X] + lo[0] : nullptr;
+    const double* share = v.Fraction[X] ? v.Fraction[X] + box.Lo[0] : nullptr;
     const std::ptrdiff_t base = idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2];
-    const bool rowReached = j >= reach0[1] && j <= reach1[1];
+    const bool rowReached = j >= box.Reach0[1] && j <= box.Reach1[1];
     double* row = s.Gathered.data() + static_cast<std::size_t>(j) * wX;
-    RowTally rt;
-    if (plain)
-    {
-      rt = v.Float ? GatherRow(v.Float + base, stride[X], wX, rowReached ? ia : 0, rowReached ? ib : 0, this->Skip, rowShare, share, row)
-                   : GatherRow(v.Double + base, stride[X], wX, rowReached ? ia : 0, rowReached ? ib : 0, this->Skip, rowShare, share, row);
-    }
-    else
-    {
-      for (int i = 0; i < wX; ++i)
-      {
-        idx[X] = lo[0] + i;
-        row[i] = 0.0;
-        if (v.Lines && !rowsAreLines)
-        {
-          const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
-          if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
-          {
-            // A skipped line tallies its mass once: at its first element in this box.
-            ++t.Skipped;
-            if ((S == 0 && u.Slice == 0) || (Y == 0 && j == 0))
-            {
-              t.SkippedMass += v.Lines->SumAbs[line];
-              t.TotalMass += v.Lines->SumAbs[line];
-            }
-            continue;
-          }
-        }
-        double c = v.At(base + i * stride[X]) * rowShare * (share ? share[i] : 1.0);
-        if (!this->Clip.Empty() && c != 0.0)
-        {
-          c *= this->Clip.KeptFraction(idx, blk.Offset);
-        }
-        const double mag = std::fabs(c);
-        rt.Total += mag;
-        if (mag <= this->Skip)
-        {
-          rt.SkippedMass += mag;
-          continue;
-        }
-        if (!rowReached || i < ia || i >= ib)
-        {
-          continue;
-        }
-        row[i] = c;
-        rt.Signed += c;
-        rt.Max = std::max(rt.Max, mag);
-        rt.First = std::min(rt.First, i);
-        rt.Last = i;
-        ++rt.Splats;
-      }
-    }
+    const int a = rowReached ? ia : 0, b = rowReached ? ib : 0;
+    const RowTally rt = !plain
+      ? this->GatherRowElementwise(u, box, j, base, stride[X], rowShare, share, a, b, idx, row, t)
+      : (v.Float ? GatherRow(v.Float + base, stride[X], wX, a, b, this->Skip, rowShare, share, row)
+                 : GatherRow(v.Double + base, stride[X], wX, a, b, this->Skip, rowShare, share, row));
     t.TotalMass += rt.Total;
     t.SkippedMass += rt.SkippedMass;
     t.SplattedSum += rt.Signed;
@@ -414,17 +409,75 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
     t.Skipped += static_cast<std::size_t>(wX) - rt.Splats;
     if (rt.Last < rt.First)
       continue;
-    rowUsed[j] = 1;
-    iFirst = std::min(iFirst, rt.First);
-    iLast = std::max(iLast, rt.Last);
-    largest = std::max(largest, rt.Max);
+    out.Used[j] = 1;
+    out.First = std::min(out.First, rt.First);
+    out.Last = std::max(out.Last, rt.Last);
+    out.Largest = std::max(out.Largest, rt.Max);
   }
-  if (iLast < iFirst || !(largest > 0) || !std::isfinite(largest))
+  return out;
+}
+
+RowTally PerspectiveSplatter::GatherRowElementwise(const Unit& u, const GatherBox& box, int j, std::ptrdiff_t base,
+  std::ptrdiff_t step, double rowShare, const double* share, int a, int b, long long idx[3], double* row,
+  SplatTally& t) const
+{
+  const LevelBlock& blk = this->Blocks[u.Block];
+  const LevelView& v = blk.View;
+  const int S = this->Grid.SliceAxis, X = this->Grid.Axes[0], Y = this->Grid.Axes[1];
+  const bool rowsAreLines = X == 0;
+  const long long n1 = static_cast<long long>(v.Size[1]);
+  RowTally rt;
+  for (int i = 0; i < box.W[0]; ++i)
   {
-    return;
+    idx[X] = box.Lo[0] + i;
+    row[i] = 0.0;
+    if (v.Lines && !rowsAreLines)
+    {
+      const long long line = idx[1] + n1 * idx[2];
+      if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
+      {
+        // A skipped line tallies its mass once: at its first element in this box.
+        ++t.Skipped;
+        if ((S == 0 && u.Slice == 0) || (Y == 0 && j == 0))
+        {
+          t.SkippedMass += v.Lines->SumAbs[line];
+          t.TotalMass += v.Lines->SumAbs[line];
+        }
+        continue;
+      }
+    }
+    double c = v.At(base + i * step) * rowShare * (share ? share[i] : 1.0);
+    if (!this->Clip.Empty() && c != 0.0)
+    {
+      c *= this->Clip.KeptFraction(idx, blk.Offset);
+    }
+    const double mag = std::fabs(c);
+    rt.Total += mag;
+    if (mag <= this->Skip)
+    {
+      rt.SkippedMass += mag;
+      continue;
+    }
+    if (i < a || i >= b)
+    {
+      continue;
+    }
+    row[i] = c;
+    rt.Signed += c;
+    rt.Max = std::max(rt.Max, mag);
+    rt.First = std::min(rt.First, i);
+    rt.Last = i;
+    ++rt.Splats;
   }
-  // 2. Along Y, output row by output row (inputs j with Offset_j <= m < Offset_j + Width), the
-  // sums in registers: A(m, i) = sum_j TY(j, m) G(j, i); rows no input reaches are marked.
+  return rt;
+}
+
+std::vector<char> ResampleAlongY(const LineResample& TY, const GatheredRows& rows, int wX, Scratch& s)
+{
+  // Output row by output row (inputs j with Offset_j <= m < Offset_j + Width), the sums in
+  // registers: A(m, i) = sum_j TY(j, m) G(j, i); rows no input reaches are marked.
+  const int outY = TY.Outputs;
+  const int wY = static_cast<int>(rows.Used.size());
   s.Along.resize(static_cast<std::size_t>(outY) * wX);
   std::vector<char> reached(static_cast<std::size_t>(outY), 0);
   const double* inputs[64];
@@ -438,7 +491,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
     for (int j = ja; j < wY && TY.Offset[j] <= m && n < 64; ++j)
     {
       const double w = TY.Weights[static_cast<std::size_t>(j) * TY.Width + (m - TY.Offset[j])];
-      if (!rowUsed[j] || w == 0.0)
+      if (!rows.Used[j] || w == 0.0)
         continue;
       inputs[n] = s.Gathered.data() + static_cast<std::size_t>(j) * wX;
       weights[n++] = w;
@@ -446,11 +499,19 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
     if (n == 0)
       continue;
     // Rows are zero outside their own ranges: the union of the columns.
-    CombineRows(inputs, weights, n, iFirst, iLast, s.Along.data() + static_cast<std::size_t>(m) * wX);
+    CombineRows(inputs, weights, n, rows.First, rows.Last, s.Along.data() + static_cast<std::size_t>(m) * wX);
     reached[m] = 1;
   }
-  // 3. Along X, eight rows at a time side by side, straight into the float image: b / 2^e with 2^e
-  // from a bound of |b| (the weights are positive and sum to rho per axis).
+  return reached;
+}
+
+void PerspectiveSplatter::ResampleAlongX(const LineResample& TX, const LineResample& TY, const GatheredRows& rows,
+  const std::vector<char>& reached, int wX, double mu, Scratch& s, SliceImage& img) const
+{
+  // Eight rows at a time side by side, straight into the float image: b / 2^e with 2^e from a
+  // bound of |b| (the weights are positive and sum to rho per axis).
+  const int outX = TX.Outputs, outY = TY.Outputs;
+  const int iFirst = rows.First, iLast = rows.Last;
   const int mFirst = TX.Offset[iFirst], mLast = TX.Offset[iLast] + TX.Width - 1;
   img.N0 = outX;
   img.N1 = outY;
@@ -460,9 +521,10 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
   img.RowFirst.assign(static_cast<std::size_t>(outY), outX);
   img.RowLast.assign(static_cast<std::size_t>(outY), -1);
   // |T'| sums to at most rho (|q0| + 2 |q1|) per axis (the cross-Gram is positive).
-  const GramPreconditioner& q = this->St.Preconditioner();
+  const GramPreconditioner& q = this->Stencils.Preconditioner();
   const double spread = std::fabs(q.Q0) + 2 * std::fabs(q.Q1);
-  const double bound = largest * (mu / this->G.Steps[0]) * (mu / this->G.Steps[1]) * spread * spread * (1.0 + 1e-9);
+  const double bound =
+    rows.Largest * (mu / this->Grid.Steps[0]) * (mu / this->Grid.Steps[1]) * spread * spread * (1.0 + 1e-9);
   img.Scale = std::ldexp(1.0, std::ilogb(bound));
   const double inverse = 1.0 / img.Scale;
   float* d = img.Data.data();
@@ -472,23 +534,23 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
   s.EightOut.resize(8 * static_cast<std::size_t>(outX));
   for (int m0 = 0; m0 < outY; m0 += 8)
   {
-    const int rows = std::min(8, outY - m0);
+    const int count = std::min(8, outY - m0);
     bool any = false;
-    for (int r = 0; r < rows; ++r)
+    for (int r = 0; r < count; ++r)
       any = any || reached[m0 + r];
     if (any)
     {
       for (int r = 0; r < 8; ++r)
       {
         const double* src = s.Along.data() + static_cast<std::size_t>(m0 + r) * wX;
-        const bool use = r < rows && reached[m0 + r];
+        const bool use = r < count && reached[m0 + r];
         for (int i = iFirst; i <= iLast; ++i)
           s.Eight[8 * static_cast<std::size_t>(i) + r] = use ? src[i] : 0.0;
       }
       ResampleEight(s.Eight.data(), iFirst, iLast, TX.Offset.data(), TX.Weights.data(), TX.Width, mFirst, mLast,
         s.EightOut.data());
     }
-    for (int r = 0; r < rows; ++r)
+    for (int r = 0; r < count; ++r)
     {
       const int m = m0 + r;
       float* row = d + (this->Pad[1] + m) * img.Stride;
@@ -515,11 +577,11 @@ void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, 
   for (const SliceImage* ip : images)
   {
     const SliceImage& img = *ip;
-    const int sw = this->St.Width(img.Slice, 0), sh = this->St.Width(img.Slice, 1);
+    const int sw = this->Stencils.Width(img.Slice, 0), sh = this->Stencils.Width(img.Slice, 1);
     // Output node of image element 0 with stencil offset 0 (window coordinates).
-    const long long outX0 = img.Node[0] + this->St.First(img.Slice, 0) - this->Lo[0];
-    const long long outY0 = img.Node[1] + this->St.First(img.Slice, 1) - this->Lo[1];
-    const float* stencil = this->St.Stencil(img.Slice);
+    const long long outX0 = img.Node[0] + this->Stencils.First(img.Slice, 0) - this->Lo[0];
+    const long long outY0 = img.Node[1] + this->Stencils.First(img.Slice, 1) - this->Lo[1];
+    const float* stencil = this->Stencils.Stencil(img.Slice);
     const long long ya = std::max<long long>(y0 - outY0, 0);
     const long long yb = std::min<long long>(y1 - outY0, img.N1 + sh - 1);
     const long long xLo = std::max<long long>(0, -outX0);

@@ -5,13 +5,16 @@
  *
  * VolumeGeometry places the level-0 lattice in the world, Screen is one view (parallel, or a cone
  * beam from Screen::Camera), and LatticeMatrix is the lattice-to-world matrix A of a level: the
- * A of the splat chi(A^{-1} x) that every stage (splat, error model, engine) shares.
+ * A of the splat chi(A^{-1} x) that every stage (splat, error model, engine) shares. ConeBeamPixel
+ * is the pixel of a cone beam of N pixels across a full view angle A from distance D:
+ * 2 D tan(A / 2) / N (SplatRenderer::ConeBeam, the mapper's perspective camera).
  *
  * Thread safety: plain value types and functions.
  */
 #ifndef wsplatScreen_h
 #define wsplatScreen_h
 
+#include "wsplatMath.h"
 #include "wsplatViewGeometry.h"
 
 #include <glm/glm.hpp>
@@ -59,6 +62,12 @@ inline glm::dmat3 LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3
     S[a][a] = g.Spacing[a] * std::ldexp(1.0, log2Step[a]);
   }
   return g.Direction * S;
+}
+
+/// The focal-plane pixel of a cone beam: 2 D tan(A / 2) / N, A in degrees.
+inline double ConeBeamPixel(double distance, double viewAngleDegrees, int pixels)
+{
+  return 2.0 * distance * std::tan(0.5 * viewAngleDegrees * Pi / 180.0) / pixels;
 }
 } // namespace wsplat
 

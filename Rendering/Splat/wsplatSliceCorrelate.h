@@ -11,6 +11,7 @@
 #define wsplatSliceCorrelate_h
 
 #include <cstddef>
+#include <vector>
 #if defined(__SSE__) || defined(__x86_64__)
 #include <xmmintrin.h>
 #endif
@@ -36,6 +37,18 @@ struct DenormalsOff
 };
 
 constexpr int Lanes = 32; // output nodes per accumulator block (the image rows carry this much slack)
+
+/// A zero-padded float image of one slice's splat inputs (rows of Stride floats: the pad, N0
+/// elements, the pad and Lanes of slack), with each row's nonzero columns (First > Last: none).
+struct PaddedImage
+{
+  std::vector<float> Data;
+  int N0 = 0, N1 = 0;
+  std::ptrdiff_t Stride = 0;
+  std::vector<int> RowFirst, RowLast;
+  double Scale = 1.0; // a power of two: the image holds its values / Scale
+  bool Empty = true;
+};
 
 /**
  * out[x] += scale sum_{b < sh} sum_{a < sw} s[b sw + a] img[x - a - b stride] for x in [xa, xb): the

@@ -2,6 +2,7 @@
 #include "wsplatSliceGrid.h"
 
 #include "wsplatLineKernels.h"
+#include "wsplatMath.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,18 +12,6 @@
 
 namespace wsplat
 {
-namespace
-{
-long long FloorDiv(long long a, long long b)
-{
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-long long Mod(long long a, long long b)
-{
-  return a - b * FloorDiv(a, b);
-}
-} // namespace
-
 bool SnapStep(double target, RationalStep& step)
 {
   if (!(target >= (1.0 / 16) / 1.1) || !(target <= 4.0 * 1.1))
@@ -276,7 +265,7 @@ float SliceStencils::At(std::size_t key, int d0, int d1) const
     return 0.0f;
   }
   const int M0 = this->Grid.Steps[0].M, M1 = this->Grid.Steps[1].M;
-  const int r0 = static_cast<int>(Mod(d0, M0)), r1 = static_cast<int>(Mod(d1, M1));
+  const int r0 = static_cast<int>(FloorMod(d0, M0)), r1 = static_cast<int>(FloorMod(d1, M1));
   const int b0 = static_cast<int>(FloorDiv(d0 - r0, M0)) - this->B0[0][r0];
   const int b1 = static_cast<int>(FloorDiv(d1 - r1, M1)) - this->B0[1][r1];
   return this->SubStencil(key, r0, r1)[b1 * this->BN[0][r0] + b0];

@@ -1,41 +1,24 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsplatSliceSplat.h"
 
+#include "wsplatMath.h"
+#include "wsplatSliceCorrelate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include "wsplatSliceCorrelate.h"
-
 namespace wsplat
 {
 namespace
 {
-long long FloorDiv(long long a, long long b)
+/// One slice class as a zero-padded float image: element (i0, i1) = class index Alpha + i; the
+/// image holds c / Scale (|c / Scale| < 2).
+struct ClassImage : PaddedImage
 {
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-long long CeilDiv(long long a, long long b)
-{
-  return -FloorDiv(-a, b);
-}
-long long Mod(long long a, long long b)
-{
-  return a - b * FloorDiv(a, b);
-}
-
-/// One slice class as a zero-padded float image: element (i0, i1) = class index Alpha + i.
-struct ClassImage
-{
-  std::vector<float> Data;
-  int N0 = 0, N1 = 0;
-  std::ptrdiff_t Stride = 0;
   long long Alpha0 = 0, Alpha1 = 0;
   std::size_t Key = 0;
-  std::vector<int> RowFirst, RowLast; // nonzero columns of each row (First > Last: none)
-  double Scale = 1.0;                 // a power of two: the image holds c / Scale (|c / Scale| < 2)
-  bool Empty = true;
 };
 
 /// Tallies of one image row.
@@ -105,8 +88,8 @@ public:
   SliceSplatter(const std::vector<LevelBlock>& blocks, const SliceStencils& st, const std::array<long long, 2>& lo,
     const std::array<int, 2>& count, double skip, const ClipSet& clip)
     : Blocks(blocks)
-    , St(st)
-    , G(st.GetGrid())
+    , Stencils(st)
+    , Grid(st.GetGrid())
     , Lo(lo)
     , Count(count)
     , Skip(skip)
@@ -115,8 +98,8 @@ public:
     for (int a = 0; a < 2; ++a)
     {
       this->Pad[a] = std::max(0, st.MaxBetaCount(a) - 1);
-      this->M[a] = this->G.Steps[a].M;
-      this->P[a] = this->G.Steps[a].P;
+      this->NodesPerPeriod[a] = this->Grid.Steps[a].M;
+      this->Phases[a] = this->Grid.Steps[a].P;
     }
   }
 
@@ -129,252 +112,321 @@ public:
   /// Run the jobs of one plane on rows [y0, y1).
   void RunBand(const std::vector<Job>& jobs, int y0, int y1, double* plane, int planeW) const;
 
-  int PlaneW(int r0) const { return static_cast<int>((this->Count[0] - r0 + this->M[0] - 1) / this->M[0]); }
-  int PlaneH(int r1) const { return static_cast<int>((this->Count[1] - r1 + this->M[1] - 1) / this->M[1]); }
+  int PlaneW(int r0) const { return static_cast<int>((this->Count[0] - r0 + this->NodesPerPeriod[0] - 1) / this->NodesPerPeriod[0]); }
+  int PlaneH(int r1) const { return static_cast<int>((this->Count[1] - r1 + this->NodesPerPeriod[1] - 1) / this->NodesPerPeriod[1]); }
 
 private:
+  /// What filling needs of one unit: its block, the slice grid's axes, the strides, the slice's scale.
+  struct SliceContext
+  {
+    const SliceUnit& Unit;
+    const LevelBlock& Block;
+    const LevelView& View;
+    int S = 2, U = 0, V = 1; // slice axis, the grid's axes
+    std::ptrdiff_t Stride[3] = { 0, 0, 0 };
+    bool RowsAreLines = false; // U = x: image rows are the level's x lines
+    double Scale = 1.0, Inverse = 1.0;
+    bool Elementwise = false;  // lines or clipping: every coefficient looked at
+    std::size_t LineCount = 0; // elements of an x line that the unit visits
+  };
+  /// Class indices of one class image: of the block's coefficients (A) and of those whose stencil
+  /// reaches the window (C).
+  struct ClassRange
+  {
+    long long AFirst[2], ALast[2], CFirst[2], CLast[2];
+    bool Inside = false;
+  };
+  SliceContext Context(const Unit& u) const;
+  ClassRange PlaceImage(const SliceContext& c, int s0, int s1, ClassImage& img) const;
+  void FillImage(const SliceContext& c, int s0, int s1, const ClassRange& r, ClassImage& img, SplatTally& t) const;
+  void TallyOutsideWindow(const SliceContext& c, int s0, const ClassRange& r, long long in0, long long in1,
+    std::ptrdiff_t first, long long idx[3], SplatTally& t) const;
+  RowTally FillRowElementwise(const SliceContext& c, int s0, long long in0, int n, std::ptrdiff_t src,
+    std::ptrdiff_t step, double rowShare, const double* share, long long idx[3], float* dst) const;
+  bool LineSkipped(const SliceContext& c, const long long idx[3]) const;
+
   const std::vector<LevelBlock>& Blocks;
-  const SliceStencils& St;
-  const SliceGrid& G;
+  const SliceStencils& Stencils;
+  const SliceGrid& Grid;
   std::array<long long, 2> Lo;
   std::array<int, 2> Count;
   double Skip;
   const ClipSet& Clip;
-  int Pad[2], M[2], P[2];
+  int Pad[2];
+  int NodesPerPeriod[2]; ///< grid nodes per period of the class pattern: the M of the step P / M
+  int Phases[2];         ///< lattice steps per period: the P of the step P / M, the number of classes
 };
 
 void SliceSplatter::Fill(const Unit& u, ClassImage* images, SplatTally& t) const
 {
-  const LevelBlock& blk = this->Blocks[u.Block];
-  const LevelView& v = blk.View;
-  const int S = this->G.SliceAxis, U = this->G.Axes[0], V = this->G.Axes[1];
+  const SliceContext c = this->Context(u);
+  for (int s1 = 0; s1 < this->Phases[1]; ++s1)
+  {
+    for (int s0 = 0; s0 < this->Phases[0]; ++s0)
+    {
+      ClassImage& img = images[s1 * this->Phases[0] + s0];
+      const ClassRange range = this->PlaceImage(c, s0, s1, img);
+      this->FillImage(c, s0, s1, range, img, t);
+    }
+  }
+}
+
+SliceSplatter::SliceContext SliceSplatter::Context(const Unit& u) const
+{
+  SliceContext c{ u, this->Blocks[u.Block], this->Blocks[u.Block].View };
+  const LevelBlock& blk = c.Block;
+  const LevelView& v = c.View;
+  c.S = this->Grid.SliceAxis;
+  c.U = this->Grid.Axes[0];
+  c.V = this->Grid.Axes[1];
   const std::size_t n0 = v.Size[0], n1 = v.Size[1];
-  const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
-  const long long K = blk.Offset[S] + u.Slice;
+  c.Stride[0] = 1;
+  c.Stride[1] = static_cast<std::ptrdiff_t>(n0);
+  c.Stride[2] = static_cast<std::ptrdiff_t>(n0 * n1);
   // The x lines of the slice are rows of the images when U = x: they are skipped by their summary.
-  const bool rowsAreLines = U == 0;
+  c.RowsAreLines = c.U == 0;
   // Double data: the images hold c / 2^e with |c / 2^e| < 2 (e of the slice's largest |c|), so
   // that float neither overflows nor underflows for any double. Float data are copied as they are
   // (rescaled afterwards only if extreme); tiny products are flushed (DenormalsOff).
-  double scale = 1.0;
+  c.Scale = 1.0;
   if (!v.Float)
   {
     double m[4] = { 0, 0, 0, 0 };
-    const std::ptrdiff_t base = u.Slice * stride[S];
-    for (std::size_t j = 0; j < v.Size[V]; ++j)
+    const std::ptrdiff_t base = u.Slice * c.Stride[c.S];
+    for (std::size_t j = 0; j < v.Size[c.V]; ++j)
     {
-      const double* p = v.Double + base + j * stride[V];
-      for (std::size_t i = 0; i < v.Size[U]; ++i)
+      const double* p = v.Double + base + j * c.Stride[c.V];
+      for (std::size_t i = 0; i < v.Size[c.U]; ++i)
       {
-        m[i & 3] = std::max(m[i & 3], std::fabs(p[i * stride[U]]));
+        m[i & 3] = std::max(m[i & 3], std::fabs(p[i * c.Stride[c.U]]));
       }
     }
     const double cmax = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
-    scale = cmax > 0 && std::isfinite(cmax) ? std::ldexp(1.0, std::ilogb(cmax)) : 1.0;
+    c.Scale = cmax > 0 && std::isfinite(cmax) ? std::ldexp(1.0, std::ilogb(cmax)) : 1.0;
   }
-  const double inverse = 1.0 / scale;
+  c.Inverse = 1.0 / c.Scale;
   // Lines or clipping need a look at every coefficient; otherwise a plain strided copy.
-  const bool elementwise = (!rowsAreLines && v.Lines) || !this->Clip.Empty();
+  c.Elementwise = (!c.RowsAreLines && v.Lines) || !this->Clip.Empty();
   // Elements of one x line that this unit visits (the kept box's, when restricted).
-  const std::size_t lineCount = blk.Restricted && this->Clip.Empty()
+  c.LineCount = blk.Restricted && this->Clip.Empty()
     ? static_cast<std::size_t>(std::max(0LL, std::min<long long>(blk.KeptHi[0], n0 - 1) - std::max(0LL, blk.KeptLo[0]) + 1))
     : n0;
-  for (int s1 = 0; s1 < this->P[1]; ++s1)
+  return c;
+}
+
+SliceSplatter::ClassRange SliceSplatter::PlaceImage(const SliceContext& c, int s0, int s1, ClassImage& img) const
+{
+  const LevelBlock& blk = c.Block;
+  const LevelView& v = c.View;
+  const int sig[2] = { s0, s1 };
+  img.Key = this->Stencils.Key(blk.Offset[c.S] + c.Unit.Slice, s0, s1);
+  img.Scale = c.Scale;
+  const std::array<long long, 2>& I = this->Stencils.Base(img.Key);
+  ClassRange r;
+  for (int a = 0; a < 2; ++a)
   {
-    for (int s0 = 0; s0 < this->P[0]; ++s0)
+    const long long off = blk.Offset[this->Grid.Axes[a]], n = static_cast<long long>(v.Size[this->Grid.Axes[a]]);
+    r.AFirst[a] = CeilDiv(off - sig[a], this->Phases[a]);
+    r.ALast[a] = FloorDiv(off + n - 1 - sig[a], this->Phases[a]);
+    if (blk.Restricted && this->Clip.Empty())
     {
-      ClassImage& img = images[s1 * this->P[0] + s0];
-      const int sig[2] = { s0, s1 };
-      img.Key = this->St.Key(K, s0, s1);
-      img.Scale = scale;
-      const std::array<long long, 2>& I = this->St.Base(img.Key);
-      long long aFirst[2], aLast[2], cFirst[2], cLast[2];
-      for (int a = 0; a < 2; ++a)
+      // Outside the kept box every coefficient is below the threshold: not read.
+      const int axis = this->Grid.Axes[a];
+      r.AFirst[a] = std::max(r.AFirst[a], CeilDiv(off + blk.KeptLo[axis] - sig[a], this->Phases[a]));
+      r.ALast[a] = std::min(r.ALast[a], FloorDiv(off + blk.KeptHi[axis] - sig[a], this->Phases[a]));
+    }
+    // Class elements whose stencil reaches the window.
+    const long long d0 = this->Stencils.First(a), w = this->Stencils.Width(a);
+    r.CFirst[a] = std::max(r.AFirst[a], CeilDiv(this->Lo[a] - I[a] - d0 - w + 1, this->NodesPerPeriod[a]));
+    r.CLast[a] = std::min(r.ALast[a], FloorDiv(this->Lo[a] + this->Count[a] - 1 - I[a] - d0, this->NodesPerPeriod[a]));
+  }
+  r.Inside = r.CFirst[0] <= r.CLast[0] && r.CFirst[1] <= r.CLast[1];
+  img.Empty = true;
+  img.N0 = r.Inside ? static_cast<int>(r.CLast[0] - r.CFirst[0] + 1) : 0;
+  img.N1 = r.Inside ? static_cast<int>(r.CLast[1] - r.CFirst[1] + 1) : 0;
+  img.Alpha0 = r.CFirst[0];
+  img.Alpha1 = r.CFirst[1];
+  img.Stride = img.N0 + 2 * this->Pad[0] + Lanes;
+  if (r.Inside)
+  {
+    // Every element is written below (zero where skipped); only the padding is cleared here.
+    img.Data.resize(static_cast<std::size_t>(img.Stride) * (img.N1 + 2 * this->Pad[1]));
+    float* d = img.Data.data();
+    std::fill(d, d + this->Pad[1] * img.Stride, 0.0f);
+    std::fill(d + (this->Pad[1] + img.N1) * img.Stride, d + img.Data.size(), 0.0f);
+    for (int row = 0; row < img.N1; ++row)
+    {
+      float* p = d + (this->Pad[1] + row) * img.Stride;
+      std::fill(p, p + this->Pad[0], 0.0f);
+      std::fill(p + this->Pad[0] + img.N0, p + img.Stride, 0.0f);
+    }
+    img.RowFirst.assign(img.N1, img.N0);
+    img.RowLast.assign(img.N1, -1);
+  }
+  return r;
+}
+
+bool SliceSplatter::LineSkipped(const SliceContext& c, const long long idx[3]) const
+{
+  const long long line = idx[1] + static_cast<long long>(c.View.Size[1]) * idx[2];
+  return static_cast<double>(c.View.Lines->MaxAbs[line]) <= this->Skip;
+}
+
+void SliceSplatter::FillImage(
+  const SliceContext& c, int s0, int s1, const ClassRange& r, ClassImage& img, SplatTally& t) const
+{
+  const LevelBlock& blk = c.Block;
+  const LevelView& v = c.View;
+  const int S = c.S, U = c.U, V = c.V;
+  const std::ptrdiff_t step = this->Phases[0] * c.Stride[U];
+  float imageMax = 0.0f;
+  for (long long a1 = r.AFirst[1]; a1 <= r.ALast[1]; ++a1)
+  {
+    long long idx[3];
+    idx[S] = c.Unit.Slice;
+    idx[V] = this->Phases[1] * a1 + s1 - blk.Offset[V];
+    idx[U] = this->Phases[0] * r.AFirst[0] + s0 - blk.Offset[U];
+    const bool rowInside = r.Inside && a1 >= r.CFirst[1] && a1 <= r.CLast[1];
+    if (c.RowsAreLines && v.Lines && this->LineSkipped(c, idx))
+    {
+      // The whole x line is below the threshold: not read; the class of its first element tallies it.
+      if (rowInside)
       {
-        const long long off = blk.Offset[this->G.Axes[a]], n = static_cast<long long>(v.Size[this->G.Axes[a]]);
-        aFirst[a] = CeilDiv(off - sig[a], this->P[a]);
-        aLast[a] = FloorDiv(off + n - 1 - sig[a], this->P[a]);
-        if (blk.Restricted && this->Clip.Empty())
-        {
-          // Outside the kept box every coefficient is below the threshold: not read.
-          const int axis = this->G.Axes[a];
-          aFirst[a] = std::max(aFirst[a], CeilDiv(off + blk.KeptLo[axis] - sig[a], this->P[a]));
-          aLast[a] = std::min(aLast[a], FloorDiv(off + blk.KeptHi[axis] - sig[a], this->P[a]));
-        }
-        // Class elements whose stencil reaches the window.
-        const long long d0 = this->St.First(a), w = this->St.Width(a);
-        cFirst[a] = std::max(aFirst[a], CeilDiv(this->Lo[a] - I[a] - d0 - w + 1, this->M[a]));
-        cLast[a] = std::min(aLast[a], FloorDiv(this->Lo[a] + this->Count[a] - 1 - I[a] - d0, this->M[a]));
+        float* row = img.Data.data() + (a1 - r.CFirst[1] + this->Pad[1]) * img.Stride + this->Pad[0];
+        std::fill(row, row + img.N0, 0.0f);
       }
-      const bool inside = cFirst[0] <= cLast[0] && cFirst[1] <= cLast[1];
-      img.Empty = true;
-      img.N0 = inside ? static_cast<int>(cLast[0] - cFirst[0] + 1) : 0;
-      img.N1 = inside ? static_cast<int>(cLast[1] - cFirst[1] + 1) : 0;
-      img.Alpha0 = cFirst[0];
-      img.Alpha1 = cFirst[1];
-      img.Stride = img.N0 + 2 * this->Pad[0] + Lanes;
-      if (inside)
+      if (s0 == FloorMod(blk.Offset[U], this->Phases[0]))
       {
-        // Every element is written below (zero where skipped); only the padding is cleared here.
-        img.Data.resize(static_cast<std::size_t>(img.Stride) * (img.N1 + 2 * this->Pad[1]));
-        float* d = img.Data.data();
-        std::fill(d, d + this->Pad[1] * img.Stride, 0.0f);
-        std::fill(d + (this->Pad[1] + img.N1) * img.Stride, d + img.Data.size(), 0.0f);
-        for (int r = 0; r < img.N1; ++r)
-        {
-          float* row = d + (this->Pad[1] + r) * img.Stride;
-          std::fill(row, row + this->Pad[0], 0.0f);
-          std::fill(row + this->Pad[0] + img.N0, row + img.Stride, 0.0f);
-        }
-        img.RowFirst.assign(img.N1, img.N0);
-        img.RowLast.assign(img.N1, -1);
+        const long long line = idx[1] + static_cast<long long>(v.Size[1]) * idx[2];
+        t.Skipped += c.LineCount;
+        t.SkippedMass += v.Lines->SumAbs[line];
+        t.TotalMass += v.Lines->SumAbs[line];
       }
-      const std::ptrdiff_t step = this->P[0] * stride[U];
-      float imageMax = 0.0f;
-      for (long long a1 = aFirst[1]; a1 <= aLast[1]; ++a1)
+      continue;
+    }
+    const std::ptrdiff_t first = idx[0] * c.Stride[0] + idx[1] * c.Stride[1] + idx[2] * c.Stride[2];
+    const long long in0 = rowInside ? r.CFirst[0] : r.ALast[0] + 1, in1 = rowInside ? r.CLast[0] : r.ALast[0];
+    this->TallyOutsideWindow(c, s0, r, in0, in1, first, idx, t);
+    if (!rowInside)
+    {
+      continue;
+    }
+    float* row = img.Data.data() + (a1 - r.CFirst[1] + this->Pad[1]) * img.Stride + this->Pad[0];
+    float* dst = row + (in0 - r.CFirst[0]);
+    const int n = static_cast<int>(in1 - in0 + 1);
+    const std::ptrdiff_t src = first + (in0 - r.AFirst[0]) * step;
+    // Shares of the domain (coarse levels): one factor for the row, one per element.
+    const double rowShare = (v.Fraction[V] ? v.Fraction[V][idx[V]] : 1.0) * (v.Fraction[S] ? v.Fraction[S][c.Unit.Slice] : 1.0);
+    const double* share = v.Fraction[U] ? v.Fraction[U] + (this->Phases[0] * in0 + s0 - blk.Offset[U]) : nullptr;
+    const RowTally rt = !c.Elementwise
+      ? (v.Float ? CopyRow(v.Float + src, step, n, this->Skip, 1.0f, share, this->Phases[0], rowShare, dst)
+                 : CopyRow(v.Double + src, step, n, this->Skip, c.Inverse, share, this->Phases[0], rowShare, dst))
+      : this->FillRowElementwise(c, s0, in0, n, src, step, rowShare, share, idx, dst);
+    int nzFirst = img.N0, nzLast = -1;
+    if (rt.Last >= rt.First)
+    {
+      nzFirst = static_cast<int>(in0 - r.CFirst[0]) + rt.First;
+      nzLast = static_cast<int>(in0 - r.CFirst[0]) + rt.Last;
+    }
+    imageMax = std::max(imageMax, rt.Max);
+    t.Splats += rt.Splats;
+    t.SplattedSum += rt.Signed;
+    t.Skipped += rt.Skipped;
+    t.TotalMass += rt.Total;
+    t.SkippedMass += rt.SkippedMass;
+    img.RowFirst[a1 - r.CFirst[1]] = nzFirst;
+    img.RowLast[a1 - r.CFirst[1]] = nzLast;
+    img.Empty = img.Empty && nzLast < nzFirst;
+  }
+  // Float data far from 1: rescale by a power of two (exact) so that products stay normal.
+  if (!img.Empty && (imageMax > 0x1p60f || imageMax < 0x1p-60f))
+  {
+    const int e = std::ilogb(imageMax);
+    const float f = std::ldexp(1.0f, -e);
+    for (float& x : img.Data)
+    {
+      x *= f;
+    }
+    img.Scale *= std::ldexp(1.0, e);
+  }
+}
+
+void SliceSplatter::TallyOutsideWindow(const SliceContext& c, int s0, const ClassRange& r, long long in0, long long in1,
+  std::ptrdiff_t first, long long idx[3], SplatTally& t) const
+{
+  // Outside the window's reach: counted in the mass, not splatted.
+  const LevelView& v = c.View;
+  const std::ptrdiff_t step = this->Phases[0] * c.Stride[c.U];
+  for (long long a0 = r.AFirst[0]; a0 <= r.ALast[0]; ++a0)
+  {
+    if (a0 == in0)
+    {
+      a0 = in1;
+      continue;
+    }
+    if (!c.RowsAreLines && v.Lines)
+    {
+      idx[c.U] = this->Phases[0] * a0 + s0 - c.Block.Offset[c.U];
+      if (this->LineSkipped(c, idx))
       {
-        long long idx[3];
-        idx[S] = u.Slice;
-        idx[V] = this->P[1] * a1 + s1 - blk.Offset[V];
-        idx[U] = this->P[0] * aFirst[0] + s0 - blk.Offset[U];
-        const bool rowInside = inside && a1 >= cFirst[1] && a1 <= cLast[1];
-        if (rowsAreLines && v.Lines)
+        ++t.Skipped;
+        if (c.Unit.Slice == 0)
         {
-          const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
-          if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
-          {
-            // The whole x line is below the threshold: not read; the class of its first element tallies it.
-            if (rowInside)
-            {
-              float* r = img.Data.data() + (a1 - cFirst[1] + this->Pad[1]) * img.Stride + this->Pad[0];
-              std::fill(r, r + img.N0, 0.0f);
-            }
-            if (s0 == Mod(blk.Offset[U], this->P[0]))
-            {
-              t.Skipped += lineCount;
-              t.SkippedMass += v.Lines->SumAbs[line];
-              t.TotalMass += v.Lines->SumAbs[line];
-            }
-            continue;
-          }
+          const long long line = idx[1] + static_cast<long long>(v.Size[1]) * idx[2];
+          t.SkippedMass += v.Lines->SumAbs[line];
+          t.TotalMass += v.Lines->SumAbs[line];
         }
-        const std::ptrdiff_t first = idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2];
-        float* row = rowInside ? img.Data.data() + (a1 - cFirst[1] + this->Pad[1]) * img.Stride + this->Pad[0] : nullptr;
-        const long long in0 = rowInside ? cFirst[0] : aLast[0] + 1, in1 = rowInside ? cLast[0] : aLast[0];
-        // Outside the window's reach: counted in the mass, not splatted.
-        for (long long a0 = aFirst[0]; a0 <= aLast[0]; ++a0)
-        {
-          if (a0 == in0)
-          {
-            a0 = in1;
-            continue;
-          }
-          if (!rowsAreLines && v.Lines)
-          {
-            idx[U] = this->P[0] * a0 + s0 - blk.Offset[U];
-            const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
-            if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
-            {
-              ++t.Skipped;
-              if (u.Slice == 0)
-              {
-                t.SkippedMass += v.Lines->SumAbs[line];
-                t.TotalMass += v.Lines->SumAbs[line];
-              }
-              continue;
-            }
-          }
-          t.TotalMass += std::fabs(v.At(first + (a0 - aFirst[0]) * step));
-          ++t.Skipped;
-        }
-        if (!rowInside)
-        {
-          continue;
-        }
-        int nzFirst = img.N0, nzLast = -1;
-        RowTally rt;
-        float* dst = row + (in0 - cFirst[0]);
-        const int n = static_cast<int>(in1 - in0 + 1);
-        const std::ptrdiff_t src = first + (in0 - aFirst[0]) * step;
-        // Shares of the domain (coarse levels): one factor for the row, one per element.
-        const double rowShare = (v.Fraction[V] ? v.Fraction[V][idx[V]] : 1.0) * (v.Fraction[S] ? v.Fraction[S][u.Slice] : 1.0);
-        const double* share = v.Fraction[U] ? v.Fraction[U] + (this->P[0] * in0 + s0 - blk.Offset[U]) : nullptr;
-        if (!elementwise)
-        {
-          rt = v.Float ? CopyRow(v.Float + src, step, n, this->Skip, 1.0f, share, this->P[0], rowShare, dst)
-                       : CopyRow(v.Double + src, step, n, this->Skip, inverse, share, this->P[0], rowShare, dst);
-        }
-        else
-        {
-          for (int i = 0; i < n; ++i)
-          {
-            const long long a0 = in0 + i;
-            idx[U] = this->P[0] * a0 + s0 - blk.Offset[U];
-            if (!rowsAreLines && v.Lines)
-            {
-              const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
-              if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
-              {
-                dst[i] = 0.0f;
-                ++rt.Skipped;
-                if (u.Slice == 0)
-                {
-                  rt.SkippedMass += v.Lines->SumAbs[line];
-                  rt.Total += v.Lines->SumAbs[line];
-                }
-                continue;
-              }
-            }
-            double c = v.At(src + i * step) * rowShare * (share ? share[i * this->P[0]] : 1.0);
-            if (!this->Clip.Empty() && c != 0.0)
-            {
-              c *= this->Clip.KeptFraction(idx, blk.Offset);
-            }
-            const double mag = std::fabs(c);
-            rt.Total += mag;
-            if (mag <= this->Skip)
-            {
-              dst[i] = 0.0f;
-              rt.SkippedMass += mag;
-              ++rt.Skipped;
-              continue;
-            }
-            dst[i] = static_cast<float>(c * inverse);
-            rt.Signed += c;
-            rt.First = std::min(rt.First, i);
-            rt.Last = i;
-            rt.Max = std::max(rt.Max, static_cast<float>(std::fabs(c * inverse)));
-            ++rt.Splats;
-          }
-        }
-        if (rt.Last >= rt.First)
-        {
-          nzFirst = static_cast<int>(in0 - cFirst[0]) + rt.First;
-          nzLast = static_cast<int>(in0 - cFirst[0]) + rt.Last;
-        }
-        imageMax = std::max(imageMax, rt.Max);
-        t.Splats += rt.Splats;
-        t.SplattedSum += rt.Signed;
-        t.Skipped += rt.Skipped;
-        t.TotalMass += rt.Total;
-        t.SkippedMass += rt.SkippedMass;
-        img.RowFirst[a1 - cFirst[1]] = nzFirst;
-        img.RowLast[a1 - cFirst[1]] = nzLast;
-        img.Empty = img.Empty && nzLast < nzFirst;
-      }
-      // Float data far from 1: rescale by a power of two (exact) so that products stay normal.
-      if (!img.Empty && (imageMax > 0x1p60f || imageMax < 0x1p-60f))
-      {
-        const int e = std::ilogb(imageMax);
-        const float f = std::ldexp(1.0f, -e);
-        for (float& x : img.Data)
-        {
-          x *= f;
-        }
-        img.Scale *= std::ldexp(1.0, e);
+        continue;
       }
     }
+    t.TotalMass += std::fabs(v.At(first + (a0 - r.AFirst[0]) * step));
+    ++t.Skipped;
   }
+}
+
+RowTally SliceSplatter::FillRowElementwise(const SliceContext& c, int s0, long long in0, int n, std::ptrdiff_t src,
+  std::ptrdiff_t step, double rowShare, const double* share, long long idx[3], float* dst) const
+{
+  const LevelView& v = c.View;
+  RowTally rt;
+  for (int i = 0; i < n; ++i)
+  {
+    const long long a0 = in0 + i;
+    idx[c.U] = this->Phases[0] * a0 + s0 - c.Block.Offset[c.U];
+    if (!c.RowsAreLines && v.Lines && this->LineSkipped(c, idx))
+    {
+      dst[i] = 0.0f;
+      ++rt.Skipped;
+      if (c.Unit.Slice == 0)
+      {
+        const long long line = idx[1] + static_cast<long long>(v.Size[1]) * idx[2];
+        rt.SkippedMass += v.Lines->SumAbs[line];
+        rt.Total += v.Lines->SumAbs[line];
+      }
+      continue;
+    }
+    double value = v.At(src + i * step) * rowShare * (share ? share[i * this->Phases[0]] : 1.0);
+    if (!this->Clip.Empty() && value != 0.0)
+    {
+      value *= this->Clip.KeptFraction(idx, c.Block.Offset);
+    }
+    const double mag = std::fabs(value);
+    rt.Total += mag;
+    if (mag <= this->Skip)
+    {
+      dst[i] = 0.0f;
+      rt.SkippedMass += mag;
+      ++rt.Skipped;
+      continue;
+    }
+    dst[i] = static_cast<float>(value * c.Inverse);
+    rt.Signed += value;
+    rt.First = std::min(rt.First, i);
+    rt.Last = i;
+    rt.Max = std::max(rt.Max, static_cast<float>(std::fabs(value * c.Inverse)));
+    ++rt.Splats;
+  }
+  return rt;
 }
 
 void SliceSplatter::AddJobs(const ClassImage& img, std::vector<std::vector<Job>>& planes) const
@@ -383,32 +435,32 @@ void SliceSplatter::AddJobs(const ClassImage& img, std::vector<std::vector<Job>>
   {
     return;
   }
-  const std::array<long long, 2>& I = this->St.Base(img.Key);
-  for (int r1 = 0; r1 < this->M[1]; ++r1)
+  const std::array<long long, 2>& I = this->Stencils.Base(img.Key);
+  for (int r1 = 0; r1 < this->NodesPerPeriod[1]; ++r1)
   {
-    for (int r0 = 0; r0 < this->M[0]; ++r0)
+    for (int r0 = 0; r0 < this->NodesPerPeriod[0]; ++r0)
     {
       const int r[2] = { r0, r1 };
       int delta[2];
       long long out[2];
       for (int a = 0; a < 2; ++a)
       {
-        delta[a] = static_cast<int>(Mod(r[a] - I[a], this->M[a]));
-        const long long q = (I[a] + delta[a] - r[a]) / this->M[a]; // exact
-        out[a] = (a == 0 ? img.Alpha0 : img.Alpha1) + this->St.BetaFirst(a, delta[a]) + q - this->Lo[a] / this->M[a];
+        delta[a] = static_cast<int>(FloorMod(r[a] - I[a], this->NodesPerPeriod[a]));
+        const long long q = (I[a] + delta[a] - r[a]) / this->NodesPerPeriod[a]; // exact
+        out[a] = (a == 0 ? img.Alpha0 : img.Alpha1) + this->Stencils.BetaFirst(a, delta[a]) + q - this->Lo[a] / this->NodesPerPeriod[a];
       }
       Job j;
       j.Image = &img;
-      j.Sw = this->St.BetaCount(0, delta[0]);
-      j.Sh = this->St.BetaCount(1, delta[1]);
+      j.Sw = this->Stencils.BetaCount(0, delta[0]);
+      j.Sh = this->Stencils.BetaCount(1, delta[1]);
       if (j.Sw == 0 || j.Sh == 0)
       {
         continue;
       }
-      j.Stencil = this->St.SubStencil(img.Key, delta[0], delta[1]);
+      j.Stencil = this->Stencils.SubStencil(img.Key, delta[0], delta[1]);
       j.OutX0 = out[0];
       j.OutY0 = out[1];
-      planes[static_cast<std::size_t>(r1) * this->M[0] + r0].push_back(j);
+      planes[static_cast<std::size_t>(r1) * this->NodesPerPeriod[0] + r0].push_back(j);
     }
   }
 }
@@ -503,7 +555,7 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
 {
   const SliceGrid& g = st.GetGrid();
   const int M0 = g.Steps[0].M, M1 = g.Steps[1].M, classes = g.Steps[0].P * g.Steps[1].P;
-  if (Mod(lo[0], M0) != 0 || Mod(lo[1], M1) != 0 || count[0] < 1 || count[1] < 1)
+  if (FloorMod(lo[0], M0) != 0 || FloorMod(lo[1], M1) != 0 || count[0] < 1 || count[1] < 1)
   {
     throw std::invalid_argument("slice splat: the grid window must start on a multiple of M and not be empty");
   }
@@ -624,96 +676,5 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
     }
   }
   return grid;
-}
-
-void SplatSlicesAdjoint(const LevelBlock& blk, const SliceStencils& st, const std::array<long long, 2>& lo,
-  const std::array<int, 2>& count, const double* grid, double* out, const ParallelFor& pf)
-{
-  const SliceGrid& g = st.GetGrid();
-  const LevelView& v = blk.View;
-  const int S = g.SliceAxis, U = g.Axes[0], V = g.Axes[1];
-  const std::array<int, 2> P{ { g.Steps[0].P, g.Steps[1].P } }, M{ { g.Steps[0].M, g.Steps[1].M } };
-  const std::size_t n0 = v.Size[0], n1 = v.Size[1];
-  const std::size_t stride[3] = { 1, n0, n0 * n1 };
-  const int W0 = st.Width(0), W1 = st.Width(1), D0 = st.First(0), D1 = st.First(1);
-  const long long Nu = count[0], Nv = count[1];
-  // The window inside a stencil's width of zeros on every side: every tap of a coefficient that
-  // reaches the window reads inside this buffer, with no test.
-  const long long PW = Nu + 2 * W0, PH = Nv + 2 * W1;
-  std::vector<double> padded(static_cast<std::size_t>(PW * PH), 0.0);
-  for (long long j = 0; j < Nv; ++j)
-    std::copy(grid + j * Nu, grid + (j + 1) * Nu, padded.begin() + (j + W1) * PW + W0);
-  RunParallel(pf, v.Size[S], [&](std::size_t s0, std::size_t s1) {
-    std::vector<double> taps(static_cast<std::size_t>(W0) * W1), acc;
-    for (std::size_t is = s0; is < s1; ++is)
-    {
-      const long long kS = blk.Offset[S] + static_cast<long long>(is);
-      for (int c1 = 0; c1 < P[1]; ++c1)
-      {
-        for (int c0 = 0; c0 < P[0]; ++c0)
-        {
-          const std::size_t key = st.Key(kS, c0, c1);
-          for (int d1 = 0; d1 < W1; ++d1)
-            for (int d0 = 0; d0 < W0; ++d0)
-              taps[static_cast<std::size_t>(d1) * W0 + d0] = st.At(key, D0 + d0, D1 + d1);
-          const std::array<long long, 2>& I = st.Base(key);
-          // The block's coefficients of this class: local indices i with Offset + i = P alpha + c;
-          // along a row, consecutive ones are consecutive alpha, M nodes apart.
-          const long long f0 = Mod(c0 - blk.Offset[U], P[0]), f1 = Mod(c1 - blk.Offset[V], P[1]);
-          const long long K = f0 < static_cast<long long>(v.Size[U]) ? (static_cast<long long>(v.Size[U]) - 1 - f0) / P[0] + 1 : 0;
-          const long long x0 = M[0] * FloorDiv(blk.Offset[U] + f0 - c0, P[0]) + I[0] + D0 - lo[0]; // window column of tap 0, k = 0
-          // The coefficients k whose stencil reaches the window's columns: -W0 < x0 + M k < Nu.
-          const long long kLo = std::max<long long>(0, CeilDiv(-W0 + 1 - x0, M[0]));
-          const long long kHi = std::min<long long>(K, CeilDiv(Nu - x0, M[0]));
-          for (long long iv = f1; iv < static_cast<long long>(v.Size[V]); iv += P[1])
-          {
-            const long long a1 = FloorDiv(blk.Offset[V] + iv - c1, P[1]);
-            const long long y0 = M[1] * a1 + I[1] + D1 - lo[1]; // window row of tap row 0
-            const double rowShare = (v.Fraction[V] ? v.Fraction[V][iv] : 1.0) * (v.Fraction[S] ? v.Fraction[S][is] : 1.0);
-            std::size_t idx[3];
-            idx[S] = is;
-            idx[V] = static_cast<std::size_t>(iv);
-            const bool rowReaches = y0 > -W1 && y0 < Nv && kLo < kHi;
-            acc.assign(static_cast<std::size_t>(rowReaches ? kHi - kLo : 0), 0.0);
-            if (rowReaches)
-            {
-              for (int t1 = 0; t1 < W1; ++t1)
-              {
-                const double* prow = padded.data() + (y0 + W1 + t1) * PW + W0 + x0 + M[0] * kLo;
-                const double* tp = taps.data() + static_cast<std::size_t>(t1) * W0;
-                for (int t0 = 0; t0 < W0; ++t0)
-                {
-                  const double w = tp[t0];
-                  if (w == 0.0)
-                    continue;
-                  const double* p = prow + t0;
-                  double* a = acc.data();
-                  const long long n = kHi - kLo;
-                  if (M[0] == 1)
-                  {
-                    for (long long k = 0; k < n; ++k)
-                      a[k] += w * p[k];
-                  }
-                  else
-                  {
-                    for (long long k = 0; k < n; ++k)
-                      a[k] += w * p[M[0] * k];
-                  }
-                }
-              }
-            }
-            for (long long k = 0; k < K; ++k)
-            {
-              const long long iu = f0 + k * P[0];
-              idx[U] = static_cast<std::size_t>(iu);
-              const double sum = rowReaches && k >= kLo && k < kHi ? acc[static_cast<std::size_t>(k - kLo)] : 0.0;
-              out[idx[0] * stride[0] + idx[1] * stride[1] + idx[2] * stride[2]] =
-                sum * rowShare * (v.Fraction[U] ? v.Fraction[U][iu] : 1.0);
-            }
-          }
-        }
-      }
-    }
-  });
 }
 } // namespace wsplat

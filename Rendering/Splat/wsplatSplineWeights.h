@@ -8,6 +8,7 @@
 #ifndef wsplatSplineWeights_h
 #define wsplatSplineWeights_h
 
+#include "wsplatGridFilters.h"
 #include "wsplatSplat.h"
 
 #include <cmath>
@@ -79,6 +80,23 @@ inline void ScreenAxisWeights(int count, double p0, double pixel, double origin,
       w[static_cast<std::size_t>(i) * taps + t] = (l >= 0 && l < nodes) ? (n == 0 ? 1.0 : FastBSpline(n, x - l)) : 0.0;
     }
   }
+}
+
+/// Both axes' ScreenAxisWeights of a screen on grid g: SplineToScreen and its transpose.
+struct ScreenWeights
+{
+  int Taps = 1;
+  std::vector<int> FirstU, FirstV;
+  std::vector<double> WeightU, WeightV;
+};
+inline ScreenWeights ScreenWeightsOf(
+  const Grid2D& g, int n, double u0, double v0, double pixel, int width, int height)
+{
+  ScreenWeights w;
+  w.Taps = n + 1;
+  ScreenAxisWeights(width, u0, pixel, g.OriginU, g.Step, g.Nu, n, w.FirstU, w.WeightU);
+  ScreenAxisWeights(height, v0, pixel, g.OriginV, g.Step, g.Nv, n, w.FirstV, w.WeightV);
+  return w;
 }
 } // namespace detail
 } // namespace wsplat

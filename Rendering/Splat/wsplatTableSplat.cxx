@@ -182,6 +182,73 @@ inline bool SplatCoefficient(const KernelTable& T, int Nu, int Nv, double pu, do
   return true;
 }
 
+/**
+ * Splat the coefficients of one x line (`line` of the level, at lattice (x0, y, z)) times their
+ * domain shares, clipped, those above skipBelow, into the accumulation grid g; adds to the tallies.
+ */
+template <bool Magnify, class Placement, class Acc>
+void SplatLine(const KernelTable& T, const LevelView& level, std::size_t line, double x0, double y, double z,
+  const ClipSet& clip, double skipBelow, const Grid2D& grid, Placement& place, Acc* g, float* stencil,
+  std::size_t& nSkipped, std::size_t& nSplatted, double& mSkipped, double& mTotal)
+{
+  const std::size_t nx = level.Size[0], offset = line * nx;
+  // Shares of the domain (coarse levels): a factor per line and one per element.
+  const std::size_t ly = line % level.Size[1], lz = line / level.Size[1];
+  const double lineShare =
+    (level.Fraction[1] ? level.Fraction[1][ly] : 1.0) * (level.Fraction[2] ? level.Fraction[2][lz] : 1.0);
+  for (std::size_t x = 0; x < nx; ++x)
+  {
+    double coef = level.At(offset + x) * lineShare * (level.Fraction[0] ? level.Fraction[0][x] : 1.0);
+    if (!clip.Empty() && coef != 0.0)
+    {
+      coef *= clip.KeptFraction(x0 + static_cast<double>(x), y, z);
+    }
+    const double mag = std::fabs(coef);
+    mTotal += mag;
+    if (mag <= skipBelow)
+    {
+      mSkipped += mag;
+      ++nSkipped;
+      continue;
+    }
+    double pu, pv, weight, m2;
+    place.At(x, pu, pv, weight, m2);
+    if (!SplatCoefficient<Magnify>(T, grid.Nu, grid.Nv, pu, pv, coef, weight, m2, g, stencil))
+    {
+      ++nSkipped;
+      continue;
+    }
+    ++nSplatted;
+  }
+}
+
+/// The chunks' private grids summed in chunk order into grid (and, magnified, the (G_0, G_2)
+/// pairs split into grid and *magnified).
+void SumChunks(std::vector<std::vector<double>>& grids, std::vector<std::vector<float>>& gridsF, bool floatAccumulation,
+  bool magnify, std::size_t gridSize, Grid2D& grid, std::vector<double>* magnified)
+{
+  if (floatAccumulation)
+  {
+    const std::vector<float>& sum = SumInChunkOrder(gridsF);
+    grid.Values.assign(sum.begin(), sum.end());
+  }
+  else if (magnify)
+  {
+    const std::vector<double>& sum = SumInChunkOrder(grids);
+    grid.Values.resize(gridSize);
+    magnified->resize(gridSize);
+    for (std::size_t i = 0; i < gridSize; ++i)
+    {
+      grid.Values[i] = sum[2 * i];
+      (*magnified)[i] = sum[2 * i + 1];
+    }
+  }
+  else
+  {
+    grid.Values.swap(SumInChunkOrder(grids));
+  }
+}
+
 template <class Placement>
 void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, const Placement& placement, double skipBelow,
   const ClipSet& clip, bool floatAccumulation, std::size_t maxGridBytes, const ParallelFor& pf, Grid2D& grid,
@@ -278,34 +345,8 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
         }
         continue;
       }
-      // Shares of the domain (coarse levels): a factor per line and one per element.
-      const std::size_t ly = line % level.Size[1], lz = line / level.Size[1];
-      const double lineShare =
-        (level.Fraction[1] ? level.Fraction[1][ly] : 1.0) * (level.Fraction[2] ? level.Fraction[2][lz] : 1.0);
-      for (std::size_t x = 0; x < nx; ++x)
-      {
-        double coef = level.At(offset + x) * lineShare * (level.Fraction[0] ? level.Fraction[0][x] : 1.0);
-        if (!clip.Empty() && coef != 0.0)
-        {
-          coef *= clip.KeptFraction(x0 + static_cast<double>(x), y, z);
-        }
-        const double mag = std::fabs(coef);
-        mTotal += mag;
-        if (mag <= skipBelow)
-        {
-          mSkipped += mag;
-          ++nSkipped;
-          continue;
-        }
-        double pu, pv, weight, m2;
-        place.At(x, pu, pv, weight, m2);
-        if (!SplatCoefficient<magnify>(T, grid.Nu, grid.Nv, pu, pv, coef, weight, m2, g, stencil.data()))
-        {
-          ++nSkipped;
-          continue;
-        }
-        ++nSplatted;
-      }
+      SplatLine<magnify>(T, level, line, x0, y, z, clip, skipBelow, grid, place, g, stencil.data(), nSkipped,
+        nSplatted, mSkipped, mTotal);
     }
     tallies[c].Skipped = nSkipped;
     tallies[c].Splats = nSplatted;
@@ -328,26 +369,7 @@ void SplatLines(const std::vector<LevelBlock>& blocks, const KernelTable& T, con
       }
     }
   });
-  if (floatAccumulation)
-  {
-    const std::vector<float>& sum = SumInChunkOrder(gridsF);
-    grid.Values.assign(sum.begin(), sum.end());
-  }
-  else if (magnify)
-  {
-    const std::vector<double>& sum = SumInChunkOrder(grids);
-    grid.Values.resize(gridSize);
-    magnified->resize(gridSize);
-    for (std::size_t i = 0; i < gridSize; ++i)
-    {
-      grid.Values[i] = sum[2 * i];
-      (*magnified)[i] = sum[2 * i + 1];
-    }
-  }
-  else
-  {
-    grid.Values.swap(SumInChunkOrder(grids));
-  }
+  SumChunks(grids, gridsF, floatAccumulation, magnify, gridSize, grid, magnified);
   for (const SplatTally& t : tallies)
   {
     tally.Add(t);

@@ -11,6 +11,8 @@
 #ifndef wsplatPhantom_h
 #define wsplatPhantom_h
 
+#include "wsplatMath.h"
+
 #include <glm/glm.hpp>
 
 #include <cmath>
@@ -54,7 +56,7 @@ inline double BlobProjection(const std::vector<GaussianBlob>& blobs, const glm::
   {
     glm::dvec3 d = p - b.Center;
     d -= glm::dot(d, t) * t;
-    v += b.Amplitude * std::sqrt(2 * 3.14159265358979323846) * b.Sigma *
+    v += b.Amplitude * std::sqrt(2 * Pi) * b.Sigma *
       std::exp(-glm::dot(d, d) / (2 * b.Sigma * b.Sigma));
   }
   return v;

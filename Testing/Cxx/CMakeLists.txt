@@ -26,6 +26,10 @@ foreach(_t IN LISTS _wsplat_kernel_tests)
   gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernels)
 endforeach()
 
+# The kernels' stages include only earlier stages, and no VTK header (docs/architecture.md).
+add_test(NAME Structure.layers COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/structure/check_layers.py" "${CMAKE_SOURCE_DIR}")
+set_tests_properties(Structure.layers PROPERTIES LABELS structure PASS_REGULAR_EXPRESSION "1 passed")
+
 if(WSPLAT_KERNEL_TESTS_ONLY)
   return()
 endif()
@@ -131,7 +135,7 @@ if(TARGET WaveletSplat::IOOpenVDB)
   gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
   # A sparse cloud for the CLI: --sparse (blocks and bricks) renders what the dense path renders.
   add_executable(MakeTestVDB MakeTestVDB.cxx)
-  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Rendering/Verification")
+  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Rendering/Verification" "${CMAKE_SOURCE_DIR}/Filters/Spline")
   target_link_libraries(MakeTestVDB PRIVATE OpenVDB::openvdb glm::glm)
   set(_vdb "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud.vdb")
   set(_out "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud")

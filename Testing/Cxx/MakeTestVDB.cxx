@@ -70,7 +70,7 @@ int main(int argc, char* argv[])
     const double lo = 20, span = boxSize - 40;
     blobs.push_back({ glm::dvec3(lo + span * next(), lo + span * next(), lo + span * next()), sigma, 0.5 + next() });
   }
-  auto grid = wsplattest::BlobFog(blobs, "density");
+  auto grid = wsplat::test::BlobFog(blobs, "density");
   openvdb::io::File(argv[1]).write({ grid });
   std::printf("wrote %s: %d blobs, %llu active voxels\n", argv[1], blobsCount,
     static_cast<unsigned long long>(grid->activeVoxelCount()));

@@ -2,8 +2,9 @@
 // Eqs. (10)-(11) against independent references: the error kernel against its defining periodic
 // sum, and the 1D relative error against an explicit least-squares projection in the space
 // domain averaged over shifts (Blu & Unser 1999: eq. (10) is that average).
-#include "wsplatBSpline.h"
 #include "wsplatApproximationError.h"
+#include "wsplatBSpline.h"
+#include "wsplatMath.h"
 #include "wsplatTestQuadrature.h"
 
 #include <gtest/gtest.h>
@@ -80,7 +81,7 @@ double SpaceDomainError(int ng, double h, double tau)
     const int l = i - L;
     const double a = std::max(tau - 2.0, h * (l - 0.5 * (ng + 1)));
     const double b = std::min(tau + 2.0, h * (l + 0.5 * (ng + 1)));
-    g[i] = a < b ? wsplattest::PiecewiseGauss(
+    g[i] = a < b ? wsplat::test::PiecewiseGauss(
                      [&](double x) { return bspline::Value(3, x - tau) * bspline::Value(ng, x / h - l); },
                      knotsOf(a, b, l), 8)
                  : 0.0;
@@ -94,7 +95,7 @@ double SpaceDomainError(int ng, double h, double tau)
       std::vector<double> k;
       for (double x = lo; x <= hi + 1e-12; x += 0.5 * h)
         k.push_back(x);
-      G[i * n + j] = wsplattest::PiecewiseGauss(
+      G[i * n + j] = wsplat::test::PiecewiseGauss(
         [&](double x) { return bspline::Value(ng, x / h - l) * bspline::Value(ng, x / h - m); }, k, 8);
     }
   }
@@ -117,7 +118,7 @@ TEST(ErrorModel, KernelAgainstItsPeriodicSum)
       const int N = ng == 0 ? 200000 : 2000;
       for (int k = -N; k <= N; ++k)
       {
-        const double b = bspline::FourierTransform(ng, w + 2 * 3.14159265358979323846 * k);
+        const double b = bspline::FourierTransform(ng, w + 2 * Pi * k);
         s += static_cast<long double>(b) * b;
       }
       const double b0 = bspline::FourierTransform(ng, w);

@@ -53,7 +53,7 @@ TEST(BSpline, PartitionOfUnityAndIntegral)
         }
         knots.push_back(std::max(-half, std::min(x, half)));
         const double ref = x <= -half ? 0.0
-                                      : wsplattest::PiecewiseGauss(
+                                      : wsplat::test::PiecewiseGauss(
                                           [&](double y) { return bspline::Value(n, y); }, knots, 8);
         EXPECT_NEAR(bspline::Integral(n, x), ref + (x > half ? 0.0 : 0.0), 1e-13) << n << " " << x;
       }
@@ -73,7 +73,7 @@ TEST(BSpline, FourierTransformAgainstQuadrature)
     }
     for (double w : { 0.0, 0.3, 1.0, 3.14159, 7.5, 20.0 })
     {
-      const double ref = wsplattest::PiecewiseGauss(
+      const double ref = wsplat::test::PiecewiseGauss(
         [&](double x) { return bspline::Value(n, x) * std::cos(w * x); }, knots, 24);
       EXPECT_NEAR(bspline::FourierTransform(n, w), ref, 1e-13) << n << " " << w;
     }

@@ -2,8 +2,9 @@
 // Sparse volumes in bricks: the brick coefficients equal those of a dense prefilter of the
 // zero-padded volume, the coefficients left out are below the stated bound, bricks far from
 // every sample are never built, and the bricks render the closed-form X-ray of the blobs.
-#include "wsplatBSpline.h"
 #include "wsplatBricks.h"
+#include "wsplatBSpline.h"
+#include "wsplatMath.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
 
@@ -223,7 +224,7 @@ TEST(Bricks, BricksRenderTheClosedFormAndTheDenseImage)
           const glm::dvec3 k0 = Ai * (p - g.Origin) - b.Center, kt = Ai * t;
           const double a = glm::dot(kt, kt), bb = glm::dot(k0, kt), c = glm::dot(k0, k0);
           const double s2 = b.Sigma * b.Sigma;
-          ref += b.Amplitude * std::sqrt(2 * M_PI * s2 / a) * std::exp(-(c - bb * bb / a) / (2 * s2));
+          ref += b.Amplitude * std::sqrt(2 * Pi * s2 / a) * std::exp(-(c - bb * bb / a) / (2 * s2));
         }
         const double e = r.Image[j * screen.Width + i] - ref;
         num += e * e;

@@ -4,6 +4,7 @@
 // measured error (reference: level 0 on a four times finer grid), and the chosen configuration
 // against the measured errors of every configuration.
 #include "wsplatErrorModel.h"
+#include "wsplatMath.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
@@ -353,13 +354,13 @@ TEST(Budget, FaceSheetsOfAConstantBoxMatchTheClosedForm)
     double re = 0, im = 0;
     for (int d = 0; d < zone; ++d)
     {
-      const double w = 1.0 - 0.5 * (1.0 - std::cos(3.14159265358979323846 * (d + 0.5) / zone));
+      const double w = 1.0 - 0.5 * (1.0 - std::cos(Pi * (d + 0.5) / zone));
       re += w * std::cos(x * d);
       im -= w * std::sin(x * d);
     }
     return re * re + im * im;
   };
-  const double step = 2 * 3.14159265358979323846 / 32; // a node of every table (32 >= 20, 24, 28)
+  const double step = 2 * Pi / 32; // a node of every table (32 >= 20, 24, 28)
   for (const glm::dvec3& k : { glm::dvec3(0, 0, 0), glm::dvec3(3, 0, 0), glm::dvec3(0, 5, 0), glm::dvec3(1, 2, 7),
          glm::dvec3(11, 0, 4) })
   {

@@ -87,7 +87,7 @@ TEST(KernelTable, TablePlusDualToSplineIsTheOrthogonalProjection)
   const glm::dvec2 p0(0.37, -0.21); // splat centre on the screen
   const int L = 24, n = 2 * L + 1;  // nodes -L..L per axis
   // Reference inner products g(l) = 1/H^2 <chi(. - p0), beta((. - H l)/H)>, 2D Gauss quadrature.
-  const auto rule = wsplattest::GaussLegendre(6);
+  const auto rule = wsplat::test::GaussLegendre(6);
   const int cells = 4;
   auto inner = [&](int lu, int lv) {
     double sum = 0;

@@ -104,7 +104,7 @@ TEST(LineKernels, CorrelationMatchesAdaptiveQuadrature)
           for (int k = 0; k <= g + 1; ++k)
             knots.push_back(e - (k - 0.5 * (g + 1)));
           std::sort(knots.begin(), knots.end());
-          const double ref = wsplattest::PiecewiseGauss(f, knots, 12);
+          const double ref = wsplat::test::PiecewiseGauss(f, knots, 12);
           EXPECT_NEAR(K.Evaluate(e), ref, 1e-13) << "h " << h << " n " << n << " g " << g << " e " << e;
         }
       }
@@ -123,7 +123,7 @@ TEST(LineKernels, LineIntegralMatchesAdaptiveQuadrature)
     const double c1 = 1.5 * U(rng), c2 = t % 5 == 0 ? 0.0 : 2.5 * U(rng);
     const double x1 = 5 * U(rng), x2 = 7 * U(rng);
     auto f = [&](double w) { return bspline::Value(3, w) * K1.Evaluate(x1 - w * c1) * K2.Evaluate(x2 - w * c2); };
-    const double ref = wsplattest::AdaptiveBisection(f, -2, 2, 1e-15, wsplattest::Kronrod15(f, -2, 2));
+    const double ref = wsplat::test::AdaptiveBisection(f, -2, 2, 1e-15, wsplat::test::Kronrod15(f, -2, 2));
     EXPECT_NEAR(LineIntegral(3, K1, K2, c1, c2, x1, x2), ref, 1e-13) << c1 << " " << c2 << " " << x1 << " " << x2;
   }
   // A lattice accumulation equals the point values (phase, offsets and scale).

@@ -3,8 +3,6 @@
 // fog volume made from it, a noise grid with a translated and scaled transform, int/bool/vec3
 // grids; read back and compared voxel by voxel; clear errors for bad files and names.
 #include "vtkCommand.h"
-#include "wsplatTestVDB.h"
-#include "wsplatTestVTK.h"
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
@@ -14,6 +12,9 @@
 #include "vtkPartitionedDataSet.h"
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "wsplatMath.h"
+#include "wsplatTestVDB.h"
+#include "wsplatTestVTK.h"
 
 #include "vtkOpenVDBReader.h"
 #include "vtkOpenVDBSparseReader.h"
@@ -42,7 +43,7 @@
 
 namespace
 {
-using wsplattest::ErrorCounter;
+using wsplat::test::ErrorCounter;
 
 std::string WriteVdbTestFile()
 {
@@ -224,8 +225,7 @@ TEST(OpenVDBReader, LevelSetAndFog)
       }
   // Mass of the fog in voxels: 1 inside r = 9, a linear ramp to 0 at the surface r = 12
   // (radius 6 / voxel 0.5, interior band 3 voxels): 4 pi/3 9^3 + 4 pi/3 int_9^12 r^2 (12 - r) dr.
-  const double pi = 3.14159265358979323846;
-  const double mass = 4 * pi / 3 * 729 + 4 * pi / 3 * ((4 * 1728 - 20736 / 4.0) - (4 * 729 - 6561 / 4.0));
+  const double mass = 4 * wsplat::Pi / 3 * 729 + 4 * wsplat::Pi / 3 * ((4 * 1728 - 20736 / 4.0) - (4 * 729 - 6561 / 4.0));
   EXPECT_NEAR(inside, mass, 0.01 * mass);
 }
 
@@ -365,7 +365,7 @@ TEST(OpenVDBReader, SparseCloudRendersTheClosedFormWithoutADenseCopy)
   openvdb::initialize();
   const std::vector<wsplat::GaussianBlob> blobs = { { glm::dvec3(10, 12, 8), 3.0, 1.0 },
     { glm::dvec3(610, 420, -300), 2.5, 0.7 } };
-  auto grid = wsplattest::BlobFog(blobs, "cloud");
+  auto grid = wsplat::test::BlobFog(blobs, "cloud");
   const std::string path = testing::TempDir() + "wsplat_cloud_" + std::to_string(getpid()) + ".vdb";
   openvdb::io::File(path).write({ grid });
   vtkNew<vtkOpenVDBSparseReader> sr;

@@ -5,10 +5,12 @@
 // distance to the line).
 #include "wsplatBSpline.h"
 #include "wsplatErrorModel.h"
+#include "wsplatMath.h"
 #include "wsplatPerspective.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestScreens.h"
 #include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
@@ -21,10 +23,11 @@
 #include <vector>
 
 using namespace wsplat;
+using test::ConeBeam;
+using test::FocalPoint;
 
 namespace
 {
-const double Pi = 3.14159265358979323846;
 
 struct Volume
 {
@@ -50,24 +53,6 @@ const Volume& Blobs(int M)
   const std::size_t m = static_cast<std::size_t>(M);
   r.Levels = pyramid::Build<float>(s.data(), { { m, m, m } }, o);
   return cache.emplace(M, std::move(r)).first->second;
-}
-
-/// The cone beam of the CLI contract: camera at the centre minus D t, pixel 2 D tan(A/2) / N.
-Screen ConeBeam(const glm::dvec3& centre, const ScreenFrame& f, double D, double angleDegrees, int N)
-{
-  Screen s;
-  s.Frame = f;
-  s.Center = centre;
-  s.Width = s.Height = N;
-  s.Pixel = 2 * D * std::tan(0.5 * angleDegrees * Pi / 180.0) / N;
-  s.Perspective = true;
-  s.Camera = centre - D * f.Direction;
-  return s;
-}
-
-glm::dvec3 FocalPoint(const Screen& s, double i, double j)
-{
-  return s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X + (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
 }
 
 std::vector<double> ClosedForm(const Screen& s, const std::vector<GaussianBlob>& b)

@@ -4,11 +4,13 @@
 // basis function's cone-beam X-ray against ray-by-ray quadrature, and whole frames that equal the
 // same frame split into blocks and distributed over threads.
 #include "wsplatBSpline.h"
+#include "wsplatMath.h"
 #include "wsplatPerspectiveSlices.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestQuadrature.h"
+#include "wsplatTestScreens.h"
 #include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +21,8 @@
 #include <vector>
 
 using namespace wsplat;
+using test::ConeBeam;
+using test::FocalPoint;
 
 namespace
 {
@@ -33,7 +37,7 @@ double GramByQuadrature(int n, double rho, double d)
     knots.push_back(rho * (i - r) - d); // knots of beta^n((y + d) / rho)
   }
   std::sort(knots.begin(), knots.end());
-  return wsplattest::PiecewiseGauss(
+  return wsplat::test::PiecewiseGauss(
     [&](double y) { return bspline::Value(n, y) * bspline::Value(n, (y + d) / rho); }, knots, n + 2);
 }
 
@@ -46,29 +50,12 @@ double RayOfBasisFunction(const glm::dmat3& Ainv, const glm::dvec3& x0, const gl
   std::vector<double> knots;
   for (int k = 0; k <= 400; ++k)
     knots.push_back(s0 + (s1 - s0) * k / 400);
-  return wsplattest::PiecewiseGauss(
+  return wsplat::test::PiecewiseGauss(
     [&](double s) {
       const glm::dvec3 w = Ainv * (c + s * u - x0);
       return bspline::Value(3, w.x) * bspline::Value(3, w.y) * bspline::Value(3, w.z);
     },
     knots, 4);
-}
-
-Screen ConeBeam(const glm::dvec3& centre, const ScreenFrame& f, double D, double angleDegrees, int N)
-{
-  Screen s;
-  s.Frame = f;
-  s.Center = centre;
-  s.Width = s.Height = N;
-  s.Pixel = 2 * D * std::tan(0.5 * angleDegrees * 3.14159265358979323846 / 180.0) / N;
-  s.Perspective = true;
-  s.Camera = centre - D * f.Direction;
-  return s;
-}
-
-glm::dvec3 FocalPoint(const Screen& s, double i, double j)
-{
-  return s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X + (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
 }
 
 double RelativeL2(const std::vector<float>& a, const std::vector<double>& b)
@@ -150,9 +137,9 @@ TEST(PerspectiveSlices, ResamplingIsTheLeastSquaresProjection)
       std::vector<double> knots;
       for (double x = static_cast<double>(l) - 2; x <= static_cast<double>(l) + 2; x += 1.0 / 64)
         knots.push_back(x);
-      const double inner = wsplattest::PiecewiseGauss(
+      const double inner = wsplat::test::PiecewiseGauss(
         [&](double x) { return (s(x) - p(x)) * bspline::Value(n, x - static_cast<double>(l)); }, knots, 4);
-      const double norm = wsplattest::PiecewiseGauss([&](double x) { return s(x) * bspline::Value(n, x - static_cast<double>(l)); }, knots, 4);
+      const double norm = wsplat::test::PiecewiseGauss([&](double x) { return s(x) * bspline::Value(n, x - static_cast<double>(l)); }, knots, 4);
       worst = std::max(worst, std::fabs(inner));
       scale = std::max(scale, std::fabs(norm));
     }

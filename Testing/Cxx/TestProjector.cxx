@@ -175,7 +175,7 @@ TEST(Projector, BadViewsAndInputsAreRefusedWithErrors)
   for (const Case& c : cases)
   {
     vtkNew<vtkWaveletSplatProjector> p;
-    vtkNew<wsplattest::ErrorCounter> errors;
+    vtkNew<wsplat::test::ErrorCounter> errors;
     p->AddObserver(vtkCommand::ErrorEvent, errors);
     p->SetInputData(img);
     p->SetSize(16);
@@ -187,7 +187,7 @@ TEST(Projector, BadViewsAndInputsAreRefusedWithErrors)
   // An empty image: the pyramid's error, no output, no crash.
   vtkNew<vtkImageData> empty;
   vtkNew<vtkWaveletSplatProjector> p;
-  vtkNew<wsplattest::ErrorCounter> errors;
+  vtkNew<wsplat::test::ErrorCounter> errors;
   p->AddObserver(vtkCommand::ErrorEvent, errors);
   p->GetPyramidFilter()->AddObserver(vtkCommand::ErrorEvent, errors);
   p->SetInputData(empty);
@@ -333,7 +333,7 @@ TEST(BackProjector, ManyViewsAreTheSumOfTheirAdjoints)
     EXPECT_LT(std::fabs(forward - back), 1e-6 * std::fabs(forward)) << "level " << level;
   }
   // The input must have one slice per view; each view is checked.
-  vtkNew<wsplattest::ErrorCounter> errors;
+  vtkNew<wsplat::test::ErrorCounter> errors;
   auto b = BackProjector(RandomImage(size, size, 2, 6), size, n, 1.0, 0.0);
   b->AddObserver(vtkCommand::ErrorEvent, errors);
   for (const View& v : views)
@@ -385,7 +385,7 @@ TEST(BackProjector, ReadsTheProjectorsFloatImage)
   bad->DeepCopy(p->GetOutput());
   vtkFloatArray::SafeDownCast(bad->GetPointData()->GetScalars())->SetValue(7, std::numeric_limits<float>::infinity());
   auto r = BackProjector(bad, size, n, 1.0, 0.0);
-  vtkNew<wsplattest::ErrorCounter> errors;
+  vtkNew<wsplat::test::ErrorCounter> errors;
   r->AddObserver(vtkCommand::ErrorEvent, errors);
   r->Update();
   EXPECT_NE(errors->Text.find("NaN or Inf"), std::string::npos) << errors->Text;
@@ -424,7 +424,7 @@ TEST(BackProjector, BadInputsAreRefusedWithErrors)
     auto y = RandomImage(c.Nx, c.Ny, c.Nz, 3);
     y->GetPointData()->GetScalars()->SetComponent(5, 0, c.Value);
     auto b = BackProjector(y, c.Size, 12, 1.0, 0.0);
-    vtkNew<wsplattest::ErrorCounter> errors;
+    vtkNew<wsplat::test::ErrorCounter> errors;
     b->AddObserver(vtkCommand::ErrorEvent, errors);
     c.Set(b);
     b->Update();

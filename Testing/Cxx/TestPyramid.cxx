@@ -50,7 +50,7 @@ double OverDomain(const std::function<double(double)>& f, double lo, double hi, 
   for (double x = std::floor(lo) + 1; x < hi; x += 1)
     knots.push_back(x);
   knots.push_back(hi);
-  return wsplattest::PiecewiseGauss(f, knots, nodes);
+  return wsplat::test::PiecewiseGauss(f, knots, nodes);
 }
 
 /// A 1D pyramid: level j of a line of N random coefficients.
@@ -404,7 +404,7 @@ TEST(Pyramid, SplineEnergyAgainstQuadrature)
     {
       const auto L = Line(N, n, 900 + static_cast<unsigned>(N));
       const pyramid::Domain d = pyramid::Domain::Of({ { N, 1, 1 } }, n);
-      const double b0 = wsplattest::PiecewiseGauss(
+      const double b0 = wsplat::test::PiecewiseGauss(
         [&](double x) { return bspline::Value(n, x) * bspline::Value(n, x); }, { -3, -2, -1, 0, 1, 2, 3 }, 8);
       for (std::size_t j = 0; j < L.size() && j < 3; ++j)
       {

@@ -2,9 +2,10 @@
 // The splat engine against the closed-form X-ray of Gaussian blobs for every view class, and
 // against invariants: mass conservation, linearity, view reversal, impulse = splat, and
 // bit-identical output for any thread count.
+#include "wsplatApproximationError.h"
+#include "wsplatMath.h"
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
-#include "wsplatApproximationError.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestThreads.h"
 
@@ -457,7 +458,7 @@ double ClippedBlobProjection(const std::vector<GaussianBlob>& blobs, const glm::
   {
     const double sc = glm::dot(b.Center - p, t);
     glm::dvec3 q = p + sc * t - b.Center;
-    const double full = b.Amplitude * std::sqrt(2 * 3.14159265358979323846) * b.Sigma *
+    const double full = b.Amplitude * std::sqrt(2 * Pi) * b.Sigma *
       std::exp(-glm::dot(q, q) / (2 * b.Sigma * b.Sigma));
     double frac;
     if (std::fabs(nt) < 1e-15)

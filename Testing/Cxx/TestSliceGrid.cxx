@@ -51,7 +51,7 @@ ScreenFrame FrameOf(const glm::dvec3& d)
 /// grid B-spline's support, 8 x 8 sub-cells per unit cell, 6 x 6 Gauss points each.
 double BruteForceStencil(const BoxSplineSplat& splat, const SliceGrid& g, int ng, const glm::dvec2& phase, int d0, int d1)
 {
-  static const auto rule = wsplattest::GaussLegendre(6);
+  static const auto rule = wsplat::test::GaussLegendre(6);
   const double half = 0.5 * (ng + 1);
   const int sub = 8;
   double sum = 0;

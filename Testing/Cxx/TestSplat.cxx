@@ -71,7 +71,7 @@ double BruteForce(int n, const glm::dmat3& M, const ScreenFrame& f, double u, do
   for (int p = 0; p < pieces; ++p)
   {
     const double a = -L + 2 * L * p / pieces, b = -L + 2 * L * (p + 1) / pieces;
-    sum += wsplattest::AdaptiveBisection(phi, a, b, 1e-15, wsplattest::Kronrod15(phi, a, b));
+    sum += wsplat::test::AdaptiveBisection(phi, a, b, 1e-15, wsplat::test::Kronrod15(phi, a, b));
   }
   return sum;
 }
@@ -131,7 +131,7 @@ TEST(Splat, ExactAgainstQuadratureOnADenseSphereAndDegenerateViews)
             const int P = 200000;
             for (int p = 0; p < P; ++p)
             {
-              ref3 += wsplattest::Kronrod15(phi, -12.0 + 24.0 * p / P, -12.0 + 24.0 * (p + 1) / P);
+              ref3 += wsplat::test::Kronrod15(phi, -12.0 + 24.0 * p / P, -12.0 + 24.0 * (p + 1) / P);
             }
             err = std::min(err, std::fabs(e - ref3));
           }
@@ -183,7 +183,7 @@ TEST(Splat, FourierSliceAndMass)
   A[1] = glm::dvec3(0.3, 0.9, 0.0);
   const ScreenFrame f = FrameFromDirectionUp({ 0.3, -0.5, 0.8 }, { 0, 1, 0 });
   const BoxSplineSplat s(3, glm::inverse(A), f);
-  const auto rule = wsplattest::GaussLegendre(6);
+  const auto rule = wsplat::test::GaussLegendre(6);
   const int cells = 120;
   const double Lu = s.HalfExtentU(), Lv = s.HalfExtentV();
   const double hu = 2 * Lu / cells, hv = 2 * Lv / cells;

@@ -31,7 +31,7 @@
 
 namespace
 {
-using wsplattest::ErrorCounter;
+using wsplat::test::ErrorCounter;
 
 vtkSmartPointer<vtkImageData> MakeImage(int type, int nx, int ny, int nz, int components = 1)
 {

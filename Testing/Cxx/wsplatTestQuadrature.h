@@ -4,21 +4,24 @@
 #ifndef wsplatTestQuadrature_h
 #define wsplatTestQuadrature_h
 
+#include "wsplatMath.h"
+
 #include <cmath>
 #include <functional>
 #include <utility>
 #include <vector>
 
-namespace wsplattest
+namespace wsplat
+{
+namespace test
 {
 /// n-point Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n).
 inline std::vector<std::pair<double, double>> GaussLegendre(int n)
 {
   std::vector<std::pair<double, double>> rule(n);
-  const double pi = 3.14159265358979323846;
   for (int i = 0; i < n; ++i)
   {
-    long double x = std::cos(pi * (i + 0.75) / (n + 0.5));
+    long double x = std::cos(wsplat::Pi * (i + 0.75) / (n + 0.5));
     long double dp = 0;
     for (int it = 0; it < 100; ++it)
     {
@@ -129,5 +132,6 @@ inline double AdaptiveBisection(
   return AdaptiveBisection(f, a, c, 0.5 * tol, left, depth + 1) +
     AdaptiveBisection(f, c, b, 0.5 * tol, right, depth + 1);
 }
-} // namespace wsplattest
+} // namespace test
+} // namespace wsplat
 #endif

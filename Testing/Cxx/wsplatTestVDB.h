@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace wsplattest
+namespace wsplat
+{
+namespace test
 {
 /// A fog grid of the blobs (index coordinates), active where the density is at least `cut`, voxel
 /// size 0.5 and translation (-3, 4, 1.5): the placement the sparse-path tests and docs use.
@@ -43,5 +45,6 @@ inline openvdb::FloatGrid::Ptr BlobFog(
   }
   return grid;
 }
-} // namespace wsplattest
+} // namespace test
+} // namespace wsplat
 #endif

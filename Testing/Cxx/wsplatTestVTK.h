@@ -8,7 +8,9 @@
 
 #include <string>
 
-namespace wsplattest
+namespace wsplat
+{
+namespace test
 {
 class ErrorCounter : public vtkCommand
 {
@@ -22,5 +24,6 @@ public:
   int Count = 0;
   std::string Text; ///< all messages, concatenated
 };
-} // namespace wsplattest
+} // namespace test
+} // namespace wsplat
 #endif

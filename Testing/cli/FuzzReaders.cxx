@@ -141,9 +141,9 @@ struct Tally
   double Slowest = 0;
 };
 
-/// ReadVolume(input) in a child process with a 10 s alarm: 'A' accepted, 'R' refused (message in
-/// `error`), 'C' crashed or timed out (its stderr in `error`).
-char ReadInChild(const std::string& input, const std::string& stderrPath, std::string& error)
+/// ReadVolume(input) in a child process with an alarm after `seconds` (wall clock): 'A' accepted,
+/// 'R' refused (message in `error`), 'C' crashed or timed out (its stderr in `error`).
+char ReadInChild(const std::string& input, const std::string& stderrPath, std::string& error, unsigned seconds = 10)
 {
   int fd[2];
   if (pipe(fd) != 0)
@@ -154,7 +154,7 @@ char ReadInChild(const std::string& input, const std::string& stderrPath, std::s
     close(fd[0]);
     if (!std::freopen(stderrPath.c_str(), "w", stderr))
       _exit(3);
-    alarm(10);
+    alarm(seconds);
     wsplatcli::vtklog::Install();
     std::string err;
     vtkSmartPointer<vtkImageData> img = wsplatcli::ReadVolume(input, err);
@@ -465,7 +465,9 @@ int main(int argc, char** argv)
   {
     const Seed seed = LoadSeed(seeds, name, work);
     std::string err;
-    if (ReadInChild(seed.Path, work + "/stderr.txt", err) != 'A') // the seed itself must read
+    // The seed itself must read; it gets a minute, so that a machine stalled on other tests' I/O
+    // (seen once here: a 1 KB NIfTI seed past 10 s beside a 350 MB write) does not fail it.
+    if (ReadInChild(seed.Path, work + "/stderr.txt", err, 60) != 'A')
     {
       std::fprintf(stderr, "seed %s does not read: %s\n", seed.Path.c_str(), err.c_str());
       ++failures;
