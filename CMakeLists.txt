@@ -44,7 +44,9 @@ if(WSPLAT_KERNEL_TESTS_ONLY)
   # The kernels' objects linked straight into their unit tests: no VTK anywhere in this build.
   include(CMake/kernels.cmake)
   set(WSPLAT_KERNEL_TARGET WaveletSplatKernels)
-  add_subdirectory(Testing/Cxx)
+  include(CMake/testing.cmake)
+  add_subdirectory(Filters/Testing/Cxx)
+  add_subdirectory(Rendering/Testing/Cxx)
   return()
 endif()
 
@@ -150,8 +152,16 @@ endif()
 
 add_subdirectory(Applications/wsplat)
 add_subdirectory(Examples)
+# The tests: beside each module (Filters/Testing, Rendering/Testing, IO/Testing), and those across
+# modules (Testing/: the application, Python, MPI, the installed package, ParaView).
 if(WSPLAT_BUILD_TESTING)
-  add_subdirectory(Testing/Cxx)
+  include(CMake/testing.cmake)
+  add_subdirectory(Filters/Testing/Cxx)
+  add_subdirectory(Rendering/Testing/Cxx)
+  if(TARGET WaveletSplat::IOOpenVDB)
+    add_subdirectory(IO/Testing/Cxx)
+  endif()
+  add_subdirectory(Testing)
 endif()
 if(WSPLAT_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -10,20 +10,16 @@ if(NOT TARGET WaveletSplat::WaveletSplat)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
   find_package(WaveletSplat REQUIRED)
   find_package(glm REQUIRED)
-  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonMath
-    CommonTransforms CommonColor IOImage IOXML IOLegacy ImagingCore RenderingCore RenderingVolume
-    RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
-    RenderingContextOpenGL2 TestingRendering)
-  find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)
-  set(WSPLAT_HAVE_MPI OFF)
-  if(TARGET VTK::ParallelMPI)
-    set(WSPLAT_HAVE_MPI ON)
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOImage IOXML
+    RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle TestingRendering)
+  # MPI where the installed WaveletSplat was built with it.
+  set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI})
+  if(WSPLAT_HAVE_MPI)
+    find_package(VTK REQUIRED COMPONENTS ParallelMPI ParallelCore)
   endif()
   set(_wsplat_top "${CMAKE_CURRENT_SOURCE_DIR}/..")
-  set(_wsplat_version "${WaveletSplat_VERSION}")
 else()
   set(_wsplat_top "${CMAKE_SOURCE_DIR}")
-  set(_wsplat_version "${PROJECT_VERSION}")
 endif()
 
 # The mapper swap in an existing pipeline (README), with a regression-image test.

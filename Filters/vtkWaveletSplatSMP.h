@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Private header: the kernels' ParallelFor hook backed by vtkSMPTools.
+// The kernels' ParallelFor hook backed by vtkSMPTools (a VTK bridge: installed, not wrapped).
 #ifndef vtkWaveletSplatSMP_h
 #define vtkWaveletSplatSMP_h
 

@@ -58,7 +58,7 @@
  * level 0 when a frame first needs them and kept with the input. Levels follow the dense rules:
  * RequestedLevel (at most 6) when still, raised by FootprintLevel; while interacting
  * InteractiveLevel, or (-1) the finest of levels 0-3 whose measured cost fits the frame time (a
- * level-0 interactive frame also skips |c| <= 1e-4 max|c|, as before). With ErrorBudget (or
+ * level-0 interactive frame of blocks also skips |c| <= 1e-4 max|c|). With ErrorBudget (or
  * InteractiveErrorBudget while dragging) the coarsest of levels 0-3 whose truncation error
  * (Pythagoras on the bricks' energies) meets it; the grid's error is not modelled for bricks. The blocks render in one process (in a parallel
  * pipeline the lowest process holding blocks renders them all, the others add zero images).
@@ -294,8 +294,8 @@ public:
    * Perspective cameras: with this on (default) the cone-beam X-ray along every pixel's ray (the
    * perspective slice grid; within 3.1e-6 of the closed form at level 0 for a volume 1.6 widths
    * away in a 30-degree view, 1.4-1.9x a parallel frame). Off: the parallel projection through the
-   * volume centre with the pixel size at its depth, the approximation of earlier versions (1-2 %
-   * off at that distance).
+   * volume centre with the pixel size at its depth, a faster approximation (1-2 % off at that
+   * distance).
    */
   vtkSetMacro(ExactPerspective, vtkTypeBool);
   vtkGetMacro(ExactPerspective, vtkTypeBool);

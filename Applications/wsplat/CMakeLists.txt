@@ -16,10 +16,10 @@ if(NOT TARGET WaveletSplat::WaveletSplat)
     CommonTransforms CommonColor IOImage IOXML IOLegacy ImagingCore RenderingCore RenderingVolume
     RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
     RenderingContextOpenGL2 jsoncpp)
-  find_package(VTK QUIET COMPONENTS ParallelMPI ParallelCore)
-  set(WSPLAT_HAVE_MPI OFF)
-  if(TARGET VTK::ParallelMPI)
-    set(WSPLAT_HAVE_MPI ON)
+  # MPI where the installed WaveletSplat was built with it.
+  set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI})
+  if(WSPLAT_HAVE_MPI)
+    find_package(VTK REQUIRED COMPONENTS ParallelMPI ParallelCore)
   endif()
   set(_wsplat_version "${WaveletSplat_VERSION}")
 else()
@@ -27,9 +27,9 @@ else()
 endif()
 
 add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
-  wsplatRender.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx wsplatIO.cxx
-  wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx wsplatVtkLog.cxx wsplatBench.cxx
-  wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
+  wsplatRender.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx
+  wsplatIO.cxx wsplatIODicom.cxx wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx
+  wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
 find_package(ZLIB REQUIRED)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${_wsplat_version}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -40,6 +40,13 @@ bool VolumeDimensions(const std::string& input, std::string& error, const std::s
 /// their closed-form X-ray is the reference of --reference.
 std::vector<wsplat::GaussianBlob> PhantomBlobs(const std::string& kind, int M);
 
+/**
+ * A DICOM series directory as one volume in patient coordinates (DICOM's LPS): every file checked
+ * first (wsplatFileCheck.h), the slices sorted by ImagePositionPatient along the slice normal,
+ * the geometry from the header. Returns nullptr and sets `error` on failure.
+ */
+vtkSmartPointer<vtkImageData> ReadDicomSeries(const std::string& dir, std::string& error);
+
 /// True when INPUT names a built-in phantom; sets its kind and size.
 bool ParsePhantom(const std::string& input, std::string& kind, int& size);
 } // namespace wsplatcli

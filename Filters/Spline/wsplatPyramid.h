@@ -30,7 +30,7 @@
  * coarse levels. Fraction[a][i] is the share of basis function i's mass inside D along axis a (1
  * in the interior): rendering level j means splatting c_j(k) Fraction(k) (the mass of f_j on D),
  * see LevelView::Fraction. The number of levels and the steps per axis follow the nominal lengths
- * N -> ReducedLength(N) (an axis is reduced while its nominal length is >= 3), as before.
+ * N -> ReducedLength(N) (an axis is reduced while its nominal length is >= 3).
  *
  * This is the standard (not the centred) pyramid: the degrees are odd, and coarse node l sits on
  * fine node 2l.

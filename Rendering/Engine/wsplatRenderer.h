@@ -17,7 +17,7 @@
  * Method 2 (least squares, the paper's proposal) puts the grid on the projected lattice of the
  * level (grid step h_j = 2^j h along the lattice axes of a slice, snapped to a ratio P / M of
  * lattice steps) and splats exact stencils; Kernel = Table keeps the screen-aligned grid of step
- * H_j = 2^j h s (s: the smallest voxel spacing) with tabulated kernels, as before. Method 1
+ * H_j = 2^j h s (s: the smallest voxel spacing) with tabulated kernels. Method 1
  * (Gross et al.) adds samples of the exact splat chi at every pixel (a table of chi).
  *
  * Output: image(i, j) = line integral (scalar x world length) of the level-j

@@ -13,16 +13,9 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 N=${1:-128}; M=${2:-256}; R=${3:-3}
 OUT=$(mktemp); trap 'rm -f "$OUT"' EXIT
 PYTHONPATH=${WSPLAT_PYTHONPATH:-$HERE/../../build/python} /usr/bin/python3 "$HERE/adjoint_ours.py" "$N" "$M" "$R" | grep '^{' >> "$OUT"
-if PYTHONPATH=${RTK_PYTHONPATH:-} python3 -c 'from itk import RTK' 2>/dev/null; then
-  PYTHONPATH=${RTK_PYTHONPATH:-} python3 "$HERE/adjoint_rtk.py" "$N" "$M" "$R" | grep '^{' >> "$OUT"
-else
-  echo "(itk-rtk not found: its rows are left out)" >&2
-fi
-if PYTHONPATH=${DIFFDRR_PYTHONPATH:-} python3 -c 'import diffdrr, torch' 2>/dev/null; then
-  PYTHONPATH=${DIFFDRR_PYTHONPATH:-} python3 "$HERE/adjoint_diffdrr.py" "$N" "$M" "$R" | grep '^{' >> "$OUT"
-else
-  echo "(diffdrr not found: its rows are left out)" >&2
-fi
+source "$HERE/peers.sh"
+run_peer itk-rtk "${RTK_PYTHONPATH:-}" 'from itk import RTK' "$HERE/adjoint_rtk.py" "$N" "$M" "$R"
+run_peer diffdrr "${DIFFDRR_PYTHONPATH:-}" 'import diffdrr, torch' "$HERE/adjoint_diffdrr.py" "$N" "$M" "$R"
 /usr/bin/python3 - "$OUT" <<'PYEOF'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]

@@ -20,17 +20,9 @@ from itk import RTK as rtk
 
 sys.path.insert(0, __file__.rsplit('/', 1)[0])
 import adjoint_common as common  # noqa: E402
+from rtk_image import Image, make  # noqa: E402
 
 n, M, repeats = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
-Image = itk.Image[itk.F, 3]
-
-
-def make(size, spacing, origin, values=None):
-    a = np.zeros(size[::-1], np.float32) if values is None else np.ascontiguousarray(values, np.float32)
-    img = itk.image_from_array(a)
-    img.SetSpacing(spacing)
-    img.SetOrigin(origin)
-    return img
 
 
 rng = np.random.default_rng(3)

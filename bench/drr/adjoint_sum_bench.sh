@@ -10,11 +10,8 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 N=${1:-128}; M=${2:-256}; K=${3:-60}; R=${4:-2}
 OUT=$(mktemp); trap 'rm -f "$OUT"' EXIT
 PYTHONPATH=${WSPLAT_PYTHONPATH:-$HERE/../../build/python} /usr/bin/python3 "$HERE/adjoint_sum_ours.py" "$N" "$M" "$K" "$R" | grep '^{' >> "$OUT"
-if PYTHONPATH=${RTK_PYTHONPATH:-} python3 -c 'from itk import RTK' 2>/dev/null; then
-  PYTHONPATH=${RTK_PYTHONPATH:-} python3 "$HERE/adjoint_sum_rtk.py" "$N" "$M" "$K" "$R" | grep '^{' >> "$OUT"
-else
-  echo "(itk-rtk not found: its rows are left out)" >&2
-fi
+source "$HERE/peers.sh"
+run_peer itk-rtk "${RTK_PYTHONPATH:-}" 'from itk import RTK' "$HERE/adjoint_sum_rtk.py" "$N" "$M" "$K" "$R"
 /usr/bin/python3 - "$OUT" <<'PYEOF'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]

@@ -6,6 +6,7 @@
 #include "wsplatBSpline.h"
 #include "wsplatGridFilters.h"
 #include "wsplatKernelTable.h"
+#include "wsplatTestLinearAlgebra.h"
 #include "wsplatTestQuadrature.h"
 
 #include <gtest/gtest.h>
@@ -14,40 +15,6 @@
 #include <vector>
 
 using namespace wsplat;
-
-namespace
-{
-// Dense LU with partial pivoting.
-std::vector<double> SolveDense(std::vector<double> A, std::vector<double> b)
-{
-  const std::size_t n = b.size();
-  for (std::size_t c = 0; c < n; ++c)
-  {
-    std::size_t p = c;
-    for (std::size_t r = c + 1; r < n; ++r)
-      if (std::fabs(A[r * n + c]) > std::fabs(A[p * n + c]))
-        p = r;
-    for (std::size_t k = 0; k < n; ++k)
-      std::swap(A[c * n + k], A[p * n + k]);
-    std::swap(b[c], b[p]);
-    for (std::size_t r = c + 1; r < n; ++r)
-    {
-      const double f = A[r * n + c] / A[c * n + c];
-      for (std::size_t k = c; k < n; ++k)
-        A[r * n + k] -= f * A[c * n + k];
-      b[r] -= f * b[c];
-    }
-  }
-  for (std::size_t r = n; r-- > 0;)
-  {
-    double s = b[r];
-    for (std::size_t k = r + 1; k < n; ++k)
-      s -= A[r * n + k] * b[k];
-    b[r] = s / A[r * n + r];
-  }
-  return b;
-}
-} // namespace
 
 TEST(KernelTable, TableErrorAndConvergence)
 {
@@ -126,7 +93,7 @@ TEST(KernelTable, TablePlusDualToSplineIsTheOrthogonalProjection)
   for (int r = 0; r < n; ++r)
   {
     std::vector<double> row(aref.begin() + r * n, aref.begin() + (r + 1) * n);
-    row = SolveDense(G, row);
+    row = test::SolveDense(G, row);
     std::copy(row.begin(), row.end(), aref.begin() + r * n);
   }
   for (int c = 0; c < n; ++c)
@@ -134,7 +101,7 @@ TEST(KernelTable, TablePlusDualToSplineIsTheOrthogonalProjection)
     std::vector<double> col(n);
     for (int r = 0; r < n; ++r)
       col[r] = aref[r * n + c];
-    col = SolveDense(G, col);
+    col = test::SolveDense(G, col);
     for (int r = 0; r < n; ++r)
       aref[r * n + c] = col[r];
   }

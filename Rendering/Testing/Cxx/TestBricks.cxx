@@ -7,6 +7,7 @@
 #include "wsplatMath.h"
 #include "wsplatPhantom.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestScreens.h"
 
 #include <gtest/gtest.h>
 
@@ -323,11 +324,7 @@ TEST(Bricks, SummariesAndWholeBrickSkipping)
   // With a threshold, bricks below it are passed over whole: the same image as without summaries.
   VolumeGeometry g;
   const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.3, 0.2, 0.9)), glm::dvec3(0, 1, 0));
-  Screen s;
-  s.Frame = f;
-  s.Width = s.Height = 64;
-  s.Pixel = 1.0;
-  s.Center = glm::dvec3(2.0, 25.0, 14.0);
+  const Screen s = test::ParallelScreen(f, glm::dvec3(2.0, 25.0, 14.0), 64, 1.0);
   RenderOptions opt;
   opt.SkipBelow = 1e-3 * cmax;
   SplatRenderer r;

@@ -1,75 +1,7 @@
-# GoogleTest unit tests of the VTK-free kernels.
-include(GoogleTest)
-find_package(Threads REQUIRED)
-set(_wsplat_kernel_tests
-  TestBSpline
-  TestPyramid
-  TestViewGeometry
-  TestSplat
-  TestApproximationError
-  TestKernelTable
-  TestLineKernels
-  TestSliceGrid
-  TestRenderer
-  TestPerspective
-  TestPerspectiveSlices
-  TestStress
-  TestSlabs
-  TestBricks
-  TestSkip
-  TestBudget
-  TestAdjoint
-  )
-foreach(_t IN LISTS _wsplat_kernel_tests)
-  add_executable(${_t} ${_t}.cxx)
-  target_link_libraries(${_t} PRIVATE ${WSPLAT_KERNEL_TARGET} GTest::gtest GTest::gtest_main glm::glm Threads::Threads)
-  gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kernels)
-endforeach()
-
-# The kernels' stages include only earlier stages, and no VTK header (docs/architecture.md).
-add_test(NAME Structure.layers COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/structure/check_layers.py" "${CMAKE_SOURCE_DIR}")
-set_tests_properties(Structure.layers PROPERTIES LABELS structure PASS_REGULAR_EXPRESSION "1 passed")
-
-if(WSPLAT_KERNEL_TESTS_ONLY)
-  return()
-endif()
-
-# A test whose optional part is off or missing stays in the list, reported as skipped with the reason.
-function(wsplat_skipped_test name reason)
-  add_test(NAME ${name} COMMAND bash -c "echo 'skipped: ${reason}'; exit 77")
-  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS skipped)
-endfunction()
-
-# VTK-level tests: the pyramid filter and the mapper (regression images under Xvfb).
-add_executable(TestSplineWaveletPyramid TestSplineWaveletPyramid.cxx)
-target_link_libraries(TestSplineWaveletPyramid PRIVATE WaveletSplat::WaveletSplat GTest::gtest GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML)
-gtest_discover_tests(TestSplineWaveletPyramid DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
-
-add_executable(TestProjector TestProjector.cxx)
-target_link_libraries(TestProjector PRIVATE WaveletSplat::WaveletSplat GTest::gtest GTest::gtest_main
-  glm::glm VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
-gtest_discover_tests(TestProjector DISCOVERY_TIMEOUT 60 PROPERTIES LABELS filters)
-
-add_executable(TestWaveletSplatMapper TestWaveletSplatMapper.cxx)
-target_link_libraries(TestWaveletSplatMapper PRIVATE WaveletSplat::WaveletSplat glm::glm
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::RenderingCore
-  VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::TestingRendering
-  VTK::InteractionStyle VTK::IOImage VTK::IOXML VTK::ImagingCore)
-vtk_module_autoinit(TARGETS TestWaveletSplatMapper MODULES VTK::RenderingOpenGL2
-  VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
-foreach(_scene still interactive transformed perspective)
-  add_test(NAME Mapper.${_scene}
-    COMMAND TestWaveletSplatMapper ${_scene}
-      -V "${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/TestWaveletSplatMapper_${_scene}.png"
-      -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
-  set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
-endforeach()
-foreach(_scene preclassify actor camera_inside window_center clipped blocks budget pyramid_input)
-  add_test(NAME Mapper.${_scene} COMMAND TestWaveletSplatMapper ${_scene})
-  set_tests_properties(Mapper.${_scene} PROPERTIES LABELS rendering TIMEOUT 300)
-endforeach()
-
+# The tests across modules: the wsplat application's contract and DRR workflow, the Python
+# package, the examples, the readers under ASan, the benchmarks' runs, MPI, the installed package
+# and the ParaView plugin. The unit and mapper tests sit beside their modules (Filters/Testing,
+# Rendering/Testing, IO/Testing).
 # The wsplat command-line contract (help, errors, JSON keys, files, geometry conventions).
 set(_wsplat_have_openvdb 0)
 if(TARGET WaveletSplat::IOOpenVDB)
@@ -126,17 +58,6 @@ add_test(NAME Example.SwapMapper COMMAND SwapMapper
 set_tests_properties(Example.SwapMapper PROPERTIES LABELS rendering TIMEOUT 300)
 
 if(TARGET WaveletSplat::IOOpenVDB)
-  list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
-  find_package(OpenVDB REQUIRED)
-  add_executable(TestOpenVDBReader TestOpenVDBReader.cxx)
-  target_link_libraries(TestOpenVDBReader PRIVATE WaveletSplat::IOOpenVDB WaveletSplat::WaveletSplat glm::glm
-    OpenVDB::openvdb GTest::gtest
-    GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
-  gtest_discover_tests(TestOpenVDBReader DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
-  # A sparse cloud for the CLI: --sparse (blocks and bricks) renders what the dense path renders.
-  add_executable(MakeTestVDB MakeTestVDB.cxx)
-  target_include_directories(MakeTestVDB PRIVATE "${CMAKE_SOURCE_DIR}/Rendering/Verification" "${CMAKE_SOURCE_DIR}/Filters/Spline")
-  target_link_libraries(MakeTestVDB PRIVATE OpenVDB::openvdb glm::glm)
   set(_vdb "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud.vdb")
   set(_out "${CMAKE_BINARY_DIR}/Testing/Temporary/cloud")
   add_test(NAME CLI.sparse_vdb COMMAND bash -c "'$<TARGET_FILE:MakeTestVDB>' '${_vdb}' --blobs 3 --box 300 && \
@@ -184,7 +105,7 @@ endif()
 find_package(ZLIB REQUIRED)
 set(_wsplat_app "${CMAKE_SOURCE_DIR}/Applications/wsplat")
 add_executable(FuzzReaders "${CMAKE_SOURCE_DIR}/Testing/cli/FuzzReaders.cxx" "${_wsplat_app}/wsplatIO.cxx"
-  "${_wsplat_app}/wsplatFileCheck.cxx" "${_wsplat_app}/wsplatFileCheckText.cxx"
+  "${_wsplat_app}/wsplatIODicom.cxx" "${_wsplat_app}/wsplatFileCheck.cxx" "${_wsplat_app}/wsplatFileCheckText.cxx"
   "${_wsplat_app}/wsplatFileCheckBinary.cxx" "${_wsplat_app}/wsplatVtkLog.cxx")
 target_include_directories(FuzzReaders PRIVATE "${_wsplat_app}")
 target_compile_options(FuzzReaders PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

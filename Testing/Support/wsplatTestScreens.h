@@ -28,6 +28,17 @@ inline Screen ConeBeam(const glm::dvec3& centre, const ScreenFrame& f, double D,
   return s;
 }
 
+/// A parallel N x N screen of `pixel` world units centred on `centre`.
+inline Screen ParallelScreen(const ScreenFrame& f, const glm::dvec3& centre, int N, double pixel)
+{
+  Screen s;
+  s.Frame = f;
+  s.Center = centre;
+  s.Width = s.Height = N;
+  s.Pixel = pixel;
+  return s;
+}
+
 /// The point of pixel (i, j) on the focal plane.
 inline glm::dvec3 FocalPoint(const Screen& s, double i, double j)
 {

@@ -5,6 +5,7 @@
 #include "wsplatApproximationError.h"
 #include "wsplatBSpline.h"
 #include "wsplatMath.h"
+#include "wsplatTestLinearAlgebra.h"
 #include "wsplatTestQuadrature.h"
 
 #include <gtest/gtest.h>
@@ -17,42 +18,6 @@ using namespace wsplat;
 
 namespace
 {
-// Solve a dense symmetric positive definite system (Cholesky).
-std::vector<double> Solve(std::vector<double> A, std::vector<double> b)
-{
-  const std::size_t n = b.size();
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    double d = A[j * n + j];
-    for (std::size_t k = 0; k < j; ++k)
-      d -= A[j * n + k] * A[j * n + k];
-    d = std::sqrt(d);
-    A[j * n + j] = d;
-    for (std::size_t i = j + 1; i < n; ++i)
-    {
-      double s = A[i * n + j];
-      for (std::size_t k = 0; k < j; ++k)
-        s -= A[i * n + k] * A[j * n + k];
-      A[i * n + j] = s / d;
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    double s = b[i];
-    for (std::size_t k = 0; k < i; ++k)
-      s -= A[i * n + k] * b[k];
-    b[i] = s / A[i * n + i];
-  }
-  for (std::size_t i = n; i-- > 0;)
-  {
-    double s = b[i];
-    for (std::size_t k = i + 1; k < n; ++k)
-      s -= A[k * n + i] * b[k];
-    b[i] = s / A[i * n + i];
-  }
-  return b;
-}
-
 // Relative L2 error of the least-squares projection of beta^3(x - tau) onto splines of degree
 // ng and step h, by explicit inner products (exact piecewise Gauss) and a dense Gram solve.
 double SpaceDomainError(int ng, double h, double tau)
@@ -99,7 +64,7 @@ double SpaceDomainError(int ng, double h, double tau)
         [&](double x) { return bspline::Value(ng, x / h - l) * bspline::Value(ng, x / h - m); }, k, 8);
     }
   }
-  const std::vector<double> a = Solve(G, g);
+  const std::vector<double> a = test::SolveDense(G, g);
   double proj = 0;
   for (int i = 0; i < n; ++i)
     proj += a[i] * g[i];

@@ -7,6 +7,7 @@
 #include "wsplatPhantom.h"
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
+#include "wsplatTestScreens.h"
 #include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
@@ -373,11 +374,7 @@ TEST(Renderer, ImpulseGivesTheSplat)
   v.Size = { { 9, 9, 9 } };
   VolumeGeometry g;
   const ScreenFrame f = FrameFromDirectionUp({ 0.3, -0.5, 0.8 }, { 0, 1, 0 });
-  Screen s;
-  s.Frame = f;
-  s.Center = glm::dvec3(4.0);
-  s.Width = s.Height = 64;
-  s.Pixel = 0.125;
+  const Screen s = test::ParallelScreen(f, glm::dvec3(4.0), 64, 0.125);
   const BoxSplineSplat chi(3, glm::dmat3(1.0), f);
   SplatRenderer r;
   RenderOptions m1;
@@ -625,11 +622,7 @@ TEST(Renderer, ZoomedInViewCullsLinesAndKeepsTheClosedForm)
   const Volume& V = Blobs48();
   VolumeGeometry g;
   const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.2, 0.1, 1.0)), glm::dvec3(0, 1, 0));
-  Screen s;
-  s.Frame = f;
-  s.Width = s.Height = 80;
-  s.Pixel = 0.05;
-  s.Center = V.Blobs[0].Center; // on the first blob
+  const Screen s = test::ParallelScreen(f, V.Blobs[0].Center, 80, 0.05); // on the first blob
   for (int method = 0; method < 2; ++method)
   {
     RenderOptions o;
