@@ -12,11 +12,7 @@ if(NOT TARGET WaveletSplat::WaveletSplat)
   find_package(glm REQUIRED)
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOImage IOXML
     RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle TestingRendering)
-  # MPI where the installed WaveletSplat was built with it.
-  set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI})
-  if(WSPLAT_HAVE_MPI)
-    find_package(VTK REQUIRED COMPONENTS ParallelMPI ParallelCore)
-  endif()
+  set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI}) # MPI where the installed WaveletSplat has it
   set(_wsplat_top "${CMAKE_CURRENT_SOURCE_DIR}/..")
 else()
   set(_wsplat_top "${CMAKE_SOURCE_DIR}")

@@ -16,11 +16,7 @@ if(NOT TARGET WaveletSplat::WaveletSplat)
     CommonTransforms CommonColor IOImage IOXML IOLegacy ImagingCore RenderingCore RenderingVolume
     RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
     RenderingContextOpenGL2 jsoncpp)
-  # MPI where the installed WaveletSplat was built with it.
-  set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI})
-  if(WSPLAT_HAVE_MPI)
-    find_package(VTK REQUIRED COMPONENTS ParallelMPI ParallelCore)
-  endif()
+  set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI}) # MPI where the installed WaveletSplat has it
   set(_wsplat_version "${WaveletSplat_VERSION}")
 else()
   set(_wsplat_version "${PROJECT_VERSION}")
