@@ -144,6 +144,8 @@ private:
   RowTally FillRowElementwise(const SliceContext& c, int s0, long long in0, int n, std::ptrdiff_t src,
     std::ptrdiff_t step, double rowShare, const double* share, long long idx[3], float* dst) const;
   bool LineSkipped(const SliceContext& c, const long long idx[3]) const;
+  static void CountSkippedLine(const SliceContext& c, const long long idx[3], std::size_t& skipped,
+    double& skippedMass, double& totalMass);
 
   const std::vector<LevelBlock>& Blocks;
   const SliceStencils& Stencils;
@@ -272,6 +274,19 @@ bool SliceSplatter::LineSkipped(const SliceContext& c, const long long idx[3]) c
   return static_cast<double>(c.View.Lines->MaxAbs[line]) <= this->Skip;
 }
 
+void SliceSplatter::CountSkippedLine(const SliceContext& c, const long long idx[3], std::size_t& skipped,
+  double& skippedMass, double& totalMass)
+{
+  // Every element of a skipped line counts; its mass counts once, in slice 0 of its unit.
+  ++skipped;
+  if (c.Unit.Slice == 0)
+  {
+    const long long line = idx[1] + static_cast<long long>(c.View.Size[1]) * idx[2];
+    skippedMass += c.View.Lines->SumAbs[line];
+    totalMass += c.View.Lines->SumAbs[line];
+  }
+}
+
 void SliceSplatter::FillImage(
   const SliceContext& c, int s0, int s1, const ClassRange& r, ClassImage& img, SplatTally& t) const
 {
@@ -369,13 +384,7 @@ void SliceSplatter::TallyOutsideWindow(const SliceContext& c, int s0, const Clas
       idx[c.U] = this->Phases[0] * a0 + s0 - c.Block.Offset[c.U];
       if (this->LineSkipped(c, idx))
       {
-        ++t.Skipped;
-        if (c.Unit.Slice == 0)
-        {
-          const long long line = idx[1] + static_cast<long long>(v.Size[1]) * idx[2];
-          t.SkippedMass += v.Lines->SumAbs[line];
-          t.TotalMass += v.Lines->SumAbs[line];
-        }
+        CountSkippedLine(c, idx, t.Skipped, t.SkippedMass, t.TotalMass);
         continue;
       }
     }
@@ -396,13 +405,7 @@ RowTally SliceSplatter::FillRowElementwise(const SliceContext& c, int s0, long l
     if (!c.RowsAreLines && v.Lines && this->LineSkipped(c, idx))
     {
       dst[i] = 0.0f;
-      ++rt.Skipped;
-      if (c.Unit.Slice == 0)
-      {
-        const long long line = idx[1] + static_cast<long long>(v.Size[1]) * idx[2];
-        rt.SkippedMass += v.Lines->SumAbs[line];
-        rt.Total += v.Lines->SumAbs[line];
-      }
+      CountSkippedLine(c, idx, rt.Skipped, rt.SkippedMass, rt.Total);
       continue;
     }
     double value = v.At(src + i * step) * rowShare * (share ? share[i * this->Phases[0]] : 1.0);
