@@ -111,18 +111,12 @@ struct GatheredRows
 /// the output rows that some input reaches.
 std::vector<char> ResampleAlongY(const LineResample& TY, const GatheredRows& rows, int wX, Scratch& s);
 
-class PerspectiveSplatter
+class PerspectiveSplatter : detail::SplatterInputs<PerspectiveSliceStencils, PerspectiveSliceGrid>
 {
 public:
   PerspectiveSplatter(const std::vector<LevelBlock>& blocks, const PerspectiveSliceStencils& st,
     const std::array<long long, 2>& lo, const std::array<int, 2>& count, double skip, const ClipSet& clip)
-    : Blocks(blocks)
-    , Stencils(st)
-    , Grid(st.GetGrid())
-    , Lo(lo)
-    , Count(count)
-    , Skip(skip)
-    , Clip(clip)
+    : SplatterInputs{ blocks, st, st.GetGrid(), lo, count, skip, clip }
   {
     for (int a = 0; a < 2; ++a)
     {
@@ -144,13 +138,6 @@ private:
   void ResampleAlongX(const LineResample& TX, const LineResample& TY, const GatheredRows& rows,
     const std::vector<char>& reached, int wX, double mu, Scratch& s, SliceImage& img) const;
 
-  const std::vector<LevelBlock>& Blocks;
-  const PerspectiveSliceStencils& Stencils;
-  const PerspectiveSliceGrid& Grid;
-  std::array<long long, 2> Lo;
-  std::array<int, 2> Count;
-  double Skip;
-  const ClipSet& Clip;
   int Pad[2];
 };
 

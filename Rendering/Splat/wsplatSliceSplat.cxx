@@ -82,18 +82,12 @@ struct Job
   long long OutX0, OutY0; // plane node of image element 0 with stencil offset 0
 };
 
-class SliceSplatter
+class SliceSplatter : detail::SplatterInputs<SliceStencils, SliceGrid>
 {
 public:
   SliceSplatter(const std::vector<LevelBlock>& blocks, const SliceStencils& st, const std::array<long long, 2>& lo,
     const std::array<int, 2>& count, double skip, const ClipSet& clip)
-    : Blocks(blocks)
-    , Stencils(st)
-    , Grid(st.GetGrid())
-    , Lo(lo)
-    , Count(count)
-    , Skip(skip)
-    , Clip(clip)
+    : SplatterInputs{ blocks, st, st.GetGrid(), lo, count, skip, clip }
   {
     for (int a = 0; a < 2; ++a)
     {
@@ -147,13 +141,6 @@ private:
   static void CountSkippedLine(const SliceContext& c, const long long idx[3], std::size_t& skipped,
     double& skippedMass, double& totalMass);
 
-  const std::vector<LevelBlock>& Blocks;
-  const SliceStencils& Stencils;
-  const SliceGrid& Grid;
-  std::array<long long, 2> Lo;
-  std::array<int, 2> Count;
-  double Skip;
-  const ClipSet& Clip;
   int Pad[2];
   int NodesPerPeriod[2]; ///< grid nodes per period of the class pattern: the M of the step P / M
   int Phases[2];         ///< lattice steps per period: the P of the step P / M, the number of classes

@@ -75,6 +75,23 @@ struct SliceUnit
 std::vector<SliceUnit> ListSliceUnits(const std::vector<LevelBlock>& blocks, int sliceAxis, const std::array<int, 2>& axes,
   long long firstSlice, long long lastSlice, double skipBelow, const ClipSet& clip, std::vector<SplatTally>& blockTallies);
 
+namespace detail
+{
+/// What a slice splatter reads (SplatSlices, SplatPerspectiveSlices): the blocks, the stencils and
+/// their grid, the window [Lo, Lo + Count) of grid nodes, the skip threshold and the clipping.
+template <class StencilsType, class GridType>
+struct SplatterInputs
+{
+  const std::vector<LevelBlock>& Blocks;
+  const StencilsType& Stencils;
+  const GridType& Grid;
+  std::array<long long, 2> Lo;
+  std::array<int, 2> Count;
+  double Skip;
+  const ClipSet& Clip;
+};
+} // namespace detail
+
 /// Buffers that SplatSlices keeps between calls (one per renderer; not shared by concurrent calls).
 struct SliceWorkspace;
 using SliceWorkspacePtr = std::unique_ptr<SliceWorkspace, void (*)(SliceWorkspace*)>;
