@@ -13,9 +13,9 @@ run() { # name file sed-expr test-regex
   if grep -q '100% tests passed' "/tmp/fault-$name.log"; then echo "NOT CAUGHT: $name"; else echo "caught: $name"; grep -E 'FAILED|AssertionError|Spearman|assert' "/tmp/fault-$name.log" | head -4; fi
   cp /tmp/fault.bak "$file"
 }
-run auto_one_level_coarser Applications/wsplat/wsplatRender.cxx 's/      level = choice.Level;/      level = std::min(choice.Level + 1, coarsest);/' 'CLI.contract'
+run auto_one_level_coarser Applications/wsplat/wsplatRenderDense.cxx 's/      level = choice.Level;/      level = std::min(choice.Level + 1, coarsest);/' 'CLI.contract'
 run display_rows_flipped Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float\* v = r.Image.data() + j \* r.Width;/const float* v = r.Image.data() + (r.Height - 1 - j) * r.Width;/' 'CLI.view_snapshot'
-run mpi_auto_one_level_coarser Applications/wsplat/wsplatRenderDistributed.cxx 's/^    J = CoarsestWithin(/    J = 1 + CoarsestWithin(/' 'MPI.distributed'
+run mpi_auto_one_level_coarser Applications/wsplat/wsplatRenderDistributed.cxx 's/^      J = c.Level;/      J = c.Level + 1;/' 'MPI.distributed'
 run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapper.cxx 's/opacity->GetValue(v) \* v/opacity->GetValue(0.5 * v) * v/' 'Mapper.preclassify'
 run xray_quad_behind_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/origin, depth, this->RGBA/origin, -1.0f, this->RGBA/' 'Mapper.actor'
 run xray_without_depth_test Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()\[2\])));/const float depth = 1e-6f;/' 'Mapper.actor'
@@ -24,7 +24,7 @@ run perspective_no_centre_shift Rendering/Splat/wsplatPerspective.h 's/    const
 run perspective_no_mass_factor Rendering/Splat/wsplatPerspective.h 's/    mass = m \* m \* std::sqrt(w2) \* (1.0 + 0.5 \* hessian \* iz \* iz);/    mass = m * m * std::sqrt(w2);/' 'Perspective.LocalSplatMoments'
 run perspective_no_heat_step Rendering/Engine/wsplatRenderer.cxx 's/      CorrectSecondMoments(grid, magnified, \*f.Splats, opt.Parallel);//' 'Perspective.ConeBeam'
 # Issue 23: the perspective slice grid's terms.
-run slices_no_ray_step Rendering/Engine/wsplatRendererPerspective.cxx 's/^  CorrectRayDirections(f.Grid.Values, g2.Values, \&g4.Values, lo, count, g, n, opt.Parallel);//' 'Perspective.ConeBeam'
+run slices_no_ray_step Rendering/Engine/wsplatRendererPerspective.cxx 's/^  CorrectRayDirections(f.Grid.Values, g2.Values, \&g4.Values, lo, count, g, n, opt.Parallel, \&region);//' 'Perspective.ConeBeam'
 run slices_first_order_ray_step Rendering/Engine/wsplatRendererPerspective.cxx 's/CorrectRayDirections(f.Grid.Values, g2.Values, \&g4.Values,/CorrectRayDirections(f.Grid.Values, g2.Values, nullptr,/' 'PerspectiveSlices.OneBasisFunction'
 run slices_no_fourth_cumulant Rendering/Splat/wsplatPerspectiveSlices.cxx 's/      step += 0.125 \* variance \* variance \* quartic + k4 \/ 24.0 \* cumulant;/      step += 0.125 * variance * variance * quartic;/' 'PerspectiveSlices.OneBasisFunction'
 run slices_no_gram_inverse Rendering/Engine/wsplatRendererPerspective.cxx 's/^  ApplyPoles(f.Grid, poles, opt.Parallel);//' 'Perspective.ConeBeam'
