@@ -53,7 +53,7 @@ endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonSystem
   CommonTransforms ImagingCore ParallelCore RenderingCore RenderingVolume RenderingOpenGL2
-  RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOLegacy
+  RenderingVolumeOpenGL2 InteractionStyle TestingRendering IOImage IOXML IOXMLParser IOLegacy
   ImagingGeneral ImagingStatistics RenderingFreeType FiltersSources ChartsCore ViewsContext2D
   RenderingContextOpenGL2 CommonColor jsoncpp)
 

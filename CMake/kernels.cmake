@@ -32,8 +32,8 @@ set(_wsplat_sources_Rendering/Budget wsplatApproximationError wsplatErrorModel w
   wsplatErrorModelSpectrum wsplatChooseFrame wsplatSkip)
 set(_wsplat_headers_Rendering/Budget wsplatApproximationError wsplatErrorModel wsplatSkip)
 set(_wsplat_sources_Rendering/Engine wsplatRenderer wsplatRendererAdjoint wsplatRendererPerspective
-  wsplatRendererSkip wsplatSlabs wsplatBricks wsplatBrickPyramid)
-set(_wsplat_headers_Rendering/Engine wsplatRenderer wsplatSlabs wsplatBricks)
+  wsplatRendererSkip wsplatSlabs wsplatBricks wsplatBrickPyramid wsplatDeviceGeometry)
+set(_wsplat_headers_Rendering/Engine wsplatRenderer wsplatSlabs wsplatBricks wsplatDeviceGeometry)
 set(_wsplat_sources_Rendering/Verification wsplatStress)
 set(_wsplat_headers_Rendering/Verification wsplatPhantom wsplatStress)
 set(WSPLAT_KERNEL_SOURCES)

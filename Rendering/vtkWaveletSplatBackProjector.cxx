@@ -26,6 +26,21 @@
 
 vtkStandardNewMacro(vtkWaveletSplatBackProjector);
 
+struct vtkWaveletSplatBackProjector::ViewList
+{
+  std::vector<wsplat::ProjectorView> List;
+};
+
+vtkWaveletSplatBackProjector::vtkWaveletSplatBackProjector()
+  : Views(new ViewList)
+{
+}
+
+vtkWaveletSplatBackProjector::~vtkWaveletSplatBackProjector()
+{
+  delete this->Views;
+}
+
 int vtkWaveletSplatBackProjector::FillInputPortInformation(int, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
@@ -48,46 +63,51 @@ int vtkWaveletSplatBackProjector::RequestInformation(
 void vtkWaveletSplatBackProjector::AddView(
   const double direction[3], const double viewUp[3], double cameraDistance, double viewAngle, double pixelSize)
 {
-  this->Views.insert(this->Views.end(), { direction[0], direction[1], direction[2], viewUp[0], viewUp[1], viewUp[2],
-                                          cameraDistance, viewAngle, pixelSize });
+  wsplat::ProjectorView v = wsplat::ProjectorOwnView(this);
+  std::copy(direction, direction + 3, v.Direction);
+  std::copy(viewUp, viewUp + 3, v.ViewUp);
+  v.CameraDistance = cameraDistance;
+  v.ViewAngle = viewAngle;
+  v.PixelSpacing[0] = v.PixelSpacing[1] = pixelSize;
+  v.SourceToDetectorDistance = 0;
+  v.UseIsocenter = v.UsePrincipalPoint = v.UseProjectionMatrix = false;
+  this->Views->List.push_back(v);
+  this->Modified();
+}
+
+void vtkWaveletSplatBackProjector::AddCurrentView()
+{
+  this->Views->List.push_back(wsplat::ProjectorOwnView(this));
   this->Modified();
 }
 
 void vtkWaveletSplatBackProjector::RemoveAllViews()
 {
-  if (!this->Views.empty())
+  if (!this->Views->List.empty())
   {
-    this->Views.clear();
+    this->Views->List.clear();
     this->Modified();
   }
 }
 
 int vtkWaveletSplatBackProjector::GetNumberOfViews()
 {
-  return static_cast<int>(this->Views.size() / 9);
+  return static_cast<int>(this->Views->List.size());
 }
 
 namespace
 {
-/// The views to backproject: the added ones, or the inherited one when none was added.
-std::vector<wsplat::ProjectorView> ListViews(vtkWaveletSplatProjector* self, const std::vector<double>& added)
+/// The views to backproject: the added ones (on the current detector size), or the inherited one
+/// when none was added.
+std::vector<wsplat::ProjectorView> ListViews(vtkWaveletSplatProjector* self, std::vector<wsplat::ProjectorView> views)
 {
-  std::vector<wsplat::ProjectorView> views;
-  if (added.empty())
+  if (views.empty())
   {
     views.push_back(wsplat::ProjectorOwnView(self));
-    return views;
   }
-  for (std::size_t k = 0; k + 9 <= added.size(); k += 9)
+  for (wsplat::ProjectorView& v : views)
   {
-    wsplat::ProjectorView v;
-    std::copy(&added[k], &added[k] + 3, v.Direction);
-    std::copy(&added[k] + 3, &added[k] + 6, v.ViewUp);
-    v.Size = self->GetSize();
-    v.CameraDistance = added[k + 6];
-    v.ViewAngle = added[k + 7];
-    v.PixelSize = added[k + 8];
-    views.push_back(v);
+    self->GetDetectorSize(v.Size);
   }
   return views;
 }
@@ -119,8 +139,10 @@ bool CopyFiniteValues(vtkDataArray* y, std::vector<double>& out)
 /// Why a view cannot be used (empty when it can): the projector's clamps, stated.
 std::string ViewError(const wsplat::ProjectorView& v)
 {
-  const double values[] = { v.Direction[0], v.Direction[1], v.Direction[2], v.ViewUp[0], v.ViewUp[1], v.ViewUp[2],
-    v.CameraDistance, v.ViewAngle, v.PixelSize };
+  std::vector<double> values = { v.Direction[0], v.Direction[1], v.Direction[2], v.ViewUp[0], v.ViewUp[1],
+    v.ViewUp[2], v.CameraDistance, v.ViewAngle, v.PixelSpacing[0], v.PixelSpacing[1], v.SourceToDetectorDistance,
+    v.Isocenter[0], v.Isocenter[1], v.Isocenter[2], v.PrincipalPoint[0], v.PrincipalPoint[1] };
+  values.insert(values.end(), v.Matrix.begin(), v.Matrix.end());
   for (double x : values)
   {
     if (!std::isfinite(x))
@@ -128,7 +150,7 @@ std::string ViewError(const wsplat::ProjectorView& v)
       return "its parameters hold NaN or Inf";
     }
   }
-  if (v.CameraDistance < 0 || v.PixelSize < 0)
+  if (v.CameraDistance < 0 || v.PixelSpacing[0] < 0 || v.PixelSpacing[1] < 0)
   {
     return "the camera distance and the pixel size must be >= 0";
   }
@@ -152,14 +174,15 @@ int vtkWaveletSplatBackProjector::RequestData(
     vtkErrorMacro("No input image (scalars).");
     return 0;
   }
-  const std::vector<wsplat::ProjectorView> views = ListViews(this, this->Views);
+  const std::vector<wsplat::ProjectorView> views = ListViews(this, this->Views->List);
   const int K = static_cast<int>(views.size());
   int dims[3];
   input->GetDimensions(dims);
-  if (dims[0] != this->Size || dims[1] != this->Size || dims[2] != K || y->GetNumberOfComponents() != 1)
+  if (dims[0] != this->DetectorSize[0] || dims[1] != this->DetectorSize[1] || dims[2] != K ||
+    y->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("The input must be a " << this->Size << " x " << this->Size << " x " << K
-                                         << " image of one component (the projector's Size, one slice per view), not "
+    vtkErrorMacro("The input must be a " << this->DetectorSize[0] << " x " << this->DetectorSize[1] << " x " << K
+                                         << " image of one component (the projector's DetectorSize, one slice per view), not "
                                          << dims[0] << " x " << dims[1] << " x " << dims[2] << " with "
                                          << y->GetNumberOfComponents() << ".");
     return 0;
@@ -188,7 +211,7 @@ int vtkWaveletSplatBackProjector::RequestData(
   }
   const wsplat::pyramid::Dims size{ { static_cast<std::size_t>(this->VolumeDimensions[0]),
     static_cast<std::size_t>(this->VolumeDimensions[1]), static_cast<std::size_t>(this->VolumeDimensions[2]) } };
-  const std::size_t pixels = static_cast<std::size_t>(this->Size) * this->Size;
+  const std::size_t pixels = static_cast<std::size_t>(this->DetectorSize[0]) * this->DetectorSize[1];
   std::vector<double> image(pixels * K);
   if (!CopyFiniteValues(y, image))
   {

@@ -5,15 +5,16 @@
  *
  * vtkWaveletSplatProjector is a linear map A from a volume's samples to an X-ray (with its
  * SkipFraction at 0; the automatic skip drops coefficients by their size). This filter computes
- * A^T y for an image y (its input: a Size x Size x 1 vtkImageData, one float or double
+ * A^T y for an image y (its input: a W x H x 1 vtkImageData, W x H the DetectorSize, one float or double
  * component) as a volume of VolumeDimensions samples with VolumeSpacing and VolumeOrigin (the
  * geometry the projector's input would have, axis-aligned), double "Adjoint": <A x, y> =
  * <x, A^T y> to rounding for every x, the matched backprojector of iterative reconstruction and
  * the gradient of image losses (`waveletsplat.xray_adjoint`).
  *
- * It takes the projector's view parameters (Direction, ViewUp, Size, PixelSize, CameraDistance,
- * ViewAngle, Level, Step, GridDegree, SplineDegree; it derives from it for them; SkipFraction is
- * not used) and runs the forward's stages transposed in reverse order: the pixels' sampling, the
+ * It takes the projector's view parameters (Direction, ViewUp, DetectorSize, PixelSpacing,
+ * CameraDistance, ViewAngle, SourceToDetectorDistance, Isocenter, PrincipalPoint,
+ * ProjectionMatrix, Level, Step, GridDegree, SplineDegree; it derives from it for them;
+ * SkipFraction is not used) and runs the forward's stages transposed in reverse order: the pixels' sampling, the
  * grid's Gram inverse, the splats (parallel or cone-beam slice grid, or the kernel table's
  * screen-aligned grid for parallel views beyond the slice grid's range), the REDUCE steps and the
  * interpolation prefilter (SplatRenderer::Adjoint, wsplat::pyramid::LevelAdjoint). Cone beams
@@ -30,7 +31,7 @@
 #include "WaveletSplatModule.h" // for export macro
 #include "vtkWaveletSplatProjector.h"
 
-#include <vector> // for Views
+
 
 class WAVELETSPLAT_EXPORT vtkWaveletSplatBackProjector : public vtkWaveletSplatProjector
 {
@@ -59,13 +60,16 @@ public:
    */
   void AddView(const double direction[3], const double viewUp[3], double cameraDistance, double viewAngle,
     double pixelSize);
+  /// Add the current view parameters (every Set/Get group of the projector's view: isocentre,
+  /// source-to-detector distance, pixel spacing, principal point, projection matrix) as a view.
+  void AddCurrentView();
   void RemoveAllViews();
   int GetNumberOfViews();
   ///@}
 
 protected:
-  vtkWaveletSplatBackProjector() = default;
-  ~vtkWaveletSplatBackProjector() override = default;
+  vtkWaveletSplatBackProjector();
+  ~vtkWaveletSplatBackProjector() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -74,9 +78,10 @@ protected:
   int VolumeDimensions[3] = { 1, 1, 1 };
   double VolumeSpacing[3] = { 1, 1, 1 };
   double VolumeOrigin[3] = { 0, 0, 0 };
-  std::vector<double> Views; // 9 numbers per view: direction, up, distance, angle, pixel
 
 private:
+  struct ViewList; // the added views
+  ViewList* Views;
   vtkWaveletSplatBackProjector(const vtkWaveletSplatBackProjector&) = delete;
   void operator=(const vtkWaveletSplatBackProjector&) = delete;
 };

@@ -33,28 +33,60 @@ ProjectorView ProjectorOwnView(vtkWaveletSplatProjector* p)
   ProjectorView v;
   p->GetDirection(v.Direction);
   p->GetViewUp(v.ViewUp);
-  v.Size = p->GetSize();
-  v.PixelSize = p->GetPixelSize();
+  p->GetDetectorSize(v.Size);
+  p->GetPixelSpacing(v.PixelSpacing);
   v.CameraDistance = p->GetCameraDistance();
   v.ViewAngle = p->GetViewAngle();
+  v.SourceToDetectorDistance = p->GetSourceToDetectorDistance();
+  v.UseIsocenter = p->GetUseIsocenter() != 0;
+  p->GetIsocenter(v.Isocenter);
+  v.UsePrincipalPoint = p->GetUsePrincipalPoint() != 0;
+  p->GetPrincipalPoint(v.PrincipalPoint);
+  v.UseProjectionMatrix = p->GetUseProjectionMatrix() != 0;
+  p->GetProjectionMatrix(v.Matrix.data());
   return v;
+}
+
+DeviceView DeviceViewOf(const ProjectorView& v)
+{
+  DeviceView d;
+  d.Width = v.Size[0];
+  d.Height = v.Size[1];
+  d.HasProjectionMatrix = v.UseProjectionMatrix;
+  d.Matrix = v.Matrix;
+  if (!v.UseProjectionMatrix)
+  {
+    const double* t = v.Direction;
+    const double* u = v.ViewUp;
+    d.Frame = FrameFromDirectionUp(glm::dvec3(t[0], t[1], t[2]), glm::dvec3(u[0], u[1], u[2]));
+  }
+  d.PixelU = v.PixelSpacing[0];
+  d.PixelV = v.PixelSpacing[1];
+  d.SourceToIsocenter = v.CameraDistance;
+  d.SourceToDetector = v.SourceToDetectorDistance;
+  d.ViewAngle = v.ViewAngle;
+  d.HasIsocenter = v.UseIsocenter;
+  d.Isocenter = glm::dvec3(v.Isocenter[0], v.Isocenter[1], v.Isocenter[2]);
+  d.HasPrincipalPoint = v.UsePrincipalPoint;
+  d.PrincipalPoint = glm::dvec2(v.PrincipalPoint[0], v.PrincipalPoint[1]);
+  return d;
 }
 
 Screen ProjectorScreen(const ProjectorView& v, const VolumeGeometry& geom, const pyramid::Dims& size)
 {
-  const double* d = v.Direction;
-  const double* u = v.ViewUp;
-  const ScreenFrame frame = FrameFromDirectionUp(glm::dvec3(d[0], d[1], d[2]), glm::dvec3(u[0], u[1], u[2]));
-  Screen screen = SplatRenderer::FitScreen(geom, size, frame, v.Size, v.Size);
-  if (v.PixelSize > 0)
+  return DeviceScreen(DeviceViewOf(v), geom, size);
+}
+
+std::array<double, 2> ProjectorDetectorPixel(const ProjectorView& v, const Screen& s)
+{
+  if (v.UseProjectionMatrix && v.PixelSpacing[0] > 0 && v.PixelSpacing[1] > 0)
   {
-    screen.Pixel = v.PixelSize;
+    return { { v.PixelSpacing[0], v.PixelSpacing[1] } }; // the spacing recorded, the matrix's rays
   }
-  if (v.CameraDistance > 0)
-  {
-    screen = SplatRenderer::ConeBeam(screen, v.CameraDistance, v.ViewAngle);
-  }
-  return screen;
+  const double scale = (!v.UseProjectionMatrix && v.SourceToDetectorDistance > 0 && v.CameraDistance > 0)
+    ? v.SourceToDetectorDistance / v.CameraDistance
+    : 1.0;
+  return { { s.Pixel * scale, PixelHeight(s) * scale } };
 }
 
 Screen ProjectorScreen(vtkWaveletSplatProjector* p, const VolumeGeometry& geom, const pyramid::Dims& size)
@@ -69,9 +101,27 @@ std::string ProjectorParameterError(vtkWaveletSplatProjector* p, const Projector
   {
     return "GridDegree must be 0, 1, 3 or 5, not " + std::to_string(ng) + ".";
   }
-  if (v.CameraDistance > 0 && v.PixelSize > 0)
+  if (v.UseProjectionMatrix)
   {
-    return "PixelSize applies to parallel rays; the view angle sets the pixel of a cone beam.";
+    return std::string(); // the matrix gives the whole view; DeviceScreen checks it
+  }
+  const bool pixels = v.PixelSpacing[0] != 0 || v.PixelSpacing[1] != 0;
+  if (pixels && !(v.PixelSpacing[0] > 0 && v.PixelSpacing[1] > 0))
+  {
+    return "PixelSpacing must be positive (or 0, 0: fit the volume).";
+  }
+  if (v.CameraDistance > 0 && pixels && !(v.SourceToDetectorDistance > 0))
+  {
+    return "PixelSize applies to parallel rays (or, with SourceToDetectorDistance, to the detector); the view angle "
+           "sets the pixel of a cone beam.";
+  }
+  if (v.SourceToDetectorDistance > 0 && !(v.CameraDistance > 0))
+  {
+    return "SourceToDetectorDistance needs a cone beam (CameraDistance > 0).";
+  }
+  if (v.SourceToDetectorDistance > 0 && !pixels)
+  {
+    return "SourceToDetectorDistance needs the detector's PixelSpacing.";
   }
   return std::string();
 }
@@ -115,6 +165,18 @@ vtkWaveletSplatProjector::~vtkWaveletSplatProjector()
   delete this->Internal;
 }
 
+void vtkWaveletSplatProjector::SetSize(int n)
+{
+  n = std::max(1, std::min(16384, n));
+  this->SetDetectorSize(n, n);
+}
+
+void vtkWaveletSplatProjector::SetPixelSize(double p)
+{
+  p = std::max(0.0, p);
+  this->SetPixelSpacing(p, p);
+}
+
 vtkSplineWaveletPyramid* vtkWaveletSplatProjector::GetPyramidFilter()
 {
   return this->Internal->Pyramid;
@@ -131,7 +193,7 @@ int vtkWaveletSplatProjector::RequestInformation(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
   vtkInformation* out = outputVector->GetInformationObject(0);
-  const int ext[6] = { 0, this->Size - 1, 0, this->Size - 1, 0, 0 };
+  const int ext[6] = { 0, this->DetectorSize[0] - 1, 0, this->DetectorSize[1] - 1, 0, 0 };
   out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), ext, 6);
   vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT, 1);
   return 1;
@@ -238,9 +300,10 @@ int vtkWaveletSplatProjector::RequestData(
     vtkErrorMacro("Render failed: " << e.what());
     return 0;
   }
+  const std::array<double, 2> du = wsplat::ProjectorDetectorPixel(wsplat::ProjectorOwnView(this), screen);
   output->SetExtent(0, r.Width - 1, 0, r.Height - 1, 0, 0);
-  output->SetSpacing(screen.Pixel, screen.Pixel, 1);
-  output->SetOrigin(-0.5 * (r.Width - 1) * screen.Pixel, -0.5 * (r.Height - 1) * screen.Pixel, 0);
+  output->SetSpacing(du[0], du[1], 1);
+  output->SetOrigin(-0.5 * (r.Width - 1) * du[0], -0.5 * (r.Height - 1) * du[1], 0);
   vtkNew<vtkFloatArray> a;
   a->SetName("LineIntegral");
   a->SetNumberOfTuples(static_cast<vtkIdType>(r.Image.size()));
@@ -257,10 +320,16 @@ void vtkWaveletSplatProjector::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Direction: " << this->Direction[0] << ", " << this->Direction[1] << ", " << this->Direction[2] << "\n";
   os << indent << "ViewUp: " << this->ViewUp[0] << ", " << this->ViewUp[1] << ", " << this->ViewUp[2] << "\n";
-  os << indent << "Size: " << this->Size << "\n";
-  os << indent << "PixelSize: " << this->PixelSize << "\n";
+  os << indent << "DetectorSize: " << this->DetectorSize[0] << ", " << this->DetectorSize[1] << "\n";
+  os << indent << "PixelSpacing: " << this->PixelSpacing[0] << ", " << this->PixelSpacing[1] << "\n";
   os << indent << "CameraDistance: " << this->CameraDistance << "\n";
   os << indent << "ViewAngle: " << this->ViewAngle << "\n";
+  os << indent << "SourceToDetectorDistance: " << this->SourceToDetectorDistance << "\n";
+  os << indent << "UseIsocenter: " << this->UseIsocenter << " (" << this->Isocenter[0] << ", " << this->Isocenter[1]
+     << ", " << this->Isocenter[2] << ")\n";
+  os << indent << "UsePrincipalPoint: " << this->UsePrincipalPoint << " (" << this->PrincipalPoint[0] << ", "
+     << this->PrincipalPoint[1] << ")\n";
+  os << indent << "UseProjectionMatrix: " << this->UseProjectionMatrix << "\n";
   os << indent << "Level: " << this->Level << "\n";
   os << indent << "Step: " << this->Step << "\n";
   os << indent << "GridDegree: " << this->GridDegree << "\n";

@@ -5,16 +5,20 @@
  *
  * vtkWaveletSplatProjector renders the X-ray of its input with least-squares wavelet splats
  * (Method 2 of Horbelt, Vetterli and Unser on the slice grid, as vtkWaveletSplatVolumeMapper and
- * `wsplat render` do) into a vtkImageData of Size x Size x 1 float line integrals in world units
- * ("LineIntegral"), with the screen's geometry: spacing = the pixel size, origin
- * -(Size-1)/2 pixel so that the screen centre is at 0; row j is screen y. No OpenGL, no display:
- * for scripts, DRR generation and NumPy (`waveletsplat.xray`).
+ * `wsplat render` do) into a vtkImageData of W x H x 1 float line integrals in world units
+ * ("LineIntegral", W x H = DetectorSize), with the detector's geometry: spacing = its pixel
+ * (du, dv), origin -(W-1)/2 du, -(H-1)/2 dv so that the detector's centre is at 0; row j is
+ * screen y. No OpenGL, no display: for scripts, DRR generation and NumPy (`waveletsplat.xray`).
  *
- * Geometry, as `wsplat render` (its --help): rays along t = the normalised Direction; screen
- * x = t x v and y = v, v = ViewUp made orthogonal to t; the screen is centred on the centre of
- * the volume's world bounding box. PixelSize 0 fits the whole volume. CameraDistance D > 0: the
- * cone beam from centre - D t with the full ViewAngle A, pixel 2 D tan(A/2) / Size. The output
- * equals `wsplat render` of the same volume and options (no --level auto) to float rounding.
+ * Geometry, as `wsplat render` (its --help; wsplatDeviceGeometry.h): rays along t = the
+ * normalised Direction; screen x = t x v and y = v, v = ViewUp made orthogonal to t; the
+ * principal ray passes through the Isocenter (default: the centre of the volume's world bounding
+ * box) and hits the PrincipalPoint (default: the detector's centre). PixelSpacing 0 fits the
+ * whole volume. CameraDistance D > 0: the cone beam from isocentre - D t with the full vertical
+ * ViewAngle A, pixel 2 D tan(A/2) / H, or with SourceToDetectorDistance S the detector's
+ * PixelSpacing at S. A ProjectionMatrix (UseProjectionMatrixOn) replaces all of these but the
+ * DetectorSize. The output equals `wsplat render` of the same volume and options (no --level
+ * auto) to float rounding.
  *
  * Input: a vtkImageData (its pyramid is built once and kept until the input or SplineDegree
  * changes; a new view only re-splats) or a pyramid (vtkSplineWaveletPyramid::IsPyramid).
@@ -47,21 +51,59 @@ public:
   ///@}
 
   ///@{
-  /// Screen size in pixels (default 512, range [1, 16384]) and pixel size in world units (default
-  /// 0: the whole volume fits; parallel rays only).
-  vtkSetClampMacro(Size, int, 1, 16384);
-  vtkGetMacro(Size, int);
-  vtkSetClampMacro(PixelSize, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(PixelSize, double);
+  /// The detector: W x H pixels (default 512 x 512, range [1, 16384] each; SetSize(N) sets
+  /// N x N, GetSize returns W) and its pixel spacing du, dv in world units (default 0, 0: the
+  /// whole volume fits; parallel rays, or a cone beam with SourceToDetectorDistance; SetPixelSize(P)
+  /// sets P x P, GetPixelSize returns du).
+  void SetSize(int n);
+  int GetSize() { return this->DetectorSize[0]; }
+  vtkSetVector2Macro(DetectorSize, int);
+  vtkGetVector2Macro(DetectorSize, int);
+  void SetPixelSize(double p);
+  double GetPixelSize() { return this->PixelSpacing[0]; }
+  vtkSetVector2Macro(PixelSpacing, double);
+  vtkGetVector2Macro(PixelSpacing, double);
   ///@}
 
   ///@{
-  /// Cone beam: camera distance D before the centre (default 0: parallel rays) and full view
-  /// angle in degrees (default 30, range (0, 170)).
+  /// Cone beam: source-to-isocentre distance D (CameraDistance, default 0: parallel rays), full
+  /// vertical view angle in degrees (default 30, range (0, 170); when no PixelSpacing is given) and
+  /// the source-to-detector distance S (default 0: the pixels are measured at the isocentre's
+  /// depth; > 0: PixelSpacing is the detector's, seen at the isocentre as du D / S).
   vtkSetClampMacro(CameraDistance, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(CameraDistance, double);
   vtkSetClampMacro(ViewAngle, double, 0.01, 169.99);
   vtkGetMacro(ViewAngle, double);
+  vtkSetClampMacro(SourceToDetectorDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SourceToDetectorDistance, double);
+  ///@}
+
+  ///@{
+  /// The world point the principal ray passes through (used when UseIsocenter is on; default
+  /// off: the centre of the volume's world bounding box) and the (fractional) pixel it hits (used
+  /// when UsePrincipalPoint is on; default off: ((W-1)/2, (H-1)/2)).
+  vtkSetVector3Macro(Isocenter, double);
+  vtkGetVector3Macro(Isocenter, double);
+  vtkSetMacro(UseIsocenter, vtkTypeBool);
+  vtkGetMacro(UseIsocenter, vtkTypeBool);
+  vtkBooleanMacro(UseIsocenter, vtkTypeBool);
+  vtkSetVector2Macro(PrincipalPoint, double);
+  vtkGetVector2Macro(PrincipalPoint, double);
+  vtkSetMacro(UsePrincipalPoint, vtkTypeBool);
+  vtkGetMacro(UsePrincipalPoint, vtkTypeBool);
+  vtkBooleanMacro(UsePrincipalPoint, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// A calibrated pinhole (used when UseProjectionMatrix is on; default off): 3 x 4, row major,
+  /// world point -> homogeneous pixel (i, j, 1). It replaces Direction, ViewUp, the distances,
+  /// the view angle, Isocenter and PrincipalPoint; skewed pixel axes are refused. PixelSpacing is
+  /// then only the output's spacing (default: the pixel at the depth of the volume's centre).
+  vtkSetVectorMacro(ProjectionMatrix, double, 12);
+  vtkGetVectorMacro(ProjectionMatrix, double, 12);
+  vtkSetMacro(UseProjectionMatrix, vtkTypeBool);
+  vtkGetMacro(UseProjectionMatrix, vtkTypeBool);
+  vtkBooleanMacro(UseProjectionMatrix, vtkTypeBool);
   ///@}
 
   ///@{
@@ -107,10 +149,17 @@ protected:
 
   double Direction[3] = { 0, 0, 1 };
   double ViewUp[3] = { 0, 1, 0 };
-  int Size = 512;
-  double PixelSize = 0;
+  int DetectorSize[2] = { 512, 512 };
+  double PixelSpacing[2] = { 0, 0 };
   double CameraDistance = 0;
   double ViewAngle = 30;
+  double SourceToDetectorDistance = 0;
+  double Isocenter[3] = { 0, 0, 0 };
+  vtkTypeBool UseIsocenter = 0;
+  double PrincipalPoint[2] = { 0, 0 };
+  vtkTypeBool UsePrincipalPoint = 0;
+  double ProjectionMatrix[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+  vtkTypeBool UseProjectionMatrix = 0;
   int Level = 0;
   double Step = 1;
   int GridDegree = 3;

@@ -12,7 +12,7 @@ set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "WSPLAT_HAVE_OPENVDB=${_wsplat_have_openvdb}")
 
 # The DRR workflow (issue 27): Hounsfield units against a closed form, output files by extension.
-foreach(_drr hounsfield outputs poses pyramid_file)
+foreach(_drr hounsfield outputs poses pyramid_file device)
   add_test(NAME CLI.drr_${_drr} COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/drr_${_drr}.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
   set_tests_properties(CLI.drr_${_drr} PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "checks passed")
 endforeach()
@@ -38,6 +38,10 @@ if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.xray_adjoint COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/Python/test_xray_adjoint.py")
   set_tests_properties(Python.xray_adjoint PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray_adjoint checks passed")
+  # Real devices' geometry from Python (issue 39): xray and its adjoint against the closed form.
+  add_test(NAME Python.xray_device COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/Python/test_xray_device.py")
+  set_tests_properties(Python.xray_device PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray device checks passed")
   # Iterative reconstruction (CGLS) from closed-form projections with xray and xray_adjoint_sum.
   add_test(NAME Python.reconstruct_cgls COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/reconstruct_cgls.py" --check)
   set_tests_properties(Python.reconstruct_cgls PROPERTIES LABELS python TIMEOUT 300
@@ -47,10 +51,12 @@ elseif(NOT WSPLAT_WRAP_PYTHON)
   wsplat_skipped_test(Python.numpy_xray "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.xray_adjoint "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.reconstruct_cgls "built with WSPLAT_WRAP_PYTHON=OFF")
+  wsplat_skipped_test(Python.xray_device "built with WSPLAT_WRAP_PYTHON=OFF")
 else()
   wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.xray_adjoint "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.reconstruct_cgls "VTK's Python wrapping was not found")
+  wsplat_skipped_test(Python.xray_device "VTK's Python wrapping was not found")
 endif()
 
 add_test(NAME Example.SwapMapper COMMAND SwapMapper

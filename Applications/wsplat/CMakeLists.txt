@@ -13,7 +13,7 @@ if(NOT TARGET WaveletSplat::WaveletSplat)
   find_package(WaveletSplat REQUIRED)
   find_package(glm REQUIRED)
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonMath
-    CommonTransforms CommonColor IOImage IOXML IOLegacy ImagingCore RenderingCore RenderingVolume
+    CommonTransforms CommonColor IOImage IOXML IOXMLParser IOLegacy ImagingCore RenderingCore RenderingVolume
     RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
     RenderingContextOpenGL2 jsoncpp)
   set(WSPLAT_HAVE_MPI ${WaveletSplat_HAS_MPI}) # MPI where the installed WaveletSplat has it
@@ -25,13 +25,13 @@ endif()
 add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
   wsplatRender.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx
   wsplatIO.cxx wsplatIODicom.cxx wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx
-  wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx)
+  wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx wsplatRtkGeometry.cxx)
 find_package(ZLIB REQUIRED)
 target_compile_definitions(wsplat PRIVATE WSPLAT_VERSION="${_wsplat_version}")
 target_include_directories(wsplat PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(wsplat PRIVATE WaveletSplat::WaveletSplat glm::glm
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath
-  VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
+  VTK::IOImage VTK::IOXML VTK::IOXMLParser VTK::IOLegacy VTK::ImagingCore VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::CommonColor VTK::CommonTransforms
   VTK::jsoncpp VTK::vtksys ZLIB::ZLIB)

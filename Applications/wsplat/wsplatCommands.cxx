@@ -302,7 +302,7 @@ int CmdDemo(int argc, char** argv)
     md << line;
     if (lsq && row.Step == 1.0)
     {
-      WriteImage(dir + "/level_" + std::to_string(row.Level) + ".png", r.Image, r.Width, r.Height, screen.Pixel);
+      WriteImage(dir + "/level_" + std::to_string(row.Level) + ".png", r.Image, r.Width, r.Height, screen.Pixel, screen.Pixel);
     }
   }
   std::cout << "wrote " << dir << "/level_<j>.png, " << dir << "/table.md, " << dir << "/table.csv\n";

@@ -146,7 +146,7 @@ const char* ImageOutputTypes()
   return ".vti, .mha, .mhd, .nii, .nii.gz, .tif, .tiff or .png";
 }
 
-void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel,
+void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double du, double dv,
   const DisplayOptions& display)
 {
   if (!IsImageOutput(path))
@@ -155,8 +155,8 @@ void WriteImage(const std::string& path, const std::vector<float>& image, int w,
   }
   auto out = vtkSmartPointer<vtkImageData>::New();
   out->SetDimensions(w, h, 1);
-  out->SetSpacing(pixel, pixel, 1);
-  out->SetOrigin(-0.5 * (w - 1) * pixel, -0.5 * (h - 1) * pixel, 0);
+  out->SetSpacing(du, dv, 1);
+  out->SetOrigin(-0.5 * (w - 1) * du, -0.5 * (h - 1) * dv, 0);
   auto written = [&](vtkImageWriter* wr) {
     wr->SetFileName(path.c_str());
     wr->SetInputData(out);
@@ -314,8 +314,7 @@ double RelativeError(const std::vector<float>& img, const wsplat::Screen& s, F r
   {
     for (int i = 0; i < s.Width; ++i)
     {
-      const glm::dvec3 p = s.Center + (i - 0.5 * (s.Width - 1)) * s.Pixel * s.Frame.X +
-        (j - 0.5 * (s.Height - 1)) * s.Pixel * s.Frame.Y;
+      const glm::dvec3 p = wsplat::PixelPoint(s, i, j);
       const double r = ref(p);
       const double e = img[static_cast<std::size_t>(j) * s.Width + i] - r;
       num += e * e;

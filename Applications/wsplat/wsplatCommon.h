@@ -65,12 +65,12 @@ bool IsImageOutput(const std::string& path);
 const char* ImageOutputTypes();
 
 /**
- * Write the float projection (w x h, row j = screen y) with the screen's geometry (spacing `pixel`,
- * origin -(w-1)/2 pixel, -(h-1)/2 pixel, the screen centre at 0): float32 values in .vti (XML),
+ * Write the float projection (w x h, row j = screen y) with the detector's geometry (spacing
+ * du, dv; origin -(w-1)/2 du, -(h-1)/2 dv: the detector's centre at 0): float32 values in .vti (XML),
  * .mha/.mhd (MetaImage), .nii/.nii.gz (NIfTI-1) and .tif/.tiff; .png is the displayed image
  * (`display`). Fail on error.
  */
-void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double pixel,
+void WriteImage(const std::string& path, const std::vector<float>& image, int w, int h, double du, double dv,
   const DisplayOptions& display = DisplayOptions());
 
 /// --hu: the attenuation mu = muWater (1 + HU / 1000) of Hounsfield units, clamped at 0 (air and

@@ -34,12 +34,37 @@ CommandLine RenderCommandLine()
   c.Value("--direction", "x,y,z", "view direction (default 0,0,1)")
     .Value("--angles", "a,b", "Euler angles alpha, beta in radians (instead of --direction/--up)")
     .Value("--up", "x,y,z", "view up (default 0,1,0)")
-    .Value("--size", "N", "image size in pixels (default 512)")
-    .Value("--pixel", "P", "pixel size in world units (default: the whole volume fits; parallel only)")
+    .Value("--size", "N|W,H", "image size in pixels: N x N, or a W x H detector (default 512)")
+    .Value("--pixel", "P|du,dv",
+      "pixel size in world units, square or du,dv (default: the whole volume\n"
+      "fits; parallel rays, or with --source-to-detector the detector's pixel;\n"
+      "with --projection-matrix or --rtk-geometry only the spacing the output\n"
+      "records)")
     .Value("--camera-distance", "D",
-      "cone-beam X-ray from a camera at distance D (world units) before the centre,\n"
-      "along the direction (default: parallel rays)")
+      "cone-beam X-ray from a source at distance D (world units, the SID) before\n"
+      "the isocentre, along the direction (default: parallel rays)")
     .Value("--view-angle", "A", "full view angle in degrees of the cone beam, in (0, 170) (default 30)")
+    .Value("--isocenter", "x,y,z",
+      "the world point the principal ray passes through (default: the centre of\n"
+      "the volume's world bounding box)")
+    .Value("--source-to-detector", "S",
+      "with --camera-distance D: the detector plane lies S from the source (the\n"
+      "SDD); --pixel du,dv is then the detector's pixel, seen at the isocentre as\n"
+      "du D / S (default: the pixels are measured at the isocentre's depth)")
+    .Value("--principal-point", "i,j",
+      "the (fractional) pixel the principal ray hits (default: the detector's\n"
+      "centre ((W-1)/2, (H-1)/2))")
+    .Value("--projection-matrix", "m00,...,m23",
+      "a calibrated pinhole, 3 x 4 row major: world point -> homogeneous pixel\n"
+      "(i, j, 1); replaces --direction, --up, the distances, the isocentre and the\n"
+      "principal point (skewed pixel axes are refused); the output's spacing is\n"
+      "--pixel's, else the pixel at the depth of the volume's centre")
+    .Value("--rtk-geometry", "FILE.xml",
+      "every projection of an RTK ThreeDCircularProjectionGeometry file (SID,\n"
+      "SDD, gantry, out-of-plane and in-plane angles, source and detector\n"
+      "offsets; the isocentre at the world origin) on a --size W,H detector of\n"
+      "--pixel du,dv (required) centred on the detector's origin, one output per\n"
+      "projection (--output holds one %d), the pyramid built once")
     .Value("--level", "J|auto",
       "pyramid level (default 0); auto picks the cheapest level (0-3) and grid\n"
       "step h whose modelled error meets --error-budget (a zoomed-out screen's\n"
@@ -192,14 +217,119 @@ void ParseInputOutput(CommandLine& c, RenderRequest& q)
   q.Poses = c.Get("--poses");
   if (c.Has("--poses"))
   {
-    c.Excludes("--poses", { "--direction", "--up", "--angles" }, "every pose gives its direction and up");
+    c.Excludes("--poses", { "--direction", "--up", "--angles", "--projection-matrix" },
+      "every pose gives its direction and up (or its projection_matrix)");
   }
-  const std::string first = q.Poses.empty() ? q.Output : PoseFileName(q.Output, 0);
+  const bool many = c.Has("--poses") || c.Has("--rtk-geometry");
+  const std::string first = many ? PoseFileName(q.Output, 0) : q.Output;
   std::string unwritable;
   if (!CheckWritable(first, unwritable))
   {
     Fail(first + ": " + unwritable); // before any work
   }
+}
+
+/// One or two numbers ("N" or "a,b") of an option; Fail naming it otherwise.
+std::vector<double> OneOrTwo(const CommandLine& c, const std::string& name)
+{
+  const std::vector<std::string> v = c.StringList(name, "");
+  if (v.size() != 1 && v.size() != 2)
+  {
+    Fail(name + " needs one value or two separated by a comma, got '" + c.Get(name) + "'", 2);
+  }
+  std::vector<double> out;
+  for (const std::string& x : v)
+  {
+    out.push_back(ToDouble(x, name));
+  }
+  return out;
+}
+
+/// --size N or W,H.
+void ParseDetectorSize(const CommandLine& c, RenderRequest& q)
+{
+  if (!c.Has("--size"))
+  {
+    return;
+  }
+  const std::vector<double> n = OneOrTwo(c, "--size");
+  for (double v : n)
+  {
+    if (!(v >= 1 && v <= 16384) || v != std::floor(v))
+    {
+      Fail("--size must be N or W,H, integers in [1, 16384], got '" + c.Get("--size") + "'", 2);
+    }
+  }
+  q.Width = static_cast<int>(n[0]);
+  q.Height = static_cast<int>(n.back());
+}
+
+/// --projection-matrix: 12 finite numbers, row major.
+void ParseProjectionMatrix(const CommandLine& c, RenderRequest& q)
+{
+  const std::vector<std::string> m = c.StringList("--projection-matrix", "");
+  if (m.size() != 12)
+  {
+    Fail("--projection-matrix needs 12 numbers m00,...,m23 (3 x 4, row major), got " + std::to_string(m.size()), 2);
+  }
+  for (int k = 0; k < 12; ++k)
+  {
+    q.Matrix[k] = ToDouble(m[k], "--projection-matrix");
+    if (!std::isfinite(q.Matrix[k]))
+    {
+      Fail("--projection-matrix must be finite", 2);
+    }
+  }
+  q.HasProjectionMatrix = true;
+}
+
+/// The device's geometry: --isocenter, --source-to-detector, --principal-point,
+/// --projection-matrix, --rtk-geometry (wsplatDeviceGeometry.h).
+void ParseDevice(CommandLine& c, RenderRequest& q)
+{
+  const std::vector<std::string> views = { "--direction", "--up", "--angles", "--camera-distance", "--view-angle",
+    "--pixel", "--isocenter", "--source-to-detector", "--principal-point" };
+  // With a matrix or an RTK file, --pixel is only the detector's pixel spacing the output records.
+  std::vector<std::string> rays = views;
+  rays.erase(std::find(rays.begin(), rays.end(), "--pixel"));
+  c.Excludes("--projection-matrix", rays, "the matrix gives the whole view");
+  c.Excludes("--rtk-geometry", rays, "the file gives every projection's view");
+  c.Excludes("--rtk-geometry", { "--projection-matrix", "--poses" }, "the file gives every projection's view");
+  if (c.Has("--isocenter"))
+  {
+    q.HasIsocenter = true;
+    q.Isocenter = c.Vec3("--isocenter", glm::dvec3(0.0));
+    if (!std::isfinite(q.Isocenter.x) || !std::isfinite(q.Isocenter.y) || !std::isfinite(q.Isocenter.z))
+    {
+      Fail("--isocenter must be finite", 2);
+    }
+  }
+  c.Requires("--source-to-detector", "--camera-distance");
+  c.Requires("--source-to-detector", "--pixel"); // the detector's pixel: the view angle follows
+  q.SourceToDetector = c.Double("--source-to-detector", 0);
+  if (c.Has("--source-to-detector") && !(q.SourceToDetector > 0 && std::isfinite(q.SourceToDetector)))
+  {
+    Fail("--source-to-detector must be positive and finite", 2);
+  }
+  if (c.Has("--principal-point"))
+  {
+    const std::vector<std::string> p = c.StringList("--principal-point", "");
+    if (p.size() != 2)
+    {
+      Fail("--principal-point needs i,j (the pixel the principal ray hits)", 2);
+    }
+    q.HasPrincipalPoint = true;
+    q.PrincipalPoint = glm::dvec2(ToDouble(p[0], "--principal-point"), ToDouble(p[1], "--principal-point"));
+    if (!std::isfinite(q.PrincipalPoint.x) || !std::isfinite(q.PrincipalPoint.y))
+    {
+      Fail("--principal-point must be finite", 2);
+    }
+  }
+  if (c.Has("--projection-matrix"))
+  {
+    ParseProjectionMatrix(c, q);
+  }
+  q.RtkGeometry = c.Get("--rtk-geometry");
 }
 
 /// The view: --angles or --direction/--up, --size, --pixel, the cone beam's distance and angle.
@@ -227,18 +357,24 @@ void ParseView(CommandLine& c, RenderRequest& q)
   {
     Fail(std::string("wsplat render: ") + e.what(), 2);
   }
-  q.Size = c.Int("--size", 512);
-  if (q.Size < 1 || q.Size > 16384)
+  ParseDetectorSize(c, q);
+  if (c.Has("--pixel"))
   {
-    Fail("--size must be in [1, 16384]", 2);
-  }
-  q.Pixel = c.Double("--pixel", 0);
-  if (c.Has("--pixel") && !(q.Pixel > 0))
-  {
-    Fail("--pixel must be positive", 2);
+    const std::vector<double> p = OneOrTwo(c, "--pixel");
+    q.Pixel = p[0];
+    q.PixelV = p.back();
+    if (!(q.Pixel > 0 && q.PixelV > 0) || !std::isfinite(q.Pixel) || !std::isfinite(q.PixelV))
+    {
+      Fail("--pixel must be positive and finite (P, or du,dv)", 2);
+    }
   }
   c.Requires("--view-angle", "--camera-distance");
-  c.Excludes("--camera-distance", { "--pixel" }, "the view angle sets the pixel of a cone beam");
+  if (!c.Has("--source-to-detector"))
+  {
+    c.Excludes("--camera-distance", { "--pixel" },
+      "the view angle sets the pixel of a cone beam (with --source-to-detector, --pixel is the detector's)");
+  }
+  c.Excludes("--source-to-detector", { "--view-angle" }, "--pixel gives the detector's pixel");
   q.CameraDistance = c.Double("--camera-distance", 0);
   if (c.Has("--camera-distance") && !(q.CameraDistance > 0 && std::isfinite(q.CameraDistance)))
   {
@@ -249,6 +385,7 @@ void ParseView(CommandLine& c, RenderRequest& q)
   {
     Fail("--view-angle must be in (0, 170) degrees", 2);
   }
+  ParseDevice(c, q);
 }
 
 /// How to splat: grid step, degrees, method, kernel, skipping, level and error budget.
@@ -303,6 +440,21 @@ void CheckContradictions(CommandLine& c, RenderRequest& q)
   if (q.CameraDistance > 0 && q.Options.Method != wsplat::SplatMethod::LeastSquares)
   {
     Fail("--camera-distance renders with Method 2 (--method lsq) only", 2);
+  }
+  for (const char* cone : { "--projection-matrix", "--rtk-geometry" })
+  {
+    if (c.Has(cone) && q.Options.Method != wsplat::SplatMethod::LeastSquares)
+    {
+      Fail(std::string(cone) + " renders cone beams with Method 2 (--method lsq) only", 2);
+    }
+  }
+  if (q.Options.Method != wsplat::SplatMethod::LeastSquares && q.Pixel != q.PixelV)
+  {
+    Fail("--pixel du,dv: rectangular pixels render with Method 2 (--method lsq) only", 2);
+  }
+  if (!q.RtkGeometry.empty() && !c.Has("--pixel"))
+  {
+    Fail("--rtk-geometry needs --pixel du[,dv]: the detector's pixel spacing (RTK's files do not hold it)", 2);
   }
   if (q.ModelError && q.Options.Method != wsplat::SplatMethod::LeastSquares)
   {
@@ -360,15 +512,48 @@ bool ParseRenderRequest(int argc, char** argv, RenderRequest& q)
   return true;
 }
 
+wsplat::DeviceView RequestView(const RenderRequest& q)
+{
+  wsplat::DeviceView v;
+  v.Frame = q.Frame;
+  v.Width = q.Width;
+  v.Height = q.Height;
+  v.PixelU = q.Pixel;
+  v.PixelV = q.PixelV;
+  v.HasIsocenter = q.HasIsocenter;
+  v.Isocenter = q.Isocenter;
+  v.SourceToIsocenter = q.CameraDistance;
+  v.SourceToDetector = q.SourceToDetector;
+  v.ViewAngle = q.ViewAngle;
+  v.HasPrincipalPoint = q.HasPrincipalPoint;
+  v.PrincipalPoint = q.PrincipalPoint;
+  v.HasProjectionMatrix = q.HasProjectionMatrix;
+  v.Matrix = q.Matrix;
+  return v;
+}
+
 wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometry& g, const wsplat::pyramid::Dims& size)
 {
-  wsplat::Screen s = wsplat::SplatRenderer::FitScreen(g, size, q.Frame, q.Size, q.Size);
-  if (q.Pixel > 0)
+  // The contract (wsplatDeviceGeometry.h): source at isocentre - D t; the view angle's pixel
+  // 2 D tan(A / 2) / H, or the detector's du D / S; the principal point's offset.
+  try
   {
-    s.Pixel = q.Pixel;
+    return wsplat::DeviceScreen(RequestView(q), g, size);
   }
-  // The cone beam of the contract: camera at centre - D t, P = 2 D tan(A / 2) / N.
-  return q.CameraDistance > 0 ? wsplat::SplatRenderer::ConeBeam(s, q.CameraDistance, q.ViewAngle) : s;
+  catch (const std::invalid_argument& e)
+  {
+    Fail(std::string("wsplat render: ") + (q.HasProjectionMatrix ? "--projection-matrix: " : "") + e.what(), 1);
+  }
+}
+
+std::array<double, 2> DetectorPixel(const RenderRequest& q, const wsplat::Screen& s)
+{
+  if (q.HasProjectionMatrix && q.Pixel > 0)
+  {
+    return { { q.Pixel, q.PixelV } }; // the rays are the matrix's; the spacing is the user's record
+  }
+  const double scale = (q.SourceToDetector > 0 && q.CameraDistance > 0) ? q.SourceToDetector / q.CameraDistance : 1.0;
+  return { { s.Pixel * scale, wsplat::PixelHeight(s) * scale } };
 }
 
 int CoarsestWithin(int levels, double budget, const std::function<double(int)>& predict, bool& met)
@@ -387,6 +572,19 @@ int CoarsestWithin(int levels, double budget, const std::function<double(int)>& 
 
 namespace
 {
+/// N for an N x N image, [W, H] otherwise (as --size and "size" take it).
+Json::Value SizeJson(int w, int h)
+{
+  if (w == h)
+  {
+    return Json::Value(w);
+  }
+  Json::Value a(Json::arrayValue);
+  a.append(w);
+  a.append(h);
+  return a;
+}
+
 Json::Value Vec3Json(const glm::dvec3& v)
 {
   Json::Value a(Json::arrayValue);
@@ -408,12 +606,50 @@ Json::Value GeometryJson(const RenderRequest& q, const RenderOutcome& out)
   g["screen_x"] = Vec3Json(s.Frame.X);
   g["screen_y"] = Vec3Json(s.Frame.Y);
   g["pixel"] = JsonNumber(s.Pixel);
-  g["size"] = q.Size;
+  g["pixel_size"].append(JsonNumber(s.Pixel));
+  g["pixel_size"].append(JsonNumber(wsplat::PixelHeight(s)));
+  g["size"] = SizeJson(s.Width, s.Height);
+  g["width"] = s.Width;
+  g["height"] = s.Height;
+  const wsplat::ProjectionMatrix P = wsplat::ProjectionMatrixOf(s);
+  for (double m : P)
+  {
+    g["projection_matrix"].append(JsonNumber(m));
+  }
+  // The device: the written pixel spacing, the principal point, the isocentre's distances.
+  Json::Value d(Json::objectValue);
+  const std::array<double, 2> du = DetectorPixel(q, s);
+  d["pixel"].append(JsonNumber(du[0]));
+  d["pixel"].append(JsonNumber(du[1]));
+  glm::dvec2 pp(0.5 * (s.Width - 1), 0.5 * (s.Height - 1));
   if (s.Perspective)
   {
+    pp = glm::dvec2(glm::dot(glm::dvec3(P[0], P[1], P[2]), s.Frame.Direction),
+      glm::dot(glm::dvec3(P[4], P[5], P[6]), s.Frame.Direction));
+  }
+  else if (q.HasPrincipalPoint)
+  {
+    pp = q.PrincipalPoint;
+  }
+  d["principal_point"].append(JsonNumber(pp.x));
+  d["principal_point"].append(JsonNumber(pp.y));
+  if (q.HasIsocenter)
+  {
+    d["isocenter"] = Vec3Json(q.Isocenter);
+  }
+  if (q.SourceToDetector > 0)
+  {
+    d["source_to_detector"] = JsonNumber(q.SourceToDetector);
+  }
+  g["detector"] = d;
+  if (s.Perspective)
+  {
+    const double depth = glm::dot(s.Center - s.Camera, s.Frame.Direction);
     g["camera"] = Vec3Json(s.Camera);
-    g["camera_distance"] = JsonNumber(q.CameraDistance);
-    g["view_angle"] = JsonNumber(q.ViewAngle);
+    g["camera_distance"] = JsonNumber(q.HasProjectionMatrix ? depth : q.CameraDistance);
+    g["view_angle"] = JsonNumber(q.HasProjectionMatrix || q.SourceToDetector > 0
+        ? 2.0 * std::atan(0.5 * s.Height * wsplat::PixelHeight(s) / depth) * 180.0 / wsplat::Pi
+        : q.ViewAngle);
     g["magnification"].append(JsonNumber(out.Result.MagnificationMin));
     g["magnification"].append(JsonNumber(out.Result.MagnificationMax));
   }
@@ -441,16 +677,17 @@ void WriteOutcome(const RenderRequest& q, RenderOutcome& out)
 Json::Value WriteAndReport(const RenderRequest& q, RenderOutcome& out, std::string& text)
 {
   const wsplat::RenderResult& r = out.Result;
+  const std::array<double, 2> spacing = DetectorPixel(q, out.Screen);
   if (q.Transmission)
   {
     std::vector<float> radiograph(r.Image.size());
     for (std::size_t i = 0; i < radiograph.size(); ++i)
       radiograph[i] = static_cast<float>(q.I0 * std::exp(-static_cast<double>(r.Image[i])));
-    WriteImage(q.Output, radiograph, r.Width, r.Height, out.Screen.Pixel, q.Display);
+    WriteImage(q.Output, radiograph, r.Width, r.Height, spacing[0], spacing[1], q.Display);
   }
   else
   {
-    WriteImage(q.Output, r.Image, r.Width, r.Height, out.Screen.Pixel, q.Display);
+    WriteImage(q.Output, r.Image, r.Width, r.Height, spacing[0], spacing[1], q.Display);
   }
   const double refError = q.Reference ? ReferenceError(q.Input, r.Image, out.Screen) : -1;
   const double frame = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
@@ -486,7 +723,7 @@ Json::Value WriteAndReport(const RenderRequest& q, RenderOutcome& out, std::stri
   {
     d["budget_met"] = out.BudgetMet == 1;
   }
-  d["size"] = q.Size;
+  d["size"] = SizeJson(r.Width, r.Height);
   d["pixel"] = JsonNumber(out.Screen.Pixel);
   d["geometry"] = GeometryJson(q, out);
   d["splats"] = static_cast<Json::UInt64>(r.Splats);
@@ -553,13 +790,15 @@ int CmdRender(int argc, char** argv)
   {
     Fail("wsplat render: a .vtm pyramid renders in one process (mpirun reads slabs of a volume)", 2);
   }
-  if (!q.Poses.empty())
+  if (!q.Poses.empty() || !q.RtkGeometry.empty())
   {
     if (q.Sparse || ranks > 1)
     {
-      Fail("wsplat render: --poses renders a dense INPUT in one process", 2);
+      Fail(std::string("wsplat render: ") + (q.Poses.empty() ? "--rtk-geometry" : "--poses") +
+          " renders a dense INPUT in one process", 2);
     }
-    return RenderPoses(argc, argv, q);
+    return q.Poses.empty() ? RenderPoseList(argc, argv, q, RtkGeometryPoses(q), q.RtkGeometry)
+                           : RenderPoses(argc, argv, q);
   }
   RenderOutcome out = q.Sparse ? (ranks > 1 ? RenderSparseDistributed(argc, argv, q) : RenderSparse(q))
     : ranks > 1 ? RenderDistributed(argc, argv, q)

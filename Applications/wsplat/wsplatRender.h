@@ -15,10 +15,12 @@
 #include "wsplatCommandLine.h"
 #include "wsplatJson.h"
 #include "wsplatCommon.h"
+#include "wsplatDeviceGeometry.h"
 #include "wsplatErrorModel.h"
 #include "wsplatLevelView.h"
 #include "wsplatRenderer.h"
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
@@ -32,10 +34,18 @@ struct RenderRequest
 {
   std::string Input, Output, Grid, Method;
   wsplat::ScreenFrame Frame;
-  int Size = 512;
-  double Pixel = 0; ///< 0: the whole volume fits
-  double CameraDistance = 0; ///< > 0: cone beam from centre - D t (--camera-distance)
+  int Width = 512, Height = 512; ///< --size N or W,H
+  double Pixel = 0, PixelV = 0; ///< --pixel P or du,dv (the detector's); 0: the whole volume fits
+  double CameraDistance = 0; ///< > 0: cone beam from isocentre - D t (--camera-distance: the SID)
   double ViewAngle = 30;     ///< the cone beam's full view angle, degrees (--view-angle)
+  bool HasIsocenter = false; ///< --isocenter x,y,z (default: the centre of the volume's box)
+  glm::dvec3 Isocenter{ 0.0 };
+  double SourceToDetector = 0; ///< --source-to-detector S (0: the detector at the isocentre's depth)
+  bool HasPrincipalPoint = false; ///< --principal-point i,j (default ((W-1)/2, (H-1)/2))
+  glm::dvec2 PrincipalPoint{ 0.0 };
+  bool HasProjectionMatrix = false; ///< --projection-matrix m00,...,m23 (replaces the view options)
+  wsplat::ProjectionMatrix Matrix{};
+  std::string RtkGeometry; ///< --rtk-geometry FILE.xml (Output is then a pattern with one %d)
   wsplat::RenderOptions Options;
   int Level = 0;
   bool AutoLevel = false;
@@ -71,8 +81,15 @@ struct RenderOutcome
 /// Parse and validate `wsplat render` (argv[2..]); false after --help.
 bool ParseRenderRequest(int argc, char** argv, RenderRequest& request);
 
-/// The screen for a volume's geometry and size: fitted, or the request's --pixel.
+/// The request's device view (wsplatDeviceGeometry.h): frame, detector, distances, isocentre,
+/// principal point or projection matrix.
+wsplat::DeviceView RequestView(const RenderRequest& request);
+/// The screen for a volume's geometry and size: fitted, or the request's --pixel (DeviceScreen);
+/// Fail naming the options when the geometry cannot be rendered.
 wsplat::Screen RequestScreen(const RenderRequest& request, const wsplat::VolumeGeometry& g, const wsplat::pyramid::Dims& size);
+/// The pixel spacing of the written image: the detector's (du, dv at --source-to-detector), else
+/// the screen's pixel at the isocentre's depth.
+std::array<double, 2> DetectorPixel(const RenderRequest& request, const wsplat::Screen& screen);
 
 /// The values the request renders: --hu's attenuation, or the input itself (with a warning on
 /// standard error when `warn` and its minimum looks like air in Hounsfield units).
@@ -132,6 +149,13 @@ std::string PoseFileName(const std::string& pattern, int index);
 /// `wsplat render INPUT --poses POSES.json ...` (wsplatRenderPoses.cxx): every pose rendered as
 /// its own `wsplat render` would render it, from one scene; returns the exit code.
 int RenderPoses(int argc, char** argv, const RenderRequest& request);
+/// The same for a list of poses already read (`--rtk-geometry`: one "projection_matrix" pose per
+/// projection); `source` names where they came from in messages.
+int RenderPoseList(int argc, char** argv, const RenderRequest& request, const Json::Value& poses, const std::string& source);
+/// `--rtk-geometry FILE.xml` (wsplatRtkGeometry.cxx): the poses of an RTK
+/// ThreeDCircularProjectionGeometry file on the request's detector (--size W,H, --pixel du,dv,
+/// its centre at the detector's origin 0, 0); Fail on a bad file.
+Json::Value RtkGeometryPoses(const RenderRequest& request);
 /// Write the outcome's image and return the JSON report (`text`: the line printed without --json).
 Json::Value WriteAndReport(const RenderRequest& request, RenderOutcome& outcome, std::string& text);
 

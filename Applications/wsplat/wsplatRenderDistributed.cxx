@@ -423,7 +423,7 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   }
   // Sum the images on rank 0 (in double), the counts and masses everywhere; gather per-rank times.
   const SummedFrame summed =
-    SumFrames(mpi, r, static_cast<std::size_t>(q.Size) * q.Size, sumAll, maxAll, { out.Screen.Pixel });
+    SumFrames(mpi, r, static_cast<std::size_t>(q.Width) * q.Height, sumAll, maxAll, { out.Screen.Pixel });
   const std::vector<double>& image = summed.Image;
   const std::vector<double>& counts = summed.Counts;
   const std::vector<double>& worst = summed.Worst;
@@ -437,11 +437,13 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
     return out;
   }
   r.Image.assign(image.begin(), image.end());
-  r.Width = r.Height = q.Size;
+  r.Width = q.Width;
+  r.Height = q.Height;
   r.Level = J;
   ApplySums(counts, worst, r);
   out.Screen.Pixel = worst[6];
-  out.Screen.Width = out.Screen.Height = q.Size;
+  out.Screen.Width = q.Width;
+  out.Screen.Height = q.Height;
   // Predicted error: the single-process formulas on the energies summed over the owned slices.
   const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
   out.Predicted = out.ModelError >= 0 ? out.ModelError : wsplat::ErrorFromEnergies(levelJ, r.PredictedError, !lsq);

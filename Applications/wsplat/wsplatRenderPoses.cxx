@@ -44,7 +44,7 @@ std::string PoseFileName(const std::string& pattern, int index)
       width = 10 * width + (pattern[j++] - '0');
     if (j >= pattern.size() || pattern[j] != 'd' || width > 20)
     {
-      Fail("wsplat render: --poses needs --output with one %d (e.g. 'out_%03d.png'), not '" + pattern + "'", 2);
+      Fail("wsplat render: --poses and --rtk-geometry need --output with one %d (e.g. 'out_%03d.png'), not '" + pattern + "'", 2);
     }
     std::string number = std::to_string(index);
     while (static_cast<int>(number.size()) < width)
@@ -55,7 +55,7 @@ std::string PoseFileName(const std::string& pattern, int index)
   }
   if (conversions != 1)
   {
-    Fail("wsplat render: --poses needs --output with exactly one %d (e.g. 'out_%03d.png'), not '" + pattern + "'", 2);
+    Fail("wsplat render: --poses and --rtk-geometry need --output with exactly one %d (e.g. 'out_%03d.png'), not '" + pattern + "'", 2);
   }
   return out;
 }
@@ -83,11 +83,58 @@ std::string Triple(const Json::Value& v, const std::string& what)
   return Number(v[0], what) + "," + Number(v[1], what) + "," + Number(v[2], what);
 }
 
+/// A number, or a list of `counts` numbers, as the option's comma-separated text.
+std::string Numbers(const Json::Value& v, const std::string& what, const std::vector<unsigned>& counts)
+{
+  if (v.isString())
+  {
+    return v.asString(); // "auto" (level); the option's own check applies
+  }
+  if (!v.isArray())
+  {
+    if (std::find(counts.begin(), counts.end(), 1u) == counts.end())
+    {
+      Fail("wsplat render: --poses: " + what + " must be a list", 2);
+    }
+    return Number(v, what);
+  }
+  // A 3 x 4 matrix may be given as three rows.
+  Json::Value flat(Json::arrayValue);
+  for (const Json::Value& e : v)
+  {
+    if (e.isArray())
+      for (const Json::Value& x : e)
+        flat.append(x);
+    else
+      flat.append(e);
+  }
+  if (std::find(counts.begin(), counts.end(), flat.size()) == counts.end())
+  {
+    std::string n;
+    for (unsigned c : counts)
+      n += (n.empty() ? "" : " or ") + std::to_string(c);
+    Fail("wsplat render: --poses: " + what + " must hold " + n + " numbers", 2);
+  }
+  std::string out;
+  for (Json::ArrayIndex i = 0; i < flat.size(); ++i)
+    out += (i ? "," : "") + Number(flat[i], what);
+  return out;
+}
+
+/// The options a pose's view replaces on the command line.
+const std::vector<std::string>& ViewOptions()
+{
+  static const std::vector<std::string> v = { "--camera-distance", "--view-angle", "--pixel", "--isocenter",
+    "--source-to-detector", "--principal-point" };
+  return v;
+}
+
 /// The user's arguments (argv[2..]) without --poses and without the options a pose sets.
 std::vector<std::string> BaseArguments(int argc, char** argv, const std::vector<std::string>& dropped)
 {
   static const std::vector<std::string> valued = { "--poses", "--output", "--size", "--pixel", "--camera-distance",
-    "--view-angle", "--level" };
+    "--view-angle", "--level", "--isocenter", "--source-to-detector", "--principal-point", "--projection-matrix",
+    "--rtk-geometry" };
   std::vector<std::string> out;
   for (int i = 2; i < argc; ++i)
   {
@@ -103,25 +150,46 @@ std::vector<std::string> BaseArguments(int argc, char** argv, const std::vector<
   return out;
 }
 
-RenderRequest PoseRequest(int argc, char** argv, const Json::Value& pose, int index, const std::string& pattern)
+/// The command line a pose stands for: the user's options, the pose's view and overrides.
+RenderRequest PoseRequest(int argc, char** argv, const Json::Value& pose, int index, const std::string& pattern,
+  const std::string& source)
 {
-  const std::string where = "pose " + std::to_string(index);
-  if (!pose.isObject() || !pose.isMember("direction") || !pose.isMember("up"))
+  const std::string where = (source.empty() ? "" : source + ": ") + "pose " + std::to_string(index);
+  const bool matrix = pose.isObject() && pose.isMember("projection_matrix");
+  if (!pose.isObject() || (!matrix && (!pose.isMember("direction") || !pose.isMember("up"))))
   {
-    Fail("wsplat render: --poses: " + where + " needs \"direction\" and \"up\"", 2);
+    Fail("wsplat render: --poses: " + where + " needs \"direction\" and \"up\" (or \"projection_matrix\")", 2);
   }
   for (const std::string& k : pose.getMemberNames())
   {
     static const std::vector<std::string> known = { "direction", "up", "camera_distance", "view_angle", "pixel", "size",
-      "level" };
+      "level", "isocenter", "source_to_detector", "principal_point", "projection_matrix" };
     if (std::find(known.begin(), known.end(), k) == known.end())
     {
       Fail("wsplat render: --poses: " + where + " has an unknown key \"" + k + "\"", 2);
     }
+    if (matrix && k != "projection_matrix" && k != "size" && k != "level" && k != "pixel")
+    {
+      Fail("wsplat render: --poses: " + where + ": \"projection_matrix\" gives the whole view, not \"" + k + "\"", 2);
+    }
   }
-  std::vector<std::string> dropped = { "--poses", "--output" };
-  std::vector<std::string> extra = { "--direction", Triple(pose["direction"], where + " direction"), "--up",
-    Triple(pose["up"], where + " up"), "--output", PoseFileName(pattern, index) };
+  std::vector<std::string> dropped = { "--poses", "--output", "--rtk-geometry" };
+  std::vector<std::string> extra = { "--output", PoseFileName(pattern, index) };
+  if (matrix)
+  {
+    dropped.insert(dropped.end(), ViewOptions().begin(), ViewOptions().end());
+    if (!pose.isMember("pixel"))
+    {
+      // The command line's --pixel stays the output's spacing.
+      dropped.erase(std::find(dropped.begin(), dropped.end(), "--pixel"));
+    }
+    extra.insert(extra.end(), { "--projection-matrix", Numbers(pose["projection_matrix"], where + " projection_matrix", { 12 }) });
+  }
+  else
+  {
+    extra.insert(extra.end(), { "--direction", Triple(pose["direction"], where + " direction"), "--up",
+      Triple(pose["up"], where + " up") });
+  }
   if (pose.isMember("camera_distance"))
   {
     dropped.push_back("--camera-distance");
@@ -138,18 +206,24 @@ RenderRequest PoseRequest(int argc, char** argv, const Json::Value& pose, int in
             extra.insert(extra.end(), { "--view-angle", argv[i + 1] });
       }
     }
+    else
+    {
+      dropped.push_back("--source-to-detector"); // a parallel pose has no detector distance
+    }
   }
-  auto override = [&](const char* key, const char* option) {
+  auto override = [&](const char* key, const char* option, const std::vector<unsigned>& counts) {
     if (!pose.isMember(key))
       return;
     dropped.push_back(option);
-    const Json::Value& v = pose[key];
-    extra.insert(extra.end(), { option, v.isString() ? v.asString() : Number(v, where + " " + key) });
+    extra.insert(extra.end(), { option, Numbers(pose[key], where + " " + key, counts) });
   };
-  override("view_angle", "--view-angle");
-  override("pixel", "--pixel");
-  override("size", "--size");
-  override("level", "--level");
+  override("view_angle", "--view-angle", { 1 });
+  override("pixel", "--pixel", { 1, 2 });
+  override("size", "--size", { 1, 2 });
+  override("level", "--level", { 1 });
+  override("isocenter", "--isocenter", { 3 });
+  override("source_to_detector", "--source-to-detector", { 1 });
+  override("principal_point", "--principal-point", { 2 });
   std::vector<std::string> args = { argv[0], "render" };
   for (const std::string& a : BaseArguments(argc, argv, dropped))
     args.push_back(a);
@@ -166,7 +240,6 @@ RenderRequest PoseRequest(int argc, char** argv, const Json::Value& pose, int in
 
 int RenderPoses(int argc, char** argv, const RenderRequest& base)
 {
-  const auto t0 = Clock::now();
   std::ifstream in(base.Poses);
   if (!in)
   {
@@ -183,12 +256,18 @@ int RenderPoses(int argc, char** argv, const RenderRequest& base)
   {
     Fail("'" + base.Poses + "': the poses must be a non-empty JSON list of objects", 2);
   }
+  return RenderPoseList(argc, argv, base, list, "");
+}
+
+int RenderPoseList(int argc, char** argv, const RenderRequest& base, const Json::Value& list, const std::string& source)
+{
+  const auto t0 = Clock::now();
   // Every pose is checked before any work.
   std::vector<RenderRequest> poses;
   int levels = 0;
   for (Json::ArrayIndex i = 0; i < list.size(); ++i)
   {
-    poses.push_back(PoseRequest(argc, argv, list[i], static_cast<int>(i), base.Output));
+    poses.push_back(PoseRequest(argc, argv, list[i], static_cast<int>(i), base.Output, source));
     const int need = DensePyramidLevels(poses.back());
     levels = (levels < 0 || need < 0) ? -1 : std::max(levels, need);
   }

@@ -33,7 +33,7 @@ double ErrorModel::Cost(int j, const Screen& screen, double step) const
     }
   }
   eu = std::min(eu, screen.Width * screen.Pixel);
-  ev = std::min(ev, screen.Height * screen.Pixel);
+  ev = std::min(ev, screen.Height * PixelHeight(screen));
   const double nodes = (eu / Hw + 12) * (ev / Hw + 12);
   const double coefficients = static_cast<double>(n[0]) * n[1] * n[2];
   const double pixels = static_cast<double>(screen.Width) * screen.Height;

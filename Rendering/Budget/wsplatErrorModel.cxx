@@ -599,8 +599,10 @@ double ErrorModel::SamplingMargin(const Screen& screen) const
   }
   cells /= weight;
   area /= weight;
-  // A cone beam's pixels, where its energy lies, cover Pixel / m of the object.
-  const double pixel = screen.Perspective ? screen.Pixel / this->EnergyMagnification(screen) : screen.Pixel;
+  // A cone beam's pixels, where its energy lies, cover Pixel / m of the object (a rectangular
+  // pixel: its area's side).
+  const double side = std::sqrt(screen.Pixel * PixelHeight(screen));
+  const double pixel = screen.Perspective ? side / this->EnergyMagnification(screen) : side;
   const double samples = cells * std::min(1.0, area / (pixel * pixel));
   const double spread = std::sqrt(2.0 / std::max(samples, 0.5)); // of the sampled error energy
   return std::min(2.0, std::sqrt(1.0 + 2.0 * spread));

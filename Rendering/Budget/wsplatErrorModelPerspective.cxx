@@ -137,7 +137,7 @@ bool ErrorModel::PerspectiveSlices(int j, const Screen& screen, PerspectiveSlice
     lo[a] = static_cast<double>(this->Firsts.at(j)[a]);
     hi[a] = lo[a] + static_cast<double>(n[a]) - 1.0;
   }
-  const double su = 0.5 * (screen.Width - 1) * screen.Pixel, sv = 0.5 * (screen.Height - 1) * screen.Pixel;
+  const double su = 0.5 * (screen.Width - 1) * screen.Pixel, sv = 0.5 * (screen.Height - 1) * PixelHeight(screen);
   std::vector<glm::dvec3> corners;
   for (int corner = 0; corner < 4; ++corner)
   {

@@ -124,9 +124,13 @@ std::vector<LevelBlock> SplatRenderer::BeginFrame(const std::vector<LevelBlock>&
   {
     throw std::invalid_argument("screen size must be in [1, 16384]");
   }
-  if (!(screen.Pixel > 0) || !std::isfinite(screen.Pixel))
+  if (!(screen.Pixel > 0) || !std::isfinite(screen.Pixel) || !(screen.Aspect > 0) || !std::isfinite(PixelHeight(screen)))
   {
     throw std::invalid_argument("pixel size must be positive and finite");
+  }
+  if (opt.Method == SplatMethod::FullResolution && screen.Aspect != 1.0)
+  {
+    throw std::invalid_argument("full-resolution splats (Method 1) need square pixels (Aspect 1)");
   }
   if (!(opt.Step > 0) || !std::isfinite(opt.Step))
   {
@@ -150,7 +154,7 @@ std::vector<LevelBlock> SplatRenderer::BeginFrame(const std::vector<LevelBlock>&
     throw std::invalid_argument("volume geometry is degenerate (zero or non-finite spacing or direction)");
   }
   f.Su0 = -0.5 * (screen.Width - 1) * screen.Pixel;
-  f.Sv0 = -0.5 * (screen.Height - 1) * screen.Pixel;
+  f.Sv0 = -0.5 * (screen.Height - 1) * PixelHeight(screen);
   return blocks;
 }
 
@@ -549,7 +553,7 @@ void SplatRenderer::SlicePixels(const Frame& f, double z00[2], double dzdi[2], d
   const SliceGrid& g = f.Slices;
   const glm::dvec2 cs(glm::dot(screen.Center, screen.Frame.X), glm::dot(screen.Center, screen.Frame.Y));
   const glm::dvec2 z = g.Inverse * (cs + glm::dvec2(f.Su0, f.Sv0)) - glm::dvec2(f.Lo[0], f.Lo[1]);
-  const glm::dvec2 di = g.Inverse * glm::dvec2(screen.Pixel, 0.0), dj = g.Inverse * glm::dvec2(0.0, screen.Pixel);
+  const glm::dvec2 di = g.Inverse * glm::dvec2(screen.Pixel, 0.0), dj = g.Inverse * glm::dvec2(0.0, PixelHeight(screen));
   z00[0] = z.x;
   z00[1] = z.y;
   dzdi[0] = di.x;
@@ -573,7 +577,7 @@ void SplatRenderer::ShowAtPixels(Frame& f, RenderResult& res)
   }
   else if (f.Lsq)
   {
-    SplineToScreen(f.Grid, f.Ng, f.Su0, f.Sv0, screen.Pixel, screen.Width, screen.Height, res.Image.data(),
+    SplineToScreen(f.Grid, f.Ng, f.Su0, f.Sv0, screen.Pixel, PixelHeight(screen), screen.Width, screen.Height, res.Image.data(),
       f.Opt->Parallel);
   }
   else

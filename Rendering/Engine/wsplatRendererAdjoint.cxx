@@ -54,7 +54,7 @@ std::vector<double> SplatRenderer::Adjoint(const LevelView& level, int levelInde
     }
     Grid2D y = f.Grid;
     y.Values.assign(static_cast<std::size_t>(y.Nu) * y.Nv, 0.0);
-    SplineToScreenAdjoint(image, f.Ng, f.Su0, f.Sv0, screen.Pixel, screen.Width, screen.Height, y);
+    SplineToScreenAdjoint(image, f.Ng, f.Su0, f.Sv0, screen.Pixel, PixelHeight(screen), screen.Width, screen.Height, y);
     DualToSplineAdjoint(y, f.Ng, opt.Parallel);
     SplatWithTableAdjoint(block, this->State->Table, cu0, cv0, du, dv, y, out.data(), opt.Parallel);
     return out;

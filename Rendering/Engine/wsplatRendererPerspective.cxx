@@ -374,7 +374,7 @@ void SplatRenderer::PerspectivePixels(const Frame& f, double num[2][3], double d
   const glm::dmat3 Ainv = glm::inverse(f.A);
   // The ray of pixel (i, j): R = P00 - camera + i P X + j P Y (world), r = A^-1 R (lattice).
   const glm::dvec3 p00 = screen.Center + f.Su0 * screen.Frame.X + f.Sv0 * screen.Frame.Y;
-  const glm::dvec3 R[3] = { p00 - screen.Camera, screen.Pixel * screen.Frame.X, screen.Pixel * screen.Frame.Y };
+  const glm::dvec3 R[3] = { p00 - screen.Camera, screen.Pixel * screen.Frame.X, PixelHeight(screen) * screen.Frame.Y };
   glm::dvec3 r[3];
   for (int k = 0; k < 3; ++k)
   {

@@ -88,11 +88,11 @@ Grid2D UpsampleByTwo(const Grid2D& g, int degree, const ParallelFor& pf)
   return out;
 }
 
-void SplineToScreen(const Grid2D& g, int n, double u0, double v0, double pixel, int width, int height,
+void SplineToScreen(const Grid2D& g, int n, double u0, double v0, double pixelU, double pixelV, int width, int height,
   float* out, const ParallelFor& pf)
 {
   // Per-pixel first node and weights along each axis.
-  const detail::ScreenWeights weights = detail::ScreenWeightsOf(g, n, u0, v0, pixel, width, height);
+  const detail::ScreenWeights weights = detail::ScreenWeightsOf(g, n, u0, v0, pixelU, pixelV, width, height);
   const int taps = weights.Taps;
   const std::vector<int>&fu = weights.FirstU, &fv = weights.FirstV;
   const std::vector<double>&wu = weights.WeightU, &wv = weights.WeightV;

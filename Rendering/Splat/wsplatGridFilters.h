@@ -49,9 +49,10 @@ Grid2D UpsampleByTwo(const Grid2D& grid, int degree, const ParallelFor& pf = Par
 
 /**
  * Values of the spline sum_l c(l) beta^n((y - o)/h - l) at the pixel centres
- * u_i = u0 + i P, v_j = v0 + j P, i < width, j < height (row-major float output).
+ * u_i = u0 + i P_u, v_j = v0 + j P_v, i < width, j < height (row-major float output; P_u, P_v:
+ * the pixel's width and height).
  */
-void SplineToScreen(const Grid2D& grid, int degree, double u0, double v0, double pixel, int width,
+void SplineToScreen(const Grid2D& grid, int degree, double u0, double v0, double pixelU, double pixelV, int width,
   int height, float* out, const ParallelFor& pf = ParallelFor());
 /**
  * Values of the spline sum_l c(l) beta^n(z_0 - l_0) beta^n(z_1 - l_1) (l: node indices of the
@@ -82,7 +83,7 @@ void DualToSplineAdjoint(Grid2D& grid, const std::vector<int>& degrees, const Pa
 void ApplyPolesAdjoint(Grid2D& grid, const std::vector<double>& poles, const ParallelFor& pf = ParallelFor());
 /// Adds the transpose of SplineToScreen applied to `image` (width x height) to grid.Values (Nu x
 /// Nv, sized by the caller; its OriginU, OriginV and Step place it as in the forward).
-void SplineToScreenAdjoint(const double* image, int degree, double u0, double v0, double pixel, int width, int height,
+void SplineToScreenAdjoint(const double* image, int degree, double u0, double v0, double pixelU, double pixelV, int width, int height,
   Grid2D& grid);
 /// Adds the transpose of SplineToScreenAffine applied to `image` (width x height) to grid.Values
 /// (Nu x Nv, sized by the caller).

@@ -150,10 +150,10 @@ void ApplyPolesAdjoint(Grid2D& g, const std::vector<double>& poles, const Parall
   MirrorTransposed(g, [&](Grid2D& x) { ApplyPoles(x, poles, pf); });
 }
 
-void SplineToScreenAdjoint(const double* image, int n, double u0, double v0, double pixel, int width, int height,
+void SplineToScreenAdjoint(const double* image, int n, double u0, double v0, double pixelU, double pixelV, int width, int height,
   Grid2D& g)
 {
-  const detail::ScreenWeights weights = detail::ScreenWeightsOf(g, n, u0, v0, pixel, width, height);
+  const detail::ScreenWeights weights = detail::ScreenWeightsOf(g, n, u0, v0, pixelU, pixelV, width, height);
   const int taps = weights.Taps;
   const std::vector<int>&fu = weights.FirstU, &fv = weights.FirstV;
   const std::vector<double>&wu = weights.WeightU, &wv = weights.WeightV;

@@ -36,16 +36,32 @@ struct VolumeGeometry
  * A screen: parallel projection along Frame.Direction by default. With Perspective, the rays run
  * from Camera through the pixel centres on the focal plane (the plane normal to the direction
  * through Center, which must lie in front of the camera): a cone-beam X-ray (wsplatPerspective.h).
+ * Pixels may be rectangular (Aspect); Center is the point of pixel ((W-1)/2, (H-1)/2), which need
+ * not lie on the principal ray (a detector's principal point off its centre).
  */
 struct Screen
 {
   ScreenFrame Frame;
   glm::dvec3 Center{ 0.0 };
   int Width = 512, Height = 512;
-  double Pixel = 1.0; ///< world size of a pixel (on the focal plane)
+  double Pixel = 1.0; ///< world width of a pixel (along Frame.X, on the focal plane)
   bool Perspective = false;
   glm::dvec3 Camera{ 0.0 }; ///< the perspective camera's position (world)
+  double Aspect = 1.0; ///< pixel height / width (1: square pixels; a detector's dv / du)
 };
+
+/// The world height of a screen's pixels (along Frame.Y, on the focal plane): Pixel x Aspect.
+inline double PixelHeight(const Screen& screen)
+{
+  return screen.Pixel * screen.Aspect;
+}
+
+/// The point of pixel (i, j) on the focal plane: Center + (i - (W-1)/2) Pixel X + (j - (H-1)/2) PixelHeight Y.
+inline glm::dvec3 PixelPoint(const Screen& screen, double i, double j)
+{
+  return screen.Center + (i - 0.5 * (screen.Width - 1)) * screen.Pixel * screen.Frame.X +
+    (j - 0.5 * (screen.Height - 1)) * PixelHeight(screen) * screen.Frame.Y;
+}
 
 /// The unit direction of the ray through a point of the focal plane: Frame.Direction, or from the camera.
 inline glm::dvec3 RayDirection(const Screen& screen, const glm::dvec3& focalPoint)

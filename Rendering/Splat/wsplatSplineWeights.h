@@ -90,12 +90,12 @@ struct ScreenWeights
   std::vector<double> WeightU, WeightV;
 };
 inline ScreenWeights ScreenWeightsOf(
-  const Grid2D& g, int n, double u0, double v0, double pixel, int width, int height)
+  const Grid2D& g, int n, double u0, double v0, double pixelU, double pixelV, int width, int height)
 {
   ScreenWeights w;
   w.Taps = n + 1;
-  ScreenAxisWeights(width, u0, pixel, g.OriginU, g.Step, g.Nu, n, w.FirstU, w.WeightU);
-  ScreenAxisWeights(height, v0, pixel, g.OriginV, g.Step, g.Nv, n, w.FirstV, w.WeightV);
+  ScreenAxisWeights(width, u0, pixelU, g.OriginU, g.Step, g.Nu, n, w.FirstU, w.WeightU);
+  ScreenAxisWeights(height, v0, pixelV, g.OriginV, g.Step, g.Nv, n, w.FirstV, w.WeightV);
   return w;
 }
 } // namespace detail

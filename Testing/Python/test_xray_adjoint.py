@@ -117,7 +117,7 @@ for bad_poses, bad_images, text in (
         ([dict(direction=(0, 0, 1), up=(0, 1, 0), zoom=2)], rng.random((1, N, N)), 'unknown keys'),
         ([dict(direction=(0, 0, 1), up=(0, 1, 0), size=N + 1)], rng.random((1, N, N)), 'size'),
         ([dict(direction=(0, 0, 1), up=(0, 1, 0), level=3)], rng.random((1, N, N)), 'one level per sum'),
-        (poses[:1], rng.random((N, N)), 'stack of square 2D arrays')):
+        (poses[:1], rng.random((N, N)), 'stack of 2D arrays')):
     try:
         waveletsplat.xray_adjoint_sum(bad_images, bad_poses, shape, spacing)
         raise AssertionError('accepted: %s' % text)

@@ -26,8 +26,22 @@ size; pass skip=0 for the exact linear map.
 
 xray_adjoint_sum(images, poses, shape, spacing, ...) (and Pyramid.xray_adjoint_sum) backprojects a
 whole set of projections at once: sum_k A_k^T y_k for images[k] seen from poses[k] (dicts with the
-keys of `wsplat render --poses`: direction, up and optionally camera_distance, view_angle, pixel),
+keys of `wsplat render --poses`: direction, up and optionally camera_distance, view_angle, pixel,
+isocenter, source_to_detector, principal_point, or a projection_matrix instead of all of them),
 with the REDUCE steps and the prefilter transposed once for the sum rather than once per view.
+
+A real device's geometry (keyword arguments of xray, xray_adjoint and the Pyramid methods, and
+pose keys, all optional; the defaults are the geometry above; docs/drr.md "Device geometry"):
+    size=(W, H)              a W x H detector (an int N is N x N); the image is [H, W]
+    pixel=(du, dv)           rectangular pixels (a number is square; 0 fits the volume)
+    isocenter=(x, y, z)      the world point the principal ray passes through
+    source_to_detector=S     with camera_distance D (the SID): the detector plane lies S from the
+                             source and pixel is the detector's pixel, seen at the isocentre as
+                             pixel D / S
+    principal_point=(i, j)   the (fractional) pixel the principal ray hits (default the centre)
+    projection_matrix=P      a calibrated 3 x 4 pinhole (world point -> homogeneous pixel
+                             (i, j, 1)); it replaces direction, up, the distances, isocenter
+                             and principal_point (pass None for direction and up)
 """
 import numpy as np
 from vtkmodules.util import numpy_support
@@ -93,25 +107,77 @@ def _image(volume, spacing, origin):
     return img
 
 
-def _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle):
-    p.SetDirection(*[float(v) for v in direction])
-    p.SetViewUp(*[float(v) for v in up])
-    if not 1 <= int(size) <= 16384:
-        raise ValueError('size must be in [1, 16384]')
-    p.SetSize(int(size))
-    p.SetPixelSize(float(pixel or 0.0))
+def _pair(value, what, kind=float):
+    """(a, b) of a number (a, a) or a pair, checked."""
+    if value is None:
+        return None
+    v = np.asarray(value, dtype=np.float64).ravel()
+    if v.size not in (1, 2) or not np.all(np.isfinite(v)):
+        raise ValueError('%s must be a number or a pair of finite numbers, got %r' % (what, value))
+    if kind is int and np.any(v != np.round(v)):
+        raise ValueError('%s must hold integers, got %r' % (what, value))
+    a, b = (v[0], v[0]) if v.size == 1 else (v[0], v[1])
+    return kind(a), kind(b)
+
+
+def _detector_size(size):
+    """(W, H) of size=N or size=(W, H)."""
+    w, h = _pair(size, 'size', int)
+    if not (1 <= w <= 16384 and 1 <= h <= 16384):
+        raise ValueError('size must be in [1, 16384] per axis, got %r' % (size,))
+    return w, h
+
+
+def _vector(value, n, what):
+    v = np.asarray(value, dtype=np.float64).ravel()
+    if v.size != n or not np.all(np.isfinite(v)):
+        raise ValueError('%s must be %d finite numbers, got %r' % (what, n, value))
+    return [float(x) for x in v]
+
+
+def _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle, isocenter=None,
+              source_to_detector=0.0, principal_point=None, projection_matrix=None):
+    w, h = _detector_size(size)
+    p.SetDetectorSize(w, h)
+    du, dv = _pair(pixel or 0.0, 'pixel')
+    if du < 0 or dv < 0:
+        raise ValueError('pixel must be positive (or 0: fit the volume), got %r' % (pixel,))
+    p.SetPixelSpacing(du, dv)
     p.SetLevel(int(level))
     p.SetStep(float(step))
-    p.SetCameraDistance(float(camera_distance or 0.0))
+    distance = float(camera_distance or 0.0)
+    sdd = float(source_to_detector or 0.0)
+    if not (np.isfinite(distance) and distance >= 0 and np.isfinite(sdd) and sdd >= 0):
+        raise ValueError('camera_distance and source_to_detector must be >= 0 and finite')
+    p.SetCameraDistance(distance)
     p.SetViewAngle(float(view_angle))
+    p.SetSourceToDetectorDistance(sdd)
+    p.SetUseIsocenter(isocenter is not None)
+    if isocenter is not None:
+        p.SetIsocenter(*_vector(isocenter, 3, 'isocenter'))
+    p.SetUsePrincipalPoint(principal_point is not None)
+    if principal_point is not None:
+        p.SetPrincipalPoint(*_vector(principal_point, 2, 'principal_point'))
+    p.SetUseProjectionMatrix(projection_matrix is not None)
+    if projection_matrix is not None:
+        p.SetProjectionMatrix(_vector(projection_matrix, 12, 'projection_matrix (3 x 4)'))
+        if (direction is not None or up is not None or distance or sdd or isocenter is not None
+                or principal_point is not None):
+            raise ValueError('projection_matrix gives the whole view: pass direction=None, up=None and no '
+                             'camera_distance, source_to_detector, isocenter or principal_point')
+    else:
+        if direction is None or up is None:
+            raise ValueError('direction and up are needed (or a projection_matrix)')
+        p.SetDirection(*_vector(direction, 3, 'direction'))
+        p.SetViewUp(*_vector(up, 3, 'up'))
 
 
 def _images(images, stacked):
-    """Images [row, col] (stacked: [view, row, col]) checked: square, finite, integers or floats."""
+    """Images [row, col] (stacked: [view, row, col]) checked: 2D, finite, integers or floats."""
     y = np.asarray(images)
-    what = 'images must be a stack of square 2D arrays [view, row, col]' if stacked else \
-        'image must be a square 2D array [row, col], as xray returns'
-    if y.ndim != (3 if stacked else 2) or y.shape[-1] != y.shape[-2] or min(y.shape) < 1:
+    what = 'images must be a stack of 2D arrays [view, row, col]' if stacked else \
+        'image must be a 2D array [row, col], as xray returns'
+    if y.ndim != (3 if stacked else 2) or min(y.shape) < 1:
         raise ValueError('%s, got shape %s' % (what, y.shape))
     if y.dtype.kind not in 'fiu':
         raise TypeError('images must hold integers or floats, got %s' % y.dtype)
@@ -120,35 +186,45 @@ def _images(images, stacked):
     return y
 
 
+_POSE_KEYS = ('direction', 'up', 'camera_distance', 'view_angle', 'pixel', 'size', 'level', 'isocenter',
+              'source_to_detector', 'principal_point', 'projection_matrix')
+
+
 def _pose_views(poses, count, size, level):
-    """(direction, up, camera_distance, view_angle, pixel) of each pose dict, as `--poses` reads them."""
+    """The keywords of _set_view for each pose dict, as `--poses` reads them (size (W, H) of the images)."""
     if isinstance(poses, dict) or len(poses) != count:
         raise ValueError('poses must be a list of one dict per image (%d images)' % count)
     views = []
     for k, pose in enumerate(poses):
-        if not isinstance(pose, dict) or 'direction' not in pose or 'up' not in pose:
-            raise ValueError('pose %d must be a dict with "direction" and "up"' % k)
-        unknown = set(pose) - {'direction', 'up', 'camera_distance', 'view_angle', 'pixel', 'size', 'level'}
+        matrix = isinstance(pose, dict) and 'projection_matrix' in pose
+        if not isinstance(pose, dict) or (not matrix and ('direction' not in pose or 'up' not in pose)):
+            raise ValueError('pose %d must be a dict with "direction" and "up" (or "projection_matrix")' % k)
+        unknown = set(pose) - set(_POSE_KEYS)
         if unknown:
             raise ValueError('pose %d: unknown keys %s' % (k, sorted(unknown)))
-        if 'size' in pose and int(pose['size']) != size:
-            raise ValueError('pose %d: size %d, but the images are %d x %d' % (k, int(pose['size']), size, size))
+        if 'size' in pose and _detector_size(pose['size']) != size:
+            raise ValueError('pose %d: size %r, but the images are %d x %d (W x H)' % (k, pose['size'], size[0], size[1]))
         if 'level' in pose and int(pose['level']) != int(level):
             raise ValueError('pose %d: level %d, but this sum is at level %d (one level per sum)'
                              % (k, int(pose['level']), int(level)))
-        d, u = [tuple(float(v) for v in pose[key]) for key in ('direction', 'up')]
-        if len(d) != 3 or len(u) != 3:
-            raise ValueError('pose %d: direction and up must be 3 numbers each' % k)
-        views.append((d, u, float(pose.get('camera_distance') or 0.0), float(pose.get('view_angle', 30.0)),
-                      float(pose.get('pixel') or 0.0)))
+        try:
+            views.append(dict(direction=pose.get('direction'), up=pose.get('up'),
+                              camera_distance=pose.get('camera_distance'), view_angle=pose.get('view_angle', 30.0),
+                              pixel=pose.get('pixel'), isocenter=pose.get('isocenter'),
+                              source_to_detector=pose.get('source_to_detector'),
+                              principal_point=pose.get('principal_point'),
+                              projection_matrix=pose.get('projection_matrix')))
+        except (TypeError, ValueError) as e:
+            raise ValueError('pose %d: %s' % (k, e))
     return views
 
 
 def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, level, step, camera_distance,
-             view_angle, poses=None):
+             view_angle, poses=None, device=None):
     y = _images(image, poses is not None)
-    if size is not None and int(size) != y.shape[-1]:
-        raise ValueError('size %d does not match the image (%d x %d)' % (int(size), y.shape[-2], y.shape[-1]))
+    wh = (y.shape[-1], y.shape[-2])
+    if size is not None and _detector_size(size) != wh:
+        raise ValueError('size %r does not match the image (%d rows x %d columns)' % (size, y.shape[-2], y.shape[-1]))
     shape = tuple(int(n) for n in shape)
     if len(shape) != 3 or min(shape) < 1:
         raise ValueError('shape must be the volume\'s (nz, ny, nx), got %s' % (shape,))
@@ -166,11 +242,11 @@ def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, 
     b.SetVolumeOrigin(*o)
     b.SetSplineDegree(int(degree))
     if poses is None:
-        _set_view(b, direction, up, y.shape[0], pixel, level, step, camera_distance, view_angle)
+        _set_view(b, direction, up, wh, pixel, level, step, camera_distance, view_angle, **(device or {}))
     else:
-        _set_view(b, (0, 0, 1), (0, 1, 0), y.shape[-1], 0.0, level, step, 0.0, 30.0)
-        for d, u, distance, angle, px in _pose_views(poses, y.shape[0], y.shape[-1], level):
-            b.AddView(d, u, distance, angle, px)
+        for view in _pose_views(poses, y.shape[0], wh, level):
+            _set_view(b, size=wh, level=level, step=step, **view)
+            b.AddCurrentView()
     _update(b)
     errors.check()
     out = b.GetOutput()
@@ -192,9 +268,13 @@ class Pyramid:
         self._projector.SetSplineDegree(int(degree))
         self._errors = _Errors(self._projector, self._projector.GetPyramidFilter())
 
-    def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0, skip=0.1):
+    def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0, skip=0.1,
+             isocenter=None, source_to_detector=0.0, principal_point=None, projection_matrix=None):
+        """The X-ray of this pyramid's volume: a float32 array [row, col] of H x W (see the module's docstring)."""
         p = self._projector
-        _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle)
+        _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle, isocenter=isocenter,
+                  source_to_detector=source_to_detector, principal_point=principal_point,
+                  projection_matrix=projection_matrix)
         p.SetSkipFraction(float(skip))
         p.Modified()
         _update(p)
@@ -204,11 +284,14 @@ class Pyramid:
         return numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(ny, nx).copy()
 
     def xray_adjoint(self, image, direction, up, size=None, pixel=0.0, level=0, step=1.0, camera_distance=0.0,
-                     view_angle=30.0):
+                     view_angle=30.0, isocenter=None, source_to_detector=0.0, principal_point=None,
+                     projection_matrix=None):
         """The adjoint of xray(..., skip=0) of this pyramid's volume: a volume-shaped float64 array [z, y, x]."""
         nz, ny, nx = self._shape
         return _adjoint(image, (nz, ny, nx), self._spacing, self._origin, self._degree, direction, up, size, pixel,
-                        level, step, camera_distance, view_angle)
+                        level, step, camera_distance, view_angle,
+                        device=dict(isocenter=isocenter, source_to_detector=source_to_detector,
+                                    principal_point=principal_point, projection_matrix=projection_matrix))
 
     def xray_adjoint_sum(self, images, poses, level=0, step=1.0):
         """sum_k A_k^T images[k], A_k the xray(..., skip=0) of poses[k]: a float64 array [z, y, x]."""
@@ -226,24 +309,30 @@ class Pyramid:
 
 
 def xray(volume, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0, view_angle=30.0,
-         origin=None, skip=0.1):
+         origin=None, skip=0.1, isocenter=None, source_to_detector=0.0, principal_point=None, projection_matrix=None):
     """The X-ray of volume[z, y, x] as a float32 array [row, col] (see the module's docstring)."""
     return Pyramid(volume, spacing, origin).xray(direction, up, size, pixel, level=level, step=step,
-                                                 camera_distance=camera_distance, view_angle=view_angle, skip=skip)
+                                                 camera_distance=camera_distance, view_angle=view_angle, skip=skip,
+                                                 isocenter=isocenter, source_to_detector=source_to_detector,
+                                                 principal_point=principal_point,
+                                                 projection_matrix=projection_matrix)
 
 
 def xray_adjoint(image, shape, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0,
-                 view_angle=30.0, origin=None):
+                 view_angle=30.0, origin=None, isocenter=None, source_to_detector=0.0, principal_point=None,
+                 projection_matrix=None):
     """The exact adjoint of xray(..., skip=0) applied to image [row, col]: a float64 array of the
     volume's shape [z, y, x] (see the module's docstring). Needs no volume: shape, spacing and origin
     place it; it runs in C++ (vtkWaveletSplatBackProjector) with the GIL released."""
     return _adjoint(image, shape, spacing, origin, 3, direction, up, size, pixel, level, step, camera_distance,
-                    view_angle)
+                    view_angle, device=dict(isocenter=isocenter, source_to_detector=source_to_detector,
+                                            principal_point=principal_point, projection_matrix=projection_matrix))
 
 
 def xray_adjoint_sum(images, poses, shape, spacing, level=0, step=1.0, origin=None):
     """The backprojection of a set of projections: sum_k xray_adjoint(images[k], ..., **poses[k]) for
     images [view, row, col] and one pose dict per view (direction, up, and optionally
-    camera_distance, view_angle, pixel; size and level, when given, must match), computed with one
+    camera_distance, view_angle, pixel, isocenter, source_to_detector, principal_point or a
+    projection_matrix; size and level, when given, must match), computed with one
     transpose of the REDUCE steps and the prefilter for the whole sum: a float64 array [z, y, x]."""
     return _adjoint(images, shape, spacing, origin, 3, None, None, None, None, level, step, None, None, poses=poses)

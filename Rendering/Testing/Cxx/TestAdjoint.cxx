@@ -222,10 +222,10 @@ TEST(Adjoint, PixelSamplingTransposes)
       a.OriginU = -2.3;
       a.OriginV = 1.1;
       a.Step = 0.9;
-      SplineToScreen(a, ng, -4.0, 0.35, 0.63, W, H, img.data());
+      SplineToScreen(a, ng, -4.0, 0.35, 0.63, 0.71, W, H, img.data());
       Grid2D at = a;
       std::fill(at.Values.begin(), at.Values.end(), 0.0);
-      SplineToScreenAdjoint(y.data(), ng, -4.0, 0.35, 0.63, W, H, at);
+      SplineToScreenAdjoint(y.data(), ng, -4.0, 0.35, 0.63, 0.71, W, H, at);
       EXPECT_LT(DotMismatch(Dot(std::vector<double>(img.begin(), img.end()), y), Dot(a.Values, at.Values)), 1e-6) << ng;
     }
     // Projective, with a horizon (D <= 0) crossing the screen.
