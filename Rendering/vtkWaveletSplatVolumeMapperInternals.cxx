@@ -196,6 +196,36 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
   return this->Choice;
 }
 
+void vtkWaveletSplatVolumeMapper::Internals::WarnAboutCamera(vtkWaveletSplatVolumeMapper* self, vtkCamera* cam)
+{
+  // What the X-ray's screen (rays normal to a focal plane of rectangular pixels) cannot draw: said
+  // once per setting, and drawn without it.
+  const double* shear = cam->GetViewShear();
+  const struct
+  {
+    bool On;
+    const char* Message;
+  } unsupported[] = {
+    { shear[0] != 0 || shear[1] != 0,
+      "The camera's ViewShear (oblique rays against the focal plane) is not supported; the X-ray is drawn "
+      "without the shear." },
+    { cam->GetUseOffAxisProjection() != 0,
+      "The camera's UseOffAxisProjection (a screen off the view axis) is not supported; the X-ray is drawn with "
+      "the on-axis projection." },
+    { cam->GetUseExplicitProjectionTransformMatrix() != 0,
+      "The camera's explicit projection transform matrix is not supported; the X-ray is drawn from the camera's "
+      "position, focal point, view up and angle (or parallel scale)." },
+  };
+  for (unsigned k = 0; k < sizeof(unsupported) / sizeof(unsupported[0]); ++k)
+  {
+    if (unsupported[k].On && !(this->CameraWarnings & (1u << k)))
+    {
+      this->CameraWarnings |= 1u << k;
+      vtkWarningWithObjectMacro(self, << unsupported[k].Message);
+    }
+  }
+}
+
 bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
   vtkVolume* vol, const Collective& all, wsplat::Screen& screen)
 {
@@ -212,6 +242,7 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
     return false;
   }
   vtkCamera* cam = ren->GetActiveCamera();
+  this->WarnAboutCamera(self, cam);
   screen.Width = size[0];
   screen.Height = size[1];
   double dop[3], up[3], fp[3], pos[3];
@@ -258,7 +289,9 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
     screen.Center = p + depth * t;
     screen.Perspective = self->GetExactPerspective() != 0;
     screen.Camera = p;
-    screen.Pixel = wsplat::ConeBeamPixel(depth, cam->GetViewAngle(), screen.Height);
+    // VTK's view angle spans the window's height, or its width with UseHorizontalViewAngle.
+    screen.Pixel = wsplat::ConeBeamPixel(
+      depth, cam->GetViewAngle(), cam->GetUseHorizontalViewAngle() ? screen.Width : screen.Height);
   }
   // A window centre wc (viewport units, [-1, 1]) puts the focal point at wc / 2 of the window left
   // and down of its middle: the middle shows focal point + wc / 2 x the window's world size (what

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+class vtkCamera;
 class vtkRenderer;
 class vtkVolume;
 
@@ -164,6 +165,9 @@ struct vtkWaveletSplatVolumeMapper::Internals
   /// (collective; cached per level and pyramid).
   const std::array<double, 5>& LevelEnergies(vtkSplineWaveletPyramid* pyr, const wsplat::Collective& all, int level);
   /// The parallel-projection screen of the camera (false: nothing to draw, or an error).
+  // The camera settings the screen cannot honour, each warned about once (CameraWarning bits).
+  unsigned CameraWarnings = 0;
+  void WarnAboutCamera(vtkWaveletSplatVolumeMapper* self, vtkCamera* cam);
   bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::Collective& all,
     wsplat::Screen& screen);
   /// The engine options of the mapper's settings (clipping planes included, no skip threshold).

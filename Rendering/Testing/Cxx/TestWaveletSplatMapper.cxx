@@ -148,6 +148,66 @@ void MapperScene::Transformed()
   Check(err < 1e-4, "vtkVolume transform honoured (closed form of the moved blobs)");
 }
 
+double MapperScene::PerspectiveRayError()
+{
+  // Exact perspective reference: the ray from the eye through each pixel centre (VTK's own
+  // display-to-world transform of the camera).
+  vtkImageData* p = mapper->GetLastProjection();
+  int d[3];
+  p->GetDimensions(d);
+  double pos[3];
+  cam->GetPosition(pos);
+  const glm::dvec3 eye(pos[0], pos[1], pos[2]);
+  double num = 0, den = 0;
+  const float* v = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
+  for (int j = 0; j < d[1]; ++j)
+    for (int i = 0; i < d[0]; ++i)
+    {
+      ren->SetDisplayPoint(i + 0.5, j + 0.5, 0.5);
+      ren->DisplayToWorld();
+      const double* w = ren->GetWorldPoint();
+      const glm::dvec3 dir = glm::normalize(glm::dvec3(w[0] / w[3], w[1] / w[3], w[2] / w[3]) - eye);
+      const double r = wsplat::BlobProjection(blobs, eye, dir);
+      num += (v[j * d[0] + i] - r) * (v[j * d[0] + i] - r);
+      den += r * r;
+    }
+  return std::sqrt(num / den);
+}
+
+void MapperScene::CameraShapes()
+{
+  // A 400 x 200 window whose view angle spans its width (UseHorizontalViewAngle): VTK's rays.
+  win->SetSize(400, 200);
+  cam->ParallelProjectionOff();
+  cam->UseHorizontalViewAngleOn();
+  cam->SetViewAngle(40);
+  const double D = 1.6 * M;
+  cam->SetPosition(c + D * 0.48, c - D * 0.36, c - D * 0.8);
+  win->Render();
+  const double horizontal = PerspectiveRayError();
+  std::printf("400 x 200, UseHorizontalViewAngle, 40 deg: relative L2 error vs VTK's rays %.3e\n", horizontal);
+  Check(horizontal < 1e-4, "UseHorizontalViewAngle: the cone beam of the window's width, within 1e-4");
+  cam->UseHorizontalViewAngleOff();
+  win->Render();
+  const double vertical = PerspectiveRayError();
+  std::printf("400 x 200, vertical view angle: %.3e\n", vertical);
+  Check(vertical < 1e-4, "the vertical view angle of a wide window, within 1e-4");
+  // What the screen cannot draw is said once per setting.
+  vtkNew<CountEvents> warnings;
+  mapper->AddObserver(vtkCommand::WarningEvent, warnings);
+  cam->SetViewShear(0.2, 0.0, 1.0);
+  win->Render();
+  win->Render();
+  Check(warnings->Count == 1, "ViewShear: one warning, not one per frame");
+  cam->SetViewShear(0.0, 0.0, 1.0);
+  cam->UseOffAxisProjectionOn();
+  win->Render();
+  cam->UseOffAxisProjectionOff();
+  Check(warnings->Count == 2, "UseOffAxisProjection: a warning of its own");
+  win->Render();
+  Check(warnings->Count == 2, "no warning for a camera the screen draws");
+}
+
 void MapperScene::Perspective()
 {
   cam->ParallelProjectionOff();
@@ -155,36 +215,12 @@ void MapperScene::Perspective()
   // 1.6 volume widths away (issue 18): front and back of the volume magnified 1.5-0.8x.
   const double D = 1.6 * M;
   cam->SetPosition(c + D * 0.48, c - D * 0.36, c - D * 0.8);
-  // Exact perspective reference: the ray from the eye through each pixel centre (VTK's own
-  // display-to-world transform of the camera).
-  auto errorAgainstRays = [&]() {
-    vtkImageData* p = mapper->GetLastProjection();
-    int d[3];
-    p->GetDimensions(d);
-    double pos[3];
-    cam->GetPosition(pos);
-    const glm::dvec3 eye(pos[0], pos[1], pos[2]);
-    double num = 0, den = 0;
-    const float* v = static_cast<float*>(p->GetPointData()->GetScalars()->GetVoidPointer(0));
-    for (int j = 0; j < d[1]; ++j)
-      for (int i = 0; i < d[0]; ++i)
-      {
-        ren->SetDisplayPoint(i + 0.5, j + 0.5, 0.5);
-        ren->DisplayToWorld();
-        const double* w = ren->GetWorldPoint();
-        const glm::dvec3 dir = glm::normalize(glm::dvec3(w[0] / w[3], w[1] / w[3], w[2] / w[3]) - eye);
-        const double r = wsplat::BlobProjection(blobs, eye, dir);
-        num += (v[j * d[0] + i] - r) * (v[j * d[0] + i] - r);
-        den += r * r;
-      }
-    return std::sqrt(num / den);
-  };
   mapper->ExactPerspectiveOff();
   win->Render();
-  const double approx = errorAgainstRays();
+  const double approx = PerspectiveRayError();
   mapper->ExactPerspectiveOn();
   win->Render();
-  const double err = errorAgainstRays();
+  const double err = PerspectiveRayError();
   std::printf("perspective (30 deg, 1.6 volume widths): relative L2 error vs exact perspective rays %.3e "
               "(ExactPerspective off: %.3e)\n", err, approx);
   Check(err < 2e-4, "the cone-beam X-ray of every pixel's ray, within 2e-4 of the closed form");
@@ -351,6 +387,7 @@ int main(int argc, char* argv[])
     { "budget", &MapperScene::Budget },
     { "transformed", &MapperScene::Transformed },
     { "perspective", &MapperScene::Perspective },
+    { "camera_shapes", &MapperScene::CameraShapes },
     { "window_center", &MapperScene::WindowCenter },
     { "camera_inside", &MapperScene::CameraInside },
     { "preclassify", &MapperScene::Preclassify },

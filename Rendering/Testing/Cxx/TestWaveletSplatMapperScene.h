@@ -241,6 +241,10 @@ struct MapperScene
   void Budget();
   void Transformed();
   void Perspective();
+  void CameraShapes();
+  /// Relative L2 error of the last projection against the closed form along VTK's own rays
+  /// (vtkRenderer::DisplayToWorld of every pixel centre) from the camera's position.
+  double PerspectiveRayError();
   void WindowCenter();
   void CameraInside();
   void Preclassify();
