@@ -2,7 +2,11 @@
 // The DRR peers of wsplat bench, each in its own process: plastimatch and RTK's Joseph projector.
 #include "wsplatBenchPeers.h"
 
+#include "wsplatCommandLine.h"
+
 #include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
 #include "vtkMetaImageReader.h"
 #include "vtkMetaImageWriter.h"
 #include "vtkNew.h"
@@ -14,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -61,6 +66,37 @@ std::string RtkPython()
 namespace
 {
 /// The scene's volume as an uncompressed .mha for the peers (written once per scene).
+/// vtkMetaImageWriter (VTK 9.1) writes an identity TransformMatrix whatever the image's direction:
+/// a volume placed by a direction matrix (NIfTI and DICOM CTs) would reach the peers mirrored or
+/// rotated. Rewrite the header's TransformMatrix with the direction (MetaIO stores row a as the
+/// world direction of index axis a: the transpose of VTK's column-per-axis matrix).
+void WriteDirection(const std::string& path, vtkImageData* img)
+{
+  vtkMatrix3x3* d = img->GetDirectionMatrix();
+  if (d->IsIdentity())
+  {
+    return;
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string identity = "TransformMatrix = 1 0 0 0 1 0 0 0 1\n";
+  const std::size_t at = data.find(identity), end = data.find("ElementDataFile = LOCAL\n");
+  if (at == std::string::npos || end == std::string::npos || at > end)
+  {
+    Fail("cannot place the direction matrix in " + path);
+  }
+  char line[512];
+  std::snprintf(line, sizeof(line), "TransformMatrix = %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+    d->GetElement(0, 0), d->GetElement(1, 0), d->GetElement(2, 0), d->GetElement(0, 1), d->GetElement(1, 1),
+    d->GetElement(2, 1), d->GetElement(0, 2), d->GetElement(1, 2), d->GetElement(2, 2));
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << data.substr(0, at) << line << data.substr(at + identity.size());
+  if (!out)
+  {
+    Fail("cannot write " + path);
+  }
+}
+
 std::string WritePeerVolume(const BenchOptions& o, vtkImageData* img)
 {
   const std::string vol = o.Output + "/peer_volume.mha";
@@ -73,6 +109,7 @@ std::string WritePeerVolume(const BenchOptions& o, vtkImageData* img)
     w->SetFileName(vol.c_str());
     w->SetCompression(false);
     w->Write();
+    WriteDirection(vol, img);
     written = img;
     writtenTime = img->GetMTime();
   }

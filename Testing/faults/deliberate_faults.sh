@@ -32,5 +32,19 @@ run slices_no_mu2_weight Rendering/Splat/wsplatPerspectiveSplat.cxx 's/{ img.Sca
 run slices_no_ray_length Rendering/Splat/wsplatGridFilters.cxx 's/    w\[i\] = std::sqrt(r0 \* r0 + r1 \* r1 + r2 \* r2) \* inv;/    w[i] = inv > 0 ? 1.0 : 0.0;/' 'Perspective.ConeBeam'
 run slices_no_preconditioner Rendering/Splat/wsplatPerspectiveSlices.cxx 's/  g.Q1 = 0.25 \* (1.0 - inverse);/  g.Q1 = 0.0;/' 'PerspectiveSlices.BlocksAndThreads'
 run perspective_camera_ignored Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    screen.Perspective = self->GetExactPerspective() != 0;/    screen.Perspective = false;/' 'Mapper.perspective'
+# Issue 39: the geometry of real devices.
+run device_principal_point_sign Rendering/Engine/wsplatDeviceGeometry.cxx 's/    s.Center = iso + (0.5 \* (v.Width - 1) - v.PrincipalPoint.x)/    s.Center = iso + (v.PrincipalPoint.x - 0.5 * (v.Width - 1))/' 'DeviceGeometry.ClosedFormConeBeams'
+run device_sdd_ignored Rendering/Engine/wsplatDeviceGeometry.cxx 's/      const double scale = v.SourceToDetector > 0 ? v.SourceToIsocenter \/ v.SourceToDetector : 1.0;/      const double scale = 1.0;/' 'DeviceGeometry.ClosedFormConeBeams'
+run device_matrix_principal_point Rendering/Engine/wsplatDeviceGeometry.cxx 's/  s.Center = C + D \* d + (0.5 \* (width - 1) - cx)/  s.Center = C + D * d + (0.5 * width - cx)/' 'DeviceGeometry.ClosedFormConeBeams'
+run device_skew_check_off Rendering/Engine/wsplatDeviceGeometry.cxx 's/  if (!(worstShift <= 1e-3))/  if (false)/' 'DeviceGeometry.RefusesBadGeometry'
+run rtk_gantry_sign Rendering/Engine/wsplatDeviceGeometry.cxx 's/  const double g = -p.GantryAngle \* rad,/  const double g = p.GantryAngle * rad,/' 'DeviceGeometry.RtkMatrixEqualsRtksDocumentedExample'
+run rtk_source_offset_dropped Rendering/Engine/wsplatDeviceGeometry.cxx 's/{ { 1, 0, p.SourceOffsetX - p.ProjectionOffsetX }/{ { 1, 0, -p.ProjectionOffsetX }/' 'DeviceGeometry.RtkMatrixPlacesSourceAndDetectorOrigin'
+run aspect_ignored_slice_pixels Rendering/Engine/wsplatRenderer.cxx 's/dj = g.Inverse \* glm::dvec2(0.0, PixelHeight(screen));/dj = g.Inverse * glm::dvec2(0.0, screen.Pixel);/' 'DeviceGeometry.ParallelDetector'
+run aspect_ignored_perspective_pixels Rendering/Engine/wsplatRendererPerspective.cxx 's/screen.Pixel \* screen.Frame.X, PixelHeight(screen) \* screen.Frame.Y };/screen.Pixel * screen.Frame.X, screen.Pixel * screen.Frame.Y };/' 'DeviceGeometry.ClosedFormConeBeams'
+run aspect_ignored_table_grid Rendering/Engine/wsplatRenderer.cxx 's/screen.Pixel, PixelHeight(screen), screen.Width, screen.Height, res.Image.data(),/screen.Pixel, screen.Pixel, screen.Width, screen.Height, res.Image.data(),/' 'DeviceGeometry.ParallelDetector'
+run rtk_detector_origin_off_by_half Applications/wsplat/wsplatRtkGeometry.cxx 's/  const double originU = -0.5 \* (q.Width - 1) \* du,/  const double originU = -0.5 * q.Width * du,/' 'CLI.drr_device'
+run cli_pose_principal_point_dropped Applications/wsplat/wsplatRenderPoses.cxx 's/  override("principal_point", "--principal-point", { 2 });//' 'CLI.drr_device'
+run python_principal_point_dropped Wrapping/Python/xray.py 's/    p.SetUsePrincipalPoint(principal_point is not None)/    p.SetUsePrincipalPoint(False)/' 'Python.xray_device'
+run mapper_horizontal_view_angle_ignored Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/      depth, cam->GetViewAngle(), cam->GetUseHorizontalViewAngle() ? screen.Width : screen.Height);/      depth, cam->GetViewAngle(), screen.Height);/' 'Mapper.camera_shapes'
 cmake --build build >/dev/null 2>&1
 git status --short
