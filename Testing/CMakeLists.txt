@@ -17,6 +17,14 @@ foreach(_drr hounsfield outputs poses pyramid_file device)
   set_tests_properties(CLI.drr_${_drr} PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "checks passed")
 endforeach()
 
+# An RTK geometry file written by itk-rtk (issue 39): --rtk-geometry against the closed form from
+# RTK's own matrices and against RTK's Joseph projector. Needs itk-rtk (scripts/setup-peers.sh, or
+# WSPLAT_RTK_PYTHON naming a Python that has it); reported as skipped without it.
+add_test(NAME Peers.rtk_geometry COMMAND bash -c "py=\"\${WSPLAT_RTK_PYTHON:-${CMAKE_SOURCE_DIR}/.venv-peers/bin/python}\"; \
+  \"$py\" -c 'from itk import RTK' >/dev/null 2>&1 || { echo 'skipped: no Python with itk-rtk (scripts/setup-peers.sh)'; exit 77; }; \
+  d=$(mktemp -d) && \"$py\" '${CMAKE_SOURCE_DIR}/bench/drr/rtk_geometry_check.py' '$<TARGET_FILE:wsplat>' \"$d\" --check; rc=$?; rm -rf \"$d\"; exit $rc")
+set_tests_properties(Peers.rtk_geometry PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 # Interactive viewer and Figure 2 (need X: run under Xvfb like the regression tests).
 add_test(NAME CLI.view_snapshot COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/cli/check_snapshot.py"
   $<TARGET_FILE:wsplat> "${CMAKE_BINARY_DIR}/Testing/Temporary")
