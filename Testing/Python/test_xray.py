@@ -113,31 +113,37 @@ except RuntimeError as err:
 print('bad input raises')
 
 # The GIL is released while the X-ray is computed: a busy Python thread keeps running meanwhile.
-# With the GIL held (VTK 9.1's own Update) it stands still for each C++ call: its longest pause
-# measured 160-220 ms here against 7-9 ms with the release.
+# No clock is asserted: the busy thread's loop count during the C++ call (the pyramid build and a
+# 1024^2 X-ray) is compared with its count during a sleep of the same length (which releases the
+# GIL). With the GIL held through the call (VTK 9.1's own Update) the thread runs only in the
+# wrapper's Python lines, a ratio of 0.02-0.05 here; released, 0.5-0.85 (the busy thread shares the
+# cores with the X-ray's threads). The pauses themselves are measured by bench/python/gil_pause.py.
 import threading
 import time
 import waveletsplat._unlocked  # noqa: F401  (the extension is built, not the fallback)
-def longest_pause(event):
-    pause, last = 0.0, time.perf_counter()
-    while not event.is_set():
-        now = time.perf_counter()
-        pause = max(pause, now - last)
-        last = now
-    return pause
-done = threading.Event()
+xray_module = sys.modules['waveletsplat.xray']  # the module (the package's xray is the function)
+assert xray_module._update is waveletsplat._unlocked.update, 'the GIL-releasing update is not the one used'
 big2 = np.random.default_rng(4).random((160, 160, 160), dtype=np.float32)
-def work():
-    p3 = waveletsplat.Pyramid(big2, (1, 1, 1))
-    p3.xray((0.3, 0.4, 0.87), (0, 1, 0), 1024, 0.0)  # the pyramid build and one X-ray, in C++
-    done.set()
-worker = threading.Thread(target=work)
-t0 = time.perf_counter()
-worker.start()
-pause = longest_pause(done)
-elapsed = time.perf_counter() - t0
-worker.join()
-print('while a pyramid and an X-ray were built in another thread (%.2f s), this thread paused %.1f ms at most'
-      % (elapsed, 1e3 * pause))
-assert pause < 0.08 and elapsed > 0.1, (pause, elapsed)
+count = [0]
+stop = threading.Event()
+def busy():
+    while not stop.is_set():
+        count[0] += 1
+spinner = threading.Thread(target=busy)
+spinner.start()
+try:
+    pyramid = waveletsplat.Pyramid(big2, (1, 1, 1))  # the array's copy (Python) outside the count
+    c0, t0 = count[0], time.perf_counter()
+    pyramid.xray((0.3, 0.4, 0.87), (0, 1, 0), 1024, 0.0)  # the pyramid build and the X-ray (C++)
+    during, seconds = count[0] - c0, time.perf_counter() - t0
+    c1 = count[0]
+    time.sleep(seconds)
+    asleep = count[0] - c1
+finally:
+    stop.set()
+    spinner.join()
+ratio = during / max(asleep, 1)
+print('a busy thread ran %d loops during the %.2f s X-ray, %d during as long a sleep: ratio %.2f (GIL held: 0.02-0.05)'
+      % (during, seconds, asleep, ratio))
+assert ratio > 0.2, (during, asleep)
 print('xray checks passed')

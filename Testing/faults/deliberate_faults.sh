@@ -46,5 +46,10 @@ run rtk_detector_origin_off_by_half Applications/wsplat/wsplatRtkGeometry.cxx 's
 run cli_pose_principal_point_dropped Applications/wsplat/wsplatRenderPoses.cxx 's/  override("principal_point", "--principal-point", { 2 });//' 'CLI.drr_device'
 run python_principal_point_dropped Wrapping/Python/xray.py 's/    p.SetUsePrincipalPoint(principal_point is not None)/    p.SetUsePrincipalPoint(False)/' 'Python.xray_device'
 run mapper_horizontal_view_angle_ignored Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/      depth, cam->GetViewAngle(), cam->GetUseHorizontalViewAngle() ? screen.Width : screen.Height);/      depth, cam->GetViewAngle(), screen.Height);/' 'Mapper.camera_shapes'
+# Issue 46: checks made able to fail.
+run mpi_no_energy_cross_terms Rendering/wsplatVTKBridge.h 's/^      out = 0.5 \*$/      out = p->ComputeSliceEnergy(j, role, first, end) + 0.0 * (/; s/^          p->ComputeSliceEnergy(j, role, first - band, first) - p->ComputeSliceEnergy(j, role, end, end + band));/          p->ComputeSliceEnergy(j, role, first - band, first) - p->ComputeSliceEnergy(j, role, end, end + band)));/' 'MPI.distributed'
+run python_gil_held Wrapping/Python/xray.py 's/^        _update(p)$/        p.Update()  # VTK'"'"'s own Update: the GIL held/' 'Python.numpy_xray'
+run method1_coarse_table Rendering/Engine/wsplatRenderer.cxx 's/static_cast<int>(std::ceil(opt.Oversampling \* f.View->Pixel \/ voxel))));/static_cast<int>(std::ceil(opt.Oversampling * f.View->Pixel \/ voxel \/ 4))));/' 'Renderer.ImpulseGivesTheSplat'
+run slice_error_doubled Rendering/Engine/wsplatRenderer.cxx 's/^    res.PredictedError = C.SliceError;/    res.PredictedError = 2 * C.SliceError;/' 'Renderer.ImpulseGivesTheSplat'
 cmake --build build >/dev/null 2>&1
 git status --short

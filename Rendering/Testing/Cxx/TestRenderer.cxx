@@ -397,9 +397,11 @@ TEST(Renderer, ImpulseGivesTheSplat)
   e2 = std::sqrt(e2 / n);
   std::printf("impulse: Method 1 error %.2e, Method 2 (h=0.25) error %.2e, eq. (10) predicts %.2e\n", e1, e2,
     res2.PredictedError);
-  EXPECT_LT(e1, 1e-3);
-  EXPECT_LT(e2, 3 * res2.PredictedError + 1e-3);
-  EXPECT_GT(e2, 0.2 * res2.PredictedError);
+  // Measured: Method 1 2.4e-8 (its 8-point table per pixel, bilinear in the phase); Method 2 0.98
+  // of eq. (10)'s prediction (the single splat on the slice grid is the case eq. (10) describes).
+  EXPECT_LT(e1, 1e-7);
+  EXPECT_LT(e2, 1.2 * res2.PredictedError);
+  EXPECT_GT(e2, 0.8 * res2.PredictedError);
 }
 
 TEST(Renderer, SkippingSmallCoefficientsStaysWithinItsBound)
