@@ -29,9 +29,9 @@ set_tests_properties(Peers.rtk_geometry PROPERTIES LABELS cli TIMEOUT 600 SKIP_R
 add_test(NAME CLI.view_snapshot COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/cli/check_snapshot.py"
   $<TARGET_FILE:wsplat> "${CMAKE_BINARY_DIR}/Testing/Temporary")
 set_tests_properties(CLI.view_snapshot PROPERTIES LABELS rendering TIMEOUT 120 PASS_REGULAR_EXPRESSION "1 passed")
-add_test(NAME CLI.figure2 COMMAND $<TARGET_FILE:wsplat> figure2
-  --output "${CMAKE_BINARY_DIR}/Testing/Temporary/figure2.png")
-set_tests_properties(CLI.figure2 PROPERTIES LABELS rendering TIMEOUT 120 PASS_REGULAR_EXPRESSION "wrote")
+# Figure 2: the exit code, the PNG, and its 1D curves against a brute-force least-squares projection.
+add_test(NAME CLI.figure2 COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/check_figure2.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
+set_tests_properties(CLI.figure2 PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
 
 # The Python example, with Debian's /usr/bin/python3 and the build's waveletsplat package.
 if(WSPLAT_PYTHON_PATH)
@@ -62,6 +62,7 @@ elseif(NOT WSPLAT_WRAP_PYTHON)
   wsplat_skipped_test(Python.xray_device "built with WSPLAT_WRAP_PYTHON=OFF")
 else()
   wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
+  wsplat_skipped_test(Python.numpy_xray "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.xray_adjoint "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.reconstruct_cgls "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.xray_device "VTK's Python wrapping was not found")
@@ -171,13 +172,19 @@ for np in 2 3; do timeout 120 ${_mpirun} -np $np '$<TARGET_FILE:wsplat>' render 
 /usr/bin/python3 -c \"import json; d=json.load(open('${_svdb}.json')); assert d['ranks'] == $np, d\"; \
 /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/compare_vti.py' '${_svdb}_1.vti' '${_svdb}_n.vti' 1e-6; done; done; echo '1 passed'")
     set_tests_properties(MPI.sparse PROPERTIES LABELS "mpi;io" TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "1 passed")
+  else()
+    wsplat_skipped_test(MPI.sparse "needs the OpenVDB module (MakeTestVDB)")
   endif()
-elseif(NOT WSPLAT_MPI)
-  wsplat_skipped_test(MPI.distributed "built with WSPLAT_MPI=OFF")
-elseif(NOT WSPLAT_HAVE_MPI)
-  wsplat_skipped_test(MPI.distributed "VTK has no ParallelMPI module")
 else()
-  wsplat_skipped_test(MPI.distributed "no mpirun found")
+  if(NOT WSPLAT_MPI)
+    set(_no_mpi "built with WSPLAT_MPI=OFF")
+  elseif(NOT WSPLAT_HAVE_MPI)
+    set(_no_mpi "VTK has no ParallelMPI module")
+  else()
+    set(_no_mpi "no mpirun found")
+  endif()
+  wsplat_skipped_test(MPI.distributed "${_no_mpi}")
+  wsplat_skipped_test(MPI.sparse "${_no_mpi}")
 endif()
 
 # The installed package: an outside project (Examples/ on its own) finds it and builds against it.

@@ -32,6 +32,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -181,13 +182,14 @@ int CmdView(int argc, char** argv)
 
 int CmdFigure2(int argc, char** argv)
 {
-  CommandLine a("figure2", "wsplat figure2 --output fig.png [--alpha A --beta B]",
+  CommandLine a("figure2", "wsplat figure2 --output fig.png [--alpha A --beta B] [--csv fig.csv]",
     "Plots eq. (10) against the grid step h in [0.2, 1.5] for grid degrees 0, 1, 3, 5: the 1D cubic\n"
     "B-spline (solid); with angles, also the shortest and longest 1D cuts of the 2D splat at that view\n"
     "(dashed), as in the paper's Figure 2. Needs an X display (run under xvfb-run on a server).\n");
   a.Value("--output", "fig.png", "the plot (PNG, 800 x 560)")
     .Value("--alpha", "A", "Euler angle alpha (radians; with --beta)")
-    .Value("--beta", "B", "Euler angle beta (radians; with --alpha)");
+    .Value("--beta", "B", "Euler angle beta (radians; with --alpha)")
+    .Value("--csv", "FILE", "also write the plotted values (h, then one column per curve, in %)");
   if (!a.Parse(argc, argv, 2))
   {
     return 0;
@@ -296,6 +298,24 @@ int CmdFigure2(int argc, char** argv)
       {
         line->GetPen()->SetLineType(v == 1 ? vtkPen::DASH_LINE : vtkPen::DOT_LINE);
       }
+    }
+  }
+  if (a.Has("--csv"))
+  {
+    std::ofstream csv(a.Get("--csv"));
+    for (vtkIdType c = 0; c < table->GetNumberOfColumns(); ++c)
+      csv << (c ? "," : "") << table->GetColumnName(c);
+    csv << "\n";
+    csv.precision(10);
+    for (vtkIdType r = 0; r < table->GetNumberOfRows(); ++r)
+    {
+      for (vtkIdType c = 0; c < table->GetNumberOfColumns(); ++c)
+        csv << (c ? "," : "") << table->GetValue(r, c).ToDouble();
+      csv << "\n";
+    }
+    if (!csv)
+    {
+      Fail("cannot write '" + a.Get("--csv") + "'");
     }
   }
   cv->GetRenderWindow()->Render();

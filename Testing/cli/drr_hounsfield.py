@@ -25,17 +25,31 @@ def render(*args):
 def load(f):
     r = vtk.vtkXMLImageDataReader(); r.SetFileName(f); r.Update()
     return ns.vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(np.float64)
-for extra in ([], ['--angles', '0.4,0.9'], ['--camera-distance', '300', '--direction', '0.2,0.3,0.93']):
+# The geometry of each view from the CLI contract (wsplat render --help), not from its JSON: the
+# screen centred on the world box's centre; x = t x y, y = up made orthogonal to t (or e_u, e_v
+# of eq. (2) with --angles); a cone beam's camera at centre - D t, pixel 2 D tan(15 deg) / N.
+N = 80
+centre = np.array(origin) + 0.5 * np.array(spacing) * (np.array(shape[::-1]) - 1)
+def frame_of(direction, up):
+    t = np.array(direction, float); t /= np.linalg.norm(t)
+    yv = np.array(up, float) - np.dot(up, t) * t; yv /= np.linalg.norm(yv)
+    return t, np.cross(t, yv), yv
+def frame_of_angles(a, b):
+    return (np.array([-np.cos(a) * np.cos(b), -np.sin(a) * np.cos(b), -np.sin(b)]),
+            np.array([np.cos(a) * np.sin(b), np.sin(a) * np.sin(b), -np.cos(b)]), np.array([-np.sin(a), np.cos(a), 0.0]))
+views = [(['--pixel', '1.1'], frame_of((0, 0, 1), (0, 1, 0)), 1.1, 0.0),
+         (['--angles', '0.4,0.9', '--pixel', '1.1'], frame_of_angles(0.4, 0.9), 1.1, 0.0),
+         (['--camera-distance', '300', '--direction', '0.2,0.3,0.93'], frame_of((0.2, 0.3, 0.93), (0, 1, 0)),
+          2 * 300 * np.tan(np.radians(15)) / N, 300.0)]
+for extra, (t, sx, sy), P, D in views:
     d, err = render('--hu', '--output', T + '/hu.vti', *extra)
     assert d['units'] == 'attenuation' and d['mu_water'] == mu_w, d
     assert 'Hounsfield' not in err, err
-    g = d['geometry']; N = g['size']; P = g['pixel']
-    c = np.array(g['center']); sx = np.array(g['screen_x']); sy = np.array(g['screen_y']); t = np.array(g['direction'])
     img = load(T + '/hu.vti').reshape(N, N)
     jj, ii = np.meshgrid(np.arange(N), np.arange(N), indexing='ij')
-    q = c + ((ii - 0.5 * (N - 1)) * P)[..., None] * sx + ((jj - 0.5 * (N - 1)) * P)[..., None] * sy
-    if g['projection'] == 'cone_beam':
-        cam = np.array(g['camera']); dirs = q - cam; dirs /= np.linalg.norm(dirs, axis=-1)[..., None]; base = cam
+    q = centre + ((ii - 0.5 * (N - 1)) * P)[..., None] * sx + ((jj - 0.5 * (N - 1)) * P)[..., None] * sy
+    if D > 0:
+        cam = centre - D * t; dirs = q - cam; dirs /= np.linalg.norm(dirs, axis=-1)[..., None]; base = cam
     else:
         dirs = np.broadcast_to(t, q.shape); base = q
     ref = np.zeros((N, N))
@@ -47,7 +61,7 @@ for extra in ([], ['--angles', '0.4,0.9'], ['--camera-distance', '300', '--direc
         ref += a * s * np.sqrt(2 * np.pi) * np.exp(-d2 / (2 * s * s))
     e = np.linalg.norm(img - ref) / np.linalg.norm(ref)
     print('hu', extra, 'relative L2 error vs closed form %.2e' % e)
-    assert e < 1e-4, e
+    assert e < 6e-5, e  # measured 1.6e-5 to 2.1e-5
 # W scales the attenuation: --mu-water 0.193 gives 10 x the image (no clamping: mu >= 0 here)
 d, _ = render('--hu', '--output', T + '/hu.vti'); a = load(T + '/hu.vti')
 d, _ = render('--hu', '--mu-water', '0.193', '--output', T + '/hu10.vti'); b = load(T + '/hu10.vti')

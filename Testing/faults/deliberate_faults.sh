@@ -51,5 +51,10 @@ run mpi_no_energy_cross_terms Rendering/wsplatVTKBridge.h 's/^      out = 0.5 \*
 run python_gil_held Wrapping/Python/xray.py 's/^        _update(p)$/        p.Update()  # VTK'"'"'s own Update: the GIL held/' 'Python.numpy_xray'
 run method1_coarse_table Rendering/Engine/wsplatRenderer.cxx 's/static_cast<int>(std::ceil(opt.Oversampling \* f.View->Pixel \/ voxel))));/static_cast<int>(std::ceil(opt.Oversampling * f.View->Pixel \/ voxel \/ 4))));/' 'Renderer.ImpulseGivesTheSplat'
 run slice_error_doubled Rendering/Engine/wsplatRenderer.cxx 's/^    res.PredictedError = C.SliceError;/    res.PredictedError = 2 * C.SliceError;/' 'Renderer.ImpulseGivesTheSplat'
+run eq10_coarse_quadrature Rendering/Budget/wsplatApproximationError.cxx 's/  const int panels = nv <= 1 ? 1600 : 160;/  const int panels = nv <= 1 ? 1600 : 12;/' 'CLI.figure2'
+run eq11_kernel_biased Rendering/Budget/wsplatApproximationError.cxx 's/  return std::max(0.0, 1.0 - b \* b \/ a);/  return std::max(0.0, 1.0 - 0.999 * b * b \/ a);/' 'CLI.figure2'
+run cli_angles_swapped Applications/wsplat/wsplatRender.cxx 's/FrameFromAngles(ToDouble(ang\[0\], "--angles"), ToDouble(ang\[1\], "--angles"))/FrameFromAngles(ToDouble(ang[1], "--angles"), ToDouble(ang[0], "--angles"))/' 'CLI.drr_hounsfield'
+run cli_cone_view_angle_halved Applications/wsplat/wsplatRender.cxx 's/  q.ViewAngle = c.Double("--view-angle", 30);/  q.ViewAngle = c.Double("--view-angle", 29);/' 'CLI.drr_hounsfield'
+run mapper_parallel_pixel_off Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    screen.Pixel = 2.0 \* cam->GetParallelScale() \/ screen.Height;/    screen.Pixel = 2.02 * cam->GetParallelScale() \/ screen.Height;/' 'Mapper.still'
 cmake --build build >/dev/null 2>&1
 git status --short

@@ -114,8 +114,14 @@ inline double ProjectionError(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, F 
   vtkImageData* p = m->GetLastProjection();
   int d[3];
   p->GetDimensions(d);
-  double sp[3];
-  p->GetSpacing(sp);
+  // The pixel from the camera (VTK's parallel scale spans half the viewport's height), not from the
+  // mapper's output: a wrong pixel in the mapper must not move the reference with it.
+  if (!cam->GetParallelProjection())
+  {
+    std::fprintf(stderr, "ProjectionError needs a parallel camera\n");
+    return 1.0;
+  }
+  const double pixel = 2.0 * cam->GetParallelScale() / d[1];
   double dop[3], up[3], fp[3];
   cam->GetDirectionOfProjection(dop);
   cam->GetViewUp(up);
@@ -127,8 +133,8 @@ inline double ProjectionError(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, F 
   for (int j = 0; j < d[1]; ++j)
     for (int i = 0; i < d[0]; ++i)
     {
-      const glm::dvec3 q = glm::dvec3(fp[0], fp[1], fp[2]) + (i - 0.5 * (d[0] - 1)) * sp[0] * f.X +
-        (j - 0.5 * (d[1] - 1)) * sp[1] * f.Y;
+      const glm::dvec3 q = glm::dvec3(fp[0], fp[1], fp[2]) + (i - 0.5 * (d[0] - 1)) * pixel * f.X +
+        (j - 0.5 * (d[1] - 1)) * pixel * f.Y;
       const double r = ref(q, f.Direction);
       const double e = v[j * d[0] + i] - r;
       num += e * e;
