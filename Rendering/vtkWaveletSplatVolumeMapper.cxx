@@ -467,6 +467,8 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "RequestedLevel: " << this->RequestedLevel << "\n";
+  os << indent << "CostModel: " << this->CostModel[0] << " s per coefficient, " << this->CostModel[1]
+     << " s per frame (FixedCostModel " << this->FixedCostModel << ")\n";
   os << indent << "Step: " << this->Step << "\n";
   os << indent << "GridDegree: " << this->GridDegree << "\n";
   os << indent << "SplineDegree: " << this->SplineDegree << "\n";

@@ -229,6 +229,22 @@ public:
 
   ///@{
   /**
+   * The cost model of that time rule: a frame of n coefficients is predicted to take
+   * fixed + n x per-coefficient seconds. By default (FixedCostModel off) both are measured from
+   * the frames rendered (an average, starting from 2e-7 s and 0.01 s). With FixedCostModel on,
+   * CostModel = (per-coefficient seconds, fixed seconds) (default 2e-7, 0.01; both >= 0) is used
+   * as it is: the interactive level then depends on the scene, not on the machine's speed (tests,
+   * recordings, a level picked the same on every machine).
+   */
+  vtkSetVector2Macro(CostModel, double);
+  vtkGetVector2Macro(CostModel, double);
+  vtkSetMacro(FixedCostModel, vtkTypeBool);
+  vtkGetMacro(FixedCostModel, vtkTypeBool);
+  vtkBooleanMacro(FixedCostModel, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Skip coefficients with |c| <= SkipBelow x max|c| of the level (default 0: only exact zeros,
    * range [0, 1)). Sparse scenes (air around an object) then splat only what shows; the relative
    * L1 error this adds is at most GetLastSkipErrorBound() (sum of skipped |c| / sum |c|).
@@ -466,6 +482,8 @@ protected:
   double InteractiveUpdateRate = 1.0;
   vtkTypeBool InteractiveAdjustLevel = 1;
   int InteractiveLevel = -1;
+  double CostModel[2] = { 2e-7, 0.01 };
+  vtkTypeBool FixedCostModel = 0;
   double SkipBelow = 0.0;
   double LastSkipErrorBound = 0.0;
   double SkipFraction = 0.1;

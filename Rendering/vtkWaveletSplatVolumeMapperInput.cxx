@@ -470,7 +470,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseBlocksLevel(vtkWaveletSplatVol
       const double count = j < static_cast<int>(this->BrickLevels.size())
         ? static_cast<double>(this->BrickLevels[j].Coefficients)
         : static_cast<double>(this->BrickLevels[0].Coefficients) / std::ldexp(1.0, 3 * j);
-      if (this->FixedSeconds + count * this->SecondsPerSplat <= budget)
+      if (this->PredictedSeconds(self, count) <= budget)
       {
         chosen = j;
         break;

@@ -576,7 +576,7 @@ int vtkWaveletSplatVolumeMapper::Internals::ChooseLevel(vtkWaveletSplatVolumeMap
       int d[3];
       pyr->GetLevelImage(j)->GetDimensions(d);
       const double count = static_cast<double>(d[0]) * d[1] * d[2];
-      if (this->FixedSeconds + count * this->SecondsPerSplat <= budget)
+      if (this->PredictedSeconds(self, count) <= budget)
       {
         chosen = j;
         break;

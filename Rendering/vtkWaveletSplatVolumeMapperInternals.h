@@ -24,6 +24,7 @@
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
 
+#include <algorithm>
 #include <array>
 #include <map>
 #include <string>
@@ -93,6 +94,13 @@ struct vtkWaveletSplatVolumeMapper::Internals
   double SecondsPerSplat = 2e-7;
   double FixedSeconds = 0.01;
   bool CostMeasured = false;
+  /// The time rule's prediction for a frame of `count` coefficients: the measured model, or the
+  /// mapper's CostModel when FixedCostModel is on.
+  double PredictedSeconds(const vtkWaveletSplatVolumeMapper* self, double count) const
+  {
+    return self->FixedCostModel ? std::max(0.0, self->CostModel[1]) + count * std::max(0.0, self->CostModel[0])
+                                : this->FixedSeconds + count * this->SecondsPerSplat;
+  }
   // This process's slab of a parallel render and the input extent it was read as.
   wsplat::SlabPiece Slab;
   int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };

@@ -49,12 +49,14 @@ run mapper_horizontal_view_angle_ignored Rendering/vtkWaveletSplatVolumeMapperIn
 # Issue 46: checks made able to fail.
 run mpi_no_energy_cross_terms Rendering/wsplatVTKBridge.h 's/^      out = 0.5 \*$/      out = p->ComputeSliceEnergy(j, role, first, end) + 0.0 * (/; s/^          p->ComputeSliceEnergy(j, role, first - band, first) - p->ComputeSliceEnergy(j, role, end, end + band));/          p->ComputeSliceEnergy(j, role, first - band, first) - p->ComputeSliceEnergy(j, role, end, end + band)));/' 'MPI.distributed'
 run python_gil_held Wrapping/Python/xray.py 's/^        _update(p)$/        p.Update()  # VTK'"'"'s own Update: the GIL held/' 'Python.numpy_xray'
-run method1_coarse_table Rendering/Engine/wsplatRenderer.cxx 's/static_cast<int>(std::ceil(opt.Oversampling \* f.View->Pixel \/ voxel))));/static_cast<int>(std::ceil(opt.Oversampling * f.View->Pixel \/ voxel \/ 4))));/' 'Renderer.ImpulseGivesTheSplat'
+run method1_least_squares_table Rendering/Engine/wsplatRenderer.cxx 's/f.Lsq ? KernelTable::Kind::LeastSquares : KernelTable::Kind::Sampled,/KernelTable::Kind::LeastSquares,/' 'Renderer.ImpulseGivesTheSplat'
 run slice_error_doubled Rendering/Engine/wsplatRenderer.cxx 's/^    res.PredictedError = C.SliceError;/    res.PredictedError = 2 * C.SliceError;/' 'Renderer.ImpulseGivesTheSplat'
 run eq10_coarse_quadrature Rendering/Budget/wsplatApproximationError.cxx 's/  const int panels = nv <= 1 ? 1600 : 160;/  const int panels = nv <= 1 ? 1600 : 12;/' 'CLI.figure2'
 run eq11_kernel_biased Rendering/Budget/wsplatApproximationError.cxx 's/  return std::max(0.0, 1.0 - b \* b \/ a);/  return std::max(0.0, 1.0 - 0.999 * b * b \/ a);/' 'CLI.figure2'
 run cli_angles_swapped Applications/wsplat/wsplatRender.cxx 's/FrameFromAngles(ToDouble(ang\[0\], "--angles"), ToDouble(ang\[1\], "--angles"))/FrameFromAngles(ToDouble(ang[1], "--angles"), ToDouble(ang[0], "--angles"))/' 'CLI.drr_hounsfield'
 run cli_cone_view_angle_halved Applications/wsplat/wsplatRender.cxx 's/  q.ViewAngle = c.Double("--view-angle", 30);/  q.ViewAngle = c.Double("--view-angle", 29);/' 'CLI.drr_hounsfield'
 run mapper_parallel_pixel_off Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    screen.Pixel = 2.0 \* cam->GetParallelScale() \/ screen.Height;/    screen.Pixel = 2.02 * cam->GetParallelScale() \/ screen.Height;/' 'Mapper.still'
+run time_rule_tenth_budget Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/      if (this->PredictedSeconds(self, count) <= budget)/      if (this->PredictedSeconds(self, count) <= 0.1 * budget)/' 'Mapper.interactive'
+run blocks_time_rule_finest Rendering/vtkWaveletSplatVolumeMapperInput.cxx 's/    int chosen = std::max(level, coarsestInteractive);/    int chosen = level;/' 'Mapper.blocks'
 cmake --build build >/dev/null 2>&1
 git status --short

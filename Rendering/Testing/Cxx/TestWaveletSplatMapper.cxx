@@ -56,11 +56,26 @@ void MapperScene::Still()
 
 void MapperScene::Interactive()
 {
+  // A fixed cost model (1e-8 s per coefficient, nothing per frame), so that the level follows from
+  // the scene and not from this machine's speed: at 1000 frames/s the first level of at most
+  // 1e5 coefficients.
+  mapper->FixedCostModelOn();
+  mapper->SetCostModel(1e-8, 0.0);
   win->SetDesiredUpdateRate(1000.0); // an interactor sets this while the user drags
   win->Render();
-  win->Render(); // second frame uses the measured cost model
+  win->Render();
+  int expected = -1;
+  for (int j = 0; j < mapper->GetNumberOfLevels() && expected < 0; ++j)
+  {
+    int n[3];
+    mapper->GetPyramidFilter()->GetLevelImage(j)->GetDimensions(n);
+    if (1e-8 * n[0] * n[1] * n[2] <= 1e-3)
+      expected = j;
+  }
+  std::printf("interactive level %d, expected %d\n", mapper->GetLastLevel(), expected);
   Check(mapper->GetLastInteractive(), "desired update rate above the interactive rate");
-  Check(mapper->GetLastLevel() > 0, "interactive render picks a coarser level");
+  Check(expected > 0 && mapper->GetLastLevel() == expected,
+    "interactive render picks the finest level whose modelled cost fits the frame time");
   int d[3];
   mapper->GetPyramidFilter()->GetLevelImage(mapper->GetLastLevel())->GetDimensions(d);
   Check(std::max({ d[0], d[1], d[2] }) >= 8, "interactive level keeps at least 8 coefficients per axis");

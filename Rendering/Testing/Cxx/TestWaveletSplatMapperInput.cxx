@@ -270,8 +270,13 @@ void MapperScene::BlocksCoarseLevels(vtkWaveletSplatVolumeMapper* sparse)
   // here (equal to 1e-5 of the peak) and its levels 2 and 3 do (printed only; CLI.sparse_levels
   // compares every level with a zero-padded dense volume).
   sparse->SetInteractiveLevel(-1);
+  // A fixed cost model whose 10 ms per frame no level meets at 1 ms: the coarsest interactive
+  // level, whatever this machine's speed.
+  sparse->FixedCostModelOn();
+  sparse->SetCostModel(2e-7, 0.01);
   win->Render();
   const int coarse = sparse->GetLastLevel();
+  sparse->FixedCostModelOff();
   Check(sparse->GetLastInteractive() && coarse == 3, "dragging renders the sparse path's coarse level 3");
   const std::vector<float> automatic = LastProjection(sparse);
   for (const int j : { 1, 2, 3 })
