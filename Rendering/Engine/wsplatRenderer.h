@@ -154,6 +154,9 @@ struct RenderResult
   /// Integral of the rendered 2D function (sum of the grid's spline coefficients x cell area): the
   /// projected mass, whatever the pixels sample of it (Method 2; Method 1: sum of the image x P^2).
   double GridMass = 0;
+  /// Slice grid: the scale the final mass correction applied (1: none; wsplatSliceSplat.h), what
+  /// separates the stencils' mass from the float rounding of the accumulation.
+  double MassScale = 1.0;
   /// Bound on the relative L1 image error from skipping: SkippedMass / TotalMass (exact bound for
   /// nonnegative data and a screen covering the projection).
   double SkipErrorBound() const { return this->TotalMass > 0 ? this->SkippedMass / this->TotalMass : 0.0; }

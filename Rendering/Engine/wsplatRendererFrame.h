@@ -62,6 +62,7 @@ inline void StoreTallies(const SplatTally& t, const glm::dmat3& A, int gridNu, i
   res.StencilNodes = t.StencilNodes;
   res.SkippedMass = t.SkippedMass * cell;
   res.TotalMass = t.TotalMass * cell;
+  res.MassScale = t.MassScale;
 }
 
 /// Grid nodes beyond the support that the dual -> spline filter needs (boundary error < 1e-9).

@@ -663,6 +663,7 @@ std::vector<double> SplatSlices(const std::vector<LevelBlock>& blocks, const Sli
       {
         v *= f;
       }
+      tally.MassScale = f;
     }
   }
   return grid;

@@ -47,6 +47,9 @@ struct SplatTally
   std::size_t Splats = 0, Skipped = 0, StencilNodes = 0;
   double SkippedMass = 0, TotalMass = 0; ///< sums of |c'| (not yet times |det A|)
   double SplattedSum = 0;                ///< sum of the splatted c' (signed)
+  /// The scale the mass correction applied to the grid (1: none): the float rounding of the
+  /// per-slice accumulation, about 1e-9 for data of one sign (not summed by Add).
+  double MassScale = 1.0;
   void Add(const SplatTally& o)
   {
     this->SplattedSum += o.SplattedSum;

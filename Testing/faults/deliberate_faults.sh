@@ -58,5 +58,6 @@ run cli_cone_view_angle_halved Applications/wsplat/wsplatRender.cxx 's/  q.ViewA
 run mapper_parallel_pixel_off Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    screen.Pixel = 2.0 \* cam->GetParallelScale() \/ screen.Height;/    screen.Pixel = 2.02 * cam->GetParallelScale() \/ screen.Height;/' 'Mapper.still'
 run time_rule_tenth_budget Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/      if (this->PredictedSeconds(self, count) <= budget)/      if (this->PredictedSeconds(self, count) <= 0.1 * budget)/' 'Mapper.interactive'
 run blocks_time_rule_finest Rendering/vtkWaveletSplatVolumeMapperInput.cxx 's/    int chosen = std::max(level, coarsestInteractive);/    int chosen = level;/' 'Mapper.blocks'
+run stencil_mass_off_1e7 Rendering/Splat/wsplatSliceGrid.cxx 's/          RoundPreservingSum(g.data(), full, grid.MassFactor, f.data());/          RoundPreservingSum(g.data(), full, grid.MassFactor * (1 + 1e-7), f.data());/' 'Renderer.SliceGridConservesMassToDoubleRounding'
 cmake --build build >/dev/null 2>&1
 git status --short

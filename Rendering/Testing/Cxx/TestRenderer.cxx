@@ -132,6 +132,7 @@ TEST(Renderer, MassIsConserved)
   for (float c : V.Levels[0].Approximation)
     mass += c;
   mass *= 0.8 * 1.1 * 1.3;
+  double worstScale = 0;
   for (int j = 0; j < 3; ++j)
   {
     const auto& L = V.Levels[j];
@@ -163,6 +164,7 @@ TEST(Renderer, SliceGridConservesMassToDoubleRounding)
   for (float c : V.Levels[0].Approximation)
     mass += c;
   mass *= 0.8 * 1.1 * 1.3;
+  double worstScale = 0;
   for (int j = 0; j < 3; ++j)
   {
     const auto& L = V.Levels[j];
@@ -178,8 +180,13 @@ TEST(Renderer, SliceGridConservesMassToDoubleRounding)
         ASSERT_TRUE(res.SliceGrid);
         // Level 0 to double rounding; coarse levels hold float coefficients (rounded, ~1e-9 of the sum).
         EXPECT_NEAR(res.GridMass, mass, (j == 0 ? 1e-10 : 1e-8) * mass) << "level " << j << " h " << h << " t " << d.x;
+        // GridMass is read after the slice splat's mass correction, which takes any scale within
+        // 1e-6 of 1: the scale itself says how far the stencils and the accumulation were off.
+        worstScale = std::max(worstScale, std::fabs(res.MassScale - 1.0));
+        EXPECT_LT(std::fabs(res.MassScale - 1.0), 2e-8) << "level " << j << " h " << h << " t " << d.x;
       }
   }
+  std::printf("slice grids: mass correction within %.1e of 1\n", worstScale);
 }
 
 TEST(Renderer, CoarseLevelsModelTheSameObject)
