@@ -59,5 +59,6 @@ run mapper_parallel_pixel_off Rendering/vtkWaveletSplatVolumeMapperInternals.cxx
 run time_rule_tenth_budget Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/      if (this->PredictedSeconds(self, count) <= budget)/      if (this->PredictedSeconds(self, count) <= 0.1 * budget)/' 'Mapper.interactive'
 run blocks_time_rule_finest Rendering/vtkWaveletSplatVolumeMapperInput.cxx 's/    int chosen = std::max(level, coarsestInteractive);/    int chosen = level;/' 'Mapper.blocks'
 run stencil_mass_off_1e7 Rendering/Splat/wsplatSliceGrid.cxx 's/          RoundPreservingSum(g.data(), full, grid.MassFactor, f.data());/          RoundPreservingSum(g.data(), full, grid.MassFactor * (1 + 1e-7), f.data());/' 'Renderer.SliceGridConservesMassToDoubleRounding'
+run expand_filter_off Filters/Spline/wsplatPyramidAxis.cxx 's/        const double u = f.TwoScale\[static_cast<std::size_t>(t + R)\];/        const double u = 1.0001 * f.TwoScale[static_cast<std::size_t>(t + R)];/' 'Pyramid.ExpandIsTheCoarseSplineOnTheFineLattice'
 cmake --build build >/dev/null 2>&1
 git status --short

@@ -2,8 +2,8 @@
 // The L2 spline pyramid on the object's domain: coarse-space invariance, Galerkin orthogonality of
 // the residual on the domain and the mass of every level (inner products and integrals by exact
 // quadrature of the B-splines in the test, not by the pyramid's matrices), the paper's REDUCE in
-// the interior (an IIR implementation on a long line), Pythagoras, exact reconstruction, odd,
-// prime and single-slice axes.
+// the interior (an IIR implementation on a long line), Pythagoras, EXPAND against the two-scale
+// relation of the B-splines (and exact reconstruction), odd, prime and single-slice axes.
 #include "wsplatBSpline.h"
 #include "wsplatPyramid.h"
 #include "wsplatTestQuadrature.h"
@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -227,6 +228,71 @@ TEST(Pyramid, InteriorIsThePapersReduce)
       if (l < 70 || 2 * l > static_cast<long long>(N) - 140)
         continue; // within 70 coarse steps of a face the domain's boundary acts
       EXPECT_NEAR(L[1].Approximation[i], y[static_cast<std::size_t>(l + pad / 2)], 1e-9) << "n " << n << " l " << l;
+    }
+  }
+}
+
+/// The 3D spline sum_k c(k) prod_a beta^n(x_a / 2^log2[a] - (first[a] + k_a)) at x (level-0 units).
+double Spline3At(int n, const std::vector<double>& c, const pyramid::Dims& size, const std::array<long long, 3>& first,
+  const std::array<int, 3>& log2, const std::array<double, 3>& x)
+{
+  double v = 0;
+  for (std::size_t kz = 0; kz < size[2]; ++kz)
+  {
+    const double bz = bspline::Value(n, x[2] / std::ldexp(1.0, log2[2]) - static_cast<double>(first[2] + static_cast<long long>(kz)));
+    if (bz == 0)
+      continue;
+    for (std::size_t ky = 0; ky < size[1]; ++ky)
+    {
+      const double by = bspline::Value(n, x[1] / std::ldexp(1.0, log2[1]) - static_cast<double>(first[1] + static_cast<long long>(ky)));
+      if (by == 0)
+        continue;
+      for (std::size_t kx = 0; kx < size[0]; ++kx)
+        v += c[kx + size[0] * (ky + size[1] * kz)] * bz * by *
+          bspline::Value(n, x[0] / std::ldexp(1.0, log2[0]) - static_cast<double>(first[0] + static_cast<long long>(kx)));
+    }
+  }
+  return v;
+}
+
+// EXPAND against the two-scale relation: with the detail set to 0, Reconstruct gives E(c_{j+1}) on
+// level j's residual lattice, whose spline must be the coarse spline itself at every point of the
+// domain (evaluated here from the B-splines, not from the pyramid's filters). The reconstruction
+// test below then only checks that c_j - E(c_{j+1}) is stored and added back.
+TEST(Pyramid, ExpandIsTheCoarseSplineOnTheFineLattice)
+{
+  std::mt19937 rng(11);
+  for (const pyramid::Dims& dims : { pyramid::Dims{ { 17, 13, 7 } }, pyramid::Dims{ { 1, 12, 11 } },
+         pyramid::Dims{ { 2, 3, 5 } } })
+  {
+    for (int n : { 1, 3, 5 })
+    {
+      const auto s = Random(dims[0] * dims[1] * dims[2], 43);
+      pyramid::BuildOptions opt;
+      opt.Degree = n;
+      const auto levels = pyramid::Build<double>(s.data(), dims, opt);
+      for (std::size_t j = 0; j + 1 < levels.size(); ++j)
+      {
+        pyramid::Level<double> zero = levels[j];
+        std::fill(zero.Detail.begin(), zero.Detail.end(), 0.0);
+        const std::vector<double> e = pyramid::Reconstruct(zero, levels[j + 1], n);
+        const auto& F = levels[j];
+        const auto& C = levels[j + 1];
+        double scale = 0, worst = 0;
+        for (double c : C.Approximation)
+          scale = std::max(scale, std::fabs(c));
+        for (int p = 0; p < 40; ++p)
+        {
+          std::array<double, 3> x;
+          for (int a = 0; a < 3; ++a)
+            x[a] = std::uniform_real_distribution<double>(0.0, static_cast<double>(dims[a] - 1))(rng);
+          const double coarse = Spline3At(n, C.Approximation, C.Size, C.First, C.Log2Step, x);
+          const double fine = Spline3At(n, e, F.DetailSize, F.DetailFirst, F.Log2Step, x);
+          worst = std::max(worst, std::fabs(fine - coarse));
+        }
+        EXPECT_LT(worst, 1e-12 * std::max(1.0, scale)) << "dims " << dims[0] << "x" << dims[1] << "x" << dims[2]
+                                                         << " n " << n << " level " << j;
+      }
     }
   }
 }
