@@ -60,5 +60,7 @@ run time_rule_tenth_budget Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's
 run blocks_time_rule_finest Rendering/vtkWaveletSplatVolumeMapperInput.cxx 's/    int chosen = std::max(level, coarsestInteractive);/    int chosen = level;/' 'Mapper.blocks'
 run stencil_mass_off_1e7 Rendering/Splat/wsplatSliceGrid.cxx 's/          RoundPreservingSum(g.data(), full, grid.MassFactor, f.data());/          RoundPreservingSum(g.data(), full, grid.MassFactor * (1 + 1e-7), f.data());/' 'Renderer.SliceGridConservesMassToDoubleRounding'
 run expand_filter_off Filters/Spline/wsplatPyramidAxis.cxx 's/        const double u = f.TwoScale\[static_cast<std::size_t>(t + R)\];/        const double u = 1.0001 * f.TwoScale[static_cast<std::size_t>(t + R)];/' 'Pyramid.ExpandIsTheCoarseSplineOnTheFineLattice'
+run eq10_2d_kernel_biased Rendering/Budget/wsplatApproximationError.cxx 's/      node.R = b \* b \/ bspline::SampledKernelFourier(2 \* ng + 1, step \* node.W);/      node.R = 0.999 * b * b \/ bspline::SampledKernelFourier(2 * ng + 1, step * node.W);/' 'ErrorModel.ObliqueSplatErrorIsTheShiftAverageOfTheSpaceDomainError'
+run slice_mass_factor_off Rendering/Splat/wsplatSliceGrid.cxx 's/  g.MassFactor = std::fabs(glm::determinant(A)) \/ std::fabs(detB);/  g.MassFactor = 1.0001 * std::fabs(glm::determinant(A)) \/ std::fabs(detB);/' 'SliceGrid.GeometryIsTheProjectedLattice'
 cmake --build build >/dev/null 2>&1
 git status --short

@@ -5,6 +5,7 @@
 #include "wsplatApproximationError.h"
 #include "wsplatBSpline.h"
 #include "wsplatMath.h"
+#include "wsplatSplat.h"
 #include "wsplatTestLinearAlgebra.h"
 #include "wsplatTestQuadrature.h"
 
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 using namespace wsplat;
@@ -149,4 +151,118 @@ TEST(ErrorModel, AxisAlignedCutIsTheOneDimensionalError)
       EXPECT_NEAR(error::RelativeCut(3, glm::dmat3(1.0), f, 0.0, ng, h), ref, 2e-3 * ref) << ng << " " << h;
     }
   }
+}
+
+// Eq. (10) in 2D for oblique views, against a brute-force least-squares projection in the space
+// domain: the splat chi (the box spline's closed form, itself checked against quadrature in
+// TestSplat) sampled on a fine lattice, projected onto the tensor B-splines of step h shifted by
+// tau (Gram matrix T (x) T with T(l, m) = h b^{2n_g+1}(l - m), the splines within 8 steps of the
+// support, a dense solve), the squared relative error averaged over 6 x 6 shifts. Independent of
+// Relative1D and of the Fourier quadrature of RelativeSplat.
+TEST(ErrorModel, ObliqueSplatErrorIsTheShiftAverageOfTheSpaceDomainError)
+{
+  struct View
+  {
+    glm::dvec3 Direction;
+    glm::dmat3 A;
+  };
+  const View views[] = { { { 0.3, -0.5, 0.81 }, glm::dmat3(1.0) },
+    { { 0.7, 0.2, 0.68 }, glm::dmat3(glm::dvec3(1.0, 0, 0), glm::dvec3(0.2, 0.8, 0), glm::dvec3(0, 0, 1.4)) } };
+  double worst = 0;
+  for (const View& view : views)
+  {
+    const ScreenFrame f = FrameFromDirectionUp(view.Direction, { 0, 1, 0 });
+    const BoxSplineSplat chi(3, glm::inverse(view.A), f);
+    const double du = 0.025;
+    const double reach = std::max(chi.HalfExtentU(), chi.HalfExtentV()) + 0.5;
+    const int nq = static_cast<int>(std::ceil(2 * reach / du));
+    std::vector<double> c(static_cast<std::size_t>(nq) * nq);
+    double norm2 = 0;
+    for (int j = 0; j < nq; ++j)
+      for (int i = 0; i < nq; ++i)
+      {
+        const double v = chi.Evaluate(-reach + (i + 0.5) * du, -reach + (j + 0.5) * du);
+        c[static_cast<std::size_t>(j) * nq + i] = v;
+        norm2 += v * v * du * du;
+      }
+    for (int ng : { 1, 3 })
+      for (double h : { 0.7, 1.0 })
+      {
+        const int margin = 8;
+        const int l0 = static_cast<int>(std::floor(-reach / h)) - margin - ng,
+                  l1 = static_cast<int>(std::ceil(reach / h)) + margin + ng;
+        const int nl = l1 - l0 + 1;
+        // T^-1 (the 1D Gram of the unit-step splines; the h's are applied below).
+        std::vector<double> T(static_cast<std::size_t>(nl) * nl), Tinv(T.size());
+        for (int a = 0; a < nl; ++a)
+          for (int b = 0; b < nl; ++b)
+            T[static_cast<std::size_t>(a) * nl + b] = bspline::Value(2 * ng + 1, a - b);
+        for (int col = 0; col < nl; ++col)
+        {
+          std::vector<double> e(nl, 0.0);
+          e[col] = 1.0;
+          const std::vector<double> x = test::SolveDense(T, e);
+          for (int r = 0; r < nl; ++r)
+            Tinv[static_cast<std::size_t>(r) * nl + col] = x[r];
+        }
+        double mean2 = 0;
+        const int shifts = 6;
+        for (int s1 = 0; s1 < shifts; ++s1)
+          for (int s0 = 0; s0 < shifts; ++s0)
+          {
+            const double tau0 = (s0 + 0.5) / shifts, tau1 = (s1 + 0.5) / shifts;
+            // B(l, m) = int chi(u, v) beta(u / h - l - tau0) beta(v / h - m - tau1), separably.
+            std::vector<double> wu(static_cast<std::size_t>(nq) * nl), wv(wu.size());
+            for (int i = 0; i < nq; ++i)
+              for (int l = 0; l < nl; ++l)
+              {
+                const double x = -reach + (i + 0.5) * du;
+                wu[static_cast<std::size_t>(i) * nl + l] = bspline::Value(ng, x / h - (l0 + l) - tau0);
+                wv[static_cast<std::size_t>(i) * nl + l] = bspline::Value(ng, x / h - (l0 + l) - tau1);
+              }
+            std::vector<double> rowSum(static_cast<std::size_t>(nq) * nl, 0.0); // sum_i chi(i, j) wu(i, l)
+            for (int j = 0; j < nq; ++j)
+              for (int i = 0; i < nq; ++i)
+              {
+                const double v = c[static_cast<std::size_t>(j) * nq + i];
+                if (v == 0)
+                  continue;
+                for (int l = 0; l < nl; ++l)
+                  rowSum[static_cast<std::size_t>(j) * nl + l] += v * wu[static_cast<std::size_t>(i) * nl + l];
+              }
+            std::vector<double> B(static_cast<std::size_t>(nl) * nl, 0.0);
+            for (int j = 0; j < nq; ++j)
+              for (int m = 0; m < nl; ++m)
+              {
+                const double w = wv[static_cast<std::size_t>(j) * nl + m] * du * du;
+                if (w == 0)
+                  continue;
+                for (int l = 0; l < nl; ++l)
+                  B[static_cast<std::size_t>(l) * nl + m] += w * rowSum[static_cast<std::size_t>(j) * nl + l];
+              }
+            // b^T (h^2 T (x) T)^-1 b = sum (T^-1 B T^-1) . B / h^2.
+            std::vector<double> TB(B.size(), 0.0), TBT(B.size(), 0.0);
+            for (int a = 0; a < nl; ++a)
+              for (int k = 0; k < nl; ++k)
+                for (int b = 0; b < nl; ++b)
+                  TB[static_cast<std::size_t>(a) * nl + b] += Tinv[static_cast<std::size_t>(a) * nl + k] * B[static_cast<std::size_t>(k) * nl + b];
+            double proj = 0;
+            for (int a = 0; a < nl; ++a)
+              for (int b = 0; b < nl; ++b)
+              {
+                double v = 0;
+                for (int k = 0; k < nl; ++k)
+                  v += TB[static_cast<std::size_t>(a) * nl + k] * Tinv[static_cast<std::size_t>(k) * nl + b];
+                proj += v * B[static_cast<std::size_t>(a) * nl + b];
+              }
+            mean2 += (1.0 - proj / (h * h * norm2)) / (shifts * shifts);
+          }
+        const double brute = std::sqrt(std::max(mean2, 0.0));
+        const double model = error::RelativeSplat(3, view.A, f, ng, h);
+        worst = std::max(worst, std::fabs(model - brute) / brute);
+        std::printf("oblique splat, n_g %d, h %.1f: eq. (10) %.5e, brute force %.5e\n", ng, h, model, brute);
+        EXPECT_NEAR(model, brute, 2e-3 * brute) << "n_g " << ng << " h " << h; // measured <= 4.4e-4
+      }
+  }
+  std::printf("oblique splats: eq. (10) within %.1e of the brute force\n", worst);
 }

@@ -109,7 +109,10 @@ TEST(SliceGrid, GeometryIsTheProjectedLattice)
     EXPECT_GE(det(g.Axes[0], g.Axes[1]), det(g.SliceAxis, g.Axes[0]) * (1 - 1e-12));
     EXPECT_GE(det(g.Axes[0], g.Axes[1]), det(g.SliceAxis, g.Axes[1]) * (1 - 1e-12));
     EXPECT_EQ(g.Axes[0] + g.Axes[1] + g.SliceAxis, 3);
-    EXPECT_NEAR(g.MassFactor, std::fabs(glm::determinant(c.A)) / std::fabs(glm::determinant(g.Basis)), 1e-12 * g.MassFactor);
+    // MassFactor = |det A| / (cell area): the cell spanned by h_U p_U and h_V p_V on the screen,
+    // measured here from the lattice and the frame, not from the grid's Basis.
+    const double cell = g.Steps[0].Value() * g.Steps[1].Value() * det(g.Axes[0], g.Axes[1]);
+    EXPECT_NEAR(g.MassFactor, std::fabs(glm::determinant(c.A)) / cell, 1e-12 * g.MassFactor);
     // Position(k) is the screen projection of x(k) in units of the grid axes.
     for (int t = 0; t < 20; ++t)
     {
