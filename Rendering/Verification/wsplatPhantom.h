@@ -4,7 +4,8 @@
  * @brief Analytic phantoms with closed-form X-rays (no VTK types).
  *
  * Gaussian blobs f(x) = sum a exp(-|x - mu|^2 / (2 sigma^2)) project along any
- * unit direction t to sum a sqrt(2 pi) sigma exp(-|y - P mu|^2 / (2 sigma^2));
+ * unit direction t to sum a sqrt(2 pi) sigma exp(-|y - P mu|^2 / (2 sigma^2)) (clipped to a
+ * half-space: times an erfc);
  * an ellipsoid of constant density projects to density x chord length.
  * Used by the CLI's built-in volumes, the tests and the benchmarks.
  */
@@ -58,6 +59,35 @@ inline double BlobProjection(const std::vector<GaussianBlob>& blobs, const glm::
     d -= glm::dot(d, t) * t;
     v += b.Amplitude * std::sqrt(2 * Pi) * b.Sigma *
       std::exp(-glm::dot(d, d) / (2 * b.Sigma * b.Sigma));
+  }
+  return v;
+}
+
+/// Closed-form line integral along unit t through p of the blobs clipped to the half-space
+/// n . x + d >= 0: along the ray p + s t each blob is a 1D Gaussian in s, cut where the ray crosses
+/// the plane (erfc).
+inline double ClippedBlobProjection(const std::vector<GaussianBlob>& blobs, const glm::dvec3& p, const glm::dvec3& t,
+  const glm::dvec3& n, double d)
+{
+  double v = 0;
+  const double nt = glm::dot(n, t), np = glm::dot(n, p) + d;
+  for (const auto& b : blobs)
+  {
+    const double sc = glm::dot(b.Center - p, t);
+    const glm::dvec3 q = p + sc * t - b.Center;
+    const double full = b.Amplitude * std::sqrt(2 * Pi) * b.Sigma * std::exp(-glm::dot(q, q) / (2 * b.Sigma * b.Sigma));
+    double frac;
+    if (std::fabs(nt) < 1e-15)
+    {
+      frac = np >= 0 ? 1.0 : 0.0;
+    }
+    else
+    {
+      const double s0 = -np / nt; // kept: s >= s0 if nt > 0, s <= s0 otherwise
+      const double z = (sc - s0) / (std::sqrt(2.0) * b.Sigma);
+      frac = nt > 0 ? 0.5 * std::erfc(-z) : 0.5 * std::erfc(z);
+    }
+    v += full * frac;
   }
   return v;
 }

@@ -62,5 +62,7 @@ run stencil_mass_off_1e7 Rendering/Splat/wsplatSliceGrid.cxx 's/          RoundP
 run expand_filter_off Filters/Spline/wsplatPyramidAxis.cxx 's/        const double u = f.TwoScale\[static_cast<std::size_t>(t + R)\];/        const double u = 1.0001 * f.TwoScale[static_cast<std::size_t>(t + R)];/' 'Pyramid.ExpandIsTheCoarseSplineOnTheFineLattice'
 run eq10_2d_kernel_biased Rendering/Budget/wsplatApproximationError.cxx 's/      node.R = b \* b \/ bspline::SampledKernelFourier(2 \* ng + 1, step \* node.W);/      node.R = 0.999 * b * b \/ bspline::SampledKernelFourier(2 * ng + 1, step * node.W);/' 'ErrorModel.ObliqueSplatErrorIsTheShiftAverageOfTheSpaceDomainError'
 run slice_mass_factor_off Rendering/Splat/wsplatSliceGrid.cxx 's/  g.MassFactor = std::fabs(glm::determinant(A)) \/ std::fabs(detB);/  g.MassFactor = 1.0001 * std::fabs(glm::determinant(A)) \/ std::fabs(detB);/' 'SliceGrid.GeometryIsTheProjectedLattice'
+run predicted_error_under_half Filters/vtkSplineWaveletPyramid.cxx 's/  return std::sqrt(t \* t + g \* g);/  return 0.45 * std::sqrt(t * t + g * g);/' 'Projector.MatchesTheClosedFormParallelObliqueAndConeBeam'
+run clip_axis_fraction_half_voxel Rendering/Splat/wsplatClip.cxx 's/      f \*= 1.0 - bspline::Integral(this->Degree, -dist \/ std::fabs(c.Dk\[c.Axis\]));/      f *= 1.0 - bspline::Integral(this->Degree, -dist \/ std::fabs(c.Dk[c.Axis]) + 0.5);/' 'Mapper.clipped'
 cmake --build build >/dev/null 2>&1
 git status --short

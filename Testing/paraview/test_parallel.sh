@@ -57,8 +57,8 @@ w.Write()
 PYEOF
 pass=0
 fail=0
-check() { # what reference other max_gray min_rank_correlation
-  if /usr/bin/python3 "$S/Testing/paraview/compare_screens.py" "$2" "$3" "$4" "$5" 1e-5 >"$T/cmp.txt"; then
+check() { # what reference other max_gray min_rank_correlation [max_relative of the float X-ray, - for none]
+  if /usr/bin/python3 "$S/Testing/paraview/compare_screens.py" "$2" "$3" "$4" "$5" "${6:-1e-5}" >"$T/cmp.txt"; then
     echo "ok: $1: $(cat "$T/cmp.txt")"
     pass=$((pass + 1))
   else
@@ -99,9 +99,8 @@ sys.exit(0 if a['pyramid_points'] == b['pyramid_points'] > 0 else 1)"; then
       check "$name $frame, $np ranks against 1" "$T/${name}_1_$frame" "$T/${name}_${np}_$frame" 1.0 0.999
     done
     # At ParaView's default reduction (half resolution while interacting): same place, blurrier
-    # (the float X-ray is the full-resolution one, not compared again).
-    cp "$T/${name}_1_moving.vti" "$T/${name}_${np}_reduced.vti"
-    check "$name interactive at image reduction 2, $np ranks against 1" "$T/${name}_1_moving" "$T/${name}_${np}_reduced" 1.0 0.9
+    # (the screenshots only: the float X-ray is the full-resolution one, compared above).
+    check "$name interactive at image reduction 2, $np ranks against 1" "$T/${name}_1_moving" "$T/${name}_${np}_reduced" 1.0 0.9 -
   done
   # The interactive frame is another level (not the still image again); image blocks too (their
   # bricks reduced to level 2).

@@ -112,7 +112,12 @@ TEST(Projector, MatchesTheClosedFormParallelObliqueAndConeBeam)
   const double e2 = ClosedFormError(p, blobs);
   EXPECT_EQ(p->GetLastLevel(), 2);
   EXPECT_GT(e2, 1e-3);
-  EXPECT_GT(p->GetLastPredictedError(), 0.1 * e2);
+  std::printf("level 2: measured %.3e, predicted %.3e (ratio %.2f)\n", e2, p->GetLastPredictedError(),
+    p->GetLastPredictedError() / e2);
+  // The fixed level's estimate bounds the error from above without overstating it much (measured
+  // 1.97 e2 here): both sides are checked.
+  EXPECT_GT(p->GetLastPredictedError(), e2);
+  EXPECT_LT(p->GetLastPredictedError(), 3.0 * e2);
 }
 
 TEST(Projector, EqualsTheEngineAndAPyramidInput)

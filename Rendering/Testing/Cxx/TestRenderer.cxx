@@ -451,38 +451,6 @@ TEST(Renderer, SkippingSmallCoefficientsStaysWithinItsBound)
   }
 }
 
-namespace
-{
-// Closed-form X-ray of Gaussian blobs clipped to n . x + d >= 0: along the ray p + s t each blob
-// is a 1D Gaussian in s, cut at s0 where the ray crosses the plane (erfc).
-double ClippedBlobProjection(const std::vector<GaussianBlob>& blobs, const glm::dvec3& p, const glm::dvec3& t,
-  const glm::dvec3& n, double d)
-{
-  double v = 0;
-  const double nt = glm::dot(n, t), np = glm::dot(n, p) + d;
-  for (const auto& b : blobs)
-  {
-    const double sc = glm::dot(b.Center - p, t);
-    glm::dvec3 q = p + sc * t - b.Center;
-    const double full = b.Amplitude * std::sqrt(2 * Pi) * b.Sigma *
-      std::exp(-glm::dot(q, q) / (2 * b.Sigma * b.Sigma));
-    double frac;
-    if (std::fabs(nt) < 1e-15)
-    {
-      frac = np >= 0 ? 1.0 : 0.0;
-    }
-    else
-    {
-      const double s0 = -np / nt; // kept: s >= s0 if nt > 0, s <= s0 otherwise
-      const double z = (sc - s0) / (std::sqrt(2.0) * b.Sigma);
-      frac = nt > 0 ? 0.5 * std::erfc(-z) : 0.5 * std::erfc(z);
-    }
-    v += full * frac;
-  }
-  return v;
-}
-} // namespace
-
 TEST(Renderer, ClippingPlanesAgainstTheClippedClosedForm)
 {
   const Volume& V = Blobs48();

@@ -114,6 +114,25 @@ void MapperScene::Clipped()
     cd = std::max(cd, std::fabs(static_cast<double>(cropped[i]) - pz[i]));
   Check(cd <= 1e-6 * maxv, "cropping sub-volume equals the same half-space as a clipping plane");
   mapper->RemoveAllClippingPlanes();
+  // Both became the same planes in the engine: the cropped image also against the closed form of
+  // the blobs cut at z = c + 2. Every cut basis function keeps its exact mass fraction but spreads
+  // it over its support (wsplatRenderer.h): 1.1e-2 relative L2 here, while a cut half a voxel off
+  // is 0.13-0.16 away.
+  mapper->CroppingOn();
+  win->Render();
+  const double cropError = ProjectionError(mapper, cam, [&](const glm::dvec3& q, const glm::dvec3& t) {
+    return wsplat::ClippedBlobProjection(blobs, q, t, glm::dvec3(0, 0, 1), -(c + 2));
+  });
+  double shifted[2];
+  for (int k = 0; k < 2; ++k)
+    shifted[k] = ProjectionError(mapper, cam, [&](const glm::dvec3& q, const glm::dvec3& t) {
+      return wsplat::ClippedBlobProjection(blobs, q, t, glm::dvec3(0, 0, 1), -(c + 2 + (k ? 0.5 : -0.5)));
+    });
+  std::printf("cropped to z >= c + 2: relative L2 error vs the clipped closed form %.3e (against the cut at "
+              "c + 1.5: %.3e, c + 2.5: %.3e)\n", cropError, shifted[0], shifted[1]);
+  Check(cropError < 3e-2 && std::min(shifted[0], shifted[1]) > 0.1,
+    "cropping: the closed form of the half-space, and not of a cut half a voxel away");
+  mapper->CroppingOff();
 }
 
 void MapperScene::PyramidInput()
