@@ -343,6 +343,11 @@ int CmdStress(int argc, char** argv)
     ok = ok && pass;
     std::fprintf(stdout, "%-10s %4d cases  worst %.3e  (tolerance %.0e) %s  [%s]  %.1f s\n", r.Class.c_str(), r.Count,
       r.Worst, r.Tolerance, pass ? "ok" : "EXCEEDED", r.Case.c_str(), Since(t));
+    if (r.LeftOut > 0)
+    {
+      std::fprintf(stdout, "%-10s %4d cases left out (no screen resolves them): %s\n", "", r.LeftOut,
+        r.LeftOutCases.c_str());
+    }
     std::fflush(stdout);
     char line[512];
     std::snprintf(line, sizeof(line), "| %s | %d | %.2e | %.0e | %s | %s |\n", r.Class.c_str(), r.Count, r.Worst,

@@ -79,6 +79,14 @@ double RelMax(const std::vector<float>& a, const std::vector<float>& b, double s
   return m > 0 ? d / m : d;
 }
 
+void LeaveOut(Result& r, const std::string& name)
+{
+  if (++r.LeftOut <= 8)
+  {
+    r.LeftOutCases += (r.LeftOutCases.empty() ? "" : "; ") + name;
+  }
+}
+
 void Keep(Result& r, double err, const std::string& name)
 {
   ++r.Count;
@@ -248,8 +256,11 @@ Result Shapes(const Options& o)
         // filter (|z| = 0.54 per grid node for cubic grids) around the projection: cover 22 nodes.
         const double H = std::ldexp(1.0, static_cast<int>(j)) *
           std::min({ sh.Spacing[0], sh.Spacing[1], sh.Spacing[2] });
-        const Screen sc = FineScreen(g, sh.Size, f, 768, BasisReach(g, v.Levels[j]) + DualToSplineMargin(3, 1e-6) * H);
-        const glm::dmat3 A = LatticeMatrix(g, { { 0, 0, 0 } });
+        const double extra = BasisReach(g, v.Levels[j]) + DualToSplineMargin(3, 1e-6) * H;
+        Screen sc = FineScreen(g, sh.Size, f, 768, extra);
+        // The image is a spline of the level's scale: its sum integrates it when the pixels are
+        // finer than half the level's projected lattice step.
+        const glm::dmat3 A = LatticeMatrix(g, v.Levels[j].Log2Step);
         double projected = 1e300;
         for (int a = 0; a < 3; ++a)
         {
@@ -259,14 +270,20 @@ Result Shapes(const Options& o)
             projected = std::min(projected, l);
           }
         }
+        char name[160];
+        std::snprintf(name, sizeof(name), "%s, level %zu, t = (%.2g, %.2g, %.2g)", sh.Name, j, t.x, t.y, t.z);
         if (sc.Pixel > 0.5 * projected)
         {
+          // Coarse levels need a wide screen for the dual -> spline margin: more pixels, not fewer cases.
+          sc = FineScreen(g, sh.Size, f, 2048, extra);
+        }
+        if (sc.Pixel > 0.5 * projected)
+        {
+          LeaveOut(r, name);
           continue;
         }
         const auto img = ren.Render(View(v.Levels[j]), static_cast<int>(j), g, sc, opt).Image;
         const double mm = ModelMass(v, g);
-        char name[160];
-        std::snprintf(name, sizeof(name), "%s, level %zu, t = (%.2g, %.2g, %.2g)", sh.Name, j, t.x, t.y, t.z);
         Keep(r, std::fabs(ImageMass(img, sc) - mm) / std::fabs(mm), name);
       }
     }
@@ -399,6 +416,8 @@ Result Parameters(const Options& o)
           const int n = 2 * static_cast<int>(std::ceil(extent / (H / 4) / 2));
           if (n > 1280)
           {
+            LeaveOut(r, "h " + std::to_string(h) + ", n_g 0, level " + std::to_string(j) + ": " + std::to_string(n) +
+                " pixels across");
             continue;
           }
           s.Width = s.Height = n;

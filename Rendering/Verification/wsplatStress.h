@@ -28,6 +28,10 @@ struct Result
   double Worst = 0;   ///< worst relative error found
   double Tolerance = 0; ///< the threshold the tests apply
   int Count = 0;      ///< cases run
+  /// Cases left out because no screen of the harness resolves them (pixels coarser than half the
+  /// projected lattice step, or more than 1280 pixels across), counted so that none goes unseen.
+  int LeftOut = 0;
+  std::string LeftOutCases; ///< their names, "; "-separated (the first 8)
 };
 
 struct Options

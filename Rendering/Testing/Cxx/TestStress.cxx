@@ -12,10 +12,12 @@ namespace
 {
 void Expect(const stress::Result& r)
 {
-  std::printf("%-10s worst %.3e (tolerance %.0e) over %d cases at %s\n", r.Class.c_str(), r.Worst, r.Tolerance,
-    r.Count, r.Case.c_str());
+  std::printf("%-10s worst %.3e (tolerance %.0e) over %d cases at %s; %d left out%s%s\n", r.Class.c_str(), r.Worst,
+    r.Tolerance, r.Count, r.Case.c_str(), r.LeftOut, r.LeftOut ? ": " : "", r.LeftOutCases.c_str());
   EXPECT_LE(r.Worst, r.Tolerance) << r.Class << ": " << r.Case << " (" << r.Check << ")";
   EXPECT_GT(r.Count, 0);
+  // The cases no screen of the harness resolves are few, and named.
+  EXPECT_LE(r.LeftOut, r.Count / 4) << r.Class << ": " << r.LeftOutCases;
 }
 } // namespace
 
