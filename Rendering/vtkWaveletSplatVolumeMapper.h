@@ -30,7 +30,11 @@
  * grid (every lattice slice mapped to a base plane by its exact homothety and
  * splatted as one dense correlation, the rays' directions to fourth order;
  * wsplatPerspectiveSlices.h) at 1.4-1.9x the cost of a parallel view; a camera
- * inside the volume's box is refused with an error and the frame skipped.
+ * inside the volume's box is refused with an error and the frame skipped. The
+ * camera's WindowCenter and UseHorizontalViewAngle are honoured; ViewShear,
+ * UseOffAxisProjection and an explicit projection transform matrix are not
+ * (the X-ray's rays are normal to a focal plane of rectangular pixels): each
+ * is warned about once and the frame drawn without it.
  *
  * Display: the float image of the last render (GetLastProjection) is mapped
  * through the volume property's gray or RGB transfer function after a
