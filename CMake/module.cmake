@@ -16,6 +16,7 @@ set(_wsplat_vtk_private_headers
   "${_wsplat_root}/Rendering/vtkWaveletSplatProjectorView.h"
   )
 set(_wsplat_vtk_private_sources
+  "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperCamera.cxx"
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInput.cxx"
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.cxx"
   )

@@ -23,7 +23,7 @@ else()
 endif()
 
 add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
-  wsplatRender.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx
+  wsplatRender.cxx wsplatRenderRequest.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx
   wsplatIO.cxx wsplatIODicom.cxx wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx
   wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx wsplatRtkGeometry.cxx)
 find_package(ZLIB REQUIRED)
