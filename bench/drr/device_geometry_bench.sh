@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# device_geometry_bench.sh [OLD_BUILD] [NEW_BUILD]: the frame time (time_s.frame, the least of 6,
+# device_geometry_bench.sh [OLD_BUILD] [NEW_BUILD]: the frame time (time_s.frame, the least of REPEATS (8),
 # interleaved) of one cone beam of the MNI template given three ways that make the same rays:
 # today's --camera-distance/--view-angle, the detector of --source-to-detector with its --pixel,
 # and the JSON's --projection-matrix; and, with OLD_BUILD, today's options on the build before
@@ -26,7 +26,7 @@ add "320 x 320 square pixels 0.6" "$NEW" --direction 0.3,0.5,0.8 --up 0,0,1 --si
 add "320 x 200, pixels 0.6 x 0.96, principal point 200,60" "$NEW" --direction 0.3,0.5,0.8 --up 0,0,1 --size 320,200 --camera-distance 400 --source-to-detector 600 --pixel 0.6,0.96 --principal-point 200,60
 declare -a BEST
 for k in "${!NAMES[@]}"; do BEST[$k]=9; done
-for r in 1 2 3 4 5 6; do
+for r in $(seq 1 ${REPEATS:-8}); do
   for k in "${!NAMES[@]}"; do
     t=$(ft "${BIN[$k]}" ${ARGS[$k]}); BEST[$k]=$(python3 -c "print(min(${BEST[$k]}, $t))")
   done
