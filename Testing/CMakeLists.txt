@@ -135,7 +135,7 @@ if(TARGET WaveletSplat::IOOpenVDB)
 endif()
 add_test(NAME CLI.fuzz_readers COMMAND bash "${CMAKE_SOURCE_DIR}/Testing/cli/fuzz_readers.sh" $<TARGET_FILE:FuzzReaders>
   ${_fuzz_vdb} 200)
-set_tests_properties(CLI.fuzz_readers PROPERTIES LABELS "cli;io" TIMEOUT 600
+set_tests_properties(CLI.fuzz_readers PROPERTIES LABELS "cli;io" TIMEOUT 1500
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:allocator_may_return_null=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 # The benchmark runs (a few configurations) and its CSV holds sane errors for our rows and

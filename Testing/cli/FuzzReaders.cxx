@@ -13,7 +13,7 @@
 //   with a message that starts with the file's name;
 // - weak cases: random bytes of the header overwritten; they may still be valid, so the reader
 //   may accept them, but never crash, hang or trip a sanitizer.
-// Every case runs in a child process (fork) with a hang guard of 2 minutes (its time is reported in
+// Every case runs in a child process (fork) with a hang guard of 5 minutes (its time is reported in
 // the table, not asserted: a loaded machine is no failure). OpenVDB's own reader
 // allocates from sizes it reads past the end of a truncated file: a release build throws
 // std::bad_alloc there, which the reader reports as an error, while ASan aborts on any such request
@@ -144,7 +144,7 @@ struct Tally
 
 /// ReadVolume(input) in a child process with an alarm after `seconds` (wall clock): 'A' accepted,
 /// 'R' refused (message in `error`), 'C' crashed or timed out (its stderr in `error`).
-char ReadInChild(const std::string& input, const std::string& stderrPath, std::string& error, unsigned seconds = 120)
+char ReadInChild(const std::string& input, const std::string& stderrPath, std::string& error, unsigned seconds = 300)
 {
   int fd[2];
   if (pipe(fd) != 0)
@@ -156,9 +156,15 @@ char ReadInChild(const std::string& input, const std::string& stderrPath, std::s
     if (!std::freopen(stderrPath.c_str(), "w", stderr))
       _exit(3);
     alarm(seconds);
+    // Where a child stood when its guard fired: every step marks the stderr file it leaves.
+    std::fprintf(stderr, "[child] started\n");
+    std::fflush(stderr);
     wsplatcli::vtklog::Install();
+    std::fprintf(stderr, "[child] reading %s\n", input.c_str());
+    std::fflush(stderr);
     std::string err;
     vtkSmartPointer<vtkImageData> img = wsplatcli::ReadVolume(input, err);
+    std::fprintf(stderr, "[child] read\n");
     const std::string msg = img ? std::string("A") : "R" + err;
     if (write(fd[1], msg.data(), msg.size()) < 0)
       _exit(4);
@@ -461,9 +467,10 @@ int main(int argc, char** argv)
   {
     const Seed seed = LoadSeed(seeds, name, work);
     std::string err;
-    // The seed itself must read; it gets a minute, so that a machine stalled on other tests' I/O
-    // (seen once here: a 1 KB NIfTI seed past 10 s beside a 350 MB write) does not fail it.
-    if (ReadInChild(seed.Path, work + "/stderr.txt", err, 60) != 'A')
+    // The seed itself must read, within the same 5-minute hang guard: a machine stalled on other
+    // tests' I/O once held a 1 KB NIfTI seed past 10 s beside a 350 MB write, and the CT seed past
+    // 60 s beside two CPU hogs and ctest -j2.
+    if (ReadInChild(seed.Path, work + "/stderr.txt", err) != 'A')
     {
       std::fprintf(stderr, "seed %s does not read: %s\n", seed.Path.c_str(), err.c_str());
       ++failures;
