@@ -79,14 +79,7 @@ Screen ProjectorScreen(const ProjectorView& v, const VolumeGeometry& geom, const
 
 std::array<double, 2> ProjectorDetectorPixel(const ProjectorView& v, const Screen& s)
 {
-  if (v.UseProjectionMatrix && v.PixelSpacing[0] > 0 && v.PixelSpacing[1] > 0)
-  {
-    return { { v.PixelSpacing[0], v.PixelSpacing[1] } }; // the spacing recorded, the matrix's rays
-  }
-  const double scale = (!v.UseProjectionMatrix && v.SourceToDetectorDistance > 0 && v.CameraDistance > 0)
-    ? v.SourceToDetectorDistance / v.CameraDistance
-    : 1.0;
-  return { { s.Pixel * scale, PixelHeight(s) * scale } };
+  return DetectorPixel(DeviceViewOf(v), s);
 }
 
 Screen ProjectorScreen(vtkWaveletSplatProjector* p, const VolumeGeometry& geom, const pyramid::Dims& size)

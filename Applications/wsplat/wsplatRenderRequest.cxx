@@ -554,11 +554,6 @@ wsplat::Screen RequestScreen(const RenderRequest& q, const wsplat::VolumeGeometr
 
 std::array<double, 2> DetectorPixel(const RenderRequest& q, const wsplat::Screen& s)
 {
-  if (q.HasProjectionMatrix && q.Pixel > 0)
-  {
-    return { { q.Pixel, q.PixelV } }; // the rays are the matrix's; the spacing is the user's record
-  }
-  const double scale = (q.SourceToDetector > 0 && q.CameraDistance > 0) ? q.SourceToDetector / q.CameraDistance : 1.0;
-  return { { s.Pixel * scale, wsplat::PixelHeight(s) * scale } };
+  return wsplat::DetectorPixel(RequestView(q), s);
 }
 } // namespace wsplatcli

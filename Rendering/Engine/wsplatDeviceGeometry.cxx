@@ -127,6 +127,20 @@ Screen DeviceScreen(const DeviceView& v, const VolumeGeometry& g, const pyramid:
   return s;
 }
 
+std::array<double, 2> DetectorPixel(const DeviceView& v, const Screen& s)
+{
+  if (v.HasProjectionMatrix)
+  {
+    if (v.PixelU > 0 && v.PixelV > 0)
+    {
+      return { { v.PixelU, v.PixelV } };
+    }
+    return { { s.Pixel, PixelHeight(s) } };
+  }
+  const double scale = (v.SourceToDetector > 0 && v.SourceToIsocenter > 0) ? v.SourceToDetector / v.SourceToIsocenter : 1.0;
+  return { { s.Pixel * scale, PixelHeight(s) * scale } };
+}
+
 Screen ScreenFromProjectionMatrix(const ProjectionMatrix& P, int width, int height, const glm::dvec3& focus)
 {
   for (double m : P)

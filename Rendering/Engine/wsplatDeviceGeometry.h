@@ -76,6 +76,11 @@ struct DeviceView
 /// The renderer's screen of a device view of a volume placed by `g` with `size` samples.
 Screen DeviceScreen(const DeviceView& view, const VolumeGeometry& g, const pyramid::Dims& size);
 
+/// The pixel spacing a device view's image records: with a matrix, its given pixel (the matrix
+/// knows only pixels), else the screen's pixel; scaled to the detector plane by S / D when a
+/// source-to-detector distance is given (the screen's pixel is measured at the isocentre).
+std::array<double, 2> DetectorPixel(const DeviceView& view, const Screen& screen);
+
 /// The cone beam of a projection matrix on a W x H detector, its focal plane at the depth of
 /// `focus` (the volume's centre: the front of the camera is the side where it lies).
 Screen ScreenFromProjectionMatrix(const ProjectionMatrix& P, int width, int height, const glm::dvec3& focus);
