@@ -230,7 +230,7 @@ int vtkWaveletSplatBackProjector::RequestData(
       level.Size[a] = shape.Size[a];
       level.First[a] = shape.First[a];
       level.Log2Step[a] = shape.Log2Step[a];
-      level.Fraction[a] = shape.Fraction[a].data();
+      level.Fraction[a] = wsplat::DomainShare(shape.Fraction[a].data(), shape.Fraction[a].size());
     }
     wsplat::VolumeGeometry geom;
     geom.Origin = glm::dvec3(this->VolumeOrigin[0], this->VolumeOrigin[1], this->VolumeOrigin[2]);

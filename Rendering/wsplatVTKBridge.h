@@ -78,7 +78,9 @@ inline bool LevelFromImage(vtkImageData* img, LevelView& view, VolumeGeometry& g
     // The share of each basis function's mass inside the object's domain (coarse pyramid levels).
     vtkDoubleArray* share =
       vtkDoubleArray::SafeDownCast(img->GetFieldData()->GetArray(("DomainFraction" + std::to_string(k)).c_str()));
-    view.Fraction[k] = share && share->GetNumberOfTuples() == dims[k] ? share->GetPointer(0) : nullptr;
+    view.Fraction[k] = share && share->GetNumberOfTuples() == dims[k]
+      ? wsplat::DomainShare(share->GetPointer(0), static_cast<std::size_t>(dims[k]))
+      : nullptr;
   }
   double o[3], s[3];
   img->GetOrigin(o);

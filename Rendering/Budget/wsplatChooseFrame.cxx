@@ -85,10 +85,10 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
     for (std::size_t l = b; l < e; ++l)
     {
       const int j = minLevel + static_cast<int>(l);
-      const double t = model.Truncation(j, screen.Frame);
+      const double t = model.Truncation(j, screen);
       // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict).
       const ErrorModel::PerspectiveTerms p = model.Perspective(j, screen);
-      const std::vector<double> g = model.GridErrors(j, screen.Frame, ng, gridSteps, !screen.Perspective || p.Slices, screen.Perspective);
+      const std::vector<double> g = model.PerspectiveGridErrors(j, screen, ng, gridSteps, !screen.Perspective || p.Slices);
       const std::vector<double> r = model.PerspectiveResampleErrors(j, screen, ng, steps);
       for (std::size_t k = 0; k < steps.size(); ++k)
       {

@@ -549,11 +549,8 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
     double coherence = 1;
     if (sliceGrid)
     {
-      std::array<double, 3> targets;
-      for (int i = 0; i < 3; ++i)
-        targets[i] = Hw / glm::length(A[i]);
       SliceGrid g;
-      if (MakeSliceGrid(A, glm::dvec3(0.0), frame, targets, g))
+      if (MakeSliceGrid(A, glm::dvec3(0.0), frame, GridTargets(this->Geometry, this->Log2Step.at(j), j, step), g))
       {
         B = g.Basis;
         coherence = phaseAverage ? 1.0 : SliceCoherence(g, this->Sizes.at(j)[g.SliceAxis], ng, this->Degree);

@@ -82,6 +82,19 @@ public:
   double Truncation(int level, const ScreenFrame& frame) const;
   /// The exact axis values weighted by t_a^2 (t the view direction in lattice axes).
   double Truncation(int level, const glm::dvec3& t) const;
+  /// T_j of a screen: Truncation(level, Frame) for parallel rays; for a cone beam the RMS of it
+  /// over the directions of the rays where the X-ray's energy lies (RayFrames). Structures that
+  /// lie along the central ray (a CT's table and skin seen edge-on) project coherently there and
+  /// not along the rays beside it: on a chest CT (AP, 600 mm) level 1 loses 5x less energy than
+  /// the parallel view along the same axis, and a parallel view tilted by 8 degrees shows it too.
+  double Truncation(int level, const Screen& screen) const;
+  /**
+   * The view frames whose average stands for a cone beam's: the four rays through the centre of
+   * level 0's X-ray energy offset by +-1 of its spread along both screen axes, weight 1/4 each (the
+   * 2-point Gauss rule of a normal distribution per axis, as a product); each frame keeps the
+   * screen's Y made orthogonal to its ray. One frame of weight 1 for parallel rays.
+   */
+  std::vector<std::pair<double, ScreenFrame>> RayFrames(const Screen& screen) const;
   /**
    * The loss of the L2 projection onto level j as the view's plane sees it (the direction
    * dependence of T_j): with the incoherent-phase model of the projection in frequency, the error
@@ -118,6 +131,10 @@ public:
   /// magnified apart).
   double GridError(int level, const ScreenFrame& frame, int gridDegree, double step, bool sliceGrid,
     bool phaseAverage = false) const;
+  /// GridErrors of a screen: for a cone beam the RMS over RayFrames, each with eq. (11)'s phase
+  /// average (the slices are magnified apart); for parallel rays GridErrors of its frame.
+  std::vector<double> PerspectiveGridErrors(int level, const Screen& screen, int gridDegree, const std::vector<double>& steps,
+    bool sliceGrid) const;
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, bool phaseAverage = false) const;

@@ -49,11 +49,88 @@ double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) con
   // The grid against the least magnified splats where the X-ray's energy lies (h / m): the slice
   // grid's, or the table's; the neglected terms and the floor of the path the renderer takes.
   const PerspectiveTerms p = this->Perspective(j, screen);
-  const double t = this->Truncation(j, screen.Frame);
-  const double g = this->GridError(j, screen.Frame, ng, step / this->EnergyMagnification(screen), p.Slices, true);
+  const double t = this->Truncation(j, screen);
+  const double g = this->PerspectiveGridErrors(j, screen, ng, { step / this->EnergyMagnification(screen) }, p.Slices)[0];
   const double r = this->PerspectiveResampleErrors(j, screen, ng, { step })[0];
   return std::sqrt(
     t * t + g * g + r * r + p.Neglected * p.Neglected + p.Floor * p.Floor + RoundingFloor * RoundingFloor);
+}
+
+std::vector<std::pair<double, ScreenFrame>> ErrorModel::RayFrames(const Screen& screen) const
+{
+  std::vector<std::pair<double, ScreenFrame>> out;
+  PerspectiveCamera cam;
+  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    out.push_back({ 1.0, screen.Frame });
+    return out;
+  }
+  const glm::dmat3 A0 = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
+  const glm::dvec3 centre = this->Geometry.Origin + A0 * this->EnergyCentre;
+  // The energy's spread along the screen axes (world units; the lattice axes' spreads independent).
+  double sx = 0, sy = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const glm::dvec3 axis = A0[a] * this->EnergySpread[a];
+    sx += glm::dot(axis, screen.Frame.X) * glm::dot(axis, screen.Frame.X);
+    sy += glm::dot(axis, screen.Frame.Y) * glm::dot(axis, screen.Frame.Y);
+  }
+  sx = std::sqrt(sx);
+  sy = std::sqrt(sy);
+  // The 2-point Gauss rule of a normal distribution per screen axis (nodes +-1 spread, weights
+  // 1/2), as a product: four rays, none through the centre, where structures seen edge-on by the
+  // central ray alone would count for the whole screen.
+  const glm::dvec3 offsets[4] = { sx * screen.Frame.X + sy * screen.Frame.Y, sx * screen.Frame.X - sy * screen.Frame.Y,
+    -sx * screen.Frame.X + sy * screen.Frame.Y, -sx * screen.Frame.X - sy * screen.Frame.Y };
+  for (int k = 0; k < 4; ++k)
+  {
+    const glm::dvec3 d = centre + offsets[k] - screen.Camera;
+    if (!(glm::length(d) > 0) || !(glm::dot(d, screen.Frame.Direction) > 0))
+      continue;
+    ScreenFrame f;
+    f.Direction = glm::normalize(d);
+    f.Y = glm::normalize(screen.Frame.Y - glm::dot(screen.Frame.Y, f.Direction) * f.Direction);
+    f.X = glm::cross(f.Direction, f.Y);
+    out.push_back({ 0.25, f });
+  }
+  double total = 0;
+  for (const auto& w : out)
+    total += w.first;
+  for (auto& w : out)
+    w.first /= total;
+  if (out.empty())
+    out.push_back({ 1.0, screen.Frame });
+  return out;
+}
+
+double ErrorModel::Truncation(int j, const Screen& screen) const
+{
+  if (!screen.Perspective)
+    return this->Truncation(j, screen.Frame);
+  double sum = 0;
+  for (const auto& w : this->RayFrames(screen))
+  {
+    const double t = this->Truncation(j, w.second);
+    sum += w.first * t * t;
+  }
+  return std::sqrt(sum);
+}
+
+std::vector<double> ErrorModel::PerspectiveGridErrors(int j, const Screen& screen, int ng, const std::vector<double>& steps,
+  bool sliceGrid) const
+{
+  if (!screen.Perspective)
+    return this->GridErrors(j, screen.Frame, ng, steps, sliceGrid, false);
+  std::vector<double> sum(steps.size(), 0.0);
+  for (const auto& w : this->RayFrames(screen))
+  {
+    const std::vector<double> g = this->GridErrors(j, w.second, ng, steps, sliceGrid, true);
+    for (std::size_t k = 0; k < steps.size(); ++k)
+      sum[k] += w.first * g[k] * g[k];
+  }
+  for (double& v : sum)
+    v = std::sqrt(v);
+  return sum;
 }
 
 std::vector<double> ErrorModel::PerspectiveResampleErrors(int j, const Screen& screen, int ng,

@@ -247,12 +247,8 @@ void SplatRenderer::SetUpView(const std::vector<LevelBlock>& blocks, Frame& f, R
   }
   if (f.Lsq && opt.Kernel == SplatKernel::SliceStencils && !f.Splats)
   {
-    std::array<double, 3> targets;
-    for (int i = 0; i < 3; ++i)
-    {
-      targets[i] = Hw / glm::length(f.A[i]);
-    }
-    f.UseSlices = MakeSliceGrid(f.A, f.Geometry->Origin, frame, targets, f.Slices);
+    f.UseSlices = MakeSliceGrid(f.A, f.Geometry->Origin, frame, GridTargets(*f.Geometry, blocks[0].View.Log2Step, f.Level, opt.Step),
+      f.Slices);
   }
   if (f.UseSlices)
   {

@@ -176,12 +176,7 @@ bool SplatRenderer::SetUpPerspectiveSlices(const std::vector<LevelBlock>& blocks
   {
     return false;
   }
-  const double Hw = opt.Step * std::ldexp(1.0, f.Level) * f.SMin; // requested grid step, world units
-  std::array<double, 3> targets;
-  for (int i = 0; i < 3; ++i)
-  {
-    targets[i] = Hw / glm::length(f.A[i]);
-  }
+  const std::array<double, 3> targets = GridTargets(*f.Geometry, blocks[0].View.Log2Step, f.Level, opt.Step);
   std::vector<glm::dvec3> corners;
   for (int corner = 0; corner < 4; ++corner)
   {

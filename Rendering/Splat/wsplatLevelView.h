@@ -90,6 +90,18 @@ struct LevelView
   double At(std::size_t i) const { return this->Float ? static_cast<double>(this->Float[i]) : this->Double[i]; }
 };
 
+/// `share` (n entries) as a LevelView::Fraction: nullptr where every entry is exactly 1 (level 0
+/// and the interior-only axes), so that the splatters take their unscaled paths.
+inline const double* DomainShare(const double* share, std::size_t n)
+{
+  if (!share)
+    return nullptr;
+  for (std::size_t i = 0; i < n; ++i)
+    if (share[i] != 1.0)
+      return share;
+  return nullptr;
+}
+
 /// The view of a pyramid level (its lattice origin First and its domain shares included).
 template <class T>
 LevelView ViewOf(const pyramid::Level<T>& level);
@@ -130,7 +142,7 @@ LevelView ViewOf(const pyramid::Level<T>& level)
   v.First = level.First;
   for (int a = 0; a < 3; ++a)
   {
-    v.Fraction[a] = level.Fraction[a].size() == level.Size[a] ? level.Fraction[a].data() : nullptr;
+    v.Fraction[a] = level.Fraction[a].size() == level.Size[a] ? DomainShare(level.Fraction[a].data(), level.Size[a]) : nullptr;
   }
   return v;
 }

@@ -123,14 +123,15 @@ public:
       this->Pad[a] = st.Width(a) - 1;
     }
   }
-  void Fill(const Unit& u, SliceImage& img, Scratch& s, SplatTally& t) const;
+  /// `plane`: the slice's coefficients transposed (TransposeSlices), or nullptr to read the view.
+  void Fill(const Unit& u, const float* plane, SliceImage& img, Scratch& s, SplatTally& t) const;
   void RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* const* g, int moments) const;
 
 private:
   /// The inputs along one axis whose resampled splat can reach the window: [first, last] (local).
   void Reach(const LineResample& T, int a, long long& first, long long& last) const;
   /// Stage 1 of Fill: every row of the box gathered into Scratch::Gathered (shares, clipping, skip).
-  GatheredRows GatherRows(const Unit& u, const GatherBox& box, Scratch& s, SplatTally& t) const;
+  GatheredRows GatherRows(const Unit& u, const float* plane, const GatherBox& box, Scratch& s, SplatTally& t) const;
   /// One row of GatherRows where lines or clipping need a look at every coefficient.
   RowTally GatherRowElementwise(const Unit& u, const GatherBox& box, int j, std::ptrdiff_t base, std::ptrdiff_t step,
     double rowShare, const double* share, int a, int b, long long idx[3], double* row, SplatTally& t) const;
@@ -158,10 +159,12 @@ typedef double Double8 __attribute__((vector_size(64)));
 typedef float Float8 __attribute__((vector_size(32)));
 typedef long long Long8 __attribute__((vector_size(64)));
 
-/// The kept elements of n contiguous floats times `scale` into dst (zero where |c| <= skip), with
-/// their tallies: sums of |c|, of the skipped |c|, of the kept c, the largest kept |c| (SIMD).
+/// The kept elements of n contiguous floats times `scale` (and share[i] where share is given) into
+/// dst (zero where |c| <= skip), with their tallies: sums of |c|, of the skipped |c|, of the kept
+/// c, the largest kept |c| (SIMD).
 WSPLAT_TARGET_CLONES
-void GatherFloats(const float* src, int n, double skip, double scale, double* dst, double* sums, long long& kept)
+void GatherFloats(const float* src, const double* share, int n, double skip, double scale, double* dst, double* sums,
+  long long& kept)
 {
   Double8 tot = {}, skp = {}, kep = {}, mx = {};
   Long8 cnt = {};
@@ -171,7 +174,13 @@ void GatherFloats(const float* src, int n, double skip, double scale, double* ds
   {
     Float8 f;
     std::memcpy(&f, src + i, sizeof(f));
-    const Double8 c = __builtin_convertvector(f, Double8) * scale;
+    Double8 c = __builtin_convertvector(f, Double8) * scale;
+    if (share)
+    {
+      Double8 w;
+      std::memcpy(&w, share + i, sizeof(w));
+      c *= w;
+    }
     const Double8 m = c < zero ? -c : c;
     const Long8 keep = m > skip;
     tot += m;
@@ -191,7 +200,7 @@ void GatherFloats(const float* src, int n, double skip, double scale, double* ds
   std::memcpy(ct, &cnt, sizeof(ct));
   for (; i < n; ++i)
   {
-    const double c = static_cast<double>(src[i]) * scale;
+    const double c = static_cast<double>(src[i]) * scale * (share ? share[i] : 1.0);
     const double m = std::fabs(c);
     const bool keep = m > skip;
     t[0] += m;
@@ -223,13 +232,22 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
   double* dst)
 {
   RowTally t;
-  if (std::is_same<T, float>::value && step == 1 && !share)
+  if (std::is_same<T, float>::value)
   {
-    // The common case: contiguous floats, no shares (level 0).
+    // The common case: floats, contiguous or copied so (rows across the lattice's x lines).
+    if (step != 1)
+    {
+      thread_local std::vector<float> contiguous;
+      contiguous.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
+        contiguous[static_cast<std::size_t>(i)] = static_cast<float>(src[i * step]);
+      return GatherRow(reinterpret_cast<const T*>(contiguous.data()), 1, n, a, b, skip, rowShare, share, dst);
+    }
     double in[4], outside[4] = { 0, 0, 0, 0 };
     long long kept = 0, ignored = 0;
     if (b > a)
-      GatherFloats(reinterpret_cast<const float*>(src) + a, b - a, skip, rowShare, dst + a, in, kept);
+      GatherFloats(reinterpret_cast<const float*>(src) + a, share ? share + a : nullptr, b - a, skip, rowShare, dst + a,
+        in, kept);
     else
       in[0] = in[1] = in[2] = in[3] = 0.0;
     // Out of reach: tallied only.
@@ -240,7 +258,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
         i = b - 1;
         continue;
       }
-      const double m = std::fabs(static_cast<double>(src[i]) * rowShare);
+      const double m = std::fabs(static_cast<double>(src[i]) * rowShare * (share ? share[i] : 1.0));
       outside[0] += m;
       outside[1] += m <= skip ? m : 0.0;
       dst[i] = 0.0;
@@ -289,7 +307,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
   return t;
 }
 
-void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, SplatTally& t) const
+void PerspectiveSplatter::Fill(const Unit& u, const float* plane, SliceImage& img, Scratch& s, SplatTally& t) const
 {
   const LevelBlock& blk = this->Blocks[u.Block];
   const LevelView& v = blk.View;
@@ -331,7 +349,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
   box.W[0] = static_cast<int>(box.Hi[0] - box.Lo[0] + 1);
   box.W[1] = static_cast<int>(box.Hi[1] - box.Lo[1] + 1);
   // 1. Gather every row j (shares, clipping, skip), its nonzero range.
-  const GatheredRows rows = this->GatherRows(u, box, s, t);
+  const GatheredRows rows = this->GatherRows(u, plane, box, s, t);
   if (rows.Last < rows.First || !(rows.Largest > 0) || !std::isfinite(rows.Largest))
   {
     return;
@@ -342,7 +360,7 @@ void PerspectiveSplatter::Fill(const Unit& u, SliceImage& img, Scratch& s, Splat
 }
 
 GatheredRows PerspectiveSplatter::GatherRows(
-  const Unit& u, const GatherBox& box, Scratch& s, SplatTally& t) const
+  const Unit& u, const float* plane, const GatherBox& box, Scratch& s, SplatTally& t) const
 {
   const LevelBlock& blk = this->Blocks[u.Block];
   const LevelView& v = blk.View;
@@ -358,7 +376,28 @@ GatheredRows PerspectiveSplatter::GatherRows(
   out.First = wX;
   const double shareS = v.Fraction[S] ? v.Fraction[S][u.Slice] : 1.0;
   const bool rowsAreLines = X == 0;
-  const bool plain = this->Clip.Empty() && !(v.Lines && !rowsAreLines);
+  // A transposed plane has the skipped lines' elements zeroed: their masses are tallied here once,
+  // at the block's first slice (as GatherRowElementwise does).
+  const bool plain = this->Clip.Empty() && (plane || !(v.Lines && !rowsAreLines));
+  if (plane && v.Lines && u.Slice == 0)
+  {
+    for (long long kY = box.Lo[1]; kY <= box.Hi[1]; ++kY)
+    {
+      for (long long kX = box.Lo[0]; kX <= box.Hi[0]; ++kX)
+      {
+        long long idx[3];
+        idx[S] = 0;
+        idx[X] = kX;
+        idx[Y] = kY;
+        const long long line = idx[1] + static_cast<long long>(n1) * idx[2];
+        if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
+        {
+          t.SkippedMass += v.Lines->SumAbs[line];
+          t.TotalMass += v.Lines->SumAbs[line];
+        }
+      }
+    }
+  }
   const int ia = static_cast<int>(std::max(0LL, box.Reach0[0]));
   const int ib = static_cast<int>(std::min<long long>(wX, box.Reach1[0] + 1));
   for (int j = 0; j < wY; ++j)
@@ -387,6 +426,8 @@ GatheredRows PerspectiveSplatter::GatherRows(
     const int a = rowReached ? ia : 0, b = rowReached ? ib : 0;
     const RowTally rt = !plain
       ? this->GatherRowElementwise(u, box, j, base, stride[X], rowShare, share, a, b, idx, row, t)
+      : plane ? GatherRow(plane + idx[Y] * static_cast<std::ptrdiff_t>(v.Size[X]) + idx[X], 1, wX, a, b, this->Skip, rowShare,
+                  share, row)
       : (v.Float ? GatherRow(v.Float + base, stride[X], wX, a, b, this->Skip, rowShare, share, row)
                  : GatherRow(v.Double + base, stride[X], wX, a, b, this->Skip, rowShare, share, row));
     t.TotalMass += rt.Total;
@@ -423,8 +464,8 @@ RowTally PerspectiveSplatter::GatherRowElementwise(const Unit& u, const GatherBo
       const long long line = idx[1] + n1 * idx[2];
       if (static_cast<double>(v.Lines->MaxAbs[line]) <= this->Skip)
       {
-        // A skipped line tallies its mass once: at its first element in this box.
-        ++t.Skipped;
+        // A skipped line tallies its mass once: at its first element in this box (its elements
+        // count as skipped in GatherRows, as every element not splatted).
         if ((S == 0 && u.Slice == 0) || (Y == 0 && j == 0))
         {
           t.SkippedMass += v.Lines->SumAbs[line];
@@ -595,7 +636,66 @@ void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, 
 struct PerspectiveWorkspace
 {
   std::vector<SliceImage> Images; // kept between renders: no page faults for the same sizes
+  std::vector<std::vector<float>> Planes; // TransposeSlices' planes, one per image
 };
+
+namespace
+{
+/**
+ * Slices across the lattice's x lines (slice axis 0) read their coefficients a cache line apart:
+ * one float of every line per slice. For units [u0, u1) of a batch whose views hold floats, copy
+ * each slice's plane so that grid axis X runs contiguously (planes[i][kY n_X + kX]), runs of
+ * consecutive slices of a block read together (each cache line once), the elements of the lines
+ * that skip drops (LineSummary MaxAbs <= skip) set to 0. planes[i] is left empty where the view is
+ * not float.
+ */
+void TransposeSlices(const std::vector<LevelBlock>& blocks, const std::vector<Unit>& units, std::size_t u0,
+  std::size_t u1, const std::array<int, 2>& axes, double skip, const ParallelFor& pf, std::vector<std::vector<float>>& planes)
+{
+  const int X = axes[0], Y = axes[1];
+  std::size_t a = u0;
+  while (a < u1)
+  {
+    const LevelBlock& blk = blocks[units[a].Block];
+    std::size_t b = a + 1;
+    while (b < u1 && units[b].Block == units[a].Block && units[b].Slice == units[b - 1].Slice + 1)
+      ++b;
+    const LevelView& v = blk.View;
+    if (!v.Float)
+    {
+      for (std::size_t i = a; i < b; ++i)
+        planes[i - u0].clear();
+      a = b;
+      continue;
+    }
+    const std::size_t nX = v.Size[X], nY = v.Size[Y], n0 = v.Size[0], n1 = v.Size[1];
+    const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
+    for (std::size_t i = a; i < b; ++i)
+      planes[i - u0].resize(nX * nY);
+    const long long first = units[a].Slice;
+    const std::size_t run = b - a;
+    RunParallel(pf, nY, [&](std::size_t yb, std::size_t ye) {
+      for (std::size_t kY = yb; kY < ye; ++kY)
+      {
+        for (std::size_t kX = 0; kX < nX; ++kX)
+        {
+          std::size_t idx[3];
+          idx[0] = 0;
+          idx[X] = kX;
+          idx[Y] = kY;
+          const std::size_t line = idx[1] + n1 * idx[2];
+          const bool dropped = v.Lines && static_cast<double>(v.Lines->MaxAbs[line]) <= skip;
+          const float* src = v.Float + first + static_cast<std::ptrdiff_t>(kX) * stride[X] + static_cast<std::ptrdiff_t>(kY) * stride[Y];
+          const std::size_t at = kY * nX + kX;
+          for (std::size_t r = 0; r < run; ++r)
+            planes[a - u0 + r][at] = dropped ? 0.0f : src[r];
+        }
+      }
+    });
+    a = b;
+  }
+}
+} // namespace
 
 PerspectiveWorkspacePtr MakePerspectiveWorkspace()
 {
@@ -624,6 +724,9 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
   const std::vector<Unit> units =
     ListSliceUnits(blocks, g.SliceAxis, g.Axes, st.GetFirstSlice(), st.GetLastSlice(), skipBelow, clip, blockTallies);
   std::size_t perUnit = 1;
+  // Slices across the x lines read the view through transposed planes (TransposeSlices); clipping
+  // reads every element with its lattice index.
+  const bool transpose = g.SliceAxis == 0 && clip.Empty();
   for (const LevelBlock& blk : blocks)
   {
     if (blk.View.Size[0] * blk.View.Size[1] * blk.View.Size[2] == 0)
@@ -637,6 +740,8 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
     {
       bytes *= static_cast<std::size_t>(blk.View.Size[g.Axes[a]] * mu / g.Steps[a]) + 2 * st.Width(a) + 16 + (a == 0 ? Lanes : 0);
     }
+    if (transpose)
+      bytes += sizeof(float) * blk.View.Size[g.Axes[0]] * blk.View.Size[g.Axes[1]]; // its plane
     perUnit = std::max(perUnit, bytes);
   }
   for (const SplatTally& t : blockTallies)
@@ -656,10 +761,19 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
     const std::size_t u1 = std::min(units.size(), u0 + batch);
     if (images.size() < u1 - u0)
       images.resize(u1 - u0);
+    if (transpose)
+    {
+      if (workspace.Planes.size() < u1 - u0)
+        workspace.Planes.resize(u1 - u0);
+      TransposeSlices(blocks, units, u0, u1, g.Axes, skipBelow, pf, workspace.Planes);
+    }
     RunParallel(pf, u1 - u0, [&](std::size_t b, std::size_t e) {
       thread_local Scratch scratch; // kept between calls: no page faults for the same sizes
       for (std::size_t i = b; i < e; ++i)
-        sp.Fill(units[u0 + i], images[i], scratch, unitTallies[u0 + i]);
+      {
+        const float* plane = transpose && !workspace.Planes[i].empty() ? workspace.Planes[i].data() : nullptr;
+        sp.Fill(units[u0 + i], plane, images[i], scratch, unitTallies[u0 + i]);
+      }
     });
     std::vector<const SliceImage*> filled;
     for (std::size_t i = 0; i < u1 - u0; ++i)

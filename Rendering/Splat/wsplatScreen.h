@@ -19,6 +19,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -78,6 +79,33 @@ inline glm::dmat3 LatticeMatrix(const VolumeGeometry& g, const std::array<int, 3
     S[a][a] = g.Spacing[a] * std::ldexp(1.0, log2Step[a]);
   }
   return g.Direction * S;
+}
+
+/// The most a slice grid's step along one lattice axis widens over the grid's world step (see GridTargets).
+constexpr double MaxGridAnisotropy = 2.0;
+
+/**
+ * The grid steps requested of level j at step h, in lattice steps of each axis of the level's
+ * lattice A = LatticeMatrix(g, log2Step) (MakeSliceGrid's and MakePerspectiveSliceGrid's targets):
+ * the world step H = h 2^j s_min (s_min the shortest level-0 lattice step) along an axis of the
+ * shortest voxels, and H min(s_a / s_min, MaxGridAnisotropy) along an axis of longer ones (s_a
+ * its level-0 step). Slices 3.6 times thicker than their in-plane voxels (a CT) then get a grid
+ * twice coarser across them instead of one that resolves each slice 3.6 times: the frame costs
+ * 2.3x less (a 512 x 512 x 133 CT of 0.7 x 0.7 x 2.5 mm voxels, cone beam, level 0) and the error
+ * against the spline's X-ray moves from 1.63e-4 to 1.75e-4 (at 3.6x: 1.0e-3). An isotropic
+ * lattice gets H along every axis.
+ */
+inline std::array<double, 3> GridTargets(const VolumeGeometry& g, const std::array<int, 3>& log2Step, int level, double step)
+{
+  const glm::dmat3 A = LatticeMatrix(g, log2Step), A0 = LatticeMatrix(g, { { 0, 0, 0 } });
+  const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
+  const double H = step * std::ldexp(1.0, level) * sMin;
+  std::array<double, 3> targets;
+  for (int a = 0; a < 3; ++a)
+  {
+    targets[a] = H * std::min(glm::length(A0[a]) / sMin, MaxGridAnisotropy) / glm::length(A[a]);
+  }
+  return targets;
 }
 
 /// The focal-plane pixel of a cone beam: 2 D tan(A / 2) / N, A in degrees.

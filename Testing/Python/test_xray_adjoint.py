@@ -65,7 +65,7 @@ print('dot-product identity: worst relative mismatch %.1e (the test asks <= 1e-6
 # Parallel views on the kernel table's screen-aligned grid: a grid step of 16 lattice steps, and
 # slices 20 times thicker than the pixels seen from the side.
 for label, sh, sp, kw in (('kernel table, grid step 16', shape, spacing, dict(direction=(0.3, 0.4, 0.87), up=(0, 1, 0), step=16)),
-                          ('kernel table, slices 20x thicker', (12, 40, 40), (0.4, 0.4, 8.0), dict(direction=(1, 0.1, 0), up=(0, 0, 1)))):
+                          ('kernel table, slices 40x thicker', (12, 40, 40), (0.2, 0.2, 8.0), dict(direction=(1, 0.1, 0), up=(0, 0, 1)))):
     A = lambda v: waveletsplat.xray(v, sp, size=N, pixel=0.0, skip=0.0, **kw)
     AT = lambda im: waveletsplat.xray_adjoint(im, sh, sp, size=N, pixel=0.0, **kw)
     worst = max(worst, check(label, A, AT, rng.random(sh), rng.random((N, N))))
@@ -179,7 +179,7 @@ try:
 except RuntimeError as err:
     assert 'does not exist' in str(err), err
 try:
-    waveletsplat.xray_adjoint(np.zeros((8, 8)), (24, 48, 48), (0.4, 0.4, 8.0), (1, 0, 0), (0, 0, 1), 8, 0.0,
+    waveletsplat.xray_adjoint(np.zeros((8, 8)), (24, 48, 48), (0.2, 0.2, 8.0), (1, 0, 0), (0, 0, 1), 8, 0.0,
                               camera_distance=300)
     raise AssertionError('accepted a cone beam on the kernel table')
 except RuntimeError as err:

@@ -437,7 +437,7 @@ TEST(Adjoint, RendererParallelAndConeBeam)
 TEST(Adjoint, KernelTableViewsTranspose)
 {
   // Parallel views on the screen-aligned grid of the kernel table: the table kernel (SplatKernel::
-  // Table) and grid steps beyond the slice grid's range (8 lattice steps; a lattice 20 times
+  // Table) and grid steps beyond the slice grid's range (8 lattice steps; a lattice 40 times
   // thinner along one axis, cubic at level 0), degrees 1, 3, 5, levels 0 and 2, zoomed in.
   const pyramid::Dims size{ { 20, 17, 14 } };
   double worst = 0.0;
@@ -453,7 +453,7 @@ TEST(Adjoint, KernelTableViewsTranspose)
         glm::dvec3 Spacing;
       };
       for (const Case& c : { Case{ SplatKernel::Table, 1.0, glm::dvec3(1.0) }, Case{ SplatKernel::SliceStencils, 8.0, glm::dvec3(1.0) },
-             Case{ SplatKernel::SliceStencils, 1.0, glm::dvec3(0.25, 0.25, 5.0) } })
+             Case{ SplatKernel::SliceStencils, 1.0, glm::dvec3(0.125, 0.125, 5.0) } })
       {
         if (c.Spacing.z > 1.0 && (degree != 3 || level != 0))
           continue; // the long splats' tables take seconds to build: one degree and level

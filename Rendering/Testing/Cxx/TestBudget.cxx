@@ -275,6 +275,65 @@ TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
   EXPECT_LT(obliqueLevel1, 0.2 * axisLevel1) << "the oblique view loses far less of the smooth blobs";
 }
 
+TEST(Budget, ConeBeamAcrossAThinPlatePredictedFromItsRaysDirections)
+{
+  // Issue 38: a CT's table seen edge-on. A plate one slice thick (the slices 3.6 times thicker
+  // than the in-plane voxels, as a chest CT's) below a smooth blob, seen along the plate's plane by
+  // a cone beam from 1.6 volume widths whose source lies three slices above it: the rays fan
+  // across the plate, which the parallel view along the central ray sees edge-on, so the coarse
+  // levels lose less than that view does. The model's truncation averages the rays' directions
+  // (RayFrames): within 1.2x of the measured error at levels 1 and 2 (reference: level 0 on a grid
+  // of step 1/4), where the central ray's truncation alone is 1.29-1.48x too high. (On the chest
+  // CT the same average moves level 1's prediction from 5x to 1.2x of the measured error.)
+  const std::size_t nx = 48, ny = 48, nz = 16;
+  std::vector<float> v(nx * ny * nz);
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x)
+      {
+        const double dx = x - 23.5, dy = y - 23.5, dz = 3.6 * (z - 7.5);
+        const bool plate = z == 4 && x >= 6 && x < 42 && y >= 6 && y < 42;
+        v[x + nx * (y + ny * z)] = static_cast<float>((plate ? 0.3 : 0.0) + std::exp(-(dx * dx + dy * dy) / 200.0 - dz * dz / 450.0));
+      }
+  pyramid::BuildOptions o;
+  o.Levels = 3;
+  const auto levels = pyramid::Build<float>(v.data(), { { nx, ny, nz } }, o);
+  std::vector<LevelView> views;
+  for (const auto& l : levels)
+    views.push_back(ViewOf(l));
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(1.0, 1.0, 3.6);
+  ErrorModel model;
+  model.Build(views, g, 3);
+  Screen sc;
+  sc.Frame = FrameFromDirectionUp(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1));
+  sc.Width = sc.Height = 160;
+  sc.Pixel = 0.45;
+  sc.Center = glm::dvec3(23.5, 23.5, 3.6 * 7.0); // 3 slices above the plate, as a CT table below the isocentre
+  sc.Perspective = true;
+  sc.Camera = sc.Center - 1.6 * 57.6 * sc.Frame.Direction;
+  SplatRenderer r;
+  RenderOptions ref;
+  ref.Step = 0.25;
+  ref.SkipFraction = 0;
+  const RenderResult r0 = r.Render(views[0], 0, g, sc, ref);
+  ASSERT_TRUE(r0.Perspective);
+  for (int j = 1; j <= 2; ++j)
+  {
+    RenderOptions opt;
+    opt.SkipFraction = 0;
+    const double measured = RelL2(r.Render(views[j], j, g, sc, opt).Image, r0.Image);
+    const double predicted = model.Predict(j, sc, 3, 1.0);
+    const double central = model.Truncation(j, sc.Frame);
+    std::printf("level %d: measured %.3e, model %.3e (%.2f), the central ray's truncation %.3e (%.2f)\n", j, measured,
+      predicted, predicted / measured, central, central / measured);
+    // Measured 1.02-1.03 x; the central ray alone 1.29-1.48 x, which the 1.2 bound refuses.
+    EXPECT_LE(predicted, 1.2 * measured) << j;
+    EXPECT_GE(predicted, measured / 1.2) << j;
+    EXPECT_GT(central, 1.25 * measured) << "the scene no longer tells the cone beam from its central ray " << j;
+  }
+}
+
 namespace
 {
 /// Gaussian-smoothed white noise (sigma 2 voxels) of unit spread about 4 in an Nx x Ny x Nz box:

@@ -295,3 +295,60 @@ TEST(PerspectiveSlices, BlocksAndThreadsRenderTheSameFrame)
   // at Nyquist): a few 1e-7.
   EXPECT_LT(std::sqrt(num / den), 2e-6);
 }
+
+// Issue 38: slices across the lattice's x lines (slice axis 0, a CT's lateral view) read their
+// coefficients through transposed planes (TransposeSlices in wsplatPerspectiveSplat.cxx), the
+// lines that skip drops zeroed there. The frame must equal the one read element by element, which
+// a clipping plane that keeps the whole volume forces: every pixel, the splat and skip tallies, at
+// level 0 (no domain shares) and level 1 (shares), with a skip threshold and line summaries (the
+// elementwise read had counted a skipped line's elements twice).
+TEST(PerspectiveSlices, SlicesAcrossTheXLinesEqualTheElementwiseRead)
+{
+  const std::size_t nx = 36, ny = 30, nz = 20;
+  std::vector<float> samples(nx * ny * nz, 0.0f);
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x)
+      {
+        // A blob and an empty corner (whole x lines of zeros), with small noise elsewhere.
+        const double dx = x - 17.0, dy = y - 14.0, dz = z - 9.0;
+        const bool air = y < 6 && z < 5;
+        samples[x + nx * (y + ny * z)] =
+          air ? 0.0f : static_cast<float>(std::exp(-(dx * dx + dy * dy + dz * dz) / 40.0) + 1e-4 * ((x * 7 + y * 3 + z) % 11));
+      }
+  pyramid::BuildOptions po;
+  po.Levels = 2;
+  const auto levels = pyramid::Build<float>(samples.data(), { { nx, ny, nz } }, po);
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(0.8, 0.8, 2.0);
+  for (int level = 0; level < 2; ++level)
+  {
+    LevelView view = ViewOf(levels[level]);
+    const LineSummary lines = SummarizeLines(view);
+    view.Lines = &lines;
+    const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 0.2, 0.1)), glm::dvec3(0, 0, 1));
+    const Screen s = ConeBeam(glm::dvec3(14.0, 12.0, 19.0), f, 60.0, 40.0, 64);
+    RenderOptions o;
+    o.SkipBelow = 2e-4;
+    SplatRenderer r;
+    const RenderResult planes = r.Render(view, level, g, s, o);
+    o.ClipPlanes.push_back(glm::dvec4(1, 0, 0, 1e6)); // keeps everything, read element by element
+    const RenderResult elementwise = r.Render(view, level, g, s, o);
+    ASSERT_TRUE(planes.SliceGrid && planes.Perspective);
+    ASSERT_EQ(planes.SliceAxis, 0);
+    EXPECT_EQ(planes.Splats, elementwise.Splats) << level;
+    EXPECT_EQ(planes.Skipped, elementwise.Skipped) << level;
+    EXPECT_GT(planes.Skipped, 0u) << level;
+    EXPECT_NEAR(planes.SkippedMass, elementwise.SkippedMass, 1e-12 * elementwise.TotalMass) << level;
+    EXPECT_NEAR(planes.TotalMass, elementwise.TotalMass, 1e-12 * elementwise.TotalMass) << level;
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < planes.Image.size(); ++i)
+    {
+      num += (planes.Image[i] - elementwise.Image[i]) * (planes.Image[i] - elementwise.Image[i]);
+      den += elementwise.Image[i] * elementwise.Image[i];
+    }
+    std::printf("level %d: transposed planes against the elementwise read: %.2e relative L2, %zu splats, %zu skipped\n", level,
+      std::sqrt(num / den), planes.Splats, planes.Skipped);
+    EXPECT_LT(std::sqrt(num / den), 1e-12) << level;
+  }
+}

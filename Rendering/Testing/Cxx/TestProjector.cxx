@@ -416,7 +416,7 @@ TEST(BackProjector, BadInputsAreRefusedWithErrors)
       "does not exist" },
     { "a cone beam on the kernel table", 16, 16, 16, 1, 1.0,
       [](vtkWaveletSplatBackProjector* b) {
-        b->SetVolumeSpacing(0.4, 0.4, 8.0); // slices 20 times thicker than the pixels, seen from the side
+        b->SetVolumeSpacing(0.2, 0.2, 8.0); // slices 40 times thicker than the pixels, seen from the side
         b->SetDirection(1, 0, 0);
         b->SetViewUp(0, 0, 1);
         b->SetCameraDistance(300);
