@@ -47,9 +47,11 @@ vtk_module_autoinit(TARGETS wsplat MODULES VTK::RenderingOpenGL2 VTK::RenderingV
   VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingContextOpenGL2)
 # wsplat finds the benchmark's peer scripts (`wsplat bench`, RTK) in ../share/WaveletSplat/peers
 # beside its own folder, in the build tree as in an installed one.
-set(_wsplat_peers "${CMAKE_CURRENT_SOURCE_DIR}/../../bench/peers/rtk_joseph.py")
-if(EXISTS "${_wsplat_peers}")
-  configure_file("${_wsplat_peers}" "${CMAKE_BINARY_DIR}/share/WaveletSplat/peers/rtk_joseph.py" COPYONLY)
-  install(FILES "${_wsplat_peers}" DESTINATION "share/WaveletSplat/peers")
-endif()
+foreach(_wsplat_peer rtk_joseph.py spline_quadrature.py volume_bench.py)
+  set(_wsplat_peers "${CMAKE_CURRENT_SOURCE_DIR}/../../bench/peers/${_wsplat_peer}")
+  if(EXISTS "${_wsplat_peers}")
+    configure_file("${_wsplat_peers}" "${CMAKE_BINARY_DIR}/share/WaveletSplat/peers/${_wsplat_peer}" COPYONLY)
+    install(FILES "${_wsplat_peers}" DESTINATION "share/WaveletSplat/peers")
+  endif()
+endforeach()
 install(TARGETS wsplat RUNTIME DESTINATION bin)

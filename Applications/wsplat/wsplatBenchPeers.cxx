@@ -118,6 +118,55 @@ std::string WritePeerVolume(const BenchOptions& o, vtkImageData* img)
 
 } // namespace
 
+namespace
+{
+/// A shell-quoted argument.
+std::string Quoted(const std::string& s)
+{
+  std::string out = "'";
+  for (char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}
+
+int RunVolumeBench(const VolumeBenchOptions& o)
+{
+  // VTK's and NumPy's Python on Debian is /usr/bin/python3 (the one on the PATH may lack NumPy).
+  std::string python = "python3";
+  if (const char* env = std::getenv("WSPLAT_PYTHON"))
+    python = env;
+  else if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0)
+    python = "/usr/bin/python3";
+  if (std::system((Quoted(python) + " -c 'import numpy' >/dev/null 2>&1").c_str()) != 0)
+  {
+    Fail("wsplat bench --input: needs a Python with NumPy (set WSPLAT_PYTHON)");
+  }
+  std::error_code ec;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  char number[64];
+  std::string cmd = Quoted(python) + " " + Quoted(PeerScriptFolder() + "/volume_bench.py") + " " + Quoted(ec ? "wsplat" : self) +
+    " " + Quoted(o.Input) + " " + Quoted(o.Output) + " --views " + Quoted(o.Views);
+  auto add = [&](const char* flag, double v) {
+    std::snprintf(number, sizeof(number), " %s %.17g", flag, v);
+    cmd += number;
+  };
+  if (o.Hounsfield)
+    cmd += " --hu";
+  add("--mu-water", o.MuWater);
+  if (o.CameraDistance > 0)
+    add("--camera-distance", o.CameraDistance);
+  else if (o.ConeBeam > 0)
+    add("--cone-beam", o.ConeBeam);
+  add("--size", o.Screen);
+  add("--repeats", o.Repeats);
+  add("--pixels", o.Pixels);
+  if (!RtkPython().empty())
+    cmd += " --rtk-python " + Quoted(RtkPython());
+  const int rc = std::system(cmd.c_str());
+  return rc == 0 ? 0 : 1;
+}
+
 /// The cone beam's camera distance D of a screen (0 for parallel rays).
 double ConeDistance(const wsplat::Screen& screen)
 {

@@ -50,5 +50,19 @@ void RunPlastimatch(const BenchOptions& o, vtkImageData* img, const wsplat::Scre
 /// row when RTK is installed.
 void RunRtk(const BenchOptions& o, vtkImageData* img, const wsplat::Screen& screen, const std::vector<double>& ref,
   std::vector<Row>& rows);
+/// wsplat bench --input VOLUME: run time against error on a real volume (bench/peers/volume_bench.py).
+struct VolumeBenchOptions
+{
+  std::string Input, Output = "wsplat-bench", Views = "ap,lateral,oblique";
+  bool Hounsfield = false;
+  double MuWater = 0.0193;
+  double CameraDistance = 0; ///< world units (0: ConeBeam, else parallel)
+  double ConeBeam = 0;       ///< volume widths
+  int Screen = 512, Repeats = 3, Pixels = 3000;
+};
+
+/// Runs bench/peers/volume_bench.py (installed beside rtk_joseph.py) with a Python that has NumPy;
+/// returns its exit code.
+int RunVolumeBench(const VolumeBenchOptions& o);
 } // namespace wsplatcli
 #endif

@@ -11,12 +11,14 @@
 
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBench.h"
+#include "wsplatBenchPeers.h"
 #include "wsplatCommon.h"
 #include "wsplatApproximationError.h"
 #include "wsplatJson.h"
 #include "wsplatStress.h"
 #include "wsplatVTKBridge.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -372,7 +374,9 @@ int CmdBench(int argc, char** argv)
     "wsplat bench [--size M[,M...]] [--screen N[,N...]] [--phantom blobs,ellipsoid]\n"
     "                    [--cone-beam D[,D...]] [--output DIR] [--quick] [--repeats K]\n"
     "       wsplat bench --rotate [--size M[,M...]] [--input FILE[,FILE...]] [--levels J[,J...]]\n"
-    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D | --vtk-camera] [--save-first] [--output DIR]",
+    "                    [--screen N] [--frames F] [--no-gpu] [--perspective D | --vtk-camera] [--save-first] [--output DIR]\n"
+    "       wsplat bench --input VOLUME [--hu] [--mu-water W] [--cone-beam D | --camera-distance D] [--views LIST]\n"
+    "                    [--screen N] [--repeats K] [--pixels K] [--output DIR]",
     "Renders a Gaussian-blob scene (M^3, default 128, oblique view, N^2 screen, default 512) with this\n"
     "mapper's Method 2 at levels 0-4, h in {0.25, 0.5, 1, 2}, n_g in {0, 1, 3}, with Method 1, with\n"
     "vtkImageReslice thick-slab SUM (trapezoid; linear, cubic, B-spline interpolation; sample distances\n"
@@ -398,7 +402,18 @@ int CmdBench(int argc, char** argv)
     "perspective camera D volume widths away; --vtk-camera: VTK's default camera (ResetCamera,\n"
     "perspective, 30 degrees), every level once perspective and once with ParallelProjectionOn.\n"
     "Writes DIR/rotate.csv and rotate.md (--save-first: also DIR/first_<scene>_level<J>.vti, the first\n"
-    "frame's float line integrals, to compare two builds). Needs X (xvfb-run).\n");
+    "frame's float line integrals, to compare two builds). Needs X (xvfb-run).\n"
+    "\n"
+    "--input VOLUME without --rotate: a real volume (a CT: --hu) in three views (ap, lateral, oblique:\n"
+    "rays along +y, +x and (1, 1, 0.3), up +z in its world frame) on an N^2 cone beam (--cone-beam D volume\n"
+    "widths or --camera-distance D world units; parallel without either): wsplat at levels 0-3, h 1 and\n"
+    "1/2 (the predicted_error it reports by default and with --model-error), --level auto at budgets\n"
+    "1e-2, 1e-3, 1e-4 beside the fastest configuration that meets each, RTK's Joseph projector and\n"
+    "plastimatch (when installed), every error against one independent reference: the X-ray of the\n"
+    "samples' cubic-spline interpolant by quadrature on --pixels random pixels (default 3000;\n"
+    "bench/peers/spline_quadrature.py, no WaveletSplat code). Writes DIR/volume_bench.md, .csv and\n"
+    "volume_bench_budget.csv. Needs NumPy (/usr/bin/python3 or $WSPLAT_PYTHON); about 5 minutes for a\n"
+    "512 x 512 x 133 CT.\n");
   c.Value("--size", "M[,M...]", "volume sizes (default 128; --rotate: 128,256)")
     .Value("--screen", "N[,N...]", "screen sizes (default 512; --rotate: one)")
     .Value("--phantom", "LIST", "blobs and/or ellipsoid (default blobs)")
@@ -407,7 +422,12 @@ int CmdBench(int argc, char** argv)
     .Flag("--quick", "a few configurations")
     .Value("--repeats", "K", "frames per configuration, median taken (default 3, range [1, 20])")
     .Flag("--rotate", "the rotating-camera scene")
-    .Value("--input", "FILE[,FILE...]", "--rotate: volumes to rotate instead of the phantom")
+    .Value("--input", "FILE[,FILE...]", "--rotate: volumes to rotate instead of the phantom; alone: a real volume's bench")
+    .Flag("--hu", "--input: the volume is in Hounsfield units (as wsplat render --hu)")
+    .Value("--mu-water", "W", "--input --hu: attenuation of water per world unit (default 0.0193)")
+    .Value("--camera-distance", "D", "--input: cone beam from D world units (instead of --cone-beam widths)")
+    .Value("--views", "LIST", "--input: ap, lateral and/or oblique (default all three)")
+    .Value("--pixels", "K", "--input: reference pixels (default 3000, range [100, 100000])")
     .Value("--levels", "J[,J...]", "--rotate: levels (default 0,1,2,3)")
     .Value("--frames", "F", "--rotate: timed frames (default 24)")
     .Flag("--no-gpu", "--rotate: leave out the GPU mapper")
@@ -420,7 +440,8 @@ int CmdBench(int argc, char** argv)
   }
   if (c.Has("--rotate"))
   {
-    c.Excludes("--rotate", { "--phantom", "--quick", "--repeats", "--cone-beam" }, "those set the time-against-error bench");
+    c.Excludes("--rotate", { "--phantom", "--quick", "--repeats", "--cone-beam", "--hu", "--mu-water", "--camera-distance", "--views", "--pixels" },
+      "those set the time-against-error benches");
     RotateOptions r;
     r.Sizes = c.IntList("--size", "128,256");
     r.Levels = c.IntList("--levels", "0,1,2,3");
@@ -452,6 +473,51 @@ int CmdBench(int argc, char** argv)
         2);
     }
     return RunRotateBench(r);
+  }
+  if (c.Has("--input"))
+  {
+    c.Excludes("--input", { "--phantom", "--quick", "--size" }, "it benches the given volume");
+    VolumeBenchOptions v;
+    const std::vector<std::string> inputs = c.StringList("--input", "");
+    if (inputs.size() != 1)
+      Fail("wsplat bench --input: one volume (several need --rotate)", 2);
+    v.Input = inputs[0];
+    if (!std::ifstream(v.Input))
+      Fail("wsplat bench --input: cannot read " + v.Input, 2);
+    v.Output = c.Get("--output", "wsplat-bench");
+    v.Hounsfield = c.Has("--hu");
+    v.MuWater = c.Double("--mu-water", 0.0193);
+    v.CameraDistance = c.Double("--camera-distance", 0);
+    v.Views = c.Get("--views", "ap,lateral,oblique");
+    v.Screen = c.Int("--screen", 512);
+    v.Repeats = c.Int("--repeats", 3);
+    v.Pixels = c.Int("--pixels", 3000);
+    c.Excludes("--camera-distance", { "--cone-beam" }, "both set the cone beam");
+    if (c.Has("--cone-beam"))
+    {
+      const std::vector<std::string> d = c.StringList("--cone-beam", "");
+      v.ConeBeam = d.size() == 1 ? ToDouble(d[0], "--cone-beam") : -1;
+      if (!(v.ConeBeam >= 1 && v.ConeBeam <= 1000))
+        Fail("wsplat bench --input: one --cone-beam distance in [1, 1000] volume widths", 2);
+    }
+    if (!(v.MuWater > 0) || !(v.CameraDistance >= 0) || !std::isfinite(v.CameraDistance) || v.Screen < 16 || v.Screen > 4096 ||
+      v.Repeats < 1 || v.Repeats > 20 || v.Pixels < 100 || v.Pixels > 100000)
+    {
+      Fail("wsplat bench --input: --mu-water > 0, --camera-distance >= 0, --screen in [16, 4096], --repeats in [1, 20], "
+           "--pixels in [100, 100000]",
+        2);
+    }
+    for (const std::string& view : c.StringList("--views", "ap,lateral,oblique"))
+      if (view != "ap" && view != "lateral" && view != "oblique")
+        Fail("wsplat bench --input: --views takes ap, lateral and/or oblique", 2);
+    return RunVolumeBench(v);
+  }
+  for (const char* only : { "--hu", "--mu-water", "--camera-distance", "--views", "--pixels" })
+  {
+    if (c.Has(only))
+    {
+      Fail(std::string("wsplat bench: ") + only + " needs --input", 2);
+    }
   }
   for (const char* only : { "--input", "--levels", "--frames", "--no-gpu", "--perspective", "--vtk-camera", "--save-first" })
   {
