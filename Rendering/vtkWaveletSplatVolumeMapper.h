@@ -149,7 +149,9 @@ public:
   ///@{
   /**
    * Grid step h of level 0 in units of the smallest voxel spacing (default 1,
-   * range [1/64, 64]); level j uses 2^j h.
+   * range [1/64, 64]); level j uses 2^j h. Across voxels longer than the smallest
+   * (a CT's slices) the slice grid's step widens with them, to at most twice that
+   * (wsplat::GridTargets).
    */
   vtkSetClampMacro(Step, double, 1.0 / 64, 64.0);
   vtkGetMacro(Step, double);

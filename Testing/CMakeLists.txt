@@ -12,7 +12,7 @@ set_tests_properties(CLI.contract PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "WSPLAT_HAVE_OPENVDB=${_wsplat_have_openvdb}")
 
 # The DRR workflow (issue 27): Hounsfield units against a closed form, output files by extension.
-foreach(_drr hounsfield outputs poses pyramid_file device)
+foreach(_drr hounsfield outputs poses pyramid_file device bench_volume)
   add_test(NAME CLI.drr_${_drr} COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/drr_${_drr}.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
   set_tests_properties(CLI.drr_${_drr} PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "checks passed")
 endforeach()

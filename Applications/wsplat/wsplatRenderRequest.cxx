@@ -78,7 +78,7 @@ CommandLine RenderCommandLine()
       "accurate one, a warning and \"budget_met\": false (--step fixes h; the same\n"
       "choice under mpirun)")
     .Value("--error-budget", "E", "relative error budget for --level auto (default 0.02)")
-    .Value("--step", "H", "grid step h of level 0, in voxels (default 1; grid step 2^J h)")
+    .Value("--step", "H", "grid step h of level 0, in the shortest voxels (default 1; grid step 2^J h; across voxels up\n                      to twice as long as those, as long as they, beyond that twice)")
     .Value("--grid-degree", "n", "grid B-spline degree 0, 1, 3 (default) or 5")
     .Value("--method", "lsq|full",
       "lsq: least-squares splats on the adaptive grid (Method 2, default);\n"
