@@ -137,35 +137,25 @@ Plane Difference(const Plane& a, const Plane& b)
 
 
 /// Add the power spectrum of a plane's coefficients to radial bins of |xi| in [0, pi sqrt 2].
-void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count, int zoneU, int zoneV)
+void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count, int zoneU, int zoneV,
+  const ParallelFor& pf)
 {
-  // Zero padding to twice the plane (up to 1024) for a finer spectral sampling; never cropped.
+  // Zero padding to twice a plane below 256 for a finer spectral sampling; never cropped (a
+  // larger plane has more frequencies than the radial bins need: a 512^2 CT slice gives 2700 a bin).
   const std::size_t N = static_cast<std::size_t>(std::max(p.Nu, p.Nv));
   std::size_t P = 16;
-  while (P < N || (P < 2 * N && P < 1024))
+  while (P < N || (P < 2 * N && P < 256))
     P <<= 1;
   const std::size_t Nu = static_cast<std::size_t>(p.Nu), Nv = static_cast<std::size_t>(p.Nv);
-  std::vector<std::complex<double>> g(P * P, 0.0), line(P);
+  std::vector<std::complex<double>> g(P * P, 0.0);
   // Tapered next to the faces (FaceTaper): the data's jumps there are the face sheets'
   // (ErrorModel::FaceSpectrum), which lie on the planes and lines of frequency normal to the faces.
   for (std::size_t v = 0; v < Nv; ++v)
     for (std::size_t u = 0; u < Nu; ++u)
       g[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v] *
         FaceTaper(static_cast<long long>(u), p.Nu, zoneU) * FaceTaper(static_cast<long long>(v), p.Nv, zoneV);
-  for (std::size_t v = 0; v < P; ++v)
-  {
-    std::copy(g.begin() + v * P, g.begin() + (v + 1) * P, line.begin());
-    FFT(line);
-    std::copy(line.begin(), line.end(), g.begin() + v * P);
-  }
-  for (std::size_t u = 0; u < P; ++u)
-  {
-    for (std::size_t v = 0; v < P; ++v)
-      line[v] = g[u + P * v];
-    FFT(line);
-    for (std::size_t v = 0; v < P; ++v)
-      g[u + P * v] = line[v];
-  }
+  const std::size_t n[3] = { P, P, 1 };
+  FFT3D(g, n, pf);
   const double rmax = Pi * std::sqrt(2.0);
   for (std::size_t v = 0; v < P; ++v)
     for (std::size_t u = 0; u < P; ++u)
@@ -438,23 +428,22 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   for (int j = 0; j < L && distributed; ++j)
     zOffsets[j] = levels[j].First[2] - planes[j][0].Fv; // this process's first slice in the whole level
   this->BuildFaceSheets(levels, zOffsets, distributed ? &sum : nullptr, pf);
-  RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
-    for (std::size_t j = b; j < e; ++j)
+  for (int j = 0; j < L; ++j)
+  {
+    // Level 0's planes outweigh the others' together: the FFTs' lines are the parallel work.
+    std::vector<double> power(Bins, 0.0), count(Bins, 0.0);
+    for (int a = 0; a < 3; ++a)
     {
-      std::vector<double> power(Bins, 0.0), count(Bins, 0.0);
-      for (int a = 0; a < 3; ++a)
-      {
-        const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
-        AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V]);
-      }
-      double last = 0;
-      for (int k = 0; k < Bins; ++k)
-      {
-        last = count[k] > 0 ? power[k] / count[k] : last;
-        this->Radial[j][k] = last;
-      }
+      const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+      AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V], pf);
     }
-  });
+    double last = 0;
+    for (int k = 0; k < Bins; ++k)
+    {
+      last = count[k] > 0 ? power[k] / count[k] : last;
+      this->Radial[j][k] = last;
+    }
+  }
   // The 3D spectra (low band, small volumes' full band) and the axis views' spectral losses.
   this->BuildBands(levels, zOffsets, distributed ? &sum : nullptr, pf);
 }

@@ -28,8 +28,9 @@ namespace budget
 
 /// In-place radix-2 FFT (size a power of two).
 void FFT(std::vector<std::complex<double>>& x);
-/// In-place 3D FFT of an n[0] x n[1] x n[2] array (powers of two), x fastest.
-void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3]);
+/// In-place 3D FFT of an n[0] x n[1] x n[2] array (powers of two), x fastest; the lines of each
+/// axis through `pf` (the same result for any thread count).
+void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3], const ParallelFor& pf = ParallelFor());
 /// x wrapped to [-pi, pi).
 inline double Wrap(double x)
 {
@@ -47,7 +48,7 @@ std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double 
 /// and the complex transforms are summed over the processes before the power is taken.
 void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
   const std::array<std::size_t, 3>* size = nullptr, long long zOffset = 0,
-  const std::function<void(std::vector<double>&)>* sum = nullptr);
+  const std::function<void(std::vector<double>&)>* sum = nullptr, const ParallelFor& pf = ParallelFor());
 /// The taper of a level's planes and spectra next to the volume's faces: 1 beyond `zone` indices of
 /// either end of [0, n), a raised cosine rising from index 0 to `zone`.
 inline double FaceTaper(long long x, long long n, int zone)

@@ -18,6 +18,8 @@ namespace budget
 void FFT(std::vector<std::complex<double>>& x)
 {
   const std::size_t n = x.size();
+  if (n < 2)
+    return;
   for (std::size_t i = 1, j = 0; i < n; ++i)
   {
     std::size_t bit = n >> 1;
@@ -27,41 +29,64 @@ void FFT(std::vector<std::complex<double>>& x)
     if (i < j)
       std::swap(x[i], x[j]);
   }
+  // Twiddles exp(-2 pi i k / n), k < n / 2, once per length and thread; the butterflies in real
+  // arithmetic (std::complex's product checks for infinities on every call).
+  thread_local std::vector<double> cosines, sines;
+  thread_local std::size_t tableSize = 0;
+  if (tableSize != n)
+  {
+    cosines.resize(n / 2);
+    sines.resize(n / 2);
+    for (std::size_t k = 0; k < n / 2; ++k)
+    {
+      cosines[k] = std::cos(-2 * Pi * static_cast<double>(k) / static_cast<double>(n));
+      sines[k] = std::sin(-2 * Pi * static_cast<double>(k) / static_cast<double>(n));
+    }
+    tableSize = n;
+  }
+  double* d = reinterpret_cast<double*>(x.data()); // std::complex<double> is an array of two doubles
   for (std::size_t len = 2; len <= n; len <<= 1)
   {
-    const std::complex<double> w(std::cos(-2 * Pi / len), std::sin(-2 * Pi / len));
+    const std::size_t half = len / 2, step = n / len;
     for (std::size_t i = 0; i < n; i += len)
     {
-      std::complex<double> wk(1.0);
-      for (std::size_t k = 0; k < len / 2; ++k)
+      for (std::size_t k = 0; k < half; ++k)
       {
-        const std::complex<double> a = x[i + k], b = x[i + k + len / 2] * wk;
-        x[i + k] = a + b;
-        x[i + k + len / 2] = a - b;
-        wk *= w;
+        const double wr = cosines[k * step], wi = sines[k * step];
+        double* a = d + 2 * (i + k);
+        double* b = d + 2 * (i + k + half);
+        const double br = b[0] * wr - b[1] * wi, bi = b[0] * wi + b[1] * wr;
+        b[0] = a[0] - br;
+        b[1] = a[1] - bi;
+        a[0] += br;
+        a[1] += bi;
       }
     }
   }
 }
 
 /// In-place 3D FFT of an nx x ny x nz array (powers of two).
-void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3])
+void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3], const ParallelFor& pf)
 {
   const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
   for (int a = 0; a < 3; ++a)
   {
-    std::vector<std::complex<double>> line(n[a]);
+    if (n[a] < 2)
+      continue;
     const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
-    for (std::size_t ic = 0; ic < n[c]; ++ic)
-      for (std::size_t ib = 0; ib < n[b]; ++ib)
-      {
-        const std::size_t base = ib * stride[b] + ic * stride[c];
-        for (std::size_t k = 0; k < n[a]; ++k)
-          line[k] = g[base + k * stride[a]];
-        FFT(line);
-        for (std::size_t k = 0; k < n[a]; ++k)
-          g[base + k * stride[a]] = line[k];
-      }
+    RunParallel(pf, n[c], [&](std::size_t c0, std::size_t c1) {
+      std::vector<std::complex<double>> line(n[a]);
+      for (std::size_t ic = c0; ic < c1; ++ic)
+        for (std::size_t ib = 0; ib < n[b]; ++ib)
+        {
+          const std::size_t base = ib * stride[b] + ic * stride[c];
+          for (std::size_t k = 0; k < n[a]; ++k)
+            line[k] = g[base + k * stride[a]];
+          FFT(line);
+          for (std::size_t k = 0; k < n[a]; ++k)
+            g[base + k * stride[a]] = line[k];
+        }
+    });
   }
 }
 
@@ -120,7 +145,8 @@ void SumOverProcesses(std::vector<std::complex<double>>& g, const std::function<
 } // namespace
 
 void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
-  const std::array<std::size_t, 3>* size, long long zOffset, const std::function<void(std::vector<double>&)>* sum)
+  const std::array<std::size_t, 3>* size, long long zOffset, const std::function<void(std::vector<double>&)>* sum,
+  const ParallelFor& pf)
 {
   const std::array<std::size_t, 3> whole = size ? *size : v.Size;
   for (int a = 0; a < 3; ++a)
@@ -144,7 +170,7 @@ void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<i
         g[x + nx * (y + ny * zz)] = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
     }
   const std::size_t n[3] = { nx, ny, nz };
-  FFT3D(g, n);
+  FFT3D(g, n, pf);
   if (sum)
   {
     // The transform is linear: the whole level's is the sum of the processes' zero-filled ones.
@@ -352,7 +378,7 @@ void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vec
     const int s = std::min(2, L - 1);
     // Distributed: slices are placed at their index in the whole level (z window of the plane
     // along x starts at the whole level's first slice).
-    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P, sum ? &this->Sizes[s] : nullptr, zOffsets[s], sum);
+    PowerSpectrum3D(levels[s], this->LowBand.Power, this->LowBand.P, sum ? &this->Sizes[s] : nullptr, zOffsets[s], sum, pf);
     this->LowBand.Log2 = this->Log2Step[s];
     // Every frequency exactly when level 0 fits 64^3 (block estimates of larger volumes leak the
     // low-frequency peak of a smooth object into the mid band through their windows, which
@@ -361,7 +387,7 @@ void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vec
     if (this->Sizes[0][0] <= 64 && this->Sizes[0][1] <= 64 && this->Sizes[0][2] <= 64)
     {
       PowerSpectrum3D(levels[0], this->FullBand.Power, this->FullBand.P, sum ? &this->Sizes[0] : nullptr, zOffsets[0],
-        sum);
+        sum, pf);
     }
   }
   // The spectral loss of the axis views, the denominator of every view's truncation ratio.
