@@ -19,6 +19,14 @@ from vtkmodules.vtkIOXML import vtkXMLImageDataReader
 
 W, T = sys.argv[1], sys.argv[2]
 rng = np.random.default_rng(7)
+
+# help() reaches the conventions although waveletsplat.xray (the function) shadows its module.
+import pydoc  # noqa: E402
+for entry in (waveletsplat.xray, waveletsplat.xray_adjoint, waveletsplat.xray_adjoint_sum, waveletsplat.Pyramid,
+              waveletsplat.Pyramid.xray):
+    text = pydoc.render_doc(entry, renderer=pydoc.plaintext)
+    assert 'Conventions, those of `wsplat render`' in text and 'projection_matrix=P' in text, (entry, text[:300])
+print('help() shows the conventions on every entry point')
 shape = (30, 36, 44)  # z, y, x
 spacing, origin = (0.875, 1.125, 1.25), (2.0, -3.0, 1.5)  # exact in float: MetaImage writes float spacings
 z, y, x = np.meshgrid(*[np.arange(n) for n in shape], indexing='ij')

@@ -270,7 +270,7 @@ class Pyramid:
 
     def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0, skip=0.1,
              isocenter=None, source_to_detector=0.0, principal_point=None, projection_matrix=None):
-        """The X-ray of this pyramid's volume: a float32 array [row, col] of H x W (see the module's docstring)."""
+        """The X-ray of this pyramid's volume: a float32 array [row, col] of H x W (the conventions below)."""
         p = self._projector
         _set_view(p, direction, up, size, pixel, level, step, camera_distance, view_angle, isocenter=isocenter,
                   source_to_detector=source_to_detector, principal_point=principal_point,
@@ -310,7 +310,7 @@ class Pyramid:
 
 def xray(volume, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0, view_angle=30.0,
          origin=None, skip=0.1, isocenter=None, source_to_detector=0.0, principal_point=None, projection_matrix=None):
-    """The X-ray of volume[z, y, x] as a float32 array [row, col] (see the module's docstring)."""
+    """The X-ray of volume[z, y, x] as a float32 array [row, col] (the conventions below)."""
     return Pyramid(volume, spacing, origin).xray(direction, up, size, pixel, level=level, step=step,
                                                  camera_distance=camera_distance, view_angle=view_angle, skip=skip,
                                                  isocenter=isocenter, source_to_detector=source_to_detector,
@@ -322,7 +322,7 @@ def xray_adjoint(image, shape, spacing, direction, up, size, pixel, level=0, ste
                  view_angle=30.0, origin=None, isocenter=None, source_to_detector=0.0, principal_point=None,
                  projection_matrix=None):
     """The exact adjoint of xray(..., skip=0) applied to image [row, col]: a float64 array of the
-    volume's shape [z, y, x] (see the module's docstring). Needs no volume: shape, spacing and origin
+    volume's shape [z, y, x] (the conventions below). Needs no volume: shape, spacing and origin
     place it; it runs in C++ (vtkWaveletSplatBackProjector) with the GIL released."""
     return _adjoint(image, shape, spacing, origin, 3, direction, up, size, pixel, level, step, camera_distance,
                     view_angle, device=dict(isocenter=isocenter, source_to_detector=source_to_detector,
@@ -336,3 +336,10 @@ def xray_adjoint_sum(images, poses, shape, spacing, level=0, step=1.0, origin=No
     projection_matrix; size and level, when given, must match), computed with one
     transpose of the REDUCE steps and the prefilter for the whole sum: a float64 array [z, y, x]."""
     return _adjoint(images, shape, spacing, origin, 3, None, None, None, None, level, step, None, None, poses=poses)
+
+
+# `waveletsplat.xray` is this function, which shadows its module: help(waveletsplat.xray) and
+# help(waveletsplat.Pyramid) would not reach the conventions above. Each entry point carries them.
+for _entry in (xray, xray_adjoint, xray_adjoint_sum, Pyramid, Pyramid.xray, Pyramid.xray_adjoint, Pyramid.xray_adjoint_sum):
+    _entry.__doc__ = (_entry.__doc__ or '').rstrip() + '\n\n' + __doc__
+del _entry
