@@ -54,7 +54,21 @@ void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<i
 inline double FaceTaper(long long x, long long n, int zone)
 {
   const long long d = std::min(x, n - 1 - x);
-  return d >= zone ? 1.0 : 0.5 * (1.0 - std::cos(Pi * (static_cast<double>(d) + 0.5) / zone));
+  if (d >= zone)
+    return 1.0;
+  if (d >= 0 && zone <= 8)
+  {
+    // Tabled: the model's spectra ask for it once per plane element and quadrature node.
+    static const std::array<std::array<double, 8>, 9> table = [] {
+      std::array<std::array<double, 8>, 9> t{};
+      for (int z = 1; z <= 8; ++z)
+        for (int k = 0; k < z; ++k)
+          t[z][k] = 0.5 * (1.0 - std::cos(Pi * (k + 0.5) / z));
+      return t;
+    }();
+    return table[zone][d];
+  }
+  return 0.5 * (1.0 - std::cos(Pi * (static_cast<double>(d) + 0.5) / zone));
 }
 /// The faces' coefficient means (weights 1 - FaceTaper over the zone) of a level: 2D DFT powers on
 /// periodic tables (powers of two >= the face's size), per axis and side (index 2 a + side).

@@ -456,11 +456,13 @@ double ErrorModel::FaceSpectrum(int j, const glm::dvec3& nu) const
   {
     if (F.Power[2 * a].empty() || F.Zone[a] <= 0)
       continue;
-    // Z(nu_a) = |sum_x (1 - W(x)) e^{-i nu_a x}|^2 over the zone (the other face alike).
-    std::complex<double> z(0.0);
+    // Z(nu_a) = |sum_x (1 - W(x)) e^{-i nu_a x}|^2 over the zone (the other face alike); the
+    // powers of e^{-i nu_a} by products (one sincos a call, not one per slice of the zone).
+    std::complex<double> z(0.0), e(1.0);
+    const std::complex<double> step = std::polar(1.0, -nu[a]);
     const long long n = static_cast<long long>(this->Sizes.at(j)[a]);
-    for (int x = 0; x < F.Zone[a]; ++x)
-      z += (1.0 - FaceTaper(x, n, F.Zone[a])) * std::polar(1.0, -nu[a] * x);
+    for (int x = 0; x < F.Zone[a]; ++x, e *= step)
+      z += (1.0 - FaceTaper(x, n, F.Zone[a])) * e;
     const double Z = std::norm(z);
     const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
     s += Z * (Periodic2D(F.Power[2 * a], F.P[a], nu[b], nu[c]) + Periodic2D(F.Power[2 * a + 1], F.P[a], nu[b], nu[c]));
