@@ -138,7 +138,7 @@ Plane Difference(const Plane& a, const Plane& b)
 
 /// Add the power spectrum of a plane's coefficients to radial bins of |xi| in [0, pi sqrt 2].
 void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>& count, int zoneU, int zoneV,
-  const ParallelFor& pf)
+  const ParallelFor& pf, std::vector<float>* table, std::array<int, 2>* bins)
 {
   // Zero padding to twice a plane below 256 for a finer spectral sampling; never cropped (a
   // larger plane has more frequencies than the radial bins need: a 512^2 CT slice gives 2700 a bin).
@@ -156,6 +156,15 @@ void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>
         FaceTaper(static_cast<long long>(u), p.Nu, zoneU) * FaceTaper(static_cast<long long>(v), p.Nv, zoneV);
   const std::size_t n[3] = { P, P, 1 };
   FFT3D(g, n, pf);
+  if (table)
+  {
+    const std::size_t B = std::min<std::size_t>(P, 64), k = P / B;
+    table->assign(B * B, 0.0f);
+    for (std::size_t v = 0; v < P; ++v)
+      for (std::size_t u = 0; u < P; ++u)
+        (*table)[((u + k / 2) % P) / k + B * (((v + k / 2) % P) / k)] += static_cast<float>(std::norm(g[u + P * v]) / double(k * k));
+    (*bins)[0] = (*bins)[1] = static_cast<int>(B);
+  }
   const double rmax = Pi * std::sqrt(2.0);
   for (std::size_t v = 0; v < P; ++v)
     for (std::size_t u = 0; u < P; ++u)
@@ -428,6 +437,8 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   for (int j = 0; j < L && distributed; ++j)
     zOffsets[j] = levels[j].First[2] - planes[j][0].Fv; // this process's first slice in the whole level
   this->BuildFaceSheets(levels, zOffsets, distributed ? &sum : nullptr, pf);
+  this->PlanePower.assign(L, {});
+  this->PlaneBins.assign(L, {});
   for (int j = 0; j < L; ++j)
   {
     // Level 0's planes outweigh the others' together: the FFTs' lines are the parallel work.
@@ -435,7 +446,8 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
     for (int a = 0; a < 3; ++a)
     {
       const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
-      AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V], pf);
+      AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V], pf, &this->PlanePower[j][a],
+        &this->PlaneBins[j][a]);
     }
     double last = 0;
     for (int k = 0; k < Bins; ++k)

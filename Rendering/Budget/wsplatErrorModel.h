@@ -24,9 +24,12 @@
  *
  *   over the screen plane (Fourier slice theorem), B the grid basis (the slice grid of the view,
  *   or h_j I for a screen-aligned grid), E_grid = 1 - prod_a (1 - E(xi_a)) the tensor form of
- *   eq. (11), and |C_j^|^2 the coefficients' power spectrum, taken isotropic: the radial average
- *   of its exact values on the three coordinate planes (2D FFTs of the axis projections, tapered
- *   next to the volume's faces), plus the face sheets (FaceSpectrum: the jumps of data that fill
+ *   eq. (11), and |C_j^|^2 the coefficients' power spectrum, taken from the coordinate plane
+ *   nearest to each frequency: the 2D FFT of that axis projection (tapered next to the volume's
+ *   faces, block-averaged to at most 64 x 64 bins), so that axes of different smoothness (a CT's
+ *   slices against its in-plane voxels) keep their own high band (the radial average of the three
+ *   planes, Spectrum(), gave the in-plane axes the slices' and put a chest CT's level-0 prediction
+ *   6-8x above the measured error; now 2.9-6x), plus the face sheets (FaceSpectrum: the jumps of data that fill
  *   the volume to its faces, on the lines and planes of frequency normal to the faces). A parallel
  *   view along a lattice axis on a slice grid of step 1 / M holds the level's X-ray exactly: its G
  *   is scaled by the slices' spread (GridError).
@@ -228,6 +231,10 @@ private:
   };
   std::vector<PerAxis> Axis;
   std::vector<std::vector<double>> Radial;
+  // Per level and axis a: the 2D power spectrum of the axis-a projection (block-averaged to at
+  // most 64 x 64 bins over the lattice frequencies of its axes U, V), the directional high band.
+  std::vector<std::array<std::vector<float>, 3>> PlanePower;
+  std::vector<std::array<std::array<int, 2>, 3>> PlaneBins;
   std::vector<std::array<double, 3>> AxisLoss; // SpectralLoss of the three axis views, per level
   // 3D power spectra of coefficients (periodic tables of P[0] x P[1] x P[2] frequencies): LowBand
   // |C_s^|^2 of a coarse level s, the low band of |F0|^2 at a fine frequency resolution; FullBand

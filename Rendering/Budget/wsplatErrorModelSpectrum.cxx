@@ -485,6 +485,18 @@ double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv
   {
     return 0.0;
   }
+  if (!this->PlanePower.at(j)[0].empty())
+  {
+    // Directional: the 2D spectrum of the coordinate plane nearest to nu (Fourier slice: the axis
+    // projection's spectrum is the 3D one on that plane). A CT's in-plane axes are smooth at their
+    // voxel scale where its slices are not; the radial average gave both the slices' high band.
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::fabs(wrapped[i]) < std::fabs(wrapped[k]))
+        k = i;
+    const int U = k == 0 ? 1 : 0, V = k == 2 ? 1 : 2;
+    return f * (Periodic2D(this->PlanePower[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]) + this->FaceSpectrum(j, wrapped));
+  }
   const std::vector<double>& R = this->Radial.at(j);
   const int bins = static_cast<int>(R.size());
   return f * (R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))] +
