@@ -64,5 +64,8 @@ run eq10_2d_kernel_biased Rendering/Budget/wsplatApproximationError.cxx 's/     
 run slice_mass_factor_off Rendering/Splat/wsplatSliceGrid.cxx 's/  g.MassFactor = std::fabs(glm::determinant(A)) \/ std::fabs(detB);/  g.MassFactor = 1.0001 * std::fabs(glm::determinant(A)) \/ std::fabs(detB);/' 'SliceGrid.GeometryIsTheProjectedLattice'
 run predicted_error_under_half Filters/vtkSplineWaveletPyramid.cxx 's/  return std::sqrt(t \* t + g \* g);/  return 0.45 * std::sqrt(t * t + g * g);/' 'Projector.MatchesTheClosedFormParallelObliqueAndConeBeam'
 run clip_axis_fraction_half_voxel Rendering/Splat/wsplatClip.cxx 's/      f \*= 1.0 - bspline::Integral(this->Degree, -dist \/ std::fabs(c.Dk\[c.Axis\]));/      f *= 1.0 - bspline::Integral(this->Degree, -dist \/ std::fabs(c.Dk[c.Axis]) + 0.5);/' 'Mapper.clipped'
+run slice_grid_error_gram_degree Rendering/Budget/wsplatApproximationError.cxx 's/  bspline::DirectTransformLine(ginv.data(), ginv.size(), bspline::Poles(G2));/  bspline::DirectTransformLine(ginv.data(), ginv.size(), bspline::Poles(N2));/' 'ErrorModel.SliceGridSplatErrorIsTheShiftAverageOfTheSpaceDomainError'
+run cone_truncation_central_ray Rendering/Budget/wsplatErrorModelPerspective.cxx 's/  const double t = this->Truncation(j, screen);/  const double t = this->Truncation(j, screen.Frame);/' 'Budget.ConeBeamAcrossAThinPlatePredictedFromItsRaysDirections'
+run transposed_plane_line_kept Rendering/Splat/wsplatPerspectiveSplat.cxx 's/            planes\[a - u0 + r\]\[at\] = dropped ? 0.0f : src\[r\];/            planes[a - u0 + r][at] = src[r];/' 'PerspectiveSlices.SlicesAcrossTheXLinesEqualTheElementwiseRead'
 cmake --build build >/dev/null 2>&1
 git status --short

@@ -5,6 +5,7 @@
 #include "wsplatApproximationError.h"
 #include "wsplatBSpline.h"
 #include "wsplatMath.h"
+#include "wsplatSliceGrid.h"
 #include "wsplatSplat.h"
 #include "wsplatTestLinearAlgebra.h"
 #include "wsplatTestQuadrature.h"
@@ -159,6 +160,93 @@ TEST(ErrorModel, AxisAlignedCutIsTheOneDimensionalError)
 // tau (Gram matrix T (x) T with T(l, m) = h b^{2n_g+1}(l - m), the splines within 8 steps of the
 // support, a dense solve), the squared relative error averaged over 6 x 6 shifts. Independent of
 // Relative1D and of the Fourier quadrature of RelativeSplat.
+namespace
+{
+/**
+ * The shift-averaged relative L2 error of the least-squares projection of f (given on a du-lattice
+ * of nq x nq samples over [-reach, reach]^2, c[j nq + i] at (-reach + (i + 1/2) du, ...)) onto the
+ * tensor B-splines of degree ng and step h, averaged over 6 x 6 shifts: the Gram matrix
+ * h^2 T (x) T with T(l, m) = b^{2n_g+1}(l - m), the splines within 8 steps of the support, dense solves
+ * (`shifts` x `shifts` shifts, 6 unless given).
+ */
+double BruteForceShiftAveragedError(const std::vector<double>& c, int nq, double du, double reach, int ng, double h,
+  int shifts = 6)
+{
+  double norm2 = 0;
+  for (double v : c)
+    norm2 += v * v * du * du;
+  const int margin = 8;
+  const int l0 = static_cast<int>(std::floor(-reach / h)) - margin - ng,
+            l1 = static_cast<int>(std::ceil(reach / h)) + margin + ng;
+  const int nl = l1 - l0 + 1;
+  // T^-1 (the 1D Gram of the unit-step splines; the h's are applied below).
+  std::vector<double> T(static_cast<std::size_t>(nl) * nl), Tinv(T.size());
+  for (int a = 0; a < nl; ++a)
+    for (int b = 0; b < nl; ++b)
+      T[static_cast<std::size_t>(a) * nl + b] = bspline::Value(2 * ng + 1, a - b);
+  for (int col = 0; col < nl; ++col)
+  {
+    std::vector<double> e(nl, 0.0);
+    e[col] = 1.0;
+    const std::vector<double> x = test::SolveDense(T, e);
+    for (int r = 0; r < nl; ++r)
+      Tinv[static_cast<std::size_t>(r) * nl + col] = x[r];
+  }
+  double mean2 = 0;
+  for (int s1 = 0; s1 < shifts; ++s1)
+    for (int s0 = 0; s0 < shifts; ++s0)
+    {
+      const double tau0 = (s0 + 0.5) / shifts, tau1 = (s1 + 0.5) / shifts;
+      // B(l, m) = int f(u, v) beta(u / h - l - tau0) beta(v / h - m - tau1), separably.
+      std::vector<double> wu(static_cast<std::size_t>(nq) * nl), wv(wu.size());
+      for (int i = 0; i < nq; ++i)
+        for (int l = 0; l < nl; ++l)
+        {
+          const double x = -reach + (i + 0.5) * du;
+          wu[static_cast<std::size_t>(i) * nl + l] = bspline::Value(ng, x / h - (l0 + l) - tau0);
+          wv[static_cast<std::size_t>(i) * nl + l] = bspline::Value(ng, x / h - (l0 + l) - tau1);
+        }
+      std::vector<double> rowSum(static_cast<std::size_t>(nq) * nl, 0.0); // sum_i f(i, j) wu(i, l)
+      for (int j = 0; j < nq; ++j)
+        for (int i = 0; i < nq; ++i)
+        {
+          const double v = c[static_cast<std::size_t>(j) * nq + i];
+          if (v == 0)
+            continue;
+          for (int l = 0; l < nl; ++l)
+            rowSum[static_cast<std::size_t>(j) * nl + l] += v * wu[static_cast<std::size_t>(i) * nl + l];
+        }
+      std::vector<double> B(static_cast<std::size_t>(nl) * nl, 0.0);
+      for (int j = 0; j < nq; ++j)
+        for (int m = 0; m < nl; ++m)
+        {
+          const double w = wv[static_cast<std::size_t>(j) * nl + m] * du * du;
+          if (w == 0)
+            continue;
+          for (int l = 0; l < nl; ++l)
+            B[static_cast<std::size_t>(l) * nl + m] += w * rowSum[static_cast<std::size_t>(j) * nl + l];
+        }
+      // b^T (h^2 T (x) T)^-1 b = sum (T^-1 B T^-1) . B / h^2.
+      std::vector<double> TB(B.size(), 0.0);
+      for (int a = 0; a < nl; ++a)
+        for (int k = 0; k < nl; ++k)
+          for (int b = 0; b < nl; ++b)
+            TB[static_cast<std::size_t>(a) * nl + b] += Tinv[static_cast<std::size_t>(a) * nl + k] * B[static_cast<std::size_t>(k) * nl + b];
+      double proj = 0;
+      for (int a = 0; a < nl; ++a)
+        for (int b = 0; b < nl; ++b)
+        {
+          double v = 0;
+          for (int k = 0; k < nl; ++k)
+            v += TB[static_cast<std::size_t>(a) * nl + k] * Tinv[static_cast<std::size_t>(k) * nl + b];
+          proj += v * B[static_cast<std::size_t>(a) * nl + b];
+        }
+      mean2 += (1.0 - proj / (h * h * norm2)) / (shifts * shifts);
+    }
+  return std::sqrt(std::max(mean2, 0.0));
+}
+} // namespace
+
 TEST(ErrorModel, ObliqueSplatErrorIsTheShiftAverageOfTheSpaceDomainError)
 {
   struct View
@@ -177,87 +265,13 @@ TEST(ErrorModel, ObliqueSplatErrorIsTheShiftAverageOfTheSpaceDomainError)
     const double reach = std::max(chi.HalfExtentU(), chi.HalfExtentV()) + 0.5;
     const int nq = static_cast<int>(std::ceil(2 * reach / du));
     std::vector<double> c(static_cast<std::size_t>(nq) * nq);
-    double norm2 = 0;
     for (int j = 0; j < nq; ++j)
       for (int i = 0; i < nq; ++i)
-      {
-        const double v = chi.Evaluate(-reach + (i + 0.5) * du, -reach + (j + 0.5) * du);
-        c[static_cast<std::size_t>(j) * nq + i] = v;
-        norm2 += v * v * du * du;
-      }
+        c[static_cast<std::size_t>(j) * nq + i] = chi.Evaluate(-reach + (i + 0.5) * du, -reach + (j + 0.5) * du);
     for (int ng : { 1, 3 })
       for (double h : { 0.7, 1.0 })
       {
-        const int margin = 8;
-        const int l0 = static_cast<int>(std::floor(-reach / h)) - margin - ng,
-                  l1 = static_cast<int>(std::ceil(reach / h)) + margin + ng;
-        const int nl = l1 - l0 + 1;
-        // T^-1 (the 1D Gram of the unit-step splines; the h's are applied below).
-        std::vector<double> T(static_cast<std::size_t>(nl) * nl), Tinv(T.size());
-        for (int a = 0; a < nl; ++a)
-          for (int b = 0; b < nl; ++b)
-            T[static_cast<std::size_t>(a) * nl + b] = bspline::Value(2 * ng + 1, a - b);
-        for (int col = 0; col < nl; ++col)
-        {
-          std::vector<double> e(nl, 0.0);
-          e[col] = 1.0;
-          const std::vector<double> x = test::SolveDense(T, e);
-          for (int r = 0; r < nl; ++r)
-            Tinv[static_cast<std::size_t>(r) * nl + col] = x[r];
-        }
-        double mean2 = 0;
-        const int shifts = 6;
-        for (int s1 = 0; s1 < shifts; ++s1)
-          for (int s0 = 0; s0 < shifts; ++s0)
-          {
-            const double tau0 = (s0 + 0.5) / shifts, tau1 = (s1 + 0.5) / shifts;
-            // B(l, m) = int chi(u, v) beta(u / h - l - tau0) beta(v / h - m - tau1), separably.
-            std::vector<double> wu(static_cast<std::size_t>(nq) * nl), wv(wu.size());
-            for (int i = 0; i < nq; ++i)
-              for (int l = 0; l < nl; ++l)
-              {
-                const double x = -reach + (i + 0.5) * du;
-                wu[static_cast<std::size_t>(i) * nl + l] = bspline::Value(ng, x / h - (l0 + l) - tau0);
-                wv[static_cast<std::size_t>(i) * nl + l] = bspline::Value(ng, x / h - (l0 + l) - tau1);
-              }
-            std::vector<double> rowSum(static_cast<std::size_t>(nq) * nl, 0.0); // sum_i chi(i, j) wu(i, l)
-            for (int j = 0; j < nq; ++j)
-              for (int i = 0; i < nq; ++i)
-              {
-                const double v = c[static_cast<std::size_t>(j) * nq + i];
-                if (v == 0)
-                  continue;
-                for (int l = 0; l < nl; ++l)
-                  rowSum[static_cast<std::size_t>(j) * nl + l] += v * wu[static_cast<std::size_t>(i) * nl + l];
-              }
-            std::vector<double> B(static_cast<std::size_t>(nl) * nl, 0.0);
-            for (int j = 0; j < nq; ++j)
-              for (int m = 0; m < nl; ++m)
-              {
-                const double w = wv[static_cast<std::size_t>(j) * nl + m] * du * du;
-                if (w == 0)
-                  continue;
-                for (int l = 0; l < nl; ++l)
-                  B[static_cast<std::size_t>(l) * nl + m] += w * rowSum[static_cast<std::size_t>(j) * nl + l];
-              }
-            // b^T (h^2 T (x) T)^-1 b = sum (T^-1 B T^-1) . B / h^2.
-            std::vector<double> TB(B.size(), 0.0), TBT(B.size(), 0.0);
-            for (int a = 0; a < nl; ++a)
-              for (int k = 0; k < nl; ++k)
-                for (int b = 0; b < nl; ++b)
-                  TB[static_cast<std::size_t>(a) * nl + b] += Tinv[static_cast<std::size_t>(a) * nl + k] * B[static_cast<std::size_t>(k) * nl + b];
-            double proj = 0;
-            for (int a = 0; a < nl; ++a)
-              for (int b = 0; b < nl; ++b)
-              {
-                double v = 0;
-                for (int k = 0; k < nl; ++k)
-                  v += TB[static_cast<std::size_t>(a) * nl + k] * Tinv[static_cast<std::size_t>(k) * nl + b];
-                proj += v * B[static_cast<std::size_t>(a) * nl + b];
-              }
-            mean2 += (1.0 - proj / (h * h * norm2)) / (shifts * shifts);
-          }
-        const double brute = std::sqrt(std::max(mean2, 0.0));
+        const double brute = BruteForceShiftAveragedError(c, nq, du, reach, ng, h);
         const double model = error::RelativeSplat(3, view.A, f, ng, h);
         worst = std::max(worst, std::fabs(model - brute) / brute);
         std::printf("oblique splat, n_g %d, h %.1f: eq. (10) %.5e, brute force %.5e\n", ng, h, model, brute);
@@ -265,4 +279,53 @@ TEST(ErrorModel, ObliqueSplatErrorIsTheShiftAverageOfTheSpaceDomainError)
       }
   }
   std::printf("oblique splats: eq. (10) within %.1e of the brute force\n", worst);
+}
+
+// Issue 46, item 10: RelativeSplatOnSliceGrid (the exact shift-averaged eq. (10) on a slice grid,
+// via the splat's inner-product function) against the same space-domain projection in the grid's
+// own coordinates z (screen point = Basis z): the splat chi(Basis z) sampled, projected onto the
+// unit tensor B-splines in z (a linear change of variables leaves the relative error unchanged),
+// for a sheared oblique view of an anisotropic lattice and a near-axis one, steps 1 and 1/2 (12 x 12
+// shifts: the linear grid's error varies with the shift more than 6 x 6 average out, 0.9 % there).
+TEST(ErrorModel, SliceGridSplatErrorIsTheShiftAverageOfTheSpaceDomainError)
+{
+  struct View
+  {
+    glm::dvec3 Direction;
+    glm::dmat3 A;
+    double Step;
+  };
+  const View views[] = { { { 0.35, -0.25, 0.9 }, glm::dmat3(glm::dvec3(1.0, 0, 0), glm::dvec3(0, 1.0, 0), glm::dvec3(0, 0, 1.6)), 1.0 },
+    { { 0.1, 0.05, 1.0 }, glm::dmat3(1.0), 0.5 } };
+  double worst = 0;
+  for (const View& view : views)
+  {
+    const ScreenFrame f = FrameFromDirectionUp(glm::normalize(view.Direction), { 0, 1, 0 });
+    SliceGrid g;
+    ASSERT_TRUE(MakeSliceGrid(view.A, glm::dvec3(0.0), f, { { view.Step, view.Step, view.Step } }, g));
+    const BoxSplineSplat chi(3, glm::inverse(view.A), f);
+    // The splat's reach in grid coordinates: its screen half-extent through |Basis^-1|.
+    const double screenReach = std::max(chi.HalfExtentU(), chi.HalfExtentV()) + 0.5;
+    const glm::dmat2 inv = glm::inverse(g.Basis);
+    const double gain = std::max(std::fabs(inv[0][0]) + std::fabs(inv[1][0]), std::fabs(inv[0][1]) + std::fabs(inv[1][1]));
+    const double reach = screenReach * gain, du = reach / 320.0;
+    const int nq = static_cast<int>(std::ceil(2 * reach / du));
+    std::vector<double> c(static_cast<std::size_t>(nq) * nq);
+    for (int j = 0; j < nq; ++j)
+      for (int i = 0; i < nq; ++i)
+      {
+        const glm::dvec2 x = g.Basis * glm::dvec2(-reach + (i + 0.5) * du, -reach + (j + 0.5) * du);
+        c[static_cast<std::size_t>(j) * nq + i] = chi.Evaluate(x.x, x.y);
+      }
+    for (int ng : { 1, 3 })
+    {
+      const double brute = BruteForceShiftAveragedError(c, nq, du, reach, ng, 1.0, 12);
+      const double exact = error::RelativeSplatOnSliceGrid(3, ng, g);
+      worst = std::max(worst, std::fabs(exact - brute) / brute);
+      std::printf("slice grid, t (%.2f, %.2f, %.2f), steps %g x %g, n_g %d: exact %.5e, brute force %.5e\n", view.Direction.x,
+        view.Direction.y, view.Direction.z, g.Steps[0].Value(), g.Steps[1].Value(), ng, exact, brute);
+      EXPECT_NEAR(exact, brute, 5e-4 * brute) << "n_g " << ng; // measured <= 6e-5
+    }
+  }
+  std::printf("slice grids: RelativeSplatOnSliceGrid within %.1e of the brute force\n", worst);
 }

@@ -486,6 +486,71 @@ TEST(Budget, VolumeFilledToItsFacesPredictedWithinThreeTimesAtEveryTilt)
   }
 }
 
+// Issue 38: a CT's in-plane axes are smooth at their voxel scale where its slices are not. Noise
+// blurred by sigma 3 voxels along x and y and 0.7 along z (slices 3 times thicker), seen near y
+// in parallel: the level-0 grid error at h 1 and 1/2 (reference: h 1/8) within 1.5x (measured
+// 0.92-0.97x). The radial average of the three planes does nearly as well here (0.71-1.06x): the
+// chest CT's 2x gain from the directional high band has no small scene yet.
+TEST(Budget, AxesOfDifferentSmoothnessKeepTheirOwnHighBand)
+{
+  const std::size_t n[3] = { 72, 64, 24 };
+  std::vector<double> v(n[0] * n[1] * n[2]);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (double& x : v)
+    x = normal(rng);
+  const double sigma[3] = { 3.0, 3.0, 0.7 };
+  const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
+  for (int a = 0; a < 3; ++a)
+  {
+    std::vector<double> g;
+    for (int k = -10; k <= 10; ++k)
+      g.push_back(std::exp(-k * k / (2 * sigma[a] * sigma[a])));
+    std::vector<double> out(v.size(), 0.0);
+    for (std::size_t i = 0; i < v.size(); ++i)
+    {
+      const long long c = static_cast<long long>((i / stride[a]) % n[a]);
+      for (int k = -10; k <= 10; ++k)
+      {
+        const long long m = std::min<long long>(std::max<long long>(c + k, 0), static_cast<long long>(n[a]) - 1);
+        out[i] += g[k + 10] * v[i + (m - c) * static_cast<long long>(stride[a])];
+      }
+    }
+    v.swap(out);
+  }
+  std::vector<float> f(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    f[i] = static_cast<float>(4.0 + v[i]);
+  pyramid::BuildOptions o;
+  o.Levels = 2;
+  const auto levels = pyramid::Build<float>(f.data(), { { n[0], n[1], n[2] } }, o);
+  std::vector<LevelView> views;
+  for (const auto& l : levels)
+    views.push_back(ViewOf(l));
+  VolumeGeometry g;
+  g.Spacing = glm::dvec3(1.0, 1.0, 3.0);
+  ErrorModel model;
+  model.Build(views, g, 3);
+  const ScreenFrame fr = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.12, 1.0, 0.05)), glm::dvec3(0, 0, 1));
+  const Screen sc = SplatRenderer::FitScreen(g, views[0].Size, fr, 160, 160);
+  SplatRenderer r;
+  RenderOptions ref;
+  ref.Step = 0.125;
+  ref.SkipFraction = 0;
+  const RenderResult r0 = r.Render(views[0], 0, g, sc, ref);
+  for (double h : { 1.0, 0.5 })
+  {
+    RenderOptions opt;
+    opt.Step = h;
+    opt.SkipFraction = 0;
+    const double measured = RelL2(r.Render(views[0], 0, g, sc, opt).Image, r0.Image);
+    const double predicted = model.Predict(0, sc, 3, h);
+    std::printf("h %g: measured %.3e, model %.3e (%.2f)\n", h, measured, predicted, predicted / measured);
+    EXPECT_LE(predicted, 1.5 * measured) << h;
+    EXPECT_GE(predicted, measured / 1.5) << h;
+  }
+}
+
 TEST(Budget, FewPixelsCarryingTheErrorGetASamplingMargin)
 {
   // Three sharp 2-voxel cubes in 64^3: the error lies in a few cells, so at pixels of 4 voxels the
