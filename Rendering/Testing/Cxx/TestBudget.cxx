@@ -339,35 +339,43 @@ namespace
 /// Gaussian-smoothed white noise (sigma 2 voxels) of unit spread about 4 in an Nx x Ny x Nz box:
 /// data that fill the volume to its faces, as a cropped CT does. Larger than 64 along x, so the
 /// model takes its isotropic spectrum and the face sheets, not the exact small-volume 3D spectrum.
+/// White noise (seed) in an n[0] x n[1] x n[2] box blurred by a separable Gaussian of sigma[a]
+/// voxels along axis a (taps within `radius`, clamped at the faces).
+std::vector<double> BlurredNoise(const std::size_t n[3], const double sigma[3], unsigned seed, int radius)
+{
+  std::vector<double> v(n[0] * n[1] * n[2]);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (double& x : v)
+    x = normal(rng);
+  const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
+  for (int a = 0; a < 3; ++a)
+  {
+    std::vector<double> g;
+    for (int k = -radius; k <= radius; ++k)
+      g.push_back(std::exp(-k * k / (2 * sigma[a] * sigma[a])));
+    std::vector<double> out(v.size(), 0.0);
+    for (std::size_t i = 0; i < v.size(); ++i)
+    {
+      const long long c = static_cast<long long>((i / stride[a]) % n[a]);
+      for (int k = -radius; k <= radius; ++k)
+      {
+        const long long m = std::min<long long>(std::max<long long>(c + k, 0), static_cast<long long>(n[a]) - 1);
+        out[i] += g[k + radius] * v[i + (m - c) * static_cast<long long>(stride[a])];
+      }
+    }
+    v.swap(out);
+  }
+  return v;
+}
+
 const Scene& SmoothNoiseBox()
 {
   static Scene b = [] {
     Scene r;
     const std::size_t n[3] = { 80, 72, 68 };
-    std::vector<double> v(n[0] * n[1] * n[2]);
-    std::mt19937 rng(3);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    for (double& x : v)
-      x = normal(rng);
-    // Separable Gaussian blur, sigma 2, clamped at the faces.
-    std::vector<double> g;
-    for (int k = -8; k <= 8; ++k)
-      g.push_back(std::exp(-k * k / 8.0));
-    const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
-    for (int a = 0; a < 3; ++a)
-    {
-      std::vector<double> out(v.size(), 0.0);
-      for (std::size_t i = 0; i < v.size(); ++i)
-      {
-        const long long c = static_cast<long long>((i / stride[a]) % n[a]);
-        for (int k = -8; k <= 8; ++k)
-        {
-          const long long m = std::min<long long>(std::max<long long>(c + k, 0), static_cast<long long>(n[a]) - 1);
-          out[i] += g[k + 8] * v[i + (m - c) * static_cast<long long>(stride[a])];
-        }
-      }
-      v.swap(out);
-    }
+    const double sigma[3] = { 2.0, 2.0, 2.0 };
+    std::vector<double> v = BlurredNoise(n, sigma, 3, 8);
     double mean = 0, sq = 0;
     for (double x : v)
     {
@@ -494,30 +502,8 @@ TEST(Budget, VolumeFilledToItsFacesPredictedWithinThreeTimesAtEveryTilt)
 TEST(Budget, AxesOfDifferentSmoothnessKeepTheirOwnHighBand)
 {
   const std::size_t n[3] = { 72, 64, 24 };
-  std::vector<double> v(n[0] * n[1] * n[2]);
-  std::mt19937 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (double& x : v)
-    x = normal(rng);
   const double sigma[3] = { 3.0, 3.0, 0.7 };
-  const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
-  for (int a = 0; a < 3; ++a)
-  {
-    std::vector<double> g;
-    for (int k = -10; k <= 10; ++k)
-      g.push_back(std::exp(-k * k / (2 * sigma[a] * sigma[a])));
-    std::vector<double> out(v.size(), 0.0);
-    for (std::size_t i = 0; i < v.size(); ++i)
-    {
-      const long long c = static_cast<long long>((i / stride[a]) % n[a]);
-      for (int k = -10; k <= 10; ++k)
-      {
-        const long long m = std::min<long long>(std::max<long long>(c + k, 0), static_cast<long long>(n[a]) - 1);
-        out[i] += g[k + 10] * v[i + (m - c) * static_cast<long long>(stride[a])];
-      }
-    }
-    v.swap(out);
-  }
+  const std::vector<double> v = BlurredNoise(n, sigma, 11, 10);
   std::vector<float> f(v.size());
   for (std::size_t i = 0; i < v.size(); ++i)
     f[i] = static_cast<float>(4.0 + v[i]);
