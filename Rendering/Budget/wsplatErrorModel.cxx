@@ -26,29 +26,66 @@ struct Plane
   long long Nu = 0, Nv = 0, Fu = 0, Fv = 0;
 };
 
-/// The coefficients of `v` summed along axis a (domain shares included): the X-ray along that axis
-/// up to the factor of the basis function's length.
-Plane Project(const LevelView& v, int a)
+/**
+ * The coefficients of `v` summed along each axis a (domain shares included), in one pass: the
+ * X-rays along the axes up to the factor of the basis function's length. Plane a spans the axes
+ * (U, V) = (1, 2), (0, 2), (0, 1). Blocks of slices run in parallel; the sums along z are added
+ * block by block in a fixed order, so the result does not depend on the thread count.
+ */
+std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf)
 {
-  const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
-  Plane p;
-  p.Nu = static_cast<long long>(v.Size[U]);
-  p.Nv = static_cast<long long>(v.Size[V]);
-  p.Fu = v.First[U];
-  p.Fv = v.First[V];
-  p.Values.assign(static_cast<std::size_t>(p.Nu * p.Nv), 0.0);
-  std::size_t i = 0;
-  for (std::size_t z = 0; z < v.Size[2]; ++z)
-    for (std::size_t y = 0; y < v.Size[1]; ++y)
+  const std::size_t nx = v.Size[0], ny = v.Size[1], nz = v.Size[2];
+  std::array<Plane, 3> p;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+    p[a].Nu = static_cast<long long>(v.Size[U]);
+    p[a].Nv = static_cast<long long>(v.Size[V]);
+    p[a].Fu = v.First[U];
+    p[a].Fv = v.First[V];
+    p[a].Values.assign(v.Size[U] * v.Size[V], 0.0);
+  }
+  const std::size_t blocks = std::min<std::size_t>(nz, 16);
+  std::vector<std::vector<double>> alongZ(blocks);
+  RunParallel(pf, blocks, [&](std::size_t b0, std::size_t b1) {
+    std::vector<double> row(nx);
+    for (std::size_t b = b0; b < b1; ++b)
     {
-      const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
-      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+      std::vector<double>& xy = alongZ[b];
+      xy.assign(nx * ny, 0.0);
+      for (std::size_t z = nz * b / blocks; z < nz * (b + 1) / blocks; ++z)
       {
-        const double c = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
-        const std::size_t k[3] = { x, y, z };
-        p.Values[k[U] + static_cast<std::size_t>(p.Nu) * k[V]] += c;
+        const double sz = v.Fraction[2] ? v.Fraction[2][z] : 1.0;
+        double* xz = p[1].Values.data() + nx * z;
+        for (std::size_t y = 0; y < ny; ++y)
+        {
+          const double syz = sz * (v.Fraction[1] ? v.Fraction[1][y] : 1.0);
+          const std::size_t i = nx * (y + ny * z);
+          if (v.Float)
+            for (std::size_t x = 0; x < nx; ++x)
+              row[x] = static_cast<double>(v.Float[i + x]) * syz;
+          else
+            for (std::size_t x = 0; x < nx; ++x)
+              row[x] = v.Double[i + x] * syz;
+          if (v.Fraction[0])
+            for (std::size_t x = 0; x < nx; ++x)
+              row[x] *= v.Fraction[0][x];
+          double sum = 0;
+          double* xyRow = xy.data() + nx * y;
+          for (std::size_t x = 0; x < nx; ++x)
+          {
+            sum += row[x];
+            xz[x] += row[x];
+            xyRow[x] += row[x];
+          }
+          p[0].Values[y + ny * z] = sum;
+        }
       }
     }
+  });
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t k = 0; k < nx * ny; ++k)
+      p[2].Values[k] += alongZ[b][k];
   return p;
 }
 
@@ -86,32 +123,39 @@ Plane Refine(const Plane& in, int axis, int n)
   return out;
 }
 
-/// ||sum q_k beta^n(x - k)||^2 on the unit lattice (Gram sequence b^{2n+1}).
+/// ||sum q_k beta^n(x - k)||^2 on the unit lattice: q^T (G x G) q with the Gram sequence
+/// b^{2n+1}, applied along u and then along v.
 double Energy(const Plane& p, int n)
 {
   const std::vector<double> g = bspline::SampledKernel(2 * n + 1); // b^{2n+1}(k), k = -n..n
-  double e = 0;
-  for (long long v = 0; v < p.Nv; ++v)
-    for (long long u = 0; u < p.Nu; ++u)
+  const long long Nu = p.Nu, Nv = p.Nv;
+  std::vector<double> alongU(p.Values.size(), 0.0);
+  for (long long v = 0; v < Nv; ++v)
+  {
+    const double* row = p.Values.data() + Nu * v;
+    double* out = alongU.data() + Nu * v;
+    for (long long u = 0; u < Nu; ++u)
     {
-      const double a = p.Values[static_cast<std::size_t>(u + p.Nu * v)];
-      if (a == 0)
+      double s = 0;
+      for (long long uu = std::max(0LL, u - n); uu <= std::min(Nu - 1, u + n); ++uu)
+        s += g[static_cast<std::size_t>(uu - u + n)] * row[uu];
+      out[u] = s;
+    }
+  }
+  double e = 0;
+  for (long long v = 0; v < Nv; ++v)
+  {
+    const double* row = p.Values.data() + Nu * v;
+    for (long long u = 0; u < Nu; ++u)
+    {
+      if (row[u] == 0)
         continue;
       double s = 0;
-      for (int dv = -n; dv <= n; ++dv)
-      {
-        const long long vv = v + dv;
-        if (vv < 0 || vv >= p.Nv)
-          continue;
-        for (int du = -n; du <= n; ++du)
-        {
-          const long long uu = u + du;
-          if (uu >= 0 && uu < p.Nu)
-            s += g[du + n] * g[dv + n] * p.Values[static_cast<std::size_t>(uu + p.Nu * vv)];
-        }
-      }
-      e += a * s;
+      for (long long vv = std::max(0LL, v - n); vv <= std::min(Nv - 1, v + n); ++vv)
+        s += g[static_cast<std::size_t>(vv - v + n)] * alongU[static_cast<std::size_t>(u + Nu * vv)];
+      e += row[u] * s;
     }
+  }
   return e;
 }
 
@@ -147,22 +191,22 @@ void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>
   while (P < N || (P < 2 * N && P < 256))
     P <<= 1;
   const std::size_t Nu = static_cast<std::size_t>(p.Nu), Nv = static_cast<std::size_t>(p.Nv);
-  std::vector<std::complex<double>> g(P * P, 0.0);
+  std::vector<double> x(P * P, 0.0);
   // Tapered next to the faces (FaceTaper): the data's jumps there are the face sheets'
   // (ErrorModel::FaceSpectrum), which lie on the planes and lines of frequency normal to the faces.
   for (std::size_t v = 0; v < Nv; ++v)
     for (std::size_t u = 0; u < Nu; ++u)
-      g[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v] *
+      x[u + P * v] = p.Values[u + static_cast<std::size_t>(p.Nu) * v] *
         FaceTaper(static_cast<long long>(u), p.Nu, zoneU) * FaceTaper(static_cast<long long>(v), p.Nv, zoneV);
   const std::size_t n[3] = { P, P, 1 };
-  FFT3D(g, n, pf);
+  const std::vector<float> g = PowerOfReal(x, n, pf);
   if (table)
   {
     const std::size_t B = std::min<std::size_t>(P, 64), k = P / B;
     table->assign(B * B, 0.0f);
     for (std::size_t v = 0; v < P; ++v)
       for (std::size_t u = 0; u < P; ++u)
-        (*table)[((u + k / 2) % P) / k + B * (((v + k / 2) % P) / k)] += static_cast<float>(std::norm(g[u + P * v]) / double(k * k));
+        (*table)[((u + k / 2) % P) / k + B * (((v + k / 2) % P) / k)] += static_cast<float>(g[u + P * v] / double(k * k));
     (*bins)[0] = (*bins)[1] = static_cast<int>(B);
   }
   const double rmax = Pi * std::sqrt(2.0);
@@ -178,7 +222,7 @@ void AddSpectrum(const Plane& p, std::vector<double>& power, std::vector<double>
       if (r > 0 && std::min(std::fabs(xu), std::fabs(xv)) < 0.15 * r)
         continue;
       const int b = std::min(ErrorModel::Bins - 1, static_cast<int>(r / rmax * ErrorModel::Bins));
-      power[b] += std::norm(g[u + P * v]);
+      power[b] += g[u + P * v];
       count[b] += 1;
     }
 }
@@ -364,12 +408,8 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   this->Log2Step.resize(L);
   this->Sizes.resize(L);
   std::vector<std::array<Plane, 3>> planes(L);
-  RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i)
-    {
-      planes[i / 3][i % 3] = Project(levels[i / 3], static_cast<int>(i % 3));
-    }
-  });
+  for (int j = 0; j < L; ++j)
+    planes[j] = ProjectAlongAxes(levels[j], pf);
   this->Firsts.resize(L);
   for (int j = 0; j < L; ++j)
   {
@@ -391,6 +431,18 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   }
   // Where the X-ray's energy lies (PerspectiveError).
   EnergyCentreAndSpread(planes[0], this->Sizes[0], this->EnergyCentre, this->EnergySpread);
+  // ||P_a f_0||^2 once per axis (every level's Energy0), then the levels' differences.
+  std::array<double, 3> energy0{ { 0, 0, 0 } };
+  RunParallel(pf, 3, [&](std::size_t b, std::size_t e) {
+    for (std::size_t a = b; a < e; ++a)
+    {
+      const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+      const double sa = std::ldexp(geometry.Spacing[a], this->Log2Step[0][a]);
+      energy0[a] = geometry.Spacing[U] * geometry.Spacing[V] * sa * sa * Energy(planes[0][a], splatDegree);
+    }
+  });
+  for (int j = 0; j < L; ++j)
+    this->Axis[j].Energy0 = energy0;
   RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
     {
@@ -406,15 +458,11 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
         r = Refine(r, 0, splatDegree);
       for (int k = 0; k < this->Log2Step[j][V]; ++k)
         r = Refine(r, 1, splatDegree);
+      if (j == 0)
+        continue;
       Plane p0 = planes[0][a];
       for (double& x : p0.Values)
         x *= std::ldexp(sa, this->Log2Step[0][a]);
-      this->Axis[j].Energy0[a] = area * Energy(p0, splatDegree);
-      if (j == 0)
-      {
-        this->Axis[j].EnergyDiff[a] = 0.0;
-        continue;
-      }
       const Plane d = Difference(p0, r);
       this->Axis[j].EnergyDiff[a] = area * Energy(d, splatDegree);
       if (j == 1)
@@ -456,7 +504,6 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       this->Radial[j][k] = last;
     }
   }
-  // The 3D spectra (low band, small volumes' full band) and the axis views' spectral losses.
   this->BuildBands(levels, zOffsets, distributed ? &sum : nullptr, pf);
 }
 

@@ -26,11 +26,21 @@ namespace wsplat
 namespace budget
 {
 
-/// In-place radix-2 FFT (size a power of two).
-void FFT(std::vector<std::complex<double>>& x);
+/// In-place radix-2 FFTs of `lines` complex lines of length n (a power of two) held interleaved:
+/// element k of line l at re/im[k lines + l], so that every butterfly runs over the lines at once.
+void FFTLines(double* re, double* im, std::size_t n, std::size_t lines);
 /// In-place 3D FFT of an n[0] x n[1] x n[2] array (powers of two), x fastest; the lines of each
-/// axis through `pf` (the same result for any thread count).
+/// axis in batches through `pf` (the same result for any thread count), all-zero batches skipped.
 void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3], const ParallelFor& pf = ParallelFor());
+/**
+ * |DFT|^2 of a real n[0] x n[1] x n[2] array (powers of two, x fastest), the full periodic table
+ * in float (the model's tables), as FFT3D's norm would give it: the x lines transformed two at a time as one complex line (the
+ * real and imaginary parts split by Hermitian symmetry), the y and z passes on the n[0]/2 + 1
+ * frequencies that symmetry does not give, and every line that is zero (the padding) skipped.
+ * Distributed (sum set): the half spectra are summed over the processes before the power is taken.
+ */
+std::vector<float> PowerOfReal(const std::vector<double>& x, const std::size_t n[3], const ParallelFor& pf = ParallelFor(),
+  const std::function<void(std::vector<double>&)>* sum = nullptr);
 /// x wrapped to [-pi, pi).
 inline double Wrap(double x)
 {
@@ -75,7 +85,7 @@ inline double FaceTaper(long long x, long long n, int zone)
 /// Distributed (sum set): the whole level has `size`, this process's slices start at `zOffset`.
 void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
   const std::array<int, 3>& zone, const std::function<void(std::vector<double>&)>* sum,
-  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P);
+  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P, const ParallelFor& pf = ParallelFor());
 /// Periodic bilinear interpolation of a P[0] x P[1] table at frequency (x, y) (period 2 pi).
 double Periodic2D(const std::vector<float>& t, const std::array<int, 2>& P, double x, double y);
 /// Periodic trilinear interpolation of a P[0] x P[1] x P[2] table at frequency nu (period 2 pi).

@@ -15,22 +15,11 @@ namespace wsplat
 {
 namespace budget
 {
-void FFT(std::vector<std::complex<double>>& x)
+namespace
 {
-  const std::size_t n = x.size();
-  if (n < 2)
-    return;
-  for (std::size_t i = 1, j = 0; i < n; ++i)
-  {
-    std::size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1)
-      j ^= bit;
-    j ^= bit;
-    if (i < j)
-      std::swap(x[i], x[j]);
-  }
-  // Twiddles exp(-2 pi i k / n), k < n / 2, once per length and thread; the butterflies in real
-  // arithmetic (std::complex's product checks for infinities on every call).
+/// Twiddles exp(-2 pi i k / n), k < n / 2, once per length and thread.
+const std::vector<double>& Twiddles(std::size_t n, bool sine)
+{
   thread_local std::vector<double> cosines, sines;
   thread_local std::size_t tableSize = 0;
   if (tableSize != n)
@@ -44,50 +33,183 @@ void FFT(std::vector<std::complex<double>>& x)
     }
     tableSize = n;
   }
-  double* d = reinterpret_cast<double*>(x.data()); // std::complex<double> is an array of two doubles
+  return sine ? sines : cosines;
+}
+
+/// g summed element-wise over the processes (`sum` adds real vectors across them).
+void SumOverProcesses(std::vector<std::complex<double>>& g, const std::function<void(std::vector<double>&)>& sum)
+{
+  std::vector<double> flat(2 * g.size());
+  for (std::size_t k = 0; k < g.size(); ++k)
+  {
+    flat[2 * k] = g[k].real();
+    flat[2 * k + 1] = g[k].imag();
+  }
+  sum(flat);
+  for (std::size_t k = 0; k < g.size(); ++k)
+    g[k] = std::complex<double>(flat[2 * k], flat[2 * k + 1]);
+}
+
+/// Lines transformed together: element k of line j at k Batch + j, so that each butterfly runs
+/// over the batch in contiguous (vectorisable) memory.
+constexpr std::size_t Batch = 8;
+
+/**
+ * The lines along axis a of an array with strides `stride` and extent n[a], through the batched
+ * FFT: for every pair (ib, ic) of the other two axes (b the faster, of extent nb, c of extent nc),
+ * Batch consecutive ib at a time; batches whose lines are all zero are left as they are.
+ */
+void TransformAxis(std::vector<std::complex<double>>& g, std::size_t na, std::size_t strideA, std::size_t nb,
+  std::size_t strideB, std::size_t nc, std::size_t strideC, const ParallelFor& pf)
+{
+  if (na < 2)
+    return;
+  RunParallel(pf, nc, [&](std::size_t c0, std::size_t c1) {
+    std::vector<double> re(na * Batch), im(na * Batch);
+    for (std::size_t ic = c0; ic < c1; ++ic)
+      for (std::size_t ib0 = 0; ib0 < nb; ib0 += Batch)
+      {
+        const std::size_t m = std::min(Batch, nb - ib0), base = ib0 * strideB + ic * strideC;
+        bool zero = true;
+        for (std::size_t k = 0; k < na; ++k)
+          for (std::size_t j = 0; j < Batch; ++j)
+          {
+            const std::complex<double> v = j < m ? g[base + j * strideB + k * strideA] : 0.0;
+            re[k * Batch + j] = v.real();
+            im[k * Batch + j] = v.imag();
+            zero = zero && v == 0.0;
+          }
+        if (zero)
+          continue;
+        FFTLines(re.data(), im.data(), na, Batch);
+        for (std::size_t k = 0; k < na; ++k)
+          for (std::size_t j = 0; j < m; ++j)
+            g[base + j * strideB + k * strideA] = std::complex<double>(re[k * Batch + j], im[k * Batch + j]);
+      }
+  });
+}
+} // namespace
+
+void FFTLines(double* re, double* im, std::size_t n, std::size_t lines)
+{
+  if (n < 2)
+    return;
+  const std::size_t B = lines;
+  for (std::size_t i = 1, j = 0; i < n; ++i)
+  {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1)
+      j ^= bit;
+    j ^= bit;
+    if (i < j)
+      for (std::size_t l = 0; l < B; ++l)
+      {
+        std::swap(re[i * B + l], re[j * B + l]);
+        std::swap(im[i * B + l], im[j * B + l]);
+      }
+  }
+  const std::vector<double>& cosines = Twiddles(n, false);
+  const std::vector<double>& sines = Twiddles(n, true);
   for (std::size_t len = 2; len <= n; len <<= 1)
   {
     const std::size_t half = len / 2, step = n / len;
     for (std::size_t i = 0; i < n; i += len)
-    {
       for (std::size_t k = 0; k < half; ++k)
       {
         const double wr = cosines[k * step], wi = sines[k * step];
-        double* a = d + 2 * (i + k);
-        double* b = d + 2 * (i + k + half);
-        const double br = b[0] * wr - b[1] * wi, bi = b[0] * wi + b[1] * wr;
-        b[0] = a[0] - br;
-        b[1] = a[1] - bi;
-        a[0] += br;
-        a[1] += bi;
+        double* ar = re + (i + k) * B;
+        double* ai = im + (i + k) * B;
+        double* br = re + (i + k + half) * B;
+        double* bi = im + (i + k + half) * B;
+        for (std::size_t l = 0; l < B; ++l)
+        {
+          const double tr = br[l] * wr - bi[l] * wi, ti = br[l] * wi + bi[l] * wr;
+          br[l] = ar[l] - tr;
+          bi[l] = ai[l] - ti;
+          ar[l] += tr;
+          ai[l] += ti;
+        }
       }
-    }
   }
 }
 
-/// In-place 3D FFT of an nx x ny x nz array (powers of two).
 void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3], const ParallelFor& pf)
 {
   const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
   for (int a = 0; a < 3; ++a)
   {
-    if (n[a] < 2)
-      continue;
     const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
-    RunParallel(pf, n[c], [&](std::size_t c0, std::size_t c1) {
-      std::vector<std::complex<double>> line(n[a]);
-      for (std::size_t ic = c0; ic < c1; ++ic)
-        for (std::size_t ib = 0; ib < n[b]; ++ib)
-        {
-          const std::size_t base = ib * stride[b] + ic * stride[c];
-          for (std::size_t k = 0; k < n[a]; ++k)
-            line[k] = g[base + k * stride[a]];
-          FFT(line);
-          for (std::size_t k = 0; k < n[a]; ++k)
-            g[base + k * stride[a]] = line[k];
-        }
-    });
+    TransformAxis(g, n[a], stride[a], n[b], stride[b], n[c], stride[c], pf);
   }
+}
+
+std::vector<float> PowerOfReal(const std::vector<double>& x, const std::size_t n[3], const ParallelFor& pf,
+  const std::function<void(std::vector<double>&)>* sum)
+{
+  const std::size_t nx = n[0], ny = n[1], nz = n[2], hx = nx / 2 + 1, lines = ny * nz;
+  // The half spectrum along x (frequencies 0..nx/2) of every line: the real lines 2 q and 2 q + 1
+  // as the real and imaginary parts of complex line q, Batch complex lines per transform.
+  std::vector<std::complex<double>> h(hx * lines, 0.0);
+  const std::size_t pairs = (lines + 1) / 2, batches = (pairs + Batch - 1) / Batch;
+  RunParallel(pf, batches, [&](std::size_t b0, std::size_t b1) {
+    std::vector<double> re(nx * Batch), im(nx * Batch);
+    for (std::size_t batch = b0; batch < b1; ++batch)
+    {
+      const std::size_t q0 = batch * Batch, m = std::min(Batch, pairs - q0);
+      bool zero = true;
+      for (std::size_t j = 0; j < Batch; ++j)
+      {
+        const std::size_t l0 = 2 * (q0 + j), l1 = l0 + 1;
+        const double* r0 = j < m ? x.data() + nx * l0 : nullptr;
+        const double* r1 = j < m && l1 < lines ? x.data() + nx * l1 : nullptr;
+        for (std::size_t k = 0; k < nx; ++k)
+        {
+          re[k * Batch + j] = r0 ? r0[k] : 0.0;
+          im[k * Batch + j] = r1 ? r1[k] : 0.0;
+          zero = zero && re[k * Batch + j] == 0 && im[k * Batch + j] == 0;
+        }
+      }
+      if (zero)
+        continue;
+      FFTLines(re.data(), im.data(), nx, Batch);
+      // Z = A + i B with A, B the transforms of the real lines: A = (Z_k + conj Z_-k) / 2,
+      // B = (Z_k - conj Z_-k) / 2i.
+      for (std::size_t j = 0; j < m; ++j)
+      {
+        const std::size_t l0 = 2 * (q0 + j), l1 = l0 + 1;
+        for (std::size_t k = 0; k < hx && k < nx; ++k)
+        {
+          const std::size_t mk = (nx - k) % nx;
+          const std::complex<double> zk(re[k * Batch + j], im[k * Batch + j]);
+          const std::complex<double> zm(re[mk * Batch + j], -im[mk * Batch + j]);
+          h[k + hx * l0] = 0.5 * (zk + zm);
+          if (l1 < lines)
+            h[k + hx * l1] = std::complex<double>(0.0, -0.5) * (zk - zm);
+        }
+      }
+    }
+  });
+  // The y and z passes on the half spectrum.
+  TransformAxis(h, ny, hx, hx, 1, nz, hx * ny, pf);
+  TransformAxis(h, nz, hx * ny, hx, 1, ny, hx, pf);
+  if (sum)
+  {
+    // The transform is linear: the whole level's is the sum of the processes' zero-filled ones.
+    SumOverProcesses(h, *sum);
+  }
+  // The other half by symmetry: X(k) = conj X(-k).
+  std::vector<float> power(nx * ny * nz);
+  RunParallel(pf, nz, [&](std::size_t z0, std::size_t z1) {
+    for (std::size_t z = z0; z < z1; ++z)
+      for (std::size_t y = 0; y < ny; ++y)
+      {
+        const std::size_t my = (ny - y) % ny, mz = (nz - z) % nz;
+        for (std::size_t k = 0; k < nx; ++k)
+          power[k + nx * (y + ny * z)] = static_cast<float>(
+            k < hx ? std::norm(h[k + hx * (y + ny * z)]) : std::norm(h[(nx - k) + hx * (my + ny * mz)]));
+      }
+  });
+  return power;
 }
 
 std::vector<std::pair<double, double>> Nodes(double W, double near, double fine, double coarse)
@@ -127,22 +249,6 @@ std::vector<std::pair<double, double>> NodesAround(double lo, double hi, double 
   return v;
 }
 
-namespace
-{
-/// g summed element-wise over the processes (`sum` adds real vectors across them).
-void SumOverProcesses(std::vector<std::complex<double>>& g, const std::function<void(std::vector<double>&)>& sum)
-{
-  std::vector<double> flat(2 * g.size());
-  for (std::size_t k = 0; k < g.size(); ++k)
-  {
-    flat[2 * k] = g[k].real();
-    flat[2 * k + 1] = g[k].imag();
-  }
-  sum(flat);
-  for (std::size_t k = 0; k < g.size(); ++k)
-    g[k] = std::complex<double>(flat[2 * k], flat[2 * k + 1]);
-}
-} // namespace
 
 void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<int, 3>& P,
   const std::array<std::size_t, 3>* size, long long zOffset, const std::function<void(std::vector<double>&)>* sum,
@@ -159,7 +265,7 @@ void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<i
     P[a] = n;
   }
   const std::size_t nx = P[0], ny = P[1], nz = P[2];
-  std::vector<std::complex<double>> g(nx * ny * nz, 0.0);
+  std::vector<double> g(nx * ny * nz, 0.0);
   std::size_t i = 0;
   for (std::size_t z = 0; z < v.Size[2]; ++z)
     for (std::size_t y = 0; y < v.Size[1]; ++y)
@@ -170,15 +276,7 @@ void PowerSpectrum3D(const LevelView& v, std::vector<float>& power, std::array<i
         g[x + nx * (y + ny * zz)] = v.At(i) * syz * (v.Fraction[0] ? v.Fraction[0][x] : 1.0);
     }
   const std::size_t n[3] = { nx, ny, nz };
-  FFT3D(g, n, pf);
-  if (sum)
-  {
-    // The transform is linear: the whole level's is the sum of the processes' zero-filled ones.
-    SumOverProcesses(g, *sum);
-  }
-  power.resize(g.size());
-  for (std::size_t k = 0; k < g.size(); ++k)
-    power[k] = static_cast<float>(std::norm(g[k]));
+  power = PowerOfReal(g, n, pf, sum);
 }
 
 double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const glm::dvec3& nu)
@@ -205,7 +303,7 @@ double Periodic(const std::vector<float>& t, const std::array<int, 3>& P, const 
 
 void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
   const std::array<int, 3>& zone, const std::function<void(std::vector<double>&)>* sum,
-  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P)
+  std::array<std::vector<float>, 6>& power, std::array<std::array<int, 2>, 3>& P, const ParallelFor& pf)
 {
   std::array<std::size_t, 6> base{};
   std::size_t total = 0;
@@ -224,19 +322,34 @@ void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size
     total += 2 * static_cast<std::size_t>(P[a][0]) * P[a][1];
   }
   // The weighted means of the zone next to each face, placed at the whole level's indices.
-  std::vector<std::complex<double>> g(total, 0.0);
+  std::vector<double> g(total, 0.0);
   std::array<double, 3> norm{ { 0, 0, 0 } };
   for (int a = 0; a < 3; ++a)
     for (int x = 0; x < zone[a]; ++x)
       norm[a] += 1.0 - FaceTaper(x, static_cast<long long>(size[a]), zone[a]);
-  std::size_t i = 0;
+  // Only the shell of zone slices next to the faces contributes: whole slices and rows there,
+  // elsewhere the first and last zone[0] coefficients of each row.
+  auto inZone = [&](int a, long long k) {
+    const long long n = static_cast<long long>(size[a]);
+    return std::min(k, n - 1 - k) < zone[a] && norm[a] > 0;
+  };
+  const std::size_t nx = v.Size[0];
+  const std::size_t edge = std::min<std::size_t>(nx, static_cast<std::size_t>(std::max(0, zone[0])));
   for (std::size_t z = 0; z < v.Size[2]; ++z)
     for (std::size_t y = 0; y < v.Size[1]; ++y)
     {
       const double syz = (v.Fraction[1] ? v.Fraction[1][y] : 1.0) * (v.Fraction[2] ? v.Fraction[2][z] : 1.0);
       const long long gz = static_cast<long long>(z) + zOffset;
-      for (std::size_t x = 0; x < v.Size[0]; ++x, ++i)
+      const bool wholeRow = inZone(1, static_cast<long long>(y)) || inZone(2, gz) || 2 * edge >= nx;
+      for (std::size_t x = 0; x < nx; ++x)
       {
+        if (!wholeRow && x == edge)
+        {
+          x = nx - edge; // the row's interior lies in no zone
+          if (x >= nx)
+            break;
+        }
+        const std::size_t i = x + nx * (y + v.Size[1] * z);
         const long long k[3] = { static_cast<long long>(x), static_cast<long long>(y), gz };
         double c = -1;
         for (int a = 0; a < 3; ++a)
@@ -255,25 +368,15 @@ void FaceSheetSpectra(const LevelView& v, const std::array<std::size_t, 3>& size
         }
       }
     }
+  // Linear in the coefficients: distributed, the whole level's transforms are the sums of the
+  // processes' (PowerOfReal sums them before the power).
   for (int f = 0; f < 6; ++f)
   {
     const int a = f / 2;
-    std::vector<std::complex<double>> t(g.begin() + base[f], g.begin() + base[f] + static_cast<std::size_t>(P[a][0]) * P[a][1]);
+    const std::size_t m = static_cast<std::size_t>(P[a][0]) * P[a][1];
+    const std::vector<double> t(g.begin() + base[f], g.begin() + base[f] + m);
     const std::size_t n[3] = { static_cast<std::size_t>(P[a][0]), static_cast<std::size_t>(P[a][1]), 1 };
-    FFT3D(t, n);
-    std::copy(t.begin(), t.end(), g.begin() + base[f]);
-  }
-  if (sum)
-  {
-    // Linear in the coefficients: the whole level's transforms are the sums of the processes'.
-    SumOverProcesses(g, *sum);
-  }
-  for (int f = 0; f < 6; ++f)
-  {
-    const int a = f / 2;
-    power[f].resize(static_cast<std::size_t>(P[a][0]) * P[a][1]);
-    for (std::size_t k = 0; k < power[f].size(); ++k)
-      power[f][k] = static_cast<float>(std::norm(g[base[f] + k]));
+    power[f] = PowerOfReal(t, n, pf, sum);
   }
 }
 
@@ -351,29 +454,15 @@ void ErrorModel::BuildFaceSheets(const std::vector<LevelView>& levels, const std
     for (int a = 0; a < 3; ++a)
       this->Faces[j].Zone[a] = std::min<int>(FaceZone, static_cast<int>(this->Sizes[j][a] / 4));
   }
-  if (sum)
-  {
-    for (int j = 0; j < L; ++j)
-    {
-      FaceSheetSpectra(levels[j], this->Sizes[j], zOffsets[j], this->Faces[j].Zone, sum, this->Faces[j].Power,
-        this->Faces[j].P);
-    }
-  }
-  else
-  {
-    RunParallel(pf, static_cast<std::size_t>(L), [&](std::size_t b, std::size_t e) {
-      for (std::size_t j = b; j < e; ++j)
-        FaceSheetSpectra(levels[j], this->Sizes[j], 0, this->Faces[j].Zone, nullptr, this->Faces[j].Power,
-          this->Faces[j].P);
-    });
-  }
+  for (int j = 0; j < L; ++j)
+    FaceSheetSpectra(levels[j], this->Sizes[j], zOffsets[j], this->Faces[j].Zone, sum, this->Faces[j].Power,
+      this->Faces[j].P, pf);
 }
 
 void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
   const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf)
 {
   const int L = static_cast<int>(levels.size());
-  // The low band of the level-0 spectrum in 3D, from the 3D FFT of level 2 (or the coarsest).
   {
     const int s = std::min(2, L - 1);
     // Distributed: slices are placed at their index in the whole level (z window of the plane
@@ -390,7 +479,6 @@ void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vec
         sum, pf);
     }
   }
-  // The spectral loss of the axis views, the denominator of every view's truncation ratio.
   const glm::dmat3 A0 = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
   this->AxisLoss.assign(L, { { 0, 0, 0 } });
   RunParallel(pf, static_cast<std::size_t>(3 * L), [&](std::size_t b, std::size_t e) {
