@@ -129,7 +129,7 @@ RenderOutcome RenderDensePose(const RenderRequest& q, DenseScene& scene)
     }
     else if (level < model.Levels())
     {
-      out.ModelError = model.Predict(level, out.Screen, opt.GridDegree, opt.Step);
+      out.ModelError = model.Predict(level, out.Screen, opt.GridDegree, opt.Step, opt.Parallel);
     }
     modelSeconds = Since(tModel);
   }

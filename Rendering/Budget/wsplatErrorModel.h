@@ -90,7 +90,7 @@ public:
   /// lie along the central ray (a CT's table and skin seen edge-on) project coherently there and
   /// not along the rays beside it: on a chest CT (AP, 600 mm) level 1 loses 5x less energy than
   /// the parallel view along the same axis, and a parallel view tilted by 8 degrees shows it too.
-  double Truncation(int level, const Screen& screen) const;
+  double Truncation(int level, const Screen& screen, const ParallelFor& pf = ParallelFor()) const;
   /**
    * The view frames whose average stands for a cone beam's: the four rays through the centre of
    * level 0's X-ray energy offset by +-1 of its spread along both screen axes, weight 1/4 each (the
@@ -137,13 +137,14 @@ public:
   /// GridErrors of a screen: for a cone beam the RMS over RayFrames, each with eq. (11)'s phase
   /// average (the slices are magnified apart); for parallel rays GridErrors of its frame.
   std::vector<double> PerspectiveGridErrors(int level, const Screen& screen, int gridDegree, const std::vector<double>& steps,
-    bool sliceGrid) const;
+    bool sliceGrid, const ParallelFor& pf = ParallelFor()) const;
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, bool phaseAverage = false) const;
   /// e(j, h) for a screen: Predict on the slice grid for parallel screens; for a perspective one
   /// (wsplatPerspective.h) the table grid's error at h / m_min and PerspectiveError added.
-  double Predict(int level, const Screen& screen, int gridDegree, double step) const;
+  /// `pf` runs a cone beam's ray frames (RayFrames) in parallel; the result does not depend on it.
+  double Predict(int level, const Screen& screen, int gridDegree, double step, const ParallelFor& pf = ParallelFor()) const;
   /**
    * What the local affine splats of a perspective screen leave out, relative L2 on the image: to
    * fourth order in frequency, (w^T dC w)^2 / 8 + dk4(w) / 24 per splat (dC: the change of

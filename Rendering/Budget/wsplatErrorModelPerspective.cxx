@@ -40,7 +40,7 @@ bool PlaneMeanSquare(const PlaneNodes& plane, const std::vector<double>& R, int 
 }
 } // namespace
 
-double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) const
+double ErrorModel::Predict(int j, const Screen& screen, int ng, double step, const ParallelFor& pf) const
 {
   if (!screen.Perspective)
   {
@@ -49,8 +49,9 @@ double ErrorModel::Predict(int j, const Screen& screen, int ng, double step) con
   // The grid against the least magnified splats where the X-ray's energy lies (h / m): the slice
   // grid's, or the table's; the neglected terms and the floor of the path the renderer takes.
   const PerspectiveTerms p = this->Perspective(j, screen);
-  const double t = this->Truncation(j, screen);
-  const double g = this->PerspectiveGridErrors(j, screen, ng, { step / this->EnergyMagnification(screen) }, p.Slices)[0];
+  const double t = this->Truncation(j, screen, pf);
+  const double g =
+    this->PerspectiveGridErrors(j, screen, ng, { step / this->EnergyMagnification(screen) }, p.Slices, pf)[0];
   const double r = this->PerspectiveResampleErrors(j, screen, ng, { step })[0];
   return std::sqrt(
     t * t + g * g + r * r + p.Neglected * p.Neglected + p.Floor * p.Floor + RoundingFloor * RoundingFloor);
@@ -103,31 +104,37 @@ std::vector<std::pair<double, ScreenFrame>> ErrorModel::RayFrames(const Screen& 
   return out;
 }
 
-double ErrorModel::Truncation(int j, const Screen& screen) const
+double ErrorModel::Truncation(int j, const Screen& screen, const ParallelFor& pf) const
 {
   if (!screen.Perspective)
     return this->Truncation(j, screen.Frame);
+  const auto frames = this->RayFrames(screen);
+  std::vector<double> t(frames.size());
+  RunParallel(pf, frames.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k)
+      t[k] = this->Truncation(j, frames[k].second);
+  });
   double sum = 0;
-  for (const auto& w : this->RayFrames(screen))
-  {
-    const double t = this->Truncation(j, w.second);
-    sum += w.first * t * t;
-  }
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    sum += frames[k].first * t[k] * t[k];
   return std::sqrt(sum);
 }
 
 std::vector<double> ErrorModel::PerspectiveGridErrors(int j, const Screen& screen, int ng, const std::vector<double>& steps,
-  bool sliceGrid) const
+  bool sliceGrid, const ParallelFor& pf) const
 {
   if (!screen.Perspective)
     return this->GridErrors(j, screen.Frame, ng, steps, sliceGrid, false);
+  const auto frames = this->RayFrames(screen);
+  std::vector<std::vector<double>> g(frames.size());
+  RunParallel(pf, frames.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k)
+      g[k] = this->GridErrors(j, frames[k].second, ng, steps, sliceGrid, true);
+  });
   std::vector<double> sum(steps.size(), 0.0);
-  for (const auto& w : this->RayFrames(screen))
-  {
-    const std::vector<double> g = this->GridErrors(j, w.second, ng, steps, sliceGrid, true);
+  for (std::size_t f = 0; f < frames.size(); ++f)
     for (std::size_t k = 0; k < steps.size(); ++k)
-      sum[k] += w.first * g[k] * g[k];
-  }
+      sum[k] += frames[f].first * g[f][k] * g[f][k];
   for (double& v : sum)
     v = std::sqrt(v);
   return sum;
