@@ -248,9 +248,13 @@ private:
   } LowBand, FullBand;
   // FaceSpectrum's tables per level: |J^|^2 of the faces low and high along axis a (Power[2 a + side])
   // on periodic P[a][0] x P[a][1] tables of the face's axes (b, c) = (U, V) of axis a; Zone slices.
+  // Both[a]: the two faces' tables of axis a added (FaceSpectrum interpolates their sum); Profile[a]:
+  // the autocorrelation r_d of the zone's weights 1 - W, so that Z(nu) = r_0 + 2 sum_d r_d cos(d nu).
   struct FaceSheets
   {
     std::array<std::vector<float>, 6> Power;
+    std::array<std::vector<float>, 3> Both;
+    std::array<std::vector<double>, 3> Profile;
     std::array<std::array<int, 2>, 3> P{ { { { 0, 0 } }, { { 0, 0 } }, { { 0, 0 } } } };
     std::array<int, 3> Zone{ { 0, 0, 0 } };
   };

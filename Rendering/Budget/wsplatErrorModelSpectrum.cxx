@@ -455,8 +455,21 @@ void ErrorModel::BuildFaceSheets(const std::vector<LevelView>& levels, const std
       this->Faces[j].Zone[a] = std::min<int>(FaceZone, static_cast<int>(this->Sizes[j][a] / 4));
   }
   for (int j = 0; j < L; ++j)
-    FaceSheetSpectra(levels[j], this->Sizes[j], zOffsets[j], this->Faces[j].Zone, sum, this->Faces[j].Power,
-      this->Faces[j].P, pf);
+  {
+    FaceSheets& F = this->Faces[j];
+    FaceSheetSpectra(levels[j], this->Sizes[j], zOffsets[j], F.Zone, sum, F.Power, F.P, pf);
+    for (int a = 0; a < 3; ++a)
+    {
+      F.Both[a] = F.Power[2 * a];
+      for (std::size_t k = 0; k < F.Both[a].size() && k < F.Power[2 * a + 1].size(); ++k)
+        F.Both[a][k] += F.Power[2 * a + 1][k];
+      const long long n = static_cast<long long>(this->Sizes[j][a]);
+      F.Profile[a].assign(static_cast<std::size_t>(std::max(0, F.Zone[a])), 0.0);
+      for (int d = 0; d < F.Zone[a]; ++d)
+        for (int x = 0; x + d < F.Zone[a]; ++x)
+          F.Profile[a][d] += (1.0 - FaceTaper(x, n, F.Zone[a])) * (1.0 - FaceTaper(x + d, n, F.Zone[a]));
+    }
+  }
 }
 
 void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,
@@ -544,16 +557,20 @@ double ErrorModel::FaceSpectrum(int j, const glm::dvec3& nu) const
   {
     if (F.Power[2 * a].empty() || F.Zone[a] <= 0)
       continue;
-    // Z(nu_a) = |sum_x (1 - W(x)) e^{-i nu_a x}|^2 over the zone (the other face alike); the
-    // powers of e^{-i nu_a} by products (one sincos a call, not one per slice of the zone).
-    std::complex<double> z(0.0), e(1.0);
-    const std::complex<double> step = std::polar(1.0, -nu[a]);
-    const long long n = static_cast<long long>(this->Sizes.at(j)[a]);
-    for (int x = 0; x < F.Zone[a]; ++x, e *= step)
-      z += (1.0 - FaceTaper(x, n, F.Zone[a])) * e;
-    const double Z = std::norm(z);
+    // Z(nu_a) = |sum_x (1 - W(x)) e^{-i nu_a x}|^2 over the zone (the other face alike), as the
+    // cosine series of the weights' autocorrelation (cos(d nu) by the Chebyshev recurrence).
+    const std::vector<double>& r = F.Profile[a];
+    const double c1 = std::cos(nu[a]);
+    double Z = r[0], cPrev = 1.0, cCur = c1;
+    for (std::size_t d = 1; d < r.size(); ++d)
+    {
+      Z += 2 * r[d] * cCur;
+      const double cNext = 2 * c1 * cCur - cPrev;
+      cPrev = cCur;
+      cCur = cNext;
+    }
     const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
-    s += Z * (Periodic2D(F.Power[2 * a], F.P[a], nu[b], nu[c]) + Periodic2D(F.Power[2 * a + 1], F.P[a], nu[b], nu[c]));
+    s += Z * Periodic2D(F.Both[a], F.P[a], nu[b], nu[c]);
   }
   return s;
 }
