@@ -53,9 +53,10 @@ DenseScene LoadDenseScene(const RenderRequest& q, int levels)
 
 int DensePyramidLevels(const RenderRequest& q)
 {
-  // The error model takes the low band of the spectrum from level 2 (wsplatErrorModel.h): with
-  // --model-error at least three levels (the coarser two cost 1/7 of level 0's work).
-  return q.AutoLevel ? -1 : std::max(q.Level + 1, q.ModelError ? 3 : 1);
+  // Method 2's predicted error is the error model's, which takes the low band of the spectrum from
+  // level 2 (wsplatErrorModel.h): at least three levels (the coarser two cost 1/7 of level 0's work).
+  const bool lsq = q.Options.Method == wsplat::SplatMethod::LeastSquares;
+  return q.AutoLevel ? -1 : std::max(q.Level + 1, lsq ? 3 : 1);
 }
 
 RenderOutcome RenderDense(const RenderRequest& q)
@@ -89,12 +90,13 @@ RenderOutcome RenderDensePose(const RenderRequest& q, DenseScene& scene)
     level = CoarsestWithin(out.Levels, q.Budget, [&](int j) { return p.Filter->GetTruncationError(j); }, met);
     out.BudgetMet = met ? 1 : 0;
   }
-  else if (q.AutoLevel || q.ModelError)
+  else if (lsq)
   {
-    // The error model of the pyramid (wsplatErrorModel.h), the one predicted error of Method 2: with
-    // --level auto the cheapest level and grid step h whose modelled error meets the budget (the
-    // one decision, from level 0; --step fixes h), else the model's value for the given level and h.
-    // Built once per scene and number of levels modelled (many poses share it).
+    // The error model of the pyramid (wsplatErrorModel.h), the one predicted error of Method 2 at
+    // every level (--model-error is the default): with --level auto the cheapest level and grid step
+    // h whose modelled error meets the budget (the one decision, from level 0; --step fixes h), else
+    // the model's value for the given level and h. Built once per scene and number of levels
+    // modelled (many poses share it).
     const auto tModel = Clock::now();
     const int modelled = q.AutoLevel ? std::min(out.Levels, 4) : std::min(out.Levels, std::max(level + 1, 3));
     std::vector<wsplat::LevelView> all(static_cast<std::size_t>(modelled));

@@ -119,7 +119,9 @@ CommandLine RenderCommandLine()
     .Value("--skip-below", "R",
       "skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the\n"
       "bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error")
-    .Flag("--model-error", "add the error model's prediction for this level and h (model_error)")
+    .Flag("--model-error", "the error model's prediction for this level and h as predicted_error and\n"
+      "model_error (the default of --method lsq on a dense volume in one process; kept\n"
+      "for scripts)")
     .Value("--skip-fraction", "F",
       "skip, by default, the smallest coefficients whose splats together cannot\n"
       "change the image by more than F x the error budget in relative L2 (default\n"

@@ -88,7 +88,7 @@ for k in ["skip_fraction", "skip_threshold", "skip_budget", "skip_l2_bound"]:
     assert k in a and k in b, k
 assert a["skip_fraction"] == 0.1 and b["skip_fraction"] == 0, (a, b)
 assert a["skip_threshold"] > 0 and a["skip_budget"] == a["predicted_error"], a
-assert a["predicted_error_source"] == "estimate", a
+assert a["predicted_error_source"] == "model" and a["model_error"] == a["predicted_error"], a  # the default (issue 38)
 assert a["splats"] < 0.05 * 96 ** 3 and b["splats"] > 0.3 * 96 ** 3, (a["splats"], b["splats"])
 assert 0 < a["skip_l2_bound"] <= 0.1 * a["skip_budget"] * (1 + 1e-9), a
 assert a["reference_error"] < 1e-3 and abs(a["reference_error"] - b["reference_error"]) <= a["skip_l2_bound"] + 1e-7, (a, b)
@@ -102,6 +102,26 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["predicted_error_source"] == "model" and d["model_error"] == d["predicted_error"], d
 assert d["skip_budget"] == d["predicted_error"] and d["skip_l2_bound"] <= 0.1 * d["skip_budget"] * (1 + 1e-9), d
+PYEOF
+# The default predicted_error is the error model's at every level (issue 38), checked against the
+# closed-form X-ray of the blobs: within 3x at levels 0-3, parallel and cone beam (measured
+# 0.66-1.33x; the per-level estimate it replaced was 5-85x above).
+for cam in parallel cone; do
+  for l in 0 1 2 3; do
+    extra=""
+    [ "$cam" = cone ] && extra="--camera-distance 250"
+    "$W" render phantom:blobs:96 --size 128 --direction 0.48,-0.36,0.8 $extra --level $l --reference --json --output "$T/pe_${cam}_$l.vti" >"$T/pe_${cam}_$l.json" 2>&1
+  done
+done
+check "render: the default predicted_error within 3x of the closed-form error, levels 0-3, parallel and cone beam" "$PY" - "$T" <<'PYEOF'
+import json, sys
+for cam in ["parallel", "cone"]:
+    for l in range(4):
+        d = json.load(open("%s/pe_%s_%d.json" % (sys.argv[1], cam, l)))
+        ratio = d["predicted_error"] / d["reference_error"]
+        print(cam, l, d["predicted_error_source"], "%.3g / %.3g = %.2f" % (d["predicted_error"], d["reference_error"], ratio))
+        assert d["predicted_error_source"] == "model" and d["level"] == l, d
+        assert 1 / 3 <= ratio <= 3, (cam, l, ratio)
 PYEOF
 check "render --skip-fraction out of range: exit 2" fails_with 2 'skip-fraction' "$W" render phantom:blobs:16 --skip-fraction 1 --output "$T/x.png"
 check "render --kernel with a bad value: exit 2" fails_with 2 'slices or table' "$W" render phantom:blobs:16 --kernel exact --output "$T/x.png"
