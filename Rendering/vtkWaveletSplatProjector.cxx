@@ -144,6 +144,28 @@ struct vtkWaveletSplatProjector::Internals
   // Line summaries of the levels of the pyramid output of time LinesTime (one pass each).
   std::map<int, wsplat::LineSummary> Lines;
   vtkMTimeType LinesTime = 0;
+  // The error model of that pyramid (LastPredictedError), and what it was built for.
+  wsplat::ErrorModel Model;
+  std::vector<double> ModelKey;
+  /// The model of pyramid `p` (output time `built`) in the lattice `geom`, with at least levels + 1
+  /// levels: rebuilt only when one of them changes.
+  const wsplat::ErrorModel& ModelFor(vtkSplineWaveletPyramid* p, vtkMTimeType built, const wsplat::VolumeGeometry& geom,
+    int degree, int level)
+  {
+    std::vector<double> key = { static_cast<double>(built), static_cast<double>(degree) };
+    for (int c = 0; c < 3; ++c)
+    {
+      key.push_back(geom.Spacing[c]);
+      for (int r = 0; r < 3; ++r)
+        key.push_back(geom.Direction[c][r]);
+    }
+    if (key != this->ModelKey || this->Model.Levels() <= level)
+    {
+      this->Model.Build(wsplat::ErrorModelLevels(p, level + 1), geom, degree, wsplat::SMPParallelFor());
+      this->ModelKey = key;
+    }
+    return this->Model;
+  }
 };
 
 vtkWaveletSplatProjector::vtkWaveletSplatProjector()
@@ -279,7 +301,19 @@ int vtkWaveletSplatProjector::RequestData(
     }
     view.Lines = &it->second;
   }
-  opt.SkipBudget = 0.0; // the frame's own predicted error, as `wsplat render --level J`
+  // The predicted error: the error model's e(j, h) (wsplatErrorModel.h), also the automatic skip's
+  // budget, as `wsplat render --level J` reports and uses it.
+  double modelled = -1;
+  try
+  {
+    modelled = this->Internal->ModelFor(p, built, geom, this->SplineDegree, this->Level)
+                 .Predict(this->Level, screen, opt.GridDegree, opt.Step, opt.Parallel);
+  }
+  catch (const std::exception& e)
+  {
+    vtkWarningMacro("No error model for this pyramid (" << e.what() << "); LastPredictedError is the per-level estimate.");
+  }
+  opt.SkipBudget = modelled > 0 ? modelled : 0.0; // 0: the renderer's own estimate
   opt.LevelError = p->GetTruncationError(this->Level);
   opt.DetailRatio = p->GetDetailRatio(this->Level);
   wsplat::RenderResult r;
@@ -303,7 +337,7 @@ int vtkWaveletSplatProjector::RequestData(
   std::copy(r.Image.begin(), r.Image.end(), a->GetPointer(0));
   output->GetPointData()->SetScalars(a);
   this->LastLevel = this->Level;
-  this->LastPredictedError = p->PredictError(this->Level, r.PredictedError);
+  this->LastPredictedError = modelled >= 0 ? modelled : p->PredictError(this->Level, r.PredictedError);
   this->LastFrameSeconds = r.TablesSeconds + r.SplatSeconds + r.FiltersSeconds;
   return 1;
 }

@@ -127,8 +127,10 @@ public:
   ///@}
 
   ///@{
-  /// The last update: level rendered, predicted relative L2 error, seconds of the frame (splat
-  /// and filters, the pyramid excluded) and of the pyramid (0 when it was re-used).
+  /// The last update: level rendered, predicted relative L2 error against the level-0 X-ray (the
+  /// error model's e(j, h) of wsplatErrorModel.h, built once per pyramid; as `wsplat render` reports
+  /// it), seconds of the frame (splat and filters, the pyramid and the model excluded) and of the
+  /// pyramid (0 when it was re-used).
   vtkGetMacro(LastLevel, int);
   vtkGetMacro(LastPredictedError, double);
   vtkGetMacro(LastFrameSeconds, double);

@@ -22,6 +22,7 @@
 #include "vtkPointData.h"
 
 #include "vtkSplineWaveletPyramid.h"
+#include "wsplatErrorModel.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
 
@@ -101,6 +102,23 @@ inline bool LevelFromImage(vtkImageData* img, LevelView& view, VolumeGeometry& g
     }
   }
   return true;
+}
+
+/**
+ * The levels 0 .. n - 1 of a built pyramid that its error model reads (wsplatErrorModel.h), as views
+ * over the pyramid's images (which must outlive them): the `levels` asked for, at least three where
+ * the pyramid has them (the model's low band of the spectrum comes from level 2).
+ */
+inline std::vector<LevelView> ErrorModelLevels(vtkSplineWaveletPyramid* p, int levels)
+{
+  const int n = std::min(std::max(levels, 3), p->GetNumberOfOutputLevels());
+  std::vector<LevelView> views(static_cast<std::size_t>(std::max(n, 0)));
+  for (std::size_t j = 0; j < views.size(); ++j)
+  {
+    VolumeGeometry unused;
+    LevelFromImage(p->GetLevelImage(static_cast<int>(j)), views[j], unused);
+  }
+  return views;
 }
 
 /// Apply a prop's 4x4 matrix (world <- data) to a geometry: the lattice stays affine.

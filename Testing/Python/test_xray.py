@@ -99,6 +99,17 @@ ref = np.sqrt(2 * np.pi) * s * np.exp(-((X - c[0]) ** 2 + (Y - c[1]) ** 2) / (2 
 e = np.linalg.norm(im - ref) / np.linalg.norm(ref)
 print('Gaussian blob against its closed form: relative L2 %.1e' % e)
 assert e < 1e-4, e
+# last_predicted_error is the error model's e(j, h) against the level-0 X-ray (issue 38): at levels
+# 1-3, where the dropped details outweigh level 0's own sampling error (2.6e-5 here), within 3x of
+# the error against the closed form (measured 0.99-1.01x; the per-level estimate was 5-85x above).
+blob_pyramid = waveletsplat.Pyramid(blob, (1, 1, 1))
+for level in (1, 2, 3):
+    coarse = blob_pyramid.xray((0, 0, 1), (0, 1, 0), N, P, level=level)
+    measured = np.linalg.norm(coarse - ref) / np.linalg.norm(ref)
+    ratio = blob_pyramid.last_predicted_error / measured
+    print('level %d: measured %.2e, last_predicted_error %.2e (ratio %.2f)'
+          % (level, measured, blob_pyramid.last_predicted_error, ratio))
+    assert 1 / 3 <= ratio <= 3, (level, ratio)
 
 # Bad input raises with a message.
 for bad, kind in [(np.zeros((4, 4)), ValueError), (np.full((4, 4, 4), np.nan), ValueError),

@@ -301,6 +301,8 @@ class Pyramid:
 
     @property
     def last_predicted_error(self):
+        """The last xray's predicted relative L2 error against the level-0 X-ray: the error model's
+        e(j, h) (built once per pyramid), the predicted_error of `wsplat render --level J`."""
         return self._projector.GetLastPredictedError()
 
     @property
