@@ -98,14 +98,8 @@ RenderOutcome RenderDensePose(const RenderRequest& q, DenseScene& scene)
     // the model's value for the given level and h. Built once per scene and number of levels
     // modelled (many poses share it).
     const auto tModel = Clock::now();
-    const int modelled = q.AutoLevel ? std::min(out.Levels, 4) : std::min(out.Levels, std::max(level + 1, 3));
-    std::vector<wsplat::LevelView> all(static_cast<std::size_t>(modelled));
-    for (std::size_t j = 0; j < all.size(); ++j)
-    {
-      wsplat::VolumeGeometry unused;
-      wsplat::LevelFromImage(p.Filter->GetLevelImage(static_cast<int>(j)), all[j], unused);
-    }
-    auto& cached = scene.Models[modelled];
+    const std::vector<wsplat::LevelView> all = wsplat::ErrorModelLevels(p.Filter, q.AutoLevel ? 4 : level + 1);
+    auto& cached = scene.Models[static_cast<int>(all.size())];
     if (!cached)
     {
       cached = std::make_shared<wsplat::ErrorModel>();
