@@ -372,7 +372,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   timer->StopTimer();
   I.FramePrepareSeconds = timer->GetElapsedTime();
   this->TimeToDraw = I.FramePrepareSeconds;
-  this->RecordFrame(level, opt, r, interactive, empty, all);
+  this->RecordFrame(level, opt, r, interactive, empty, all, screen, geom, levels);
   return true;
 }
 
@@ -419,7 +419,8 @@ bool vtkWaveletSplatVolumeMapper::SplatFrame(const wsplat::LevelView& view, int 
 }
 
 void vtkWaveletSplatVolumeMapper::RecordFrame(int level, const wsplat::RenderOptions& opt,
-  const wsplat::RenderResult& r, bool interactive, bool empty, const Collective& all)
+  const wsplat::RenderResult& r, bool interactive, bool empty, const Collective& all, const wsplat::Screen& screen,
+  const wsplat::VolumeGeometry& geom, int levels)
 {
   Internals& I = *this->Internal;
   vtkSplineWaveletPyramid* pyr = I.Pyramid;
@@ -437,10 +438,31 @@ void vtkWaveletSplatVolumeMapper::RecordFrame(int level, const wsplat::RenderOpt
       wsplat::ErrorFromEnergies(I.LevelEnergies(pyr, all, level), r.PredictedError, this->Method == FULL_RESOLUTION);
   }
   const int budgetMet = I.BudgetChoiceUsed ? (I.Choice.BudgetMet ? 1 : 0) : -1;
+  I.Prediction.Pending = false;
   if (I.BudgetChoiceUsed && I.Choice.Level == level)
   {
     // The error model's e(j, h) of the budget decision: the one predicted error (wsplatErrorModel.h).
     this->LastPredictedError = I.Choice.PredictedError;
+  }
+  else if (this->Method == LEAST_SQUARES)
+  {
+    // The error model's e(j, h) of this frame (wsplatErrorModel.h), as `wsplat render` reports it:
+    // when GetLastPredictedError asks; in a parallel render now, with the others (collective).
+    I.Prediction.Pending = true;
+    I.Prediction.Level = level;
+    I.Prediction.Step = opt.Step;
+    I.Prediction.GridDegree = opt.GridDegree;
+    I.Prediction.Screen = screen;
+    I.Prediction.Geometry = geom;
+    I.Prediction.Levels = std::min(levels, std::max(4, level + 1));
+    I.Prediction.Degree = this->SplineDegree;
+    if (all.Active())
+    {
+      I.EnsureModel(pyr, I.Prediction.Levels, geom, this->SplineDegree, all, empty);
+      const double e = I.PredictFrame(I.Prediction, all, empty);
+      this->LastPredictedError = e >= 0 ? e : this->LastPredictedError;
+      I.Prediction.Pending = false;
+    }
   }
   if (budgetMet == 0 && this->LastBudgetMet != 0)
   {
@@ -453,6 +475,31 @@ void vtkWaveletSplatVolumeMapper::RecordFrame(int level, const wsplat::RenderOpt
   this->LastSkipThreshold = r.SkipThreshold;
   this->LastSkipL2Bound = r.SkipL2Bound;
   this->LastFrameSeconds = this->TimeToDraw;
+}
+
+double vtkWaveletSplatVolumeMapper::GetLastPredictedError()
+{
+  Internals& I = *this->Internal;
+  if (I.Prediction.Pending)
+  {
+    // Serial only (a parallel render predicts with the frame): build the model once, then predict.
+    I.Prediction.Pending = false;
+    const Collective none{ nullptr };
+    try
+    {
+      I.EnsureModel(I.Pyramid, I.Prediction.Levels, I.Prediction.Geometry, I.Prediction.Degree, none, false);
+      const double e = I.PredictFrame(I.Prediction, none, false);
+      if (e >= 0)
+      {
+        this->LastPredictedError = e;
+      }
+    }
+    catch (const std::exception& e)
+    {
+      vtkWarningMacro("No error model for this pyramid (" << e.what() << "); the per-level estimate is reported.");
+    }
+  }
+  return this->LastPredictedError;
 }
 
 void vtkWaveletSplatVolumeMapper::SetStageTimes(double setup, double splat, double filters, double display)
@@ -495,6 +542,6 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
     os << " " << this->DeliveredWholeExtent[k];
   }
   os << "\n";
-  os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->LastPredictedError
+  os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->GetLastPredictedError()
      << " LastFrameSeconds: " << this->LastFrameSeconds << "\n";
 }

@@ -351,14 +351,21 @@ public:
 
   ///@{
   /**
-   * What the last render did: level, grid step h, grid degree, predicted relative L2
-   * error (dropped details plus the eq. (10) grid error, see vtkSplineWaveletPyramid::PredictError),
-   * whether it was interactive, and its time in seconds (also in TimeToDraw).
+   * What the last render did: level, grid step h, grid degree, predicted relative L2 error
+   * against the level-0 X-ray, whether it was interactive, and its time in seconds (also in
+   * TimeToDraw). The predicted error of Method 2 (LEAST_SQUARES) is the error model's e(j, h)
+   * (wsplatErrorModel.h: the dropped details as the view sees them and eq. (10) with the data's
+   * spectrum), as `wsplat render` reports it: with an error budget the decision's own, else
+   * computed when first asked for (the model is built once per pyramid and volume placement; a
+   * prediction costs a few to tens of milliseconds, so frames that nobody asks about pay nothing);
+   * in a parallel render every process computes it with the frame (collective). FULL_RESOLUTION:
+   * the dropped details only (vtkSplineWaveletPyramid::GetTruncationError); the sparse blocks'
+   * path: the per-level estimate of vtkSplineWaveletPyramid::PredictError.
    */
   vtkGetMacro(LastLevel, int);
   vtkGetMacro(LastStep, double);
   vtkGetMacro(LastGridDegree, int);
-  vtkGetMacro(LastPredictedError, double);
+  virtual double GetLastPredictedError();
   /// 1 when the last render's error budget was met, 0 when no configuration met it, -1 without a budget.
   vtkGetMacro(LastBudgetMet, int);
   vtkGetMacro(LastSplatError, double);
@@ -534,7 +541,8 @@ private:
     const wsplat::Screen& screen, const wsplat::RenderOptions& opt, bool empty, const wsplat::Collective& all,
     wsplat::RenderResult& r);
   void RecordFrame(int level, const wsplat::RenderOptions& opt, const wsplat::RenderResult& r, bool interactive,
-    bool empty, const wsplat::Collective& all);
+    bool empty, const wsplat::Collective& all, const wsplat::Screen& screen, const wsplat::VolumeGeometry& geom,
+    int levels);
   bool UpdateInput();
   bool UpdateDeliveredInput(vtkAlgorithm* producer, int port);
   bool HasDeliveredWholeExtent() const;

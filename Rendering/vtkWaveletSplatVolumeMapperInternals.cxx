@@ -123,9 +123,8 @@ const std::array<double, 5>& vtkWaveletSplatVolumeMapper::Internals::LevelEnergi
   return this->Energies;
 }
 
-wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(vtkSplineWaveletPyramid* pyr,
-  int levels, const wsplat::VolumeGeometry& geom, const wsplat::Screen& screen, int degree, int gridDegree, int finest,
-  double budget, const Collective& all, bool empty)
+void vtkWaveletSplatVolumeMapper::Internals::EnsureModel(vtkSplineWaveletPyramid* pyr, int levels,
+  const wsplat::VolumeGeometry& geom, int degree, const Collective& all, bool empty)
 {
   std::vector<double> modelKey = { empty ? 0.0 : static_cast<double>(pyr->GetOutputDataObject(0)->GetMTime()),
     static_cast<double>(degree), static_cast<double>(levels) };
@@ -136,32 +135,52 @@ wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(v
       modelKey.push_back(geom.Direction[c][r]);
   }
   // In a parallel render every process rebuilds, and re-uses, together (Build is collective).
-  if (!all.All(modelKey == this->ModelKey))
+  if (all.All(modelKey == this->ModelKey))
   {
-    std::vector<wsplat::LevelView> views(static_cast<std::size_t>(std::min(levels, 4)));
-    for (std::size_t j = 0; !empty && j < views.size(); ++j)
-    {
-      wsplat::VolumeGeometry unused;
-      wsplat::LevelFromImage(pyr->GetLevelImage(static_cast<int>(j)), views[j], unused);
-      if (all.Active())
-      {
-        // This process's owned slices, placed in the whole volume's lattice.
-        views[j] = wsplat::OwnedSlices(views[j], this->Slab, unused);
-        views[j].First[2] += this->Slab.ReadBegin >> views[j].Log2Step[2];
-      }
-    }
-    if (all.Active())
-    {
-      this->Model.Build(views, geom, degree, wsplat::SMPParallelFor(),
-        [&](std::vector<double>& v) { all.Sum(v); }, [&](std::vector<double>& v) { all.Min(v); });
-    }
-    else
-    {
-      this->Model.Build(views, geom, degree, wsplat::SMPParallelFor());
-    }
-    this->ModelKey = modelKey;
-    this->ChoiceKey.clear();
+    return;
   }
+  std::vector<wsplat::LevelView> views(static_cast<std::size_t>(levels));
+  if (!empty)
+  {
+    views = wsplat::ErrorModelLevels(pyr, levels);
+    views.resize(static_cast<std::size_t>(levels));
+  }
+  for (std::size_t j = 0; !empty && all.Active() && j < views.size(); ++j)
+  {
+    // This process's owned slices, placed in the whole volume's lattice.
+    wsplat::VolumeGeometry unused;
+    views[j] = wsplat::OwnedSlices(views[j], this->Slab, unused);
+    views[j].First[2] += this->Slab.ReadBegin >> views[j].Log2Step[2];
+  }
+  if (all.Active())
+  {
+    this->Model.Build(views, geom, degree, wsplat::SMPParallelFor(),
+      [&](std::vector<double>& v) { all.Sum(v); }, [&](std::vector<double>& v) { all.Min(v); });
+  }
+  else
+  {
+    this->Model.Build(views, geom, degree, wsplat::SMPParallelFor());
+  }
+  this->ModelKey = modelKey;
+  this->ChoiceKey.clear();
+}
+
+double vtkWaveletSplatVolumeMapper::Internals::PredictFrame(const PendingPrediction& f, const Collective& all, bool empty)
+{
+  if (f.Level >= this->Model.Levels())
+  {
+    return -1.0;
+  }
+  // A process without slices has no geometry of its own: the others' value (all the same).
+  const double e = empty ? -1.0 : this->Model.Predict(f.Level, f.Screen, f.GridDegree, f.Step, wsplat::SMPParallelFor());
+  return all.Active() ? all.Max(e) : e;
+}
+
+wsplat::FrameChoice vtkWaveletSplatVolumeMapper::Internals::ChooseWithinBudget(vtkSplineWaveletPyramid* pyr,
+  int levels, const wsplat::VolumeGeometry& geom, const wsplat::Screen& screen, int degree, int gridDegree, int finest,
+  double budget, const Collective& all, bool empty)
+{
+  this->EnsureModel(pyr, std::min(levels, 4), geom, degree, all, empty);
   finest = std::min(all.Max(finest), this->Model.Levels() - 1);
   const std::vector<double> choiceKey = { static_cast<double>(gridDegree), static_cast<double>(finest), budget,
     static_cast<double>(screen.Width), static_cast<double>(screen.Height) };

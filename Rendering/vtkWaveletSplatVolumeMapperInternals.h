@@ -78,6 +78,22 @@ struct vtkWaveletSplatVolumeMapper::Internals
   wsplat::FrameChoice ChooseWithinBudget(vtkSplineWaveletPyramid* pyr, int levels, const wsplat::VolumeGeometry& geom,
     const wsplat::Screen& screen, int degree, int gridDegree, int finest, double budget,
     const wsplat::Collective& all, bool empty);
+  /// Model of the pyramid's levels 0 .. levels - 1 in the lattice `geom`, rebuilt only when the
+  /// pyramid, the degree, the levels or the placement change. Collective in a parallel render.
+  void EnsureModel(vtkSplineWaveletPyramid* pyr, int levels, const wsplat::VolumeGeometry& geom, int degree,
+    const wsplat::Collective& all, bool empty);
+  /// A frame whose predicted error is the model's e(j, h), computed when GetLastPredictedError asks.
+  struct PendingPrediction
+  {
+    bool Pending = false;
+    int Level = 0, GridDegree = 3, Levels = 1, Degree = 3;
+    double Step = 1.0;
+    wsplat::Screen Screen;
+    wsplat::VolumeGeometry Geometry;
+  } Prediction;
+  /// Model.Predict of the frame (the processes' maximum in parallel: a process without slices
+  /// has no geometry); -1 where the model has no such level. Collective in a parallel render.
+  double PredictFrame(const PendingPrediction& frame, const wsplat::Collective& all, bool empty);
   std::vector<unsigned char> RGBA;
   double WholeFrameMax = 0; ///< the automatic window of the last untiled frame (tiles re-use it)
   // Pre-classified copy of the input and what it was made from.

@@ -165,9 +165,9 @@ Json::Value WriteAndReport(const RenderRequest& q, RenderOutcome& out, std::stri
   d["grid_degree"] = r.GridDegree;
   d["method"] = q.Method;
   d["predicted_error"] = JsonNumber(out.Predicted);
-  // Where predicted_error comes from: the error model's e(j, h) (Method 2 on a dense volume in one
-  // process, any --level), or the per-level estimate, which overstates it (docs/budget.md): the
-  // sparse bricks, a fixed --level under mpirun, and Method 1's truncation error.
+  // Where predicted_error comes from: the error model's e(j, h) (Method 2 on a dense volume, any
+  // --level, also under mpirun), or the per-level estimate, which overstates it (docs/budget.md):
+  // the sparse bricks; Method 1's is its truncation error.
   d["predicted_error_source"] = out.ModelError >= 0 ? "model" : "estimate";
   d["splat_error"] = JsonNumber(r.PredictedError);
   d["truncation_error"] = JsonNumber(out.Truncation);

@@ -5,9 +5,8 @@
  * volume, the sparse OpenVDB bricks, the distributed slabs under mpirun) and one output routine.
  *
  * Every option is validated once, in ParseRenderRequest, and means the same on every path, or the
- * path refuses it with an error that names the option (the sparse path renders level 0 only; the
- * error model of a fixed level, --model-error, needs the whole volume in one process; --reference
- * needs a phantom with a closed form).
+ * path refuses it with an error that names the option (the sparse path renders level 0 only and
+ * has no error model; --reference needs a phantom with a closed form).
  */
 #ifndef wsplatRender_h
 #define wsplatRender_h

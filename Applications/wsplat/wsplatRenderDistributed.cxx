@@ -8,7 +8,9 @@
  * coefficient k of the piece is global coefficient k + start / 2^J. With --level auto the pieces
  * are cut for levels up to DistributedAutoCoarsest and every rank builds the single-process error
  * model of the whole volume (its axis projections and 3D spectra summed over the owned slices), so
- * that all pick the same level and grid step h as one process would. The skips
+ * that all pick the same level and grid step h as one process would; a fixed level of Method 2
+ * reports that model's predicted error, as one process does (the pieces cut for levels up to 2 at
+ * least, for the model's low band). The skips
  * (--skip-below, the automatic one) use the whole volume's maximum and histogram.
  */
 #include "wsplatRender.h"
@@ -164,10 +166,11 @@ vtkSmartPointer<vtkImageData> ReadPieceAndPyramid(const RenderRequest& q, const 
  * wsplatErrorModel.h) and chooses level and grid step h (h fixed by --step). Ranks without a piece
  * (p null) join the reductions and take the others' choice.
  */
-wsplat::FrameChoice ModelChoice(const PyramidData* p, int usable, const wsplat::SlabPiece& slab,
-  const wsplat::VolumeGeometry& global, const wsplat::Screen& screen, const wsplat::RenderOptions& opt,
-  const RenderRequest& q, int footprint, const wsplat::Reduction& sumAll, const wsplat::Reduction& minAll,
-  const wsplat::Reduction& maxAll)
+/// The single-process error model of the whole volume from every rank's owned slices of levels
+/// 0 .. usable - 1 (collective; ranks without a piece, p null, join with nothing).
+wsplat::ErrorModel DistributedModel(const PyramidData* p, int usable, const wsplat::SlabPiece& slab,
+  const wsplat::VolumeGeometry& global, const wsplat::RenderOptions& opt, const wsplat::Reduction& sumAll,
+  const wsplat::Reduction& minAll)
 {
   std::vector<wsplat::LevelView> views(static_cast<std::size_t>(usable));
   for (int j = 0; p && j < usable; ++j)
@@ -180,6 +183,15 @@ wsplat::FrameChoice ModelChoice(const PyramidData* p, int usable, const wsplat::
   }
   wsplat::ErrorModel model;
   model.Build(views, global, opt.SplatDegree, opt.Parallel, sumAll, minAll);
+  return model;
+}
+
+wsplat::FrameChoice ModelChoice(const PyramidData* p, int usable, const wsplat::SlabPiece& slab,
+  const wsplat::VolumeGeometry& global, const wsplat::Screen& screen, const wsplat::RenderOptions& opt,
+  const RenderRequest& q, int footprint, const wsplat::Reduction& sumAll, const wsplat::Reduction& minAll,
+  const wsplat::Reduction& maxAll)
+{
+  const wsplat::ErrorModel model = DistributedModel(p, usable, slab, global, opt, sumAll, minAll);
   // The one budget decision (wsplatErrorModel.h): every level from 0; the footprint never overrides it.
   (void)footprint;
   const int top = model.Levels() - 1, finest = 0;
@@ -319,10 +331,6 @@ Json::Value PerRankReport(const std::vector<double>& all, int K, double& maxPyra
 
 RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
 {
-  if (q.ModelError)
-  {
-    Fail("wsplat render: --model-error needs the whole volume in one process (not under mpirun)", 2);
-  }
   MpiSession session(argc, argv);
   vtkMPIController* mpi = session.MPI;
   const int rank = session.Rank, K = session.K;
@@ -344,7 +352,10 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
     FailQuietly();
   }
   int J = q.Level;
-  const int coarsest = q.AutoLevel ? DistributedAutoCoarsest : std::min(J, 20);
+  // Method 2's predicted error is the error model's, whose low band comes from level 2: the pieces
+  // are cut for levels up to 2 at least (ghosts 24 + 26 2^2 slices).
+  const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
+  const int coarsest = q.AutoLevel ? DistributedAutoCoarsest : std::min(std::max(J, lsq ? 2 : 0), 20);
   const wsplat::SlabPiece slab = wsplat::SlabForRank(dims[2], rank, K, coarsest);
   PyramidData p;
   double loadSeconds = 0;
@@ -394,10 +405,23 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
       out.BudgetMet = met ? 1 : 0;
     }
   }
-  // The automatic skip's budget: --error-budget with --level auto, else the frame's own error from
-  // the whole volume's energies (the same on every rank).
+  else if (lsq)
+  {
+    // A fixed level: the single-process model's e(j, h), the one predicted error (and the skip's
+    // budget) of `wsplat render --level J` in one process.
+    const auto tModel = Clock::now();
+    const int usable = std::min(levels, coarsest + 1);
+    const wsplat::ErrorModel model = DistributedModel(piece ? &p : nullptr, usable, slab, global, opt, sumAll, minAll);
+    // Ranks without a piece have no screen: the value of those that have one (all the same).
+    double e = piece && J < model.Levels() ? model.Predict(J, out.Screen, opt.GridDegree, opt.Step, opt.Parallel) : -1.0;
+    e = all.Max(e);
+    out.ModelError = e >= 0 ? e : -1.0;
+    modelSeconds = Since(tModel);
+  }
+  // The automatic skip's budget: --error-budget with --level auto, else the frame's own predicted
+  // error (the model's; the same on every rank).
   const std::array<double, 5> levelJ = wsplat::EnergiesForLevel(levelEnergies, J);
-  opt.SkipBudget = q.AutoLevel ? q.Budget : 0.0;
+  opt.SkipBudget = q.AutoLevel ? q.Budget : (out.ModelError > 0 ? out.ModelError : 0.0);
   opt.LevelError = wsplat::ErrorFromEnergies(levelJ, 0.0, true);
   opt.DetailRatio = wsplat::DetailRatioFromEnergies(levelJ);
   OwnedPart owned;
@@ -444,8 +468,8 @@ RenderOutcome RenderDistributed(int& argc, char**& argv, const RenderRequest& q)
   out.Screen.Pixel = worst[6];
   out.Screen.Width = q.Width;
   out.Screen.Height = q.Height;
-  // Predicted error: the single-process formulas on the energies summed over the owned slices.
-  const bool lsq = opt.Method == wsplat::SplatMethod::LeastSquares;
+  // Predicted error: the model's, else the single-process formulas on the energies summed over the
+  // owned slices.
   out.Predicted = out.ModelError >= 0 ? out.ModelError : wsplat::ErrorFromEnergies(levelJ, r.PredictedError, !lsq);
   if (out.BudgetMet == 0 && rank == 0)
   {

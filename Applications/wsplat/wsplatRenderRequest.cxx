@@ -120,8 +120,8 @@ CommandLine RenderCommandLine()
       "skip coefficients with |c| <= R max|c| (sparse scenes); the JSON reports the\n"
       "bound skip_error_bound = sum of skipped |c| / sum |c| on the relative L1 error")
     .Flag("--model-error", "the error model's prediction for this level and h as predicted_error and\n"
-      "model_error (the default of --method lsq on a dense volume in one process; kept\n"
-      "for scripts)")
+      "model_error (the default of --method lsq on a dense volume, also under mpirun;\n"
+      "kept for scripts)")
     .Value("--skip-fraction", "F",
       "skip, by default, the smallest coefficients whose splats together cannot\n"
       "change the image by more than F x the error budget in relative L2 (default\n"

@@ -104,8 +104,8 @@ PYEOF
   fi
 done
 # Options mean the same under mpirun: --skip-below (threshold from the whole volume's maximum)
-# and --reference give the single-process image, skip counts and error; --pixel 0 and
-# --model-error are refused with the option's name.
+# and --reference give the single-process image, skip counts and error; --pixel 0 is refused with
+# the option's name; --model-error (the default) gives the single-process model error.
 "$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json --output "$T/s1.vti" >"$T/s1.json" 2>"$T/s1.err"
 timeout 120 $MPI -np 2 "$W" render phantom:sparse:64 --size 64 --skip-below 1e-3 --reference --json \
   --output "$T/s2.vti" >"$T/s2.json" 2>"$T/s2.err"
@@ -146,10 +146,17 @@ else
 fi
 timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --pixel 0 --output "$T/z.vti" >"$T/log" 2>&1
 rc1=$?
-timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --model-error --output "$T/z.vti" >"$T/log2" 2>&1
+"$W" render phantom:blobs:32 --size 32 --level 1 --model-error --json --output "$T/z1.vti" >"$T/z1.json" 2>/dev/null
+timeout 60 $MPI -np 2 "$W" render phantom:blobs:32 --size 32 --level 1 --model-error --json --output "$T/z2.vti" >"$T/z2.json" 2>"$T/log2"
 rc2=$?
-if [ "$rc1" -eq 2 ] && grep -q -- "--pixel" "$T/log" && [ "$rc2" -eq 2 ] && grep -q -- "--model-error" "$T/log2"; then
-  ok "--pixel 0 and --model-error refused under mpirun, naming the option"
+if [ "$rc1" -eq 2 ] && grep -q -- "--pixel" "$T/log" && [ "$rc2" -eq 0 ] && "$PY" - "$T/z1.json" "$T/z2.json" <<'PYEOF'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("--model-error: 1 process %.10g (%s), 2 ranks %.10g (%s)" % (a["predicted_error"], a["predicted_error_source"], b["predicted_error"], b["predicted_error_source"]))
+sys.exit(0 if b["predicted_error_source"] == "model" and abs(a["model_error"] - b["model_error"]) <= 1e-6 * a["model_error"] else 1)
+PYEOF
+then
+  ok "--pixel 0 refused under mpirun, naming the option; --model-error the single-process model"
 else
   bad "--pixel 0 (rc $rc1) or --model-error (rc $rc2) under mpirun"
   tail -3 "$T/log" "$T/log2"

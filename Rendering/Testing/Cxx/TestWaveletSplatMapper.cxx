@@ -89,7 +89,13 @@ void MapperScene::Interactive()
   win->SetDesiredUpdateRate(1000.0);
   win->Render();
   Check(mapper->GetLastLevel() == 2 && mapper->GetLastInteractive(), "forced interactive level 2");
-  std::printf("interactive level 2: predicted error %.3e\n", mapper->GetLastPredictedError());
+  // Without a budget the predicted error is still the error model's e(j, h) (issue 38), within 3x of
+  // the error against the closed form (measured 0.93x; the per-level estimate was 5-85x above).
+  const double measured2 = ProjectionError(mapper, cam, blobRef);
+  std::printf("interactive level 2: predicted error %.3e, against the closed form %.3e (ratio %.2f)\n",
+    mapper->GetLastPredictedError(), measured2, mapper->GetLastPredictedError() / measured2);
+  Check(mapper->GetLastPredictedError() >= measured2 / 3 && mapper->GetLastPredictedError() <= 3 * measured2,
+    "the predicted error of a fixed level is the model's, within 3x of the measured error");
 }
 
 void MapperScene::Budget()
