@@ -560,35 +560,34 @@ double ErrorModel::Truncation(int j, const glm::dvec3& t) const
   return den > 0 ? std::min(1.0, std::sqrt(num / den)) : 0.0;
 }
 
+std::vector<std::array<double, 3>> ErrorModel::PlanePoints(int j, const ScreenFrame& frame) const
+{
+  const PlaneNodes plane(LatticeMatrix(this->Geometry, this->Log2Step.at(j)), frame);
+  std::vector<std::array<double, 3>> points;
+  points.reserve(plane.Nodes.size() * plane.Nodes.size());
+  for (const auto& nv : plane.Nodes)
+  {
+    for (const auto& nu_ : plane.Nodes)
+    {
+      glm::dvec3 nu;
+      const double f = nu_.second * nv.second * this->PlaneDensity(j, plane.Axes, nu_.first, nv.first, nu);
+      if (f > 1e-300)
+        points.push_back({ { nu_.first, nv.first, f } });
+    }
+  }
+  return points;
+}
+
 std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int ng, const std::vector<double>& steps,
   bool sliceGrid, bool phaseAverage) const
 {
   const glm::dmat3 A = LatticeMatrix(this->Geometry, this->Log2Step.at(j));
   const glm::dmat3 A0 = LatticeMatrix(this->Geometry, { { 0, 0, 0 } });
   const double sMin = std::min({ glm::length(A0[0]), glm::length(A0[1]), glm::length(A0[2]) });
-  const PlaneNodes plane(A, frame);
-  const glm::dvec2* a = plane.Axes;
-  const std::vector<std::pair<double, double>>& nodes = plane.Nodes;
-  struct Point
-  {
-    double Wu, Wv, F;
-  };
-  std::vector<Point> points;
-  points.reserve(nodes.size() * nodes.size());
+  const std::vector<std::array<double, 3>> points = this->PlanePoints(j, frame);
   double den = 0;
-  for (const auto& nv : nodes)
-  {
-    for (const auto& nu_ : nodes)
-    {
-      glm::dvec3 nu;
-      const double f = nu_.second * nv.second * this->PlaneDensity(j, a, nu_.first, nv.first, nu);
-      if (f > 1e-300)
-      {
-        points.push_back({ nu_.first, nv.first, f });
-        den += f;
-      }
-    }
-  }
+  for (const auto& p : points)
+    den += p[2];
   std::vector<double> out;
   for (double step : steps)
   {
@@ -605,10 +604,10 @@ std::vector<double> ErrorModel::GridErrors(int j, const ScreenFrame& frame, int 
       }
     }
     double num = 0;
-    for (const Point& p : points)
+    for (const auto& p : points)
     {
-      const double x0 = B[0][0] * p.Wu + B[0][1] * p.Wv, x1 = B[1][0] * p.Wu + B[1][1] * p.Wv; // B^T w
-      num += GridKernel(ng, x0, x1) * p.F;
+      const double x0 = B[0][0] * p[0] + B[0][1] * p[1], x1 = B[1][0] * p[0] + B[1][1] * p[1]; // B^T w
+      num += GridKernel(ng, x0, x1) * p[2];
     }
     out.push_back(den > 0 ? coherence * std::sqrt(num / den) : 0.0);
   }

@@ -260,6 +260,12 @@ private:
   };
   std::vector<FaceSheets> Faces;
   double PlaneDensity(int level, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const;
+  /// The quadrature of the view's plane for level j's lattice (PlaneNodes) with the data's power
+  /// there (PlaneDensity: directional, faces included) times the nodes' weights: (wu, wv, f), f > 0.
+  /// The weights of GridErrors (PerspectiveSliceError and PerspectiveError keep the isotropic
+  /// spectrum: the directional one put a chest CT's oblique level 0 at 6.4e-4, the isotropic at 4.3e-4,
+  /// measured 6.9e-5 at h 1/2; their fourth-order terms overstate it either way, docs/budget.md).
+  std::vector<std::array<double, 3>> PlanePoints(int level, const ScreenFrame& frame) const;
   /// Faces of every level (zOffsets: each level's first slice here in the whole level; sum set when
   /// distributed: every process must call it).
   void BuildFaceSheets(const std::vector<LevelView>& levels, const std::vector<long long>& zOffsets,

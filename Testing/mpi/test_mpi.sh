@@ -24,7 +24,7 @@ for level in 0 2; do
       ok "np $np level $level equals the single-process image"
     else
       bad "np $np level $level"
-      tail -5 "$T/log"
+      grep -v "^\[" "$T/log" | tail -n 20 # every rank's own message, not only mpirun's
     fi
   done
 done
