@@ -20,7 +20,7 @@ set(_wsplat_stages Filters/Spline Rendering/Splat Rendering/Budget Rendering/Eng
 # Sources and installed headers of each stage (private headers, such as wsplatErrorModelSpectra.h,
 # wsplatRendererFrame.h and wsplatSplineWeights.h, are not installed).
 set(_wsplat_sources_Filters/Spline wsplatBSpline wsplatPyramid wsplatPyramidAxis)
-set(_wsplat_headers_Filters/Spline wsplatMath wsplatParallel wsplatBSpline wsplatPyramid)
+set(_wsplat_headers_Filters/Spline wsplatMath wsplatParallel wsplatBSpline wsplatPyramid wsplatHounsfield)
 set(_wsplat_sources_Rendering/Splat wsplatViewGeometry wsplatSplat wsplatLineKernels wsplatKernelTable
   wsplatGridFilters wsplatGridFiltersAdjoint wsplatSliceGrid wsplatSliceCorrelate wsplatSliceSplat
   wsplatSliceSplatAdjoint wsplatTableSplat wsplatClip wsplatPerspective wsplatPerspectiveAdjoint

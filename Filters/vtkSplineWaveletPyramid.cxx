@@ -21,6 +21,7 @@
 #include "vtkSmartPointer.h"
 
 #include "vtkWaveletSplatSMP.h"
+#include "wsplatHounsfield.h"
 #include "wsplatPyramid.h"
 
 #include <algorithm>
@@ -52,9 +53,9 @@ namespace
 {
 /// The first non-finite value (true and its index) and the largest magnitude of the others.
 template <class S>
-bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where, double& maxAbs)
+bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where, double& maxAbs, double& minimum)
 {
-  double m = 0;
+  double m = 0, lo = std::numeric_limits<double>::infinity();
   for (vtkIdType i = 0; i < n; ++i)
   {
     const double v = static_cast<double>(p[i]);
@@ -64,8 +65,10 @@ bool FirstNonFinite(const S* p, vtkIdType n, vtkIdType& where, double& maxAbs)
       return true;
     }
     m = std::max(m, std::fabs(v));
+    lo = std::min(lo, v);
   }
   maxAbs = m;
+  minimum = lo;
   return false;
 }
 
@@ -201,7 +204,7 @@ vtkSmartPointer<vtkImageData> MakeImage(std::vector<T>& values, const std::array
  * type, positive finite spacing, no NaN or Inf, line integrals within float; the filter's degree and
  * output type. Fills dims and spacing; false (with the error reported on self) on any failure.
  */
-bool CheckInput(vtkSplineWaveletPyramid* self, vtkImageData* input, int dims[3], double spacing[3])
+bool CheckInput(vtkSplineWaveletPyramid* self, vtkImageData* input, int dims[3], double spacing[3], double& minimum)
 {
   vtkDataArray* scalars = input->GetPointData()->GetScalars();
   input->GetDimensions(dims);
@@ -249,7 +252,7 @@ bool CheckInput(vtkSplineWaveletPyramid* self, vtkImageData* input, int dims[3],
   switch (scalars->GetDataType())
   {
     vtkTemplateMacro(nonFinite =
-        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad, maxAbs));
+        FirstNonFinite(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), count, bad, maxAbs, minimum));
     default:
       vtkErrorWithObjectMacro(self, "Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
       return false;
@@ -262,6 +265,10 @@ bool CheckInput(vtkSplineWaveletPyramid* self, vtkImageData* input, int dims[3],
                                                    << bad / (static_cast<vtkIdType>(dims[0]) * dims[1])
                                                    << "); replace non-finite values before building the pyramid.");
     return false;
+  }
+  if (self->GetHounsfieldInput())
+  {
+    maxAbs = self->GetMuWater() * (1.0 + maxAbs / 1000.0); // the attenuation's largest value
   }
   // Coefficients and line integrals are floats: a value times the longest chord through the
   // volume, with a margin of 1e3 for the prefilter's gain and the sums, must stay below FLT_MAX.
@@ -565,6 +572,13 @@ int vtkSplineWaveletPyramid::RequestData(
       vtkErrorMacro("The multiblock input is not a pyramid of this filter (no tagged block approx_0).");
       return 0;
     }
+    this->InputMinimum = VTK_DOUBLE_MAX;
+    if (this->HounsfieldInput)
+    {
+      vtkErrorMacro("HounsfieldInput applies to a volume of Hounsfield units; a pyramid input holds "
+                    "coefficients (build it from the attenuation instead).");
+      return 0;
+    }
     return this->AdoptPyramid(pyramid, output);
   }
   if (!input)
@@ -581,9 +595,23 @@ int vtkSplineWaveletPyramid::RequestData(
   vtkDataArray* scalars = input->GetPointData()->GetScalars();
   int dims[3];
   double spacing[3];
-  if (!CheckInput(this, input, dims, spacing))
+  this->InputMinimum = VTK_DOUBLE_MAX;
+  if (!CheckInput(this, input, dims, spacing, this->InputMinimum))
   {
     return 0;
+  }
+  // Hounsfield input: the pyramid of the attenuation (wsplatHounsfield.h), a float copy.
+  vtkNew<vtkFloatArray> attenuation;
+  if (this->HounsfieldInput)
+  {
+    attenuation->SetNumberOfTuples(scalars->GetNumberOfTuples());
+    switch (scalars->GetDataType())
+    {
+      vtkTemplateMacro(wsplat::HounsfieldToAttenuation(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)),
+        attenuation->GetPointer(0), static_cast<std::size_t>(scalars->GetNumberOfTuples()), this->MuWater,
+        wsplat::SMPParallelFor()));
+    }
+    scalars = attenuation;
   }
 
   vtkNew<vtkTimerLog> timer;
@@ -703,4 +731,5 @@ void vtkSplineWaveletPyramid::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfLevels: " << this->NumberOfLevels << "\n";
   os << indent << "ComputeDetails: " << this->ComputeDetails << "\n";
   os << indent << "OutputScalarType: " << this->OutputScalarType << "\n";
+  os << indent << "HounsfieldInput: " << this->HounsfieldInput << " MuWater: " << this->MuWater << "\n";
 }

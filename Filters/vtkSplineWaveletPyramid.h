@@ -99,6 +99,25 @@ public:
   void SetOutputScalarTypeToDouble() { this->SetOutputScalarType(VTK_DOUBLE); }
   ///@}
 
+  ///@{
+  /**
+   * Hounsfield input (default off): the input holds a CT in Hounsfield units and the pyramid is
+   * built from the attenuation mu = MuWater (1 + HU / 1000), clamped at 0 (wsplatHounsfield.h),
+   * the values `wsplat render --hu` renders. MuWater: the attenuation of water per world unit of
+   * the input's spacing (default 0.0193, per mm; > 0). Off, the input's values are the spline's.
+   */
+  vtkSetMacro(HounsfieldInput, vtkTypeBool);
+  vtkGetMacro(HounsfieldInput, vtkTypeBool);
+  vtkBooleanMacro(HounsfieldInput, vtkTypeBool);
+  vtkSetClampMacro(MuWater, double, 1e-30, VTK_DOUBLE_MAX);
+  vtkGetMacro(MuWater, double);
+  ///@}
+
+  /// The smallest input value of the last build (before any Hounsfield conversion; +inf before
+  /// a build or for a pyramid input): wsplat::LooksLikeHounsfield(GetInputMinimum()) tells the
+  /// mapper and the projector to warn about raw Hounsfield units.
+  vtkGetMacro(InputMinimum, double);
+
   /// The output of the last update (GetOutput() is vtkImageAlgorithm's image output and returns
   /// nullptr here: the output is this multiblock).
   vtkMultiBlockDataSet* GetPyramid();
@@ -162,6 +181,9 @@ protected:
   int NumberOfLevels = -1;
   vtkTypeBool ComputeDetails = 1;
   int OutputScalarType = VTK_FLOAT;
+  vtkTypeBool HounsfieldInput = 0;
+  double MuWater = 0.0193;
+  double InputMinimum = VTK_DOUBLE_MAX;
   double LastBuildSeconds = 0.0;
 
 private:

@@ -15,6 +15,7 @@
 
 #include "vtkWaveletSplatProjectorView.h"
 #include "vtkWaveletSplatSMP.h"
+#include "wsplatHounsfield.h"
 #include "wsplatRenderer.h"
 #include "wsplatVTKBridge.h"
 #include "wsplatViewGeometry.h"
@@ -251,12 +252,22 @@ int vtkWaveletSplatProjector::RequestData(
     p->SetInputData(input);
   }
   p->SetSplineDegree(this->SplineDegree);
+  p->SetHounsfieldInput(this->HounsfieldInput);
+  p->SetMuWater(this->MuWater);
   const vtkMTimeType before = p->GetOutputDataObject(0) ? p->GetOutputDataObject(0)->GetMTime() : 0;
   p->Update();
   if (p->GetNumberOfOutputLevels() == 0)
   {
     vtkErrorMacro("The spline pyramid of the input could not be built (see the error above).");
     return 0;
+  }
+  if (!this->HounsfieldInput && !this->HounsfieldWarned && wsplat::LooksLikeHounsfield(p->GetInputMinimum()))
+  {
+    this->HounsfieldWarned = true;
+    vtkWarningMacro("The input reaches " << p->GetInputMinimum()
+                                         << ", which looks like air in Hounsfield units: its negative values subtract "
+                                            "from the line integrals. HounsfieldInputOn() integrates the attenuation "
+                                            "mu = MuWater (1 + HU / 1000), as wsplat render --hu.");
   }
   const vtkMTimeType built = p->GetOutputDataObject(0)->GetMTime();
   this->LastPyramidSeconds = built != before ? p->GetLastBuildSeconds() : 0.0;
@@ -362,4 +373,5 @@ void vtkWaveletSplatProjector::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GridDegree: " << this->GridDegree << "\n";
   os << indent << "SplineDegree: " << this->SplineDegree << "\n";
   os << indent << "SkipFraction: " << this->SkipFraction << "\n";
+  os << indent << "HounsfieldInput: " << this->HounsfieldInput << " MuWater: " << this->MuWater << "\n";
 }

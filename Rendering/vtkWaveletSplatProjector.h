@@ -127,6 +127,18 @@ public:
   ///@}
 
   ///@{
+  /// Hounsfield input (default off), as `wsplat render --hu`: the input is a CT in Hounsfield units
+  /// and the X-ray integrates the attenuation mu = MuWater (1 + HU / 1000), clamped at 0
+  /// (wsplatHounsfield.h); MuWater per world unit of the spacing (default 0.0193, per mm). Off, an
+  /// input that looks like raw Hounsfield units (smallest value in [-3100, -900]) gets one warning.
+  vtkSetMacro(HounsfieldInput, vtkTypeBool);
+  vtkGetMacro(HounsfieldInput, vtkTypeBool);
+  vtkBooleanMacro(HounsfieldInput, vtkTypeBool);
+  vtkSetClampMacro(MuWater, double, 1e-30, VTK_DOUBLE_MAX);
+  vtkGetMacro(MuWater, double);
+  ///@}
+
+  ///@{
   /// The last update: level rendered, predicted relative L2 error against the level-0 X-ray (the
   /// error model's e(j, h) of wsplatErrorModel.h, built once per pyramid; as `wsplat render` reports
   /// it), seconds of the frame (splat and filters, the pyramid and the model excluded) and of the
@@ -167,6 +179,9 @@ protected:
   int GridDegree = 3;
   int SplineDegree = 3;
   double SkipFraction = 0.1;
+  vtkTypeBool HounsfieldInput = 0;
+  double MuWater = 0.0193;
+  bool HounsfieldWarned = false;
   int LastLevel = -1;
   double LastPredictedError = 0, LastFrameSeconds = 0, LastPyramidSeconds = 0;
 

@@ -36,6 +36,7 @@
 #include "vtkWaveletSplatSMP.h"
 #include "wsplatBricks.h"
 #include "wsplatErrorModel.h"
+#include "wsplatHounsfield.h"
 #include "wsplatImageBlocks.h"
 #include "wsplatRenderer.h"
 #include "wsplatSlabs.h"
@@ -148,17 +149,29 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
   }
   vtkSplineWaveletPyramid* p = this->Internal->Pyramid;
   // The internal filter on `source`: an image's pyramid is built, a pyramid's passed through.
-  auto run = [&](vtkDataObject* source, const char* failure) {
+  // `hounsfield`: the pyramid converts Hounsfield units to attenuation (off for a copy that is
+  // converted already).
+  auto run = [&](vtkDataObject* source, const char* failure, bool hounsfield) {
     if (p->GetInputDataObject(0, 0) != source)
     {
       p->SetInputData(source);
     }
     p->SetSplineDegree(this->SplineDegree);
+    p->SetHounsfieldInput(hounsfield);
+    p->SetMuWater(this->MuWater);
     p->Update();
     if (p->GetNumberOfOutputLevels() == 0)
     {
       vtkErrorMacro(<< failure << " (see the error above).");
       return false;
+    }
+    if (!this->HounsfieldInput && !this->Internal->HounsfieldWarned && wsplat::LooksLikeHounsfield(p->GetInputMinimum()))
+    {
+      this->Internal->HounsfieldWarned = true;
+      vtkWarningMacro("The input reaches " << p->GetInputMinimum()
+                                           << ", which looks like air in Hounsfield units: its negative values subtract from "
+                                              "the line integrals. HounsfieldInputOn() renders the attenuation "
+                                              "mu = MuWater (1 + HU / 1000), as wsplat render --hu.");
     }
     return true;
   };
@@ -171,7 +184,7 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
       vtkErrorMacro("PreClassify needs the volume's samples; the input is a pyramid of coefficients.");
       return false;
     }
-    return run(in, "The input pyramid could not be used");
+    return run(in, "The input pyramid could not be used", this->HounsfieldInput != 0);
   }
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
   if (!input || input->GetNumberOfPoints() == 0 || !input->GetPointData()->GetScalars())
@@ -184,8 +197,9 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
   {
     vtkPiecewiseFunction* opacity = vol->GetProperty()->GetScalarOpacity();
     Internals& I = *this->Internal;
+    const double muWater = this->HounsfieldInput ? this->MuWater : 0.0;
     if (I.ClassifiedInput != input || I.ClassifiedInputTime != input->GetMTime() ||
-      I.ClassifiedTFTime != opacity->GetMTime())
+      I.ClassifiedTFTime != opacity->GetMTime() || I.ClassifiedMuWater != muWater)
     {
       vtkDataArray* s = input->GetPointData()->GetScalars();
       I.Classified->CopyStructure(input);
@@ -195,16 +209,18 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
       for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
       {
         const double v = s->GetComponent(i, 0);
-        out->SetValue(i, static_cast<float>(opacity->GetValue(v) * v));
+        const double value = muWater > 0 ? wsplat::Attenuation(v, muWater) : v;
+        out->SetValue(i, static_cast<float>(opacity->GetValue(v) * value));
       }
       I.Classified->GetPointData()->SetScalars(out);
       I.ClassifiedInput = input;
       I.ClassifiedInputTime = input->GetMTime();
       I.ClassifiedTFTime = opacity->GetMTime();
+      I.ClassifiedMuWater = muWater;
     }
-    source = I.Classified;
+    return run(I.Classified, "The spline pyramid of the input could not be built", false);
   }
-  return run(source, "The spline pyramid of the input could not be built");
+  return run(source, "The spline pyramid of the input could not be built", this->HounsfieldInput != 0);
 }
 
 void vtkWaveletSplatVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -531,6 +547,7 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveErrorBudget: " << this->InteractiveErrorBudget << "\n";
   os << indent << "FootprintLevel: " << this->FootprintLevel << "\n";
   os << indent << "PreClassify: " << this->PreClassify << "\n";
+  os << indent << "HounsfieldInput: " << this->HounsfieldInput << " MuWater: " << this->MuWater << "\n";
   os << indent << "ExactPerspective: " << this->ExactPerspective << "\n";
   os << indent << "AutomaticWindowLevel: " << this->AutomaticWindowLevel << "\n";
   os << indent << "Window: " << this->Window << " Level: " << this->Level << "\n";

@@ -337,6 +337,23 @@ public:
 
   ///@{
   /**
+   * Hounsfield input (default off), as `wsplat render --hu`: the input is a CT in Hounsfield units
+   * and the mapper renders the line integrals of the attenuation mu = MuWater (1 + HU / 1000),
+   * clamped at 0 (wsplatHounsfield.h; the image equals the CLI's). MuWater: the attenuation of water
+   * per world unit of the input's spacing (default 0.0193, per mm). With PreClassify a sample s
+   * becomes opacity(s) mu(s) (the opacity function stays in Hounsfield units). Off, an input whose
+   * smallest value looks like air in Hounsfield units (-3100 to -900) gets one warning: its
+   * negative air subtracts from every line integral. A pyramid input holds coefficients: refused.
+   */
+  vtkSetMacro(HounsfieldInput, vtkTypeBool);
+  vtkGetMacro(HounsfieldInput, vtkTypeBool);
+  vtkBooleanMacro(HounsfieldInput, vtkTypeBool);
+  vtkSetClampMacro(MuWater, double, 1e-30, VTK_DOUBLE_MAX);
+  vtkGetMacro(MuWater, double);
+  ///@}
+
+  ///@{
+  /**
    * Window/level of the display mapping of line integrals. With
    * AutomaticWindowLevel on (default) the window is [0, max of the image].
    */
@@ -506,6 +523,8 @@ protected:
   double LastSkipL2Bound = 0.0;
   vtkTypeBool FootprintLevel = 1;
   vtkTypeBool PreClassify = 0;
+  vtkTypeBool HounsfieldInput = 0;
+  double MuWater = 0.0193;
   vtkTypeBool ExactPerspective = 1;
   vtkTypeBool AutomaticWindowLevel = 1;
   double Window = 1.0;

@@ -100,6 +100,8 @@ struct vtkWaveletSplatVolumeMapper::Internals
   vtkNew<vtkImageData> Classified;
   vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;
   vtkImageData* ClassifiedInput = nullptr;
+  double ClassifiedMuWater = 0; // the Hounsfield conversion the copy was made with (0: none)
+  bool HounsfieldWarned = false; // the raw-Hounsfield warning is given once
   // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
   // The last frame and what it was made from: an unchanged scene is not splatted again.
   std::vector<double> LastKey;

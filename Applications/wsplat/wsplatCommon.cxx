@@ -14,6 +14,7 @@
 #include "vtkXMLImageDataWriter.h"
 #include "vtkXMLMultiBlockDataReader.h"
 
+#include "vtkWaveletSplatSMP.h"
 #include "wsplatIO.h"
 #include "wsplatPhantom.h"
 #include "wsplatVtkLog.h"
@@ -246,15 +247,6 @@ void WriteImage(const std::string& path, const std::vector<float>& image, int w,
 namespace
 {
 template <class S>
-void ToAttenuation(const S* hu, float* mu, vtkIdType n, double muWater)
-{
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    mu[i] = static_cast<float>(std::max(0.0, muWater * (1.0 + static_cast<double>(hu[i]) / 1000.0)));
-  }
-}
-
-template <class S>
 double Smallest(const S* v, vtkIdType n)
 {
   double m = std::numeric_limits<double>::infinity();
@@ -281,7 +273,8 @@ vtkSmartPointer<vtkImageData> HounsfieldToAttenuation(vtkImageData* hu, double m
   mu->SetNumberOfTuples(n);
   switch (s->GetDataType())
   {
-    vtkTemplateMacro(ToAttenuation(static_cast<const VTK_TT*>(s->GetVoidPointer(0)), mu->GetPointer(0), n, muWater));
+    vtkTemplateMacro(wsplat::HounsfieldToAttenuation(static_cast<const VTK_TT*>(s->GetVoidPointer(0)), mu->GetPointer(0),
+      static_cast<std::size_t>(n), muWater, wsplat::SMPParallelFor()));
     default:
       Fail(std::string("--hu: unsupported scalar type ") + s->GetDataTypeAsString());
   }

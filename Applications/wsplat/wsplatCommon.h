@@ -14,6 +14,7 @@
 
 #include "vtkSplineWaveletPyramid.h"
 #include "wsplatCommandLine.h"
+#include "wsplatHounsfield.h"
 #include "wsplatRenderer.h"
 
 #include <string>
@@ -81,10 +82,7 @@ vtkSmartPointer<vtkImageData> HounsfieldToAttenuation(vtkImageData* hu, double m
 double SmallestValue(vtkImageData* img);
 
 /// A minimum in [-3100, -900] looks like air in Hounsfield units (CT padding reaches -3024).
-inline bool LooksLikeHounsfield(double minimum)
-{
-  return minimum >= -3100 && minimum <= -900;
-}
+using wsplat::LooksLikeHounsfield;
 
 /// Relative L2 error of `image` on `screen` against the closed-form X-ray of phantom INPUT
 /// (blobs: Gaussian integrals; ellipsoid: chord length); -1 when INPUT has no closed form.

@@ -111,6 +111,16 @@ for level in (1, 2, 3):
           % (level, measured, blob_pyramid.last_predicted_error, ratio))
     assert 1 / 3 <= ratio <= 3, (level, ratio)
 
+# hu=True integrates the attenuation of Hounsfield units, mu = mu_water (1 + HU / 1000) clamped at 0,
+# the same image as the attenuation computed here (issue 43, as `wsplat render --hu`).
+hu_volume = np.where(blob > 0.05, 1000.0 * (blob / 0.02 - 1.0), -1024.0).astype(np.int16)
+mu = np.maximum(0.0, 0.02 * (1.0 + hu_volume.astype(np.float64) / 1000.0))
+from_hu = waveletsplat.xray(hu_volume, (1, 1, 1), (0, 0, 1), (0, 1, 0), N, P, hu=True, mu_water=0.02)
+from_mu = waveletsplat.xray(mu, (1, 1, 1), (0, 0, 1), (0, 1, 0), N, P)
+d = np.abs(from_hu - from_mu).max() / np.abs(from_mu).max()
+print('hu=True against the attenuation computed in NumPy: max difference %.1e of the maximum' % d)
+assert d < 1e-5, d
+
 # Bad input raises with a message.
 for bad, kind in [(np.zeros((4, 4)), ValueError), (np.full((4, 4, 4), np.nan), ValueError),
                   (np.zeros((4, 4, 4), dtype=complex), TypeError)]:

@@ -257,7 +257,9 @@ def _adjoint(image, shape, spacing, origin, degree, direction, up, size, pixel, 
 class Pyramid:
     """The spline wavelet pyramid of a volume, built once and rendered from many poses."""
 
-    def __init__(self, volume, spacing=(1.0, 1.0, 1.0), origin=None, degree=3):
+    def __init__(self, volume, spacing=(1.0, 1.0, 1.0), origin=None, degree=3, hu=False, mu_water=0.0193):
+        """hu=True: volume holds Hounsfield units and the X-rays integrate the attenuation
+        mu = mu_water (1 + HU / 1000), clamped at 0 (mu_water per unit of spacing; `wsplat render --hu`)."""
         self._image = _image(volume, spacing, origin)
         self._shape = tuple(np.asarray(volume).shape)
         self._spacing = self._image.GetSpacing()
@@ -266,6 +268,10 @@ class Pyramid:
         self._projector = vtkWaveletSplatProjector()
         self._projector.SetInputData(self._image)
         self._projector.SetSplineDegree(int(degree))
+        self._projector.SetHounsfieldInput(bool(hu))
+        if not mu_water > 0:
+            raise ValueError('mu_water must be > 0, got %r' % (mu_water,))
+        self._projector.SetMuWater(float(mu_water))
         self._errors = _Errors(self._projector, self._projector.GetPyramidFilter())
 
     def xray(self, direction, up, size, pixel=0.0, level=0, step=1.0, camera_distance=0.0, view_angle=30.0, skip=0.1,
@@ -311,9 +317,11 @@ class Pyramid:
 
 
 def xray(volume, spacing, direction, up, size, pixel, level=0, step=1.0, camera_distance=0.0, view_angle=30.0,
-         origin=None, skip=0.1, isocenter=None, source_to_detector=0.0, principal_point=None, projection_matrix=None):
-    """The X-ray of volume[z, y, x] as a float32 array [row, col] (the conventions below)."""
-    return Pyramid(volume, spacing, origin).xray(direction, up, size, pixel, level=level, step=step,
+         origin=None, skip=0.1, isocenter=None, source_to_detector=0.0, principal_point=None, projection_matrix=None,
+         hu=False, mu_water=0.0193):
+    """The X-ray of volume[z, y, x] as a float32 array [row, col] (the conventions below); hu=True
+    integrates the attenuation of Hounsfield units, mu = mu_water (1 + HU / 1000) (`--hu`)."""
+    return Pyramid(volume, spacing, origin, hu=hu, mu_water=mu_water).xray(direction, up, size, pixel, level=level, step=step,
                                                  camera_distance=camera_distance, view_angle=view_angle, skip=skip,
                                                  isocenter=isocenter, source_to_detector=source_to_detector,
                                                  principal_point=principal_point,

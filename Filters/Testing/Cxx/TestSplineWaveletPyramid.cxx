@@ -17,12 +17,14 @@
 
 #include "vtkSplineWaveletPyramid.h"
 #include "wsplatBSpline.h"
+#include "wsplatHounsfield.h"
 #include "wsplatPyramid.h"
 #include "wsplatSlabs.h"
 #include "wsplatVTKBridge.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -369,4 +371,63 @@ TEST(SplineWaveletPyramid, AbortLeavesAnEmptyOutput)
   p->AddObserver(vtkCommand::ProgressEvent, ab);
   p->Update();
   EXPECT_EQ(p->GetNumberOfOutputLevels(), 0);
+}
+
+TEST(SplineWaveletPyramid, HounsfieldInputIsThePyramidOfTheAttenuation)
+{
+  // A short CT in Hounsfield units (air -1000, padding -3024, water 0, bone 1200) and its
+  // attenuation mu = W (1 + HU / 1000) clamped at 0, computed here: the pyramid of the first with
+  // HounsfieldInputOn is the pyramid of the second, level by level, to float rounding.
+  const double W = 0.0193;
+  auto hu = MakeImage(VTK_SHORT, 11, 9, 7);
+  auto mu = MakeImage(VTK_FLOAT, 11, 9, 7);
+  vtkDataArray* h = hu->GetPointData()->GetScalars();
+  vtkDataArray* m = mu->GetPointData()->GetScalars();
+  const double values[] = { -3024, -1000, -1000, -400, 0, 40, 1200, -950 };
+  for (vtkIdType i = 0; i < h->GetNumberOfTuples(); ++i)
+  {
+    const double v = values[(i * 7) % 8];
+    h->SetTuple1(i, v);
+    m->SetTuple1(i, std::max(0.0, W * (1.0 + v / 1000.0)));
+  }
+  vtkNew<vtkSplineWaveletPyramid> fromHu, fromMu;
+  fromHu->SetInputData(hu);
+  fromHu->HounsfieldInputOn();
+  fromHu->SetMuWater(W);
+  fromHu->Update();
+  fromMu->SetInputData(mu);
+  fromMu->Update();
+  EXPECT_EQ(fromHu->GetInputMinimum(), -3024.0); // the raw input's, for the raw-HU warning
+  EXPECT_TRUE(wsplat::LooksLikeHounsfield(fromHu->GetInputMinimum()));
+  EXPECT_FALSE(wsplat::LooksLikeHounsfield(fromMu->GetInputMinimum()));
+  ASSERT_EQ(fromHu->GetNumberOfOutputLevels(), fromMu->GetNumberOfOutputLevels());
+  for (int j = 0; j < fromHu->GetNumberOfOutputLevels(); ++j)
+  {
+    vtkDataArray* a = fromHu->GetLevelImage(j)->GetPointData()->GetScalars();
+    vtkDataArray* b = fromMu->GetLevelImage(j)->GetPointData()->GetScalars();
+    ASSERT_EQ(a->GetNumberOfTuples(), b->GetNumberOfTuples());
+    double worst = 0, scale = 0;
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    {
+      worst = std::max(worst, std::fabs(a->GetTuple1(i) - b->GetTuple1(i)));
+      scale = std::max(scale, std::fabs(b->GetTuple1(i)));
+    }
+    EXPECT_LE(worst, 1e-6 * scale) << "level " << j;
+  }
+  // Off, the same HU image is the spline of the raw values (level 0 interpolates -1000 etc.).
+  vtkNew<vtkSplineWaveletPyramid> raw;
+  raw->SetInputData(hu);
+  raw->SetOutputScalarTypeToDouble();
+  raw->Update();
+  EXPECT_NEAR(SampleLevel0(raw->GetLevelImage(0), 3, 4, 2), hu->GetScalarComponentAsDouble(3, 4, 2, 0), 1e-9);
+  // A pyramid input holds coefficients: HounsfieldInput on it is refused with a clear error.
+  vtkNew<vtkSplineWaveletPyramid> again;
+  vtkNew<ErrorCounter> errors;
+  again->AddObserver(vtkCommand::ErrorEvent, errors);
+  again->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  again->SetInputData(fromMu->GetPyramid());
+  again->HounsfieldInputOn();
+  again->Update();
+  EXPECT_GE(errors->Count, 1);
+  EXPECT_NE(errors->Text.find("HounsfieldInput"), std::string::npos) << errors->Text;
 }

@@ -6,7 +6,7 @@
 // Usage: TestWaveletSplatMapper <scene> -V baseline.png -T tempdir
 // scenes (one ctest entry each, Mapper.<scene>): still, interactive, budget, transformed,
 // perspective, window_center, camera_inside, actor (this file); preclassify, clipped,
-// pyramid_input, blocks (TestWaveletSplatMapperInput.cxx).
+// pyramid_input, hounsfield, blocks (TestWaveletSplatMapperInput.cxx).
 #include "TestWaveletSplatMapperScene.h"
 
 namespace wsplat
@@ -414,6 +414,7 @@ int main(int argc, char* argv[])
     { "preclassify", &MapperScene::Preclassify },
     { "clipped", &MapperScene::Clipped },
     { "pyramid_input", &MapperScene::PyramidInput },
+    { "hounsfield", &MapperScene::Hounsfield },
     { "blocks", &MapperScene::Blocks },
     { "actor", &MapperScene::Actor }
   };

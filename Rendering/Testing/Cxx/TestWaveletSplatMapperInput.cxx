@@ -135,18 +135,61 @@ void MapperScene::Clipped()
   mapper->CroppingOff();
 }
 
+void MapperScene::Hounsfield()
+{
+  // The scene's blobs as a CT in Hounsfield units (HU = 1000 (v / W - 1): air -1000 around them)
+  // under HounsfieldInputOn equal the blobs themselves, mu = W (1 + HU / 1000) = v, rendered
+  // directly (issue 43; the CLI's --hu converts with the same wsplat::HounsfieldToAttenuation); off,
+  // the raw HU render gets one warning naming HounsfieldInputOn.
+  const double W = 0.02;
+  vtkNew<vtkImageData> hu;
+  hu->CopyStructure(image);
+  vtkNew<vtkFloatArray> values;
+  vtkDataArray* v = image->GetPointData()->GetScalars();
+  values->SetNumberOfTuples(v->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < v->GetNumberOfTuples(); ++i)
+    values->SetValue(i, static_cast<float>(1000.0 * (v->GetTuple1(i) / W - 1.0)));
+  hu->GetPointData()->SetScalars(values);
+  cam->Azimuth(20);
+  cam->Elevation(10);
+  win->Render();
+  const std::vector<double> direct = LastProjectionValues(mapper);
+  vtkNew<vtkWaveletSplatVolumeMapper> m;
+  m->SetInputData(hu);
+  m->HounsfieldInputOn();
+  m->SetMuWater(W);
+  vtkNew<CountEvents> warnings;
+  m->AddObserver(vtkCommand::WarningEvent, warnings);
+  volume->SetMapper(m);
+  win->Render();
+  const std::vector<double> converted = LastProjectionValues(m);
+  double d = 0, big = 0;
+  for (std::size_t i = 0; i < direct.size() && direct.size() == converted.size(); ++i)
+  {
+    d = std::max(d, std::fabs(direct[i] - converted[i]));
+    big = std::max(big, std::fabs(direct[i]));
+  }
+  std::printf("HounsfieldInputOn against the attenuation rendered directly: max difference %.3e of %.3e\n", d, big);
+  Check(direct.size() == converted.size() && big > 0 && d <= 2e-6 * big, // measured 2.3e-7
+    "HounsfieldInputOn renders the attenuation mu = W (1 + HU / 1000)");
+  Check(warnings->Count == 0, "no raw-Hounsfield warning with HounsfieldInputOn");
+  m->HounsfieldInputOff();
+  win->Render();
+  win->Render();
+  cam->Azimuth(5);
+  win->Render();
+  std::printf("raw Hounsfield units: %d warning(s)\n", warnings->Count);
+  Check(warnings->Count == 1, "raw Hounsfield units get one warning, not one per frame");
+  cam->Azimuth(-25);
+  cam->Elevation(-10);
+  volume->SetMapper(mapper);
+}
+
 void MapperScene::PyramidInput()
 {
   // reader -> vtkSplineWaveletPyramid -> mapper, and a .vtm written and read back: the pyramid
   // is passed through (not rebuilt) and the frames equal those of the image input, at levels 0
   // and 2; a pyramid of another degree and PreClassify on a pyramid are refused with errors.
-  auto projection = [](vtkWaveletSplatVolumeMapper* m) {
-    vtkDataArray* a = m->GetLastProjection()->GetPointData()->GetScalars();
-    std::vector<double> v(static_cast<std::size_t>(a->GetNumberOfTuples()));
-    for (std::size_t i = 0; i < v.size(); ++i)
-      v[i] = a->GetTuple1(static_cast<vtkIdType>(i));
-    return v;
-  };
   auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
     double d = 0, m = 0;
     for (std::size_t i = 0; i < a.size() && a.size() == b.size(); ++i)
@@ -170,7 +213,7 @@ void MapperScene::PyramidInput()
     mapper->SetRequestedLevel(level);
     volume->SetMapper(mapper);
     win->Render();
-    const auto direct = projection(mapper);
+    const auto direct = LastProjectionValues(mapper);
     double b0[6], b1[6];
     mapper->GetBounds(b0);
     for (vtkAlgorithm* source : { static_cast<vtkAlgorithm*>(filter.GetPointer()), static_cast<vtkAlgorithm*>(reader.GetPointer()) })
@@ -181,7 +224,7 @@ void MapperScene::PyramidInput()
       volume->SetMapper(m);
       win->Render();
       m->GetBounds(b1);
-      Check(m->GetLastLevel() == level && same(direct, projection(m)),
+      Check(m->GetLastLevel() == level && same(direct, LastProjectionValues(m)),
         std::string(source == reader.GetPointer() ? ".vtm read back" : "vtkSplineWaveletPyramid") +
           " -> mapper equals the image input at level " + std::to_string(level));
       Check(std::equal(b0, b0 + 6, b1), "the pyramid input has the image's bounds");

@@ -108,6 +108,16 @@ struct CountEvents : public vtkCommand
   int Count = 0;
 };
 
+/// The float projection of the mapper's last frame (GetLastProjection), as doubles.
+inline std::vector<double> LastProjectionValues(vtkWaveletSplatVolumeMapper* m)
+{
+  vtkDataArray* a = m->GetLastProjection()->GetPointData()->GetScalars();
+  std::vector<double> v(static_cast<std::size_t>(a->GetNumberOfTuples()));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = a->GetTuple1(static_cast<vtkIdType>(i));
+  return v;
+}
+
 template <class F>
 inline double ProjectionError(vtkWaveletSplatVolumeMapper* m, vtkCamera* cam, F ref)
 {
@@ -256,6 +266,7 @@ struct MapperScene
   void Preclassify();
   void Clipped();
   void PyramidInput();
+  void Hounsfield();
   void Blocks();
   void BlocksSkip(vtkWaveletSplatVolumeMapper* sparse, const std::vector<float>& still);
   void BlocksCoarseLevels(vtkWaveletSplatVolumeMapper* sparse);
