@@ -115,6 +115,17 @@
         <DoubleRangeDomain name="range" min="0" max="0.5"/>
         <Documentation>The same for interactive renders (0: the level that fits the frame time).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="SplatHounsfieldInput" command="SetHounsfieldInput" number_of_elements="1"
+        default_values="0" panel_visibility="default">
+        <BooleanDomain name="bool"/>
+        <Documentation>The input is a CT in Hounsfield units: draw the line integrals of the attenuation
+          mu = W (1 + HU / 1000), clamped at 0 (as wsplat render --hu).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SplatMuWater" command="SetMuWater" number_of_elements="1" default_values="0.0193"
+        panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1e-6"/>
+        <Documentation>The attenuation of water W per world unit of the spacing (0.0193 per mm).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="SplatInteractiveLevel" command="SetInteractiveLevel" number_of_elements="1"
         default_values="-1" panel_visibility="default">
         <IntRangeDomain name="range" min="-1" max="8"/>
@@ -155,6 +166,8 @@
           <Property name="SplatErrorBudget"/>
           <Property name="SplatInteractiveErrorBudget"/>
           <Property name="SplatInteractiveLevel"/>
+          <Property name="SplatHounsfieldInput"/>
+          <Property name="SplatMuWater"/>
           <Property name="SplatExactPerspective"/>
           <Property name="SplatProjectionFileName"/>
           <Property name="SplatLastLevel"/>

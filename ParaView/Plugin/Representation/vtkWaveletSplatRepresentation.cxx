@@ -206,6 +206,16 @@ void vtkWaveletSplatRepresentation::SetInteractiveErrorBudget(double e)
   this->GetSplatMapper()->SetInteractiveErrorBudget(e);
 }
 
+void vtkWaveletSplatRepresentation::SetHounsfieldInput(int on)
+{
+  this->GetSplatMapper()->SetHounsfieldInput(on);
+}
+
+void vtkWaveletSplatRepresentation::SetMuWater(double w)
+{
+  this->GetSplatMapper()->SetMuWater(w);
+}
+
 void vtkWaveletSplatRepresentation::SetInteractiveLevel(int level)
 {
   this->GetSplatMapper()->SetInteractiveLevel(level);

@@ -55,6 +55,13 @@ public:
   void SetExactPerspective(int exact);
   ///@}
 
+  ///@{
+  /// The mapper's HounsfieldInput (default off) and MuWater (default 0.0193 per mm): a CT in
+  /// Hounsfield units drawn as its attenuation mu = W (1 + HU / 1000), as `wsplat render --hu`.
+  void SetHounsfieldInput(int on);
+  void SetMuWater(double w);
+  ///@}
+
   /// Where rank 0 writes the float X-ray of each render (.vti); empty (default): nowhere.
   vtkSetStringMacro(ProjectionFileName);
   vtkGetStringMacro(ProjectionFileName);
