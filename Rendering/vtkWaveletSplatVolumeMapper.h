@@ -43,6 +43,11 @@
  * normalised line integral. With PreClassify on, samples are replaced by
  * opacity(s) * s before the pyramid, VTK's ADDITIVE blend semantics.
  *
+ * Blend modes: the frame is always the X-ray, drawn as above (the composite mode, VTK's default,
+ * names this display). MaximumIntensity, MinimumIntensity, IsoSurface, and the Additive and
+ * AverageIntensity modes (whose transfer-function screens in data units are not yet drawn) get one
+ * warning each, naming the mode and what is drawn instead.
+ *
  * Clipping planes (SetClippingPlanes, world coordinates) and the sub-volume cropping mode
  * (SetCropping, VTK_CROP_SUBVOLUME) are honoured: a basis function cut by a plane is splatted
  * with the fraction of its mass on the kept side, exact away from the planes and smoothed over

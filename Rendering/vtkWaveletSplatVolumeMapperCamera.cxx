@@ -10,12 +10,50 @@
 #include "vtkPlaneCollection.h"
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
+#include "vtkVolumeMapper.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 using wsplat::Collective;
+
+void vtkWaveletSplatVolumeMapper::Internals::WarnAboutBlendMode(vtkWaveletSplatVolumeMapper* self)
+{
+  // The X-ray is the line integral of the volume (composite, VTK's default, is drawn as it: the
+  // project's quantitative display, docs/mapper.md); other modes are named once with what is drawn.
+  const int mode = self->GetBlendMode();
+  const char* name = nullptr;
+  switch (mode)
+  {
+    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
+      name = "MaximumIntensity";
+      break;
+    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
+      name = "MinimumIntensity";
+      break;
+    case vtkVolumeMapper::ISOSURFACE_BLEND:
+      name = "IsoSurface";
+      break;
+    case vtkVolumeMapper::ADDITIVE_BLEND:
+      name = "Additive";
+      break;
+    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
+      name = "AverageIntensity";
+      break;
+    default:
+      return;
+  }
+  if (mode < 0 || mode >= 32 || (this->BlendWarnings & (1u << mode)))
+  {
+    return;
+  }
+  this->BlendWarnings |= 1u << mode;
+  vtkWarningWithObjectMacro(self, "Blend mode " << name << " is not drawn: this mapper draws the X-ray, the line "
+                                  "integral of the scalars (the composite mode's display: window/level and the "
+                                  "property's colour function over the integrals; PreClassify weights the samples by "
+                                  "the opacity function, as Additive does).");
+}
 
 void vtkWaveletSplatVolumeMapper::Internals::WarnAboutCamera(vtkWaveletSplatVolumeMapper* self, vtkCamera* cam)
 {
@@ -64,6 +102,7 @@ bool vtkWaveletSplatVolumeMapper::Internals::MakeScreen(vtkWaveletSplatVolumeMap
   }
   vtkCamera* cam = ren->GetActiveCamera();
   this->WarnAboutCamera(self, cam);
+  this->WarnAboutBlendMode(self);
   screen.Width = size[0];
   screen.Height = size[1];
   double dop[3], up[3], fp[3], pos[3];

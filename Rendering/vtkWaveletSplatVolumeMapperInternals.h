@@ -194,6 +194,10 @@ struct vtkWaveletSplatVolumeMapper::Internals
   // The camera settings the screen cannot honour, each warned about once (CameraWarning bits).
   unsigned CameraWarnings = 0;
   void WarnAboutCamera(vtkWaveletSplatVolumeMapper* self, vtkCamera* cam);
+  /// The blend modes the X-ray does not draw (maximum and minimum intensity, isosurface, and the
+  /// additive and average modes' transfer-function screens), each warned about once (bits by mode).
+  unsigned BlendWarnings = 0;
+  void WarnAboutBlendMode(vtkWaveletSplatVolumeMapper* self);
   bool MakeScreen(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::Collective& all,
     wsplat::Screen& screen);
   /// The engine options of the mapper's settings (clipping planes included, no skip threshold).

@@ -227,6 +227,25 @@ void MapperScene::CameraShapes()
   Check(warnings->Count == 2, "UseOffAxisProjection: a warning of its own");
   win->Render();
   Check(warnings->Count == 2, "no warning for a camera the screen draws");
+  // Blend modes the X-ray does not draw are named once each, and the frame is the line integral
+  // (the composite display) whatever the mode.
+  const std::vector<double> composite = LastProjectionValues(mapper);
+  mapper->SetBlendModeToMaximumIntensity();
+  win->Render();
+  win->Render();
+  Check(warnings->Count == 3, "MaximumIntensity: one warning, not one per frame");
+  Check(LastProjectionValues(mapper) == composite, "MaximumIntensity draws the same line integrals");
+  mapper->SetBlendModeToMinimumIntensity();
+  win->Render();
+  mapper->SetBlendModeToIsoSurface();
+  win->Render();
+  Check(warnings->Count == 5, "MinimumIntensity and IsoSurface: a warning each");
+  mapper->SetBlendModeToComposite();
+  win->Render();
+  mapper->SetBlendModeToMaximumIntensity();
+  win->Render();
+  mapper->SetBlendModeToComposite();
+  Check(warnings->Count == 5, "Composite, the X-ray's own display, is not warned about; a mode is named once");
 }
 
 void MapperScene::Perspective()
