@@ -70,14 +70,6 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
 {
   minLevel = std::max(0, std::min(minLevel, model.Levels() - 1));
   maxLevel = std::max(minLevel, std::min(maxLevel, model.Levels() - 1));
-  // A perspective screen: the grid error of the least magnified splats where the X-ray's energy
-  // lies (the grid step against them is h / m).
-  const double mMin = screen.Perspective ? model.EnergyMagnification(screen) : 1.0;
-  std::vector<double> gridSteps = steps;
-  for (double& h : gridSteps)
-  {
-    h /= mMin;
-  }
   // Every (level, h) modelled, the levels side by side.
   const std::size_t levels = static_cast<std::size_t>(maxLevel - minLevel + 1);
   std::vector<FrameChoice> all(levels * steps.size());
@@ -86,9 +78,10 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
     {
       const int j = minLevel + static_cast<int>(l);
       const double t = model.Truncation(j, screen);
-      // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict).
+      // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict), the
+      // grid's seen by the splats where the X-ray's energy lies at their own magnifications.
       const ErrorModel::PerspectiveTerms p = model.Perspective(j, screen);
-      const std::vector<double> g = model.PerspectiveGridErrors(j, screen, ng, gridSteps, !screen.Perspective || p.Slices);
+      const std::vector<double> g = model.MagnifiedGridErrors(j, screen, ng, steps, !screen.Perspective || p.Slices);
       const std::vector<double> r = model.PerspectiveResampleErrors(j, screen, ng, steps);
       for (std::size_t k = 0; k < steps.size(); ++k)
       {

@@ -138,11 +138,20 @@ public:
   /// average (the slices are magnified apart); for parallel rays GridErrors of its frame.
   std::vector<double> PerspectiveGridErrors(int level, const Screen& screen, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, const ParallelFor& pf = ParallelFor()) const;
+  /**
+   * The grid term of a screen's frame at grid steps h: for a cone beam the RMS of
+   * PerspectiveGridErrors at h / m over the splats where the X-ray's energy lies (EnergySplats:
+   * magnification m = D / z, the centre weighted 1/4 and 1.5 spreads along each axis 1/8 each),
+   * each splat seeing the grid at its own magnification; PerspectiveGridErrors for parallel rays.
+   */
+  std::vector<double> MagnifiedGridErrors(int level, const Screen& screen, int gridDegree, const std::vector<double>& steps,
+    bool sliceGrid, const ParallelFor& pf = ParallelFor()) const;
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, bool phaseAverage = false) const;
   /// e(j, h) for a screen: Predict on the slice grid for parallel screens; for a perspective one
-  /// (wsplatPerspective.h) the table grid's error at h / m_min and PerspectiveError added.
+  /// (wsplatPerspective.h) the grid term of MagnifiedGridErrors, the resampling's and the
+  /// neglected terms of the path the renderer takes (Perspective) added.
   /// `pf` runs a cone beam's ray frames (RayFrames) in parallel; the result does not depend on it.
   double Predict(int level, const Screen& screen, int gridDegree, double step, const ParallelFor& pf = ParallelFor()) const;
   /**
@@ -155,7 +164,7 @@ public:
    */
   double PerspectiveError(int level, const Screen& screen) const;
   /// The least magnification D / z of the splats where level 0's X-ray energy lies (1 for a
-  /// parallel screen): the grid step h / m those splats see sets the grid error of a cone beam.
+  /// parallel screen; SamplingMargin's pixel; the grid terms take every splat's, MagnifiedGridErrors).
   double EnergyMagnification(const Screen& screen) const;
   /// Whether the renderer draws level j of a perspective screen on the perspective slice grid
   /// (wsplatPerspectiveSlices.h) rather than the cone-beam kernel table, and that grid.

@@ -50,8 +50,7 @@ double ErrorModel::Predict(int j, const Screen& screen, int ng, double step, con
   // grid's, or the table's; the neglected terms and the floor of the path the renderer takes.
   const PerspectiveTerms p = this->Perspective(j, screen);
   const double t = this->Truncation(j, screen, pf);
-  const double g =
-    this->PerspectiveGridErrors(j, screen, ng, { step / this->EnergyMagnification(screen) }, p.Slices, pf)[0];
+  const double g = this->MagnifiedGridErrors(j, screen, ng, { step }, p.Slices, pf)[0];
   const double r = this->PerspectiveResampleErrors(j, screen, ng, { step })[0];
   return std::sqrt(
     t * t + g * g + r * r + p.Neglected * p.Neglected + p.Floor * p.Floor + RoundingFloor * RoundingFloor);
@@ -178,11 +177,33 @@ std::vector<double> ErrorModel::PerspectiveResampleErrors(int j, const Screen& s
   const glm::dvec3 n = glm::normalize(A[S]);
   const glm::dvec3 up = std::fabs(n.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
   const ScreenFrame along = FrameFromDirectionUp(n, up);
-  std::vector<double> scaled = steps;
-  const double mE = this->EnergyMagnification(screen);
-  for (double& h : scaled)
-    h /= mE;
-  const std::vector<double> inPlane = this->GridErrors(j, along, ng, scaled, true, true);
+  // The in-plane error at the magnifications of the splats where the X-ray's energy lies (RMS).
+  PerspectiveCamera cam;
+  std::vector<double> weights;
+  std::vector<std::pair<double, glm::dvec2>> splats;
+  if (PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+    splats = this->EnergySplats(cam, weights);
+  if (splats.empty())
+  {
+    splats.push_back({ 1.0, glm::dvec2(0.0) });
+    weights.assign(1, 1.0);
+  }
+  std::vector<double> scaled;
+  for (double h : steps)
+    for (const auto& sp : splats)
+      scaled.push_back(h / sp.first);
+  const std::vector<double> each = this->GridErrors(j, along, ng, scaled, true, true);
+  double total = 0;
+  for (double w : weights)
+    total += w;
+  std::vector<double> inPlane(steps.size(), 0.0);
+  for (std::size_t k = 0; k < steps.size(); ++k)
+  {
+    double sum = 0;
+    for (std::size_t i = 0; i < splats.size(); ++i)
+      sum += weights[i] * each[k * splats.size() + i] * each[k * splats.size() + i];
+    inPlane[k] = std::sqrt(sum / total);
+  }
   for (std::size_t k = 0; k < steps.size(); ++k)
   {
     const double drift = std::min(1.0, (muMax - muMin) / steps[k] * lateral);
@@ -305,6 +326,40 @@ std::vector<std::pair<double, glm::dvec2>> ErrorModel::EnergySplats(const Perspe
     }
   }
   return local;
+}
+
+std::vector<double> ErrorModel::MagnifiedGridErrors(int j, const Screen& screen, int ng, const std::vector<double>& steps,
+  bool sliceGrid, const ParallelFor& pf) const
+{
+  PerspectiveCamera cam;
+  if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
+  {
+    return this->PerspectiveGridErrors(j, screen, ng, steps, sliceGrid, pf);
+  }
+  std::vector<double> weights;
+  const auto splats = this->EnergySplats(cam, weights);
+  if (splats.empty())
+  {
+    return this->PerspectiveGridErrors(j, screen, ng, steps, sliceGrid, pf);
+  }
+  // Every (h, splat) at once: the data's power on the view's plane is shared by all steps.
+  std::vector<double> all;
+  for (double h : steps)
+    for (const auto& s : splats)
+      all.push_back(h / s.first);
+  const std::vector<double> g = this->PerspectiveGridErrors(j, screen, ng, all, sliceGrid, pf);
+  double total = 0;
+  for (double w : weights)
+    total += w;
+  std::vector<double> out(steps.size(), 0.0);
+  for (std::size_t i = 0; i < steps.size(); ++i)
+  {
+    double sum = 0;
+    for (std::size_t k = 0; k < splats.size(); ++k)
+      sum += weights[k] * g[i * splats.size() + k] * g[i * splats.size() + k];
+    out[i] = std::sqrt(sum / total);
+  }
+  return out;
 }
 
 double ErrorModel::EnergyMagnification(const Screen& screen) const
