@@ -139,13 +139,17 @@ public:
   std::vector<double> PerspectiveGridErrors(int level, const Screen& screen, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, const ParallelFor& pf = ParallelFor()) const;
   /**
-   * The grid term of a screen's frame at grid steps h: for a cone beam the RMS of
-   * PerspectiveGridErrors at h / m over the splats where the X-ray's energy lies (EnergySplats:
-   * magnification m = D / z, the centre weighted 1/4 and 1.5 spreads along each axis 1/8 each),
-   * each splat seeing the grid at its own magnification; PerspectiveGridErrors for parallel rays.
+   * The grid term of a screen's frame at grid steps h: for a cone beam the RMS over the splats
+   * where the X-ray's energy lies (EnergySplats: magnification m = D / z, the centre weighted 1/4
+   * and 1.5 spreads along each axis 1/8 each) of the grid error each sees at its own h / m, as
+   * PerspectiveGridErrors at h / GridMagnification; PerspectiveGridErrors for parallel rays.
    */
   std::vector<double> MagnifiedGridErrors(int level, const Screen& screen, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, const ParallelFor& pf = ParallelFor()) const;
+  /// The magnification at which one grid error stands for the RMS of those of the energy splats:
+  /// the power mean (sum w m^-p / sum w)^(-1/p), p = 2 (n + 1) for a grid of degree n (its error
+  /// falls as (h / m)^(n + 1) below its band); 1 for parallel rays.
+  double GridMagnification(const Screen& screen, int gridDegree) const;
   /// GridError for several grid steps at once (the data's spectrum on the view's plane is shared).
   std::vector<double> GridErrors(int level, const ScreenFrame& frame, int gridDegree, const std::vector<double>& steps,
     bool sliceGrid, bool phaseAverage = false) const;

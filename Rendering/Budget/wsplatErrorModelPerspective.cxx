@@ -178,32 +178,11 @@ std::vector<double> ErrorModel::PerspectiveResampleErrors(int j, const Screen& s
   const glm::dvec3 up = std::fabs(n.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
   const ScreenFrame along = FrameFromDirectionUp(n, up);
   // The in-plane error at the magnifications of the splats where the X-ray's energy lies (RMS).
-  PerspectiveCamera cam;
-  std::vector<double> weights;
-  std::vector<std::pair<double, glm::dvec2>> splats;
-  if (PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
-    splats = this->EnergySplats(cam, weights);
-  if (splats.empty())
-  {
-    splats.push_back({ 1.0, glm::dvec2(0.0) });
-    weights.assign(1, 1.0);
-  }
-  std::vector<double> scaled;
-  for (double h : steps)
-    for (const auto& sp : splats)
-      scaled.push_back(h / sp.first);
-  const std::vector<double> each = this->GridErrors(j, along, ng, scaled, true, true);
-  double total = 0;
-  for (double w : weights)
-    total += w;
-  std::vector<double> inPlane(steps.size(), 0.0);
-  for (std::size_t k = 0; k < steps.size(); ++k)
-  {
-    double sum = 0;
-    for (std::size_t i = 0; i < splats.size(); ++i)
-      sum += weights[i] * each[k * splats.size() + i] * each[k * splats.size() + i];
-    inPlane[k] = std::sqrt(sum / total);
-  }
+  std::vector<double> scaled = steps;
+  const double mG = this->GridMagnification(screen, ng);
+  for (double& h : scaled)
+    h /= mG;
+  const std::vector<double> inPlane = this->GridErrors(j, along, ng, scaled, true, true);
   for (std::size_t k = 0; k < steps.size(); ++k)
   {
     const double drift = std::min(1.0, (muMax - muMin) / steps[k] * lateral);
@@ -328,38 +307,35 @@ std::vector<std::pair<double, glm::dvec2>> ErrorModel::EnergySplats(const Perspe
   return local;
 }
 
-std::vector<double> ErrorModel::MagnifiedGridErrors(int j, const Screen& screen, int ng, const std::vector<double>& steps,
-  bool sliceGrid, const ParallelFor& pf) const
+double ErrorModel::GridMagnification(const Screen& screen, int ng) const
 {
   PerspectiveCamera cam;
   if (!screen.Perspective || this->Sizes.empty() || !PerspectiveCamera::Make(screen.Camera, screen.Center, screen.Frame, cam))
   {
-    return this->PerspectiveGridErrors(j, screen, ng, steps, sliceGrid, pf);
+    return 1.0;
   }
   std::vector<double> weights;
   const auto splats = this->EnergySplats(cam, weights);
-  if (splats.empty())
+  // The grid's error of a splat falls as (h / m)^(n + 1) in amplitude below the grid's band: the
+  // RMS over the splats of G(h / m_k) is G(h / m) at this power mean of the m_k.
+  const double p = 2.0 * (std::max(0, ng) + 1);
+  double sum = 0, total = 0;
+  for (std::size_t k = 0; k < splats.size(); ++k)
   {
-    return this->PerspectiveGridErrors(j, screen, ng, steps, sliceGrid, pf);
+    sum += weights[k] * std::pow(splats[k].first, -p);
+    total += weights[k];
   }
-  // Every (h, splat) at once: the data's power on the view's plane is shared by all steps.
-  std::vector<double> all;
-  for (double h : steps)
-    for (const auto& s : splats)
-      all.push_back(h / s.first);
-  const std::vector<double> g = this->PerspectiveGridErrors(j, screen, ng, all, sliceGrid, pf);
-  double total = 0;
-  for (double w : weights)
-    total += w;
-  std::vector<double> out(steps.size(), 0.0);
-  for (std::size_t i = 0; i < steps.size(); ++i)
-  {
-    double sum = 0;
-    for (std::size_t k = 0; k < splats.size(); ++k)
-      sum += weights[k] * g[i * splats.size() + k] * g[i * splats.size() + k];
-    out[i] = std::sqrt(sum / total);
-  }
-  return out;
+  return total > 0 && sum > 0 ? std::pow(sum / total, -1.0 / p) : 1.0;
+}
+
+std::vector<double> ErrorModel::MagnifiedGridErrors(int j, const Screen& screen, int ng, const std::vector<double>& steps,
+  bool sliceGrid, const ParallelFor& pf) const
+{
+  std::vector<double> scaled = steps;
+  const double m = this->GridMagnification(screen, ng);
+  for (double& h : scaled)
+    h /= m;
+  return this->PerspectiveGridErrors(j, screen, ng, scaled, sliceGrid, pf);
 }
 
 double ErrorModel::EnergyMagnification(const Screen& screen) const
