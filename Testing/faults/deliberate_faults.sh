@@ -69,3 +69,12 @@ run cone_truncation_central_ray Rendering/Budget/wsplatErrorModelPerspective.cxx
 run transposed_plane_line_kept Rendering/Splat/wsplatPerspectiveSplat.cxx 's/            planes\[a - u0 + r\]\[at\] = dropped ? 0.0f : src\[r\];/            planes[a - u0 + r][at] = src[r];/' 'PerspectiveSlices.SlicesAcrossTheXLinesEqualTheElementwiseRead'
 cmake --build build >/dev/null 2>&1
 git status --short
+# Issue 38 (stop 49): the model the default predicted error; its fast spectra. Issue 43: HU, blend modes.
+run model_not_default Applications/wsplat/wsplatRenderDense.cxx 's/^  else if (lsq)$/  else if (q.AutoLevel || q.ModelError)/' 'CLI.contract'
+run mapper_prediction_estimate Rendering/vtkWaveletSplatVolumeMapper.cxx 's/^    I.Prediction.Pending = true;/    I.Prediction.Pending = false;/' 'Mapper.interactive'
+run projector_prediction_estimate Rendering/vtkWaveletSplatProjector.cxx 's/this->LastPredictedError = modelled >= 0 ? modelled : /this->LastPredictedError = /' 'Python.numpy_xray'
+run real_fft_split Rendering/Budget/wsplatErrorModelSpectrum.cxx 's/          h\[k + hx \* l0\] = 0.5 \* (zk + zm);/          h[k + hx * l0] = 0.5 * (zk - zm);/' 'Spectra'
+run hounsfield_not_forwarded Rendering/vtkWaveletSplatVolumeMapper.cxx 's/    p->SetHounsfieldInput(hounsfield);/    p->SetHounsfieldInput(false);/' 'Mapper.hounsfield'
+run pyramid_hounsfield_ignored Filters/vtkSplineWaveletPyramid.cxx 's/    scalars = attenuation;/    (void)0;/' 'SplineWaveletPyramid.Hounsfield'
+run blend_mode_unwarned Rendering/vtkWaveletSplatVolumeMapperCamera.cxx 's/^  this->WarnAboutBlendMode(self);//' 'Mapper.camera_shapes'
+run mpi_fixed_level_estimate Applications/wsplat/wsplatRenderDistributed.cxx 's/^    out.ModelError = e >= 0 ? e : -1.0;/    out.ModelError = -1.0;/' 'MPI.distributed'

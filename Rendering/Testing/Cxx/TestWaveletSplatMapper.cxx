@@ -84,18 +84,22 @@ void MapperScene::Interactive()
   win->SetDesiredUpdateRate(0.0001);
   win->Render();
   Check(mapper->GetLastLevel() == 0 && !mapper->GetLastInteractive(), "still render refines to level 0");
-  // The baseline shows a coarse interactive frame at a fixed level (timing-independent).
-  mapper->SetInteractiveLevel(2);
+  // Without a budget the predicted error of a fixed level is still the error model's e(j, h) (issue
+  // 38), within 3x of the error against the closed form (measured 1.15x and 0.93x at levels 1 and
+  // 2; the per-level estimate is 5-85x above at level 1). The baseline shows the last, a coarse
+  // interactive frame at a fixed level (timing-independent).
   win->SetDesiredUpdateRate(1000.0);
-  win->Render();
-  Check(mapper->GetLastLevel() == 2 && mapper->GetLastInteractive(), "forced interactive level 2");
-  // Without a budget the predicted error is still the error model's e(j, h) (issue 38), within 3x of
-  // the error against the closed form (measured 0.93x; the per-level estimate was 5-85x above).
-  const double measured2 = ProjectionError(mapper, cam, blobRef);
-  std::printf("interactive level 2: predicted error %.3e, against the closed form %.3e (ratio %.2f)\n",
-    mapper->GetLastPredictedError(), measured2, mapper->GetLastPredictedError() / measured2);
-  Check(mapper->GetLastPredictedError() >= measured2 / 3 && mapper->GetLastPredictedError() <= 3 * measured2,
-    "the predicted error of a fixed level is the model's, within 3x of the measured error");
+  for (int level : { 1, 2 })
+  {
+    mapper->SetInteractiveLevel(level);
+    win->Render();
+    Check(mapper->GetLastLevel() == level && mapper->GetLastInteractive(), "forced interactive level");
+    const double measured = ProjectionError(mapper, cam, blobRef);
+    std::printf("interactive level %d: predicted error %.3e, against the closed form %.3e (ratio %.2f)\n", level,
+      mapper->GetLastPredictedError(), measured, mapper->GetLastPredictedError() / measured);
+    Check(mapper->GetLastPredictedError() >= measured / 3 && mapper->GetLastPredictedError() <= 3 * measured,
+      "the predicted error of a fixed level is the model's, within 3x of the measured error");
+  }
 }
 
 void MapperScene::Budget()
