@@ -559,6 +559,8 @@ void vtkWaveletSplatVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
     os << " " << this->DeliveredWholeExtent[k];
   }
   os << "\n";
-  os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->GetLastPredictedError()
+  // The stored value: printing does not build the error model (GetLastPredictedError does).
+  os << indent << "LastLevel: " << this->LastLevel << " LastPredictedError: " << this->LastPredictedError
+     << (this->Internal->Prediction.Pending ? " (the model's not computed yet)" : "")
      << " LastFrameSeconds: " << this->LastFrameSeconds << "\n";
 }

@@ -579,6 +579,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareBlocks(vtkRenderer* ren, vtkVolume* vol
   this->LastPredictedError = this->Method == FULL_RESOLUTION
     ? truncation
     : std::sqrt(truncation * truncation + r.PredictedError * r.PredictedError);
+  I.Prediction.Pending = false; // the blocks' estimate, not a dense frame's model prediction
   this->LastInteractive = interactive;
   this->LastSkipErrorBound = r.SkipErrorBound();
   this->LastSkipThreshold = r.SkipThreshold;
