@@ -284,6 +284,18 @@ bool CheckInput(vtkSplineWaveletPyramid* self, vtkImageData* input, int dims[3],
   }
   return true;
 }
+/// mu = W (1 + HU / 1000), clamped at 0, of every sample (wsplatHounsfield.h), as a float array.
+vtkSmartPointer<vtkDataArray> Attenuation(vtkDataArray* hu, double muWater)
+{
+  auto mu = vtkSmartPointer<vtkFloatArray>::New();
+  mu->SetNumberOfTuples(hu->GetNumberOfTuples());
+  switch (hu->GetDataType())
+  {
+    vtkTemplateMacro(wsplat::HounsfieldToAttenuation(static_cast<const VTK_TT*>(hu->GetVoidPointer(0)), mu->GetPointer(0),
+      static_cast<std::size_t>(hu->GetNumberOfTuples()), muWater, wsplat::SMPParallelFor()));
+  }
+  return mu;
+}
 } // namespace
 
 vtkSplineWaveletPyramid::vtkSplineWaveletPyramid()
@@ -323,6 +335,18 @@ bool vtkSplineWaveletPyramid::IsPyramid(vtkDataObject* data)
 int vtkSplineWaveletPyramid::AdoptPyramid(vtkMultiBlockDataSet* input, vtkMultiBlockDataSet* output)
 {
   // Pass a written pyramid through: the same blocks, the lattices and energies restored.
+  if (!IsPyramid(input))
+  {
+    vtkErrorMacro("The multiblock input is not a pyramid of this filter (no tagged block approx_0).");
+    return 0;
+  }
+  this->InputMinimum = VTK_DOUBLE_MAX;
+  if (this->HounsfieldInput)
+  {
+    vtkErrorMacro("HounsfieldInput applies to a volume of Hounsfield units; a pyramid input holds "
+                  "coefficients (build it from the attenuation instead).");
+    return 0;
+  }
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
   output->ShallowCopy(input);
@@ -567,18 +591,6 @@ int vtkSplineWaveletPyramid::RequestData(
   this->Internal->DetailLattices.clear();
   if (auto* pyramid = vtkMultiBlockDataSet::GetData(inputVector[0]))
   {
-    if (!IsPyramid(pyramid))
-    {
-      vtkErrorMacro("The multiblock input is not a pyramid of this filter (no tagged block approx_0).");
-      return 0;
-    }
-    this->InputMinimum = VTK_DOUBLE_MAX;
-    if (this->HounsfieldInput)
-    {
-      vtkErrorMacro("HounsfieldInput applies to a volume of Hounsfield units; a pyramid input holds "
-                    "coefficients (build it from the attenuation instead).");
-      return 0;
-    }
     return this->AdoptPyramid(pyramid, output);
   }
   if (!input)
@@ -601,16 +613,10 @@ int vtkSplineWaveletPyramid::RequestData(
     return 0;
   }
   // Hounsfield input: the pyramid of the attenuation (wsplatHounsfield.h), a float copy.
-  vtkNew<vtkFloatArray> attenuation;
+  vtkSmartPointer<vtkDataArray> attenuation;
   if (this->HounsfieldInput)
   {
-    attenuation->SetNumberOfTuples(scalars->GetNumberOfTuples());
-    switch (scalars->GetDataType())
-    {
-      vtkTemplateMacro(wsplat::HounsfieldToAttenuation(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)),
-        attenuation->GetPointer(0), static_cast<std::size_t>(scalars->GetNumberOfTuples()), this->MuWater,
-        wsplat::SMPParallelFor()));
-    }
+    attenuation = Attenuation(scalars, this->MuWater);
     scalars = attenuation;
   }
 

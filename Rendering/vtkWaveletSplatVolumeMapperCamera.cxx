@@ -14,7 +14,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <utility>
 
 using wsplat::Collective;
 
@@ -23,27 +25,15 @@ void vtkWaveletSplatVolumeMapper::Internals::WarnAboutBlendMode(vtkWaveletSplatV
   // The X-ray is the line integral of the volume (composite, VTK's default, is drawn as it: the
   // project's quantitative display, docs/mapper.md); other modes are named once with what is drawn.
   const int mode = self->GetBlendMode();
-  const char* name = nullptr;
-  switch (mode)
+  static const std::pair<int, const char*> undrawn[] = { { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "MaximumIntensity" },
+    { vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "MinimumIntensity" }, { vtkVolumeMapper::ISOSURFACE_BLEND, "IsoSurface" },
+    { vtkVolumeMapper::ADDITIVE_BLEND, "Additive" }, { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "AverageIntensity" } };
+  const auto it = std::find_if(std::begin(undrawn), std::end(undrawn), [mode](const auto& u) { return u.first == mode; });
+  if (it == std::end(undrawn))
   {
-    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
-      name = "MaximumIntensity";
-      break;
-    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
-      name = "MinimumIntensity";
-      break;
-    case vtkVolumeMapper::ISOSURFACE_BLEND:
-      name = "IsoSurface";
-      break;
-    case vtkVolumeMapper::ADDITIVE_BLEND:
-      name = "Additive";
-      break;
-    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
-      name = "AverageIntensity";
-      break;
-    default:
-      return;
+    return;
   }
+  const char* name = it->second;
   if (mode < 0 || mode >= 32 || (this->BlendWarnings & (1u << mode)))
   {
     return;

@@ -35,17 +35,24 @@ struct Scene
   int M = 40;
 };
 
+/// `levels` levels of a volume of samples v of `size`, voxels of `spacing`.
+Scene Pyramid(const std::vector<float>& v, const pyramid::Dims& size, int levels, const glm::dvec3& spacing)
+{
+  Scene r;
+  r.M = static_cast<int>(size[0]);
+  pyramid::BuildOptions o;
+  o.Levels = levels;
+  r.Levels = pyramid::Build<float>(v.data(), size, o);
+  for (const auto& l : r.Levels)
+    r.Views.push_back(ViewOf(l));
+  r.Geometry.Spacing = spacing;
+  return r;
+}
+
 /// Three levels of an M^3 volume of samples v (unit spacing).
 Scene Pyramid(const std::vector<float>& v, int M)
 {
-  Scene r;
-  r.M = M;
-  pyramid::BuildOptions o;
-  o.Levels = 3;
-  r.Levels = pyramid::Build<float>(v.data(), { { std::size_t(M), std::size_t(M), std::size_t(M) } }, o);
-  for (const auto& l : r.Levels)
-    r.Views.push_back(ViewOf(l));
-  return r;
+  return Pyramid(v, { { std::size_t(M), std::size_t(M), std::size_t(M) } }, 3, glm::dvec3(1.0));
 }
 
 const Scene& Waves()
@@ -295,14 +302,9 @@ TEST(Budget, ConeBeamAcrossAThinPlatePredictedFromItsRaysDirections)
         const bool plate = z == 4 && x >= 6 && x < 42 && y >= 6 && y < 42;
         v[x + nx * (y + ny * z)] = static_cast<float>((plate ? 0.3 : 0.0) + std::exp(-(dx * dx + dy * dy) / 200.0 - dz * dz / 450.0));
       }
-  pyramid::BuildOptions o;
-  o.Levels = 3;
-  const auto levels = pyramid::Build<float>(v.data(), { { nx, ny, nz } }, o);
-  std::vector<LevelView> views;
-  for (const auto& l : levels)
-    views.push_back(ViewOf(l));
-  VolumeGeometry g;
-  g.Spacing = glm::dvec3(1.0, 1.0, 3.6);
+  const Scene scene = Pyramid(v, { { nx, ny, nz } }, 3, glm::dvec3(1.0, 1.0, 3.6));
+  const std::vector<LevelView>& views = scene.Views;
+  const VolumeGeometry& g = scene.Geometry;
   ErrorModel model;
   model.Build(views, g, 3);
   Screen sc;
@@ -507,14 +509,9 @@ TEST(Budget, AxesOfDifferentSmoothnessKeepTheirOwnHighBand)
   std::vector<float> f(v.size());
   for (std::size_t i = 0; i < v.size(); ++i)
     f[i] = static_cast<float>(4.0 + v[i]);
-  pyramid::BuildOptions o;
-  o.Levels = 2;
-  const auto levels = pyramid::Build<float>(f.data(), { { n[0], n[1], n[2] } }, o);
-  std::vector<LevelView> views;
-  for (const auto& l : levels)
-    views.push_back(ViewOf(l));
-  VolumeGeometry g;
-  g.Spacing = glm::dvec3(1.0, 1.0, 3.0);
+  const Scene scene = Pyramid(f, { { n[0], n[1], n[2] } }, 2, glm::dvec3(1.0, 1.0, 3.0));
+  const std::vector<LevelView>& views = scene.Views;
+  const VolumeGeometry& g = scene.Geometry;
   ErrorModel model;
   model.Build(views, g, 3);
   const ScreenFrame fr = FrameFromDirectionUp(glm::normalize(glm::dvec3(0.12, 1.0, 0.05)), glm::dvec3(0, 0, 1));
