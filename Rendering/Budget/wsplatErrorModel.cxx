@@ -29,10 +29,14 @@ struct Plane
 /**
  * The coefficients of `v` summed along each axis a (domain shares included), in one pass: the
  * X-rays along the axes up to the factor of the basis function's length. Plane a spans the axes
- * (U, V) = (1, 2), (0, 2), (0, 1). Blocks of slices run in parallel; the sums along z are added
- * block by block in a fixed order, so the result does not depend on the thread count.
+ * (U, V) = (1, 2), (0, 2), (0, 1). With `modulated`, also the sums weighted by cos and sin of
+ * delta[a] k_a (k_a the lattice index along a): modulated[2 a] and [2 a + 1], whose 2D spectra
+ * add to the 3D spectrum at nu_a = +-delta[a] (PlaneBackground). Blocks of rows run in parallel;
+ * the sums along y are added block by block in a fixed order, so the result does not depend on
+ * the thread count.
  */
-std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf)
+std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf,
+  const std::array<double, 3>& delta = { { 0, 0, 0 } }, std::array<Plane, 6>* modulated = nullptr)
 {
   const std::size_t nx = v.Size[0], ny = v.Size[1], nz = v.Size[2];
   std::array<Plane, 3> p;
@@ -44,20 +48,45 @@ std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf)
     p[a].Fu = v.First[U];
     p[a].Fv = v.First[V];
     p[a].Values.assign(v.Size[U] * v.Size[V], 0.0);
+    if (modulated)
+    {
+      (*modulated)[2 * a] = p[a];
+      (*modulated)[2 * a + 1] = p[a];
+    }
   }
-  const std::size_t blocks = std::min<std::size_t>(nz, 16);
-  std::vector<std::vector<double>> alongZ(blocks);
+  // cos and sin of delta[a] k along each axis (the global lattice index: a distributed piece's
+  // phases agree with the whole volume's).
+  std::array<std::vector<double>, 3> cosine, sine;
+  for (int a = 0; modulated && a < 3; ++a)
+  {
+    cosine[a].resize(v.Size[a]);
+    sine[a].resize(v.Size[a]);
+    for (std::size_t k = 0; k < v.Size[a]; ++k)
+    {
+      const double t = delta[a] * static_cast<double>(v.First[a] + static_cast<long long>(k));
+      cosine[a][k] = std::cos(t);
+      sine[a][k] = std::sin(t);
+    }
+  }
+  // Blocks of rows y (fixed, whatever the thread count): each writes its own rows of the sums
+  // along z (p[2]) and along x (p[0]) and its own copy of the sums along y (p[1], x by z), added
+  // block by block in order. Within a block, slice by slice: the block's rows of the z sums stay
+  // in cache.
+  const std::size_t blocks = std::min<std::size_t>(ny, 8);
+  const std::size_t copies = modulated ? 3 : 1;
+  std::vector<std::vector<double>> alongY(blocks * copies);
   RunParallel(pf, blocks, [&](std::size_t b0, std::size_t b1) {
     std::vector<double> row(nx);
     for (std::size_t b = b0; b < b1; ++b)
     {
-      std::vector<double>& xy = alongZ[b];
-      xy.assign(nx * ny, 0.0);
-      for (std::size_t z = nz * b / blocks; z < nz * (b + 1) / blocks; ++z)
+      for (std::size_t c = 0; c < copies; ++c)
+        alongY[copies * b + c].assign(nx * nz, 0.0);
+      const std::size_t y0 = ny * b / blocks, y1 = ny * (b + 1) / blocks;
+      for (std::size_t z = 0; z < nz; ++z)
       {
         const double sz = v.Fraction[2] ? v.Fraction[2][z] : 1.0;
-        double* xz = p[1].Values.data() + nx * z;
-        for (std::size_t y = 0; y < ny; ++y)
+        double* xz = alongY[copies * b].data() + nx * z;
+        for (std::size_t y = y0; y < y1; ++y)
         {
           const double syz = sz * (v.Fraction[1] ? v.Fraction[1][y] : 1.0);
           const std::size_t i = nx * (y + ny * z);
@@ -71,7 +100,7 @@ std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf)
             for (std::size_t x = 0; x < nx; ++x)
               row[x] *= v.Fraction[0][x];
           double sum = 0;
-          double* xyRow = xy.data() + nx * y;
+          double* xyRow = p[2].Values.data() + nx * y;
           for (std::size_t x = 0; x < nx; ++x)
           {
             sum += row[x];
@@ -79,13 +108,47 @@ std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf)
             xyRow[x] += row[x];
           }
           p[0].Values[y + ny * z] = sum;
+          if (!modulated)
+            continue;
+          // The modulated sums: along x with the row's own phases, along y and z with one weight
+          // per row.
+          double sc = 0, ss = 0;
+          const double* cx = cosine[0].data();
+          const double* sx = sine[0].data();
+          for (std::size_t x = 0; x < nx; ++x)
+          {
+            sc += row[x] * cx[x];
+            ss += row[x] * sx[x];
+          }
+          (*modulated)[0].Values[y + ny * z] = sc;
+          (*modulated)[1].Values[y + ny * z] = ss;
+          const double cy = cosine[1][y], sy = sine[1][y], cz = cosine[2][z], sZ = sine[2][z];
+          double* xzCos = alongY[copies * b + 1].data() + nx * z;
+          double* xzSin = alongY[copies * b + 2].data() + nx * z;
+          double* cRow = (*modulated)[4].Values.data() + nx * y;
+          double* sRow = (*modulated)[5].Values.data() + nx * y;
+          for (std::size_t x = 0; x < nx; ++x)
+          {
+            xzCos[x] += row[x] * cy;
+            xzSin[x] += row[x] * sy;
+            cRow[x] += row[x] * cz;
+            sRow[x] += row[x] * sZ;
+          }
         }
       }
     }
   });
   for (std::size_t b = 0; b < blocks; ++b)
-    for (std::size_t k = 0; k < nx * ny; ++k)
-      p[2].Values[k] += alongZ[b][k];
+  {
+    for (std::size_t k = 0; k < nx * nz; ++k)
+      p[1].Values[k] += alongY[copies * b][k];
+    if (modulated)
+      for (std::size_t k = 0; k < nx * nz; ++k)
+      {
+        (*modulated)[2].Values[k] += alongY[copies * b + 1][k];
+        (*modulated)[3].Values[k] += alongY[copies * b + 2][k];
+      }
+  }
   return p;
 }
 
@@ -295,8 +358,9 @@ void EnergyCentreAndSpread(const std::array<Plane, 3>& planes0, const std::array
  * steps and sizes. Empty pieces join with empty windows.
  */
 void WholeVolumePlanes(const std::vector<LevelView>& levels, std::vector<std::array<Plane, 3>>& planes,
-  const std::function<void(std::vector<double>&)>& sum, const std::function<void(std::vector<double>&)>& min,
-  std::vector<std::array<int, 3>>& log2Step, std::vector<std::array<std::size_t, 3>>& sizes)
+  std::vector<std::array<Plane, 6>>& modulated, const std::function<void(std::vector<double>&)>& sum,
+  const std::function<void(std::vector<double>&)>& min, std::vector<std::array<int, 3>>& log2Step,
+  std::vector<std::array<std::size_t, 3>>& sizes)
 {
   const int L = static_cast<int>(levels.size());
   const double big = 1e18;
@@ -326,19 +390,24 @@ void WholeVolumePlanes(const std::vector<LevelView>& levels, std::vector<std::ar
     for (int a = 0; a < 3; ++a)
     {
       const double* w = window.data() + 12 * j + 4 * a;
-      Plane g;
-      g.Fu = static_cast<long long>(w[0]);
-      g.Fv = static_cast<long long>(w[1]);
-      g.Nu = static_cast<long long>(-w[2]) - g.Fu;
-      g.Nv = static_cast<long long>(-w[3]) - g.Fv;
-      g.Values.assign(static_cast<std::size_t>(g.Nu * g.Nv), 0.0);
-      const Plane& p = planes[j][a];
-      for (long long v = 0; v < p.Nv; ++v)
-        for (long long u = 0; u < p.Nu; ++u)
-          g.Values[static_cast<std::size_t>((p.Fu - g.Fu + u) + g.Nu * (p.Fv - g.Fv + v))] =
-            p.Values[static_cast<std::size_t>(u + p.Nu * v)];
-      sum(g.Values);
-      planes[j][a] = std::move(g);
+      auto widen = [&](Plane& p) {
+        Plane g;
+        g.Fu = static_cast<long long>(w[0]);
+        g.Fv = static_cast<long long>(w[1]);
+        g.Nu = static_cast<long long>(-w[2]) - g.Fu;
+        g.Nv = static_cast<long long>(-w[3]) - g.Fv;
+        g.Values.assign(static_cast<std::size_t>(g.Nu * g.Nv), 0.0);
+        for (long long v = 0; v < p.Nv; ++v)
+          for (long long u = 0; u < p.Nu; ++u)
+            g.Values[static_cast<std::size_t>((p.Fu - g.Fu + u) + g.Nu * (p.Fv - g.Fv + v))] =
+              p.Values[static_cast<std::size_t>(u + p.Nu * v)];
+        sum(g.Values);
+        p = std::move(g);
+      };
+      // The modulated sums first: they share the plain plane's window (p is widened last).
+      widen(modulated[j][2 * a]);
+      widen(modulated[j][2 * a + 1]);
+      widen(planes[j][a]);
     }
     // The whole level's size: x and z from the plane along y, y from the plane along x.
     sizes[j] = { { static_cast<std::size_t>(planes[j][1].Nu), static_cast<std::size_t>(planes[j][0].Nu),
@@ -407,9 +476,34 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   this->Radial.assign(L, std::vector<double>(Bins, 0.0));
   this->Log2Step.resize(L);
   this->Sizes.resize(L);
-  std::vector<std::array<Plane, 3>> planes(L);
+  const bool distributed = static_cast<bool>(sum);
+  // The whole levels' extents along each axis (a distributed piece holds a part of them): the
+  // planes' background is the 3D spectrum at nu_a = 2 pi / N_a, the first zero of the box's
+  // transform, where a structure that runs through the box along a has none (PlaneBackground).
+  std::vector<double> extent(static_cast<std::size_t>(6 * L));
   for (int j = 0; j < L; ++j)
-    planes[j] = ProjectAlongAxes(levels[j], pf);
+  {
+    const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      extent[6 * j + 2 * a] = none ? 1e300 : static_cast<double>(levels[j].First[a]);
+      extent[6 * j + 2 * a + 1] = none ? 1e300 : -static_cast<double>(levels[j].First[a] + static_cast<long long>(levels[j].Size[a]));
+    }
+  }
+  if (distributed)
+    min(extent);
+  std::vector<std::array<Plane, 3>> planes(L);
+  std::vector<std::array<Plane, 6>> modulated(L);
+  for (int j = 0; j < L; ++j)
+  {
+    std::array<double, 3> delta{ { 0, 0, 0 } };
+    for (int a = 0; a < 3; ++a)
+    {
+      const double n = -extent[6 * j + 2 * a + 1] - extent[6 * j + 2 * a];
+      delta[a] = n > 0 && n < 1e299 ? 2 * Pi / n : 0.0;
+    }
+    planes[j] = ProjectAlongAxes(levels[j], pf, delta, &modulated[j]);
+  }
   this->Firsts.resize(L);
   for (int j = 0; j < L; ++j)
   {
@@ -417,10 +511,9 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
     this->Sizes[j] = levels[j].Size;
     this->Firsts[j] = levels[j].First;
   }
-  const bool distributed = static_cast<bool>(sum);
   if (distributed)
   {
-    WholeVolumePlanes(levels, planes, sum, min, this->Log2Step, this->Sizes);
+    WholeVolumePlanes(levels, planes, modulated, sum, min, this->Log2Step, this->Sizes);
     // The whole level's first slice (a process that owns none counts as far beyond it).
     std::vector<double> first(L);
     for (int j = 0; j < L; ++j)
@@ -485,7 +578,11 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   for (int j = 0; j < L && distributed; ++j)
     zOffsets[j] = levels[j].First[2] - planes[j][0].Fv; // this process's first slice in the whole level
   this->BuildFaceSheets(levels, zOffsets, distributed ? &sum : nullptr, pf);
+  this->AxisProfile.assign(L, {});
+  for (int j = 0; j < L; ++j)
+    AxisProfiles(levels[j], this->Sizes[j], zOffsets[j], distributed ? &sum : nullptr, pf, this->AxisProfile[j]);
   this->PlanePower.assign(L, {});
+  this->PlaneBackground.assign(L, {});
   this->PlaneBins.assign(L, {});
   for (int j = 0; j < L; ++j)
   {
@@ -496,6 +593,17 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
       const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
       AddSpectrum(planes[j][a], power, count, this->Faces[j].Zone[U], this->Faces[j].Zone[V], pf, &this->PlanePower[j][a],
         &this->PlaneBins[j][a]);
+      // The background: the two modulated planes' powers added (the mean of nu_a = +-delta).
+      std::vector<double> unusedPower(Bins, 0.0), unusedCount(Bins, 0.0);
+      std::vector<float> cosine, sine;
+      std::array<int, 2> bins{ { 0, 0 } };
+      AddSpectrum(modulated[j][2 * a], unusedPower, unusedCount, this->Faces[j].Zone[U], this->Faces[j].Zone[V], pf,
+        &cosine, &bins);
+      AddSpectrum(modulated[j][2 * a + 1], unusedPower, unusedCount, this->Faces[j].Zone[U], this->Faces[j].Zone[V], pf,
+        &sine, &bins);
+      for (std::size_t k = 0; k < cosine.size() && k < sine.size(); ++k)
+        cosine[k] += sine[k];
+      this->PlaneBackground[j][a] = std::move(cosine);
     }
     double last = 0;
     for (int k = 0; k < Bins; ++k)
@@ -570,7 +678,7 @@ std::vector<std::array<double, 3>> ErrorModel::PlanePoints(int j, const ScreenFr
     for (const auto& nu_ : plane.Nodes)
     {
       glm::dvec3 nu;
-      const double f = nu_.second * nv.second * this->PlaneDensity(j, plane.Axes, nu_.first, nv.first, nu);
+      const double f = nu_.second * nv.second * this->PlaneDensity(j, plane.Axes, nu_.first, nv.first, nu_.second, nv.second, nu);
       if (f > 1e-300)
         points.push_back({ { nu_.first, nv.first, f } });
     }

@@ -248,6 +248,16 @@ private:
   // Per level and axis a: the 2D power spectrum of the axis-a projection (block-averaged to at
   // most 64 x 64 bins over the lattice frequencies of its axes U, V), the directional high band.
   std::vector<std::array<std::vector<float>, 3>> PlanePower;
+  // The same of the 3D spectrum at nu_a = +-2 pi / N_a (N_a: the level's size along a), the first
+  // zero of the box's transform along a: the power off the plane. What lies on the plane beyond it
+  // (PlanePower - PlaneBackground) is a sheet of thickness 2 pi / N_a in nu_a: the structures that
+  // run through the box along a (a CT's table and spine along z), which a view at an angle to a
+  // sees in a line of its plane only (PlaneDensity).
+  std::vector<std::array<std::vector<float>, 3>> PlaneBackground;
+  // Per level and axis a: how the power at high in-plane frequencies falls off the plane with nu_a
+  // (AxisProfiles; PlaneDensity scales the background by Profile(|nu_a|) / Profile(2 pi / N_a)).
+  std::vector<std::array<std::vector<double>, 3>> AxisProfile;
+  double OffPlaneDecay(int level, int axis, double nu) const;
   std::vector<std::array<std::array<int, 2>, 3>> PlaneBins;
   std::vector<std::array<double, 3>> AxisLoss; // SpectralLoss of the three axis views, per level
   // 3D power spectra of coefficients (periodic tables of P[0] x P[1] x P[2] frequencies): LowBand
@@ -272,7 +282,7 @@ private:
     std::array<int, 3> Zone{ { 0, 0, 0 } };
   };
   std::vector<FaceSheets> Faces;
-  double PlaneDensity(int level, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const;
+  double PlaneDensity(int level, const glm::dvec2* a, double wu, double wv, double du, double dv, glm::dvec3& nu) const;
   /// The quadrature of the view's plane for level j's lattice (PlaneNodes) with the data's power
   /// there (PlaneDensity: directional, faces included) times the nodes' weights: (wu, wv, f), f > 0.
   /// The weights of GridErrors (PerspectiveSliceError and PerspectiveError keep the isotropic

@@ -3,6 +3,7 @@
 // at the magnification there, and the local affine splats' neglected terms (wsplatErrorModel.h).
 #include "wsplatErrorModel.h"
 #include "wsplatErrorModelSpectra.h"
+#include "wsplatBSpline.h"
 
 #include "wsplatPerspective.h"
 #include "wsplatPerspectiveSlices.h"
@@ -271,10 +272,19 @@ double ErrorModel::PerspectiveSliceError(int j, const Screen& screen) const
     const glm::dvec2 v = Q * (mu * s), v0 = Q * (mu * grid.Slope);
     const glm::dmat2 dC = variance * (glm::outerProduct(v, v) - glm::outerProduct(v0, v0));
     double mean = 0;
-    const bool any = PlaneMeanSquare(plane, R, this->Degree, [&](const glm::dvec2& w) {
+    // What eq. (H) leaves: the smear's exact transform against the reference's, beta^(a) / beta^(b),
+    // less the renderer's correction to second order with the fourth cumulant (CorrectRayDirections,
+    // wsplatPerspectiveSlices.h); the Taylor terms of that order alone put a chest CT's oblique
+    // level 0 at 4.3e-4 (measured floor 0.7e-4), the residual at 0.84e-4.
+    auto residual = [&](const glm::dvec2& w) {
       const double c = glm::dot(w, dC * w), a = glm::dot(w, v), b = glm::dot(w, v0);
-      return 0.125 * c * c + k4 * (a * a * a * a - b * b * b * b) / 24.0;
-    }, mean);
+      const double fb = bspline::FourierTransform(this->Degree, b);
+      if (!(std::fabs(fb) > 0.05))
+        return 0.0;
+      const double ratio = bspline::FourierTransform(this->Degree, a) / fb;
+      return ratio - (1.0 - 0.5 * c + 0.125 * c * c + k4 * (a * a * a * a - b * b * b * b) / 24.0);
+    };
+    const bool any = PlaneMeanSquare(plane, R, this->Degree, residual, mean);
     if (any)
     {
       const double weight = k == 0 ? 0.25 : 0.125;

@@ -41,6 +41,19 @@ void FFT3D(std::vector<std::complex<double>>& g, const std::size_t n[3], const P
  */
 std::vector<float> PowerOfReal(const std::vector<double>& x, const std::size_t n[3], const ParallelFor& pf = ParallelFor(),
   const std::function<void(std::vector<double>&)>* sum = nullptr);
+/**
+ * The power of a level's coefficients along each axis a at high in-plane frequencies, as a
+ * function of nu_a: sum over sampled lines along a (at most about 1100, on a grid of the other
+ * two axes' lattice indices) of |DFT_a|^2 of the line high-passed across it (c - (c_-1 + c_+1) / 2
+ * along the in-plane axes within the slice: both for a = z, the other in-slice axis for x and y),
+ * its mean removed (a structure that runs through the box along a has no power off nu_a = 0),
+ * zero-filled to P_a = a power of two >= the whole level's size N_a. profile[a][m] at
+ * nu = 2 pi m / P_a, m <= P_a / 2. Distributed (sum set; slabs along z): this process's slices
+ * start at slice zOffset of the whole level; the z lines' transforms and every axis' powers are
+ * summed over the processes.
+ */
+void AxisProfiles(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
+  const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf, std::array<std::vector<double>, 3>& profile);
 /// x wrapped to [-pi, pi).
 inline double Wrap(double x)
 {

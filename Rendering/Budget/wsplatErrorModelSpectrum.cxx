@@ -212,6 +212,138 @@ std::vector<float> PowerOfReal(const std::vector<double>& x, const std::size_t n
   return power;
 }
 
+void AxisProfiles(const LevelView& v, const std::array<std::size_t, 3>& size, long long zOffset,
+  const std::function<void(std::vector<double>&)>* sum, const ParallelFor& pf, std::array<std::vector<double>, 3>& profile)
+{
+  const std::size_t nx = v.Size[0], ny = v.Size[1], nz = v.Size[2];
+  auto at = [&](std::size_t x, std::size_t y, std::size_t z) {
+    const std::size_t i = x + nx * (y + ny * z);
+    double c = v.At(i);
+    for (int a = 0; a < 3; ++a)
+      if (v.Fraction[a])
+        c *= v.Fraction[a][a == 0 ? x : a == 1 ? y : z];
+    return c;
+  };
+  for (int a = 0; a < 3; ++a)
+  {
+    const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+    const std::size_t N = size[a];
+    std::size_t P = 16;
+    while (P < N)
+      P <<= 1;
+    profile[a].assign(P / 2 + 1, 0.0);
+    if (N < 4 || size[U] < 3 || size[V] < 3)
+      continue;
+    // Sample lines on a grid of the in-plane lattice indices (global ones along z, so that every
+    // process of a distributed volume samples the same lines); interior, for the high-pass.
+    const std::size_t su = std::max<std::size_t>(1, (size[U] - 2) / 32), sv = std::max<std::size_t>(1, (size[V] - 2) / 32);
+    std::vector<std::array<std::size_t, 2>> samples;
+    for (std::size_t iv = 1; iv + 1 < size[V]; iv += sv)
+      for (std::size_t iu = 1; iu + 1 < size[U]; iu += su)
+        samples.push_back({ { iu, iv } });
+    // Filters per sample: a = z: along x and along y; a = x: along y; a = y: along x.
+    const std::size_t filters = a == 2 ? 2 : 1;
+    const std::size_t lines = samples.size() * filters;
+    // The lines' transforms (complex, P each) are needed whole only along z (split over processes).
+    const bool split = a == 2 && sum;
+    std::vector<std::complex<double>> spectra(split ? lines * P : 0);
+    std::vector<double> power(P / 2 + 1, 0.0);
+    // The transform of the box [0, N) at the bins, B(t) = sum_{k < N} e^{i t k}, t = -2 pi m / P.
+    std::vector<std::complex<double>> box(P / 2 + 1);
+    for (std::size_t m = 0; m <= P / 2; ++m)
+    {
+      const double t = -2 * Pi * static_cast<double>(m) / static_cast<double>(P);
+      box[m] = m == 0 ? std::complex<double>(static_cast<double>(N), 0.0)
+                      : (1.0 - std::polar(1.0, t * static_cast<double>(N))) / (1.0 - std::polar(1.0, t));
+    }
+    const std::size_t groups = (lines + Batch - 1) / Batch;
+    std::vector<std::vector<double>> partial(groups);
+    RunParallel(pf, groups, [&](std::size_t g0, std::size_t g1) {
+      std::vector<double> re(P * Batch), im(P * Batch);
+      for (std::size_t g = g0; g < g1; ++g)
+      {
+        std::fill(re.begin(), re.end(), 0.0);
+        std::fill(im.begin(), im.end(), 0.0);
+        bool any = false;
+        for (std::size_t l = 0; l < Batch && g * Batch + l < lines; ++l)
+        {
+          const std::size_t line = g * Batch + l, s = line / filters, filter = line % filters;
+          const std::size_t iu = samples[s][0], iv = samples[s][1];
+          // The high-pass's axis within the slice: x or y.
+          const int across = a == 2 ? (filter == 0 ? 0 : 1) : (a == 0 ? 1 : 0);
+          for (std::size_t k = 0; k < v.Size[a]; ++k)
+          {
+            std::size_t p[3];
+            p[a] = k;
+            p[U] = iu;
+            p[V] = iv;
+            if (a == 2)
+            {
+              // Along z the sample's in-plane indices are local (x, y); k is this process's slice.
+            }
+            else if (V == 2)
+            {
+              // The sample's z is a global index: skip lines whose slice this process lacks.
+              const long long z = static_cast<long long>(iv) - zOffset;
+              if (z < 0 || z >= static_cast<long long>(nz))
+                break;
+              p[2] = static_cast<std::size_t>(z);
+            }
+            if (p[0] >= nx || p[1] >= ny || p[2] >= nz)
+              break;
+            std::size_t lo[3] = { p[0], p[1], p[2] }, hi[3] = { p[0], p[1], p[2] };
+            --lo[across];
+            ++hi[across];
+            const double c = at(p[0], p[1], p[2]) - 0.5 * (at(lo[0], lo[1], lo[2]) + at(hi[0], hi[1], hi[2]));
+            const std::size_t kk = a == 2 ? static_cast<std::size_t>(static_cast<long long>(k) + zOffset) : k;
+            if (kk < P)
+              re[kk * Batch + l] = c;
+            any = any || c != 0.0;
+          }
+        }
+        if (!any && !split)
+          continue;
+        FFTLines(re.data(), im.data(), P, Batch);
+        if (split)
+        {
+          for (std::size_t l = 0; l < Batch && g * Batch + l < lines; ++l)
+            for (std::size_t m = 0; m < P; ++m)
+              spectra[(g * Batch + l) * P + m] = std::complex<double>(re[m * Batch + l], im[m * Batch + l]);
+          continue;
+        }
+        // The line's mean removed: C(nu) - C(0) / N B(nu), B the transform of the box [0, N).
+        std::vector<double>& out = partial[g];
+        out.assign(P / 2 + 1, 0.0);
+        for (std::size_t l = 0; l < Batch && g * Batch + l < lines; ++l)
+        {
+          const double mean = re[l] / static_cast<double>(N);
+          for (std::size_t m = 0; m <= P / 2; ++m)
+            out[m] += std::norm(std::complex<double>(re[m * Batch + l], im[m * Batch + l]) - mean * box[m]);
+        }
+      }
+    });
+    if (split)
+    {
+      SumOverProcesses(spectra, *sum);
+      for (std::size_t line = 0; line < lines; ++line)
+      {
+        const double mean = spectra[line * P].real() / static_cast<double>(N);
+        for (std::size_t m = 0; m <= P / 2; ++m)
+          power[m] += std::norm(spectra[line * P + m] - mean * box[m]);
+      }
+    }
+    else
+    {
+      for (const auto& out : partial)
+        for (std::size_t m = 0; m < out.size(); ++m)
+          power[m] += out[m];
+      if (sum)
+        (*sum)(power);
+    }
+    profile[a] = std::move(power);
+  }
+}
+
 std::vector<std::pair<double, double>> Nodes(double W, double near, double fine, double coarse)
 {
   std::vector<std::pair<double, double>> v;
@@ -575,7 +707,7 @@ double ErrorModel::FaceSpectrum(int j, const glm::dvec3& nu) const
   return s;
 }
 
-double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv, glm::dvec3& nu) const
+double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv, double du, double dv, glm::dvec3& nu) const
 {
   double f = 1, r2 = 0;
   glm::dvec3 wrapped;
@@ -592,7 +724,7 @@ double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv
   }
   if (!this->PlanePower.at(j)[0].empty())
   {
-    // Directional: the 2D spectrum of the coordinate plane nearest to nu (Fourier slice: the axis
+    // Directional: the 2D spectra of the coordinate plane nearest to nu (Fourier slice: the axis
     // projection's spectrum is the 3D one on that plane). A CT's in-plane axes are smooth at their
     // voxel scale where its slices are not; the radial average gave both the slices' high band.
     int k = 0;
@@ -600,12 +732,45 @@ double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv
       if (std::fabs(wrapped[i]) < std::fabs(wrapped[k]))
         k = i;
     const int U = k == 0 ? 1 : 0, V = k == 2 ? 1 : 2;
-    return f * (Periodic2D(this->PlanePower[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]) + this->FaceSpectrum(j, wrapped));
+    const double onPlane = Periodic2D(this->PlanePower[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]);
+    const double background =
+      this->PlaneBackground[j][k].empty() ? onPlane : Periodic2D(this->PlaneBackground[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]);
+    // The sheet (|nu_k| < pi / N_k) averaged over the node's cell, which spans |a_k| (du, dv) in nu_k.
+    const double half = Pi / static_cast<double>(std::max<std::size_t>(1, this->Sizes.at(j)[k]));
+    const double spread = std::fabs(a[k].x) * du + std::fabs(a[k].y) * dv;
+    double share = std::fabs(wrapped[k]) < half ? 1.0 : 0.0;
+    if (spread > 0)
+    {
+      const double lo = std::max(-half, wrapped[k] - 0.5 * spread), hi = std::min(half, wrapped[k] + 0.5 * spread);
+      share = std::max(0.0, hi - lo) / spread;
+    }
+    const double decay = this->OffPlaneDecay(j, k, wrapped[k]);
+    return f * (background * decay + std::max(0.0, onPlane - background) * share + this->FaceSpectrum(j, wrapped));
   }
   const std::vector<double>& R = this->Radial.at(j);
   const int bins = static_cast<int>(R.size());
   return f * (R[std::min(bins - 1, static_cast<int>(std::sqrt(r2) / (Pi * std::sqrt(2.0)) * bins))] +
                this->FaceSpectrum(j, wrapped));
+}
+
+double ErrorModel::OffPlaneDecay(int j, int a, double nu) const
+{
+  if (j < 0 || j >= static_cast<int>(this->AxisProfile.size()))
+    return 1.0;
+  const std::vector<double>& g = this->AxisProfile[j][a];
+  if (g.size() < 2)
+    return 1.0;
+  const double P = 2.0 * static_cast<double>(g.size() - 1);
+  const double N = static_cast<double>(this->Sizes.at(j)[a]);
+  auto value = [&](double t) {
+    t = std::min(t, static_cast<double>(g.size() - 1));
+    const std::size_t k = std::min(g.size() - 2, static_cast<std::size_t>(t));
+    return g[k] + (t - static_cast<double>(k)) * (g[k + 1] - g[k]);
+  };
+  const double reference = value(P / N), t = std::fabs(nu) / (2 * Pi) * P;
+  if (!(reference > 0) || !(t > P / N))
+    return 1.0;
+  return value(t) / reference;
 }
 
 double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const

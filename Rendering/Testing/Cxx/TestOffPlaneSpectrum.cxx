@@ -1,0 +1,233 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The error model's spectrum off the coordinate planes (wsplatErrorModel.h, issue 38): the axis
+// profiles against a direct DFT, and the grid error of oblique views of structures that run along
+// an axis against the measured error (reference: level 0 on a four times finer grid). The three
+// scenes are the shapes of a real CT that a view at an angle to its slices meets: a texture that
+// runs through the whole box (a table, the field of view's cylinder: a sheet of the spectrum),
+// structures long along z but shorter than the box (vessels, the spine: power that falls off the
+// plane), and the cone beam's ray directions across 1:1:3.6 voxels (the ray step's residual).
+#include "wsplatErrorModel.h"
+#include "wsplatErrorModelSpectra.h"
+#include "wsplatMath.h"
+#include "wsplatPyramid.h"
+#include "wsplatRenderer.h"
+#include "wsplatTestImages.h"
+#include "wsplatTestScreens.h"
+#include "wsplatTestThreads.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+using namespace wsplat;
+using wsplat::test::RelL2;
+
+namespace
+{
+struct Scene
+{
+  std::vector<pyramid::Level<float>> Levels;
+  std::vector<LevelView> Views;
+  VolumeGeometry Geometry;
+};
+
+Scene Pyramid(const std::vector<float>& v, const pyramid::Dims& size, const glm::dvec3& spacing)
+{
+  Scene r;
+  pyramid::BuildOptions o;
+  o.Levels = 2;
+  r.Levels = pyramid::Build<float>(v.data(), size, o);
+  for (const auto& l : r.Levels)
+    r.Views.push_back(ViewOf(l));
+  r.Geometry.Spacing = spacing;
+  return r;
+}
+
+/// White noise smoothed by a Gaussian of standard deviations sigma (voxels) per axis (periodic),
+/// plus 2: positive, not zero at the faces.
+std::vector<float> SmoothedNoise(const pyramid::Dims& n, const glm::dvec3& sigma, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  const std::size_t N = n[0] * n[1] * n[2];
+  std::vector<double> a(N), b(N);
+  for (double& x : a)
+    x = g(rng);
+  const std::size_t stride[3] = { 1, n[0], n[0] * n[1] };
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    if (!(sigma[axis] > 0))
+      continue;
+    const int r = static_cast<int>(std::ceil(4 * sigma[axis]));
+    std::vector<double> w(2 * r + 1);
+    double total = 0;
+    for (int k = -r; k <= r; ++k)
+      total += w[k + r] = std::exp(-0.5 * k * k / (sigma[axis] * sigma[axis]));
+    for (double& x : w)
+      x /= total;
+    const long long len = static_cast<long long>(n[axis]);
+    for (std::size_t i = 0; i < N; ++i)
+    {
+      const long long c = static_cast<long long>((i / stride[axis]) % n[axis]);
+      double s = 0;
+      for (int k = -r; k <= r; ++k)
+      {
+        const long long m = ((c + k) % len + len) % len;
+        s += w[k + r] * a[i + static_cast<std::size_t>(m - c) * stride[axis]];
+      }
+      b[i] = s;
+    }
+    a.swap(b);
+  }
+  double rms = 0;
+  for (double x : a)
+    rms += x * x;
+  rms = std::sqrt(rms / static_cast<double>(N));
+  std::vector<float> v(N);
+  for (std::size_t i = 0; i < N; ++i)
+    v[i] = static_cast<float>(2.0 + a[i] / rms);
+  return v;
+}
+
+/// Measured (against h = 1/4) and modelled relative error of level 0 at grid step h.
+struct Pair
+{
+  double Measured, Predicted;
+};
+
+Pair Level0(const Scene& s, const Screen& sc, double h)
+{
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  SplatRenderer r;
+  RenderOptions ref, opt;
+  ref.Step = 0.25;
+  ref.SkipFraction = opt.SkipFraction = 0;
+  ref.Parallel = opt.Parallel = test::Threads(2);
+  opt.Step = h;
+  const RenderResult r0 = r.Render(s.Views[0], 0, s.Geometry, sc, ref);
+  const RenderResult rh = r.Render(s.Views[0], 0, s.Geometry, sc, opt);
+  return { RelL2(rh.Image, r0.Image), model.Predict(0, sc, 3, h) };
+}
+} // namespace
+
+TEST(OffPlaneSpectrum, AxisProfilesAreTheDFTOfTheHighPassedLines)
+{
+  // Random coefficients 9 x 11 x 7 (every interior line sampled): against the direct DFT of each
+  // line high-passed across it, its mean removed, at nu = 2 pi m / P.
+  const pyramid::Dims n{ { 9, 11, 7 } };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> c(n[0] * n[1] * n[2]);
+  for (double& x : c)
+    x = u(rng);
+  LevelView v;
+  v.Double = c.data();
+  v.Size = n;
+  std::array<std::vector<double>, 3> profile;
+  budget::AxisProfiles(v, n, 0, nullptr, ParallelFor(), profile);
+  auto at = [&](std::size_t x, std::size_t y, std::size_t z) { return c[x + n[0] * (y + n[1] * z)]; };
+  for (int a = 0; a < 3; ++a)
+  {
+    const int U = a == 0 ? 1 : 0, V = a == 2 ? 1 : 2;
+    const std::size_t P = 16; // the least power of two >= 16 and >= the size
+    ASSERT_EQ(profile[a].size(), P / 2 + 1);
+    std::vector<double> expected(P / 2 + 1, 0.0);
+    for (std::size_t iv = 1; iv + 1 < n[V]; ++iv)
+      for (std::size_t iu = 1; iu + 1 < n[U]; ++iu)
+        for (int across : { 0, 1 })
+        {
+          if (a != 2 && across != (a == 0 ? 1 : 0))
+            continue;
+          std::vector<double> line(n[a]);
+          for (std::size_t k = 0; k < n[a]; ++k)
+          {
+            std::size_t p[3];
+            p[a] = k;
+            p[U] = iu;
+            p[V] = iv;
+            std::size_t lo[3] = { p[0], p[1], p[2] }, hi[3] = { p[0], p[1], p[2] };
+            --lo[across];
+            ++hi[across];
+            line[k] = at(p[0], p[1], p[2]) - 0.5 * (at(lo[0], lo[1], lo[2]) + at(hi[0], hi[1], hi[2]));
+          }
+          double mean = 0;
+          for (double x : line)
+            mean += x / static_cast<double>(n[a]);
+          for (std::size_t m = 0; m <= P / 2; ++m)
+          {
+            std::complex<double> s = 0;
+            for (std::size_t k = 0; k < n[a]; ++k)
+              s += (line[k] - mean) * std::polar(1.0, -2 * Pi * static_cast<double>(m * k) / static_cast<double>(P));
+            expected[m] += std::norm(s);
+          }
+        }
+    for (std::size_t m = 0; m <= P / 2; ++m)
+      EXPECT_NEAR(profile[a][m], expected[m], 1e-10 * (1 + expected[m])) << "axis " << a << " bin " << m;
+    EXPECT_NEAR(profile[a][0], 0.0, 1e-10); // the mean removed
+  }
+}
+
+TEST(OffPlaneSpectrum, TextureThroughTheBoxSeenObliquelyLosesOnItsSheetOnly)
+{
+  // A 2D texture (x, y) that runs unchanged through the box along z (voxels 1 x 1 x 2.5), seen
+  // along (1, 1, 0.3): its spectrum is a sheet of thickness 2 pi / N_z at nu_z = 0, which the
+  // view's plane crosses in one line. The nearest coordinate plane's spectrum alone spread it over
+  // the whole wedge of the plane nearest to nu_z = 0.
+  const pyramid::Dims n{ { 64, 64, 20 } };
+  const std::vector<float> texture = SmoothedNoise({ { 64, 64, 1 } }, glm::dvec3(0.7, 0.7, 0), 11);
+  std::vector<float> v(n[0] * n[1] * n[2]);
+  for (std::size_t z = 0; z < n[2]; ++z)
+    for (std::size_t i = 0; i < n[0] * n[1]; ++i)
+      v[i + n[0] * n[1] * z] = texture[i];
+  const Scene s = Pyramid(v, n, glm::dvec3(1.0, 1.0, 2.5));
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 200, 200);
+  const Pair p = Level0(s, sc, 1.0);
+  std::printf("extruded texture, level 0 h 1: measured %.3e, model %.3e (%.2f)\n", p.Measured, p.Predicted,
+    p.Predicted / p.Measured);
+  EXPECT_LT(p.Predicted, 2.0 * p.Measured);
+  EXPECT_GT(p.Predicted, 0.5 * p.Measured);
+}
+
+TEST(OffPlaneSpectrum, StructuresLongAlongAnAxisLoseLessOffItsPlane)
+{
+  // Smoothed noise with correlation lengths 0.7, 0.7 and 3 voxels (vessels, a spine): its power at
+  // high in-plane frequencies falls within a few 2 pi / N_z off nu_z = 0, which the plane's own
+  // spectrum (and the one just off it) does not show; the axis profile does.
+  const pyramid::Dims n{ { 64, 64, 24 } };
+  const Scene s = Pyramid(SmoothedNoise(n, glm::dvec3(0.7, 0.7, 3.0), 12), n, glm::dvec3(1.0, 1.0, 2.5));
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 200, 200);
+  const Pair p = Level0(s, sc, 1.0);
+  std::printf("elongated noise, level 0 h 1: measured %.3e, model %.3e (%.2f)\n", p.Measured, p.Predicted,
+    p.Predicted / p.Measured);
+  EXPECT_LT(p.Predicted, 2.0 * p.Measured);
+  EXPECT_GT(p.Predicted, 0.5 * p.Measured);
+}
+
+TEST(OffPlaneSpectrum, ConeBeamAcrossLongVoxelsAtTheRayStepsFloor)
+{
+  // Smoothed noise (0.6 voxels) in voxels 1 x 1 x 3.6 seen along (1, 1, 0.3) by a cone beam
+  // (30 degrees, source 160 voxels from the centre): at h 1/2 the model's error is mostly the ray-
+  // direction step's residual after its second order and fourth cumulant (eq. (H)), taken from the
+  // smear's exact transform. Measured 1.36x (h 1), 2.25x (h 1/2); a wider cone (45 degrees, 110
+  // voxels) is modelled 11x above at h 1/2 (open: docs/budget.md).
+  const pyramid::Dims n{ { 72, 72, 20 } };
+  const Scene s = Pyramid(SmoothedNoise(n, glm::dvec3(0.6), 13), n, glm::dvec3(1.0, 1.0, 3.6));
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
+  const glm::dvec3 centre(35.5, 35.5, 9.5 * 3.6);
+  const Screen sc = test::ConeBeam(centre, f, 160.0, 30.0, 160);
+  for (double h : { 1.0, 0.5 })
+  {
+    const Pair p = Level0(s, sc, h);
+    std::printf("cone beam, long voxels, level 0 h %g: measured %.3e, model %.3e (%.2f)\n", h, p.Measured, p.Predicted,
+      p.Predicted / p.Measured);
+    EXPECT_LT(p.Predicted, 2.5 * p.Measured) << "h " << h;
+    EXPECT_GT(p.Predicted, 0.5 * p.Measured) << "h " << h;
+  }
+}
