@@ -29,14 +29,23 @@
  *   faces, block-averaged to at most 64 x 64 bins), so that axes of different smoothness (a CT's
  *   slices against its in-plane voxels) keep their own high band (the radial average of the three
  *   planes, Spectrum(), gave the in-plane axes the slices' and put a chest CT's level-0 prediction
- *   6-8x above the measured error; now 2.9-6x), plus the face sheets (FaceSpectrum: the jumps of data that fill
- *   the volume to its faces, on the lines and planes of frequency normal to the faces). A parallel
+ *   6-8x above the measured error), plus the face sheets (FaceSpectrum: the jumps of data that fill
+ *   the volume to its faces, on the lines and planes of frequency normal to the faces). Off its
+ *   plane k (|nu_k| > 0) the plane's spectrum splits in two (PlaneDensity): the sheet, what runs
+ *   through the box along k (a CT's table and field of view along z), |C^|^2 on the plane less
+ *   the background at nu_k = 2 pi / N_k (modulated axis sums), over |nu_k| < pi / N_k only,
+ *   averaged over each quadrature cell; and the background, scaled off the plane by the axis
+ *   profile (AxisProfiles: the high-passed lines along k, by 1D DFT). The plane's value alone
+ *   spread the sheet over the whole wedge of frequencies nearest to the plane: a chest CT's
+ *   oblique level 0 (parallel, h 1) modelled 7.6e-4 against 1.16e-4 measured, now 2.0e-4 (the
+ *   exact 3D spectrum gives 1.17e-4). A parallel
  *   view along a lattice axis on a slice grid of step 1 / M holds the level's X-ray exactly: its G
  *   is scaled by the slices' spread (GridError).
  *
  * The cost of a frame is modelled from the splat count, the stencil size and the grid nodes
  * (constants measured on the 2-core development machine, docs/budget.md; only their ratios
- * matter here). Cost of the model itself: Build about 0.25 s for 192^3 (once per pyramid);
+ * matter here). Cost of the model itself: Build about 0.25 s for 192^3 and 0.45 s for a 512 x 512 x 133
+ * CT on 2 cores (once per pyramid);
  * ChooseFrame about 40 ms serial for four levels (quadratures of the view's plane per level),
  * so interactive callers re-use a choice while the view direction stays within a few degrees.
  *
@@ -174,11 +183,13 @@ public:
   /// (wsplatPerspectiveSlices.h) rather than the cone-beam kernel table, and that grid.
   bool PerspectiveSlices(int level, const Screen& screen, PerspectiveSliceGrid* grid = nullptr) const;
   /**
-   * What the perspective slice grid leaves out, relative L2 on the image: the second order of its
-   * ray-direction step (H) and the change of the smear's fourth cumulant, per splat
-   * (w^T dC w)^2 / 8 + k4 ((w . v)^4 - (w . v_0)^4) / 24 (v, v_0: the smear of the ray through the
-   * splat and of the reference ray on the screen, dC = (n+1)/12 (v v^T - v_0 v_0^T), k4 = -(n+1)/120),
-   * weighted by the data's power on the view's plane; the splats where the X-ray's energy lies, in RMS.
+   * What the perspective slice grid leaves out, relative L2 on the image: what its ray-direction
+   * step (H), to second order with the smear's fourth cumulant, leaves of the exact smear, per splat
+   * beta^(w . v) / beta^(w . v_0) - (1 - c / 2 + c^2 / 8 + k4 ((w . v)^4 - (w . v_0)^4) / 24),
+   * c = w^T dC w (v, v_0: the smear of the ray through the splat and of the reference ray on the
+   * screen, dC = (n+1)/12 (v v^T - v_0 v_0^T), k4 = -(n+1)/120), weighted by the data's power on the
+   * view's plane; the splats where the X-ray's energy lies, in RMS. (Until issue 38 the next order's
+   * Taylor terms, which the renderer corrects: 5x above the measured floor on a chest CT.)
    */
   double PerspectiveSliceError(int level, const Screen& screen) const;
   /**
@@ -258,6 +269,9 @@ private:
   // (AxisProfiles; PlaneDensity scales the background by Profile(|nu_a|) / Profile(2 pi / N_a)).
   std::vector<std::array<std::vector<double>, 3>> AxisProfile;
   double OffPlaneDecay(int level, int axis, double nu) const;
+  /// |C_j^(nu)|^2 from the plane tables (nu wrapped; spread: the quadrature cell's extent in each
+  /// nu_a, over which the sheet is averaged), the face sheets included.
+  double DirectionalPower(int level, const glm::dvec3& wrapped, const glm::dvec3& spread) const;
   std::vector<std::array<std::array<int, 2>, 3>> PlaneBins;
   std::vector<std::array<double, 3>> AxisLoss; // SpectralLoss of the three axis views, per level
   // 3D power spectra of coefficients (periodic tables of P[0] x P[1] x P[2] frequencies): LowBand
@@ -286,8 +300,8 @@ private:
   /// The quadrature of the view's plane for level j's lattice (PlaneNodes) with the data's power
   /// there (PlaneDensity: directional, faces included) times the nodes' weights: (wu, wv, f), f > 0.
   /// The weights of GridErrors (PerspectiveSliceError and PerspectiveError keep the isotropic
-  /// spectrum: the directional one put a chest CT's oblique level 0 at 6.4e-4, the isotropic at 4.3e-4,
-  /// measured 6.9e-5 at h 1/2; their fourth-order terms overstate it either way, docs/budget.md).
+  /// spectrum: with the exact smear residual both give a chest CT's oblique level 0 about 8e-5,
+  /// measured 6.9e-5 at h 1/2, docs/budget.md).
   std::vector<std::array<double, 3>> PlanePoints(int level, const ScreenFrame& frame) const;
   /// Faces of every level (zOffsets: each level's first slice here in the whole level; sum set when
   /// distributed: every process must call it).

@@ -707,16 +707,43 @@ double ErrorModel::FaceSpectrum(int j, const glm::dvec3& nu) const
   return s;
 }
 
+double ErrorModel::DirectionalPower(int j, const glm::dvec3& wrapped, const glm::dvec3& spread) const
+{
+  // The 2D spectra of the coordinate plane nearest to nu (Fourier slice: the axis projection's
+  // spectrum is the 3D one on that plane). A CT's in-plane axes are smooth at their voxel scale
+  // where its slices are not; the radial average gave both the slices' high band.
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(wrapped[i]) < std::fabs(wrapped[k]))
+      k = i;
+  const int U = k == 0 ? 1 : 0, V = k == 2 ? 1 : 2;
+  const double onPlane = Periodic2D(this->PlanePower[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]);
+  const double background = this->PlaneBackground[j][k].empty()
+    ? onPlane
+    : Periodic2D(this->PlaneBackground[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]);
+  // The sheet (|nu_k| < pi / N_k) averaged over the cell [nu_k - spread_k / 2, nu_k + spread_k / 2].
+  const double half = Pi / static_cast<double>(std::max<std::size_t>(1, this->Sizes.at(j)[k]));
+  double share = std::fabs(wrapped[k]) < half ? 1.0 : 0.0;
+  if (spread[k] > 0)
+  {
+    const double lo = std::max(-half, wrapped[k] - 0.5 * spread[k]), hi = std::min(half, wrapped[k] + 0.5 * spread[k]);
+    share = std::max(0.0, hi - lo) / spread[k];
+  }
+  return background * this->OffPlaneDecay(j, k, wrapped[k]) + std::max(0.0, onPlane - background) * share +
+    this->FaceSpectrum(j, wrapped);
+}
+
 double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv, double du, double dv, glm::dvec3& nu) const
 {
   double f = 1, r2 = 0;
-  glm::dvec3 wrapped;
+  glm::dvec3 wrapped, spread;
   for (int i = 0; i < 3; ++i)
   {
     nu[i] = a[i].x * wu + a[i].y * wv;
     f *= this->Table.B2(nu[i]);
     wrapped[i] = Wrap(nu[i]);
     r2 += wrapped[i] * wrapped[i];
+    spread[i] = std::fabs(a[i].x) * du + std::fabs(a[i].y) * dv; // the node's cell in nu_i
   }
   if (!(f > 1e-300))
   {
@@ -724,28 +751,7 @@ double ErrorModel::PlaneDensity(int j, const glm::dvec2* a, double wu, double wv
   }
   if (!this->PlanePower.at(j)[0].empty())
   {
-    // Directional: the 2D spectra of the coordinate plane nearest to nu (Fourier slice: the axis
-    // projection's spectrum is the 3D one on that plane). A CT's in-plane axes are smooth at their
-    // voxel scale where its slices are not; the radial average gave both the slices' high band.
-    int k = 0;
-    for (int i = 1; i < 3; ++i)
-      if (std::fabs(wrapped[i]) < std::fabs(wrapped[k]))
-        k = i;
-    const int U = k == 0 ? 1 : 0, V = k == 2 ? 1 : 2;
-    const double onPlane = Periodic2D(this->PlanePower[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]);
-    const double background =
-      this->PlaneBackground[j][k].empty() ? onPlane : Periodic2D(this->PlaneBackground[j][k], this->PlaneBins[j][k], wrapped[U], wrapped[V]);
-    // The sheet (|nu_k| < pi / N_k) averaged over the node's cell, which spans |a_k| (du, dv) in nu_k.
-    const double half = Pi / static_cast<double>(std::max<std::size_t>(1, this->Sizes.at(j)[k]));
-    const double spread = std::fabs(a[k].x) * du + std::fabs(a[k].y) * dv;
-    double share = std::fabs(wrapped[k]) < half ? 1.0 : 0.0;
-    if (spread > 0)
-    {
-      const double lo = std::max(-half, wrapped[k] - 0.5 * spread), hi = std::min(half, wrapped[k] + 0.5 * spread);
-      share = std::max(0.0, hi - lo) / spread;
-    }
-    const double decay = this->OffPlaneDecay(j, k, wrapped[k]);
-    return f * (background * decay + std::max(0.0, onPlane - background) * share + this->FaceSpectrum(j, wrapped));
+    return f * this->DirectionalPower(j, wrapped, spread);
   }
   const std::vector<double>& R = this->Radial.at(j);
   const int bins = static_cast<int>(R.size());

@@ -41,9 +41,10 @@
  *
  *     G_2 the same splats weighted by mu_k^2 (one more accumulator in the same correlation).
  *     The pixels take the grid's spline at the ray's base point times L (projective map).
- * Neglected: the second order of (H) (terms (s ds)^2 d^4, ds = s - s_0, ~0.06 |s|^2 |ds|^2 d^4)
- * and the resampling's own projection error (the unit lattice of a slice of step rho != 1 does
- * not contain its spline; of the order of the grid's own error).
+ * Neglected: beyond the second order of (H) and the fourth cumulant (CorrectRayDirections), what
+ * the smear's exact transform beta^(w . s) / beta^(w . s_0) differs by (ErrorModel::
+ * PerspectiveSliceError), and the resampling's own projection error (the unit lattice of a slice of
+ * step rho != 1 does not contain its spline; of the order of the grid's own error).
  *
  * Thread safety: value types; PerspectiveSliceStencils is immutable after Build; the splat step
  * is reentrant and runs its work through the given ParallelFor, bit-identical for any thread count.
