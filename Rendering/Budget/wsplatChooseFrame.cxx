@@ -73,11 +73,15 @@ FrameChoice Choose(const ErrorModel& model, const Screen& screen, int ng, int mi
   // Every (level, h) modelled, the levels side by side.
   const std::size_t levels = static_cast<std::size_t>(maxLevel - minLevel + 1);
   std::vector<FrameChoice> all(levels * steps.size());
+  // The truncations first, each over its ray frames in parallel (a cone beam has 16).
+  std::vector<double> truncation(levels);
+  for (std::size_t l = 0; l < levels; ++l)
+    truncation[l] = model.Truncation(minLevel + static_cast<int>(l), screen, pf);
   RunParallel(pf, levels, [&](std::size_t b, std::size_t e) {
     for (std::size_t l = b; l < e; ++l)
     {
       const int j = minLevel + static_cast<int>(l);
-      const double t = model.Truncation(j, screen);
+      const double t = truncation[l];
       // A perspective screen: the terms of the path the renderer takes (ErrorModel::Predict), the
       // grid's seen by the splats where the X-ray's energy lies at their own magnifications.
       const ErrorModel::PerspectiveTerms p = model.Perspective(j, screen);

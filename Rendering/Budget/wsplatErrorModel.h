@@ -95,18 +95,25 @@ public:
   /// The exact axis values weighted by t_a^2 (t the view direction in lattice axes).
   double Truncation(int level, const glm::dvec3& t) const;
   /// T_j of a screen: Truncation(level, Frame) for parallel rays; for a cone beam the RMS of it
-  /// over the directions of the rays where the X-ray's energy lies (RayFrames). Structures that
-  /// lie along the central ray (a CT's table and skin seen edge-on) project coherently there and
-  /// not along the rays beside it: on a chest CT (AP, 600 mm) level 1 loses 5x less energy than
-  /// the parallel view along the same axis, and a parallel view tilted by 8 degrees shows it too.
+  /// over the directions of the rays where the X-ray's energy lies (RayFrames: 2 x 2 nodes, 4 x 4
+  /// where the four frames' values differ by more than TruncationRefineRatio).
+  /// Structures that lie along the central ray (a CT's table and skin seen edge-on) project
+  /// coherently there and not along the rays beside it: on a chest CT (AP, 600 mm) level 1 loses
+  /// 5x less energy than the parallel view along the same axis, and a parallel view tilted by 8
+  /// degrees shows it too. The loss falls within a degree or two of edge-on, so the rule needs more
+  /// nodes than the grid terms: with 2 x 2 the oblique view's frames at +-1 spread came within 2
+  /// degrees of the CT's slices (their values 5.8e-3 and 1.5e-2 at level 1) and levels 1-2 were
+  /// modelled 2.1x above the measured error (16 frames: 0.9-1.1x).
   double Truncation(int level, const Screen& screen, const ParallelFor& pf = ParallelFor()) const;
+  static constexpr double TruncationRefineRatio = 1.5;
   /**
-   * The view frames whose average stands for a cone beam's: the four rays through the centre of
-   * level 0's X-ray energy offset by +-1 of its spread along both screen axes, weight 1/4 each (the
-   * 2-point Gauss rule of a normal distribution per axis, as a product); each frame keeps the
-   * screen's Y made orthogonal to its ray. One frame of weight 1 for parallel rays.
+   * The view frames whose average stands for a cone beam's: the rays through the centre of level
+   * 0's X-ray energy offset along both screen axes by the nodes of the `nodes`-point Gauss rule of
+   * a normal distribution of its spread (2: +-1, weights 1/2; 4: +-0.742 and +-2.334), as a
+   * product; each frame keeps the screen's Y made orthogonal to its ray. One frame of weight 1
+   * for parallel rays.
    */
-  std::vector<std::pair<double, ScreenFrame>> RayFrames(const Screen& screen) const;
+  std::vector<std::pair<double, ScreenFrame>> RayFrames(const Screen& screen, int nodes = 2) const;
   /**
    * The loss of the L2 projection onto level j as the view's plane sees it (the direction
    * dependence of T_j): with the incoherent-phase model of the projection in frequency, the error

@@ -57,7 +57,7 @@ double ErrorModel::Predict(int j, const Screen& screen, int ng, double step, con
     t * t + g * g + r * r + p.Neglected * p.Neglected + p.Floor * p.Floor + RoundingFloor * RoundingFloor);
 }
 
-std::vector<std::pair<double, ScreenFrame>> ErrorModel::RayFrames(const Screen& screen) const
+std::vector<std::pair<double, ScreenFrame>> ErrorModel::RayFrames(const Screen& screen, int nodes) const
 {
   std::vector<std::pair<double, ScreenFrame>> out;
   PerspectiveCamera cam;
@@ -78,21 +78,29 @@ std::vector<std::pair<double, ScreenFrame>> ErrorModel::RayFrames(const Screen& 
   }
   sx = std::sqrt(sx);
   sy = std::sqrt(sy);
-  // The 2-point Gauss rule of a normal distribution per screen axis (nodes +-1 spread, weights
-  // 1/2), as a product: four rays, none through the centre, where structures seen edge-on by the
-  // central ray alone would count for the whole screen.
-  const glm::dvec3 offsets[4] = { sx * screen.Frame.X + sy * screen.Frame.Y, sx * screen.Frame.X - sy * screen.Frame.Y,
-    -sx * screen.Frame.X + sy * screen.Frame.Y, -sx * screen.Frame.X - sy * screen.Frame.Y };
-  for (int k = 0; k < 4; ++k)
+  // The Gauss rule of a normal distribution (probabilists' Gauss-Hermite) per screen axis, as a
+  // product: 2 nodes (+-1 spread, weights 1/2) or 4; none through the centre, where structures
+  // seen edge-on by the central ray alone would count for the whole screen.
+  static const double x2[2] = { -1.0, 1.0 }, w2[2] = { 0.5, 0.5 };
+  static const double x4[4] = { -2.3344142183389773, -0.7419637843027259, 0.7419637843027259, 2.3344142183389773 };
+  static const double w4[4] = { 0.0458758547680685, 0.4541241452319315, 0.4541241452319315, 0.0458758547680685 };
+  const int n = nodes == 4 ? 4 : 2;
+  const double* x = n == 4 ? x4 : x2;
+  const double* w = n == 4 ? w4 : w2;
+  std::vector<std::pair<double, glm::dvec3>> offsets;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      offsets.push_back({ w[a] * w[b], x[a] * sx * screen.Frame.X + x[b] * sy * screen.Frame.Y });
+  for (std::size_t k = 0; k < offsets.size(); ++k)
   {
-    const glm::dvec3 d = centre + offsets[k] - screen.Camera;
+    const glm::dvec3 d = centre + offsets[k].second - screen.Camera;
     if (!(glm::length(d) > 0) || !(glm::dot(d, screen.Frame.Direction) > 0))
       continue;
     ScreenFrame f;
     f.Direction = glm::normalize(d);
     f.Y = glm::normalize(screen.Frame.Y - glm::dot(screen.Frame.Y, f.Direction) * f.Direction);
     f.X = glm::cross(f.Direction, f.Y);
-    out.push_back({ 0.25, f });
+    out.push_back({ offsets[k].first, f });
   }
   double total = 0;
   for (const auto& w : out)
@@ -108,16 +116,29 @@ double ErrorModel::Truncation(int j, const Screen& screen, const ParallelFor& pf
 {
   if (!screen.Perspective)
     return this->Truncation(j, screen.Frame);
-  const auto frames = this->RayFrames(screen);
-  std::vector<double> t(frames.size());
-  RunParallel(pf, frames.size(), [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k)
-      t[k] = this->Truncation(j, frames[k].second);
-  });
-  double sum = 0;
-  for (std::size_t k = 0; k < frames.size(); ++k)
-    sum += frames[k].first * t[k] * t[k];
-  return std::sqrt(sum);
+  // The 2 x 2 rule, and the 4 x 4 one where its frames disagree by more than 1.5x: the loss of a
+  // structure seen edge-on falls within a degree or two of it, which four frames can straddle.
+  auto rms = [&](int nodes, double* spreadRatio) {
+    const auto frames = this->RayFrames(screen, nodes);
+    std::vector<double> t(frames.size());
+    RunParallel(pf, frames.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k)
+        t[k] = this->Truncation(j, frames[k].second);
+    });
+    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+    for (std::size_t k = 0; k < frames.size(); ++k)
+    {
+      sum += frames[k].first * t[k] * t[k];
+      lo = std::min(lo, t[k]);
+      hi = std::max(hi, t[k]);
+    }
+    if (spreadRatio)
+      *spreadRatio = lo > 0 ? hi / lo : (hi > 0 ? std::numeric_limits<double>::infinity() : 1.0);
+    return std::sqrt(sum);
+  };
+  double ratio = 1;
+  const double coarse = rms(2, &ratio);
+  return ratio > TruncationRefineRatio ? rms(4, nullptr) : coarse;
 }
 
 std::vector<double> ErrorModel::PerspectiveGridErrors(int j, const Screen& screen, int ng, const std::vector<double>& steps,

@@ -231,3 +231,91 @@ TEST(OffPlaneSpectrum, ConeBeamAcrossLongVoxelsAtTheRayStepsFloor)
     EXPECT_GT(p.Predicted, 0.5 * p.Measured) << "h " << h;
   }
 }
+
+TEST(OffPlaneSpectrum, ConeBeamTruncationRefinesWhereItsFramesDisagree)
+{
+  // A plate one slice thick (voxels 1 x 1 x 3.6, a CT's table) below a smooth blob, seen along
+  // (1, 1, 0.25) by a cone beam from 1.6 volume widths: the 2 x 2 rule's frames differ by more
+  // than TruncationRefineRatio (a loss that changes within a few degrees of the rays' direction),
+  // so the truncation is the 4 x 4 rule's RMS; the rules integrate the moments of a normal
+  // distribution (1, 3, 15 for x^2, x^4, x^6: the 4-point rule exactly, the 2-point to x^2). On the
+  // chest CT's oblique view the refinement brings levels 1-2 from 2.1x to 0.9-1.1x of the measured
+  // error (docs/benchmark.md); along (0, 1, 0) the frames agree and the 2 x 2 rule stands.
+  const std::size_t nx = 48, ny = 48, nz = 16;
+  std::vector<float> v(nx * ny * nz);
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x)
+      {
+        const double dx = x - 23.5, dy = y - 23.5, dz = 3.6 * (z - 7.5);
+        const bool plate = z == 4 && x >= 6 && x < 42 && y >= 6 && y < 42;
+        v[x + nx * (y + ny * z)] = static_cast<float>((plate ? 0.3 : 0.0) + std::exp(-(dx * dx + dy * dy) / 200.0 - dz * dz / 450.0));
+      }
+  const Scene s = Pyramid(v, { { nx, ny, nz } }, glm::dvec3(1.0, 1.0, 3.6));
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  auto rule = [&](const Screen& sc, int j, int nodes, double& ratio) {
+    double sum = 0, weight = 0, lo = 1e300, hi = 0;
+    const auto frames = model.RayFrames(sc, nodes);
+    EXPECT_EQ(frames.size(), static_cast<std::size_t>(nodes * nodes));
+    for (const auto& w : frames)
+    {
+      const double t = model.Truncation(j, w.second);
+      sum += w.first * t * t;
+      weight += w.first;
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    EXPECT_NEAR(weight, 1.0, 1e-12);
+    ratio = hi / lo;
+    return std::sqrt(sum);
+  };
+  for (const glm::dvec3& t : { glm::dvec3(1, 1, 0.25), glm::dvec3(0, 1, 0) })
+  {
+    const ScreenFrame f = FrameFromDirectionUp(glm::normalize(t), glm::dvec3(0, 0, 1));
+    const Screen sc = test::ConeBeam(glm::dvec3(23.5, 23.5, 3.6 * 7.0), f, 1.6 * 57.6, 30.0, 160);
+    double r2 = 1, r4 = 1;
+    const double t2 = rule(sc, 1, 2, r2), t4 = rule(sc, 1, 4, r4);
+    std::printf("(%g, %g, %g): 2 x 2 rule %.4e (frames differ %.2fx), 4 x 4 rule %.4e, Truncation %.4e\n", t.x, t.y,
+      t.z, t2, r2, t4, model.Truncation(1, sc));
+    if (t.z != 0)
+    {
+      ASSERT_GT(r2, ErrorModel::TruncationRefineRatio) << "the scene no longer needs the finer rule";
+      EXPECT_NEAR(model.Truncation(1, sc), t4, 1e-12 * t4);
+    }
+    else
+    {
+      ASSERT_LT(r2, ErrorModel::TruncationRefineRatio);
+      EXPECT_NEAR(model.Truncation(1, sc), t2, 1e-12 * t2);
+    }
+  }
+  // The rules' nodes as offsets of the energy's spread: the moments of a normal distribution.
+  const ScreenFrame f = FrameFromDirectionUp(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1));
+  Screen far = test::ConeBeam(glm::dvec3(23.5, 23.5, 3.6 * 7.0), f, 1e6, 1e-3, 16); // nearly parallel rays
+  for (int nodes : { 2, 4 })
+  {
+    const auto frames = model.RayFrames(far, nodes);
+    // The angle of each frame's ray from the central one, in units of the smallest non-zero one.
+    std::vector<double> x;
+    for (const auto& w : frames)
+      x.push_back(glm::dot(w.second.Direction - f.Direction, f.X));
+    double unit = 1e300;
+    for (double a : x)
+      if (std::fabs(a) > 1e-300)
+        unit = std::min(unit, std::fabs(a));
+    double m[4] = { 0, 0, 0, 0 };
+    for (std::size_t k = 0; k < frames.size(); ++k)
+    {
+      const double u = x[k] / unit * (nodes == 4 ? 0.7419637843027259 : 1.0);
+      for (int p = 0; p < 4; ++p)
+        m[p] += frames[k].first * std::pow(u, 2 * p);
+    }
+    EXPECT_NEAR(m[0], 1.0, 1e-9) << nodes;
+    EXPECT_NEAR(m[1], 1.0, 1e-6) << nodes;
+    if (nodes == 4)
+    {
+      EXPECT_NEAR(m[2], 3.0, 1e-5);
+      EXPECT_NEAR(m[3], 15.0, 1e-4);
+    }
+  }
+}
