@@ -2,7 +2,9 @@
 # thicker than the in-plane voxels, air at -1000, a body, a thin table) in two views of a cone
 # beam. Checks the table it writes: every configuration's error against the independent reference
 # (bench/peers/spline_quadrature.py, the spline interpolant's X-ray by quadrature) is small at
-# level 0 and grows with the level, and --level auto meets its budgets.
+# level 0 and grows with the level, and --level auto meets its budgets. Then the same volume as
+# attenuation (values as read, no --hu) in one view: the bench's renders must not pass --mu-water,
+# which wsplat render refuses without --hu.
 # Usage: drr_bench_volume.py path/to/wsplat TMPDIR
 import csv, subprocess, sys
 import numpy as np
@@ -39,4 +41,15 @@ for view in ('ap', 'lateral'):
         print('%s: budget %s: level %s h %s, error %.2e' % (view, b['budget'], b['level'], b['step'], float(b['error'])))
         assert float(b['error']) <= 1.5 * float(b['budget']), b
     checks += 1
+mu = ns.numpy_to_vtk((0.02 * np.maximum(0.0, 1.0 + hu / 1000.0)).astype(np.float32).ravel(), deep=1)
+im.GetPointData().SetScalars(mu)
+w = vtk.vtkMetaImageWriter(); w.SetFileName(T + '/mu.mha'); w.SetInputData(im); w.SetCompression(False); w.Write()
+p = subprocess.run([W, 'bench', '--input', T + '/mu.mha', '--cone-beam', '2', '--views', 'ap', '--screen', '64',
+                    '--repeats', '1', '--pixels', '400', '--output', T + '/bench-mu'], capture_output=True, text=True)
+assert p.returncode == 0, p.stdout + p.stderr
+rows = [r for r in csv.DictReader(open(T + '/bench-mu/volume_bench.csv')) if r['method'] == 'wsplat']
+e0 = float([r for r in rows if r['params'] == 'level 0 h 0.5'][0]['error'])
+print('values as read: level 0 h 1/2 error %.2e' % e0)
+assert len(rows) == 8 and e0 < 2e-4, rows
+checks += 1
 print('%d checks passed' % checks)

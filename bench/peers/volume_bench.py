@@ -229,8 +229,9 @@ def main():
     corners = np.array([[i, j, k] for i in (0, nx[0] - 1) for j in (0, nx[1] - 1) for k in (0, nx[2] - 1)]) @ lin.T + origin
     width = float((corners.max(axis=0) - corners.min(axis=0)).max())
     a.distance = a.camera_distance if a.camera_distance > 0 else a.cone_beam * width
-    a.geometry = (["--camera-distance", "%.17g" % a.distance] if a.distance > 0 else []) + (["--hu"] if a.hu else []) + \
-        ["--mu-water", "%.17g" % a.mu_water]
+    # --mu-water only with --hu: wsplat render refuses it on values read as they are.
+    a.geometry = (["--camera-distance", "%.17g" % a.distance] if a.distance > 0 else []) + \
+        (["--hu", "--mu-water", "%.17g" % a.mu_water] if a.hu else [])
     rows, budgets = [], []
     for view in views:
         direction, up = VIEWS[view]
