@@ -127,7 +127,7 @@ public:
    */
   double SpectralLoss(int level, const ScreenFrame& frame) const;
   /// |F0(nu)|^2, the power spectrum of the level-0 spline at lattice frequency nu (any, not wrapped).
-  double SpectrumAt(const glm::dvec3& nu) const;
+  double SpectrumAt(const glm::dvec3& nu, const glm::dvec3* spread = nullptr) const;
   /**
    * The face sheets' part of the power spectrum of level j's coefficients at lattice frequency nu
    * of that level: sum over axes a and both faces of |J^(nu_b, nu_c)|^2 Z(nu_a), J the faces' mean

@@ -276,6 +276,7 @@ double ErrorModel::PerspectiveSliceError(int j, const Screen& screen) const
   const double variance = (this->Degree + 1) / 12.0, k4 = -(this->Degree + 1) / 120.0;
   const PlaneNodes plane(A, screen.Frame);
   const std::vector<double>& R = this->Radial.at(j);
+  const std::vector<std::array<double, 3>> points = this->PlanePoints(j, screen.Frame);
   double total = 0, weightSum = 0;
   // The splats where the X-ray's energy lies: its centre (weight 1/4) and 1.5 spreads to either
   // side along every lattice axis (1/8 each), as EnergySplats.
@@ -305,7 +306,18 @@ double ErrorModel::PerspectiveSliceError(int j, const Screen& screen) const
       const double ratio = bspline::FourierTransform(this->Degree, a) / fb;
       return ratio - (1.0 - 0.5 * c + 0.125 * c * c + k4 * (a * a * a * a - b * b * b * b) / 24.0);
     };
-    const bool any = PlaneMeanSquare(plane, R, this->Degree, residual, mean);
+    bool any = false;
+    {
+      double num = 0, den = 0;
+      for (const auto& pt : points)
+      {
+        const double e = residual(glm::dvec2(pt[0], pt[1]));
+        num += pt[2] * e * e;
+        den += pt[2];
+      }
+      any = den > 0;
+      mean = any ? num / den : 0.0;
+    }
     if (any)
     {
       const double weight = k == 0 ? 0.25 : 0.125;

@@ -640,7 +640,7 @@ void ErrorModel::BuildBands(const std::vector<LevelView>& levels, const std::vec
   });
 }
 
-double ErrorModel::SpectrumAt(const glm::dvec3& nu) const
+double ErrorModel::SpectrumAt(const glm::dvec3& nu, const glm::dvec3* spread) const
 {
   // |F0(nu)|^2 = |C0^(nu)|^2 |beta^(nu)|^2. Inside the band of the coarse level s (90 % of its
   // Nyquist per axis, nu wrapped to the principal period) |C0^(nu)|^2 ~= prod 4^l_a |C_s^(2^l nu)|^2
@@ -670,6 +670,10 @@ double ErrorModel::SpectrumAt(const glm::dvec3& nu) const
   if (!this->FullBand.Power.empty())
   {
     return b0 * Periodic(this->FullBand.Power, this->FullBand.P, wrapped);
+  }
+  if (spread && !this->PlanePower.empty() && !this->PlanePower[0][0].empty())
+  {
+    return b0 * this->DirectionalPower(0, wrapped, *spread);
   }
   const std::vector<double>& R = this->Radial.at(0);
   const int bins = static_cast<int>(R.size());
@@ -797,14 +801,15 @@ double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
     for (const auto& nu_ : plane.Nodes)
     {
       const double w = nu_.second * nv.second;
-      glm::dvec3 nu0;
+      glm::dvec3 nu0, spread;
       double keep = 1;
       for (int i = 0; i < 3; ++i)
       {
         nu0[i] = a[i].x * nu_.first + a[i].y * nv.first;
+        spread[i] = std::fabs(a[i].x) * nu_.second + std::fabs(a[i].y) * nv.second;
         keep *= rho(std::ldexp(nu0[i], l2[i]));
       }
-      const double s = this->SpectrumAt(nu0);
+      const double s = this->SpectrumAt(nu0, &spread);
       num += (1 - keep) * (1 - keep) * s * w;
       den += s * w;
     }
@@ -844,16 +849,17 @@ double ErrorModel::SpectralLoss(int j, const ScreenFrame& frame) const
         for (const auto& nv : nv_s)
           for (const auto& nu_ : nu_s)
           {
-            glm::dvec3 nu0;
+            glm::dvec3 nu0, spread;
             double f = 2 * nu_.second * nv.second;
             for (int i = 0; i < 3 && f > 1e-300; ++i)
             {
               nu0[i] = a[i].x * nu_.first + a[i].y * nv.first;
+              spread[i] = std::fabs(a[i].x) * nu_.second + std::fabs(a[i].y) * nv.second;
               const double x = std::ldexp(nu0[i], l2[i]), A1 = T.A(x);
               f *= T.B2(x) * T.B2(x + 2 * Pi * k[i]) / (A1 * A1);
             }
             if (f > 1e-300)
-              num += f * this->SpectrumAt(nu0 + p);
+              num += f * this->SpectrumAt(nu0 + p, &spread);
           }
       }
   return den > 0 ? std::sqrt(num / den) : 0.0;
