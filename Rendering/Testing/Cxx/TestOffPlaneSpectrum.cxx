@@ -319,3 +319,30 @@ TEST(OffPlaneSpectrum, ConeBeamTruncationRefinesWhereItsFramesDisagree)
     }
   }
 }
+
+TEST(OffPlaneSpectrum, TruncationOfAnObliqueViewReadsThePlanesHighBand)
+{
+  // Smoothed noise as a chest CT's box holds it: smooth across the slices' planes (sigma 2.1
+  // voxels), nearly white along z (0.6 voxels of 2.5), 72 x 72 x 24 (above 64^3: no exact 3D
+  // spectrum). Seen along (1, 1, 0.3), level 1 loses the slices' high band, which the radial average
+  // of the three planes' spectra shares out over every direction (measured 0.36x of the rendered
+  // truncation on the CT's box); the plane tables keep it where it lies.
+  const pyramid::Dims n{ { 72, 72, 24 } };
+  const Scene s = Pyramid(SmoothedNoise(n, glm::dvec3(2.1, 2.1, 0.6), 15), n, glm::dvec3(1.0, 1.0, 2.5));
+  ErrorModel model;
+  model.Build(s.Views, s.Geometry, 3);
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 200, 200);
+  SplatRenderer r;
+  RenderOptions ref, opt;
+  ref.Step = 0.25;
+  ref.SkipFraction = opt.SkipFraction = 0;
+  ref.Parallel = opt.Parallel = test::Threads(2);
+  const RenderResult r0 = r.Render(s.Views[0], 0, s.Geometry, sc, ref);
+  const double measured = RelL2(r.Render(s.Views[1], 1, s.Geometry, sc, opt).Image, r0.Image);
+  const double predicted = model.Predict(1, sc, 3, 1.0);
+  std::printf("level 1 h 1: measured %.3e, model %.3e (%.2f), its truncation %.3e\n", measured, predicted,
+    predicted / measured, model.Truncation(1, sc));
+  EXPECT_LT(predicted, 1.8 * measured);
+  EXPECT_GT(predicted, 0.6 * measured);
+}
