@@ -195,8 +195,9 @@ public:
    * beta^(w . v) / beta^(w . v_0) - (1 - c / 2 + c^2 / 8 + k4 ((w . v)^4 - (w . v_0)^4) / 24),
    * c = w^T dC w (v, v_0: the smear of the ray through the splat and of the reference ray on the
    * screen, dC = (n+1)/12 (v v^T - v_0 v_0^T), k4 = -(n+1)/120), weighted by the data's power on the
-   * view's plane; the splats where the X-ray's energy lies, in RMS. (Until issue 38 the next order's
-   * Taylor terms, which the renderer corrects: 5x above the measured floor on a chest CT.)
+   * view's plane (PlanePoints: directional); the splats where the X-ray's energy lies, in RMS.
+   * (Until issue 38 the next order's Taylor terms, which the renderer corrects: 5x above the
+   * measured floor on a chest CT.)
    */
   double PerspectiveSliceError(int level, const Screen& screen) const;
   /**
@@ -306,9 +307,8 @@ private:
   double PlaneDensity(int level, const glm::dvec2* a, double wu, double wv, double du, double dv, glm::dvec3& nu) const;
   /// The quadrature of the view's plane for level j's lattice (PlaneNodes) with the data's power
   /// there (PlaneDensity: directional, faces included) times the nodes' weights: (wu, wv, f), f > 0.
-  /// The weights of GridErrors (PerspectiveSliceError and PerspectiveError keep the isotropic
-  /// spectrum: with the exact smear residual both give a chest CT's oblique level 0 about 8e-5,
-  /// measured 6.9e-5 at h 1/2, docs/budget.md).
+  /// The weights of GridErrors and PerspectiveSliceError (PerspectiveError, the kernel table's,
+  /// keeps the isotropic spectrum).
   std::vector<std::array<double, 3>> PlanePoints(int level, const ScreenFrame& frame) const;
   /// Faces of every level (zOffsets: each level's first slice here in the whole level; sum set when
   /// distributed: every process must call it).

@@ -274,8 +274,7 @@ double ErrorModel::PerspectiveSliceError(int j, const Screen& screen) const
   const glm::dmat2 Q(glm::dvec2(glm::dot(A[U], screen.Frame.X), glm::dot(A[U], screen.Frame.Y)),
     glm::dvec2(glm::dot(A[V], screen.Frame.X), glm::dot(A[V], screen.Frame.Y)));
   const double variance = (this->Degree + 1) / 12.0, k4 = -(this->Degree + 1) / 120.0;
-  const PlaneNodes plane(A, screen.Frame);
-  const std::vector<double>& R = this->Radial.at(j);
+  // The data's power on the view's plane, as the grid term weighs it (directional, faces included).
   const std::vector<std::array<double, 3>> points = this->PlanePoints(j, screen.Frame);
   double total = 0, weightSum = 0;
   // The splats where the X-ray's energy lies: its centre (weight 1/4) and 1.5 spreads to either
@@ -296,8 +295,9 @@ double ErrorModel::PerspectiveSliceError(int j, const Screen& screen) const
     double mean = 0;
     // What eq. (H) leaves: the smear's exact transform against the reference's, beta^(a) / beta^(b),
     // less the renderer's correction to second order with the fourth cumulant (CorrectRayDirections,
-    // wsplatPerspectiveSlices.h); the Taylor terms of that order alone put a chest CT's oblique
-    // level 0 at 4.3e-4 (measured floor 0.7e-4), the residual at 0.84e-4.
+    // wsplatPerspectiveSlices.h). The Taylor terms of that order alone put a chest CT's oblique
+    // level 0 at 4.3e-4 (measured floor 0.7e-4), this residual at 0.3e-4 (0.84e-4 with the radial
+    // spectrum, which put smoothed noise in the same box 28x above its floor).
     auto residual = [&](const glm::dvec2& w) {
       const double c = glm::dot(w, dC * w), a = glm::dot(w, v), b = glm::dot(w, v0);
       const double fb = bspline::FourierTransform(this->Degree, b);
