@@ -152,6 +152,43 @@ std::array<Plane, 3> ProjectAlongAxes(const LevelView& v, const ParallelFor& pf,
   return p;
 }
 
+/**
+ * Every level's ProjectAlongAxes with its modulated sums at delta_a = 2 pi / N_a, N_a the whole
+ * level's extent along a (distributed, `min` set: agreed over the processes).
+ */
+void ProjectLevels(const std::vector<LevelView>& levels, const std::function<void(std::vector<double>&)>* min,
+  const ParallelFor& pf, std::vector<std::array<Plane, 3>>& planes, std::vector<std::array<Plane, 6>>& modulated)
+{
+  const int L = static_cast<int>(levels.size());
+  // The whole levels' extents along each axis (a distributed piece holds a part of them): the
+  // planes' background is the 3D spectrum at nu_a = 2 pi / N_a, the first zero of the box's
+  // transform, where a structure that runs through the box along a has none (PlaneBackground).
+  std::vector<double> extent(static_cast<std::size_t>(6 * L));
+  for (int j = 0; j < L; ++j)
+  {
+    const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      extent[6 * j + 2 * a] = none ? 1e300 : static_cast<double>(levels[j].First[a]);
+      extent[6 * j + 2 * a + 1] = none ? 1e300 : -static_cast<double>(levels[j].First[a] + static_cast<long long>(levels[j].Size[a]));
+    }
+  }
+  if (min)
+    (*min)(extent);
+  planes.assign(L, {});
+  modulated.assign(L, {});
+  for (int j = 0; j < L; ++j)
+  {
+    std::array<double, 3> delta{ { 0, 0, 0 } };
+    for (int a = 0; a < 3; ++a)
+    {
+      const double n = -extent[6 * j + 2 * a + 1] - extent[6 * j + 2 * a];
+      delta[a] = n > 0 && n < 1e299 ? 2 * Pi / n : 0.0;
+    }
+    planes[j] = ProjectAlongAxes(levels[j], pf, delta, &modulated[j]);
+  }
+}
+
 /// One two-scale refinement of a plane along u (axis 0) or v (axis 1): beta(x/2) = sum_k h_k beta(x - k).
 Plane Refine(const Plane& in, int axis, int n)
 {
@@ -477,33 +514,9 @@ void ErrorModel::Build(const std::vector<LevelView>& levels, const VolumeGeometr
   this->Log2Step.resize(L);
   this->Sizes.resize(L);
   const bool distributed = static_cast<bool>(sum);
-  // The whole levels' extents along each axis (a distributed piece holds a part of them): the
-  // planes' background is the 3D spectrum at nu_a = 2 pi / N_a, the first zero of the box's
-  // transform, where a structure that runs through the box along a has none (PlaneBackground).
-  std::vector<double> extent(static_cast<std::size_t>(6 * L));
-  for (int j = 0; j < L; ++j)
-  {
-    const bool none = levels[j].Size[0] * levels[j].Size[1] * levels[j].Size[2] == 0;
-    for (int a = 0; a < 3; ++a)
-    {
-      extent[6 * j + 2 * a] = none ? 1e300 : static_cast<double>(levels[j].First[a]);
-      extent[6 * j + 2 * a + 1] = none ? 1e300 : -static_cast<double>(levels[j].First[a] + static_cast<long long>(levels[j].Size[a]));
-    }
-  }
-  if (distributed)
-    min(extent);
-  std::vector<std::array<Plane, 3>> planes(L);
-  std::vector<std::array<Plane, 6>> modulated(L);
-  for (int j = 0; j < L; ++j)
-  {
-    std::array<double, 3> delta{ { 0, 0, 0 } };
-    for (int a = 0; a < 3; ++a)
-    {
-      const double n = -extent[6 * j + 2 * a + 1] - extent[6 * j + 2 * a];
-      delta[a] = n > 0 && n < 1e299 ? 2 * Pi / n : 0.0;
-    }
-    planes[j] = ProjectAlongAxes(levels[j], pf, delta, &modulated[j]);
-  }
+  std::vector<std::array<Plane, 3>> planes;
+  std::vector<std::array<Plane, 6>> modulated;
+  ProjectLevels(levels, distributed ? &min : nullptr, pf, planes, modulated);
   this->Firsts.resize(L);
   for (int j = 0; j < L; ++j)
   {

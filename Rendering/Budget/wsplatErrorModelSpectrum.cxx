@@ -256,6 +256,12 @@ void AxisProfiles(const LevelView& v, const std::array<std::size_t, 3>& size, lo
       box[m] = m == 0 ? std::complex<double>(static_cast<double>(N), 0.0)
                       : (1.0 - std::polar(1.0, t * static_cast<double>(N))) / (1.0 - std::polar(1.0, t));
     }
+    // A line's power with its mean removed, |C(nu) - C(0) / N B(nu)|^2, added to out (C(m): bin m).
+    auto addMeanRemoved = [&](const auto& C, std::vector<double>& out) {
+      const double mean = C(0).real() / static_cast<double>(N);
+      for (std::size_t m = 0; m <= P / 2; ++m)
+        out[m] += std::norm(C(m) - mean * box[m]);
+    };
     const std::size_t groups = (lines + Batch - 1) / Batch;
     std::vector<std::vector<double>> partial(groups);
     RunParallel(pf, groups, [&](std::size_t g0, std::size_t g1) {
@@ -311,26 +317,17 @@ void AxisProfiles(const LevelView& v, const std::array<std::size_t, 3>& size, lo
               spectra[(g * Batch + l) * P + m] = std::complex<double>(re[m * Batch + l], im[m * Batch + l]);
           continue;
         }
-        // The line's mean removed: C(nu) - C(0) / N B(nu), B the transform of the box [0, N).
         std::vector<double>& out = partial[g];
         out.assign(P / 2 + 1, 0.0);
         for (std::size_t l = 0; l < Batch && g * Batch + l < lines; ++l)
-        {
-          const double mean = re[l] / static_cast<double>(N);
-          for (std::size_t m = 0; m <= P / 2; ++m)
-            out[m] += std::norm(std::complex<double>(re[m * Batch + l], im[m * Batch + l]) - mean * box[m]);
-        }
+          addMeanRemoved([&](std::size_t m) { return std::complex<double>(re[m * Batch + l], im[m * Batch + l]); }, out);
       }
     });
     if (split)
     {
       SumOverProcesses(spectra, *sum);
       for (std::size_t line = 0; line < lines; ++line)
-      {
-        const double mean = spectra[line * P].real() / static_cast<double>(N);
-        for (std::size_t m = 0; m <= P / 2; ++m)
-          power[m] += std::norm(spectra[line * P + m] - mean * box[m]);
-      }
+        addMeanRemoved([&](std::size_t m) { return spectra[line * P + m]; }, power);
     }
     else
     {

@@ -9,6 +9,7 @@
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestImages.h"
+#include "wsplatTestScenes.h"
 #include "wsplatTestThreads.h"
 
 #include <gtest/gtest.h>
@@ -293,15 +294,7 @@ TEST(Budget, ConeBeamAcrossAThinPlatePredictedFromItsRaysDirections)
   // of step 1/4), where the central ray's truncation alone is 1.29-1.48x too high. (On the chest
   // CT the same average moves level 1's prediction from 5x to 1.2x of the measured error.)
   const std::size_t nx = 48, ny = 48, nz = 16;
-  std::vector<float> v(nx * ny * nz);
-  for (std::size_t z = 0; z < nz; ++z)
-    for (std::size_t y = 0; y < ny; ++y)
-      for (std::size_t x = 0; x < nx; ++x)
-      {
-        const double dx = x - 23.5, dy = y - 23.5, dz = 3.6 * (z - 7.5);
-        const bool plate = z == 4 && x >= 6 && x < 42 && y >= 6 && y < 42;
-        v[x + nx * (y + ny * z)] = static_cast<float>((plate ? 0.3 : 0.0) + std::exp(-(dx * dx + dy * dy) / 200.0 - dz * dz / 450.0));
-      }
+  const std::vector<float> v = test::PlateBelowBlob(nx, ny, nz);
   const Scene scene = Pyramid(v, { { nx, ny, nz } }, 3, glm::dvec3(1.0, 1.0, 3.6));
   const std::vector<LevelView>& views = scene.Views;
   const VolumeGeometry& g = scene.Geometry;

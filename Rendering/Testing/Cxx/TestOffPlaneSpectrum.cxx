@@ -12,6 +12,7 @@
 #include "wsplatPyramid.h"
 #include "wsplatRenderer.h"
 #include "wsplatTestImages.h"
+#include "wsplatTestScenes.h"
 #include "wsplatTestScreens.h"
 #include "wsplatTestThreads.h"
 
@@ -113,6 +114,16 @@ Pair Level0(const Scene& s, const Screen& sc, double h)
   const RenderResult rh = r.Render(s.Views[0], 0, s.Geometry, sc, opt);
   return { RelL2(rh.Image, r0.Image), model.Predict(0, sc, 3, h) };
 }
+/// Level 0 at h 1 of a parallel view along (1, 1, 0.3): the model within 2x of the measured error.
+void ExpectObliqueLevel0WithinTwice(const Scene& s, const char* label)
+{
+  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
+  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 200, 200);
+  const Pair p = Level0(s, sc, 1.0);
+  std::printf("%s, level 0 h 1: measured %.3e, model %.3e (%.2f)\n", label, p.Measured, p.Predicted, p.Predicted / p.Measured);
+  EXPECT_LT(p.Predicted, 2.0 * p.Measured) << label;
+  EXPECT_GT(p.Predicted, 0.5 * p.Measured) << label;
+}
 } // namespace
 
 TEST(OffPlaneSpectrum, AxisProfilesAreTheDFTOfTheHighPassedLines)
@@ -184,14 +195,7 @@ TEST(OffPlaneSpectrum, TextureThroughTheBoxSeenObliquelyLosesOnItsSheetOnly)
   for (std::size_t z = 0; z < n[2]; ++z)
     for (std::size_t i = 0; i < n[0] * n[1]; ++i)
       v[i + n[0] * n[1] * z] = texture[i];
-  const Scene s = Pyramid(v, n, glm::dvec3(1.0, 1.0, 2.5));
-  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
-  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 200, 200);
-  const Pair p = Level0(s, sc, 1.0);
-  std::printf("extruded texture, level 0 h 1: measured %.3e, model %.3e (%.2f)\n", p.Measured, p.Predicted,
-    p.Predicted / p.Measured);
-  EXPECT_LT(p.Predicted, 2.0 * p.Measured);
-  EXPECT_GT(p.Predicted, 0.5 * p.Measured);
+  ExpectObliqueLevel0WithinTwice(Pyramid(v, n, glm::dvec3(1.0, 1.0, 2.5)), "extruded texture");
 }
 
 TEST(OffPlaneSpectrum, StructuresLongAlongAnAxisLoseLessOffItsPlane)
@@ -200,14 +204,8 @@ TEST(OffPlaneSpectrum, StructuresLongAlongAnAxisLoseLessOffItsPlane)
   // high in-plane frequencies falls within a few 2 pi / N_z off nu_z = 0, which the plane's own
   // spectrum (and the one just off it) does not show; the axis profile does.
   const pyramid::Dims n{ { 64, 64, 24 } };
-  const Scene s = Pyramid(SmoothedNoise(n, glm::dvec3(0.7, 0.7, 3.0), 12), n, glm::dvec3(1.0, 1.0, 2.5));
-  const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1, 1, 0.3)), glm::dvec3(0, 0, 1));
-  const Screen sc = SplatRenderer::FitScreen(s.Geometry, s.Views[0].Size, f, 200, 200);
-  const Pair p = Level0(s, sc, 1.0);
-  std::printf("elongated noise, level 0 h 1: measured %.3e, model %.3e (%.2f)\n", p.Measured, p.Predicted,
-    p.Predicted / p.Measured);
-  EXPECT_LT(p.Predicted, 2.0 * p.Measured);
-  EXPECT_GT(p.Predicted, 0.5 * p.Measured);
+  ExpectObliqueLevel0WithinTwice(Pyramid(SmoothedNoise(n, glm::dvec3(0.7, 0.7, 3.0), 12), n, glm::dvec3(1.0, 1.0, 2.5)),
+    "elongated noise");
 }
 
 TEST(OffPlaneSpectrum, ConeBeamAcrossLongVoxelsAtTheRayStepsFloor)
@@ -242,15 +240,7 @@ TEST(OffPlaneSpectrum, ConeBeamTruncationRefinesWhereItsFramesDisagree)
   // chest CT's oblique view the refinement brings levels 1-2 from 2.1x to 0.9-1.1x of the measured
   // error (docs/benchmark.md); along (0, 1, 0) the frames agree and the 2 x 2 rule stands.
   const std::size_t nx = 48, ny = 48, nz = 16;
-  std::vector<float> v(nx * ny * nz);
-  for (std::size_t z = 0; z < nz; ++z)
-    for (std::size_t y = 0; y < ny; ++y)
-      for (std::size_t x = 0; x < nx; ++x)
-      {
-        const double dx = x - 23.5, dy = y - 23.5, dz = 3.6 * (z - 7.5);
-        const bool plate = z == 4 && x >= 6 && x < 42 && y >= 6 && y < 42;
-        v[x + nx * (y + ny * z)] = static_cast<float>((plate ? 0.3 : 0.0) + std::exp(-(dx * dx + dy * dy) / 200.0 - dz * dz / 450.0));
-      }
+  const std::vector<float> v = test::PlateBelowBlob(nx, ny, nz);
   const Scene s = Pyramid(v, { { nx, ny, nz } }, glm::dvec3(1.0, 1.0, 3.6));
   ErrorModel model;
   model.Build(s.Views, s.Geometry, 3);
