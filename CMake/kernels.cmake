@@ -20,7 +20,7 @@ set(_wsplat_stages Filters/Spline Rendering/Splat Rendering/Budget Rendering/Eng
 # Sources and installed headers of each stage (private headers, such as wsplatErrorModelSpectra.h,
 # wsplatRendererFrame.h and wsplatSplineWeights.h, are not installed).
 set(_wsplat_sources_Filters/Spline wsplatBSpline wsplatPyramid wsplatPyramidAxis)
-set(_wsplat_headers_Filters/Spline wsplatMath wsplatParallel wsplatBSpline wsplatPyramid wsplatHounsfield)
+set(_wsplat_headers_Filters/Spline wsplatMath wsplatParallel wsplatBSpline wsplatPyramid wsplatHounsfield wsplatTransferFunction)
 set(_wsplat_sources_Rendering/Splat wsplatViewGeometry wsplatSplat wsplatLineKernels wsplatKernelTable
   wsplatGridFilters wsplatGridFiltersAdjoint wsplatSliceGrid wsplatSliceCorrelate wsplatSliceSplat
   wsplatSliceSplatAdjoint wsplatTableSplat wsplatClip wsplatPerspective wsplatPerspectiveAdjoint
@@ -32,8 +32,8 @@ set(_wsplat_sources_Rendering/Budget wsplatApproximationError wsplatErrorModel w
   wsplatErrorModelSpectrum wsplatChooseFrame wsplatSkip)
 set(_wsplat_headers_Rendering/Budget wsplatApproximationError wsplatErrorModel wsplatSkip)
 set(_wsplat_sources_Rendering/Engine wsplatRenderer wsplatRendererAdjoint wsplatRendererPerspective
-  wsplatRendererSkip wsplatSlabs wsplatBricks wsplatBrickPyramid wsplatDeviceGeometry)
-set(_wsplat_headers_Rendering/Engine wsplatRenderer wsplatSlabs wsplatBricks wsplatDeviceGeometry)
+  wsplatRendererSkip wsplatSlabs wsplatBricks wsplatBrickPyramid wsplatDeviceGeometry wsplatBlendScreens)
+set(_wsplat_headers_Rendering/Engine wsplatRenderer wsplatSlabs wsplatBricks wsplatDeviceGeometry wsplatBlendScreens)
 set(_wsplat_sources_Rendering/Verification wsplatStress)
 set(_wsplat_headers_Rendering/Verification wsplatPhantom wsplatStress)
 set(WSPLAT_KERNEL_SOURCES)

@@ -19,6 +19,7 @@ set(_wsplat_vtk_private_sources
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperCamera.cxx"
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInput.cxx"
   "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperInternals.cxx"
+  "${_wsplat_root}/Rendering/vtkWaveletSplatVolumeMapperSamples.cxx"
   )
 # Headers that bridge VTK objects and the kernels (installed, not wrapped).
 set(_wsplat_bridge_headers

@@ -34,6 +34,7 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatVolumeMapperInternals.h"
 #include "vtkWaveletSplatSMP.h"
+#include "wsplatBlendScreens.h"
 #include "wsplatBricks.h"
 #include "wsplatErrorModel.h"
 #include "wsplatHounsfield.h"
@@ -187,38 +188,22 @@ bool vtkWaveletSplatVolumeMapper::UpdatePyramid(vtkVolume* vol, bool inputUpdate
     return run(in, "The input pyramid could not be used", this->HounsfieldInput != 0);
   }
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
-  if (!input || input->GetNumberOfPoints() == 0 || !input->GetPointData()->GetScalars())
+  if (!input || input->GetNumberOfPoints() == 0)
   {
     vtkErrorMacro("No input image with point scalars to render.");
     return false;
   }
-  vtkImageData* source = input;
-  if (this->PreClassify && vol && vol->GetProperty())
+  // The array SelectScalarArray / ScalarMode / VectorMode name, then its classification
+  // (PreClassify, or the emission of the Additive and AverageIntensity modes).
+  vtkImageData* source = this->Internal->SelectScalars(this, input);
+  vtkImageData* classified = source ? this->Internal->Classify(this, source, vol) : nullptr;
+  if (!classified)
   {
-    vtkPiecewiseFunction* opacity = vol->GetProperty()->GetScalarOpacity();
-    Internals& I = *this->Internal;
-    const double muWater = this->HounsfieldInput ? this->MuWater : 0.0;
-    if (I.ClassifiedInput != input || I.ClassifiedInputTime != input->GetMTime() ||
-      I.ClassifiedTFTime != opacity->GetMTime() || I.ClassifiedMuWater != muWater)
-    {
-      vtkDataArray* s = input->GetPointData()->GetScalars();
-      I.Classified->CopyStructure(input);
-      vtkNew<vtkFloatArray> out;
-      out->SetName("ClassifiedScalars");
-      out->SetNumberOfTuples(s->GetNumberOfTuples());
-      for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
-      {
-        const double v = s->GetComponent(i, 0);
-        const double value = muWater > 0 ? wsplat::Attenuation(v, muWater) : v;
-        out->SetValue(i, static_cast<float>(opacity->GetValue(v) * value));
-      }
-      I.Classified->GetPointData()->SetScalars(out);
-      I.ClassifiedInput = input;
-      I.ClassifiedInputTime = input->GetMTime();
-      I.ClassifiedTFTime = opacity->GetMTime();
-      I.ClassifiedMuWater = muWater;
-    }
-    return run(I.Classified, "The spline pyramid of the input could not be built", false);
+    return false;
+  }
+  if (classified != source)
+  {
+    return run(classified, "The spline pyramid of the input could not be built", false);
   }
   return run(source, "The spline pyramid of the input could not be built", this->HounsfieldInput != 0);
 }
@@ -257,6 +242,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   Internals& I = *this->Internal;
   I.FramePending = false;
   I.FramePrepared = false;
+  I.FrameEmission = false; // image blocks and failed frames draw no emission screen
   if (!ren || !vol)
   {
     return false;
@@ -381,6 +367,13 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     reused ? 0.0 : r.FiltersSeconds, 0.0);
   I.Frame = r;
   I.FrameScreen = screen;
+  // The emission modes' screens need each ray's chord through the (clipped) box of the samples.
+  I.FrameEmission = Internals::EmissionBlend(this);
+  I.FrameChords.clear();
+  if (I.FrameEmission)
+  {
+    I.FrameChords = wsplat::RayChords(screen, geom, view0.Size, opt.ClipPlanes, wsplat::SMPParallelFor());
+  }
   I.KeepProjection(r, screen);
   I.FramePending = true;
   I.FramePrepared = true;

@@ -41,12 +41,24 @@
  * window/level (automatic: [0, max]) and composited at the volume centre's
  * depth through vtkRayCastImageDisplayHelper, with alpha equal to the
  * normalised line integral. With PreClassify on, samples are replaced by
- * opacity(s) * s before the pyramid, VTK's ADDITIVE blend semantics.
+ * opacity(s) * s before the pyramid.
  *
- * Blend modes: the frame is always the X-ray, drawn as above (the composite mode, VTK's default,
- * names this display). MaximumIntensity, MinimumIntensity, IsoSurface, and the Additive and
- * AverageIntensity modes (whose transfer-function screens in data units are not yet drawn) get one
- * warning each, naming the mode and what is drawn instead.
+ * Blend modes: the composite mode (VTK's default) names the display above, the project's
+ * quantitative X-ray. SetBlendModeToAdditive() and SetBlendModeToAverageIntensity() draw the
+ * screens vtkGPUVolumeRayCastMapper draws for the same vtkVolumeProperty, from line integrals of
+ * the emission e = opacity(s) (s - r0) / (r1 - r0) ([r0, r1] the scalars' range; the opacity
+ * function in data units): Additive the gray clamp(integral e / ScalarOpacityUnitDistance, 0, 1),
+ * AverageIntensity clamp(integral e / chord, 0, 1), the chord being the ray's length in the
+ * (clipped) box of the samples; both opaque over the box, the colour function unused, as VTK's
+ * (wsplatTransferFunction.h, wsplatBlendScreens.h). The samples are classified before the spline,
+ * where VTK classifies after trilinear interpolation: the screens differ where the opacity turns
+ * within a voxel. A pyramid input, image blocks and parallel renders draw the X-ray in those
+ * modes, with one warning. MaximumIntensity, MinimumIntensity and IsoSurface get one warning each,
+ * naming the mode and what is drawn instead.
+ *
+ * Scalars: the point array SelectScalarArray and ScalarMode name (VTK's rules; the active scalars
+ * by default), one component of it (VectorMode COMPONENT, VectorComponent; default component 0) or
+ * its magnitude (MAGNITUDE). Cell scalars are refused with an error.
  *
  * Clipping planes (SetClippingPlanes, world coordinates) and the sub-volume cropping mode
  * (SetCropping, VTK_CROP_SUBVOLUME) are honoured: a basis function cut by a plane is splatted
@@ -329,11 +341,31 @@ public:
   vtkBooleanMacro(ExactPerspective, vtkTypeBool);
   ///@}
 
+  enum VectorModeType
+  {
+    COMPONENT = 0, ///< one component of a multi-component array (VectorComponent; default)
+    MAGNITUDE = 1  ///< the Euclidean norm of the tuple
+  };
+  ///@{
+  /**
+   * What a multi-component array renders (vtkSmartVolumeMapper's names): COMPONENT (default) the
+   * component VectorComponent (default 0, range [0, 3], clamped to the array's last), or
+   * MAGNITUDE. A one-component array renders as it is.
+   */
+  vtkSetClampMacro(VectorMode, int, COMPONENT, MAGNITUDE);
+  vtkGetMacro(VectorMode, int);
+  void SetVectorModeToComponent() { this->SetVectorMode(COMPONENT); }
+  void SetVectorModeToMagnitude() { this->SetVectorMode(MAGNITUDE); }
+  vtkSetClampMacro(VectorComponent, int, 0, 3);
+  vtkGetMacro(VectorComponent, int);
+  ///@}
+
   ///@{
   /**
    * Replace every sample s by opacity(s) * s, with the scalar opacity function of
-   * the volume property, before the pyramid (VTK's ADDITIVE semantics). Default off:
-   * the projection is the plain line integral of the scalars.
+   * the volume property, before the pyramid, in the composite display. Default off:
+   * the projection is the plain line integral of the scalars. The Additive and
+   * AverageIntensity modes classify the samples their own way (see the class notes).
    */
   vtkSetMacro(PreClassify, vtkTypeBool);
   vtkGetMacro(PreClassify, vtkTypeBool);
@@ -528,6 +560,8 @@ protected:
   double LastSkipL2Bound = 0.0;
   vtkTypeBool FootprintLevel = 1;
   vtkTypeBool PreClassify = 0;
+  int VectorMode = COMPONENT;
+  int VectorComponent = 0;
   vtkTypeBool HounsfieldInput = 0;
   double MuWater = 0.0193;
   vtkTypeBool ExactPerspective = 1;

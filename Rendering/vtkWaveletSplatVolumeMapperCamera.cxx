@@ -23,8 +23,14 @@ using wsplat::Collective;
 void vtkWaveletSplatVolumeMapper::Internals::WarnAboutBlendMode(vtkWaveletSplatVolumeMapper* self)
 {
   // The X-ray is the line integral of the volume (composite, VTK's default, is drawn as it: the
-  // project's quantitative display, docs/mapper.md); other modes are named once with what is drawn.
+  // project's quantitative display, docs/mapper.md); Additive and AverageIntensity are drawn as
+  // VTK draws them where the samples are at hand; other modes are named once with what is drawn.
   const int mode = self->GetBlendMode();
+  const bool emission = mode == vtkVolumeMapper::ADDITIVE_BLEND || mode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND;
+  if (emission && EmissionBlend(self))
+  {
+    return;
+  }
   static const std::pair<int, const char*> undrawn[] = { { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "MaximumIntensity" },
     { vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "MinimumIntensity" }, { vtkVolumeMapper::ISOSURFACE_BLEND, "IsoSurface" },
     { vtkVolumeMapper::ADDITIVE_BLEND, "Additive" }, { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "AverageIntensity" } };
@@ -39,10 +45,14 @@ void vtkWaveletSplatVolumeMapper::Internals::WarnAboutBlendMode(vtkWaveletSplatV
     return;
   }
   this->BlendWarnings |= 1u << mode;
-  vtkWarningWithObjectMacro(self, "Blend mode " << name << " is not drawn: this mapper draws the X-ray, the line "
+  vtkWarningWithObjectMacro(self, "Blend mode " << name << " is not drawn"
+                                  << (emission ? " for a pyramid input, image blocks or a parallel render (it needs "
+                                                 "the samples of one process)"
+                                               : "")
+                                  << ": this mapper draws the X-ray, the line "
                                   "integral of the scalars (the composite mode's display: window/level and the "
                                   "property's colour function over the integrals; PreClassify weights the samples by "
-                                  "the opacity function, as Additive does).");
+                                  "the opacity function).");
 }
 
 void vtkWaveletSplatVolumeMapper::Internals::WarnAboutCamera(vtkWaveletSplatVolumeMapper* self, vtkCamera* cam)

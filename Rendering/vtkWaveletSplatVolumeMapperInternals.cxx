@@ -268,8 +268,8 @@ void vtkWaveletSplatVolumeMapper::Internals::PlaceImage(
   }
 }
 
-void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
-  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
+void vtkWaveletSplatVolumeMapper::Internals::XRayColours(
+  vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r)
 {
   // Window/level and transfer function -> premultiplied RGBA, through a table of 4096 levels of
   // the normalised line integral x (colour x, alpha x).
@@ -362,6 +362,19 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
       }
     }
   });
+}
+
+void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren,
+  vtkVolume* vol, const wsplat::RenderResult& r, const wsplat::Screen& screen)
+{
+  if (this->FrameEmission)
+  {
+    this->EmissionColours(self, vol, r);
+  }
+  else
+  {
+    this->XRayColours(self, ren, vol, r);
+  }
   if (!this->Display)
   {
     // Created at the first render, so that the OpenGL override registered by then is found.

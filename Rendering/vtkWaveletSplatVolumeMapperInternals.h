@@ -96,11 +96,26 @@ struct vtkWaveletSplatVolumeMapper::Internals
   double PredictFrame(const PendingPrediction& frame, const wsplat::Collective& all, bool empty);
   std::vector<unsigned char> RGBA;
   double WholeFrameMax = 0; ///< the automatic window of the last untiled frame (tiles re-use it)
-  // Pre-classified copy of the input and what it was made from.
-  vtkNew<vtkImageData> Classified;
-  vtkMTimeType ClassifiedInputTime = 0, ClassifiedTFTime = 0;
-  vtkImageData* ClassifiedInput = nullptr;
-  double ClassifiedMuWater = 0; // the Hounsfield conversion the copy was made with (0: none)
+  // The samples the pyramid is built from (vtkWaveletSplatVolumeMapperSamples.cxx).
+  /// Whether the frame is a screen of the emission: the Additive and AverageIntensity modes of a
+  /// serial render of samples (a pyramid input, image blocks and parallel renders draw the X-ray).
+  static bool EmissionBlend(vtkWaveletSplatVolumeMapper* self);
+  /// The input, or a copy whose point scalars are the selected array as one component (the
+  /// component VectorComponent, or the magnitude); nullptr with an error when there is none.
+  vtkImageData* SelectScalars(vtkWaveletSplatVolumeMapper* self, vtkImageData* input);
+  /// `source`, or its classified copy: opacity(s) s with PreClassify, the emission opacity(s) t(s)
+  /// of the emission blend modes (t over the source's range).
+  vtkImageData* Classify(vtkWaveletSplatVolumeMapper* self, vtkImageData* source, vtkVolume* vol);
+  vtkNew<vtkImageData> Selected, Classified;
+  std::string SelectedKey, ClassifiedKey; ///< what the copies were made from
+  /// The frame is an emission screen (Additive, AverageIntensity of classified samples) and
+  /// FrameChords holds its rays' chords through the volume's box.
+  bool FrameEmission = false;
+  std::vector<float> FrameChords;
+  /// The gray, opaque-over-the-box RGBA of an emission frame (Show's colours for those modes).
+  void EmissionColours(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, const wsplat::RenderResult& r);
+  /// The X-ray's RGBA: window/level and the property's colour function over the line integrals.
+  void XRayColours(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r);
   bool HounsfieldWarned = false; // the raw-Hounsfield warning is given once
   // Cost model of a frame: fixed + per-coefficient (seconds), from measured renders.
   // The last frame and what it was made from: an unchanged scene is not splatted again.
