@@ -50,6 +50,12 @@ if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.xray_device COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/Python/test_xray_device.py")
   set_tests_properties(Python.xray_device PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "xray device checks passed")
+  # The Additive and AverageIntensity screens against vtkGPUVolumeRayCastMapper and closed forms,
+  # SelectScalarArray and VectorMode (issue 43); under Xvfb.
+  add_test(NAME Python.blend_modes COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/Python/test_blend_modes.py"
+    "${CMAKE_SOURCE_DIR}")
+  set_tests_properties(Python.blend_modes PROPERTIES LABELS "rendering;python" TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${WSPLAT_PYTHON_PATH}" PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
   # Iterative reconstruction (CGLS) from closed-form projections with xray and xray_adjoint_sum.
   add_test(NAME Python.reconstruct_cgls COMMAND env -u DISPLAY /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/reconstruct_cgls.py" --check)
   set_tests_properties(Python.reconstruct_cgls PROPERTIES LABELS python TIMEOUT 300
@@ -60,12 +66,14 @@ elseif(NOT WSPLAT_WRAP_PYTHON)
   wsplat_skipped_test(Python.xray_adjoint "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.reconstruct_cgls "built with WSPLAT_WRAP_PYTHON=OFF")
   wsplat_skipped_test(Python.xray_device "built with WSPLAT_WRAP_PYTHON=OFF")
+  wsplat_skipped_test(Python.blend_modes "built with WSPLAT_WRAP_PYTHON=OFF")
 else()
   wsplat_skipped_test(Python.xray_gaussian "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.numpy_xray "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.xray_adjoint "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.reconstruct_cgls "VTK's Python wrapping was not found")
   wsplat_skipped_test(Python.xray_device "VTK's Python wrapping was not found")
+  wsplat_skipped_test(Python.blend_modes "VTK's Python wrapping was not found")
 endif()
 
 add_test(NAME Example.SwapMapper COMMAND SwapMapper
