@@ -16,7 +16,7 @@ run() { # name file sed-expr test-regex
 run auto_one_level_coarser Applications/wsplat/wsplatRenderDense.cxx 's/      level = choice.Level;/      level = std::min(choice.Level + 1, coarsest);/' 'CLI.contract'
 run display_rows_flipped Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float\* v = r.Image.data() + j \* r.Width;/const float* v = r.Image.data() + (r.Height - 1 - j) * r.Width;/' 'CLI.view_snapshot'
 run mpi_auto_one_level_coarser Applications/wsplat/wsplatRenderDistributed.cxx 's/^      J = c.Level;/      J = c.Level + 1;/' 'MPI.distributed'
-run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapper.cxx 's/opacity->GetValue(v) \* v/opacity->GetValue(0.5 * v) * v/' 'Mapper.preclassify'
+run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/opacity->GetValue(v) \* (muWater/opacity->GetValue(0.5 * v) * (muWater/' 'Mapper.preclassify'
 run xray_quad_behind_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/origin, depth, this->RGBA/origin, -1.0f, this->RGBA/' 'Mapper.actor'
 run xray_without_depth_test Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()\[2\])));/const float depth = 1e-6f;/' 'Mapper.actor'
 run window_centre_sign Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/  screen.Center += 0.5 \* wc\[0\]/  screen.Center -= 0.5 * wc[0]/' 'Mapper.window_center'
@@ -78,3 +78,9 @@ run hounsfield_not_forwarded Rendering/vtkWaveletSplatVolumeMapper.cxx 's/    p-
 run pyramid_hounsfield_ignored Filters/vtkSplineWaveletPyramid.cxx 's/    scalars = attenuation;/    (void)0;/' 'SplineWaveletPyramid.Hounsfield'
 run blend_mode_unwarned Rendering/vtkWaveletSplatVolumeMapperCamera.cxx 's/^  this->WarnAboutBlendMode(self);//' 'Mapper.camera_shapes'
 run mpi_fixed_level_estimate Applications/wsplat/wsplatRenderDistributed.cxx 's/^    out.ModelError = e >= 0 ? e : -1.0;/    out.ModelError = -1.0;/' 'MPI.distributed'
+# Issue 43 (stop 51): the Additive and Average screens, the selected array.
+run chord_one_sample_longer Rendering/Engine/wsplatBlendScreens.cxx 's/static_cast<double>(size\[a\]) - 1.0;/static_cast<double>(size[a]);/' 'BlendScreens'
+run additive_unit_ignored Rendering/Engine/wsplatBlendScreens.cxx 's/integrals\[i\] \/ u :/integrals[i] :/' 'Python.blend_modes'
+run emission_not_normalised Filters/Spline/wsplatTransferFunction.h 's/return r1 > r0 ? (s - r0) \/ (r1 - r0) : 0.0;/return r1 > r0 ? s \/ r1 : 0.0;/' 'BlendScreens'
+run selected_array_ignored Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/self->GetScalarMode(), self->GetArrayAccessMode()/VTK_SCALAR_MODE_DEFAULT, self->GetArrayAccessMode()/' 'Python.blend_modes'
+run emission_colour_not_gray Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/    px\[0\] = px\[1\] = px\[2\] = g;/    px[0] = px[1] = g; px[2] = 0;/' 'Python.blend_modes'
