@@ -40,7 +40,8 @@
  * through the volume property's gray or RGB transfer function after a
  * window/level (automatic: [0, max]) and composited at the volume centre's
  * depth through vtkRayCastImageDisplayHelper, with alpha equal to the
- * normalised line integral. With PreClassify on, samples are replaced by
+ * normalised line integral, pixel for pixel (a texture of 2N + 1 texels per axis; the helper
+ * stretches N texels over N pixels by N / (N - 1), docs/mapper.md). With PreClassify on, samples are replaced by
  * opacity(s) * s before the pyramid.
  *
  * Blend modes: the composite mode (VTK's default) names the display above, the project's

@@ -268,6 +268,49 @@ void vtkWaveletSplatVolumeMapper::Internals::PlaceImage(
   }
 }
 
+bool vtkWaveletSplatVolumeMapper::Internals::PixelExactTexture(int width, int height, const std::vector<unsigned char>& rgba,
+  int viewport[2], int origin[2], int memSize[2], std::vector<unsigned char>& texels)
+{
+  // vtkRayCastImageDisplayHelper (VTK 9.1's OpenGL helper) puts the centres of the first and last
+  // texel on the edges of the quad: N texels over N pixels are stretched by N / (N - 1) and
+  // resampled bilinearly (0.4 % and a blur of up to half a pixel at 256^2, the larger part of the
+  // difference from vtkGPUVolumeRayCastMapper's screens, docs/mapper.md). With 2N + 1 texels over
+  // the same quad, texel k sits at k / 2 pixels from its edge: texel 2i + 1 exactly on pixel centre
+  // i, which the fragment there reads with weight 1 (texel 2i repeats pixel i - 1). The quad's
+  // viewport and origin must then be multiples of N / (2N + 1) units: so where the image's pixels
+  // divide the viewport's and its offset (always for an image of the whole viewport).
+  const int size[2] = { width, height };
+  for (int a = 0; a < 2; ++a)
+  {
+    if (size[a] < 1 || viewport[a] % size[a] != 0 || origin[a] % size[a] != 0)
+    {
+      return false;
+    }
+  }
+  for (int a = 0; a < 2; ++a)
+  {
+    viewport[a] = viewport[a] / size[a] * (2 * size[a] + 1);
+    origin[a] = origin[a] / size[a] * (2 * size[a] + 1);
+    memSize[a] = 2 * size[a] + 1;
+  }
+  const int tw = memSize[0], th = memSize[1];
+  texels.resize(static_cast<std::size_t>(tw) * th * 4);
+  vtkSMPTools::For(0, th, [&](vtkIdType y0, vtkIdType y1) {
+    for (vtkIdType y = y0; y < y1; ++y)
+    {
+      const int j = std::min(height - 1, std::max(0, static_cast<int>((y - 1) / 2)));
+      const unsigned char* src = rgba.data() + 4 * static_cast<std::size_t>(j) * width;
+      unsigned char* dst = texels.data() + 4 * static_cast<std::size_t>(y) * tw;
+      for (int x = 0; x < tw; ++x)
+      {
+        const int i = std::min(width - 1, std::max(0, (x - 1) / 2));
+        std::memcpy(dst + 4 * x, src + 4 * i, 4);
+      }
+    }
+  });
+  return true;
+}
+
 void vtkWaveletSplatVolumeMapper::Internals::XRayColours(
   vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r)
 {
@@ -391,6 +434,13 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
     int inUse[2] = { r.Width, r.Height };
     int origin[2] = { 0, 0 };
     PlaceImage(ren, r, screen, viewport, origin);
+    const unsigned char* texels = this->RGBA.data();
+    if (PixelExactTexture(r.Width, r.Height, this->RGBA, viewport, origin, memSize, this->Texels))
+    {
+      texels = this->Texels.data();
+      inUse[0] = memSize[0];
+      inUse[1] = memSize[1];
+    }
     // The image sits at the depth of the volume's centre. The helper's own default (a negative
     // depth) places the quad at the centre's display z taken as a normalised device z, behind the
     // centre (VTK 9.1), so geometry behind the centre showed through: pass the display z instead.
@@ -398,7 +448,7 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
     ren->SetWorldPoint(centre[0], centre[1], centre[2], 1.0);
     ren->WorldToDisplay();
     const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()[2])));
-    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, depth, this->RGBA.data());
+    this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, depth, const_cast<unsigned char*>(texels));
   }
   else
   {

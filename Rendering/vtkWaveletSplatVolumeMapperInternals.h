@@ -251,6 +251,12 @@ struct vtkWaveletSplatVolumeMapper::Internals
   /// The display helper's viewport and origin that put the image where the projection in use maps it.
   static void PlaceImage(vtkRenderer* ren, const wsplat::RenderResult& r, const wsplat::Screen& screen,
     int viewport[2], int origin[2]);
+  /// The texture that vtkRayCastImageDisplayHelper draws pixel for pixel (2N + 1 texels per axis
+  /// of N pixels) and the quad's viewport, origin and size for it; false (nothing changed) where
+  /// the placement does not allow it.
+  static bool PixelExactTexture(int width, int height, const std::vector<unsigned char>& rgba, int viewport[2],
+    int origin[2], int memSize[2], std::vector<unsigned char>& texels);
+  std::vector<unsigned char> Texels;
   /// Map the float image through the transfer function and draw it.
   void Show(vtkWaveletSplatVolumeMapper* self, vtkRenderer* ren, vtkVolume* vol, const wsplat::RenderResult& r,
     const wsplat::Screen& screen);

@@ -9,8 +9,7 @@ forms (issue 43), and SelectScalarArray / VectorMode. Runs under Xvfb (Mesa llvm
    line integrals of the emission (both modes' image before the display) against the exact
    integral of e(s) over the trilinear samples (32 points per voxel), a ramp opacity.
 3. The screens side by side with vtkGPUVolumeRayCastMapper's at 256^2, parallel and perspective
-   (the display helper's stretch of N texels over N pixels is most of the difference; see
-   docs/mapper.md).
+   (drawn pixel for pixel through the display helper: Internals::PixelExactTexture).
 4. SelectScalarArray on a two-array image equals rendering that array alone; VectorMode MAGNITUDE
    equals rendering the magnitude; cell scalars are refused.
 
@@ -130,9 +129,13 @@ for blend in ('additive',):  # the float image is the emission's integral in bot
 for blend, unit in (('additive', 10.0), ('average', 1.0)):
     for perspective in (False, True):
         r = bc.compare(mni, blend, ramp, unit, perspective, 256)
-        check(r['mean_abs'] <= 4.0 and r['rank'] >= 0.97,
-              '%s %s screen vs vtkGPUVolumeRayCastMapper: mean |difference| %.2f gray levels (limit 4), rank %.4f (limit 0.97)'
-              % (blend, 'perspective' if perspective else 'parallel', r['mean_abs'], r['rank']))
+        # Measured 0.21-0.41 gray levels, rank 0.981-0.999 (the perspective silhouette sits 0.1 pixel
+        # wider); through the display helper's stretched texture (before the pixel-exact texture)
+        # 0.46-1.34 and 0.976-0.997.
+        limit = 0.975 if perspective else 0.993
+        check(r['mean_abs'] <= 1.0 and r['rank'] >= limit,
+              '%s %s screen vs vtkGPUVolumeRayCastMapper: mean |difference| %.2f gray levels (limit 1), rank %.4f (limit %g)'
+              % (blend, 'perspective' if perspective else 'parallel', r['mean_abs'], r['rank'], limit))
 
 # 4. SelectScalarArray, VectorMode, cell scalars.
 rng = np.random.default_rng(5)

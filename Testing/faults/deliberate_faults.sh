@@ -84,3 +84,4 @@ run additive_unit_ignored Rendering/Engine/wsplatBlendScreens.cxx 's/integrals\[
 run emission_not_normalised Filters/Spline/wsplatTransferFunction.h 's/return r1 > r0 ? (s - r0) \/ (r1 - r0) : 0.0;/return r1 > r0 ? s \/ r1 : 0.0;/' 'BlendScreens'
 run selected_array_ignored Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/self->GetScalarMode(), self->GetArrayAccessMode()/VTK_SCALAR_MODE_DEFAULT, self->GetArrayAccessMode()/' 'Python.blend_modes'
 run emission_colour_not_gray Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/    px\[0\] = px\[1\] = px\[2\] = g;/    px[0] = px[1] = g; px[2] = 0;/' 'Python.blend_modes'
+run display_stretched_texture Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    if (PixelExactTexture(r.Width, r.Height, this->RGBA, viewport, origin, memSize, this->Texels))/    if (false)/' 'Python.blend_modes'
