@@ -243,6 +243,7 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   I.FramePending = false;
   I.FramePrepared = false;
   I.FrameEmission = false; // image blocks and failed frames draw no emission screen
+  I.FrameDepthLimited = false;
   if (!ren || !vol)
   {
     return false;
@@ -365,6 +366,13 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   }
   this->SetStageTimes(reused || r.TableReused ? 0.0 : r.TablesSeconds, reused ? 0.0 : r.SplatSeconds,
     reused ? 0.0 : r.FiltersSeconds, 0.0);
+  // Opaque geometry in the renderer: every ray stops at the depth buffer (serial renders).
+  std::vector<float> depthBuffer;
+  I.FrameDepthLimited = !all.Active() && !empty && I.GeometryDepth(ren, screen, depthBuffer);
+  if (I.FrameDepthLimited && !this->DepthLimitFrame(view, level, ownedGeom, view0.Size, screen, opt, depthBuffer, r))
+  {
+    return false;
+  }
   I.Frame = r;
   I.FrameScreen = screen;
   // The emission modes' screens need each ray's chord through the (clipped) box of the samples.
@@ -372,7 +380,8 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   I.FrameChords.clear();
   if (I.FrameEmission)
   {
-    I.FrameChords = wsplat::RayChords(screen, geom, view0.Size, opt.ClipPlanes, wsplat::SMPParallelFor());
+    I.FrameChords = wsplat::RayChords(screen, geom, view0.Size, opt.ClipPlanes, wsplat::SMPParallelFor(),
+      I.FrameDepthLimited ? depthBuffer.data() : nullptr);
   }
   I.KeepProjection(r, screen);
   I.FramePending = true;

@@ -61,6 +61,11 @@
  * by default), one component of it (VectorMode COMPONENT, VectorComponent; default component 0) or
  * its magnitude (MAGNITUDE). Cell scalars are refused with an error.
  *
+ * Opaque geometry: with visible opaque actors in the renderer, every ray stops at the depth
+ * buffer, as in VTK's mappers (the X-ray up to each pixel's depth, from cumulative frames clipped
+ * at planes through the geometry's depths inside the volume; wsplatBlendScreens.h), and the frame
+ * is drawn in front of the geometry. Serial renders only; without such actors nothing is read.
+ *
  * Clipping planes (SetClippingPlanes, world coordinates) and the sub-volume cropping mode
  * (SetCropping, VTK_CROP_SUBVOLUME) are honoured: a basis function cut by a plane is splatted
  * with the fraction of its mass on the kept side, exact away from the planes and smoothed over
@@ -113,6 +118,9 @@
 
 #include "WaveletSplatModule.h" // for export macro
 #include "vtkVolumeMapper.h"
+
+#include <array>   // for std::array
+#include <vector>  // for std::vector
 
 class vtkCompositeDataSet;
 namespace wsplat
@@ -591,6 +599,11 @@ private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
   bool UpdatePyramid(vtkVolume* vol, bool inputUpdated = false);
+  /// `r` (the whole X-ray) made the X-ray up to each pixel's eye depth `depth` (the depth buffer):
+  /// cumulative frames in front of planes through the depths that fall inside the volume.
+  bool DepthLimitFrame(const wsplat::LevelView& view, int level, const wsplat::VolumeGeometry& geom,
+    const std::array<std::size_t, 3>& size, const wsplat::Screen& screen, const wsplat::RenderOptions& opt,
+    const std::vector<float>& depth, wsplat::RenderResult& r);
   bool PrepareBlocks(vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks);
   bool PrepareBlocksInParallel(
     vtkRenderer* ren, vtkVolume* vol, vtkCompositeDataSet* blocks, const wsplat::Collective& all);

@@ -447,7 +447,8 @@ void vtkWaveletSplatVolumeMapper::Internals::Show(vtkWaveletSplatVolumeMapper* s
     const double* centre = vol->GetCenter();
     ren->SetWorldPoint(centre[0], centre[1], centre[2], 1.0);
     ren->WorldToDisplay();
-    const float depth = static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()[2])));
+    const float depth = this->FrameDepthLimited ? 1e-6f
+                                                : static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()[2])));
     this->Display->RenderTexture(vol, ren, memSize, viewport, inUse, origin, depth, const_cast<unsigned char*>(texels));
   }
   else

@@ -112,6 +112,13 @@ struct vtkWaveletSplatVolumeMapper::Internals
   /// FrameChords holds its rays' chords through the volume's box.
   bool FrameEmission = false;
   std::vector<float> FrameChords;
+  /// The frame's rays stop at the depth buffer (opaque geometry in the renderer): it is drawn in
+  /// front of everything, as its integrals already end at the geometry.
+  bool FrameDepthLimited = false;
+  /// Each pixel's eye depth (wsplat::EyeDepth) from the depth buffer, +inf where nothing was
+  /// drawn; false (and nothing read) when the renderer shows no opaque actor or the frame does
+  /// not cover its viewport pixel for pixel.
+  bool GeometryDepth(vtkRenderer* ren, const wsplat::Screen& screen, std::vector<float>& depth);
   /// The gray, opaque-over-the-box RGBA of an emission frame (Show's colours for those modes).
   void EmissionColours(vtkWaveletSplatVolumeMapper* self, vtkVolume* vol, const wsplat::RenderResult& r);
   /// The X-ray's RGBA: window/level and the property's colour function over the line integrals.

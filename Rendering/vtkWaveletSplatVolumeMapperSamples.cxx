@@ -2,11 +2,18 @@
 // vtkWaveletSplatVolumeMapper: the samples a pyramid is built from. The array SelectScalarArray /
 // ScalarMode name as one component (VectorMode), and their classification: PreClassify's
 // opacity(s) s, and the emission of the Additive and AverageIntensity blend modes
-// (wsplatTransferFunction.h) with the screens those modes draw (wsplatBlendScreens.h).
+// (wsplatTransferFunction.h) with the screens those modes draw (wsplatBlendScreens.h), and rays
+// that stop at the depth buffer.
 
 #include "vtkWaveletSplatVolumeMapper.h"
 
 #include "vtkAbstractMapper.h"
+#include "vtkActor.h"
+#include "vtkActorCollection.h"
+#include "vtkCamera.h"
+#include "vtkMatrix4x4.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
@@ -24,6 +31,7 @@
 #include "wsplatTransferFunction.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace
@@ -190,4 +198,129 @@ void vtkWaveletSplatVolumeMapper::Internals::EmissionColours(
     px[0] = px[1] = px[2] = g;
     px[3] = gray[i] < 0 ? 0 : 255;
   }
+}
+
+bool vtkWaveletSplatVolumeMapper::Internals::GeometryDepth(
+  vtkRenderer* ren, const wsplat::Screen& screen, std::vector<float>& depth)
+{
+  // Opaque actors are drawn before volumes: their depth is in the buffer when the volume renders
+  // (vtkFixedPointVolumeRayCastMapper reads it the same way). No visible actor: nothing to read.
+  vtkActorCollection* actors = ren ? ren->GetActors() : nullptr;
+  bool any = false;
+  if (actors)
+  {
+    vtkCollectionSimpleIterator it;
+    actors->InitTraversal(it);
+    while (vtkActor* a = actors->GetNextActor(it))
+    {
+      any = any || (a->GetVisibility() && a->HasOpaqueGeometry());
+    }
+  }
+  vtkRenderWindow* win = ren ? ren->GetRenderWindow() : nullptr;
+  int w = 0, h = 0, x0 = 0, y0 = 0;
+  if (!any || !win)
+  {
+    return false;
+  }
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  int tile[2] = { 1, 1 };
+  win->GetTileScale(tile);
+  if (w != screen.Width || h != screen.Height || tile[0] != 1 || tile[1] != 1)
+  {
+    return false;
+  }
+  std::vector<float> z(static_cast<std::size_t>(w) * h);
+  if (!win->GetZbufferData(x0, y0, x0 + w - 1, y0 + h - 1, z.data()))
+  {
+    return false;
+  }
+  // Window depth -> world point through the inverse of the camera's composite projection.
+  vtkNew<vtkMatrix4x4> m;
+  m->DeepCopy(ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1));
+  m->Invert();
+  double e[16];
+  vtkMatrix4x4::DeepCopy(e, m);
+  depth.assign(z.size(), std::numeric_limits<float>::infinity());
+  vtkSMPTools::For(0, h, [&](vtkIdType j0, vtkIdType j1) {
+    for (vtkIdType j = j0; j < j1; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const std::size_t p = static_cast<std::size_t>(j) * w + i;
+        if (!(z[p] < 1.0f))
+        {
+          continue; // nothing drawn: the ray goes on
+        }
+        const double ndc[4] = { 2.0 * (i + 0.5) / w - 1.0, 2.0 * (j + 0.5) / h - 1.0, 2.0 * z[p] - 1.0, 1.0 };
+        double x[4] = { 0, 0, 0, 0 };
+        for (int r = 0; r < 4; ++r)
+        {
+          for (int c = 0; c < 4; ++c)
+          {
+            x[r] += e[4 * r + c] * ndc[c];
+          }
+        }
+        if (x[3] != 0)
+        {
+          depth[p] = static_cast<float>(wsplat::EyeDepth(screen, glm::dvec3(x[0], x[1], x[2]) / x[3]));
+        }
+      }
+    }
+  });
+  return true;
+}
+
+bool vtkWaveletSplatVolumeMapper::DepthLimitFrame(const wsplat::LevelView& view, int level,
+  const wsplat::VolumeGeometry& geom, const std::array<std::size_t, 3>& size, const wsplat::Screen& screen,
+  const wsplat::RenderOptions& opt, const std::vector<float>& depth, wsplat::RenderResult& r)
+{
+  // The volume's depth range, and the depths of the geometry inside it.
+  double nearest = 0, farthest = 0;
+  wsplat::BoxDepthRange(screen, geom, size, nearest, farthest);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (float z : depth)
+  {
+    if (z > nearest && z < farthest)
+    {
+      lo = std::min(lo, static_cast<double>(z));
+      hi = std::max(hi, static_cast<double>(z));
+    }
+  }
+  // Planes about two of the level's voxels apart (the clip's cut is smoothed over about two), at
+  // most 16: the cumulative X-ray is interpolated linearly between them.
+  std::vector<double> depths = { nearest };
+  if (lo <= hi)
+  {
+    const double spacing = std::min({ geom.Spacing[0], geom.Spacing[1], geom.Spacing[2] }) * std::ldexp(1.0, level);
+    const int count = std::min(16, 1 + static_cast<int>(std::ceil((hi - lo) / (2.0 * spacing))));
+    for (int k = 0; k < count; ++k)
+    {
+      const double d = count == 1 ? lo : lo + (hi - lo) * k / (count - 1);
+      if (d > depths.back() && d < farthest)
+      {
+        depths.push_back(d);
+      }
+    }
+  }
+  depths.push_back(farthest);
+  const std::size_t n = r.Image.size();
+  const std::vector<float> zero(n, 0.0f);
+  std::vector<wsplat::RenderResult> fronts(depths.size() - 2);
+  std::vector<const float*> cumulative = { zero.data() };
+  const wsplat::Collective none{ nullptr };
+  for (std::size_t k = 0; k < fronts.size(); ++k)
+  {
+    // The volume in front of the plane: eye depth <= d, i.e. -t . x + (t . o + d) >= 0.
+    wsplat::RenderOptions front = opt;
+    const glm::dvec3 t = screen.Frame.Direction, o = screen.Perspective ? screen.Camera : screen.Center;
+    front.ClipPlanes.emplace_back(-t, glm::dot(t, o) + depths[k + 1]);
+    if (!this->SplatFrame(view, level, geom, screen, front, false, none, fronts[k]) || fronts[k].Image.size() != n)
+    {
+      return false;
+    }
+    cumulative.push_back(fronts[k].Image.data());
+  }
+  cumulative.push_back(r.Image.data());
+  r.Image = wsplat::DepthLimitedImage(depth.data(), n, depths, cumulative);
+  return true;
 }

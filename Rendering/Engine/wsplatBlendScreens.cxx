@@ -8,7 +8,7 @@
 namespace wsplat
 {
 std::vector<float> RayChords(const Screen& screen, const VolumeGeometry& geom, const std::array<std::size_t, 3>& size,
-  const std::vector<glm::dvec4>& planes, const ParallelFor& pf)
+  const std::vector<glm::dvec4>& planes, const ParallelFor& pf, const float* farDepth)
 {
   const glm::dmat3 A = LatticeMatrix(geom, { { 0, 0, 0 } });
   const glm::dmat3 Ainv = glm::inverse(A);
@@ -61,11 +61,58 @@ std::vector<float> RayChords(const Screen& screen, const VolumeGeometry& geom, c
           else
             t1 = std::min(t1, -at / slope);
         }
-        chords[j * screen.Width + i] = t1 > t0 ? static_cast<float>(t1 - t0) : 0.0f;
+        // The depth buffer: the eye depth grows along the ray by d . Direction per unit of t.
+        const std::size_t pixel = j * screen.Width + i;
+        const double rate = glm::dot(d, screen.Frame.Direction);
+        if (farDepth && std::isfinite(farDepth[pixel]) && rate > 0)
+          t1 = std::min(t1, (farDepth[pixel] - EyeDepth(screen, p)) / rate);
+        chords[pixel] = t1 > t0 ? static_cast<float>(t1 - t0) : 0.0f;
       }
     }
   });
   return chords;
+}
+
+void BoxDepthRange(const Screen& screen, const VolumeGeometry& geom, const std::array<std::size_t, 3>& size,
+  double& nearest, double& farthest)
+{
+  const glm::dmat3 A = LatticeMatrix(geom, { { 0, 0, 0 } });
+  nearest = std::numeric_limits<double>::infinity();
+  farthest = -nearest;
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 k((c & 1) ? size[0] - 1.0 : 0.0, (c & 2) ? size[1] - 1.0 : 0.0, (c & 4) ? size[2] - 1.0 : 0.0);
+    const double z = EyeDepth(screen, geom.Origin + A * k);
+    nearest = std::min(nearest, z);
+    farthest = std::max(farthest, z);
+  }
+}
+
+std::vector<float> DepthLimitedImage(const float* z, std::size_t n, const std::vector<double>& depths,
+  const std::vector<const float*>& cumulative)
+{
+  std::vector<float> out(n, 0.0f);
+  const std::size_t m = depths.size();
+  if (m == 0 || cumulative.size() != m)
+    return out;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double zi = z[i];
+    if (!(zi > depths.front()))
+    {
+      out[i] = cumulative.front()[i];
+      continue;
+    }
+    if (!(zi < depths.back()))
+    {
+      out[i] = cumulative.back()[i];
+      continue;
+    }
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(depths.begin(), depths.end(), zi) - depths.begin()) - 1;
+    const double f = (zi - depths[k]) / (depths[k + 1] - depths[k]);
+    out[i] = static_cast<float>((1.0 - f) * cumulative[k][i] + f * cumulative[k + 1][i]);
+  }
+  return out;
 }
 
 std::vector<float> EmissionGray(

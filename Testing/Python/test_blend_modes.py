@@ -12,6 +12,8 @@ forms (issue 43), and SelectScalarArray / VectorMode. Runs under Xvfb (Mesa llvm
    (drawn pixel for pixel through the display helper: Internals::PixelExactTexture).
 4. SelectScalarArray on a two-array image equals rendering that array alone; VectorMode MAGNITUDE
    equals rendering the magnitude; cell scalars are refused.
+5. Opaque geometry: a plane inside a box against the closed form of the X-ray in front of it, and a
+   sphere inside the MNI head against vtkGPUVolumeRayCastMapper's screen.
 
 Usage: PYTHONPATH=build/python xvfb-run /usr/bin/python3 test_blend_modes.py SOURCE_DIR
 """
@@ -136,6 +138,65 @@ for blend, unit in (('additive', 10.0), ('average', 1.0)):
         check(r['mean_abs'] <= 1.0 and r['rank'] >= limit,
               '%s %s screen vs vtkGPUVolumeRayCastMapper: mean |difference| %.2f gray levels (limit 1), rank %.4f (limit %g)'
               % (blend, 'perspective' if perspective else 'parallel', r['mean_abs'], r['rank'], limit))
+
+# 5. Opaque geometry: every ray stops at the depth buffer. A plane inside a box of constant value,
+# normal to the view: the X-ray in front of it in closed form (ours exactly; the GPU converges to
+# it as its sample distance shrinks: 145, 141, 140 at 1, 0.5, 0.1). Then a sphere inside the head.
+from vtkmodules.vtkFiltersSources import vtkPlaneSource, vtkSphereSource  # noqa: E402
+from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper  # noqa: E402
+
+
+def actor_of(source):
+    pm = vtkPolyDataMapper()
+    pm.SetInputConnection(source.GetOutputPort())
+    act = vtkActor()
+    act.SetMapper(pm)
+    act.GetProperty().SetColor(0.9, 0.4, 0.2)
+    return act
+
+
+slab = np.zeros((64, 64, 64), np.float32)
+slab[4:60, 4:60, 4:60] = 200.0
+slab[0, 0, 0] = 255.0
+slab_img = image_of(slab)
+for cut in (31.5, 20.7, 50.0):
+    def plane(cut=cut):
+        ps = vtkPlaneSource()
+        ps.SetOrigin(-10, cut, -10)
+        ps.SetPoint1(80, cut, -10)
+        ps.SetPoint2(-10, cut, 80)
+        return [actor_of(ps)]
+    c, unit = 0.5, 20.0
+    r = bc.compare(slab_img, 'additive', [(0.0, c), (255.0, c)], unit, False, 128, actors_factory=plane)
+    fine = vtkOpenGLGPUVolumeRayCastMapper()
+    fine.SetInputData(slab_img)
+    fine.SetBlendMode(bc.BLENDS['additive'])
+    fine.SetAutoAdjustSampleDistances(0)
+    fine.SetSampleDistance(0.1)
+    gpu_fine = bc.screen(fine, slab_img, bc.property_of([(0.0, c), (255.0, c)], unit), False, 128, actors=plane())
+    closed = 255 * min(1.0, c * (200 / 255) * (59.5 - cut) / unit)  # the box's samples 4..59 weigh 3.5..59.5
+    check(abs(r['ours'][64, 64, 0] - closed) <= 1.0 and abs(gpu_fine[64, 64, 0] - closed) <= 1.5,
+          'a plane at y = %g inside the box: ours %.0f, GPU (sample distance 0.1) %.0f, closed form %.1f'
+          % (cut, r['ours'][64, 64, 0], gpu_fine[64, 64, 0], closed))
+
+
+def sphere():
+    b = mni.GetBounds()
+    ss = vtkSphereSource()
+    ss.SetCenter((b[0] + b[1]) / 2 + 20, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2 + 10)
+    ss.SetRadius(35)
+    ss.SetThetaResolution(64)
+    ss.SetPhiResolution(64)
+    return [actor_of(ss)]
+
+
+for perspective in (False, True):
+    # Measured: rank 0.9994 and 0.9876, 0.69 and 0.41 gray levels (the perspective silhouette, 3.).
+    r = bc.compare(mni, 'additive', ramp, 60.0, perspective, 256, actors_factory=sphere)
+    limit = 0.985 if perspective else 0.99
+    check(r['rank'] >= limit and r['mean_abs'] <= 3.0,
+          'a sphere inside the head, %s: rank %.4f (limit %g), mean |difference| %.2f gray levels (limit 3)'
+          % ('perspective' if perspective else 'parallel', r['rank'], limit, r['mean_abs']))
 
 # 4. SelectScalarArray, VectorMode, cell scalars.
 rng = np.random.default_rng(5)

@@ -85,3 +85,6 @@ run emission_not_normalised Filters/Spline/wsplatTransferFunction.h 's/return r1
 run selected_array_ignored Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/self->GetScalarMode(), self->GetArrayAccessMode()/VTK_SCALAR_MODE_DEFAULT, self->GetArrayAccessMode()/' 'Python.blend_modes'
 run emission_colour_not_gray Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/    px\[0\] = px\[1\] = px\[2\] = g;/    px[0] = px[1] = g; px[2] = 0;/' 'Python.blend_modes'
 run display_stretched_texture Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    if (PixelExactTexture(r.Width, r.Height, this->RGBA, viewport, origin, memSize, this->Texels))/    if (false)/' 'Python.blend_modes'
+run depth_buffer_ignored Rendering/vtkWaveletSplatVolumeMapper.cxx 's/  I.FrameDepthLimited = !all.Active() \&\& !empty \&\& I.GeometryDepth(ren, screen, depthBuffer);/  I.FrameDepthLimited = false;/' 'Python.blend_modes'
+run depth_chord_not_cut Rendering/Engine/wsplatBlendScreens.cxx 's/          t1 = std::min(t1, (farDepth\[pixel\] - EyeDepth(screen, p)) \/ rate);/          (void)0;/' 'BlendScreens'
+run depth_plane_sign Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/    front.ClipPlanes.emplace_back(-t, glm::dot(t, o) + depths\[k + 1\]);/    front.ClipPlanes.emplace_back(t, -glm::dot(t, o) - depths[k + 1]);/' 'Python.blend_modes'

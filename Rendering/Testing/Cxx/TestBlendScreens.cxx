@@ -149,3 +149,49 @@ TEST(BlendScreens, EmissionIsOpacityTimesTheNormalisedSample)
   }
   EXPECT_EQ(NormalisedSample(5.0, 2.0, 2.0), 0.0); // a constant volume
 }
+
+TEST(BlendScreens, RaysStopAtTheDepthBuffer)
+{
+  // Chords stop at each pixel's eye depth (marched rays cut at the same depth), and the X-ray up to
+  // a depth is linear between the cumulative images of the planes around it.
+  const VolumeGeometry g = RotatedLattice();
+  const std::array<std::size_t, 3> size{ { 9, 17, 7 } };
+  const glm::dvec3 centre = g.Origin + LatticeMatrix(g, { { 0, 0, 0 } }) * glm::dvec3(4.0, 8.0, 3.0);
+  double worst = 0;
+  int cut = 0;
+  for (bool perspective : { false, true })
+  {
+    Screen s = SmallScreen(glm::normalize(glm::dvec3(0.6, 0.3, -0.74)), { 0, 0, 1 }, centre, 0.7);
+    s.Perspective = perspective;
+    s.Camera = centre - 40.0 * s.Frame.Direction;
+    double nearest = 0, farthest = 0;
+    BoxDepthRange(s, g, size, nearest, farthest);
+    std::vector<float> depth(static_cast<std::size_t>(s.Width) * s.Height);
+    for (std::size_t p = 0; p < depth.size(); ++p) // a slanted surface through the box, and beyond it
+      depth[p] = static_cast<float>(nearest + (farthest - nearest) * (0.15 + 1.0 * (p % s.Width) / s.Width));
+    const std::vector<float> chords = RayChords(s, g, size, {}, ParallelFor(), depth.data());
+    for (int j = 0; j < s.Height; j += 3)
+      for (int i = 0; i < s.Width; i += 2)
+      {
+        const glm::dvec3 focal = PixelPoint(s, i, j), d = RayDirection(s, focal);
+        const glm::dvec3 p = perspective ? s.Camera : focal - 40.0 * d;
+        // March only up to the depth: the eye depth along the ray is EyeDepth(p) + t d . Direction.
+        const double tDepth = (depth[j * s.Width + i] - EyeDepth(s, p)) / glm::dot(d, s.Frame.Direction);
+        const double marched = MarchedChord(p, d, 0.0, std::min(80.0, tDepth), g, size, {}, 1e-3);
+        const double whole = MarchedChord(p, d, 0.0, 80.0, g, size, {}, 1e-3);
+        cut += marched < whole - 0.1;
+        worst = std::max(worst, std::fabs(chords[j * s.Width + i] - marched));
+      }
+  }
+  std::printf("rays cut by the depth: %d, largest difference from the marched rays %.2e\n", cut, worst);
+  EXPECT_GT(cut, 20);
+  EXPECT_LT(worst, 3e-3);
+  // Piecewise-linear in depth between the cumulative images.
+  const std::vector<double> depths = { 1.0, 2.0, 4.0 };
+  const std::vector<float> c0 = { 0, 0, 0, 0, 0 }, c1 = { 3, 3, 3, 3, 3 }, c2 = { 5, 5, 5, 5, 5 };
+  const std::vector<float> z = { 0.5f, 1.5f, 3.0f, 9.0f, 2.0f };
+  const std::vector<float> out = DepthLimitedImage(z.data(), 5, depths, { c0.data(), c1.data(), c2.data() });
+  const float expect[] = { 0.0f, 1.5f, 4.0f, 5.0f, 3.0f };
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(out[i], expect[i], 1e-6) << i;
+}

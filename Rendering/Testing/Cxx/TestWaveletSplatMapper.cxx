@@ -340,8 +340,9 @@ void MapperScene::CameraInside()
 
 void MapperScene::Actor()
 {
-  // Depth compositing: the X-ray sits at the volume centre's depth, so an opaque sphere in front
-  // of the centre hides the volume and one behind it is covered by the volume's alpha. Both
+  // Opaque geometry: each ray stops at the depth buffer, so an opaque sphere in front of the
+  // centre (little of the volume before it) stays visible and one behind it is covered by the
+  // X-ray of the volume in front of it. Both
   // spheres are placed over bright parts of the projection; frames of the spheres alone, the
   // volume alone and both are compared at the pixels of the spheres' centres.
   const glm::dvec3 toCamera(0.48, -0.36, -0.8), centre(c);
