@@ -1,7 +1,7 @@
 """Issue 43's comparison matrix: vtkWaveletSplatVolumeMapper's Additive and AverageIntensity
 screens against vtkGPUVolumeRayCastMapper's for one volume, three opacity functions in data
-units, ScalarOpacityUnitDistance 1 and 10, parallel and perspective cameras (the default view
-angle, 30 degrees), printed as a Markdown table (Spearman rank and mean |difference| in gray levels
+units (scaled to reach 1 for AverageIntensity), ScalarOpacityUnitDistance 1 and 10 (Additive),
+parallel and perspective cameras (a 30 degree view angle), printed as a Markdown table (Spearman rank and mean |difference| in gray levels
 over the pixels either mapper covers).
 
 Usage: PYTHONPATH=build/python xvfb-run -a /usr/bin/python3 bench/blend/blend_table.py VOLUME [--hu] [--size 512]
@@ -55,6 +55,9 @@ print('| blend | opacity | unit | camera | rank | mean abs diff | GPU mean gray 
 print('|---|---|---|---|---|---|---|---|')
 for blend in ('additive', 'average'):
     for name, tf in tfs.items():
+        if blend == 'average':  # an average of opacity x t: the function scaled to reach 1
+            top = max(y for _, y in tf)
+            tf = [(x, y / top) for x, y in tf]
         for unit in ((1.0, 10.0) if blend == 'additive' else (1.0,)):
             for perspective in (False, True):
                 t = time.time()
