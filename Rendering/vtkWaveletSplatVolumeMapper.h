@@ -54,8 +54,10 @@
  * (wsplatTransferFunction.h, wsplatBlendScreens.h). The samples are classified before the spline,
  * where VTK classifies after trilinear interpolation: the screens differ where the opacity turns
  * within a voxel. A pyramid input, image blocks and parallel renders draw the X-ray in those
- * modes, with one warning. MaximumIntensity, MinimumIntensity and IsoSurface get one warning each,
- * naming the mode and what is drawn instead.
+ * modes, with one warning; AverageIPScalarRange is not applied (one warning when set).
+ * MaximumIntensity, MinimumIntensity and IsoSurface get one warning each, naming the mode and what
+ * is drawn instead. Two volumes in one renderer are drawn one over the other (alpha-blended), not
+ * added.
  *
  * Scalars: the point array SelectScalarArray and ScalarMode name (VTK's rules; the active scalars
  * by default), one component of it (VectorMode COMPONENT, VectorComponent; default component 0) or

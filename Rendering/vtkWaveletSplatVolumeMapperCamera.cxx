@@ -29,6 +29,15 @@ void vtkWaveletSplatVolumeMapper::Internals::WarnAboutBlendMode(vtkWaveletSplatV
   const bool emission = mode == vtkVolumeMapper::ADDITIVE_BLEND || mode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND;
   if (emission && EmissionBlend(self))
   {
+    // AverageIntensity's sample range (VTK skips the samples outside it) is not applied.
+    double* range = self->GetAverageIPScalarRange();
+    const bool all = range[0] <= VTK_FLOAT_MIN && range[1] >= VTK_FLOAT_MAX;
+    if (mode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND && !all && !(this->BlendWarnings & (1u << 31)))
+    {
+      this->BlendWarnings |= 1u << 31;
+      vtkWarningWithObjectMacro(self, "AverageIPScalarRange [" << range[0] << ", " << range[1]
+                                      << "] is not applied: every sample along the ray counts in the average.");
+    }
     return;
   }
   static const std::pair<int, const char*> undrawn[] = { { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "MaximumIntensity" },

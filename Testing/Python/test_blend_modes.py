@@ -249,6 +249,24 @@ d = np.abs(got_c2 - alone_c2).max() / np.abs(alone_c2).max()
 check(d <= 1e-6, 'VectorComponent 2 equals rendering that component: %.1e (limit 1e-6)' % d)
 
 
+class Warnings:
+    count = 0
+
+    def __call__(self, obj, event):
+        Warnings.count += 1
+
+
+warned = waveletsplat.vtkWaveletSplatVolumeMapper()
+warned.SetBlendMode(bc.BLENDS['average'])
+warned.SetAverageIPScalarRange(0.2, 1.0)
+warned.AddObserver(vtkCommand.WarningEvent, Warnings())
+render_projection(two, lambda m: None)  # a mapper without the range: no warning of its own
+warned.SetInputData(two)
+for _ in range(2):
+    bc.screen(warned, two, bc.property_of([(0.0, 1.0), (1.0, 1.0)], 1.0), False, 64)
+check(Warnings.count == 1, 'AverageIPScalarRange set: one warning over two frames (%d)' % Warnings.count)
+
+
 class Errors:
     count = 0
 
