@@ -25,6 +25,7 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <cstring>
 
 using wsplat::Collective;
@@ -293,21 +294,25 @@ bool vtkWaveletSplatVolumeMapper::Internals::PixelExactTexture(int width, int he
     origin[a] = origin[a] / size[a] * (2 * size[a] + 1);
     memSize[a] = 2 * size[a] + 1;
   }
+  // Texel row 2j + 1 and 2j + 2 both repeat pixel row j (row 0 repeats row 0): each source row is
+  // expanded once (texel 2i + 1 and 2i + 2 repeat pixel i) and copied to its second row.
   const int tw = memSize[0], th = memSize[1];
-  texels.resize(static_cast<std::size_t>(tw) * th * 4);
-  vtkSMPTools::For(0, th, [&](vtkIdType y0, vtkIdType y1) {
-    for (vtkIdType y = y0; y < y1; ++y)
+  const std::size_t rowBytes = 4 * static_cast<std::size_t>(tw);
+  texels.resize(rowBytes * th);
+  vtkSMPTools::For(0, height, [&](vtkIdType j0, vtkIdType j1) {
+    for (vtkIdType j = j0; j < j1; ++j)
     {
-      const int j = std::min(height - 1, std::max(0, static_cast<int>((y - 1) / 2)));
-      const unsigned char* src = rgba.data() + 4 * static_cast<std::size_t>(j) * width;
-      unsigned char* dst = texels.data() + 4 * static_cast<std::size_t>(y) * tw;
-      for (int x = 0; x < tw; ++x)
+      const std::uint32_t* src = reinterpret_cast<const std::uint32_t*>(rgba.data()) + j * width;
+      std::uint32_t* dst = reinterpret_cast<std::uint32_t*>(texels.data() + rowBytes * (2 * j + 1));
+      dst[0] = src[0];
+      for (int i = 0; i < width; ++i)
       {
-        const int i = std::min(width - 1, std::max(0, (x - 1) / 2));
-        std::memcpy(dst + 4 * x, src + 4 * i, 4);
+        dst[2 * i + 1] = dst[2 * i + 2] = src[i];
       }
+      std::memcpy(texels.data() + rowBytes * (2 * j + 2), dst, rowBytes);
     }
   });
+  std::memcpy(texels.data(), texels.data() + rowBytes, rowBytes);
   return true;
 }
 
