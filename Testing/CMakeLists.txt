@@ -33,6 +33,13 @@ set_tests_properties(CLI.view_snapshot PROPERTIES LABELS rendering TIMEOUT 120 P
 add_test(NAME CLI.figure2 COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/check_figure2.py' '$<TARGET_FILE:wsplat>' \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc")
 set_tests_properties(CLI.figure2 PROPERTIES LABELS rendering TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
 
+# README command 1's main job (issue 44): the MNI template and the phantom, the figure and the table.
+add_test(NAME CLI.demo COMMAND bash -c "d=$(mktemp -d) && '$<TARGET_FILE:wsplat>' demo --output \"$d/mni\" && \
+/usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/demo_check.py' \"$d/mni\" && \
+'$<TARGET_FILE:wsplat>' demo --size 64 --screen 256 --output \"$d/phantom\" && \
+/usr/bin/python3 '${CMAKE_SOURCE_DIR}/Testing/cli/demo_check.py' \"$d/phantom\" closed-form; rc=$?; rm -rf \"$d\"; exit $rc")
+set_tests_properties(CLI.demo PROPERTIES LABELS cli TIMEOUT 300)
+
 # The Python example, with Debian's /usr/bin/python3 and the build's waveletsplat package.
 if(WSPLAT_PYTHON_PATH)
   add_test(NAME Python.xray_gaussian COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/xray_gaussian.py")

@@ -22,7 +22,7 @@ else()
   set(_wsplat_version "${PROJECT_VERSION}")
 endif()
 
-add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatView.cxx
+add_executable(wsplat wsplat.cxx wsplatCommandLine.cxx wsplatCommon.cxx wsplatCommands.cxx wsplatDemo.cxx wsplatView.cxx
   wsplatRender.cxx wsplatRenderRequest.cxx wsplatRenderDense.cxx wsplatRenderPoses.cxx wsplatRenderSparse.cxx wsplatRenderDistributed.cxx
   wsplatIO.cxx wsplatIODicom.cxx wsplatFileCheck.cxx wsplatFileCheckText.cxx wsplatFileCheckBinary.cxx
   wsplatVtkLog.cxx wsplatBench.cxx wsplatBenchPeers.cxx wsplatBenchRotate.cxx wsplatRtkGeometry.cxx)
@@ -54,4 +54,10 @@ foreach(_wsplat_peer rtk_joseph.py spline_quadrature.py volume_bench.py)
     install(FILES "${_wsplat_peers}" DESTINATION "share/WaveletSplat/peers")
   endif()
 endforeach()
+# `wsplat demo` renders the MNI template from ../share/WaveletSplat/data beside its own folder.
+set(_wsplat_demo_volume "${CMAKE_CURRENT_SOURCE_DIR}/../../Testing/Data/mni152_t1_1mm.nii.gz")
+if(EXISTS "${_wsplat_demo_volume}")
+  configure_file("${_wsplat_demo_volume}" "${CMAKE_BINARY_DIR}/share/WaveletSplat/data/mni152_t1_1mm.nii.gz" COPYONLY)
+  install(FILES "${_wsplat_demo_volume}" DESTINATION "share/WaveletSplat/data")
+endif()
 install(TARGETS wsplat RUNTIME DESTINATION bin)
