@@ -389,7 +389,8 @@ public:
    * and the mapper renders the line integrals of the attenuation mu = MuWater (1 + HU / 1000),
    * clamped at 0 (wsplatHounsfield.h; the image equals the CLI's). MuWater: the attenuation of water
    * per world unit of the input's spacing (default 0.0193, per mm). With PreClassify a sample s
-   * becomes opacity(s) mu(s) (the opacity function stays in Hounsfield units). Off, an input whose
+   * becomes opacity(s) mu(s) (the opacity function stays in Hounsfield units); the Additive and
+   * AverageIntensity modes classify the data's own values, as VTK's mappers do. Off, an input whose
    * smallest value looks like air in Hounsfield units (-3100 to -900) gets one warning: its
    * negative air subtracts from every line integral. A pyramid input holds coefficients: refused.
    */
