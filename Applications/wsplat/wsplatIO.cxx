@@ -11,6 +11,8 @@
 #include "vtkNew.h"
 #include "vtkNrrdReader.h"
 #include "vtkPointData.h"
+#include "vtkSMPTools.h"
+#include "vtkType.h"
 #include "vtkExtractVOI.h"
 #include "vtkInformation.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
@@ -264,9 +266,26 @@ vtkSmartPointer<vtkImageData> NiftiPhysical(vtkNIFTIImageReader* nii, vtkSmartPo
     scaled->SetName(sc->GetName() ? sc->GetName() : "scalars");
     scaled->SetNumberOfComponents(sc->GetNumberOfComponents());
     scaled->SetNumberOfTuples(sc->GetNumberOfTuples());
-    for (vtkIdType i = 0; i < sc->GetNumberOfValues(); ++i)
+    // Typed and threaded (a per-value vtkVariant was 1.3-2 s of a 35 M-voxel CT's load).
+    const double a = slope == 0.0 ? 1.0 : slope;
+    float* dst = scaled->GetPointer(0);
+    const vtkIdType n = sc->GetNumberOfValues();
+    switch (sc->GetDataType())
     {
-      scaled->SetValue(i, static_cast<float>(sc->GetVariantValue(i).ToDouble() * (slope == 0.0 ? 1.0 : slope) + intercept));
+      vtkTemplateMacro({
+        const VTK_TT* src = static_cast<const VTK_TT*>(sc->GetVoidPointer(0));
+        vtkSMPTools::For(0, n, [&](vtkIdType i0, vtkIdType i1) {
+          for (vtkIdType i = i0; i < i1; ++i)
+          {
+            dst[i] = static_cast<float>(static_cast<double>(src[i]) * a + intercept);
+          }
+        });
+      });
+      default:
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          dst[i] = static_cast<float>(sc->GetVariantValue(i).ToDouble() * a + intercept);
+        }
     }
     auto copy = vtkSmartPointer<vtkImageData>::New();
     copy->ShallowCopy(out);
