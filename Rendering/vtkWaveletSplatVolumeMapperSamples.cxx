@@ -303,22 +303,34 @@ bool vtkWaveletSplatVolumeMapper::DepthLimitFrame(const wsplat::LevelView& view,
     }
   }
   depths.push_back(farthest);
+  // The slabs between consecutive planes (the first from the volume's near side), summed: each
+  // splats only the slices it reaches, and slabs tile the volume exactly (wsplatClip.h).
   const std::size_t n = r.Image.size();
-  const std::vector<float> zero(n, 0.0f);
-  std::vector<wsplat::RenderResult> fronts(depths.size() - 2);
-  std::vector<const float*> cumulative = { zero.data() };
+  std::vector<std::vector<float>> fronts(depths.size() - 1);
+  fronts[0].assign(n, 0.0f);
+  std::vector<const float*> cumulative = { fronts[0].data() };
   const wsplat::Collective none{ nullptr };
-  for (std::size_t k = 0; k < fronts.size(); ++k)
+  const glm::dvec3 t = screen.Frame.Direction, o = screen.Perspective ? screen.Camera : screen.Center;
+  for (std::size_t k = 1; k + 1 < depths.size(); ++k)
   {
-    // The volume in front of the plane: eye depth <= d, i.e. -t . x + (t . o + d) >= 0.
-    wsplat::RenderOptions front = opt;
-    const glm::dvec3 t = screen.Frame.Direction, o = screen.Perspective ? screen.Camera : screen.Center;
-    front.ClipPlanes.emplace_back(-t, glm::dot(t, o) + depths[k + 1]);
-    if (!this->SplatFrame(view, level, geom, screen, front, false, none, fronts[k]) || fronts[k].Image.size() != n)
+    // Eye depth in [d_{k-1}, d_k]: t . x - (t . o + d_{k-1}) >= 0 and -t . x + (t . o + d_k) >= 0.
+    wsplat::RenderOptions slab = opt;
+    if (k > 1)
+    {
+      slab.ClipPlanes.emplace_back(t, -glm::dot(t, o) - depths[k - 1]);
+    }
+    slab.ClipPlanes.emplace_back(-t, glm::dot(t, o) + depths[k]);
+    wsplat::RenderResult part;
+    if (!this->SplatFrame(view, level, geom, screen, slab, false, none, part) || part.Image.size() != n)
     {
       return false;
     }
-    cumulative.push_back(fronts[k].Image.data());
+    fronts[k].resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      fronts[k][i] = fronts[k - 1][i] + part.Image[i];
+    }
+    cumulative.push_back(fronts[k].data());
   }
   cumulative.push_back(r.Image.data());
   r.Image = wsplat::DepthLimitedImage(depth.data(), n, depths, cumulative);

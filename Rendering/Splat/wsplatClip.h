@@ -6,8 +6,10 @@
  * Contract: for planes (n, d) the part of the volume with n . x + d >= 0 (world) is kept. A basis
  * function beta^n(A^{-1}(x - x_k)) cut by a plane keeps the fraction of its mass on the kept side:
  * exact for a plane normal to a lattice axis (a 1D B-spline integral), the normal law of the
- * sum of the uniform steps otherwise; the fractions of several planes multiply. One wholly
- * outside a plane gets 0, one wholly inside 1.
+ * sum of the uniform steps otherwise; the fractions of several planes multiply, except that two
+ * planes with opposite normals (a slab) keep f1 + f2 - 1, the mass between them, so that slabs
+ * between consecutive planes add up to the half-space they tile. One wholly outside a plane gets
+ * 0, one wholly inside 1.
  *
  * Thread safety: immutable after construction.
  */
@@ -39,6 +41,10 @@ public:
       static_cast<double>(idx[2] + offset[2]));
   }
 
+  /// Whether every basis function centred in the lattice box [lo, hi] (coordinates as for
+  /// KeptFraction) lies wholly outside one plane (kept fraction 0 for all of them).
+  bool BoxOutside(const double lo[3], const double hi[3]) const;
+
 private:
   struct Plane
   {
@@ -46,7 +52,9 @@ private:
     glm::dvec3 Dk; // n . a_i per lattice axis
     double Sigma, Reach;
     int Axis; // the lattice axis the normal is parallel to, or -1
+    int Partner = -1; // the plane with the opposite normal (a slab), or -1
   };
+  double Fraction(const Plane& c, double dist) const;
   std::vector<Plane> Planes;
   int Degree;
 };

@@ -531,8 +531,25 @@ std::vector<SliceUnit> ListSliceUnits(const std::vector<LevelBlock>& blocks, int
       }
       blockTallies[b].Skipped = n - kept;
     }
+    // Slices wholly outside a clip plane (a depth slab's far side) are not read.
+    const std::size_t perSlice = n / blk.View.Size[sliceAxis];
     for (long long k = k0; k <= k1; ++k)
     {
+      if (!clip.Empty())
+      {
+        double lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = static_cast<double>(blk.Offset[a]);
+          hi[a] = static_cast<double>(blk.Offset[a] + static_cast<long long>(blk.View.Size[a]) - 1);
+        }
+        lo[sliceAxis] = hi[sliceAxis] = static_cast<double>(first + k);
+        if (clip.BoxOutside(lo, hi))
+        {
+          blockTallies[b].Skipped += perSlice;
+          continue;
+        }
+      }
       units.push_back({ b, k });
     }
   }

@@ -5,6 +5,7 @@
 // oblique, clipped and perspective view of a rotated, anisotropic lattice; the gray levels and
 // the emission from the formulas VTK's GPU ray caster was measured to follow.
 #include "wsplatBlendScreens.h"
+#include "wsplatClip.h"
 #include "wsplatTransferFunction.h"
 
 #include <gtest/gtest.h>
@@ -194,4 +195,64 @@ TEST(BlendScreens, RaysStopAtTheDepthBuffer)
   const float expect[] = { 0.0f, 1.5f, 4.0f, 5.0f, 3.0f };
   for (int i = 0; i < 5; ++i)
     EXPECT_NEAR(out[i], expect[i], 1e-6) << i;
+}
+
+TEST(BlendScreens, SlabsBetweenPlanesAddUpToTheHalfSpace)
+{
+  // The depth slabs (wsplatClip.h): for basis functions of an oblique, anisotropic lattice, the
+  // kept fractions of the slabs between consecutive planes normal to a view add up to the
+  // fraction in front of the last plane (the mass between the planes, not their product); a box
+  // reported wholly outside holds only basis functions whose kept fraction is 0.
+  const VolumeGeometry g = RotatedLattice();
+  const glm::dmat3 A = LatticeMatrix(g, { { 0, 0, 0 } });
+  const glm::dvec3 t = glm::normalize(glm::dvec3(0.6, 0.3, -0.74));
+  const std::vector<double> d = { -1.0, 0.3, 1.1, 2.6, 3.0, 4.4 };
+  std::vector<ClipSet> slabs;
+  for (std::size_t k = 0; k + 1 < d.size(); ++k)
+  {
+    std::vector<glm::dvec4> planes;
+    if (k > 0)
+      planes.emplace_back(t, -d[k]); // t . x >= d_k
+    planes.emplace_back(-t, d[k + 1]); // t . x <= d_{k+1}
+    slabs.emplace_back(planes, g.Origin, A, 3);
+  }
+  const ClipSet front({ glm::dvec4(-t, d.back()) }, g.Origin, A, 3);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-4.0, 8.0);
+  double worst = 0, straddling = 0;
+  for (int i = 0; i < 2000; ++i)
+  {
+    const double x = u(rng), y = u(rng), z = u(rng);
+    double sum = 0;
+    int parts = 0;
+    for (const ClipSet& s : slabs)
+    {
+      const double f = s.KeptFraction(x, y, z);
+      EXPECT_GE(f, 0.0);
+      sum += f;
+      parts += f > 1e-9;
+    }
+    straddling += parts > 1;
+    worst = std::max(worst, std::fabs(sum - front.KeptFraction(x, y, z)));
+  }
+  std::printf("basis functions in more than one slab: %.0f of 2000; largest |sum - front| %.1e\n", straddling, worst);
+  EXPECT_GT(straddling, 200);
+  EXPECT_LT(worst, 1e-12);
+  // BoxOutside against the fractions at the box's points.
+  int outside = 0;
+  for (int i = 0; i < 300; ++i)
+  {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = u(rng);
+      hi[a] = lo[a] + 2.0;
+    }
+    if (!slabs[2].BoxOutside(lo, hi))
+      continue;
+    ++outside;
+    for (int c = 0; c < 8; ++c)
+      EXPECT_EQ(slabs[2].KeptFraction((c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2]), 0.0);
+  }
+  EXPECT_GT(outside, 20);
 }
