@@ -18,7 +18,7 @@ run display_rows_flipped Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/c
 run mpi_auto_one_level_coarser Applications/wsplat/wsplatRenderDistributed.cxx 's/^      J = c.Level;/      J = c.Level + 1;/' 'MPI.distributed'
 run preclassify_wrong_scalar Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/opacity->GetValue(v) \* (muWater/opacity->GetValue(0.5 * v) * (muWater/' 'Mapper.preclassify'
 run xray_quad_behind_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/origin, depth, const_cast<unsigned char\*>(texels)/origin, -1.0f, const_cast<unsigned char*>(texels)/' 'Mapper.actor'
-run xray_without_depth_test Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/                                                : static_cast<float>(std::min(1.0, std::max(1e-6, ren->GetDisplayPoint()\[2\])));/                                                : 1e-6f;/' 'Mapper.actor'
+run depth_limited_frame_at_centre Rendering/vtkWaveletSplatVolumeMapperInternals.cxx 's/    const float depth = this->FrameDepthLimited ? 1e-6f/    const float depth = false ? 1e-6f/' 'Python.blend_modes'
 run window_centre_sign Rendering/vtkWaveletSplatVolumeMapperCamera.cxx 's/  screen.Center += 0.5 \* wc\[0\]/  screen.Center -= 0.5 * wc[0]/' 'Mapper.window_center'
 run perspective_no_centre_shift Rendering/Splat/wsplatPerspective.h 's/    const double shift = m \* iz; \/\/ D \/ z^2/    const double shift = 0.0;/' 'Perspective.LocalSplatMoments'
 run perspective_no_mass_factor Rendering/Splat/wsplatPerspective.h 's/    mass = m \* m \* std::sqrt(w2) \* (1.0 + 0.5 \* hessian \* iz \* iz);/    mass = m * m * std::sqrt(w2);/' 'Perspective.LocalSplatMoments'
