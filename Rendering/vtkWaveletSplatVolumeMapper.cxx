@@ -34,7 +34,6 @@
 #include "vtkSplineWaveletPyramid.h"
 #include "vtkWaveletSplatVolumeMapperInternals.h"
 #include "vtkWaveletSplatSMP.h"
-#include "wsplatBlendScreens.h"
 #include "wsplatBricks.h"
 #include "wsplatErrorModel.h"
 #include "wsplatHounsfield.h"
@@ -366,22 +365,9 @@ bool vtkWaveletSplatVolumeMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   }
   this->SetStageTimes(reused || r.TableReused ? 0.0 : r.TablesSeconds, reused ? 0.0 : r.SplatSeconds,
     reused ? 0.0 : r.FiltersSeconds, 0.0);
-  // Opaque geometry in the renderer: every ray stops at the depth buffer (serial renders).
-  std::vector<float> depthBuffer;
-  I.FrameDepthLimited = !all.Active() && !empty && I.GeometryDepth(ren, screen, depthBuffer);
-  if (I.FrameDepthLimited && !this->DepthLimitFrame(view, level, ownedGeom, view0.Size, screen, opt, depthBuffer, r))
+  if (!this->FinishScreens(ren, view, level, ownedGeom, geom, view0.Size, screen, opt, all.Active() || empty, r))
   {
     return false;
-  }
-  I.Frame = r;
-  I.FrameScreen = screen;
-  // The emission modes' screens need each ray's chord through the (clipped) box of the samples.
-  I.FrameEmission = Internals::EmissionBlend(this);
-  I.FrameChords.clear();
-  if (I.FrameEmission)
-  {
-    I.FrameChords = wsplat::RayChords(screen, geom, view0.Size, opt.ClipPlanes, wsplat::SMPParallelFor(),
-      I.FrameDepthLimited ? depthBuffer.data() : nullptr);
   }
   I.KeepProjection(r, screen);
   I.FramePending = true;

@@ -602,6 +602,11 @@ private:
   vtkWaveletSplatVolumeMapper(const vtkWaveletSplatVolumeMapper&) = delete;
   void operator=(const vtkWaveletSplatVolumeMapper&) = delete;
   bool UpdatePyramid(vtkVolume* vol, bool inputUpdated = false);
+  /// The frame's screens: `r` limited by the depth buffer (opaque actors, serial renders) and the
+  /// emission modes' chords; the frame kept in Internals for Render.
+  bool FinishScreens(vtkRenderer* ren, const wsplat::LevelView& view, int level, const wsplat::VolumeGeometry& splatGeom,
+    const wsplat::VolumeGeometry& geom, const std::array<std::size_t, 3>& size, const wsplat::Screen& screen,
+    const wsplat::RenderOptions& opt, bool collectiveOrEmpty, wsplat::RenderResult& r);
   /// `r` (the whole X-ray) made the X-ray up to each pixel's eye depth `depth` (the depth buffer):
   /// cumulative frames in front of planes through the depths that fall inside the volume.
   bool DepthLimitFrame(const wsplat::LevelView& view, int level, const wsplat::VolumeGeometry& geom,

@@ -336,3 +336,28 @@ bool vtkWaveletSplatVolumeMapper::DepthLimitFrame(const wsplat::LevelView& view,
   r.Image = wsplat::DepthLimitedImage(depth.data(), n, depths, cumulative);
   return true;
 }
+
+bool vtkWaveletSplatVolumeMapper::FinishScreens(vtkRenderer* ren, const wsplat::LevelView& view, int level,
+  const wsplat::VolumeGeometry& splatGeom, const wsplat::VolumeGeometry& geom, const std::array<std::size_t, 3>& size,
+  const wsplat::Screen& screen, const wsplat::RenderOptions& opt, bool collectiveOrEmpty, wsplat::RenderResult& r)
+{
+  Internals& I = *this->Internal;
+  // Opaque geometry in the renderer: every ray stops at the depth buffer (serial renders).
+  std::vector<float> depthBuffer;
+  I.FrameDepthLimited = !collectiveOrEmpty && I.GeometryDepth(ren, screen, depthBuffer);
+  if (I.FrameDepthLimited && !this->DepthLimitFrame(view, level, splatGeom, size, screen, opt, depthBuffer, r))
+  {
+    return false;
+  }
+  I.Frame = r;
+  I.FrameScreen = screen;
+  // The emission modes' screens need each ray's chord through the (clipped) box of the samples.
+  I.FrameEmission = Internals::EmissionBlend(this);
+  I.FrameChords.clear();
+  if (I.FrameEmission)
+  {
+    I.FrameChords = wsplat::RayChords(
+      screen, geom, size, opt.ClipPlanes, wsplat::SMPParallelFor(), I.FrameDepthLimited ? depthBuffer.data() : nullptr);
+  }
+  return true;
+}

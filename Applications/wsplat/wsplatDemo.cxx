@@ -250,6 +250,48 @@ void WriteFigure(const std::string& path, const std::string& title, const std::s
   }
   cv.Write(path);
 }
+/// table.md and table.csv (also printed), and the parallel camera's level_<j>.png.
+void WriteTable(const std::string& dir, const std::vector<DemoRow>& rows, bool closedForm, const std::string& errorName,
+  const wsplat::Screen& parallel)
+{
+  std::ofstream md(dir + "/table.md"), csv(dir + "/table.csv");
+  csv << "method,level,h,grid_degree,splats,tables_s,splat_s,filters_s,frame_s,predicted_error,splat_error,"
+         "truncation_error,error_vs_closed_form,camera,error,reference\n";
+  md << "| camera | method | level | h | n_g | splats | frame (s) | tables (s) | splat (s) | filters (s) | predicted error | "
+        "splat error eq. (10) | truncation error | "
+     << errorName << " |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::printf("%-9s %-6s %5s %5s %4s %9s %9s %10s %10s\n", "camera", "method", "level", "h", "n_g", "splats", "frame_s",
+    "predicted", "error");
+  for (const DemoRow& row : rows)
+  {
+    const wsplat::RenderResult& r = row.Result;
+    const char* m = row.Method == wsplat::SplatMethod::LeastSquares ? "lsq" : "full";
+    const bool reference = !closedForm && row.Level == 0 && row.Step == 0.5;
+    std::printf("%-9s %-6s %5d %5.2f %4d %9zu %9.4f %10.3e %10s\n", row.Camera.c_str(), m, row.Level, row.Step,
+      r.GridDegree, r.Splats, row.Seconds, row.Predicted,
+      reference ? "reference" : Sci(row.Error).c_str());
+    csv << m << "," << row.Level << "," << row.Step << "," << r.GridDegree << "," << r.Splats << "," << r.TablesSeconds
+        << "," << r.SplatSeconds << "," << r.FiltersSeconds << "," << row.Seconds << "," << row.Predicted << ","
+        << r.PredictedError << "," << row.Truncation << "," << (closedForm ? Sci(row.Error) : "") << ","
+        << row.Camera << "," << (reference ? "" : Sci(row.Error)) << ","
+        << (closedForm ? "closed form" : "level 0 h 0.5") << "\n";
+    char line[512];
+    std::snprintf(line, sizeof(line), "| %s | %s | %d | %.2f | %d | %zu | %.4f | %.4f | %.4f | %.4f | %.2e | %.2e | %.2e | %s |\n",
+      row.Camera.c_str(), m, row.Level, row.Step, r.GridDegree, r.Splats, row.Seconds, r.TablesSeconds, r.SplatSeconds,
+      r.FiltersSeconds, row.Predicted, r.PredictedError, row.Truncation,
+      reference ? "(reference)" : Sci(row.Error).c_str());
+    md << line;
+    if (row.Camera == "parallel" && row.Step == 1.0 && row.Method == wsplat::SplatMethod::LeastSquares)
+    {
+      WriteImage(dir + "/level_" + std::to_string(row.Level) + ".png", r.Image, r.Width, r.Height, parallel.Pixel,
+        parallel.Pixel);
+    }
+  }
+  md << "\nNext: README.md \"Swapping the mapper into an existing pipeline\" (VTK pipelines and Python), \"The "
+        "command line\" (DRRs: docs/drr.md), \"In ParaView: the WaveletSplat plugin\".\n";
+}
+
 } // namespace
 
 int CmdDemo(int argc, char** argv)
@@ -365,42 +407,7 @@ int CmdDemo(int argc, char** argv)
     }
   }
   const std::string errorName = closedForm ? "error vs closed form" : "error vs level 0, h 1/2";
-  std::ofstream md(dir + "/table.md"), csv(dir + "/table.csv");
-  csv << "method,level,h,grid_degree,splats,tables_s,splat_s,filters_s,frame_s,predicted_error,splat_error,"
-         "truncation_error,error_vs_closed_form,camera,error,reference\n";
-  md << "| camera | method | level | h | n_g | splats | frame (s) | tables (s) | splat (s) | filters (s) | predicted error | "
-        "splat error eq. (10) | truncation error | "
-     << errorName << " |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::printf("%-9s %-6s %5s %5s %4s %9s %9s %10s %10s\n", "camera", "method", "level", "h", "n_g", "splats", "frame_s",
-    "predicted", "error");
-  for (const DemoRow& row : rows)
-  {
-    const wsplat::RenderResult& r = row.Result;
-    const char* m = row.Method == wsplat::SplatMethod::LeastSquares ? "lsq" : "full";
-    const bool reference = !closedForm && row.Level == 0 && row.Step == 0.5;
-    std::printf("%-9s %-6s %5d %5.2f %4d %9zu %9.4f %10.3e %10s\n", row.Camera.c_str(), m, row.Level, row.Step,
-      r.GridDegree, r.Splats, row.Seconds, row.Predicted,
-      reference ? "reference" : Sci(row.Error).c_str());
-    csv << m << "," << row.Level << "," << row.Step << "," << r.GridDegree << "," << r.Splats << "," << r.TablesSeconds
-        << "," << r.SplatSeconds << "," << r.FiltersSeconds << "," << row.Seconds << "," << row.Predicted << ","
-        << r.PredictedError << "," << row.Truncation << "," << (closedForm ? Sci(row.Error) : "") << ","
-        << row.Camera << "," << (reference ? "" : Sci(row.Error)) << ","
-        << (closedForm ? "closed form" : "level 0 h 0.5") << "\n";
-    char line[512];
-    std::snprintf(line, sizeof(line), "| %s | %s | %d | %.2f | %d | %zu | %.4f | %.4f | %.4f | %.4f | %.2e | %.2e | %.2e | %s |\n",
-      row.Camera.c_str(), m, row.Level, row.Step, r.GridDegree, r.Splats, row.Seconds, r.TablesSeconds, r.SplatSeconds,
-      r.FiltersSeconds, row.Predicted, r.PredictedError, row.Truncation,
-      reference ? "(reference)" : Sci(row.Error).c_str());
-    md << line;
-    if (row.Camera == "parallel" && row.Step == 1.0 && row.Method == wsplat::SplatMethod::LeastSquares)
-    {
-      WriteImage(dir + "/level_" + std::to_string(row.Level) + ".png", r.Image, r.Width, r.Height, parallel.Pixel,
-        parallel.Pixel);
-    }
-  }
-  md << "\nNext: README.md \"Swapping the mapper into an existing pipeline\" (VTK pipelines and Python), \"The "
-        "command line\" (DRRs: docs/drr.md), \"In ParaView: the WaveletSplat plugin\".\n";
+  WriteTable(dir, rows, closedForm, errorName, parallel);
   const std::string file = std::filesystem::path(input).filename().string();
   const std::string name = closedForm                           ? "the Gaussian-blob phantom"
     : file.rfind("mni152", 0) == 0 && input == DemoVolume() ? "the MNI152 T1 template"
