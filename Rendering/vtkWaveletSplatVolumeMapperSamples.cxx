@@ -143,6 +143,13 @@ vtkImageData* vtkWaveletSplatVolumeMapper::Internals::Classify(
   }
   double range[2];
   s->GetRange(range, 0);
+  if (!std::isfinite(range[0]) || !std::isfinite(range[1]) || range[0] > range[1])
+  {
+    // An array of NaN has no range; Inf makes t undefined: refused, never classified to zero.
+    vtkErrorWithObjectMacro(self, "The scalars' range [" << range[0] << ", " << range[1]
+                                  << "] is not finite (NaN or Inf samples): they cannot be classified.");
+    return nullptr;
+  }
   const wsplat::OpacityTable table = TableOf(opacity, range[0], range[1]);
   this->Classified->CopyStructure(source);
   vtkNew<vtkFloatArray> out;

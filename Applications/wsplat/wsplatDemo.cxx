@@ -39,10 +39,16 @@ std::string DemoVolume()
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::string name = "mni152_t1_1mm.nii.gz";
-  for (const std::filesystem::path& p : { exe.parent_path() / "../share/WaveletSplat/data" / name,
-         std::filesystem::path("Testing/Data") / name })
+  std::vector<std::filesystem::path> places;
+  if (!ec)
   {
-    if (!ec && std::filesystem::exists(p))
+    places.push_back(exe.parent_path() / "../share/WaveletSplat/data" / name);
+  }
+  places.push_back(std::filesystem::path("Testing/Data") / name); // also when /proc/self/exe is unreadable
+  for (const std::filesystem::path& p : places)
+  {
+    std::error_code missing;
+    if (std::filesystem::exists(p, missing))
     {
       return p.string();
     }

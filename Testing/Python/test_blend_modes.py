@@ -274,6 +274,17 @@ class Errors:
         Errors.count += 1
 
 
+# Non-finite samples are refused in the emission modes (an all-NaN array has no range).
+Errors.count = 0
+for bad in (np.full((8, 8, 8), np.nan, np.float32), np.where(a[:8, :8, :8] > 0.5, np.inf, 0.0).astype(np.float32)):
+    m = waveletsplat.vtkWaveletSplatVolumeMapper()
+    m.SetBlendMode(bc.BLENDS['additive'])
+    m.SetInputData(image_of(bad))
+    m.AddObserver(vtkCommand.ErrorEvent, Errors())
+    bc.screen(m, image_of(bad), bc.property_of([(0.0, 1.0), (1.0, 1.0)], 1.0), False, 64)
+check(Errors.count >= 2, 'NaN and Inf samples in Additive mode are refused with an error (%d)' % Errors.count)
+Errors.count = 0
+
 cells = vtkImageData()
 cells.SetDimensions(21, 23, 25)
 cell_array = ns.numpy_to_vtk(a.ravel(), deep=1)

@@ -90,3 +90,4 @@ run depth_chord_not_cut Rendering/Engine/wsplatBlendScreens.cxx 's/          t1 
 run depth_plane_sign Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/    slab.ClipPlanes.emplace_back(-t, glm::dot(t, o) + depths\[k\]);/    slab.ClipPlanes.emplace_back(t, -glm::dot(t, o) - depths[k]);/' 'Python.blend_modes'
 run clip_slab_product Rendering/Splat/wsplatClip.cxx 's/      if (this->Planes\[j\].Partner < 0 \&\& glm::length(sum) <= 1e-12 \* glm::length(this->Planes\[i\].Dk))/      if (false)/' 'BlendScreens'
 run clip_box_outside_min Rendering/Splat/wsplatClip.cxx 's/      dist += std::max(c.Dk\[a\] \* lo\[a\], c.Dk\[a\] \* hi\[a\]);/      dist += std::min(c.Dk[a] * lo[a], c.Dk[a] * hi[a]);/' 'BlendScreens'
+run emission_nan_unrefused Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/  if (!std::isfinite(range\[0\]) || !std::isfinite(range\[1\]) || range\[0\] > range\[1\])/  if (false)/' 'Python.blend_modes'
