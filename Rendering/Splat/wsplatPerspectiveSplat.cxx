@@ -155,73 +155,6 @@ void PerspectiveSplatter::Reach(const LineResample& T, int a, long long& first, 
     --last;
 }
 
-typedef double Double8 __attribute__((vector_size(64)));
-typedef float Float8 __attribute__((vector_size(32)));
-typedef long long Long8 __attribute__((vector_size(64)));
-
-/// The kept elements of n contiguous floats times `scale` (and share[i] where share is given) into
-/// dst (zero where |c| <= skip), with their tallies: sums of |c|, of the skipped |c|, of the kept
-/// c, the largest kept |c| (SIMD).
-WSPLAT_TARGET_CLONES
-void GatherFloats(const float* src, const double* share, int n, double skip, double scale, double* dst, double* sums,
-  long long& kept)
-{
-  Double8 tot = {}, skp = {}, kep = {}, mx = {};
-  Long8 cnt = {};
-  const Double8 zero = {};
-  int i = 0;
-  for (; i + 8 <= n; i += 8)
-  {
-    Float8 f;
-    std::memcpy(&f, src + i, sizeof(f));
-    Double8 c = __builtin_convertvector(f, Double8) * scale;
-    if (share)
-    {
-      Double8 w;
-      std::memcpy(&w, share + i, sizeof(w));
-      c *= w;
-    }
-    const Double8 m = c < zero ? -c : c;
-    const Long8 keep = m > skip;
-    tot += m;
-    skp += keep ? zero : m;
-    const Double8 k = keep ? c : zero;
-    kep += k;
-    mx = (k < zero ? -k : k) > mx ? (k < zero ? -k : k) : mx;
-    cnt -= keep; // true is -1
-    std::memcpy(dst + i, &k, sizeof(k));
-  }
-  double t[8], sk[8], ke[8], ma[8];
-  long long ct[8];
-  std::memcpy(t, &tot, sizeof(t));
-  std::memcpy(sk, &skp, sizeof(sk));
-  std::memcpy(ke, &kep, sizeof(ke));
-  std::memcpy(ma, &mx, sizeof(ma));
-  std::memcpy(ct, &cnt, sizeof(ct));
-  for (; i < n; ++i)
-  {
-    const double c = static_cast<double>(src[i]) * scale * (share ? share[i] : 1.0);
-    const double m = std::fabs(c);
-    const bool keep = m > skip;
-    t[0] += m;
-    sk[0] += keep ? 0.0 : m;
-    ke[0] += keep ? c : 0.0;
-    ma[0] = std::max(ma[0], keep ? m : 0.0);
-    ct[0] += keep ? 1 : 0;
-    dst[i] = keep ? c : 0.0;
-  }
-  sums[0] = sums[1] = sums[2] = sums[3] = 0.0;
-  kept = 0;
-  for (int k = 0; k < 8; ++k)
-  {
-    sums[0] += t[k];
-    sums[1] += sk[k];
-    sums[2] += ke[k];
-    sums[3] = std::max(sums[3], ma[k]);
-    kept += ct[k];
-  }
-}
-
 /**
  * Copy the elements [a, b) of n coefficients (stride `step`) times their domain shares (rowShare x
  * share[i]; share may be null) into dst, zero where |c'| <= skip; the others, [0, a) and [b, n),
@@ -246,7 +179,7 @@ RowTally GatherRow(const T* src, std::ptrdiff_t step, int n, int a, int b, doubl
     double in[4], outside[4] = { 0, 0, 0, 0 };
     long long kept = 0, ignored = 0;
     if (b > a)
-      GatherFloats(reinterpret_cast<const float*>(src) + a, share ? share + a : nullptr, b - a, skip, rowShare, dst + a,
+      GatherKeptFloats(reinterpret_cast<const float*>(src) + a, share ? share + a : nullptr, b - a, skip, rowShare, dst + a,
         in, kept);
     else
       in[0] = in[1] = in[2] = in[3] = 0.0;
@@ -643,12 +576,14 @@ namespace
 {
 /**
  * Slices across the lattice's x lines (slice axis 0) read their coefficients a cache line apart:
- * one float of every line per slice. For units [u0, u1) of a batch whose views hold floats, copy
- * each slice's plane so that grid axis X runs contiguously (planes[i][kY n_X + kX]), runs of
- * consecutive slices of a block read together (each cache line once), the elements of the lines
- * that skip drops (LineSummary MaxAbs <= skip) set to 0. planes[i] is left empty where the view is
- * not float.
+ * one float of every line per slice. For units [u0, u1) whose views hold floats, copy each slice's
+ * plane so that grid axis X runs contiguously (planes[i][kY n_X + kX]), the elements of the lines
+ * that skip drops (LineSummary MaxAbs <= skip) set to 0. Runs of consecutive slices of a block are
+ * read together, TransposeRun slices per line at a time (a whole cache line, one TLB walk per
+ * line instead of one per slice: the pages of an x-slice are n_X n_Y apart). planes[i] is left
+ * empty where the view is not float.
  */
+constexpr std::size_t TransposeRun = 32;
 void TransposeSlices(const std::vector<LevelBlock>& blocks, const std::vector<Unit>& units, std::size_t u0,
   std::size_t u1, const std::array<int, 2>& axes, double skip, const ParallelFor& pf, std::vector<std::vector<float>>& planes)
 {
@@ -658,7 +593,7 @@ void TransposeSlices(const std::vector<LevelBlock>& blocks, const std::vector<Un
   {
     const LevelBlock& blk = blocks[units[a].Block];
     std::size_t b = a + 1;
-    while (b < u1 && units[b].Block == units[a].Block && units[b].Slice == units[b - 1].Slice + 1)
+    while (b < u1 && b - a < TransposeRun && units[b].Block == units[a].Block && units[b].Slice == units[b - 1].Slice + 1)
       ++b;
     const LevelView& v = blk.View;
     if (!v.Float)
@@ -670,25 +605,39 @@ void TransposeSlices(const std::vector<LevelBlock>& blocks, const std::vector<Un
     }
     const std::size_t nX = v.Size[X], nY = v.Size[Y], n0 = v.Size[0], n1 = v.Size[1];
     const std::ptrdiff_t stride[3] = { 1, static_cast<std::ptrdiff_t>(n0), static_cast<std::ptrdiff_t>(n0 * n1) };
+    float* dst[TransposeRun];
     for (std::size_t i = a; i < b; ++i)
+    {
       planes[i - u0].resize(nX * nY);
-    const long long first = units[a].Slice;
+      dst[i - a] = planes[i - u0].data();
+    }
     const std::size_t run = b - a;
+    const float* first = v.Float + units[a].Slice;
     RunParallel(pf, nY, [&](std::size_t yb, std::size_t ye) {
+      constexpr std::size_t Tile = 16;
+      float tile[Tile][TransposeRun];
       for (std::size_t kY = yb; kY < ye; ++kY)
       {
-        for (std::size_t kX = 0; kX < nX; ++kX)
+        const std::size_t row = kY * nX;
+        for (std::size_t x0 = 0; x0 < nX; x0 += Tile)
         {
-          std::size_t idx[3];
-          idx[0] = 0;
-          idx[X] = kX;
-          idx[Y] = kY;
-          const std::size_t line = idx[1] + n1 * idx[2];
-          const bool dropped = v.Lines && static_cast<double>(v.Lines->MaxAbs[line]) <= skip;
-          const float* src = v.Float + first + static_cast<std::ptrdiff_t>(kX) * stride[X] + static_cast<std::ptrdiff_t>(kY) * stride[Y];
-          const std::size_t at = kY * nX + kX;
+          const std::size_t n = std::min(Tile, nX - x0);
+          for (std::size_t t = 0; t < n; ++t)
+          {
+            std::size_t idx[3] = { 0, 0, 0 };
+            idx[X] = x0 + t;
+            idx[Y] = kY;
+            const bool dropped = v.Lines && static_cast<double>(v.Lines->MaxAbs[idx[1] + n1 * idx[2]]) <= skip;
+            const float* src = first + static_cast<std::ptrdiff_t>(x0 + t) * stride[X] + static_cast<std::ptrdiff_t>(kY) * stride[Y];
+            for (std::size_t r = 0; r < run; ++r)
+              tile[t][r] = dropped ? 0.0f : src[r];
+          }
           for (std::size_t r = 0; r < run; ++r)
-            planes[a - u0 + r][at] = dropped ? 0.0f : src[r];
+          {
+            float* d = dst[r] + row + x0;
+            for (std::size_t t = 0; t < n; ++t)
+              d[t] = tile[t][r];
+          }
         }
       }
     });
@@ -756,23 +705,27 @@ void SplatPerspectiveSlices(const std::vector<LevelBlock>& blocks, const Perspec
   std::vector<std::pair<int, int>> bands;
   for (int y = 0; y < count[1]; y += rows)
     bands.push_back({ y, std::min(count[1], y + rows) });
+  std::size_t transposedBegin = 0, transposedEnd = 0; // units whose planes workspace.Planes holds
   for (std::size_t u0 = 0; u0 < units.size(); u0 += batch)
   {
     const std::size_t u1 = std::min(units.size(), u0 + batch);
     if (images.size() < u1 - u0)
       images.resize(u1 - u0);
-    if (transpose)
+    if (transpose && u1 > transposedEnd)
     {
-      if (workspace.Planes.size() < u1 - u0)
-        workspace.Planes.resize(u1 - u0);
-      TransposeSlices(blocks, units, u0, u1, g.Axes, skipBelow, pf, workspace.Planes);
+      // Planes for [u0, u0 + the larger of the batch and a run): read TransposeRun slices a line.
+      transposedBegin = u0;
+      transposedEnd = std::min(units.size(), u0 + std::max(u1 - u0, TransposeRun));
+      if (workspace.Planes.size() < transposedEnd - transposedBegin)
+        workspace.Planes.resize(transposedEnd - transposedBegin);
+      TransposeSlices(blocks, units, transposedBegin, transposedEnd, g.Axes, skipBelow, pf, workspace.Planes);
     }
     RunParallel(pf, u1 - u0, [&](std::size_t b, std::size_t e) {
       thread_local Scratch scratch; // kept between calls: no page faults for the same sizes
       for (std::size_t i = b; i < e; ++i)
       {
-        const float* plane = transpose && !workspace.Planes[i].empty() ? workspace.Planes[i].data() : nullptr;
-        sp.Fill(units[u0 + i], plane, images[i], scratch, unitTallies[u0 + i]);
+        const std::vector<float>* plane = transpose ? &workspace.Planes[u0 + i - transposedBegin] : nullptr;
+        sp.Fill(units[u0 + i], plane && !plane->empty() ? plane->data() : nullptr, images[i], scratch, unitTallies[u0 + i]);
       }
     });
     std::vector<const SliceImage*> filled;

@@ -4,8 +4,12 @@
  * @brief The inner loop of the slice splat (wsplatSliceSplat.h): one output row of the float
  * correlation of a slice image with a stencil, and the denormal guard around it (no VTK types).
  *
- * The correlation is compiled for AVX-512, AVX2+FMA and the baseline (GCC target clones, picked at
- * load time). Thread safety: plain functions; DenormalsOff changes the calling thread's FP mode.
+ * The correlation is compiled for AVX-512, AVX2+FMA and the baseline (SSE2 on x86-64), each with
+ * vectors of its own register width, and the widest the CPU has is used (picked at first use;
+ * WSPLAT_SIMD=avx2 or baseline in the environment, or SetCorrelateSimd, asks for a narrower one).
+ * The levels differ only in the order of the float sums (relative 1e-7). Thread safety: plain
+ * functions; SetCorrelateSimd must not run beside a correlation; DenormalsOff changes the calling
+ * thread's FP mode.
  */
 #ifndef wsplatSliceCorrelate_h
 #define wsplatSliceCorrelate_h
@@ -38,6 +42,22 @@ struct DenormalsOff
 
 constexpr int Lanes = 32; // output nodes per accumulator block (the image rows carry this much slack)
 
+/// The instruction sets the correlation is compiled for, narrowest first.
+enum class SimdLevel
+{
+  Baseline = 0, ///< the build's own target (SSE2 on x86-64)
+  AVX2 = 1,     ///< AVX2 and FMA (x86-64-v3)
+  AVX512 = 2    ///< AVX-512 F, BW, DQ, VL (x86-64-v4)
+};
+/// "baseline", "avx2", "avx512".
+const char* SimdName(SimdLevel level);
+/// The widest level this CPU runs.
+SimdLevel SupportedSimd();
+/// The level the correlation uses now.
+SimdLevel CorrelateSimd();
+/// Use `level`, capped at SupportedSimd() (tests, benchmarks).
+void SetCorrelateSimd(SimdLevel level);
+
 /// A zero-padded float image of one slice's splat inputs (rows of Stride floats: the pad, N0
 /// elements, the pad and Lanes of slack), with each row's nonzero columns (First > Last: none).
 struct PaddedImage
@@ -62,6 +82,14 @@ void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int s
 /// splat's G_0, G_2 and G_4, wsplatPerspectiveSlices.h).
 void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
   const double* scale, double* const* out, int count);
+
+/**
+ * The kept elements of n contiguous floats times `scale` (and share[i] where share is given) into
+ * dst (zero where |c| <= skip), with their tallies: sums[0..3] = the sum of |c|, of the skipped
+ * |c|, of the kept c, the largest kept |c|; kept = how many (the perspective splat's gather).
+ */
+void GatherKeptFloats(const float* src, const double* share, int n, double skip, double scale, double* dst, double* sums,
+  long long& kept);
 
 /**
  * The output columns [xa, xb) of row y that a sw x sh stencil reaches from the nonzero elements of

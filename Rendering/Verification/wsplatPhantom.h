@@ -49,6 +49,18 @@ inline double BlobValue(const std::vector<GaussianBlob>& blobs, const glm::dvec3
   return v;
 }
 
+/// The blobs sampled at the integer points of an nx x ny x nz box, x fastest.
+inline std::vector<float> SampledBlobs(const std::vector<GaussianBlob>& blobs, int nx, int ny, int nz)
+{
+  std::vector<float> v(static_cast<std::size_t>(nx) * ny * nz);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        v[x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z)] =
+          static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  return v;
+}
+
 /// Closed-form line integral along unit t through the point p.
 inline double BlobProjection(const std::vector<GaussianBlob>& blobs, const glm::dvec3& p, const glm::dvec3& t)
 {

@@ -10,8 +10,9 @@ namespace wsplat
 {
 namespace test
 {
-/// ||a - b||_2 / ||b||_2 over the pixels.
-inline double RelL2(const std::vector<float>& a, const std::vector<float>& b)
+/// ||a - b||_2 / ||b||_2 over the pixels (float or double images).
+template <class A, class B>
+inline double RelL2(const std::vector<A>& a, const std::vector<B>& b)
 {
   double num = 0, den = 0;
   for (std::size_t i = 0; i < a.size(); ++i)

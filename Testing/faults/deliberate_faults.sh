@@ -91,3 +91,6 @@ run depth_plane_sign Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/    sla
 run clip_slab_product Rendering/Splat/wsplatClip.cxx 's/      if (this->Planes\[j\].Partner < 0 \&\& glm::length(sum) <= 1e-12 \* glm::length(this->Planes\[i\].Dk))/      if (false)/' 'BlendScreens'
 run clip_box_outside_min Rendering/Splat/wsplatClip.cxx 's/      dist += std::max(c.Dk\[a\] \* lo\[a\], c.Dk\[a\] \* hi\[a\]);/      dist += std::min(c.Dk[a] * lo[a], c.Dk[a] * hi[a]);/' 'BlendScreens'
 run emission_nan_unrefused Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/  if (!std::isfinite(range\[0\]) || !std::isfinite(range\[1\]) || range\[0\] > range\[1\])/  if (false)/' 'Python.blend_modes'
+# Issue 38: the correlation and the gather at every instruction-set level.
+run simd_chain_dropped Rendering/Splat/wsplatSliceCorrelate.cxx 's/      for (int k = 1; k < C; ++k)/      for (int k = 2; k < C; ++k)/' 'SliceCorrelate'
+run simd_gather_count Rendering/Splat/wsplatSliceCorrelate.cxx 's/    cnt -= keep; \/\/ true is -1/    cnt += keep;/' 'SliceCorrelate'

@@ -2,7 +2,7 @@
 # the sanitizer build), the projectors, and the mapper's scenes (regression images under Xvfb).
 wsplat_kernel_tests(TestViewGeometry TestSplat TestApproximationError TestKernelTable TestLineKernels
   TestSliceGrid TestRenderer TestPerspective TestPerspectiveSlices TestStress TestSlabs TestBricks TestSkip
-  TestBudget TestAdjoint TestDeviceGeometry TestSpectra TestOffPlaneSpectrum TestBlendScreens)
+  TestBudget TestAdjoint TestDeviceGeometry TestSpectra TestOffPlaneSpectrum TestBlendScreens TestSliceCorrelate)
 
 # The kernels' stages include only earlier stages, and no VTK header (docs/architecture.md).
 add_test(NAME Structure.layers COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Testing/structure/check_layers.py" "${CMAKE_SOURCE_DIR}")

@@ -242,11 +242,7 @@ TEST(Budget, SmoothObjectLosesLessOffTheAxesAsModelled)
   // on a grid of step 1/8; the grid step 1/4 of the coarse frames keeps their grid error small).
   const int M = 64;
   const std::vector<GaussianBlob> blobs = DefaultBlobs(M);
-  std::vector<float> v(static_cast<std::size_t>(M) * M * M);
-  for (int z = 0; z < M; ++z)
-    for (int y = 0; y < M; ++y)
-      for (int x = 0; x < M; ++x)
-        v[x + M * (y + M * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  const std::vector<float> v = SampledBlobs(blobs, M, M, M);
   const Scene sc3 = Pyramid(v, M);
   const std::vector<LevelView>& views = sc3.Views;
   const VolumeGeometry g;

@@ -242,11 +242,7 @@ TEST(PerspectiveSlices, BlocksAndThreadsRenderTheSameFrame)
 {
   const int M = 40;
   const std::vector<GaussianBlob> blobs = DefaultBlobs(M);
-  std::vector<float> samples(static_cast<std::size_t>(M) * M * M);
-  for (int z = 0; z < M; ++z)
-    for (int y = 0; y < M; ++y)
-      for (int x = 0; x < M; ++x)
-        samples[x + M * (y + static_cast<std::size_t>(M) * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  const std::vector<float> samples = SampledBlobs(blobs, M, M, M);
   pyramid::BuildOptions po;
   po.Levels = 1;
   const auto levels = pyramid::Build<float>(samples.data(), { { 40, 40, 40 } }, po);

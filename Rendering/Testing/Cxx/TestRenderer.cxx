@@ -290,11 +290,7 @@ TEST(Renderer, SliceStencilsHaveNoTableFloor)
   // clearly below the default table (Q = 32), whose phase interpolation sets a floor there.
   const std::size_t M = 96;
   const std::vector<GaussianBlob> blobs = DefaultBlobs(static_cast<int>(M));
-  std::vector<float> samples(M * M * M);
-  for (std::size_t z = 0; z < M; ++z)
-    for (std::size_t y = 0; y < M; ++y)
-      for (std::size_t x = 0; x < M; ++x)
-        samples[x + M * (y + M * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  const std::vector<float> samples = SampledBlobs(blobs, static_cast<int>(M), static_cast<int>(M), static_cast<int>(M));
   pyramid::BuildOptions po;
   po.Levels = 1;
   const auto levels = pyramid::Build<float>(samples.data(), { { M, M, M } }, po);

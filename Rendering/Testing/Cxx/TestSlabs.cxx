@@ -127,11 +127,7 @@ TEST(Slabs, SumOfPieceImagesEqualsTheWholeImage)
   for (int k = 0; k < 8; ++k)
     blobs.push_back({ glm::dvec3(0.5 * (M - 1) + 3 * std::sin(k), 0.5 * (M - 1) + 3 * std::cos(k), 30.0 + 43.0 * k),
       3.0 + 0.3 * k, 1.0 });
-  std::vector<float> s(static_cast<std::size_t>(M) * M * nz);
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < M; ++y)
-      for (int x = 0; x < M; ++x)
-        s[x + M * (y + static_cast<std::size_t>(M) * z)] = static_cast<float>(BlobValue(blobs, glm::dvec3(x, y, z)));
+  const std::vector<float> s = SampledBlobs(blobs, M, M, nz);
   pyramid::BuildOptions o;
   o.Levels = L;
   o.ComputeDetails = false;
