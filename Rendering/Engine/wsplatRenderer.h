@@ -86,6 +86,11 @@ struct RenderOptions
   bool AccurateError = true;
   std::size_t MaxGridBytes = std::size_t(1) << 30; ///< refuse grids larger than this
   bool FloatAccumulation = false; ///< table kernels: accumulate in float (for comparison only)
+  /// Cone-beam slice stencils: correlate a stencil as separable terms (a row and a column pass)
+  /// where at most two terms reach this relative residual and cost less (the central ray along a
+  /// lattice axis: one exact term). Default 1e-5 (the image moves by ~1e-7 relative, far below
+  /// level 0's own error); 0: always the 2D stencil.
+  double SeparableTolerance = 1e-5;
   /**
    * Clipping half-spaces (n, d): the part of the volume with n . x + d >= 0 (world) is kept. A
    * basis function cut by a plane is splatted with the fraction of its mass on the kept side

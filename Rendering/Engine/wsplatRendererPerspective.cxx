@@ -204,11 +204,11 @@ bool SplatRenderer::SetUpPerspectiveSlices(const std::vector<LevelBlock>& blocks
     key.push_back(f.View->Center[c]);
   }
   key.insert(key.end(), { g.Steps.x, g.Steps.y, static_cast<double>(opt.SplatDegree), static_cast<double>(f.Ng),
-                          static_cast<double>(k0), static_cast<double>(k1) });
+                          static_cast<double>(k0), static_cast<double>(k1), opt.SeparableTolerance });
   if (key != C.PerspectiveKey)
   {
     C.PerspectiveKey.clear();
-    C.PerspectiveStencils.Build(g, opt.SplatDegree, f.Ng, k0, k1, opt.Parallel);
+    C.PerspectiveStencils.Build(g, opt.SplatDegree, f.Ng, k0, k1, opt.Parallel, opt.SeparableTolerance);
     C.PerspectiveKey = key;
   }
   else

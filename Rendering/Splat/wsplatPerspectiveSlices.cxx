@@ -368,7 +368,7 @@ bool MakePerspectiveSliceGrid(const glm::dmat3& A, const glm::dvec3& origin, con
 }
 
 void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, int ng, long long firstSlice,
-  long long lastSlice, const ParallelFor& pf)
+  long long lastSlice, const ParallelFor& pf, double separableTolerance)
 {
   if (lastSlice < firstSlice)
   {
@@ -410,6 +410,7 @@ void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, in
   }
   this->Values.assign(total, 0.0f);
   this->Tau.assign(2 * slices, ScaledGramPolynomial());
+  this->Terms.assign(slices, SeparableStencil());
   RunParallel(pf, slices, [&](std::size_t s0, std::size_t s1) {
     std::vector<double> G;
     for (std::size_t s = s0; s < s1; ++s)
@@ -422,6 +423,15 @@ void PerspectiveSliceStencils::Build(const PerspectiveSliceGrid& grid, int n, in
       AccumulateLineIntegral(n, K, K, c.x, c.y, phase.x, phase.y, this->SliceD0[2 * s], w0, this->SliceD0[2 * s + 1], w1,
         1.0, G.data());
       RoundPreservingSum(G.data(), per, 1.0, this->Values.data() + this->Offsets[s]);
+      if (separableTolerance > 0.0)
+      {
+        // Separable where at most two terms do (more were measured no faster on a real CT's
+        // oblique view: the moments' double updates, ~12 taps a node, stay) and their rank (w0 +
+        // w1) taps, the row passes repeated at each band's first rows, beat w0 w1.
+        SeparableStencil terms = SeparateStencil(G.data(), w0, w1, separableTolerance, 2);
+        if (terms.Rank > 0 && terms.Rank * (1.25 * w0 + w1) + 12 < 0.75 * (w0 * w1 + 12))
+          this->Terms[s] = std::move(terms);
+      }
       const double mu = grid.Magnification(static_cast<double>(kS));
       for (int a = 0; a < 2; ++a)
       {

@@ -56,6 +56,7 @@
 #include "wsplatLevelView.h"
 #include "wsplatParallel.h"
 #include "wsplatPerspective.h"
+#include "wsplatSliceCorrelate.h"
 #include "wsplatSliceSplat.h"
 
 #include <glm/glm.hpp>
@@ -171,8 +172,10 @@ bool MakePerspectiveSliceGrid(const glm::dmat3& A, const glm::dvec3& origin, con
 class PerspectiveSliceStencils
 {
 public:
+  /// separableTolerance > 0: each stencil also as at most two separable terms within that relative
+  /// Frobenius residual (SeparateStencil), where they cost less to correlate than the 2D stencil.
   void Build(const PerspectiveSliceGrid& grid, int splatDegree, int gridDegree, long long firstSlice,
-    long long lastSlice, const ParallelFor& pf = ParallelFor());
+    long long lastSlice, const ParallelFor& pf = ParallelFor(), double separableTolerance = 0.0);
   /// Offsets d of the stencils along grid axis a: [First(a), First(a) + Width(a)) holds every
   /// slice's (the window of the slice nearest the camera, whose smear is the widest).
   int First(int a) const { return this->D0[a]; }
@@ -182,6 +185,8 @@ public:
   int Width(long long kS, int a) const { return this->SliceW[2 * static_cast<std::size_t>(kS - this->FirstSlice) + a]; }
   /// g(d) = xi(d - phi_k) of slice kS, Width(kS, 1) rows of Width(kS, 0) floats, summing to 1.
   const float* Stencil(long long kS) const { return this->Values.data() + this->Offsets[static_cast<std::size_t>(kS - this->FirstSlice)]; }
+  /// The separable terms of slice kS's stencil (Rank 0: correlate the 2D stencil).
+  const SeparableStencil& Separable(long long kS) const { return this->Terms[static_cast<std::size_t>(kS - this->FirstSlice)]; }
   const ScaledGramPolynomial& Gram(long long kS, int a) const { return this->Tau[2 * static_cast<std::size_t>(kS - this->FirstSlice) + a]; }
   const GramPreconditioner& Preconditioner() const { return this->Q; }
   const PerspectiveSliceGrid& GetGrid() const { return this->Grid; }
@@ -197,6 +202,7 @@ private:
   std::vector<int> SliceD0, SliceW;
   std::vector<std::size_t> Offsets;
   std::vector<float> Values;
+  std::vector<SeparableStencil> Terms;
   std::vector<ScaledGramPolynomial> Tau;
   GramPreconditioner Q;
 };

@@ -535,6 +535,7 @@ void PerspectiveSplatter::ResampleAlongX(const LineResample& TX, const LineResam
 void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* const* g, int moments) const
 {
   const int planeW = this->Count[0];
+  std::vector<float> ring; // CorrelateSeparable's row passes
   for (const SliceImage* ip : images)
   {
     const SliceImage& img = *ip;
@@ -547,6 +548,14 @@ void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, 
     const long long yb = std::min<long long>(y1 - outY0, img.N1 + sh - 1);
     const long long xLo = std::max<long long>(0, -outX0);
     const long long xHi = std::min<long long>(img.N0 + sw - 1, planeW - outX0);
+    const SeparableStencil& terms = this->Stencils.Separable(img.Slice);
+    if (terms.Rank > 0)
+    {
+      const double scale[3] = { img.Scale, img.Scale * img.Weight2, img.Scale * img.Weight2 * img.Weight2 };
+      CorrelateSeparable(img, this->Pad[0], this->Pad[1], terms, sw, sh, ya, yb, xLo, xHi, scale, g, moments,
+        static_cast<std::ptrdiff_t>(outY0 * planeW + outX0), planeW, ring);
+      continue;
+    }
     for (long long y = ya; y < yb; ++y)
     {
       long long xa = 0, xb = 0;

@@ -110,6 +110,18 @@ __attribute__((always_inline)) inline void Row(const float* img, std::ptrdiff_t 
   }
 }
 
+/// out[k][x + t] += scale[k] sum[t] for t < n, k < count.
+__attribute__((always_inline)) inline void AddMoments(const float* sum, int n, const double* scale, double* const* out, int count, int x)
+{
+  for (int k = 0; k < count; ++k)
+  {
+    double* o = out[k] + x;
+    const double f = scale[k];
+    for (int t = 0; t < n; ++t)
+      o[t] += f * sum[t];
+  }
+}
+
 template <class V>
 __attribute__((always_inline)) inline void RowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa,
   int xb, const double* scale, double* const* out, int count)
@@ -118,16 +130,57 @@ __attribute__((always_inline)) inline void RowMoments(const float* img, std::ptr
   {
     float sum[Lanes];
     Block<V>(img, stride, s, sw, sh, x, sum);
-    const int n = std::min(Lanes, xb - x);
-    for (int k = 0; k < count; ++k)
-    {
-      double* o = out[k] + x;
-      const double f = scale[k];
-      for (int t = 0; t < n; ++t)
-      {
-        o[t] += f * sum[t];
-      }
-    }
+    AddMoments(sum, std::min(Lanes, xb - x), scale, out, count, x);
+  }
+}
+
+/// Block's sums for arbitrary taps: sum[t] = sum_{i < taps} w[i] base[off[i] + x + t].
+template <class V>
+__attribute__((always_inline)) inline void TapBlock(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int x, float* sum)
+{
+  constexpr int VL = static_cast<int>(sizeof(V) / sizeof(float)), NV = Lanes / VL, C = NV >= 8 ? 1 : 8 / NV;
+  V acc[C][NV] = {};
+  const float* p = base + x;
+  int i = 0;
+  for (; i + C <= taps; i += C)
+    for (int k = 0; k < C; ++k)
+      for (int v = 0; v < NV; ++v)
+        acc[k][v] += w[i + k] * Load<V>(p + off[i + k] + v * VL);
+  for (; i < taps; ++i)
+    for (int v = 0; v < NV; ++v)
+      acc[0][v] += w[i] * Load<V>(p + off[i] + v * VL);
+  for (int v = 0; v < NV; ++v)
+  {
+    V t = acc[0][v];
+    for (int k = 1; k < C; ++k)
+      t += acc[k][v];
+    std::memcpy(sum + v * VL, &t, sizeof(t));
+  }
+}
+
+template <class V>
+__attribute__((always_inline)) inline void Line(const float* img, const float* s, int sw, int xa, int xb, float* out)
+{
+  std::ptrdiff_t off[MaxSeparableWidth];
+  for (int a = 0; a < sw; ++a)
+    off[a] = -a;
+  for (int x = xa; x < xb; x += Lanes)
+  {
+    float sum[Lanes];
+    TapBlock<V>(img, off, s, sw, x, sum);
+    std::memcpy(out + x, sum, sizeof(float) * static_cast<std::size_t>(std::min(Lanes, xb - x)));
+  }
+}
+
+template <class V>
+__attribute__((always_inline)) inline void TapsMoments(const float* base, const std::ptrdiff_t* off, const float* w, int taps,
+  int xa, int xb, const double* scale, double* const* out, int count)
+{
+  for (int x = xa; x < xb; x += Lanes)
+  {
+    float sum[Lanes];
+    TapBlock<V>(base, off, w, taps, x, sum);
+    AddMoments(sum, std::min(Lanes, xb - x), scale, out, count, x);
   }
 }
 
@@ -207,6 +260,8 @@ __attribute__((always_inline)) inline void Gather(const float* src, const double
 typedef void (*GatherFunction)(const float*, const double*, int, double, double, double*, double*, long long&);
 typedef void (*RowFunction)(const float*, std::ptrdiff_t, const float*, int, int, int, int, double, double*);
 typedef void (*RowMomentsFunction)(const float*, std::ptrdiff_t, const float*, int, int, int, int, const double*, double* const*, int);
+typedef void (*LineFunction)(const float*, const float*, int, int, int, float*);
+typedef void (*TapsFunction)(const float*, const std::ptrdiff_t*, const float*, int, int, int, const double*, double* const*, int);
 
 void RowBaseline(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale, double* out)
 {
@@ -221,6 +276,15 @@ void GatherBaseline(const float* src, const double* share, int n, double skip, d
   long long& kept)
 {
   Gather<2>(src, share, n, skip, scale, dst, sums, kept);
+}
+void LineBaseline(const float* img, const float* s, int sw, int xa, int xb, float* out)
+{
+  Line<Float4>(img, s, sw, xa, xb, out);
+}
+void TapsBaseline(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int xa, int xb,
+  const double* scale, double* const* out, int count)
+{
+  TapsMoments<Float4>(base, off, w, taps, xa, xb, scale, out, count);
 }
 #if defined(WSPLAT_CORRELATE_X86)
 #define WSPLAT_AVX2 __attribute__((target("avx2,fma")))
@@ -253,6 +317,24 @@ WSPLAT_AVX512 void RowMomentsAVX512(const float* img, std::ptrdiff_t stride, con
 {
   RowMoments<Float16>(img, stride, s, sw, sh, xa, xb, scale, out, count);
 }
+WSPLAT_AVX2 void LineAVX2(const float* img, const float* s, int sw, int xa, int xb, float* out)
+{
+  Line<Float8>(img, s, sw, xa, xb, out);
+}
+WSPLAT_AVX2 void TapsAVX2(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int xa, int xb,
+  const double* scale, double* const* out, int count)
+{
+  TapsMoments<Float8>(base, off, w, taps, xa, xb, scale, out, count);
+}
+WSPLAT_AVX512 void LineAVX512(const float* img, const float* s, int sw, int xa, int xb, float* out)
+{
+  Line<Float16>(img, s, sw, xa, xb, out);
+}
+WSPLAT_AVX512 void TapsAVX512(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int xa, int xb,
+  const double* scale, double* const* out, int count)
+{
+  TapsMoments<Float16>(base, off, w, taps, xa, xb, scale, out, count);
+}
 #endif
 
 SimdLevel DetectSimd()
@@ -284,39 +366,17 @@ SimdLevel& Active()
   return level;
 }
 
-RowFunction RowFor(SimdLevel level)
+/// The function of `level` among its three builds (one build off x86).
+template <class F>
+F Pick(SimdLevel level, F avx512, F avx2, F baseline)
 {
-#if defined(WSPLAT_CORRELATE_X86)
-  if (level == SimdLevel::AVX512)
-    return RowAVX512;
-  if (level == SimdLevel::AVX2)
-    return RowAVX2;
-#endif
-  (void)level;
-  return RowBaseline;
+  return level == SimdLevel::AVX512 ? avx512 : level == SimdLevel::AVX2 ? avx2 : baseline;
 }
-RowMomentsFunction RowMomentsFor(SimdLevel level)
-{
 #if defined(WSPLAT_CORRELATE_X86)
-  if (level == SimdLevel::AVX512)
-    return RowMomentsAVX512;
-  if (level == SimdLevel::AVX2)
-    return RowMomentsAVX2;
+#define WSPLAT_PICK(name) Pick(Active(), name##AVX512, name##AVX2, name##Baseline)
+#else
+#define WSPLAT_PICK(name) name##Baseline
 #endif
-  (void)level;
-  return RowMomentsBaseline;
-}
-GatherFunction GatherFor(SimdLevel level)
-{
-#if defined(WSPLAT_CORRELATE_X86)
-  if (level == SimdLevel::AVX512)
-    return GatherAVX512;
-  if (level == SimdLevel::AVX2)
-    return GatherAVX2;
-#endif
-  (void)level;
-  return GatherBaseline;
-}
 } // namespace
 
 SimdLevel SupportedSimd()
@@ -336,17 +396,26 @@ void SetCorrelateSimd(SimdLevel level)
 void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
   double* out)
 {
-  RowFor(Active())(img, stride, s, sw, sh, xa, xb, scale, out);
+  WSPLAT_PICK(Row)(img, stride, s, sw, sh, xa, xb, scale, out);
 }
 void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb,
   const double* scale, double* const* out, int count)
 {
-  RowMomentsFor(Active())(img, stride, s, sw, sh, xa, xb, scale, out, count);
+  WSPLAT_PICK(RowMoments)(img, stride, s, sw, sh, xa, xb, scale, out, count);
+}
+void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, float* out)
+{
+  WSPLAT_PICK(Line)(img, s, sw, xa, xb, out);
+}
+void CorrelateTapsMoments(const float* base, const std::ptrdiff_t* offsets, const float* w, int taps, int xa, int xb,
+  const double* scale, double* const* out, int count)
+{
+  WSPLAT_PICK(Taps)(base, offsets, w, taps, xa, xb, scale, out, count);
 }
 void GatherKeptFloats(const float* src, const double* share, int n, double skip, double scale, double* dst, double* sums,
   long long& kept)
 {
-  GatherFor(Active())(src, share, n, skip, scale, dst, sums, kept);
+  WSPLAT_PICK(Gather)(src, share, n, skip, scale, dst, sums, kept);
 }
 #else
 SimdLevel SupportedSimd()
@@ -378,6 +447,28 @@ void GatherKeptFloats(const float* src, const double* share, int n, double skip,
   }
 }
 
+void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, float* out)
+{
+  for (int x = xa; x < xb; ++x)
+  {
+    float acc = 0.0f;
+    for (int a = 0; a < sw; ++a)
+      acc += s[a] * img[x - a];
+    out[x] = acc;
+  }
+}
+void CorrelateTapsMoments(const float* base, const std::ptrdiff_t* offsets, const float* w, int taps, int xa, int xb,
+  const double* scale, double* const* out, int count)
+{
+  for (int x = xa; x < xb; ++x)
+  {
+    float acc = 0.0f;
+    for (int i = 0; i < taps; ++i)
+      acc += w[i] * base[offsets[i] + x];
+    for (int k = 0; k < count; ++k)
+      out[k][x] += scale[k] * acc;
+  }
+}
 void CorrelateRow(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale,
   double* out)
 {
@@ -437,4 +528,158 @@ void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s
   }
 }
 #endif
+
+void CorrelateSeparable(const PaddedImage& img, int padX, int padY, const SeparableStencil& st, int sw, int sh,
+  long long ya, long long yb, long long xLo, long long xHi, const double* scale, double* const* out, int count,
+  std::ptrdiff_t origin, std::ptrdiff_t rowStride, std::vector<float>& ring)
+{
+  const int R = st.Rank;
+  const std::ptrdiff_t stride = (img.N0 + sw - 1 + Lanes + 15) / 16 * 16;
+  ring.resize(static_cast<std::size_t>(R) * sh * stride);
+  // Image row j's row passes in slot j mod sh of each term's sh rows.
+  const auto slot = [sh](long long j) { return static_cast<int>(((j % sh) + sh) % sh); };
+  const auto rowPass = [&](long long j) {
+    const bool inside = j >= 0 && j < img.N1;
+    const int xa = inside ? img.RowFirst[static_cast<std::size_t>(j)] : 0;
+    const int xb = inside ? img.RowLast[static_cast<std::size_t>(j)] + sw : 0;
+    for (int r = 0; r < R; ++r)
+    {
+      float* row = ring.data() + (static_cast<std::ptrdiff_t>(r) * sh + slot(j)) * stride;
+      if (xb <= xa)
+      {
+        std::fill(row, row + stride, 0.0f);
+        continue;
+      }
+      std::fill(row, row + xa, 0.0f);
+      std::fill(row + xb, row + stride, 0.0f);
+      CorrelateLine(img.Data.data() + (padY + j) * img.Stride + padX, st.U.data() + static_cast<std::size_t>(r) * sw, sw, xa,
+        xb, row);
+    }
+  };
+  for (long long j = ya - sh + 1; j < ya; ++j)
+    rowPass(j);
+  std::ptrdiff_t offsets[4 * MaxSeparableWidth];
+  double* rows[3] = { nullptr, nullptr, nullptr };
+  for (long long y = ya; y < yb; ++y)
+  {
+    rowPass(y);
+    long long xa = 0, xb = 0;
+    if (!ReachedColumns(img.RowFirst.data(), img.RowLast.data(), img.N0, img.N1, y, sw, sh, xLo, xHi, xa, xb))
+      continue;
+    for (int r = 0; r < R; ++r)
+      for (int b = 0; b < sh; ++b)
+        offsets[r * sh + b] = (static_cast<std::ptrdiff_t>(r) * sh + slot(y - b)) * stride;
+    for (int k = 0; k < count; ++k)
+      rows[k] = out[k] + origin + y * rowStride;
+    CorrelateTapsMoments(ring.data(), offsets, st.V.data(), R * sh, static_cast<int>(xa), static_cast<int>(xb), scale, rows,
+      count);
+  }
+}
+
+SeparableStencil SeparateStencil(const double* g, int w0, int w1, double tolerance, int maxRank)
+{
+  SeparableStencil out;
+  if (w0 < 1 || w1 < 1 || w0 > MaxSeparableWidth || w1 > MaxSeparableWidth || maxRank < 1)
+    return out;
+  // The eigenpairs of M = g g^T (w1 x w1, cyclic Jacobi): g's left singular vectors, sigma^2.
+  const int n = w1;
+  std::vector<double> M(static_cast<std::size_t>(n) * n, 0.0), E(static_cast<std::size_t>(n) * n, 0.0);
+  double norm2 = 0.0, sum = 0.0;
+  for (int i = 0; i < n; ++i)
+  {
+    E[static_cast<std::size_t>(i) * n + i] = 1.0;
+    for (int j = 0; j < n; ++j)
+    {
+      double d = 0.0;
+      for (int a = 0; a < w0; ++a)
+        d += g[i * w0 + a] * g[j * w0 + a];
+      M[static_cast<std::size_t>(i) * n + j] = d;
+    }
+    norm2 += M[static_cast<std::size_t>(i) * n + i];
+    for (int a = 0; a < w0; ++a)
+      sum += g[i * w0 + a];
+  }
+  if (!(norm2 > 0.0) || !std::isfinite(norm2))
+    return out;
+  for (int sweep = 0; sweep < 60; ++sweep)
+  {
+    double off = 0.0;
+    for (int p = 0; p < n; ++p)
+      for (int q = p + 1; q < n; ++q)
+        off += M[static_cast<std::size_t>(p) * n + q] * M[static_cast<std::size_t>(p) * n + q];
+    if (off <= 1e-34 * norm2 * norm2)
+      break;
+    for (int p = 0; p < n; ++p)
+      for (int q = p + 1; q < n; ++q)
+      {
+        const double apq = M[static_cast<std::size_t>(p) * n + q];
+        if (apq == 0.0)
+          continue;
+        const double theta = 0.5 * (M[static_cast<std::size_t>(q) * n + q] - M[static_cast<std::size_t>(p) * n + p]) / apq;
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), sn = t * c;
+        for (int k = 0; k < n; ++k)
+        {
+          double* row = M.data();
+          const double mkp = row[static_cast<std::size_t>(k) * n + p], mkq = row[static_cast<std::size_t>(k) * n + q];
+          row[static_cast<std::size_t>(k) * n + p] = c * mkp - sn * mkq;
+          row[static_cast<std::size_t>(k) * n + q] = sn * mkp + c * mkq;
+        }
+        for (int k = 0; k < n; ++k)
+        {
+          const double mpk = M[static_cast<std::size_t>(p) * n + k], mqk = M[static_cast<std::size_t>(q) * n + k];
+          M[static_cast<std::size_t>(p) * n + k] = c * mpk - sn * mqk;
+          M[static_cast<std::size_t>(q) * n + k] = sn * mpk + c * mqk;
+          const double epk = E[static_cast<std::size_t>(k) * n + p], eqk = E[static_cast<std::size_t>(k) * n + q];
+          E[static_cast<std::size_t>(k) * n + p] = c * epk - sn * eqk;
+          E[static_cast<std::size_t>(k) * n + q] = sn * epk + c * eqk;
+        }
+      }
+  }
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    order[static_cast<std::size_t>(i)] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return M[static_cast<std::size_t>(a) * n + a] > M[static_cast<std::size_t>(b) * n + b];
+  });
+  // Terms r: V_r = e_r (column of E), U_r = g^T e_r; the residual measured on g itself.
+  std::vector<double> U, V, approx(static_cast<std::size_t>(w0) * w1, 0.0);
+  for (int r = 0; r < std::min(maxRank, n); ++r)
+  {
+    const int e = order[static_cast<std::size_t>(r)];
+    for (int b = 0; b < w1; ++b)
+      V.push_back(E[static_cast<std::size_t>(b) * n + e]);
+    for (int a = 0; a < w0; ++a)
+    {
+      double d = 0.0;
+      for (int b = 0; b < w1; ++b)
+        d += g[b * w0 + a] * E[static_cast<std::size_t>(b) * n + e];
+      U.push_back(d);
+    }
+    double res = 0.0, approxSum = 0.0;
+    for (int b = 0; b < w1; ++b)
+      for (int a = 0; a < w0; ++a)
+      {
+        double& x = approx[static_cast<std::size_t>(b) * w0 + a];
+        x += U[static_cast<std::size_t>(r) * w0 + a] * V[static_cast<std::size_t>(r) * w1 + b];
+        res += (g[b * w0 + a] - x) * (g[b * w0 + a] - x);
+        approxSum += x;
+      }
+    if (std::sqrt(res / norm2) <= tolerance)
+    {
+      // The terms' sum made g's (the splat's mass), in U.
+      const double f = approxSum != 0.0 ? sum / approxSum : 1.0;
+      out.Rank = r + 1;
+      out.Residual = std::sqrt(res / norm2);
+      out.U.resize(U.size());
+      out.V.resize(V.size());
+      for (std::size_t i = 0; i < U.size(); ++i)
+        out.U[i] = static_cast<float>(U[i] * f);
+      for (std::size_t i = 0; i < V.size(); ++i)
+        out.V[i] = static_cast<float>(V[i]);
+      return out;
+    }
+  }
+  return out;
+}
 } // namespace wsplat

@@ -84,6 +84,33 @@ void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s
   const double* scale, double* const* out, int count);
 
 /**
+ * A stencil as a sum of Rank separable terms, g(a, b) ~ sum_{r < Rank} U[r w0 + a] V[r w1 + b]
+ * (the first terms of its singular value decomposition); Residual = ||g - sum||_F / ||g||_F.
+ */
+struct SeparableStencil
+{
+  int Rank = 0;
+  std::vector<float> U, V;
+  double Residual = 1.0;
+};
+/**
+ * The fewest terms (at most maxRank; widths at most MaxSeparableWidth) whose Residual <= tolerance,
+ * scaled so that they sum as g does (g: w1 rows of w0 doubles). Rank 0 when none qualifies.
+ */
+constexpr int MaxSeparableWidth = 64;
+SeparableStencil SeparateStencil(const double* g, int w0, int w1, double tolerance, int maxRank);
+
+/// out[x] = sum_{a < sw} s[a] img[x - a] for x in [xa, xb), in float (the separable stencil's row
+/// pass; sw <= MaxSeparableWidth, img needs Lanes floats of slack past xb).
+void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, float* out);
+/**
+ * out[k][x] += scale[k] sum_{i < taps} w[i] base[offsets[i] + x] for x in [xa, xb) (taps <= 4
+ * MaxSeparableWidth; Lanes floats of slack past xb): the separable stencil's column pass.
+ */
+void CorrelateTapsMoments(const float* base, const std::ptrdiff_t* offsets, const float* w, int taps, int xa, int xb,
+  const double* scale, double* const* out, int count);
+
+/**
  * The kept elements of n contiguous floats times `scale` (and share[i] where share is given) into
  * dst (zero where |c| <= skip), with their tallies: sums[0..3] = the sum of |c|, of the skipped
  * |c|, of the kept c, the largest kept |c|; kept = how many (the perspective splat's gather).
@@ -113,5 +140,16 @@ inline bool ReachedColumns(const int* rowFirst, const int* rowLast, int n0, long
   xb = xHi < last + sw ? xHi : last + sw;
   return xa < xb;
 }
+
+/**
+ * The correlation of a slice image with a separable stencil (sw x sh, st.Rank terms), output rows
+ * [ya, yb) (image output coordinates, as CorrelateRowMoments' y) at the columns ReachedColumns
+ * gives within [xLo, xHi): out[k][origin + y rowStride + x] += scale[k] sum. The row pass of each
+ * term runs once per image row into `ring` (st.Rank sh rows; the caller's buffer, reused), the
+ * column pass reads it: st.Rank (sw + sh) taps per node instead of sw sh.
+ */
+void CorrelateSeparable(const PaddedImage& img, int padX, int padY, const SeparableStencil& st, int sw, int sh,
+  long long ya, long long yb, long long xLo, long long xHi, const double* scale, double* const* out, int count,
+  std::ptrdiff_t origin, std::ptrdiff_t rowStride, std::vector<float>& ring);
 } // namespace wsplat
 #endif

@@ -52,6 +52,29 @@ struct Image
   }
 };
 
+/// Level 0 of the blobs sampled on an M^3 lattice.
+std::vector<pyramid::Level<float>> LevelZero(const std::vector<GaussianBlob>& blobs, int M)
+{
+  const std::vector<float> samples = SampledBlobs(blobs, M, M, M);
+  pyramid::BuildOptions bo;
+  bo.Levels = 1;
+  const std::size_t m = static_cast<std::size_t>(M);
+  return pyramid::Build<float>(samples.data(), { { m, m, m } }, bo);
+}
+
+/// The blobs' closed-form X-ray at every pixel of a screen.
+std::vector<double> ExactImage(const std::vector<GaussianBlob>& blobs, const Screen& screen)
+{
+  std::vector<double> exact(static_cast<std::size_t>(screen.Width) * screen.Height);
+  for (int j = 0; j < screen.Height; ++j)
+    for (int i = 0; i < screen.Width; ++i)
+    {
+      const glm::dvec3 p = test::FocalPoint(screen, i, j);
+      exact[static_cast<std::size_t>(j) * screen.Width + i] = BlobProjection(blobs, p, RayDirection(screen, p));
+    }
+  return exact;
+}
+
 Image RandomImage(int n0, int n1, int pad, unsigned seed)
 {
   Image img;
@@ -173,20 +196,10 @@ TEST(SliceCorrelate, EveryLevelRendersTheSameConeBeam)
   EachSimdLevel guard;
   const int M = 48;
   const std::vector<GaussianBlob> blobs = DefaultBlobs(M);
-  const std::vector<float> samples = SampledBlobs(blobs, M, M, M);
-  pyramid::BuildOptions bo;
-  bo.Levels = 1;
-  const std::size_t m = static_cast<std::size_t>(M);
-  const std::vector<pyramid::Level<float>> levels = pyramid::Build<float>(samples.data(), { { m, m, m } }, bo);
+  const std::vector<pyramid::Level<float>> levels = LevelZero(blobs, M);
   const ScreenFrame f = FrameFromDirectionUp(glm::normalize(glm::dvec3(1.0, 0.6, 0.35)), glm::dvec3(0, 1, 0));
   const Screen screen = test::ConeBeam(glm::dvec3(0.5 * (M - 1)), f, 2.0 * M, 30.0, 96);
-  std::vector<double> exact(static_cast<std::size_t>(screen.Width) * screen.Height);
-  for (int j = 0; j < screen.Height; ++j)
-    for (int i = 0; i < screen.Width; ++i)
-    {
-      const glm::dvec3 p = test::FocalPoint(screen, i, j);
-      exact[static_cast<std::size_t>(j) * screen.Width + i] = BlobProjection(blobs, p, RayDirection(screen, p));
-    }
+  const std::vector<double> exact = ExactImage(blobs, screen);
   std::vector<std::vector<float>> images;
   for (SimdLevel level : guard.Levels())
   {
@@ -203,4 +216,141 @@ TEST(SliceCorrelate, EveryLevelRendersTheSameConeBeam)
     EXPECT_LT(test::RelL2(images[i], images.back()), 2e-6) << SimdName(static_cast<SimdLevel>(i));
     EXPECT_LT(test::RelL2(images[i], exact), 5e-4) << SimdName(static_cast<SimdLevel>(i));
   }
+}
+
+TEST(SliceCorrelate, SeparableTermsReproduceTheStencil)
+{
+  // An outer product is one term, the sum of two is two; a random stencil needs more than two.
+  const int w0 = 11, w1 = 7;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  std::vector<double> a0(w0), b0(w1), a1(w0), b1(w1), one(w0 * w1), two(w0 * w1), full(w0 * w1);
+  for (double* v : { a0.data(), a1.data() })
+    for (int i = 0; i < w0; ++i)
+      v[i] = u(rng);
+  for (double* v : { b0.data(), b1.data() })
+    for (int i = 0; i < w1; ++i)
+      v[i] = u(rng);
+  for (int b = 0; b < w1; ++b)
+    for (int a = 0; a < w0; ++a)
+    {
+      one[b * w0 + a] = a0[a] * b0[b];
+      two[b * w0 + a] = a0[a] * b0[b] + 0.3 * a1[a] * b1[b];
+      full[b * w0 + a] = u(rng);
+    }
+  const auto check = [&](const std::vector<double>& g, int rank) {
+    const SeparableStencil t = SeparateStencil(g.data(), w0, w1, 1e-6, 2);
+    ASSERT_EQ(t.Rank, rank);
+    double err = 0, norm = 0, sum = 0, termsSum = 0;
+    for (int b = 0; b < w1; ++b)
+      for (int a = 0; a < w0; ++a)
+      {
+        double v = 0;
+        for (int r = 0; r < t.Rank; ++r)
+          v += static_cast<double>(t.U[r * w0 + a]) * t.V[r * w1 + b];
+        err += (v - g[b * w0 + a]) * (v - g[b * w0 + a]);
+        norm += g[b * w0 + a] * g[b * w0 + a];
+        sum += g[b * w0 + a];
+        termsSum += v;
+      }
+    // Float terms: a few float roundings of the norm; the sum kept to float rounding.
+    EXPECT_LT(std::sqrt(err / norm), 1e-6);
+    EXPECT_NEAR(termsSum, sum, 1e-6 * sum);
+  };
+  check(one, 1);
+  check(two, 2);
+  EXPECT_EQ(SeparateStencil(full.data(), w0, w1, 1e-6, 2).Rank, 0);
+  EXPECT_EQ(SeparateStencil(full.data(), w0, w1, 1e-6, 7).Rank, 7); // full rank: every term
+}
+
+TEST(SliceCorrelate, EveryLevelCorrelatesSeparableTermsAsTheStencil)
+{
+  // CorrelateSeparable (row passes in a ring, the column pass) against the brute-force correlation
+  // with the 2D stencil the terms make, on an image with empty and partial rows, over bands.
+  EachSimdLevel guard;
+  const int sw = 9, sh = 6, pad = 10;
+  PaddedImage img;
+  img.N0 = 70;
+  img.N1 = 23;
+  img.Stride = img.N0 + 2 * pad + Lanes;
+  img.Data.assign(static_cast<std::size_t>(img.Stride) * (img.N1 + 2 * pad), 0.0f);
+  img.RowFirst.assign(img.N1, img.N0);
+  img.RowLast.assign(img.N1, -1);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int j = 0; j < img.N1; ++j)
+  {
+    if (j % 7 == 3)
+      continue; // an empty row
+    const int first = (j * 5) % 20, last = img.N0 - 1 - (j * 3) % 15;
+    img.RowFirst[j] = first;
+    img.RowLast[j] = last;
+    for (int i = first; i <= last; ++i)
+      img.Data[static_cast<std::size_t>((j + pad) * img.Stride + i + pad)] = u(rng);
+  }
+  std::vector<double> g(sw * sh);
+  for (int b = 0; b < sh; ++b)
+    for (int a = 0; a < sw; ++a)
+      g[b * sw + a] = std::exp(-0.1 * (a - 4) * (a - 4)) * std::exp(-0.2 * (b - 2.5) * (b - 2.5)) +
+        0.2 * std::cos(0.5 * a) * std::sin(0.7 * b + 0.3);
+  const SeparableStencil t = SeparateStencil(g.data(), sw, sh, 1e-6, 2);
+  ASSERT_EQ(t.Rank, 2);
+  const int outW = img.N0 + sw - 1, outH = img.N1 + sh - 1;
+  for (SimdLevel level : guard.Levels())
+  {
+    SetCorrelateSimd(level);
+    std::vector<double> g0(static_cast<std::size_t>(outW) * outH, 0.25), g2(g0);
+    double* out[2] = { g0.data(), g2.data() };
+    const double scale[2] = { 2.0, -0.5 };
+    std::vector<float> ring;
+    for (long long y0 = 0; y0 < outH; y0 += 8) // bands of eight rows, the last one short
+      CorrelateSeparable(img, pad, pad, t, sw, sh, y0, std::min<long long>(outH, y0 + 8), 2, outW - 1, scale, out, 2, 0,
+        outW, ring);
+    for (int y = 0; y < outH; ++y)
+      for (int x = 0; x < outW; ++x)
+      {
+        double ref = 0, mag = 0;
+        for (int b = 0; b < sh; ++b)
+          for (int a = 0; a < sw; ++a)
+          {
+            const int i = x - a, j = y - b;
+            if (i < 0 || j < 0 || i >= img.N0 || j >= img.N1)
+              continue;
+            const double v = img.Data[static_cast<std::size_t>((j + pad) * img.Stride + i + pad)];
+            ref += g[b * sw + a] * v;
+            mag += std::fabs(g[b * sw + a] * v);
+          }
+        const bool inside = x >= 2 && x < outW - 1;
+        const std::size_t k = static_cast<std::size_t>(y) * outW + x;
+        ASSERT_NEAR(g0[k], 0.25 + (inside ? 2.0 * ref : 0.0), 2e-6 * (mag + 1e-30) * 2.0) << SimdName(level) << " " << x << "," << y;
+        ASSERT_NEAR(g2[k], 0.25 - (inside ? 0.5 * ref : 0.0), 2e-6 * (mag + 1e-30) * 0.5) << SimdName(level);
+      }
+  }
+}
+
+TEST(SliceCorrelate, SeparableStencilsRenderTheSameConeBeam)
+{
+  // A cone beam whose central ray runs along a lattice axis: its stencils are one exact separable
+  // term each; the frame with them equals the 2D stencils' to float rounding and the closed form.
+  const int M = 40;
+  const std::vector<GaussianBlob> blobs = DefaultBlobs(M);
+  const std::vector<pyramid::Level<float>> levels = LevelZero(blobs, M);
+  const ScreenFrame f = FrameFromDirectionUp(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1));
+  const Screen screen = test::ConeBeam(glm::dvec3(0.5 * (M - 1)), f, 2.0 * M, 30.0, 80);
+  const std::vector<double> exact = ExactImage(blobs, screen);
+  std::vector<std::vector<float>> images;
+  for (double tolerance : { 0.0, 1e-5 })
+  {
+    RenderOptions opt;
+    opt.SeparableTolerance = tolerance;
+    SplatRenderer r;
+    const RenderResult frame = r.Render(ViewOf(levels[0]), 0, VolumeGeometry(), screen, opt);
+    ASSERT_TRUE(frame.Perspective && frame.SliceGrid);
+    images.push_back(frame.Image);
+  }
+  std::printf("separable: %.3e from the 2D stencils, %.3e from the closed form\n", test::RelL2(images[1], images[0]),
+    test::RelL2(images[1], exact));
+  EXPECT_GT(test::RelL2(images[1], images[0]), 0.0); // the separable path ran (another float order)
+  EXPECT_LT(test::RelL2(images[1], images[0]), 1e-6);
+  EXPECT_LT(test::RelL2(images[1], exact), 1e-3); // level 0 h 1 at 40^3 on 80^2 pixels: 6.2e-4
 }
