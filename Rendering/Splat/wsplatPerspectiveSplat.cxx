@@ -535,7 +535,7 @@ void PerspectiveSplatter::ResampleAlongX(const LineResample& TX, const LineResam
 void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, int y0, int y1, double* const* g, int moments) const
 {
   const int planeW = this->Count[0];
-  std::vector<float> ring; // CorrelateSeparable's row passes
+  std::vector<float> rowPasses; // CorrelateSeparable's buffer
   for (const SliceImage* ip : images)
   {
     const SliceImage& img = *ip;
@@ -553,7 +553,7 @@ void PerspectiveSplatter::RunBand(const std::vector<const SliceImage*>& images, 
     {
       const double scale[3] = { img.Scale, img.Scale * img.Weight2, img.Scale * img.Weight2 * img.Weight2 };
       CorrelateSeparable(img, this->Pad[0], this->Pad[1], terms, sw, sh, ya, yb, xLo, xHi, scale, g, moments,
-        static_cast<std::ptrdiff_t>(outY0 * planeW + outX0), planeW, ring);
+        static_cast<std::ptrdiff_t>(outY0 * planeW + outX0), planeW, rowPasses);
       continue;
     }
     for (long long y = ya; y < yb; ++y)

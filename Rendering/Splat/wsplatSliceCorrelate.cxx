@@ -134,52 +134,57 @@ __attribute__((always_inline)) inline void RowMoments(const float* img, std::ptr
   }
 }
 
-/// Block's sums for arbitrary taps: sum[t] = sum_{i < taps} w[i] base[off[i] + x + t].
+/**
+ * Block's sums for a column stencil of `rank` terms over planes `plane` floats apart: sum[t] =
+ * sum_{r < rank} sum_{b < sh} v[r sh + b] top[r plane - b stride + x + t] (the same C chains).
+ */
 template <class V>
-__attribute__((always_inline)) inline void TapBlock(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int x, float* sum)
+__attribute__((always_inline)) inline void ColumnBlock(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v,
+  int rank, int sh, int x, float* sum)
 {
   constexpr int VL = static_cast<int>(sizeof(V) / sizeof(float)), NV = Lanes / VL, C = NV >= 8 ? 1 : 8 / NV;
   V acc[C][NV] = {};
-  const float* p = base + x;
-  int i = 0;
-  for (; i + C <= taps; i += C)
-    for (int k = 0; k < C; ++k)
-      for (int v = 0; v < NV; ++v)
-        acc[k][v] += w[i + k] * Load<V>(p + off[i + k] + v * VL);
-  for (; i < taps; ++i)
-    for (int v = 0; v < NV; ++v)
-      acc[0][v] += w[i] * Load<V>(p + off[i] + v * VL);
-  for (int v = 0; v < NV; ++v)
+  for (int r = 0; r < rank; ++r)
   {
-    V t = acc[0][v];
+    const float* p = top + r * plane + x;
+    const float* w = v + r * sh;
+    int b = 0;
+    for (; b + C <= sh; b += C)
+      for (int k = 0; k < C; ++k)
+        for (int u = 0; u < NV; ++u)
+          acc[k][u] += w[b + k] * Load<V>(p - (b + k) * stride + u * VL);
+    for (; b < sh; ++b)
+      for (int u = 0; u < NV; ++u)
+        acc[b % C][u] += w[b] * Load<V>(p - b * stride + u * VL);
+  }
+  for (int u = 0; u < NV; ++u)
+  {
+    V t = acc[0][u];
     for (int k = 1; k < C; ++k)
-      t += acc[k][v];
-    std::memcpy(sum + v * VL, &t, sizeof(t));
+      t += acc[k][u];
+    std::memcpy(sum + u * VL, &t, sizeof(t));
   }
 }
 
 template <class V>
 __attribute__((always_inline)) inline void Line(const float* img, const float* s, int sw, int xa, int xb, float* out)
 {
-  std::ptrdiff_t off[MaxSeparableWidth];
-  for (int a = 0; a < sw; ++a)
-    off[a] = -a;
   for (int x = xa; x < xb; x += Lanes)
   {
     float sum[Lanes];
-    TapBlock<V>(img, off, s, sw, x, sum);
+    Block<V>(img, 0, s, sw, 1, x, sum);
     std::memcpy(out + x, sum, sizeof(float) * static_cast<std::size_t>(std::min(Lanes, xb - x)));
   }
 }
 
 template <class V>
-__attribute__((always_inline)) inline void TapsMoments(const float* base, const std::ptrdiff_t* off, const float* w, int taps,
-  int xa, int xb, const double* scale, double* const* out, int count)
+__attribute__((always_inline)) inline void ColumnsMoments(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane,
+  const float* v, int rank, int sh, int xa, int xb, const double* scale, double* const* out, int count)
 {
   for (int x = xa; x < xb; x += Lanes)
   {
     float sum[Lanes];
-    TapBlock<V>(base, off, w, taps, x, sum);
+    ColumnBlock<V>(top, stride, plane, v, rank, sh, x, sum);
     AddMoments(sum, std::min(Lanes, xb - x), scale, out, count, x);
   }
 }
@@ -261,7 +266,8 @@ typedef void (*GatherFunction)(const float*, const double*, int, double, double,
 typedef void (*RowFunction)(const float*, std::ptrdiff_t, const float*, int, int, int, int, double, double*);
 typedef void (*RowMomentsFunction)(const float*, std::ptrdiff_t, const float*, int, int, int, int, const double*, double* const*, int);
 typedef void (*LineFunction)(const float*, const float*, int, int, int, float*);
-typedef void (*TapsFunction)(const float*, const std::ptrdiff_t*, const float*, int, int, int, const double*, double* const*, int);
+typedef void (*ColumnsFunction)(const float*, std::ptrdiff_t, std::ptrdiff_t, const float*, int, int, int, int, const double*,
+  double* const*, int);
 
 void RowBaseline(const float* img, std::ptrdiff_t stride, const float* s, int sw, int sh, int xa, int xb, double scale, double* out)
 {
@@ -281,10 +287,10 @@ void LineBaseline(const float* img, const float* s, int sw, int xa, int xb, floa
 {
   Line<Float4>(img, s, sw, xa, xb, out);
 }
-void TapsBaseline(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int xa, int xb,
-  const double* scale, double* const* out, int count)
+void ColumnsBaseline(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v, int rank,
+  int sh, int xa, int xb, const double* scale, double* const* out, int count)
 {
-  TapsMoments<Float4>(base, off, w, taps, xa, xb, scale, out, count);
+  ColumnsMoments<Float4>(top, stride, plane, v, rank, sh, xa, xb, scale, out, count);
 }
 #if defined(WSPLAT_CORRELATE_X86)
 #define WSPLAT_AVX2 __attribute__((target("avx2,fma")))
@@ -321,19 +327,19 @@ WSPLAT_AVX2 void LineAVX2(const float* img, const float* s, int sw, int xa, int 
 {
   Line<Float8>(img, s, sw, xa, xb, out);
 }
-WSPLAT_AVX2 void TapsAVX2(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int xa, int xb,
-  const double* scale, double* const* out, int count)
+WSPLAT_AVX2 void ColumnsAVX2(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v, int rank,
+  int sh, int xa, int xb, const double* scale, double* const* out, int count)
 {
-  TapsMoments<Float8>(base, off, w, taps, xa, xb, scale, out, count);
+  ColumnsMoments<Float8>(top, stride, plane, v, rank, sh, xa, xb, scale, out, count);
 }
 WSPLAT_AVX512 void LineAVX512(const float* img, const float* s, int sw, int xa, int xb, float* out)
 {
   Line<Float16>(img, s, sw, xa, xb, out);
 }
-WSPLAT_AVX512 void TapsAVX512(const float* base, const std::ptrdiff_t* off, const float* w, int taps, int xa, int xb,
-  const double* scale, double* const* out, int count)
+WSPLAT_AVX512 void ColumnsAVX512(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v, int rank,
+  int sh, int xa, int xb, const double* scale, double* const* out, int count)
 {
-  TapsMoments<Float16>(base, off, w, taps, xa, xb, scale, out, count);
+  ColumnsMoments<Float16>(top, stride, plane, v, rank, sh, xa, xb, scale, out, count);
 }
 #endif
 
@@ -407,10 +413,10 @@ void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, flo
 {
   WSPLAT_PICK(Line)(img, s, sw, xa, xb, out);
 }
-void CorrelateTapsMoments(const float* base, const std::ptrdiff_t* offsets, const float* w, int taps, int xa, int xb,
-  const double* scale, double* const* out, int count)
+void CorrelateColumnsMoments(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v, int rank,
+  int sh, int xa, int xb, const double* scale, double* const* out, int count)
 {
-  WSPLAT_PICK(Taps)(base, offsets, w, taps, xa, xb, scale, out, count);
+  WSPLAT_PICK(Columns)(top, stride, plane, v, rank, sh, xa, xb, scale, out, count);
 }
 void GatherKeptFloats(const float* src, const double* share, int n, double skip, double scale, double* dst, double* sums,
   long long& kept)
@@ -457,14 +463,15 @@ void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, flo
     out[x] = acc;
   }
 }
-void CorrelateTapsMoments(const float* base, const std::ptrdiff_t* offsets, const float* w, int taps, int xa, int xb,
-  const double* scale, double* const* out, int count)
+void CorrelateColumnsMoments(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v, int rank,
+  int sh, int xa, int xb, const double* scale, double* const* out, int count)
 {
   for (int x = xa; x < xb; ++x)
   {
     float acc = 0.0f;
-    for (int i = 0; i < taps; ++i)
-      acc += w[i] * base[offsets[i] + x];
+    for (int r = 0; r < rank; ++r)
+      for (int b = 0; b < sh; ++b)
+        acc += v[r * sh + b] * top[r * plane - b * stride + x];
     for (int k = 0; k < count; ++k)
       out[k][x] += scale[k] * acc;
   }
@@ -531,20 +538,23 @@ void CorrelateRowMoments(const float* img, std::ptrdiff_t stride, const float* s
 
 void CorrelateSeparable(const PaddedImage& img, int padX, int padY, const SeparableStencil& st, int sw, int sh,
   long long ya, long long yb, long long xLo, long long xHi, const double* scale, double* const* out, int count,
-  std::ptrdiff_t origin, std::ptrdiff_t rowStride, std::vector<float>& ring)
+  std::ptrdiff_t origin, std::ptrdiff_t rowStride, std::vector<float>& rowsBuffer)
 {
+  if (yb <= ya)
+    return;
+  // The row passes of image rows [j0, yb) (those the band's outputs read), term by term in planes.
   const int R = st.Rank;
-  const std::ptrdiff_t stride = (img.N0 + sw - 1 + Lanes + 15) / 16 * 16;
-  ring.resize(static_cast<std::size_t>(R) * sh * stride);
-  // Image row j's row passes in slot j mod sh of each term's sh rows.
-  const auto slot = [sh](long long j) { return static_cast<int>(((j % sh) + sh) % sh); };
-  const auto rowPass = [&](long long j) {
+  const long long j0 = ya - sh + 1;
+  const std::ptrdiff_t stride = (img.N0 + sw - 1 + Lanes + 15) / 16 * 16, plane = stride * (yb - j0);
+  rowsBuffer.resize(static_cast<std::size_t>(R * plane));
+  for (long long j = j0; j < yb; ++j)
+  {
     const bool inside = j >= 0 && j < img.N1;
     const int xa = inside ? img.RowFirst[static_cast<std::size_t>(j)] : 0;
     const int xb = inside ? img.RowLast[static_cast<std::size_t>(j)] + sw : 0;
     for (int r = 0; r < R; ++r)
     {
-      float* row = ring.data() + (static_cast<std::ptrdiff_t>(r) * sh + slot(j)) * stride;
+      float* row = rowsBuffer.data() + r * plane + (j - j0) * stride;
       if (xb <= xa)
       {
         std::fill(row, row + stride, 0.0f);
@@ -555,24 +565,17 @@ void CorrelateSeparable(const PaddedImage& img, int padX, int padY, const Separa
       CorrelateLine(img.Data.data() + (padY + j) * img.Stride + padX, st.U.data() + static_cast<std::size_t>(r) * sw, sw, xa,
         xb, row);
     }
-  };
-  for (long long j = ya - sh + 1; j < ya; ++j)
-    rowPass(j);
-  std::ptrdiff_t offsets[4 * MaxSeparableWidth];
+  }
   double* rows[3] = { nullptr, nullptr, nullptr };
   for (long long y = ya; y < yb; ++y)
   {
-    rowPass(y);
     long long xa = 0, xb = 0;
     if (!ReachedColumns(img.RowFirst.data(), img.RowLast.data(), img.N0, img.N1, y, sw, sh, xLo, xHi, xa, xb))
       continue;
-    for (int r = 0; r < R; ++r)
-      for (int b = 0; b < sh; ++b)
-        offsets[r * sh + b] = (static_cast<std::ptrdiff_t>(r) * sh + slot(y - b)) * stride;
     for (int k = 0; k < count; ++k)
       rows[k] = out[k] + origin + y * rowStride;
-    CorrelateTapsMoments(ring.data(), offsets, st.V.data(), R * sh, static_cast<int>(xa), static_cast<int>(xb), scale, rows,
-      count);
+    CorrelateColumnsMoments(rowsBuffer.data() + (y - j0) * stride, stride, plane, st.V.data(), R, sh, static_cast<int>(xa),
+      static_cast<int>(xb), scale, rows, count);
   }
 }
 

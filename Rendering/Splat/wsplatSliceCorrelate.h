@@ -104,11 +104,11 @@ SeparableStencil SeparateStencil(const double* g, int w0, int w1, double toleran
 /// pass; sw <= MaxSeparableWidth, img needs Lanes floats of slack past xb).
 void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, float* out);
 /**
- * out[k][x] += scale[k] sum_{i < taps} w[i] base[offsets[i] + x] for x in [xa, xb) (taps <= 4
- * MaxSeparableWidth; Lanes floats of slack past xb): the separable stencil's column pass.
+ * out[k][x] += scale[k] sum_{r < rank} sum_{b < sh} v[r sh + b] top[r plane - b stride + x] for x in
+ * [xa, xb) (Lanes floats of slack past xb): the separable stencil's column pass.
  */
-void CorrelateTapsMoments(const float* base, const std::ptrdiff_t* offsets, const float* w, int taps, int xa, int xb,
-  const double* scale, double* const* out, int count);
+void CorrelateColumnsMoments(const float* top, std::ptrdiff_t stride, std::ptrdiff_t plane, const float* v, int rank,
+  int sh, int xa, int xb, const double* scale, double* const* out, int count);
 
 /**
  * The kept elements of n contiguous floats times `scale` (and share[i] where share is given) into
@@ -144,12 +144,13 @@ inline bool ReachedColumns(const int* rowFirst, const int* rowLast, int n0, long
 /**
  * The correlation of a slice image with a separable stencil (sw x sh, st.Rank terms), output rows
  * [ya, yb) (image output coordinates, as CorrelateRowMoments' y) at the columns ReachedColumns
- * gives within [xLo, xHi): out[k][origin + y rowStride + x] += scale[k] sum. The row pass of each
- * term runs once per image row into `ring` (st.Rank sh rows; the caller's buffer, reused), the
- * column pass reads it: st.Rank (sw + sh) taps per node instead of sw sh.
+ * gives within [xLo, xHi): out[k][origin + y rowStride + x] += scale[k] sum. The row passes of the
+ * image rows the band reads, ya - sh + 1 .. yb - 1, go to `rowsBuffer` (st.Rank planes; the
+ * caller's, reused), the column pass reads them: st.Rank ((1 + (sh - 1) / (yb - ya)) sw + sh)
+ * taps per node instead of sw sh.
  */
 void CorrelateSeparable(const PaddedImage& img, int padX, int padY, const SeparableStencil& st, int sw, int sh,
   long long ya, long long yb, long long xLo, long long xHi, const double* scale, double* const* out, int count,
-  std::ptrdiff_t origin, std::ptrdiff_t rowStride, std::vector<float>& ring);
+  std::ptrdiff_t origin, std::ptrdiff_t rowStride, std::vector<float>& rowsBuffer);
 } // namespace wsplat
 #endif

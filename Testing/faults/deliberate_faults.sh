@@ -94,5 +94,5 @@ run emission_nan_unrefused Rendering/vtkWaveletSplatVolumeMapperSamples.cxx 's/ 
 # Issue 38: the correlation and the gather at every instruction-set level.
 run simd_chain_dropped Rendering/Splat/wsplatSliceCorrelate.cxx 's/      for (int k = 1; k < C; ++k)/      for (int k = 2; k < C; ++k)/' 'SliceCorrelate'
 run simd_gather_count Rendering/Splat/wsplatSliceCorrelate.cxx 's/    cnt -= keep; \/\/ true is -1/    cnt += keep;/' 'SliceCorrelate'
-run separable_ring_slot Rendering/Splat/wsplatSliceCorrelate.cxx 's/        offsets\[r \* sh + b\] = (static_cast<std::ptrdiff_t>(r) \* sh + slot(y - b)) \* stride;/        offsets[r * sh + b] = (static_cast<std::ptrdiff_t>(r) * sh + slot(y + b)) * stride;/' 'SliceCorrelate'
+run separable_rows_shifted Rendering/Splat/wsplatSliceCorrelate.cxx 's/    CorrelateColumnsMoments(rowsBuffer.data() + (y - j0) \* stride,/    CorrelateColumnsMoments(rowsBuffer.data() + (y - j0 - 1) * stride,/' 'SliceCorrelate'
 run separable_mass_unkept Rendering/Splat/wsplatSliceCorrelate.cxx 's/      const double f = approxSum != 0.0 ? sum \/ approxSum : 1.0;/      const double f = 1.0 + 1e-5;/' 'SliceCorrelate'
