@@ -6,7 +6,7 @@
 # attenuation (values as read, no --hu) in one view: the bench's renders must not pass --mu-water,
 # which wsplat render refuses without --hu.
 # Usage: drr_bench_volume.py path/to/wsplat TMPDIR
-import csv, subprocess, sys
+import csv, os, subprocess, sys
 import numpy as np
 import vtk
 from vtk.util import numpy_support as ns
@@ -21,7 +21,8 @@ im = vtk.vtkImageData(); im.SetDimensions(shape[2], shape[1], shape[0]); im.SetS
 arr = ns.numpy_to_vtk(hu.astype(np.float32).ravel(), deep=1); arr.SetName('HU'); im.GetPointData().SetScalars(arr)
 w = vtk.vtkMetaImageWriter(); w.SetFileName(T + '/ct.mha'); w.SetInputData(im); w.SetCompression(False); w.Write()
 p = subprocess.run([W, 'bench', '--input', T + '/ct.mha', '--hu', '--cone-beam', '2', '--views', 'ap,lateral', '--screen', '64',
-                    '--repeats', '1', '--pixels', '400', '--output', T + '/bench'], capture_output=True, text=True)
+                    '--repeats', '1', '--pixels', '400', '--output', T + '/bench'], capture_output=True, text=True,
+                   env=dict(os.environ, WSPLAT_BENCH_ROUNDS='1'))
 assert p.returncode == 0, p.stdout + p.stderr
 rows = list(csv.DictReader(open(T + '/bench/volume_bench.csv')))
 budgets = list(csv.DictReader(open(T + '/bench/volume_bench_budget.csv')))

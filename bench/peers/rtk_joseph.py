@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """RTK's CPU Joseph forward projector in a parallel or cone-beam geometry, for `wsplat bench`.
 
-Usage: rtk_joseph.py VOLUME.mha OUT.mha N PIXEL CX,CY,CZ XX,XY,XZ YX,YY,YZ REPEATS [D]
+Usage: rtk_joseph.py VOLUME.mha OUT.mha N PIXEL CX,CY,CZ XX,XY,XZ YX,YY,YZ REPEATS|serve [D]
 
 Projects VOLUME along the unit normal t = Y x X of the screen axes X, Y (parallel rays, RTK's
 SourceToDetectorDistance = 0) onto an N x N detector of PIXEL spacing whose pixel (i, j) lies at
@@ -46,7 +46,8 @@ def main():
     centre = [float(v) for v in sys.argv[5].split(",")]
     ax = [float(v) for v in sys.argv[6].split(",")]
     ay = [float(v) for v in sys.argv[7].split(",")]
-    repeats = int(sys.argv[8])
+    serve = sys.argv[8] == "serve"
+    repeats = 1 if serve else int(sys.argv[8])
     az = [ax[1] * ay[2] - ax[2] * ay[1], ax[2] * ay[0] - ax[0] * ay[2], ax[0] * ay[1] - ax[1] * ay[0]]
     gantry, out_of_plane, in_plane = euler_zxy((ax, ay, az))
 
@@ -72,6 +73,17 @@ def main():
     projector.SetInput(0, source.GetOutput())
     projector.SetInput(1, volume)
     projector.SetGeometry(geometry)
+    if serve:
+        # One warm-up frame, then a frame per line read (volume_bench.py's head to head).
+        projector.Update()
+        print(json.dumps({"ready": True}), flush=True)
+        for _ in sys.stdin:
+            projector.Modified()
+            t0 = time.perf_counter()
+            projector.Update()
+            print(json.dumps({"seconds": time.perf_counter() - t0}), flush=True)
+        itk.imwrite(projector.GetOutput(), out_path)
+        return
     times = []
     for _ in range(max(1, repeats) + (1 if repeats > 1 else 0)):
         projector.Modified()

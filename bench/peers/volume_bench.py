@@ -12,11 +12,17 @@ degrees) or parallel screen:
   - `--level auto --error-budget E` for E in 1e-2, 1e-3, 1e-4: its choice, frame and measured error
     beside the fastest measured configuration that meets E;
   - RTK's Joseph forward projector (itk-rtk, CPU; bench/peers/rtk_joseph.py) and plastimatch's DRR
-    ("exact" ray tracing) on the same rays, when installed.
+    ("exact" ray tracing) on the same rays, when installed;
+  - with RTK, level 0 h 1 against RTK head to head: ROUNDS rounds (default 5, or
+    $WSPLAT_BENCH_ROUNDS), each one wsplat process (a warm-up frame, then one) and one frame of a
+    warm RTK process, so that both meet the same load (a shared machine's speed drifts by +-50 %
+    over tens of seconds); medians of the rounds and their ratio.
+The `--level auto` rows also give the model's prediction time per frame (`time_s.model`: choosing
+the level costs this on top of the frame).
 Errors are relative L2 over the sampled pixels. Writes DIR/volume_bench.md and volume_bench.csv.
 
 usage: volume_bench.py WSPLAT VOLUME DIR [--hu] [--mu-water W] [--camera-distance D | --cone-beam W]
-       [--views ap,lateral,oblique] [--size N] [--repeats K] [--pixels K] [--rtk-python PY]
+       [--views ap,lateral,oblique] [--size N] [--repeats K] [--pixels K] [--rtk-python PY] [--rounds R]
 """
 import argparse
 import csv
@@ -114,7 +120,8 @@ def budget_rows(a, view, ref, measured):
         meeting = [r for r in measured if r["error"] <= budget]
         fastest = min(meeting, key=lambda r: r["frame_s"]) if meeting else None
         rows.append(dict(view=view, budget=budget, level=p["level"], step=p["step"],
-                         frame_s=statistics.median(q["time_s"]["frame"] for q in report[1:]), error=error,
+                         frame_s=statistics.median(q["time_s"]["frame"] for q in report[1:]),
+                         model_s=statistics.median(q["time_s"].get("model", float("nan")) for q in report[1:]), error=error,
                          predicted_error=p["predicted_error"], met=error <= budget,
                          fastest=fastest["params"] if fastest else "-", fastest_s=fastest["frame_s"] if fastest else float("nan")))
     return rows
@@ -170,6 +177,37 @@ def rtk_row(a, view, ref):
                 frame_s=report["seconds"], error=rel_l2(sampled(read_image(out), ref), ref))
 
 
+def head_to_head(a, view, ref):
+    """Level 0 h 1 and RTK's Joseph in alternating processes, a.rounds rounds: medians and ratio."""
+    if not a.rtk_python or a.rounds < 1:
+        return None
+    direction, up = VIEWS[view]
+    t, x, y = screen_axes(direction, up)
+    out = os.path.join(a.dir, "rtk_%s_paired.mha" % view)
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "rtk_joseph.py")
+    # RTK serves frames from one process (its import costs seconds), warmed up once.
+    rtk = subprocess.Popen([a.rtk_python, script, peer_volume(a), out, str(a.size), "%.17g" % ref["pixel"], vec(ref["centre"]),
+                            vec(x), vec(y), "serve", "%.17g" % a.distance], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    ours, theirs = [], []
+    try:
+        if "ready" not in json.loads(rtk.stdout.readline() or "{}"):
+            print("volume_bench: RTK failed: %s" % rtk.stderr.read()[-400:])
+            return None
+        for k in range(a.rounds):
+            report = run_wsplat(a, view, ["--step", "1"], [dict(level=0)] * 2, "%s_paired" % view)
+            ours.append(report[-1]["time_s"]["frame"])
+            rtk.stdin.write("frame\n")
+            rtk.stdin.flush()
+            theirs.append(json.loads(rtk.stdout.readline())["seconds"])
+    finally:
+        rtk.stdin.close()
+        rtk.wait()
+    m, n = statistics.median(ours), statistics.median(theirs)
+    return dict(view=view, rounds=a.rounds, wsplat_s=m, rtk_s=n, ratio=m / n, wsplat_all=" ".join("%.3f" % v for v in ours),
+                rtk_all=" ".join("%.3f" % v for v in theirs))
+
+
 def plastimatch_row(a, view, ref):
     if not shutil.which("plastimatch"):
         return None
@@ -218,6 +256,8 @@ def main():
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--pixels", type=int, default=3000)
     p.add_argument("--rtk-python", default="")
+    p.add_argument("--rounds", type=int, default=int(os.environ.get("WSPLAT_BENCH_ROUNDS", "5")),
+                   help="head-to-head rounds against RTK (0: none; default $WSPLAT_BENCH_ROUNDS or 5)")
     a = p.parse_args()
     os.makedirs(a.dir, exist_ok=True)
     views = a.views.split(",")
@@ -232,7 +272,7 @@ def main():
     # --mu-water only with --hu: wsplat render refuses it on values read as they are.
     a.geometry = (["--camera-distance", "%.17g" % a.distance] if a.distance > 0 else []) + \
         (["--hu", "--mu-water", "%.17g" % a.mu_water] if a.hu else [])
-    rows, budgets = [], []
+    rows, budgets, pairs = [], [], []
     for view in views:
         direction, up = VIEWS[view]
         ref_path = os.path.join(a.dir, "reference_%s.json" % view)
@@ -255,6 +295,10 @@ def main():
         for peer in (rtk_row(a, view, ref), plastimatch_row(a, view, ref)):
             if peer:
                 rows.append(peer)
+        pair = head_to_head(a, view, ref)
+        if pair:
+            print("[volume_bench] %s: head to head against RTK, %d rounds" % (view, a.rounds), flush=True)
+            pairs.append(pair)
     keys = ["view", "method", "params", "frame_s", "error", "predicted_error", "model_error", "predicted_source"]
     with open(os.path.join(a.dir, "volume_bench.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
@@ -273,19 +317,32 @@ def main():
         lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (r["view"], r["method"], r["params"], fmt(r["frame_s"]), fmt(r["error"]),
                                                            fmt(r.get("predicted_error")), fmt(r.get("model_error"))))
     lines += ["", "`--level auto --error-budget E` against the fastest measured configuration that meets E:", "",
-              "| view | E | choice | frame (s) | error | met | fastest meeting E | its frame (s) |", "|---|---|---|---|---|---|---|---|"]
+              "| view | E | choice | frame (s) | model (s) | error | met | fastest meeting E | its frame (s) |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for b in budgets:
-        lines.append("| %s | %g | level %d h %g | %s | %s | %s | %s | %s |" % (b["view"], b["budget"], b["level"], b["step"], fmt(b["frame_s"]),
-                                                                          fmt(b["error"]), "yes" if b["met"] else "no", b["fastest"],
-                                                                          fmt(b["fastest_s"])))
+        lines.append("| %s | %g | level %d h %g | %s | %s | %s | %s | %s | %s |" % (
+            b["view"], b["budget"], b["level"], b["step"], fmt(b["frame_s"]), fmt(b["model_s"]), fmt(b["error"]),
+            "yes" if b["met"] else "no", b["fastest"], fmt(b["fastest_s"])))
+    if pairs:
+        lines += ["", "Level 0 h 1 against RTK's Joseph head to head (alternating processes, medians of the rounds):", "",
+                  "| view | rounds | wsplat (s) | RTK (s) | ratio | wsplat's frames | RTK's frames |", "|---|---|---|---|---|---|---|"]
+        for q in pairs:
+            lines.append("| %s | %d | %s | %s | %.2f | %s | %s |" % (q["view"], q["rounds"], fmt(q["wsplat_s"]), fmt(q["rtk_s"]),
+                                                                q["ratio"], q["wsplat_all"], q["rtk_all"]))
     open(os.path.join(a.dir, "volume_bench.md"), "w").write("\n".join(lines) + "\n")
     with open(os.path.join(a.dir, "volume_bench_budget.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(budgets[0].keys()) if budgets else ["view"])
         w.writeheader()
         for b in budgets:
             w.writerow(b)
+    if pairs:
+        with open(os.path.join(a.dir, "volume_bench_paired.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(pairs[0].keys()))
+            w.writeheader()
+            for q in pairs:
+                w.writerow(q)
     print("\n".join(lines))
-    print("wrote %s/volume_bench.md, volume_bench.csv, volume_bench_budget.csv" % a.dir)
+    print("wrote %s/volume_bench.md, volume_bench.csv, volume_bench_budget.csv%s" % (a.dir, ", volume_bench_paired.csv" if pairs else ""))
 
 
 if __name__ == "__main__":
