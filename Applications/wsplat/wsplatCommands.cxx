@@ -320,9 +320,10 @@ int CmdBench(int argc, char** argv)
     "1e-2, 1e-3, 1e-4 beside the fastest configuration that meets each, RTK's Joseph projector and\n"
     "plastimatch (when installed), every error against one independent reference: the X-ray of the\n"
     "samples' cubic-spline interpolant by quadrature on --pixels random pixels (default 3000;\n"
-    "bench/peers/spline_quadrature.py, no WaveletSplat code). Writes DIR/volume_bench.md, .csv and\n"
-    "volume_bench_budget.csv. Needs NumPy (/usr/bin/python3 or $WSPLAT_PYTHON); about 5 minutes for a\n"
-    "512 x 512 x 133 CT.\n");
+    "bench/peers/spline_quadrature.py, no WaveletSplat code); with RTK, level 0 h 1 against it head to\n"
+    "head ($WSPLAT_BENCH_ROUNDS alternating rounds, default 5). Writes DIR/volume_bench.md, .csv,\n"
+    "volume_bench_budget.csv (with the model's time per frame) and volume_bench_paired.csv. Needs NumPy\n"
+    "(/usr/bin/python3 or $WSPLAT_PYTHON); about 7 minutes for a 512 x 512 x 133 CT.\n");
   c.Value("--size", "M[,M...]", "volume sizes (default 128; --rotate: 128,256)")
     .Value("--screen", "N[,N...]", "screen sizes (default 512; --rotate: one)")
     .Value("--phantom", "LIST", "blobs and/or ellipsoid (default blobs)")
