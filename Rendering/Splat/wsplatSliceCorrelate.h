@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file wsplatSliceCorrelate.h
- * @brief The inner loop of the slice splat (wsplatSliceSplat.h): one output row of the float
- * correlation of a slice image with a stencil, and the denormal guard around it (no VTK types).
+ * @brief The inner loops of the slice splats (wsplatSliceSplat.h, wsplatPerspectiveSlices.h): one
+ * output row of the float correlation of a slice image with a stencil, the same with a stencil of
+ * separable terms (a row pass and a column pass), the perspective gather, and the denormal guard
+ * around them (no VTK types).
  *
  * The correlation is compiled for AVX-512, AVX2+FMA and the baseline (SSE2 on x86-64), each with
  * vectors of its own register width, and the widest the CPU has is used (picked at first use;
