@@ -22,6 +22,24 @@ const char* SimdName(SimdLevel level)
   }
 }
 
+namespace
+{
+/// One element of GatherKeptFloats: dst[i] and its tallies (total, skipped, kept sum, largest, count).
+inline void GatherOne(const float* src, const double* share, int i, double skip, double scale, double* dst, double& total,
+  double& skipped, double& keptSum, double& largest, long long& count)
+{
+  const double c = static_cast<double>(src[i]) * scale * (share ? share[i] : 1.0);
+  const double m = std::fabs(c);
+  const bool keep = m > skip;
+  total += m;
+  skipped += keep ? 0.0 : m;
+  keptSum += keep ? c : 0.0;
+  largest = std::max(largest, keep ? m : 0.0);
+  count += keep ? 1 : 0;
+  dst[i] = keep ? c : 0.0;
+}
+} // namespace
+
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define WSPLAT_CORRELATE_X86 1
 #endif
@@ -239,17 +257,7 @@ __attribute__((always_inline)) inline void Gather(const float* src, const double
   std::memcpy(ma, &mx, sizeof(ma));
   std::memcpy(ct, &cnt, sizeof(ct));
   for (; i < n; ++i)
-  {
-    const double c = static_cast<double>(src[i]) * scale * (share ? share[i] : 1.0);
-    const double m = std::fabs(c);
-    const bool keep = m > skip;
-    t[0] += m;
-    sk[0] += keep ? 0.0 : m;
-    ke[0] += keep ? c : 0.0;
-    ma[0] = std::max(ma[0], keep ? m : 0.0);
-    ct[0] += keep ? 1 : 0;
-    dst[i] = keep ? c : 0.0;
-  }
+    GatherOne(src, share, i, skip, scale, dst, t[0], sk[0], ke[0], ma[0], ct[0]);
   sums[0] = sums[1] = sums[2] = sums[3] = 0.0;
   kept = 0;
   for (int k = 0; k < L; ++k)
@@ -440,17 +448,7 @@ void GatherKeptFloats(const float* src, const double* share, int n, double skip,
   sums[0] = sums[1] = sums[2] = sums[3] = 0.0;
   kept = 0;
   for (int i = 0; i < n; ++i)
-  {
-    const double c = static_cast<double>(src[i]) * scale * (share ? share[i] : 1.0);
-    const double m = std::fabs(c);
-    const bool keep = m > skip;
-    sums[0] += m;
-    sums[1] += keep ? 0.0 : m;
-    sums[2] += keep ? c : 0.0;
-    sums[3] = std::max(sums[3], keep ? m : 0.0);
-    kept += keep ? 1 : 0;
-    dst[i] = keep ? c : 0.0;
-  }
+    GatherOne(src, share, i, skip, scale, dst, sums[0], sums[1], sums[2], sums[3], kept);
 }
 
 void CorrelateLine(const float* img, const float* s, int sw, int xa, int xb, float* out)
