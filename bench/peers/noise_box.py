@@ -9,6 +9,7 @@ usage: noise_box.py CT.nii.gz OUT.nii.gz [--sigma 1.5] [--mean 0.02] [--fluctuat
 import argparse
 import gzip
 import struct
+import sys
 
 import numpy as np
 from scipy.ndimage import gaussian_filter
@@ -24,6 +25,8 @@ def main():
     a = p.parse_args()
     raw = gzip.open(a.ct).read() if a.ct.endswith(".gz") else open(a.ct, "rb").read()
     hdr = bytearray(raw[:352])
+    if len(raw) < 352 or struct.unpack("<i", hdr[:4])[0] != 348:
+        sys.exit("noise_box.py: %s is not a little-endian NIfTI-1 file" % a.ct)
     dims = struct.unpack("<8h", hdr[40:56])
     pix = struct.unpack("<8f", hdr[76:108])
     nx, ny, nz = dims[1:4]
